@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.20)
+project(smurf VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "One interface to every kind of surface: ray hits, normals, curvature")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build smurf as a shared library" ON)
+option(SMURF_BUILD_TESTS "Build the unit tests" ON)
+option(SMURF_BUILD_EXAMPLES "Build the example programs" ON)
+option(SMURF_BUILD_BENCH "Build the benchmark programs" ON)
+set(SMURF_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the real datasets (tests skip only when it is absent and CI is not set)")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(glm CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# Warnings for our own targets only (never exported to users).
+set(SMURF_WARNINGS -Wall -Wextra -Wpedantic)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+if(SMURF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SMURF_BUILD_BENCH)
+  find_package(benchmark CONFIG QUIET)
+  add_subdirectory(bench)
+endif()
+if(SMURF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- installable package: smurf::smurf -------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/smurf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS smurf EXPORT smurfTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+#install(TARGETS smurf_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(SMURF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smurf)
+install(EXPORT smurfTargets NAMESPACE smurf:: DESTINATION ${SMURF_CMAKE_DIR})
+configure_package_config_file(cmake/smurfConfig.cmake.in
+  "${CMAKE_BINARY_DIR}/smurfConfig.cmake" INSTALL_DESTINATION ${SMURF_CMAKE_DIR})
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/smurfConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_BINARY_DIR}/smurfConfig.cmake" "${CMAKE_BINARY_DIR}/smurfConfigVersion.cmake"
+        DESTINATION ${SMURF_CMAKE_DIR})

@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Principal curvatures and directions, and how smurf computes them from a shape operator.
+
+#include "smurf/core/vec.h"
+
+namespace smurf {
+
+/// Curvature at a surface point.
+///
+/// Sign convention: curvature is positive where the surface bends away from its (outward)
+/// normal, so a sphere of radius r has k1 = k2 = +1/r. k1 >= k2. dir1 and dir2 are unit
+/// tangent vectors with (dir1, dir2, normal) right-handed; at an umbilic (k1 == k2) any
+/// orthonormal tangent pair is returned. Units: 1 / world length.
+struct Curvature {
+  double k1 = 0.0;  ///< maximum principal curvature
+  double k2 = 0.0;  ///< minimum principal curvature
+  Vec3 dir1{0.0};   ///< unit direction of k1
+  Vec3 dir2{0.0};   ///< unit direction of k2
+
+  double gaussian() const { return k1 * k2; }
+  double mean() const { return 0.5 * (k1 + k2); }
+};
+
+/// Principal curvatures and directions from a symmetric 2x2 shape operator
+/// S = [[s00, s01], [s01, s11]] written in the orthonormal tangent basis (e1, e2), where
+/// (e1, e2, n) is right-handed and S is signed by smurf's convention (a sphere gives
+/// S = I / r). The eigen-decomposition is the closed form of the 2x2 case, accurate to
+/// rounding also near umbilics.
+Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00, double s01,
+                                     double s11);
+
+}  // namespace smurf

@@ -1,0 +1,20 @@
+add_library(smurf
+  core/bounds.cpp
+  core/curvature.cpp
+  core/hit_list.cpp
+  core/ray.cpp
+  core/smurf.cpp
+  core/vec.cpp
+  analytic/implicit_smurf.cpp
+  analytic/parametric_smurf.cpp
+  analytic/library.cpp
+)
+add_library(smurf::smurf ALIAS smurf)
+set_target_properties(smurf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                       EXPORT_NAME smurf)
+target_include_directories(smurf PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(smurf PUBLIC cxx_std_20)
+target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO)
+target_compile_options(smurf PRIVATE ${SMURF_WARNINGS})

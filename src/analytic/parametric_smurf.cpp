@@ -1,0 +1,376 @@
+// Case 5: parametric surfaces x(u, v) (see ana_smurf.h for the method and its guarantees).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+#include "plane_curve.h"
+#include "smurf/analytic/ana_smurf.h"
+#include "smurf/core/error.h"
+
+namespace smurf {
+namespace {
+
+using J2 = Jet<2>;
+using J2I = Jet<2, Interval>;
+
+struct Param {
+  double u, v;
+};
+
+// Position and first/second partials at (u, v).
+struct Local {
+  Vec3 x, xu, xv, xuu, xuv, xvv;
+};
+
+class ParametricSmurf final : public AnaSmurf {
+ public:
+  ParametricSmurf(ParametricFunction f, const ParamDomain& dom, const ParametricOptions& o,
+                  std::string name)
+      : AnaSmurf(Kind::Parametric, std::move(name)), f_(std::move(f)), dom_(dom), options_(o) {
+    const std::string who = "parametric surface '" + this->name() + "'";
+    if (!f_.value || !f_.jet || !f_.rangeJet) throw InvalidArgument(who + ": no function given");
+    if (!std::isfinite(dom.u0) || !std::isfinite(dom.u1) || !std::isfinite(dom.v0) ||
+        !std::isfinite(dom.v1) || !(dom.u0 < dom.u1) || !(dom.v0 < dom.v1)) {
+      std::ostringstream s;
+      s << who << ": the parameter domain must be finite with u0 < u1 and v0 < v1, got u in ["
+        << dom.u0 << ", " << dom.u1 << "], v in [" << dom.v0 << ", " << dom.v1 << "]";
+      throw InvalidArgument(s.str());
+    }
+    // Bounds: the union of interval enclosures over a 16 x 16 split of the domain
+    // (guaranteed to hold the surface, and tight enough for ray clipping).
+    constexpr int kSplit = 16;
+    for (int i = 0; i < kSplit; ++i) {
+      for (int j = 0; j < kSplit; ++j) {
+        const auto r = enclose(u(i / double(kSplit)), u((i + 1) / double(kSplit)),
+                               v(j / double(kSplit)), v((j + 1) / double(kSplit)));
+        const Vec3 lo(r.x.v.lo, r.y.v.lo, r.z.v.lo), hi(r.x.v.hi, r.y.v.hi, r.z.v.hi);
+        if (!isFinite(lo) || !isFinite(hi)) {
+          throw InvalidArgument(who + ": x(u, v) is not finite on the whole domain");
+        }
+        bounds_ = bounds_.merged(Bounds{lo, hi});
+      }
+    }
+    scale_ = std::max(bounds_.diagonal(), std::numeric_limits<double>::min());
+  }
+
+  Bounds bounds() const override { return bounds_; }
+
+ protected:
+  void intersectAll(const Ray& ray, std::vector<Hit>& out) const override {
+    solve(ray, false, out);
+  }
+  std::optional<Hit> intersectFirst(const Ray& ray) const override {
+    std::vector<Hit> hits;
+    solve(ray, true, hits);
+    if (hits.empty()) return std::nullopt;
+    return *std::min_element(hits.begin(), hits.end(),
+                             [](const Hit& a, const Hit& b) { return a.t < b.t; });
+  }
+
+  void evaluate(const SmurfPoint& p, Quantities wanted) const override {
+    auto& mem = memory(p);
+    const bool needDerivs = wanted & (bit(Quantity::Normal) | bit(Quantity::Curvature) |
+                                      bit(Quantity::Derivatives1) | bit(Quantity::Derivatives2));
+    if (needDerivs && !p.has(Quantity::Derivatives2)) {
+      const Local l = local({p.hit().u, p.hit().v});
+      mem.vec = {l.xu, l.xv, l.xuu, l.xuv, l.xvv};
+      markReady(p, Quantity::Derivatives1);
+      markReady(p, Quantity::Derivatives2);
+      if (!p.has(Quantity::Position)) setPosition(p, l.x);
+    }
+    if ((wanted & bit(Quantity::Position)) && !p.has(Quantity::Position)) {
+      const auto x = f_.value(p.hit().u, p.hit().v);
+      setPosition(p, Vec3(x.x, x.y, x.z));
+    }
+    const Vec3 &xu = mem.vec[0], &xv = mem.vec[1];
+    const Vec3 c = glm::cross(xu, xv);
+    const double cl = glm::length(c);
+    const Vec3 n = cl > 0.0 ? c / cl : Vec3(0.0);
+    if (wanted & bit(Quantity::Normal)) setNormal(p, n);
+    if (wanted & bit(Quantity::Curvature)) {
+      if (cl == 0.0) {  // a pole or another singular parameterisation point
+        setCurvature(p, Curvature{});
+        return;
+      }
+      // Shape operator S = -A^-T B A^-1 in the orthonormal tangent basis (e1, e2), where
+      // A = E^T [xu xv] and B the second fundamental form (L M; M N).
+      const Vec3 e1 = glm::normalize(xu);
+      const Vec3 e2 = glm::cross(n, e1);
+      const double a00 = glm::dot(e1, xu), a01 = glm::dot(e1, xv);
+      const double a10 = glm::dot(e2, xu), a11 = glm::dot(e2, xv);
+      const double det = a00 * a11 - a01 * a10;
+      const double i00 = a11 / det, i01 = -a01 / det, i10 = -a10 / det, i11 = a00 / det;
+      const double L = glm::dot(mem.vec[2], n), M = glm::dot(mem.vec[3], n),
+                   N = glm::dot(mem.vec[4], n);
+      // C = B A^-1, then S = -(A^-T C).
+      const double c00 = L * i00 + M * i10, c01 = L * i01 + M * i11;
+      const double c10 = M * i00 + N * i10, c11 = M * i01 + N * i11;
+      const double s00 = -(i00 * c00 + i10 * c10);
+      const double s01 = -(i00 * c01 + i10 * c11);
+      const double s11 = -(i01 * c01 + i11 * c11);
+      setCurvature(p, curvatureFromShapeOperator(e1, e2, s00, s01, s11));
+    }
+  }
+
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
+                                      double distance) const override {
+    const Vec3 m = glm::normalize(glm::cross(from.normal(), tangent));
+    struct Curve {
+      const ParametricSmurf& s;
+      Vec3 m, origin;
+      using State = Param;
+      std::optional<Param> rate(const Param& q) const {
+        const Local l = s.local(q);
+        const Vec3 n = glm::cross(l.xu, l.xv);
+        Vec3 t = glm::cross(m, n);
+        const double tl = glm::length(t);
+        if (!(tl > 0.0)) return std::nullopt;
+        t /= tl;
+        // (du, dv) with du xu + dv xv = t (t lies in the tangent plane): normal equations.
+        const double g11 = glm::dot(l.xu, l.xu), g12 = glm::dot(l.xu, l.xv),
+                     g22 = glm::dot(l.xv, l.xv);
+        const double b1 = glm::dot(l.xu, t), b2 = glm::dot(l.xv, t);
+        const double det = g11 * g22 - g12 * g12;
+        if (!(det > 0.0)) return std::nullopt;
+        return Param{(g22 * b1 - g12 * b2) / det, (g11 * b2 - g12 * b1) / det};
+      }
+      Vec3 position(const Param& q) const {
+        const auto x = s.f_.value(q.u, q.v);
+        return Vec3(x.x, x.y, x.z);
+      }
+      Param add(const Param& q, const Param& r, double h) const {
+        return {q.u + h * r.u, q.v + h * r.v};
+      }
+      std::optional<Param> project(Param q) const {
+        // Newton on G(u, v) = m . (x(u, v) - origin) = 0 along grad G (minimal change).
+        for (int i = 0; i < 50; ++i) {
+          if (!s.wrap(q)) return std::nullopt;
+          const Local l = s.local(q);
+          const double G = glm::dot(m, l.x - origin);
+          const double gu = glm::dot(m, l.xu), gv = glm::dot(m, l.xv);
+          const double gg = gu * gu + gv * gv;
+          if (!(gg > 0.0)) return std::nullopt;
+          q.u -= G * gu / gg;
+          q.v -= G * gv / gg;
+          if (std::fabs(G) <= 1e-15 * s.scale_) break;
+        }
+        if (!s.wrap(q)) return std::nullopt;
+        return q;
+      }
+    };
+    const Curve curve{*this, m, from.position()};
+    auto end = detail::traceCurve(curve, Param{from.hit().u, from.hit().v}, distance,
+                                  0.05 * scale_);
+    if (!end) return std::nullopt;
+    Hit h;
+    h.u = end->u;
+    h.v = end->v;
+    const auto x = f_.value(h.u, h.v);
+    return SmurfPoint(*this, Vec3(x.x, x.y, x.z), h);
+  }
+
+ private:
+  double u(double s) const { return dom_.u0 + s * (dom_.u1 - dom_.u0); }
+  double v(double s) const { return dom_.v0 + s * (dom_.v1 - dom_.v0); }
+
+  // Wraps periodic parameters into the domain; false when a non-periodic one left it.
+  bool wrap(Param& q) const {
+    auto one = [](double& x, double lo, double hi, bool periodic) {
+      if (!std::isfinite(x)) return false;
+      if (x >= lo && x <= hi) return true;
+      if (!periodic) return false;
+      x = lo + std::fmod(std::fmod(x - lo, hi - lo) + (hi - lo), hi - lo);
+      return true;
+    };
+    return one(q.u, dom_.u0, dom_.u1, dom_.periodicU) && one(q.v, dom_.v0, dom_.v1, dom_.periodicV);
+  }
+
+  Local local(const Param& q) const {
+    const auto r = f_.jet(J2::variable(0, q.u), J2::variable(1, q.v));
+    Local l;
+    l.x = {r.x.v, r.y.v, r.z.v};
+    l.xu = {r.x.g[0], r.y.g[0], r.z.g[0]};
+    l.xv = {r.x.g[1], r.y.g[1], r.z.g[1]};
+    l.xuu = {r.x.hessian(0, 0), r.y.hessian(0, 0), r.z.hessian(0, 0)};
+    l.xuv = {r.x.hessian(0, 1), r.y.hessian(0, 1), r.z.hessian(0, 1)};
+    l.xvv = {r.x.hessian(1, 1), r.y.hessian(1, 1), r.z.hessian(1, 1)};
+    if (!isFinite(l.x) || !isFinite(l.xu) || !isFinite(l.xv)) {
+      std::ostringstream s;
+      s << "parametric surface '" << name() << "': x(u, v) is not finite at (u, v) = (" << q.u
+        << ", " << q.v << ")";
+      throw NumericalError(s.str());
+    }
+    return l;
+  }
+
+  Vec3T<J2I> enclose(double u0, double u1, double v0, double v1) const {
+    return f_.rangeJet(J2I::variable(0, Interval(u0, u1)), J2I::variable(1, Interval(v0, v1)));
+  }
+
+  struct Box {
+    double u0, u1, v0, v1;
+    double tLo;  // lower bound of t over the box, for nearest-first order
+  };
+
+  // Interval subdivision of the domain for G(u, v) = (n1 . (x - o), n2 . (x - o)) = 0, the
+  // two planes whose intersection is the ray (SMURF paper Sect. 3.1).
+  void solve(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const {
+    if (!bounds_.clip(ray)) return;
+    const Vec3 dn = glm::normalize(ray.direction);
+    const Vec3 n1 = anyPerpendicular(dn);
+    const Vec3 n2 = glm::cross(dn, n1);
+    const Vec3& o = ray.origin;
+    const double dd = glm::dot(ray.direction, ray.direction);
+    const double minU = options_.minBoxFraction * (dom_.u1 - dom_.u0);
+    const double minV = options_.minBoxFraction * (dom_.v1 - dom_.v0);
+
+    auto cmp = [](const Box& a, const Box& b) { return a.tLo > b.tLo; };
+    std::priority_queue<Box, std::vector<Box>, decltype(cmp)> queue(cmp);
+    queue.push({dom_.u0, dom_.u1, dom_.v0, dom_.v1, -std::numeric_limits<double>::infinity()});
+    std::vector<Hit> found;
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t count = 0;
+    while (!queue.empty()) {
+      const Box b = queue.top();
+      queue.pop();
+      if (firstOnly && b.tLo > best) break;  // nothing nearer can remain
+      if (++count > 4'000'000) {
+        throw NumericalError("parametric surface '" + name() +
+                             "': parameter subdivision did not finish on one ray");
+      }
+      const auto X = enclose(b.u0, b.u1, b.v0, b.v1);
+      auto plane = [&](const Vec3& n, int k) {  // n . (X - o): value (k < 0) or d/du, d/dv
+        auto comp = [&](const J2I& c) { return k < 0 ? c.v : c.g[k]; };
+        const Interval r = Interval(n.x) * (comp(X.x) - Interval(k < 0 ? o.x : 0.0)) +
+                           Interval(n.y) * (comp(X.y) - Interval(k < 0 ? o.y : 0.0)) +
+                           Interval(n.z) * (comp(X.z) - Interval(k < 0 ? o.z : 0.0));
+        return r;
+      };
+      const Interval g1 = plane(n1, -1), g2 = plane(n2, -1);
+      if (!g1.containsZero() || !g2.containsZero()) continue;
+      const Interval t = plane(ray.direction, -1) / Interval(dd);
+      if (t.hi <= ray.tMin || t.lo >= ray.tMax) continue;
+      const Interval det = plane(n1, 0) * plane(n2, 1) - plane(n1, 1) * plane(n2, 0);
+      const bool unique = !det.containsZero();
+      // Tiny in the domain, or tiny in space (a box at a pole, where a whole edge of the
+      // domain maps to one point and the Jacobian is singular).
+      const double extent = std::hypot(X.x.v.width(), X.y.v.width(), X.z.v.width());
+      const bool tiny = ((b.u1 - b.u0) <= minU && (b.v1 - b.v0) <= minV) ||
+                        extent <= options_.duplicateTolerance * scale_;
+      if (unique || tiny) {
+        if (auto hit = newton(ray, n1, n2, b, tiny)) {
+          found.push_back(*hit);
+          best = std::min(best, hit->t);
+          continue;
+        }
+        if (tiny) {
+          // Newton cannot move at a singular point; a box this small that the ray meets
+          // (both plane intervals hold 0) is a hit at its centre.
+          if (extent <= options_.duplicateTolerance * scale_ && t.lo > ray.tMin && t.hi < ray.tMax) {
+            Hit h;
+            h.t = t.mid();
+            h.u = 0.5 * (b.u0 + b.u1);
+            h.v = 0.5 * (b.v0 + b.v1);
+            found.push_back(h);
+            best = std::min(best, h.t);
+          }
+          continue;
+        }
+      }
+      // Split the side that spans more of the surface (|x_u| du against |x_v| dv), both
+      // when they are similar. Measuring in space, not in the domain, keeps boxes at a pole
+      // (where x_v vanishes) from multiplying along the degenerate edge.
+      auto mag = [](const J2I& c, int k) { return std::max(std::fabs(c.g[k].lo), std::fabs(c.g[k].hi)); };
+      const double ru = std::hypot(mag(X.x, 0), mag(X.y, 0), mag(X.z, 0)) * (b.u1 - b.u0);
+      const double rv = std::hypot(mag(X.x, 1), mag(X.y, 1), mag(X.z, 1)) * (b.v1 - b.v0);
+      const double um = 0.5 * (b.u0 + b.u1), vm = 0.5 * (b.v0 + b.v1);
+      const double tLo = std::max(t.lo, b.tLo);
+      if (ru >= 0.5 * rv) {
+        if (rv >= 0.5 * ru) {
+          queue.push({b.u0, um, b.v0, vm, tLo});
+          queue.push({um, b.u1, b.v0, vm, tLo});
+          queue.push({b.u0, um, vm, b.v1, tLo});
+          queue.push({um, b.u1, vm, b.v1, tLo});
+        } else {
+          queue.push({b.u0, um, b.v0, b.v1, tLo});
+          queue.push({um, b.u1, b.v0, b.v1, tLo});
+        }
+      } else {
+        queue.push({b.u0, b.u1, b.v0, vm, tLo});
+        queue.push({b.u0, b.u1, vm, b.v1, tLo});
+      }
+    }
+    // The same surface point can be found in neighbouring boxes, across a periodic seam or
+    // at a pole: keep one hit per point.
+    std::sort(found.begin(), found.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+    const double tTol = options_.duplicateTolerance * scale_ / std::sqrt(dd);
+    for (const Hit& h : found) {
+      if (!out.empty() && h.t - out.back().t <= tTol) continue;
+      out.push_back(h);
+      if (firstOnly) return;
+    }
+  }
+
+  // Newton's method on G from the centre of box b. With `loose`, the root may lie slightly
+  // outside the box (a tiny box that straddles it); otherwise it must lie inside.
+  std::optional<Hit> newton(const Ray& ray, const Vec3& n1, const Vec3& n2, const Box& b,
+                            bool loose) const {
+    Param q{0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
+    const double du = b.u1 - b.u0, dv = b.v1 - b.v0;
+    for (int i = 0; i < 40; ++i) {
+      const Local l = local(q);
+      const Vec3 r = l.x - ray.origin;
+      const double g1 = glm::dot(n1, r), g2 = glm::dot(n2, r);
+      const double a = glm::dot(n1, l.xu), bb = glm::dot(n1, l.xv);
+      const double c = glm::dot(n2, l.xu), d = glm::dot(n2, l.xv);
+      const double det = a * d - bb * c;
+      if (!(std::fabs(det) > 0.0)) return std::nullopt;
+      const double su = (d * g1 - bb * g2) / det, sv = (a * g2 - c * g1) / det;
+      q.u -= su;
+      q.v -= sv;
+      const double slack = loose ? 2.0 : 1e-9;
+      if (q.u < b.u0 - slack * du || q.u > b.u1 + slack * du || q.v < b.v0 - slack * dv ||
+          q.v > b.v1 + slack * dv) {
+        return std::nullopt;
+      }
+      if (std::fabs(su) <= 1e-15 * std::max(1.0, std::fabs(q.u)) &&
+          std::fabs(sv) <= 1e-15 * std::max(1.0, std::fabs(q.v))) {
+        break;
+      }
+    }
+    Param w = q;
+    if (!wrap(w)) return std::nullopt;
+    const Local l = local(w);
+    const Vec3 r = l.x - ray.origin;
+    const double miss = glm::length(r - glm::dot(r, glm::normalize(ray.direction)) *
+                                            glm::normalize(ray.direction));
+    if (miss > 1e-9 * scale_) return std::nullopt;
+    const double t = glm::dot(r, ray.direction) / glm::dot(ray.direction, ray.direction);
+    if (!(t > ray.tMin && t < ray.tMax)) return std::nullopt;
+    Hit h;
+    h.t = t;
+    h.u = w.u;
+    h.v = w.v;
+    return h;
+  }
+
+  ParametricFunction f_;
+  ParamDomain dom_;
+  ParametricOptions options_;
+  Bounds bounds_;
+  double scale_ = 1.0;
+};
+
+}  // namespace
+
+std::shared_ptr<AnaSmurf> AnaSmurf::fromParametricFunction(ParametricFunction x,
+                                                           const ParamDomain& domain,
+                                                           ParametricOptions options,
+                                                           std::string name) {
+  return std::make_shared<ParametricSmurf>(std::move(x), domain, options, std::move(name));
+}
+
+}  // namespace smurf

@@ -1,0 +1,74 @@
+#pragma once
+// Internal: tracing the plane curve of Smurf::step (the surface cut by the plane spanned by
+// the normal and the step direction) by RK4 on its unit tangent, for any surface family
+// that can say its tangent and project back onto the curve.
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "smurf/core/vec.h"
+
+namespace smurf::detail {
+
+/// Local error accepted per RK4 step, relative to the step length. Step doubling estimates
+/// the error; summed over a curve it keeps the arc-length error near 1e-8 of the distance,
+/// well inside the 1e-6 that the tests assert.
+inline constexpr double kStepTolerance = 1e-9;
+
+/// Curve must provide:
+///   using State;
+///   std::optional<R> rate(const State&) const;  // d state / d arc length, some type R
+///   Vec3 position(const State&) const;
+///   State add(const State&, const R&, double h) const;
+///   std::optional<State> project(const State&) const;  // onto the curve; empty: left domain
+/// and `initialStep` is a step length in world units that suits the surface's scale.
+template <class Curve>
+std::optional<typename Curve::State> traceCurve(const Curve& curve, typename Curve::State s,
+                                                double length, double initialStep) {
+  using State = typename Curve::State;
+  auto rk4 = [&curve](const State& x, double h) -> std::optional<State> {
+    const auto k1 = curve.rate(x);
+    if (!k1) return std::nullopt;
+    const auto k2 = curve.rate(curve.add(x, *k1, 0.5 * h));
+    if (!k2) return std::nullopt;
+    const auto k3 = curve.rate(curve.add(x, *k2, 0.5 * h));
+    if (!k3) return std::nullopt;
+    const auto k4 = curve.rate(curve.add(x, *k3, h));
+    if (!k4) return std::nullopt;
+    State y = curve.add(x, *k1, h / 6.0);
+    y = curve.add(y, *k2, h / 3.0);
+    y = curve.add(y, *k3, h / 3.0);
+    return curve.add(y, *k4, h / 6.0);
+  };
+  double done = 0.0;
+  double h = std::min(initialStep, length);
+  const double minStep = 1e-12 * std::max(length, initialStep);
+  for (int guard = 0; done < length; ++guard) {
+    if (guard > 1'000'000) return std::nullopt;
+    const double hh = std::min(h, length - done);
+    // Step doubling: one step of hh against two of hh / 2; keep the better one.
+    const auto full = rk4(s, hh);
+    const auto half = rk4(s, 0.5 * hh);
+    const auto two = half ? rk4(*half, 0.5 * hh) : std::nullopt;
+    std::optional<State> next = two ? curve.project(*two) : std::nullopt;
+    double err = 0.0, allowed = 0.0;
+    if (next && full) {
+      const Vec3 a = curve.position(*full), b = curve.position(*two);
+      err = glm::length(a - b);
+      // Relative to the step, with a floor at rounding level for the last, tiny step.
+      allowed = kStepTolerance * hh + 1e-14 * (1.0 + glm::length(b));
+    }
+    if (!next || !full || !(err <= allowed)) {
+      if (hh <= minStep) return std::nullopt;  // the curve ends here (domain edge, singularity)
+      h = 0.5 * hh;
+      continue;
+    }
+    s = *next;
+    done += hh;
+    if (err < allowed / 32.0) h = std::min(2.0 * hh, initialStep);
+  }
+  return s;
+}
+
+}  // namespace smurf::detail

@@ -1,0 +1,178 @@
+// Parametric AnaSmurf against closed forms.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "smurf/smurf.h"
+#include "support/quartic.h"
+
+namespace smurf {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double dirError(const Vec3& a, const Vec3& b) {
+  return std::min(glm::length(a - b), glm::length(a + b));
+}
+
+TEST(ParametricSphere, HitsNormalsCurvature) {
+  const Vec3 c(0.2, 0.1, -0.3);
+  const double r = 1.5;
+  auto s = AnaSmurf::parametricSphere(c, r);
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> N;
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 n = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Vec3 x = c + r * n;
+    auto p = s->firstHit(Ray{x + 0.5 * n, -n});
+    ASSERT_TRUE(p);
+    EXPECT_LT(glm::length(p->position() - x), 1e-12 * glm::length(x) + 1e-14);
+    EXPECT_LT(glm::length(p->normal() - n), 1e-9);
+    EXPECT_NEAR(p->curvature().k1, 1.0 / r, 1e-9);
+    EXPECT_NEAR(p->curvature().k2, 1.0 / r, 1e-9);
+    EXPECT_NEAR(p->hit().t, 0.5, 1e-12);
+    // The through-ray meets the sphere twice, never more (seam and poles deduplicated).
+    EXPECT_EQ(s->hitList(Ray{x + 3.0 * n, -n}).size(), 2u);
+  }
+  // Straight through the poles.
+  const HitList poles = s->hitList(Ray{c + Vec3(0, 0, 5), Vec3(0, 0, -1)});
+  ASSERT_EQ(poles.size(), 2u);
+  EXPECT_NEAR(poles[0].t, 5 - r, 1e-9);
+  EXPECT_NEAR(poles[1].t, 5 + r, 1e-9);
+}
+
+TEST(ParametricTorus, HitListAgainstQuartic) {
+  const double R = 1.0, r = 0.4;
+  auto s = AnaSmurf::parametricTorus(R, r);
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> N;
+  std::uniform_real_distribution<double> U(-1.4, 1.4), Z(-0.4, 0.4);
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 o = 2.5 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{o, glm::normalize(Vec3(U(rng), U(rng), Z(rng)) - o)};
+    const auto ref = testing::torusRoots<long double>(o.x, o.y, o.z, ray.direction.x,
+                                                      ray.direction.y, ray.direction.z, R, r);
+    const HitList h = s->hitList(ray);
+    ASSERT_EQ(h.size(), ref.size()) << "ray " << i;
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+      EXPECT_NEAR(h[k].t, static_cast<double>(ref[k]), 1e-9);
+    }
+    if (!ref.empty()) {
+      auto p = s->firstHit(ray);
+      ASSERT_TRUE(p);
+      EXPECT_NEAR(p->hit().t, static_cast<double>(ref[0]), 1e-9);
+    }
+  }
+}
+
+TEST(ParametricTorus, CurvatureClosedForm) {
+  const double R = 2.0, r = 0.5;
+  auto s = AnaSmurf::parametricTorus(R, r);
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> A(0, 2 * kPi);
+  for (int i = 0; i < 300; ++i) {
+    const double th = A(rng), ph = A(rng);
+    const Vec3 n(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+    const Vec3 x = (R + r * std::cos(ph)) * Vec3(std::cos(th), std::sin(th), 0.0) + r * std::sin(ph) * Vec3(0, 0, 1);
+    auto p = s->firstHit(Ray{x + 0.01 * n, -n});
+    ASSERT_TRUE(p);
+    EXPECT_LT(glm::length(p->position() - x), 1e-12 * glm::length(x));
+    EXPECT_LT(glm::length(p->normal() - n), 1e-9);
+    const Curvature k = p->curvature();
+    EXPECT_NEAR(k.k1, 1.0 / r, 1e-9 / r);
+    EXPECT_NEAR(k.k2, std::cos(ph) / (R + r * std::cos(ph)), 1e-9 / r);
+    const Vec3 meridian(-std::sin(ph) * std::cos(th), -std::sin(ph) * std::sin(th), std::cos(ph));
+    EXPECT_LT(dirError(k.dir1, meridian), 1e-9);
+    EXPECT_LT(dirError(k.dir2, Vec3(-std::sin(th), std::cos(th), 0.0)), 1e-9);
+  }
+}
+
+TEST(Enneper, MinimalSurfaceCurvature) {
+  auto s = AnaSmurf::enneper(1.5);
+  std::mt19937_64 rng(44);
+  std::uniform_real_distribution<double> U(-1.2, 1.2);
+  int checked = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double u = U(rng), v = U(rng);
+    const Vec3 x(u - u * u * u / 3 + u * v * v, v - v * v * v / 3 + v * u * u, u * u - v * v);
+    const Vec3 xu(1 - u * u + v * v, 2 * u * v, 2 * u), xv(2 * u * v, 1 - v * v + u * u, -2 * v);
+    const Vec3 n = glm::normalize(glm::cross(xu, xv));
+    const HitList h = s->hitList(Ray{x + 0.01 * n, -n, 0.0, 0.02});
+    ASSERT_GE(h.size(), 1u);
+    // Enneper's surface self-intersects for larger (u, v); pick the hit at our parameters.
+    std::optional<SmurfPoint> p;
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      if (std::hypot(h[k].u - u, h[k].v - v) < 1e-6) p = s->point(h, k);
+    }
+    ASSERT_TRUE(p);
+    const double kk = 2.0 / std::pow(1 + u * u + v * v, 2);
+    const Curvature k = p->curvature();
+    EXPECT_NEAR(k.k1, kk, 1e-9);
+    EXPECT_NEAR(k.k2, -kk, 1e-9);
+    EXPECT_NEAR(k.mean(), 0.0, 1e-9);
+    // Lines of curvature are the parameter lines.
+    const Vec3 du = glm::normalize(xu), dv = glm::normalize(xv);
+    EXPECT_LT(std::min(dirError(k.dir1, du), dirError(k.dir1, dv)), 1e-9);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 300);
+}
+
+TEST(ParametricStep, TorusParallelIsACircle) {
+  const double R = 1.0, r = 0.4;
+  auto s = AnaSmurf::parametricTorus(R, r);
+  auto p = s->firstHit(Ray{Vec3(3, 0, 0), Vec3(-1, 0, 0)});  // outer equator
+  ASSERT_TRUE(p);
+  SmurfPoint a = *p;
+  const double d = 0.2;
+  for (int i = 0; i < 30; ++i) {
+    auto q = s->step(a, glm::cross(Vec3(0, 0, 1), a.position()), d);
+    ASSERT_TRUE(q);
+    a = *q;
+    const Vec3 x = a.position();
+    EXPECT_NEAR(std::hypot(x.x, x.y), R + r, 1e-10);
+    EXPECT_NEAR(x.z, 0.0, 1e-10);
+    const double expect = std::remainder(d * (i + 1) / (R + r), 2 * kPi);
+    EXPECT_NEAR(std::remainder(std::atan2(x.y, x.x) - expect, 2 * kPi), 0.0, 1e-6 * d * (i + 1));
+  }
+}
+
+TEST(ParametricStep, SphereGreatCircleAcrossTheSeamAndPole) {
+  const double r = 1.0;
+  auto s = AnaSmurf::parametricSphere(Vec3(0.0), r);
+  auto p = s->firstHit(Ray{Vec3(3, 0.1, 0.2), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  for (const Vec3 dir : {Vec3(0, 1, 0), Vec3(0, -1, 0.3), Vec3(0, 0.2, 1)}) {
+    const double dist = 1.0;
+    auto q = s->step(*p, dir, dist);
+    ASSERT_TRUE(q);
+    const Vec3 x = q->position();
+    EXPECT_NEAR(glm::length(x), r, 1e-10);
+    const double arc = std::acos(std::clamp(glm::dot(x, p->position()), -1.0, 1.0));
+    EXPECT_NEAR(arc, dist, 1e-6);
+  }
+}
+
+TEST(ParametricBadInput, EmptyOrInvertedDomain) {
+  auto f = [](const auto& u, const auto& v) {
+    using T = std::decay_t<decltype(u)>;
+    return Vec3T<T>{u, v, u * v};
+  };
+  EXPECT_THROW(AnaSmurf::parametric(f, ParamDomain{0, 0, 0, 1}), InvalidArgument);
+  EXPECT_THROW(AnaSmurf::parametric(f, ParamDomain{1, 0, 0, 1}), InvalidArgument);
+  EXPECT_THROW(AnaSmurf::parametric(f, ParamDomain{0, 1, 0, std::nan("")}), InvalidArgument);
+  EXPECT_NO_THROW(AnaSmurf::parametric(f, ParamDomain{0, 1, 0, 1}));
+  EXPECT_THROW(AnaSmurf::parametric(
+                   [](const auto& u, const auto& v) {
+                     using T = std::decay_t<decltype(u)>;
+                     return Vec3T<T>{u, v, log(u)};  // -inf at u = 0
+                   },
+                   ParamDomain{0, 1, 0, 1}),
+               InvalidArgument);
+}
+
+}  // namespace
+}  // namespace smurf

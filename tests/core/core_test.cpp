@@ -1,0 +1,96 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "smurf/smurf.h"
+
+namespace smurf {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(Ray, ValidRaysPass) {
+  EXPECT_NO_THROW(validateRay(Ray{Vec3(0.0), Vec3(0.0, 0.0, 1.0)}));
+  EXPECT_NO_THROW(validateRay(Ray{Vec3(1.0), Vec3(1e-300, 0.0, 0.0), -5.0, 5.0}));
+}
+
+TEST(Ray, BadRaysThrowWithTheFieldNamed) {
+  auto message = [](const Ray& r) {
+    try {
+      validateRay(r);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no throw");
+  };
+  EXPECT_NE(message(Ray{Vec3(0.0), Vec3(0.0)}).find("Ray.direction"), std::string::npos);
+  EXPECT_NE(message(Ray{Vec3(0.0), Vec3(kNaN, 0.0, 1.0)}).find("Ray.direction"), std::string::npos);
+  EXPECT_NE(message(Ray{Vec3(0.0), Vec3(kInf, 0.0, 1.0)}).find("Ray.direction"), std::string::npos);
+  EXPECT_NE(message(Ray{Vec3(kNaN), Vec3(0.0, 0.0, 1.0)}).find("Ray.origin"), std::string::npos);
+  EXPECT_NE(message(Ray{Vec3(0.0), Vec3(1.0), 2.0, 1.0}).find("tMin"), std::string::npos);
+  EXPECT_NE(message(Ray{Vec3(0.0), Vec3(1.0), kNaN, 1.0}).find("NaN"), std::string::npos);
+}
+
+TEST(Bounds, ClipMatchesSlabs) {
+  const Bounds b{Vec3(-1.0), Vec3(1.0)};
+  auto r = b.clip(Ray{Vec3(-3.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0)});
+  ASSERT_TRUE(r);
+  EXPECT_DOUBLE_EQ(r->first, 2.0);
+  EXPECT_DOUBLE_EQ(r->second, 4.0);
+  EXPECT_FALSE(b.clip(Ray{Vec3(-3.0, 2.0, 0.0), Vec3(1.0, 0.0, 0.0)}));
+  // A ray starting inside is clipped to its tMin.
+  r = b.clip(Ray{Vec3(0.0), Vec3(0.0, 0.0, 2.0)});
+  ASSERT_TRUE(r);
+  EXPECT_DOUBLE_EQ(r->first, 0.0);
+  EXPECT_DOUBLE_EQ(r->second, 0.5);
+  // tMax before the box: miss.
+  EXPECT_FALSE(b.clip(Ray{Vec3(-3.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), 0.0, 1.5}));
+  EXPECT_TRUE(Bounds{}.empty());
+  EXPECT_FALSE(Bounds{}.clip(Ray{}));
+}
+
+TEST(Curvature, ShapeOperatorEigenDecomposition) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  const Vec3 n = glm::normalize(Vec3(0.3, -0.4, 0.8));
+  const Vec3 e1 = anyPerpendicular(n);
+  const Vec3 e2 = glm::cross(n, e1);
+  EXPECT_NEAR(glm::length(e1), 1.0, 1e-15);
+  EXPECT_NEAR(glm::dot(e1, n), 0.0, 1e-15);
+  for (int i = 0; i < 1000; ++i) {
+    const double a = U(rng), b = U(rng), c = U(rng);
+    const Curvature k = curvatureFromShapeOperator(e1, e2, a, b, c);
+    EXPECT_GE(k.k1, k.k2);
+    EXPECT_NEAR(k.k1 + k.k2, a + c, 1e-13);
+    EXPECT_NEAR(k.k1 * k.k2, a * c - b * b, 1e-12);
+    // S dir = k dir, in the (e1, e2) coordinates.
+    for (auto [kk, d] : {std::pair{k.k1, k.dir1}, std::pair{k.k2, k.dir2}}) {
+      const double x = glm::dot(d, e1), y = glm::dot(d, e2);
+      EXPECT_NEAR(a * x + b * y, kk * x, 1e-12);
+      EXPECT_NEAR(b * x + c * y, kk * y, 1e-12);
+      EXPECT_NEAR(glm::length(d), 1.0, 1e-14);
+      EXPECT_NEAR(glm::dot(d, n), 0.0, 1e-14);
+    }
+    // (dir1, dir2, n) right-handed.
+    EXPECT_NEAR(glm::dot(glm::cross(k.dir1, k.dir2), n), 1.0, 1e-13);
+  }
+  const Curvature u = curvatureFromShapeOperator(e1, e2, 2.0, 0.0, 2.0);  // umbilic
+  EXPECT_EQ(u.k1, 2.0);
+  EXPECT_EQ(u.k2, 2.0);
+  EXPECT_NEAR(glm::dot(u.dir1, u.dir2), 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(u.gaussian(), 4.0);
+  EXPECT_DOUBLE_EQ(u.mean(), 2.0);
+}
+
+TEST(HitList, AtIsBoundsChecked) {
+  HitList h(Ray{}, {Hit{1.0}, Hit{2.0}});
+  EXPECT_EQ(h.size(), 2u);
+  EXPECT_EQ(h.at(1).t, 2.0);
+  EXPECT_THROW(h.at(2), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace smurf
