@@ -1,1 +1,5 @@
-
+foreach(example fig9_contours curvature_colors)
+  add_executable(${example} ${example}.cpp)
+  target_link_libraries(${example} PRIVATE smurf::smurf)
+  target_compile_options(${example} PRIVATE ${SMURF_WARNINGS})
+endforeach()

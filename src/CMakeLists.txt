@@ -8,6 +8,11 @@ add_library(smurf
   analytic/implicit_smurf.cpp
   analytic/parametric_smurf.cpp
   analytic/library.cpp
+  render/camera.cpp
+  render/colormap.cpp
+  render/image.cpp
+  render/parallel.cpp
+  render/renderer.cpp
 )
 add_library(smurf::smurf ALIAS smurf)
 set_target_properties(smurf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}

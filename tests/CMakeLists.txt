@@ -16,3 +16,26 @@ smurf_test(core_test core/core_test.cpp)
 smurf_test(math_test math/interval_test.cpp math/jet_test.cpp)
 smurf_test(implicit_test analytic/implicit_test.cpp)
 smurf_test(parametric_test analytic/parametric_test.cpp)
+smurf_test(render_test render/render_test.cpp)
+
+# The command-line tool: a render that must produce a file, and errors that must be clear.
+add_test(NAME tool_render_png
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_out
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_render_test.cmake)
+add_test(NAME tool_unknown_surface
+         COMMAND $<TARGET_FILE:smurf_tool> render --surface klein-bottle --no-progress -o x.png)
+set_tests_properties(tool_unknown_surface PROPERTIES
+  PASS_REGULAR_EXPRESSION "unknown surface 'klein-bottle'; known surfaces: sphere")
+add_test(NAME tool_bad_size
+         COMMAND $<TARGET_FILE:smurf_tool> render --size 12by4 -o x.png)
+set_tests_properties(tool_bad_size PROPERTIES PASS_REGULAR_EXPRESSION "--size: expected WIDTHxHEIGHT")
+add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
+set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
+
+# The installed package, used from an outside project through find_package(smurf).
+add_test(NAME package_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_check
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+set_tests_properties(package_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -16,3 +16,8 @@
 #include "smurf/math/interval.h"
 #include "smurf/math/jet.h"
 #include "smurf/analytic/ana_smurf.h"
+#include "smurf/render/camera.h"
+#include "smurf/render/colormap.h"
+#include "smurf/render/image.h"
+#include "smurf/render/parallel.h"
+#include "smurf/render/renderer.h"

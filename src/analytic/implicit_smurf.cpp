@@ -268,6 +268,7 @@ class ImplicitSmurf final : public AnaSmurf {
            Dual<Interval>(Interval(o.y) + T * Interval(d.y), Interval(d.y)),
            Dual<Interval>(Interval(o.z) + T * Interval(d.z), Interval(d.z))});
       if (F.v.isNaN() || F.d.isNaN()) throwNaN(ray.at(0.5 * (n.a + n.b)));
+      if (!F.v.containsZero()) continue;  // the natural extension alone rules out a root
       const double c = 0.5 * (n.a + n.b);
       const Interval fc = thinValue(ray, c);
       // Natural extension intersected with the mean-value form F(c) + F'(T)(T - c).

@@ -27,13 +27,13 @@ struct Dual {
     const T q = a.v / b.v;
     return {q, (a.d - q * b.d) / b.v};
   }
-  friend Dual operator+(const Dual& a, double c) { return {a.v + T(c), a.d}; }
-  friend Dual operator+(double c, const Dual& a) { return {T(c) + a.v, a.d}; }
-  friend Dual operator-(const Dual& a, double c) { return {a.v - T(c), a.d}; }
-  friend Dual operator-(double c, const Dual& a) { return {T(c) - a.v, -a.d}; }
-  friend Dual operator*(const Dual& a, double c) { return {a.v * T(c), a.d * T(c)}; }
-  friend Dual operator*(double c, const Dual& a) { return {T(c) * a.v, T(c) * a.d}; }
-  friend Dual operator/(const Dual& a, double c) { return {a.v / T(c), a.d / T(c)}; }
+  friend Dual operator+(const Dual& a, double c) { return {a.v + c, a.d}; }
+  friend Dual operator+(double c, const Dual& a) { return {c + a.v, a.d}; }
+  friend Dual operator-(const Dual& a, double c) { return {a.v - c, a.d}; }
+  friend Dual operator-(double c, const Dual& a) { return {c - a.v, -a.d}; }
+  friend Dual operator*(const Dual& a, double c) { return {a.v * c, a.d * c}; }
+  friend Dual operator*(double c, const Dual& a) { return {c * a.v, c * a.d}; }
+  friend Dual operator/(const Dual& a, double c) { return {a.v / c, a.d / c}; }
   friend Dual operator/(double c, const Dual& a) { return Dual(c) / a; }
   Dual& operator+=(const Dual& b) { return *this = *this + b; }
   Dual& operator-=(const Dual& b) { return *this = *this - b; }

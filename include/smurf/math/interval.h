@@ -48,9 +48,11 @@ inline double up(double x) { return std::isinf(x) ? x : x + (std::fabs(x) * 0x1p
 inline Interval widen(double lo, double hi) { return {down(lo), up(hi)}; }
 inline Interval widen2(double lo, double hi) { return {down(down(lo)), up(up(hi))}; }
 inline Interval hull4(double a, double b, double c, double d) {
-  double lo = std::fmin(std::fmin(a, b), std::fmin(c, d));
-  double hi = std::fmax(std::fmax(a, b), std::fmax(c, d));
-  if (std::isnan(lo) || std::isnan(hi)) return Interval::whole();  // 0 * inf
+  // NaN only arises as 0 * inf (or inf / inf); it then stands for "any value".
+  if (std::isnan(a) || std::isnan(b) || std::isnan(c) || std::isnan(d)) return Interval::whole();
+  // std::min / std::max compile to single instructions (std::fmin would be a libm call).
+  const double lo = std::min(std::min(a, b), std::min(c, d));
+  const double hi = std::max(std::max(a, b), std::max(c, d));
   return widen(lo, hi);
 }
 }  // namespace interval_detail
@@ -73,6 +75,22 @@ inline Interval operator/(const Interval& a, const Interval& b) {
   }
   return interval_detail::hull4(a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi);
 }
+// Mixed with exact double constants: cheaper than converting the constant to an interval.
+inline Interval operator+(const Interval& a, double c) { return interval_detail::widen(a.lo + c, a.hi + c); }
+inline Interval operator+(double c, const Interval& a) { return a + c; }
+inline Interval operator-(const Interval& a, double c) { return interval_detail::widen(a.lo - c, a.hi - c); }
+inline Interval operator-(double c, const Interval& a) { return interval_detail::widen(c - a.hi, c - a.lo); }
+inline Interval operator*(const Interval& a, double c) {
+  if (std::isnan(c)) return Interval::whole();
+  if (c >= 0.0) {
+    const double lo = a.lo * c, hi = a.hi * c;
+    if (std::isnan(lo) || std::isnan(hi)) return Interval::whole();  // 0 * inf
+    return interval_detail::widen(lo, hi);
+  }
+  return interval_detail::widen(a.hi * c, a.lo * c);
+}
+inline Interval operator*(double c, const Interval& a) { return a * c; }
+inline Interval operator/(const Interval& a, double c) { return a / Interval(c); }
 inline Interval& operator+=(Interval& a, const Interval& b) { return a = a + b; }
 inline Interval& operator-=(Interval& a, const Interval& b) { return a = a - b; }
 inline Interval& operator*=(Interval& a, const Interval& b) { return a = a * b; }

@@ -1,0 +1,140 @@
+// The `smurf` command-line tool.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+#include "smurf/smurf.h"
+
+namespace {
+
+using smurf::Vec3;
+
+// "x,y,z" -> Vec3, for CLI11 options.
+Vec3 parseVec3(const std::string& text, const std::string& option) {
+  std::istringstream s(text);
+  Vec3 v;
+  char c1 = 0, c2 = 0;
+  if (!(s >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !s.eof() ||
+      !smurf::isFinite(v)) {
+    throw smurf::InvalidArgument(option + ": expected three finite numbers 'x,y,z', got '" +
+                                 text + "'");
+  }
+  return v;
+}
+
+// "WxH" -> (W, H).
+std::pair<int, int> parseSize(const std::string& text) {
+  std::istringstream s(text);
+  int w = 0, h = 0;
+  char x = 0;
+  if (!(s >> w >> x >> h) || x != 'x' || !s.eof() || w < 1 || h < 1 || w > 16384 || h > 16384) {
+    throw smurf::InvalidArgument("--size: expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" +
+                                 text + "'");
+  }
+  return {w, h};
+}
+
+struct RenderArgs {
+  std::string surface = "torus";
+  std::string mode = "shaded";
+  std::string measure = "mean";
+  std::string size = "800x600";
+  std::string view = "-1,-1.3,-0.9";
+  std::string up = "0,0,1";
+  std::string eye, target;
+  double fov = 30.0;
+  double limit = 0.0;
+  int threads = 0;
+  bool noProgress = false;
+  bool noLegend = false;
+  std::string output;
+};
+
+int runRender(const RenderArgs& a) {
+  auto surface = smurf::AnaSmurf::builtin(a.surface);
+  const auto [w, h] = parseSize(a.size);
+  const Vec3 up = parseVec3(a.up, "--up");
+  std::optional<smurf::Camera> camera;
+  if (!a.eye.empty() || !a.target.empty()) {
+    if (a.eye.empty() || a.target.empty()) {
+      throw smurf::InvalidArgument("--eye and --target go together (or use --view to frame the surface)");
+    }
+    camera.emplace(parseVec3(a.eye, "--eye"), parseVec3(a.target, "--target"), up, a.fov, w, h);
+  } else {
+    camera = smurf::Camera::framing(surface->bounds(), parseVec3(a.view, "--view"), up, a.fov, w, h);
+  }
+  smurf::RenderOptions options;
+  options.mode = smurf::parseRenderMode(a.mode);
+  options.measure = smurf::parseCurvatureMeasure(a.measure);
+  options.curvatureLimit = a.limit;
+  options.legend = !a.noLegend;
+  options.parallel.threads = a.threads;
+  options.parallel.progress = !a.noProgress;
+  options.parallel.label = "smurf render " + a.surface;
+  const smurf::Image image = smurf::render(*surface, *camera, options);
+  smurf::writeImage(image, a.output);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "smurf: ray casting, normals and curvature for any surface.\n"
+      "Renders the built-in analytic surfaces; see 'smurf render --help' and 'smurf surfaces'."};
+  app.require_subcommand(1);
+
+  auto* list = app.add_subcommand("surfaces", "List the built-in surfaces that 'render' accepts");
+
+  RenderArgs a;
+  auto* render = app.add_subcommand(
+      "render",
+      "Render a surface to an image (PNG, EXR, TIFF, JPEG: chosen by the output's extension).\n"
+      "Example: smurf render --surface tanglecube --mode curvature -o tangle.png");
+  render->add_option("-s,--surface", a.surface, "Built-in surface to render (see 'smurf surfaces')")
+      ->capture_default_str();
+  render->add_option("-m,--mode", a.mode,
+                     "contour: the SMURF paper's Fig. 9 silhouette lines; shaded: diffuse "
+                     "headlight; curvature: Gaussian or mean curvature colours")
+      ->check(CLI::IsMember({"contour", "shaded", "curvature"}))
+      ->capture_default_str();
+  render->add_option("-k,--curvature", a.measure, "Curvature shown in curvature mode")
+      ->check(CLI::IsMember({"mean", "gaussian"}))
+      ->capture_default_str();
+  render->add_option("--limit", a.limit,
+                     "Curvature value shown at full colour (0: the 98th percentile in view)")
+      ->capture_default_str();
+  render->add_option("--size", a.size, "Image size WIDTHxHEIGHT in pixels")->capture_default_str();
+  render->add_option("--view", a.view,
+                     "Direction the camera looks along, x,y,z; the camera frames the whole surface")
+      ->capture_default_str();
+  render->add_option("--eye", a.eye, "Camera position x,y,z (with --target, instead of --view)");
+  render->add_option("--target", a.target, "Point the camera looks at, x,y,z");
+  render->add_option("--up", a.up, "Upward direction of the image, x,y,z")->capture_default_str();
+  render->add_option("--fov", a.fov, "Vertical field of view in degrees")->capture_default_str();
+  render->add_option("-j,--threads", a.threads, "Worker threads (0: all cores)")->capture_default_str();
+  render->add_flag("--no-progress", a.noProgress, "Do not show the progress bar");
+  render->add_flag("--no-legend", a.noLegend, "Curvature mode: leave out the colour bar");
+  render->add_option("-o,--output", a.output, "Output image file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (list->parsed()) {
+      for (const auto& name : smurf::AnaSmurf::builtinNames()) std::cout << name << '\n';
+      return 0;
+    }
+    if (render->parsed()) return runRender(a);
+  } catch (const smurf::Error& e) {
+    std::cerr << "smurf: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// RGB images and their output through OpenImageIO.
+
+#include <filesystem>
+#include <vector>
+
+#include "smurf/core/vec.h"
+
+namespace smurf {
+
+/// A linear-light or display RGB image, float per channel, row 0 at the top.
+class Image {
+ public:
+  /// A width x height image filled with `fill`. Throws InvalidArgument for sizes below 1 or
+  /// above 32768 per side.
+  Image(int width, int height, const Vec3& fill = Vec3(0.0));
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  Vec3 at(int x, int y) const;
+  void set(int x, int y, const Vec3& rgb);
+  /// The interleaved RGB floats, row by row.
+  const std::vector<float>& data() const { return data_; }
+
+ private:
+  int width_, height_;
+  std::vector<float> data_;
+};
+
+/// Writes `image` to `path`; the format follows the extension (.png, .exr, .tif, .jpg, ...).
+/// 8-bit formats get values clamped to [0, 1] and quantised; .exr keeps the floats. The
+/// file is written under a temporary name in the same folder and renamed when complete, so
+/// a failed write never leaves a half file. Throws FileError naming the path and the
+/// problem.
+void writeImage(const Image& image, const std::filesystem::path& path);
+
+/// Reads an image written by writeImage (or any RGB(A) file OpenImageIO reads) for tests and
+/// tools. Throws FileError naming the path and the problem.
+Image readImage(const std::filesystem::path& path);
+
+}  // namespace smurf

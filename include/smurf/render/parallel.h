@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// Parallel per-pixel loops (oneTBB) with an optional progress bar.
+
+#include <functional>
+#include <string>
+
+namespace smurf {
+
+/// Options of a parallel image loop.
+struct ParallelOptions {
+  /// Worker threads; 0 means all cores.
+  int threads = 0;
+  /// Show a progress bar on stderr when the loop runs longer than half a second and stderr
+  /// is a terminal.
+  bool progress = false;
+  /// Text before the progress bar.
+  std::string label = "rendering";
+};
+
+/// Calls `pixel(x, y)` for every pixel of a width x height image, in square tiles spread
+/// over the worker threads. `pixel` must be safe to call concurrently for different pixels.
+/// Exceptions thrown by `pixel` propagate to the caller (the first one wins).
+void parallelForPixels(int width, int height, const std::function<void(int x, int y)>& pixel,
+                       const ParallelOptions& options = {});
+
+}  // namespace smurf

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// Ray-casting renderers that work on any Smurf through its public interface.
+
+#include <string>
+
+#include "smurf/core/smurf.h"
+#include "smurf/render/camera.h"
+#include "smurf/render/image.h"
+#include "smurf/render/parallel.h"
+
+namespace smurf {
+
+/// What a rendered pixel shows.
+enum class RenderMode {
+  Contour,    ///< SMURF paper Fig. 9: 1 - (-dir . n) where -dir . n < contourThreshold, else 0
+  Shaded,     ///< diffuse headlight shading of the first hit, both sides lit
+  Curvature,  ///< Gaussian or mean curvature of the first hit on a diverging colour scale
+};
+
+/// Which curvature the Curvature mode shows.
+enum class CurvatureMeasure { Gaussian, Mean };
+
+struct RenderOptions {
+  RenderMode mode = RenderMode::Shaded;
+  CurvatureMeasure measure = CurvatureMeasure::Mean;
+  /// Contour mode: pixels whose |dir . n| is below this are drawn (the paper uses 0.6).
+  double contourThreshold = 0.6;
+  /// Curvature mode: the value shown as full colour; 0 picks the 98th percentile of |value|
+  /// over the image, so that a few extreme pixels do not wash out the rest.
+  double curvatureLimit = 0.0;
+  /// Curvature mode: draw the colour bar with its labels.
+  bool legend = true;
+  Vec3 background{1.0, 1.0, 1.0};
+  Vec3 surfaceColor{0.85, 0.8, 0.7};
+  ParallelOptions parallel{};
+};
+
+/// Parses "contour", "shaded", "curvature" (for tools and scene files); throws
+/// InvalidArgument listing the accepted names.
+RenderMode parseRenderMode(const std::string& name);
+/// Parses "gaussian" or "mean".
+CurvatureMeasure parseCurvatureMeasure(const std::string& name);
+
+/// Renders `surface` as seen by `camera`. One primary ray per pixel; each pixel asks only
+/// for what its mode needs (contour and shaded modes never compute curvature).
+Image render(const Smurf& surface, const Camera& camera, const RenderOptions& options = {});
+
+}  // namespace smurf

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The main job: installs what is missing, builds smurf, and renders the demo images of the
+# built-in surfaces into out/demo/ (override with SMURF_DEMO_DIR).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${SMURF_BUILD_DIR:-$root/build}"
+out="${SMURF_DEMO_DIR:-$root/out/demo}"
+bash "$root/scripts/build.sh"
+mkdir -p "$out"
+tool="$build/bin/smurf"
+for surface in $("$tool" surfaces); do
+  "$tool" render --surface "$surface" --mode shaded --size 640x480 -o "$out/$surface-shaded.png"
+done
+for surface in torus tanglecube ellipsoid enneper saddle; do
+  "$tool" render --surface "$surface" --mode curvature --curvature mean --size 640x480 \
+    -o "$out/$surface-mean-curvature.png"
+  "$tool" render --surface "$surface" --mode curvature --curvature gaussian --size 640x480 \
+    -o "$out/$surface-gaussian-curvature.png"
+done
+for surface in torus tanglecube parametric-torus; do
+  "$tool" render --surface "$surface" --mode contour --size 640x480 -o "$out/$surface-contour.png"
+done
+"$build/bin/fig9_contours" "$out/fig9_contours.png"
+"$build/bin/curvature_colors" "$out"
+echo "smurf demo: $(ls "$out" | wc -l) images in $out"

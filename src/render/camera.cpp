@@ -1,0 +1,62 @@
+#include "smurf/render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+Camera::Camera(const Vec3& eye, const Vec3& target, const Vec3& up, double verticalFovDegrees,
+               int width, int height)
+    : eye_(eye), width_(width), height_(height) {
+  if (!isFinite(eye) || !isFinite(target) || !isFinite(up)) {
+    throw InvalidArgument("Camera: eye, target and up must be finite");
+  }
+  if (width < 1 || height < 1) {
+    throw InvalidArgument("Camera: image size must be at least 1x1, got " +
+                          std::to_string(width) + "x" + std::to_string(height));
+  }
+  if (!(verticalFovDegrees > 0.0 && verticalFovDegrees < 180.0)) {
+    std::ostringstream s;
+    s << "Camera: vertical field of view must lie in (0, 180) degrees, got " << verticalFovDegrees;
+    throw InvalidArgument(s.str());
+  }
+  const Vec3 view = target - eye;
+  if (glm::length(view) == 0.0) throw InvalidArgument("Camera: eye and target coincide");
+  forward_ = glm::normalize(view);
+  const Vec3 r = glm::cross(forward_, up);
+  if (glm::length(r) < 1e-12 * glm::length(up)) {
+    throw InvalidArgument("Camera: up must not be parallel to the view direction");
+  }
+  right_ = glm::normalize(r);
+  up_ = glm::cross(right_, forward_);
+  tanHalfFov_ = std::tan(0.5 * verticalFovDegrees * std::numbers::pi / 180.0);
+}
+
+Camera Camera::framing(const Bounds& bounds, const Vec3& viewDirection, const Vec3& up,
+                       double verticalFovDegrees, int width, int height) {
+  if (bounds.empty()) throw InvalidArgument("Camera::framing: empty bounds");
+  if (!isFinite(viewDirection) || glm::length(viewDirection) == 0.0) {
+    throw InvalidArgument("Camera::framing: view direction must be finite and non-zero");
+  }
+  const double radius = 0.5 * bounds.diagonal();
+  const double halfFov = 0.5 * verticalFovDegrees * std::numbers::pi / 180.0;
+  const double aspect = double(width) / double(height);
+  // The bounding sphere fits the narrower of the two fields of view.
+  const double half = std::min(halfFov, std::atan(std::tan(halfFov) * aspect));
+  const double distance = radius / std::sin(half);
+  const Vec3 c = bounds.center();
+  return Camera(c - distance * glm::normalize(viewDirection), c, up, verticalFovDegrees, width,
+                height);
+}
+
+Ray Camera::ray(double px, double py) const {
+  const double sx = (2.0 * px / width_ - 1.0) * tanHalfFov_ * double(width_) / height_;
+  const double sy = (1.0 - 2.0 * py / height_) * tanHalfFov_;
+  return Ray{eye_, glm::normalize(forward_ + sx * right_ + sy * up_)};
+}
+
+}  // namespace smurf

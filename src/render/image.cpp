@@ -1,0 +1,100 @@
+#include "smurf/render/image.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <atomic>
+#include <system_error>
+#include <unistd.h>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+Image::Image(int width, int height, const Vec3& fill) : width_(width), height_(height) {
+  if (width < 1 || height < 1 || width > 32768 || height > 32768) {
+    throw InvalidArgument("Image: size must be between 1x1 and 32768x32768, got " +
+                          std::to_string(width) + "x" + std::to_string(height));
+  }
+  data_.resize(std::size_t(width) * height * 3);
+  for (std::size_t i = 0; i < data_.size(); i += 3) {
+    data_[i] = float(fill.x);
+    data_[i + 1] = float(fill.y);
+    data_[i + 2] = float(fill.z);
+  }
+}
+
+Vec3 Image::at(int x, int y) const {
+  const std::size_t i = (std::size_t(y) * width_ + x) * 3;
+  return Vec3(data_[i], data_[i + 1], data_[i + 2]);
+}
+
+void Image::set(int x, int y, const Vec3& rgb) {
+  const std::size_t i = (std::size_t(y) * width_ + x) * 3;
+  data_[i] = float(rgb.x);
+  data_[i + 1] = float(rgb.y);
+  data_[i + 2] = float(rgb.z);
+}
+
+void writeImage(const Image& image, const std::filesystem::path& path) {
+  const std::string where = "writing image '" + path.string() + "'";
+  auto out = OIIO::ImageOutput::create(path.string());
+  if (!out) {
+    throw FileError(where + ": no image format for the extension '" +
+                    path.extension().string() + "' (" + OIIO::geterror() + ")");
+  }
+  const bool isFloat = out->format_name() == std::string("openexr");
+  OIIO::ImageSpec spec(image.width(), image.height(), 3,
+                       isFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
+  // Same folder (so rename is atomic), same extension (some writers look at it).
+  static std::atomic<int> counter{0};
+  std::filesystem::path tmp = path;
+  std::string name = ".";  // appended piecewise: GCC 12 warns falsely on "." + string
+  name += path.stem().string();
+  name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  name += path.extension().string();
+  tmp.replace_filename(name);
+  std::vector<float> pixels = image.data();
+  if (!isFloat) {
+    for (float& v : pixels) v = std::clamp(v, 0.0f, 1.0f);
+  }
+  bool ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
+  const std::string error = ok ? std::string() : out->geterror();
+  ok = out->close() && ok;
+  out.reset();
+  std::error_code ec;
+  if (!ok) {
+    std::filesystem::remove(tmp, ec);
+    throw FileError(where + ": " + (error.empty() ? std::string("write failed") : error));
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw FileError(where + ": cannot move the finished file into place: " + ec.message());
+  }
+}
+
+Image readImage(const std::filesystem::path& path) {
+  const std::string where = "reading image '" + path.string() + "'";
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw FileError(where + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.nchannels < 3) {
+    throw FileError(where + ": expected at least 3 channels (RGB), got " +
+                    std::to_string(spec.nchannels));
+  }
+  Image image(spec.width, spec.height);
+  std::vector<float> all(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
+    throw FileError(where + ": " + in->geterror());
+  }
+  for (int y = 0; y < spec.height; ++y) {
+    for (int x = 0; x < spec.width; ++x) {
+      const float* p = &all[(std::size_t(y) * spec.width + x) * spec.nchannels];
+      image.set(x, y, Vec3(p[0], p[1], p[2]));
+    }
+  }
+  return image;
+}
+
+}  // namespace smurf

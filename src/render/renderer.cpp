@@ -1,0 +1,91 @@
+#include "smurf/render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "smurf/core/error.h"
+#include "smurf/render/colormap.h"
+
+namespace smurf {
+
+RenderMode parseRenderMode(const std::string& name) {
+  if (name == "contour") return RenderMode::Contour;
+  if (name == "shaded") return RenderMode::Shaded;
+  if (name == "curvature") return RenderMode::Curvature;
+  throw InvalidArgument("unknown render mode '" + name + "'; use contour, shaded or curvature");
+}
+
+CurvatureMeasure parseCurvatureMeasure(const std::string& name) {
+  if (name == "gaussian") return CurvatureMeasure::Gaussian;
+  if (name == "mean") return CurvatureMeasure::Mean;
+  throw InvalidArgument("unknown curvature measure '" + name + "'; use gaussian or mean");
+}
+
+Image render(const Smurf& surface, const Camera& camera, const RenderOptions& options) {
+  const int w = camera.width(), h = camera.height();
+  Image image(w, h, options.background);
+  if (options.mode != RenderMode::Curvature) {
+    parallelForPixels(
+        w, h,
+        [&](int x, int y) {
+          const Ray ray = camera.ray(x + 0.5, y + 0.5);
+          const auto p = surface.firstHit(ray);
+          if (!p) return;
+          const double c = std::fabs(glm::dot(ray.direction, p->normal()));
+          if (options.mode == RenderMode::Contour) {
+            // SMURF Fig. 9: value 1 - (-dir . n) near the silhouette, drawn as ink on paper.
+            const double v = c < options.contourThreshold ? 1.0 - c : 0.0;
+            image.set(x, y, options.background * (1.0 - v));
+          } else {
+            image.set(x, y, options.surfaceColor * (0.15 + 0.85 * c));
+          }
+        },
+        options.parallel);
+    return image;
+  }
+
+  // Curvature: values first, then the colour scale from their spread.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> value(std::size_t(w) * h, nan), shade(std::size_t(w) * h, 0.0);
+  parallelForPixels(
+      w, h,
+      [&](int x, int y) {
+        const Ray ray = camera.ray(x + 0.5, y + 0.5);
+        const auto p = surface.firstHit(ray);
+        if (!p) return;
+        const Curvature k = p->curvature();
+        const std::size_t i = std::size_t(y) * w + x;
+        value[i] = options.measure == CurvatureMeasure::Gaussian ? k.gaussian() : k.mean();
+        shade[i] = std::fabs(glm::dot(ray.direction, p->normal()));
+      },
+      options.parallel);
+  double limit = options.curvatureLimit;
+  if (!(limit > 0.0)) {
+    std::vector<double> mags;
+    for (double v : value) {
+      if (std::isfinite(v)) mags.push_back(std::fabs(v));
+    }
+    if (!mags.empty()) {
+      const std::size_t k = std::min(mags.size() - 1, std::size_t(0.98 * mags.size()));
+      std::nth_element(mags.begin(), mags.begin() + k, mags.end());
+      limit = mags[k];
+    }
+    if (!(limit > 0.0)) limit = 1.0;  // a flat or empty view
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * w + x;
+      if (std::isnan(value[i])) continue;
+      image.set(x, y, divergingColor(value[i] / limit) * (0.55 + 0.45 * shade[i]));
+    }
+  }
+  if (options.legend) {
+    drawDivergingLegend(image, limit,
+                        options.measure == CurvatureMeasure::Gaussian ? "gaussian curvature"
+                                                                      : "mean curvature");
+  }
+  return image;
+}
+
+}  // namespace smurf

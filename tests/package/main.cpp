@@ -1,0 +1,19 @@
+// Compiled against the installed package: the public contract's names must all be there.
+#include <smurf/smurf.h>
+
+#include <cmath>
+#include <cstdio>
+
+int main() {
+  std::shared_ptr<smurf::Smurf> s = smurf::AnaSmurf::torus(1.0, 0.4);
+  const smurf::Ray ray{smurf::Vec3(-3, 0, 0), smurf::Vec3(1, 0, 0)};
+  const smurf::HitList hits = s->hitList(ray);
+  const std::optional<smurf::SmurfPoint> first = s->firstHit(ray);
+  if (hits.size() != 4 || !first) return 1;
+  const smurf::SmurfPoint p = s->point(hits, 0);
+  const smurf::Curvature k = p.curvature();
+  if (std::fabs(k.k1 - 2.5) > 1e-9 || std::fabs(p.normal().x + 1.0) > 1e-12) return 2;
+  if (!s->step(p, smurf::Vec3(0, 0, 1), 0.1)) return 3;
+  std::printf("package ok: %zu hits, k1 = %.12f, K = %.6f\n", hits.size(), k.k1, k.gaussian());
+  return 0;
+}

@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "smurf/smurf.h"
+
+namespace smurf {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh empty folder per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("smurf-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+  std::size_t count() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
+  }
+
+ private:
+  fs::path path_;
+};
+
+TEST(Camera, CentreRayLooksAtTarget) {
+  const Camera c(Vec3(0, 0, 5), Vec3(0.0), Vec3(0, 1, 0), 40.0, 101, 51);
+  const Ray r = c.ray(50.5, 25.5);
+  EXPECT_LT(glm::length(r.direction - Vec3(0, 0, -1)), 1e-15);
+  EXPECT_EQ(r.origin, Vec3(0, 0, 5));
+  // Top edge of the image at half the vertical field of view.
+  const Ray top = c.ray(50.5, 0.0);
+  EXPECT_NEAR(std::acos(-top.direction.z) * 180 / 3.14159265358979, 20.0, 1e-9);
+  EXPECT_GT(top.direction.y, 0.0);
+  // Pixel x grows to the right (+x when looking down -z with y up).
+  EXPECT_GT(c.ray(100.0, 25.5).direction.x, 0.0);
+}
+
+TEST(Camera, BadArgumentsThrow) {
+  EXPECT_THROW(Camera(Vec3(0.0), Vec3(0.0), Vec3(0, 1, 0), 40, 10, 10), InvalidArgument);
+  EXPECT_THROW(Camera(Vec3(0, 0, 1), Vec3(0.0), Vec3(0, 0, 1), 40, 10, 10), InvalidArgument);
+  EXPECT_THROW(Camera(Vec3(0, 0, 1), Vec3(0.0), Vec3(0, 1, 0), 180, 10, 10), InvalidArgument);
+  EXPECT_THROW(Camera(Vec3(0, 0, 1), Vec3(0.0), Vec3(0, 1, 0), 40, 0, 10), InvalidArgument);
+}
+
+TEST(Camera, FramingShowsTheWholeBox) {
+  const Bounds b{Vec3(-1.0, -2.0, -0.5), Vec3(1.0, 2.0, 0.5)};
+  const Camera c = Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 200, 100);
+  // Every box corner projects inside the image: the angle to the axis is within the fov.
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 p(i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z);
+    const Vec3 d = glm::normalize(p - c.eye());
+    const double vertical = std::atan2(std::fabs(d.y), -d.z) * 180 / 3.14159265358979;
+    EXPECT_LT(vertical, 15.0);
+  }
+}
+
+TEST(Image, PngAndExrRoundTrip) {
+  TempDir dir;
+  Image img(7, 5);
+  for (int y = 0; y < 5; ++y) {
+    for (int x = 0; x < 7; ++x) img.set(x, y, Vec3(x / 6.0, y / 4.0, 0.25));
+  }
+  writeImage(img, dir.path() / "a.png");
+  writeImage(img, dir.path() / "a.exr");
+  EXPECT_EQ(dir.count(), 2u);  // no temporary files left behind
+  const Image png = readImage(dir.path() / "a.png");
+  const Image exr = readImage(dir.path() / "a.exr");
+  ASSERT_EQ(png.width(), 7);
+  ASSERT_EQ(png.height(), 5);
+  for (int y = 0; y < 5; ++y) {
+    for (int x = 0; x < 7; ++x) {
+      EXPECT_LT(glm::length(png.at(x, y) - img.at(x, y)), 1.0 / 255 * 1.8);  // 8-bit quantisation
+      EXPECT_LT(glm::length(exr.at(x, y) - img.at(x, y)), 1e-3);  // half floats
+    }
+  }
+}
+
+TEST(Image, WriteErrorsAreFileErrorsAndLeaveNothing) {
+  TempDir dir;
+  const Image img(4, 4);
+  try {
+    writeImage(img, dir.path() / "missing-folder" / "a.png");
+    FAIL() << "no throw";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing-folder"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(writeImage(img, dir.path() / "a.unknown-format"), FileError);
+  EXPECT_EQ(dir.count(), 0u);
+  EXPECT_THROW(readImage(dir.path() / "nope.png"), FileError);
+  std::ofstream(dir.path() / "garbage.png") << "not a png";
+  EXPECT_THROW(readImage(dir.path() / "garbage.png"), FileError);
+  EXPECT_THROW(Image(0, 3), InvalidArgument);
+}
+
+TEST(Colormap, DivergingEndsAndMiddle) {
+  const Vec3 lo = divergingColor(-1.0), mid = divergingColor(0.0), hi = divergingColor(1.0);
+  EXPECT_GT(lo.z, lo.x);  // blue
+  EXPECT_GT(hi.x, hi.z);  // red
+  EXPECT_NEAR(mid.x, mid.z, 1e-12);  // neutral
+  EXPECT_EQ(divergingColor(5.0), hi);  // clamped
+}
+
+TEST(Render, ContourOfASphere) {
+  auto s = AnaSmurf::sphere(Vec3(0.0), 1.0);
+  const Camera cam(Vec3(0, 0, 10), Vec3(0.0), Vec3(0, 1, 0), 15.0, 101, 101);
+  RenderOptions o;
+  o.mode = RenderMode::Contour;
+  const Image img = render(*s, cam, o);
+  EXPECT_EQ(img.at(50, 50), Vec3(1.0));  // facing the camera: no contour
+  EXPECT_EQ(img.at(0, 0), Vec3(1.0));    // miss: background
+  // Just inside the silhouette (the sphere spans about +-38.5 pixels here), dark ink.
+  int dark = 0;
+  for (int x = 0; x < 101; ++x) dark += img.at(x, 50).x < 0.5;
+  EXPECT_GE(dark, 4);
+  EXPECT_LE(dark, 30);
+  EXPECT_LT(img.at(50 - 37, 50).x, 0.5);
+}
+
+TEST(Render, CurvatureOfASphereIsUniform) {
+  auto s = AnaSmurf::sphere(Vec3(0.0), 2.0);
+  const Camera cam(Vec3(0, 0, 10), Vec3(0.0), Vec3(0, 1, 0), 30.0, 64, 64);
+  RenderOptions o;
+  o.mode = RenderMode::Curvature;
+  o.legend = false;
+  o.curvatureLimit = 1.0;  // mean curvature 0.5: halfway to full red
+  const Image img = render(*s, cam, o);
+  const Vec3 c = img.at(32, 32);
+  EXPECT_LT(glm::length(c - divergingColor(0.5)), 0.01);
+  EXPECT_GT(c.x, c.z);
+}
+
+}  // namespace
+}  // namespace smurf
