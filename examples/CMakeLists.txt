@@ -1,4 +1,4 @@
-foreach(example fig9_contours curvature_colors)
+foreach(example fig9_contours curvature_colors readme_example)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE smurf::smurf)
   target_compile_options(${example} PRIVATE ${SMURF_WARNINGS})

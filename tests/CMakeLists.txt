@@ -39,3 +39,13 @@ add_test(NAME package_find_package
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_check
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The examples run and write their pictures.
+if(SMURF_BUILD_EXAMPLES)
+  set(example_out ${CMAKE_CURRENT_BINARY_DIR}/example_out)
+  file(MAKE_DIRECTORY ${example_out})
+  add_test(NAME example_fig9_contours COMMAND fig9_contours ${example_out}/fig9_contours.png)
+  add_test(NAME example_curvature_colors COMMAND curvature_colors ${example_out})
+  add_test(NAME example_readme COMMAND readme_example)
+  set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
+endif()
