@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "plane_curve.h"
+#include "../core/plane_curve.h"
 #include "smurf/analytic/ana_smurf.h"
 #include "smurf/core/error.h"
 
@@ -84,25 +84,10 @@ class ImplicitSmurf final : public AnaSmurf {
       hessianFD(x, &mem.vec[1]);
       markReady(p, Quantity::Derivatives2);
     }
-    const Vec3 g = mem.vec[0];
-    const double gl = glm::length(g);
-    const Vec3 n = gl > 0.0 ? g / gl : Vec3(0.0);
-    if (wanted & bit(Quantity::Normal)) setNormal(p, n);
-    if (wanted & bit(Quantity::Curvature)) {
-      if (gl == 0.0) {
-        setCurvature(p, Curvature{});
-        return;
-      }
-      // Shape operator P H P / |g| in the tangent basis (e1, e2) (SMURF Sect. 3.3;
-      // Kindlmann et al. 2003 with smurf's outward-normal sign).
-      const Vec3 e1 = anyPerpendicular(n);
-      const Vec3 e2 = glm::cross(n, e1);
-      const Vec3* H = &mem.vec[1];
-      auto form = [&](const Vec3& a, const Vec3& b) {
-        return glm::dot(a, Vec3(glm::dot(H[0], b), glm::dot(H[1], b), glm::dot(H[2], b))) / gl;
-      };
-      setCurvature(p, curvatureFromShapeOperator(e1, e2, form(e1, e1), form(e1, e2), form(e2, e2)));
-    }
+    const Vec3 H[3] = {mem.vec[1], mem.vec[2], mem.vec[3]};
+    const LevelSetGeometry geo = levelSetGeometry(mem.vec[0], H);
+    if (wanted & bit(Quantity::Normal)) setNormal(p, geo.normal);
+    if (wanted & bit(Quantity::Curvature)) setCurvature(p, geo.curvature);
   }
 
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,

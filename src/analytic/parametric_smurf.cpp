@@ -6,7 +6,7 @@
 #include <queue>
 #include <sstream>
 
-#include "plane_curve.h"
+#include "../core/plane_curve.h"
 #include "smurf/analytic/ana_smurf.h"
 #include "smurf/core/error.h"
 

@@ -22,4 +22,18 @@ Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00,
   return k;
 }
 
+LevelSetGeometry levelSetGeometry(const Vec3& g, const Vec3 (&H)[3]) {
+  LevelSetGeometry r;
+  const double gl = glm::length(g);
+  if (!(gl > 0.0)) return r;
+  r.normal = g / gl;
+  const Vec3 e1 = anyPerpendicular(r.normal);
+  const Vec3 e2 = glm::cross(r.normal, e1);
+  auto form = [&](const Vec3& a, const Vec3& b) {
+    return glm::dot(a, Vec3(glm::dot(H[0], b), glm::dot(H[1], b), glm::dot(H[2], b))) / gl;
+  };
+  r.curvature = curvatureFromShapeOperator(e1, e2, form(e1, e1), form(e1, e2), form(e2, e2));
+  return r;
+}
+
 }  // namespace smurf

@@ -30,4 +30,15 @@ struct Curvature {
 Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00, double s01,
                                      double s11);
 
+/// Normal and curvature of the level set f = const through a point, from the gradient `g`
+/// and the Hessian rows `H` of f there, for the level set oriented with normal g / |g|
+/// (the side where f is smaller is inside). The shape operator is P H P / |g| in the
+/// tangent plane, P = I - n n^T (Kindlmann et al. 2003's geometry tensor, signed for an
+/// outward normal). For g = 0 the normal is the zero vector and the curvature zero.
+struct LevelSetGeometry {
+  Vec3 normal{0.0};
+  Curvature curvature{};
+};
+LevelSetGeometry levelSetGeometry(const Vec3& g, const Vec3 (&H)[3]);
+
 }  // namespace smurf
