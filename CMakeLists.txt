@@ -34,6 +34,10 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # Warnings for our own targets only (never exported to users).
 set(SMURF_WARNINGS -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict falsely on std::string concatenation (GCC bug 105329).
+  list(APPEND SMURF_WARNINGS -Wno-restrict)
+endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -8,6 +8,9 @@ add_library(smurf
   analytic/implicit_smurf.cpp
   analytic/parametric_smurf.cpp
   analytic/library.cpp
+  volume/scal_vol_data.cpp
+  volume/readers.cpp
+  iso/iso_smurf.cpp
   render/camera.cpp
   render/colormap.cpp
   render/image.cpp
@@ -21,5 +24,6 @@ target_include_directories(smurf PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(smurf PUBLIC cxx_std_20)
-target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO)
+find_package(ZLIB REQUIRED)
+target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO ZLIB::ZLIB)
 target_compile_options(smurf PRIVATE ${SMURF_WARNINGS})

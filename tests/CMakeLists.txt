@@ -49,3 +49,8 @@ if(SMURF_BUILD_EXAMPLES)
   add_test(NAME example_readme COMMAND readme_example)
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()
+
+smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp)
+find_package(ZLIB REQUIRED)
+target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
+smurf_test(iso_test iso/iso_smurf_test.cpp)

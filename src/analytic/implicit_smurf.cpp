@@ -92,53 +92,20 @@ class ImplicitSmurf final : public AnaSmurf {
 
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                       double distance) const override {
-    const Vec3 m = glm::normalize(glm::cross(from.normal(), tangent));  // the cutting plane
-    struct Curve {
-      const ImplicitSmurf& s;
-      Vec3 m, origin;
-      using State = Vec3;
-      std::optional<Vec3> rate(const Vec3& x) const {
-        const Vec3 t = glm::cross(m, s.gradient(x));
-        const double l = glm::length(t);
-        if (!(l > 0.0)) return std::nullopt;
-        return t / l;
-      }
-      Vec3 position(const Vec3& x) const { return x; }
-      Vec3 add(const Vec3& x, const Vec3& r, double h) const { return x + h * r; }
-      std::optional<Vec3> project(Vec3 x) const {
-        x -= glm::dot(x - origin, m) * m;  // back into the plane
-        for (int i = 0; i < 50; ++i) {
-          if (!s.box_.contains(x)) return std::nullopt;
-          const double f = s.value(x);
-          const Vec3 g = s.gradient(x);
-          const Vec3 gp = g - glm::dot(g, m) * m;  // Newton within the plane
-          const double gg = glm::dot(g, gp);
-          if (!(gg > 0.0)) return std::nullopt;
-          const Vec3 dx = (f / gg) * gp;
-          x -= dx;
-          if (glm::length(dx) <= 1e-15 * s.scale_) break;
-        }
-        return s.box_.contains(x) ? std::optional<Vec3>(x) : std::nullopt;
-      }
-    };
-    const Curve curve{*this, m, from.position()};
-    auto end = detail::traceCurve(curve, from.position(), distance, 0.05 * scale_);
+    const auto end =
+        detail::stepOnLevelSet(*this, from.position(), from.normal(), tangent, distance, scale_);
     if (!end) return std::nullopt;
     return SmurfPoint(*this, *end, Hit{});
   }
 
- private:
+ public:
+  // The field interface of detail::stepOnLevelSet.
+  bool inDomain(const Vec3& x) const { return box_.contains(x); }
   double value(const Vec3& x) const {
     const double f = f_.value({x.x, x.y, x.z});
     if (std::isnan(f)) throwNaN(x);
     return f;
   }
-
-  [[noreturn]] void throwNaN(const Vec3& x) const {
-    throw NumericalError("implicit surface '" + name() + "': the function returned NaN at " +
-                         str(x));
-  }
-
   Vec3 gradient(const Vec3& x) const {
     if (f_.jet) {
       Vec3 g;
@@ -146,6 +113,12 @@ class ImplicitSmurf final : public AnaSmurf {
       return g;
     }
     return gradientFD(x);
+  }
+
+ private:
+  [[noreturn]] void throwNaN(const Vec3& x) const {
+    throw NumericalError("implicit surface '" + name() + "': the function returned NaN at " +
+                         str(x));
   }
 
   void derivativesAD(const Vec3& x, Vec3& g, Vec3* H) const {

@@ -71,4 +71,49 @@ std::optional<typename Curve::State> traceCurve(const Curve& curve, typename Cur
   return s;
 }
 
+/// The plane curve of a level set g(x) = 0 (g < 0 inside, grad g outward), for traceCurve.
+/// Field provides `double value(const Vec3&)`, `Vec3 gradient(const Vec3&)` and
+/// `bool inDomain(const Vec3&)`; `scale` is the surface's size (for the Newton tolerance).
+template <class Field>
+struct LevelSetCurve {
+  const Field& field;
+  Vec3 m;       // unit normal of the cutting plane
+  Vec3 origin;  // a point of the plane (the start of the step)
+  double scale;
+  using State = Vec3;
+
+  std::optional<Vec3> rate(const Vec3& x) const {
+    const Vec3 t = glm::cross(m, field.gradient(x));
+    const double l = glm::length(t);
+    if (!(l > 0.0)) return std::nullopt;
+    return t / l;
+  }
+  Vec3 position(const Vec3& x) const { return x; }
+  Vec3 add(const Vec3& x, const Vec3& r, double h) const { return x + h * r; }
+  std::optional<Vec3> project(Vec3 x) const {
+    x -= glm::dot(x - origin, m) * m;  // back into the plane
+    for (int i = 0; i < 50; ++i) {
+      if (!field.inDomain(x)) return std::nullopt;
+      const double f = field.value(x);
+      const Vec3 g = field.gradient(x);
+      const Vec3 gp = g - glm::dot(g, m) * m;  // Newton within the plane
+      const double gg = glm::dot(g, gp);
+      if (!(gg > 0.0)) return std::nullopt;
+      const Vec3 dx = (f / gg) * gp;
+      x -= dx;
+      if (glm::length(dx) <= 1e-15 * scale) break;
+    }
+    return field.inDomain(x) ? std::optional<Vec3>(x) : std::nullopt;
+  }
+};
+
+/// Smurf::step for a level set: the curve in the plane through `start` spanned by `normal`
+/// and `tangent`, traced for `distance`.
+template <class Field>
+std::optional<Vec3> stepOnLevelSet(const Field& field, const Vec3& start, const Vec3& normal,
+                                   const Vec3& tangent, double distance, double scale) {
+  const LevelSetCurve<Field> curve{field, glm::normalize(glm::cross(normal, tangent)), start, scale};
+  return traceCurve(curve, start, distance, 0.05 * scale);
+}
+
 }  // namespace smurf::detail

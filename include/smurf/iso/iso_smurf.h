@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// IsoSmurf: the iso-surface f = isoValue of a sampled scalar volume (SMURF case 1).
+
+#include <memory>
+#include <vector>
+
+#include "smurf/core/smurf.h"
+#include "smurf/volume/scal_vol_data.h"
+
+namespace smurf {
+
+/// How hits are found along a ray.
+enum class IsoMethod {
+  /// Trilinear kernel: the exact cubic along the ray in every cell (Marmitt et al. 2004),
+  /// split at the roots of its derivative so that every crossing inside a cell is found.
+  /// Cubic kernels: sign search at IsoOptions::sampleStep, each bracket refined to full
+  /// precision on the reconstructed field.
+  Exact,
+  /// The SMURF paper's double reconstruction, as a baseline: samples of the trilinear field
+  /// at sampleStep, the crossing interpolated linearly between two samples.
+  DoubleReconstruction,
+};
+
+/// Where normals come from.
+enum class NormalScheme {
+  Kernel,             ///< the analytic gradient of the reconstruction kernel
+  CentralDifference,  ///< the paper's scheme: central differences at the grid points,
+                      ///< interpolated trilinearly (curvature still uses the kernel Hessian)
+};
+
+struct IsoOptions {
+  Kernel kernel = Kernel::Trilinear;
+  IsoMethod method = IsoMethod::Exact;
+  NormalScheme normals = NormalScheme::Kernel;
+  /// Sample spacing along the ray, in cells of the dominant axis, for the sign search of
+  /// cubic kernels and for double reconstruction. Crossings closer together than this can
+  /// be missed there (never with the exact trilinear method).
+  double sampleStep = 0.25;
+  /// Cells per side of the min/max blocks used to skip empty space.
+  int blockSize = 8;
+  /// Skip blocks whose value range cannot hold the iso-value (3D DDA over the blocks).
+  bool emptySpaceSkipping = true;
+};
+
+/// The iso-surface {x : f(x) = isoValue} of a sampled volume reconstructed with a kernel.
+///
+/// Orientation (density data): inside is where f > isoValue, so the outward normal is
+/// -grad f / |grad f|; curvature follows DESIGN.md's sign (a bright ball in a dark volume
+/// has positive curvature). Lengths are world units (the grid's spacing and origin apply).
+///
+/// Hit records carry t only. Per-point memory: vec[0] = grad f, vec[1..3] = Hessian rows
+/// of f (world units), filled on first request of a normal or curvature.
+///
+/// Immutable after construction; the min/max blocks are built in the constructor.
+class IsoSmurf : public Smurf {
+ public:
+  /// Throws InvalidArgument for a null volume, a non-finite iso-value, a block size below 1
+  /// or a sample step outside (0, 4].
+  static std::shared_ptr<IsoSmurf> create(std::shared_ptr<const ScalVolData> volume,
+                                          double isoValue, const IsoOptions& options = {});
+
+  IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue, const IsoOptions& options);
+
+  Bounds bounds() const override { return volume_->grid().bounds(); }
+  const ScalVolData& volume() const { return *volume_; }
+  double isoValue() const { return iso_; }
+  const IsoOptions& options() const { return options_; }
+  /// Fraction of min/max blocks that may hold the surface (1 - the empty space skipped).
+  double activeBlockFraction() const;
+
+  // The field interface used by step (g = iso - f: negative inside, gradient outward).
+  bool inDomain(const Vec3& x) const { return bounds().contains(x); }
+  double value(const Vec3& x) const { return iso_ - volume_->value(x, options_.kernel); }
+  Vec3 gradient(const Vec3& x) const { return -volume_->evaluate(x, options_.kernel).gradient; }
+
+ protected:
+  void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
+  std::optional<Hit> intersectFirst(const Ray& ray) const override;
+  void evaluate(const SmurfPoint& p, Quantities wanted) const override;
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
+                                      double distance) const override;
+
+ private:
+  void cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const;
+  bool blockActive(int bx, int by, int bz) const;
+
+  std::shared_ptr<const ScalVolData> volume_;
+  double iso_;
+  IsoOptions options_;
+  std::array<int, 3> blocks_{};
+  std::vector<std::uint8_t> active_;  // per block: may hold the iso-surface
+};
+
+}  // namespace smurf

@@ -1,0 +1,58 @@
+#pragma once
+/// @file
+/// Readers for scalar volumes: NRRD, plain raw, VTK legacy STRUCTURED_POINTS.
+///
+/// Every reader checks the header against the file before it allocates: a size product
+/// that overflows, a file shorter or longer than the header says, an unknown type or
+/// encoding are FileErrors naming the file, the field and the problem.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "smurf/volume/scal_vol_data.h"
+
+namespace smurf {
+
+enum class VoxelType { UInt8, Int8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+enum class Endian { Little, Big };
+
+/// Bytes per voxel of a type.
+std::size_t voxelBytes(VoxelType t);
+/// "uint8", "int16", "uint16", "float32", ... (also NRRD's and VTK's spellings: "uchar",
+/// "unsigned short", "float", "double", ...); throws InvalidArgument.
+VoxelType parseVoxelType(const std::string& name);
+
+/// The layout of a headerless raw file.
+struct RawFormat {
+  Grid grid;
+  VoxelType type = VoxelType::UInt8;
+  Endian endian = Endian::Little;
+  std::size_t headerBytes = 0;  ///< bytes to skip before the data
+};
+
+/// Parses the command-line form "SXxSYxSZ:TYPE[:ENDIAN][:DX,DY,DZ]", e.g.
+/// "301x324x56:uint8:little:1,1,1.4"; throws InvalidArgument naming the part that is wrong.
+RawFormat parseRawFormat(const std::string& spec);
+
+/// A raw file with the given layout; its size must be exactly headerBytes + the data.
+std::shared_ptr<ScalVolData> readRaw(const std::filesystem::path& path, const RawFormat& format);
+
+/// A NRRD file (attached or detached header; encodings raw and gzip; fields dimension,
+/// type, sizes, endian, encoding, spacings or space directions (axis-aligned), space origin,
+/// byte skip, data file / datafile).
+std::shared_ptr<ScalVolData> readNrrd(const std::filesystem::path& path);
+
+/// A VTK legacy file with DATASET STRUCTURED_POINTS and POINT_DATA SCALARS (ASCII or
+/// BINARY). `field` picks a SCALARS array by name; empty takes the first.
+std::shared_ptr<ScalVolData> readVtkScalars(const std::filesystem::path& path,
+                                            const std::string& field = "");
+
+/// By extension: .nrrd / .nhdr, .vtk; raw files need readRaw.
+std::shared_ptr<ScalVolData> readVolume(const std::filesystem::path& path);
+
+/// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
+/// (temporary name, then rename). For tests, tools and round trips.
+void writeNrrd(const ScalVolData& volume, const std::filesystem::path& path);
+
+}  // namespace smurf

@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// ScalVolData: a scalar field sampled on a regular grid, reconstructed with a kernel.
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "smurf/volume/grid.h"
+#include "smurf/volume/kernel.h"
+
+namespace smurf {
+
+/// Value, gradient and Hessian of a reconstructed field at a point (world units).
+struct FieldSample {
+  double value = 0.0;
+  Vec3 gradient{0.0};
+  Vec3 hessian[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};  ///< rows of the symmetric Hessian
+};
+
+/// A scalar field on a regular grid (SMURF case 1). Samples are stored as float; readers
+/// convert every voxel type to it exactly (uint8, int16, uint16 and float32 are exact in
+/// float; float64 is rounded). Outside the grid the nearest border sample is used
+/// (clamp to edge), so reconstruction is defined everywhere.
+///
+/// Immutable after construction and safe for concurrent readers; the prefiltered B-spline
+/// coefficients are built once, on first use, under std::call_once.
+class ScalVolData {
+ public:
+  /// Takes `samples` (grid.sampleCount() of them, x fastest). `name` is used in messages
+  /// (the file name for data read from a file). Throws InvalidArgument for a bad grid, a
+  /// sample count that does not match, or non-finite samples.
+  ScalVolData(const Grid& grid, std::vector<float> samples, std::string name);
+  ScalVolData(const ScalVolData&) = delete;
+  ScalVolData& operator=(const ScalVolData&) = delete;
+
+  const Grid& grid() const { return grid_; }
+  const std::string& name() const { return name_; }
+  const std::vector<float>& samples() const { return samples_; }
+  float sample(int i, int j, int k) const;  ///< clamped to the grid
+  float minValue() const { return min_; }
+  float maxValue() const { return max_; }
+
+  /// The reconstructed value at a world position.
+  double value(const Vec3& world, Kernel kernel) const;
+  /// Value, gradient and Hessian (world units) at a world position.
+  FieldSample evaluate(const Vec3& world, Kernel kernel) const;
+  /// The SMURF paper's normal scheme: central differences at the grid points, interpolated
+  /// trilinearly (world units).
+  Vec3 centralDifferenceGradient(const Vec3& world) const;
+
+  /// The coefficients the kernel weights: the samples, or the prefiltered B-spline
+  /// coefficients for Kernel::BSplineInterpolating.
+  const std::vector<float>& coefficients(Kernel kernel) const;
+
+ private:
+  Grid grid_;
+  std::vector<float> samples_;
+  std::string name_;
+  float min_ = 0.0f, max_ = 0.0f;
+  mutable std::once_flag prefilterOnce_;
+  mutable std::vector<float> prefiltered_;
+};
+
+}  // namespace smurf

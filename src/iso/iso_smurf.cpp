@@ -1,0 +1,346 @@
+// Case 1: iso-surfaces of sampled volumes (see iso_smurf.h).
+
+#include "smurf/iso/iso_smurf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "../core/plane_curve.h"
+#include "smurf/core/error.h"
+
+namespace smurf {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Amanatides-Woo traversal of cells of size `cellSize` (index units) along an index-space
+// ray, with the cell index clamped to [lo, hi] per axis.
+struct Dda {
+  int cell[3], step[3], lo[3], hi[3];
+  double tNext[3], tDelta[3];
+
+  Dda(const Vec3& o, const Vec3& d, double t0, double cellSize, const int (&lo_)[3], const int (&hi_)[3]) {
+    const Vec3 p = o + t0 * d;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = lo_[a];
+      hi[a] = hi_[a];
+      cell[a] = std::clamp(int(std::floor(p[a] / cellSize)), lo[a], hi[a]);
+      if (d[a] > 0.0) {
+        step[a] = 1;
+        tNext[a] = t0 + ((cell[a] + 1) * cellSize - p[a]) / d[a];
+        tDelta[a] = cellSize / d[a];
+      } else if (d[a] < 0.0) {
+        step[a] = -1;
+        tNext[a] = t0 + (cell[a] * cellSize - p[a]) / d[a];
+        tDelta[a] = -cellSize / d[a];
+      } else {
+        step[a] = 0;
+        tNext[a] = kInf;
+        tDelta[a] = kInf;
+      }
+    }
+  }
+  double exit() const { return std::min({tNext[0], tNext[1], tNext[2]}); }
+  // Moves to the next cell; false when it leaves [lo, hi].
+  bool advance() {
+    const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2) : (tNext[1] < tNext[2] ? 1 : 2);
+    cell[a] += step[a];
+    tNext[a] += tDelta[a];
+    return cell[a] >= lo[a] && cell[a] <= hi[a];
+  }
+};
+
+// Newton's method safeguarded by bisection for a cubic on a bracket with a sign change.
+double cubicRoot(const double c[4], double a, double b, bool positiveAtA) {
+  auto f = [c](double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; };
+  double x = 0.5 * (a + b);
+  for (int i = 0; i < 100; ++i) {
+    const double v = f(x);
+    if (v == 0.0) return x;
+    if ((v > 0.0) == positiveAtA) a = x; else b = x;
+    const double dv = (3.0 * c[3] * x + 2.0 * c[2]) * x + c[1];
+    double next = dv != 0.0 ? x - v / dv : 0.5 * (a + b);
+    if (!(next > a && next < b)) next = 0.5 * (a + b);
+    if (next == x || b - a <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(x))) {
+      return next;
+    }
+    x = next;
+  }
+  return x;
+}
+
+}  // namespace
+
+std::shared_ptr<IsoSmurf> IsoSmurf::create(std::shared_ptr<const ScalVolData> volume,
+                                           double isoValue, const IsoOptions& options) {
+  return std::make_shared<IsoSmurf>(std::move(volume), isoValue, options);
+}
+
+IsoSmurf::IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue,
+                   const IsoOptions& options)
+    : volume_(std::move(volume)), iso_(isoValue), options_(options) {
+  if (!volume_) throw InvalidArgument("IsoSmurf: no volume given");
+  const std::string who = "IsoSmurf on '" + volume_->name() + "'";
+  if (!std::isfinite(iso_)) throw InvalidArgument(who + ": the iso-value must be finite");
+  if (options_.blockSize < 1) throw InvalidArgument(who + ": blockSize must be at least 1");
+  if (!(options_.sampleStep > 0.0 && options_.sampleStep <= 4.0)) {
+    throw InvalidArgument(who + ": sampleStep must lie in (0, 4] cells");
+  }
+  // Min/max of the coefficients each block of cells reads (the kernel's support reaches
+  // radius - 1 samples beyond the cells), turned into a flag: may the block hold the surface?
+  const Grid& g = volume_->grid();
+  const int B = options_.blockSize;
+  for (int a = 0; a < 3; ++a) blocks_[a] = (g.size[a] - 2) / B + 1;
+  const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
+                                                                             : options_.kernel;
+  const std::vector<float>& c = volume_->coefficients(kernel);
+  const int reach = kernelRadius(kernel) - 1;
+  // Catmull-Rom weights can overshoot: |w| sums to at most 1.25 per axis, so the value lies
+  // within 1.25^3 of the half-range around the mid-range. B-splines and trilinear weights
+  // are convex: the value lies inside [min, max].
+  const double overshoot = kernel == Kernel::CatmullRom ? 1.25 * 1.25 * 1.25 : 1.0;
+  active_.assign(std::size_t(blocks_[0]) * blocks_[1] * blocks_[2], 0);
+  for (int bz = 0; bz < blocks_[2]; ++bz) {
+    for (int by = 0; by < blocks_[1]; ++by) {
+      for (int bx = 0; bx < blocks_[0]; ++bx) {
+        const int b[3] = {bx, by, bz};
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::max(0, b[a] * B - reach);
+          hi[a] = std::min(g.size[a] - 1, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
+        }
+        float mn = kInf, mx = -kInf;
+        for (int k = lo[2]; k <= hi[2]; ++k) {
+          for (int j = lo[1]; j <= hi[1]; ++j) {
+            const float* row = &c[g.index(0, j, k)];
+            for (int i = lo[0]; i <= hi[0]; ++i) {
+              mn = std::min(mn, row[i]);
+              mx = std::max(mx, row[i]);
+            }
+          }
+        }
+        const double mid = 0.5 * (double(mn) + mx), half = 0.5 * (double(mx) - mn) * overshoot;
+        active_[(std::size_t(bz) * blocks_[1] + by) * blocks_[0] + bx] =
+            std::fabs(iso_ - mid) <= half || !options_.emptySpaceSkipping;
+      }
+    }
+  }
+}
+
+double IsoSmurf::activeBlockFraction() const {
+  return double(std::count(active_.begin(), active_.end(), 1)) / double(active_.size());
+}
+
+bool IsoSmurf::blockActive(int bx, int by, int bz) const {
+  return active_[(std::size_t(bz) * blocks_[1] + by) * blocks_[0] + bx] != 0;
+}
+
+void IsoSmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const { cast(ray, false, out); }
+
+std::optional<Hit> IsoSmurf::intersectFirst(const Ray& ray) const {
+  std::vector<Hit> hits;
+  cast(ray, true, hits);
+  if (hits.empty()) return std::nullopt;
+  return hits.front();
+}
+
+void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const {
+  const Grid& g = volume_->grid();
+  const auto range = g.bounds().clip(ray);
+  if (!range) return;
+  const double t0 = range->first, t1 = range->second;
+  const Vec3 o = g.toIndex(ray.origin);
+  const Vec3 d = ray.direction / g.spacing;
+  const int B = options_.blockSize;
+  const bool exactTrilinear = options_.method == IsoMethod::Exact && options_.kernel == Kernel::Trilinear;
+  const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
+                                                                             : options_.kernel;
+  // Returns true when the search may stop (a first-hit query found its hit).
+  auto emit = [&](double t) {
+    if (!(t > ray.tMin && t < ray.tMax)) return false;
+    out.push_back(Hit{t});
+    return firstOnly;
+  };
+
+  // Sign search state for the sampled methods, carried across contiguous active blocks.
+  const double dtSample = options_.sampleStep / std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  double tPrev = 0.0, vPrev = 0.0;
+  bool havePrev = false;
+  auto sampleSegment = [&](double ta, double tb) {
+    auto f = [&](double t) { return volume_->value(ray.at(t), kernel) - iso_; };
+    if (!havePrev || tPrev != ta) {
+      tPrev = ta;
+      vPrev = f(ta);
+      havePrev = true;
+    }
+    const int n = std::max(1, int(std::ceil((tb - ta) / dtSample)));
+    for (int i = 1; i <= n; ++i) {
+      const double t = i == n ? tb : ta + (tb - ta) * i / n;
+      const double v = f(t);
+      if ((v > 0.0) != (vPrev > 0.0)) {
+        double root;
+        if (options_.method == IsoMethod::DoubleReconstruction) {
+          root = tPrev + (tPrev - t) * vPrev / (v - vPrev);  // linear between the samples
+        } else {  // Illinois regula falsi on the reconstructed field
+          double a = tPrev, b = t, fa = vPrev, fb = v;
+          int side = 0;
+          root = a;
+          for (int it = 0; it < 100 && b - a > 4e-16 * std::max(1.0, std::fabs(a)); ++it) {
+            root = (a * fb - b * fa) / (fb - fa);
+            if (!(root > a && root < b)) root = 0.5 * (a + b);
+            const double fr = f(root);
+            if (fr == 0.0) break;
+            if ((fr > 0.0) == (fb > 0.0)) {
+              b = root;
+              fb = fr;
+              if (side == -1) fa *= 0.5;
+              side = -1;
+            } else {
+              a = root;
+              fa = fr;
+              if (side == 1) fb *= 0.5;
+              side = 1;
+            }
+          }
+        }
+        if (emit(root)) return true;
+      }
+      tPrev = t;
+      vPrev = v;
+    }
+    return false;
+  };
+
+  // Exact trilinear crossings in one cell: the cubic f(t0 + s) - iso on [0, tc1 - tc0]
+  // (Marmitt et al. 2004), split at the roots of its derivative. `positive` carries the
+  // sign at the cell entry from the previous cell so that a crossing on a shared face is
+  // found exactly once.
+  const auto& S = volume_->samples();
+  const std::size_t sy = g.size[0], sz = std::size_t(g.size[0]) * g.size[1];
+  std::optional<bool> positive;
+  double tCarry = -kInf;
+  auto cellRoots = [&](const int (&c)[3], double tc0, double tc1) {
+    if (tc1 <= tc0) return false;
+    const float* s = &S[g.index(c[0], c[1], c[2])];
+    const double u0 = o.x + tc0 * d.x - c[0], v0 = o.y + tc0 * d.y - c[1], w0 = o.z + tc0 * d.z - c[2];
+    // Along x: four lines l0 + l1 s.
+    double l0[4], l1[4];
+    const std::size_t off[4] = {0, sy, sz, sy + sz};
+    for (int q = 0; q < 4; ++q) {
+      const double a = s[off[q]], b = s[off[q] + 1];
+      l0[q] = a + (b - a) * u0;
+      l1[q] = (b - a) * d.x;
+    }
+    // Along y: two quadratics.
+    double m[2][3];
+    for (int q = 0; q < 2; ++q) {
+      const double a0 = l0[2 * q], a1 = l1[2 * q];
+      const double e0 = l0[2 * q + 1] - a0, e1 = l1[2 * q + 1] - a1;  // L1 - L0
+      m[q][0] = a0 + e0 * v0;
+      m[q][1] = a1 + e0 * d.y + e1 * v0;
+      m[q][2] = e1 * d.y;
+    }
+    // Along z: the cubic.
+    const double e0 = m[1][0] - m[0][0], e1 = m[1][1] - m[0][1], e2 = m[1][2] - m[0][2];
+    const double cub[4] = {m[0][0] + e0 * w0 - iso_, m[0][1] + e0 * d.z + e1 * w0,
+                           m[0][2] + e1 * d.z + e2 * w0, e2 * d.z};
+    auto f = [&cub](double x) { return ((cub[3] * x + cub[2]) * x + cub[1]) * x + cub[0]; };
+    const double sl = tc1 - tc0;
+    double split[4];
+    int ns = 0;
+    split[ns++] = 0.0;
+    {  // roots of 3 c3 s^2 + 2 c2 s + c1 inside (0, sl)
+      const double A = 3 * cub[3], Bq = 2 * cub[2], C = cub[1];
+      double r[2];
+      int nr = 0;
+      if (A == 0.0) {
+        if (Bq != 0.0) r[nr++] = -C / Bq;
+      } else {
+        const double disc = Bq * Bq - 4 * A * C;
+        if (disc >= 0.0) {
+          const double q = -0.5 * (Bq + std::copysign(std::sqrt(disc), Bq));
+          if (q != 0.0) r[nr++] = C / q;
+          r[nr++] = q / A;
+        }
+      }
+      if (nr == 2 && r[0] > r[1]) std::swap(r[0], r[1]);
+      for (int i = 0; i < nr; ++i) {
+        if (r[i] > 0.0 && r[i] < sl) split[ns++] = r[i];
+      }
+    }
+    split[ns++] = sl;
+    bool prev = (positive && tCarry == tc0) ? *positive : f(0.0) > 0.0;
+    for (int i = 1; i < ns; ++i) {
+      const bool cur = f(split[i]) > 0.0;
+      if (cur != prev && emit(tc0 + cubicRoot(cub, split[i - 1], split[i], prev))) return true;
+      prev = cur;
+    }
+    positive = prev;
+    tCarry = tc1;
+    return false;
+  };
+
+  const int zero[3] = {0, 0, 0};
+  const int lastBlock[3] = {blocks_[0] - 1, blocks_[1] - 1, blocks_[2] - 1};
+  Dda blocks(o, d, t0, double(B), zero, lastBlock);
+  double ta = t0;
+  while (ta < t1) {
+    const double tb = std::min(blocks.exit(), t1);
+    if (tb > ta && blockActive(blocks.cell[0], blocks.cell[1], blocks.cell[2])) {
+      if (exactTrilinear) {
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = blocks.cell[a] * B;
+          hi[a] = std::min(lo[a] + B, g.size[a] - 1) - 1;
+        }
+        Dda cells(o, d, ta, 1.0, lo, hi);
+        double tc = ta;
+        while (tc < tb) {
+          const double te = std::min(cells.exit(), tb);
+          if (cellRoots(cells.cell, tc, te)) return;
+          tc = te;
+          if (!cells.advance()) break;
+        }
+      } else if (sampleSegment(ta, tb)) {
+        return;
+      }
+    }
+    ta = tb;
+    if (!blocks.advance()) break;
+  }
+}
+
+void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
+  if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
+  auto& mem = memory(p);
+  if (!p.has(Quantity::Derivatives2)) {
+    const FieldSample f = volume_->evaluate(p.position(), options_.kernel);
+    mem.vec = {f.gradient, f.hessian[0], f.hessian[1], f.hessian[2], Vec3(0.0)};
+    markReady(p, Quantity::Derivatives1);
+    markReady(p, Quantity::Derivatives2);
+  }
+  // g = iso - f: negative inside (above the iso-value), so grad g = -grad f points out.
+  const Vec3 H[3] = {-mem.vec[1], -mem.vec[2], -mem.vec[3]};
+  const LevelSetGeometry geo = levelSetGeometry(-mem.vec[0], H);
+  if (wanted & bit(Quantity::Normal)) {
+    if (options_.normals == NormalScheme::CentralDifference) {
+      const Vec3 cd = -volume_->centralDifferenceGradient(p.position());
+      const double l = glm::length(cd);
+      setNormal(p, l > 0.0 ? cd / l : Vec3(0.0));
+    } else {
+      setNormal(p, geo.normal);
+    }
+  }
+  if (wanted & bit(Quantity::Curvature)) setCurvature(p, geo.curvature);
+}
+
+std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,
+                                              double distance) const {
+  const auto end = detail::stepOnLevelSet(*this, from.position(), from.normal(), tangent,
+                                          distance, bounds().diagonal());
+  if (!end) return std::nullopt;
+  return SmurfPoint(*this, *end, Hit{});
+}
+
+}  // namespace smurf

@@ -1,0 +1,516 @@
+#include "smurf/volume/readers.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+[[noreturn]] void fail(const fs::path& path, const std::string& field, const std::string& problem) {
+  throw FileError("'" + path.string() + "': " + (field.empty() ? "" : field + ": ") + problem);
+}
+
+std::uintmax_t fileSize(const fs::path& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) fail(path, "", "cannot open: " + ec.message());
+  return size;
+}
+
+// Bytes [offset, offset + count) of a file, after checking the file holds them.
+std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset, std::size_t count) {
+  const auto size = fileSize(path);
+  if (offset > size || size - offset < count) {
+    fail(path, "data", "the file has " + std::to_string(size) + " bytes, but the header needs " +
+                           std::to_string(offset) + " + " + std::to_string(count) +
+                           " (truncated file?)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "cannot open for reading");
+  in.seekg(std::streamoff(offset));
+  std::vector<unsigned char> bytes(count);
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(count));
+  if (!in) fail(path, "data", "read error");
+  return bytes;
+}
+
+std::string readText(const fs::path& path, std::size_t limit) {
+  const auto size = fileSize(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "cannot open for reading");
+  std::string s(std::min<std::uintmax_t>(size, limit), '\0');
+  in.read(s.data(), std::streamsize(s.size()));
+  return s;
+}
+
+// The data size in bytes of a grid of a voxel type, refusing overflow.
+std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
+  g.validate("'" + path.string() + "' sizes");
+  return g.sampleCount() * voxelBytes(t);
+}
+
+std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
+  std::vector<float> out(count);
+  const std::size_t n = voxelBytes(t);
+  const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
+  unsigned char buf[8];
+  for (std::size_t i = 0; i < count; ++i, p += n) {
+    for (std::size_t b = 0; b < n; ++b) buf[b] = swap ? p[n - 1 - b] : p[b];
+    switch (t) {
+      case VoxelType::UInt8: out[i] = float(buf[0]); break;
+      case VoxelType::Int8: out[i] = float(static_cast<signed char>(buf[0])); break;
+      case VoxelType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
+      case VoxelType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
+      case VoxelType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
+      case VoxelType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
+      case VoxelType::Float32: { float v; std::memcpy(&v, buf, 4); out[i] = v; break; }
+      case VoxelType::Float64: { double v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
+    }
+  }
+  return out;
+}
+
+std::shared_ptr<ScalVolData> makeVolume(const fs::path& path, const Grid& grid,
+                                        std::vector<float> samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!std::isfinite(samples[i])) {
+      fail(path, "data", "sample " + std::to_string(i) + " is not finite");
+    }
+  }
+  return std::make_shared<ScalVolData>(grid, std::move(samples), path.filename().string());
+}
+
+std::vector<double> numbers(const fs::path& path, const std::string& field, const std::string& text,
+                            std::size_t want) {
+  std::istringstream s(text);
+  std::vector<double> v;
+  std::string tok;
+  while (s >> tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') fail(path, field, "'" + tok + "' is not a number");
+    v.push_back(x);
+  }
+  if (v.size() != want) {
+    fail(path, field, "expected " + std::to_string(want) + " numbers, got " + std::to_string(v.size()));
+  }
+  return v;
+}
+
+std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsigned char>& in,
+                                  std::size_t expected) {
+  std::vector<unsigned char> out(expected);
+  z_stream zs{};
+  if (inflateInit2(&zs, 15 + 32) != Z_OK) fail(path, "encoding", "zlib initialisation failed");
+  zs.next_in = const_cast<unsigned char*>(in.data());
+  zs.avail_in = uInt(std::min<std::size_t>(in.size(), 0x7fffffff));
+  zs.next_out = out.data();
+  zs.avail_out = uInt(std::min<std::size_t>(expected, 0x7fffffff));
+  const int rc = inflate(&zs, Z_FINISH);
+  const std::size_t produced = expected - zs.avail_out;
+  bool more = false;
+  if (rc == Z_BUF_ERROR && zs.avail_out == 0) {  // output full before the stream ended
+    unsigned char extra = 0;
+    zs.next_out = &extra;
+    zs.avail_out = 1;
+    const int rc2 = inflate(&zs, Z_FINISH);
+    more = zs.avail_out == 0 || rc2 == Z_OK;
+  }
+  inflateEnd(&zs);
+  if (more) fail(path, "data", "the gzip data holds more than the sizes say");
+  if (produced < expected || (rc != Z_STREAM_END && rc != Z_BUF_ERROR)) {
+    fail(path, "data", "gzip data ends after " + std::to_string(produced) + " of " +
+                           std::to_string(expected) + " bytes (truncated or corrupt)");
+  }
+  return out;
+}
+
+}  // namespace
+
+std::size_t voxelBytes(VoxelType t) {
+  switch (t) {
+    case VoxelType::UInt8: case VoxelType::Int8: return 1;
+    case VoxelType::Int16: case VoxelType::UInt16: return 2;
+    case VoxelType::Int32: case VoxelType::UInt32: case VoxelType::Float32: return 4;
+    case VoxelType::Float64: return 8;
+  }
+  return 1;
+}
+
+VoxelType parseVoxelType(const std::string& name) {
+  const std::string n = lower(trim(name));
+  if (n == "uint8" || n == "uchar" || n == "unsigned char" || n == "uint8_t" || n == "unsigned_char") return VoxelType::UInt8;
+  if (n == "int8" || n == "signed char" || n == "int8_t" || n == "char") return VoxelType::Int8;
+  if (n == "int16" || n == "short" || n == "short int" || n == "signed short" || n == "signed short int" || n == "int16_t") return VoxelType::Int16;
+  if (n == "uint16" || n == "ushort" || n == "unsigned short" || n == "unsigned short int" || n == "uint16_t" || n == "unsigned_short") return VoxelType::UInt16;
+  if (n == "int32" || n == "int" || n == "signed int" || n == "int32_t") return VoxelType::Int32;
+  if (n == "uint32" || n == "uint" || n == "unsigned int" || n == "uint32_t" || n == "unsigned_int") return VoxelType::UInt32;
+  if (n == "float32" || n == "float") return VoxelType::Float32;
+  if (n == "float64" || n == "double") return VoxelType::Float64;
+  throw InvalidArgument("unknown voxel type '" + name +
+                        "'; use uint8, int8, int16, uint16, int32, uint32, float32 or float64");
+}
+
+RawFormat parseRawFormat(const std::string& spec) {
+  std::vector<std::string> parts;
+  std::stringstream s(spec);
+  for (std::string p; std::getline(s, p, ':');) parts.push_back(p);
+  if (parts.size() < 2 || parts.size() > 4) {
+    throw InvalidArgument("raw format '" + spec + "': expected SXxSYxSZ:TYPE[:ENDIAN][:DX,DY,DZ]");
+  }
+  RawFormat f;
+  {
+    std::istringstream d(parts[0]);
+    char x1 = 0, x2 = 0;
+    if (!(d >> f.grid.size[0] >> x1 >> f.grid.size[1] >> x2 >> f.grid.size[2]) || x1 != 'x' ||
+        x2 != 'x' || !d.eof()) {
+      throw InvalidArgument("raw format '" + spec + "': size '" + parts[0] + "' is not SXxSYxSZ");
+    }
+  }
+  f.type = parseVoxelType(parts[1]);
+  std::size_t next = 2;
+  if (parts.size() > next && (parts[next] == "little" || parts[next] == "big")) {
+    f.endian = parts[next] == "big" ? Endian::Big : Endian::Little;
+    ++next;
+  }
+  if (parts.size() > next) {
+    std::istringstream d(parts[next]);
+    char c1 = 0, c2 = 0;
+    if (!(d >> f.grid.spacing.x >> c1 >> f.grid.spacing.y >> c2 >> f.grid.spacing.z) || c1 != ',' ||
+        c2 != ',' || !d.eof()) {
+      throw InvalidArgument("raw format '" + spec + "': spacing '" + parts[next] +
+                            "' is not DX,DY,DZ (or an endianness 'little' / 'big')");
+    }
+    ++next;
+  }
+  if (next != parts.size()) throw InvalidArgument("raw format '" + spec + "': unexpected '" + parts[next] + "'");
+  f.grid.validate("raw format '" + spec + "'");
+  return f;
+}
+
+std::shared_ptr<ScalVolData> readRaw(const fs::path& path, const RawFormat& format) {
+  const std::size_t bytes = dataBytes(path, format.grid, format.type);
+  const auto size = fileSize(path);
+  if (size != format.headerBytes + bytes) {
+    fail(path, "size", "the file has " + std::to_string(size) + " bytes, the format needs " +
+                           std::to_string(format.headerBytes) + " + " + std::to_string(bytes));
+  }
+  const auto data = readBytes(path, format.headerBytes, bytes);
+  return makeVolume(path, format.grid, convert(data.data(), format.grid.sampleCount(), format.type, format.endian));
+}
+
+std::shared_ptr<ScalVolData> readNrrd(const fs::path& path) {
+  const std::string text = readText(path, 1 << 20);  // headers are small; data is read apart
+  if (text.rfind("NRRD000", 0) != 0) fail(path, "magic", "not a NRRD file (no 'NRRD000x' first line)");
+  std::size_t pos = text.find('\n');
+  if (pos == std::string::npos) fail(path, "header", "ends after the first line");
+  ++pos;
+  std::map<std::string, std::string> fields;
+  bool blankLine = false;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) {
+      blankLine = true;
+      break;
+    }
+    if (line[0] == '#') continue;
+    if (line.find(":=") != std::string::npos) continue;  // key/value pairs: not needed here
+    const auto colon = line.find(": ");
+    if (colon == std::string::npos) fail(path, "header", "line '" + line + "' is not 'field: value'");
+    fields[lower(trim(line.substr(0, colon)))] = trim(line.substr(colon + 2));
+  }
+  auto need = [&](const std::string& f) -> const std::string& {
+    auto it = fields.find(f);
+    if (it == fields.end()) fail(path, f, "missing");
+    return it->second;
+  };
+  auto get = [&](const std::string& f) -> const std::string* {
+    auto it = fields.find(f);
+    return it == fields.end() ? nullptr : &it->second;
+  };
+  if (need("dimension") != "3") fail(path, "dimension", "only 3 is supported, got " + need("dimension"));
+  VoxelType type;
+  try {
+    type = parseVoxelType(need("type"));
+  } catch (const InvalidArgument&) {
+    fail(path, "type", "unknown type '" + need("type") + "'");
+  }
+  Grid grid;
+  {
+    const auto s = numbers(path, "sizes", need("sizes"), 3);
+    for (int a = 0; a < 3; ++a) {
+      if (!(s[a] >= 2 && s[a] <= (1 << 20)) || s[a] != std::floor(s[a])) {
+        fail(path, "sizes", "each size must be an integer between 2 and 2^20");
+      }
+      grid.size[a] = int(s[a]);
+    }
+  }
+  if (const auto* sp = get("spacings")) {
+    const auto s = numbers(path, "spacings", *sp, 3);
+    grid.spacing = Vec3(s[0], s[1], s[2]);
+  }
+  if (const auto* dirs = get("space directions")) {
+    // Axis-aligned only: "(dx,0,0) (0,dy,0) (0,0,dz)".
+    std::string t = *dirs;
+    for (char& c : t) {
+      if (c == '(' || c == ')' || c == ',') c = ' ';
+    }
+    const auto d = numbers(path, "space directions", t, 9);
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        if (a != b && d[3 * a + b] != 0.0) {
+          fail(path, "space directions", "only axis-aligned grids are supported");
+        }
+      }
+      grid.spacing[a] = d[4 * a];
+    }
+  }
+  if (const auto* org = get("space origin")) {
+    std::string t = *org;
+    for (char& c : t) {
+      if (c == '(' || c == ')' || c == ',') c = ' ';
+    }
+    const auto o = numbers(path, "space origin", t, 3);
+    grid.origin = Vec3(o[0], o[1], o[2]);
+  }
+  try {
+    grid.validate("sizes/spacings");
+  } catch (const InvalidArgument& e) {
+    fail(path, "", e.what());
+  }
+  const std::string encoding = lower(need("encoding"));
+  if (encoding != "raw" && encoding != "gzip" && encoding != "gz") {
+    fail(path, "encoding", "'" + encoding + "' is not supported (use raw or gzip)");
+  }
+  Endian endian = Endian::Little;
+  if (const auto* e = get("endian")) {
+    if (*e == "big") endian = Endian::Big;
+    else if (*e != "little") fail(path, "endian", "must be little or big, got '" + *e + "'");
+  } else if (voxelBytes(type) > 1) {
+    fail(path, "endian", "missing (required for multi-byte types)");
+  }
+  long long byteSkip = 0;
+  if (const auto* b = get("byte skip")) byteSkip = std::atoll(b->c_str());
+  if (byteSkip < -1) fail(path, "byte skip", "must be >= -1");
+  if (byteSkip == -1 && encoding != "raw") fail(path, "byte skip", "-1 is only valid for raw encoding");
+  const std::size_t bytes = dataBytes(path, grid, type);
+
+  fs::path dataPath = path;
+  std::uintmax_t offset = pos;  // attached: data after the blank line
+  const std::string* df = get("data file");
+  if (!df) df = get("datafile");
+  if (df) {
+    if (df->rfind("LIST", 0) == 0 || df->find('%') != std::string::npos) {
+      fail(path, "data file", "lists and patterns of data files are not supported");
+    }
+    dataPath = path.parent_path() / *df;
+    offset = 0;
+  } else if (!blankLine) {
+    fail(path, "header", "no blank line before the data and no 'data file' field");
+  }
+  std::vector<unsigned char> data;
+  if (encoding == "raw") {
+    if (byteSkip == -1) {
+      const auto size = fileSize(dataPath);
+      if (size < bytes) fail(dataPath, "data", "shorter than the sizes say");
+      offset = size - bytes;
+    } else {
+      offset += std::uintmax_t(byteSkip);
+    }
+    if (fileSize(dataPath) != offset + bytes) {
+      fail(path, "data", "the file has " + std::to_string(fileSize(dataPath)) + " bytes, the header needs " +
+                             std::to_string(offset) + " + " + std::to_string(bytes));
+    }
+    data = readBytes(dataPath, offset, bytes);
+  } else {
+    const auto size = fileSize(dataPath);
+    if (offset > size) fail(dataPath, "data", "missing");
+    const auto compressed = readBytes(dataPath, offset, std::size_t(size - offset));
+    data = gunzip(dataPath, compressed, bytes + std::size_t(byteSkip));
+    data.erase(data.begin(), data.begin() + byteSkip);
+  }
+  auto vol = makeVolume(dataPath, grid, convert(data.data(), grid.sampleCount(), type, endian));
+  return vol;
+}
+
+std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::string& field) {
+  const auto size = fileSize(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "cannot open for reading");
+  auto line = [&](const char* what) {
+    std::string l;
+    if (!std::getline(in, l)) fail(path, what, "file ends early");
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    return l;
+  };
+  if (line("version").rfind("# vtk DataFile", 0) != 0) fail(path, "header", "not a VTK legacy file");
+  line("title");
+  const std::string mode = trim(line("format"));
+  if (mode != "ASCII" && mode != "BINARY") fail(path, "format", "must be ASCII or BINARY, got '" + mode + "'");
+  const bool binary = mode == "BINARY";
+  Grid grid;
+  bool haveDims = false;
+  std::size_t points = 0;
+  std::string word;
+  auto token = [&](const char* what) {
+    std::string t;
+    if (!(in >> t)) fail(path, what, "file ends early");
+    return t;
+  };
+  auto number = [&](const char* what) {
+    const std::string t = token(what);
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end) fail(path, what, "'" + t + "' is not a number");
+    return v;
+  };
+  auto skipData = [&](std::size_t count, VoxelType t) {
+    if (binary) {
+      in.ignore(1);  // the newline after the header line
+      in.seekg(std::streamoff(count * voxelBytes(t)), std::ios::cur);
+    } else {
+      for (std::size_t i = 0; i < count; ++i) number("data");
+    }
+  };
+  while (in >> word) {
+    if (word == "DATASET") {
+      if (token("DATASET") != "STRUCTURED_POINTS") fail(path, "DATASET", "only STRUCTURED_POINTS holds scalar volumes");
+    } else if (word == "DIMENSIONS") {
+      for (int a = 0; a < 3; ++a) {
+        const double d = number("DIMENSIONS");
+        if (!(d >= 2 && d <= (1 << 20)) || d != std::floor(d)) fail(path, "DIMENSIONS", "each must be an integer between 2 and 2^20");
+        grid.size[a] = int(d);
+      }
+      haveDims = true;
+    } else if (word == "SPACING" || word == "ASPECT_RATIO") {
+      for (int a = 0; a < 3; ++a) grid.spacing[a] = number("SPACING");
+    } else if (word == "ORIGIN") {
+      for (int a = 0; a < 3; ++a) grid.origin[a] = number("ORIGIN");
+    } else if (word == "POINT_DATA") {
+      points = std::size_t(number("POINT_DATA"));
+      if (!haveDims) fail(path, "POINT_DATA", "before DIMENSIONS");
+      try {
+        grid.validate("DIMENSIONS/SPACING");
+      } catch (const InvalidArgument& e) {
+        fail(path, "", e.what());
+      }
+      if (points != grid.sampleCount()) {
+        fail(path, "POINT_DATA", std::to_string(points) + " points for DIMENSIONS of " + std::to_string(grid.sampleCount()));
+      }
+    } else if (word == "SCALARS" || word == "VECTORS" || word == "NORMALS") {
+      if (!points) fail(path, word, "before POINT_DATA");
+      const std::string name = token(word.c_str());
+      VoxelType type;
+      try {
+        type = parseVoxelType(token(word.c_str()));
+      } catch (const InvalidArgument& e) {
+        fail(path, word + " " + name, e.what());
+      }
+      std::size_t comps = word == "SCALARS" ? 1 : 3;
+      std::string rest;
+      std::getline(in, rest);
+      if (word == "SCALARS" && !trim(rest).empty()) comps = std::size_t(std::atoi(trim(rest).c_str()));
+      if (word == "SCALARS") {
+        std::string lut = token("LOOKUP_TABLE");
+        if (lut != "LOOKUP_TABLE") fail(path, "SCALARS " + name, "expected LOOKUP_TABLE, got '" + lut + "'");
+        token("LOOKUP_TABLE");
+      }
+      const bool wanted = word == "SCALARS" && (field.empty() || field == name);
+      if (!wanted) {
+        skipData(points * comps, type);
+        continue;
+      }
+      if (comps != 1) fail(path, "SCALARS " + name, "has " + std::to_string(comps) + " components; need 1");
+      std::vector<float> samples;
+      if (binary) {
+        in.ignore(1);
+        const std::uintmax_t offset = std::uintmax_t(in.tellg());
+        const std::size_t bytes = points * voxelBytes(type);
+        if (offset > size || size - offset < bytes) fail(path, "SCALARS " + name, "data truncated");
+        std::vector<unsigned char> data(bytes);
+        in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes));
+        samples = convert(data.data(), points, type, Endian::Big);
+      } else {
+        samples.resize(points);
+        for (auto& s : samples) s = float(number("data"));
+      }
+      return makeVolume(path, grid, std::move(samples));
+    } else if (word == "LOOKUP_TABLE" || word == "FIELD" || word == "CELL_DATA" || word == "COLOR_SCALARS") {
+      fail(path, word, "not supported before the wanted scalars");
+    }
+  }
+  fail(path, "SCALARS", field.empty() ? "no scalar point data" : "no scalar array named '" + field + "'");
+}
+
+std::shared_ptr<ScalVolData> readVolume(const fs::path& path) {
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".nrrd" || ext == ".nhdr") return readNrrd(path);
+  if (ext == ".vtk") return readVtkScalars(path);
+  fail(path, "", "unknown volume format '" + ext + "' (use .nrrd, .nhdr or .vtk; raw files need an explicit format)");
+}
+
+void writeNrrd(const ScalVolData& volume, const fs::path& path) {
+  static std::atomic<int> counter{0};
+  fs::path tmp = path;
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  tmp.replace_filename(name);
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) fail(path, "", "cannot open for writing");
+    const Grid& g = volume.grid();
+    out.precision(17);
+    out << "NRRD0004\n# written by smurf\ntype: float\ndimension: 3\nsizes: " << g.size[0] << ' '
+        << g.size[1] << ' ' << g.size[2] << "\nspace dimension: 3\nspace directions: (" << g.spacing.x
+        << ",0,0) (0," << g.spacing.y << ",0) (0,0," << g.spacing.z << ")\nspace origin: (" << g.origin.x
+        << ',' << g.origin.y << ',' << g.origin.z << ")\nendian: little\nencoding: raw\n\n";
+    static_assert(std::endian::native == std::endian::little, "writeNrrd assumes a little-endian host");
+    out.write(reinterpret_cast<const char*>(volume.samples().data()),
+              std::streamsize(volume.samples().size() * sizeof(float)));
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      fail(path, "", "write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    fail(path, "", "cannot move the finished file into place: " + ec.message());
+  }
+}
+
+}  // namespace smurf

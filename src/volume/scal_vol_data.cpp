@@ -1,0 +1,304 @@
+#include "smurf/volume/scal_vol_data.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+void Grid::validate(const std::string& what) const {
+  for (int a = 0; a < 3; ++a) {
+    if (size[a] < 2 || size[a] > (1 << 20)) {
+      std::ostringstream s;
+      s << what << ": grid size along axis " << a << " must be between 2 and 2^20, got "
+        << size[a];
+      throw InvalidArgument(s.str());
+    }
+    if (!(spacing[a] > 0.0) || !std::isfinite(spacing[a])) {
+      std::ostringstream s;
+      s << what << ": spacing along axis " << a << " must be positive and finite, got "
+        << spacing[a];
+      throw InvalidArgument(s.str());
+    }
+  }
+  if (!isFinite(origin)) throw InvalidArgument(what + ": origin must be finite");
+  if (double(size[0]) * size[1] * size[2] > double(1ull << 34)) {
+    throw InvalidArgument(what + ": more than 2^34 samples");
+  }
+}
+
+Kernel parseKernel(const std::string& name) {
+  if (name == "trilinear" || name == "linear") return Kernel::Trilinear;
+  if (name == "catmull-rom" || name == "cubic") return Kernel::CatmullRom;
+  if (name == "bspline") return Kernel::BSpline;
+  if (name == "bspline-interp") return Kernel::BSplineInterpolating;
+  throw InvalidArgument("unknown kernel '" + name +
+                        "'; use trilinear, catmull-rom, bspline or bspline-interp");
+}
+
+const char* kernelName(Kernel k) {
+  switch (k) {
+    case Kernel::Trilinear: return "trilinear";
+    case Kernel::CatmullRom: return "catmull-rom";
+    case Kernel::BSpline: return "bspline";
+    case Kernel::BSplineInterpolating: return "bspline-interp";
+  }
+  return "?";
+}
+
+namespace {
+
+// Weights, first and second derivatives of the 1D kernel for taps at offsets -1, 0, 1, 2
+// from the cell's lower sample, at fraction t in [0, 1].
+void weights(Kernel k, double t, double w[4], double d[4], double dd[4]) {
+  const double t2 = t * t, t3 = t2 * t;
+  switch (k) {
+    case Kernel::Trilinear:
+      w[0] = 0; w[1] = 1 - t; w[2] = t; w[3] = 0;
+      d[0] = 0; d[1] = -1; d[2] = 1; d[3] = 0;
+      dd[0] = dd[1] = dd[2] = dd[3] = 0;
+      return;
+    case Kernel::CatmullRom:
+      w[0] = 0.5 * (-t3 + 2 * t2 - t);
+      w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+      w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
+      w[3] = 0.5 * (t3 - t2);
+      d[0] = 0.5 * (-3 * t2 + 4 * t - 1);
+      d[1] = 0.5 * (9 * t2 - 10 * t);
+      d[2] = 0.5 * (-9 * t2 + 8 * t + 1);
+      d[3] = 0.5 * (3 * t2 - 2 * t);
+      dd[0] = 0.5 * (-6 * t + 4);
+      dd[1] = 0.5 * (18 * t - 10);
+      dd[2] = 0.5 * (-18 * t + 8);
+      dd[3] = 0.5 * (6 * t - 2);
+      return;
+    case Kernel::BSpline:
+    case Kernel::BSplineInterpolating: {
+      const double s = 1 - t;
+      w[0] = s * s * s / 6;
+      w[1] = (3 * t3 - 6 * t2 + 4) / 6;
+      w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
+      w[3] = t3 / 6;
+      d[0] = -0.5 * s * s;
+      d[1] = 0.5 * (3 * t2 - 4 * t);
+      d[2] = 0.5 * (-3 * t2 + 2 * t + 1);
+      d[3] = 0.5 * t2;
+      dd[0] = s;
+      dd[1] = 3 * t - 2;
+      dd[2] = -3 * t + 1;
+      dd[3] = t;
+      return;
+    }
+  }
+}
+
+// Cubic B-spline prefilter of one line in place (Unser 1999; Thevenaz et al. 2000), mirror
+// boundary conditions: afterwards the B-spline through the coefficients interpolates.
+void prefilterLine(std::vector<double>& c) {
+  const double z = std::sqrt(3.0) - 2.0;
+  const int n = int(c.size());
+  for (double& x : c) x *= 6.0;  // gain (1 - z)(1 - 1/z)
+  // Initial causal coefficient.
+  const int horizon = int(std::ceil(std::log(1e-17) / std::log(std::fabs(z))));
+  double sum;
+  if (horizon < n) {
+    double zn = z;
+    sum = c[0];
+    for (int k = 1; k < horizon; ++k) {
+      sum += zn * c[k];
+      zn *= z;
+    }
+  } else {
+    double zn = z;
+    const double iz = 1.0 / z;
+    double z2n = std::pow(z, n - 1);
+    sum = c[0] + z2n * c[n - 1];
+    z2n *= z2n * iz;
+    for (int k = 1; k <= n - 2; ++k) {
+      sum += (zn + z2n) * c[k];
+      zn *= z;
+      z2n *= iz;
+    }
+    sum /= 1.0 - zn * zn;
+  }
+  c[0] = sum;
+  for (int k = 1; k < n; ++k) c[k] += z * c[k - 1];
+  c[n - 1] = (z / (z * z - 1.0)) * (z * c[n - 2] + c[n - 1]);
+  for (int k = n - 2; k >= 0; --k) c[k] = z * (c[k + 1] - c[k]);
+}
+
+}  // namespace
+
+ScalVolData::ScalVolData(const Grid& grid, std::vector<float> samples, std::string name)
+    : grid_(grid), samples_(std::move(samples)), name_(std::move(name)) {
+  grid_.validate("volume '" + name_ + "'");
+  if (samples_.size() != grid_.sampleCount()) {
+    throw InvalidArgument("volume '" + name_ + "': " + std::to_string(samples_.size()) +
+                          " samples for a grid of " + std::to_string(grid_.sampleCount()));
+  }
+  min_ = max_ = samples_[0];
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    const float v = samples_[i];
+    if (!std::isfinite(v)) {
+      throw InvalidArgument("volume '" + name_ + "': sample " + std::to_string(i) +
+                            " is not finite");
+    }
+    min_ = std::min(min_, v);
+    max_ = std::max(max_, v);
+  }
+}
+
+float ScalVolData::sample(int i, int j, int k) const {
+  i = std::clamp(i, 0, grid_.size[0] - 1);
+  j = std::clamp(j, 0, grid_.size[1] - 1);
+  k = std::clamp(k, 0, grid_.size[2] - 1);
+  return samples_[grid_.index(i, j, k)];
+}
+
+const std::vector<float>& ScalVolData::coefficients(Kernel kernel) const {
+  if (kernel != Kernel::BSplineInterpolating) return samples_;
+  std::call_once(prefilterOnce_, [this] {
+    const auto& n = grid_.size;
+    std::vector<double> c(samples_.begin(), samples_.end());
+    std::vector<double> line;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      line.resize(n[axis]);
+      for (int q = 0; q < n[a2]; ++q) {
+        for (int p = 0; p < n[a1]; ++p) {
+          std::array<int, 3> idx{};
+          idx[a1] = p;
+          idx[a2] = q;
+          for (int i = 0; i < n[axis]; ++i) {
+            idx[axis] = i;
+            line[i] = c[grid_.index(idx[0], idx[1], idx[2])];
+          }
+          prefilterLine(line);
+          for (int i = 0; i < n[axis]; ++i) {
+            idx[axis] = i;
+            c[grid_.index(idx[0], idx[1], idx[2])] = line[i];
+          }
+        }
+      }
+    }
+    prefiltered_.assign(c.begin(), c.end());
+  });
+  return prefiltered_;
+}
+
+FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
+  const std::vector<float>& c = coefficients(kernel);
+  const Vec3 idx = grid_.toIndex(world);
+  int base[3];
+  double w[3][4], d[3][4], dd[3][4];
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::clamp(idx[a], 0.0, double(grid_.size[a] - 1));
+    base[a] = std::min(int(std::floor(x)), grid_.size[a] - 2);
+    weights(kernel, x - base[a], w[a], d[a], dd[a]);
+  }
+  const int r = kernelRadius(kernel);
+  const int lo = 2 - r, hi = 2 + r;  // tap range inside [0, 4)
+  auto at = [&](int i, int j, int k) {
+    i = std::clamp(i, 0, grid_.size[0] - 1);
+    j = std::clamp(j, 0, grid_.size[1] - 1);
+    k = std::clamp(k, 0, grid_.size[2] - 1);
+    return double(c[grid_.index(i, j, k)]);
+  };
+  // Separable accumulation: along x, then y, then z (10 sums for value, gradient, Hessian).
+  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hxy = 0, hyy = 0, hxz = 0, hyz = 0, hzz = 0;
+  for (int kk = lo; kk < hi; ++kk) {
+    double yv = 0, ydx = 0, ydy = 0, yddx = 0, ydxdy = 0, yddy = 0;
+    for (int jj = lo; jj < hi; ++jj) {
+      double xv = 0, xd = 0, xdd = 0;
+      for (int ii = lo; ii < hi; ++ii) {
+        const double s = at(base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1);
+        xv += w[0][ii] * s;
+        xd += d[0][ii] * s;
+        xdd += dd[0][ii] * s;
+      }
+      yv += w[1][jj] * xv;
+      ydx += w[1][jj] * xd;
+      ydy += d[1][jj] * xv;
+      yddx += w[1][jj] * xdd;
+      ydxdy += d[1][jj] * xd;
+      yddy += dd[1][jj] * xv;
+    }
+    v += w[2][kk] * yv;
+    gx += w[2][kk] * ydx;
+    gy += w[2][kk] * ydy;
+    gz += d[2][kk] * yv;
+    hxx += w[2][kk] * yddx;
+    hxy += w[2][kk] * ydxdy;
+    hyy += w[2][kk] * yddy;
+    hxz += d[2][kk] * ydx;
+    hyz += d[2][kk] * ydy;
+    hzz += dd[2][kk] * yv;
+  }
+  // Outside the grid (clamped) the field is constant along the clamped axes.
+  bool inside[3];
+  for (int a = 0; a < 3; ++a) inside[a] = idx[a] >= 0.0 && idx[a] <= grid_.size[a] - 1;
+  const Vec3& h = grid_.spacing;
+  FieldSample f;
+  f.value = v;
+  f.gradient = Vec3(inside[0] ? gx / h.x : 0.0, inside[1] ? gy / h.y : 0.0,
+                    inside[2] ? gz / h.z : 0.0);
+  const double Hm[3][3] = {{hxx, hxy, hxz}, {hxy, hyy, hyz}, {hxz, hyz, hzz}};
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
+    }
+  }
+  return f;
+}
+
+double ScalVolData::value(const Vec3& world, Kernel kernel) const {
+  if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no derivatives
+    const Vec3 idx = grid_.toIndex(world);
+    int b[3];
+    double t[3];
+    for (int a = 0; a < 3; ++a) {
+      const double x = std::clamp(idx[a], 0.0, double(grid_.size[a] - 1));
+      b[a] = std::min(int(std::floor(x)), grid_.size[a] - 2);
+      t[a] = x - b[a];
+    }
+    const std::size_t i0 = grid_.index(b[0], b[1], b[2]);
+    const std::size_t sy = grid_.size[0], sz = std::size_t(grid_.size[0]) * grid_.size[1];
+    const float* s = samples_.data() + i0;
+    const double c00 = s[0] + t[0] * (s[1] - s[0]);
+    const double c10 = s[sy] + t[0] * (s[sy + 1] - s[sy]);
+    const double c01 = s[sz] + t[0] * (s[sz + 1] - s[sz]);
+    const double c11 = s[sz + sy] + t[0] * (s[sz + sy + 1] - s[sz + sy]);
+    const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
+    return c0 + t[2] * (c1 - c0);
+  }
+  return evaluate(world, kernel).value;
+}
+
+Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {
+  const Vec3 idx = grid_.toIndex(world);
+  int b[3];
+  double t[3];
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::clamp(idx[a], 0.0, double(grid_.size[a] - 1));
+    b[a] = std::min(int(std::floor(x)), grid_.size[a] - 2);
+    t[a] = x - b[a];
+  }
+  Vec3 g(0.0);
+  for (int k = 0; k < 2; ++k) {
+    for (int j = 0; j < 2; ++j) {
+      for (int i = 0; i < 2; ++i) {
+        const int x = b[0] + i, y = b[1] + j, z = b[2] + k;
+        const double wgt = (i ? t[0] : 1 - t[0]) * (j ? t[1] : 1 - t[1]) * (k ? t[2] : 1 - t[2]);
+        const Vec3 cd(sample(x + 1, y, z) - sample(x - 1, y, z),
+                      sample(x, y + 1, z) - sample(x, y - 1, z),
+                      sample(x, y, z + 1) - sample(x, y, z - 1));
+        g += wgt * cd;
+      }
+    }
+  }
+  return g / (2.0 * grid_.spacing);
+}
+
+}  // namespace smurf

@@ -1,0 +1,329 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "smurf/smurf.h"
+#include "support/data_dir.h"
+
+namespace smurf {
+namespace {
+
+std::shared_ptr<ScalVolData> sampled(const Grid& g, const std::function<double(const Vec3&)>& f) {
+  std::vector<float> s(g.sampleCount());
+  for (int k = 0; k < g.size[2]; ++k) {
+    for (int j = 0; j < g.size[1]; ++j) {
+      for (int i = 0; i < g.size[0]; ++i) s[g.index(i, j, k)] = float(f(g.toWorld(Vec3(i, j, k))));
+    }
+  }
+  return std::make_shared<ScalVolData>(g, std::move(s), "test");
+}
+
+std::shared_ptr<ScalVolData> noise(int n, unsigned seed) {
+  Grid g;
+  g.size = {n, n, n};
+  g.spacing = Vec3(1.0, 0.8, 1.3);
+  g.origin = Vec3(-3.0, 2.0, 0.5);
+  std::mt19937 rng(seed);
+  std::vector<float> s(g.sampleCount());
+  for (float& x : s) x = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+  return std::make_shared<ScalVolData>(g, std::move(s), "noise");
+}
+
+// Reference crossings of the trilinear field along a ray, in long double, by an independent
+// route: the ray is cut at every grid plane; inside each piece the field is evaluated from
+// the eight corners directly, sampled densely, and sign changes are bisected.
+std::vector<long double> referenceCrossings(const ScalVolData& v, const Ray& ray, double iso) {
+  const Grid& g = v.grid();
+  const auto range = g.bounds().clip(ray);
+  std::vector<long double> roots;
+  if (!range) return roots;
+  using LD = long double;
+  auto field = [&](LD t, const int (&c)[3]) {
+    LD p[3], w[3];
+    for (int a = 0; a < 3; ++a) {
+      p[a] = (LD(ray.origin[a]) + t * LD(ray.direction[a]) - LD(g.origin[a])) / LD(g.spacing[a]);
+      w[a] = p[a] - c[a];
+    }
+    LD f = 0;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i)
+          f += LD(v.sample(c[0] + i, c[1] + j, c[2] + k)) * (i ? w[0] : 1 - w[0]) * (j ? w[1] : 1 - w[1]) *
+               (k ? w[2] : 1 - w[2]);
+    return f - LD(iso);
+  };
+  std::vector<LD> cuts = {range->first, range->second};
+  for (int a = 0; a < 3; ++a) {
+    if (ray.direction[a] == 0.0) continue;
+    for (int i = 0; i < g.size[a]; ++i) {
+      const LD t = (LD(g.origin[a]) + LD(i) * LD(g.spacing[a]) - LD(ray.origin[a])) / LD(ray.direction[a]);
+      if (t > range->first && t < range->second) cuts.push_back(t);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  for (std::size_t q = 0; q + 1 < cuts.size(); ++q) {
+    const LD a = cuts[q], b = cuts[q + 1];
+    if (b - a < 1e-15L) continue;
+    int c[3];
+    for (int ax = 0; ax < 3; ++ax) {
+      const LD pm = (LD(ray.origin[ax]) + (a + b) / 2 * LD(ray.direction[ax]) - LD(g.origin[ax])) / LD(g.spacing[ax]);
+      c[ax] = std::clamp(int(std::floor(pm)), 0, g.size[ax] - 2);
+    }
+    // The field along the piece is a cubic in t: fit it through four direct evaluations,
+    // split the piece at the roots of its derivative (monotone parts), bisect each sign
+    // change on the direct evaluation.
+    LD y[4];
+    for (int q2 = 0; q2 < 4; ++q2) y[q2] = field(a + (b - a) * q2 / 3, c);
+    // Newton form on x in {0, 1/3, 2/3, 1} -> power basis p(x) = c0 + c1 x + c2 x^2 + c3 x^3.
+    const LD h = 1.0L / 3;
+    const LD d1[3] = {(y[1] - y[0]) / h, (y[2] - y[1]) / h, (y[3] - y[2]) / h};
+    const LD d2[2] = {(d1[1] - d1[0]) / (2 * h), (d1[2] - d1[1]) / (2 * h)};
+    const LD d3 = (d2[1] - d2[0]) / (3 * h);
+    // p(x) = y0 + d1_0 x + d2_0 x (x - h) + d3 x (x - h)(x - 2h)
+    const LD c3 = d3, c2 = d2[0] - 3 * h * d3, c1 = d1[0] - h * d2[0] + 2 * h * h * d3;
+    std::vector<LD> split = {0.0L};
+    const LD A = 3 * c3, B2 = 2 * c2, C = c1;
+    if (std::fabs(A) > 1e-30L) {
+      const LD disc = B2 * B2 - 4 * A * C;
+      if (disc >= 0) {
+        for (LD r : {(-B2 - std::sqrt(disc)) / (2 * A), (-B2 + std::sqrt(disc)) / (2 * A)}) {
+          if (r > 0 && r < 1) split.push_back(r);
+        }
+      }
+    } else if (std::fabs(B2) > 1e-30L) {
+      const LD r = -C / B2;
+      if (r > 0 && r < 1) split.push_back(r);
+    }
+    split.push_back(1.0L);
+    std::sort(split.begin(), split.end());
+    for (std::size_t q2 = 0; q2 + 1 < split.size(); ++q2) {
+      LD lo = a + (b - a) * split[q2], hi = a + (b - a) * split[q2 + 1];
+      const LD flo = field(lo, c), fhi = field(hi, c);
+      if ((flo > 0) == (fhi > 0)) continue;
+      for (int it = 0; it < 80; ++it) {
+        const LD m = (lo + hi) / 2;
+        if ((field(m, c) > 0) == (flo > 0)) lo = m; else hi = m;
+      }
+      const LD r = (lo + hi) / 2;
+      if (r > ray.tMin && r < ray.tMax) roots.push_back(r);
+    }
+  }
+  return roots;
+}
+
+TEST(IsoTrilinear, ExactCrossingsOnANoisyVolume) {
+  auto v = noise(16, 1);
+  const double iso = 0.5;
+  auto s = IsoSmurf::create(v, iso);
+  const Bounds b = v->grid().bounds();
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  long missed = 0, extra = 0, total = 0;
+  double worst = 0.0;
+  const double cell = 0.8;  // the smallest spacing: errors in cell widths
+  for (int i = 0; i < 100000; ++i) {
+    const Vec3 a = b.lo + Vec3(U(rng), U(rng), U(rng)) * b.extent() * 1.2 - 0.1 * b.extent();
+    const Vec3 c = b.lo + Vec3(U(rng), U(rng), U(rng)) * b.extent();
+    const Ray ray{a, glm::normalize(c - a)};
+    const auto ref = referenceCrossings(*v, ray, iso);
+    const HitList h = s->hitList(ray);
+    total += long(ref.size());
+    if (h.size() != ref.size()) {
+      (h.size() < ref.size() ? missed : extra) += 1;
+      if (missed + extra <= 3) {
+        std::string m = "ray " + std::to_string(i) + ": smurf";
+        for (const Hit& x : h) m += " " + std::to_string(x.t);
+        m += " | reference";
+        for (auto t : ref) m += " " + std::to_string(double(t));
+        ADD_FAILURE() << m;
+      }
+      continue;
+    }
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+      worst = std::max(worst, double(std::fabs(h[k].t - ref[k])) / cell);
+    }
+  }
+  EXPECT_EQ(missed, 0);
+  EXPECT_EQ(extra, 0);
+  EXPECT_LT(worst, 1e-9) << "worst t error in cell widths";
+  EXPECT_GT(total, 100000);
+}
+
+TEST(IsoTrilinear, EmptySpaceSkippingChangesNothing) {
+  // A sphere-like blob in a mostly empty volume.
+  Grid g;
+  g.size = {48, 40, 44};
+  auto v = sampled(g, [](const Vec3& x) { return 100.0 * std::exp(-glm::dot(x - Vec3(24, 20, 22), x - Vec3(24, 20, 22)) / 60.0); });
+  IsoOptions with, without;
+  without.emptySpaceSkipping = false;
+  with.blockSize = 4;
+  auto a = IsoSmurf::create(v, 50.0, with), b = IsoSmurf::create(v, 50.0, without);
+  EXPECT_LT(a->activeBlockFraction(), 0.3);
+  EXPECT_EQ(b->activeBlockFraction(), 1.0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-10, 58);
+  int hits = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Ray ray{Vec3(U(rng), U(rng), -5.0), glm::normalize(Vec3(U(rng), U(rng), 50.0) - Vec3(U(rng), U(rng), -5.0))};
+    const HitList ha = a->hitList(ray), hb = b->hitList(ray);
+    ASSERT_EQ(ha.size(), hb.size());
+    // Equal up to rounding: the cells' local parameters start from block entries in one
+    // case and from the grid entry in the other.
+    for (std::size_t k = 0; k < ha.size(); ++k) EXPECT_NEAR(ha[k].t, hb[k].t, 1e-11);
+    hits += int(ha.size());
+    const auto f = a->firstHit(ray);
+    ASSERT_EQ(f.has_value(), !ha.empty());
+    if (f) {
+      EXPECT_EQ(f->hit().t, ha[0].t);
+    }
+  }
+  EXPECT_GT(hits, 200);  // not vacuous
+}
+
+// A ball of radius R: f = R - |x - c| (inside positive, as density data), sampled.
+struct Ball {
+  Vec3 c{16.2, 15.7, 16.4};
+  double R = 10.0;
+  double operator()(const Vec3& x) const { return R - glm::length(x - c); }
+};
+
+TEST(IsoSampledBall, HitsNormalsCurvatureAgainstTheSphere) {
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto v = sampled(g, ball);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> N;
+  struct Expect {
+    Kernel kernel;
+    double position, normalDeg, curvature;  // max errors: voxels, degrees, relative to 1/R
+  };
+  // Measured with this test's rays (printed below): trilinear 0.025 voxel / 3.6 deg,
+  // Catmull-Rom 5.5e-4 / 0.12 deg / 0.10, interpolating B-spline 1.6e-4 / 0.007 deg / 0.003;
+  // the bounds are about 1.5x these.
+  // Trilinear curvature is not checked: its Hessian has no diagonal terms (relative error 1).
+  for (const Expect e : {Expect{Kernel::Trilinear, 0.04, 5.5, 1e9}, Expect{Kernel::CatmullRom, 1e-3, 0.2, 0.15},
+                         Expect{Kernel::BSplineInterpolating, 3e-4, 0.015, 0.005}}) {
+    IsoOptions o;
+    o.kernel = e.kernel;
+    auto s = IsoSmurf::create(v, 0.0, o);
+    double maxPos = 0, maxAngle = 0, maxK = 0;
+    for (int i = 0; i < 500; ++i) {
+      const Vec3 n = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+      const Ray ray{ball.c + 15.0 * n, -n};
+      const auto p = s->firstHit(ray);
+      ASSERT_TRUE(p) << kernelName(e.kernel);
+      maxPos = std::max(maxPos, std::fabs(glm::length(p->position() - ball.c) - ball.R));
+      const Vec3 exactN = glm::normalize(p->position() - ball.c);
+      maxAngle = std::max(maxAngle, std::acos(std::min(1.0, glm::dot(p->normal(), exactN))) * 180 / 3.14159265358979);
+      const Curvature k = p->curvature();
+      maxK = std::max({maxK, std::fabs(k.k1 * ball.R - 1), std::fabs(k.k2 * ball.R - 1)});
+    }
+    std::printf("%-15s max position error %.2e voxels, normal %.3f deg, curvature %.3f (rel)\n",
+                kernelName(e.kernel), maxPos, maxAngle, maxK);
+    EXPECT_LT(maxPos, e.position) << kernelName(e.kernel);
+    EXPECT_LT(maxAngle, e.normalDeg) << kernelName(e.kernel);
+    if (e.kernel != Kernel::Trilinear) {
+      EXPECT_LT(maxK, e.curvature) << kernelName(e.kernel);
+    }
+  }
+}
+
+TEST(IsoSampledBall, OrientationAndCentralDifferenceNormals) {
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto v = sampled(g, ball);
+  IsoOptions o;
+  o.normals = NormalScheme::CentralDifference;
+  auto s = IsoSmurf::create(v, 0.0, o);
+  const auto p = s->firstHit(Ray{ball.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  EXPECT_GT(p->normal().x, 0.99);  // outward: away from the dense inside
+  EXPECT_GT(p->curvature().mean(), 0.0);
+  const auto inside = s->hitList(Ray{ball.c, Vec3(0, 0, 1)});
+  ASSERT_EQ(inside.size(), 1u);  // from inside, one exit
+  EXPECT_NEAR(inside[0].t, ball.R, 0.02);
+}
+
+TEST(IsoSampledBall, DoubleReconstructionIsTheLessAccurateBaseline) {
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto v = sampled(g, ball);
+  IsoOptions o;
+  o.method = IsoMethod::DoubleReconstruction;
+  o.sampleStep = 1.0;
+  auto base = IsoSmurf::create(v, 0.0, o);
+  auto exact = IsoSmurf::create(v, 0.0);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N;
+  double worst = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 n = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{ball.c + 15.0 * n + Vec3(0.3, -0.2, 0.1), -n};
+    const auto a = base->firstHit(ray), b = exact->firstHit(ray);
+    ASSERT_TRUE(a && b);
+    worst = std::max(worst, std::fabs(a->hit().t - b->hit().t));
+  }
+  EXPECT_GT(worst, 1e-4);  // linear interpolation between samples is visibly off ...
+  EXPECT_LT(worst, 0.1);   // ... but within a fraction of the sample step
+}
+
+TEST(IsoStep, StaysOnTheIsoSurface) {
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto v = sampled(g, ball);
+  IsoOptions o;
+  o.kernel = Kernel::BSplineInterpolating;
+  auto s = IsoSmurf::create(v, 0.0, o);
+  auto p = s->firstHit(Ray{ball.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  SmurfPoint a = *p;
+  for (int i = 0; i < 20; ++i) {
+    auto q = s->step(a, Vec3(0, 1, 0.2), 0.5);
+    ASSERT_TRUE(q);
+    EXPECT_LT(std::fabs(v->value(q->position(), Kernel::BSplineInterpolating)), 1e-9);
+    EXPECT_NEAR(glm::length(q->position() - a.position()), 0.5, 0.01);  // chord of a short arc
+    a = *q;
+  }
+}
+
+TEST(IsoSmurf, BadInput) {
+  EXPECT_THROW(IsoSmurf::create(nullptr, 1.0), InvalidArgument);
+  auto v = noise(4, 1);
+  EXPECT_THROW(IsoSmurf::create(v, std::nan("")), InvalidArgument);
+  IsoOptions o;
+  o.blockSize = 0;
+  EXPECT_THROW(IsoSmurf::create(v, 0.5, o), InvalidArgument);
+  o = IsoOptions{};
+  o.sampleStep = 0.0;
+  EXPECT_THROW(IsoSmurf::create(v, 0.5, o), InvalidArgument);
+  auto s = IsoSmurf::create(v, 0.5);
+  EXPECT_THROW(s->hitList(Ray{Vec3(0.0), Vec3(0.0)}), InvalidArgument);
+}
+
+TEST(IsoRealData, LobsterShellIsFoundAndMostSpaceIsSkipped) {
+  SMURF_REQUIRE_DATA("volumes/lobster_301x324x56_uint8.raw");
+  auto v = readRaw(testing::dataDir() / "volumes/lobster_301x324x56_uint8.raw",
+                   parseRawFormat("301x324x56:uint8:little:1,1,1.4"));
+  auto s = IsoSmurf::create(v, 50.0);
+  EXPECT_LT(s->activeBlockFraction(), 0.3);
+  int hits = 0;
+  for (int y = 0; y < 324; y += 8) {
+    for (int x = 0; x < 301; x += 8) {
+      if (auto p = s->firstHit(Ray{Vec3(x + 0.5, y + 0.5, -10.0), Vec3(0, 0, 1)})) {
+        ++hits;
+        EXPECT_NEAR(v->value(p->position(), Kernel::Trilinear), 50.0, 1e-6);
+        EXPECT_NEAR(glm::length(p->normal()), 1.0, 1e-12);
+      }
+    }
+  }
+  EXPECT_GT(hits, 100);
+}
+
+}  // namespace
+}  // namespace smurf
