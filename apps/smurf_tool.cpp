@@ -2,7 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -40,6 +42,8 @@ std::pair<int, int> parseSize(const std::string& text) {
 
 struct RenderArgs {
   std::string surface = "torus";
+  std::string volume, raw, kernel = "trilinear";
+  double iso = std::numeric_limits<double>::quiet_NaN();
   std::string mode = "shaded";
   std::string measure = "mean";
   std::string size = "800x600";
@@ -54,8 +58,18 @@ struct RenderArgs {
   std::string output;
 };
 
+std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
+  if (a.volume.empty()) return smurf::AnaSmurf::builtin(a.surface);
+  if (std::isnan(a.iso)) throw smurf::InvalidArgument("--volume needs --iso VALUE");
+  auto volume = a.raw.empty() ? smurf::readVolume(a.volume)
+                              : smurf::readRaw(a.volume, smurf::parseRawFormat(a.raw));
+  smurf::IsoOptions options;
+  options.kernel = smurf::parseKernel(a.kernel);
+  return smurf::IsoSmurf::create(volume, a.iso, options);
+}
+
 int runRender(const RenderArgs& a) {
-  auto surface = smurf::AnaSmurf::builtin(a.surface);
+  auto surface = makeSurface(a);
   const auto [w, h] = parseSize(a.size);
   const Vec3 up = parseVec3(a.up, "--up");
   std::optional<smurf::Camera> camera;
@@ -74,7 +88,7 @@ int runRender(const RenderArgs& a) {
   options.legend = !a.noLegend;
   options.parallel.threads = a.threads;
   options.parallel.progress = !a.noProgress;
-  options.parallel.label = "smurf render " + a.surface;
+  options.parallel.label = "smurf render";
   const smurf::Image image = smurf::render(*surface, *camera, options);
   smurf::writeImage(image, a.output);
   return 0;
@@ -96,6 +110,16 @@ int main(int argc, char** argv) {
       "Render a surface to an image (PNG, EXR, TIFF, JPEG: chosen by the output's extension).\n"
       "Example: smurf render --surface tanglecube --mode curvature -o tangle.png");
   render->add_option("-s,--surface", a.surface, "Built-in surface to render (see 'smurf surfaces')")
+      ->capture_default_str();
+  render->add_option("--volume", a.volume,
+                     "Render the iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a "
+                     "raw file with --raw");
+  render->add_option("--raw", a.raw,
+                     "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
+                     "301x324x56:uint8:little:1,1,1.4");
+  render->add_option("--iso", a.iso, "Iso-value of the --volume surface (inside is above it)");
+  render->add_option("--kernel", a.kernel, "Reconstruction of the --volume")
+      ->check(CLI::IsMember({"trilinear", "catmull-rom", "bspline", "bspline-interp"}))
       ->capture_default_str();
   render->add_option("-m,--mode", a.mode,
                      "contour: the SMURF paper's Fig. 9 silhouette lines; shaded: diffuse "

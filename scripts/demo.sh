@@ -21,5 +21,15 @@ for surface in torus tanglecube parametric-torus; do
   "$tool" render --surface "$surface" --mode contour --size 640x480 -o "$out/$surface-contour.png"
 done
 "$build/bin/fig9_contours" "$out/fig9_contours.png"
+data="${SMURF_DATA_DIR:-$root/../shared/data}"
+if [ -d "$data/volumes" ]; then
+  lobster="$data/volumes/lobster_301x324x56_uint8.raw"
+  "$build/bin/fig9_contours" "$out/fig8_lobster_contours.png" "$lobster"
+  "$tool" render --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 \
+    --view 0,0,1 --up 0,-1,0 --size 640x640 -o "$out/lobster-shaded.png"
+  "$tool" render --volume "$data/volumes/tooth_103x94x161_uint8.raw" --raw 103x94x161:uint8 \
+    --iso 120 --kernel bspline --mode curvature --view 1,0.4,-0.3 --up 0,0,1 \
+    --size 640x640 -o "$out/tooth-mean-curvature.png"
+fi
 "$build/bin/curvature_colors" "$out"
 echo "smurf demo: $(ls "$out" | wc -l) images in $out"
