@@ -12,6 +12,12 @@
 #include <filesystem>
 #include <functional>
 
+#ifdef SMURF_HAVE_OPENVDB
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/RayIntersector.h>
+#include <openvdb/tools/SignedFloodFill.h>
+#endif
+
 namespace {
 
 using smurf::Vec3;
@@ -74,6 +80,83 @@ void table(const char* name, const std::shared_ptr<const smurf::ScalVolData>& v,
   }
 }
 
+// Hit position and normal errors of first hits against the exact sphere, over every 4th pixel.
+struct Accuracy {
+  double rms = 0, max = 0, normalMaxDeg = 0;
+  long rays = 0;
+};
+Accuracy sphereAccuracy(const smurf::Camera& cam, const Vec3& c, double R,
+                        const std::function<bool(const smurf::Ray&, Vec3&, Vec3&)>& cast) {
+  Accuracy a;
+  double sum = 0;
+  for (int y = 0; y < cam.height(); y += 4) {
+    for (int x = 0; x < cam.width(); x += 4) {
+      Vec3 p, n;
+      if (!cast(cam.ray(x + 0.5, y + 0.5), p, n)) continue;
+      const double e = std::fabs(glm::length(p - c) - R);
+      sum += e * e;
+      a.max = std::max(a.max, e);
+      const double cosang = std::clamp(glm::dot(glm::normalize(n), glm::normalize(p - c)), -1.0, 1.0);
+      a.normalMaxDeg = std::max(a.normalMaxDeg, std::acos(cosang) * 180 / 3.14159265358979);
+      ++a.rays;
+    }
+  }
+  a.rms = std::sqrt(sum / std::max(1L, a.rays));
+  return a;
+}
+
+#ifdef SMURF_HAVE_OPENVDB
+// The peer: OpenVDB's level-set ray intersector on a narrow band (3 voxels each side) built
+// from the same samples (OpenVDB's sign: negative inside).
+void openvdbPeer(const smurf::ScalVolData& v, const smurf::Camera& cam, const Vec3& c, double R,
+                 double oursRaysPerSecond, const Accuracy& ours) {
+  openvdb::initialize();
+  auto grid = openvdb::FloatGrid::create(3.0f);
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  auto acc = grid->getAccessor();
+  const smurf::Grid& g = v.grid();
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i) {
+        const float d = -v.sample(i, j, k);
+        if (std::fabs(d) < 3.0f) acc.setValue(openvdb::Coord(i, j, k), d);
+      }
+  openvdb::tools::signedFloodFill(grid->tree());
+  openvdb::tools::LevelSetRayIntersector<openvdb::FloatGrid> isect(*grid);
+  auto cast = [&](const smurf::Ray& r, Vec3& p, Vec3& n) {
+    openvdb::math::Ray<double> ray(openvdb::Vec3d(r.origin.x, r.origin.y, r.origin.z),
+                                   openvdb::Vec3d(r.direction.x, r.direction.y, r.direction.z));
+    openvdb::Vec3d xyz, nrm;
+    double t;
+    if (!isect.intersectsWS(ray, xyz, nrm, t)) return false;
+    p = Vec3(xyz[0], xyz[1], xyz[2]);
+    n = Vec3(nrm[0], nrm[1], nrm[2]);
+    return true;
+  };
+  double best = 1e300;
+  long hits = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    hits = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int y = 0; y < cam.height(); ++y)
+      for (int x = 0; x < cam.width(); ++x) {
+        Vec3 p, n;
+        hits += cast(cam.ray(x + 0.5, y + 0.5), p, n);
+      }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const double rate = double(cam.width()) * cam.height() / best;
+  const Accuracy a = sphereAccuracy(cam, c, R, cast);
+  std::printf("\npeer, same samples and camera, one thread:\n");
+  std::printf("%-44s %12s %8s %10s %10s %12s\n", "method", "rays/s", "ratio", "RMS err", "max err", "normal max");
+  std::printf("%-44s %10.0f/s %8.2f %10.2e %10.2e %10.3f deg\n", "smurf IsoSmurf trilinear exact + skipping",
+              oursRaysPerSecond, 1.0, ours.rms, ours.max, ours.normalMaxDeg);
+  std::printf("%-44s %10.0f/s %8.2f %10.2e %10.2e %10.3f deg\n", "OpenVDB LevelSetRayIntersector (band 3)", rate,
+              rate / oursRaysPerSecond, a.rms, a.max, a.normalMaxDeg);
+  std::printf("(errors in voxels against the exact sphere; %ld OpenVDB hits)\n", hits);
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -100,6 +183,20 @@ int main(int argc, char** argv) try {
                                           Vec3(-0.3, -0.4, -1), Vec3(0, 1, 0), 30, 512, 512);
   table("sampled sphere (R - |x - c|, R = 100)", sphere, 0.0, cam,
         [&](const Vec3& x) { return glm::length(x - c) - R; });
+  auto iso = smurf::IsoSmurf::create(sphere, 0.0);
+  const Accuracy ours = sphereAccuracy(cam, c, R, [&](const smurf::Ray& r, Vec3& p, Vec3& n) {
+    const auto h = iso->firstHit(r);
+    if (!h) return false;
+    p = h->position();
+    n = h->normal();
+    return true;
+  });
+#ifdef SMURF_HAVE_OPENVDB
+  openvdbPeer(*sphere, cam, c, R, timeFirstHits(*iso, cam, 1).raysPerSecond, ours);
+#else
+  std::printf("\n(OpenVDB not found at build time: run scripts/setup-peers.sh and rebuild for the peer)\n");
+  (void)ours;
+#endif
   return 0;
 } catch (const smurf::Error& e) {
   std::fprintf(stderr, "iso_bench: %s\n", e.what());

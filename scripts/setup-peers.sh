@@ -7,4 +7,4 @@ export DEBIAN_FRONTEND=noninteractive
 sudo_cmd=()
 [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
 "${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends libteem-dev libopenvdb-dev
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends libteem-dev libopenvdb-dev libboost-dev

@@ -223,6 +223,15 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   auto cellRoots = [&](const int (&c)[3], double tc0, double tc1) {
     if (tc1 <= tc0) return false;
     const float* s = &S[g.index(c[0], c[1], c[2])];
+    {  // A trilinear cell stays within its corner values: most cells need no cubic at all.
+      const float c8[8] = {s[0], s[1], s[sy], s[sy + 1], s[sz], s[sz + 1], s[sz + sy], s[sz + sy + 1]};
+      const float mn = *std::min_element(c8, c8 + 8), mx = *std::max_element(c8, c8 + 8);
+      if (mn > iso_ || mx < iso_) {
+        positive = mn > iso_;
+        tCarry = tc1;
+        return false;
+      }
+    }
     const double u0 = o.x + tc0 * d.x - c[0], v0 = o.y + tc0 * d.y - c[1], w0 = o.z + tc0 * d.z - c[2];
     // Along x: four lines l0 + l1 s.
     double l0[4], l1[4];
