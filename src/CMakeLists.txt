@@ -5,6 +5,7 @@ add_library(smurf
   core/ray.cpp
   core/smurf.cpp
   core/vec.cpp
+  math/scalar_function.cpp
   analytic/implicit_smurf.cpp
   analytic/parametric_smurf.cpp
   analytic/library.cpp

@@ -15,6 +15,7 @@
 #include "smurf/math/functions.h"
 #include "smurf/math/interval.h"
 #include "smurf/math/jet.h"
+#include "smurf/math/scalar_function.h"
 #include "smurf/analytic/ana_smurf.h"
 #include "smurf/volume/grid.h"
 #include "smurf/volume/kernel.h"

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "../core/plane_curve.h"
+#include "../math/implicit_solver.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -87,6 +88,12 @@ IsoSmurf::IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue,
   if (!(options_.sampleStep > 0.0 && options_.sampleStep <= 4.0)) {
     throw InvalidArgument(who + ": sampleStep must lie in (0, 4] cells");
   }
+  if (volume_->isAnalytic()) {  // case 2: no grid, no blocks
+    analytic_ = std::make_unique<detail::ImplicitSolver>(volume_->function()->affine(-1.0, iso_),
+                                                         volume_->bounds(), ImplicitOptions{},
+                                                         who);
+    return;
+  }
   // Min/max of the coefficients each block of cells reads (the kernel's support reaches
   // radius - 1 samples beyond the cells), turned into a flag: may the block hold the surface?
   const Grid& g = volume_->grid();
@@ -128,7 +135,10 @@ IsoSmurf::IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue,
   }
 }
 
+IsoSmurf::~IsoSmurf() = default;
+
 double IsoSmurf::activeBlockFraction() const {
+  if (active_.empty()) return 1.0;  // analytic data: nothing is skipped
   return double(std::count(active_.begin(), active_.end(), 1)) / double(active_.size());
 }
 
@@ -146,6 +156,10 @@ std::optional<Hit> IsoSmurf::intersectFirst(const Ray& ray) const {
 }
 
 void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const {
+  if (analytic_) {
+    analytic_->isolate(ray, firstOnly, out);
+    return;
+  }
   const Grid& g = volume_->grid();
   const auto range = g.bounds().clip(ray);
   if (!range) return;

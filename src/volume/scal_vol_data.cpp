@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "../math/implicit_solver.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -150,6 +151,32 @@ ScalVolData::ScalVolData(const Grid& grid, std::vector<float> samples, std::stri
   }
 }
 
+ScalVolData::ScalVolData(ScalarFunction f, const Bounds& domain, std::string name)
+    : name_(std::move(name)),
+      solver_(std::make_unique<detail::ImplicitSolver>(std::move(f), domain, ImplicitOptions{},
+                                                       "analytic field '" + name_ + "'")) {}
+
+ScalVolData::~ScalVolData() = default;
+
+const ScalarFunction* ScalVolData::function() const {
+  return solver_ ? &solver_->function() : nullptr;
+}
+
+Bounds ScalVolData::bounds() const { return solver_ ? solver_->box() : grid_.bounds(); }
+
+std::shared_ptr<ScalVolData> ScalVolData::sampledOn(const Grid& grid, std::string name) const {
+  grid.validate("sampling '" + name_ + "'");
+  std::vector<float> s(grid.sampleCount());
+  for (int k = 0; k < grid.size[2]; ++k) {
+    for (int j = 0; j < grid.size[1]; ++j) {
+      for (int i = 0; i < grid.size[0]; ++i) {
+        s[grid.index(i, j, k)] = float(value(grid.toWorld(Vec3(i, j, k)), Kernel::Trilinear));
+      }
+    }
+  }
+  return std::make_shared<ScalVolData>(grid, std::move(s), std::move(name));
+}
+
 float ScalVolData::sample(int i, int j, int k) const {
   i = std::clamp(i, 0, grid_.size[0] - 1);
   j = std::clamp(j, 0, grid_.size[1] - 1);
@@ -189,6 +216,17 @@ const std::vector<float>& ScalVolData::coefficients(Kernel kernel) const {
 }
 
 FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
+  if (solver_) {
+    FieldSample f;
+    f.value = solver_->value(world);
+    if (solver_->exactDerivatives()) {
+      solver_->derivativesAD(world, f.gradient, f.hessian);
+    } else {
+      f.gradient = solver_->gradientFD(world);
+      solver_->hessianFD(world, f.hessian);
+    }
+    return f;
+  }
   const std::vector<float>& c = coefficients(kernel);
   const Vec3 idx = grid_.toIndex(world);
   int base[3];
@@ -254,6 +292,7 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
 }
 
 double ScalVolData::value(const Vec3& world, Kernel kernel) const {
+  if (solver_) return solver_->value(world);
   if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no derivatives
     const Vec3 idx = grid_.toIndex(world);
     int b[3];
@@ -277,6 +316,7 @@ double ScalVolData::value(const Vec3& world, Kernel kernel) const {
 }
 
 Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {
+  if (solver_) return evaluate(world, Kernel::Trilinear).gradient;  // no grid: the exact one
   const Vec3 idx = grid_.toIndex(world);
   int b[3];
   double t[3];

@@ -327,3 +327,92 @@ TEST(IsoRealData, LobsterShellIsFoundAndMostSpaceIsSkipped) {
 
 }  // namespace
 }  // namespace smurf
+
+namespace smurf {
+namespace {
+
+// Case 2: the iso-surface of an analytic field is found exactly and agrees with the same
+// surface written as an implicit AnaSmurf.
+TEST(IsoAnalytic, TorusDensityMatchesTheImplicitTorus) {
+  const double R = 1.0, r = 0.4;
+  // Density convention: inside positive. iso 0.5 of f = 0.5 - torusImplicit.
+  auto field = ScalVolData::analytic(
+      [=](const auto& p) {
+        const auto rho2 = sqr(p.x) + sqr(p.y);
+        return 0.5 - (sqr(rho2 + sqr(p.z) + (R * R - r * r)) - 4.0 * R * R * rho2) / (4.0 * R * R);
+      },
+      Bounds{Vec3(-1.5, -1.5, -0.425), Vec3(1.5, 1.5, 0.425)}, "torus density");
+  EXPECT_TRUE(field->isAnalytic());
+  auto iso = IsoSmurf::create(field, 0.5);
+  auto ana = AnaSmurf::torus(R, r);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N;
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 o = 2.5 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{o, glm::normalize(Vec3(N(rng), N(rng), 0.3 * N(rng)) * 0.6 - o)};
+    const HitList a = iso->hitList(ray), b = ana->hitList(ray);
+    ASSERT_EQ(a.size(), b.size()) << "ray " << i;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_NEAR(a[k].t, b[k].t, 1e-12);
+      const SmurfPoint p = iso->point(a, k), q = ana->point(b, k);
+      EXPECT_LT(glm::length(p.normal() - q.normal()), 1e-9);
+      EXPECT_NEAR(p.curvature().k1, q.curvature().k1, 1e-9);
+      EXPECT_NEAR(p.curvature().k2, q.curvature().k2, 1e-9);
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+TEST(IsoAnalytic, SampledAnalyticFieldAgreesWithinTheMeasuredError) {
+  const Ball ball;
+  auto field = ScalVolData::analytic(
+      [c = ball.c, R = ball.R](const auto& p) {
+        return R - sqrt(sqr(p.x - c.x) + sqr(p.y - c.y) + sqr(p.z - c.z));
+      },
+      Bounds{Vec3(0.0), Vec3(32.0)}, "ball");
+  Grid g;
+  g.size = {33, 33, 33};
+  auto samples = field->sampledOn(g, "ball 33^3");
+  EXPECT_FALSE(samples->isAnalytic());
+  EXPECT_NEAR(samples->sample(16, 16, 16), ball(Vec3(16.0)), 1e-6);
+  IsoOptions o;
+  o.kernel = Kernel::BSplineInterpolating;
+  auto exact = IsoSmurf::create(field, 0.0), sampledIso = IsoSmurf::create(samples, 0.0, o);
+  std::mt19937 rng(12);
+  std::normal_distribution<double> N;
+  double worstT = 0, worstK = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 n = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{ball.c + 15.0 * n, -n};
+    const auto a = exact->firstHit(ray), b = sampledIso->firstHit(ray);
+    ASSERT_TRUE(a && b);
+    EXPECT_NEAR(a->hit().t, 15.0 - ball.R, 1e-12);  // analytic: exact
+    worstT = std::max(worstT, std::fabs(a->hit().t - b->hit().t));
+    worstK = std::max(worstK, std::fabs(a->curvature().k1 - b->curvature().k1) * ball.R);
+  }
+  // The interpolating B-spline's own error on this field (IsoSampledBall above).
+  EXPECT_LT(worstT, 3e-4);
+  EXPECT_LT(worstK, 5e-3);
+}
+
+TEST(IsoAnalytic, OpaqueFieldUsesFiniteDifferences) {
+  auto field = std::make_shared<ScalVolData>(
+      ScalarFunction::fromOpaque([](const Vec3& p) { return 4.0 - glm::dot(p, p); }),
+      Bounds{Vec3(-3.0), Vec3(3.0)}, "opaque ball");
+  auto iso = IsoSmurf::create(field, 0.0);  // the sphere of radius 2
+  auto p = iso->firstHit(Ray{Vec3(0.1, 0.2, -5.0), Vec3(0, 0, 1)});
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(glm::length(p->position()), 2.0, 1e-12);
+  EXPECT_LT(glm::length(p->normal() - glm::normalize(p->position())), 1e-8);
+  EXPECT_NEAR(p->curvature().k1, 0.5, 1e-5);
+  EXPECT_NEAR(p->curvature().k2, 0.5, 1e-5);
+  EXPECT_THROW(ScalVolData(ScalarFunction::fromOpaque([](const Vec3&) { return std::nan(""); }),
+                           Bounds{Vec3(-1.0), Vec3(1.0)}, "nan"),
+               InvalidArgument);
+  EXPECT_THROW(ScalVolData(ScalarFunction{}, Bounds{Vec3(-1.0), Vec3(1.0)}, "none"), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace smurf

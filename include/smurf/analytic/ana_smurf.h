@@ -12,23 +12,9 @@
 #include "smurf/math/dual.h"
 #include "smurf/math/interval.h"
 #include "smurf/math/jet.h"
+#include "smurf/math/scalar_function.h"
 
 namespace smurf {
-
-/// Options of an implicit AnaSmurf.
-struct ImplicitOptions {
-  /// Root isolation stops splitting an interval of t when it is narrower than this
-  /// fraction of the box diagonal (in world length). Such an interval that may hold a
-  /// root but shows no sign change is reported as one tangent (double) root; two distinct
-  /// roots closer than this are reported once.
-  double tangentTolerance = 1e-10;
-  /// Opaque callables only: sign samples per box diagonal along a ray. Two roots closer
-  /// than diagonal / samplesPerDiagonal, or a tangential touch, can be missed.
-  int samplesPerDiagonal = 2048;
-  /// Guard against a function that vanishes on a whole region (root isolation would never
-  /// end): more intervals than this on one ray is a NumericalError.
-  std::size_t maxIntervalsPerRay = 2'000'000;
-};
 
 /// Options of a parametric AnaSmurf.
 struct ParametricOptions {
@@ -45,16 +31,6 @@ struct ParametricOptions {
 struct ParamDomain {
   double u0 = 0.0, u1 = 1.0, v0 = 0.0, v1 = 1.0;
   bool periodicU = false, periodicV = false;
-};
-
-/// The type-erased evaluators of an implicit function. A template callable fills all of
-/// them (AnaSmurf::implicit); an opaque one only `value` (AnaSmurf::implicitOpaque).
-struct ImplicitFunction {
-  std::function<double(const Vec3T<double>&)> value;
-  std::function<Dual<double>(const Vec3T<Dual<double>>&)> alongRay;
-  std::function<Interval(const Vec3T<Interval>&)> range;
-  std::function<Dual<Interval>(const Vec3T<Dual<Interval>>&)> rangeAlongRay;
-  std::function<Jet<3>(const Vec3T<Jet<3>>&)> jet;
 };
 
 /// The type-erased evaluators of a parametric surface x(u, v) (all filled by
@@ -114,7 +90,7 @@ class AnaSmurf : public Smurf {
                                                   ImplicitOptions options = {},
                                                   std::string name = "implicit");
   /// Case 6 from explicit evaluators (what implicit() builds; for advanced use).
-  static std::shared_ptr<AnaSmurf> fromImplicitFunction(ImplicitFunction f, const Bounds& box,
+  static std::shared_ptr<AnaSmurf> fromImplicitFunction(ScalarFunction f, const Bounds& box,
                                                         ImplicitOptions options,
                                                         std::string name);
 
@@ -177,13 +153,8 @@ class AnaSmurf : public Smurf {
 template <class F>
 std::shared_ptr<AnaSmurf> AnaSmurf::implicit(F f, const Bounds& box, ImplicitOptions options,
                                              std::string name) {
-  ImplicitFunction fn;
-  fn.value = [f](const Vec3T<double>& p) { return static_cast<double>(f(p)); };
-  fn.alongRay = [f](const Vec3T<Dual<double>>& p) { return Dual<double>(f(p)); };
-  fn.range = [f](const Vec3T<Interval>& p) { return Interval(f(p)); };
-  fn.rangeAlongRay = [f](const Vec3T<Dual<Interval>>& p) { return Dual<Interval>(f(p)); };
-  fn.jet = [f](const Vec3T<Jet<3>>& p) { return Jet<3>(f(p)); };
-  return fromImplicitFunction(std::move(fn), box, options, std::move(name));
+  return fromImplicitFunction(ScalarFunction::fromTemplate(std::move(f)), box, options,
+                              std::move(name));
 }
 
 template <class F>

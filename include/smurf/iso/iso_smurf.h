@@ -43,7 +43,10 @@ struct IsoOptions {
   bool emptySpaceSkipping = true;
 };
 
-/// The iso-surface {x : f(x) = isoValue} of a sampled volume reconstructed with a kernel.
+/// The iso-surface {x : f(x) = isoValue} of a scalar field: a sampled volume reconstructed
+/// with a kernel (case 1), or an analytic field (case 2), whose hits are found with the
+/// same guaranteed interval root isolation as implicit AnaSmurfs (for template callables;
+/// sign sampling for opaque ones) on g = isoValue - f inside the field's domain.
 ///
 /// Orientation (density data): inside is where f > isoValue, so the outward normal is
 /// -grad f / |grad f|; curvature follows DESIGN.md's sign (a bright ball in a dark volume
@@ -61,8 +64,9 @@ class IsoSmurf : public Smurf {
                                           double isoValue, const IsoOptions& options = {});
 
   IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue, const IsoOptions& options);
+  ~IsoSmurf() override;
 
-  Bounds bounds() const override { return volume_->grid().bounds(); }
+  Bounds bounds() const override { return volume_->bounds(); }
   const ScalVolData& volume() const { return *volume_; }
   double isoValue() const { return iso_; }
   const IsoOptions& options() const { return options_; }
@@ -90,6 +94,7 @@ class IsoSmurf : public Smurf {
   IsoOptions options_;
   std::array<int, 3> blocks_{};
   std::vector<std::uint8_t> active_;  // per block: may hold the iso-surface
+  std::unique_ptr<detail::ImplicitSolver> analytic_;  // case 2: roots of iso - f
 };
 
 }  // namespace smurf

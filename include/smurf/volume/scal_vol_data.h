@@ -7,10 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "smurf/math/scalar_function.h"
 #include "smurf/volume/grid.h"
 #include "smurf/volume/kernel.h"
 
 namespace smurf {
+
+namespace detail {
+class ImplicitSolver;
+}
 
 /// Value, gradient and Hessian of a reconstructed field at a point (world units).
 struct FieldSample {
@@ -19,7 +24,10 @@ struct FieldSample {
   Vec3 hessian[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};  ///< rows of the symmetric Hessian
 };
 
-/// A scalar field on a regular grid (SMURF case 1). Samples are stored as float; readers
+/// A scalar field: sampled on a regular grid (SMURF case 1) or an analytic function f(x)
+/// (case 2), behind one interface (value, gradient, Hessian anywhere).
+///
+/// Sampled data: samples are stored as float; readers
 /// convert every voxel type to it exactly (uint8, int16, uint16 and float32 are exact in
 /// float; float64 is rounded). Outside the grid the nearest border sample is used
 /// (clamp to edge), so reconstruction is defined everywhere.
@@ -32,9 +40,31 @@ class ScalVolData {
   /// (the file name for data read from a file). Throws InvalidArgument for a bad grid, a
   /// sample count that does not match, or non-finite samples.
   ScalVolData(const Grid& grid, std::vector<float> samples, std::string name);
+  /// Analytic data: f on a box (the domain iso-surfaces are sought in). Template callables
+  /// (see analytic()) get exact derivatives by automatic differentiation; opaque ones
+  /// (ScalarFunction::fromOpaque) central differences. Throws InvalidArgument for an empty
+  /// or infinite domain or a function that is NaN at the domain's corners.
+  ScalVolData(ScalarFunction f, const Bounds& domain, std::string name);
+  /// Analytic data from a template callable `f(const Vec3T<T>&) -> T`.
+  template <class F>
+  static std::shared_ptr<ScalVolData> analytic(F f, const Bounds& domain, std::string name) {
+    return std::make_shared<ScalVolData>(ScalarFunction::fromTemplate(std::move(f)), domain,
+                                         std::move(name));
+  }
+  ~ScalVolData();
   ScalVolData(const ScalVolData&) = delete;
   ScalVolData& operator=(const ScalVolData&) = delete;
 
+  bool isAnalytic() const { return solver_ != nullptr; }
+  /// The analytic function (nullptr for sampled data).
+  const ScalarFunction* function() const;
+  /// The box the data covers: the samples' box, or the analytic domain.
+  Bounds bounds() const;
+  /// The samples of this field at the points of `grid` (for analytic data: the function
+  /// sampled there, e.g. to compare reconstructions with the exact field).
+  std::shared_ptr<ScalVolData> sampledOn(const Grid& grid, std::string name) const;
+
+  /// The sample grid (empty, size 0, for analytic data).
   const Grid& grid() const { return grid_; }
   const std::string& name() const { return name_; }
   const std::vector<float>& samples() const { return samples_; }
@@ -42,7 +72,8 @@ class ScalVolData {
   float minValue() const { return min_; }
   float maxValue() const { return max_; }
 
-  /// The reconstructed value at a world position.
+  /// The reconstructed value at a world position (analytic data: f itself; the kernel is
+  /// ignored).
   double value(const Vec3& world, Kernel kernel) const;
   /// Value, gradient and Hessian (world units) at a world position.
   FieldSample evaluate(const Vec3& world, Kernel kernel) const;
@@ -61,6 +92,7 @@ class ScalVolData {
   float min_ = 0.0f, max_ = 0.0f;
   mutable std::once_flag prefilterOnce_;
   mutable std::vector<float> prefiltered_;
+  std::unique_ptr<detail::ImplicitSolver> solver_;  // analytic data: f and its derivatives
 };
 
 }  // namespace smurf
