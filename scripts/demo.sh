@@ -25,6 +25,8 @@ data="${SMURF_DATA_DIR:-$root/../shared/data}"
 if [ -d "$data/volumes" ]; then
   lobster="$data/volumes/lobster_301x324x56_uint8.raw"
   "$build/bin/fig9_contours" "$out/fig8_lobster_contours.png" "$lobster"
+  "$build/bin/fig7_curvature_crosses" "$out/fig7_curvature_crosses.png" \
+    "$data/volumes/cthead_256x256x113_uint16be.raw" 256x256x113:uint16:big:1,1,2 1150
   "$tool" render --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 \
     --view 0,0,1 --up 0,-1,0 --size 640x640 -o "$out/lobster-shaded.png"
   "$tool" render --volume "$data/volumes/tooth_103x94x161_uint8.raw" --raw 103x94x161:uint8 \
@@ -32,4 +34,6 @@ if [ -d "$data/volumes" ]; then
     --size 640x640 -o "$out/tooth-mean-curvature.png"
 fi
 "$build/bin/curvature_colors" "$out"
+"$build/bin/fig10_gaussian_curvature" "$out/fig10_gaussian_curvature.png"
+"$build/bin/fig11_curvature_lines" "$out/fig11_curvature_lines.png"
 echo "smurf demo: $(ls "$out" | wc -l) images in $out"

@@ -47,6 +47,10 @@ if(SMURF_BUILD_EXAMPLES)
   add_test(NAME example_fig9_contours COMMAND fig9_contours ${example_out}/fig9_contours.png)
   add_test(NAME example_curvature_colors COMMAND curvature_colors ${example_out})
   add_test(NAME example_readme COMMAND readme_example)
+  add_test(NAME example_fig10 COMMAND fig10_gaussian_curvature ${example_out}/fig10.png)
+  add_test(NAME example_fig11 COMMAND fig11_curvature_lines ${example_out}/fig11.png)
+  add_test(NAME example_fig7 COMMAND fig7_curvature_crosses ${example_out}/fig7.png
+           ${SMURF_DATA_DIR}/volumes/cthead_256x256x113_uint16be.raw 256x256x113:uint16:big:1,1,2 1150)
   add_test(NAME example_fig8_lobster COMMAND fig9_contours ${example_out}/fig8_lobster.png
            ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")

@@ -15,6 +15,8 @@ namespace smurf::detail {
 /// the error; summed over a curve it keeps the arc-length error near 1e-8 of the distance,
 /// well inside the 1e-6 that the tests assert.
 inline constexpr double kStepTolerance = 1e-9;
+/// Steps are not halved for accuracy below this fraction of the initial step.
+inline constexpr double kSmallestControlledStep = 1e-4;
 
 /// Curve must provide:
 ///   using State;
@@ -59,8 +61,14 @@ std::optional<typename Curve::State> traceCurve(const Curve& curve, typename Cur
       // Relative to the step, with a floor at rounding level for the last, tiny step.
       allowed = kStepTolerance * hh + 1e-14 * (1.0 + glm::length(b));
     }
-    if (!next || !full || !(err <= allowed)) {
+    if (!next || !full) {
       if (hh <= minStep) return std::nullopt;  // the curve ends here (domain edge, singularity)
+      h = 0.5 * hh;
+      continue;
+    }
+    // A field whose gradient jumps (trilinear data across cell faces) never meets the
+    // tolerance; below a floor the step is taken as it is instead of halving forever.
+    if (!(err <= allowed) && hh > kSmallestControlledStep * initialStep) {
       h = 0.5 * hh;
       continue;
     }

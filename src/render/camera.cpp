@@ -59,4 +59,14 @@ Ray Camera::ray(double px, double py) const {
   return Ray{eye_, glm::normalize(forward_ + sx * right_ + sy * up_)};
 }
 
+std::optional<std::pair<double, double>> Camera::project(const Vec3& world) const {
+  const Vec3 v = world - eye_;
+  const double z = glm::dot(v, forward_);
+  if (!(z > 0.0)) return std::nullopt;
+  const double sx = glm::dot(v, right_) / z, sy = glm::dot(v, up_) / z;
+  const double aspect = double(width_) / height_;
+  return std::make_pair((sx / (tanHalfFov_ * aspect) + 1.0) * 0.5 * width_,
+                        (1.0 - sy / tanHalfFov_) * 0.5 * height_);
+}
+
 }  // namespace smurf

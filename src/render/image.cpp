@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <system_error>
 #include <unistd.h>
@@ -34,6 +35,38 @@ void Image::set(int x, int y, const Vec3& rgb) {
   data_[i] = float(rgb.x);
   data_[i + 1] = float(rgb.y);
   data_[i + 2] = float(rgb.z);
+}
+
+void Image::paste(const Image& other, int x, int y) {
+  for (int j = 0; j < other.height(); ++j) {
+    for (int i = 0; i < other.width(); ++i) {
+      if (x + i >= 0 && x + i < width_ && y + j >= 0 && y + j < height_) set(x + i, y + j, other.at(i, j));
+    }
+  }
+}
+
+void Image::blend(int x, int y, const Vec3& rgb, double alpha) {
+  if (x < 0 || y < 0 || x >= width_ || y >= height_ || !(alpha > 0.0)) return;
+  alpha = std::min(alpha, 1.0);
+  set(x, y, at(x, y) * (1.0 - alpha) + rgb * alpha);
+}
+
+void Image::drawLine(double x0, double y0, double x1, double y1, const Vec3& rgb, double width) {
+  const double len = std::hypot(x1 - x0, y1 - y0);
+  const int n = std::max(1, int(std::ceil(len * 4.0)));
+  const double r = 0.5 * width;
+  for (int s = 0; s <= n; ++s) {
+    const double f = double(s) / n;
+    const double x = x0 + f * (x1 - x0), y = y0 + f * (y1 - y0);
+    // Coverage of the pixels around the sample by a disc of radius r (approximated by a tent).
+    for (int py = int(std::floor(y - r - 0.5)); py <= int(std::ceil(y + r + 0.5)); ++py) {
+      for (int px = int(std::floor(x - r - 0.5)); px <= int(std::ceil(x + r + 0.5)); ++px) {
+        const double d = std::hypot(px + 0.5 - x, py + 0.5 - y);
+        const double cover = std::clamp(r + 0.5 - d, 0.0, 1.0);
+        blend(px, py, rgb, cover * 0.35);
+      }
+    }
+  }
 }
 
 void writeImage(const Image& image, const std::filesystem::path& path) {

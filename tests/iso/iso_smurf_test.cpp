@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -290,6 +291,27 @@ TEST(IsoStep, StaysOnTheIsoSurface) {
     EXPECT_NEAR(glm::length(q->position() - a.position()), 0.5, 0.01);  // chord of a short arc
     a = *q;
   }
+}
+
+TEST(IsoStep, TrilinearDataWithItsJumpingGradientStillSteps) {
+  // The trilinear gradient jumps at cell faces, so the step's error control cannot meet its
+  // tolerance there; it must still finish quickly and land on the iso-surface.
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto v = sampled(g, ball);
+  auto s = IsoSmurf::create(v, 0.0);
+  auto p = s->firstHit(Ray{ball.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  const auto t0 = std::chrono::steady_clock::now();
+  SmurfPoint a = *p;
+  for (int i = 0; i < 50; ++i) {
+    auto q = s->step(a, Vec3(0, 1, 0.2), 0.5);
+    ASSERT_TRUE(q);
+    EXPECT_LT(std::fabs(v->value(q->position(), Kernel::Trilinear)), 1e-9);
+    a = *q;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
 
 TEST(IsoSmurf, BadInput) {

@@ -2,6 +2,9 @@
 /// @file
 /// A pinhole camera that makes one primary ray per pixel.
 
+#include <optional>
+#include <utility>
+
 #include "smurf/core/bounds.h"
 #include "smurf/core/ray.h"
 
@@ -26,6 +29,10 @@ class Camera {
   /// The primary ray through image position (px, py) in pixels; unit direction, so t is
   /// the distance from the eye.
   Ray ray(double px, double py) const;
+
+  /// The image position (in pixels) of a world point in front of the camera; empty for a
+  /// point behind it.
+  std::optional<std::pair<double, double>> project(const Vec3& world) const;
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -17,7 +17,8 @@ Vec3 divergingColor(double s);
 /// short title such as "mean curvature".
 void drawDivergingLegend(Image& image, double limit, const std::string& title);
 
-/// Draws `text` (digits, letters, '.', '-', '+', ' ') with the built-in 5x7 pixel font,
+/// Draws `text` (digits, most lowercase letters, '.', '-', '+', '(', ')', ':', ' ') with the
+/// built-in 5x7 pixel font (characters it lacks are left blank),
 /// top-left corner at (x, y), each font pixel `scale` image pixels wide.
 void drawText(Image& image, int x, int y, const std::string& text, const Vec3& color,
               int scale = 2);

@@ -20,6 +20,14 @@ class Image {
   int height() const { return height_; }
   Vec3 at(int x, int y) const;
   void set(int x, int y, const Vec3& rgb);
+  /// Copies `other` into this image with its top-left corner at (x, y), clipped.
+  void paste(const Image& other, int x, int y);
+  /// Blends `rgb` into pixel (x, y) with opacity `alpha` in [0, 1]; ignores pixels outside.
+  void blend(int x, int y, const Vec3& rgb, double alpha);
+  /// An anti-aliased line from (x0, y0) to (x1, y1) in pixel coordinates, `width` pixels
+  /// wide (splatted samples every quarter pixel).
+  void drawLine(double x0, double y0, double x1, double y1, const Vec3& rgb, double width = 1.0);
+
   /// The interleaved RGB floats, row by row.
   const std::vector<float>& data() const { return data_; }
 
