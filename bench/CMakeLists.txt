@@ -31,3 +31,6 @@ if(OPENVDB_INCLUDE_DIR AND BOOST_CONVERSION_DIR AND OPENVDB_LIBRARY AND IMATH_LI
   target_link_libraries(iso_bench PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
   message(STATUS "iso_bench: comparing against OpenVDB (${OPENVDB_LIBRARY})")
 endif()
+add_executable(marschner_lobb_bench marschner_lobb_bench.cpp)
+target_link_libraries(marschner_lobb_bench PRIVATE smurf::smurf)
+target_compile_options(marschner_lobb_bench PRIVATE ${SMURF_WARNINGS})
