@@ -123,8 +123,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("-m,--mode", a.mode,
                      "contour: the SMURF paper's Fig. 9 silhouette lines; shaded: diffuse "
-                     "headlight; curvature: Gaussian or mean curvature colours")
-      ->check(CLI::IsMember({"contour", "shaded", "curvature"}))
+                     "headlight; curvature: Gaussian or mean curvature colours; transparent: every hit "
+                     "composited front to back")
+      ->check(CLI::IsMember({"contour", "shaded", "curvature", "transparent"}))
       ->capture_default_str();
   render->add_option("-k,--curvature", a.measure, "Curvature shown in curvature mode")
       ->check(CLI::IsMember({"mean", "gaussian"}))

@@ -12,6 +12,7 @@ add_library(smurf
   volume/scal_vol_data.cpp
   volume/readers.cpp
   iso/iso_smurf.cpp
+  scene/smurf_set.cpp
   render/camera.cpp
   render/colormap.cpp
   render/image.cpp

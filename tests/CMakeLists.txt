@@ -51,6 +51,8 @@ if(SMURF_BUILD_EXAMPLES)
   add_test(NAME example_fig11 COMMAND fig11_curvature_lines ${example_out}/fig11.png)
   add_test(NAME example_fig7 COMMAND fig7_curvature_crosses ${example_out}/fig7.png
            ${SMURF_DATA_DIR}/volumes/cthead_256x256x113_uint16be.raw 256x256x113:uint16:big:1,1,2 1150)
+  add_test(NAME example_transparent_layers COMMAND transparent_layers ${example_out}/transparent.png
+           ${SMURF_DATA_DIR}/volumes/tooth_103x94x161_uint8.raw)
   add_test(NAME example_fig8_lobster COMMAND fig9_contours ${example_out}/fig8_lobster.png
            ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
@@ -60,3 +62,4 @@ smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
 smurf_test(iso_test iso/iso_smurf_test.cpp)
+smurf_test(scene_test scene/smurf_set_test.cpp)

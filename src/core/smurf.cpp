@@ -50,7 +50,11 @@ HitList Smurf::hitList(const Ray& ray) const {
   validateRay(ray);
   std::vector<Hit> hits;
   intersectAll(ray, hits);
-  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+  // By t; equal t (a ray through two members of a set at one point) by member, so that the
+  // order is deterministic.
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return a.t < b.t || (a.t == b.t && a.member < b.member);
+  });
   return HitList(ray, std::move(hits));
 }
 
@@ -74,7 +78,7 @@ SmurfPoint Smurf::point(const HitList& hits, std::size_t i) const {
 
 std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direction,
                                       double distance) const {
-  if (&from.surface() != this) {
+  if (!owns(from.surface())) {
     throw InvalidArgument("Smurf::step: the point belongs to a different surface");
   }
   if (!isFinite(direction) || direction == Vec3(0.0)) {

@@ -13,7 +13,9 @@ RenderMode parseRenderMode(const std::string& name) {
   if (name == "contour") return RenderMode::Contour;
   if (name == "shaded") return RenderMode::Shaded;
   if (name == "curvature") return RenderMode::Curvature;
-  throw InvalidArgument("unknown render mode '" + name + "'; use contour, shaded or curvature");
+  if (name == "transparent") return RenderMode::Transparent;
+  throw InvalidArgument("unknown render mode '" + name +
+                        "'; use contour, shaded, curvature or transparent");
 }
 
 CurvatureMeasure parseCurvatureMeasure(const std::string& name) {
@@ -22,9 +24,58 @@ CurvatureMeasure parseCurvatureMeasure(const std::string& name) {
   throw InvalidArgument("unknown curvature measure '" + name + "'; use gaussian or mean");
 }
 
+namespace {
+
+double layerOpacity(const Material& m, const SmurfPoint& p) {
+  double a = m.opacity;
+  if (m.modulation != OpacityModulation::None) {
+    const Curvature k = p.curvature();
+    if (m.modulation == OpacityModulation::MaxAbsCurvature) {
+      a *= std::min(1.0, std::max(std::fabs(k.k1), std::fabs(k.k2)) / m.curvatureScale);
+    } else {
+      const double d = k.k1 - k.k2;
+      a *= d > 0.0 ? std::fabs(2.0 / 3.14159265358979323846 * std::atan((k.k1 + k.k2) / d)) : 1.0;
+    }
+  }
+  return std::clamp(a, 0.0, 1.0);
+}
+
+// Front-to-back compositing of every hit along the ray.
+Vec3 composite(const Smurf& surface, const Ray& ray, const RenderOptions& o) {
+  static const Material fallback{};
+  const HitList hits = surface.hitList(ray);
+  Vec3 color(0.0);
+  double alpha = 0.0;
+  for (std::size_t i = 0; i < hits.size() && alpha < 0.999; ++i) {
+    const SmurfPoint p = surface.point(hits, i);
+    const Material& m = o.materials.empty()
+                            ? fallback
+                            : o.materials[std::min<std::size_t>(hits[i].member, o.materials.size() - 1)];
+    const double a = layerOpacity(m, p);
+    const double shade = 0.2 + 0.8 * std::fabs(glm::dot(ray.direction, p.normal()));
+    color += (1.0 - alpha) * a * shade * m.color;
+    alpha += (1.0 - alpha) * a;
+  }
+  return color + (1.0 - alpha) * o.background;
+}
+
+}  // namespace
+
 Image render(const Smurf& surface, const Camera& camera, const RenderOptions& options) {
   const int w = camera.width(), h = camera.height();
   Image image(w, h, options.background);
+  for (const Material& m : options.materials) {
+    if (!(m.opacity >= 0.0 && m.opacity <= 1.0) || !(m.curvatureScale > 0.0)) {
+      throw InvalidArgument("render: a material's opacity must lie in [0, 1] and its "
+                            "curvatureScale be positive");
+    }
+  }
+  if (options.mode == RenderMode::Transparent) {
+    parallelForPixels(
+        w, h, [&](int x, int y) { image.set(x, y, composite(surface, camera.ray(x + 0.5, y + 0.5), options)); },
+        options.parallel);
+    return image;
+  }
   if (options.mode != RenderMode::Curvature) {
     parallelForPixels(
         w, h,

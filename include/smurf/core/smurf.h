@@ -67,6 +67,25 @@ class Smurf {
   virtual std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                               double distance) const = 0;
 
+  /// True when points of `surface` may be passed to this surface's step() (itself; a
+  /// SmurfSet also owns its members' points).
+  virtual bool owns(const Smurf& surface) const { return &surface == this; }
+
+  // Forwarding for composite surfaces (SmurfSet): the protected hooks of another surface.
+  static void evaluateOn(const Smurf& s, const SmurfPoint& p, Quantities wanted) {
+    s.evaluate(p, wanted);
+  }
+  static std::optional<SmurfPoint> stepAlongOn(const Smurf& s, const SmurfPoint& from,
+                                               const Vec3& tangent, double distance) {
+    return s.stepAlong(from, tangent, distance);
+  }
+  static void intersectAllOn(const Smurf& s, const Ray& ray, std::vector<Hit>& out) {
+    s.intersectAll(ray, out);
+  }
+  static std::optional<Hit> intersectFirstOn(const Smurf& s, const Ray& ray) {
+    return s.intersectFirst(ray);
+  }
+
   // Accessors through which families fill a point's caches.
   static SmurfPoint::Memory& memory(const SmurfPoint& p) { return p.memory_; }
   static void setPosition(const SmurfPoint& p, const Vec3& x);

@@ -3,6 +3,7 @@
 /// Ray-casting renderers that work on any Smurf through its public interface.
 
 #include <string>
+#include <vector>
 
 #include "smurf/core/smurf.h"
 #include "smurf/render/camera.h"
@@ -16,6 +17,26 @@ enum class RenderMode {
   Contour,    ///< SMURF paper Fig. 9: 1 - (-dir . n) where -dir . n < contourThreshold, else 0
   Shaded,     ///< diffuse headlight shading of the first hit, both sides lit
   Curvature,  ///< Gaussian or mean curvature of the first hit on a diverging colour scale
+  /// Every hit of the full hit list, composited front to back with the materials' colours
+  /// and opacities (Hit::member picks the material: a SmurfSet's members in order).
+  Transparent,
+};
+
+/// How a material's opacity follows the surface's curvature in Transparent mode (after
+/// Interrante's and Kindlmann's use of curvature to show shape through transparent layers).
+enum class OpacityModulation {
+  None,        ///< constant opacity
+  MaxAbsCurvature,  ///< opacity * min(1, max(|k1|, |k2|) / curvatureScale)
+  ShapeIndex,  ///< opacity * |S|, S = (2/pi) atan((k1 + k2) / (k1 - k2)): opaque on caps
+               ///< and cups, clear on saddles
+};
+
+/// Colour and opacity of one surface (or one member of a SmurfSet) in Transparent mode.
+struct Material {
+  Vec3 color{0.85, 0.8, 0.7};
+  double opacity = 0.5;  ///< in [0, 1]
+  OpacityModulation modulation = OpacityModulation::None;
+  double curvatureScale = 1.0;  ///< 1 / world length, for MaxAbsCurvature
 };
 
 /// Which curvature the Curvature mode shows.
@@ -33,10 +54,13 @@ struct RenderOptions {
   bool legend = true;
   Vec3 background{1.0, 1.0, 1.0};
   Vec3 surfaceColor{0.85, 0.8, 0.7};
+  /// Transparent mode: one material per member (index = Hit::member); missing entries use
+  /// the last one (or the default Material when empty).
+  std::vector<Material> materials;
   ParallelOptions parallel{};
 };
 
-/// Parses "contour", "shaded", "curvature" (for tools and scene files); throws
+/// Parses "contour", "shaded", "curvature", "transparent" (for tools and scene files); throws
 /// InvalidArgument listing the accepted names.
 RenderMode parseRenderMode(const std::string& name);
 /// Parses "gaussian" or "mean".

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// SmurfSet: several surfaces of any kind as one (the SMURF paper's future work, Sect. 6).
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "smurf/core/smurf.h"
+
+namespace smurf {
+
+/// Several surfaces, each with an id, queried as one surface: a ray's hits with all of them
+/// come back in one list sorted by t, each saying which member it came from (Hit::member,
+/// the member's index; SmurfSet::id gives its id).
+///
+/// hitList merges the members' hit lists (members whose bounds the ray misses are not asked
+/// at all); firstHit asks the members in the order in which the ray enters their bounds and
+/// stops as soon as no member further along can be nearer. Ties in t are broken by member
+/// index, so results are deterministic. Points, normals, curvature and step work through the
+/// set unchanged: they are answered by the member that was hit.
+///
+/// Members are shared (several sets, or stacked iso-surfaces of one volume, share their
+/// data). Immutable after construction; safe for concurrent queries.
+class SmurfSet : public Smurf {
+ public:
+  struct Member {
+    std::shared_ptr<const Smurf> surface;
+    std::string id;
+  };
+
+  /// Throws InvalidArgument for a null member, a repeated id, or a member that is itself a
+  /// SmurfSet (add its members instead).
+  explicit SmurfSet(std::vector<Member> members);
+
+  std::size_t size() const { return members_.size(); }
+  const Smurf& member(std::size_t i) const { return *members_.at(i).surface; }
+  const std::string& id(std::size_t i) const { return members_.at(i).id; }
+  /// The member index of a point of this set (or of one of its members).
+  std::size_t memberOf(const SmurfPoint& p) const;
+
+  Bounds bounds() const override { return bounds_; }
+  bool owns(const Smurf& surface) const override;
+
+  /// Test hook: how many member queries ray casts made so far (all threads).
+  std::uint64_t memberQueries() const { return queries_.load(); }
+
+ protected:
+  void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
+  std::optional<Hit> intersectFirst(const Ray& ray) const override;
+  void evaluate(const SmurfPoint& p, Quantities wanted) const override;
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
+                                      double distance) const override;
+
+ private:
+  std::vector<Member> members_;
+  std::vector<Bounds> memberBounds_;
+  Bounds bounds_;
+  mutable std::atomic<std::uint64_t> queries_{0};
+};
+
+}  // namespace smurf
