@@ -56,6 +56,8 @@ struct RenderArgs {
   bool noProgress = false;
   bool noLegend = false;
   std::string output;
+  std::string scene;
+  bool surfaceGiven = false;
 };
 
 std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
@@ -68,7 +70,21 @@ std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
   return smurf::IsoSmurf::create(volume, a.iso, options);
 }
 
+int runScene(const RenderArgs& a) {
+  if (a.surfaceGiven || !a.volume.empty()) {
+    throw smurf::InvalidArgument("give either a scene file or --surface / --volume, not both");
+  }
+  smurf::Scene scene = smurf::loadScene(a.scene);
+  scene.options.parallel.threads = a.threads;
+  scene.options.parallel.progress = !a.noProgress;
+  scene.options.parallel.label = "smurf render";
+  scene.options.legend = !a.noLegend;
+  smurf::writeImage(smurf::render(*scene.surfaces, *scene.camera, scene.options), a.output);
+  return 0;
+}
+
 int runRender(const RenderArgs& a) {
+  if (!a.scene.empty()) return runScene(a);
   auto surface = makeSurface(a);
   const auto [w, h] = parseSize(a.size);
   const Vec3 up = parseVec3(a.up, "--up");
@@ -108,9 +124,14 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand(
       "render",
       "Render a surface to an image (PNG, EXR, TIFF, JPEG: chosen by the output's extension).\n"
-      "Example: smurf render --surface tanglecube --mode curvature -o tangle.png");
-  render->add_option("-s,--surface", a.surface, "Built-in surface to render (see 'smurf surfaces')")
-      ->capture_default_str();
+      "Examples: smurf render --surface tanglecube --mode curvature -o tangle.png\n"
+      "          smurf render docs/scenes/lobster.json -o lobster.png");
+  render->add_option("scene", a.scene,
+                     "A JSON scene file (surfaces of every type, materials, camera, lights, mode; "
+                     "see docs/scenes.md). Without it, one surface given by --surface or --volume");
+  auto* surfaceOption =
+      render->add_option("-s,--surface", a.surface, "Built-in surface to render (see 'smurf surfaces')")
+          ->capture_default_str();
   render->add_option("--volume", a.volume,
                      "Render the iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a "
                      "raw file with --raw");
@@ -156,6 +177,7 @@ int main(int argc, char** argv) {
       for (const auto& name : smurf::AnaSmurf::builtinNames()) std::cout << name << '\n';
       return 0;
     }
+    a.surfaceGiven = surfaceOption->count() > 0;
     if (render->parsed()) return runRender(a);
   } catch (const smurf::Error& e) {
     std::cerr << "smurf: error: " << e.what() << '\n';

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config ccache
   libglm-dev libeigen3-dev libtbb-dev libcli11-dev
   libopenmesh-dev libembree-dev libopenimageio-dev zlib1g-dev
-  libgtest-dev libbenchmark-dev
+  nlohmann-json3-dev libgtest-dev libbenchmark-dev
 )
 
 missing=()

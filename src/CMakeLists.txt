@@ -13,6 +13,7 @@ add_library(smurf
   volume/readers.cpp
   iso/iso_smurf.cpp
   scene/smurf_set.cpp
+  scene/scene_file.cpp
   render/camera.cpp
   render/colormap.cpp
   render/image.cpp
@@ -27,5 +28,6 @@ target_include_directories(smurf PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(smurf PUBLIC cxx_std_20)
 find_package(ZLIB REQUIRED)
-target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO ZLIB::ZLIB)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_options(smurf PRIVATE ${SMURF_WARNINGS})

@@ -63,3 +63,11 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
 smurf_test(iso_test iso/iso_smurf_test.cpp)
 smurf_test(scene_test scene/smurf_set_test.cpp)
+target_sources(scene_test PRIVATE scene/scene_file_test.cpp)
+target_compile_definitions(scene_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME tool_render_scene
+         COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes/small.json --no-progress
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/tool_scene.png)
+add_test(NAME tool_scene_and_surface_conflict
+         COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes/small.json --surface torus -o x.png)
+set_tests_properties(tool_scene_and_surface_conflict PROPERTIES PASS_REGULAR_EXPRESSION "either a scene file")

@@ -26,6 +26,14 @@ CurvatureMeasure parseCurvatureMeasure(const std::string& name) {
 
 namespace {
 
+// Diffuse factor in [0, 1] of a surface with normal n seen along ray direction d.
+double diffuse(const RenderOptions& o, const Vec3& n, const Vec3& d) {
+  if (o.lights.empty()) return std::fabs(glm::dot(d, n));
+  double sum = 0.0;
+  for (const Light& l : o.lights) sum += l.intensity * std::fabs(glm::dot(glm::normalize(l.direction), n));
+  return std::min(1.0, sum);
+}
+
 double layerOpacity(const Material& m, const SmurfPoint& p) {
   double a = m.opacity;
   if (m.modulation != OpacityModulation::None) {
@@ -52,7 +60,7 @@ Vec3 composite(const Smurf& surface, const Ray& ray, const RenderOptions& o) {
                             ? fallback
                             : o.materials[std::min<std::size_t>(hits[i].member, o.materials.size() - 1)];
     const double a = layerOpacity(m, p);
-    const double shade = 0.2 + 0.8 * std::fabs(glm::dot(ray.direction, p.normal()));
+    const double shade = 0.2 + 0.8 * diffuse(o, p.normal(), ray.direction);
     color += (1.0 - alpha) * a * shade * m.color;
     alpha += (1.0 - alpha) * a;
   }
@@ -64,6 +72,11 @@ Vec3 composite(const Smurf& surface, const Ray& ray, const RenderOptions& o) {
 Image render(const Smurf& surface, const Camera& camera, const RenderOptions& options) {
   const int w = camera.width(), h = camera.height();
   Image image(w, h, options.background);
+  for (const Light& l : options.lights) {
+    if (!isFinite(l.direction) || glm::length(l.direction) == 0.0 || !(l.intensity >= 0.0)) {
+      throw InvalidArgument("render: a light needs a finite non-zero direction and an intensity >= 0");
+    }
+  }
   for (const Material& m : options.materials) {
     if (!(m.opacity >= 0.0 && m.opacity <= 1.0) || !(m.curvatureScale > 0.0)) {
       throw InvalidArgument("render: a material's opacity must lie in [0, 1] and its "
@@ -89,7 +102,7 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
             const double v = c < options.contourThreshold ? 1.0 - c : 0.0;
             image.set(x, y, options.background * (1.0 - v));
           } else {
-            image.set(x, y, options.surfaceColor * (0.15 + 0.85 * c));
+            image.set(x, y, options.surfaceColor * (0.15 + 0.85 * diffuse(options, p->normal(), ray.direction)));
           }
         },
         options.parallel);

@@ -42,6 +42,12 @@ struct Material {
 /// Which curvature the Curvature mode shows.
 enum class CurvatureMeasure { Gaussian, Mean };
 
+/// A directional light (world space, pointing from the light into the scene).
+struct Light {
+  Vec3 direction{0.0, 0.0, -1.0};
+  double intensity = 1.0;
+};
+
 struct RenderOptions {
   RenderMode mode = RenderMode::Shaded;
   CurvatureMeasure measure = CurvatureMeasure::Mean;
@@ -54,6 +60,9 @@ struct RenderOptions {
   bool legend = true;
   Vec3 background{1.0, 1.0, 1.0};
   Vec3 surfaceColor{0.85, 0.8, 0.7};
+  /// Shaded and transparent modes: directional lights, two-sided diffuse; empty means a
+  /// headlight (a light at the eye).
+  std::vector<Light> lights;
   /// Transparent mode: one material per member (index = Hit::member); missing entries use
   /// the last one (or the default Material when empty).
   std::vector<Material> materials;

@@ -1,0 +1,257 @@
+#include "smurf/scene/scene_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "smurf/analytic/ana_smurf.h"
+#include "smurf/core/error.h"
+#include "smurf/iso/iso_smurf.h"
+#include "smurf/volume/readers.h"
+
+namespace smurf {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+// Reads JSON values with the path of each one, for messages.
+class Reader {
+ public:
+  explicit Reader(fs::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw FileError("'" + file_.string() + "': " + path + ": " + problem);
+  }
+  void onlyKeys(const json& j, const std::string& path, std::set<std::string> allowed) const {
+    if (!j.is_object()) fail(path, "expected an object");
+    for (const auto& [key, value] : j.items()) {
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(join(path, key), "unknown key (known: " + list + ")");
+      }
+    }
+  }
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  double number(const json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, "expected a number");
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(path, "must be finite");
+    return v;
+  }
+  double number(const json& obj, const std::string& path, const char* key, double fallback) const {
+    return obj.contains(key) ? number(obj[key], join(path, key)) : fallback;
+  }
+  std::string text(const json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, "expected a string");
+    return j.get<std::string>();
+  }
+  Vec3 vec3(const json& j, const std::string& path) const {
+    if (!j.is_array() || j.size() != 3) fail(path, "expected an array of three numbers");
+    return Vec3(number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]"));
+  }
+  Vec3 vec3(const json& obj, const std::string& path, const char* key, const Vec3& fallback) const {
+    return obj.contains(key) ? vec3(obj[key], join(path, key)) : fallback;
+  }
+  const json& need(const json& obj, const std::string& path, const char* key) const {
+    if (!obj.contains(key)) fail(join(path, key), "missing");
+    return obj[key];
+  }
+  fs::path file(const json& j, const std::string& path) const {
+    fs::path p = text(j, path);
+    if (p.is_relative()) p = file_.parent_path() / p;
+    if (!fs::exists(p)) fail(path, "no such file '" + p.string() + "'");
+    return p;
+  }
+  // Runs f, turning library errors (a bad value, an unreadable data file) into errors at
+  // `path` of this scene file.
+  template <class F>
+  auto at(const std::string& path, F&& f) const {
+    try {
+      return f();
+    } catch (const Error& e) {
+      fail(path, e.what());
+    }
+  }
+
+ private:
+  fs::path file_;
+};
+
+Material material(const Reader& r, const json& j, const std::string& path) {
+  r.onlyKeys(j, path, {"color", "opacity", "modulation", "curvatureScale"});
+  Material m;
+  m.color = r.vec3(j, path, "color", m.color);
+  m.opacity = r.number(j, path, "opacity", m.opacity);
+  if (m.opacity < 0.0 || m.opacity > 1.0) r.fail(Reader::join(path, "opacity"), "must lie in [0, 1]");
+  m.curvatureScale = r.number(j, path, "curvatureScale", m.curvatureScale);
+  if (!(m.curvatureScale > 0.0)) r.fail(Reader::join(path, "curvatureScale"), "must be positive");
+  if (j.contains("modulation")) {
+    const std::string mod = r.text(j["modulation"], Reader::join(path, "modulation"));
+    if (mod == "none") m.modulation = OpacityModulation::None;
+    else if (mod == "maxabs") m.modulation = OpacityModulation::MaxAbsCurvature;
+    else if (mod == "shapeindex") m.modulation = OpacityModulation::ShapeIndex;
+    else r.fail(Reader::join(path, "modulation"), "'" + mod + "' is not none, maxabs or shapeindex");
+  }
+  return m;
+}
+
+std::shared_ptr<const Smurf> analytic(const Reader& r, const json& j, const std::string& path) {
+  const std::string name = r.text(r.need(j, path, "name"), Reader::join(path, "name"));
+  auto num = [&](const char* key, double fallback) { return r.number(j, path, key, fallback); };
+  auto vec = [&](const char* key, const Vec3& fallback) { return r.vec3(j, path, key, fallback); };
+  using Factory = std::function<std::shared_ptr<const Smurf>()>;
+  const std::map<std::string, std::pair<std::set<std::string>, Factory>> table = {
+      {"sphere", {{"center", "radius"}, [&] { return AnaSmurf::sphere(vec("center", Vec3(0.0)), num("radius", 1.0)); }}},
+      {"ellipsoid", {{"axes"}, [&] { const Vec3 a = vec("axes", Vec3(1, 2, 3)); return AnaSmurf::ellipsoid(a.x, a.y, a.z); }}},
+      {"torus", {{"R", "r"}, [&] { return AnaSmurf::torus(num("R", 1.0), num("r", 0.4)); }}},
+      {"cylinder", {{"radius", "halfLength"}, [&] { return AnaSmurf::cylinder(num("radius", 1.0), num("halfLength", 2.0)); }}},
+      {"plane", {{"halfSize"}, [&] { return AnaSmurf::plane(num("halfSize", 2.0)); }}},
+      {"saddle", {{"halfSize"}, [&] { return AnaSmurf::saddle(num("halfSize", 1.5)); }}},
+      {"tanglecube", {{}, [&] { return AnaSmurf::tangleCube(); }}},
+      {"parametric-sphere", {{"center", "radius"}, [&] { return AnaSmurf::parametricSphere(vec("center", Vec3(0.0)), num("radius", 1.0)); }}},
+      {"parametric-torus", {{"R", "r"}, [&] { return AnaSmurf::parametricTorus(num("R", 1.0), num("r", 0.4)); }}},
+      {"enneper", {{"extent"}, [&] { return AnaSmurf::enneper(num("extent", 1.5)); }}},
+  };
+  const auto it = table.find(name);
+  if (it == table.end()) {
+    std::string list;
+    for (const auto& [n, f] : table) list += (list.empty() ? "" : ", ") + n;
+    r.fail(Reader::join(path, "name"), "unknown analytic surface '" + name + "' (known: " + list + ")");
+  }
+  std::set<std::string> keys = it->second.first;
+  keys.insert({"id", "type", "name", "material"});
+  r.onlyKeys(j, path, keys);
+  return r.at(path, it->second.second);
+}
+
+}  // namespace
+
+Scene loadScene(const fs::path& file) {
+  const Reader r(file);
+  std::ifstream in(file);
+  if (!in) throw FileError("'" + file.string() + "': cannot open the scene file");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw FileError("'" + file.string() + "': not valid JSON: " + e.what());
+  }
+  r.onlyKeys(root, "(top level)", {"surfaces", "camera", "lights", "render"});
+  Scene scene;
+
+  // Surfaces and their materials.
+  const json& list = r.need(root, "", "surfaces");
+  if (!list.is_array() || list.empty()) r.fail("surfaces", "expected a non-empty array");
+  std::vector<SmurfSet::Member> members;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "surfaces[" + std::to_string(i) + "]";
+    const json& s = list[i];
+    if (!s.is_object()) r.fail(path, "expected an object");
+    const std::string type = r.text(r.need(s, path, "type"), path + ".type");
+    const std::string id = s.contains("id") ? r.text(s["id"], path + ".id") : path;
+    const Material m = s.contains("material") ? material(r, s["material"], path + ".material") : Material{};
+    if (type == "volume") {
+      r.onlyKeys(s, path, {"id", "type", "file", "raw", "iso", "kernel", "material"});
+      const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
+      std::shared_ptr<const ScalVolData> volume;
+      if (s.contains("raw")) {
+        const std::string spec = r.text(s["raw"], path + ".raw");
+        volume = r.at(path + ".raw", [&] { return readRaw(f, parseRawFormat(spec)); });
+      } else {
+        volume = r.at(path + ".file", [&] { return readVolume(f); });
+      }
+      IsoOptions options;
+      if (s.contains("kernel")) {
+        const std::string k = r.text(s["kernel"], path + ".kernel");
+        options.kernel = r.at(path + ".kernel", [&] { return parseKernel(k); });
+      }
+      const json& iso = r.need(s, path, "iso");
+      std::vector<double> values;
+      if (iso.is_number()) {
+        values.push_back(r.number(iso, path + ".iso"));
+      } else if (iso.is_array() && !iso.empty()) {
+        for (std::size_t k = 0; k < iso.size(); ++k) values.push_back(r.number(iso[k], path + ".iso[" + std::to_string(k) + "]"));
+      } else {
+        r.fail(path + ".iso", "expected a number or an array of numbers");
+      }
+      for (std::size_t k = 0; k < values.size(); ++k) {  // stacked iso-surfaces share the volume
+        members.push_back({IsoSmurf::create(volume, values[k], options),
+                           values.size() == 1 ? id : id + "#" + std::to_string(k)});
+        scene.options.materials.push_back(m);
+      }
+    } else if (type == "analytic") {
+      members.push_back({analytic(r, s, path), id});
+      scene.options.materials.push_back(m);
+    } else if (type == "mesh" || type == "stream") {
+      r.fail(path + ".type", "'" + type + "' surfaces are not available in this version yet");
+    } else {
+      r.fail(path + ".type", "'" + type + "' is not volume, analytic, mesh or stream");
+    }
+  }
+  scene.surfaces = r.at("surfaces", [&] { return std::make_shared<SmurfSet>(members); });
+
+  // Render options.
+  if (root.contains("render")) {
+    const json& o = root["render"];
+    r.onlyKeys(o, "render", {"mode", "curvature", "background", "limit", "contourThreshold"});
+    if (o.contains("mode")) {
+      const std::string mode = r.text(o["mode"], "render.mode");
+      scene.options.mode = r.at("render.mode", [&] { return parseRenderMode(mode); });
+    }
+    if (o.contains("curvature")) {
+      const std::string c = r.text(o["curvature"], "render.curvature");
+      scene.options.measure = r.at("render.curvature", [&] { return parseCurvatureMeasure(c); });
+    }
+    scene.options.background = r.vec3(o, "render", "background", scene.options.background);
+    scene.options.curvatureLimit = r.number(o, "render", "limit", 0.0);
+    scene.options.contourThreshold = r.number(o, "render", "contourThreshold", scene.options.contourThreshold);
+  }
+  if (!scene.options.materials.empty()) scene.options.surfaceColor = scene.options.materials.front().color;
+  if (root.contains("lights")) {
+    const json& lights = root["lights"];
+    if (!lights.is_array()) r.fail("lights", "expected an array");
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      const std::string path = "lights[" + std::to_string(i) + "]";
+      r.onlyKeys(lights[i], path, {"direction", "intensity"});
+      Light l;
+      l.direction = r.vec3(r.need(lights[i], path, "direction"), path + ".direction");
+      if (glm::length(l.direction) == 0.0) r.fail(path + ".direction", "must not be zero");
+      l.intensity = r.number(lights[i], path, "intensity", 1.0);
+      if (l.intensity < 0.0) r.fail(path + ".intensity", "must be >= 0");
+      scene.options.lights.push_back(l);
+    }
+  }
+
+  // Camera.
+  const json& cam = r.need(root, "", "camera");
+  r.onlyKeys(cam, "camera", {"eye", "target", "view", "up", "fov", "size"});
+  int w = 640, h = 480;
+  if (cam.contains("size")) {
+    const json& s = cam["size"];
+    if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() || !s[1].is_number_integer()) {
+      r.fail("camera.size", "expected [width, height] in pixels");
+    }
+    w = s[0].get<int>();
+    h = s[1].get<int>();
+  }
+  const Vec3 up = r.vec3(cam, "camera", "up", Vec3(0, 0, 1));
+  const double fov = r.number(cam, "camera", "fov", 30.0);
+  if (cam.contains("eye") || cam.contains("target")) {
+    const Vec3 eye = r.vec3(r.need(cam, "camera", "eye"), "camera.eye");
+    const Vec3 target = r.vec3(r.need(cam, "camera", "target"), "camera.target");
+    scene.camera = r.at("camera", [&] { return Camera(eye, target, up, fov, w, h); });
+  } else {
+    const Vec3 view = r.vec3(cam, "camera", "view", Vec3(-1, -1.3, -0.9));
+    scene.camera = r.at("camera", [&] { return Camera::framing(scene.surfaces->bounds(), view, up, fov, w, h); });
+  }
+  return scene;
+}
+
+}  // namespace smurf

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "smurf/smurf.h"
+#include "support/data_dir.h"
+
+namespace smurf {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SceneFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smurf-scene-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  // The message of the FileError that loading `text` raises ("" if none).
+  std::string error(const std::string& text) {
+    try {
+      loadScene(write("s.json", text));
+    } catch (const FileError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+const std::string kCamera = R"("camera": {"view": [0, 0, -1], "up": [0, 1, 0], "size": [32, 24]})";
+
+TEST_F(SceneFile, LoadsSurfacesMaterialsCameraAndOptions) {
+  const Scene s = loadScene(write("ok.json", R"({
+    "surfaces": [
+      {"id": "t", "type": "analytic", "name": "torus", "R": 2, "r": 0.5, "material": {"opacity": 0.3, "modulation": "shapeindex"}},
+      {"type": "analytic", "name": "tanglecube"}],
+    "lights": [{"direction": [0, 0, -1], "intensity": 0.5}],
+    "render": {"mode": "curvature", "curvature": "gaussian", "limit": 2.5},
+    )" + kCamera + "}"));
+  ASSERT_EQ(s.surfaces->size(), 2u);
+  EXPECT_EQ(s.surfaces->id(0), "t");
+  EXPECT_EQ(s.surfaces->id(1), "surfaces[1]");
+  EXPECT_EQ(s.options.mode, RenderMode::Curvature);
+  EXPECT_EQ(s.options.measure, CurvatureMeasure::Gaussian);
+  EXPECT_EQ(s.options.curvatureLimit, 2.5);
+  ASSERT_EQ(s.options.materials.size(), 2u);
+  EXPECT_EQ(s.options.materials[0].opacity, 0.3);
+  EXPECT_EQ(s.options.materials[0].modulation, OpacityModulation::ShapeIndex);
+  ASSERT_EQ(s.options.lights.size(), 1u);
+  EXPECT_EQ(s.camera->width(), 32);
+  // The torus has R = 2: a ray along x from far away meets it at x = -2.5 first.
+  const auto p = s.surfaces->firstHit(Ray{Vec3(-10, 0, 0), Vec3(1, 0, 0)});
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->position().x, -2.5, 1e-12);
+}
+
+// Every class of scene-file error names the JSON path of the problem.
+TEST_F(SceneFile, ErrorsNameTheJsonPath) {
+  const std::string torus = R"({"type": "analytic", "name": "torus"})";
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"{not json", "not valid JSON"},
+      {"[]", "(top level): expected an object"},
+      {R"({"surfaces": [], )" + kCamera + "}", "surfaces: expected a non-empty array"},
+      {R"({"surfaces": [)" + torus + R"(], "extra": 1, )" + kCamera + "}", "extra: unknown key"},
+      {R"({"surfaces": [)" + torus + "]}", "camera: missing"},
+      {R"({"surfaces": [{"type": "analytic", "name": "torus", "R": "big"}], )" + kCamera + "}", "surfaces[0].R: expected a number"},
+      {R"({"surfaces": [{"type": "analytic", "name": "torus", "colour": 1}], )" + kCamera + "}", "surfaces[0].colour: unknown key"},
+      {R"({"surfaces": [{"type": "analytic", "name": "klein"}], )" + kCamera + "}", "surfaces[0].name: unknown analytic surface 'klein'"},
+      {R"({"surfaces": [{"type": "analytic", "name": "torus", "R": 0.2, "r": 0.4}], )" + kCamera + "}", "surfaces[0]: torus: R must be"},
+      {R"({"surfaces": [{"type": "blob"}], )" + kCamera + "}", "surfaces[0].type: 'blob' is not"},
+      {R"({"surfaces": [{"type": "mesh", "file": "x.ply"}], )" + kCamera + "}", "surfaces[0].type: 'mesh' surfaces are not available"},
+      {R"({"surfaces": [{"type": "volume", "file": "missing.nrrd", "iso": 1}], )" + kCamera + "}", "surfaces[0].file: no such file"},
+      {R"({"surfaces": [{"type": "volume", "file": "s.json", "raw": "2x2:uint8", "iso": 1}], )" + kCamera + "}", "surfaces[0].raw: raw format"},
+      {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x3:uint8", "iso": 1}], )" + kCamera + "}", "surfaces[0].raw: '" + (dir_ / "v.raw").string() + "': size: the file has 8 bytes"},
+      {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x2:uint8", "iso": "high"}], )" + kCamera + "}", "surfaces[0].iso: expected a number or an array"},
+      {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x2:uint8", "iso": 1, "kernel": "sinc"}], )" + kCamera + "}", "surfaces[0].kernel: unknown kernel"},
+      {R"({"surfaces": [)" + torus + R"(], "render": {"mode": "wireframe"}, )" + kCamera + "}", "render.mode: unknown render mode"},
+      {R"({"surfaces": [{"type": "analytic", "name": "torus", "material": {"opacity": 2}}], )" + kCamera + "}", "surfaces[0].material.opacity: must lie in [0, 1]"},
+      {R"({"surfaces": [)" + torus + R"(], "lights": [{"direction": [0, 0, 0]}], )" + kCamera + "}", "lights[0].direction: must not be zero"},
+      {R"({"surfaces": [)" + torus + R"(], "camera": {"eye": [0, 0, 5]}})", "camera.target: missing"},
+      {R"({"surfaces": [)" + torus + R"(], "camera": {"size": [10.5, 3]}})", "camera.size: expected [width, height]"},
+      {R"({"surfaces": [)" + torus + R"(], "camera": {"view": [0, 0, 1], "fov": 200}})", "camera: Camera: vertical field of view"},
+  };
+  write("v.raw", std::string(8, '\x10'));  // a valid 2x2x2 uint8 volume
+  for (const Case& c : cases) {
+    const std::string m = error(c.text);
+    EXPECT_NE(m.find(c.expect), std::string::npos) << "for " << c.text << "\n got: " << m;
+    if (!m.empty()) {
+      EXPECT_NE(m.find("s.json"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {
+  Grid g;
+  g.size = {8, 8, 8};
+  std::vector<float> s(g.sampleCount());
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) s[g.index(i, j, k)] = float(10.0 - glm::length(Vec3(i, j, k) - Vec3(3.5)));
+  writeNrrd(ScalVolData(g, s, "ball"), dir_ / "ball.nrrd");
+  const Scene scene = loadScene(write("v.json", R"({"surfaces": [{"id": "ball", "type": "volume", "file": "ball.nrrd", "iso": [7, 8]}], )" + kCamera + "}"));
+  ASSERT_EQ(scene.surfaces->size(), 2u);
+  EXPECT_EQ(scene.surfaces->id(1), "ball#1");
+  const auto& a = dynamic_cast<const IsoSmurf&>(scene.surfaces->member(0));
+  const auto& b = dynamic_cast<const IsoSmurf&>(scene.surfaces->member(1));
+  EXPECT_EQ(&a.volume(), &b.volume());  // one volume for both iso-surfaces
+  // Through the centre: in and out of both nested spheres (radii 3 and 2).
+  EXPECT_EQ(scene.surfaces->hitList(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)}).size(), 4u);
+}
+
+// A deterministic scene against a reference image made by this code (checked by eye when it
+// was made): guards the whole path scene file -> SmurfSet -> transparent rendering.
+TEST(SceneReference, SmallAnalyticSceneMatchesTheReferenceImage) {
+  const fs::path src = fs::path(SMURF_SOURCE_DIR);
+  const Scene scene = loadScene(src / "tests/scene/scenes/small.json");
+  const Image img = render(*scene.surfaces, *scene.camera, scene.options);
+  const Image ref = readImage(src / "data/reference/scene_small_64x48.png");
+  ASSERT_EQ(img.width(), ref.width());
+  ASSERT_EQ(img.height(), ref.height());
+  double worst = 0;
+  for (int y = 0; y < ref.height(); ++y) {
+    for (int x = 0; x < ref.width(); ++x) {
+      const Vec3 d = glm::abs(glm::clamp(img.at(x, y), Vec3(0.0), Vec3(1.0)) - ref.at(x, y));
+      worst = std::max({worst, d.x, d.y, d.z});
+    }
+  }
+  EXPECT_LE(worst, 1.0 / 255.0 + 1e-6);  // 8-bit quantisation of the reference
+}
+
+}  // namespace
+}  // namespace smurf
