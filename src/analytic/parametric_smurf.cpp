@@ -39,18 +39,20 @@ class ParametricSmurf final : public AnaSmurf {
         << dom.u0 << ", " << dom.u1 << "], v in [" << dom.v0 << ", " << dom.v1 << "]";
       throw InvalidArgument(s.str());
     }
-    // Bounds: the union of interval enclosures over a 16 x 16 split of the domain
-    // (guaranteed to hold the surface, and tight enough for ray clipping).
-    constexpr int kSplit = 16;
+    // Interval enclosures of a 32 x 32 split of the domain: their union is the bounds, and
+    // each ray starts its subdivision from the patches whose box it meets (a slab test
+    // instead of the first ten levels of interval subdivision).
     for (int i = 0; i < kSplit; ++i) {
       for (int j = 0; j < kSplit; ++j) {
-        const auto r = enclose(u(i / double(kSplit)), u((i + 1) / double(kSplit)),
-                               v(j / double(kSplit)), v((j + 1) / double(kSplit)));
-        const Vec3 lo(r.x.v.lo, r.y.v.lo, r.z.v.lo), hi(r.x.v.hi, r.y.v.hi, r.z.v.hi);
-        if (!isFinite(lo) || !isFinite(hi)) {
+        Patch patch{u(i / double(kSplit)), u((i + 1) / double(kSplit)), v(j / double(kSplit)),
+                    v((j + 1) / double(kSplit)), {}};
+        const auto r = enclose(patch.u0, patch.u1, patch.v0, patch.v1);
+        patch.box = Bounds{Vec3(r.x.v.lo, r.y.v.lo, r.z.v.lo), Vec3(r.x.v.hi, r.y.v.hi, r.z.v.hi)};
+        if (!isFinite(patch.box.lo) || !isFinite(patch.box.hi)) {
           throw InvalidArgument(who + ": x(u, v) is not finite on the whole domain");
         }
-        bounds_ = bounds_.merged(Bounds{lo, hi});
+        bounds_ = bounds_.merged(patch.box);
+        patches_.push_back(patch);
       }
     }
     scale_ = std::max(bounds_.diagonal(), std::numeric_limits<double>::min());
@@ -229,7 +231,9 @@ class ParametricSmurf final : public AnaSmurf {
 
     auto cmp = [](const Box& a, const Box& b) { return a.tLo > b.tLo; };
     std::priority_queue<Box, std::vector<Box>, decltype(cmp)> queue(cmp);
-    queue.push({dom_.u0, dom_.u1, dom_.v0, dom_.v1, -std::numeric_limits<double>::infinity()});
+    for (const Patch& p : patches_) {
+      if (const auto r = p.box.padded(1e-12 * scale_).clip(ray)) queue.push({p.u0, p.u1, p.v0, p.v1, r->first});
+    }
     std::vector<Hit> found;
     double best = std::numeric_limits<double>::infinity();
     std::size_t count = 0;
@@ -357,8 +361,15 @@ class ParametricSmurf final : public AnaSmurf {
     return h;
   }
 
+  static constexpr int kSplit = 32;
+  struct Patch {
+    double u0, u1, v0, v1;
+    Bounds box;  // interval enclosure of x over the patch
+  };
+
   ParametricFunction f_;
   ParamDomain dom_;
+  std::vector<Patch> patches_;
   ParametricOptions options_;
   Bounds bounds_;
   double scale_ = 1.0;
