@@ -30,6 +30,7 @@ struct Field {
   std::function<Vec3(std::mt19937&)> surfacePoint;
   std::function<smurf::Curvature(const Vec3&)> exact;  // k1, k2 at a surface point
   std::function<Vec3(const Vec3&)> normal;
+  std::function<Vec3(const Vec3&)> dir1;  // exact direction of k1 (none for the sphere)
 };
 
 Vec3 randomDirection(std::mt19937& rng) {
@@ -43,7 +44,8 @@ std::vector<Field> fields() {
                  [](const Vec3& x) { return 1.0 - glm::length(x); },
                  [](std::mt19937& rng) { return randomDirection(rng); },
                  [](const Vec3&) { return smurf::Curvature{1.0, 1.0, {}, {}}; },
-                 [](const Vec3& x) { return glm::normalize(x); }});
+                 [](const Vec3& x) { return glm::normalize(x); },
+                 nullptr});
   const double R = 1.0, r = 0.4;
   out.push_back({"torus distance (R = 1, r = 0.4)",
                  [=](const Vec3& x) { return r - std::hypot(std::hypot(x.x, x.y) - R, x.z); },
@@ -59,6 +61,10 @@ std::vector<Field> fields() {
                  [=](const Vec3& x) {
                    const double rho = std::hypot(x.x, x.y);
                    return glm::normalize(Vec3(x.x * (rho - R) / rho, x.y * (rho - R) / rho, x.z));
+                 },
+                 [=](const Vec3& x) {  // the meridian: k1 = 1 / r
+                   const double th = std::atan2(x.y, x.x), ph = std::atan2(x.z, std::hypot(x.x, x.y) - R);
+                   return Vec3(-std::sin(ph) * std::cos(th), -std::sin(ph) * std::sin(th), std::cos(ph));
                  }});
   const double a = 0.7, b = 1.0, c = 1.3;
   out.push_back({"ellipsoid polynomial (0.7, 1, 1.3)",
@@ -75,7 +81,11 @@ std::vector<Field> fields() {
                    const double q = std::sqrt(std::max(0.0, H * H - K));
                    return smurf::Curvature{H + q, H - q, {}, {}};
                  },
-                 [=](const Vec3& x) { return glm::normalize(Vec3(x.x / (a * a), x.y / (b * b), x.z / (c * c))); }});
+                 [=](const Vec3& x) { return glm::normalize(Vec3(x.x / (a * a), x.y / (b * b), x.z / (c * c))); },
+                 [=](const Vec3& x) {  // eigenvector of the exact shape operator
+                   const Vec3 H[3] = {Vec3(2 / (a * a), 0, 0), Vec3(0, 2 / (b * b), 0), Vec3(0, 0, 2 / (c * c))};
+                   return smurf::levelSetGeometry(Vec3(2 * x.x / (a * a), 2 * x.y / (b * b), 2 * x.z / (c * c)), H).curvature.dir1;
+                 }});
   return out;
 }
 
@@ -117,10 +127,12 @@ class Gage {
     gageQueryItemOn(ctx_, pvl_, gageSclK1);
     gageQueryItemOn(ctx_, pvl_, gageSclK2);
     gageQueryItemOn(ctx_, pvl_, gageSclNormal);
+    gageQueryItemOn(ctx_, pvl_, gageSclCurvDir1);
     ok_ = gageUpdate(ctx_) == 0;
     k1_ = gageAnswerPointer(ctx_, pvl_, gageSclK1);
     k2_ = gageAnswerPointer(ctx_, pvl_, gageSclK2);
     n_ = gageAnswerPointer(ctx_, pvl_, gageSclNormal);
+    d1_ = gageAnswerPointer(ctx_, pvl_, gageSclCurvDir1);
   }
   ~Gage() {
     gageContextNix(ctx_);
@@ -133,7 +145,7 @@ class Gage {
     // gage's normal points down the gradient (towards the inside of density data), and its
     // curvature is positive for a bright ball: the same as smurf's.
     p.ok = true;
-    p.k = smurf::Curvature{k1_[0], k2_[0], {}, {}};
+    p.k = smurf::Curvature{k1_[0], k2_[0], Vec3(d1_[0], d1_[1], d1_[2]), {}};
     p.normal = -Vec3(n_[0], n_[1], n_[2]);
     return p;
   }
@@ -146,7 +158,7 @@ class Gage {
   gageContext* ctx_ = nullptr;
   gagePerVolume* pvl_ = nullptr;
   bool ok_ = false;
-  const double *k1_ = nullptr, *k2_ = nullptr, *n_ = nullptr;
+  const double *k1_ = nullptr, *k2_ = nullptr, *n_ = nullptr, *d1_ = nullptr;
 #endif
 };
 
@@ -162,11 +174,12 @@ int main(int argc, char** argv) {
   const bool haveGage = false;
   std::printf("(teem's gage not found at build time: the peer rows are left out)\n");
 #endif
-  std::printf("curvature at %d exact surface points; errors: k RMS and max / max|k|, normal angle (deg)\n", points);
+  std::printf("curvature at %d exact surface points; errors: k RMS and max / max|k|, normal angle (deg),\n"
+              "dir1 angle (deg, mod 180, where k1 - k2 > 0.05 max|k|); order of the k RMS\n", points);
   for (const Field& field : fields()) {
     std::printf("\n%s, sampled on [-1.5, 1.5]^3\n", field.name);
-    std::printf("%-16s %5s %11s %11s %11s %11s %8s %12s\n", "kernel", "N", "k RMS", "k max", "normal RMS",
-                "normal max", "order", "probes/s");
+    std::printf("%-16s %5s %11s %11s %11s %11s %11s %8s %12s\n", "kernel", "N", "k RMS", "k max", "normal RMS",
+                "normal max", "dir1 RMS", "order", "probes/s");
     std::mt19937 rng(7);
     std::vector<Vec3> pts(points);
     for (Vec3& p : pts) p = field.surfacePoint(rng);
@@ -195,36 +208,43 @@ int main(int argc, char** argv) {
 #ifdef SMURF_HAVE_TEEM
         std::unique_ptr<Gage> gage = peer ? std::make_unique<Gage>(v, row - 3) : nullptr;
 #endif
-        double se = 0, me = 0, sa = 0, ma = 0;
-        long used = 0;
+        // Timed: the probes alone (value, gradient, Hessian, curvature, normal) into a buffer.
+        std::vector<Probe> out(pts.size());
         const auto t0 = std::chrono::steady_clock::now();
-        for (const Vec3& p : pts) {
-          smurf::Curvature k;
-          Vec3 normal;
+        for (std::size_t q = 0; q < pts.size(); ++q) {
           if (!peer) {
-            const smurf::FieldSample f = v.evaluate(p, kernel);
+            const smurf::FieldSample f = v.evaluate(pts[q], kernel);
             const Vec3 H[3] = {-f.hessian[0], -f.hessian[1], -f.hessian[2]};
             const auto geo = smurf::levelSetGeometry(-f.gradient, H);
-            k = geo.curvature;
-            normal = geo.normal;
+            out[q] = Probe{true, geo.curvature, geo.normal};
           } else {
 #ifdef SMURF_HAVE_TEEM
-            const Probe q = gage->probe(p);
-            if (!q.ok) continue;
-            k = q.k;
-            normal = q.normal;
+            out[q] = gage->probe(pts[q]);
 #endif
           }
+        }
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // Untimed: the errors against the closed forms.
+        double se = 0, me = 0, sa = 0, ma = 0, sd = 0;
+        long used = 0, dirs = 0;
+        for (std::size_t q = 0; q < pts.size(); ++q) {
+          if (!out[q].ok) continue;
+          const Vec3& p = pts[q];
+          const smurf::Curvature& k = out[q].k;
           const auto ex = field.exact(p);
           const double e = std::max(std::fabs(k.k1 - ex.k1), std::fabs(k.k2 - ex.k2)) / kmax;
           se += e * e;
           me = std::max(me, e);
-          const double ang = std::acos(std::clamp(glm::dot(normal, field.normal(p)), -1.0, 1.0)) * 180 / 3.14159265358979;
+          const double ang = std::acos(std::clamp(glm::dot(out[q].normal, field.normal(p)), -1.0, 1.0)) * 180 / 3.14159265358979;
           sa += ang * ang;
           ma = std::max(ma, ang);
+          if (field.dir1 && ex.k1 - ex.k2 > 0.05 * kmax) {  // directions are defined
+            const double dd = std::acos(std::min(1.0, std::fabs(glm::dot(glm::normalize(k.dir1), field.dir1(p))))) * 180 / 3.14159265358979;
+            sd += dd * dd;
+            ++dirs;
+          }
           ++used;
         }
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double rms = std::sqrt(se / std::max(1L, used));
         char order[16] = "";
         if (previous > 0) std::snprintf(order, sizeof order, "%.2f", std::log2(previous / rms));
@@ -233,8 +253,10 @@ int main(int argc, char** argv) {
 #else
         const char* label = smurf::kernelName(kernel);
 #endif
-        std::printf("%-16s %5d %11.2e %11.2e %11.2e %11.2e %8s %12.0f\n", label, n, rms, me,
-                    std::sqrt(sa / std::max(1L, used)), ma, order, used / secs);
+        char dir[16] = "-";
+        if (dirs) std::snprintf(dir, sizeof dir, "%.2e", std::sqrt(sd / dirs));
+        std::printf("%-16s %5d %11.2e %11.2e %11.2e %11.2e %11s %8s %12.0f\n", label, n, rms, me,
+                    std::sqrt(sa / std::max(1L, used)), ma, dir, order, used / secs);
         previous = rms;
       }
     }

@@ -123,29 +123,34 @@ std::vector<double> numbers(const fs::path& path, const std::string& field, cons
   return v;
 }
 
+// Inflates gzip (or zlib) data that must hold exactly `expected` bytes. The output grows as
+// data actually arrives (a header that claims more than the stream holds allocates no more
+// than the stream gives), and more data than expected is an error.
 std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsigned char>& in,
                                   std::size_t expected) {
-  std::vector<unsigned char> out(expected);
+  std::vector<unsigned char> out;
   z_stream zs{};
   if (inflateInit2(&zs, 15 + 32) != Z_OK) fail(path, "encoding", "zlib initialisation failed");
   zs.next_in = const_cast<unsigned char*>(in.data());
   zs.avail_in = uInt(std::min<std::size_t>(in.size(), 0x7fffffff));
-  zs.next_out = out.data();
-  zs.avail_out = uInt(std::min<std::size_t>(expected, 0x7fffffff));
-  const int rc = inflate(&zs, Z_FINISH);
-  const std::size_t produced = expected - zs.avail_out;
-  bool more = false;
-  if (rc == Z_BUF_ERROR && zs.avail_out == 0) {  // output full before the stream ended
-    unsigned char extra = 0;
-    zs.next_out = &extra;
-    zs.avail_out = 1;
-    const int rc2 = inflate(&zs, Z_FINISH);
-    more = zs.avail_out == 0 || rc2 == Z_OK;
+  constexpr std::size_t kChunk = std::size_t(1) << 22;
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    if (out.size() > expected) break;
+    const std::size_t old = out.size();
+    // One byte beyond `expected` lets a too-long stream show itself.
+    const std::size_t grow = std::min(kChunk, expected + 1 - old);
+    out.resize(old + grow);
+    zs.next_out = out.data() + old;
+    zs.avail_out = uInt(grow);
+    rc = inflate(&zs, Z_NO_FLUSH);
+    out.resize(old + grow - zs.avail_out);
+    if (rc == Z_BUF_ERROR && zs.avail_in == 0) break;  // input ended before the stream did
   }
   inflateEnd(&zs);
-  if (more) fail(path, "data", "the gzip data holds more than the sizes say");
-  if (produced < expected || (rc != Z_STREAM_END && rc != Z_BUF_ERROR)) {
-    fail(path, "data", "gzip data ends after " + std::to_string(produced) + " of " +
+  if (out.size() > expected) fail(path, "data", "the gzip data holds more than the sizes say");
+  if (out.size() < expected || (rc != Z_STREAM_END)) {
+    fail(path, "data", "gzip data ends after " + std::to_string(out.size()) + " of " +
                            std::to_string(expected) + " bytes (truncated or corrupt)");
   }
   return out;
@@ -461,6 +466,9 @@ std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::str
         in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes));
         samples = convert(data.data(), points, type, Endian::Big);
       } else {
+        // Every ASCII number takes at least two bytes: refuse a header that claims more
+        // numbers than the file can hold before allocating for them.
+        if (points > size / 2) fail(path, "SCALARS " + name, "the file is too short for POINT_DATA " + std::to_string(points));
         samples.resize(points);
         for (auto& s : samples) s = float(number("data"));
       }

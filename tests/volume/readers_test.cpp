@@ -146,6 +146,7 @@ TEST_F(Readers, MalformedNrrdHeaders) {
       {"spacing", "NRRD0004\n" + ok + "spacings: 1 0 1\n\n" + std::string(8, 'a'), "spacing"},
       {"gzipshort", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n" + gzip("abc"), "data"},
       {"gziplong", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n" + gzip(std::string(100, 'x')), "data"},
+      {"gziphuge", "NRRD0004\ntype: double\ndimension: 3\nsizes: 2048 2048 4096\nendian: little\nencoding: gzip\n\n" + gzip("abc"), "data"},
       {"gzipjunk", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\nnot gzip at all", "data"},
       {"nodatafile", "NRRD0004\n" + ok + "data file: missing.raw\n", "cannot open"},
       {"line", "NRRD0004\ntype uchar\n\n", "header"},
@@ -172,6 +173,8 @@ TEST_F(Readers, MalformedVtk) {
   EXPECT_THROW(readVtkScalars(file("e.vtk", head + "BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n" + std::string(10, 'a'))), FileError);
   EXPECT_THROW(readVtkScalars(file("f.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3\n")), FileError);
   EXPECT_THROW(readVolume(file("g.xyz", "")), FileError);
+  // A header claiming 2^34 ASCII numbers in a tiny file: refused before allocating.
+  EXPECT_THROW(readVtkScalars(file("h.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 1048576 1048576 16\nPOINT_DATA 17592186044416\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3\n")), FileError);
 }
 
 TEST(RealData, VolumesLoadWithTheRightSizesAndRanges) {
