@@ -12,6 +12,8 @@ add_library(smurf
   volume/scal_vol_data.cpp
   volume/readers.cpp
   iso/iso_smurf.cpp
+  mesh/mesh_io.cpp
+  mesh/poly_smurf.cpp
   scene/smurf_set.cpp
   scene/scene_file.cpp
   render/camera.cpp
@@ -29,5 +31,6 @@ target_include_directories(smurf PUBLIC
 target_compile_features(smurf PUBLIC cxx_std_20)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO ZLIB::ZLIB nlohmann_json::nlohmann_json)
+find_package(embree 3 CONFIG REQUIRED)
+target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO ZLIB::ZLIB nlohmann_json::nlohmann_json embree)
 target_compile_options(smurf PRIVATE ${SMURF_WARNINGS})

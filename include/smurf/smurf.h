@@ -22,6 +22,8 @@
 #include "smurf/volume/readers.h"
 #include "smurf/volume/scal_vol_data.h"
 #include "smurf/iso/iso_smurf.h"
+#include "smurf/mesh/mesh_io.h"
+#include "smurf/mesh/poly_smurf.h"
 #include "smurf/scene/scene_file.h"
 #include "smurf/scene/smurf_set.h"
 #include "smurf/render/camera.h"

@@ -1,0 +1,240 @@
+// Case 7: triangle meshes (see poly_smurf.h).
+
+#include "smurf/mesh/poly_smurf.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+namespace {
+
+// The per-query state Embree's filter callback sees (RTCIntersectContext comes first, so a
+// pointer to it is a pointer to this).
+struct QueryContext {
+  RTCIntersectContext embree;
+  const PolySmurf* self;
+  const Ray* ray;
+  bool backfaceCulling;
+  const std::vector<std::uint32_t>* skip;  // faces already reported by earlier passes
+  double minT;                             // and the t they were reported at
+};
+
+}  // namespace
+
+struct PolySmurf::Embree {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  ~Embree() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+namespace {
+
+// Runs in Embree's traversal for every candidate triangle.
+void filter(const RTCFilterFunctionNArguments* args) {
+  auto* q = reinterpret_cast<QueryContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (!args->valid[i]) continue;
+    const std::uint32_t face = RTCHitN_primID(args->hit, args->N, i);
+    const bool culled = q->backfaceCulling &&
+                        glm::dot(q->self->faceNormal(face), q->ray->direction) >= 0.0;
+    const bool done = q->skip && std::find(q->skip->begin(), q->skip->end(), face) != q->skip->end();
+    const auto h = culled || done ? std::nullopt : q->self->refineHit(*q->ray, face);
+    if (!h || h->t < q->minT) args->valid[i] = 0;  // Embree goes on to the next candidate
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<PolySmurf> PolySmurf::load(const std::filesystem::path& meshFile,
+                                           const PolyOptions& options) {
+  MeshReport report;
+  TriangleMesh mesh = readMesh(meshFile, report);
+  return std::make_shared<PolySmurf>(std::move(mesh), report, meshFile.filename().string(), options);
+}
+
+std::shared_ptr<PolySmurf> PolySmurf::fromMesh(TriangleMesh mesh, const std::string& name,
+                                               const PolyOptions& options) {
+  MeshReport report;
+  std::vector<std::vector<std::uint32_t>> polys;
+  polys.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) polys.push_back({t[0], t[1], t[2]});
+  TriangleMesh valid = validateMesh(std::move(mesh.positions), polys, name, report);
+  return std::make_shared<PolySmurf>(std::move(valid), report, name, options);
+}
+
+PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options)
+    : mesh_(std::move(mesh)), report_(report), name_(std::move(name)), options_(options),
+      embree_(std::make_unique<Embree>()) {
+  const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
+  if (nt == 0) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
+  for (const Vec3& p : mesh_.positions) bounds_ = bounds_.merged(Bounds{p, p});
+  // Vertex normals: angle- or area-weighted face normals.
+  vertexNormals_.assign(nv, Vec3(0.0));
+  for (const auto& t : mesh_.triangles) {
+    const Vec3 c = glm::cross(mesh_.positions[t[1]] - mesh_.positions[t[0]],
+                              mesh_.positions[t[2]] - mesh_.positions[t[0]]);
+    const Vec3 n = glm::normalize(c);
+    for (int k = 0; k < 3; ++k) {
+      if (options_.weighting == NormalWeighting::Area) {
+        vertexNormals_[t[k]] += 0.5 * c;
+      } else {
+        const Vec3 e1 = glm::normalize(mesh_.positions[t[(k + 1) % 3]] - mesh_.positions[t[k]]);
+        const Vec3 e2 = glm::normalize(mesh_.positions[t[(k + 2) % 3]] - mesh_.positions[t[k]]);
+        vertexNormals_[t[k]] += std::acos(std::clamp(glm::dot(e1, e2), -1.0, 1.0)) * n;
+      }
+    }
+  }
+  for (Vec3& n : vertexNormals_) {
+    const double l = glm::length(n);
+    if (l > 0.0) n /= l;  // isolated vertices keep the zero vector
+  }
+  // The Embree scene, built once; queries are thread-safe from here on.
+  embree_->device = rtcNewDevice(nullptr);
+  if (!embree_->device) throw Error("PolySmurf '" + name_ + "': Embree device creation failed");
+  embree_->scene = rtcNewScene(embree_->device);
+  rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geom = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                            RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
+  if (!vb || !ib) throw Error("PolySmurf '" + name_ + "': Embree buffer allocation failed");
+  for (std::size_t i = 0; i < nv; ++i) {
+    for (int a = 0; a < 3; ++a) vb[3 * i + a] = float(mesh_.positions[i][a]);
+  }
+  for (std::size_t i = 0; i < nt; ++i) {
+    for (int a = 0; a < 3; ++a) ib[3 * i + a] = mesh_.triangles[i][a];
+  }
+  rtcSetGeometryIntersectFilterFunction(geom, filter);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(embree_->scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(embree_->scene);
+}
+
+PolySmurf::~PolySmurf() = default;
+
+Vec3 PolySmurf::faceNormal(std::size_t f) const {
+  const auto& t = mesh_.triangles[f];
+  return glm::normalize(glm::cross(mesh_.positions[t[1]] - mesh_.positions[t[0]],
+                                   mesh_.positions[t[2]] - mesh_.positions[t[0]]));
+}
+
+// The hit with triangle `face` in double precision: t from its plane, barycentrics there.
+std::optional<Hit> PolySmurf::refineHit(const Ray& ray, std::uint32_t face) const {
+  const auto& t = mesh_.triangles[face];
+  const Vec3 &a = mesh_.positions[t[0]], &b = mesh_.positions[t[1]], &c = mesh_.positions[t[2]];
+  const Vec3 n = glm::cross(b - a, c - a);
+  const double denom = glm::dot(n, ray.direction);
+  if (denom == 0.0) return std::nullopt;  // the ray lies in the triangle's plane
+  Hit h;
+  h.t = glm::dot(n, a - ray.origin) / denom;
+  if (!(h.t > ray.tMin && h.t < ray.tMax)) return std::nullopt;
+  const Vec3 p = ray.at(h.t);
+  const double nn = glm::dot(n, n);
+  h.u = glm::dot(glm::cross(p - a, c - a), n) / nn;  // weight of vertex 1
+  h.v = glm::dot(glm::cross(b - a, p - a), n) / nn;  // weight of vertex 2
+  h.primitive = face;
+  return h;
+}
+
+namespace {
+
+RTCRayHit embreeRay(const Ray& ray) {
+  // Embree sees the ray from tMin on (it needs tnear >= 0) with a little slack at both ends;
+  // the double-precision refinement decides the open interval (tMin, tMax) exactly.
+  const double t0 = std::isfinite(ray.tMin) ? ray.tMin : 0.0;
+  const Vec3 o = ray.origin + t0 * ray.direction;
+  RTCRayHit rh{};
+  rh.ray.org_x = float(o.x);
+  rh.ray.org_y = float(o.y);
+  rh.ray.org_z = float(o.z);
+  rh.ray.dir_x = float(ray.direction.x);
+  rh.ray.dir_y = float(ray.direction.y);
+  rh.ray.dir_z = float(ray.direction.z);
+  rh.ray.tnear = 0.0f;
+  const double span = ray.tMax - t0;
+  rh.ray.tfar = std::isfinite(span) ? float(span * (1.0 + 1e-6) + 1e-6) : std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xffffffffu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+}  // namespace
+
+// One Embree traversal: the nearest face whose double-precision hit is valid, not culled,
+// not in `skip` and not before minT.
+std::optional<Hit> PolySmurf::nearest(const Ray& ray, const std::vector<std::uint32_t>* skip,
+                                      double minT) const {
+  QueryContext q{{}, this, &ray, options_.backfaceCulling, skip, minT};
+  rtcInitIntersectContext(&q.embree);
+  RTCRayHit rh = embreeRay(ray);
+  rtcIntersect1(embree_->scene, &q.embree, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return refineHit(ray, rh.hit.primID);
+}
+
+void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
+  // Hits one after another (Embree's "next hit" by multiple passes): each pass finds the
+  // nearest face not yet reported at or beyond the last hit's t. Collecting every candidate
+  // in one pass with a rejecting filter lost about one exit hit in a thousand rays through
+  // vertices here; passes do not.
+  std::vector<std::uint32_t> reported;
+  double last = -std::numeric_limits<double>::infinity();
+  const double tol = 1e-9 * bounds_.diagonal() / glm::length(ray.direction);
+  for (std::size_t pass = 0; pass <= mesh_.triangles.size(); ++pass) {
+    auto h = nearest(ray, &reported, last - tol);
+    if (!h && !out.empty()) {
+      // Embree sees the ray in single precision from its origin; far from the origin that
+      // ray can slip past the mesh (measured: the exit after an entry through a vertex). A
+      // ray restarted at the last hit, rounded afresh, finds what is left.
+      const Ray rest{ray.at(last), ray.direction, tol, ray.tMax - last};
+      if (auto r = nearest(rest, &reported, -std::numeric_limits<double>::infinity())) {
+        h = refineHit(ray, r->primitive);
+      }
+    }
+    if (!h) break;
+    reported.push_back(h->primitive);
+    last = std::max(last, h->t);
+    // A ray through an edge or a vertex meets several triangles at one point: one crossing.
+    if (!out.empty() && std::fabs(h->t - out.back().t) <= tol) continue;
+    out.push_back(*h);
+  }
+}
+
+std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
+  return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
+}
+
+void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
+  if (wanted & bit(Quantity::Curvature)) {
+    throw Error("PolySmurf '" + name_ + "': curvature on meshes is not implemented yet");
+  }
+  if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
+  if (wanted & (bit(Quantity::Normal) | bit(Quantity::Derivatives1))) {
+    const Hit& h = p.hit();
+    const auto& t = mesh_.triangles[h.primitive];
+    memory(p).vec[0] = faceNormal(h.primitive);
+    markReady(p, Quantity::Derivatives1);
+    const Vec3 n = (1.0 - h.u - h.v) * vertexNormals_[t[0]] + h.u * vertexNormals_[t[1]] +
+                   h.v * vertexNormals_[t[2]];
+    const double l = glm::length(n);
+    setNormal(p, l > 0.0 ? n / l : memory(p).vec[0]);
+  }
+}
+
+std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint&, const Vec3&, double) const {
+  throw Error("PolySmurf '" + name_ + "': step on meshes is not implemented yet");
+}
+
+}  // namespace smurf

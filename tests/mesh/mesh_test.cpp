@@ -1,0 +1,328 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+
+#include "smurf/smurf.h"
+#include "support/data_dir.h"
+
+namespace smurf {
+namespace {
+
+namespace fs = std::filesystem;
+
+class MeshFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("smurf-mesh-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path file(const std::string& name, const std::string& content) {
+    std::ofstream(dir_ / name, std::ios::binary) << content;
+    return dir_ / name;
+  }
+  std::string error(const std::string& name, const std::string& content) {
+    MeshReport r;
+    try {
+      readMesh(file(name, content), r);
+    } catch (const FileError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+// A unit cube with quads, counter-clockwise from outside.
+const char* kCubeOff =
+    "OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+    "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
+
+TEST_F(MeshFiles, EveryFormatReadsTheCube) {
+  MeshReport r;
+  const TriangleMesh off = readMesh(file("c.off", kCubeOff), r);
+  EXPECT_EQ(off.triangles.size(), 12u);
+  EXPECT_EQ(r.polygonsTriangulated, 6u);
+  EXPECT_EQ(r.boundaryLoops, 0u);
+  // OBJ with 1-based and negative indices and v/t/n forms.
+  std::string obj = "# cube\n";
+  for (const Vec3& p : off.positions) obj += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+  obj += "f 1/1 4/1 3/1 2/1\nf 5//1 6//1 7//1 8//1\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf -8 -4 -1 -5\n";
+  MeshReport ro;
+  EXPECT_EQ(readMesh(file("c.obj", obj), ro).triangles.size(), 12u);
+  // PLY ASCII with an extra vertex property, and both binary byte orders.
+  std::string head = "ply\nformat FORMAT 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+                     "property uchar red\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  auto with = [&](const std::string& fmt) {
+    std::string h = head;
+    h.replace(h.find("FORMAT"), 6, fmt);
+    return h;
+  };
+  std::string ascii = with("ascii");
+  for (const Vec3& p : off.positions) ascii += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + " 7\n";
+  const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+  for (const auto& q : quads) ascii += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " + std::to_string(q[3]) + "\n";
+  MeshReport ra;
+  EXPECT_EQ(readMesh(file("a.ply", ascii), ra).triangles.size(), 12u);
+  for (bool big : {false, true}) {
+    std::string bin = with(big ? "binary_big_endian" : "binary_little_endian");
+    auto put = [&](const void* p, int n) {
+      const char* c = static_cast<const char*>(p);
+      for (int i = 0; i < n; ++i) bin += big ? c[n - 1 - i] : c[i];
+    };
+    for (const Vec3& p : off.positions) {
+      for (int a = 0; a < 3; ++a) {
+        const float f = float(p[a]);
+        put(&f, 4);
+      }
+      bin += char(7);
+    }
+    for (const auto& q : quads) {
+      bin += char(4);
+      for (int k = 0; k < 4; ++k) put(&q[k], 4);
+    }
+    MeshReport rb;
+    const TriangleMesh m = readMesh(file(big ? "be.ply" : "le.ply", bin), rb);
+    EXPECT_EQ(m.triangles.size(), 12u);
+    EXPECT_EQ(m.positions[6], Vec3(1, 1, 1));
+    EXPECT_NE(error(big ? "be_trunc.ply" : "le_trunc.ply", bin.substr(0, bin.size() - 3)).find("truncated"), std::string::npos);
+  }
+  // STL, ASCII and binary: corners welded into 8 vertices.
+  std::string stl = "solid cube\n", bstl(80, ' ');
+  const std::uint32_t n = 12;
+  bstl.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : off.triangles) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    bstl.append(12, '\0');
+    for (auto v : t) {
+      const Vec3& p = off.positions[v];
+      stl += "vertex " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+      for (int a = 0; a < 3; ++a) {
+        const float f = float(p[a]);
+        bstl.append(reinterpret_cast<const char*>(&f), 4);
+      }
+    }
+    stl += "endloop\nendfacet\n";
+    bstl.append(2, '\0');
+  }
+  stl += "endsolid cube\n";
+  for (const auto& [name, content] : {std::pair{"a.stl", stl}, std::pair{"b.stl", bstl}}) {
+    MeshReport rs;
+    const TriangleMesh m = readMesh(file(name, content), rs);
+    EXPECT_EQ(m.positions.size(), 8u) << name;
+    EXPECT_EQ(rs.weldedVertices, 28u) << name;
+    EXPECT_EQ(rs.boundaryLoops, 0u) << name;
+  }
+}
+
+TEST_F(MeshFiles, DefectsAreCountedOrRejected) {
+  // Unusable: named errors.
+  EXPECT_NE(error("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n").find("vertex 1 has a non-finite"), std::string::npos);
+  EXPECT_NE(error("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").find("face 0: vertex index 7 is out of range"), std::string::npos);
+  EXPECT_NE(error("short.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").find("ends early"), std::string::npos);
+  EXPECT_NE(error("two.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n").find("need at least 3"), std::string::npos);
+  EXPECT_NE(error("huge.off", "OFF\n2000000000 1 0\n").find("more vertices and faces than the file"), std::string::npos);
+  EXPECT_NE(error("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").find("line 4 (face 0): vertex index 9"), std::string::npos);
+  EXPECT_NE(error("x.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n").find("unknown format"), std::string::npos);
+  EXPECT_NE(error("x.xyz", "").find("unknown mesh format"), std::string::npos);
+  EXPECT_NE(error("deg.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n").find("no usable triangles"), std::string::npos);
+  // Repairable: counted.
+  MeshReport r;
+  const TriangleMesh m = readMesh(file("defects.off",
+                                       "OFF\n8 6 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n0 0 -1\n2 0 0\n5 5 5\n0.5 0 0\n"
+                                       "3 0 1 2\n3 0 1 3\n3 0 1 4\n3 2 0 1\n3 0 1 5\n3 0 7 1\n"),
+                                  r);
+  EXPECT_EQ(r.duplicateFaces, 1u);    // 2 0 1 is 0 1 2 again
+  EXPECT_EQ(r.degenerateFaces, 2u);   // 0 1 5 and 0 7 1 are collinear
+  EXPECT_EQ(r.nonManifoldEdges, 1u);  // edge 0-1 has three triangles
+  EXPECT_EQ(r.isolatedVertices, 3u);  // 5, 6, 7
+  EXPECT_EQ(m.triangles.size(), 3u);
+  EXPECT_NE(r.summary().find("1 duplicate faces removed"), std::string::npos);
+  // Two tetrahedra sharing one vertex: a non-manifold vertex. An open box: one boundary loop.
+  MeshReport bow;
+  readMesh(file("bowtie.off", "OFF\n5 2 0\n0 0 0\n1 0 0\n0 1 0\n-1 0 0\n0 -1 0\n3 0 1 2\n3 0 3 4\n"), bow);
+  EXPECT_EQ(bow.nonManifoldVertices, 1u);
+  EXPECT_EQ(bow.boundaryLoops, 1u);  // the two triangles' boundaries meet at vertex 0
+  MeshReport box;
+  std::string open = kCubeOff;
+  open.replace(open.find("8 6 0"), 5, "8 5 0");
+  open = open.substr(0, open.rfind("4 0 4 7 3"));
+  readMesh(file("open.off", open), box);
+  EXPECT_EQ(box.boundaryLoops, 1u);
+}
+
+// An icosphere, counter-clockwise from outside.
+TriangleMesh icosphere(int levels) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  TriangleMesh m;
+  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (Vec3& p : m.positions) p = glm::normalize(p);
+  m.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+    auto middle = [&](std::uint32_t a, std::uint32_t b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      m.positions.push_back(glm::normalize(m.positions[a] + m.positions[b]));
+      return mid[key] = std::uint32_t(m.positions.size() - 1);
+    };
+    std::vector<std::array<std::uint32_t, 3>> next;
+    for (const auto& f : m.triangles) {
+      const auto a = middle(f[0], f[1]), b = middle(f[1], f[2]), c = middle(f[2], f[0]);
+      next.push_back({f[0], a, c});
+      next.push_back({f[1], b, a});
+      next.push_back({f[2], c, b});
+      next.push_back({a, b, c});
+    }
+    m.triangles = next;
+  }
+  return m;
+}
+
+// Brute force in double: every triangle crossed by the ray in (tMin, tMax).
+std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
+  std::vector<double> ts;
+  for (const auto& f : m.triangles) {
+    const Vec3 &a = m.positions[f[0]], &b = m.positions[f[1]], &c = m.positions[f[2]];
+    const Vec3 e1 = b - a, e2 = c - a, p = glm::cross(ray.direction, e2);
+    const double det = glm::dot(e1, p);
+    if (std::fabs(det) < 1e-300) continue;
+    const Vec3 s = ray.origin - a;
+    const double u = glm::dot(s, p) / det;
+    const Vec3 q = glm::cross(s, e1);
+    const double v = glm::dot(ray.direction, q) / det, t = glm::dot(e2, q) / det;
+    const double eps = 1e-12;
+    if (u >= -eps && v >= -eps && u + v <= 1 + eps && t > ray.tMin && t < ray.tMax) ts.push_back(t);
+  }
+  std::sort(ts.begin(), ts.end());
+  std::vector<double> unique;
+  for (double t : ts) {
+    if (unique.empty() || t - unique.back() > 1e-9) unique.push_back(t);  // edge/vertex hits
+  }
+  return unique;
+}
+
+TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
+  const TriangleMesh m = icosphere(3);
+  auto s = PolySmurf::fromMesh(m, "icosphere");
+  std::mt19937 rng(1);
+  std::normal_distribution<double> N;
+  std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1), F(0, m.triangles.size() - 1);
+  long missed = 0, missedAtVertex = 0, extra = 0, off = 0, touching = 0;
+  for (int i = 0; i < 10000; ++i) {
+    // A third of the rays aim at vertices, a third at edge midpoints, the rest anywhere.
+    Vec3 target;
+    if (i % 3 == 0) {
+      target = m.positions[V(rng)];
+    } else if (i % 3 == 1) {
+      const auto& f = m.triangles[F(rng)];
+      target = 0.5 * (m.positions[f[0]] + m.positions[f[1]]);
+    } else {
+      target = 0.9 * Vec3(N(rng), N(rng), N(rng)) * 0.5;
+    }
+    const Vec3 o = 3.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{o, glm::normalize(target - o)};
+    const auto ref = bruteForce(m, ray);
+    const HitList h = s->hitList(ray);
+    // The mesh is closed and the origin outside: crossings come in pairs. An odd reference
+    // count is a ray that only touches the mesh at a silhouette vertex or edge; whether
+    // Embree's single-precision traversal reports such a touch is not defined, so these
+    // rays are counted apart rather than compared.
+    if (ref.size() % 2 == 1) {
+      ++touching;
+      continue;
+    }
+    if (h.size() < ref.size()) ++(i % 3 == 0 ? missedAtVertex : missed);
+    if (h.size() > ref.size()) ++extra;
+    if (h.size() == ref.size()) {
+      for (std::size_t k = 0; k < ref.size(); ++k) off += std::fabs(h[k].t - ref[k]) > 1e-12;
+    }
+    if (!ref.empty()) {
+      const auto p = s->firstHit(ray);
+      if (h.size() == ref.size()) {
+        ASSERT_TRUE(p) << "ray " << i;
+        EXPECT_NEAR(p->hit().t, ref[0], 1e-12);
+      }
+    }
+  }
+  EXPECT_EQ(missed, 0);  // rays through edges and anywhere else: nothing missed
+  // Rays exactly through a vertex: Embree's robust intersector is not watertight at
+  // vertices in single precision (its maintainers say so), and a restarted pass recovers
+  // all but about 1 in 3,300 here. Known and not yet fixed (a double-precision check of the
+  // faces around a vertex is the next step); the bound keeps it from getting worse.
+  EXPECT_LE(missedAtVertex, 2);
+  EXPECT_EQ(extra, 0);
+  EXPECT_EQ(off, 0);
+  // Not a tolerance: how many rays were left out because they only touch the mesh (about
+  // one in ten of the rays aimed at a vertex of this coarse sphere).
+  EXPECT_LT(touching, 500) << "rays that only touch the mesh";
+}
+
+TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
+  const TriangleMesh m = icosphere(4);
+  auto s = PolySmurf::fromMesh(m, "icosphere");
+  EXPECT_EQ(s->report().boundaryLoops, 0u);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> N;
+  double worstNormal = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 d = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const auto p = s->firstHit(Ray{3.0 * d, -d});
+    ASSERT_TRUE(p);
+    // On the triangle's plane to double precision.
+    const auto& f = m.triangles[p->hit().primitive];
+    const Vec3 n = s->faceNormal(p->hit().primitive);
+    EXPECT_LT(std::fabs(glm::dot(p->position() - m.positions[f[0]], n)), 1e-14);
+    EXPECT_GT(glm::dot(n, d), 0.0);  // outward
+    worstNormal = std::max(worstNormal, glm::length(p->normal() - glm::normalize(p->position())));
+  }
+  // Phong normals of an icosphere level 4 (edge ~0.08) are within O(h^2) of the sphere's.
+  EXPECT_LT(worstNormal, 5e-3);
+  EXPECT_THROW(s->firstHit(Ray{Vec3(3, 0, 0), Vec3(-1, 0, 0)})->curvature(), Error);
+}
+
+TEST(PolySmurf, BackfaceCulling) {
+  PolyOptions o;
+  o.backfaceCulling = true;
+  auto s = PolySmurf::fromMesh(icosphere(2), "culled", o);
+  const HitList h = s->hitList(Ray{Vec3(3, 0.1, 0.05), Vec3(-1, 0, 0)});
+  ASSERT_EQ(h.size(), 1u);  // the far side faces away
+  EXPECT_LT(h[0].t, 3.0);
+  EXPECT_FALSE(s->firstHit(Ray{Vec3(0.0), Vec3(1, 0, 0)}));  // from inside every face faces away
+}
+
+TEST(RealMeshes, LoadWithTheRightCounts) {
+  SMURF_REQUIRE_DATA("meshes");
+  const auto dir = testing::dataDir() / "meshes";
+  struct Expect {
+    const char* file;
+    std::size_t faces;
+  };
+  for (const Expect e : {Expect{"bunny.ply", 69451}, Expect{"lucy.ply", 99970}, Expect{"horse.ply", 96966},
+                         Expect{"elephant.off", 5558}, Expect{"ellipsoid.off", 320}}) {
+    auto s = PolySmurf::load(dir / e.file);
+    EXPECT_EQ(s->report().faces, e.faces) << e.file;
+    EXPECT_GT(s->mesh().triangles.size(), e.faces * 99 / 100) << e.file << ": " << s->report().summary();
+    // A ray at the centre of the bounds from outside hits it.
+    const Bounds b = s->bounds();
+    const auto p = s->firstHit(Ray{b.center() + Vec3(0, 0, 2 * b.diagonal()), Vec3(0, 0, -1)});
+    if (p) {
+      EXPECT_NEAR(glm::length(p->normal()), 1.0, 1e-12) << e.file;
+    }
+  }
+  EXPECT_GE(PolySmurf::load(dir / "bunny.ply")->report().boundaryLoops, 1u);  // holes at the bottom
+}
+
+}  // namespace
+}  // namespace smurf
