@@ -42,7 +42,7 @@ std::pair<int, int> parseSize(const std::string& text) {
 
 struct RenderArgs {
   std::string surface = "torus";
-  std::string volume, raw, kernel = "trilinear";
+  std::string volume, raw, kernel = "trilinear", mesh;
   double iso = std::numeric_limits<double>::quiet_NaN();
   std::string mode = "shaded";
   std::string measure = "mean";
@@ -61,6 +61,10 @@ struct RenderArgs {
 };
 
 std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
+  if (!a.mesh.empty()) {
+    if (!a.volume.empty()) throw smurf::InvalidArgument("give either --mesh or --volume, not both");
+    return smurf::PolySmurf::load(a.mesh);
+  }
   if (a.volume.empty()) return smurf::AnaSmurf::builtin(a.surface);
   if (std::isnan(a.iso)) throw smurf::InvalidArgument("--volume needs --iso VALUE");
   auto volume = a.raw.empty() ? smurf::readVolume(a.volume)
@@ -71,7 +75,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
 }
 
 int runScene(const RenderArgs& a) {
-  if (a.surfaceGiven || !a.volume.empty()) {
+  if (a.surfaceGiven || !a.volume.empty() || !a.mesh.empty()) {
     throw smurf::InvalidArgument("give either a scene file or --surface / --volume, not both");
   }
   smurf::Scene scene = smurf::loadScene(a.scene);
@@ -135,6 +139,9 @@ int main(int argc, char** argv) {
   render->add_option("--volume", a.volume,
                      "Render the iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a "
                      "raw file with --raw");
+  render->add_option("--mesh", a.mesh,
+                     "Render a triangle mesh instead: .ply, .obj, .off or .stl (contour and shaded "
+                     "modes; mesh curvature is not available yet)");
   render->add_option("--raw", a.raw,
                      "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
                      "301x324x56:uint8:little:1,1,1.4");

@@ -10,6 +10,7 @@
 #include "smurf/analytic/ana_smurf.h"
 #include "smurf/core/error.h"
 #include "smurf/iso/iso_smurf.h"
+#include "smurf/mesh/poly_smurf.h"
 #include "smurf/volume/readers.h"
 
 namespace smurf {
@@ -189,7 +190,29 @@ Scene loadScene(const fs::path& file) {
     } else if (type == "analytic") {
       members.push_back({analytic(r, s, path), id});
       scene.options.materials.push_back(m);
-    } else if (type == "mesh" || type == "stream") {
+    } else if (type == "mesh") {
+      r.onlyKeys(s, path, {"id", "type", "file", "material", "weighting", "scale", "translate"});
+      const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
+      PolyOptions po;
+      if (s.contains("weighting")) {
+        const std::string w = r.text(s["weighting"], path + ".weighting");
+        if (w == "angle") po.weighting = NormalWeighting::Angle;
+        else if (w == "area") po.weighting = NormalWeighting::Area;
+        else r.fail(path + ".weighting", "'" + w + "' is not angle or area");
+      }
+      // Placed in the scene by x -> scale * x + translate.
+      const double scale = r.number(s, path, "scale", 1.0);
+      if (!(scale > 0.0)) r.fail(path + ".scale", "must be positive");
+      const Vec3 shift = r.vec3(s, path, "translate", Vec3(0.0));
+      members.push_back({r.at(path + ".file", [&] {
+                           MeshReport report;
+                           TriangleMesh mesh = readMesh(f, report);
+                           for (Vec3& x : mesh.positions) x = scale * x + shift;
+                           return PolySmurf::fromMesh(std::move(mesh), f.filename().string(), po);
+                         }),
+                         id});
+      scene.options.materials.push_back(m);
+    } else if (type == "stream") {
       r.fail(path + ".type", "'" + type + "' surfaces are not available in this version yet");
     } else {
       r.fail(path + ".type", "'" + type + "' is not volume, analytic, mesh or stream");
