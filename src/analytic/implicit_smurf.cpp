@@ -23,7 +23,8 @@ class ImplicitSmurf final : public AnaSmurf {
   }
 
   std::optional<Hit> intersectFirst(const Ray& ray) const override {
-    std::vector<Hit> hits;
+    thread_local std::vector<Hit> hits;  // reused: no allocation per ray
+    hits.clear();
     solver_.isolate(ray, true, hits);
     if (hits.empty()) return std::nullopt;
     return hits.front();

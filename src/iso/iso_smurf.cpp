@@ -149,7 +149,8 @@ bool IsoSmurf::blockActive(int bx, int by, int bz) const {
 void IsoSmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const { cast(ray, false, out); }
 
 std::optional<Hit> IsoSmurf::intersectFirst(const Ray& ray) const {
-  std::vector<Hit> hits;
+  thread_local std::vector<Hit> hits;  // reused: no allocation per ray
+  hits.clear();
   cast(ray, true, hits);
   if (hits.empty()) return std::nullopt;
   return hits.front();
