@@ -95,6 +95,16 @@ void weights(Kernel k, double t, double w[4], double d[4], double dd[4]) {
   }
 }
 
+// The cell holding a continuous index (clamped to the grid: outside, the border cell) and the
+// position inside it, in [0, 1] per axis.
+void locateCell(const Grid& g, const Vec3& idx, int (&base)[3], double (&frac)[3]) {
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::clamp(idx[a], 0.0, double(g.size[a] - 1));
+    base[a] = std::min(int(std::floor(x)), g.size[a] - 2);
+    frac[a] = x - base[a];
+  }
+}
+
 // Cubic B-spline prefilter of one line in place (Unser 1999; Thevenaz et al. 2000), mirror
 // boundary conditions: afterwards the B-spline through the coefficients interpolates.
 void prefilterLine(std::vector<double>& c) {
@@ -230,12 +240,9 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
   const std::vector<float>& c = coefficients(kernel);
   const Vec3 idx = grid_.toIndex(world);
   int base[3];
-  double w[3][4], d[3][4], dd[3][4];
-  for (int a = 0; a < 3; ++a) {
-    const double x = std::clamp(idx[a], 0.0, double(grid_.size[a] - 1));
-    base[a] = std::min(int(std::floor(x)), grid_.size[a] - 2);
-    weights(kernel, x - base[a], w[a], d[a], dd[a]);
-  }
+  double frac[3], w[3][4], d[3][4], dd[3][4];
+  locateCell(grid_, idx, base, frac);
+  for (int a = 0; a < 3; ++a) weights(kernel, frac[a], w[a], d[a], dd[a]);
   const int r = kernelRadius(kernel);
   const int lo = 2 - r, hi = 2 + r;  // tap range inside [0, 4)
   auto at = [&](int i, int j, int k) {
@@ -294,14 +301,9 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
 double ScalVolData::value(const Vec3& world, Kernel kernel) const {
   if (solver_) return solver_->value(world);
   if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no derivatives
-    const Vec3 idx = grid_.toIndex(world);
     int b[3];
     double t[3];
-    for (int a = 0; a < 3; ++a) {
-      const double x = std::clamp(idx[a], 0.0, double(grid_.size[a] - 1));
-      b[a] = std::min(int(std::floor(x)), grid_.size[a] - 2);
-      t[a] = x - b[a];
-    }
+    locateCell(grid_, grid_.toIndex(world), b, t);
     const std::size_t i0 = grid_.index(b[0], b[1], b[2]);
     const std::size_t sy = grid_.size[0], sz = std::size_t(grid_.size[0]) * grid_.size[1];
     const float* s = samples_.data() + i0;
@@ -317,14 +319,9 @@ double ScalVolData::value(const Vec3& world, Kernel kernel) const {
 
 Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {
   if (solver_) return evaluate(world, Kernel::Trilinear).gradient;  // no grid: the exact one
-  const Vec3 idx = grid_.toIndex(world);
   int b[3];
   double t[3];
-  for (int a = 0; a < 3; ++a) {
-    const double x = std::clamp(idx[a], 0.0, double(grid_.size[a] - 1));
-    b[a] = std::min(int(std::floor(x)), grid_.size[a] - 2);
-    t[a] = x - b[a];
-  }
+  locateCell(grid_, grid_.toIndex(world), b, t);
   Vec3 g(0.0);
   for (int k = 0; k < 2; ++k) {
     for (int j = 0; j < 2; ++j) {

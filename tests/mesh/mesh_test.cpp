@@ -8,6 +8,7 @@
 #include <random>
 
 #include "smurf/smurf.h"
+#include "support/temp_dir.h"
 #include "support/data_dir.h"
 
 namespace smurf {
@@ -15,19 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class MeshFiles : public ::testing::Test {
+class MeshFiles : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smurf-mesh-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path file(const std::string& name, const std::string& content) {
-    std::ofstream(dir_ / name, std::ios::binary) << content;
-    return dir_ / name;
-  }
   std::string error(const std::string& name, const std::string& content) {
     MeshReport r;
     try {
@@ -37,7 +27,6 @@ class MeshFiles : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
 };
 
 // A unit cube with quads, counter-clockwise from outside.

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "smurf/smurf.h"
+#include "support/temp_dir.h"
 #include "support/data_dir.h"
 
 namespace smurf {
@@ -11,19 +12,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class SceneFile : public ::testing::Test {
+class SceneFile : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smurf-scene-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  fs::path write(const std::string& name, const std::string& text) { return file(name, text); }
   // The message of the FileError that loading `text` raises ("" if none).
   std::string error(const std::string& text) {
     try {
@@ -33,7 +24,6 @@ class SceneFile : public ::testing::Test {
     }
     return "";
   }
-  fs::path dir_;
 };
 
 const std::string kCamera = R"("camera": {"view": [0, 0, -1], "up": [0, 1, 0], "size": [32, 24]})";

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "smurf/smurf.h"
+#include "support/temp_dir.h"
 #include "support/data_dir.h"
 
 namespace smurf {
@@ -13,22 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Readers : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("smurf-readers-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path file(const std::string& name, const std::string& content) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
-  fs::path dir_;
-};
+class Readers : public testing::TempDirTest {};
 
 std::string bytesOf(const std::vector<std::uint16_t>& v, bool big) {
   std::string s;

@@ -5,20 +5,12 @@
 #include <random>
 
 #include "smurf/smurf.h"
+#include "support/sampling.h"
 
 namespace smurf {
 namespace {
 
-// A volume sampling f at the grid points.
-std::shared_ptr<ScalVolData> sampled(const Grid& g, const std::function<double(const Vec3&)>& f) {
-  std::vector<float> s(g.sampleCount());
-  for (int k = 0; k < g.size[2]; ++k) {
-    for (int j = 0; j < g.size[1]; ++j) {
-      for (int i = 0; i < g.size[0]; ++i) s[g.index(i, j, k)] = float(f(g.toWorld(Vec3(i, j, k))));
-    }
-  }
-  return std::make_shared<ScalVolData>(g, std::move(s), "test");
-}
+using testing::sampled;
 
 Grid testGrid() {
   Grid g;
