@@ -140,8 +140,7 @@ int main(int argc, char** argv) {
                      "Render the iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a "
                      "raw file with --raw");
   render->add_option("--mesh", a.mesh,
-                     "Render a triangle mesh instead: .ply, .obj, .off or .stl (contour and shaded "
-                     "modes; mesh curvature is not available yet)");
+                     "Render a triangle mesh instead: .ply, .obj, .off or .stl");
   render->add_option("--raw", a.raw,
                      "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
                      "301x324x56:uint8:little:1,1,1.4");

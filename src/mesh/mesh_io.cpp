@@ -336,6 +336,7 @@ std::string MeshReport::summary() const {
   item(isolatedVertices, "isolated vertices");
   item(boundaryLoops, "boundary loops");
   item(weldedVertices, "STL corners welded");
+  if (orientationFlipped) s << "; faces reversed to point outward";
   return s.str();
 }
 

@@ -278,7 +278,81 @@ TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
   }
   // Phong normals of an icosphere level 4 (edge ~0.08) are within O(h^2) of the sphere's.
   EXPECT_LT(worstNormal, 5e-3);
-  EXPECT_THROW(s->firstHit(Ray{Vec3(3, 0, 0), Vec3(-1, 0, 0)})->curvature(), Error);
+  EXPECT_THROW(s->step(*s->firstHit(Ray{Vec3(3, 0, 0), Vec3(-1, 0, 0)}), Vec3(0, 1, 0), 0.1), Error);
+}
+
+// A torus grid (R, r) with nu x nv vertices, counter-clockwise from outside.
+TriangleMesh torusMesh(double R, double r, int nu, int nv) {
+  TriangleMesh m;
+  const double pi = 3.14159265358979323846;
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+      m.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    }
+  }
+  auto id = [&](int i, int j) { return std::uint32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return m;
+}
+
+TEST(MeshCurvature, RusinkiewiczOnSphereAndTorus) {
+  // Icosphere level 4 (edge ~0.08): k1 = k2 = 1 to a few parts in a thousand.
+  auto sphere = PolySmurf::fromMesh(icosphere(4), "icosphere");
+  double worst = 0, sphereSe = 0;
+  for (const Curvature& k : sphere->vertexCurvatures()) {
+    worst = std::max({worst, std::fabs(k.k1 - 1), std::fabs(k.k2 - 1)});
+    sphereSe += (k.k1 - 1) * (k.k1 - 1) + (k.k2 - 1) * (k.k2 - 1);
+  }
+  const double sphereRms = std::sqrt(sphereSe / (2.0 * sphere->vertexCurvatures().size()));
+  std::printf("icosphere level 4: k RMS error %.2e, worst %.4f\n", sphereRms, worst);
+  // Measured: RMS and worst printed above (the worst at the 12 valence-5 vertices); bounds
+  // about 1.4x the measured values.
+  EXPECT_LT(worst, 0.04);
+  EXPECT_LT(sphereRms, 0.013);
+  // Torus R = 2, r = 1 on a 128 x 64 grid: k1 = 1 / r on the meridians, k2 = cos v / (R + r cos v).
+  const int nu = 128, nv = 64;
+  auto torus = PolySmurf::fromMesh(torusMesh(2.0, 1.0, nu, nv), "torus");
+  const auto& ks = torus->vertexCurvatures();
+  double se = 0, maxDir = 0;
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const double v = 2 * 3.14159265358979323846 * j / nv, u = 2 * 3.14159265358979323846 * i / nu;
+      const Curvature& k = ks[std::size_t(i * nv + j)];
+      const double e1 = k.k1 - 1.0, e2 = k.k2 - std::cos(v) / (2.0 + std::cos(v));
+      se += e1 * e1 + e2 * e2;
+      const Vec3 meridian(-std::sin(v) * std::cos(u), -std::sin(v) * std::sin(u), std::cos(v));
+      maxDir = std::max(maxDir, std::acos(std::min(1.0, std::fabs(glm::dot(k.dir1, meridian)))));
+    }
+  }
+  const double rms = std::sqrt(se / (2.0 * nu * nv));
+  std::printf("torus 128x64: k RMS error %.2e, worst dir1 angle %.3f deg\n", rms, maxDir * 180 / 3.14159265358979323846);
+  EXPECT_LT(rms, 1.6e-3);  // measured 1.1e-3
+  EXPECT_LT(maxDir * 180 / 3.14159265358979323846, 0.1);  // measured 0.044 deg
+  EXPECT_FALSE(std::any_of(torus->boundaryVertices().begin(), torus->boundaryVertices().end(), [](bool b) { return b; }));
+  // Inside a face: the blend of the vertex tensors, still close to the exact values.
+  const auto p = torus->firstHit(Ray{Vec3(5.0, 0.3, 0.2), Vec3(-1, 0, 0)});  // outer equator
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->curvature().k1, 1.0, 5e-3);
+  EXPECT_NEAR(p->curvature().k2, 1.0 / 3.0, 5e-3);
+}
+
+TEST(PolySmurf, InwardWoundMeshesAreTurnedOutward) {
+  TriangleMesh m = icosphere(2);
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);  // clockwise from outside
+  auto flipped = PolySmurf::fromMesh(m, "inward");
+  EXPECT_TRUE(flipped->report().orientationFlipped);
+  EXPECT_GT(flipped->vertexCurvatures()[0].k1, 0.9);
+  PolyOptions asWound;
+  asWound.orientOutward = false;
+  auto kept = PolySmurf::fromMesh(m, "inward", asWound);
+  EXPECT_FALSE(kept->report().orientationFlipped);
+  EXPECT_LT(kept->vertexCurvatures()[0].k1, -0.9);  // the winding decides: seen from inside
 }
 
 TEST(PolySmurf, BackfaceCulling) {
@@ -310,7 +384,17 @@ TEST(RealMeshes, LoadWithTheRightCounts) {
       EXPECT_NEAR(glm::length(p->normal()), 1.0, 1e-12) << e.file;
     }
   }
-  EXPECT_GE(PolySmurf::load(dir / "bunny.ply")->report().boundaryLoops, 1u);  // holes at the bottom
+  auto bunny = PolySmurf::load(dir / "bunny.ply");
+  EXPECT_GE(bunny->report().boundaryLoops, 1u);  // holes at the bottom
+  // The file is wound clockwise; PolySmurf turns it outward, so the mean curvature of the
+  // (mostly convex) bunny is positive on average and a ray from outside meets a front face.
+  EXPECT_TRUE(bunny->report().orientationFlipped);
+  double mean = 0;
+  for (const Curvature& k : bunny->vertexCurvatures()) mean += k.mean();
+  EXPECT_GT(mean, 0.0);
+  const auto q = bunny->firstHit(Ray{bunny->bounds().center() + Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  ASSERT_TRUE(q);
+  EXPECT_LT(glm::dot(q->normal(), Vec3(0, 0, -1)), 0.0);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ struct MeshReport {
   std::size_t isolatedVertices = 0;       ///< used by no triangle: kept, unused
   std::size_t boundaryLoops = 0;          ///< closed chains of boundary edges (holes)
   std::size_t weldedVertices = 0;         ///< STL: corners merged into shared vertices
+  bool orientationFlipped = false;        ///< faces reversed to point out (PolySmurf)
   /// One line per non-zero count, e.g. "2 degenerate faces removed".
   std::string summary() const;
 };

@@ -3,7 +3,9 @@
 /// PolySmurf: triangle meshes (SMURF case 7), ray cast with Embree.
 
 #include <filesystem>
+#include <array>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -19,10 +21,16 @@ struct PolyOptions {
   NormalWeighting weighting = NormalWeighting::Angle;
   /// Report only hits on faces whose front (counter-clockwise side) faces the ray.
   bool backfaceCulling = false;
+  /// Many real meshes are wound clockwise seen from outside (bunny, horse and elephant in the
+  /// project's data are). When the signed volume enclosed by the faces is negative, flip
+  /// every face so that normals point out and a convex part has positive curvature; the
+  /// report's orientationFlipped says so. Off: the winding decides, as DESIGN.md states.
+  bool orientOutward = true;
 };
 
 /// A triangle mesh. Inside is the side its face winding makes inside: faces are counter-
-/// clockwise seen from outside, and the face normal (v1 - v0) x (v2 - v0) points out.
+/// clockwise seen from outside, and the face normal (v1 - v0) x (v2 - v0) points out (a mesh
+/// wound the other way round is flipped at load unless PolyOptions::orientOutward is off).
 ///
 /// Ray casting runs on an Embree 3 scene built once at construction (robust mode; single
 /// precision inside Embree). Every hit is re-evaluated in double precision: t from the
@@ -33,10 +41,14 @@ struct PolyOptions {
 /// and 2.
 ///
 /// Normals: the Phong interpolation of vertex normals (angle- or area-weighted face normals).
+/// Curvature: Rusinkiewicz 2004 — per face, the second fundamental form fitted to the vertex
+/// normals' differences along the edges; per vertex, the faces' tensors rotated into the
+/// vertex frame and weighted by Voronoi area (Meyer et al. 2003's mixed areas); inside a face,
+/// the three vertex tensors rotated into the point's frame and blended with the barycentrics
+/// (tensors, not directions, which have no consistent sign). Built once, on first use.
 /// Per-point memory: vec[0] = face normal.
 ///
-/// @warning Curvature and step() on meshes are not implemented yet: asking a mesh point for
-/// its curvature, or stepping on a mesh, throws smurf::Error saying so.
+/// @warning step() on meshes is not implemented yet and throws smurf::Error saying so.
 class PolySmurf : public Smurf {
  public:
   /// Reads, validates (see MeshReport) and builds a mesh surface.
@@ -54,6 +66,11 @@ class PolySmurf : public Smurf {
   const MeshReport& report() const { return report_; }
   const std::string& name() const { return name_; }
   const std::vector<Vec3>& vertexNormals() const { return vertexNormals_; }
+  /// Per-vertex curvature (Rusinkiewicz 2004); built on first use, thread-safe.
+  const std::vector<Curvature>& vertexCurvatures() const;
+  /// True for vertices on a boundary edge (their estimate is one-sided).
+  const std::vector<bool>& boundaryVertices() const;
+
   /// Unit outward normal of triangle f.
   Vec3 faceNormal(std::size_t f) const;
   /// The hit of `ray` with triangle `face` in double precision (t from its plane,
@@ -78,6 +95,13 @@ class PolySmurf : public Smurf {
   Bounds bounds_;
   std::vector<Vec3> vertexNormals_;
   std::unique_ptr<Embree> embree_;
+  // Curvature tensors per vertex in the frame (frameU_, n x frameU_), built once.
+  void buildCurvature() const;
+  mutable std::once_flag curvatureOnce_;
+  mutable std::vector<Vec3> frameU_;
+  mutable std::vector<std::array<double, 3>> tensor_;  // (ku, kuv, kv)
+  mutable std::vector<Curvature> vertexCurvature_;
+  mutable std::vector<bool> boundary_;
 };
 
 }  // namespace smurf
