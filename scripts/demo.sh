@@ -28,6 +28,11 @@ if [ -d "$data/volumes" ]; then
   "$build/bin/fig7_curvature_crosses" "$out/fig7_curvature_crosses.png" \
     "$data/volumes/cthead_256x256x113_uint16be.raw" 256x256x113:uint16:big:1,1,2 1150
   "$build/bin/transparent_layers" "$out/transparent_layers.png" "$data/volumes/tooth_103x94x161_uint8.raw"
+  for mode in contour curvature; do
+    "$tool" render --mesh "$data/meshes/bunny.ply" --mode "$mode" --view 0,0,-1 --up 0,1,0 \
+      --size 640x640 -o "$out/bunny-$mode.png"
+  done
+  "$tool" render "$root/docs/scenes/lobster.json" -o "$out/scene-lobster.png"
   "$tool" render --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 \
     --view 0,0,1 --up 0,-1,0 --size 640x640 -o "$out/lobster-shaded.png"
   "$tool" render --volume "$data/volumes/tooth_103x94x161_uint8.raw" --raw 103x94x161:uint8 \
