@@ -8,6 +8,7 @@
 
 #include "../core/plane_curve.h"
 #include "../math/implicit_solver.h"
+#include "../math/root_finding.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -197,27 +198,8 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
         double root;
         if (options_.method == IsoMethod::DoubleReconstruction) {
           root = tPrev + (tPrev - t) * vPrev / (v - vPrev);  // linear between the samples
-        } else {  // Illinois regula falsi on the reconstructed field
-          double a = tPrev, b = t, fa = vPrev, fb = v;
-          int side = 0;
-          root = a;
-          for (int it = 0; it < 100 && b - a > 4e-16 * std::max(1.0, std::fabs(a)); ++it) {
-            root = (a * fb - b * fa) / (fb - fa);
-            if (!(root > a && root < b)) root = 0.5 * (a + b);
-            const double fr = f(root);
-            if (fr == 0.0) break;
-            if ((fr > 0.0) == (fb > 0.0)) {
-              b = root;
-              fb = fr;
-              if (side == -1) fa *= 0.5;
-              side = -1;
-            } else {
-              a = root;
-              fa = fr;
-              if (side == 1) fb *= 0.5;
-              side = 1;
-            }
-          }
+        } else {  // refined on the reconstructed field
+          root = detail::illinoisRoot(f, tPrev, t, vPrev, v);
         }
         if (emit(root)) return true;
       }

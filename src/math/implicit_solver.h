@@ -14,6 +14,7 @@
 #include "smurf/core/error.h"
 #include "smurf/core/hit.h"
 #include "smurf/math/scalar_function.h"
+#include "root_finding.h"
 
 namespace smurf::detail {
 
@@ -266,28 +267,7 @@ class ImplicitSolver {
   }
 
   double refineOpaque(const Ray& ray, double a, double b, double fa) const {
-    // Illinois variant of regula falsi: superlinear, never leaves the bracket.
-    double fb = value(ray.at(b));
-    int side = 0;
-    double x = a;
-    for (int i = 0; i < 200 && b - a > 2.0 * std::numeric_limits<double>::epsilon() * std::fabs(a); ++i) {
-      x = (a * fb - b * fa) / (fb - fa);
-      if (!(x > a && x < b)) x = 0.5 * (a + b);
-      const double fx = value(ray.at(x));
-      if (fx == 0.0) return x;
-      if ((fx < 0.0) == (fb < 0.0)) {
-        b = x;
-        fb = fx;
-        if (side == -1) fa *= 0.5;
-        side = -1;
-      } else {
-        a = x;
-        fa = fx;
-        if (side == 1) fb *= 0.5;
-        side = 1;
-      }
-    }
-    return x;
+    return illinoisRoot([&](double t) { return value(ray.at(t)); }, a, b, fa, value(ray.at(b)));
   }
 
   static int signOf(const Interval& f) { return f.lo > 0.0 ? 1 : (f.hi < 0.0 ? -1 : 0); }
