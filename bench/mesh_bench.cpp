@@ -1,0 +1,136 @@
+// PolySmurf ray casting against raw Embree on the same rays, one thread: first hits with
+// position and interpolated normal, and all hits, for a 512x512 camera and 2e5 random rays
+// on the bunny and lucy.
+//
+//   mesh_bench [data-dir]   (default ../shared/data)
+
+#include <embree3/rtcore.h>
+#include <smurf/smurf.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <random>
+#include <vector>
+
+namespace {
+
+using smurf::Vec3;
+
+double seconds(const std::function<void()>& f) {
+  double best = 1e300;
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+// The peer: what a user would write with Embree alone (float scene, default flags).
+struct RawEmbree {
+  RTCDevice device;
+  RTCScene scene;
+  explicit RawEmbree(const smurf::TriangleMesh& m) {
+    device = rtcNewDevice(nullptr);
+    scene = rtcNewScene(device);
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, m.positions.size()));
+    auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, m.triangles.size()));
+    for (std::size_t k = 0; k < m.positions.size(); ++k)
+      for (int a = 0; a < 3; ++a) v[3 * k + a] = float(m.positions[k][a]);
+    for (std::size_t k = 0; k < m.triangles.size(); ++k)
+      for (int a = 0; a < 3; ++a) i[3 * k + a] = m.triangles[k][a];
+    rtcSetGeometryIntersectFilterFunction(g, [](const RTCFilterFunctionNArguments* args) {
+      auto* count = *reinterpret_cast<long* const*>(reinterpret_cast<const char*>(args->context) + sizeof(RTCIntersectContext));
+      if (!count) return;  // first-hit mode
+      ++*count;
+      args->valid[0] = 0;
+    });
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(scene);
+  }
+  ~RawEmbree() {
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  // First hit: returns primID or -1. With `count`, counts every hit instead.
+  long cast(const smurf::Ray& r, long* count) const {
+    struct {
+      RTCIntersectContext ctx;
+      long* count;
+    } c;
+    rtcInitIntersectContext(&c.ctx);
+    c.count = count;
+    RTCRayHit rh{};
+    rh.ray.org_x = float(r.origin.x);
+    rh.ray.org_y = float(r.origin.y);
+    rh.ray.org_z = float(r.origin.z);
+    rh.ray.dir_x = float(r.direction.x);
+    rh.ray.dir_y = float(r.direction.y);
+    rh.ray.dir_z = float(r.direction.z);
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xffffffffu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &c.ctx, &rh);
+    return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1 : long(rh.hit.primID);
+  }
+};
+
+void run(const std::filesystem::path& file) {
+  auto s = smurf::PolySmurf::load(file);
+  RawEmbree raw(s->mesh());
+  const smurf::Bounds b = s->bounds();
+  const auto cam = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 512, 512);
+  std::vector<smurf::Ray> camRays, randRays;
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 512; ++x) camRays.push_back(cam.ray(x + 0.5, y + 0.5));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 o = b.center() + 0.75 * b.diagonal() * glm::normalize(Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
+    const Vec3 t = b.lo + Vec3(U(rng), U(rng), U(rng)) * b.extent();
+    randRays.push_back(smurf::Ray{o, glm::normalize(t - o)});
+  }
+  std::printf("\n%s: %zu triangles\n", file.filename().c_str(), s->mesh().triangles.size());
+  std::printf("%-34s %14s %14s %8s\n", "query", "smurf rays/s", "Embree rays/s", "ratio");
+  for (const auto& [name, rays] : {std::pair{"first hit, 512^2 camera", &camRays}, std::pair{"first hit, 2e5 random rays", &randRays}}) {
+    volatile double sink = 0;
+    const double ts = seconds([&] {
+      for (const auto& r : *rays)
+        if (auto p = s->firstHit(r)) sink = sink + p->position().x + p->normal().x;
+    });
+    const double te = seconds([&] {
+      for (const auto& r : *rays) sink = sink + double(raw.cast(r, nullptr));
+    });
+    std::printf("%-34s %14.0f %14.0f %8.2f\n", name, rays->size() / ts, rays->size() / te, te / ts);
+  }
+  long hitsS = 0, hitsE = 0;
+  const double ts = seconds([&] {
+    hitsS = 0;
+    for (const auto& r : randRays) hitsS += long(s->hitList(r).size());
+  });
+  const double te = seconds([&] {
+    hitsE = 0;
+    for (const auto& r : randRays) raw.cast(r, &hitsE);
+  });
+  std::printf("%-34s %14.0f %14.0f %8.2f\n", "all hits, 2e5 random rays", randRays.size() / ts, randRays.size() / te, te / ts);
+  std::printf("(all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const std::filesystem::path data = argc > 1 ? argv[1] : "../shared/data";
+  for (const char* f : {"meshes/bunny.ply", "meshes/lucy.ply"}) {
+    if (std::filesystem::exists(data / f)) run(data / f);
+    else std::printf("(%s not found)\n", (data / f).c_str());
+  }
+  return 0;
+} catch (const smurf::Error& e) {
+  std::fprintf(stderr, "mesh_bench: %s\n", e.what());
+  return 1;
+}
