@@ -49,10 +49,14 @@ class ImplicitSmurf final : public AnaSmurf {
       solver_.hessianFD(x, &mem.vec[1]);
       markReady(p, Quantity::Derivatives2);
     }
-    const Vec3 H[3] = {mem.vec[1], mem.vec[2], mem.vec[3]};
-    const LevelSetGeometry geo = levelSetGeometry(mem.vec[0], H);
-    if (wanted & bit(Quantity::Normal)) setNormal(p, geo.normal);
-    if (wanted & bit(Quantity::Curvature)) setCurvature(p, geo.curvature);
+    if (wanted & bit(Quantity::Normal)) {
+      const double l = glm::length(mem.vec[0]);
+      setNormal(p, l > 0.0 ? mem.vec[0] / l : Vec3(0.0));
+    }
+    if (wanted & bit(Quantity::Curvature)) {  // the eigen-decomposition only when asked for
+      const Vec3 H[3] = {mem.vec[1], mem.vec[2], mem.vec[3]};
+      setCurvature(p, levelSetGeometry(mem.vec[0], H).curvature);
+    }
   }
 
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,

@@ -319,26 +319,27 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
 
 void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
+  const bool cdNormal = options_.normals == NormalScheme::CentralDifference;
+  const bool needKernel = (wanted & (bit(Quantity::Curvature) | bit(Quantity::Derivatives1) |
+                                     bit(Quantity::Derivatives2))) ||
+                          ((wanted & bit(Quantity::Normal)) && !cdNormal);
   auto& mem = memory(p);
-  if (!p.has(Quantity::Derivatives2)) {
+  if (needKernel && !p.has(Quantity::Derivatives2)) {
     const FieldSample f = volume_->evaluate(p.position(), options_.kernel);
     mem.vec = {f.gradient, f.hessian[0], f.hessian[1], f.hessian[2], Vec3(0.0)};
     markReady(p, Quantity::Derivatives1);
     markReady(p, Quantity::Derivatives2);
   }
   // g = iso - f: negative inside (above the iso-value), so grad g = -grad f points out.
-  const Vec3 H[3] = {-mem.vec[1], -mem.vec[2], -mem.vec[3]};
-  const LevelSetGeometry geo = levelSetGeometry(-mem.vec[0], H);
   if (wanted & bit(Quantity::Normal)) {
-    if (options_.normals == NormalScheme::CentralDifference) {
-      const Vec3 cd = -volume_->centralDifferenceGradient(p.position());
-      const double l = glm::length(cd);
-      setNormal(p, l > 0.0 ? cd / l : Vec3(0.0));
-    } else {
-      setNormal(p, geo.normal);
-    }
+    const Vec3 g = cdNormal ? -volume_->centralDifferenceGradient(p.position()) : -mem.vec[0];
+    const double l = glm::length(g);
+    setNormal(p, l > 0.0 ? g / l : Vec3(0.0));
   }
-  if (wanted & bit(Quantity::Curvature)) setCurvature(p, geo.curvature);
+  if (wanted & bit(Quantity::Curvature)) {
+    const Vec3 H[3] = {-mem.vec[1], -mem.vec[2], -mem.vec[3]};
+    setCurvature(p, levelSetGeometry(-mem.vec[0], H).curvature);
+  }
 }
 
 std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,

@@ -307,6 +307,27 @@ TEST(IsoStep, TrilinearDataWithItsJumpingGradientStillSteps) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
 
+TEST(IsoSmurf, PositionAloneComputesNoDerivatives) {
+  Grid g;
+  g.size = {33, 33, 33};
+  auto v = sampled(g, Ball{});
+  for (NormalScheme scheme : {NormalScheme::Kernel, NormalScheme::CentralDifference}) {
+    IsoOptions o;
+    o.normals = scheme;
+    auto s = IsoSmurf::create(v, 0.0, o);
+    const auto p = s->firstHit(Ray{Ball{}.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
+    ASSERT_TRUE(p);
+    p->position();
+    EXPECT_FALSE(p->has(Quantity::Derivatives1));
+    p->normal();
+    // The paper's central-difference normals need no kernel derivatives either.
+    EXPECT_EQ(p->has(Quantity::Derivatives1), scheme == NormalScheme::Kernel);
+    EXPECT_FALSE(p->has(Quantity::Curvature));
+    EXPECT_GT(p->curvature().mean(), 0.0);
+    EXPECT_TRUE(p->has(Quantity::Derivatives2));
+  }
+}
+
 TEST(IsoSmurf, BadInput) {
   EXPECT_THROW(IsoSmurf::create(nullptr, 1.0), InvalidArgument);
   auto v = noise(4, 1);
