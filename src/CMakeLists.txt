@@ -14,6 +14,9 @@ add_library(smurf
   iso/iso_smurf.cpp
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp
+  mesh/mesh_topology.cpp
+  mesh/mesh_curvature.cpp
+  mesh/reference_meshes.cpp
   scene/smurf_set.cpp
   scene/scene_file.cpp
   render/camera.cpp

@@ -72,3 +72,5 @@ add_test(NAME tool_scene_and_surface_conflict
          COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes/small.json --surface torus -o x.png)
 set_tests_properties(tool_scene_and_surface_conflict PROPERTIES PASS_REGULAR_EXPRESSION "either a scene file")
 smurf_test(mesh_test mesh/mesh_test.cpp)
+smurf_test(mesh_curvature_test mesh/mesh_curvature_test.cpp)
+target_include_directories(mesh_curvature_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

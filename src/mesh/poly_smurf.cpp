@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "smurf/core/error.h"
 
@@ -78,20 +77,11 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
   const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
   if (nt == 0) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
   for (const Vec3& p : mesh_.positions) bounds_ = bounds_.merged(Bounds{p, p});
-  if (options_.orientOutward) {
-    // Signed volume about the bounds' centre (the sum of signed tetrahedra): negative when
-    // the faces are wound clockwise seen from outside.
-    const Vec3 c = bounds_.center();
-    double volume = 0.0;
-    for (const auto& t : mesh_.triangles) {
-      volume += glm::dot(mesh_.positions[t[0]] - c,
-                         glm::cross(mesh_.positions[t[1]] - c, mesh_.positions[t[2]] - c));
-    }
-    if (volume < 0.0) {
-      for (auto& t : mesh_.triangles) std::swap(t[1], t[2]);
-      report_.orientationFlipped = true;
-    }
+  if (options_.orientOutward && inwardWound()) {
+    for (auto& t : mesh_.triangles) std::swap(t[1], t[2]);
+    report_.orientationFlipped = true;
   }
+  topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
   // Vertex normals: angle- or area-weighted face normals.
   vertexNormals_.assign(nv, Vec3(0.0));
   for (const auto& t : mesh_.triangles) {
@@ -137,6 +127,30 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
 }
 
 PolySmurf::~PolySmurf() = default;
+
+// The signed volume the faces enclose about a point c is V(c) = V0 - c . N with
+// V0 = sum det(a, b, d) and N = sum (a x b + b x d + d x a) over the faces (a, b, d). N = 0
+// for a closed mesh; through holes V depends on c. The winding counts as inward only when V
+// is negative about the centre and every corner of the bounds and varies by less than half
+// about them, so that an open sheet (a height field) is never flipped by accident.
+bool PolySmurf::inwardWound() const {
+  const Vec3 c = bounds_.center();
+  double v0 = 0.0;
+  Vec3 flux(0.0);
+  for (const auto& t : mesh_.triangles) {
+    const Vec3 a = mesh_.positions[t[0]] - c, b = mesh_.positions[t[1]] - c, d = mesh_.positions[t[2]] - c;
+    v0 += glm::dot(a, glm::cross(b, d));
+    flux += glm::cross(a, b) + glm::cross(b, d) + glm::cross(d, a);
+  }
+  if (!(v0 < 0.0)) return false;
+  const Vec3 half = 0.5 * (bounds_.hi - bounds_.lo);
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner((k & 1 ? 1 : -1) * half.x, (k & 2 ? 1 : -1) * half.y, (k & 4 ? 1 : -1) * half.z);
+    const double v = v0 - glm::dot(corner, flux);
+    if (!(v < 0.0) || std::fabs(v - v0) > 0.5 * std::fabs(v0)) return false;
+  }
+  return true;
+}
 
 Vec3 PolySmurf::faceNormal(std::size_t f) const {
   const auto& t = mesh_.triangles[f];
@@ -231,142 +245,11 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
   return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
 }
 
-namespace {
-
-// Rusinkiewicz 2004: rotates the frame (u, v) (normal u x v) rigidly so that its normal
-// becomes `n` (the smallest rotation), as his rotate_coord_sys.
-void rotateFrame(Vec3& u, Vec3& v, const Vec3& n) {
-  const Vec3 old = glm::cross(u, v);
-  const double d = glm::dot(old, n);
-  if (d <= -1.0) {
-    u = -u;
-    v = -v;
-    return;
-  }
-  const Vec3 perp = n - d * old;
-  const Vec3 dperp = (old + n) / (1.0 + d);
-  u -= dperp * glm::dot(u, perp);
-  v -= dperp * glm::dot(v, perp);
-}
-
-// A tensor (ku, kuv, kv) in frame (u, v) re-expressed in the frame (up, vp) with normal np.
-std::array<double, 3> projectTensor(Vec3 u, Vec3 v, const std::array<double, 3>& k,
-                                    const Vec3& up, const Vec3& vp) {
-  rotateFrame(u, v, glm::cross(up, vp));
-  const double u1 = glm::dot(up, u), v1 = glm::dot(up, v), u2 = glm::dot(vp, u), v2 = glm::dot(vp, v);
-  return {k[0] * u1 * u1 + k[1] * (2.0 * u1 * v1) + k[2] * v1 * v1,
-          k[0] * u1 * u2 + k[1] * (u1 * v2 + u2 * v1) + k[2] * v1 * v2,
-          k[0] * u2 * u2 + k[1] * (2.0 * u2 * v2) + k[2] * v2 * v2};
-}
-
-}  // namespace
-
-void PolySmurf::buildCurvature() const {
+const MeshCurvature& PolySmurf::curvature() const {
   std::call_once(curvatureOnce_, [this] {
-    const std::size_t nv = mesh_.positions.size();
-    frameU_.resize(nv);
-    tensor_.assign(nv, {0.0, 0.0, 0.0});
-    std::vector<double> weight(nv, 0.0);
-    for (std::size_t i = 0; i < nv; ++i) {
-      frameU_[i] = vertexNormals_[i] == Vec3(0.0) ? Vec3(1, 0, 0) : anyPerpendicular(vertexNormals_[i]);
-    }
-    for (std::size_t f = 0; f < mesh_.triangles.size(); ++f) {
-      const auto& t = mesh_.triangles[f];
-      const Vec3 p[3] = {mesh_.positions[t[0]], mesh_.positions[t[1]], mesh_.positions[t[2]]};
-      const Vec3 n[3] = {vertexNormals_[t[0]], vertexNormals_[t[1]], vertexNormals_[t[2]]};
-      const Vec3 e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]};  // e[i] opposite vertex i
-      const Vec3 nf = faceNormal(f);
-      const Vec3 uf = glm::normalize(e[0]), vf = glm::cross(nf, uf);
-      // Least squares for II = [[a, b], [b, c]]: II (e.u, e.v) = (dn.u, dn.v) on each edge.
-      double m[3][3] = {}, r[3] = {};
-      for (int i = 0; i < 3; ++i) {
-        const Vec3 dn = n[(i + 2) % 3] - n[(i + 1) % 3];  // along e[i]: from vertex i+1 to i+2
-        const double eu = glm::dot(e[i], uf), ev = glm::dot(e[i], vf);
-        const double du = glm::dot(dn, uf), dv = glm::dot(dn, vf);
-        // rows (eu, ev, 0) -> du and (0, eu, ev) -> dv
-        const double rows[2][3] = {{eu, ev, 0.0}, {0.0, eu, ev}};
-        const double rhs[2] = {du, dv};
-        for (int q = 0; q < 2; ++q) {
-          for (int a = 0; a < 3; ++a) {
-            for (int b = 0; b < 3; ++b) m[a][b] += rows[q][a] * rows[q][b];
-            r[a] += rows[q][a] * rhs[q];
-          }
-        }
-      }
-      // Solve the 3x3 normal equations (Cramer; the system is well posed for a real triangle).
-      auto det3 = [](const double (&A)[3][3]) {
-        return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
-               A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-      };
-      const double D = det3(m);
-      if (!(std::fabs(D) > 0.0)) continue;
-      std::array<double, 3> k{};
-      for (int c = 0; c < 3; ++c) {
-        double A[3][3];
-        for (int a = 0; a < 3; ++a) {
-          for (int b = 0; b < 3; ++b) A[a][b] = b == c ? r[a] : m[a][b];
-        }
-        k[c] = det3(A) / D;
-      }
-      // Mixed Voronoi areas of the corners (Meyer et al. 2003).
-      const double area = 0.5 * glm::length(glm::cross(e[2], -e[1]));
-      double w[3];
-      const double l2[3] = {glm::dot(e[0], e[0]), glm::dot(e[1], e[1]), glm::dot(e[2], e[2])};
-      int obtuse = -1;
-      for (int i = 0; i < 3; ++i) {
-        if (l2[i] > l2[(i + 1) % 3] + l2[(i + 2) % 3]) obtuse = i;  // angle at i is obtuse
-      }
-      if (obtuse >= 0) {
-        for (int i = 0; i < 3; ++i) w[i] = i == obtuse ? 0.5 * area : 0.25 * area;
-      } else {
-        for (int i = 0; i < 3; ++i) {
-          // cot of the angle at vertex j = (e_k . -e_l) / |e_k x e_l| ...; area form
-          const int j = (i + 1) % 3, l = (i + 2) % 3;
-          const double cotJ = glm::dot(-e[l], e[i]) / (2.0 * area);  // angle at vertex j
-          const double cotL = glm::dot(-e[i], e[j]) / (2.0 * area);  // angle at vertex l
-          w[i] = (l2[l] * cotL + l2[j] * cotJ) / 8.0;
-        }
-      }
-      for (int i = 0; i < 3; ++i) {
-        const std::uint32_t v = t[i];
-        const Vec3 up = frameU_[v], vp = glm::cross(vertexNormals_[v], up);
-        const auto kv = projectTensor(uf, vf, k, up, vp);
-        for (int c = 0; c < 3; ++c) tensor_[v][c] += w[i] * kv[c];
-        weight[v] += w[i];
-      }
-    }
-    // Boundary vertices: on an edge used by one triangle.
-    std::unordered_map<std::uint64_t, int> edges;
-    for (const auto& t : mesh_.triangles) {
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-        ++edges[(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b)];
-      }
-    }
-    boundary_.assign(nv, false);
-    for (const auto& [key, count] : edges) {
-      if (count == 1) boundary_[key >> 32] = boundary_[key & 0xffffffffu] = true;
-    }
-    vertexCurvature_.resize(nv);
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (weight[v] > 0.0) {
-        for (double& c : tensor_[v]) c /= weight[v];
-      }
-      const Vec3 up = frameU_[v], vp = glm::cross(vertexNormals_[v], up);
-      vertexCurvature_[v] = curvatureFromShapeOperator(up, vp, tensor_[v][0], tensor_[v][1], tensor_[v][2]);
-    }
+    curvature_ = estimateCurvature(mesh_, topology_, vertexNormals_, options_.curvature);
   });
-}
-
-const std::vector<Curvature>& PolySmurf::vertexCurvatures() const {
-  buildCurvature();
-  return vertexCurvature_;
-}
-
-const std::vector<bool>& PolySmurf::boundaryVertices() const {
-  buildCurvature();
-  return boundary_;
+  return curvature_;
 }
 
 void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
@@ -382,19 +265,8 @@ void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
     setNormal(p, l > 0.0 ? n / l : memory(p).vec[0]);
   }
   if (wanted & bit(Quantity::Curvature)) {
-    buildCurvature();
     const Hit& h = p.hit();
-    const auto& t = mesh_.triangles[h.primitive];
-    const Vec3 n = p.normal();
-    const Vec3 up = anyPerpendicular(n), vp = glm::cross(n, up);
-    const double b[3] = {1.0 - h.u - h.v, h.u, h.v};
-    std::array<double, 3> k{0.0, 0.0, 0.0};
-    for (int i = 0; i < 3; ++i) {
-      const std::uint32_t v = t[i];
-      const auto kv = projectTensor(frameU_[v], glm::cross(vertexNormals_[v], frameU_[v]), tensor_[v], up, vp);
-      for (int c = 0; c < 3; ++c) k[c] += b[i] * kv[c];
-    }
-    setCurvature(p, curvatureFromShapeOperator(up, vp, k[0], k[1], k[2]));
+    setCurvature(p, curvature().interpolate(mesh_, h.primitive, h.u, h.v, p.normal()));
   }
 }
 

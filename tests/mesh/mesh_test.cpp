@@ -303,7 +303,9 @@ TriangleMesh torusMesh(double R, double r, int nu, int nv) {
 
 TEST(MeshCurvature, RusinkiewiczOnSphereAndTorus) {
   // Icosphere level 4 (edge ~0.08): k1 = k2 = 1 to a few parts in a thousand.
-  auto sphere = PolySmurf::fromMesh(icosphere(4), "icosphere");
+  PolyOptions rusinkiewicz;
+  rusinkiewicz.curvature = CurvatureMethod::Rusinkiewicz;
+  auto sphere = PolySmurf::fromMesh(icosphere(4), "icosphere", rusinkiewicz);
   double worst = 0, sphereSe = 0;
   for (const Curvature& k : sphere->vertexCurvatures()) {
     worst = std::max({worst, std::fabs(k.k1 - 1), std::fabs(k.k2 - 1)});
@@ -317,7 +319,7 @@ TEST(MeshCurvature, RusinkiewiczOnSphereAndTorus) {
   EXPECT_LT(sphereRms, 0.013);
   // Torus R = 2, r = 1 on a 128 x 64 grid: k1 = 1 / r on the meridians, k2 = cos v / (R + r cos v).
   const int nu = 128, nv = 64;
-  auto torus = PolySmurf::fromMesh(torusMesh(2.0, 1.0, nu, nv), "torus");
+  auto torus = PolySmurf::fromMesh(torusMesh(2.0, 1.0, nu, nv), "torus", rusinkiewicz);
   const auto& ks = torus->vertexCurvatures();
   double se = 0, maxDir = 0;
   for (int i = 0; i < nu; ++i) {

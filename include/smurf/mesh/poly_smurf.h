@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "smurf/core/smurf.h"
+#include "smurf/mesh/mesh_curvature.h"
 #include "smurf/mesh/mesh_io.h"
+#include "smurf/mesh/mesh_topology.h"
 
 namespace smurf {
 
@@ -22,10 +24,14 @@ struct PolyOptions {
   /// Report only hits on faces whose front (counter-clockwise side) faces the ray.
   bool backfaceCulling = false;
   /// Many real meshes are wound clockwise seen from outside (bunny, horse and elephant in the
-  /// project's data are). When the signed volume enclosed by the faces is negative, flip
-  /// every face so that normals point out and a convex part has positive curvature; the
-  /// report's orientationFlipped says so. Off: the winding decides, as DESIGN.md states.
+  /// project's data are). When the signed volume enclosed by the faces is clearly negative
+  /// (about the bounds' centre and all its corners, so holes may be present but an open
+  /// sheet is left alone), flip every face so that normals point out and a convex part has
+  /// positive curvature; the report's orientationFlipped says so. Off: the winding decides,
+  /// as DESIGN.md states.
   bool orientOutward = true;
+  /// The vertex curvature estimator (see CurvatureMethod).
+  CurvatureMethod curvature = CurvatureMethod::Jet;
 };
 
 /// A triangle mesh. Inside is the side its face winding makes inside: faces are counter-
@@ -41,14 +47,15 @@ struct PolyOptions {
 /// and 2.
 ///
 /// Normals: the Phong interpolation of vertex normals (angle- or area-weighted face normals).
-/// Curvature: Rusinkiewicz 2004 — per face, the second fundamental form fitted to the vertex
-/// normals' differences along the edges; per vertex, the faces' tensors rotated into the
-/// vertex frame and weighted by Voronoi area (Meyer et al. 2003's mixed areas); inside a face,
-/// the three vertex tensors rotated into the point's frame and blended with the barycentrics
-/// (tensors, not directions, which have no consistent sign). Built once, on first use.
-/// Per-point memory: vec[0] = face normal.
+/// Curvature: per vertex by PolyOptions::curvature (a degree-4 jet fit by default, see
+/// CurvatureMethod); inside a face, the three vertex tensors rotated into the point's frame
+/// and blended with the barycentrics (tensors, not directions, which have no consistent
+/// sign). Built once, on first use.
 ///
-/// @warning step() on meshes is not implemented yet and throws smurf::Error saying so.
+/// step(): the plane through the point spanned by its normal and the direction cuts the mesh
+/// in a polyline; the walk follows it across edges into neighbouring faces until the length
+/// is reached, and is empty when it reaches a boundary (or non-manifold) edge first.
+/// Per-point memory: vec[0] = face normal.
 class PolySmurf : public Smurf {
  public:
   /// Reads, validates (see MeshReport) and builds a mesh surface.
@@ -66,10 +73,12 @@ class PolySmurf : public Smurf {
   const MeshReport& report() const { return report_; }
   const std::string& name() const { return name_; }
   const std::vector<Vec3>& vertexNormals() const { return vertexNormals_; }
-  /// Per-vertex curvature (Rusinkiewicz 2004); built on first use, thread-safe.
-  const std::vector<Curvature>& vertexCurvatures() const;
+  const MeshTopology& topology() const { return topology_; }
+  /// Per-vertex curvature by PolyOptions::curvature; built on first use, thread-safe.
+  const MeshCurvature& curvature() const;
+  const std::vector<Curvature>& vertexCurvatures() const { return curvature().curvature; }
   /// True for vertices on a boundary edge (their estimate is one-sided).
-  const std::vector<bool>& boundaryVertices() const;
+  const std::vector<bool>& boundaryVertices() const { return topology_.boundaryVertices(); }
 
   /// Unit outward normal of triangle f.
   Vec3 faceNormal(std::size_t f) const;
@@ -86,6 +95,7 @@ class PolySmurf : public Smurf {
 
  private:
   struct Embree;
+  bool inwardWound() const;
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
 
   TriangleMesh mesh_;
@@ -95,13 +105,9 @@ class PolySmurf : public Smurf {
   Bounds bounds_;
   std::vector<Vec3> vertexNormals_;
   std::unique_ptr<Embree> embree_;
-  // Curvature tensors per vertex in the frame (frameU_, n x frameU_), built once.
-  void buildCurvature() const;
+  MeshTopology topology_;
   mutable std::once_flag curvatureOnce_;
-  mutable std::vector<Vec3> frameU_;
-  mutable std::vector<std::array<double, 3>> tensor_;  // (ku, kuv, kv)
-  mutable std::vector<Curvature> vertexCurvature_;
-  mutable std::vector<bool> boundary_;
+  mutable MeshCurvature curvature_;
 };
 
 }  // namespace smurf

@@ -1,0 +1,170 @@
+#pragma once
+// Small dense least squares by Householder QR (internal): the fits of the mesh curvature
+// estimators, tens of rows and up to 15 columns, solved once per vertex.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace smurf::detail {
+
+// Solves A x = B in the least-squares sense when A has at least as many rows as columns,
+// and for the least-norm solution otherwise (Rossl & Kobbelt's Eq. 5, both cases). A is
+// rows x cols, column-major; B is rows x rhs, column-major; X receives cols x rhs.
+// Over-determined systems have their columns scaled to unit length first, so `rcond` bounds
+// the ratio of the smallest to the largest diagonal entry of R of the scaled matrix: below
+// it the system counts as ill-conditioned and false is returned. The workspace is reused.
+class LeastSquares {
+ public:
+  bool solve(const std::vector<double>& A, int rows, int cols, const std::vector<double>& B,
+             int rhs, std::vector<double>& X, double rcond) {
+    if (rows <= 0 || cols <= 0) return false;
+    X.assign(std::size_t(cols) * rhs, 0.0);
+    scale_.assign(cols, 0.0);
+    for (int j = 0; j < cols; ++j) {
+      double s = 0.0;
+      for (int i = 0; i < rows; ++i) s += A[idx(i, j, rows)] * A[idx(i, j, rows)];
+      if (!(s > 0.0)) return false;  // a basis function that vanishes on every point
+      scale_[j] = 1.0 / std::sqrt(s);
+    }
+    if (rows >= cols) {
+      // QR of the scaled A; R x' = Q^T B; x = scale x'.
+      m_ = rows;
+      n_ = cols;
+      q_.resize(std::size_t(rows) * cols);
+      for (int j = 0; j < cols; ++j) {
+        for (int i = 0; i < rows; ++i) q_[idx(i, j, rows)] = A[idx(i, j, rows)] * scale_[j];
+      }
+      if (!factor(rcond)) return false;
+      b_ = B;
+      for (int c = 0; c < rhs; ++c) {
+        applyQt(&b_[std::size_t(c) * rows]);
+        for (int k = cols - 1; k >= 0; --k) {
+          double s = b_[std::size_t(c) * rows + k];
+          for (int j = k + 1; j < cols; ++j) s -= q_[idx(k, j, rows)] * X[std::size_t(c) * cols + j];
+          X[std::size_t(c) * cols + k] = s / diag_[k];
+        }
+        for (int j = 0; j < cols; ++j) X[std::size_t(c) * cols + j] *= scale_[j];
+      }
+      return true;
+    }
+    // Under-determined: no column scaling (it would change which solution has least norm):
+    // QR of A^T = Q R, so A = R^T Q^T and the least-norm solution of A x = B is Q R^-T B.
+    std::fill(scale_.begin(), scale_.end(), 1.0);
+    m_ = cols;
+    n_ = rows;
+    q_.resize(std::size_t(cols) * rows);
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) q_[idx(j, i, cols)] = A[idx(i, j, rows)] * scale_[j];
+    }
+    if (!factor(rcond)) return false;
+    y_.resize(cols);
+    for (int c = 0; c < rhs; ++c) {
+      std::fill(y_.begin(), y_.end(), 0.0);
+      for (int k = 0; k < rows; ++k) {
+        double s = B[std::size_t(c) * rows + k];
+        for (int j = 0; j < k; ++j) s -= q_[idx(j, k, cols)] * y_[j];
+        y_[k] = s / diag_[k];
+      }
+      applyQ(y_.data());
+      for (int j = 0; j < cols; ++j) X[std::size_t(c) * cols + j] = y_[j] * scale_[j];
+    }
+    return true;
+  }
+
+ private:
+  static std::size_t idx(int i, int j, int ld) { return std::size_t(j) * ld + i; }
+
+  // Householder QR of q_ (m_ x n_, m_ >= n_) in place: R above the diagonal (diagonal in
+  // diag_), reflectors below it (with their leading entries in head_).
+  bool factor(double rcond) {
+    diag_.assign(n_, 0.0);
+    head_.assign(n_, 0.0);
+    double largest = 0.0;
+    for (int k = 0; k < n_; ++k) {
+      double norm = 0.0;
+      for (int i = k; i < m_; ++i) norm += q_[idx(i, k, m_)] * q_[idx(i, k, m_)];
+      norm = std::sqrt(norm);
+      const double akk = q_[idx(k, k, m_)];
+      const double alpha = akk > 0.0 ? -norm : norm;
+      diag_[k] = alpha;
+      largest = std::max(largest, std::fabs(alpha));
+      if (!(std::fabs(alpha) > rcond * largest) || largest == 0.0) return false;
+      head_[k] = akk - alpha;  // reflector v = (akk - alpha, a_{k+1,k}, ...)
+      const double vv = head_[k] * head_[k] + (norm * norm - akk * akk);
+      for (int j = k + 1; j < n_; ++j) {
+        double d = head_[k] * q_[idx(k, j, m_)];
+        for (int i = k + 1; i < m_; ++i) d += q_[idx(i, k, m_)] * q_[idx(i, j, m_)];
+        const double f = 2.0 * d / vv;
+        q_[idx(k, j, m_)] -= f * head_[k];
+        for (int i = k + 1; i < m_; ++i) q_[idx(i, j, m_)] -= f * q_[idx(i, k, m_)];
+      }
+      vnorm_.resize(n_);
+      vnorm_[k] = vv;
+    }
+    return true;
+  }
+  // x <- H_k x for one reflector.
+  void reflect(int k, double* x) const {
+    double d = head_[k] * x[k];
+    for (int i = k + 1; i < m_; ++i) d += q_[idx(i, k, m_)] * x[i];
+    const double f = 2.0 * d / vnorm_[k];
+    x[k] -= f * head_[k];
+    for (int i = k + 1; i < m_; ++i) x[i] -= f * q_[idx(i, k, m_)];
+  }
+  void applyQt(double* x) const {
+    for (int k = 0; k < n_; ++k) reflect(k, x);
+  }
+  void applyQ(double* x) const {
+    for (int k = n_ - 1; k >= 0; --k) reflect(k, x);
+  }
+
+  int m_ = 0, n_ = 0;
+  std::vector<double> q_, diag_, head_, vnorm_, scale_, b_, y_;
+};
+
+// Solves the normal equations G x = r of a least-squares fit in place (G symmetric positive
+// definite, n x n row-major; x overwrites r) by Cholesky after scaling G to unit diagonal.
+// False when a pivot of the scaled G falls below rcond^2, i.e. the fit's columns are nearly
+// dependent (G and r are clobbered then). Cheaper than QR by about a factor three for the
+// tall fits of the jet estimator; the scaling keeps its conditioning to that of the columns.
+inline bool solveNormalEquations(double* G, double* r, int n, double rcond) {
+  double scale[32];
+  if (n > 32) return false;
+  for (int i = 0; i < n; ++i) {
+    if (!(G[i * n + i] > 0.0)) return false;
+    scale[i] = 1.0 / std::sqrt(G[i * n + i]);
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j <= i; ++j) G[i * n + j] *= scale[i] * scale[j];
+    r[i] *= scale[i];
+  }
+  const double minPivot = rcond * rcond;
+  for (int k = 0; k < n; ++k) {  // lower triangle: G = L L^T
+    double d = G[k * n + k];
+    for (int j = 0; j < k; ++j) d -= G[k * n + j] * G[k * n + j];
+    if (!(d > minPivot)) return false;
+    d = std::sqrt(d);
+    G[k * n + k] = d;
+    for (int i = k + 1; i < n; ++i) {
+      double s = G[i * n + k];
+      for (int j = 0; j < k; ++j) s -= G[i * n + j] * G[k * n + j];
+      G[i * n + k] = s / d;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = r
+    double s = r[i];
+    for (int j = 0; j < i; ++j) s -= G[i * n + j] * r[j];
+    r[i] = s / G[i * n + i];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    double s = r[i];
+    for (int j = i + 1; j < n; ++j) s -= G[j * n + i] * r[j];
+    r[i] = s / G[i * n + i];
+  }
+  for (int i = 0; i < n; ++i) r[i] *= scale[i];
+  return true;
+}
+
+}  // namespace smurf::detail

@@ -1,0 +1,430 @@
+// Mesh curvature estimators (see mesh_curvature.h).
+
+#include "smurf/mesh/mesh_curvature.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <span>
+
+#include "../math/least_squares.h"
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+std::string_view curvatureMethodName(CurvatureMethod method) {
+  switch (method) {
+    case CurvatureMethod::RosslKobbelt: return "rk";
+    case CurvatureMethod::Rusinkiewicz: return "rusinkiewicz";
+    case CurvatureMethod::Jet: return "jet";
+  }
+  return "?";
+}
+
+CurvatureMethod parseCurvatureMethod(std::string_view name) {
+  if (name == "rk" || name == "rossl-kobbelt") return CurvatureMethod::RosslKobbelt;
+  if (name == "rusinkiewicz") return CurvatureMethod::Rusinkiewicz;
+  if (name == "jet") return CurvatureMethod::Jet;
+  throw InvalidArgument("unknown curvature method '" + std::string(name) +
+                        "' (known: rk, rusinkiewicz, jet)");
+}
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Rusinkiewicz 2004: rotates the frame (u, v) (normal u x v) rigidly so that its normal
+// becomes `n` (the smallest rotation), as his rotate_coord_sys.
+void rotateFrame(Vec3& u, Vec3& v, const Vec3& n) {
+  const Vec3 old = glm::cross(u, v);
+  const double d = glm::dot(old, n);
+  if (d <= -1.0) {
+    u = -u;
+    v = -v;
+    return;
+  }
+  const Vec3 perp = n - d * old;
+  const Vec3 dperp = (old + n) / (1.0 + d);
+  u -= dperp * glm::dot(u, perp);
+  v -= dperp * glm::dot(v, perp);
+}
+
+// A tensor (s00, s01, s11) in frame (u, v) re-expressed in the frame (up, vp).
+std::array<double, 3> projectTensor(Vec3 u, Vec3 v, const std::array<double, 3>& k,
+                                    const Vec3& up, const Vec3& vp) {
+  rotateFrame(u, v, glm::cross(up, vp));
+  const double u1 = glm::dot(up, u), v1 = glm::dot(up, v), u2 = glm::dot(vp, u), v2 = glm::dot(vp, v);
+  return {k[0] * u1 * u1 + k[1] * (2.0 * u1 * v1) + k[2] * v1 * v1,
+          k[0] * u1 * u2 + k[1] * (u1 * v2 + u2 * v1) + k[2] * v1 * v2,
+          k[0] * u2 * u2 + k[1] * (2.0 * u2 * v2) + k[2] * v2 * v2};
+}
+
+// The smallest singular value ratio the fits accept (of the column-scaled matrix).
+constexpr double kRcond = 1e-7;
+
+// Per-thread scratch of the fitting estimators.
+struct Workspace {
+  detail::LeastSquares ls;
+  std::vector<double> A, B, X, angles, rhs, solution;
+  std::vector<std::uint32_t> ring, mark;
+  std::vector<Vec3> q;  // the neighbourhood relative to the vertex
+  std::uint32_t stamp = 0;
+  std::size_t fallbacks = 0;
+};
+
+// The shape operator, in an orthonormal frame (u, n x u) with u along fu, of a patch with
+// tangents fu, fv, unit normal n and classical second fundamental form (L, M, N) =
+// (f_uu . n, f_uv . n, f_vv . n): a tangent t has parameter coordinates I^-1 (t.fu, t.fv),
+// and smurf's tensor is minus II on those (a sphere under an outward normal gives +1/r).
+struct FrameTensor {
+  Vec3 frameU;
+  std::array<double, 3> tensor;
+};
+FrameTensor shapeOperator(const Vec3& fu, const Vec3& fv, const Vec3& n, double L, double M, double N) {
+  FrameTensor out;
+  out.frameU = glm::normalize(fu - glm::dot(fu, n) * n);
+  const Vec3 frameV = glm::cross(n, out.frameU);
+  const double E = glm::dot(fu, fu), F = glm::dot(fu, fv), G = glm::dot(fv, fv), det = E * G - F * F;
+  auto param = [&](const Vec3& t) {
+    const double p = glm::dot(t, fu), r = glm::dot(t, fv);
+    return std::array<double, 2>{(G * p - F * r) / det, (E * r - F * p) / det};
+  };
+  const auto a = param(out.frameU), b = param(frameV);
+  auto form = [&](const std::array<double, 2>& s, const std::array<double, 2>& t) {
+    return -(L * s[0] * t[0] + M * (s[0] * t[1] + s[1] * t[0]) + N * s[1] * t[1]);
+  };
+  out.tensor = {form(a, a), form(a, b), form(b, b)};
+  return out;
+}
+
+// Fits heights z over the tangent plane (e1, e2, n) of the points q (relative to the
+// vertex) with the monomials x^i y^j, 1 <= i + j <= degree, through the origin; returns
+// the shape operator of the fitted graph at the origin in an orthonormal frame of its own
+// tangent plane. Lengths are scaled by `h` for conditioning.
+struct GraphFit {
+  Vec3 normal, frameU;
+  std::array<double, 3> tensor;
+};
+std::optional<GraphFit> fitGraph(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
+                                 const Vec3& e2, const Vec3& n, double h, int degree) {
+  const int cols = (degree + 1) * (degree + 2) / 2 - 1;
+  if (int(q.size()) < cols) return std::nullopt;
+  // Normal equations, accumulated point by point (monomials x^(d-j) y^j by degree).
+  double gram[14 * 14] = {}, r[14] = {}, m[14];
+  for (const Vec3& d : q) {
+    const double x = glm::dot(d, e1) / h, y = glm::dot(d, e2) / h, z = glm::dot(d, n) / h;
+    double xp[5] = {1.0, x, x * x, 0.0, 0.0}, yp[5] = {1.0, y, y * y, 0.0, 0.0};
+    xp[3] = xp[2] * x;
+    xp[4] = xp[2] * xp[2];
+    yp[3] = yp[2] * y;
+    yp[4] = yp[2] * yp[2];
+    int c = 0;
+    for (int deg = 1; deg <= degree; ++deg) {
+      for (int j = 0; j <= deg; ++j) m[c++] = xp[deg - j] * yp[j];
+    }
+    for (int i = 0; i < cols; ++i) {
+      r[i] += m[i] * z;
+      for (int j = 0; j <= i; ++j) gram[i * cols + j] += m[i] * m[j];
+    }
+  }
+  if (!detail::solveNormalEquations(gram, r, cols, kRcond)) return std::nullopt;
+  w.X.assign(r, r + cols);
+  // Coefficients: X[0] = x, X[1] = y, X[2] = x^2, X[3] = xy, X[4] = y^2 (scaled units).
+  const double hx = w.X[0], hy = w.X[1];
+  const double hxx = 2.0 * w.X[2] / h, hxy = w.X[3] / h, hyy = 2.0 * w.X[4] / h;
+  const double len = std::sqrt(1.0 + hx * hx + hy * hy);
+  GraphFit g;
+  g.normal = glm::normalize(n - hx * e1 - hy * e2);
+  const FrameTensor t = shapeOperator(e1 + hx * n, e2 + hy * n, g.normal, hxx / len, hxy / len, hyy / len);
+  g.frameU = t.frameU;
+  g.tensor = t.tensor;
+  return g;
+}
+
+// The vertices of `ring` relative to vertex v.
+void relative(const TriangleMesh& mesh, std::uint32_t v, std::span<const std::uint32_t> ring,
+              std::vector<Vec3>& q) {
+  q.clear();
+  for (std::uint32_t w : ring) {
+    if (w != v) q.push_back(mesh.positions[w] - mesh.positions[v]);
+  }
+}
+
+double meanLength(const std::vector<Vec3>& q) {
+  double s = 0.0;
+  for (const Vec3& d : q) s += glm::length(d);
+  return q.empty() ? 1.0 : s / double(q.size());
+}
+
+void finish(MeshCurvature& out, std::uint32_t v, const Vec3& n, const Vec3& u,
+            const std::array<double, 3>& s) {
+  out.normal[v] = n;
+  out.frameU[v] = u;
+  out.tensor[v] = s;
+  out.curvature[v] = curvatureFromShapeOperator(u, glm::cross(n, u), s[0], s[1], s[2]);
+}
+
+// The height-field fallback with degree 2 (also RK's fallback): false when even that fails.
+bool quadricFallback(MeshCurvature& out, Workspace& w, std::uint32_t v, const std::vector<Vec3>& q,
+                     const Vec3& n0) {
+  const Vec3 e1 = anyPerpendicular(n0), e2 = glm::cross(n0, e1);
+  if (auto g = fitGraph(w, q, e1, e2, n0, meanLength(q), 2)) {
+    finish(out, v, g->normal, g->frameU, g->tensor);
+    return true;
+  }
+  // Fewer than 5 usable neighbours: heights with u^2, uv, v^2 only, the plane fixed.
+  const int rows = int(q.size());
+  if (rows >= 1) {
+    const double h = meanLength(q);
+    w.A.assign(std::size_t(rows) * 3, 0.0);
+    w.B.resize(rows);
+    for (int r = 0; r < rows; ++r) {
+      const double x = glm::dot(q[r], e1) / h, y = glm::dot(q[r], e2) / h;
+      w.A[r] = 0.5 * x * x;
+      w.A[std::size_t(rows) + r] = x * y;
+      w.A[2 * std::size_t(rows) + r] = 0.5 * y * y;
+      w.B[r] = glm::dot(q[r], n0) / h;
+    }
+    if (w.ls.solve(w.A, rows, 3, w.B, 1, w.X, kRcond)) {
+      finish(out, v, n0, e1, {-w.X[0] / h, -w.X[1] / h, -w.X[2] / h});
+      return true;
+    }
+  }
+  finish(out, v, n0, e1, {0.0, 0.0, 0.0});
+  return false;
+}
+
+// Rossl-Kobbelt's fallback (after Welch & Witkin: another basis): the height field over the
+// vertex normal's tangent plane, on the 1-ring, or the 2-ring when the 1-ring has fewer than
+// 5 vertices (boundary corners).
+void ringFallback(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const MeshTopology& topo,
+                  std::uint32_t v, const Vec3& n0, std::vector<Vec3>& q) {
+  ++w.fallbacks;
+  topo.kRing(v, topo.ring(v).size() < 5 ? 2 : 1, w.ring, w.mark, ++w.stamp);
+  relative(mesh, v, w.ring, q);
+  quadricFallback(out, w, v, q, n0);
+}
+
+void jetVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const MeshTopology& topo,
+               std::uint32_t v, const Vec3& n0, std::vector<Vec3>& q) {
+  const Vec3 e1 = anyPerpendicular(n0), e2 = glm::cross(n0, e1);
+  // Degree 4 wants the 3-ring (36 neighbours on a regular mesh for 14 unknowns). A sparser
+  // neighbourhood (a boundary, a corner, a small mesh) first grows by up to two rings, then
+  // the degree drops.
+  for (int degree = 4; degree >= 2; --degree) {
+    const int cols = (degree + 1) * (degree + 2) / 2 - 1;
+    for (int rings = degree - 1; rings <= degree + 1; ++rings) {
+      topo.kRing(v, rings, w.ring, w.mark, ++w.stamp);
+      relative(mesh, v, w.ring, q);
+      if (int(q.size()) < 2 * cols) continue;
+      if (auto g = fitGraph(w, q, e1, e2, n0, meanLength(q), degree)) {
+        if (degree < 4) ++w.fallbacks;
+        finish(out, v, g->normal, g->frameU, g->tensor);
+        return;
+      }
+      break;  // ill-conditioned: more rings will not help, a lower degree may
+    }
+  }
+  ringFallback(out, w, mesh, topo, v, n0, q);
+}
+
+void rosslKobbeltVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh,
+                        const MeshTopology& topo, std::uint32_t v, const Vec3& n0,
+                        std::vector<Vec3>& q) {
+  const auto ring = topo.ring(v);
+  relative(mesh, v, ring, q);
+  const bool open = topo.boundary(v);
+  const std::size_t n = q.size();
+  if (!topo.ringOrdered(v) || n < 5) return ringFallback(out, w, mesh, topo, v, n0, q);
+  // Discrete exponential map: the angles between consecutive edges scaled to sum to 2 pi
+  // (pi for the half-disc at a boundary vertex), the edge lengths kept.
+  const std::size_t gaps = open ? n - 1 : n;
+  w.angles.resize(gaps);
+  double total = 0.0;
+  for (std::size_t j = 0; j < gaps; ++j) {
+    const Vec3 &a = q[j], &b = q[(j + 1) % n];
+    w.angles[j] = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+    total += w.angles[j];
+  }
+  if (!(total > 0.0)) {
+    return ringFallback(out, w, mesh, topo, v, n0, q);
+  }
+  const double scale = (open ? kPi : 2.0 * kPi) / total;
+  const double h = meanLength(q);
+  const int rows = int(n), cols = 5;
+  w.A.assign(std::size_t(rows) * cols, 0.0);
+  w.rhs.assign(std::size_t(rows) * 3, 0.0);  // 3 right-hand sides: the neighbours' x, y, z
+  double phi = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    if (r > 0) phi += scale * w.angles[std::size_t(r) - 1];
+    const double len = glm::length(q[r]) / h;
+    const double x = len * std::cos(phi), y = len * std::sin(phi);
+    const double row[5] = {x, y, 0.5 * x * x, x * y, 0.5 * y * y};
+    for (int c = 0; c < cols; ++c) w.A[std::size_t(c) * rows + r] = row[c];
+    for (int a = 0; a < 3; ++a) w.rhs[std::size_t(a) * rows + r] = q[r][a] / h;
+  }
+  const std::vector<double>& X = w.solution;
+  if (!w.ls.solve(w.A, rows, cols, w.rhs, 3, w.solution, kRcond)) {
+    return ringFallback(out, w, mesh, topo, v, n0, q);
+  }
+  // Column c of the solution (one per coordinate) holds f_u, f_v, f_uu, f_uv, f_vv.
+  auto coef = [&](int c) { return Vec3(X[c], X[std::size_t(cols) + c], X[2 * std::size_t(cols) + c]); };
+  const Vec3 fu = coef(0), fv = coef(1);
+  Vec3 nn = glm::cross(fu, fv);
+  const double l = glm::length(nn);
+  if (!(l > 0.0)) {
+    return ringFallback(out, w, mesh, topo, v, n0, q);
+  }
+  nn /= l;
+  if (glm::dot(nn, n0) < 0.0) nn = -nn;  // a ring ordered against the winding
+  const double L = glm::dot(coef(2), nn) / h, M = glm::dot(coef(3), nn) / h, N = glm::dot(coef(4), nn) / h;
+  // First fundamental form the identity (the paper): II in the (u, v) basis is the tensor
+  // in the orthonormal frame (fu / |fu|, n x that); smurf's sign is minus the classical.
+  // (The fitted first fundamental form instead, through shapeOperator(), was measured: no
+  // better on irregular meshes, and it loses the exactness on spheres.)
+  const Vec3 u = glm::normalize(fu - glm::dot(fu, nn) * nn);
+  const double flip = glm::dot(glm::cross(nn, u), fv) < 0.0 ? -1.0 : 1.0;  // v along n x u
+  finish(out, v, nn, u, {-L, -flip * M, -N});
+}
+
+// Rusinkiewicz 2004 (serial over faces: each face adds to three vertices).
+void rusinkiewicz(MeshCurvature& out, const TriangleMesh& mesh, const std::vector<Vec3>& vn) {
+  const std::size_t nv = mesh.positions.size();
+  std::vector<double> weight(nv, 0.0);
+  for (std::size_t i = 0; i < nv; ++i) {
+    out.normal[i] = vn[i];
+    out.frameU[i] = vn[i] == Vec3(0.0) ? Vec3(1, 0, 0) : anyPerpendicular(vn[i]);
+  }
+  for (const auto& t : mesh.triangles) {
+    const Vec3 p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
+    const Vec3 n[3] = {vn[t[0]], vn[t[1]], vn[t[2]]};
+    const Vec3 e[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]};  // e[i] opposite vertex i
+    const Vec3 c = glm::cross(e[2], -e[1]);
+    const double twiceArea = glm::length(c);
+    if (!(twiceArea > 0.0)) continue;
+    const Vec3 nf = c / twiceArea;
+    const Vec3 uf = glm::normalize(e[0]), vf = glm::cross(nf, uf);
+    // Least squares for II = [[a, b], [b, c]]: II (e.u, e.v) = (dn.u, dn.v) on each edge.
+    double m[3][3] = {}, r[3] = {};
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 dn = n[(i + 2) % 3] - n[(i + 1) % 3];  // along e[i]: from vertex i+1 to i+2
+      const double eu = glm::dot(e[i], uf), ev = glm::dot(e[i], vf);
+      const double rows[2][3] = {{eu, ev, 0.0}, {0.0, eu, ev}};
+      const double rhs[2] = {glm::dot(dn, uf), glm::dot(dn, vf)};
+      for (int q = 0; q < 2; ++q) {
+        for (int a = 0; a < 3; ++a) {
+          for (int b = 0; b < 3; ++b) m[a][b] += rows[q][a] * rows[q][b];
+          r[a] += rows[q][a] * rhs[q];
+        }
+      }
+    }
+    auto det3 = [](const double (&A)[3][3]) {
+      return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+             A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+             A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    };
+    const double D = det3(m);
+    if (!(std::fabs(D) > 0.0)) continue;
+    std::array<double, 3> k{};
+    for (int col = 0; col < 3; ++col) {
+      double A[3][3];
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) A[a][b] = b == col ? r[a] : m[a][b];
+      }
+      k[col] = det3(A) / D;
+    }
+    // Mixed Voronoi areas of the corners (Meyer et al. 2003).
+    const double area = 0.5 * twiceArea;
+    const double l2[3] = {glm::dot(e[0], e[0]), glm::dot(e[1], e[1]), glm::dot(e[2], e[2])};
+    double w[3];
+    int obtuse = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (l2[i] > l2[(i + 1) % 3] + l2[(i + 2) % 3]) obtuse = i;  // the angle at i is obtuse
+    }
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, l = (i + 2) % 3;
+      if (obtuse >= 0) {
+        w[i] = i == obtuse ? 0.5 * area : 0.25 * area;
+      } else {
+        const double cotJ = glm::dot(-e[l], e[i]) / (2.0 * area);  // the angle at vertex j
+        const double cotL = glm::dot(-e[i], e[j]) / (2.0 * area);  // the angle at vertex l
+        w[i] = (l2[l] * cotL + l2[j] * cotJ) / 8.0;
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t v = t[i];
+      const auto kv = projectTensor(uf, vf, k, out.frameU[v], glm::cross(vn[v], out.frameU[v]));
+      for (int col = 0; col < 3; ++col) out.tensor[v][col] += w[i] * kv[col];
+      weight[v] += w[i];
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (weight[v] > 0.0) {
+      for (double& c : out.tensor[v]) c /= weight[v];
+    }
+    finish(out, std::uint32_t(v), out.normal[v], out.frameU[v], out.tensor[v]);
+  }
+}
+
+}  // namespace
+
+Curvature MeshCurvature::interpolate(const TriangleMesh& mesh, std::uint32_t face, double u,
+                                     double v, const Vec3& n) const {
+  const auto& t = mesh.triangles[face];
+  const Vec3 up = anyPerpendicular(n), vp = glm::cross(n, up);
+  const double b[3] = {1.0 - u - v, u, v};
+  std::array<double, 3> k{0.0, 0.0, 0.0};
+  for (int i = 0; i < 3; ++i) {
+    const std::uint32_t w = t[i];
+    const auto kw = projectTensor(frameU[w], glm::cross(normal[w], frameU[w]), tensor[w], up, vp);
+    for (int c = 0; c < 3; ++c) k[c] += b[i] * kw[c];
+  }
+  return curvatureFromShapeOperator(up, vp, k[0], k[1], k[2]);
+}
+
+MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& topology,
+                                const std::vector<Vec3>& vertexNormals, CurvatureMethod method) {
+  const std::size_t nv = mesh.positions.size();
+  if (vertexNormals.size() != nv || topology.vertexCount() != nv) {
+    throw InvalidArgument("estimateCurvature: " + std::to_string(nv) + " vertices but " +
+                          std::to_string(vertexNormals.size()) + " normals and a topology of " +
+                          std::to_string(topology.vertexCount()));
+  }
+  MeshCurvature out;
+  out.method = method;
+  out.normal.assign(nv, Vec3(0.0));
+  out.frameU.assign(nv, Vec3(1, 0, 0));
+  out.tensor.assign(nv, {0.0, 0.0, 0.0});
+  out.curvature.assign(nv, Curvature{});
+  out.boundary = topology.boundaryVertices();
+  out.defined.assign(nv, false);
+  for (std::size_t v = 0; v < nv; ++v) out.defined[v] = !topology.faces(std::uint32_t(v)).empty();
+  if (method == CurvatureMethod::Rusinkiewicz) {
+    rusinkiewicz(out, mesh, vertexNormals);
+    return out;
+  }
+  tbb::enumerable_thread_specific<Workspace> workspaces;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const auto& range) {
+    Workspace& w = workspaces.local();
+    if (w.mark.size() != nv) w.mark.assign(nv, 0);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const auto v = std::uint32_t(i);
+      if (!out.defined[v]) continue;
+      if (method == CurvatureMethod::Jet) {
+        jetVertex(out, w, mesh, topology, v, vertexNormals[v], w.q);
+      } else {
+        rosslKobbeltVertex(out, w, mesh, topology, v, vertexNormals[v], w.q);
+      }
+    }
+  });
+  for (const Workspace& w : workspaces) out.fallbacks += w.fallbacks;
+  return out;
+}
+
+}  // namespace smurf

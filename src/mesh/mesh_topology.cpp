@@ -1,0 +1,123 @@
+// Mesh adjacency (see mesh_topology.h).
+
+#include "smurf/mesh/mesh_topology.h"
+
+#include <algorithm>
+
+namespace smurf {
+
+MeshTopology::MeshTopology(const TriangleMesh& mesh) {
+  const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+  // Faces per vertex, compressed rows.
+  faceStart_.assign(nv + 1, 0);
+  for (const auto& t : mesh.triangles) {
+    for (std::uint32_t v : t) ++faceStart_[v + 1];
+  }
+  for (std::size_t v = 0; v < nv; ++v) faceStart_[v + 1] += faceStart_[v];
+  faceList_.resize(faceStart_[nv]);
+  {
+    std::vector<std::uint32_t> fill(faceStart_.begin(), faceStart_.end() - 1);
+    for (std::size_t f = 0; f < nt; ++f) {
+      for (std::uint32_t v : mesh.triangles[f]) faceList_[fill[v]++] = std::uint32_t(f);
+    }
+  }
+  // The face across each edge: the one other face around the edge's first vertex that also
+  // uses its second vertex; none when the edge has one face (boundary) or more than two.
+  across_.assign(nt, {kNone, kNone, kNone});
+  boundary_.assign(nv, false);
+  for (std::size_t f = 0; f < nt; ++f) {
+    const auto& t = mesh.triangles[f];
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+      std::uint32_t other = kNone;
+      int count = 1;
+      for (std::uint32_t g : faces(a)) {
+        if (g == f) continue;
+        const auto& s = mesh.triangles[g];
+        if (s[0] == b || s[1] == b || s[2] == b) {
+          other = g;
+          ++count;
+        }
+      }
+      if (count == 2) across_[f][e] = other;
+      if (count == 1) boundary_[a] = boundary_[b] = true;
+    }
+  }
+  // Ordered one-rings: each face (v, a, b) turns counter-clockwise around v from a to b;
+  // chaining a -> b from a start that is no face's b (or anywhere on a closed fan) orders
+  // the ring. A chain that does not use every face means several fans: unordered.
+  ringStart_.assign(nv + 1, 0);
+  ordered_.assign(nv, false);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> turns;
+  std::vector<std::uint32_t> ring;
+  for (std::size_t v = 0; v < nv; ++v) {
+    turns.clear();
+    for (std::uint32_t f : faces(std::uint32_t(v))) {
+      const auto& t = mesh.triangles[f];
+      const int c = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+      turns.emplace_back(t[(c + 1) % 3], t[(c + 2) % 3]);
+    }
+    ring.clear();
+    bool ok = !turns.empty();
+    if (ok) {
+      std::uint32_t start = turns[0].first;
+      for (const auto& [a, b] : turns) {
+        const bool isTarget = std::any_of(turns.begin(), turns.end(), [a = a](const auto& q) { return q.second == a; });
+        if (!isTarget) start = a;
+      }
+      std::uint32_t cur = start;
+      for (std::size_t k = 0; k < turns.size() && ok; ++k) {
+        ring.push_back(cur);
+        const auto it = std::find_if(turns.begin(), turns.end(), [cur](const auto& q) { return q.first == cur; });
+        const auto again = it == turns.end() ? it : std::find_if(it + 1, turns.end(), [cur](const auto& q) { return q.first == cur; });
+        if (it == turns.end() || again != turns.end()) {
+          ok = false;
+          break;
+        }
+        cur = it->second;
+      }
+      if (ok && cur != start) ring.push_back(cur);  // an open fan ends on its last b
+      // Every face used once: the ring has as many entries as faces (closed) or one more.
+      if (ok) ok = ring.size() == turns.size() || (ring.size() == turns.size() + 1 && cur != start);
+      if (ok) {
+        std::vector<std::uint32_t> sorted = ring;
+        std::sort(sorted.begin(), sorted.end());
+        ok = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+      }
+    }
+    if (!ok) {
+      ring.clear();
+      for (const auto& [a, b] : turns) {
+        ring.push_back(a);
+        ring.push_back(b);
+      }
+      std::sort(ring.begin(), ring.end());
+      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    }
+    ordered_[v] = ok;
+    ringList_.insert(ringList_.end(), ring.begin(), ring.end());
+    ringStart_[v + 1] = std::uint32_t(ringList_.size());
+  }
+}
+
+void MeshTopology::kRing(std::uint32_t v, int rings, std::vector<std::uint32_t>& out,
+                         std::vector<std::uint32_t>& mark, std::uint32_t stamp) const {
+  out.clear();
+  out.push_back(v);
+  mark[v] = stamp;
+  std::size_t begin = 0;
+  for (int r = 0; r < rings; ++r) {
+    const std::size_t end = out.size();
+    for (std::size_t i = begin; i < end; ++i) {
+      for (std::uint32_t w : ring(out[i])) {
+        if (mark[w] != stamp) {
+          mark[w] = stamp;
+          out.push_back(w);
+        }
+      }
+    }
+    begin = end;
+  }
+}
+
+}  // namespace smurf

@@ -1,0 +1,262 @@
+// Mesh topology, reference meshes and the three curvature estimators against closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "math/least_squares.h"
+#include "smurf/smurf.h"
+
+namespace smurf {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(LeastSquares, OverdeterminedUnderdeterminedAndRankDeficient) {
+  detail::LeastSquares ls;
+  std::vector<double> X;
+  // Fit y = 1 + 2 x through four points exactly (columns 1, x; column-major).
+  const std::vector<double> A = {1, 1, 1, 1, 0, 1, 2, 3}, B = {1, 3, 5, 7};
+  ASSERT_TRUE(ls.solve(A, 4, 2, B, 1, X, 1e-12));
+  EXPECT_NEAR(X[0], 1.0, 1e-14);
+  EXPECT_NEAR(X[1], 2.0, 1e-14);
+  // Least norm: x + y + 2 z = 6 -> (1, 1, 2).
+  ASSERT_TRUE(ls.solve({1, 1, 2}, 1, 3, {6}, 1, X, 1e-12));
+  EXPECT_NEAR(X[0], 1.0, 1e-14);
+  EXPECT_NEAR(X[1], 1.0, 1e-14);
+  EXPECT_NEAR(X[2], 2.0, 1e-14);
+  // Two identical columns: rank deficient, refused.
+  EXPECT_FALSE(ls.solve({1, 2, 3, 1, 2, 3}, 3, 2, {1, 2, 3}, 1, X, 1e-10));
+  // Normal equations: the same fit as above, G = A^T A, r = A^T B (row-major).
+  double G[4] = {4, 6, 6, 14}, r[2] = {16, 34};
+  ASSERT_TRUE(detail::solveNormalEquations(G, r, 2, 1e-12));
+  EXPECT_NEAR(r[0], 1.0, 1e-13);
+  EXPECT_NEAR(r[1], 2.0, 1e-13);
+  double S[4] = {1, 1, 1, 1}, s[2] = {1, 1};
+  EXPECT_FALSE(detail::solveNormalEquations(S, s, 2, 1e-8));
+}
+
+TEST(MeshTopology, RingsAcrossAndBoundaries) {
+  const ReferenceMesh sphere = reference::icosphere(2);
+  const MeshTopology t(sphere.mesh);
+  int valence5 = 0;
+  for (std::uint32_t v = 0; v < t.vertexCount(); ++v) {
+    ASSERT_TRUE(t.ringOrdered(v));
+    EXPECT_FALSE(t.boundary(v));
+    const auto ring = t.ring(v);
+    ASSERT_EQ(ring.size(), t.faces(v).size());
+    valence5 += ring.size() == 5;
+    // Counter-clockwise around the outward normal: consecutive neighbours turn positively.
+    const Vec3 p = sphere.mesh.positions[v];
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const Vec3 a = sphere.mesh.positions[ring[k]] - p, b = sphere.mesh.positions[ring[(k + 1) % ring.size()]] - p;
+      EXPECT_GT(glm::dot(glm::cross(a, b), p), 0.0);
+    }
+  }
+  EXPECT_EQ(valence5, 12);
+  for (std::uint32_t f = 0; f < t.faceCount(); ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t g = t.across(f, e);
+      ASSERT_NE(g, MeshTopology::kNone);
+      bool back = false;
+      for (int k = 0; k < 3; ++k) back |= t.across(g, k) == f;
+      EXPECT_TRUE(back);
+    }
+  }
+  // k-rings of a regular torus grid: 1 + 6 + 12 + 18 vertices.
+  const MeshTopology torus(reference::torus(32, 16).mesh);
+  std::vector<std::uint32_t> ring, mark(torus.vertexCount(), 0);
+  torus.kRing(40, 3, ring, mark, 1);
+  EXPECT_EQ(ring.size(), 37u);
+  EXPECT_EQ(ring[0], 40u);
+  torus.kRing(40, 1, ring, mark, 2);
+  EXPECT_EQ(ring.size(), 7u);
+  // An open grid: the 4 (n - 1) boundary vertices, corner rings start and end on the boundary.
+  const int n = 9;
+  const MeshTopology sheet(reference::saddle(n).mesh);
+  int boundary = 0;
+  for (std::uint32_t v = 0; v < sheet.vertexCount(); ++v) boundary += sheet.boundary(v);
+  EXPECT_EQ(boundary, 4 * (n - 1));
+  EXPECT_TRUE(sheet.ringOrdered(0));
+  EXPECT_EQ(sheet.faces(0).size() + 1, sheet.ring(0).size());
+  int open = 0;
+  for (std::uint32_t f = 0; f < sheet.faceCount(); ++f) {
+    for (int e = 0; e < 3; ++e) open += sheet.across(f, e) == MeshTopology::kNone;
+  }
+  EXPECT_EQ(open, 4 * (n - 1));
+  // A bow tie (two triangles sharing only vertex 0): vertex 0 is not ordered, both fans kept.
+  TriangleMesh bow;
+  bow.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
+  bow.triangles = {{0, 1, 2}, {0, 3, 4}};
+  const MeshTopology bt(bow);
+  EXPECT_FALSE(bt.ringOrdered(0));
+  EXPECT_EQ(bt.ring(0).size(), 4u);
+}
+
+TEST(ReferenceMeshes, OnTheSurfaceWithKnownCurvature) {
+  const ReferenceMesh t = reference::torus(64, 32, 2.0, 1.0, 0.3, 7);
+  for (const Vec3& p : t.mesh.positions) {
+    const double rho = std::hypot(p.x, p.y);
+    EXPECT_NEAR(std::hypot(rho - 2.0, p.z), 1.0, 1e-14);
+  }
+  EXPECT_EQ(t.name, "torus 64x32 jitter 0.3");
+  EXPECT_EQ(reference::torus(64, 32, 2.0, 1.0, 0.3, 7).mesh.positions, t.mesh.positions);  // repeatable
+  EXPECT_NE(reference::torus(64, 32, 2.0, 1.0, 0.3, 8).mesh.positions, t.mesh.positions);
+  EXPECT_NEAR(t.maxAbsCurvature, 1.0, 1e-14);  // the meridian circles
+  // Regular torus vertex 0 is on the outer equator: k1 = 1 / r, k2 = 1 / (R + r).
+  const ReferenceMesh r = reference::torus(8, 8);
+  EXPECT_NEAR(r.curvature[0].k1, 1.0, 1e-14);
+  EXPECT_NEAR(r.curvature[0].k2, 1.0 / 3.0, 1e-14);
+  EXPECT_NEAR(std::fabs(r.curvature[0].dir1.z), 1.0, 1e-14);  // along the meridian
+  // Ellipsoid (1, 2, 3): on the surface, Gaussian curvature 1 / (a b c)^2 / |p / radii^2|^4.
+  const ReferenceMesh e = reference::ellipsoid(2);
+  for (std::size_t i = 0; i < e.mesh.positions.size(); ++i) {
+    const Vec3 p = e.mesh.positions[i];
+    EXPECT_NEAR(p.x * p.x + p.y * p.y / 4 + p.z * p.z / 9, 1.0, 1e-14);
+    const double q = p.x * p.x + p.y * p.y / 16 + p.z * p.z / 81;
+    EXPECT_NEAR(e.curvature[i].gaussian(), 1.0 / (36.0 * q * q), 1e-13);
+    EXPECT_GE(e.curvature[i].k2, 0.0);
+  }
+  const ReferenceMesh s = reference::saddle(5);
+  EXPECT_NEAR(s.curvature[12].k1, 1.0, 1e-14);  // the centre: k = +-1 along y and x
+  EXPECT_NEAR(s.curvature[12].k2, -1.0, 1e-14);
+  EXPECT_NEAR(std::fabs(s.curvature[12].dir1.y), 1.0, 1e-14);
+  const ReferenceMesh sphere = reference::icosphere(3, 2.0, 0.3);
+  for (std::size_t i = 0; i < sphere.mesh.positions.size(); ++i) {
+    EXPECT_NEAR(glm::length(sphere.mesh.positions[i]), 2.0, 1e-14);
+    EXPECT_NEAR(sphere.curvature[i].k1, 0.5, 1e-14);
+  }
+  EXPECT_THROW(reference::torus(64, 32, 1.0, 2.0), InvalidArgument);
+  EXPECT_THROW(reference::icosphere(3, 1.0, 0.7), InvalidArgument);
+  EXPECT_THROW(reference::saddle(1), InvalidArgument);
+}
+
+struct Accuracy {
+  double rms = 0.0, max = 0.0;
+};
+
+Accuracy accuracy(const ReferenceMesh& ref, CurvatureMethod method) {
+  PolyOptions o;
+  o.curvature = method;
+  const auto s = PolySmurf::fromMesh(ref.mesh, ref.name, o);
+  const auto& k = s->vertexCurvatures();
+  Accuracy a;
+  double se = 0.0;
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(k[i].k1) && std::isfinite(k[i].k2));
+    const double e1 = (k[i].k1 - ref.curvature[i].k1) / ref.maxAbsCurvature;
+    const double e2 = (k[i].k2 - ref.curvature[i].k2) / ref.maxAbsCurvature;
+    se += e1 * e1 + e2 * e2;
+    a.max = std::max({a.max, std::fabs(e1), std::fabs(e2)});
+  }
+  a.rms = std::sqrt(se / (2.0 * double(k.size())));
+  std::printf("%-28s %-13s k RMS %.3e max %.3e\n", ref.name.c_str(),
+              std::string(curvatureMethodName(method)).c_str(), a.rms, a.max);
+  return a;
+}
+
+// The bounds below are about 1.3x what bench/mesh_curvature_bench measured (printed here
+// too); the orders are the measured convergence rates less about 0.3.
+TEST(MeshCurvature, JetFitIsFourthOrderAndBeatsThePeersTolerances) {
+  const Accuracy t64 = accuracy(reference::torus(64, 32, 2, 1, 0.3), CurvatureMethod::Jet);
+  const Accuracy t128 = accuracy(reference::torus(128, 64, 2, 1, 0.3), CurvatureMethod::Jet);
+  EXPECT_LT(t64.rms, 9.5e-3);   // measured 7.2e-3 (CGAL degree 4 on the 3-ring: 8.4e-3)
+  EXPECT_LT(t128.rms, 7.3e-4);  // measured 5.6e-4 (CGAL degree 4: 7.3e-4)
+  EXPECT_GT(std::log2(t64.rms / t128.rms), 3.3);
+  const Accuracy sphere = accuracy(reference::icosphere(4, 1.0, 0.3), CurvatureMethod::Jet);
+  EXPECT_LT(sphere.rms, 2.2e-4);  // measured 1.7e-4
+  const Accuracy ell = accuracy(reference::ellipsoid(4, Vec3(1, 2, 3), 0.3), CurvatureMethod::Jet);
+  EXPECT_LT(ell.rms, 1.6e-3);  // measured 1.2e-3
+  // The open saddle: boundary vertices get one-sided (widened) fits, finite and close.
+  const Accuracy saddle = accuracy(reference::saddle(33, 1.0, 0.3), CurvatureMethod::Jet);
+  EXPECT_LT(saddle.rms, 1.3e-3);  // measured 9.9e-4
+  EXPECT_LT(saddle.max, 3.1e-2);  // measured 2.4e-2, at a corner
+}
+
+TEST(MeshCurvature, RosslKobbeltOnRegularAndIrregularMeshes) {
+  // On a sphere the exponential map of the 1-ring is exact (chord heights are |q|^2 / 2r):
+  // rounding only.
+  EXPECT_LT(accuracy(reference::icosphere(3, 1.0, 0.3), CurvatureMethod::RosslKobbelt).max, 1e-12);
+  const Accuracy r64 = accuracy(reference::torus(64, 32), CurvatureMethod::RosslKobbelt);
+  const Accuracy r128 = accuracy(reference::torus(128, 64), CurvatureMethod::RosslKobbelt);
+  EXPECT_LT(r128.rms, 1.1e-3);  // measured 8.6e-4
+  EXPECT_GT(std::log2(r64.rms / r128.rms), 1.6);  // measured 1.95 on regular grids
+  // Irregular: first order (the identity first fundamental form is only first-order right).
+  const Accuracy j64 = accuracy(reference::torus(64, 32, 2, 1, 0.3), CurvatureMethod::RosslKobbelt);
+  const Accuracy j128 = accuracy(reference::torus(128, 64, 2, 1, 0.3), CurvatureMethod::RosslKobbelt);
+  EXPECT_LT(j128.rms, 1.1e-2);  // measured 8.4e-3 (CGAL degree 2 on the 2-ring: 1.3e-2)
+  EXPECT_GT(std::log2(j64.rms / j128.rms), 0.7);
+  const Accuracy saddle = accuracy(reference::saddle(33), CurvatureMethod::RosslKobbelt);
+  EXPECT_LT(saddle.rms, 1.2e-2);  // measured 9.1e-3
+}
+
+TEST(MeshCurvature, RusinkiewiczOnRegularMeshes) {
+  const Accuracy t = accuracy(reference::torus(128, 64), CurvatureMethod::Rusinkiewicz);
+  EXPECT_LT(t.rms, 1.4e-3);  // measured 1.1e-3
+  const Accuracy s = accuracy(reference::icosphere(4), CurvatureMethod::Rusinkiewicz);
+  EXPECT_LT(s.rms, 1.2e-2);  // measured 9.4e-3
+}
+
+TEST(MeshCurvature, DirectionsSignsAndFacesInterior) {
+  const ReferenceMesh ref = reference::torus(128, 64, 2, 1, 0.3);
+  for (CurvatureMethod m : {CurvatureMethod::Jet, CurvatureMethod::RosslKobbelt, CurvatureMethod::Rusinkiewicz}) {
+    PolyOptions o;
+    o.curvature = m;
+    const auto s = PolySmurf::fromMesh(ref.mesh, ref.name, o);
+    const MeshCurvature& c = s->curvature();
+    EXPECT_EQ(c.method, m);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < ref.mesh.positions.size(); ++i) {
+      const Curvature& k = c.curvature[i];
+      // Right-handed frame with the estimator's normal, close to the exact normal.
+      EXPECT_NEAR(glm::dot(glm::cross(k.dir1, k.dir2), c.normal[i]), 1.0, 1e-9);
+      // Within 3 degrees of the exact normal (angle-weighted vertex normals on this jittered
+      // mesh are off by up to 2.7 degrees; the jet's own normal by far less).
+      EXPECT_GT(glm::dot(c.normal[i], ref.normal[i]), std::cos(3.0 * kPi / 180));
+      worst = std::max(worst, std::acos(std::min(1.0, std::fabs(glm::dot(k.dir1, ref.curvature[i].dir1)))));
+    }
+    // Measured worst k1 direction errors: jet 0.19, rk 2.6, Rusinkiewicz 6.3 degrees.
+    const double bound = m == CurvatureMethod::Jet ? 0.3 : m == CurvatureMethod::RosslKobbelt ? 3.5 : 8.0;
+    EXPECT_LT(worst * 180 / kPi, bound) << curvatureMethodName(m);
+    // Inside a face: blended tensors, still close to the exact values at the hit.
+    const auto p = s->firstHit(Ray{Vec3(5.0, 0.3, 0.2), Vec3(-1, 0, 0)});  // near the outer equator
+    ASSERT_TRUE(p);
+    const Vec3 x = p->position();
+    const double v = std::atan2(x.z, std::hypot(x.x, x.y) - 2.0);
+    const double tol = m == CurvatureMethod::Jet ? 2e-3 : 5e-2;  // jet: fourth order
+    EXPECT_NEAR(p->curvature().k1, 1.0, tol) << curvatureMethodName(m);
+    EXPECT_NEAR(p->curvature().k2, std::cos(v) / (2.0 + std::cos(v)), tol) << curvatureMethodName(m);
+  }
+}
+
+TEST(MeshCurvature, BoundaryIsolatedAndBadInput) {
+  TriangleMesh m = reference::saddle(9).mesh;
+  m.positions.push_back(Vec3(5, 5, 5));  // isolated
+  const MeshTopology topo(m);
+  std::vector<Vec3> normals(m.positions.size(), Vec3(0, 0, 1));
+  normals.back() = Vec3(0.0);
+  for (CurvatureMethod method : {CurvatureMethod::Jet, CurvatureMethod::RosslKobbelt, CurvatureMethod::Rusinkiewicz}) {
+    const MeshCurvature c = estimateCurvature(m, topo, normals, method);
+    EXPECT_FALSE(c.defined.back());
+    EXPECT_TRUE(c.boundary[0]);
+    EXPECT_FALSE(c.boundary[40]);  // the centre of the 9 x 9 grid
+    for (std::size_t i = 0; i + 1 < m.positions.size(); ++i) {
+      EXPECT_TRUE(c.defined[i]);
+      EXPECT_TRUE(std::isfinite(c.curvature[i].k1) && std::isfinite(c.curvature[i].k2)) << i;
+    }
+  }
+  EXPECT_THROW(estimateCurvature(m, topo, {}, CurvatureMethod::Jet), InvalidArgument);
+  EXPECT_EQ(parseCurvatureMethod("rk"), CurvatureMethod::RosslKobbelt);
+  EXPECT_EQ(parseCurvatureMethod("rossl-kobbelt"), CurvatureMethod::RosslKobbelt);
+  EXPECT_EQ(parseCurvatureMethod(curvatureMethodName(CurvatureMethod::Jet)), CurvatureMethod::Jet);
+  try {
+    parseCurvatureMethod("cubic");
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("'cubic'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("rusinkiewicz"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace smurf
