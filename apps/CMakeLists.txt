@@ -1,5 +1,5 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(smurf_tool smurf_tool.cpp)
 set_target_properties(smurf_tool PROPERTIES OUTPUT_NAME smurf)
-target_link_libraries(smurf_tool PRIVATE smurf::smurf CLI11::CLI11)
+target_link_libraries(smurf_tool PRIVATE smurf::smurf CLI11::CLI11 TBB::tbb)
 target_compile_options(smurf_tool PRIVATE ${SMURF_WARNINGS})

@@ -1,7 +1,10 @@
 // The `smurf` command-line tool.
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
 
+#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -114,6 +117,41 @@ int runRender(const RenderArgs& a) {
   return 0;
 }
 
+struct CurvatureArgs {
+  std::string mesh, method = "jet", output;
+  bool timing = false, keepWinding = false, areaWeights = false;
+  int threads = 0;
+};
+
+// `smurf curvature`: per-vertex curvature of a mesh file to CSV.
+int runCurvature(const CurvatureArgs& a) {
+  const smurf::CurvatureMethod method = smurf::parseCurvatureMethod(a.method);
+  if (a.threads < 0) throw smurf::InvalidArgument("--threads: expected 0 (all cores) or more, got " + std::to_string(a.threads));
+  std::optional<tbb::global_control> limit;
+  if (a.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(a.threads));
+  smurf::MeshReport report;
+  smurf::TriangleMesh mesh = smurf::readMesh(a.mesh, report);
+  if (mesh.triangles.empty()) throw smurf::FileError("'" + a.mesh + "': no usable triangles");
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!a.keepWinding) report.orientationFlipped = smurf::orientOutward(mesh);
+  const auto normals = smurf::vertexNormals(mesh, a.areaWeights ? smurf::NormalWeighting::Area
+                                                                : smurf::NormalWeighting::Angle);
+  const smurf::MeshTopology topology(mesh);
+  const smurf::MeshCurvature curvature = smurf::estimateCurvature(mesh, topology, normals, method);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  smurf::writeCurvatureCsv(curvature, a.output);
+  std::istringstream notes(report.summary());
+  for (std::string line; std::getline(notes, line);) {
+    if (!line.empty()) std::cerr << "smurf: note: " << a.mesh << ": " << line << '\n';
+  }
+  const auto undefined = std::count(curvature.defined.begin(), curvature.defined.end(), false);
+  if (undefined > 0) {
+    std::cerr << "smurf: warning: " << undefined << " isolated vertices have no curvature (written as nan)\n";
+  }
+  if (a.timing) std::cerr << "seconds=" << seconds << '\n';
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -173,6 +211,24 @@ int main(int argc, char** argv) {
   render->add_flag("--no-legend", a.noLegend, "Curvature mode: leave out the colour bar");
   render->add_option("-o,--output", a.output, "Output image file")->required();
 
+  CurvatureArgs c;
+  auto* curv = app.add_subcommand(
+      "curvature",
+      "Per-vertex principal curvatures and directions of a mesh (OBJ, PLY, OFF, STL) to CSV:\n"
+      "one row per vertex in file order, header k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary.\n"
+      "Signs: an outward-wound sphere of radius r has k1 = k2 = 1/r (meshes wound the other\n"
+      "way round are turned outward first unless --keep-winding).");
+  curv->add_option("mesh", c.mesh, "Mesh file")->required();
+  curv->add_option("--method", c.method,
+                   "Estimator: jet (degree-4 fit on the 3-ring, the most accurate), rk\n"
+                   "(Rossl-Kobbelt, one ring, fast) or rusinkiewicz (per-face, fastest)")
+      ->capture_default_str();
+  curv->add_flag("--timing", c.timing,
+                 "Print seconds=<t> on stderr: normals, adjacency and the estimator, without file I/O");
+  curv->add_option("-j,--threads", c.threads, "Worker threads (0: all cores)")->capture_default_str();
+  curv->add_flag("--keep-winding", c.keepWinding, "Do not turn inward-wound meshes outward");
+  curv->add_flag("--area-weights", c.areaWeights, "Area-weighted vertex normals (default: angle)");
+  curv->add_option("-o,--output", c.output, "Output CSV file")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -185,6 +241,7 @@ int main(int argc, char** argv) {
     }
     a.surfaceGiven = surfaceOption->count() > 0;
     if (render->parsed()) return runRender(a);
+    if (curv->parsed()) return runCurvature(c);
   } catch (const smurf::Error& e) {
     std::cerr << "smurf: error: " << e.what() << '\n';
     return 1;

@@ -5,6 +5,7 @@ add_library(smurf
   core/ray.cpp
   core/smurf.cpp
   core/vec.cpp
+  core/atomic_write.cpp
   math/scalar_function.cpp
   analytic/implicit_smurf.cpp
   analytic/parametric_smurf.cpp
@@ -15,6 +16,7 @@ add_library(smurf
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp
   mesh/mesh_topology.cpp
+  mesh/mesh_geometry.cpp
   mesh/mesh_curvature.cpp
   mesh/reference_meshes.cpp
   scene/smurf_set.cpp

@@ -74,3 +74,6 @@ set_tests_properties(tool_scene_and_surface_conflict PROPERTIES PASS_REGULAR_EXP
 smurf_test(mesh_test mesh/mesh_test.cpp)
 smurf_test(mesh_curvature_test mesh/mesh_curvature_test.cpp)
 target_include_directories(mesh_curvature_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+smurf_test(curvature_tool_test apps/curvature_tool_test.cpp)
+target_compile_definitions(curvature_tool_test PRIVATE SMURF_TOOL="$<TARGET_FILE:smurf_tool>")
+add_dependencies(curvature_tool_test smurf_tool)

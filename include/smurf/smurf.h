@@ -24,6 +24,7 @@
 #include "smurf/iso/iso_smurf.h"
 #include "smurf/mesh/mesh_io.h"
 #include "smurf/mesh/mesh_curvature.h"
+#include "smurf/mesh/mesh_geometry.h"
 #include "smurf/mesh/mesh_topology.h"
 #include "smurf/mesh/poly_smurf.h"
 #include "smurf/mesh/reference_meshes.h"

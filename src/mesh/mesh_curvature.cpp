@@ -8,11 +8,14 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <optional>
 #include <span>
 
+#include "../core/atomic_write.h"
 #include "../math/least_squares.h"
 #include "smurf/core/error.h"
 
@@ -115,23 +118,38 @@ std::optional<GraphFit> fitGraph(Workspace& w, const std::vector<Vec3>& q, const
                                  const Vec3& e2, const Vec3& n, double h, int degree) {
   const int cols = (degree + 1) * (degree + 2) / 2 - 1;
   if (int(q.size()) < cols) return std::nullopt;
-  // Normal equations, accumulated point by point (monomials x^(d-j) y^j by degree).
-  double gram[14 * 14] = {}, r[14] = {}, m[14];
+  // Normal equations. Every Gram entry is a moment sum x^p y^q with p + q <= 2 degree, so
+  // the points are summed into those moments (45 for degree 4, against 105 products) and
+  // the matrix is filled from them. Monomials x^(d-j) y^j by degree d.
+  constexpr int kMax = 8;
+  double moment[kMax + 1][kMax + 1] = {}, rz[5][5] = {};
+  const int top = 2 * degree;
   for (const Vec3& d : q) {
     const double x = glm::dot(d, e1) / h, y = glm::dot(d, e2) / h, z = glm::dot(d, n) / h;
-    double xp[5] = {1.0, x, x * x, 0.0, 0.0}, yp[5] = {1.0, y, y * y, 0.0, 0.0};
-    xp[3] = xp[2] * x;
-    xp[4] = xp[2] * xp[2];
-    yp[3] = yp[2] * y;
-    yp[4] = yp[2] * yp[2];
-    int c = 0;
-    for (int deg = 1; deg <= degree; ++deg) {
-      for (int j = 0; j <= deg; ++j) m[c++] = xp[deg - j] * yp[j];
+    double xp[kMax + 1], yp[kMax + 1];
+    xp[0] = yp[0] = 1.0;
+    for (int k = 1; k <= top; ++k) {
+      xp[k] = xp[k - 1] * x;
+      yp[k] = yp[k - 1] * y;
     }
-    for (int i = 0; i < cols; ++i) {
-      r[i] += m[i] * z;
-      for (int j = 0; j <= i; ++j) gram[i * cols + j] += m[i] * m[j];
+    for (int a = 0; a <= top; ++a) {
+      for (int b = 0; a + b <= top; ++b) moment[a][b] += xp[a] * yp[b];
     }
+    for (int a = 0; a <= degree; ++a) {
+      for (int b = 0; a + b <= degree; ++b) rz[a][b] += z * xp[a] * yp[b];
+    }
+  }
+  int px[14], py[14], c = 0;
+  for (int deg = 1; deg <= degree; ++deg) {
+    for (int j = 0; j <= deg; ++j, ++c) {
+      px[c] = deg - j;
+      py[c] = j;
+    }
+  }
+  double gram[14 * 14], r[14];
+  for (int i = 0; i < cols; ++i) {
+    r[i] = rz[px[i]][py[i]];
+    for (int j = 0; j <= i; ++j) gram[i * cols + j] = moment[px[i] + px[j]][py[i] + py[j]];
   }
   if (!detail::solveNormalEquations(gram, r, cols, kRcond)) return std::nullopt;
   w.X.assign(r, r + cols);
@@ -425,6 +443,38 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
   });
   for (const Workspace& w : workspaces) out.fallbacks += w.fallbacks;
   return out;
+}
+
+void writeCurvatureCsv(const MeshCurvature& c, const std::filesystem::path& path) {
+  detail::writeAtomically(path, "writing curvature '" + path.string() + "'",
+                          [&](const std::filesystem::path& tmp, std::string& error) {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) {
+      error = "cannot open for writing";
+      return false;
+    }
+    out << "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary\n";
+    std::string line;
+    char buf[32];
+    auto number = [&](double x) {
+      const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+      line.append(buf, r.ptr);
+      line += ',';
+    };
+    for (std::size_t v = 0; v < c.curvature.size(); ++v) {
+      line.clear();
+      const Curvature& k = c.curvature[v];
+      if (c.defined.empty() || c.defined[v]) {
+        for (double x : {k.k1, k.k2, k.dir1.x, k.dir1.y, k.dir1.z, k.dir2.x, k.dir2.y, k.dir2.z}) number(x);
+      } else {
+        line += "nan,nan,nan,nan,nan,nan,nan,nan,";
+      }
+      line += v < c.boundary.size() && c.boundary[v] ? "1\n" : "0\n";
+      out << line;
+    }
+    out.close();
+    return bool(out);
+  });
 }
 
 }  // namespace smurf

@@ -100,7 +100,9 @@ void readOff(const std::string& text, const std::string& file, std::vector<Vec3>
   pos.resize(std::size_t(nv));
   for (long long i = 0; i < nv; ++i) {
     const std::string w = "vertex " + std::to_string(i);
-    pos[i] = Vec3(t.number(w), t.number(w), t.number(w));
+    // One coordinate per statement: the order of a call's arguments is unspecified.
+    const double x = t.number(w), y = t.number(w), z = t.number(w);
+    pos[i] = Vec3(x, y, z);
     if (magic == "COFF") for (int c = 0; c < 4; ++c) t.number(w + " colour");
     if (magic == "NOFF") for (int c = 0; c < 3; ++c) t.number(w + " normal");
   }
@@ -314,7 +316,8 @@ void readStl(const std::string& text, const std::string& file, std::vector<Vec3>
   while (t.next(w)) {
     if (w == "vertex") {
       const std::string what = "vertex " + std::to_string(corners.size());
-      corners.emplace_back(t.number(what), t.number(what), t.number(what));
+      const double x = t.number(what), y = t.number(what), z = t.number(what);  // in this order
+      corners.emplace_back(x, y, z);
     }
   }
   if (corners.size() % 3) fail(file, "the number of vertices is not a multiple of 3 (truncated?)");

@@ -77,31 +77,9 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
   const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
   if (nt == 0) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
   for (const Vec3& p : mesh_.positions) bounds_ = bounds_.merged(Bounds{p, p});
-  if (options_.orientOutward && inwardWound()) {
-    for (auto& t : mesh_.triangles) std::swap(t[1], t[2]);
-    report_.orientationFlipped = true;
-  }
+  if (options_.orientOutward) report_.orientationFlipped = smurf::orientOutward(mesh_);
   topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
-  // Vertex normals: angle- or area-weighted face normals.
-  vertexNormals_.assign(nv, Vec3(0.0));
-  for (const auto& t : mesh_.triangles) {
-    const Vec3 c = glm::cross(mesh_.positions[t[1]] - mesh_.positions[t[0]],
-                              mesh_.positions[t[2]] - mesh_.positions[t[0]]);
-    const Vec3 n = glm::normalize(c);
-    for (int k = 0; k < 3; ++k) {
-      if (options_.weighting == NormalWeighting::Area) {
-        vertexNormals_[t[k]] += 0.5 * c;
-      } else {
-        const Vec3 e1 = glm::normalize(mesh_.positions[t[(k + 1) % 3]] - mesh_.positions[t[k]]);
-        const Vec3 e2 = glm::normalize(mesh_.positions[t[(k + 2) % 3]] - mesh_.positions[t[k]]);
-        vertexNormals_[t[k]] += std::acos(std::clamp(glm::dot(e1, e2), -1.0, 1.0)) * n;
-      }
-    }
-  }
-  for (Vec3& n : vertexNormals_) {
-    const double l = glm::length(n);
-    if (l > 0.0) n /= l;  // isolated vertices keep the zero vector
-  }
+  vertexNormals_ = smurf::vertexNormals(mesh_, options_.weighting);
   // The Embree scene, built once; queries are thread-safe from here on.
   embree_->device = rtcNewDevice(nullptr);
   if (!embree_->device) throw Error("PolySmurf '" + name_ + "': Embree device creation failed");
@@ -127,30 +105,6 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
 }
 
 PolySmurf::~PolySmurf() = default;
-
-// The signed volume the faces enclose about a point c is V(c) = V0 - c . N with
-// V0 = sum det(a, b, d) and N = sum (a x b + b x d + d x a) over the faces (a, b, d). N = 0
-// for a closed mesh; through holes V depends on c. The winding counts as inward only when V
-// is negative about the centre and every corner of the bounds and varies by less than half
-// about them, so that an open sheet (a height field) is never flipped by accident.
-bool PolySmurf::inwardWound() const {
-  const Vec3 c = bounds_.center();
-  double v0 = 0.0;
-  Vec3 flux(0.0);
-  for (const auto& t : mesh_.triangles) {
-    const Vec3 a = mesh_.positions[t[0]] - c, b = mesh_.positions[t[1]] - c, d = mesh_.positions[t[2]] - c;
-    v0 += glm::dot(a, glm::cross(b, d));
-    flux += glm::cross(a, b) + glm::cross(b, d) + glm::cross(d, a);
-  }
-  if (!(v0 < 0.0)) return false;
-  const Vec3 half = 0.5 * (bounds_.hi - bounds_.lo);
-  for (int k = 0; k < 8; ++k) {
-    const Vec3 corner((k & 1 ? 1 : -1) * half.x, (k & 2 ? 1 : -1) * half.y, (k & 4 ? 1 : -1) * half.z);
-    const double v = v0 - glm::dot(corner, flux);
-    if (!(v < 0.0) || std::fabs(v - v0) > 0.5 * std::fabs(v0)) return false;
-  }
-  return true;
-}
 
 Vec3 PolySmurf::faceNormal(std::size_t f) const {
   const auto& t = mesh_.triangles[f];
@@ -270,8 +224,102 @@ void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   }
 }
 
-std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint&, const Vec3&, double) const {
-  throw Error("PolySmurf '" + name_ + "': step on meshes is not implemented yet");
+// The surface-curve walk (SMURF paper, case 7). The cutting plane through the start point
+// has normal m = n x tangent; each vertex gets the sign of its distance to it, zero counting
+// as positive (a symbolic perturbation that every face sees alike), so each face the curve
+// crosses has exactly two edges with a sign change and the walk enters through one and
+// leaves through the other. A closed curve (the plane cuts a closed mesh in a loop) is
+// detected when the walk re-enters the start face, and the distance is taken modulo its
+// length, so no distance makes the walk run forever.
+std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,
+                                               double distance) const {
+  const std::uint32_t start = from.hit().primitive;
+  if (start >= mesh_.triangles.size()) {
+    throw InvalidArgument("PolySmurf '" + name_ + "': step from a point without a face of this mesh");
+  }
+  const Vec3 p0 = from.position();
+  const Vec3 m = glm::normalize(glm::cross(from.normal(), tangent));
+  auto positive = [&](std::uint32_t v) { return glm::dot(m, mesh_.positions[v] - p0) >= 0.0; };
+  // Where the plane crosses edge e of face f (its end points have opposite signs).
+  auto crossing = [&](std::uint32_t f, int e) {
+    const Vec3 &a = mesh_.positions[mesh_.triangles[f][e]], &b = mesh_.positions[mesh_.triangles[f][(e + 1) % 3]];
+    const double sa = glm::dot(m, a - p0), sb = glm::dot(m, b - p0);
+    return a + (sa / (sa - sb)) * (b - a);
+  };
+  auto changes = [&](std::uint32_t f, int e) {
+    return positive(mesh_.triangles[f][e]) != positive(mesh_.triangles[f][(e + 1) % 3]);
+  };
+  // The exit edge of the start face: the crossing ahead along the tangent.
+  int firstExit = -1;
+  double ahead = -std::numeric_limits<double>::infinity();
+  for (int e = 0; e < 3; ++e) {
+    if (!changes(start, e)) continue;
+    const double d = glm::dot(crossing(start, e) - p0, tangent);
+    if (d > ahead) {
+      ahead = d;
+      firstExit = e;
+    }
+  }
+  if (firstExit < 0) return std::nullopt;  // the plane holds the face (normal ~ tangent)
+  auto finish = [&](std::uint32_t f, const Vec3& x) -> std::optional<SmurfPoint> {
+    const auto& t = mesh_.triangles[f];
+    const Vec3 &a = mesh_.positions[t[0]], &b = mesh_.positions[t[1]], &c = mesh_.positions[t[2]];
+    const Vec3 n = glm::cross(b - a, c - a);
+    const double nn = glm::dot(n, n);
+    Hit h;
+    h.u = std::clamp(glm::dot(glm::cross(x - a, c - a), n) / nn, 0.0, 1.0);
+    h.v = std::clamp(glm::dot(glm::cross(b - a, x - a), n) / nn, 0.0, 1.0 - h.u);
+    h.primitive = f;
+    return SmurfPoint(*this, (1.0 - h.u - h.v) * a + h.u * b + h.v * c, h);
+  };
+  double remaining = distance;
+  bool wrapped = false;
+  for (;;) {
+    std::uint32_t f = start;
+    int exit = firstExit;
+    Vec3 cur = p0;
+    bool restart = false;
+    for (std::size_t crossed = 0;; ++crossed) {
+      const Vec3 q = crossing(f, exit);
+      const double len = glm::length(q - cur);
+      if (remaining <= len) return finish(f, len > 0.0 ? cur + (remaining / len) * (q - cur) : cur);
+      remaining -= len;
+      cur = q;
+      const std::uint32_t g = topology_.across(f, exit);
+      if (g == MeshTopology::kNone) return std::nullopt;  // a boundary: the curve ends
+      // Enter g through the shared edge; leave through its other sign-changing edge.
+      const auto& ft = mesh_.triangles[f];
+      const std::uint32_t a = ft[exit], b = ft[(exit + 1) % 3];
+      int entry = -1, next = -1;
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t x = mesh_.triangles[g][e], y = mesh_.triangles[g][(e + 1) % 3];
+        if ((x == a && y == b) || (x == b && y == a)) {
+          entry = e;
+        } else if (changes(g, e)) {
+          next = e;
+        }
+      }
+      if (entry < 0 || next < 0) return std::nullopt;  // inconsistent input (cannot happen on valid faces)
+      f = g;
+      exit = next;
+      if (f == start && !wrapped) {
+        // Back in the start face: the plane curve is closed. Its length is what was walked
+        // plus the rest of the way to p0; walk the distance modulo that from p0 again.
+        const double loop = (distance - remaining) + glm::length(p0 - cur);
+        if (remaining > glm::length(p0 - cur) && loop > 0.0) {
+          remaining = std::fmod(distance, loop);
+          wrapped = true;
+          restart = true;
+          break;
+        }
+      }
+      if (crossed > 4 * mesh_.triangles.size() + 16) {
+        throw NumericalError("PolySmurf '" + name_ + "': the step walk did not close or end");
+      }
+    }
+    if (!restart) break;
+  }
+  return std::nullopt;
 }
 
 }  // namespace smurf

@@ -8,6 +8,7 @@
 #include <system_error>
 #include <unistd.h>
 
+#include "../core/atomic_write.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -79,32 +80,17 @@ void writeImage(const Image& image, const std::filesystem::path& path) {
   const bool isFloat = out->format_name() == std::string("openexr");
   OIIO::ImageSpec spec(image.width(), image.height(), 3,
                        isFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
-  // Same folder (so rename is atomic), same extension (some writers look at it).
-  static std::atomic<int> counter{0};
-  std::filesystem::path tmp = path;
-  std::string name = ".";  // appended piecewise: GCC 12 warns falsely on "." + string
-  name += path.stem().string();
-  name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  name += path.extension().string();
-  tmp.replace_filename(name);
   std::vector<float> pixels = image.data();
   if (!isFloat) {
     for (float& v : pixels) v = std::clamp(v, 0.0f, 1.0f);
   }
-  bool ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
-  const std::string error = ok ? std::string() : out->geterror();
-  ok = out->close() && ok;
-  out.reset();
-  std::error_code ec;
-  if (!ok) {
-    std::filesystem::remove(tmp, ec);
-    throw FileError(where + ": " + (error.empty() ? std::string("write failed") : error));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw FileError(where + ": cannot move the finished file into place: " + ec.message());
-  }
+  detail::writeAtomically(path, where, [&](const std::filesystem::path& tmp, std::string& error) {
+    bool ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
+    if (!ok) error = out->geterror();
+    ok = out->close() && ok;
+    out.reset();
+    return ok;
+  });
 }
 
 Image readImage(const std::filesystem::path& path) {

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "../core/atomic_write.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -488,15 +489,12 @@ std::shared_ptr<ScalVolData> readVolume(const fs::path& path) {
 }
 
 void writeNrrd(const ScalVolData& volume, const fs::path& path) {
-  static std::atomic<int> counter{0};
-  fs::path tmp = path;
-  std::string name = ".";
-  name += path.filename().string();
-  name += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  tmp.replace_filename(name);
-  {
+  detail::writeAtomically(path, "'" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) fail(path, "", "cannot open for writing");
+    if (!out) {
+      error = "cannot open for writing";
+      return false;
+    }
     const Grid& g = volume.grid();
     out.precision(17);
     out << "NRRD0004\n# written by smurf\ntype: float\ndimension: 3\nsizes: " << g.size[0] << ' '
@@ -506,19 +504,9 @@ void writeNrrd(const ScalVolData& volume, const fs::path& path) {
     static_assert(std::endian::native == std::endian::little, "writeNrrd assumes a little-endian host");
     out.write(reinterpret_cast<const char*>(volume.samples().data()),
               std::streamsize(volume.samples().size() * sizeof(float)));
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      fail(path, "", "write failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    fail(path, "", "cannot move the finished file into place: " + ec.message());
-  }
+    out.close();
+    return bool(out);
+  });
 }
 
 }  // namespace smurf

@@ -34,6 +34,36 @@ const char* kCubeOff =
     "OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
     "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
 
+// Coordinates come out in the order written, in every format (a reader that evaluated the
+// three coordinates of a vertex as one call's arguments swapped x and z under GCC).
+TEST_F(MeshFiles, EveryFormatKeepsCoordinateOrder) {
+  const std::vector<Vec3> want = {{1, 2, 3}, {4, 5, 6.5}, {7, 9, 10}};
+  auto check = [&](const std::string& name, const std::string& content) {
+    MeshReport r;
+    const TriangleMesh m = readMesh(file(name, content), r);
+    ASSERT_EQ(m.triangles.size(), 1u) << name;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(m.positions[m.triangles[0][k]], want[k]) << name << " corner " << k;
+    }
+  };
+  check("t.off", "OFF\n3 1 0\n1 2 3\n4 5 6.5\n7 9 10\n3 0 1 2\n");
+  check("t.obj", "v 1 2 3\nv 4 5 6.5\nv 7 9 10\nf 1 2 3\n");
+  check("t.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n1 2 3\n4 5 6.5\n7 9 10\n3 0 1 2\n");
+  check("t.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 1 2 3\nvertex 4 5 6.5\nvertex 7 9 10\n"
+                 "endloop\nendfacet\nendsolid t\n");
+  std::string bin(80, ' ');
+  auto put = [&](const void* p, int n) { bin.append(static_cast<const char*>(p), std::size_t(n)); };
+  const std::uint32_t one = 1;
+  put(&one, 4);
+  for (int k = 0; k < 12; ++k) {
+    const float f = k < 3 ? 0.0f : float(want[(k - 3) / 3][(k - 3) % 3]);
+    put(&f, 4);
+  }
+  bin += std::string(2, '\0');
+  check("b.stl", bin);
+}
+
 TEST_F(MeshFiles, EveryFormatReadsTheCube) {
   MeshReport r;
   const TriangleMesh off = readMesh(file("c.off", kCubeOff), r);
@@ -278,7 +308,6 @@ TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
   }
   // Phong normals of an icosphere level 4 (edge ~0.08) are within O(h^2) of the sphere's.
   EXPECT_LT(worstNormal, 5e-3);
-  EXPECT_THROW(s->step(*s->firstHit(Ray{Vec3(3, 0, 0), Vec3(-1, 0, 0)}), Vec3(0, 1, 0), 0.1), Error);
 }
 
 // A torus grid (R, r) with nu x nv vertices, counter-clockwise from outside.
@@ -342,6 +371,82 @@ TEST(MeshCurvature, RusinkiewiczOnSphereAndTorus) {
   ASSERT_TRUE(p);
   EXPECT_NEAR(p->curvature().k1, 1.0, 5e-3);
   EXPECT_NEAR(p->curvature().k2, 1.0 / 3.0, 5e-3);
+}
+
+// A roof: two planes z = -slope |x| meeting at the ridge x = 0, over [-1, 1] x [-1, 1],
+// triangulated irregularly (jittered grid), so the step walks across many edges.
+TriangleMesh roof(int n, double slope) {
+  TriangleMesh m = reference::saddle(n, 1.0, 0.3).mesh;
+  for (Vec3& p : m.positions) {
+    // Keep the ridge exactly on grid column x = 0 so that no face straddles it.
+    if (std::fabs(p.x) < 0.5 / (n - 1)) p.x = 0.0;
+    p.z = -slope * std::fabs(p.x);
+  }
+  return m;
+}
+
+TEST(PolySmurf, StepWalksTheMeshAndMeasuresLength) {
+  const double slope = 0.5;
+  auto s = PolySmurf::fromMesh(roof(21, slope), "roof");
+  EXPECT_FALSE(s->report().orientationFlipped);  // an open sheet is left as wound
+  // Start on the left slope, walk across the ridge towards +x: the plane through the start
+  // spanned by the (exact, flat-part) normal and +x cuts the roof in a bent line.
+  const auto p = s->firstHit(Ray{Vec3(-0.6, 0.1, 2.0), Vec3(0, 0, -1)});
+  ASSERT_TRUE(p);
+  const Vec3 n = glm::normalize(Vec3(-slope, 0, 1));  // z = slope x on the left
+  ASSERT_NEAR(glm::dot(p->normal(), n), 1.0, 1e-12);  // a flat part: Phong normal exact
+  const double toRidge = 0.6 * std::sqrt(1 + slope * slope);
+  for (double d : {0.3, toRidge, 1.0, 1.2}) {
+    const auto q = s->step(*p, Vec3(1, 0, 0), d);
+    ASSERT_TRUE(q) << d;
+    // Arc length along the roof: up the left slope to the ridge, then down the right one.
+    const double along = d <= toRidge ? d : d - toRidge;
+    const double x = d <= toRidge ? -0.6 + along / std::sqrt(1 + slope * slope) : along / std::sqrt(1 + slope * slope);
+    EXPECT_NEAR(q->position().x, x, 1e-12) << d;
+    EXPECT_NEAR(q->position().y, 0.1, 1e-12) << d;
+    EXPECT_NEAR(q->position().z, -slope * std::fabs(x), 1e-12) << d;
+    // On the face the point names.
+    const auto& f = s->mesh().triangles[q->hit().primitive];
+    EXPECT_NEAR(glm::dot(q->position() - s->mesh().positions[f[0]], s->faceNormal(q->hit().primitive)), 0.0, 1e-13);
+  }
+  // Past the edge of the sheet (1.6 along x from -0.6 is beyond x = 1): the curve ends.
+  EXPECT_FALSE(s->step(*p, Vec3(1, 0, 0), 2.0));
+  EXPECT_FALSE(s->step(*p, Vec3(-1, 0, 0), 0.5));  // 0.45 to the left edge
+  EXPECT_TRUE(s->step(*p, Vec3(-1, 0, 0), 0.4));
+  // Zero distance: the point itself.
+  EXPECT_NEAR(glm::length(s->step(*p, Vec3(0, 1, 0), 0.0)->position() - p->position()), 0.0, 1e-15);
+}
+
+TEST(PolySmurf, StepOnAClosedMeshStaysOnItAndWrapsAround) {
+  const ReferenceMesh ref = reference::torus(64, 32, 2, 1, 0.3);
+  auto s = PolySmurf::fromMesh(ref.mesh, ref.name);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 target(2 * std::cos(i * 0.1), 2 * std::sin(i * 0.1), 0.0);
+    const Vec3 o = target + 4.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const auto p = s->firstHit(Ray{o, glm::normalize(target - o)});
+    if (!p) continue;
+    const Vec3 dir = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const double d = 0.05 + 3.0 * std::fabs(N(rng));
+    const auto q = s->step(*p, dir, d);
+    ASSERT_TRUE(q);  // no boundary: every walk arrives
+    const auto& f = s->mesh().triangles[q->hit().primitive];
+    EXPECT_NEAR(glm::dot(q->position() - s->mesh().positions[f[0]], s->faceNormal(q->hit().primitive)), 0.0, 1e-12);
+    // In the cutting plane, and no farther than the curve length (chord <= arc).
+    const Vec3 t = glm::normalize(dir - glm::dot(dir, p->normal()) * p->normal());
+    const Vec3 m = glm::normalize(glm::cross(p->normal(), t));
+    EXPECT_NEAR(glm::dot(q->position() - p->position(), m), 0.0, 1e-12);
+    EXPECT_LE(glm::length(q->position() - p->position()), d + 1e-12);
+  }
+  // A meridian is a closed curve of length ~2 pi r: walking 1e6 of it ends on the mesh
+  // (the distance is taken modulo the loop) instead of running around for ever.
+  const auto p = s->firstHit(Ray{Vec3(5, 0.01, 0.02), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  const auto far = s->step(*p, Vec3(0, 0, 1), 1e6);  // without the modulo: 5e6 crossings, refused
+  ASSERT_TRUE(far);
+  const double rho = std::hypot(far->position().x, far->position().y);
+  EXPECT_NEAR(std::hypot(rho - 2.0, far->position().z), 1.0, 5e-3);  // on the torus, to the mesh's chord error
 }
 
 TEST(PolySmurf, InwardWoundMeshesAreTurnedOutward) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -69,5 +70,11 @@ struct MeshCurvature {
 /// own and as the fallback frame, Rusinkiewicz differentiates them.
 MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& topology,
                                 const std::vector<Vec3>& vertexNormals, CurvatureMethod method);
+
+/// Writes `curvature` as CSV, one row per vertex in order, under the header
+/// `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary` (boundary is 0 or 1; numbers round-trip, 17
+/// significant digits). Undefined (isolated) vertices get `nan` in every curvature column.
+/// The file appears whole or not at all; FileError names it otherwise.
+void writeCurvatureCsv(const MeshCurvature& curvature, const std::filesystem::path& path);
 
 }  // namespace smurf

@@ -11,24 +11,21 @@
 
 #include "smurf/core/smurf.h"
 #include "smurf/mesh/mesh_curvature.h"
+#include "smurf/mesh/mesh_geometry.h"
 #include "smurf/mesh/mesh_io.h"
 #include "smurf/mesh/mesh_topology.h"
 
 namespace smurf {
 
-/// How vertex normals weight the normals of the faces around a vertex.
-enum class NormalWeighting { Angle, Area };
-
 struct PolyOptions {
   NormalWeighting weighting = NormalWeighting::Angle;
   /// Report only hits on faces whose front (counter-clockwise side) faces the ray.
   bool backfaceCulling = false;
-  /// Many real meshes are wound clockwise seen from outside (bunny, horse and elephant in the
-  /// project's data are). When the signed volume enclosed by the faces is clearly negative
-  /// (about the bounds' centre and all its corners, so holes may be present but an open
-  /// sheet is left alone), flip every face so that normals point out and a convex part has
-  /// positive curvature; the report's orientationFlipped says so. Off: the winding decides,
-  /// as DESIGN.md states.
+  /// Many real meshes are wound clockwise seen from outside (bunny and horse in the
+  /// project's data are). When they clearly enclose a negative volume (isInwardWound: holes
+  /// may be present, an open sheet is left alone), flip every face so that normals point out
+  /// and a convex part has positive curvature; the report's orientationFlipped says so.
+  /// Off: the winding decides, as DESIGN.md states.
   bool orientOutward = true;
   /// The vertex curvature estimator (see CurvatureMethod).
   CurvatureMethod curvature = CurvatureMethod::Jet;
@@ -95,7 +92,6 @@ class PolySmurf : public Smurf {
 
  private:
   struct Embree;
-  bool inwardWound() const;
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
 
   TriangleMesh mesh_;
