@@ -23,6 +23,7 @@ struct QueryContext {
   bool backfaceCulling;
   const std::vector<std::uint32_t>* skip;  // faces already reported by earlier passes
   double minT;                             // and the t they were reported at
+  std::vector<Hit>* collect;               // all-hits pass: record every valid hit, reject all
 };
 
 }  // namespace
@@ -48,7 +49,8 @@ void filter(const RTCFilterFunctionNArguments* args) {
                         glm::dot(q->self->faceNormal(face), q->ray->direction) >= 0.0;
     const bool done = q->skip && std::find(q->skip->begin(), q->skip->end(), face) != q->skip->end();
     const auto h = culled || done ? std::nullopt : q->self->refineHit(*q->ray, face);
-    if (!h || h->t < q->minT) args->valid[i] = 0;  // Embree goes on to the next candidate
+    if (h && q->collect && h->t >= q->minT) q->collect->push_back(*h);
+    if (!h || h->t < q->minT || q->collect) args->valid[i] = 0;  // Embree goes on to the next candidate
   }
 }
 
@@ -80,11 +82,13 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
   if (options_.orientOutward) report_.orientationFlipped = smurf::orientOutward(mesh_);
   topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
   vertexNormals_ = smurf::vertexNormals(mesh_, options_.weighting);
+
   // The Embree scene, built once; queries are thread-safe from here on.
   embree_->device = rtcNewDevice(nullptr);
   if (!embree_->device) throw Error("PolySmurf '" + name_ + "': Embree device creation failed");
   embree_->scene = rtcNewScene(embree_->device);
-  rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST);
+  // Filters are passed per query (only the queries that need one pay for it).
+  rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   RTCGeometry geom = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
@@ -97,7 +101,6 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
   for (std::size_t i = 0; i < nt; ++i) {
     for (int a = 0; a < 3; ++a) ib[3 * i + a] = mesh_.triangles[i][a];
   }
-  rtcSetGeometryIntersectFilterFunction(geom, filter);
   rtcCommitGeometry(geom);
   rtcAttachGeometry(embree_->scene, geom);
   rtcReleaseGeometry(geom);
@@ -115,17 +118,18 @@ Vec3 PolySmurf::faceNormal(std::size_t f) const {
 // The hit with triangle `face` in double precision: t from its plane, barycentrics there.
 std::optional<Hit> PolySmurf::refineHit(const Ray& ray, std::uint32_t face) const {
   const auto& t = mesh_.triangles[face];
-  const Vec3 &a = mesh_.positions[t[0]], &b = mesh_.positions[t[1]], &c = mesh_.positions[t[2]];
-  const Vec3 n = glm::cross(b - a, c - a);
+  const Vec3& a = mesh_.positions[t[0]];
+  const Vec3 e1 = mesh_.positions[t[1]] - a, e2 = mesh_.positions[t[2]] - a;
+  const Vec3 n = glm::cross(e1, e2);
   const double denom = glm::dot(n, ray.direction);
   if (denom == 0.0) return std::nullopt;  // the ray lies in the triangle's plane
   Hit h;
   h.t = glm::dot(n, a - ray.origin) / denom;
   if (!(h.t > ray.tMin && h.t < ray.tMax)) return std::nullopt;
-  const Vec3 p = ray.at(h.t);
+  const Vec3 p = ray.at(h.t) - a;
   const double nn = glm::dot(n, n);
-  h.u = glm::dot(glm::cross(p - a, c - a), n) / nn;  // weight of vertex 1
-  h.v = glm::dot(glm::cross(b - a, p - a), n) / nn;  // weight of vertex 2
+  h.u = glm::dot(glm::cross(p, e2), n) / nn;  // weight of vertex 1
+  h.v = glm::dot(glm::cross(e1, p), n) / nn;  // weight of vertex 2
   h.primitive = face;
   return h;
 }
@@ -156,22 +160,24 @@ RTCRayHit embreeRay(const Ray& ray) {
 }  // namespace
 
 // One Embree traversal: the nearest face whose double-precision hit is valid, not culled,
-// not in `skip` and not before minT.
+// not in `skip` and not before minT (the filter decides each candidate in double precision).
 std::optional<Hit> PolySmurf::nearest(const Ray& ray, const std::vector<std::uint32_t>* skip,
                                       double minT) const {
-  QueryContext q{{}, this, &ray, options_.backfaceCulling, skip, minT};
+  QueryContext q{{}, this, &ray, options_.backfaceCulling, skip, minT, nullptr};
   rtcInitIntersectContext(&q.embree);
+  q.embree.filter = filter;
   RTCRayHit rh = embreeRay(ray);
   rtcIntersect1(embree_->scene, &q.embree, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   return refineHit(ray, rh.hit.primID);
 }
 
-void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
-  // Hits one after another (Embree's "next hit" by multiple passes): each pass finds the
-  // nearest face not yet reported at or beyond the last hit's t. Collecting every candidate
-  // in one pass with a rejecting filter lost about one exit hit in a thousand rays through
-  // vertices here; passes do not.
+// Hits one after another (Embree's "next hit" by multiple passes): each pass finds the
+// nearest face not yet reported at or beyond the last hit's t, and a pass restarted at the
+// last hit looks for anything left. The careful path, taken when the one-pass list below
+// is not self-consistent, and with back-face culling (whose lists cannot be checked).
+void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
+  const std::size_t first = out.size();
   std::vector<std::uint32_t> reported;
   double last = -std::numeric_limits<double>::infinity();
   const double tol = 1e-9 * bounds_.diagonal() / glm::length(ray.direction);
@@ -189,13 +195,77 @@ void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
     if (!h) break;
     reported.push_back(h->primitive);
     last = std::max(last, h->t);
-    // A ray through an edge or a vertex meets several triangles at one point: one crossing.
-    if (!out.empty() && std::fabs(h->t - out.back().t) <= tol) continue;
-    out.push_back(*h);
+    addCrossing(ray, *h, out, first);
+  }
+}
+
+// A ray through an edge or a vertex meets every triangle there, at t that differ only by
+// rounding (and Embree's single-precision test accepts faces a hair outside): hits on faces
+// sharing a vertex within 1e-7 of the mesh size along the ray are one crossing, reported on
+// the face that holds it best (largest smallest barycentric). Hits on faces that share no
+// vertex are separate sheets and stay separate however close.
+void PolySmurf::addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const {
+  if (out.size() > first) {
+    Hit& last = out.back();
+    const double tol = 1e-7 * bounds_.diagonal() / glm::length(ray.direction);
+    const auto& a = mesh_.triangles[last.primitive];
+    const auto& b = mesh_.triangles[h.primitive];
+    bool adjacent = false;
+    for (std::uint32_t x : a) adjacent |= x == b[0] || x == b[1] || x == b[2];
+    if (adjacent && h.t - last.t <= tol) {
+      auto inside = [](const Hit& q) { return std::min({1.0 - q.u - q.v, q.u, q.v}); };
+      if (inside(h) > inside(last)) last = h;
+      return;
+    }
+  }
+  out.push_back(h);
+}
+
+void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
+  if (options_.backfaceCulling) return hitsByPasses(ray, out);
+  // One traversal whose filter records every candidate (in double precision) and rejects it,
+  // then sorted, with the copies of a crossing through an edge or a vertex merged.
+  std::vector<Hit> all;
+  QueryContext q{{}, this, &ray, false, nullptr, -std::numeric_limits<double>::infinity(), &all};
+  rtcInitIntersectContext(&q.embree);
+  q.embree.filter = filter;
+  RTCRayHit rh = embreeRay(ray);
+  rtcIntersect1(embree_->scene, &q.embree, &rh);
+  std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); });
+  const std::size_t first = out.size();
+  for (const Hit& h : all) addCrossing(ray, h, out, first);
+  // Self-consistency: along a ray, crossings alternate between entering (against the face
+  // normal) and leaving, and a ray with no end leaves last. Where Embree's single-precision
+  // traversal lost a crossing (measured at vertices, far from the ray origin) the pattern
+  // breaks, and the careful multi-pass path redoes the ray. An open mesh can break the
+  // pattern legitimately (a ray through a hole); it then just takes the careful path.
+  bool consistent = true;
+  for (std::size_t i = first; i < out.size() && consistent; ++i) {
+    const bool entering = glm::dot(faceNormal(out[i].primitive), ray.direction) < 0.0;
+    if (i > first) {
+      const bool before = glm::dot(faceNormal(out[i - 1].primitive), ray.direction) < 0.0;
+      consistent = entering != before;
+    }
+    if (i + 1 == out.size() && std::isinf(ray.tMax)) consistent = consistent && !entering;
+  }
+  if (!consistent) {
+    out.resize(first);
+    hitsByPasses(ray, out);
   }
 }
 
 std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
+  if (!options_.backfaceCulling) {
+    // The plain traversal (no filter), then the nearest face in double precision. Should the
+    // double-precision hit fall outside (tMin, tMax) — Embree sees the ray with a little slack
+    // at both ends — the filtered traversal decides.
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh = embreeRay(ray);
+    rtcIntersect1(embree_->scene, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    if (auto h = refineHit(ray, rh.hit.primID)) return h;
+  }
   return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
 }
 
@@ -208,18 +278,23 @@ const MeshCurvature& PolySmurf::curvature() const {
 
 void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
-  if (wanted & (bit(Quantity::Normal) | bit(Quantity::Derivatives1))) {
-    const Hit& h = p.hit();
+  const Hit& h = p.hit();
+  auto faceNormalOnce = [&] {
+    if (!p.has(Quantity::Derivatives1)) {
+      memory(p).vec[0] = faceNormal(h.primitive);
+      markReady(p, Quantity::Derivatives1);
+    }
+    return memory(p).vec[0];
+  };
+  if (wanted & bit(Quantity::Derivatives1)) faceNormalOnce();
+  if (wanted & bit(Quantity::Normal)) {
     const auto& t = mesh_.triangles[h.primitive];
-    memory(p).vec[0] = faceNormal(h.primitive);
-    markReady(p, Quantity::Derivatives1);
     const Vec3 n = (1.0 - h.u - h.v) * vertexNormals_[t[0]] + h.u * vertexNormals_[t[1]] +
                    h.v * vertexNormals_[t[2]];
     const double l = glm::length(n);
-    setNormal(p, l > 0.0 ? n / l : memory(p).vec[0]);
+    setNormal(p, l > 0.0 ? n / l : faceNormalOnce());  // Phong, or flat where it cancels
   }
   if (wanted & bit(Quantity::Curvature)) {
-    const Hit& h = p.hit();
     setCurvature(p, curvature().interpolate(mesh_, h.primitive, h.u, h.v, p.normal()));
   }
 }

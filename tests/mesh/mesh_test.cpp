@@ -275,6 +275,8 @@ TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
       }
     }
   }
+  std::printf("1e4 rays: %ld missed, %ld missed at a vertex, %ld extra, %ld off, %ld touching\n", missed,
+              missedAtVertex, extra, off, touching);
   EXPECT_EQ(missed, 0);  // rays through edges and anywhere else: nothing missed
   // Rays exactly through a vertex: Embree's robust intersector is not watertight at
   // vertices in single precision (its maintainers say so), and a restarted pass recovers

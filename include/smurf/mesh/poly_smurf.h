@@ -93,6 +93,8 @@ class PolySmurf : public Smurf {
  private:
   struct Embree;
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
+  void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
+  void addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const;
 
   TriangleMesh mesh_;
   MeshReport report_;
