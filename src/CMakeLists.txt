@@ -12,6 +12,8 @@ add_library(smurf
   analytic/library.cpp
   volume/scal_vol_data.cpp
   volume/readers.cpp
+  volume/vect_vol_data.cpp
+  stream/streamline.cpp
   iso/iso_smurf.cpp
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "../core/atomic_write.h"
+#include "vtk_array.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -369,7 +370,11 @@ std::shared_ptr<ScalVolData> readNrrd(const fs::path& path) {
   return vol;
 }
 
-std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::string& field) {
+namespace detail {
+
+// A point-data array of a VTK legacy STRUCTURED_POINTS file: `kind` is "SCALARS" (one
+// component) or "VECTORS" (three), `field` its name or empty for the first of that kind.
+VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::string& field) {
   const auto size = fileSize(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "", "cannot open for reading");
@@ -402,7 +407,6 @@ std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::str
   };
   auto skipData = [&](std::size_t count, VoxelType t) {
     if (binary) {
-      in.ignore(1);  // the newline after the header line
       in.seekg(std::streamoff(count * voxelBytes(t)), std::ios::cur);
     } else {
       for (std::size_t i = 0; i < count; ++i) number("data");
@@ -450,35 +454,47 @@ std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::str
         std::string lut = token("LOOKUP_TABLE");
         if (lut != "LOOKUP_TABLE") fail(path, "SCALARS " + name, "expected LOOKUP_TABLE, got '" + lut + "'");
         token("LOOKUP_TABLE");
+        std::getline(in, rest);  // to the end of the line: binary data starts after it
       }
-      const bool wanted = word == "SCALARS" && (field.empty() || field == name);
+      const bool wanted = word == kind && (field.empty() || field == name);
       if (!wanted) {
         skipData(points * comps, type);
         continue;
       }
-      if (comps != 1) fail(path, "SCALARS " + name, "has " + std::to_string(comps) + " components; need 1");
-      std::vector<float> samples;
+      const std::size_t need = kind == "SCALARS" ? 1 : 3;
+      if (comps != need) {
+        fail(path, word + " " + name, "has " + std::to_string(comps) + " components; need " + std::to_string(need));
+      }
+      const std::size_t count = points * comps;
+      std::vector<float> values;
       if (binary) {
-        in.ignore(1);
         const std::uintmax_t offset = std::uintmax_t(in.tellg());
-        const std::size_t bytes = points * voxelBytes(type);
-        if (offset > size || size - offset < bytes) fail(path, "SCALARS " + name, "data truncated");
+        const std::size_t bytes = count * voxelBytes(type);
+        if (offset > size || size - offset < bytes) fail(path, word + " " + name, "data truncated");
         std::vector<unsigned char> data(bytes);
         in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes));
-        samples = convert(data.data(), points, type, Endian::Big);
+        values = convert(data.data(), count, type, Endian::Big);
       } else {
         // Every ASCII number takes at least two bytes: refuse a header that claims more
         // numbers than the file can hold before allocating for them.
-        if (points > size / 2) fail(path, "SCALARS " + name, "the file is too short for POINT_DATA " + std::to_string(points));
-        samples.resize(points);
-        for (auto& s : samples) s = float(number("data"));
+        if (count > size / 2) fail(path, word + " " + name, "the file is too short for POINT_DATA " + std::to_string(points));
+        values.resize(count);
+        for (auto& v : values) v = float(number("data"));
       }
-      return makeVolume(path, grid, std::move(samples));
+      return VtkArray{grid, std::move(values), name};
     } else if (word == "LOOKUP_TABLE" || word == "FIELD" || word == "CELL_DATA" || word == "COLOR_SCALARS") {
-      fail(path, word, "not supported before the wanted scalars");
+      fail(path, word, "not supported before the wanted " + lower(kind));
     }
   }
-  fail(path, "SCALARS", field.empty() ? "no scalar point data" : "no scalar array named '" + field + "'");
+  const std::string what = kind == "SCALARS" ? "scalar" : "vector";
+  fail(path, kind, field.empty() ? "no " + what + " point data" : "no " + what + " array named '" + field + "'");
+}
+
+}  // namespace detail
+
+std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::string& field) {
+  detail::VtkArray a = detail::readVtkArray(path, "SCALARS", field);
+  return makeVolume(path, a.grid, std::move(a.values));
 }
 
 std::shared_ptr<ScalVolData> readVolume(const fs::path& path) {

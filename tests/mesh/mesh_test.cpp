@@ -486,6 +486,16 @@ TEST(RealMeshes, LoadWithTheRightCounts) {
     auto s = PolySmurf::load(dir / e.file);
     EXPECT_EQ(s->report().faces, e.faces) << e.file;
     EXPECT_GT(s->mesh().triangles.size(), e.faces * 99 / 100) << e.file << ": " << s->report().summary();
+    // Every estimator gives finite curvature at every vertex that has faces.
+    for (CurvatureMethod m : {CurvatureMethod::Jet, CurvatureMethod::RosslKobbelt, CurvatureMethod::Rusinkiewicz}) {
+      const MeshCurvature c = estimateCurvature(s->mesh(), s->topology(), s->vertexNormals(), m);
+      std::size_t bad = 0;
+      for (std::size_t v = 0; v < c.curvature.size(); ++v) {
+        const Curvature& k = c.curvature[v];
+        if (c.defined[v] && !(std::isfinite(k.k1) && std::isfinite(k.k2) && isFinite(k.dir1) && isFinite(k.dir2))) ++bad;
+      }
+      EXPECT_EQ(bad, 0u) << e.file << " " << curvatureMethodName(m);
+    }
     // A ray at the centre of the bounds from outside hits it.
     const Bounds b = s->bounds();
     const auto p = s->firstHit(Ray{b.center() + Vec3(0, 0, 2 * b.diagonal()), Vec3(0, 0, -1)});

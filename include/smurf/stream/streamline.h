@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// Streamlines of a vector field: classic RK4 with a fixed step and adaptive Dormand-Prince
+/// 5(4) with error control, both stopping at domain exit, at critical points and at a
+/// maximum time or length.
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "smurf/volume/vect_vol_data.h"
+
+namespace smurf {
+
+enum class Integrator {
+  RK4,           ///< classic fourth-order Runge-Kutta, fixed step
+  DormandPrince  ///< embedded 5(4) pair, adaptive step, local error control
+};
+
+/// Why an integration ended.
+enum class StopReason {
+  Time,           ///< reached the requested time
+  Length,         ///< reached maxLength
+  LeftDomain,     ///< the next step would leave the field's domain
+  CriticalPoint,  ///< |v| fell below minSpeed
+  Steps           ///< maxSteps used up
+};
+const char* stopReasonName(StopReason reason);
+
+struct IntegrationOptions {
+  Integrator method = Integrator::DormandPrince;
+  /// RK4: the step in time; Dormand-Prince: the first trial step. 0: 1e-3 of the domain's
+  /// diagonal divided by the field's maxSpeed().
+  double step = 0.0;
+  /// Dormand-Prince: the local error allowed per step, as a fraction of the domain's
+  /// diagonal (absolute, in world length).
+  double tolerance = 1e-10;
+  double maxLength = std::numeric_limits<double>::infinity();  ///< arc length limit
+  /// Critical points: the integration stops where |v| < minSpeed. 0: 1e-9 maxSpeed().
+  double minSpeed = 0.0;
+  std::size_t maxSteps = 1'000'000;
+};
+
+/// A traced streamline: points and the times they are reached (both directions allowed:
+/// a negative duration integrates backwards).
+struct Streamline {
+  std::vector<Vec3> points;
+  std::vector<double> times;
+  double length = 0.0;  ///< of the polyline through the points (chords of the steps)
+  StopReason stop = StopReason::Time;
+};
+
+/// Traces from `seed` for `duration` (negative: backwards in time). The seed is the first
+/// point; a seed outside the domain gives one point and LeftDomain. Throws InvalidArgument
+/// for a non-finite seed or duration or bad options.
+Streamline traceStreamline(const VectVolData& field, const Vec3& seed, double duration,
+                           const IntegrationOptions& options = {});
+
+/// Where the particle at `seed` is after `duration` (the end of traceStreamline without
+/// storing the points). `stop` says whether it got there (Time) or why not; `position` and
+/// `time` are then the last point reached.
+struct FlowEnd {
+  Vec3 position{0.0};
+  double time = 0.0;
+  double length = 0.0;
+  StopReason stop = StopReason::Time;
+};
+FlowEnd advect(const VectVolData& field, const Vec3& seed, double duration,
+               const IntegrationOptions& options = {});
+
+}  // namespace smurf

@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// VectVolData: a vector field v(x) (a flow), sampled on a regular grid or given as a
+/// callable, with a clear "outside the domain" answer.
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "smurf/core/bounds.h"
+#include "smurf/math/functions.h"
+#include "smurf/math/jet.h"
+#include "smurf/volume/grid.h"
+
+namespace smurf {
+
+/// The type-erased evaluators of an analytic vector field. A template callable
+/// `[](const auto& p) { return Vec3T<T>{...}; }` fills both (fromTemplate; the Jacobian is
+/// then exact, by automatic differentiation); an opaque one only `value` (central
+/// differences, step 1e-6 of the domain's size).
+struct VectorFunction {
+  std::function<Vec3(const Vec3&)> value;
+  std::function<Vec3T<Jet<3>>(const Vec3T<Jet<3>>&)> jet;
+
+  template <class F>
+  static VectorFunction fromTemplate(F f) {
+    VectorFunction fn;
+    fn.value = [f](const Vec3& p) {
+      const Vec3T<double> r = f(Vec3T<double>{p.x, p.y, p.z});
+      return Vec3(r.x, r.y, r.z);
+    };
+    fn.jet = [f](const Vec3T<Jet<3>>& p) { return Vec3T<Jet<3>>(f(p)); };
+    return fn;
+  }
+};
+
+/// v and its Jacobian J[i][j] = d v_i / d x_j at a point (world units).
+struct VectorSample {
+  Vec3 value{0.0};
+  std::array<Vec3, 3> jacobian{Vec3(0.0), Vec3(0.0), Vec3(0.0)};  ///< rows
+};
+
+/// A vector field over a domain: sampled on a regular grid and reconstructed trilinearly
+/// (the SMURF paper's case 3 data), or analytic (a dynamical system, case 4). Outside the
+/// domain (the grid's box, or the analytic domain box) the field is undefined: value() and
+/// sample() are empty there, which the integrators report as leaving the domain.
+///
+/// Immutable after construction and safe for concurrent readers.
+class VectVolData {
+ public:
+  /// Sampled data: three floats per grid point (x fastest, then y, then z). Throws
+  /// InvalidArgument for a bad grid, a count that does not match or a non-finite sample.
+  VectVolData(const Grid& grid, std::vector<float> samples, std::string name);
+  /// Analytic data on `domain` (finite, non-empty). Throws InvalidArgument for a bad domain
+  /// or a field that is not finite at the domain's centre.
+  VectVolData(VectorFunction f, const Bounds& domain, std::string name);
+  /// Analytic data from a template callable `f(const Vec3T<T>&) -> Vec3T<T>`.
+  template <class F>
+  static std::shared_ptr<VectVolData> analytic(F f, const Bounds& domain, std::string name) {
+    return std::make_shared<VectVolData>(VectorFunction::fromTemplate(std::move(f)), domain,
+                                         std::move(name));
+  }
+  /// Analytic data from an opaque callable (derivatives by central differences).
+  static std::shared_ptr<VectVolData> fromOpaque(std::function<Vec3(const Vec3&)> f,
+                                                 const Bounds& domain, std::string name);
+
+  bool isAnalytic() const { return bool(f_.value); }
+  const std::string& name() const { return name_; }
+  /// The domain: the samples' box or the analytic domain.
+  const Bounds& bounds() const { return bounds_; }
+  bool contains(const Vec3& x) const;
+  /// The regular grid of sampled data (size 0 for analytic data).
+  const Grid& grid() const { return grid_; }
+  const std::vector<float>& samples() const { return samples_; }
+  /// The largest finite sample magnitude (sampled data), or the largest |v| at the centre and
+  /// corners of the domain (analytic): the speed scale of default integration steps.
+  double maxSpeed() const { return maxSpeed_; }
+
+  /// v(x); empty outside the domain (or where an analytic field is not finite).
+  std::optional<Vec3> value(const Vec3& x) const;
+  /// v(x) and its Jacobian; empty outside the domain.
+  std::optional<VectorSample> sample(const Vec3& x) const;
+
+ private:
+  Grid grid_;
+  std::vector<float> samples_;
+  VectorFunction f_;
+  Bounds bounds_;
+  std::string name_;
+  double maxSpeed_ = 0.0;
+};
+
+/// The VECTORS array `field` (empty: the first) of a VTK legacy STRUCTURED_POINTS file,
+/// ASCII or BINARY. FileError naming the file, the field and the problem otherwise.
+std::shared_ptr<VectVolData> readVtkVectors(const std::filesystem::path& path,
+                                            const std::string& field = "");
+/// Writes sampled vector data as a BINARY VTK legacy STRUCTURED_POINTS file with one VECTORS
+/// array named "velocity" (whole or not at all).
+void writeVtkVectors(const VectVolData& field, const std::filesystem::path& path);
+
+}  // namespace smurf

@@ -1,0 +1,224 @@
+// VectVolData and the streamline integrators against closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "smurf/smurf.h"
+#include "support/data_dir.h"
+#include "support/temp_dir.h"
+
+namespace smurf {
+namespace {
+
+// v = (-y, x, c): rotation about z with a drift along it (its flow map is a screw motion).
+auto screw(double c) {
+  return [c](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{-p.y, p.x, T(c)};
+  };
+}
+Vec3 screwFlow(const Vec3& x0, double t, double c) {
+  return Vec3(x0.x * std::cos(t) - x0.y * std::sin(t), x0.x * std::sin(t) + x0.y * std::cos(t), x0.z + c * t);
+}
+
+const Bounds kBox{Vec3(-4, -4, -4), Vec3(4, 4, 40)};
+
+TEST(VectVolData, AnalyticValuesJacobiansAndDomain) {
+  const auto v = VectVolData::analytic(screw(0.5), kBox, "screw");
+  EXPECT_TRUE(v->isAnalytic());
+  const auto s = v->sample(Vec3(1, 2, 3));
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->value, Vec3(-2, 1, 0.5));
+  EXPECT_EQ(s->jacobian[0], Vec3(0, -1, 0));  // exact, by automatic differentiation
+  EXPECT_EQ(s->jacobian[1], Vec3(1, 0, 0));
+  EXPECT_EQ(s->jacobian[2], Vec3(0, 0, 0));
+  EXPECT_FALSE(v->value(Vec3(5, 0, 0)));  // outside the domain
+  EXPECT_FALSE(v->sample(Vec3(0, 0, -4.5)));
+  // An opaque callable: central differences.
+  const auto o = VectVolData::fromOpaque([](const Vec3& p) { return Vec3(p.x * p.y, std::sin(p.z), 0.0); }, kBox, "opaque");
+  const auto so = o->sample(Vec3(0.5, 2.0, 1.0));
+  ASSERT_TRUE(so);
+  EXPECT_NEAR(so->jacobian[0].x, 2.0, 1e-6);
+  EXPECT_NEAR(so->jacobian[0].y, 0.5, 1e-6);
+  EXPECT_NEAR(so->jacobian[1].z, std::cos(1.0), 1e-6);
+  EXPECT_THROW(VectVolData::analytic(screw(0.5), Bounds{}, "empty"), InvalidArgument);
+}
+
+TEST(VectVolData, TrilinearReproducesLinearFields) {
+  Grid g;
+  g.size = {5, 6, 7};
+  g.spacing = Vec3(0.5, 0.25, 1.0);
+  g.origin = Vec3(-1, 0, 2);
+  const Vec3 A[3] = {Vec3(0.5, -1, 0.25), Vec3(1, 0.125, 0), Vec3(-0.5, 0.75, 0.5)};
+  const Vec3 b(0.25, -0.5, 1);
+  auto f = [&](const Vec3& x) { return Vec3(glm::dot(A[0], x), glm::dot(A[1], x), glm::dot(A[2], x)) + b; };
+  std::vector<float> samples;
+  for (int k = 0; k < 7; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 5; ++i) {
+        const Vec3 v = f(g.toWorld(Vec3(i, j, k)));
+        samples.insert(samples.end(), {float(v.x), float(v.y), float(v.z)});
+      }
+  const VectVolData v(g, samples, "linear");
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int n = 0; n < 200; ++n) {
+    const Vec3 x = g.bounds().lo + Vec3(U(rng), U(rng), U(rng)) * (g.bounds().hi - g.bounds().lo);
+    const auto s = v.sample(x);
+    ASSERT_TRUE(s);
+    // The samples are floats (exact here: multiples of 1/64); the rest is double rounding.
+    EXPECT_LT(glm::length(s->value - f(x)), 1e-12);
+    for (int i = 0; i < 3; ++i) EXPECT_LT(glm::length(s->jacobian[i] - A[i]), 1e-12);
+  }
+  EXPECT_FALSE(v.value(Vec3(-1.01, 0.5, 3)));
+  EXPECT_THROW(VectVolData(g, std::vector<float>(10), "short"), InvalidArgument);
+  samples[7] = std::nanf("");
+  EXPECT_THROW(VectVolData(g, samples, "nan"), InvalidArgument);
+}
+
+class VectorFiles : public testing::TempDirTest {};
+
+TEST_F(VectorFiles, VtkRoundTripAndBadInput) {
+  Grid g;
+  g.size = {3, 4, 2};
+  g.spacing = Vec3(1, 2, 0.5);
+  g.origin = Vec3(10, 20, 30);
+  std::vector<float> samples;
+  for (std::size_t i = 0; i < 3 * g.sampleCount(); ++i) samples.push_back(float(i) * 0.25f - 3.0f);
+  const VectVolData v(g, samples, "v");
+  writeVtkVectors(v, dir_ / "v.vtk");
+  const auto back = readVtkVectors(dir_ / "v.vtk");
+  EXPECT_EQ(back->grid().size, g.size);
+  EXPECT_EQ(back->grid().spacing, g.spacing);
+  EXPECT_EQ(back->grid().origin, g.origin);
+  EXPECT_EQ(back->samples(), samples);
+  // An ASCII file with a SCALARS array before the VECTORS one.
+  const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n"
+                           "SPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n"
+                           "0 1 2 3 4 5 6 7\nVECTORS flow float\n";
+  std::string vecs;
+  for (int i = 0; i < 8; ++i) vecs += std::to_string(i) + " 0 1\n";
+  const auto a = readVtkVectors(file("a.vtk", head + vecs), "flow");
+  EXPECT_EQ(a->sample(Vec3(1, 1, 1))->value, Vec3(7, 0, 1));
+  auto message = [&](const std::string& name, const std::string& content, const std::string& field = "") {
+    try {
+      readVtkVectors(file(name, content), field);
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("b.vtk", head + vecs, "wind").find("no vector array named 'wind'"), std::string::npos);
+  EXPECT_NE(message("c.vtk", head + "0 0 1\n").find("file ends early"), std::string::npos);
+  std::ifstream in(dir_ / "v.vtk", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message("d.vtk", bytes.substr(0, bytes.size() - 40)).find("data truncated"), std::string::npos);
+  std::string scalarsOnly = head + "\n";
+  EXPECT_NE(message("e.vtk", scalarsOnly.substr(0, scalarsOnly.find("VECTORS"))).find("no vector point data"), std::string::npos);
+  EXPECT_THROW(writeVtkVectors(*VectVolData::analytic(screw(1), kBox, "a"), dir_ / "x.vtk"), InvalidArgument);
+}
+
+TEST(VectVolData, RealCarotidFlow) {
+  SMURF_REQUIRE_DATA("vectors");
+  const auto v = readVtkVectors(testing::dataDir() / "vectors" / "carotid.vtk");
+  EXPECT_EQ(v->grid().size, (std::array<int, 3>{76, 49, 45}));
+  EXPECT_EQ(v->grid().origin, Vec3(100, 80, 1));
+  EXPECT_GT(v->maxSpeed(), 0.0);
+  std::printf("carotid: max speed %.4g\n", v->maxSpeed());
+  // Blood flows: most of the vessel's points move, the walls' points (no slip) do not.
+  std::size_t moving = 0;
+  for (std::size_t i = 0; i < v->samples().size(); i += 3) {
+    moving += glm::length(Vec3(v->samples()[i], v->samples()[i + 1], v->samples()[i + 2])) > 1e-3 * v->maxSpeed();
+  }
+  EXPECT_GT(moving, v->grid().sampleCount() / 20);
+  EXPECT_LT(v->maxSpeed(), 1e3);  // a misread (byte-shifted) file gives absurd magnitudes
+}
+
+TEST(Streamline, RK4IsFourthOrderAndDormandPrinceMeetsItsTolerance) {
+  const auto v = VectVolData::analytic(screw(0.25), kBox, "screw");
+  const Vec3 x0(1.5, 0.5, 0.0);
+  const double T = 3.0;
+  const Vec3 exact = screwFlow(x0, T, 0.25);
+  IntegrationOptions rk;
+  rk.method = Integrator::RK4;
+  double previous = 0.0;
+  for (double h : {0.1, 0.05, 0.025}) {
+    rk.step = h;
+    const FlowEnd e = advect(*v, x0, T, rk);
+    ASSERT_EQ(e.stop, StopReason::Time);
+    EXPECT_DOUBLE_EQ(e.time, T);
+    const double err = glm::length(e.position - exact);
+    if (previous > 0.0) {
+      const double order = std::log2(previous / err);
+      EXPECT_GT(order, 3.8) << h;
+      EXPECT_LT(order, 4.2) << h;
+    }
+    previous = err;
+  }
+  IntegrationOptions dp;
+  dp.tolerance = 1e-12;  // of the domain diagonal (~44): 4.4e-11 per step
+  const Streamline line = traceStreamline(*v, x0, T, dp);
+  ASSERT_EQ(line.stop, StopReason::Time);
+  EXPECT_LT(glm::length(line.points.back() - exact), 1e-8);
+  EXPECT_DOUBLE_EQ(line.times.back(), T);
+  for (std::size_t i = 0; i < line.points.size(); ++i) {
+    EXPECT_LT(glm::length(line.points[i] - screwFlow(x0, line.times[i], 0.25)), 1e-8);
+  }
+  // Arc length of a helix, t sqrt(r^2 + c^2); `length` sums the steps' chords, which fall
+  // short of the arc by about h^2 / 24 of it (measured 3.4e-5 relative at these steps).
+  EXPECT_NEAR(line.length, T * std::sqrt(glm::dot(Vec3(x0.x, x0.y, 0), Vec3(x0.x, x0.y, 0)) + 0.0625), 1e-3);
+  // Backwards in time.
+  const FlowEnd back = advect(*v, x0, -T, dp);
+  EXPECT_LT(glm::length(back.position - screwFlow(x0, -T, 0.25)), 1e-8);
+  EXPECT_DOUBLE_EQ(back.time, -T);
+}
+
+TEST(Streamline, LinearSaddleFlowMap) {
+  // v = (x, -y, 0.3): exp(tA) x0 = (x0 e^t, y0 e^-t, z0 + 0.3 t).
+  const auto v = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{p.x, -p.y, T(0.3)};
+  }, Bounds{Vec3(-10, -10, -10), Vec3(10, 10, 10)}, "saddle");
+  const Vec3 x0(0.1, 2.0, -1.0);
+  const FlowEnd e = advect(*v, x0, 2.0);
+  EXPECT_LT(glm::length(e.position - Vec3(0.1 * std::exp(2.0), 2.0 * std::exp(-2.0), -0.4)), 1e-7);
+}
+
+TEST(Streamline, StopsAtTheDomainCriticalPointsAndLength) {
+  const Bounds unit{Vec3(0.0), Vec3(1.0)};
+  const auto east = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{T(1.0), T(0.0), T(0.0)};
+  }, unit, "east");
+  const FlowEnd out = advect(*east, Vec3(0.5), 2.0);
+  EXPECT_EQ(out.stop, StopReason::LeftDomain);
+  EXPECT_GT(out.position.x, 1.0 - 1e-9);  // at the boundary, still inside
+  EXPECT_LE(out.position.x, 1.0);
+  EXPECT_NEAR(out.time, 0.5, 1e-9);
+  IntegrationOptions shortLine;
+  shortLine.maxLength = 0.25;
+  const FlowEnd len = advect(*east, Vec3(0.5), 2.0, shortLine);
+  EXPECT_EQ(len.stop, StopReason::Length);
+  EXPECT_NEAR(len.position.x, 0.75, 1e-12);
+  EXPECT_EQ(advect(*east, Vec3(2.0), 1.0).stop, StopReason::LeftDomain);  // seed outside
+  // A sink v = -x: |x| = e^-t reaches minSpeed 1e-6 at t = ln 1e6.
+  const auto sink = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{-p.x, -p.y, -p.z};
+  }, Bounds{Vec3(-2.0), Vec3(2.0)}, "sink");
+  IntegrationOptions crit;
+  crit.minSpeed = 1e-6;
+  const FlowEnd c = advect(*sink, Vec3(1, 0, 0), 100.0, crit);
+  EXPECT_EQ(c.stop, StopReason::CriticalPoint);
+  EXPECT_NEAR(c.time, std::log(1e6), 0.5);
+  EXPECT_LT(glm::length(c.position), 1e-6);
+  EXPECT_THROW(advect(*sink, Vec3(std::nan(""), 0, 0), 1.0), InvalidArgument);
+  IntegrationOptions bad;
+  bad.tolerance = 0.0;
+  EXPECT_THROW(advect(*sink, Vec3(1, 0, 0), 1.0, bad), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace smurf
