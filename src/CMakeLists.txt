@@ -14,6 +14,8 @@ add_library(smurf
   volume/readers.cpp
   volume/vect_vol_data.cpp
   stream/streamline.cpp
+  stream/stream_surface.cpp
+  stream/stream_smurf.cpp
   iso/iso_smurf.cpp
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp

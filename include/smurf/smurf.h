@@ -22,6 +22,8 @@
 #include "smurf/volume/readers.h"
 #include "smurf/volume/scal_vol_data.h"
 #include "smurf/volume/vect_vol_data.h"
+#include "smurf/stream/stream_smurf.h"
+#include "smurf/stream/stream_surface.h"
 #include "smurf/stream/streamline.h"
 #include "smurf/iso/iso_smurf.h"
 #include "smurf/mesh/mesh_io.h"

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// StreamSmurf: the stream surface of a seed curve in a flow (SMURF cases 3 and 4).
+
+#include <memory>
+#include <optional>
+#include <utility>
+
+#include "smurf/core/smurf.h"
+#include "smurf/mesh/poly_smurf.h"
+#include "smurf/stream/stream_surface.h"
+
+namespace smurf {
+
+struct StreamSmurfOptions {
+  StreamSurfaceOptions surface;
+  /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
+  /// x(s, t) = ray(lambda), with x(s, t) integrated from the seed curve (Dormand-Prince) and
+  /// dx/ds by central differences in s. Off: hits, normals and (s, t) are the mesh's.
+  bool refineHits = true;
+  /// Mesh curvature estimator of the pre-integrated surface (curvature is the mesh's).
+  CurvatureMethod curvature = CurvatureMethod::Jet;
+};
+
+/// A stream surface: pre-integrated into a watertight mesh (buildStreamSurface) that is ray
+/// cast with Embree (PolySmurf), each hit optionally refined onto the surface the flow
+/// really sweeps. Inside/outside has no meaning for an open surface: the normal is
+/// v x dx/ds (the flow direction crossed with the time-line tangent), and the mesh is wound
+/// to match.
+///
+/// Hit.primitive is the mesh face the ray met, (Hit.u, Hit.v) = (s, t) are the seed
+/// parameter and the time of the point (refined, or interpolated on the face).
+/// Curvature: the mesh estimator's, interpolated at the point. step(): along the
+/// pre-integrated mesh (PolySmurf's walk).
+class StreamSmurf : public Smurf {
+ public:
+  static std::shared_ptr<StreamSmurf> create(std::shared_ptr<const VectVolData> field, SeedCurve seed,
+                                             const StreamSmurfOptions& options = {});
+  StreamSmurf(std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options);
+
+  Bounds bounds() const override;
+  const VectVolData& field() const { return *field_; }
+  const StreamSurface& surface() const { return surface_; }
+  /// The pre-integrated mesh as a surface of its own.
+  const PolySmurf& mesh() const { return *mesh_; }
+  /// The true surface point of seed parameter s at time t: the seed curve's point at s
+  /// integrated for t (empty where that streamline stops earlier).
+  std::optional<Vec3> pointAt(double s, double t) const;
+  /// (s, t) of a point of this surface.
+  std::pair<double, double> parameters(const SmurfPoint& p) const { return {p.hit().u, p.hit().v}; }
+
+ protected:
+  void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
+  std::optional<Hit> intersectFirst(const Ray& ray) const override;
+  void evaluate(const SmurfPoint& p, Quantities wanted) const override;
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
+                                      double distance) const override;
+
+ private:
+  Hit interpolated(const Hit& meshHit) const;  // (s, t) blended on the face
+  Hit fromMesh(const Ray& ray, const Hit& meshHit) const;
+  std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
+
+  std::shared_ptr<const VectVolData> field_;
+  SeedCurve seed_;
+  StreamSmurfOptions options_;
+  StreamSurface surface_;
+  std::shared_ptr<PolySmurf> mesh_;
+};
+
+}  // namespace smurf

@@ -1,0 +1,158 @@
+// Stream surfaces as Smurfs (see stream_smurf.h).
+
+#include "smurf/stream/stream_smurf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+std::shared_ptr<StreamSmurf> StreamSmurf::create(std::shared_ptr<const VectVolData> field, SeedCurve seed,
+                                                 const StreamSmurfOptions& options) {
+  return std::make_shared<StreamSmurf>(std::move(field), std::move(seed), options);
+}
+
+StreamSmurf::StreamSmurf(std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options)
+    : field_(std::move(field)), seed_(std::move(seed)), options_(options) {
+  if (!field_) throw InvalidArgument("StreamSmurf: no field");
+  surface_ = buildStreamSurface(*field_, seed_, options_.surface);
+  if (surface_.mesh.triangles.empty()) {
+    throw InvalidArgument("StreamSmurf on '" + field_->name() + "': the stream surface has no triangles "
+                          "(the seed curve's streamlines stop at once)");
+  }
+  PolyOptions po;
+  po.orientOutward = false;  // an open surface: the winding (v x dx/ds) decides
+  po.curvature = options_.curvature;
+  mesh_ = PolySmurf::fromMesh(surface_.mesh, "stream surface of '" + field_->name() + "'", po);
+  // Validation may drop degenerate triangles but never reorders vertices: (s, t) stay valid.
+  if (mesh_->mesh().positions.size() != surface_.s.size()) {
+    throw Error("StreamSmurf: the mesh's vertices changed in validation");
+  }
+}
+
+Bounds StreamSmurf::bounds() const { return mesh_->bounds(); }
+
+std::optional<Vec3> StreamSmurf::pointAt(double s, double t) const {
+  const Vec3 x0 = seed_.at(std::clamp(s, 0.0, 1.0));
+  if (!field_->contains(x0)) return std::nullopt;
+  const FlowEnd e = advect(*field_, x0, t, options_.surface.integration);
+  if (e.stop != StopReason::Time) return std::nullopt;
+  return e.position;
+}
+
+std::optional<Vec3> StreamSmurf::tangentS(double s, double t) const {
+  const double h = 1e-5;
+  const double a = std::max(0.0, s - h), b = std::min(1.0, s + h);
+  const auto xa = pointAt(a, t), xb = pointAt(b, t);
+  if (!xa || !xb || !(b > a)) return std::nullopt;
+  return (*xb - *xa) / (b - a);
+}
+
+// The mesh hit with (s, t) interpolated on its face, then (optionally) Newton's method on
+// x(s, t) - ray(lambda) = 0 with the Jacobian (dx/ds, v, -d).
+Hit StreamSmurf::interpolated(const Hit& mh) const {
+  const auto& tri = mesh_->mesh().triangles[mh.primitive];
+  const double b[3] = {1.0 - mh.u - mh.v, mh.u, mh.v};
+  Hit h = mh;
+  h.u = h.v = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    h.u += b[k] * surface_.s[tri[k]];
+    h.v += b[k] * surface_.t[tri[k]];
+  }
+  return h;
+}
+
+Hit StreamSmurf::fromMesh(const Ray& ray, const Hit& mh) const {
+  Hit h = interpolated(mh);
+  if (!options_.refineHits) return h;
+  double s = h.u, t = h.v, lambda = mh.t;
+  const double scale = field_->bounds().diagonal();
+  for (int iter = 0; iter < 8; ++iter) {
+    const auto x = pointAt(s, t);
+    const auto xs = tangentS(s, t);
+    if (!x || !xs) return h;
+    const auto v = field_->value(*x);
+    if (!v) return h;
+    const Vec3 f = *x - ray.at(lambda);
+    if (glm::length(f) < 1e-11 * scale) {
+      if (!(lambda > ray.tMin && lambda < ray.tMax)) return h;
+      // Accept only a point near the mesh hit (Newton may run off to another sheet).
+      if (glm::length(ray.at(lambda) - ray.at(mh.t)) > 0.05 * scale) return h;
+      h.t = lambda;
+      h.u = s;
+      h.v = t;
+      return h;
+    }
+    // Solve [xs v -d] (ds, dt, dl) = -f by Cramer's rule.
+    const Vec3 c0 = *xs, c1 = *v, c2 = -ray.direction;
+    const double det = glm::dot(c0, glm::cross(c1, c2));
+    if (!(std::fabs(det) > 0.0)) return h;
+    const Vec3 r = -f;
+    s += glm::dot(r, glm::cross(c1, c2)) / det;
+    t += glm::dot(c0, glm::cross(r, c2)) / det;
+    lambda += glm::dot(c0, glm::cross(c1, r)) / det;
+    if (s < 0.0 || s > 1.0 || t < 0.0 || t > options_.surface.maxTime) return h;  // off the surface
+  }
+  return h;
+}
+
+void StreamSmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
+  std::vector<Hit> mesh;
+  intersectAllOn(*mesh_, ray, mesh);
+  for (const Hit& m : mesh) out.push_back(fromMesh(ray, m));
+}
+
+std::optional<Hit> StreamSmurf::intersectFirst(const Ray& ray) const {
+  const auto m = intersectFirstOn(*mesh_, ray);
+  if (!m) return std::nullopt;
+  return fromMesh(ray, *m);
+}
+
+void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
+  const Hit& h = p.hit();
+  if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(h.t));
+  // Barycentrics of the point on its mesh face (for the mesh's normal and curvature).
+  auto bary = [&] {
+    const auto& tri = mesh_->mesh().triangles[h.primitive];
+    const Vec3 &a = mesh_->mesh().positions[tri[0]], &b = mesh_->mesh().positions[tri[1]],
+               &c = mesh_->mesh().positions[tri[2]];
+    const Vec3 n = glm::cross(b - a, c - a), x = p.position();
+    const double nn = glm::dot(n, n);
+    return std::pair<double, double>{glm::dot(glm::cross(x - a, c - a), n) / nn, glm::dot(glm::cross(b - a, x - a), n) / nn};
+  };
+  if (wanted & bit(Quantity::Normal)) {
+    std::optional<Vec3> n;
+    if (options_.refineHits) {
+      const auto v = field_->value(p.position());
+      const auto xs = tangentS(h.u, h.v);
+      if (v && xs) {
+        const Vec3 c = glm::cross(*v, *xs);
+        if (glm::length(c) > 0.0) n = glm::normalize(c);
+      }
+    }
+    if (!n) {
+      const auto [u, w] = bary();
+      const auto& tri = mesh_->mesh().triangles[h.primitive];
+      const auto& vn = mesh_->vertexNormals();
+      const Vec3 m = (1.0 - u - w) * vn[tri[0]] + u * vn[tri[1]] + w * vn[tri[2]];
+      n = glm::length(m) > 0.0 ? glm::normalize(m) : mesh_->faceNormal(h.primitive);
+    }
+    setNormal(p, *n);
+  }
+  if (wanted & bit(Quantity::Curvature)) {
+    const auto [u, w] = bary();
+    setCurvature(p, mesh_->curvature().interpolate(mesh_->mesh(), h.primitive, u, w, p.normal()));
+  }
+}
+
+std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance) const {
+  const auto q = stepAlongOn(*mesh_, from, tangent, distance);
+  if (!q) return std::nullopt;
+  Hit h = interpolated(q->hit());  // (s, t) on the mesh face the walk ended in
+  h.t = 0.0;
+  return SmurfPoint(*this, q->position(), h);
+}
+
+}  // namespace smurf

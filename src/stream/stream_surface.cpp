@@ -1,0 +1,232 @@
+// Stream surfaces by an advancing front (see stream_surface.h).
+
+#include "smurf/stream/stream_surface.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+SeedCurve SeedCurve::line(const Vec3& a, const Vec3& b) {
+  return SeedCurve{[a, b](double s) { return a + s * (b - a); }};
+}
+
+SeedCurve SeedCurve::polyline(std::vector<Vec3> points) {
+  if (points.size() < 2) throw InvalidArgument("SeedCurve::polyline: needs at least 2 points");
+  std::vector<double> at(points.size(), 0.0);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    if (!isFinite(points[i]) || !isFinite(points[i - 1])) throw InvalidArgument("SeedCurve::polyline: points must be finite");
+    at[i] = at[i - 1] + glm::length(points[i] - points[i - 1]);
+  }
+  if (!(at.back() > 0.0)) throw InvalidArgument("SeedCurve::polyline: the points have no length");
+  for (double& a : at) a /= at.back();
+  return SeedCurve{[points = std::move(points), at = std::move(at)](double s) {
+    s = std::clamp(s, 0.0, 1.0);
+    const std::size_t i = std::min<std::size_t>(
+        std::size_t(std::upper_bound(at.begin(), at.end(), s) - at.begin()), at.size() - 1);
+    const std::size_t k = i == 0 ? 1 : i;
+    const double f = at[k] > at[k - 1] ? (s - at[k - 1]) / (at[k] - at[k - 1]) : 0.0;
+    return points[k - 1] + f * (points[k] - points[k - 1]);
+  }};
+}
+
+namespace {
+
+struct Particle {
+  double s;
+  Vec3 x;
+  std::uint32_t vertex = 0;
+};
+
+// A front: particles sorted by s, and torn[i] for the link between i and i + 1.
+struct Front {
+  std::vector<Particle> p;
+  std::vector<bool> torn;
+};
+
+class Builder {
+ public:
+  Builder(const VectVolData& field, const SeedCurve& seed, const StreamSurfaceOptions& o)
+      : field_(field), seed_(seed), o_(o) {}
+
+  StreamSurface run() {
+    const double dt = o_.timeStep > 0.0 ? o_.timeStep : o_.maxTime / 100.0;
+    Front front;
+    for (int i = 0; i < o_.seeds; ++i) {
+      const double s = double(i) / (o_.seeds - 1);
+      const Vec3 x = seed_.at(s);
+      if (!isFinite(x)) throw InvalidArgument("buildStreamSurface: the seed curve is not finite at s = " + std::to_string(s));
+      if (!field_.contains(x) || !field_.value(x)) {
+        if (!front.p.empty()) front.torn.back() = true;  // a gap in the seed curve's part inside
+        ++out_.stopped;
+        continue;
+      }
+      front.p.push_back({s, x, vertex(x, s, 0.0)});
+      front.torn.push_back(false);
+    }
+    if (!front.torn.empty()) front.torn.pop_back();  // one link fewer than particles
+    if (front.p.empty()) throw InvalidArgument("buildStreamSurface: the seed curve lies outside the field's domain");
+    double spacing = 0.0;
+    for (std::size_t i = 0; i + 1 < front.p.size(); ++i) spacing = std::max(spacing, glm::length(front.p[i + 1].x - front.p[i].x));
+    maxEdge_ = o_.maxEdge > 0.0 ? o_.maxEdge : 1.5 * spacing;
+    if (!(maxEdge_ > 0.0)) throw InvalidArgument("buildStreamSurface: the seed curve has no length inside the domain");
+    minEdge_ = o_.minEdge > 0.0 ? o_.minEdge : maxEdge_ / 4.0;
+    double t = 0.0;
+    for (int k = 1; t < o_.maxTime && !front.p.empty(); ++k) {
+      const double next = std::min(o_.maxTime, k * dt);
+      Front ahead = advance(front, next - t, next);
+      refine(ahead, next);
+      for (Particle& q : ahead.p) q.vertex = vertex(q.x, q.s, next);
+      strip(front, ahead);
+      front = std::move(ahead);
+      t = next;
+    }
+    return std::move(out_);
+  }
+
+ private:
+  std::uint32_t vertex(const Vec3& x, double s, double t) {
+    out_.mesh.positions.push_back(x);
+    out_.s.push_back(s);
+    out_.t.push_back(t);
+    return std::uint32_t(out_.mesh.positions.size() - 1);
+  }
+
+  // Every particle one time step on; those that stop early leave the front, and the link
+  // over them is torn when their neighbours cannot be joined later.
+  Front advance(const Front& front, double step, double) {
+    Front ahead;
+    bool tornSince = false;  // a torn link since the last survivor
+    for (std::size_t i = 0; i < front.p.size(); ++i) {
+      if (i > 0 && front.torn[i - 1]) tornSince = true;
+      const FlowEnd e = smurf::advect(field_, front.p[i].x, step, o_.integration);
+      if (e.stop != StopReason::Time) {
+        ++out_.stopped;
+        continue;
+      }
+      if (!ahead.p.empty()) ahead.torn.push_back(tornSince);
+      ahead.p.push_back({front.p[i].s, e.position});
+      tornSince = false;
+    }
+    return ahead;
+  }
+
+  // Inserts streamlines (from the seed curve, integrated to `time`) where neighbours are
+  // farther apart than maxEdge, tears where that cannot help, removes where the front
+  // converges.
+  void refine(Front& f, double time) {
+    for (std::size_t i = 0; i + 1 < f.p.size();) {
+      if (f.torn[i] || glm::length(f.p[i + 1].x - f.p[i].x) <= maxEdge_) {
+        ++i;
+        continue;
+      }
+      const double s = 0.5 * (f.p[i].s + f.p[i + 1].s);
+      if (f.p[i + 1].s - f.p[i].s < o_.minSeedGap || f.p.size() >= o_.maxStreamlines) {
+        f.torn[i] = true;
+        ++out_.tears;
+        ++i;
+        continue;
+      }
+      const Vec3 x0 = seed_.at(s);
+      const FlowEnd e = field_.contains(x0) ? smurf::advect(field_, x0, time, o_.integration) : FlowEnd{x0, 0.0, 0.0, StopReason::LeftDomain};
+      if (e.stop != StopReason::Time) {
+        f.torn[i] = true;  // the new streamline stops early: the surface parts here
+        ++out_.tears;
+        ++i;
+        continue;
+      }
+      f.p.insert(f.p.begin() + std::ptrdiff_t(i) + 1, Particle{s, e.position});
+      f.torn.insert(f.torn.begin() + std::ptrdiff_t(i) + 1, false);
+      ++out_.inserted;  // and look at the left half again
+    }
+    for (std::size_t i = 1; i + 1 < f.p.size();) {
+      const bool close = glm::length(f.p[i].x - f.p[i - 1].x) < minEdge_ || glm::length(f.p[i + 1].x - f.p[i].x) < minEdge_;
+      if (!f.torn[i - 1] && !f.torn[i] && close && glm::length(f.p[i + 1].x - f.p[i - 1].x) < 0.5 * maxEdge_) {
+        f.p.erase(f.p.begin() + std::ptrdiff_t(i));
+        f.torn.erase(f.torn.begin() + std::ptrdiff_t(i));
+        ++out_.removed;
+        continue;
+      }
+      ++i;
+    }
+  }
+
+  // Triangles between two fronts, zipped in the order of s (a monotone merge, so the strip
+  // is triangulated without overlaps and every front vertex is used by both strips it
+  // bounds: no T-junctions). Triangles over a torn link of either front are left out.
+  void strip(const Front& a, const Front& b) {
+    if (a.p.empty() || b.p.empty()) return;
+    auto tornIntervals = [](const Front& f) {
+      std::vector<std::pair<double, double>> gaps;
+      for (std::size_t i = 0; i < f.torn.size(); ++i) {
+        if (f.torn[i]) gaps.emplace_back(f.p[i].s, f.p[i + 1].s);
+      }
+      return gaps;
+    };
+    const auto gaps = [&] {
+      auto g = tornIntervals(a);
+      const auto h = tornIntervals(b);
+      g.insert(g.end(), h.begin(), h.end());
+      return g;
+    }();
+    auto emit = [&](const Particle& p, const Particle& q, const Particle& r) {
+      const double lo = std::min({p.s, q.s, r.s}), hi = std::max({p.s, q.s, r.s});
+      for (const auto& [g0, g1] : gaps) {
+        if (lo < g1 && hi > g0) return;  // overlaps a tear
+      }
+      // Wound so that the face normal follows dx/dt x dx/ds (v x the time-line tangent).
+      out_.mesh.triangles.push_back({p.vertex, q.vertex, r.vertex});
+    };
+    std::size_t i = 0, j = 0;
+    while (i + 1 < a.p.size() || j + 1 < b.p.size()) {
+      const bool canA = i + 1 < a.p.size(), canB = j + 1 < b.p.size();
+      if (canA && canB && a.p[i + 1].s == b.p[j + 1].s) {
+        // The same streamline on both fronts: a quad, split along its shorter diagonal.
+        const Particle &p = a.p[i], &q = a.p[i + 1], &r = b.p[j], &u = b.p[j + 1];
+        if (glm::length(q.x - r.x) <= glm::length(u.x - p.x)) {
+          emit(p, r, q);
+          emit(q, r, u);
+        } else {
+          emit(p, r, u);
+          emit(p, u, q);
+        }
+        ++i;
+        ++j;
+      } else if (canA && (!canB || a.p[i + 1].s < b.p[j + 1].s)) {
+        emit(a.p[i], b.p[j], a.p[i + 1]);
+        ++i;
+      } else {
+        emit(a.p[i], b.p[j], b.p[j + 1]);
+        ++j;
+      }
+    }
+  }
+
+  const VectVolData& field_;
+  const SeedCurve& seed_;
+  StreamSurfaceOptions o_;
+  double maxEdge_ = 0.0, minEdge_ = 0.0;
+  StreamSurface out_;
+};
+
+}  // namespace
+
+StreamSurface buildStreamSurface(const VectVolData& field, const SeedCurve& seed,
+                                 const StreamSurfaceOptions& options) {
+  if (!seed.at) throw InvalidArgument("buildStreamSurface: the seed curve has no function");
+  if (!(options.maxTime > 0.0) || !std::isfinite(options.maxTime)) {
+    throw InvalidArgument("StreamSurfaceOptions.maxTime: must be positive and finite");
+  }
+  if (!(options.timeStep >= 0.0) || options.seeds < 2 || !(options.maxEdge >= 0.0) || !(options.minEdge >= 0.0) ||
+      !(options.minSeedGap > 0.0)) {
+    throw InvalidArgument("StreamSurfaceOptions: timeStep, maxEdge, minEdge >= 0, minSeedGap > 0, seeds >= 2");
+  }
+  if (options.maxTime / (options.timeStep > 0.0 ? options.timeStep : options.maxTime / 100.0) > 1e6) {
+    throw InvalidArgument("StreamSurfaceOptions: more than a million time lines (timeStep too small)");
+  }
+  return Builder(field, seed, options).run();
+}
+
+}  // namespace smurf

@@ -1,0 +1,208 @@
+// Stream surfaces and StreamSmurf against closed forms: the helicoid of a screw flow, the
+// linear saddle flow, and a tear at a critical point on the seed's way.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "smurf/smurf.h"
+
+namespace smurf {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLead = 0.2;  // screw flow v = (-y, x, kLead)
+
+std::shared_ptr<VectVolData> screwField() {
+  return VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{-p.y, p.x, T(kLead)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 3)}, "screw");
+}
+// The helicoid swept by the radial seed line from (0.5, 0, 0) to (1.5, 0, 0).
+Vec3 helicoid(double s, double t) {
+  const double r = 0.5 + s;
+  return Vec3(r * std::cos(t), r * std::sin(t), kLead * t);
+}
+Vec3 helicoidNormal(double s, double t) {  // v x dx/ds
+  const Vec3 v(-(0.5 + s) * std::sin(t), (0.5 + s) * std::cos(t), kLead), xs(std::cos(t), std::sin(t), 0.0);
+  return glm::normalize(glm::cross(v, xs));
+}
+
+// Edges used once (boundary) and more than twice (non-manifold) of a mesh.
+std::pair<int, int> edgeUse(const TriangleMesh& m) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> use;
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) ++use[std::minmax(t[k], t[(k + 1) % 3])];
+  }
+  int once = 0, more = 0;
+  for (const auto& [e, n] : use) {
+    once += n == 1;
+    more += n > 2;
+  }
+  return {once, more};
+}
+
+TEST(StreamSurface, HelicoidIsAccurateAndWatertight) {
+  const auto field = screwField();
+  StreamSurfaceOptions o;
+  o.maxTime = 2 * kPi;
+  o.seeds = 16;
+  const StreamSurface s = buildStreamSurface(*field, SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  // A rigid screw motion: neighbours keep their distance, nothing is inserted or removed.
+  EXPECT_EQ(s.inserted, 0u);
+  EXPECT_EQ(s.removed, 0u);
+  EXPECT_EQ(s.tears, 0u);
+  EXPECT_EQ(s.stopped, 0u);
+  EXPECT_EQ(s.mesh.positions.size(), 16u * 101u);
+  EXPECT_EQ(s.mesh.triangles.size(), 2u * 15u * 100u);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) {
+    worst = std::max(worst, glm::length(s.mesh.positions[i] - helicoid(s.s[i], s.t[i])));
+  }
+  std::printf("helicoid: %zu triangles, max vertex error %.2e\n", s.mesh.triangles.size(), worst);
+  EXPECT_LT(worst, 1e-8);  // Dormand-Prince at 1e-10 of the domain diagonal per step
+  // Watertight: one boundary loop (the strip's rim), no edge used more than twice, and the
+  // faces wound as v x dx/ds.
+  const auto [once, more] = edgeUse(s.mesh);
+  EXPECT_EQ(more, 0);
+  EXPECT_EQ(once, 2 * 15 + 2 * 100);
+  for (const auto& t : s.mesh.triangles) {
+    const Vec3 &a = s.mesh.positions[t[0]], &b = s.mesh.positions[t[1]], &c = s.mesh.positions[t[2]];
+    const Vec3 n = glm::normalize(glm::cross(b - a, c - a));
+    const double sc = (s.s[t[0]] + s.s[t[1]] + s.s[t[2]]) / 3, tc = (s.t[t[0]] + s.t[t[1]] + s.t[t[2]]) / 3;
+    EXPECT_GT(glm::dot(n, helicoidNormal(sc, tc)), 0.99);
+  }
+}
+
+TEST(StreamSurface, SaddleFlowInsertsStreamlinesAndLosesThoseThatLeave) {
+  // v = (x, -y, 0.3): neighbours separate like e^t along x; |x| > 3 leaves the domain.
+  const auto field = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{p.x, -p.y, T(0.3)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 2)}, "saddle");
+  StreamSurfaceOptions o;
+  o.maxTime = 2.0;
+  o.seeds = 9;
+  const SeedCurve seed = SeedCurve::line(Vec3(-1, 1, 0), Vec3(1, 1, 0));
+  const StreamSurface s = buildStreamSurface(*field, seed, o);
+  EXPECT_GT(s.inserted, 10u);
+  EXPECT_GT(s.stopped, 0u);
+  EXPECT_EQ(s.tears, 0u);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) {
+    const Vec3 x0 = seed.at(s.s[i]);
+    const Vec3 exact(x0.x * std::exp(s.t[i]), x0.y * std::exp(-s.t[i]), 0.3 * s.t[i]);
+    worst = std::max(worst, glm::length(s.mesh.positions[i] - exact));
+  }
+  std::printf("saddle: %zu triangles, %zu inserted, %zu stopped, max vertex error %.2e\n", s.mesh.triangles.size(),
+              s.inserted, s.stopped, worst);
+  EXPECT_LT(worst, 1e-8);
+  const auto [once, more] = edgeUse(s.mesh);
+  EXPECT_EQ(more, 0);
+  // Along every time line the neighbours stay within maxEdge (1.5 x the seed spacing 0.25).
+  std::map<double, std::vector<std::pair<double, Vec3>>> lines;
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) lines[s.t[i]].emplace_back(s.s[i], s.mesh.positions[i]);
+  double longest = 0.0;
+  for (auto& [t, pts] : lines) {
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k + 1 < pts.size(); ++k) longest = std::max(longest, glm::length(pts[k + 1].second - pts[k].second));
+  }
+  EXPECT_LE(longest, 1.5 * 0.25 + 1e-12);
+}
+
+TEST(StreamSurface, TearsAtACriticalPoint) {
+  // v = (x, -y, 0) has a saddle point at the origin; the seed line y = 1 crosses its stable
+  // manifold at s = 0.5. Streamlines near it slow down below minSpeed and stop: the surface
+  // parts there, and no later triangle spans s = 0.5.
+  const auto field = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{p.x, -p.y, T(0.0)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 1)}, "stagnation");
+  StreamSurfaceOptions o;
+  o.maxTime = 4.0;
+  o.seeds = 17;
+  o.integration.minSpeed = 0.1;
+  const StreamSurface s = buildStreamSurface(*field, SeedCurve::line(Vec3(-1, 1, 0), Vec3(1, 1, 0)), o);
+  std::printf("stagnation: %zu triangles, %zu inserted, %zu tears, %zu stopped\n", s.mesh.triangles.size(), s.inserted,
+              s.tears, s.stopped);
+  EXPECT_GT(s.tears, 0u);
+  EXPECT_GT(s.stopped, 0u);
+  int late = 0;
+  for (const auto& t : s.mesh.triangles) {
+    const double tmin = std::min({s.t[t[0]], s.t[t[1]], s.t[t[2]]});
+    const double slo = std::min({s.s[t[0]], s.s[t[1]], s.s[t[2]]}), shi = std::max({s.s[t[0]], s.s[t[1]], s.s[t[2]]});
+    if (tmin > 2.5) {
+      ++late;
+      EXPECT_FALSE(slo < 0.5 && shi > 0.5) << "a late triangle spans the separatrix";
+    }
+  }
+  EXPECT_GT(late, 0);  // the two halves go on
+  EXPECT_EQ(edgeUse(s.mesh).second, 0);
+}
+
+TEST(StreamSurface, BadInput) {
+  const auto field = screwField();
+  StreamSurfaceOptions o;
+  o.maxTime = 0.0;
+  EXPECT_THROW(buildStreamSurface(*field, SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1, 0, 0)), o), InvalidArgument);
+  o.maxTime = 1.0;
+  EXPECT_THROW(buildStreamSurface(*field, SeedCurve::line(Vec3(10, 0, 0), Vec3(11, 0, 0)), o), InvalidArgument);
+  EXPECT_THROW(SeedCurve::polyline({Vec3(0.0)}), InvalidArgument);
+  const SeedCurve poly = SeedCurve::polyline({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 3, 0)});
+  EXPECT_EQ(poly.at(0.25), Vec3(1, 0, 0));  // arc length: 1 of 4
+  EXPECT_EQ(poly.at(1.0), Vec3(1, 3, 0));
+}
+
+TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
+  StreamSmurfOptions o;
+  o.surface.maxTime = 2 * kPi;
+  o.surface.seeds = 16;
+  const auto refined = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  o.refineHits = false;
+  const auto coarse = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(0.02, 0.98);
+  double worstRefined = 0.0, worstCoarse = 0.0, worstNormal = 0.0, worstParam = 0.0;
+  int hits = 0;
+  for (int i = 0; i < 200; ++i) {
+    // A ray along the exact normal through a point of the exact surface: it meets the
+    // surface exactly there (the helicoid's sheets are 2 pi kLead = 1.26 apart in z).
+    const double s = U(rng), t = U(rng) * 2 * kPi;
+    const Vec3 p = helicoid(s, t), n = helicoidNormal(s, t);
+    const Ray ray{p + 0.1 * n, -n, 0.0, 0.2};
+    const auto a = refined->firstHit(ray);
+    const auto b = coarse->firstHit(ray);
+    ASSERT_TRUE(a && b) << "no hit at s " << s << " t " << t << ": a hole";
+    ++hits;
+    worstRefined = std::max(worstRefined, glm::length(a->position() - p));
+    worstCoarse = std::max(worstCoarse, glm::length(b->position() - p));
+    worstNormal = std::max(worstNormal, glm::length(a->normal() - n));
+    const auto [ps, pt] = refined->parameters(*a);
+    worstParam = std::max({worstParam, std::fabs(ps - s), std::fabs(pt - t)});
+  }
+  std::printf("StreamSmurf: %d hits, refined position error %.2e (mesh %.2e), normal %.2e, (s,t) %.2e\n", hits,
+              worstRefined, worstCoarse, worstNormal, worstParam);
+  EXPECT_LT(worstRefined, 1e-8);
+  EXPECT_LT(worstNormal, 1e-6);  // v x dx/ds with dx/ds by central differences
+  EXPECT_LT(worstParam, 1e-8);
+  EXPECT_GT(worstCoarse, 10 * worstRefined);  // the refinement does something
+  EXPECT_LT(worstCoarse, 0.01);
+  // Curvature from the mesh estimator: the helicoid is minimal (k1 = -k2).
+  const auto q = refined->firstHit(Ray{helicoid(0.5, 3.0) + 0.1 * helicoidNormal(0.5, 3.0), -helicoidNormal(0.5, 3.0), 0.0, 0.2});
+  ASSERT_TRUE(q);
+  const Curvature k = q->curvature();
+  EXPECT_NEAR(k.k1 + k.k2, 0.0, 0.02 * k.k1);
+  // Exact: |K| = c^2 / (r^2 + c^2)^2 at radius r = 1.
+  EXPECT_NEAR(-k.k1 * k.k2, kLead * kLead / std::pow(1.0 + kLead * kLead, 2), 0.02);
+  // A step stays on the surface.
+  const auto st = refined->step(*q, Vec3(0, 0, 1), 0.2);
+  ASSERT_TRUE(st);
+  const auto [ss, tt] = refined->parameters(*st);
+  EXPECT_LT(glm::length(st->position() - helicoid(ss, tt)), 2e-3);  // the mesh's chord error
+}
+
+}  // namespace
+}  // namespace smurf
