@@ -55,6 +55,8 @@ if(SMURF_BUILD_EXAMPLES)
            ${SMURF_DATA_DIR}/volumes/tooth_103x94x161_uint8.raw)
   add_test(NAME example_fig8_lobster COMMAND fig9_contours ${example_out}/fig8_lobster.png
            ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
+  add_test(NAME example_stream_surfaces COMMAND stream_surfaces ${example_out} ${SMURF_DATA_DIR})
+  set_tests_properties(example_stream_surfaces PROPERTIES PASS_REGULAR_EXPRESSION "carotid .* triangles")
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()
 

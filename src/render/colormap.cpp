@@ -99,6 +99,19 @@ Vec3 divergingColor(double s) {
   return c;
 }
 
+Vec3 sequentialColor(double s) {
+  // Five stops along a blue - teal - green - yellow ramp of rising lightness (after the
+  // perceptual scales of matplotlib's default, approximated here by hand).
+  static constexpr double kStops[5][3] = {
+      {0.27, 0.00, 0.33}, {0.23, 0.32, 0.55}, {0.13, 0.57, 0.55}, {0.37, 0.79, 0.38}, {0.99, 0.91, 0.14}};
+  if (std::isnan(s)) return Vec3(0.5);
+  const double u = std::clamp(s, 0.0, 1.0) * 4.0;
+  const int i = std::min(int(u), 3);
+  const double f = u - i;
+  return Vec3((1 - f) * kStops[i][0] + f * kStops[i + 1][0], (1 - f) * kStops[i][1] + f * kStops[i + 1][1],
+              (1 - f) * kStops[i][2] + f * kStops[i + 1][2]);
+}
+
 void drawText(Image& image, int x, int y, const std::string& text, const Vec3& color, int scale) {
   for (char ch : text) {
     if (const Glyph* g = glyph(ch)) {

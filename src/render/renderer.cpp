@@ -100,9 +100,10 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
           if (options.mode == RenderMode::Contour) {
             // SMURF Fig. 9: value 1 - (-dir . n) near the silhouette, drawn as ink on paper.
             const double v = c < options.contourThreshold ? 1.0 - c : 0.0;
-            image.set(x, y, options.background * (1.0 - v));
+            image.set(x, y, (options.colorOf ? options.colorOf(*p) : options.background) * (1.0 - v));
           } else {
-            image.set(x, y, options.surfaceColor * (0.15 + 0.85 * diffuse(options, p->normal(), ray.direction)));
+            const Vec3 color = options.colorOf ? options.colorOf(*p) : options.surfaceColor;
+            image.set(x, y, color * (0.15 + 0.85 * diffuse(options, p->normal(), ray.direction)));
           }
         },
         options.parallel);

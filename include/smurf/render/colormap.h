@@ -12,6 +12,10 @@ namespace smurf {
 /// at -1, near-white at 0, red at +1; values outside are clamped. Display RGB.
 Vec3 divergingColor(double s);
 
+/// A sequential scale for unsigned quantities (a stream surface's time): s in [0, 1] from
+/// dark blue through teal and green to yellow, monotone in lightness; clamped outside.
+Vec3 sequentialColor(double s);
+
 /// Draws a horizontal colour bar of the diverging scale at the bottom of `image`, labelled
 /// with -limit, 0 and +limit (a built-in pixel font, so no font files are needed) and a
 /// short title such as "mean curvature".

@@ -2,6 +2,7 @@
 /// @file
 /// Ray-casting renderers that work on any Smurf through its public interface.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,10 @@ struct RenderOptions {
   bool legend = true;
   Vec3 background{1.0, 1.0, 1.0};
   Vec3 surfaceColor{0.85, 0.8, 0.7};
+  /// Shaded and contour modes: the surface's colour at a point, instead of surfaceColor
+  /// (contour mode then draws its ink over this colour instead of the background); e.g. a
+  /// stream surface coloured by time. Called from the worker threads: must be thread-safe.
+  std::function<Vec3(const SmurfPoint&)> colorOf;
   /// Shaded and transparent modes: directional lights, two-sided diffuse; empty means a
   /// headlight (a light at the eye).
   std::vector<Light> lights;
