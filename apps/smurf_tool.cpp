@@ -46,6 +46,10 @@ std::pair<int, int> parseSize(const std::string& text) {
 struct RenderArgs {
   std::string surface = "torus";
   std::string volume, raw, kernel = "trilinear", mesh;
+  std::string stream, seed;
+  double time = 1.0;
+  int seeds = 32;
+  bool noRefine = false;
   double iso = std::numeric_limits<double>::quiet_NaN();
   std::string mode = "shaded";
   std::string measure = "mean";
@@ -63,11 +67,34 @@ struct RenderArgs {
   bool surfaceGiven = false;
 };
 
-std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
-  if (!a.mesh.empty()) {
-    if (!a.volume.empty()) throw smurf::InvalidArgument("give either --mesh or --volume, not both");
-    return smurf::PolySmurf::load(a.mesh);
+// "x,y,z:x,y,z[:...]" -> the points of a seed polyline.
+std::vector<Vec3> parseSeed(const std::string& text) {
+  std::vector<Vec3> points;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(':', start), text.size());
+    points.push_back(parseVec3(text.substr(start, end - start), "--seed"));
+    start = end + 1;
   }
+  if (points.size() < 2) throw smurf::InvalidArgument("--seed: expected at least two points 'x,y,z:x,y,z', got '" + text + "'");
+  return points;
+}
+
+std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
+  const int inputs = !a.mesh.empty() + !a.volume.empty() + !a.stream.empty();
+  if (inputs > 1) throw smurf::InvalidArgument("give one of --mesh, --volume and --stream");
+  if (!a.stream.empty()) {
+    if (a.seed.empty()) throw smurf::InvalidArgument("--stream needs --seed x,y,z:x,y,z");
+    const bool file = a.stream.find('.') != std::string::npos || a.stream.find('/') != std::string::npos;
+    std::shared_ptr<const smurf::VectVolData> field =
+        file ? smurf::readVtkVectors(a.stream) : smurf::VectVolData::builtin(a.stream);
+    smurf::StreamSmurfOptions o;
+    o.surface.maxTime = a.time;
+    o.surface.seeds = a.seeds;
+    o.refineHits = !a.noRefine;
+    return smurf::StreamSmurf::create(field, smurf::SeedCurve::polyline(parseSeed(a.seed)), o);
+  }
+  if (!a.mesh.empty()) return smurf::PolySmurf::load(a.mesh);
   if (a.volume.empty()) return smurf::AnaSmurf::builtin(a.surface);
   if (std::isnan(a.iso)) throw smurf::InvalidArgument("--volume needs --iso VALUE");
   auto volume = a.raw.empty() ? smurf::readVolume(a.volume)
@@ -78,7 +105,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
 }
 
 int runScene(const RenderArgs& a) {
-  if (a.surfaceGiven || !a.volume.empty() || !a.mesh.empty()) {
+  if (a.surfaceGiven || !a.volume.empty() || !a.mesh.empty() || !a.stream.empty()) {
     throw smurf::InvalidArgument("give either a scene file or --surface / --volume, not both");
   }
   smurf::Scene scene = smurf::loadScene(a.scene);
@@ -112,6 +139,12 @@ int runRender(const RenderArgs& a) {
   options.parallel.threads = a.threads;
   options.parallel.progress = !a.noProgress;
   options.parallel.label = "smurf render";
+  if (const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(surface.get())) {
+    // A stream surface is coloured by its integration time (dark blue at the seed curve).
+    options.colorOf = [stream, T = a.time](const smurf::SmurfPoint& p) {
+      return 0.35 + 0.65 * smurf::sequentialColor(stream->parameters(p).second / T);
+    };
+  }
   const smurf::Image image = smurf::render(*surface, *camera, options);
   smurf::writeImage(image, a.output);
   return 0;
@@ -179,6 +212,13 @@ int main(int argc, char** argv) {
                      "raw file with --raw");
   render->add_option("--mesh", a.mesh,
                      "Render a triangle mesh instead: .ply, .obj, .off or .stl");
+  render->add_option("--stream", a.stream,
+                     "Stream surface of a flow: a VTK vectors file (.vtk) or a built-in flow (abc, lorenz,\n"
+                     "saddle, screw), with --seed, --time and --seeds; coloured by time");
+  render->add_option("--seed", a.seed, "Seed polyline of --stream: x,y,z:x,y,z[:x,y,z...]");
+  render->add_option("--time", a.time, "Integration time of --stream")->capture_default_str();
+  render->add_option("--seeds", a.seeds, "Streamlines started on the --seed curve")->capture_default_str();
+  render->add_flag("--no-refine", a.noRefine, "--stream: show the pre-integrated mesh's hits (faster)");
   render->add_option("--raw", a.raw,
                      "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
                      "301x324x56:uint8:little:1,1,1.4");

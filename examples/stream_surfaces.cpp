@@ -15,7 +15,6 @@
 namespace {
 
 using smurf::Vec3;
-using smurf::Vec3T;
 
 struct Case {
   std::string name;
@@ -53,29 +52,13 @@ int main(int argc, char** argv) try {
   const std::filesystem::path out = argc > 1 ? argv[1] : ".";
   const double pi = 3.14159265358979323846;
   std::vector<Case> cases;
-  // Arnold-Beltrami-Childress flow, A = sqrt 3, B = sqrt 2, C = 1, on its periodic cell.
-  cases.push_back({"abc",
-                   smurf::VectVolData::analytic([](const auto& p) {
-                     using smurf::sin, smurf::cos;
-                     using T = std::decay_t<decltype(p.x)>;
-                     const double A = std::sqrt(3.0), B = std::sqrt(2.0), C = 1.0;
-                     return Vec3T<T>{A * sin(p.z) + C * cos(p.y), B * sin(p.x) + A * cos(p.z), C * sin(p.y) + B * cos(p.x)};
-                   }, smurf::Bounds{Vec3(0.0), Vec3(2 * pi)}, "ABC flow"),
-                   smurf::SeedCurve::line(Vec3(2.0, 3.0, 2.0), Vec3(4.0, 3.0, 2.0)), 4.0, Vec3(-1, -1.2, -0.8), Vec3(0, 0, 1)});
-  // Lorenz system, sigma = 10, rho = 28, beta = 8/3.
-  cases.push_back({"lorenz",
-                   smurf::VectVolData::analytic([](const auto& p) {
-                     using T = std::decay_t<decltype(p.x)>;
-                     return Vec3T<T>{10.0 * (p.y - p.x), p.x * (28.0 - p.z) - p.y, p.x * p.y - (8.0 / 3.0) * p.z};
-                   }, smurf::Bounds{Vec3(-30, -30, -5), Vec3(30, 30, 60)}, "Lorenz"),
-                   smurf::SeedCurve::line(Vec3(-2, -2, 20), Vec3(2, 2, 20)), 0.9, Vec3(-0.3, 1, -0.4), Vec3(0, 0, 1)});
-  // A screw flow: the helicoid of a radial seed line.
-  cases.push_back({"helicoid",
-                   smurf::VectVolData::analytic([](const auto& p) {
-                     using T = std::decay_t<decltype(p.x)>;
-                     return Vec3T<T>{-p.y, p.x, T(0.2)};
-                   }, smurf::Bounds{Vec3(-2, -2, -1), Vec3(2, 2, 3)}, "screw"),
-                   smurf::SeedCurve::line(Vec3(0.3, 0, 0), Vec3(1.5, 0, 0)), 2 * pi, Vec3(-1, -0.6, -0.7), Vec3(0, 0, 1)});
+  // The ready-made flows (VectVolData::builtin documents their parameters and domains).
+  cases.push_back({"abc", smurf::VectVolData::builtin("abc"), smurf::SeedCurve::line(Vec3(2.0, 3.0, 2.0), Vec3(4.0, 3.0, 2.0)),
+                   4.0, Vec3(-1, -1.2, -0.8), Vec3(0, 0, 1)});
+  cases.push_back({"lorenz", smurf::VectVolData::builtin("lorenz"), smurf::SeedCurve::line(Vec3(-2, -2, 20), Vec3(2, 2, 20)),
+                   0.9, Vec3(-0.3, 1, -0.4), Vec3(0, 0, 1)});
+  cases.push_back({"helicoid", smurf::VectVolData::builtin("screw"), smurf::SeedCurve::line(Vec3(0.3, 0, 0), Vec3(1.5, 0, 0)),
+                   2 * pi, Vec3(-1, -0.6, -0.7), Vec3(0, 0, 1)});
   if (argc > 2) {
     const auto carotid = smurf::readVtkVectors(std::filesystem::path(argv[2]) / "vectors" / "carotid.vtk");
     cases.push_back({"carotid", carotid, smurf::SeedCurve::line(Vec3(116.6, 106.5, 3), Vec3(113.4, 101.5, 3)), 8.0,

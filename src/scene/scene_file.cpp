@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -11,7 +12,9 @@
 #include "smurf/core/error.h"
 #include "smurf/iso/iso_smurf.h"
 #include "smurf/mesh/poly_smurf.h"
+#include "smurf/stream/stream_smurf.h"
 #include "smurf/volume/readers.h"
+#include "smurf/volume/vect_vol_data.h"
 
 namespace smurf {
 namespace fs = std::filesystem;
@@ -213,7 +216,32 @@ Scene loadScene(const fs::path& file) {
                          id});
       scene.options.materials.push_back(m);
     } else if (type == "stream") {
-      r.fail(path + ".type", "'" + type + "' surfaces are not available in this version yet");
+      r.onlyKeys(s, path, {"id", "type", "field", "flow", "seed", "time", "timeStep", "seeds", "refine", "material"});
+      std::shared_ptr<const VectVolData> field;
+      if (s.contains("field") == s.contains("flow")) r.fail(path, "give either field (a VTK vectors file) or flow (a built-in flow)");
+      if (s.contains("field")) {
+        const fs::path f = r.file(s["field"], path + ".field");
+        field = r.at(path + ".field", [&] { return readVtkVectors(f); });
+      } else {
+        const std::string name = r.text(s["flow"], path + ".flow");
+        field = r.at(path + ".flow", [&] { return VectVolData::builtin(name); });
+      }
+      const json& seed = r.need(s, path, "seed");
+      if (!seed.is_array() || seed.size() < 2) r.fail(path + ".seed", "expected an array of at least two points");
+      std::vector<Vec3> points;
+      for (std::size_t k = 0; k < seed.size(); ++k) points.push_back(r.vec3(seed[k], path + ".seed[" + std::to_string(k) + "]"));
+      StreamSmurfOptions so;
+      so.surface.maxTime = r.number(r.need(s, path, "time"), path + ".time");
+      so.surface.timeStep = r.number(s, path, "timeStep", 0.0);
+      const double seeds = r.number(s, path, "seeds", so.surface.seeds);
+      if (seeds < 2 || seeds > 100000 || seeds != std::floor(seeds)) r.fail(path + ".seeds", "must be an integer from 2 to 100000");
+      so.surface.seeds = int(seeds);
+      if (s.contains("refine")) {
+        if (!s["refine"].is_boolean()) r.fail(path + ".refine", "expected true or false");
+        so.refineHits = s["refine"].get<bool>();
+      }
+      members.push_back({r.at(path, [&] { return StreamSmurf::create(field, SeedCurve::polyline(points), so); }), id});
+      scene.options.materials.push_back(m);
     } else {
       r.fail(path + ".type", "'" + type + "' is not volume, analytic, mesh or stream");
     }

@@ -56,6 +56,40 @@ std::shared_ptr<VectVolData> VectVolData::fromOpaque(std::function<Vec3(const Ve
   return std::make_shared<VectVolData>(std::move(fn), domain, std::move(name));
 }
 
+std::vector<std::string> VectVolData::builtinNames() { return {"abc", "lorenz", "saddle", "screw"}; }
+
+std::shared_ptr<VectVolData> VectVolData::builtin(const std::string& name) {
+  const double pi = 3.14159265358979323846;
+  if (name == "abc") {
+    return analytic([](const auto& p) {
+      using T = std::decay_t<decltype(p.x)>;
+      const double A = std::sqrt(3.0), B = std::sqrt(2.0), C = 1.0;
+      return Vec3T<T>{A * sin(p.z) + C * cos(p.y), B * sin(p.x) + A * cos(p.z), C * sin(p.y) + B * cos(p.x)};
+    }, Bounds{Vec3(0.0), Vec3(2 * pi)}, "abc");
+  }
+  if (name == "lorenz") {
+    return analytic([](const auto& p) {
+      using T = std::decay_t<decltype(p.x)>;
+      return Vec3T<T>{10.0 * (p.y - p.x), p.x * (28.0 - p.z) - p.y, p.x * p.y - (8.0 / 3.0) * p.z};
+    }, Bounds{Vec3(-30, -30, -5), Vec3(30, 30, 60)}, "lorenz");
+  }
+  if (name == "screw") {
+    return analytic([](const auto& p) {
+      using T = std::decay_t<decltype(p.x)>;
+      return Vec3T<T>{-p.y, p.x, T(0.2)};
+    }, Bounds{Vec3(-2, -2, -1), Vec3(2, 2, 3)}, "screw");
+  }
+  if (name == "saddle") {
+    return analytic([](const auto& p) {
+      using T = std::decay_t<decltype(p.x)>;
+      return Vec3T<T>{p.x, -p.y, T(0.3)};
+    }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 2)}, "saddle");
+  }
+  std::string list;
+  for (const auto& n : builtinNames()) list += (list.empty() ? "" : ", ") + n;
+  throw InvalidArgument("unknown flow '" + name + "' (known: " + list + ")");
+}
+
 bool VectVolData::contains(const Vec3& x) const {
   return x.x >= bounds_.lo.x && x.x <= bounds_.hi.x && x.y >= bounds_.lo.y && x.y <= bounds_.hi.y &&
          x.z >= bounds_.lo.z && x.z <= bounds_.hi.z;

@@ -70,7 +70,13 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
       {R"({"surfaces": [{"type": "analytic", "name": "klein"}], )" + kCamera + "}", "surfaces[0].name: unknown analytic surface 'klein'"},
       {R"({"surfaces": [{"type": "analytic", "name": "torus", "R": 0.2, "r": 0.4}], )" + kCamera + "}", "surfaces[0]: torus: R must be"},
       {R"({"surfaces": [{"type": "blob"}], )" + kCamera + "}", "surfaces[0].type: 'blob' is not"},
-      {R"({"surfaces": [{"type": "stream", "file": "x.vtk"}], )" + kCamera + "}", "surfaces[0].type: 'stream' surfaces are not available"},
+      {R"({"surfaces": [{"type": "stream", "file": "x.vtk"}], )" + kCamera + "}", "surfaces[0].file: unknown key"},
+      {R"({"surfaces": [{"type": "stream", "flow": "abc", "time": 1}], )" + kCamera + "}", "surfaces[0].seed: missing"},
+      {R"({"surfaces": [{"type": "stream", "flow": "vortex", "seed": [[0,0,0],[1,0,0]], "time": 1}], )" + kCamera + "}", "surfaces[0].flow: unknown flow 'vortex'"},
+      {R"({"surfaces": [{"type": "stream", "flow": "abc", "field": "x.vtk", "seed": [[1,1,1],[2,1,1]], "time": 1}], )" + kCamera + "}", "surfaces[0]: give either field"},
+      {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1]], "time": 1}], )" + kCamera + "}", "surfaces[0].seed: expected an array of at least two points"},
+      {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1],[2,1,1]], "time": -1}], )" + kCamera + "}", "surfaces[0]: StreamSurfaceOptions.maxTime"},
+      {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1],[2,1,1]], "time": 1, "seeds": 1.5}], )" + kCamera + "}", "surfaces[0].seeds: must be an integer"},
       {R"({"surfaces": [{"type": "mesh", "file": "x.ply"}], )" + kCamera + "}", "surfaces[0].file: no such file"},
       {R"({"surfaces": [{"type": "mesh", "file": "v.raw"}], )" + kCamera + "}", "surfaces[0].file: '"},
       {R"({"surfaces": [{"type": "volume", "file": "missing.nrrd", "iso": 1}], )" + kCamera + "}", "surfaces[0].file: no such file"},
@@ -93,6 +99,17 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
       EXPECT_NE(m.find("s.json"), std::string::npos) << m;
     }
   }
+}
+
+TEST_F(SceneFile, StreamSurfaces) {
+  write("s.json", R"({"surfaces": [{"type": "stream", "id": "helix", "flow": "screw", "seed": [[0.5, 0, 0], [1.5, 0, 0]],
+                      "time": 6.283185307179586, "seeds": 12, "refine": true}],
+                      "camera": {"view": [0, 0, -1], "up": [0, 1, 0], "size": [32, 24]}})");
+  const Scene scene = loadScene(dir_ / "s.json");
+  // Straight down the z axis at radius 1: the helicoid's sheets at z = 0.2 (t + 2 pi k).
+  const HitList hits = scene.surfaces->hitList(Ray{Vec3(1, 0, 5), Vec3(0, 0, -1)});
+  ASSERT_GE(hits.size(), 1u);
+  EXPECT_NEAR(hits[0].t, 5.0 - 0.2 * 2 * 3.14159265358979323846, 1e-8);  // the t = 2 pi sheet, refined
 }
 
 TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {

@@ -64,6 +64,16 @@ class VectVolData {
     return std::make_shared<VectVolData>(VectorFunction::fromTemplate(std::move(f)), domain,
                                          std::move(name));
   }
+  /// Ready-made analytic flows by name (see builtinNames()); InvalidArgument listing the
+  /// names otherwise:
+  /// - "abc": the Arnold-Beltrami-Childress flow (A = sqrt 3, B = sqrt 2, C = 1) on the
+  ///   periodic cell [0, 2 pi]^3;
+  /// - "lorenz": the Lorenz system (sigma 10, rho 28, beta 8/3) on [-30, 30]^2 x [-5, 60];
+  /// - "screw": v = (-y, x, 0.2) on [-2, 2]^2 x [-1, 3] (a radial seed line sweeps a
+  ///   helicoid);
+  /// - "saddle": the linear field v = (x, -y, 0.3) on [-3, 3]^2 x [-1, 2].
+  static std::shared_ptr<VectVolData> builtin(const std::string& name);
+  static std::vector<std::string> builtinNames();
   /// Analytic data from an opaque callable (derivatives by central differences).
   static std::shared_ptr<VectVolData> fromOpaque(std::function<Vec3(const Vec3&)> f,
                                                  const Bounds& domain, std::string name);
