@@ -33,6 +33,8 @@ if [ -d "$data/volumes" ]; then
       --size 640x640 -o "$out/bunny-$mode.png"
   done
   "$tool" render "$root/docs/scenes/lobster.json" -o "$out/scene-lobster.png"
+  "$tool" curvature "$data/meshes/bunny.ply" -o "$out/bunny-curvature.csv" --timing
+  "$build/bin/stream_surfaces" "$out" "$data"
   "$tool" render --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 \
     --view 0,0,1 --up 0,-1,0 --size 640x640 -o "$out/lobster-shaded.png"
   "$tool" render --volume "$data/volumes/tooth_103x94x161_uint8.raw" --raw 103x94x161:uint8 \
@@ -42,4 +44,7 @@ fi
 "$build/bin/curvature_colors" "$out"
 "$build/bin/fig10_gaussian_curvature" "$out/fig10_gaussian_curvature.png"
 "$build/bin/fig11_curvature_lines" "$out/fig11_curvature_lines.png"
-echo "smurf demo: $(ls "$out" | wc -l) images in $out"
+"$tool" render --stream lorenz --seed -2,-2,20:2,2,20 --time 0.9 --mode contour --view -0.3,1,-0.4 \
+  --size 640x480 -o "$out/lorenz-stream-surface.png"
+"$tool" render "$root/docs/scenes/stream_helicoid.json" -o "$out/scene-stream-helicoid.png"
+echo "smurf demo: $(ls "$out"/*.png | wc -l) images and $(ls "$out"/*.csv 2>/dev/null | wc -l) curvature table in $out"
