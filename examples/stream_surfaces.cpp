@@ -1,6 +1,7 @@
 // Stream surfaces of four flows, drawn with the SMURF paper's contour shading over a colour
 // for the integration time (dark blue at the seed curve, yellow at the end): the ABC flow,
-// the Lorenz system, a screw flow (helicoid) and, with the data folder, the carotid artery.
+// the Lorenz system, a screw flow (helicoid) and, with the data folder, the blunt fin
+// (PLOT3D, curvilinear) and the carotid artery (VTK).
 //
 //   stream_surfaces [output-folder [data-folder]]
 
@@ -61,6 +62,9 @@ int main(int argc, char** argv) try {
                    2 * pi, Vec3(-1, -0.6, -0.7), Vec3(0, 0, 1)});
   if (argc > 2) {
     const auto carotid = smurf::readVtkVectors(std::filesystem::path(argv[2]) / "vectors" / "carotid.vtk");
+    const std::filesystem::path v = std::filesystem::path(argv[2]) / "vectors";
+    cases.push_back({"bluntfin", smurf::readPlot3d(v / "bluntfinxyz.bin", v / "bluntfinq.bin"),
+                     smurf::SeedCurve::line(Vec3(-4, 0.1, 0.3), Vec3(-4, 3.0, 0.3)), 8.0, Vec3(0.3, 0.5, -1), Vec3(1, 0, 0)});
     cases.push_back({"carotid", carotid, smurf::SeedCurve::line(Vec3(116.6, 106.5, 3), Vec3(113.4, 101.5, 3)), 8.0,
                      Vec3(-0.55, -0.84, -0.3), Vec3(0, 0, 1)});
   }

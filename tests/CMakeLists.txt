@@ -79,4 +79,4 @@ target_include_directories(mesh_curvature_test PRIVATE ${PROJECT_SOURCE_DIR}/src
 smurf_test(curvature_tool_test apps/curvature_tool_test.cpp)
 target_compile_definitions(curvature_tool_test PRIVATE SMURF_TOOL="$<TARGET_FILE:smurf_tool>")
 add_dependencies(curvature_tool_test smurf_tool)
-smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp)
+smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp stream/curvilinear_test.cpp)

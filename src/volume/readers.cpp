@@ -405,6 +405,27 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
     if (end == t.c_str() || *end) fail(path, what, "'" + t + "' is not a number");
     return v;
   };
+  // `count` numbers of type t: big-endian binary, or ASCII.
+  auto readValues = [&](std::size_t count, VoxelType t, const std::string& what) {
+    std::vector<float> values;
+    if (binary) {
+      const std::uintmax_t offset = std::uintmax_t(in.tellg());
+      const std::size_t bytes = count * voxelBytes(t);
+      if (offset > size || size - offset < bytes) fail(path, what, "data truncated");
+      std::vector<unsigned char> data(bytes);
+      in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes));
+      values = convert(data.data(), count, t, Endian::Big);
+    } else {
+      // Every ASCII number takes at least two bytes: refuse a header that claims more
+      // numbers than the file can hold before allocating for them.
+      if (count > size / 2) fail(path, what, "the file is too short for " + std::to_string(count) + " numbers");
+      values.resize(count);
+      for (auto& v : values) v = float(number("data"));
+    }
+    return values;
+  };
+  bool curvilinear = false;
+  std::vector<float> nodes;
   auto skipData = [&](std::size_t count, VoxelType t) {
     if (binary) {
       in.seekg(std::streamoff(count * voxelBytes(t)), std::ios::cur);
@@ -414,7 +435,28 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
   };
   while (in >> word) {
     if (word == "DATASET") {
-      if (token("DATASET") != "STRUCTURED_POINTS") fail(path, "DATASET", "only STRUCTURED_POINTS holds scalar volumes");
+      const std::string dataset = token("DATASET");
+      if (dataset == "STRUCTURED_GRID" && kind == "VECTORS") {
+        curvilinear = true;
+      } else if (dataset != "STRUCTURED_POINTS") {
+        fail(path, "DATASET", kind == "VECTORS" ? "only STRUCTURED_POINTS and STRUCTURED_GRID hold vector fields"
+                                                : "only STRUCTURED_POINTS holds scalar volumes");
+      }
+    } else if (word == "POINTS" && curvilinear) {
+      if (!haveDims) fail(path, "POINTS", "before DIMENSIONS");
+      const double n = number("POINTS");
+      if (n != double(grid.sampleCount())) {
+        fail(path, "POINTS", std::to_string(std::size_t(n)) + " points for DIMENSIONS of " + std::to_string(grid.sampleCount()));
+      }
+      VoxelType type;
+      try {
+        type = parseVoxelType(token("POINTS"));
+      } catch (const InvalidArgument& e) {
+        fail(path, "POINTS", e.what());
+      }
+      std::string rest;
+      std::getline(in, rest);
+      nodes = readValues(3 * grid.sampleCount(), type, "POINTS");
     } else if (word == "DIMENSIONS") {
       for (int a = 0; a < 3; ++a) {
         const double d = number("DIMENSIONS");
@@ -465,23 +507,8 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
       if (comps != need) {
         fail(path, word + " " + name, "has " + std::to_string(comps) + " components; need " + std::to_string(need));
       }
-      const std::size_t count = points * comps;
-      std::vector<float> values;
-      if (binary) {
-        const std::uintmax_t offset = std::uintmax_t(in.tellg());
-        const std::size_t bytes = count * voxelBytes(type);
-        if (offset > size || size - offset < bytes) fail(path, word + " " + name, "data truncated");
-        std::vector<unsigned char> data(bytes);
-        in.read(reinterpret_cast<char*>(data.data()), std::streamsize(bytes));
-        values = convert(data.data(), count, type, Endian::Big);
-      } else {
-        // Every ASCII number takes at least two bytes: refuse a header that claims more
-        // numbers than the file can hold before allocating for them.
-        if (count > size / 2) fail(path, word + " " + name, "the file is too short for POINT_DATA " + std::to_string(points));
-        values.resize(count);
-        for (auto& v : values) v = float(number("data"));
-      }
-      return VtkArray{grid, std::move(values), name};
+      if (curvilinear && nodes.empty()) fail(path, word + " " + name, "before POINTS");
+      return VtkArray{grid, readValues(points * comps, type, word + " " + name), name, std::move(nodes)};
     } else if (word == "LOOKUP_TABLE" || word == "FIELD" || word == "CELL_DATA" || word == "COLOR_SCALARS") {
       fail(path, word, "not supported before the wanted " + lower(kind));
     }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <span>
 
 #include "../core/atomic_write.h"
 #include "smurf/core/error.h"
@@ -30,6 +31,194 @@ VectVolData::VectVolData(const Grid& grid, std::vector<float> samples, std::stri
     maxSpeed_ = std::max(maxSpeed_, glm::length(v));
   }
   bounds_ = grid_.bounds();
+}
+
+// The coarse spatial index of a curvilinear grid: a regular lattice of buckets over its box,
+// each listing the cells whose bounding boxes overlap it.
+struct VectVolData::Locator {
+  Bounds box;
+  std::array<int, 3> n{1, 1, 1};
+  Vec3 cellSize{1.0};
+  std::vector<std::uint32_t> start, cells;  // compressed rows per bucket
+
+  int bucketIndex(const Vec3& x, int a) const {
+    return std::clamp(int((x[a] - box.lo[a]) / cellSize[a]), 0, n[a] - 1);
+  }
+  std::span<const std::uint32_t> at(const Vec3& x) const {
+    const std::size_t b = (std::size_t(bucketIndex(x, 2)) * n[1] + bucketIndex(x, 1)) * n[0] + bucketIndex(x, 0);
+    return {cells.data() + start[b], cells.data() + start[b + 1]};
+  }
+};
+
+namespace {
+
+// Corner offsets of a hexahedral cell in (i, j, k) order: bit 0 = i, bit 1 = j, bit 2 = k.
+Vec3 trilinear(const Vec3 (&c)[8], const Vec3& f) {
+  const Vec3 x00 = c[0] + f.x * (c[1] - c[0]), x10 = c[2] + f.x * (c[3] - c[2]);
+  const Vec3 x01 = c[4] + f.x * (c[5] - c[4]), x11 = c[6] + f.x * (c[7] - c[6]);
+  const Vec3 y0 = x00 + f.y * (x10 - x00), y1 = x01 + f.y * (x11 - x01);
+  return y0 + f.z * (y1 - y0);
+}
+// d/dxi, d/deta, d/dzeta of the trilinear map (the columns of its Jacobian).
+void trilinearDerivatives(const Vec3 (&c)[8], const Vec3& f, Vec3 (&d)[3]) {
+  const Vec3 dx0 = (c[1] - c[0]) + f.y * ((c[3] - c[2]) - (c[1] - c[0]));
+  const Vec3 dx1 = (c[5] - c[4]) + f.y * ((c[7] - c[6]) - (c[5] - c[4]));
+  d[0] = dx0 + f.z * (dx1 - dx0);
+  const Vec3 x00 = c[0] + f.x * (c[1] - c[0]), x10 = c[2] + f.x * (c[3] - c[2]);
+  const Vec3 x01 = c[4] + f.x * (c[5] - c[4]), x11 = c[6] + f.x * (c[7] - c[6]);
+  d[1] = (x10 - x00) + f.z * ((x11 - x01) - (x10 - x00));
+  const Vec3 y0 = x00 + f.y * (x10 - x00), y1 = x01 + f.y * (x11 - x01);
+  d[2] = y1 - y0;
+}
+// Solves [c0 c1 c2] u = r (Cramer); false when singular.
+bool solve3(const Vec3 (&c)[3], const Vec3& r, Vec3& u) {
+  const double det = glm::dot(c[0], glm::cross(c[1], c[2]));
+  if (!(std::fabs(det) > 0.0)) return false;
+  u = Vec3(glm::dot(r, glm::cross(c[1], c[2])), glm::dot(c[0], glm::cross(r, c[2])), glm::dot(c[0], glm::cross(c[1], r))) / det;
+  return true;
+}
+
+// The cell this thread located a point in last (walks start there: streamlines are coherent).
+thread_local const void* hintOwner = nullptr;
+thread_local std::size_t hintCell = 0;
+
+}  // namespace
+
+VectVolData::VectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes, std::vector<float> samples,
+                         std::string name)
+    : samples_(std::move(samples)), nodes_(std::move(nodes)), name_(std::move(name)) {
+  grid_.size = dims;
+  for (int a = 0; a < 3; ++a) {
+    if (dims[a] < 2 || dims[a] > (1 << 20)) throw InvalidArgument("VectVolData '" + name_ + "': each dimension must lie in [2, 2^20]");
+  }
+  const std::size_t n = grid_.sampleCount();
+  if (nodes_.size() != n || samples_.size() != 3 * n) {
+    throw InvalidArgument("VectVolData '" + name_ + "': " + std::to_string(nodes_.size()) + " points and " +
+                          std::to_string(samples_.size()) + " values for a grid of " + std::to_string(n) + " points");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!isFinite(nodes_[i])) throw InvalidArgument("VectVolData '" + name_ + "': point " + std::to_string(i) + " is not finite");
+    const Vec3 v(samples_[3 * i], samples_[3 * i + 1], samples_[3 * i + 2]);
+    if (!isFinite(v)) throw InvalidArgument("VectVolData '" + name_ + "': vector " + std::to_string(i) + " is not finite");
+    maxSpeed_ = std::max(maxSpeed_, glm::length(v));
+    bounds_ = bounds_.merged(Bounds{nodes_[i], nodes_[i]});
+  }
+  // The spatial index: about two cells per bucket, each cell listed in the buckets its box
+  // overlaps.
+  auto loc = std::make_shared<Locator>();
+  loc->box = bounds_;
+  const std::size_t cells = std::size_t(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1);
+  const double perAxis = std::max(1.0, std::cbrt(double(cells) / 2.0));
+  const Vec3 ext = bounds_.hi - bounds_.lo;
+  const double unit = std::max({ext.x, ext.y, ext.z}) / perAxis;
+  for (int a = 0; a < 3; ++a) {
+    loc->n[a] = std::clamp(int(std::ceil(ext[a] / unit)), 1, 1024);
+    loc->cellSize[a] = std::max(ext[a], 1e-300) / loc->n[a];
+  }
+  const std::size_t buckets = std::size_t(loc->n[0]) * loc->n[1] * loc->n[2];
+  std::vector<std::array<int, 6>> range(cells);
+  loc->start.assign(buckets + 1, 0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    Vec3 corner[8];
+    cellCorners(c, corner);
+    Bounds b;
+    for (const Vec3& p : corner) b = b.merged(Bounds{p, p});
+    for (int a = 0; a < 3; ++a) {
+      range[c][a] = loc->bucketIndex(b.lo, a);
+      range[c][3 + a] = loc->bucketIndex(b.hi, a);
+    }
+    for (int k = range[c][2]; k <= range[c][5]; ++k)
+      for (int j = range[c][1]; j <= range[c][4]; ++j)
+        for (int i = range[c][0]; i <= range[c][3]; ++i) ++loc->start[(std::size_t(k) * loc->n[1] + j) * loc->n[0] + i + 1];
+  }
+  for (std::size_t b = 0; b < buckets; ++b) loc->start[b + 1] += loc->start[b];
+  loc->cells.resize(loc->start[buckets]);
+  std::vector<std::uint32_t> fill(loc->start.begin(), loc->start.end() - 1);
+  for (std::size_t c = 0; c < cells; ++c) {
+    for (int k = range[c][2]; k <= range[c][5]; ++k)
+      for (int j = range[c][1]; j <= range[c][4]; ++j)
+        for (int i = range[c][0]; i <= range[c][3]; ++i)
+          loc->cells[fill[(std::size_t(k) * loc->n[1] + j) * loc->n[0] + i]++] = std::uint32_t(c);
+  }
+  locator_ = std::move(loc);
+}
+
+void VectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const {
+  const int ci = grid_.size[0] - 1, cj = grid_.size[1] - 1;
+  const int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
+  for (int c = 0; c < 8; ++c) corner[c] = nodes_[grid_.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))];
+}
+
+// Newton's method on the trilinear map of `cell` from the guess xi; true when it converged
+// (xi may lie outside [0, 1]^3: the point is then in another cell, in that direction).
+bool VectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
+  Vec3 c[8];
+  cellCorners(cell, c);
+  for (int iter = 0; iter < 30; ++iter) {
+    Vec3 d[3], step;
+    trilinearDerivatives(c, xi, d);
+    if (!solve3(d, x - trilinear(c, xi), step)) return false;
+    // Keep the iteration near the cell: a far guess of a curved cell can diverge.
+    const double len = std::max({std::fabs(step.x), std::fabs(step.y), std::fabs(step.z)});
+    if (len > 2.0) step *= 2.0 / len;
+    xi += step;
+    if (len < 1e-13) return true;
+  }
+  return false;
+}
+
+std::optional<Vec3> VectVolData::locate(const Vec3& x) const {
+  if (isAnalytic()) return std::nullopt;
+  if (!isCurvilinear()) {
+    if (!contains(x)) return std::nullopt;
+    return grid_.toIndex(x);
+  }
+  if (!contains(x)) return std::nullopt;
+  const int ci = grid_.size[0] - 1, cj = grid_.size[1] - 1, ck = grid_.size[2] - 1;
+  const std::size_t cells = std::size_t(ci) * cj * ck;
+  constexpr double eps = 1e-9;
+  auto inside = [&](const Vec3& f) {
+    return f.x >= -eps && f.x <= 1 + eps && f.y >= -eps && f.y <= 1 + eps && f.z >= -eps && f.z <= 1 + eps;
+  };
+  auto result = [&](std::size_t cell, const Vec3& f) {
+    hintOwner = this;
+    hintCell = cell;
+    const int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
+    return Vec3(i + std::clamp(f.x, 0.0, 1.0), j + std::clamp(f.y, 0.0, 1.0), k + std::clamp(f.z, 0.0, 1.0));
+  };
+  // Walk from this thread's last cell: step into the neighbour the solution points to.
+  if (hintOwner == this && hintCell < cells) {
+    std::size_t cell = hintCell;
+    for (int walk = 0; walk < 12; ++walk) {
+      Vec3 f(0.5);
+      if (!solveInCell(cell, x, f)) break;
+      if (inside(f)) return result(cell, f);
+      int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
+      i += f.x < 0 ? -1 : f.x > 1 ? 1 : 0;
+      j += f.y < 0 ? -1 : f.y > 1 ? 1 : 0;
+      k += f.z < 0 ? -1 : f.z > 1 ? 1 : 0;
+      if (i < 0 || j < 0 || k < 0 || i >= ci || j >= cj || k >= ck) break;  // maybe outside: ask the index
+      cell = (std::size_t(k) * cj + j) * ci + i;
+    }
+  }
+  for (std::uint32_t cell : locator_->at(x)) {
+    Vec3 f(0.5);
+    if (solveInCell(cell, x, f) && inside(f)) return result(cell, f);
+  }
+  return std::nullopt;
+}
+
+Vec3 VectVolData::toWorld(const Vec3& index) const {
+  if (!isCurvilinear()) return grid_.toWorld(index);
+  int c[3];
+  Vec3 f;
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(int(std::floor(index[a])), 0, grid_.size[a] - 2);
+    f[a] = std::clamp(index[a] - c[a], 0.0, 1.0);
+  }
+  Vec3 corner[8];
+  cellCorners((std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0], corner);
+  return trilinear(corner, f);
 }
 
 VectVolData::VectVolData(VectorFunction f, const Bounds& domain, std::string name)
@@ -102,11 +291,13 @@ std::optional<Vec3> VectVolData::value(const Vec3& x) const {
     if (!isFinite(v)) return std::nullopt;
     return v;
   }
-  return sample(x)->value;
+  const auto sampled = sample(x);  // empty outside a curvilinear grid's cells
+  if (!sampled) return std::nullopt;
+  return sampled->value;
 }
 
 std::optional<VectorSample> VectVolData::sample(const Vec3& x) const {
-  if (!contains(x)) return std::nullopt;
+  if (!contains(x)) return std::nullopt;  // (a curvilinear grid's box; locate() decides)
   VectorSample s;
   if (isAnalytic()) {
     s.value = f_.value(x);
@@ -130,7 +321,12 @@ std::optional<VectorSample> VectVolData::sample(const Vec3& x) const {
     return s;
   }
   // Trilinear in the cell holding x (the last cell for points on the far faces).
-  const Vec3 g = grid_.toIndex(x);
+  std::optional<Vec3> located;
+  if (isCurvilinear()) {
+    located = locate(x);
+    if (!located) return std::nullopt;
+  }
+  const Vec3 g = located ? *located : grid_.toIndex(x);
   int c[3];
   double f[3];
   for (int a = 0; a < 3; ++a) {
@@ -150,9 +346,24 @@ std::optional<VectorSample> VectVolData::sample(const Vec3& x) const {
   s.value = y0 + f[2] * (y1 - y0);
   const Vec3 dx0 = (v100 - v000) + f[1] * ((v110 - v010) - (v100 - v000));
   const Vec3 dx1 = (v101 - v001) + f[1] * ((v111 - v011) - (v101 - v001));
-  const Vec3 dx = (dx0 + f[2] * (dx1 - dx0)) / grid_.spacing.x;
-  const Vec3 dy = ((x10 - x00) + f[2] * ((x11 - x01) - (x10 - x00))) / grid_.spacing.y;
-  const Vec3 dz = (y1 - y0) / grid_.spacing.z;
+  Vec3 dx = dx0 + f[2] * (dx1 - dx0);  // derivatives in computational space
+  Vec3 dy = (x10 - x00) + f[2] * ((x11 - x01) - (x10 - x00));
+  Vec3 dz = y1 - y0;
+  if (isCurvilinear()) {
+    // Chain rule: dv/dx = dv/dxi (dx/dxi)^-1, the cell's Jacobian at the point.
+    Vec3 corner[8], d[3];
+    cellCorners((std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0], corner);
+    trilinearDerivatives(corner, Vec3(f[0], f[1], f[2]), d);
+    // Rows of the inverse Jacobian: the dual basis of the columns d.
+    const double det = glm::dot(d[0], glm::cross(d[1], d[2]));
+    if (!(std::fabs(det) > 0.0)) return std::nullopt;
+    const Vec3 r0 = glm::cross(d[1], d[2]) / det, r1 = glm::cross(d[2], d[0]) / det, r2 = glm::cross(d[0], d[1]) / det;
+    for (int i = 0; i < 3; ++i) s.jacobian[i] = dx[i] * r0 + dy[i] * r1 + dz[i] * r2;
+    return s;
+  }
+  dx /= grid_.spacing.x;
+  dy /= grid_.spacing.y;
+  dz /= grid_.spacing.z;
   for (int i = 0; i < 3; ++i) s.jacobian[i] = Vec3(dx[i], dy[i], dz[i]);
   return s;
 }
@@ -165,12 +376,106 @@ std::shared_ptr<VectVolData> readVtkVectors(const std::filesystem::path& path, c
                       " is not finite");
     }
   }
-  return std::make_shared<VectVolData>(a.grid, std::move(a.values), path.filename().string());
+  if (a.nodes.empty()) return std::make_shared<VectVolData>(a.grid, std::move(a.values), path.filename().string());
+  std::vector<Vec3> nodes(a.nodes.size() / 3);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    nodes[i] = Vec3(a.nodes[3 * i], a.nodes[3 * i + 1], a.nodes[3 * i + 2]);
+    if (!isFinite(nodes[i])) throw FileError("'" + path.string() + "': POINTS: point " + std::to_string(i) + " is not finite");
+  }
+  return std::make_shared<VectVolData>(a.grid.size, std::move(nodes), std::move(a.values), path.filename().string());
+}
+
+namespace {
+
+// A PLOT3D file's bytes, its dimensions and byte order: the three leading int32 must give a
+// file of exactly header + perPoint floats per point (tried big-endian first).
+struct Plot3dFile {
+  std::vector<unsigned char> bytes;
+  std::array<int, 3> dims{};
+  bool big = true;
+};
+Plot3dFile openPlot3d(const std::filesystem::path& path, std::size_t headerFloats, std::size_t perPoint) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw FileError("'" + path.string() + "': cannot open: " + ec.message());
+  if (size < 12) throw FileError("'" + path.string() + "': header: shorter than the three dimensions");
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[12];
+  if (!in.read(reinterpret_cast<char*>(head), 12)) throw FileError("'" + path.string() + "': header: cannot read");
+  for (bool big : {true, false}) {
+    std::array<int, 3> d{};
+    bool ok = true;
+    std::uint64_t points = 1;
+    for (int a = 0; a < 3; ++a) {
+      const unsigned char* b = head + 4 * a;
+      const std::uint32_t u = big ? (std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3])
+                                  : (std::uint32_t(b[3]) << 24 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[1]) << 8 | b[0]);
+      ok = ok && u >= 2 && u <= (1u << 20);
+      d[a] = int(u);
+      points *= u;
+    }
+    const std::uint64_t need = 12 + 4 * (headerFloats + perPoint * points);
+    if (!ok || points > (1ull << 31) || need > size || size - need > 4096) continue;
+    Plot3dFile f;
+    f.dims = d;
+    f.big = big;
+    f.bytes.resize(std::size_t(size - 12));
+    if (!in.read(reinterpret_cast<char*>(f.bytes.data()), std::streamsize(f.bytes.size()))) {
+      throw FileError("'" + path.string() + "': data: cannot read");
+    }
+    // Some writers pad the file with zeros (bluntfinq.bin has 484 such bytes); anything
+    // else after the data means the dimensions are not what the writer meant.
+    for (std::size_t i = std::size_t(need - 12); i < f.bytes.size(); ++i) {
+      if (f.bytes[i] != 0) {
+        throw FileError("'" + path.string() + "': data: " + std::to_string(size - need) +
+                        " bytes after the data the dimensions describe, not all zero padding");
+      }
+    }
+    f.bytes.resize(std::size_t(need - 12));
+    return f;
+  }
+  throw FileError("'" + path.string() + "': header: the dimensions do not match the file's " + std::to_string(size) +
+                  " bytes in either byte order (expected a whole-grid 3D single-block file without record markers)");
+}
+
+float plot3dFloat(const Plot3dFile& f, std::size_t index) {
+  const unsigned char* b = f.bytes.data() + 4 * index;
+  const std::uint32_t u = f.big ? (std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3])
+                                : (std::uint32_t(b[3]) << 24 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[1]) << 8 | b[0]);
+  return std::bit_cast<float>(u);
+}
+
+}  // namespace
+
+std::shared_ptr<VectVolData> readPlot3d(const std::filesystem::path& xyz, const std::filesystem::path& q) {
+  const Plot3dFile g = openPlot3d(xyz, 0, 3), s = openPlot3d(q, 4, 5);
+  if (g.dims != s.dims) {
+    throw FileError("'" + q.string() + "': header: dimensions " + std::to_string(s.dims[0]) + "x" + std::to_string(s.dims[1]) +
+                    "x" + std::to_string(s.dims[2]) + " differ from the grid's " + std::to_string(g.dims[0]) + "x" +
+                    std::to_string(g.dims[1]) + "x" + std::to_string(g.dims[2]));
+  }
+  const std::size_t n = std::size_t(g.dims[0]) * g.dims[1] * g.dims[2];
+  std::vector<Vec3> nodes(n);
+  std::vector<float> velocity(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    nodes[i] = Vec3(plot3dFloat(g, i), plot3dFloat(g, n + i), plot3dFloat(g, 2 * n + i));
+    if (!isFinite(nodes[i])) throw FileError("'" + xyz.string() + "': point " + std::to_string(i) + " is not finite");
+    const double rho = plot3dFloat(s, 4 + i);
+    if (!(rho > 0.0) || !std::isfinite(rho)) {
+      throw FileError("'" + q.string() + "': density: point " + std::to_string(i) + " has density " + std::to_string(rho) +
+                      " (must be positive)");
+    }
+    for (int a = 0; a < 3; ++a) {
+      velocity[3 * i + a] = float(plot3dFloat(s, 4 + (1 + a) * n + i) / rho);
+      if (!std::isfinite(velocity[3 * i + a])) throw FileError("'" + q.string() + "': momentum: point " + std::to_string(i) + " is not finite");
+    }
+  }
+  return std::make_shared<VectVolData>(g.dims, std::move(nodes), std::move(velocity), q.filename().string());
 }
 
 void writeVtkVectors(const VectVolData& field, const std::filesystem::path& path) {
-  if (field.isAnalytic()) {
-    throw InvalidArgument("writeVtkVectors: '" + field.name() + "' is analytic (sample it on a grid first)");
+  if (field.isAnalytic() || field.isCurvilinear()) {
+    throw InvalidArgument("writeVtkVectors: '" + field.name() + "' is not on a regular grid");
   }
   detail::writeAtomically(path, "writing vectors '" + path.string() + "'",
                           [&](const std::filesystem::path& tmp, std::string& error) {

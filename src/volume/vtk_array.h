@@ -13,9 +13,11 @@ struct VtkArray {
   Grid grid;                  // STRUCTURED_POINTS: dimensions, spacing, origin
   std::vector<float> values;  // point data, x fastest, 1 or 3 components per point
   std::string name;           // the array's name in the file
+  std::vector<float> nodes;   // STRUCTURED_GRID (VECTORS only): 3 coordinates per point
 };
 
-// A POINT_DATA array of a VTK legacy STRUCTURED_POINTS file (ASCII or BINARY): `kind` is
+// A POINT_DATA array of a VTK legacy STRUCTURED_POINTS file (or, for VECTORS, a
+// STRUCTURED_GRID one with its POINTS) (ASCII or BINARY): `kind` is
 // "SCALARS" or "VECTORS", `field` the array's name or empty for the first of that kind.
 // FileError naming the file, the field and the problem otherwise (before allocating for a
 // header that claims more data than the file holds). Values are returned as read, NaN too.

@@ -55,6 +55,13 @@ class VectVolData {
   /// Sampled data: three floats per grid point (x fastest, then y, then z). Throws
   /// InvalidArgument for a bad grid, a count that does not match or a non-finite sample.
   VectVolData(const Grid& grid, std::vector<float> samples, std::string name);
+  /// Sampled data on a curvilinear grid: `dims` points per axis (each >= 2), their world
+  /// positions `nodes` (i fastest) and three floats per point. Cells are the hexahedra of
+  /// neighbouring nodes, mapped trilinearly from computational space; the field is
+  /// interpolated trilinearly in computational space. Throws InvalidArgument for counts that
+  /// do not match or non-finite input.
+  VectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes, std::vector<float> samples,
+              std::string name);
   /// Analytic data on `domain` (finite, non-empty). Throws InvalidArgument for a bad domain
   /// or a field that is not finite at the domain's centre.
   VectVolData(VectorFunction f, const Bounds& domain, std::string name);
@@ -79,12 +86,24 @@ class VectVolData {
                                                  const Bounds& domain, std::string name);
 
   bool isAnalytic() const { return bool(f_.value); }
+  bool isCurvilinear() const { return !nodes_.empty(); }
   const std::string& name() const { return name_; }
   /// The domain: the samples' box or the analytic domain.
   const Bounds& bounds() const { return bounds_; }
   bool contains(const Vec3& x) const;
-  /// The regular grid of sampled data (size 0 for analytic data).
+  /// The grid of sampled data: points per axis for both kinds; spacing and origin for the
+  /// regular kind only (size 0 for analytic data).
   const Grid& grid() const { return grid_; }
+  /// World positions of a curvilinear grid's points (empty otherwise).
+  const std::vector<Vec3>& nodes() const { return nodes_; }
+  /// The continuous grid index (i + xi, j + eta, k + zeta) of a world position: for a
+  /// curvilinear grid by Newton's method on the trilinear map of a cell, walking from the
+  /// cell this thread found last and, failing that, from the cells a coarse spatial index
+  /// lists for the position; for a regular grid directly. Empty outside the grid (and for
+  /// analytic data).
+  std::optional<Vec3> locate(const Vec3& x) const;
+  /// The world position of a continuous grid index (the forward map; clamped to the grid).
+  Vec3 toWorld(const Vec3& index) const;
   const std::vector<float>& samples() const { return samples_; }
   /// The largest finite sample magnitude (sampled data), or the largest |v| at the centre and
   /// corners of the domain (analytic): the speed scale of default integration steps.
@@ -96,18 +115,32 @@ class VectVolData {
   std::optional<VectorSample> sample(const Vec3& x) const;
 
  private:
+  struct Locator;
+  bool solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const;
+  void cellCorners(std::size_t cell, Vec3 (&corner)[8]) const;
   Grid grid_;
   std::vector<float> samples_;
+  std::vector<Vec3> nodes_;
+  std::shared_ptr<const Locator> locator_;
   VectorFunction f_;
   Bounds bounds_;
   std::string name_;
   double maxSpeed_ = 0.0;
 };
 
-/// The VECTORS array `field` (empty: the first) of a VTK legacy STRUCTURED_POINTS file,
-/// ASCII or BINARY. FileError naming the file, the field and the problem otherwise.
+/// The VECTORS array `field` (empty: the first) of a VTK legacy STRUCTURED_POINTS or
+/// STRUCTURED_GRID (curvilinear) file, ASCII or BINARY. FileError naming the file, the field
+/// and the problem otherwise.
 std::shared_ptr<VectVolData> readVtkVectors(const std::filesystem::path& path,
                                             const std::string& field = "");
+/// A PLOT3D whole-grid pair: `xyz` holds ni nj nk (int32) then x, y, z of every point
+/// (float32), `q` holds ni nj nk, the four floats mach, alpha, reynolds, time, then density,
+/// x/y/z momentum and energy of every point; single block, 3D, no iblank, no Fortran record
+/// markers, either byte order (detected from the dimensions); up to 4 KiB of zero padding
+/// after the data is accepted. The velocity is momentum /
+/// density. FileError naming the file and the field otherwise (sizes are checked against
+/// the files before anything is allocated).
+std::shared_ptr<VectVolData> readPlot3d(const std::filesystem::path& xyz, const std::filesystem::path& q);
 /// Writes sampled vector data as a BINARY VTK legacy STRUCTURED_POINTS file with one VECTORS
 /// array named "velocity" (whole or not at all).
 void writeVtkVectors(const VectVolData& field, const std::filesystem::path& path);
