@@ -52,7 +52,7 @@ class Builder {
       : field_(field), seed_(seed), o_(o) {}
 
   StreamSurface run() {
-    const double dt = o_.timeStep > 0.0 ? o_.timeStep : o_.maxTime / 100.0;
+    const double dt = o_.timeStep;  // fixed time lines, or 0: adaptive (below)
     Front front;
     for (int i = 0; i < o_.seeds; ++i) {
       const double s = double(i) / (o_.seeds - 1);
@@ -75,7 +75,17 @@ class Builder {
     minEdge_ = o_.minEdge > 0.0 ? o_.minEdge : maxEdge_ / 4.0;
     double t = 0.0;
     for (int k = 1; t < o_.maxTime && !front.p.empty(); ++k) {
-      const double next = std::min(o_.maxTime, k * dt);
+      double next = std::min(o_.maxTime, k * dt);
+      if (!(o_.timeStep > 0.0)) {
+        // Adaptive: the fastest particle of the front moves about maxEdge to the next time
+        // line (near-isotropic triangles), with at least 10 time lines over maxTime.
+        double speed = 0.0;
+        for (const Particle& p : front.p) {
+          if (const auto v = field_.value(p.x)) speed = std::max(speed, glm::length(*v));
+        }
+        const double step = speed > 0.0 ? maxEdge_ / speed : o_.maxTime;
+        next = std::min(o_.maxTime, t + std::clamp(step, 1e-6 * o_.maxTime, 0.1 * o_.maxTime));
+      }
       Front ahead = advance(front, next - t, next);
       refine(ahead, next);
       for (Particle& q : ahead.p) q.vertex = vertex(q.x, q.s, next);
@@ -223,7 +233,7 @@ StreamSurface buildStreamSurface(const VectVolData& field, const SeedCurve& seed
       !(options.minSeedGap > 0.0)) {
     throw InvalidArgument("StreamSurfaceOptions: timeStep, maxEdge, minEdge >= 0, minSeedGap > 0, seeds >= 2");
   }
-  if (options.maxTime / (options.timeStep > 0.0 ? options.timeStep : options.maxTime / 100.0) > 1e6) {
+  if (options.timeStep > 0.0 && options.maxTime / options.timeStep > 1e6) {
     throw InvalidArgument("StreamSurfaceOptions: more than a million time lines (timeStep too small)");
   }
   return Builder(field, seed, options).run();

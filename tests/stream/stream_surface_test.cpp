@@ -49,6 +49,7 @@ TEST(StreamSurface, HelicoidIsAccurateAndWatertight) {
   const auto field = screwField();
   StreamSurfaceOptions o;
   o.maxTime = 2 * kPi;
+  o.timeStep = 2 * kPi / 100;  // 100 fixed time lines (the default adapts them to the speed)
   o.seeds = 16;
   const StreamSurface s = buildStreamSurface(*field, SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
   // A rigid screw motion: neighbours keep their distance, nothing is inserted or removed.

@@ -28,7 +28,9 @@ struct SeedCurve {
 struct StreamSurfaceOptions {
   /// Integration time of the surface (> 0; negative is not allowed: reverse the field).
   double maxTime = 1.0;
-  /// Time between successive fronts (time lines); 0: maxTime / 100.
+  /// Time between successive fronts (time lines); 0: adaptive, so that the fastest particle
+  /// of each front moves about maxEdge to the next one (near-isotropic triangles), with at
+  /// least 10 time lines over maxTime.
   double timeStep = 0.0;
   /// Streamlines started on the seed curve at t = 0, evenly in s (>= 2).
   int seeds = 32;

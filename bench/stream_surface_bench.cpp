@@ -1,0 +1,173 @@
+// Stream surfaces against their closed forms, one thread: triangles, build time, the
+// maximum distance of the vertices to the exact surface, the error between the vertices
+// (rays along the exact normal through 2000 exact surface points: distance of the mesh hit,
+// and the rays that find no mesh: holes), and the mesh's rim (edges used by one triangle; a
+// watertight strip has only its outer rim, T-junctions and unshared strips add more).
+// With VTK installed (Debian libvtk9-dev, found by CMake) vtkStreamSurface runs on the same
+// sampled field and seed points in the same run, simple and iterative, its output cut at
+// the same integration time (VTK limits propagation by arc length).
+//
+//   stream_surface_bench
+
+#include <smurf/smurf.h>
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+
+#ifdef SMURF_HAVE_VTK
+#include "vtk_stream_peer.h"
+#endif
+
+namespace {
+
+using namespace smurf;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Flow {
+  std::string name;
+  std::function<Vec3(const Vec3&)> v;
+  Bounds box;
+  std::array<int, 3> dims;
+  Vec3 seedA, seedB;
+  int seeds;
+  double time;
+  // First-order distance of p to the exact surface: |F(p)| / |grad F(p)| of an implicit form.
+  std::function<double(const Vec3&)> distance;
+  // The exact surface x(s, t) and whether the flow keeps that point in the domain.
+  std::function<Vec3(double, double)> exact;
+  std::function<bool(double, double)> inside;
+};
+
+// The surface error between vertices: rays along the exact normal through 2000 points of
+// the exact surface meet the mesh how far from them (and how many miss: holes).
+std::pair<double, int> meshError(const Flow& f, const TriangleMesh& m) {
+  if (m.triangles.empty()) return {0.0, 2000};
+  PolyOptions po;
+  po.orientOutward = false;
+  const auto mesh = PolySmurf::fromMesh(m, f.name, po);
+  double worst = 0.0;
+  int missed = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double s = 0.02 + 0.96 * std::fmod(i * 0.6180339887498949, 1.0), t = f.time * (0.02 + 0.96 * (i + 0.5) / 2000);
+    if (!f.inside(s, t)) continue;
+    const double h = 1e-6;
+    const Vec3 xs = (f.exact(s + h, t) - f.exact(s - h, t)) / (2 * h), xt = (f.exact(s, t + h) - f.exact(s, t - h)) / (2 * h);
+    const Vec3 n = glm::normalize(glm::cross(xt, xs)), p = f.exact(s, t);
+    const auto hit = mesh->firstHit(Ray{p + 0.05 * n, -n, 0.0, 0.1});
+    if (!hit) {
+      ++missed;
+      continue;
+    }
+    worst = std::max(worst, glm::length(hit->position() - p));
+  }
+  return {worst, missed};
+}
+
+std::shared_ptr<VectVolData> sampled(const Flow& f) {
+  Grid g;
+  g.size = f.dims;
+  g.origin = f.box.lo;
+  g.spacing = (f.box.hi - f.box.lo) / Vec3(f.dims[0] - 1, f.dims[1] - 1, f.dims[2] - 1);
+  std::vector<float> samples;
+  for (int k = 0; k < g.size[2]; ++k)
+    for (int j = 0; j < g.size[1]; ++j)
+      for (int i = 0; i < g.size[0]; ++i) {
+        const Vec3 w = f.v(g.toWorld(Vec3(i, j, k)));
+        samples.insert(samples.end(), {float(w.x), float(w.y), float(w.z)});
+      }
+  return std::make_shared<VectVolData>(g, std::move(samples), f.name);
+}
+
+int rimEdges(const TriangleMesh& m) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> use;
+  for (const auto& t : m.triangles)
+    for (int k = 0; k < 3; ++k) ++use[std::minmax(t[k], t[(k + 1) % 3])];
+  int once = 0;
+  for (const auto& [e, n] : use) once += n == 1;
+  return once;
+}
+
+void row(const char* who, std::size_t triangles, double seconds, double error, std::pair<double, int> between, int rim,
+         std::size_t loops) {
+  std::printf("  %-16s %10zu %9.3f %12.2e %12.2e %7d %10d %7zu\n", who, triangles, seconds, error, between.first,
+              between.second, rim, loops);
+}
+
+void run(const Flow& f) {
+  const auto field = sampled(f);
+  std::printf("\n%s: sampled %dx%dx%d, seed of %d points, t up to %.4g\n", f.name.c_str(), f.dims[0], f.dims[1], f.dims[2],
+              f.seeds, f.time);
+  std::printf("  %-16s %10s %9s %12s %12s %7s %10s %7s\n", "", "triangles", "seconds", "vertex err", "between err",
+              "holes", "rim edges", "loops");
+  // The same seed points as the peer, and a finer front (more seeds on the same curve).
+  for (int seeds : {f.seeds, 3 * f.seeds}) {
+    StreamSurfaceOptions o;
+    o.maxTime = f.time;
+    o.seeds = seeds;
+    const auto t0 = std::chrono::steady_clock::now();
+    const StreamSurface s = buildStreamSurface(*field, SeedCurve::line(f.seedA, f.seedB), o);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double error = 0.0;
+    for (const Vec3& p : s.mesh.positions) error = std::max(error, f.distance(p));
+    MeshReport report;
+    std::vector<std::vector<std::uint32_t>> polys;
+    for (const auto& t : s.mesh.triangles) polys.push_back({t[0], t[1], t[2]});
+    const TriangleMesh valid = validateMesh(s.mesh.positions, polys, f.name, report);
+    const std::string who = "smurf, " + std::to_string(seeds) + " seeds";
+    row(who.c_str(), s.mesh.triangles.size(), seconds, error, meshError(f, s.mesh), rimEdges(valid), report.boundaryLoops);
+  }
+#ifdef SMURF_HAVE_VTK
+  for (bool iterative : {false, true}) {
+    const VtkSurface v = runVtkStreamSurface(*field, f.seedA, f.seedB, f.seeds, f.time, iterative);
+    double e = 0.0;
+    for (const Vec3& p : v.mesh.positions) e = std::max(e, f.distance(p));
+    MeshReport r;
+    std::vector<std::vector<std::uint32_t>> vp;
+    for (const auto& t : v.mesh.triangles) vp.push_back({t[0], t[1], t[2]});
+    std::size_t loops = 0;
+    int rim = 0;
+    if (!v.mesh.triangles.empty()) {
+      const TriangleMesh vv = validateMesh(v.mesh.positions, vp, "vtk", r);
+      loops = r.boundaryLoops;
+      rim = rimEdges(vv);
+    }
+    row(iterative ? "VTK iterative" : "VTK simple", v.mesh.triangles.size(), v.seconds, e, meshError(f, v.mesh), rim, loops);
+  }
+#else
+  std::printf("  (VTK not found at configure time: vtkStreamSurface not measured)\n");
+#endif
+}
+
+}  // namespace
+
+int main() {
+  tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+  const double c = 0.5;
+  run({"helicoid v = (-y, x, 0.5)", [c](const Vec3& p) { return Vec3(-p.y, p.x, c); },
+       Bounds{Vec3(-2, -2, -0.5), Vec3(2, 2, 4)}, {81, 81, 91}, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), 16, 2 * kPi,
+       [c](const Vec3& p) {
+         // F = z - c theta (the sheet nearest to p), |grad F| = sqrt(1 + c^2 / r^2).
+         const double r2 = p.x * p.x + p.y * p.y;
+         double theta = std::atan2(p.y, p.x);
+         double F = p.z - c * theta;
+         F -= 2 * kPi * c * std::round(F / (2 * kPi * c));
+         return std::fabs(F) / std::sqrt(1.0 + c * c / r2);
+       },
+       [c](double s, double t) { return Vec3((0.5 + s) * std::cos(t), (0.5 + s) * std::sin(t), c * t); },
+       [](double, double) { return true; }});
+  run({"saddle v = (x, -y, 0.3)", [](const Vec3& p) { return Vec3(p.x, -p.y, 0.3); },
+       Bounds{Vec3(-3, -3, -0.5), Vec3(3, 3, 1.5)}, {61, 61, 21}, Vec3(-1, 1, 0), Vec3(1, 1, 0), 16, 1.5,
+       [](const Vec3& p) {
+         // The surface swept from y = 1: F = y - exp(-z / 0.3).
+         const double e = std::exp(-p.z / 0.3);
+         return std::fabs(p.y - e) / std::sqrt(1.0 + e * e / 0.09);
+       },
+       [](double s, double t) { return Vec3((2 * s - 1) * std::exp(t), std::exp(-t), 0.3 * t); },
+       [](double s, double t) { return std::fabs((2 * s - 1) * std::exp(t)) < 2.8; }});
+  return 0;
+}
