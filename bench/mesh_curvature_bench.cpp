@@ -3,7 +3,8 @@
 // the mesh's max |k|), the worst principal-direction angle where |k1 - k2| is not small,
 // the observed convergence order between successive resolutions, and vertices per second.
 // With CGAL installed (Debian libcgal-dev, found by CMake) its Monge_via_jet_fitting runs
-// on the same meshes in the same run: degree 2 on the 2-ring, degree 4 on the 3-ring.
+// on the same meshes in the same run: degree 2 on the 2-ring, degree 4 on the 3-ring; with
+// VTK installed its vtkCurvatures too (mean and Gaussian only: no direction error).
 //
 //   mesh_curvature_bench [--quick] [--lucy data-dir]
 //     --quick   the smaller resolutions only
@@ -27,6 +28,9 @@
 #ifdef SMURF_HAVE_CGAL
 #include "cgal_jet_peer.h"
 #endif
+#ifdef SMURF_HAVE_VTK
+#include "vtk_curvature_peer.h"
+#endif
 
 namespace {
 
@@ -48,7 +52,7 @@ Errors compare(const ReferenceMesh& ref, const std::vector<Curvature>& est, doub
     const double e1 = (k.k1 - x.k1) / scale, e2 = (k.k2 - x.k2) / scale;
     se += e1 * e1 + e2 * e2;
     e.max = std::max({e.max, std::fabs(e1), std::fabs(e2)});
-    if (std::fabs(x.k1 - x.k2) > 0.1 * scale) {
+    if (std::fabs(x.k1 - x.k2) > 0.1 * scale && k.dir1 != Vec3(0.0)) {  // (VTK gives no directions)
       const double c = std::min(1.0, std::fabs(glm::dot(k.dir1, x.dir1)));
       e.dirDeg = std::max(e.dirDeg, std::acos(c) * 180.0 / 3.14159265358979323846);
     }
@@ -84,6 +88,9 @@ std::vector<Estimator> estimators() {
 #ifdef SMURF_HAVE_CGAL
   out.push_back({"cgal-deg2", [](const PolySmurf& s) { return cgalJet(s, 2, 2); }});
   out.push_back({"cgal-deg4", [](const PolySmurf& s) { return cgalJet(s, 4, 3); }});
+#endif
+#ifdef SMURF_HAVE_VTK
+  out.push_back({"vtk", [](const PolySmurf& s) { return runVtkCurvatures(s); }});
 #endif
   return out;
 }
@@ -133,24 +140,7 @@ void runFamily(const Family& fam, const std::vector<Estimator>& ests) {
 void lucyTiming(const std::filesystem::path& data) {
   auto lucy = PolySmurf::load(data / "meshes" / "lucy.ply");
   TriangleMesh m = lucy->mesh();
-  while (m.triangles.size() < 1000000) {
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-    auto middle = [&](std::uint32_t a, std::uint32_t b) {
-      const auto key = std::minmax(a, b);
-      if (auto it = mid.find(key); it != mid.end()) return it->second;
-      m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-      return mid[key] = std::uint32_t(m.positions.size() - 1);
-    };
-    std::vector<std::array<std::uint32_t, 3>> next;
-    for (const auto& f : m.triangles) {
-      const auto a = middle(f[0], f[1]), b = middle(f[1], f[2]), c = middle(f[2], f[0]);
-      next.push_back({f[0], a, c});
-      next.push_back({f[1], b, a});
-      next.push_back({f[2], c, b});
-      next.push_back({a, b, c});
-    }
-    m.triangles = std::move(next);
-  }
+  while (m.triangles.size() < 1000000) m = subdivide(m);
   PolyOptions o;
   o.orientOutward = false;
   const auto s = PolySmurf::fromMesh(m, "lucy subdivided", o);

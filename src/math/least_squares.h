@@ -124,12 +124,13 @@ class LeastSquares {
   std::vector<double> q_, diag_, head_, vnorm_, scale_, b_, y_;
 };
 
-// Solves the normal equations G x = r of a least-squares fit in place (G symmetric positive
-// definite, n x n row-major; x overwrites r) by Cholesky after scaling G to unit diagonal.
-// False when a pivot of the scaled G falls below rcond^2, i.e. the fit's columns are nearly
-// dependent (G and r are clobbered then). Cheaper than QR by about a factor three for the
-// tall fits of the jet estimator; the scaling keeps its conditioning to that of the columns.
-inline bool solveNormalEquations(double* G, double* r, int n, double rcond) {
+// Solves the normal equations G X = R of a least-squares fit in place (G symmetric positive
+// definite, n x n row-major; R n x rhs row-major, overwritten by X) by Cholesky after
+// scaling G to unit diagonal. False when a pivot of the scaled G falls below rcond^2, i.e.
+// the fit's columns are nearly dependent (G and R are clobbered then). Cheaper than QR by
+// about a factor three for the tall fits of the estimators; the scaling keeps its
+// conditioning to that of the columns.
+inline bool solveNormalEquations(double* G, double* r, int n, double rcond, int rhs = 1) {
   double scale[32];
   if (n > 32) return false;
   for (int i = 0; i < n; ++i) {
@@ -138,7 +139,7 @@ inline bool solveNormalEquations(double* G, double* r, int n, double rcond) {
   }
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j <= i; ++j) G[i * n + j] *= scale[i] * scale[j];
-    r[i] *= scale[i];
+    for (int c = 0; c < rhs; ++c) r[i * rhs + c] *= scale[i];
   }
   const double minPivot = rcond * rcond;
   for (int k = 0; k < n; ++k) {  // lower triangle: G = L L^T
@@ -153,17 +154,19 @@ inline bool solveNormalEquations(double* G, double* r, int n, double rcond) {
       G[i * n + k] = s / d;
     }
   }
-  for (int i = 0; i < n; ++i) {  // L y = r
-    double s = r[i];
-    for (int j = 0; j < i; ++j) s -= G[i * n + j] * r[j];
-    r[i] = s / G[i * n + i];
+  for (int c = 0; c < rhs; ++c) {
+    for (int i = 0; i < n; ++i) {  // L y = r
+      double s = r[i * rhs + c];
+      for (int j = 0; j < i; ++j) s -= G[i * n + j] * r[j * rhs + c];
+      r[i * rhs + c] = s / G[i * n + i];
+    }
+    for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+      double s = r[i * rhs + c];
+      for (int j = i + 1; j < n; ++j) s -= G[j * n + i] * r[j * rhs + c];
+      r[i * rhs + c] = s / G[i * n + i];
+    }
+    for (int i = 0; i < n; ++i) r[i * rhs + c] *= scale[i];
   }
-  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-    double s = r[i];
-    for (int j = i + 1; j < n; ++j) s -= G[j * n + i] * r[j];
-    r[i] = s / G[i * n + i];
-  }
-  for (int i = 0; i < n; ++i) r[i] *= scale[i];
   return true;
 }
 

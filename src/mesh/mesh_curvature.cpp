@@ -74,7 +74,7 @@ constexpr double kRcond = 1e-7;
 // Per-thread scratch of the fitting estimators.
 struct Workspace {
   detail::LeastSquares ls;
-  std::vector<double> A, B, X, angles, rhs, solution;
+  std::vector<double> A, B, X, angles;
   std::vector<std::uint32_t> ring, mark;
   std::vector<Vec3> q;  // the neighbourhood relative to the vertex
   std::uint32_t stamp = 0;
@@ -275,30 +275,26 @@ void rosslKobbeltVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& me
   }
   const double scale = (open ? kPi : 2.0 * kPi) / total;
   const double h = meanLength(q);
-  const int rows = int(n), cols = 5;
-  w.A.assign(std::size_t(rows) * cols, 0.0);
-  w.rhs.assign(std::size_t(rows) * 3, 0.0);  // 3 right-hand sides: the neighbours' x, y, z
+  // Normal equations of the 5-column fit, three right-hand sides (the neighbours' x, y, z).
+  double G[25] = {}, R[15] = {};
   double phi = 0.0;
-  for (int r = 0; r < rows; ++r) {
-    if (r > 0) phi += scale * w.angles[std::size_t(r) - 1];
+  for (std::size_t r = 0; r < n; ++r) {
+    if (r > 0) phi += scale * w.angles[r - 1];
     const double len = glm::length(q[r]) / h;
     const double x = len * std::cos(phi), y = len * std::sin(phi);
     const double row[5] = {x, y, 0.5 * x * x, x * y, 0.5 * y * y};
-    for (int c = 0; c < cols; ++c) w.A[std::size_t(c) * rows + r] = row[c];
-    for (int a = 0; a < 3; ++a) w.rhs[std::size_t(a) * rows + r] = q[r][a] / h;
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j <= i; ++j) G[i * 5 + j] += row[i] * row[j];
+      for (int a = 0; a < 3; ++a) R[i * 3 + a] += row[i] * q[r][a] / h;
+    }
   }
-  const std::vector<double>& X = w.solution;
-  if (!w.ls.solve(w.A, rows, cols, w.rhs, 3, w.solution, kRcond)) {
-    return ringFallback(out, w, mesh, topo, v, n0, q);
-  }
-  // Column c of the solution (one per coordinate) holds f_u, f_v, f_uu, f_uv, f_vv.
-  auto coef = [&](int c) { return Vec3(X[c], X[std::size_t(cols) + c], X[2 * std::size_t(cols) + c]); };
+  if (!detail::solveNormalEquations(G, R, 5, kRcond, 3)) return ringFallback(out, w, mesh, topo, v, n0, q);
+  // Row c of the solution holds f_u, f_v, f_uu, f_uv, f_vv (one column per coordinate).
+  auto coef = [&](int c) { return Vec3(R[c * 3], R[c * 3 + 1], R[c * 3 + 2]); };
   const Vec3 fu = coef(0), fv = coef(1);
   Vec3 nn = glm::cross(fu, fv);
   const double l = glm::length(nn);
-  if (!(l > 0.0)) {
-    return ringFallback(out, w, mesh, topo, v, n0, q);
-  }
+  if (!(l > 0.0)) return ringFallback(out, w, mesh, topo, v, n0, q);
   nn /= l;
   if (glm::dot(nn, n0) < 0.0) nn = -nn;  // a ring ordered against the winding
   const double L = glm::dot(coef(2), nn) / h, M = glm::dot(coef(3), nn) / h, N = glm::dot(coef(4), nn) / h;

@@ -11,6 +11,33 @@
 
 #include "smurf/core/error.h"
 
+namespace smurf {
+
+TriangleMesh subdivide(const TriangleMesh& mesh, const std::function<Vec3(const Vec3&)>& project) {
+  TriangleMesh m;
+  m.positions = mesh.positions;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+  auto middle = [&](std::uint32_t a, std::uint32_t b) {
+    const auto key = std::minmax(a, b);
+    const auto it = mid.find(key);
+    if (it != mid.end()) return it->second;
+    const Vec3 p = 0.5 * (m.positions[a] + m.positions[b]);
+    m.positions.push_back(project ? project(p) : p);
+    return mid[key] = std::uint32_t(m.positions.size() - 1);
+  };
+  m.triangles.reserve(4 * mesh.triangles.size());
+  for (const auto& f : mesh.triangles) {
+    const auto a = middle(f[0], f[1]), b = middle(f[1], f[2]), c = middle(f[2], f[0]);
+    m.triangles.push_back({f[0], a, c});
+    m.triangles.push_back({f[1], b, a});
+    m.triangles.push_back({f[2], c, b});
+    m.triangles.push_back({a, b, c});
+  }
+  return m;
+}
+
+}  // namespace smurf
+
 namespace smurf::reference {
 
 namespace {
@@ -79,26 +106,7 @@ TriangleMesh unitIcosphere(int level) {
   m.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
                  {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
                  {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (int l = 0; l < level; ++l) {
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-    auto middle = [&](std::uint32_t a, std::uint32_t b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.positions.push_back(glm::normalize(m.positions[a] + m.positions[b]));
-      return mid[key] = std::uint32_t(m.positions.size() - 1);
-    };
-    std::vector<std::array<std::uint32_t, 3>> next;
-    next.reserve(4 * m.triangles.size());
-    for (const auto& f : m.triangles) {
-      const auto a = middle(f[0], f[1]), b = middle(f[1], f[2]), c = middle(f[2], f[0]);
-      next.push_back({f[0], a, c});
-      next.push_back({f[1], b, a});
-      next.push_back({f[2], c, b});
-      next.push_back({a, b, c});
-    }
-    m.triangles = std::move(next);
-  }
+  for (int l = 0; l < level; ++l) m = subdivide(m, [](const Vec3& p) { return glm::normalize(p); });
   return m;
 }
 

@@ -178,36 +178,7 @@ TEST_F(MeshFiles, DefectsAreCountedOrRejected) {
 }
 
 // An icosphere, counter-clockwise from outside.
-TriangleMesh icosphere(int levels) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  TriangleMesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (Vec3& p : m.positions) p = glm::normalize(p);
-  m.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-    auto middle = [&](std::uint32_t a, std::uint32_t b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.positions.push_back(glm::normalize(m.positions[a] + m.positions[b]));
-      return mid[key] = std::uint32_t(m.positions.size() - 1);
-    };
-    std::vector<std::array<std::uint32_t, 3>> next;
-    for (const auto& f : m.triangles) {
-      const auto a = middle(f[0], f[1]), b = middle(f[1], f[2]), c = middle(f[2], f[0]);
-      next.push_back({f[0], a, c});
-      next.push_back({f[1], b, a});
-      next.push_back({f[2], c, b});
-      next.push_back({a, b, c});
-    }
-    m.triangles = next;
-  }
-  return m;
-}
+TriangleMesh icosphere(int levels) { return reference::icosphere(levels).mesh; }
 
 // Brute force in double: every triangle crossed by the ray in (tMin, tMax).
 std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
@@ -312,25 +283,9 @@ TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
   EXPECT_LT(worstNormal, 5e-3);
 }
 
-// A torus grid (R, r) with nu x nv vertices, counter-clockwise from outside.
-TriangleMesh torusMesh(double R, double r, int nu, int nv) {
-  TriangleMesh m;
-  const double pi = 3.14159265358979323846;
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
-      m.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
-    }
-  }
-  auto id = [&](int i, int j) { return std::uint32_t(((i + nu) % nu) * nv + (j + nv) % nv); };
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return m;
-}
+// A torus grid (R, r) with nu x nv vertices (u around z, v around the tube), counter-
+// clockwise from outside.
+TriangleMesh torusMesh(double R, double r, int nu, int nv) { return reference::torus(nu, nv, R, r).mesh; }
 
 TEST(MeshCurvature, RusinkiewiczOnSphereAndTorus) {
   // Icosphere level 4 (edge ~0.08): k1 = k2 = 1 to a few parts in a thousand.

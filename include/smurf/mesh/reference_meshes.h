@@ -4,6 +4,7 @@
 /// surfaces of the mesh curvature estimators, for users testing their own algorithms too.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,11 @@ struct ReferenceMesh {
   std::vector<Curvature> curvature;  ///< exact principal curvatures and directions
   double maxAbsCurvature = 0.0;      ///< max over the vertices of max(|k1|, |k2|)
 };
+
+/// One step of midpoint subdivision: every triangle into four, each edge's midpoint shared by
+/// its two faces (the winding is kept). `project` moves the new midpoints (e.g. onto a
+/// sphere); empty keeps them on the flat faces.
+TriangleMesh subdivide(const TriangleMesh& mesh, const std::function<Vec3(const Vec3&)>& project = {});
 
 /// Reference surfaces. `jitter` moves every vertex tangentially by up to that fraction of the
 /// mesh's spacing, in a random direction, and puts it back onto the surface (irregular
