@@ -7,7 +7,7 @@
 // sampled field and seed points in the same run, simple and iterative, its output cut at
 // the same integration time (VTK limits propagation by arc length).
 //
-//   stream_surface_bench
+//   stream_surface_bench [data-dir]   (default ../shared/data, for the blunt fin)
 
 #include <smurf/smurf.h>
 
@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <map>
 
@@ -143,9 +144,29 @@ void run(const Flow& f) {
 #endif
 }
 
+// Flows without a closed form: every vertex against a fine re-integration (Dormand-Prince
+// at 1e-13 of the domain diagonal) from the seed curve at its own s, for its own t.
+void reintegrate(const std::string& name, const std::shared_ptr<VectVolData>& field, const SeedCurve& seed, double time) {
+  StreamSurfaceOptions o;
+  o.maxTime = time;
+  o.seeds = 24;
+  const auto t0 = std::chrono::steady_clock::now();
+  const StreamSurface s = buildStreamSurface(*field, seed, o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  IntegrationOptions fine;
+  fine.tolerance = 1e-13;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) {
+    const FlowEnd e = advect(*field, seed.at(s.s[i]), s.t[i], fine);
+    if (e.stop == StopReason::Time) worst = std::max(worst, glm::length(e.position - s.mesh.positions[i]));
+  }
+  std::printf("\n%s: %zu triangles in %.3f s, %zu inserted, %zu tears; vertices vs a fine re-integration: max %.2e\n",
+              name.c_str(), s.mesh.triangles.size(), seconds, s.inserted, s.tears, worst);
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
   const double c = 0.5;
   run({"helicoid v = (-y, x, 0.5)", [c](const Vec3& p) { return Vec3(-p.y, p.x, c); },
@@ -169,5 +190,13 @@ int main() {
        },
        [](double s, double t) { return Vec3((2 * s - 1) * std::exp(t), std::exp(-t), 0.3 * t); },
        [](double s, double t) { return std::fabs((2 * s - 1) * std::exp(t)) < 2.8; }});
+  reintegrate("ABC flow", VectVolData::builtin("abc"), SeedCurve::line(Vec3(2.0, 3.0, 2.0), Vec3(4.0, 3.0, 2.0)), 4.0);
+  const std::filesystem::path data = argc > 1 ? argv[1] : "../shared/data";
+  const auto xyz = data / "vectors" / "bluntfinxyz.bin", q = data / "vectors" / "bluntfinq.bin";
+  if (std::filesystem::exists(xyz)) {
+    reintegrate("blunt fin (curvilinear)", readPlot3d(xyz, q), SeedCurve::line(Vec3(-4, 0.1, 0.3), Vec3(-4, 3.0, 0.3)), 8.0);
+  } else {
+    std::printf("\n(%s not found: the blunt fin is left out)\n", xyz.c_str());
+  }
   return 0;
 }

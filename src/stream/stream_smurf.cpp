@@ -155,4 +155,62 @@ std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const V
   return SmurfPoint(*this, q->position(), h);
 }
 
+// A point of the true surface at x with parameters (s, t): its mesh face is the one a short
+// ray along the normal (v x dx/ds) through x meets (for the mesh's normal and curvature).
+std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, double s, double t) const {
+  const auto v = field_->value(x);
+  const auto xs = tangentS(s, t);
+  if (!v || !xs) return std::nullopt;
+  const Vec3 c = glm::cross(*v, *xs);
+  if (!(glm::length(c) > 0.0)) return std::nullopt;
+  const Vec3 n = glm::normalize(c);
+  const double reach = 0.02 * mesh_->bounds().diagonal();
+  const auto hit = intersectFirstOn(*mesh_, Ray{x + reach * n, -n, 0.0, 2.0 * reach});
+  if (!hit) return std::nullopt;  // the mesh does not cover this part (a tear)
+  return SmurfPoint(*this, x, Hit{0.0, s, t, hit->primitive, 0});
+}
+
+std::optional<SmurfPoint> StreamSmurf::stepAlongFlow(const SmurfPoint& from, double length) const {
+  if (!std::isfinite(length)) throw InvalidArgument("StreamSmurf::stepAlongFlow: length must be finite");
+  const auto [s, t] = parameters(from);
+  if (length == 0.0) return from;
+  IntegrationOptions o = options_.surface.integration;
+  o.maxLength = std::fabs(length);
+  const double room = length > 0.0 ? options_.surface.maxTime - t : -t;  // time left on the surface
+  const FlowEnd e = advect(*field_, from.position(), room, o);
+  if (e.stop != StopReason::Length) return std::nullopt;
+  return pointOnSurface(e.position, s, t + e.time);
+}
+
+std::optional<SmurfPoint> StreamSmurf::stepAlongTimeLine(const SmurfPoint& from, double length) const {
+  if (!std::isfinite(length)) throw InvalidArgument("StreamSmurf::stepAlongTimeLine: length must be finite");
+  const auto [s, t] = parameters(from);
+  if (length == 0.0) return from;
+  const Vec3 x0 = from.position();
+  const double target = std::fabs(length), dir = length > 0.0 ? 1.0 : -1.0;
+  // Bracket: widen the step in s until the point is far enough (or the curve ends).
+  double lo = 0.0, hi = 0.0;
+  for (double ds = 1e-4;; ds *= 2.0) {
+    const double s1 = s + dir * ds;
+    if (s1 < 0.0 || s1 > 1.0) return std::nullopt;
+    const auto x = pointAt(s1, t);
+    if (!x) return std::nullopt;
+    if (glm::length(*x - x0) >= target) {
+      hi = ds;
+      break;
+    }
+    lo = ds;
+  }
+  for (int i = 0; i < 60 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const auto x = pointAt(s + dir * mid, t);
+    if (!x) return std::nullopt;
+    (glm::length(*x - x0) < target ? lo : hi) = mid;
+  }
+  const double s1 = s + dir * 0.5 * (lo + hi);
+  const auto x = pointAt(s1, t);
+  if (!x) return std::nullopt;
+  return pointOnSurface(*x, s1, t);
+}
+
 }  // namespace smurf

@@ -44,6 +44,7 @@ struct Integration {
   struct Step {
     Vec3 x, v;
     double error;
+    double arc;  // arc length of the step: the stages' quadrature of |v| dt
   };
   std::optional<Step> step(const Vec3& x, const Vec3& k1, double h) const {
     auto f = [&](const Vec3& p) { return field.value(p); };
@@ -57,7 +58,9 @@ struct Integration {
       const Vec3 y = x + (h / 6.0) * (k1 + 2.0 * *k2 + 2.0 * *k3 + *k4);
       const auto vy = f(y);
       if (!vy) return std::nullopt;
-      return Step{y, *vy, 0.0};
+      const double arc = std::fabs(h) / 6.0 *
+                         (glm::length(k1) + 2.0 * glm::length(*k2) + 2.0 * glm::length(*k3) + glm::length(*k4));
+      return Step{y, *vy, 0.0, arc};
     }
     const auto k2 = f(x + h * (a21 * k1));
     if (!k2) return std::nullopt;
@@ -73,7 +76,9 @@ struct Integration {
     const auto k7 = f(y);
     if (!k7) return std::nullopt;
     const Vec3 err = h * (e1 * k1 + e3 * *k3 + e4 * *k4 + e5 * *k5 + e6 * *k6 + e7 * *k7);
-    return Step{y, *k7, glm::length(err)};
+    const double arc = std::fabs(h) * (b1 * glm::length(k1) + b3 * glm::length(*k3) + b4 * glm::length(*k4) +
+                                       b5 * glm::length(*k5) + b6 * glm::length(*k6));
+    return Step{y, *k7, glm::length(err), arc};
   }
 
   // Integrates for `duration`; `visit(x, t)` sees every accepted point.
@@ -123,18 +128,35 @@ struct Integration {
         }
         continue;
       }
-      const double segment = glm::length(s->x - x);
-      if (end.length + segment > o.maxLength) {
-        // Stop at the length limit, on the step's chord (within the step's error).
-        const double f = (o.maxLength - end.length) / segment;
-        x = x + f * (s->x - x);
-        t += f * hs;
-        end.length = o.maxLength;
-        visit(x, dir * t);
+      if (end.length + s->arc > o.maxLength) {
+        // Stop at the length limit on the streamline itself: bisect the step's size until
+        // its arc reaches the limit.
+        double lo = 0.0, hi = 1.0;
+        Step last = *s;
+        for (int i = 0; i < 60 && hi - lo > 1e-14; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          const auto part = step(x, *v, dir * mid * hs);
+          if (!part) {
+            hi = mid;
+            continue;
+          }
+          if (end.length + part->arc > o.maxLength) {
+            hi = mid;
+          } else {
+            lo = mid;
+            last = *part;
+          }
+        }
+        if (lo > 0.0) {
+          x = last.x;
+          t += lo * hs;
+          end.length += last.arc;
+          visit(x, dir * t);
+        }
         end.stop = StopReason::Length;
         break;
       }
-      end.length += segment;
+      end.length += s->arc;
       x = s->x;
       v = s->v;
       t = last ? total : t + hs;

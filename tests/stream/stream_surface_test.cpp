@@ -198,6 +198,24 @@ TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
   EXPECT_NEAR(k.k1 + k.k2, 0.0, 0.02 * k.k1);
   // Exact: |K| = c^2 / (r^2 + c^2)^2 at radius r = 1.
   EXPECT_NEAR(-k.k1 * k.k2, kLead * kLead / std::pow(1.0 + kLead * kLead, 2), 0.02);
+  // Along the flow: the helix through the point, arc length sqrt(r^2 + c^2) per unit time.
+  const auto [qs, qt] = refined->parameters(*q);
+  const auto along = refined->stepAlongFlow(*q, 0.3);
+  ASSERT_TRUE(along);
+  const auto [as, at] = refined->parameters(*along);
+  EXPECT_NEAR(as, qs, 1e-12);
+  EXPECT_NEAR(at - qt, 0.3 / std::sqrt(1.0 + kLead * kLead), 1e-6);  // r = 1 at s = 0.5
+  EXPECT_LT(glm::length(along->position() - helicoid(as, at)), 1e-8);
+  EXPECT_GT(glm::dot(along->normal(), helicoidNormal(as, at)), 1.0 - 1e-9);
+  EXPECT_FALSE(refined->stepAlongFlow(*q, 100.0));  // past the end time
+  // Along the time line: the radial segment, so s moves by the distance itself.
+  const auto across = refined->stepAlongTimeLine(*q, -0.25);
+  ASSERT_TRUE(across);
+  const auto [cs, ct] = refined->parameters(*across);
+  EXPECT_NEAR(ct, qt, 1e-12);
+  EXPECT_NEAR(cs, qs - 0.25, 1e-9);
+  EXPECT_LT(glm::length(across->position() - helicoid(cs, ct)), 1e-8);
+  EXPECT_FALSE(refined->stepAlongTimeLine(*q, 0.7));  // beyond the seed curve's end
   // A step stays on the surface.
   const auto st = refined->step(*q, Vec3(0, 0, 1), 0.2);
   ASSERT_TRUE(st);

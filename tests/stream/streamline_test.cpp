@@ -166,9 +166,8 @@ TEST(Streamline, RK4IsFourthOrderAndDormandPrinceMeetsItsTolerance) {
   for (std::size_t i = 0; i < line.points.size(); ++i) {
     EXPECT_LT(glm::length(line.points[i] - screwFlow(x0, line.times[i], 0.25)), 1e-8);
   }
-  // Arc length of a helix, t sqrt(r^2 + c^2); `length` sums the steps' chords, which fall
-  // short of the arc by about h^2 / 24 of it (measured 3.4e-5 relative at these steps).
-  EXPECT_NEAR(line.length, T * std::sqrt(glm::dot(Vec3(x0.x, x0.y, 0), Vec3(x0.x, x0.y, 0)) + 0.0625), 1e-3);
+  // Arc length of a helix, t sqrt(r^2 + c^2) (|v| is constant along it: the quadrature is exact).
+  EXPECT_NEAR(line.length, T * std::sqrt(glm::dot(Vec3(x0.x, x0.y, 0), Vec3(x0.x, x0.y, 0)) + 0.0625), 1e-9);
   // Backwards in time.
   const FlowEnd back = advect(*v, x0, -T, dp);
   EXPECT_LT(glm::length(back.position - screwFlow(x0, -T, 0.25)), 1e-8);
@@ -202,6 +201,16 @@ TEST(Streamline, StopsAtTheDomainCriticalPointsAndLength) {
   const FlowEnd len = advect(*east, Vec3(0.5), 2.0, shortLine);
   EXPECT_EQ(len.stop, StopReason::Length);
   EXPECT_NEAR(len.position.x, 0.75, 1e-12);
+  EXPECT_NEAR(len.time, 0.25, 1e-12);
+  // On a curved streamline the stop lies on the streamline, at the arc length asked for.
+  const auto screwField = VectVolData::analytic(screw(0.25), kBox, "screw");
+  IntegrationOptions arc;
+  arc.maxLength = 1.3;
+  const FlowEnd helix = advect(*screwField, Vec3(1.5, 0.5, 0.0), 10.0, arc);
+  ASSERT_EQ(helix.stop, StopReason::Length);
+  const double speed = std::sqrt(2.5 + 0.0625);
+  EXPECT_NEAR(helix.time, 1.3 / speed, 1e-9);
+  EXPECT_LT(glm::length(helix.position - screwFlow(Vec3(1.5, 0.5, 0.0), helix.time, 0.25)), 1e-8);
   EXPECT_EQ(advect(*east, Vec3(2.0), 1.0).stop, StopReason::LeftDomain);  // seed outside
   // A sink v = -x: |x| = e^-t reaches minSpeed 1e-6 at t = ln 1e6.
   const auto sink = VectVolData::analytic([](const auto& p) {

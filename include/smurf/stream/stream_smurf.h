@@ -49,6 +49,16 @@ class StreamSmurf : public Smurf {
   /// (s, t) of a point of this surface.
   std::pair<double, double> parameters(const SmurfPoint& p) const { return {p.hit().u, p.hit().v}; }
 
+  /// The point `length` further along the flow (negative: against it) on the true surface:
+  /// the streamline through `from`, integrated by arc length. Empty where the streamline
+  /// stops first or leaves the surface's time range [0, maxTime].
+  std::optional<SmurfPoint> stepAlongFlow(const SmurfPoint& from, double length) const;
+  /// The point on the same time line (same t) whose seed parameter is found by bisection on
+  /// s so that its distance from `from` is |length| (towards larger s for length > 0): the
+  /// arc length along the time line for steps short against its radius of curvature. Empty
+  /// past the seed curve's ends or where a streamline stops before t.
+  std::optional<SmurfPoint> stepAlongTimeLine(const SmurfPoint& from, double length) const;
+
  protected:
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
@@ -58,6 +68,7 @@ class StreamSmurf : public Smurf {
 
  private:
   Hit interpolated(const Hit& meshHit) const;  // (s, t) blended on the face
+  std::optional<SmurfPoint> pointOnSurface(const Vec3& x, double s, double t) const;
   Hit fromMesh(const Ray& ray, const Hit& meshHit) const;
   std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
 

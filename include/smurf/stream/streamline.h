@@ -35,7 +35,9 @@ struct IntegrationOptions {
   /// Dormand-Prince: the local error allowed per step, as a fraction of the domain's
   /// diagonal (absolute, in world length).
   double tolerance = 1e-10;
-  double maxLength = std::numeric_limits<double>::infinity();  ///< arc length limit
+  /// Arc length limit: the integration stops on the streamline where its arc length (the
+  /// steps' quadrature of |v| dt) reaches it.
+  double maxLength = std::numeric_limits<double>::infinity();
   /// Critical points: the integration stops where |v| < minSpeed. 0: 1e-9 maxSpeed().
   double minSpeed = 0.0;
   std::size_t maxSteps = 1'000'000;
@@ -46,7 +48,7 @@ struct IntegrationOptions {
 struct Streamline {
   std::vector<Vec3> points;
   std::vector<double> times;
-  double length = 0.0;  ///< of the polyline through the points (chords of the steps)
+  double length = 0.0;  ///< arc length: each step's quadrature of |v| dt (its own order)
   StopReason stop = StopReason::Time;
 };
 
