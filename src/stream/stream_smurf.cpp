@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "smurf/core/error.h"
 
@@ -64,37 +65,45 @@ Hit StreamSmurf::interpolated(const Hit& mh) const {
   return h;
 }
 
-Hit StreamSmurf::fromMesh(const Ray& ray, const Hit& mh) const {
-  Hit h = interpolated(mh);
-  if (!options_.refineHits) return h;
-  double s = h.u, t = h.v, lambda = mh.t;
+// Newton's method on x(s, t) - ray(lambda) = 0 with the Jacobian (dx/ds, v, -d), from the
+// guess (s, t, lambda); the solution, or empty when it leaves the surface's parameter range
+// or the ray's interval, or does not converge.
+std::optional<std::array<double, 3>> StreamSmurf::solveOnSurface(const Ray& ray, double s, double t,
+                                                                 double lambda) const {
   const double scale = field_->bounds().diagonal();
-  for (int iter = 0; iter < 8; ++iter) {
+  for (int iter = 0; iter < 12; ++iter) {
     const auto x = pointAt(s, t);
     const auto xs = tangentS(s, t);
-    if (!x || !xs) return h;
+    if (!x || !xs) return std::nullopt;
     const auto v = field_->value(*x);
-    if (!v) return h;
+    if (!v) return std::nullopt;
     const Vec3 f = *x - ray.at(lambda);
     if (glm::length(f) < 1e-11 * scale) {
-      if (!(lambda > ray.tMin && lambda < ray.tMax)) return h;
-      // Accept only a point near the mesh hit (Newton may run off to another sheet).
-      if (glm::length(ray.at(lambda) - ray.at(mh.t)) > 0.05 * scale) return h;
-      h.t = lambda;
-      h.u = s;
-      h.v = t;
-      return h;
+      if (!(lambda > ray.tMin && lambda < ray.tMax)) return std::nullopt;
+      return std::array<double, 3>{s, t, lambda};
     }
     // Solve [xs v -d] (ds, dt, dl) = -f by Cramer's rule.
     const Vec3 c0 = *xs, c1 = *v, c2 = -ray.direction;
     const double det = glm::dot(c0, glm::cross(c1, c2));
-    if (!(std::fabs(det) > 0.0)) return h;
+    if (!(std::fabs(det) > 0.0)) return std::nullopt;
     const Vec3 r = -f;
     s += glm::dot(r, glm::cross(c1, c2)) / det;
     t += glm::dot(c0, glm::cross(r, c2)) / det;
     lambda += glm::dot(c0, glm::cross(c1, r)) / det;
-    if (s < 0.0 || s > 1.0 || t < 0.0 || t > options_.surface.maxTime) return h;  // off the surface
+    if (s < 0.0 || s > 1.0 || t < 0.0 || t > options_.surface.maxTime) return std::nullopt;  // off the surface
   }
+  return std::nullopt;
+}
+
+Hit StreamSmurf::fromMesh(const Ray& ray, const Hit& mh) const {
+  Hit h = interpolated(mh);
+  if (!options_.refineHits) return h;
+  const auto r = solveOnSurface(ray, h.u, h.v, mh.t);
+  // Accept only a point near the mesh hit (Newton may run off to another sheet).
+  if (!r || glm::length(ray.at((*r)[2]) - ray.at(mh.t)) > 0.05 * field_->bounds().diagonal()) return h;
+  h.u = (*r)[0];
+  h.v = (*r)[1];
+  h.t = (*r)[2];
   return h;
 }
 
@@ -211,6 +220,67 @@ std::optional<SmurfPoint> StreamSmurf::stepAlongTimeLine(const SmurfPoint& from,
   const auto x = pointAt(s1, t);
   if (!x) return std::nullopt;
   return pointOnSurface(*x, s1, t);
+}
+
+// The SMURF paper's lazy alternative for a single ray (its Fig. 3): the ray's points are
+// traced backwards in time, sweeping the ray's back-stream-surface, and where a traced point
+// comes to the seed curve within maxTime the ray meets the stream surface. The ray is
+// sampled inside the field's domain; each sample's backward streamline is measured against
+// a polyline of the seed curve, and the local minima of that distance along the ray start
+// Newton's method on x(s, t) = ray(lambda).
+std::optional<SmurfPoint> StreamSmurf::lazyFirstHit(const Ray& ray, int samples) const {
+  validateRay(ray);
+  if (samples < 2) throw InvalidArgument("StreamSmurf::lazyFirstHit: samples must be at least 2");
+  const auto span = field_->bounds().clip(ray);
+  if (!span) return std::nullopt;
+  constexpr int kSeed = 256;
+  std::vector<Vec3> seed(kSeed + 1);
+  for (int i = 0; i <= kSeed; ++i) seed[i] = seed_.at(double(i) / kSeed);
+  // Closest point of the seed polyline: distance and s.
+  auto closest = [&](const Vec3& x) {
+    double best = std::numeric_limits<double>::infinity(), bestS = 0.0;
+    for (int i = 0; i < kSeed; ++i) {
+      const Vec3 e = seed[i + 1] - seed[i];
+      const double ee = glm::dot(e, e);
+      const double f = ee > 0.0 ? std::clamp(glm::dot(x - seed[i], e) / ee, 0.0, 1.0) : 0.0;
+      const double d = glm::length(x - (seed[i] + f * e));
+      if (d < best) {
+        best = d;
+        bestS = (i + f) / kSeed;
+      }
+    }
+    return std::pair<double, double>{best, bestS};
+  };
+  struct Sample {
+    double lambda, distance, s, t;
+  };
+  std::vector<Sample> line;
+  const double l0 = std::max(span->first, ray.tMin), l1 = std::min(span->second, ray.tMax);
+  for (int k = 0; k < samples; ++k) {
+    const double lambda = l0 + (l1 - l0) * (k + 0.5) / samples;
+    const Streamline back = traceStreamline(*field_, ray.at(lambda), -options_.surface.maxTime, options_.surface.integration);
+    Sample best{lambda, std::numeric_limits<double>::infinity(), 0.0, 0.0};
+    for (std::size_t i = 0; i < back.points.size(); ++i) {
+      const auto [d, s] = closest(back.points[i]);
+      if (d < best.distance) best = {lambda, d, s, -back.times[i]};
+    }
+    line.push_back(best);
+  }
+  std::optional<std::array<double, 3>> first;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const bool minimum = (k == 0 || line[k].distance <= line[k - 1].distance) &&
+                         (k + 1 == line.size() || line[k].distance <= line[k + 1].distance);
+    if (!minimum || !std::isfinite(line[k].distance)) continue;
+    const auto r = solveOnSurface(ray, line[k].s, line[k].t, line[k].lambda);
+    if (r && (!first || (*r)[2] < (*first)[2])) first = r;
+  }
+  if (!first) return std::nullopt;
+  const Vec3 x = ray.at((*first)[2]);
+  auto p = pointOnSurface(x, (*first)[0], (*first)[1]);
+  if (!p) return std::nullopt;  // on the true surface where the mesh has a tear
+  Hit h = p->hit();
+  h.t = (*first)[2];
+  return SmurfPoint(*this, ray, h);
 }
 
 }  // namespace smurf

@@ -144,6 +144,33 @@ TEST(StreamSurface, TearsAtACriticalPoint) {
   EXPECT_EQ(edgeUse(s.mesh).second, 0);
 }
 
+TEST(StreamSmurf, LazyBackStreamSurfaceHitsAgreeWithTheMesh) {
+  StreamSmurfOptions o;
+  o.surface.maxTime = 2 * kPi;
+  o.surface.seeds = 16;
+  const auto s = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int agreed = 0, both = 0;
+  for (int i = 0; i < 20; ++i) {
+    // Slanted rays through the helicoid's region: several sheets, the first one counts.
+    const Vec3 target(0.8 * U(rng), 0.8 * U(rng), 0.6 + 0.5 * U(rng));
+    const Vec3 o3 = target + Vec3(2.5 * U(rng), 2.5 * U(rng), 3.0);
+    const Ray ray{o3, glm::normalize(target - o3)};
+    const auto mesh = s->firstHit(ray);
+    const auto lazy = s->lazyFirstHit(ray, 400);
+    ASSERT_EQ(bool(mesh), bool(lazy)) << "ray " << i;
+    if (!mesh) continue;
+    ++both;
+    agreed += std::fabs(mesh->hit().t - lazy->hit().t) < 1e-8;
+    const auto [ls, lt] = s->parameters(*lazy);
+    EXPECT_LT(glm::length(lazy->position() - helicoid(ls, lt)), 1e-8);
+  }
+  EXPECT_GT(both, 5);
+  EXPECT_EQ(agreed, both);
+  EXPECT_THROW(s->lazyFirstHit(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)}, 1), InvalidArgument);
+}
+
 TEST(StreamSurface, BadInput) {
   const auto field = screwField();
   StreamSurfaceOptions o;

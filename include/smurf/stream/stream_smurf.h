@@ -2,6 +2,7 @@
 /// @file
 /// StreamSmurf: the stream surface of a seed curve in a flow (SMURF cases 3 and 4).
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -59,6 +60,14 @@ class StreamSmurf : public Smurf {
   /// past the seed curve's ends or where a streamline stops before t.
   std::optional<SmurfPoint> stepAlongTimeLine(const SmurfPoint& from, double length) const;
 
+  /// The SMURF paper's lazy single-ray query (its Fig. 3), without the pre-integrated mesh's
+  /// help in finding the hit: `samples` points of the ray inside the domain are integrated
+  /// backwards for maxTime (the ray's back-stream-surface), the places where they come
+  /// closest to the seed curve start Newton's method on x(s, t) = ray(lambda), and the
+  /// nearest solution is the hit. Costs `samples` streamlines per ray; a hit between samples
+  /// whose distance minimum is not resolved can be missed.
+  std::optional<SmurfPoint> lazyFirstHit(const Ray& ray, int samples = 256) const;
+
  protected:
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
@@ -69,6 +78,7 @@ class StreamSmurf : public Smurf {
  private:
   Hit interpolated(const Hit& meshHit) const;  // (s, t) blended on the face
   std::optional<SmurfPoint> pointOnSurface(const Vec3& x, double s, double t) const;
+  std::optional<std::array<double, 3>> solveOnSurface(const Ray& ray, double s, double t, double lambda) const;
   Hit fromMesh(const Ray& ray, const Hit& meshHit) const;
   std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
 
