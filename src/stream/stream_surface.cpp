@@ -73,6 +73,7 @@ class Builder {
     maxEdge_ = o_.maxEdge > 0.0 ? o_.maxEdge : 1.5 * spacing;
     if (!(maxEdge_ > 0.0)) throw InvalidArgument("buildStreamSurface: the seed curve has no length inside the domain");
     minEdge_ = o_.minEdge > 0.0 ? o_.minEdge : maxEdge_ / 4.0;
+    maxAngle_ = o_.maxAngle * 3.14159265358979323846 / 180.0;
     double t = 0.0;
     for (int k = 1; t < o_.maxTime && !front.p.empty(); ++k) {
       double next = std::min(o_.maxTime, k * dt);
@@ -127,8 +128,19 @@ class Builder {
   // farther apart than maxEdge, tears where that cannot help, removes where the front
   // converges.
   void refine(Front& f, double time) {
+    // The angle at particle k between its front segments (0 at the front's ends and tears).
+    auto bend = [&](std::size_t k) {
+      if (k == 0 || k + 1 >= f.p.size() || f.torn[k - 1] || f.torn[k]) return 0.0;
+      const Vec3 a = f.p[k].x - f.p[k - 1].x, b = f.p[k + 1].x - f.p[k].x;
+      const double la = glm::length(a), lb = glm::length(b);
+      if (!(la > 0.0 && lb > 0.0)) return 0.0;
+      return std::acos(std::clamp(glm::dot(a, b) / (la * lb), -1.0, 1.0));
+    };
     for (std::size_t i = 0; i + 1 < f.p.size();) {
-      if (f.torn[i] || glm::length(f.p[i + 1].x - f.p[i].x) <= maxEdge_) {
+      const double d = glm::length(f.p[i + 1].x - f.p[i].x);
+      const bool far = d > maxEdge_;
+      const bool bent = d > 2.0 * minEdge_ && std::max(bend(i), bend(i + 1)) > maxAngle_;
+      if (f.torn[i] || !(far || bent)) {
         ++i;
         continue;
       }
@@ -153,7 +165,9 @@ class Builder {
     }
     for (std::size_t i = 1; i + 1 < f.p.size();) {
       const bool close = glm::length(f.p[i].x - f.p[i - 1].x) < minEdge_ || glm::length(f.p[i + 1].x - f.p[i].x) < minEdge_;
-      if (!f.torn[i - 1] && !f.torn[i] && close && glm::length(f.p[i + 1].x - f.p[i - 1].x) < 0.5 * maxEdge_) {
+      // (A particle where the front bends is kept: removing it would cut the corner.)
+      if (!f.torn[i - 1] && !f.torn[i] && close && glm::length(f.p[i + 1].x - f.p[i - 1].x) < 0.5 * maxEdge_ &&
+          bend(i) < 0.5 * maxAngle_) {
         f.p.erase(f.p.begin() + std::ptrdiff_t(i));
         f.torn.erase(f.torn.begin() + std::ptrdiff_t(i));
         ++out_.removed;
@@ -217,7 +231,7 @@ class Builder {
   const VectVolData& field_;
   const SeedCurve& seed_;
   StreamSurfaceOptions o_;
-  double maxEdge_ = 0.0, minEdge_ = 0.0;
+  double maxEdge_ = 0.0, minEdge_ = 0.0, maxAngle_ = 0.0;
   StreamSurface out_;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Stream surfaces from a seed curve: an advancing front of streamlines (Hultquist 1992)
-/// that inserts a streamline where neighbours drift apart, seeded afresh on the seed curve
+/// that inserts a streamline where neighbours drift apart or the front bends, seeded afresh
+/// on the seed curve
 /// (Garth et al. 2008), removes streamlines where the front converges and tears where
 /// neighbours diverge around an obstacle or a critical point. The result is a watertight
 /// triangle mesh (no T-junctions) with the seed parameter s and the time t at every vertex.
@@ -37,6 +38,10 @@ struct StreamSurfaceOptions {
   /// A streamline is inserted between neighbours farther apart than this (world length);
   /// 0: 1.5 times the initial spacing of the seeds.
   double maxEdge = 0.0;
+  /// A streamline is also inserted where the front bends by more than this many degrees at
+  /// either end of a link (when the link is longer than 2 minEdge): curved fronts get more
+  /// streamlines, straight ones keep the maxEdge spacing.
+  double maxAngle = 20.0;
   /// A streamline is removed where it comes closer than this to both neighbours' line
   /// (and removing it leaves the gap below maxEdge); 0: maxEdge / 4.
   double minEdge = 0.0;
