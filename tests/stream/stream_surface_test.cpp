@@ -2,6 +2,7 @@
 // linear saddle flow, and a tear at a critical point on the seed's way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -112,6 +113,40 @@ TEST(StreamSurface, SaddleFlowInsertsStreamlinesAndLosesThoseThatLeave) {
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) longest = std::max(longest, glm::length(pts[k + 1].second - pts[k].second));
   }
   EXPECT_LE(longest, 1.5 * 0.25 + 1e-12);
+}
+
+TEST(StreamSurface, InsertsWhereTheFrontBends) {
+  // v = (4 y^2, 0, 1): the seed segment x = 0, y in [0, 1] turns into the parabola x = 4 y^2 t
+  // whose bends need streamlines although its links hardly stretch (maxEdge is out of play).
+  const auto field = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{4.0 * p.y * p.y, T(0.0), T(1.0)};
+  }, Bounds{Vec3(-1, -1, -1), Vec3(10, 2, 3)}, "shear");
+  StreamSurfaceOptions o;
+  o.maxTime = 1.0;
+  o.seeds = 6;
+  o.maxEdge = 100.0;
+  o.minEdge = 0.01;
+  o.timeStep = 0.1;
+  o.maxAngle = 5.0;  // the parabola's bends between the 6 seeds reach 16 degrees at t = 1
+  const SeedCurve seed = SeedCurve::line(Vec3(0, 0, 0), Vec3(0, 1, 0));
+  const StreamSurface bent = buildStreamSurface(*field, seed, o);
+  EXPECT_GT(bent.inserted, 5u);
+  // The last time line: every bend below the limit (or its links too short to split).
+  std::vector<std::pair<double, Vec3>> last;
+  for (std::size_t i = 0; i < bent.mesh.positions.size(); ++i) {
+    if (bent.t[i] == 1.0) last.emplace_back(bent.s[i], bent.mesh.positions[i]);
+  }
+  std::sort(last.begin(), last.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 1; k + 1 < last.size(); ++k) {
+    const Vec3 a = last[k].second - last[k - 1].second, b = last[k + 1].second - last[k].second;
+    const double angle = std::acos(std::clamp(glm::dot(a, b) / (glm::length(a) * glm::length(b)), -1.0, 1.0)) * 180 / kPi;
+    if (glm::length(a) > 0.02 && glm::length(b) > 0.02) {
+      EXPECT_LE(angle, 5.0 + 1e-9) << k;
+    }
+  }
+  o.maxAngle = 180.0;  // off: the distance criterion alone
+  EXPECT_EQ(buildStreamSurface(*field, seed, o).inserted, 0u);
 }
 
 TEST(StreamSurface, TearsAtACriticalPoint) {
