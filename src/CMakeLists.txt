@@ -16,6 +16,7 @@ add_library(smurf
   stream/streamline.cpp
   stream/stream_surface.cpp
   stream/stream_smurf.cpp
+  npr/curvature_lines.cpp
   iso/iso_smurf.cpp
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp

@@ -32,6 +32,7 @@
 #include "smurf/mesh/mesh_topology.h"
 #include "smurf/mesh/poly_smurf.h"
 #include "smurf/mesh/reference_meshes.h"
+#include "smurf/npr/curvature_lines.h"
 #include "smurf/scene/scene_file.h"
 #include "smurf/scene/smurf_set.h"
 #include "smurf/render/camera.h"

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// Lines of curvature on triangle meshes (Rossl & Kobbelt 2000, Sect. 2.2) and the seed
+/// points they start from (Sect. 3.1): the first part of the line-art module.
+
+#include <cstdint>
+#include <vector>
+
+#include "smurf/mesh/poly_smurf.h"
+
+namespace smurf {
+
+/// Which principal direction a line follows.
+enum class LineFamily {
+  Max,  ///< along dir1 (maximum curvature): the paper's hatching direction
+  Min   ///< along dir2 (minimum curvature): for cross-hatching
+};
+
+/// Why a traced line ended.
+enum class LineStop {
+  Length,     ///< reached maxLength
+  Boundary,   ///< reached a boundary (or non-manifold) edge of the mesh
+  Undefined,  ///< entered a triangle without defined directions (three boundary vertices,
+              ///< isolated vertices) or where the direction is normal to the face
+  Stalled,    ///< made no progress (a direction field that turns back on itself)
+  Steps       ///< maxSteps used up
+};
+
+struct CurvatureLineOptions {
+  LineFamily family = LineFamily::Max;
+  double maxLength = 1.0;     ///< world length of the line
+  /// Scales the paper's step (its Eq. 15, from the triangle's circumference and the spread
+  /// of its three directions); smaller is more accurate and slower.
+  double stepScale = 1.0;
+  std::size_t maxSteps = 100000;
+};
+
+/// A polyline on the mesh: every point lies in the triangle faces[i] (in its plane).
+struct CurvatureLine {
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> faces;
+  double length = 0.0;
+  LineStop stop = LineStop::Length;
+};
+
+/// Traces the line of curvature from `start`, a point of face `face`, leaving in the
+/// direction of the principal direction closest to `heading` (the sign is chosen by it).
+/// Directions are the mesh's vertex curvature directions (PolySmurf::curvature), oriented
+/// at each triangle along the current direction of travel, interpolated with barycentric
+/// coordinates, projected into the triangle's plane and integrated by Euler steps (the
+/// paper's Eq. 14); where a step leaves the triangle the line goes on from the crossing
+/// into the neighbour across that edge (the crossing nearest the start when two
+/// coordinates turn negative, which also decides near-vertex crossings). Boundary vertices
+/// do not contribute their directions, and a triangle with three of them ends the line.
+/// Throws InvalidArgument for a face out of range or bad options.
+CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, const Vec3& start,
+                                 const Vec3& heading, const CurvatureLineOptions& options = {});
+
+/// A point on a mesh face.
+struct SurfaceSample {
+  std::uint32_t face = 0;
+  Vec3 position{0.0};
+};
+
+/// About `count` points spread over the mesh by area (the paper's Sect. 3.1), at most
+/// `maxPerFace` in any one triangle, uniformly inside each triangle; the same `seed` gives
+/// the same points on every platform.
+std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace = 4,
+                                      std::uint64_t seed = 1);
+
+}  // namespace smurf

@@ -1,0 +1,234 @@
+// Lines of curvature on meshes and seed points (see curvature_lines.h).
+
+#include "smurf/npr/curvature_lines.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+namespace {
+
+// Barycentric coordinates of p with respect to triangle (a, b, c), in the triangle's plane.
+std::array<double, 3> barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
+  const Vec3 n = glm::cross(b - a, c - a);
+  const double nn = glm::dot(n, n);
+  const double u = glm::dot(glm::cross(p - a, c - a), n) / nn, v = glm::dot(glm::cross(b - a, p - a), n) / nn;
+  return {1.0 - u - v, u, v};
+}
+
+}  // namespace
+
+CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, const Vec3& start, const Vec3& heading,
+                                 const CurvatureLineOptions& o) {
+  const auto& m = mesh.mesh();
+  if (face >= m.triangles.size()) throw InvalidArgument("traceCurvatureLine: face " + std::to_string(face) + " out of range");
+  if (!(o.maxLength > 0.0) || !(o.stepScale > 0.0) || !isFinite(start) || !isFinite(heading)) {
+    throw InvalidArgument("traceCurvatureLine: maxLength and stepScale must be positive, start and heading finite");
+  }
+  const MeshCurvature& k = mesh.curvature();
+  const MeshTopology& topo = mesh.topology();
+  CurvatureLine line;
+  std::uint32_t f = face;
+  {
+    const auto& t = m.triangles[f];
+    const auto b = barycentric(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], start);
+    const auto bc = std::array<double, 3>{std::max(b[0], 0.0), std::max(b[1], 0.0), std::max(b[2], 0.0)};
+    const double sum = bc[0] + bc[1] + bc[2];
+    line.points.push_back((bc[0] * m.positions[t[0]] + bc[1] * m.positions[t[1]] + bc[2] * m.positions[t[2]]) / sum);
+    line.faces.push_back(f);
+  }
+  Vec3 x = line.points.back(), current = heading;
+  std::size_t stalls = 0;
+  for (std::size_t step = 0;; ++step) {
+    if (line.length >= o.maxLength) {
+      line.stop = LineStop::Length;
+      break;
+    }
+    if (step >= o.maxSteps) {
+      line.stop = LineStop::Steps;
+      break;
+    }
+    const auto& t = m.triangles[f];
+    const Vec3 p[3] = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+    // The vertices' directions, oriented along the current direction of travel (boundary
+    // and undefined vertices left out).
+    Vec3 d[3];
+    bool use[3];
+    int used = 0;
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t v = t[i];
+      use[i] = k.defined[v] && !k.boundary[v];
+      if (!use[i]) continue;
+      d[i] = o.family == LineFamily::Max ? k.curvature[v].dir1 : k.curvature[v].dir2;
+      if (glm::dot(d[i], current) < 0.0) d[i] = -d[i];
+      ++used;
+    }
+    if (used == 0) {
+      line.stop = LineStop::Undefined;
+      break;
+    }
+    auto b = barycentric(p[0], p[1], p[2], x);
+    Vec3 dir(0.0);
+    for (int i = 0; i < 3; ++i) {
+      if (use[i]) dir += std::max(b[i], 0.0) * d[i];
+    }
+    if (glm::length(dir) == 0.0) {
+      for (int i = 0; i < 3; ++i) {
+        if (use[i]) dir += d[i];
+      }
+    }
+    const Vec3 nf = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+    dir -= glm::dot(dir, nf) * nf;  // projected into the triangle's plane
+    const double len = glm::length(dir);
+    if (!(len > 1e-12)) {
+      line.stop = LineStop::Undefined;
+      break;
+    }
+    dir /= len;
+    // The paper's step (Eq. 15): the triangle's circumference over 2 (1 + the sum of the
+    // angles between its oriented directions)^2 — short where the field turns.
+    double spread = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i + 1; j < 3; ++j) {
+        if (use[i] && use[j]) spread += std::acos(std::clamp(glm::dot(d[i], d[j]), -1.0, 1.0));
+      }
+    }
+    const double circumference = glm::length(p[1] - p[0]) + glm::length(p[2] - p[1]) + glm::length(p[0] - p[2]);
+    const double h = std::min(o.maxLength - line.length,
+                              o.stepScale * circumference / (2.0 * (1.0 + spread) * (1.0 + spread)));
+    const Vec3 y = x + h * dir;
+    const auto by = barycentric(p[0], p[1], p[2], y);
+    current = dir;
+    // Inside (up to rounding: a line running along an edge has a coordinate of +-1e-17 there).
+    constexpr double kInside = -1e-10;
+    if (by[0] >= kInside && by[1] >= kInside && by[2] >= kInside) {
+      line.points.push_back(y);
+      line.faces.push_back(f);
+      line.length += h;
+      x = y;
+      stalls = 0;
+      continue;
+    }
+    // Leaving the triangle: the crossing nearest the start among the edges whose opposite
+    // coordinate turns negative (two at once near a vertex: the nearer decides).
+    double tau = 2.0;
+    int exitVertex = -1;
+    for (int i = 0; i < 3; ++i) {
+      if (by[i] >= kInside) continue;
+      const double bi = std::max(b[i], 0.0);
+      const double ti = bi / (bi - by[i]);
+      if (ti < tau) {
+        tau = ti;
+        exitVertex = i;
+      }
+    }
+    const Vec3 q = x + tau * (y - x);
+    const double advanced = tau * h;
+    if (advanced <= 1e-9 * circumference) {
+      // The field leads out through the edge the point is on (a line running along an edge,
+      // the two faces handing it back and forth): slide along that edge instead, which lies
+      // in both faces, up to its end vertex.
+      const Vec3 A = p[(exitVertex + 1) % 3], B = p[(exitVertex + 2) % 3];
+      Vec3 e = glm::normalize(B - A);
+      if (glm::dot(e, dir) < 0.0) e = -e;
+      const Vec3 end = glm::dot(B - A, e) > 0.0 ? B : A;
+      const double room = glm::length(end - q);
+      if (room > 1e-9 * circumference) {
+        const double slide = std::min(h, room);
+        x = slide < room ? q + slide * e : end;
+        line.points.push_back(x);
+        line.faces.push_back(f);
+        line.length += slide;
+        stalls = 0;
+        continue;
+      }
+      // At the vertex: go on in the face around it that the direction points into.
+      const std::uint32_t vertex = t[glm::dot(B - A, e) > 0.0 ? (exitVertex + 2) % 3 : (exitVertex + 1) % 3];
+      std::uint32_t next = MeshTopology::kNone;
+      double best = -1.0;
+      for (std::uint32_t g : topo.faces(vertex)) {
+        if (g == f) continue;
+        const auto& tg = m.triangles[g];
+        const Vec3 ng = mesh.faceNormal(g);
+        Vec3 dg = dir - glm::dot(dir, ng) * ng;
+        if (!(glm::length(dg) > 0.0)) continue;
+        dg = glm::normalize(dg);
+        const double probe = 1e-6 * circumference;
+        const auto bg = barycentric(m.positions[tg[0]], m.positions[tg[1]], m.positions[tg[2]], end + probe * dg);
+        const double inside = std::min({bg[0], bg[1], bg[2]});
+        if (inside > best) {
+          best = inside;
+          next = g;
+        }
+      }
+      // The probe's coordinates are of order 1e-6: a direction along an edge, projected into
+      // the neighbours' planes, may miss each of them by a few thousandths of that.
+      if (next == MeshTopology::kNone || best < -1e-7 || ++stalls > 8) {
+        line.stop = LineStop::Stalled;
+        break;
+      }
+      x = end;
+      f = next;
+      continue;
+    }
+    stalls = 0;
+    // The edge opposite exitVertex runs from corner exitVertex + 1 to exitVertex + 2.
+    const std::uint32_t g = topo.across(f, (exitVertex + 1) % 3);
+    line.points.push_back(q);
+    line.faces.push_back(f);
+    line.length += advanced;
+    if (g == MeshTopology::kNone) {
+      line.stop = LineStop::Boundary;
+      break;
+    }
+    f = g;
+    x = q;
+  }
+  return line;
+}
+
+std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace,
+                                      std::uint64_t seed) {
+  const auto& m = mesh.mesh();
+  if (maxPerFace == 0) throw InvalidArgument("seedPoints: maxPerFace must be at least 1");
+  std::vector<double> area(m.triangles.size());
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    area[f] = 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+  }
+  const double total = std::accumulate(area.begin(), area.end(), 0.0);
+  std::vector<SurfaceSample> out;
+  if (!(total > 0.0) || count == 0) return out;
+  // splitmix64 (the same numbers everywhere).
+  std::uint64_t state = seed;
+  auto uniform = [&state] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  // Expected count per face = count * area / total, rounded stochastically, capped.
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const double expected = double(count) * area[f] / total;
+    std::size_t n = std::size_t(expected);
+    if (uniform() < expected - double(n)) ++n;
+    n = std::min(n, maxPerFace);
+    const auto& t = m.triangles[f];
+    for (std::size_t i = 0; i < n; ++i) {
+      double r1 = uniform(), r2 = uniform();
+      if (r1 + r2 > 1.0) {
+        r1 = 1.0 - r1;
+        r2 = 1.0 - r2;
+      }
+      out.push_back({std::uint32_t(f), m.positions[t[0]] + r1 * (m.positions[t[1]] - m.positions[t[0]]) +
+                                           r2 * (m.positions[t[2]] - m.positions[t[0]])});
+    }
+  }
+  return out;
+}
+
+}  // namespace smurf

@@ -1,0 +1,172 @@
+// Lines of curvature on meshes against closed forms (torus: meridians and parallels;
+// cylinder: circles and straight rulings), on the real meshes, and the seed points.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "smurf/smurf.h"
+#include "support/data_dir.h"
+
+namespace smurf {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Every point of a line lies in the plane of the triangle it is reported in.
+double worstOffFace(const PolySmurf& s, const CurvatureLine& line) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < line.points.size(); ++i) {
+    const auto& t = s.mesh().triangles[line.faces[i]];
+    worst = std::max(worst, std::fabs(glm::dot(line.points[i] - s.mesh().positions[t[0]], s.faceNormal(line.faces[i]))));
+  }
+  return worst;
+}
+
+// The worst drift off the exact lines through 40 seeds: meridians (u fixed) and parallels
+// (v fixed) of the torus R = 2, r = 1, with the paper's step scaled by `scale`.
+std::pair<double, double> torusDrift(double scale, double& off) {
+  const ReferenceMesh ref = reference::torus(128, 64);
+  const auto s = PolySmurf::fromMesh(ref.mesh, ref.name);
+  const auto seeds = seedPoints(*s, 40, 1, 5);
+  EXPECT_GT(seeds.size(), 30u);
+  double worstU = 0.0, worstV = 0.0;
+  for (const SurfaceSample& p : seeds) {
+    const double u0 = std::atan2(p.position.y, p.position.x);
+    const double v0 = std::atan2(p.position.z, std::hypot(p.position.x, p.position.y) - 2.0);
+    // Maximum curvature (1 / r): the meridian through the point, most of the way round.
+    CurvatureLineOptions o;
+    o.stepScale = scale;
+    o.maxLength = 0.9 * 2 * kPi;
+    const CurvatureLine meridian = traceCurvatureLine(*s, p.face, p.position, Vec3(0, 0, 1), o);
+    EXPECT_EQ(meridian.stop, LineStop::Length);
+    EXPECT_NEAR(meridian.length, o.maxLength, 1e-9);
+    for (const Vec3& x : meridian.points) {
+      double du = std::atan2(x.y, x.x) - u0;
+      du -= 2 * kPi * std::round(du / (2 * kPi));
+      worstU = std::max(worstU, std::fabs(du));
+    }
+    off = std::max(off, worstOffFace(*s, meridian));
+    // Minimum curvature: the parallel (circle of fixed tube angle v).
+    o.family = LineFamily::Min;
+    o.maxLength = 3.0;
+    const CurvatureLine parallel = traceCurvatureLine(*s, p.face, p.position, Vec3(-p.position.y, p.position.x, 0), o);
+    EXPECT_EQ(parallel.stop, LineStop::Length);
+    for (const Vec3& x : parallel.points) {
+      double dv = std::atan2(x.z, std::hypot(x.x, x.y) - 2.0) - v0;
+      dv -= 2 * kPi * std::round(dv / (2 * kPi));
+      worstV = std::max(worstV, std::fabs(dv));
+    }
+    off = std::max(off, worstOffFace(*s, parallel));
+  }
+  return {worstU, worstV};
+}
+
+TEST(CurvatureLines, TorusMeridiansAndParallels) {
+  double off = 0.0;
+  const auto [u1, v1] = torusDrift(1.0, off);
+  const auto [u4, v4] = torusDrift(0.25, off);
+  std::printf("torus 128x64: meridians drift %.2e rad in u, parallels %.2e rad in v (paper's step); %.2e, %.2e at a "
+              "quarter of it; off the faces %.1e\n", u1, v1, u4, v4, off);
+  EXPECT_LT(u1, 4e-3);  // measured 2.6e-3: meridians follow the grid's edges
+  // Parallels curve in the tangent plane: Euler steps (the paper's integrator) drift
+  // outwards by O(step), on top of the discrete direction field's own error. Measured
+  // 5.4e-2 rad at the paper's step and 2.5e-2 at a quarter of it (a 2.1-fold cut, not 4:
+  // the rest is the field's); the bounds keep both from getting worse.
+  EXPECT_LT(v1, 8e-2);
+  EXPECT_LT(v4, v1 / 1.8);
+  EXPECT_LT(off, 1e-12);  // never off the surface
+}
+
+TEST(CurvatureLines, CylinderCirclesAndRulingsEndAtTheBoundary) {
+  // An open cylinder of radius 1 around z, 64 x 17 vertices, z in [0, 2], wound outward.
+  TriangleMesh m;
+  const int nu = 64, nz = 17;
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < nu; ++i) m.positions.emplace_back(std::cos(2 * kPi * i / nu), std::sin(2 * kPi * i / nu), 2.0 * j / (nz - 1));
+  for (int j = 0; j + 1 < nz; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const std::uint32_t a = j * nu + i, b = j * nu + (i + 1) % nu, c = (j + 1) * nu + (i + 1) % nu, d = (j + 1) * nu + i;
+      m.triangles.push_back({a, b, c});
+      m.triangles.push_back({a, c, d});
+    }
+  const auto s = PolySmurf::fromMesh(m, "cylinder");
+  const auto hit = s->firstHit(Ray{Vec3(3, 0.1, 1.0), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(hit);
+  const Vec3 p = hit->position();
+  CurvatureLineOptions o;
+  o.maxLength = 0.95 * 2 * kPi;
+  const CurvatureLine circle = traceCurvatureLine(*s, hit->hit().primitive, p, Vec3(0, 1, 0), o);
+  EXPECT_EQ(circle.stop, LineStop::Length);
+  double dz = 0.0;
+  for (const Vec3& x : circle.points) dz = std::max(dz, std::fabs(x.z - p.z));
+  EXPECT_LT(dz, 1e-3);
+  // The rulings (k2 = 0) run straight up to the rim and stop there.
+  o.family = LineFamily::Min;
+  o.maxLength = 5.0;
+  const CurvatureLine up = traceCurvatureLine(*s, hit->hit().primitive, p, Vec3(0, 0, 1), o);
+  EXPECT_EQ(up.stop, LineStop::Boundary);
+  EXPECT_NEAR(up.points.back().z, 2.0, 1e-9);
+  EXPECT_NEAR(up.length, 2.0 - p.z, 1e-3);
+  double angle = 0.0;
+  for (const Vec3& x : up.points) angle = std::max(angle, std::fabs(std::atan2(x.y, x.x) - std::atan2(p.y, p.x)));
+  EXPECT_LT(angle, 1e-3);
+  EXPECT_THROW(traceCurvatureLine(*s, 1u << 30, p, Vec3(0, 0, 1), o), InvalidArgument);
+}
+
+TEST(CurvatureLines, RealMeshesNeverLeaveTheSurfaceOrStall) {
+  SMURF_REQUIRE_DATA("meshes");
+  for (const char* name : {"bunny.ply", "elephant.off", "horse.ply"}) {
+    const auto s = PolySmurf::load(testing::dataDir() / "meshes" / name);
+    const auto seeds = seedPoints(*s, 300, 2, 7);
+    std::map<LineStop, int> stops;
+    double off = 0.0;
+    for (const SurfaceSample& p : seeds) {
+      for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
+        CurvatureLineOptions o;
+        o.family = family;
+        o.maxLength = 0.2 * s->bounds().diagonal();
+        const CurvatureLine line = traceCurvatureLine(*s, p.face, p.position, s->faceNormal(p.face) + Vec3(0.3, 0.2, 0.1), o);
+        ++stops[line.stop];
+        off = std::max(off, worstOffFace(*s, line) / s->bounds().diagonal());
+      }
+    }
+    std::printf("%s: %zu seeds x 2 families: %d length, %d boundary, %d undefined, %d stalled, %d step limit; off faces %.1e\n",
+                name, seeds.size(), stops[LineStop::Length], stops[LineStop::Boundary], stops[LineStop::Undefined],
+                stops[LineStop::Stalled], stops[LineStop::Steps], off);
+    EXPECT_LT(off, 1e-12) << name;
+    EXPECT_EQ(stops[LineStop::Steps], 0) << name;  // no line runs on for ever
+    // A line that meets a point where the direction field turns back on itself (a
+    // singularity of the field) stops there, cleanly, as Stalled. Measured: 2, 3 and 18 of
+    // about 600 lines on the bunny, the elephant and the horse; not yet zero (the
+    // line-art issue's target), so the bound keeps it from getting worse.
+    EXPECT_LE(stops[LineStop::Stalled], int(seeds.size()) * 2 / 25) << name;
+  }
+}
+
+TEST(SeedPoints, RespectCountCapAndSeed) {
+  const ReferenceMesh ref = reference::icosphere(3);  // 1280 faces
+  const auto s = PolySmurf::fromMesh(ref.mesh, ref.name);
+  const auto a = seedPoints(*s, 5000, 10, 3);
+  EXPECT_NEAR(double(a.size()), 5000.0, 150.0);  // stochastic rounding of ~3.9 per face
+  const auto b = seedPoints(*s, 5000, 10, 3);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].position, b[i].position);
+  EXPECT_NE(seedPoints(*s, 5000, 10, 4)[0].position, a[0].position);
+  // The cap binds: at most 2 per face however many are asked for.
+  const auto capped = seedPoints(*s, 100000, 2, 3);
+  std::map<std::uint32_t, int> perFace;
+  for (const auto& p : capped) ++perFace[p.face];
+  for (const auto& [f, n] : perFace) EXPECT_LE(n, 2);
+  EXPECT_EQ(capped.size(), 2u * 1280u);
+  // Inside their faces.
+  for (const auto& p : a) {
+    const auto& t = s->mesh().triangles[p.face];
+    EXPECT_LT(std::fabs(glm::dot(p.position - s->mesh().positions[t[0]], s->faceNormal(p.face))), 1e-14);
+  }
+  EXPECT_THROW(seedPoints(*s, 10, 0), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace smurf
