@@ -3,11 +3,13 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include <cctype>
 #include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -185,6 +187,38 @@ int runCurvature(const CurvatureArgs& a) {
   return 0;
 }
 
+struct LineArtArgs {
+  std::string mesh, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
+  std::size_t strokes = 6000;
+  std::uint64_t seed = 1;
+  double width = 0.25, silhouetteWeight = 0.3, fov = 30.0;
+  bool noCross = false;
+};
+
+// `smurf lineart`: pen-and-ink strokes along lines of curvature, to SVG or an image.
+int runLineArt(const LineArtArgs& a) {
+  const auto mesh = smurf::PolySmurf::load(a.mesh);
+  const auto [w, h] = parseSize(a.size);
+  const auto camera = smurf::Camera::framing(mesh->bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
+  smurf::LineArtOptions o;
+  o.seeds = a.strokes;
+  o.seed = a.seed;
+  o.silhouetteWeight = a.silhouetteWeight;
+  o.crossHatching = !a.noCross;
+  if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
+  if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
+  const auto strokes = smurf::lineArt(*mesh, camera, o);
+  std::string ext = std::filesystem::path(a.output).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".svg") {
+    smurf::writeSvg(strokes, w, h, a.output, 0.25, a.width);
+  } else {
+    smurf::writeImage(smurf::rasterize(strokes, w, h, a.width / 0.25), a.output);
+  }
+  std::cerr << "smurf lineart: " << strokes.size() << " strokes\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -269,6 +303,26 @@ int main(int argc, char** argv) {
   curv->add_flag("--keep-winding", c.keepWinding, "Do not turn inward-wound meshes outward");
   curv->add_flag("--area-weights", c.areaWeights, "Area-weighted vertex normals (default: angle)");
   curv->add_option("-o,--output", c.output, "Output CSV file")->required();
+  LineArtArgs la;
+  auto* art = app.add_subcommand(
+      "lineart",
+      "Pen-and-ink line art of a mesh (Rossl & Kobbelt): hatching along lines of curvature whose\n"
+      "length follows the shading, silhouettes and boundaries, hidden parts removed; to SVG\n"
+      "(millimetres, one group per stroke kind) or, for other extensions, an image");
+  art->add_option("mesh", la.mesh, "Mesh file (OBJ, PLY, OFF, STL)")->required();
+  art->add_option("-o,--output", la.output, "Output: .svg, or an image file (.png, .exr, ...)")->required();
+  art->add_option("--strokes", la.strokes, "Hatching strokes asked for (seed points)")->capture_default_str();
+  art->add_option("--seed", la.seed, "Random seed of the stroke placement")->capture_default_str();
+  art->add_option("--light", la.light, "Direction towards the light x,y,z (default: a headlight)");
+  art->add_option("--view", la.view, "View direction x,y,z")->capture_default_str();
+  art->add_option("--up", la.up, "Upward direction of the picture x,y,z")->capture_default_str();
+  art->add_option("--fov", la.fov, "Vertical field of view in degrees")->capture_default_str();
+  art->add_option("--size", la.size, "Picture size WIDTHxHEIGHT in pixels (0.25 mm each in SVG)")->capture_default_str();
+  art->add_option("--width", la.width, "Hatching stroke width in millimetres")->capture_default_str();
+  art->add_option("--silhouette-weight", la.silhouetteWeight,
+                  "Weight of the silhouette term against the lighting in the stroke length, in [0, 1]")
+      ->capture_default_str();
+  art->add_flag("--no-cross-hatching", la.noCross, "Only strokes along the maximum curvature direction");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -282,6 +336,7 @@ int main(int argc, char** argv) {
     a.surfaceGiven = surfaceOption->count() > 0;
     if (render->parsed()) return runRender(a);
     if (curv->parsed()) return runCurvature(c);
+    if (art->parsed()) return runLineArt(la);
   } catch (const smurf::Error& e) {
     std::cerr << "smurf: error: " << e.what() << '\n';
     return 1;

@@ -34,6 +34,8 @@ if [ -d "$data/volumes" ]; then
   done
   "$tool" render "$root/docs/scenes/lobster.json" -o "$out/scene-lobster.png"
   "$tool" curvature "$data/meshes/bunny.ply" -o "$out/bunny-curvature.csv" --timing
+  "$tool" lineart "$data/meshes/bunny.ply" -o "$out/bunny-lineart.png"
+  "$tool" lineart "$data/meshes/bunny.ply" -o "$out/bunny-lineart.svg"
   "$build/bin/stream_surfaces" "$out" "$data"
   "$tool" render --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 \
     --view 0,0,1 --up 0,-1,0 --size 640x640 -o "$out/lobster-shaded.png"

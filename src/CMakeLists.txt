@@ -17,6 +17,7 @@ add_library(smurf
   stream/stream_surface.cpp
   stream/stream_smurf.cpp
   npr/curvature_lines.cpp
+  npr/line_art.cpp
   iso/iso_smurf.cpp
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp

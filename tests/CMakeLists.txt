@@ -56,6 +56,9 @@ if(SMURF_BUILD_EXAMPLES)
   add_test(NAME example_fig8_lobster COMMAND fig9_contours ${example_out}/fig8_lobster.png
            ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
   add_test(NAME example_stream_surfaces COMMAND stream_surfaces ${example_out} ${SMURF_DATA_DIR})
+  add_test(NAME tool_lineart
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DDATA=${SMURF_DATA_DIR}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_lineart_out -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_lineart_test.cmake)
   set_tests_properties(example_stream_surfaces PROPERTIES PASS_REGULAR_EXPRESSION "carotid .* triangles")
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()
@@ -80,4 +83,4 @@ smurf_test(curvature_tool_test apps/curvature_tool_test.cpp)
 target_compile_definitions(curvature_tool_test PRIVATE SMURF_TOOL="$<TARGET_FILE:smurf_tool>")
 add_dependencies(curvature_tool_test smurf_tool)
 smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp stream/curvilinear_test.cpp)
-smurf_test(npr_test npr/curvature_lines_test.cpp)
+smurf_test(npr_test npr/curvature_lines_test.cpp npr/line_art_test.cpp)

@@ -33,6 +33,7 @@
 #include "smurf/mesh/poly_smurf.h"
 #include "smurf/mesh/reference_meshes.h"
 #include "smurf/npr/curvature_lines.h"
+#include "smurf/npr/line_art.h"
 #include "smurf/scene/scene_file.h"
 #include "smurf/scene/smurf_set.h"
 #include "smurf/render/camera.h"

@@ -1,0 +1,248 @@
+// Line-art strokes, visibility and output (see line_art.h).
+
+#include "smurf/npr/line_art.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "../core/atomic_write.h"
+#include "smurf/core/error.h"
+
+namespace smurf {
+
+namespace {
+
+// Splits a world polyline into the runs of points visible from the camera, in pixels.
+// Segments longer than a pixel are sampled at about one pixel.
+void visibleRuns(const PolySmurf& mesh, const Camera& camera, const std::vector<Vec3>& line, StrokeKind kind,
+                 double tolerance, std::vector<Stroke>& out) {
+  Stroke run{kind, {}, {}};
+  auto flush = [&] {
+    if (run.points.size() >= 2) out.push_back(run);
+    run.points.clear();
+    run.world.clear();
+  };
+  auto visit = [&](const Vec3& p) {
+    const auto px = camera.project(p);
+    bool visible = bool(px);
+    if (visible) {
+      const Vec3 d = p - camera.eye();
+      const double dist = glm::length(d);
+      const auto hit = mesh.firstHit(Ray{camera.eye(), d / dist, 0.0, dist + 10.0 * tolerance});
+      visible = !hit || hit->hit().t >= dist - tolerance;
+    }
+    if (visible) {
+      run.points.push_back(*px);
+      run.world.push_back(p);
+    } else {
+      flush();
+    }
+  };
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (i > 0) {
+      const auto a = camera.project(line[i - 1]), b = camera.project(line[i]);
+      const double pixels = a && b ? std::hypot(b->first - a->first, b->second - a->second) : 1.0;
+      const int n = std::clamp(int(pixels), 1, 64);
+      for (int k = 1; k < n; ++k) visit(line[i - 1] + (double(k) / n) * (line[i] - line[i - 1]));
+    }
+    visit(line[i]);
+  }
+  flush();
+}
+
+// Chains mesh edges (pairs of vertex ids) into polylines.
+std::vector<std::vector<std::uint32_t>> chain(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+  std::multimap<std::uint32_t, std::size_t> at;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    at.emplace(edges[e].first, e);
+    at.emplace(edges[e].second, e);
+  }
+  std::vector<bool> used(edges.size(), false);
+  std::vector<std::vector<std::uint32_t>> chains;
+  for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
+    if (used[e0]) continue;
+    used[e0] = true;
+    std::vector<std::uint32_t> c{edges[e0].first, edges[e0].second};
+    for (int side = 0; side < 2; ++side) {
+      for (;;) {
+        const std::uint32_t end = c.back();
+        std::size_t next = edges.size();
+        for (auto [it, stop] = at.equal_range(end); it != stop; ++it) {
+          if (!used[it->second]) {
+            next = it->second;
+            break;
+          }
+        }
+        if (next == edges.size()) break;
+        used[next] = true;
+        c.push_back(edges[next].first == end ? edges[next].second : edges[next].first);
+      }
+      std::reverse(c.begin(), c.end());
+    }
+    chains.push_back(std::move(c));
+  }
+  return chains;
+}
+
+}  // namespace
+
+std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
+      !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light)) {
+    throw InvalidArgument("LineArtOptions: strokeLength >= 0, silhouetteWeight and minFraction in [0, 1], light finite");
+  }
+  const auto& m = mesh.mesh();
+  const double diag = mesh.bounds().diagonal();
+  const double L = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * diag;
+  const double tolerance = 2e-3 * diag;
+  const MeshCurvature& k = mesh.curvature();
+  std::vector<Stroke> out;
+  // Hatching: a stroke along the maximum direction through each seed, its drawn length
+  // from the darkness there (and a cross stroke along the minimum direction where dark).
+  for (const SurfaceSample& s : seedPoints(mesh, o.seeds, o.maxPerFace, o.seed)) {
+    const Vec3 n = mesh.faceNormal(s.face);
+    const Vec3 toEye = glm::normalize(camera.eye() - s.position);
+    const double facing = glm::dot(n, toEye);
+    if (facing <= o.backfaceThreshold) continue;
+    const Vec3 l = o.light == Vec3(0.0) ? toEye : glm::normalize(o.light);
+    const double tone = std::max(0.0, glm::dot(n, l));
+    const double darkness = (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
+    const std::uint32_t v0 = m.triangles[s.face][0];
+    for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
+      double length = L * darkness;
+      if (family == LineFamily::Min) {
+        if (!o.crossHatching || darkness < 0.5) break;
+        length = L * (darkness - 0.5) * 2.0;
+      }
+      if (length < o.minFraction * L) continue;
+      const Vec3 heading = family == LineFamily::Max ? k.curvature[v0].dir1 : k.curvature[v0].dir2;
+      if (heading == Vec3(0.0)) continue;
+      CurvatureLineOptions lo;
+      lo.family = family;
+      lo.maxLength = 0.5 * length;
+      const CurvatureLine a = traceCurvatureLine(mesh, s.face, s.position, -heading, lo);
+      const CurvatureLine b = traceCurvatureLine(mesh, s.face, s.position, heading, lo);
+      std::vector<Vec3> line(a.points.rbegin(), a.points.rend());
+      line.insert(line.end(), b.points.begin() + 1, b.points.end());
+      visibleRuns(mesh, camera, line, StrokeKind::Hatching, tolerance, out);
+    }
+  }
+  // Silhouette edges (a front- and a back-facing face meet) and boundary edges.
+  const MeshTopology& topo = mesh.topology();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;
+  auto front = [&](std::uint32_t f) {
+    const auto& t = m.triangles[f];
+    const Vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0;
+    return glm::dot(mesh.faceNormal(f), camera.eye() - c) > 0.0;
+  };
+  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = m.triangles[f][e], b = m.triangles[f][(e + 1) % 3];
+      const std::uint32_t g = topo.across(f, e);
+      if (g == MeshTopology::kNone) {
+        if (o.boundaries && topo.boundary(a) && topo.boundary(b)) boundary.emplace_back(a, b);
+      } else if (o.silhouettes && f < g && front(f) != front(g)) {
+        silhouette.emplace_back(a, b);
+      }
+    }
+  }
+  for (const auto& [edges, kind] : {std::pair{&silhouette, StrokeKind::Silhouette}, std::pair{&boundary, StrokeKind::Boundary}}) {
+    for (const auto& c : chain(*edges)) {
+      std::vector<Vec3> line;
+      for (std::uint32_t v : c) line.push_back(m.positions[v]);
+      visibleRuns(mesh, camera, line, kind, tolerance, out);
+    }
+  }
+  return out;
+}
+
+void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,
+              double millimetresPerPixel, double strokeWidth) {
+  if (width < 1 || height < 1 || !(millimetresPerPixel > 0.0) || !(strokeWidth > 0.0)) {
+    throw InvalidArgument("writeSvg: the size, millimetresPerPixel and strokeWidth must be positive");
+  }
+  detail::writeAtomically(path, "writing SVG '" + path.string() + "'", [&](const std::filesystem::path& tmp, std::string& error) {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) {
+      error = "cannot open for writing";
+      return false;
+    }
+    char buf[64];
+    auto num = [&](double x) {
+      const auto r = std::to_chars(buf, buf + sizeof buf, std::round(x * 100.0) / 100.0, std::chars_format::general, 8);
+      return std::string(buf, r.ptr);
+    };
+    out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\""
+        << num(width * millimetresPerPixel) << "mm\" height=\"" << num(height * millimetresPerPixel) << "mm\" viewBox=\"0 0 "
+        << width << ' ' << height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    const char* names[3] = {"hatching", "silhouettes", "boundaries"};
+    for (int kind = 0; kind < 3; ++kind) {
+      // Pen travel: from the end of one stroke to the nearest start (or end, reversed) of the
+      // rest, greedily.
+      std::vector<const Stroke*> left;
+      for (const Stroke& s : strokes) {
+        if (int(s.kind) == kind) left.push_back(&s);
+      }
+      const double w = (kind == 0 ? strokeWidth : 1.8 * strokeWidth) / millimetresPerPixel;
+      out << "<g id=\"" << names[kind] << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << num(w)
+          << "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
+      std::pair<double, double> pen{0.0, 0.0};
+      while (!left.empty()) {
+        std::size_t best = 0;
+        bool reversed = false;
+        double bestD = 1e300;
+        for (std::size_t i = 0; i < left.size(); ++i) {
+          const auto& a = left[i]->points.front();
+          const auto& b = left[i]->points.back();
+          const double da = std::hypot(a.first - pen.first, a.second - pen.second);
+          const double db = std::hypot(b.first - pen.first, b.second - pen.second);
+          if (da < bestD) {
+            bestD = da;
+            best = i;
+            reversed = false;
+          }
+          if (db < bestD) {
+            bestD = db;
+            best = i;
+            reversed = true;
+          }
+        }
+        std::vector<std::pair<double, double>> pts = left[best]->points;
+        if (reversed) std::reverse(pts.begin(), pts.end());
+        out << "<polyline points=\"";
+        std::pair<double, double> last{1e300, 1e300};
+        bool firstPoint = true;
+        for (const auto& p : pts) {
+          const double x = std::round(p.first * 100.0) / 100.0, y = std::round(p.second * 100.0) / 100.0;
+          if (x == last.first && y == last.second) continue;  // no zero-length segments
+          out << (firstPoint ? "" : " ") << num(x) << ',' << num(y);
+          last = {x, y};
+          firstPoint = false;
+        }
+        out << "\"/>\n";
+        pen = pts.back();
+        left.erase(left.begin() + std::ptrdiff_t(best));
+      }
+      out << "</g>\n";
+    }
+    out << "</svg>\n";
+    out.close();
+    return bool(out);
+  });
+}
+
+Image rasterize(const std::vector<Stroke>& strokes, int width, int height, double strokeWidthPixels) {
+  Image image(width, height, Vec3(1.0));
+  for (const Stroke& s : strokes) {
+    const double w = s.kind == StrokeKind::Hatching ? strokeWidthPixels : 1.8 * strokeWidthPixels;
+    for (std::size_t i = 1; i < s.points.size(); ++i) {
+      image.drawLine(s.points[i - 1].first, s.points[i - 1].second, s.points[i].first, s.points[i].second, Vec3(0.0), w);
+    }
+  }
+  return image;
+}
+
+}  // namespace smurf
