@@ -1,6 +1,6 @@
 // PolySmurf ray casting against raw Embree on the same rays, one thread: first hits with
 // position and interpolated normal, and all hits, for a 512x512 camera and 2e5 random rays
-// on the bunny and lucy.
+// on the bunny and lucy; and whole rendered pictures with 1 and 2 threads (the speed-up).
 //
 //   mesh_bench [data-dir]   (default ../shared/data)
 
@@ -119,6 +119,22 @@ void run(const std::filesystem::path& file) {
   });
   std::printf("%-34s %14.0f %14.0f %8.2f\n", "all hits, 2e5 random rays", randRays.size() / ts, randRays.size() / te, te / ts);
   std::printf("(all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
+  // Whole pictures through the renderer's tiles (TBB), 1 and 2 threads: the parallel
+  // speed-up of a mesh scene (shaded: first hits + normals; transparent: full hit lists).
+  const auto view = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 768, 768);
+  for (smurf::RenderMode mode : {smurf::RenderMode::Shaded, smurf::RenderMode::Transparent}) {
+    double t[2];
+    for (int threads : {1, 2}) {
+      smurf::RenderOptions o;
+      o.mode = mode;
+      o.parallel.threads = threads;
+      o.parallel.progress = false;
+      t[threads - 1] = seconds([&] { (void)smurf::render(*s, view, o); });
+    }
+    std::printf("%-34s %10.0f rays/s 1 thread, %10.0f 2 threads: speed-up %.2f\n",
+                mode == smurf::RenderMode::Shaded ? "render 768^2 shaded" : "render 768^2 transparent",
+                768.0 * 768 / t[0], 768.0 * 768 / t[1], t[0] / t[1]);
+  }
 }
 
 }  // namespace

@@ -43,15 +43,34 @@ bool SmurfSet::owns(const Smurf& surface) const {
 }
 
 void SmurfSet::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
-  std::vector<Hit> hits;  // Smurf::hitList sorts the merged list (by t, then member)
+  // Each member's hits, sorted, then a k-way merge by (t, member) through a heap of the
+  // lists' heads (members whose bounds the ray misses are not asked at all).
+  std::vector<std::vector<Hit>> lists;
   for (std::size_t i = 0; i < members_.size(); ++i) {
     if (!memberBounds_[i].clip(ray)) continue;  // the ray misses this member entirely
     ++queries_;
-    hits.clear();
+    std::vector<Hit> hits;
     intersectAllOn(*members_[i].surface, ray, hits);
-    for (Hit h : hits) {
-      h.member = std::uint32_t(i);
-      out.push_back(h);
+    for (Hit& h : hits) h.member = std::uint32_t(i);
+    std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+    if (!hits.empty()) lists.push_back(std::move(hits));
+  }
+  using Head = std::pair<std::size_t, std::size_t>;  // (list, position)
+  auto later = [&](const Head& a, const Head& b) {
+    const Hit &x = lists[a.first][a.second], &y = lists[b.first][b.second];
+    return x.t > y.t || (x.t == y.t && x.member > y.member);
+  };
+  std::vector<Head> heap;
+  for (std::size_t l = 0; l < lists.size(); ++l) heap.emplace_back(l, 0);
+  std::make_heap(heap.begin(), heap.end(), later);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    Head& h = heap.back();
+    out.push_back(lists[h.first][h.second]);
+    if (++h.second < lists[h.first].size()) {
+      std::push_heap(heap.begin(), heap.end(), later);
+    } else {
+      heap.pop_back();
     }
   }
 }
