@@ -102,37 +102,17 @@ IsoSmurf::IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue,
   for (int a = 0; a < 3; ++a) blocks_[a] = (g.size[a] - 2) / B + 1;
   const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
                                                                              : options_.kernel;
-  const std::vector<float>& c = volume_->coefficients(kernel);
-  const int reach = kernelRadius(kernel) - 1;
+  // The volume's shared min/max table (one for all iso-values of this volume and kernel).
+  const auto& ranges = volume_->blockRanges(kernel, B);
   // Catmull-Rom weights can overshoot: |w| sums to at most 1.25 per axis, so the value lies
   // within 1.25^3 of the half-range around the mid-range. B-splines and trilinear weights
   // are convex: the value lies inside [min, max].
   const double overshoot = kernel == Kernel::CatmullRom ? 1.25 * 1.25 * 1.25 : 1.0;
-  active_.assign(std::size_t(blocks_[0]) * blocks_[1] * blocks_[2], 0);
-  for (int bz = 0; bz < blocks_[2]; ++bz) {
-    for (int by = 0; by < blocks_[1]; ++by) {
-      for (int bx = 0; bx < blocks_[0]; ++bx) {
-        const int b[3] = {bx, by, bz};
-        int lo[3], hi[3];
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::max(0, b[a] * B - reach);
-          hi[a] = std::min(g.size[a] - 1, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
-        }
-        float mn = kInf, mx = -kInf;
-        for (int k = lo[2]; k <= hi[2]; ++k) {
-          for (int j = lo[1]; j <= hi[1]; ++j) {
-            const float* row = &c[g.index(0, j, k)];
-            for (int i = lo[0]; i <= hi[0]; ++i) {
-              mn = std::min(mn, row[i]);
-              mx = std::max(mx, row[i]);
-            }
-          }
-        }
-        const double mid = 0.5 * (double(mn) + mx), half = 0.5 * (double(mx) - mn) * overshoot;
-        active_[(std::size_t(bz) * blocks_[1] + by) * blocks_[0] + bx] =
-            std::fabs(iso_ - mid) <= half || !options_.emptySpaceSkipping;
-      }
-    }
+  active_.assign(ranges.size(), 0);
+  for (std::size_t b = 0; b < ranges.size(); ++b) {
+    const auto [mn, mx] = ranges[b];
+    const double mid = 0.5 * (double(mn) + mx), half = 0.5 * (double(mx) - mn) * overshoot;
+    active_[b] = std::fabs(iso_ - mid) <= half || !options_.emptySpaceSkipping;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "../math/implicit_solver.h"
@@ -336,6 +337,49 @@ Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {
     }
   }
   return g / (2.0 * grid_.spacing);
+}
+
+const std::vector<std::pair<float, float>>& ScalVolData::blockRanges(Kernel kernel, int blockSize) const {
+  if (isAnalytic()) throw InvalidArgument("ScalVolData '" + name_ + "': block ranges need sampled data");
+  if (blockSize < 1) throw InvalidArgument("ScalVolData::blockRanges: blockSize must be at least 1");
+  const std::vector<float>& c = coefficients(kernel);
+  const int reach = kernelRadius(kernel) - 1;
+  // One table per (coefficient array, reach, block size): trilinear and Catmull-Rom read the
+  // samples (reach 0 and 1), the interpolating B-spline its prefiltered coefficients.
+  const int which = (&c == &samples_ ? 0 : 2) + reach;
+  std::lock_guard<std::mutex> lock(rangesMutex_);
+  auto& slot = ranges_[{which, blockSize}];
+  if (slot) return *slot;
+  const Grid& g = grid_;
+  const int B = blockSize;
+  int n[3];
+  for (int a = 0; a < 3; ++a) n[a] = (g.size[a] - 2) / B + 1;
+  auto table = std::make_unique<std::vector<std::pair<float, float>>>(std::size_t(n[0]) * n[1] * n[2]);
+  for (int bz = 0; bz < n[2]; ++bz) {
+    for (int by = 0; by < n[1]; ++by) {
+      for (int bx = 0; bx < n[0]; ++bx) {
+        const int b[3] = {bx, by, bz};
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::max(0, b[a] * B - reach);
+          hi[a] = std::min(g.size[a] - 1, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
+        }
+        float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+        for (int k = lo[2]; k <= hi[2]; ++k) {
+          for (int j = lo[1]; j <= hi[1]; ++j) {
+            const float* row = &c[g.index(0, j, k)];
+            for (int i = lo[0]; i <= hi[0]; ++i) {
+              mn = std::min(mn, row[i]);
+              mx = std::max(mx, row[i]);
+            }
+          }
+        }
+        (*table)[(std::size_t(bz) * n[1] + by) * n[0] + bx] = {mn, mx};
+      }
+    }
+  }
+  slot = std::move(table);
+  return *slot;
 }
 
 }  // namespace smurf

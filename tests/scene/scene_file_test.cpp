@@ -126,6 +126,10 @@ TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {
   const auto& a = dynamic_cast<const IsoSmurf&>(scene.surfaces->member(0));
   const auto& b = dynamic_cast<const IsoSmurf&>(scene.surfaces->member(1));
   EXPECT_EQ(&a.volume(), &b.volume());  // one volume for both iso-surfaces
+  // and one min/max block table: the volume built it for the first and hands out the same.
+  const auto& table = a.volume().blockRanges(a.options().kernel, a.options().blockSize);
+  EXPECT_EQ(&table, &b.volume().blockRanges(b.options().kernel, b.options().blockSize));
+  EXPECT_GT(a.activeBlockFraction(), 0.0);
   // Through the centre: in and out of both nested spheres (radii 3 and 2).
   EXPECT_EQ(scene.surfaces->hitList(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)}).size(), 4u);
 }

@@ -16,10 +16,10 @@ namespace smurf {
 /// come back in one list sorted by t, each saying which member it came from (Hit::member,
 /// the member's index; SmurfSet::id gives its id).
 ///
-/// hitList merges the members' sorted hit lists by a k-way merge (members whose bounds the ray misses are not asked
-/// at all); firstHit asks the members in the order in which the ray enters their bounds and
-/// stops as soon as no member further along can be nearer. Ties in t are broken by member
-/// index, so results are deterministic. Points, normals, curvature and step work through the
+/// hitList merges the members' sorted hit lists by a k-way merge (members whose bounds the
+/// ray misses are not asked at all); firstHit asks the members in the order in which the ray
+/// enters their bounds and stops as soon as no member further along can be nearer. Ties in t
+/// are broken by member index, so results are deterministic. Points, normals, curvature and step work through the
 /// set unchanged: they are answered by the member that was hit.
 ///
 /// Members are shared (several sets, or stacked iso-surfaces of one volume, share their

@@ -2,8 +2,10 @@
 /// @file
 /// ScalVolData: a scalar field sampled on a regular grid, reconstructed with a kernel.
 
+#include <map>
 #include <memory>
 #include <mutex>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -85,6 +87,14 @@ class ScalVolData {
   /// coefficients for Kernel::BSplineInterpolating.
   const std::vector<float>& coefficients(Kernel kernel) const;
 
+  /// Value ranges of blocks of blockSize^3 cells, block (bx, by, bz) at
+  /// (bz * ny + by) * nx + bx with n = (size - 2) / blockSize + 1 per axis: the min and max of
+  /// the coefficients `kernel` reads for any point of the block (its support reaches
+  /// kernelRadius - 1 samples beyond the cells). Built on first use per (kernel's
+  /// coefficients, blockSize) and shared by every surface of this volume (stacked
+  /// iso-surfaces skip empty space with one table). Sampled data only.
+  const std::vector<std::pair<float, float>>& blockRanges(Kernel kernel, int blockSize) const;
+
  private:
   Grid grid_;
   std::vector<float> samples_;
@@ -92,6 +102,8 @@ class ScalVolData {
   float min_ = 0.0f, max_ = 0.0f;
   mutable std::once_flag prefilterOnce_;
   mutable std::vector<float> prefiltered_;
+  mutable std::mutex rangesMutex_;
+  mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<std::pair<float, float>>>> ranges_;
   std::unique_ptr<detail::ImplicitSolver> solver_;  // analytic data: f and its derivatives
 };
 
