@@ -191,7 +191,7 @@ struct LineArtArgs {
   std::string mesh, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
-  double width = 0.25, silhouetteWeight = 0.3, fov = 30.0;
+  double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
   bool noCross = false;
 };
 
@@ -205,6 +205,8 @@ int runLineArt(const LineArtArgs& a) {
   o.seed = a.seed;
   o.silhouetteWeight = a.silhouetteWeight;
   o.crossHatching = !a.noCross;
+  if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
+  o.separation = a.separation * mesh->bounds().diagonal();
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   const auto strokes = smurf::lineArt(*mesh, camera, o);
@@ -323,6 +325,10 @@ int main(int argc, char** argv) {
                   "Weight of the silhouette term against the lighting in the stroke length, in [0, 1]")
       ->capture_default_str();
   art->add_flag("--no-cross-hatching", la.noCross, "Only strokes along the maximum curvature direction");
+  art->add_option("--separation", la.separation,
+                  "Evenly spaced strokes this far apart, as a fraction of the mesh's bounding-box\n"
+                  "diagonal (0: the paper's random placement)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -105,6 +105,10 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
     current = dir;
     // Inside (up to rounding: a line running along an edge has a coordinate of +-1e-17 there).
     constexpr double kInside = -1e-10;
+    if (o.blocked && o.blocked(y)) {
+      line.stop = LineStop::Blocked;
+      break;
+    }
     if (by[0] >= kInside && by[1] >= kInside && by[2] >= kInside) {
       line.points.push_back(y);
       line.faces.push_back(f);

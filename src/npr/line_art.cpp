@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <unordered_map>
 
 #include "../core/atomic_write.h"
 #include "smurf/core/error.h"
@@ -87,6 +88,41 @@ std::vector<std::vector<std::uint32_t>> chain(const std::vector<std::pair<std::u
   return chains;
 }
 
+// Points of accepted strokes in a hash grid of cells `cell` wide: "is any point nearer than
+// r?" looks at the 27 cells around.
+class PointGrid {
+ public:
+  explicit PointGrid(double cell) : cell_(cell) {}
+  void add(const Vec3& p) { cells_[key(p)].push_back(p); }
+  bool near(const Vec3& p, double r) const {
+    const auto c = coords(p);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells_.find(pack(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == cells_.end()) continue;
+          for (const Vec3& q : it->second) {
+            if (glm::length(q - p) < r) return true;
+          }
+        }
+    return false;
+  }
+
+ private:
+  std::array<std::int64_t, 3> coords(const Vec3& p) const {
+    return {std::int64_t(std::floor(p.x / cell_)), std::int64_t(std::floor(p.y / cell_)), std::int64_t(std::floor(p.z / cell_))};
+  }
+  static std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (std::uint64_t(x & 0x1fffff) << 42) | (std::uint64_t(y & 0x1fffff) << 21) | std::uint64_t(z & 0x1fffff);
+  }
+  std::uint64_t key(const Vec3& p) const {
+    const auto c = coords(p);
+    return pack(c[0], c[1], c[2]);
+  }
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
+};
+
 }  // namespace
 
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
@@ -99,7 +135,11 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   const double L = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * diag;
   const double tolerance = 2e-3 * diag;
   const MeshCurvature& k = mesh.curvature();
+  if (!(o.separation >= 0.0)) throw InvalidArgument("LineArtOptions: separation must be >= 0");
   std::vector<Stroke> out;
+  // Evenly spaced placement: one grid of accepted points per family.
+  const bool even = o.separation > 0.0;
+  PointGrid taken[2] = {PointGrid(even ? o.separation : 1.0), PointGrid(even ? o.separation : 1.0)};
   // Hatching: a stroke along the maximum direction through each seed, its drawn length
   // from the darkness there (and a cross stroke along the minimum direction where dark).
   for (const SurfaceSample& s : seedPoints(mesh, o.seeds, o.maxPerFace, o.seed)) {
@@ -120,13 +160,19 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
       if (length < o.minFraction * L) continue;
       const Vec3 heading = family == LineFamily::Max ? k.curvature[v0].dir1 : k.curvature[v0].dir2;
       if (heading == Vec3(0.0)) continue;
+      PointGrid& grid = taken[family == LineFamily::Max ? 0 : 1];
+      if (even && grid.near(s.position, o.separation)) continue;
       CurvatureLineOptions lo;
       lo.family = family;
       lo.maxLength = 0.5 * length;
+      if (even) lo.blocked = [&grid, d = 0.5 * o.separation](const Vec3& x) { return grid.near(x, d); };
       const CurvatureLine a = traceCurvatureLine(mesh, s.face, s.position, -heading, lo);
       const CurvatureLine b = traceCurvatureLine(mesh, s.face, s.position, heading, lo);
       std::vector<Vec3> line(a.points.rbegin(), a.points.rend());
       line.insert(line.end(), b.points.begin() + 1, b.points.end());
+      if (even) {
+        for (const Vec3& x : line) grid.add(x);
+      }
       visibleRuns(mesh, camera, line, StrokeKind::Hatching, tolerance, out);
     }
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -80,6 +81,53 @@ TEST(LineArt, ToneDecidesStrokeLength) {
   }
   EXPECT_EQ(centre, 0);  // darkness < 0.05 there: below the truncation of short strokes
   EXPECT_GT(rim, 100);
+}
+
+// Nearest distance from each point of a hatching stroke to a point of another stroke.
+std::vector<double> neighbourDistances(const std::vector<Stroke>& strokes) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    if (strokes[i].kind != StrokeKind::Hatching) continue;
+    for (const Vec3& p : strokes[i].world) {
+      double best = 1e300;
+      for (std::size_t j = 0; j < strokes.size(); ++j) {
+        if (j == i || strokes[j].kind != StrokeKind::Hatching) continue;
+        for (const Vec3& q : strokes[j].world) best = std::min(best, glm::length(p - q));
+      }
+      if (best < 1e300) out.push_back(best);
+    }
+  }
+  return out;
+}
+
+TEST(LineArt, EvenlySpacedStrokesNeitherClumpNorCross) {
+  const auto s = PolySmurf::fromMesh(reference::icosphere(5).mesh, "sphere");
+  const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
+  LineArtOptions o;
+  o.seeds = 3000;
+  o.silhouettes = false;
+  o.crossHatching = false;
+  o.silhouetteWeight = 0.6;  // strokes everywhere but the very centre
+  const auto random = neighbourDistances(lineArt(*s, camera, o));
+  o.separation = 0.08;
+  const auto evenStrokes = lineArt(*s, camera, o);
+  const auto even = neighbourDistances(evenStrokes);
+  auto stats = [](const std::vector<double>& d) {
+    double mean = 0, var = 0, mn = 1e300;
+    for (double x : d) mean += x, mn = std::min(mn, x);
+    mean /= double(d.size());
+    for (double x : d) var += (x - mean) * (x - mean);
+    return std::array<double, 3>{mean, std::sqrt(var / double(d.size())) / mean, mn};
+  };
+  const auto r = stats(random), e = stats(even);
+  std::printf("neighbour distance: random mean %.4f CV %.2f min %.4f; even (separation 0.08) mean %.4f CV %.2f min %.4f\n",
+              r[0], r[1], r[2], e[0], e[1], e[2]);
+  ASSERT_GT(even.size(), 200u);
+  // Stroke points of different strokes keep about half the separation (the stop distance;
+  // sampling between the polyline's points makes it a little less).
+  EXPECT_GT(e[2], 0.3 * 0.08);
+  EXPECT_LT(r[2], e[2]);   // random placement clumps
+  EXPECT_LT(e[1], r[1]);   // and its spacing varies more
 }
 
 class LineArtFiles : public testing::TempDirTest {};

@@ -4,6 +4,7 @@
 /// points they start from (Sect. 3.1): the first part of the line-art module.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "smurf/mesh/poly_smurf.h"
@@ -23,7 +24,8 @@ enum class LineStop {
   Undefined,  ///< entered a triangle without defined directions (three boundary vertices,
               ///< isolated vertices) or where the direction is normal to the face
   Stalled,    ///< made no progress (a direction field that turns back on itself)
-  Steps       ///< maxSteps used up
+  Steps,      ///< maxSteps used up
+  Blocked     ///< CurvatureLineOptions::blocked said so (e.g. too close to another line)
 };
 
 struct CurvatureLineOptions {
@@ -33,6 +35,9 @@ struct CurvatureLineOptions {
   /// of its three directions); smaller is more accurate and slower.
   double stepScale = 1.0;
   std::size_t maxSteps = 100000;
+  /// When set, the line ends before a point for which this returns true (evenly spaced
+  /// placement stops lines that come too close to others).
+  std::function<bool(const Vec3&)> blocked;
 };
 
 /// A polyline on the mesh: every point lies in the triangle faces[i] (in its plane).

@@ -45,6 +45,11 @@ struct LineArtOptions {
   /// when n . (towards the eye) > this.
   double backfaceThreshold = 0.05;
   bool crossHatching = true;    ///< also strokes along the minimum direction in dark regions
+  /// Evenly spaced placement (after Jobard & Lefer): > 0 is the separation in world length.
+  /// A seed closer than it to an accepted stroke of the same family is skipped, and a stroke
+  /// stops where it comes within half of it of another stroke, so strokes neither clump nor
+  /// cross. 0: the paper's random placement.
+  double separation = 0.0;
   bool silhouettes = true;      ///< silhouette edges as their own strokes
   bool boundaries = true;       ///< mesh boundary edges as their own strokes
 };
