@@ -73,15 +73,16 @@ std::optional<std::array<double, 3>> StreamSmurf::solveOnSurface(const Ray& ray,
   const double scale = field_->bounds().diagonal();
   for (int iter = 0; iter < 12; ++iter) {
     const auto x = pointAt(s, t);
-    const auto xs = tangentS(s, t);
-    if (!x || !xs) return std::nullopt;
-    const auto v = field_->value(*x);
-    if (!v) return std::nullopt;
+    if (!x) return std::nullopt;
     const Vec3 f = *x - ray.at(lambda);
     if (glm::length(f) < 1e-11 * scale) {
       if (!(lambda > ray.tMin && lambda < ray.tMax)) return std::nullopt;
       return std::array<double, 3>{s, t, lambda};
     }
+    // dx/ds (two more integrations) only when another step is needed.
+    const auto xs = tangentS(s, t);
+    const auto v = field_->value(*x);
+    if (!xs || !v) return std::nullopt;
     // Solve [xs v -d] (ds, dt, dl) = -f by Cramer's rule.
     const Vec3 c0 = *xs, c1 = *v, c2 = -ray.direction;
     const double det = glm::dot(c0, glm::cross(c1, c2));

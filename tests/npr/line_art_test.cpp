@@ -186,7 +186,7 @@ TEST_F(LineArtFiles, SvgIsWellFormedDeterministicAndWithoutDuplicateSegments) {
   EXPECT_THROW(writeSvg({}, 0, 10, dir_ / "x.svg"), InvalidArgument);
 }
 
-TEST(LineArt, BunnyInWellUnderASecond) {
+TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");
   (void)s->curvature();  // the curvature is the mesh's, computed once
