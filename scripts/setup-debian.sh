@@ -8,6 +8,7 @@ packages=(
   libglm-dev libeigen3-dev libtbb-dev libcli11-dev
   libopenmesh-dev libembree-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  librsvg2-bin  # rsvg-convert: the line-art tests render the SVG they write
 )
 
 missing=()

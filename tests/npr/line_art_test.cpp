@@ -177,11 +177,20 @@ TEST_F(LineArtFiles, SvgIsWellFormedDeterministicAndWithoutDuplicateSegments) {
   }
   EXPECT_GT(lines, 200);
   EXPECT_EQ(duplicates, 0);
-  // Rendered by librsvg when it is installed (Debian's librsvg2-bin).
-  if (std::system("command -v rsvg-convert > /dev/null 2>&1") == 0) {
-    const std::string cmd = "rsvg-convert -o " + (dir_ / "a.png").string() + " " + (dir_ / "a.svg").string();
-    EXPECT_EQ(std::system(cmd.c_str()), 0);
-    EXPECT_TRUE(std::filesystem::exists(dir_ / "a.png"));
+  // Rendered by librsvg (Debian's librsvg2-bin, which scripts/setup-debian.sh installs; on
+  // CI it must be there): the picture has ink where the strokes are.
+  const bool rsvg = std::system("command -v rsvg-convert > /dev/null 2>&1") == 0;
+  if (std::getenv("CI")) {
+    EXPECT_TRUE(rsvg) << "rsvg-convert missing on CI";
+  }
+  if (rsvg) {
+    const std::string cmd = "rsvg-convert -b white -o " + (dir_ / "a.png").string() + " " + (dir_ / "a.svg").string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const Image png = readImage(dir_ / "a.png");
+    int ink = 0;
+    for (int y = 0; y < png.height(); ++y)
+      for (int x = 0; x < png.width(); ++x) ink += png.at(x, y).x < 0.5;
+    EXPECT_GT(ink, png.width() * png.height() / 100) << "the rendered SVG is blank";
   }
   EXPECT_THROW(writeSvg({}, 0, 10, dir_ / "x.svg"), InvalidArgument);
 }
