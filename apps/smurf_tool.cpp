@@ -188,7 +188,7 @@ int runCurvature(const CurvatureArgs& a) {
 }
 
 struct LineArtArgs {
-  std::string mesh, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
+  std::string mesh, surface, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
@@ -197,19 +197,27 @@ struct LineArtArgs {
 
 // `smurf lineart`: pen-and-ink strokes along lines of curvature, to SVG or an image.
 int runLineArt(const LineArtArgs& a) {
-  const auto mesh = smurf::PolySmurf::load(a.mesh);
+  if (a.mesh.empty() == a.surface.empty()) throw smurf::InvalidArgument("give either a mesh file or --surface NAME");
+  std::shared_ptr<smurf::PolySmurf> mesh;
+  std::shared_ptr<smurf::Smurf> analytic;
+  if (!a.mesh.empty()) {
+    mesh = smurf::PolySmurf::load(a.mesh);
+  } else {
+    analytic = smurf::AnaSmurf::builtin(a.surface);
+  }
+  const smurf::Smurf& surface = mesh ? static_cast<const smurf::Smurf&>(*mesh) : *analytic;
   const auto [w, h] = parseSize(a.size);
-  const auto camera = smurf::Camera::framing(mesh->bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
+  const auto camera = smurf::Camera::framing(surface.bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
   smurf::LineArtOptions o;
   o.seeds = a.strokes;
   o.seed = a.seed;
   o.silhouetteWeight = a.silhouetteWeight;
   o.crossHatching = !a.noCross;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
-  o.separation = a.separation * mesh->bounds().diagonal();
+  o.separation = a.separation * surface.bounds().diagonal();
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
-  const auto strokes = smurf::lineArt(*mesh, camera, o);
+  const auto strokes = mesh ? smurf::lineArt(*mesh, camera, o) : smurf::lineArt(surface, camera, o);
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg") {
@@ -311,7 +319,9 @@ int main(int argc, char** argv) {
       "Pen-and-ink line art of a mesh (Rossl & Kobbelt): hatching along lines of curvature whose\n"
       "length follows the shading, silhouettes and boundaries, hidden parts removed; to SVG\n"
       "(millimetres, one group per stroke kind) or, for other extensions, an image");
-  art->add_option("mesh", la.mesh, "Mesh file (OBJ, PLY, OFF, STL)")->required();
+  art->add_option("mesh", la.mesh, "Mesh file (OBJ, PLY, OFF, STL)");
+  art->add_option("-s,--surface", la.surface,
+                  "A built-in analytic surface instead (see 'smurf surfaces'): hatching only, no outlines");
   art->add_option("-o,--output", la.output, "Output: .svg, or an image file (.png, .exr, ...)")->required();
   art->add_option("--strokes", la.strokes, "Hatching strokes asked for (seed points)")->capture_default_str();
   art->add_option("--seed", la.seed, "Random seed of the stroke placement")->capture_default_str();

@@ -195,6 +195,62 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
   return line;
 }
 
+SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& start, const Vec3& heading,
+                                        double step, const CurvatureLineOptions& o) {
+  if (!(step > 0.0) || !(o.maxLength > 0.0) || !isFinite(heading)) {
+    throw InvalidArgument("traceCurvatureLine: step and maxLength must be positive, heading finite");
+  }
+  SurfaceCurvatureLine line;
+  line.points.push_back(start.position());
+  std::optional<SmurfPoint> p = start;
+  Vec3 current = heading;
+  for (std::size_t n = 0;; ++n) {
+    if (line.length >= o.maxLength) {
+      line.stop = LineStop::Length;
+      break;
+    }
+    if (n >= o.maxSteps) {
+      line.stop = LineStop::Steps;
+      break;
+    }
+    const Curvature k = p->curvature();
+    if (std::fabs(k.k1 - k.k2) <= 1e-6 * (std::fabs(k.k1) + std::fabs(k.k2))) {
+      line.stop = LineStop::Undefined;
+      break;
+    }
+    Vec3 d = o.family == LineFamily::Max ? k.dir1 : k.dir2;
+    if (glm::dot(d, current) < 0.0) d = -d;
+    const double h = std::min(step, o.maxLength - line.length);
+    if (o.blocked && o.blocked(p->position() + h * d)) {
+      line.stop = LineStop::Blocked;
+      break;
+    }
+    // Midpoint rule: the direction half a step on, brought back into this tangent plane,
+    // steers the full step (second order; plain Euler steps drift off a line of curvature
+    // that is not a normal section, e.g. a torus's parallels, by O(step)).
+    if (const auto mid = surface.step(*p, d, 0.5 * h)) {
+      const Curvature km = mid->curvature();
+      if (std::fabs(km.k1 - km.k2) > 1e-6 * (std::fabs(km.k1) + std::fabs(km.k2))) {
+        Vec3 dm = o.family == LineFamily::Max ? km.dir1 : km.dir2;
+        if (glm::dot(dm, d) < 0.0) dm = -dm;
+        const Vec3 n = p->normal();
+        const Vec3 t = dm - glm::dot(dm, n) * n;
+        if (glm::length(t) > 0.0) d = glm::normalize(t);
+      }
+    }
+    auto q = surface.step(*p, d, h);
+    if (!q) {
+      line.stop = LineStop::Boundary;
+      break;
+    }
+    current = d;
+    line.length += h;
+    line.points.push_back(q->position());
+    p.emplace(std::move(*q));
+  }
+  return line;
+}
+
 std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace,
                                       std::uint64_t seed) {
   const auto& m = mesh.mesh();

@@ -18,7 +18,7 @@ namespace {
 
 // Splits a world polyline into the runs of points visible from the camera, in pixels.
 // Segments longer than a pixel are sampled at about one pixel.
-void visibleRuns(const PolySmurf& mesh, const Camera& camera, const std::vector<Vec3>& line, StrokeKind kind,
+void visibleRuns(const Smurf& mesh, const Camera& camera, const std::vector<Vec3>& line, StrokeKind kind,
                  double tolerance, std::vector<Stroke>& out) {
   Stroke run{kind, {}, {}};
   auto flush = [&] {
@@ -123,19 +123,32 @@ class PointGrid {
   std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
 };
 
+// The paper's stroke darkness: (1 - w) (1 - diffuse) + w (1 - facing); a two-sided
+// surface is lit on whichever side faces the light.
+double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, double facing, bool twoSided) {
+  const Vec3 l = o.light == Vec3(0.0) ? toEye : glm::normalize(o.light);
+  const double nl = glm::dot(n, l);
+  const double tone = twoSided ? std::fabs(nl) : std::max(0.0, nl);
+  return (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
+}
+
+void checkOptions(const LineArtOptions& o) {
+  if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
+      !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light) || !(o.separation >= 0.0)) {
+    throw InvalidArgument("LineArtOptions: strokeLength and separation >= 0, silhouetteWeight and minFraction in [0, 1], "
+                          "light finite");
+  }
+}
+
 }  // namespace
 
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
-  if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
-      !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light)) {
-    throw InvalidArgument("LineArtOptions: strokeLength >= 0, silhouetteWeight and minFraction in [0, 1], light finite");
-  }
+  checkOptions(o);
   const auto& m = mesh.mesh();
   const double diag = mesh.bounds().diagonal();
   const double L = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * diag;
   const double tolerance = 2e-3 * diag;
   const MeshCurvature& k = mesh.curvature();
-  if (!(o.separation >= 0.0)) throw InvalidArgument("LineArtOptions: separation must be >= 0");
   std::vector<Stroke> out;
   // Evenly spaced placement: one grid of accepted points per family.
   const bool even = o.separation > 0.0;
@@ -147,15 +160,13 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
     const Vec3 toEye = glm::normalize(camera.eye() - s.position);
     const double facing = glm::dot(n, toEye);
     if (facing <= o.backfaceThreshold) continue;
-    const Vec3 l = o.light == Vec3(0.0) ? toEye : glm::normalize(o.light);
-    const double tone = std::max(0.0, glm::dot(n, l));
-    const double darkness = (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
+    const double dark = darkness(n, toEye, o, facing, false);
     const std::uint32_t v0 = m.triangles[s.face][0];
     for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
-      double length = L * darkness;
+      double length = L * dark;
       if (family == LineFamily::Min) {
-        if (!o.crossHatching || darkness < 0.5) break;
-        length = L * (darkness - 0.5) * 2.0;
+        if (!o.crossHatching || dark < 0.5) break;
+        length = L * (dark - 0.5) * 2.0;
       }
       if (length < o.minFraction * L) continue;
       const Vec3 heading = family == LineFamily::Max ? k.curvature[v0].dir1 : k.curvature[v0].dir2;
@@ -200,6 +211,61 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
       std::vector<Vec3> line;
       for (std::uint32_t v : c) line.push_back(m.positions[v]);
       visibleRuns(mesh, camera, line, kind, tolerance, out);
+    }
+  }
+  return out;
+}
+
+std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+  checkOptions(o);
+  const double diag = surface.bounds().diagonal();
+  const double L = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * diag;
+  const double tolerance = 2e-3 * diag;
+  std::vector<Stroke> out;
+  const bool even = o.separation > 0.0;
+  PointGrid taken[2] = {PointGrid(even ? o.separation : 1.0), PointGrid(even ? o.separation : 1.0)};
+  // Image-space seeds: one per cell of a grid over the picture, jittered (splitmix64).
+  const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
+  std::uint64_t state = o.seed;
+  auto uniform = [&state] {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  for (double y = 0.0; y < camera.height(); y += cell) {
+    for (double x = 0.0; x < camera.width(); x += cell) {
+      const Ray ray = camera.ray(x + uniform() * cell, y + uniform() * cell);
+      const auto p = surface.firstHit(ray);
+      if (!p) continue;
+      const Vec3 n = p->normal(), toEye = -ray.direction;
+      const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
+      if (facing <= o.backfaceThreshold) continue;
+      const double dark = darkness(n, toEye, o, facing, true);
+      const Curvature k = p->curvature();
+      for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
+        double length = L * dark;
+        if (family == LineFamily::Min) {
+          if (!o.crossHatching || dark < 0.5) break;
+          length = L * (dark - 0.5) * 2.0;
+        }
+        if (length < o.minFraction * L) continue;
+        PointGrid& grid = taken[family == LineFamily::Max ? 0 : 1];
+        if (even && grid.near(p->position(), o.separation)) continue;
+        CurvatureLineOptions lo;
+        lo.family = family;
+        lo.maxLength = 0.5 * length;
+        if (even) lo.blocked = [&grid, d = 0.5 * o.separation](const Vec3& q) { return grid.near(q, d); };
+        const Vec3 heading = family == LineFamily::Max ? k.dir1 : k.dir2;
+        const SurfaceCurvatureLine a = traceCurvatureLine(surface, *p, -heading, L / 16.0, lo);
+        const SurfaceCurvatureLine b = traceCurvatureLine(surface, *p, heading, L / 16.0, lo);
+        std::vector<Vec3> line(a.points.rbegin(), a.points.rend());
+        line.insert(line.end(), b.points.begin() + 1, b.points.end());
+        if (even) {
+          for (const Vec3& q : line) grid.add(q);
+        }
+        visibleRuns(surface, camera, line, StrokeKind::Hatching, tolerance, out);
+      }
     }
   }
   return out;

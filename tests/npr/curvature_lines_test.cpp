@@ -145,6 +145,48 @@ TEST(CurvatureLines, RealMeshesNeverLeaveTheSurfaceOrStall) {
   }
 }
 
+TEST(CurvatureLines, AnySurfaceThroughStepFollowsTheExactLines) {
+  // The analytic torus R = 1, r = 0.4: exact curvature and Smurf::step, so the meridians and
+  // parallels are followed to the step's accuracy.
+  const auto torus = AnaSmurf::torus(1.0, 0.4);
+  const auto p = torus->firstHit(Ray{Vec3(3, 0.4, 0.2), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  const Vec3 x0 = p->position();
+  const double u0 = std::atan2(x0.y, x0.x), v0 = std::atan2(x0.z, std::hypot(x0.x, x0.y) - 1.0);
+  CurvatureLineOptions o;
+  o.maxLength = 2.0;  // most of the meridian (2 pi 0.4 = 2.51)
+  const SurfaceCurvatureLine meridian = traceCurvatureLine(*torus, *p, Vec3(0, 0, 1), 0.02, o);
+  EXPECT_EQ(meridian.stop, LineStop::Length);
+  EXPECT_NEAR(meridian.length, 2.0, 1e-12);
+  double du = 0.0, off = 0.0;
+  for (const Vec3& x : meridian.points) {
+    du = std::max(du, std::fabs(std::atan2(x.y, x.x) - u0));
+    off = std::max(off, std::fabs(std::hypot(std::hypot(x.x, x.y) - 1.0, x.z) - 0.4));
+  }
+  o.family = LineFamily::Min;
+  const SurfaceCurvatureLine parallel = traceCurvatureLine(*torus, *p, Vec3(0, 1, 0), 0.02, o);
+  EXPECT_EQ(parallel.stop, LineStop::Length);
+  double dv = 0.0;
+  for (const Vec3& x : parallel.points) {
+    dv = std::max(dv, std::fabs(std::atan2(x.z, std::hypot(x.x, x.y) - 1.0) - v0));
+    off = std::max(off, std::fabs(std::hypot(std::hypot(x.x, x.y) - 1.0, x.z) - 0.4));
+  }
+  std::printf("analytic torus: meridian drift %.2e rad, parallel drift %.2e rad, off the surface %.1e\n", du, dv, off);
+  EXPECT_LT(du, 1e-6);
+  EXPECT_LT(dv, 1e-6);  // measured 1.3e-7 with the midpoint rule (Euler drifted 1.8e-2)
+  EXPECT_LT(off, 1e-9);
+  EXPECT_THROW(traceCurvatureLine(*torus, *p, Vec3(0, 0, 1), 0.0, o), InvalidArgument);
+  // Line art of the analytic torus: hatching strokes on the surface.
+  const auto camera = Camera::framing(torus->bounds(), Vec3(-1, -1.3, -0.9), Vec3(0, 0, 1), 30.0, 300, 220);
+  const auto strokes = lineArt(static_cast<const Smurf&>(*torus), camera);
+  EXPECT_GT(strokes.size(), 50u);
+  double worst = 0.0;
+  for (const Stroke& st : strokes) {
+    for (const Vec3& x : st.world) worst = std::max(worst, std::fabs(std::hypot(std::hypot(x.x, x.y) - 1.0, x.z) - 0.4));
+  }
+  EXPECT_LT(worst, 0.01);  // sampled between the polyline's points (chords of short steps)
+}
+
 TEST(SeedPoints, RespectCountCapAndSeed) {
   const ReferenceMesh ref = reference::icosphere(3);  // 1280 faces
   const auto s = PolySmurf::fromMesh(ref.mesh, ref.name);

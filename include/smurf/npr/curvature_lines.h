@@ -61,6 +61,23 @@ struct CurvatureLine {
 CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, const Vec3& start,
                                  const Vec3& heading, const CurvatureLineOptions& options = {});
 
+/// A line of curvature on any surface through the generic interface: from `start`, steps of
+/// `step` world length along the principal direction of `family` (the one closer to
+/// `heading` at the start, then the one closer to the previous step), steered by the
+/// direction half a step on (the midpoint rule: second order, where the paper's Euler steps
+/// drift off lines that are not normal sections), each taken by Smurf::step (the
+/// surface-curve traversal), so every point lies on the surface. Ends at
+/// maxLength, where step() is empty (the surface's domain ends), where |k1 - k2| falls below
+/// 1e-6 of |k1| + |k2| (an umbilic: no principal direction), or at maxSteps.
+/// Throws InvalidArgument for a non-positive step or length.
+struct SurfaceCurvatureLine {
+  std::vector<Vec3> points;
+  double length = 0.0;
+  LineStop stop = LineStop::Length;
+};
+SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& start, const Vec3& heading,
+                                        double step, const CurvatureLineOptions& options = {});
+
 /// A point on a mesh face.
 struct SurfaceSample {
   std::uint32_t face = 0;

@@ -59,6 +59,14 @@ struct LineArtOptions {
 /// size of it), and strokes are split where they become hidden.
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
 
+/// The same hatching on any surface through the generic interface (an iso-surface, an
+/// analytic or a stream surface): seeds from the view (a jittered grid of primary rays, about
+/// `options.seeds` of them), lines of curvature from SmurfPoint::curvature advanced with
+/// Smurf::step, both sides of the surface seen, hidden parts cut by ray casting. No
+/// silhouette or boundary strokes on this path (they need a mesh's edges); a PolySmurf
+/// passed as itself takes the mesh path above.
+std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& options = {});
+
 /// Writes strokes as SVG: width x height pixels mapped to `millimetresPerPixel`, polylines
 /// with round caps, `strokeWidth` in millimetres (silhouettes and boundaries 1.8 times as
 /// wide), one <g> per kind, and the strokes of each kind ordered greedily so that the pen
