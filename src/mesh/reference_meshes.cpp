@@ -9,6 +9,7 @@
 #include <numbers>
 #include <utility>
 
+#include "../core/random.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -44,24 +45,18 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// splitmix64: the same numbers on every platform (std distributions are not specified).
+// Repeatable jitter: uniform numbers and points uniformly distributed in the unit disc.
 class Random {
  public:
-  explicit Random(std::uint64_t seed) : state_(seed) {}
-  double uniform() {  // [0, 1)
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  }
-  // A point uniformly distributed in the unit disc.
+  explicit Random(std::uint64_t seed) : rng_(seed) {}
+  double uniform() { return rng_.uniform(); }
   std::pair<double, double> disc() {
     const double r = std::sqrt(uniform()), a = 2.0 * kPi * uniform();
     return {r * std::cos(a), r * std::sin(a)};
   }
 
  private:
-  std::uint64_t state_;
+  detail::SplitMix64 rng_;
 };
 
 // Exact normal and curvature at each vertex from an implicit function's gradient and Hessian

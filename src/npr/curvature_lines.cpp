@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "../core/random.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -263,14 +264,8 @@ std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, 
   const double total = std::accumulate(area.begin(), area.end(), 0.0);
   std::vector<SurfaceSample> out;
   if (!(total > 0.0) || count == 0) return out;
-  // splitmix64 (the same numbers everywhere).
-  std::uint64_t state = seed;
-  auto uniform = [&state] {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
+  detail::SplitMix64 rng(seed);  // the same numbers everywhere
+  auto uniform = [&rng] { return rng.uniform(); };
   // Expected count per face = count * area / total, rounded stochastically, capped.
   for (std::size_t f = 0; f < m.triangles.size(); ++f) {
     const double expected = double(count) * area[f] / total;

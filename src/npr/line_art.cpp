@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "../core/atomic_write.h"
+#include "../core/random.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -132,6 +133,57 @@ double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, doubl
   return (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
 }
 
+// The hatching at one seed point, shared by the mesh and the generic path: a stroke along
+// the maximum direction for a length set by the darkness (and a cross stroke along the
+// minimum direction where dark), both halves traced by `trace(family, heading, options)`,
+// kept apart from earlier strokes in evenly spaced placement, hidden parts cut.
+class Hatcher {
+ public:
+  Hatcher(const Smurf& surface, const Camera& camera, const LineArtOptions& o, std::vector<Stroke>& out)
+      : surface_(surface), camera_(camera), o_(o), out_(out),
+        length_(o.strokeLength > 0.0 ? o.strokeLength : 0.04 * surface.bounds().diagonal()),
+        tolerance_(2e-3 * surface.bounds().diagonal()),
+        taken_{PointGrid(o.separation > 0.0 ? o.separation : 1.0), PointGrid(o.separation > 0.0 ? o.separation : 1.0)} {}
+
+  double strokeLength() const { return length_; }
+
+  template <class Trace>
+  void hatch(const Vec3& at, double dark, const Vec3& dirMax, const Vec3& dirMin, Trace&& trace) {
+    const bool even = o_.separation > 0.0;
+    for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
+      double length = length_ * dark;
+      if (family == LineFamily::Min) {
+        if (!o_.crossHatching || dark < 0.5) break;
+        length = length_ * (dark - 0.5) * 2.0;
+      }
+      if (length < o_.minFraction * length_) continue;
+      const Vec3 heading = family == LineFamily::Max ? dirMax : dirMin;
+      if (heading == Vec3(0.0)) continue;
+      PointGrid& grid = taken_[family == LineFamily::Max ? 0 : 1];
+      if (even && grid.near(at, o_.separation)) continue;
+      CurvatureLineOptions lo;
+      lo.family = family;
+      lo.maxLength = 0.5 * length;
+      if (even) lo.blocked = [&grid, d = 0.5 * o_.separation](const Vec3& q) { return grid.near(q, d); };
+      const std::vector<Vec3> a = trace(-heading, lo), b = trace(heading, lo);
+      std::vector<Vec3> line(a.rbegin(), a.rend());
+      line.insert(line.end(), b.begin() + 1, b.end());
+      if (even) {
+        for (const Vec3& q : line) grid.add(q);
+      }
+      visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out_);
+    }
+  }
+
+ private:
+  const Smurf& surface_;
+  const Camera& camera_;
+  const LineArtOptions& o_;
+  std::vector<Stroke>& out_;
+  double length_, tolerance_;
+  PointGrid taken_[2];
+};
+
 void checkOptions(const LineArtOptions& o) {
   if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
       !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light) || !(o.separation >= 0.0)) {
@@ -145,47 +197,20 @@ void checkOptions(const LineArtOptions& o) {
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
   const auto& m = mesh.mesh();
-  const double diag = mesh.bounds().diagonal();
-  const double L = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * diag;
-  const double tolerance = 2e-3 * diag;
+  const double tolerance = 2e-3 * mesh.bounds().diagonal();
   const MeshCurvature& k = mesh.curvature();
   std::vector<Stroke> out;
-  // Evenly spaced placement: one grid of accepted points per family.
-  const bool even = o.separation > 0.0;
-  PointGrid taken[2] = {PointGrid(even ? o.separation : 1.0), PointGrid(even ? o.separation : 1.0)};
-  // Hatching: a stroke along the maximum direction through each seed, its drawn length
-  // from the darkness there (and a cross stroke along the minimum direction where dark).
+  Hatcher hatcher(mesh, camera, o, out);
   for (const SurfaceSample& s : seedPoints(mesh, o.seeds, o.maxPerFace, o.seed)) {
     const Vec3 n = mesh.faceNormal(s.face);
     const Vec3 toEye = glm::normalize(camera.eye() - s.position);
     const double facing = glm::dot(n, toEye);
     if (facing <= o.backfaceThreshold) continue;
-    const double dark = darkness(n, toEye, o, facing, false);
-    const std::uint32_t v0 = m.triangles[s.face][0];
-    for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
-      double length = L * dark;
-      if (family == LineFamily::Min) {
-        if (!o.crossHatching || dark < 0.5) break;
-        length = L * (dark - 0.5) * 2.0;
-      }
-      if (length < o.minFraction * L) continue;
-      const Vec3 heading = family == LineFamily::Max ? k.curvature[v0].dir1 : k.curvature[v0].dir2;
-      if (heading == Vec3(0.0)) continue;
-      PointGrid& grid = taken[family == LineFamily::Max ? 0 : 1];
-      if (even && grid.near(s.position, o.separation)) continue;
-      CurvatureLineOptions lo;
-      lo.family = family;
-      lo.maxLength = 0.5 * length;
-      if (even) lo.blocked = [&grid, d = 0.5 * o.separation](const Vec3& x) { return grid.near(x, d); };
-      const CurvatureLine a = traceCurvatureLine(mesh, s.face, s.position, -heading, lo);
-      const CurvatureLine b = traceCurvatureLine(mesh, s.face, s.position, heading, lo);
-      std::vector<Vec3> line(a.points.rbegin(), a.points.rend());
-      line.insert(line.end(), b.points.begin() + 1, b.points.end());
-      if (even) {
-        for (const Vec3& x : line) grid.add(x);
-      }
-      visibleRuns(mesh, camera, line, StrokeKind::Hatching, tolerance, out);
-    }
+    const Curvature& kv = k.curvature[m.triangles[s.face][0]];
+    hatcher.hatch(s.position, darkness(n, toEye, o, facing, false), kv.dir1, kv.dir2,
+                  [&](const Vec3& heading, const CurvatureLineOptions& lo) {
+                    return traceCurvatureLine(mesh, s.face, s.position, heading, lo).points;
+                  });
   }
   // Silhouette edges (a front- and a back-facing face meet) and boundary edges.
   const MeshTopology& topo = mesh.topology();
@@ -218,54 +243,25 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
 
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
-  const double diag = surface.bounds().diagonal();
-  const double L = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * diag;
-  const double tolerance = 2e-3 * diag;
   std::vector<Stroke> out;
-  const bool even = o.separation > 0.0;
-  PointGrid taken[2] = {PointGrid(even ? o.separation : 1.0), PointGrid(even ? o.separation : 1.0)};
-  // Image-space seeds: one per cell of a grid over the picture, jittered (splitmix64).
+  Hatcher hatcher(surface, camera, o, out);
+  const double step = hatcher.strokeLength() / 16.0;
+  // Image-space seeds: one per cell of a grid over the picture, jittered.
   const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
-  std::uint64_t state = o.seed;
-  auto uniform = [&state] {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
+  detail::SplitMix64 rng(o.seed);
   for (double y = 0.0; y < camera.height(); y += cell) {
     for (double x = 0.0; x < camera.width(); x += cell) {
-      const Ray ray = camera.ray(x + uniform() * cell, y + uniform() * cell);
+      const Ray ray = camera.ray(x + rng.uniform() * cell, y + rng.uniform() * cell);
       const auto p = surface.firstHit(ray);
       if (!p) continue;
       const Vec3 n = p->normal(), toEye = -ray.direction;
       const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
       if (facing <= o.backfaceThreshold) continue;
-      const double dark = darkness(n, toEye, o, facing, true);
       const Curvature k = p->curvature();
-      for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
-        double length = L * dark;
-        if (family == LineFamily::Min) {
-          if (!o.crossHatching || dark < 0.5) break;
-          length = L * (dark - 0.5) * 2.0;
-        }
-        if (length < o.minFraction * L) continue;
-        PointGrid& grid = taken[family == LineFamily::Max ? 0 : 1];
-        if (even && grid.near(p->position(), o.separation)) continue;
-        CurvatureLineOptions lo;
-        lo.family = family;
-        lo.maxLength = 0.5 * length;
-        if (even) lo.blocked = [&grid, d = 0.5 * o.separation](const Vec3& q) { return grid.near(q, d); };
-        const Vec3 heading = family == LineFamily::Max ? k.dir1 : k.dir2;
-        const SurfaceCurvatureLine a = traceCurvatureLine(surface, *p, -heading, L / 16.0, lo);
-        const SurfaceCurvatureLine b = traceCurvatureLine(surface, *p, heading, L / 16.0, lo);
-        std::vector<Vec3> line(a.points.rbegin(), a.points.rend());
-        line.insert(line.end(), b.points.begin() + 1, b.points.end());
-        if (even) {
-          for (const Vec3& q : line) grid.add(q);
-        }
-        visibleRuns(surface, camera, line, StrokeKind::Hatching, tolerance, out);
-      }
+      hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
+                    [&](const Vec3& heading, const CurvatureLineOptions& lo) {
+                      return traceCurvatureLine(surface, *p, heading, step, lo).points;
+                    });
     }
   }
   return out;
