@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #ifdef SMURF_HAVE_OPENVDB
 #include <openvdb/openvdb.h>
@@ -27,7 +28,8 @@ struct Run {
   long hits;
 };
 
-Run timeFirstHits(const smurf::Smurf& s, const smurf::Camera& cam, int threads) {
+// First hits per pixel; with `shade`, also the normal and curvature a curvature picture needs.
+Run timeFirstHits(const smurf::Smurf& s, const smurf::Camera& cam, int threads, bool shade = false) {
   std::vector<char> hit(std::size_t(cam.width()) * cam.height());
   smurf::ParallelOptions po;
   po.threads = threads;
@@ -35,7 +37,9 @@ Run timeFirstHits(const smurf::Smurf& s, const smurf::Camera& cam, int threads) 
   for (int pass = 0; pass < 3; ++pass) {
     const auto t0 = std::chrono::steady_clock::now();
     smurf::parallelForPixels(cam.width(), cam.height(), [&](int x, int y) {
-      hit[std::size_t(y) * cam.width() + x] = s.firstHit(cam.ray(x + 0.5, y + 0.5)).has_value();
+      const auto p = s.firstHit(cam.ray(x + 0.5, y + 0.5));
+      if (p && shade) (void)p->curvature(), (void)p->normal();
+      hit[std::size_t(y) * cam.width() + x] = p.has_value();
     }, po);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -77,6 +81,29 @@ void table(const char* name, const std::shared_ptr<const smurf::ScalVolData>& v,
     }
     std::printf("hit distance to the exact surface: RMS %.2e, max %.2e voxels (%ld rays)\n",
                 std::sqrt(sum / n), mx, n);
+  }
+}
+
+// Cubic kernels: the per-thread voxel-neighbourhood cache on and off (same hits, digit for
+// digit: IsoRealData.VoxelCacheChangesNoResult), first hit + normal + curvature per pixel.
+void cacheTable(const std::shared_ptr<const smurf::ScalVolData>& v, double iso, const smurf::Camera& cam) {
+  std::printf("\nlobster CT, cubic kernels, first hit + normal + curvature per pixel, %dx%d camera\n",
+              cam.width(), cam.height());
+  std::printf("%-34s %14s %14s %10s\n", "kernel, voxel cache", "1 thread", "2 threads", "speed-up");
+  for (smurf::Kernel k : {smurf::Kernel::CatmullRom, smurf::Kernel::BSplineInterpolating}) {
+    double one[2];
+    for (bool cached : {false, true}) {
+      smurf::IsoOptions o;
+      o.kernel = k;
+      o.voxelCache = cached;
+      auto s = smurf::IsoSmurf::create(v, iso, o);
+      const Run r1 = timeFirstHits(*s, cam, 1, true), r2 = timeFirstHits(*s, cam, 2, true);
+      one[cached] = r1.raysPerSecond;
+      std::printf("%-34s %12.0f/s %12.0f/s %10.2f\n",
+                  (std::string(smurf::kernelName(k)) + (cached ? ", cache" : ", no cache")).c_str(),
+                  r1.raysPerSecond, r2.raysPerSecond, r2.raysPerSecond / r1.raysPerSecond);
+    }
+    std::printf("%-34s %14.2f\n", "cache / no cache (1 thread)", one[1] / one[0]);
   }
 }
 
@@ -166,6 +193,7 @@ int main(int argc, char** argv) try {
     auto lobster = smurf::readRaw(lobsterFile, smurf::parseRawFormat("301x324x56:uint8:little:1,1,1.4"));
     const auto cam = smurf::Camera::framing(lobster->grid().bounds(), Vec3(0, 0, 1), Vec3(0, -1, 0), 30, 512, 512);
     table("lobster CT", lobster, 50.0, cam, nullptr);
+    cacheTable(lobster, 50.0, cam);
   } else {
     std::printf("(lobster skipped: %s not found)\n", lobsterFile.c_str());
   }

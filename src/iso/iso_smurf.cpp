@@ -72,6 +72,28 @@ double cubicRoot(const double c[4], double a, double b, bool positiveAtA) {
   return x;
 }
 
+// This thread's reconstructed voxel neighbourhood (shared by every IsoSmurf the thread casts:
+// entries are keyed by volume, so stacked iso-surfaces of one volume reuse each other's).
+// How far a kernel's value can leave the range of the coefficients it weights, as a factor
+// on the half-range about the mid-range: Catmull-Rom weights can overshoot (|w| sums to at
+// most 1.25 per axis); B-spline and trilinear weights are convex.
+double overshoot(Kernel k) { return k == Kernel::CatmullRom ? 1.25 * 1.25 * 1.25 : 1.0; }
+
+// May a weighted sum of values in [mn, mx] (with the kernel's overshoot) equal iso?
+bool rangeHolds(double mn, double mx, double iso, Kernel k) {
+  const double mid = 0.5 * (mn + mx), half = 0.5 * (mx - mn) * overshoot(k);
+  return std::fabs(iso - mid) <= half;
+}
+
+// The cache for one evaluation: this thread's, or with IsoOptions::voxelCache off `local`
+// emptied, so that every evaluation gathers its neighbourhood afresh.
+VoxelCache& voxelCache(bool perThread, VoxelCache& local) {
+  thread_local VoxelCache cache;
+  if (perThread) return cache;
+  local.clear();
+  return local;
+}
+
 }  // namespace
 
 std::shared_ptr<IsoSmurf> IsoSmurf::create(std::shared_ptr<const ScalVolData> volume,
@@ -104,15 +126,10 @@ IsoSmurf::IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue,
                                                                              : options_.kernel;
   // The volume's shared min/max table (one for all iso-values of this volume and kernel).
   const auto& ranges = volume_->blockRanges(kernel, B);
-  // Catmull-Rom weights can overshoot: |w| sums to at most 1.25 per axis, so the value lies
-  // within 1.25^3 of the half-range around the mid-range. B-splines and trilinear weights
-  // are convex: the value lies inside [min, max].
-  const double overshoot = kernel == Kernel::CatmullRom ? 1.25 * 1.25 * 1.25 : 1.0;
   active_.assign(ranges.size(), 0);
   for (std::size_t b = 0; b < ranges.size(); ++b) {
     const auto [mn, mx] = ranges[b];
-    const double mid = 0.5 * (double(mn) + mx), half = 0.5 * (double(mx) - mn) * overshoot;
-    active_[b] = std::fabs(iso_ - mid) <= half || !options_.emptySpaceSkipping;
+    active_[b] = rangeHolds(mn, mx, iso_, kernel) || !options_.emptySpaceSkipping;
   }
 }
 
@@ -159,12 +176,15 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     return firstOnly;
   };
 
+  VoxelCache local;
   // Sign search state for the sampled methods, carried across contiguous active blocks.
   const double dtSample = options_.sampleStep / std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
   double tPrev = 0.0, vPrev = 0.0;
   bool havePrev = false;
   auto sampleSegment = [&](double ta, double tb) {
-    auto f = [&](double t) { return volume_->value(ray.at(t), kernel) - iso_; };
+    auto f = [&](double t) {
+      return volume_->value(ray.at(t), kernel, voxelCache(options_.voxelCache, local)) - iso_;
+    };
     if (!havePrev || tPrev != ta) {
       tPrev = ta;
       vPrev = f(ta);
@@ -187,6 +207,19 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
       vPrev = v;
     }
     return false;
+  };
+  // One cell of the sign search: skipped when the coefficients it reads (from the voxel
+  // cache, which the samples inside the cell then reuse) cannot reconstruct the iso-value.
+  auto sampleCell = [&](const int (&c)[3], double tc0, double tc1) {
+    if (tc1 <= tc0) return false;
+    if (options_.emptySpaceSkipping) {
+      const auto [mn, mx] = volume_->cellRange(c, kernel, voxelCache(options_.voxelCache, local));
+      if (!rangeHolds(mn, mx, iso_, kernel)) {
+        havePrev = false;  // no crossing in here; the next cell evaluates its entry afresh
+        return false;
+      }
+    }
+    return sampleSegment(tc0, tc1);
   };
 
   // Exact trilinear crossings in one cell: the cubic f(t0 + s) - iso on [0, tc1 - tc0]
@@ -274,27 +307,33 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   while (ta < t1) {
     const double tb = std::min(blocks.exit(), t1);
     if (tb > ta && blockActive(blocks.cell[0], blocks.cell[1], blocks.cell[2])) {
-      if (exactTrilinear) {
-        int lo[3], hi[3];
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = blocks.cell[a] * B;
-          hi[a] = std::min(lo[a] + B, g.size[a] - 1) - 1;
-        }
-        Dda cells(o, d, ta, 1.0, lo, hi);
-        double tc = ta;
-        while (tc < tb) {
-          const double te = std::min(cells.exit(), tb);
-          if (cellRoots(cells.cell, tc, te)) return;
-          tc = te;
-          if (!cells.advance()) break;
-        }
-      } else if (sampleSegment(ta, tb)) {
-        return;
+      int lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = blocks.cell[a] * B;
+        hi[a] = std::min(lo[a] + B, g.size[a] - 1) - 1;
+      }
+      Dda cells(o, d, ta, 1.0, lo, hi);
+      double tc = ta;
+      while (tc < tb) {
+        const double te = std::min(cells.exit(), tb);
+        if (exactTrilinear ? cellRoots(cells.cell, tc, te) : sampleCell(cells.cell, tc, te)) return;
+        tc = te;
+        if (!cells.advance()) break;
       }
     }
     ta = tb;
     if (!blocks.advance()) break;
   }
+}
+
+double IsoSmurf::value(const Vec3& x) const {
+  VoxelCache local;
+  return iso_ - volume_->value(x, options_.kernel, voxelCache(options_.voxelCache, local));
+}
+
+Vec3 IsoSmurf::gradient(const Vec3& x) const {
+  VoxelCache local;
+  return -volume_->evaluate(x, options_.kernel, voxelCache(options_.voxelCache, local)).gradient;
 }
 
 void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
@@ -305,7 +344,9 @@ void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
                           ((wanted & bit(Quantity::Normal)) && !cdNormal);
   auto& mem = memory(p);
   if (needKernel && !p.has(Quantity::Derivatives2)) {
-    const FieldSample f = volume_->evaluate(p.position(), options_.kernel);
+    VoxelCache local;
+    const FieldSample f = volume_->evaluate(p.position(), options_.kernel,
+                                            voxelCache(options_.voxelCache, local));
     mem.vec = {f.gradient, f.hessian[0], f.hessian[1], f.hessian[2], Vec3(0.0)};
     markReady(p, Quantity::Derivatives1);
     markReady(p, Quantity::Derivatives2);

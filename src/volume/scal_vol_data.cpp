@@ -1,6 +1,7 @@
 #include "smurf/volume/scal_vol_data.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -52,21 +53,41 @@ const char* kernelName(Kernel k) {
 
 namespace {
 
-// Weights, first and second derivatives of the 1D kernel for taps at offsets -1, 0, 1, 2
-// from the cell's lower sample, at fraction t in [0, 1].
-void weights(Kernel k, double t, double w[4], double d[4], double dd[4]) {
+// Weights of the 1D kernel for taps at offsets -1, 0, 1, 2 from the cell's lower sample, at
+// fraction t in [0, 1].
+void valueWeights(Kernel k, double t, double w[4]) {
   const double t2 = t * t, t3 = t2 * t;
   switch (k) {
     case Kernel::Trilinear:
       w[0] = 0; w[1] = 1 - t; w[2] = t; w[3] = 0;
-      d[0] = 0; d[1] = -1; d[2] = 1; d[3] = 0;
-      dd[0] = dd[1] = dd[2] = dd[3] = 0;
       return;
     case Kernel::CatmullRom:
       w[0] = 0.5 * (-t3 + 2 * t2 - t);
       w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
       w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
       w[3] = 0.5 * (t3 - t2);
+      return;
+    case Kernel::BSpline:
+    case Kernel::BSplineInterpolating: {
+      const double s = 1 - t;
+      w[0] = s * s * s / 6;
+      w[1] = (3 * t3 - 6 * t2 + 4) / 6;
+      w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
+      w[3] = t3 / 6;
+      return;
+    }
+  }
+}
+
+// First and second derivatives of those weights with respect to t.
+void derivativeWeights(Kernel k, double t, double d[4], double dd[4]) {
+  const double t2 = t * t;
+  switch (k) {
+    case Kernel::Trilinear:
+      d[0] = 0; d[1] = -1; d[2] = 1; d[3] = 0;
+      dd[0] = dd[1] = dd[2] = dd[3] = 0;
+      return;
+    case Kernel::CatmullRom:
       d[0] = 0.5 * (-3 * t2 + 4 * t - 1);
       d[1] = 0.5 * (9 * t2 - 10 * t);
       d[2] = 0.5 * (-9 * t2 + 8 * t + 1);
@@ -79,10 +100,6 @@ void weights(Kernel k, double t, double w[4], double d[4], double dd[4]) {
     case Kernel::BSpline:
     case Kernel::BSplineInterpolating: {
       const double s = 1 - t;
-      w[0] = s * s * s / 6;
-      w[1] = (3 * t3 - 6 * t2 + 4) / 6;
-      w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
-      w[3] = t3 / 6;
       d[0] = -0.5 * s * s;
       d[1] = 0.5 * (3 * t2 - 4 * t);
       d[2] = 0.5 * (-3 * t2 + 2 * t + 1);
@@ -94,6 +111,11 @@ void weights(Kernel k, double t, double w[4], double d[4], double dd[4]) {
       return;
     }
   }
+}
+
+std::uint64_t nextVolumeId() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
 }
 
 // The cell holding a continuous index (clamped to the grid: outside, the border cell) and the
@@ -144,7 +166,7 @@ void prefilterLine(std::vector<double>& c) {
 }  // namespace
 
 ScalVolData::ScalVolData(const Grid& grid, std::vector<float> samples, std::string name)
-    : grid_(grid), samples_(std::move(samples)), name_(std::move(name)) {
+    : id_(nextVolumeId()), grid_(grid), samples_(std::move(samples)), name_(std::move(name)) {
   grid_.validate("volume '" + name_ + "'");
   if (samples_.size() != grid_.sampleCount()) {
     throw InvalidArgument("volume '" + name_ + "': " + std::to_string(samples_.size()) +
@@ -163,7 +185,8 @@ ScalVolData::ScalVolData(const Grid& grid, std::vector<float> samples, std::stri
 }
 
 ScalVolData::ScalVolData(ScalarFunction f, const Bounds& domain, std::string name)
-    : name_(std::move(name)),
+    : id_(nextVolumeId()),
+      name_(std::move(name)),
       solver_(std::make_unique<detail::ImplicitSolver>(std::move(f), domain, ImplicitOptions{},
                                                        "analytic field '" + name_ + "'")) {}
 
@@ -226,7 +249,66 @@ const std::vector<float>& ScalVolData::coefficients(Kernel kernel) const {
   return prefiltered_;
 }
 
+const double* ScalVolData::neighbourhood(const int (&base)[3], Kernel kernel,
+                                         VoxelCache& cache) const {
+  // Key: which coefficients and how many taps (radius 1 gathers only the inner 2^3).
+  const int r = kernelRadius(kernel);
+  const int array = kernel == Kernel::BSplineInterpolating ? 2 : r - 1;
+  if (cache.volume_ == id_ && cache.array_ == array && cache.base_[0] == base[0] &&
+      cache.base_[1] == base[1] && cache.base_[2] == base[2]) {
+    ++cache.hits_;
+    return cache.c_;
+  }
+  ++cache.misses_;
+  const std::vector<float>& c = coefficients(kernel);
+  const int lo = 2 - r, hi = 2 + r;  // tap range inside [0, 4)
+  for (int kk = lo; kk < hi; ++kk) {
+    const int k = std::clamp(base[2] + kk - 1, 0, grid_.size[2] - 1);
+    for (int jj = lo; jj < hi; ++jj) {
+      const int j = std::clamp(base[1] + jj - 1, 0, grid_.size[1] - 1);
+      const float* row = &c[grid_.index(0, j, k)];
+      double* out = cache.c_ + 16 * kk + 4 * jj;
+      for (int ii = lo; ii < hi; ++ii) out[ii] = row[std::clamp(base[0] + ii - 1, 0, grid_.size[0] - 1)];
+    }
+  }
+  cache.volume_ = id_;
+  cache.array_ = array;
+  cache.haveRange_ = false;
+  for (int a = 0; a < 3; ++a) cache.base_[a] = base[a];
+  return cache.c_;
+}
+
+std::pair<double, double> ScalVolData::cellRange(const int (&cell)[3], Kernel kernel,
+                                                VoxelCache& cache) const {
+  if (isAnalytic()) throw InvalidArgument("ScalVolData '" + name_ + "': cell ranges need sampled data");
+  int base[3];
+  for (int a = 0; a < 3; ++a) base[a] = std::clamp(cell[a], 0, grid_.size[a] - 2);
+  const double* n = neighbourhood(base, kernel, cache);
+  if (!cache.haveRange_) {
+    const int r = kernelRadius(kernel);
+    const int lo = 2 - r, hi = 2 + r;
+    double mn = n[16 * lo + 4 * lo + lo], mx = mn;
+    for (int kk = lo; kk < hi; ++kk) {
+      for (int jj = lo; jj < hi; ++jj) {
+        for (int ii = lo; ii < hi; ++ii) {
+          mn = std::min(mn, n[16 * kk + 4 * jj + ii]);
+          mx = std::max(mx, n[16 * kk + 4 * jj + ii]);
+        }
+      }
+    }
+    cache.min_ = mn;
+    cache.max_ = mx;
+    cache.haveRange_ = true;
+  }
+  return {cache.min_, cache.max_};
+}
+
 FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
+  VoxelCache local;
+  return evaluate(world, kernel, local);
+}
+
+FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   if (solver_) {
     FieldSample f;
     f.value = solver_->value(world);
@@ -238,20 +320,17 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
     }
     return f;
   }
-  const std::vector<float>& c = coefficients(kernel);
   const Vec3 idx = grid_.toIndex(world);
   int base[3];
   double frac[3], w[3][4], d[3][4], dd[3][4];
   locateCell(grid_, idx, base, frac);
-  for (int a = 0; a < 3; ++a) weights(kernel, frac[a], w[a], d[a], dd[a]);
+  for (int a = 0; a < 3; ++a) {
+    valueWeights(kernel, frac[a], w[a]);
+    derivativeWeights(kernel, frac[a], d[a], dd[a]);
+  }
+  const double* n = neighbourhood(base, kernel, cache);
   const int r = kernelRadius(kernel);
-  const int lo = 2 - r, hi = 2 + r;  // tap range inside [0, 4)
-  auto at = [&](int i, int j, int k) {
-    i = std::clamp(i, 0, grid_.size[0] - 1);
-    j = std::clamp(j, 0, grid_.size[1] - 1);
-    k = std::clamp(k, 0, grid_.size[2] - 1);
-    return double(c[grid_.index(i, j, k)]);
-  };
+  const int lo = 2 - r, hi = 2 + r;
   // Separable accumulation: along x, then y, then z (10 sums for value, gradient, Hessian).
   double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hxy = 0, hyy = 0, hxz = 0, hyz = 0, hzz = 0;
   for (int kk = lo; kk < hi; ++kk) {
@@ -259,7 +338,7 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
     for (int jj = lo; jj < hi; ++jj) {
       double xv = 0, xd = 0, xdd = 0;
       for (int ii = lo; ii < hi; ++ii) {
-        const double s = at(base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1);
+        const double s = n[16 * kk + 4 * jj + ii];
         xv += w[0][ii] * s;
         xd += d[0][ii] * s;
         xdd += dd[0][ii] * s;
@@ -300,14 +379,19 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
 }
 
 double ScalVolData::value(const Vec3& world, Kernel kernel) const {
+  VoxelCache local;
+  return value(world, kernel, local);
+}
+
+double ScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   if (solver_) return solver_->value(world);
-  if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no derivatives
-    int b[3];
-    double t[3];
-    locateCell(grid_, grid_.toIndex(world), b, t);
-    const std::size_t i0 = grid_.index(b[0], b[1], b[2]);
+  int base[3];
+  double frac[3];
+  locateCell(grid_, grid_.toIndex(world), base, frac);
+  if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no cache
     const std::size_t sy = grid_.size[0], sz = std::size_t(grid_.size[0]) * grid_.size[1];
-    const float* s = samples_.data() + i0;
+    const float* s = samples_.data() + grid_.index(base[0], base[1], base[2]);
+    const double* t = frac;
     const double c00 = s[0] + t[0] * (s[1] - s[0]);
     const double c10 = s[sy] + t[0] * (s[sy + 1] - s[sy]);
     const double c01 = s[sz] + t[0] * (s[sz + 1] - s[sz]);
@@ -315,7 +399,21 @@ double ScalVolData::value(const Vec3& world, Kernel kernel) const {
     const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
     return c0 + t[2] * (c1 - c0);
   }
-  return evaluate(world, kernel).value;
+  // Cubic kernels: the value sums of evaluate(), in the same order (identical results).
+  double w[3][4];
+  for (int a = 0; a < 3; ++a) valueWeights(kernel, frac[a], w[a]);
+  const double* n = neighbourhood(base, kernel, cache);
+  double v = 0;
+  for (int kk = 0; kk < 4; ++kk) {
+    double yv = 0;
+    for (int jj = 0; jj < 4; ++jj) {
+      const double* row = n + 16 * kk + 4 * jj;
+      const double xv = ((w[0][0] * row[0] + w[0][1] * row[1]) + w[0][2] * row[2]) + w[0][3] * row[3];
+      yv += w[1][jj] * xv;
+    }
+    v += w[2][kk] * yv;
+  }
+  return v;
 }
 
 Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {

@@ -361,6 +361,37 @@ TEST(IsoRealData, LobsterShellIsFoundAndMostSpaceIsSkipped) {
   EXPECT_GT(hits, 100);
 }
 
+// The per-thread voxel cache changes no digit of hits, normals or curvature (cubic kernels on
+// the lobster, one ray per pixel in scan order as a renderer casts them).
+TEST(IsoRealData, VoxelCacheChangesNoResult) {
+  SMURF_REQUIRE_DATA("volumes/lobster_301x324x56_uint8.raw");
+  auto v = readRaw(testing::dataDir() / "volumes/lobster_301x324x56_uint8.raw",
+                   parseRawFormat("301x324x56:uint8:little:1,1,1.4"));
+  for (Kernel k : {Kernel::CatmullRom, Kernel::BSplineInterpolating}) {
+    SCOPED_TRACE(kernelName(k));
+    IsoOptions on, off;
+    on.kernel = off.kernel = k;
+    off.voxelCache = false;
+    auto a = IsoSmurf::create(v, 50.0, on), b = IsoSmurf::create(v, 50.0, off);
+    int hits = 0;
+    for (int y = 40; y < 280; y += 3) {
+      for (int x = 20; x < 280; x += 3) {
+        const Ray ray{Vec3(x + 0.5, y + 0.5, -10.0), glm::normalize(Vec3(0.05, -0.03, 1.0))};
+        const HitList la = a->hitList(ray), lb = b->hitList(ray);
+        ASSERT_EQ(la.size(), lb.size());
+        for (std::size_t i = 0; i < la.size(); ++i) ASSERT_EQ(la[i].t, lb[i].t);
+        if (la.empty()) continue;
+        ++hits;
+        const SmurfPoint pa = a->point(la, 0), pb = b->point(lb, 0);
+        ASSERT_EQ(pa.normal(), pb.normal());
+        ASSERT_EQ(pa.curvature().k1, pb.curvature().k1);
+        ASSERT_EQ(pa.curvature().k2, pb.curvature().k2);
+      }
+    }
+    EXPECT_GT(hits, 1000);
+  }
+}
+
 }  // namespace
 }  // namespace smurf
 

@@ -128,6 +128,49 @@ TEST(Kernels, CentralDifferenceGradientOfALinearField) {
   }
 }
 
+// A cached neighbourhood gives the bit-identical value and derivatives, is reused only in its
+// own cell of its own volume and kernel coefficients, and is correct at the clamped border.
+TEST(VoxelCache, ReusesANeighbourhoodOnlyWhereItIsValid) {
+  const Grid g = testGrid();
+  auto f = [](const Vec3& x) { return std::sin(x.x) * std::cos(1.3 * x.y) + 0.2 * x.z * x.z; };
+  auto v = sampled(g, f);
+  auto w = sampled(g, [&](const Vec3& x) { return 2.0 * f(x) + 1.0; });  // same grid, other data
+  std::mt19937 rng(7);
+  // Points from just outside the grid (border clamping) to inside, in clusters of three per
+  // cell so that the cache is hit.
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 300; ++i) {
+    Vec3 idx;
+    for (int a = 0; a < 3; ++a) idx[a] = std::floor(std::uniform_real_distribution<double>(-1.0, g.size[a])(rng));
+    for (int r = 0; r < 3; ++r) {
+      Vec3 q;
+      for (int a = 0; a < 3; ++a) q[a] = idx[a] + std::uniform_real_distribution<double>(0.05, 0.95)(rng);
+      pts.push_back(g.toWorld(q));
+    }
+  }
+  for (Kernel k : {Kernel::CatmullRom, Kernel::BSpline, Kernel::BSplineInterpolating, Kernel::Trilinear}) {
+    SCOPED_TRACE(kernelName(k));
+    VoxelCache cache;
+    for (const Vec3& x : pts) {
+      // Alternate volumes and kernels through one cache: a stale entry would show here.
+      const Kernel other = k == Kernel::BSpline ? Kernel::BSplineInterpolating : Kernel::BSpline;
+      ASSERT_EQ(v->value(x, k, cache), v->value(x, k));
+      ASSERT_EQ(w->value(x, k, cache), w->value(x, k));
+      ASSERT_EQ(v->value(x, other, cache), v->value(x, other));
+      const FieldSample a = v->evaluate(x, k, cache), b = v->evaluate(x, k);
+      ASSERT_EQ(a.value, b.value);
+      ASSERT_EQ(a.gradient, b.gradient);
+      for (int r = 0; r < 3; ++r) ASSERT_EQ(a.hessian[r], b.hessian[r]);
+    }
+    if (k != Kernel::Trilinear) EXPECT_GT(cache.hits(), 0u);  // trilinear values bypass it
+  }
+  // Three probes of one cell of one volume: one gather, two reuses.
+  VoxelCache cache;
+  for (double dx : {0.1, 0.5, 0.9}) v->value(g.toWorld(Vec3(5.0 + dx, 6.5, 7.5)), Kernel::CatmullRom, cache);
+  EXPECT_EQ(cache.misses(), 1u);
+  EXPECT_EQ(cache.hits(), 2u);
+}
+
 TEST(ScalVolData, ValidatesItsInput) {
   Grid g;
   g.size = {4, 4, 4};

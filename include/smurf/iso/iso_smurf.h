@@ -14,8 +14,9 @@ namespace smurf {
 enum class IsoMethod {
   /// Trilinear kernel: the exact cubic along the ray in every cell (Marmitt et al. 2004),
   /// split at the roots of its derivative so that every crossing inside a cell is found.
-  /// Cubic kernels: sign search at IsoOptions::sampleStep, each bracket refined to full
-  /// precision on the reconstructed field.
+  /// Cubic kernels: sign search at IsoOptions::sampleStep inside every cell whose
+  /// coefficients can reconstruct the iso-value (the others are skipped whole), each bracket
+  /// refined to full precision on the reconstructed field.
   Exact,
   /// The SMURF paper's double reconstruction, as a baseline: samples of the trilinear field
   /// at sampleStep, the crossing interpolated linearly between two samples.
@@ -41,6 +42,12 @@ struct IsoOptions {
   int blockSize = 8;
   /// Skip blocks whose value range cannot hold the iso-value (3D DDA over the blocks).
   bool emptySpaceSkipping = true;
+  /// Keep the last reconstructed voxel neighbourhood per thread (a VoxelCache) for cubic
+  /// kernels: the cell's range test, the sign search and root refinement inside it, the
+  /// hit's normal and curvature, and the next pixel's ray through the same cell reuse one
+  /// gather. Off, every evaluation gathers its 4^3 coefficients afresh; results are
+  /// identical either way (off exists to measure what the cache saves: iso_bench).
+  bool voxelCache = true;
 };
 
 /// The iso-surface {x : f(x) = isoValue} of a scalar field: a sampled volume reconstructed
@@ -75,8 +82,8 @@ class IsoSmurf : public Smurf {
 
   // The field interface used by step (g = iso - f: negative inside, gradient outward).
   bool inDomain(const Vec3& x) const { return bounds().contains(x); }
-  double value(const Vec3& x) const { return iso_ - volume_->value(x, options_.kernel); }
-  Vec3 gradient(const Vec3& x) const { return -volume_->evaluate(x, options_.kernel).gradient; }
+  double value(const Vec3& x) const;
+  Vec3 gradient(const Vec3& x) const;
 
  protected:
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;

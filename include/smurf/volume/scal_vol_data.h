@@ -2,6 +2,8 @@
 /// @file
 /// ScalVolData: a scalar field sampled on a regular grid, reconstructed with a kernel.
 
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +26,34 @@ struct FieldSample {
   double value = 0.0;
   Vec3 gradient{0.0};
   Vec3 hessian[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};  ///< rows of the symmetric Hessian
+};
+
+class ScalVolData;
+
+/// A reconstructed voxel neighbourhood: the coefficients a kernel reads for one cell (4^3 for
+/// the cubic kernels), clamped at the grid's border and converted to double, kept by the
+/// caller between evaluations. A ray's sign search and root refinement probe the same cell
+/// several times, and the hit's normal and curvature are evaluated there once more; with a
+/// cache these reuse one gather instead of repeating it. Keep one per thread (it is written
+/// by every evaluation); it may be shared by any number of volumes (entries are keyed by the
+/// volume's identity, which is never reused, and its coefficient array).
+class VoxelCache {
+ public:
+  /// Evaluations served from the cached neighbourhood / that had to gather it.
+  std::size_t hits() const { return hits_; }
+  std::size_t misses() const { return misses_; }
+  /// Forgets the neighbourhood (the counters stay).
+  void clear() { volume_ = 0; }
+
+ private:
+  friend class ScalVolData;
+  std::uint64_t volume_ = 0;  // ScalVolData identity, 0 = empty
+  int array_ = -1;            // 0 samples, 1 prefiltered coefficients
+  int base_[3] = {0, 0, 0};
+  std::size_t hits_ = 0, misses_ = 0;
+  bool haveRange_ = false;
+  double min_ = 0.0, max_ = 0.0;
+  double c_[64];  // [k][j][i], taps -1..2 about the cell's lower corner
 };
 
 /// A scalar field: sampled on a regular grid (SMURF case 1) or an analytic function f(x)
@@ -79,6 +109,15 @@ class ScalVolData {
   double value(const Vec3& world, Kernel kernel) const;
   /// Value, gradient and Hessian (world units) at a world position.
   FieldSample evaluate(const Vec3& world, Kernel kernel) const;
+  /// The same, reusing `cache` when the point lies in the cell it holds (cubic kernels;
+  /// trilinear values read their 8 samples directly). Results are bit-identical to the
+  /// uncached calls.
+  double value(const Vec3& world, Kernel kernel, VoxelCache& cache) const;
+  FieldSample evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const;
+  /// The smallest and largest coefficient `kernel` reads anywhere in cell `cell` (index of
+  /// its lower corner, clamped like the kernel's taps), from the neighbourhood in `cache`:
+  /// the reconstruction inside the cell is a weighted sum of exactly these coefficients.
+  std::pair<double, double> cellRange(const int (&cell)[3], Kernel kernel, VoxelCache& cache) const;
   /// The SMURF paper's normal scheme: central differences at the grid points, interpolated
   /// trilinearly (world units).
   Vec3 centralDifferenceGradient(const Vec3& world) const;
@@ -96,6 +135,10 @@ class ScalVolData {
   const std::vector<std::pair<float, float>>& blockRanges(Kernel kernel, int blockSize) const;
 
  private:
+  // The neighbourhood of cell `base` in `cache` (gathered unless it is already there).
+  const double* neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const;
+
+  std::uint64_t id_;  // identity for VoxelCache keys, unique over the process
   Grid grid_;
   std::vector<float> samples_;
   std::string name_;
