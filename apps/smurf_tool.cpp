@@ -45,7 +45,9 @@ std::pair<int, int> parseSize(const std::string& text) {
   return {w, h};
 }
 
-struct RenderArgs {
+// The surface a subcommand works on: a built-in analytic surface, a volume's iso-surface, a
+// mesh or a stream surface (render and lineart share these options).
+struct SurfaceArgs {
   std::string surface = "torus";
   std::string volume, raw, kernel = "trilinear", mesh;
   std::string stream, seed;
@@ -53,6 +55,11 @@ struct RenderArgs {
   int seeds = 32;
   bool noRefine = false;
   double iso = std::numeric_limits<double>::quiet_NaN();
+  bool surfaceGiven = false;
+};
+
+struct RenderArgs {
+  SurfaceArgs in;
   std::string mode = "shaded";
   std::string measure = "mean";
   std::string size = "800x600";
@@ -66,27 +73,51 @@ struct RenderArgs {
   bool noLegend = false;
   std::string output;
   std::string scene;
-  bool surfaceGiven = false;
 };
 
 // "x,y,z:x,y,z[:...]" -> the points of a seed polyline.
-std::vector<Vec3> parseSeed(const std::string& text) {
+std::vector<Vec3> parseSeed(const std::string& text, const std::string& option) {
   std::vector<Vec3> points;
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t end = std::min(text.find(':', start), text.size());
-    points.push_back(parseVec3(text.substr(start, end - start), "--seed"));
+    points.push_back(parseVec3(text.substr(start, end - start), option));
     start = end + 1;
   }
-  if (points.size() < 2) throw smurf::InvalidArgument("--seed: expected at least two points 'x,y,z:x,y,z', got '" + text + "'");
+  if (points.size() < 2) throw smurf::InvalidArgument(option + ": expected at least two points 'x,y,z:x,y,z', got '" + text + "'");
   return points;
 }
 
-std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
+// Adds the SurfaceArgs options to `cmd`; `seedCurve` names the stream surface's seed curve
+// option ("--seed" for render; lineart's --seed is its random seed).
+CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string& seedCurve) {
+  auto* surface = cmd->add_option("-s,--surface", a.surface, "Built-in analytic surface (see 'smurf surfaces')")
+                      ->capture_default_str();
+  cmd->add_option("--volume", a.volume,
+                  "The iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a raw file with --raw");
+  cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off or .stl");
+  cmd->add_option("--stream", a.stream,
+                  "Stream surface of a flow: a VTK vectors file (.vtk) or a built-in flow (abc, lorenz,\n"
+                  "saddle, screw), with " + seedCurve + ", --time and --seeds");
+  cmd->add_option(seedCurve, a.seed, "Seed polyline of --stream: x,y,z:x,y,z[:x,y,z...]");
+  cmd->add_option("--time", a.time, "Integration time of --stream")->capture_default_str();
+  cmd->add_option("--seeds", a.seeds, "Streamlines started on the seed curve of --stream")->capture_default_str();
+  cmd->add_flag("--no-refine", a.noRefine, "--stream: use the pre-integrated mesh's hits (faster)");
+  cmd->add_option("--raw", a.raw,
+                  "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
+                  "301x324x56:uint8:little:1,1,1.4");
+  cmd->add_option("--iso", a.iso, "Iso-value of the --volume surface (inside is above it)");
+  cmd->add_option("--kernel", a.kernel, "Reconstruction of the --volume")
+      ->check(CLI::IsMember({"trilinear", "catmull-rom", "bspline", "bspline-interp"}))
+      ->capture_default_str();
+  return surface;
+}
+
+std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::string& seedCurve) {
   const int inputs = !a.mesh.empty() + !a.volume.empty() + !a.stream.empty();
   if (inputs > 1) throw smurf::InvalidArgument("give one of --mesh, --volume and --stream");
   if (!a.stream.empty()) {
-    if (a.seed.empty()) throw smurf::InvalidArgument("--stream needs --seed x,y,z:x,y,z");
+    if (a.seed.empty()) throw smurf::InvalidArgument("--stream needs " + seedCurve + " x,y,z:x,y,z");
     const bool file = a.stream.find('.') != std::string::npos || a.stream.find('/') != std::string::npos;
     std::shared_ptr<const smurf::VectVolData> field =
         file ? smurf::readVtkVectors(a.stream) : smurf::VectVolData::builtin(a.stream);
@@ -94,7 +125,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
     o.surface.maxTime = a.time;
     o.surface.seeds = a.seeds;
     o.refineHits = !a.noRefine;
-    return smurf::StreamSmurf::create(field, smurf::SeedCurve::polyline(parseSeed(a.seed)), o);
+    return smurf::StreamSmurf::create(field, smurf::SeedCurve::polyline(parseSeed(a.seed, seedCurve)), o);
   }
   if (!a.mesh.empty()) return smurf::PolySmurf::load(a.mesh);
   if (a.volume.empty()) return smurf::AnaSmurf::builtin(a.surface);
@@ -107,7 +138,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const RenderArgs& a) {
 }
 
 int runScene(const RenderArgs& a) {
-  if (a.surfaceGiven || !a.volume.empty() || !a.mesh.empty() || !a.stream.empty()) {
+  if (a.in.surfaceGiven || !a.in.volume.empty() || !a.in.mesh.empty() || !a.in.stream.empty()) {
     throw smurf::InvalidArgument("give either a scene file or --surface / --volume, not both");
   }
   smurf::Scene scene = smurf::loadScene(a.scene);
@@ -121,7 +152,7 @@ int runScene(const RenderArgs& a) {
 
 int runRender(const RenderArgs& a) {
   if (!a.scene.empty()) return runScene(a);
-  auto surface = makeSurface(a);
+  auto surface = makeSurface(a.in, "--seed");
   const auto [w, h] = parseSize(a.size);
   const Vec3 up = parseVec3(a.up, "--up");
   std::optional<smurf::Camera> camera;
@@ -143,7 +174,7 @@ int runRender(const RenderArgs& a) {
   options.parallel.label = "smurf render";
   if (const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(surface.get())) {
     // A stream surface is coloured by its integration time (dark blue at the seed curve).
-    options.colorOf = [stream, T = a.time](const smurf::SmurfPoint& p) {
+    options.colorOf = [stream, T = a.in.time](const smurf::SmurfPoint& p) {
       return 0.35 + 0.65 * smurf::sequentialColor(stream->parameters(p).second / T);
     };
   }
@@ -188,24 +219,29 @@ int runCurvature(const CurvatureArgs& a) {
 }
 
 struct LineArtArgs {
-  std::string mesh, surface, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
+  SurfaceArgs in;
+  std::string meshFile, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
-  bool noCross = false;
+  bool noCross = false, noProgress = false;
+  int threads = 0;
 };
 
 // `smurf lineart`: pen-and-ink strokes along lines of curvature, to SVG or an image.
 int runLineArt(const LineArtArgs& a) {
-  if (a.mesh.empty() == a.surface.empty()) throw smurf::InvalidArgument("give either a mesh file or --surface NAME");
-  std::shared_ptr<smurf::PolySmurf> mesh;
-  std::shared_ptr<smurf::Smurf> analytic;
-  if (!a.mesh.empty()) {
-    mesh = smurf::PolySmurf::load(a.mesh);
-  } else {
-    analytic = smurf::AnaSmurf::builtin(a.surface);
+  SurfaceArgs in = a.in;
+  if (!a.meshFile.empty()) {
+    if (!in.mesh.empty()) throw smurf::InvalidArgument("give the mesh file once (as the argument or --mesh)");
+    in.mesh = a.meshFile;
   }
-  const smurf::Smurf& surface = mesh ? static_cast<const smurf::Smurf&>(*mesh) : *analytic;
+  const int inputs = !in.mesh.empty() + !in.volume.empty() + !in.stream.empty() + in.surfaceGiven;
+  if (inputs != 1) {
+    throw smurf::InvalidArgument("give one surface: a mesh file, --surface NAME, --volume FILE --iso V or --stream FLOW");
+  }
+  const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
+  const smurf::Smurf& surface = *made;
+  const auto* mesh = dynamic_cast<const smurf::PolySmurf*>(made.get());
   const auto [w, h] = parseSize(a.size);
   const auto camera = smurf::Camera::framing(surface.bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
   smurf::LineArtOptions o;
@@ -213,6 +249,10 @@ int runLineArt(const LineArtArgs& a) {
   o.seed = a.seed;
   o.silhouetteWeight = a.silhouetteWeight;
   o.crossHatching = !a.noCross;
+  if (a.threads < 0) throw smurf::InvalidArgument("--threads: expected 0 (all cores) or more, got " + std::to_string(a.threads));
+  o.threads = a.threads;
+  o.outline.threads = a.threads;
+  o.progress = !a.noProgress;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
   o.separation = a.separation * surface.bounds().diagonal();
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
@@ -248,28 +288,7 @@ int main(int argc, char** argv) {
   render->add_option("scene", a.scene,
                      "A JSON scene file (surfaces of every type, materials, camera, lights, mode; "
                      "see docs/scenes.md). Without it, one surface given by --surface or --volume");
-  auto* surfaceOption =
-      render->add_option("-s,--surface", a.surface, "Built-in surface to render (see 'smurf surfaces')")
-          ->capture_default_str();
-  render->add_option("--volume", a.volume,
-                     "Render the iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a "
-                     "raw file with --raw");
-  render->add_option("--mesh", a.mesh,
-                     "Render a triangle mesh instead: .ply, .obj, .off or .stl");
-  render->add_option("--stream", a.stream,
-                     "Stream surface of a flow: a VTK vectors file (.vtk) or a built-in flow (abc, lorenz,\n"
-                     "saddle, screw), with --seed, --time and --seeds; coloured by time");
-  render->add_option("--seed", a.seed, "Seed polyline of --stream: x,y,z:x,y,z[:x,y,z...]");
-  render->add_option("--time", a.time, "Integration time of --stream")->capture_default_str();
-  render->add_option("--seeds", a.seeds, "Streamlines started on the --seed curve")->capture_default_str();
-  render->add_flag("--no-refine", a.noRefine, "--stream: show the pre-integrated mesh's hits (faster)");
-  render->add_option("--raw", a.raw,
-                     "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
-                     "301x324x56:uint8:little:1,1,1.4");
-  render->add_option("--iso", a.iso, "Iso-value of the --volume surface (inside is above it)");
-  render->add_option("--kernel", a.kernel, "Reconstruction of the --volume")
-      ->check(CLI::IsMember({"trilinear", "catmull-rom", "bspline", "bspline-interp"}))
-      ->capture_default_str();
+  auto* surfaceOption = addSurfaceOptions(render, a.in, "--seed");
   render->add_option("-m,--mode", a.mode,
                      "contour: the SMURF paper's Fig. 9 silhouette lines; shaded: diffuse "
                      "headlight; curvature: Gaussian or mean curvature colours; transparent: every hit "
@@ -316,12 +335,14 @@ int main(int argc, char** argv) {
   LineArtArgs la;
   auto* art = app.add_subcommand(
       "lineart",
-      "Pen-and-ink line art of a mesh (Rossl & Kobbelt): hatching along lines of curvature whose\n"
-      "length follows the shading, silhouettes and boundaries, hidden parts removed; to SVG\n"
-      "(millimetres, one group per stroke kind) or, for other extensions, an image");
-  art->add_option("mesh", la.mesh, "Mesh file (OBJ, PLY, OFF, STL)");
-  art->add_option("-s,--surface", la.surface,
-                  "A built-in analytic surface instead (see 'smurf surfaces'): hatching only, no outlines");
+      "Pen-and-ink line art (Rossl & Kobbelt) of a mesh, a built-in surface, a volume's iso-surface\n"
+      "or a stream surface: hatching along lines of curvature whose length follows the shading,\n"
+      "silhouettes and boundaries, hidden parts removed; to SVG (millimetres, one group per stroke\n"
+      "kind) or, for other extensions, an image.\n"
+      "Examples: smurf lineart bunny.ply -o bunny.svg\n"
+      "          smurf lineart --volume lobster.raw --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 -o l.png");
+  art->add_option("mesh", la.meshFile, "Mesh file (OBJ, PLY, OFF, STL); or one of the surface options below");
+  auto* artSurfaceOption = addSurfaceOptions(art, la.in, "--seed-curve");
   art->add_option("-o,--output", la.output, "Output: .svg, or an image file (.png, .exr, ...)")->required();
   art->add_option("--strokes", la.strokes, "Hatching strokes asked for (seed points)")->capture_default_str();
   art->add_option("--seed", la.seed, "Random seed of the stroke placement")->capture_default_str();
@@ -335,6 +356,8 @@ int main(int argc, char** argv) {
                   "Weight of the silhouette term against the lighting in the stroke length, in [0, 1]")
       ->capture_default_str();
   art->add_flag("--no-cross-hatching", la.noCross, "Only strokes along the maximum curvature direction");
+  art->add_option("-j,--threads", la.threads, "Worker threads (0: all cores)")->capture_default_str();
+  art->add_flag("--no-progress", la.noProgress, "Do not show the progress bar");
   art->add_option("--separation", la.separation,
                   "Evenly spaced strokes this far apart, as a fraction of the mesh's bounding-box\n"
                   "diagonal (0: the paper's random placement)")
@@ -349,7 +372,8 @@ int main(int argc, char** argv) {
       for (const auto& name : smurf::AnaSmurf::builtinNames()) std::cout << name << '\n';
       return 0;
     }
-    a.surfaceGiven = surfaceOption->count() > 0;
+    a.in.surfaceGiven = surfaceOption->count() > 0;
+    la.in.surfaceGiven = artSurfaceOption->count() > 0;
     if (render->parsed()) return runRender(a);
     if (curv->parsed()) return runCurvature(c);
     if (art->parsed()) return runLineArt(la);

@@ -18,6 +18,8 @@ add_library(smurf
   stream/stream_smurf.cpp
   npr/curvature_lines.cpp
   npr/line_art.cpp
+  npr/outlines.cpp
+  npr/polyline.cpp
   iso/iso_smurf.cpp
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp

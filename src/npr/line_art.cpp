@@ -10,8 +10,11 @@
 #include <unordered_map>
 
 #include "../core/atomic_write.h"
+#include "../core/progress.h"
 #include "../core/random.h"
+#include "polyline.h"
 #include "smurf/core/error.h"
+#include "smurf/render/parallel.h"
 
 namespace smurf {
 
@@ -53,40 +56,6 @@ void visibleRuns(const Smurf& mesh, const Camera& camera, const std::vector<Vec3
     visit(line[i]);
   }
   flush();
-}
-
-// Chains mesh edges (pairs of vertex ids) into polylines.
-std::vector<std::vector<std::uint32_t>> chain(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
-  std::multimap<std::uint32_t, std::size_t> at;
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    at.emplace(edges[e].first, e);
-    at.emplace(edges[e].second, e);
-  }
-  std::vector<bool> used(edges.size(), false);
-  std::vector<std::vector<std::uint32_t>> chains;
-  for (std::size_t e0 = 0; e0 < edges.size(); ++e0) {
-    if (used[e0]) continue;
-    used[e0] = true;
-    std::vector<std::uint32_t> c{edges[e0].first, edges[e0].second};
-    for (int side = 0; side < 2; ++side) {
-      for (;;) {
-        const std::uint32_t end = c.back();
-        std::size_t next = edges.size();
-        for (auto [it, stop] = at.equal_range(end); it != stop; ++it) {
-          if (!used[it->second]) {
-            next = it->second;
-            break;
-          }
-        }
-        if (next == edges.size()) break;
-        used[next] = true;
-        c.push_back(edges[next].first == end ? edges[next].second : edges[next].first);
-      }
-      std::reverse(c.begin(), c.end());
-    }
-    chains.push_back(std::move(c));
-  }
-  return chains;
 }
 
 // Points of accepted strokes in a hash grid of cells `cell` wide: "is any point nearer than
@@ -136,11 +105,13 @@ double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, doubl
 // The hatching at one seed point, shared by the mesh and the generic path: a stroke along
 // the maximum direction for a length set by the darkness (and a cross stroke along the
 // minimum direction where dark), both halves traced by `trace(family, heading, options)`,
-// kept apart from earlier strokes in evenly spaced placement, hidden parts cut.
+// kept apart from earlier strokes in evenly spaced placement, hidden parts cut. Safe to call
+// concurrently unless the placement is evenly spaced (then every stroke depends on the
+// ones before).
 class Hatcher {
  public:
-  Hatcher(const Smurf& surface, const Camera& camera, const LineArtOptions& o, std::vector<Stroke>& out)
-      : surface_(surface), camera_(camera), o_(o), out_(out),
+  Hatcher(const Smurf& surface, const Camera& camera, const LineArtOptions& o)
+      : surface_(surface), camera_(camera), o_(o),
         length_(o.strokeLength > 0.0 ? o.strokeLength : 0.04 * surface.bounds().diagonal()),
         tolerance_(2e-3 * surface.bounds().diagonal()),
         taken_{PointGrid(o.separation > 0.0 ? o.separation : 1.0), PointGrid(o.separation > 0.0 ? o.separation : 1.0)} {}
@@ -148,7 +119,8 @@ class Hatcher {
   double strokeLength() const { return length_; }
 
   template <class Trace>
-  void hatch(const Vec3& at, double dark, const Vec3& dirMax, const Vec3& dirMin, Trace&& trace) {
+  void hatch(const Vec3& at, double dark, const Vec3& dirMax, const Vec3& dirMin, Trace&& trace,
+             std::vector<Stroke>& out) {
     const bool even = o_.separation > 0.0;
     for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
       double length = length_ * dark;
@@ -171,7 +143,7 @@ class Hatcher {
       if (even) {
         for (const Vec3& q : line) grid.add(q);
       }
-      visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out_);
+      visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out);
     }
   }
 
@@ -179,10 +151,35 @@ class Hatcher {
   const Smurf& surface_;
   const Camera& camera_;
   const LineArtOptions& o_;
-  std::vector<Stroke>& out_;
   double length_, tolerance_;
   PointGrid taken_[2];
 };
+
+// Runs seed(i, out) for every seed i in [0, n) and returns the strokes in seed order, so
+// that the output does not depend on the threads: on the worker threads for random
+// placement, one after another for evenly spaced placement.
+template <class Seed>
+std::vector<Stroke> forEachSeed(std::size_t n, const LineArtOptions& o, const Seed& seed) {
+  std::vector<std::vector<Stroke>> perSeed(n);
+  if (o.separation > 0.0) {
+    detail::ProgressBar progress(o.progress, "smurf lineart", long(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      seed(i, perSeed[i]);
+      progress.add(1);
+    }
+  } else {
+    ParallelOptions po;
+    po.threads = o.threads;
+    po.progress = o.progress;
+    po.label = "smurf lineart";
+    parallelFor(n, [&](std::size_t i) { seed(i, perSeed[i]); }, po);
+  }
+  std::vector<Stroke> out;
+  for (auto& strokes : perSeed) {
+    for (Stroke& st : strokes) out.push_back(std::move(st));
+  }
+  return out;
+}
 
 void checkOptions(const LineArtOptions& o) {
   if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
@@ -199,19 +196,20 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   const auto& m = mesh.mesh();
   const double tolerance = 2e-3 * mesh.bounds().diagonal();
   const MeshCurvature& k = mesh.curvature();
-  std::vector<Stroke> out;
-  Hatcher hatcher(mesh, camera, o, out);
-  for (const SurfaceSample& s : seedPoints(mesh, o.seeds, o.maxPerFace, o.seed)) {
+  Hatcher hatcher(mesh, camera, o);
+  const std::vector<SurfaceSample> seeds = seedPoints(mesh, o.seeds, o.maxPerFace, o.seed);
+  std::vector<Stroke> out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) {
+    const SurfaceSample& s = seeds[i];
     const Vec3 n = mesh.faceNormal(s.face);
     const Vec3 toEye = glm::normalize(camera.eye() - s.position);
     const double facing = glm::dot(n, toEye);
-    if (facing <= o.backfaceThreshold) continue;
+    if (facing <= o.backfaceThreshold) return;
     const Curvature& kv = k.curvature[m.triangles[s.face][0]];
     hatcher.hatch(s.position, darkness(n, toEye, o, facing, false), kv.dir1, kv.dir2,
                   [&](const Vec3& heading, const CurvatureLineOptions& lo) {
                     return traceCurvatureLine(mesh, s.face, s.position, heading, lo).points;
-                  });
-  }
+                  }, strokes);
+  });
   // Silhouette edges (a front- and a back-facing face meet) and boundary edges.
   const MeshTopology& topo = mesh.topology();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;
@@ -232,7 +230,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
     }
   }
   for (const auto& [edges, kind] : {std::pair{&silhouette, StrokeKind::Silhouette}, std::pair{&boundary, StrokeKind::Boundary}}) {
-    for (const auto& c : chain(*edges)) {
+    for (const auto& c : detail::chainEdges(*edges)) {
       std::vector<Vec3> line;
       for (std::uint32_t v : c) line.push_back(m.positions[v]);
       visibleRuns(mesh, camera, line, kind, tolerance, out);
@@ -243,25 +241,34 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
 
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
-  std::vector<Stroke> out;
-  Hatcher hatcher(surface, camera, o, out);
+  Hatcher hatcher(surface, camera, o);
   const double step = hatcher.strokeLength() / 16.0;
   // Image-space seeds: one per cell of a grid over the picture, jittered.
   const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
   detail::SplitMix64 rng(o.seed);
+  std::vector<std::pair<double, double>> pixels;
   for (double y = 0.0; y < camera.height(); y += cell) {
     for (double x = 0.0; x < camera.width(); x += cell) {
-      const Ray ray = camera.ray(x + rng.uniform() * cell, y + rng.uniform() * cell);
-      const auto p = surface.firstHit(ray);
-      if (!p) continue;
-      const Vec3 n = p->normal(), toEye = -ray.direction;
-      const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
-      if (facing <= o.backfaceThreshold) continue;
-      const Curvature k = p->curvature();
-      hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
-                    [&](const Vec3& heading, const CurvatureLineOptions& lo) {
-                      return traceCurvatureLine(surface, *p, heading, step, lo).points;
-                    });
+      const double px = x + rng.uniform() * cell;
+      pixels.emplace_back(px, y + rng.uniform() * cell);
+    }
+  }
+  std::vector<Stroke> out = forEachSeed(pixels.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) {
+    const Ray ray = camera.ray(pixels[i].first, pixels[i].second);
+    const auto p = surface.firstHit(ray);
+    if (!p) return;
+    const Vec3 n = p->normal(), toEye = -ray.direction;
+    const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
+    if (facing <= o.backfaceThreshold) return;
+    const Curvature k = p->curvature();
+    hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
+                  [&](const Vec3& heading, const CurvatureLineOptions& lo) {
+                    return traceCurvatureLine(surface, *p, heading, step, lo).points;
+                  }, strokes);
+  });
+  if (o.silhouettes || o.boundaries) {
+    for (Stroke& s : outlineStrokes(surface, camera, o.outline)) {
+      if (s.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries) out.push_back(std::move(s));
     }
   }
   return out;

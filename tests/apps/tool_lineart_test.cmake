@@ -25,3 +25,23 @@ endif()
 if(EXISTS "${OUT}/bad.svg")
   message(FATAL_ERROR "a failed lineart left bad.svg behind")
 endif()
+# Any surface: a volume's iso-surface (the lobster) and a built-in analytic surface, with
+# outline strokes in the SVG.
+execute_process(COMMAND "${TOOL}" lineart --volume "${DATA}/volumes/lobster_301x324x56_uint8.raw"
+                        --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 --kernel bspline --view 0,0,1 --up 0,-1,0
+                        --size 200x200 --strokes 1000 --light -1,-1,-1 -o "${OUT}/lobster.svg"
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "smurf lineart: [0-9]+ strokes")
+  message(FATAL_ERROR "smurf lineart --volume failed (${rc}): ${err}")
+endif()
+file(READ "${OUT}/lobster.svg" svg)
+string(REGEX MATCH "<g id=\"silhouettes\"[^>]*>\n<polyline" outline "${svg}")
+if(NOT outline)
+  message(FATAL_ERROR "lobster.svg has no silhouette strokes")
+endif()
+foreach(call "--surface;torus;--mesh;${DATA}/meshes/elephant.off" "--volume;${DATA}/volumes/nucleon.nrrd")
+  execute_process(COMMAND "${TOOL}" lineart ${call} -o "${OUT}/bad2.svg" RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 1 OR NOT err MATCHES "give one surface|--volume needs --iso")
+    message(FATAL_ERROR "smurf lineart ${call}: expected exit 1 and a message, got ${rc}: ${err}")
+  endif()
+endforeach()

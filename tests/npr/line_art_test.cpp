@@ -195,6 +195,118 @@ TEST_F(LineArtFiles, SvgIsWellFormedDeterministicAndWithoutDuplicateSegments) {
   EXPECT_THROW(writeSvg({}, 0, 10, dir_ / "x.svg"), InvalidArgument);
 }
 
+// Image-space outlines of analytic surfaces against their closed-form projections.
+// Camera on the z axis at distance d looking at the origin: a cone of half-angle alpha
+// around the axis projects to a circle of radius f tan(alpha) about the picture's centre.
+struct AxisView {
+  double d = 6.0, fov = 40.0;
+  int size = 400;
+  Camera camera() const { return Camera(Vec3(0, 0, d), Vec3(0.0), Vec3(0, 1, 0), fov, size, size); }
+  double radiusOf(double alpha) const {
+    return 0.5 * size / std::tan(0.5 * fov * 3.14159265358979323846 / 180.0) * std::tan(alpha);
+  }
+  double distance(const std::pair<double, double>& p) const {
+    return std::hypot(p.first - 0.5 * size, p.second - 0.5 * size);
+  }
+};
+
+TEST(Outlines, SphereSilhouetteIsTheProjectedCircle) {
+  const AxisView v;
+  const auto sphere = AnaSmurf::sphere(Vec3(0.0), 1.0);
+  const double expected = v.radiusOf(std::asin(1.0 / v.d));
+  const auto strokes = outlineStrokes(*sphere, v.camera());
+  ASSERT_EQ(strokes.size(), 1u);
+  const Stroke& s = strokes[0];
+  EXPECT_EQ(s.kind, StrokeKind::Silhouette);
+  EXPECT_EQ(s.points.front(), s.points.back());  // one closed loop
+  double worst = 0.0;
+  for (const auto& p : s.points) worst = std::max(worst, std::fabs(v.distance(p) - expected));
+  std::printf("sphere outline: %zu points, radius %.2f px, max deviation %.4f px\n", s.points.size(), expected, worst);
+  EXPECT_GT(s.points.size(), 2.0 * 3.14 * expected / 2.0 * 0.9);  // about one point per grid edge
+  EXPECT_LT(worst, 0.05);  // 6 bisections of a 2-pixel grid edge: 1/16 px along it at worst
+}
+
+TEST(Outlines, TorusFromItsAxisShowsTwoCircles) {
+  AxisView v;
+  v.d = 10.0;  // both rims inside the picture
+  const double R = 2.0, r = 0.5;
+  const auto torus = AnaSmurf::torus(R, r);
+  // In a meridian plane the eye sees the tube's circle between the tangents from the eye.
+  const double toCentre = std::atan(R / v.d), half = std::asin(r / std::hypot(R, v.d));
+  const double outer = v.radiusOf(toCentre + half), inner = v.radiusOf(toCentre - half);
+  int onOuter = 0, onInner = 0;
+  double worst = 0.0;
+  for (const Stroke& s : outlineStrokes(*torus, v.camera())) {
+    EXPECT_EQ(s.kind, StrokeKind::Silhouette);
+    for (const auto& p : s.points) {
+      const double dOuter = std::fabs(v.distance(p) - outer), dInner = std::fabs(v.distance(p) - inner);
+      (dOuter < dInner ? onOuter : onInner)++;
+      worst = std::max(worst, std::min(dOuter, dInner));
+    }
+  }
+  std::printf("torus outlines: %d points outer, %d inner, max deviation %.4f px\n", onOuter, onInner, worst);
+  EXPECT_GT(onInner, 100);  // the hole's rim is found as well as the outer rim
+  EXPECT_GT(onOuter, onInner);
+  EXPECT_LT(worst, 0.05);
+}
+
+TEST(Outlines, WhereMembersOfASetMeetIsABoundaryOnBothSurfaces) {
+  const AxisView v;
+  const Vec3 c1(-0.5, 0, 0), c2(0.5, 0, 0.3);
+  SmurfSet set({{AnaSmurf::sphere(c1, 1.0), "left"}, {AnaSmurf::sphere(c2, 0.9), "right"}});
+  int boundary = 0;
+  double worst = 0.0;
+  for (const Stroke& s : outlineStrokes(set, v.camera())) {
+    if (s.kind != StrokeKind::Boundary) continue;
+    for (const Vec3& w : s.world) {
+      ++boundary;
+      // The nearer side's point lies on its own sphere and within a bisection step of the other.
+      worst = std::max(worst, std::min(std::fabs(glm::length(w - c1) - 1.0), std::fabs(glm::length(w - c2) - 0.9)));
+      EXPECT_LT(std::fabs(glm::length(w - c1) - 1.0) + std::fabs(glm::length(w - c2) - 0.9), 0.02);
+    }
+  }
+  std::printf("set: %d boundary points where the spheres meet, max deviation %.2e\n", boundary, worst);
+  EXPECT_GT(boundary, 50);
+  EXPECT_THROW(outlineStrokes(set, v.camera(), OutlineOptions{0.1}), InvalidArgument);
+}
+
+// The generic line-art path draws the outlines it is asked for, and only those.
+TEST(Outlines, LineArtOfAnySurfaceIncludesThem) {
+  const AxisView v;
+  const auto torus = AnaSmurf::torus(2.0, 0.5);
+  LineArtOptions o;
+  o.seeds = 300;
+  auto count = [&](StrokeKind kind) {
+    int n = 0;
+    for (const Stroke& s : lineArt(*torus, v.camera(), o)) n += s.kind == kind;
+    return n;
+  };
+  EXPECT_GE(count(StrokeKind::Silhouette), 2);
+  o.silhouettes = false;
+  EXPECT_EQ(count(StrokeKind::Silhouette), 0);
+  EXPECT_GT(count(StrokeKind::Hatching), 10);
+}
+
+// Tracing on the worker threads gives the strokes of the one-thread run, in the same order.
+TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
+  const auto mesh = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  const auto torus = AnaSmurf::torus(2.0, 0.5);
+  const Camera camera(Vec3(0, 3, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
+  LineArtOptions one, two;
+  one.seeds = two.seeds = 1500;
+  one.threads = one.outline.threads = 1;
+  two.threads = two.outline.threads = 2;
+  auto same = [](const std::vector<Stroke>& a, const std::vector<Stroke>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].kind != b[i].kind || a[i].points != b[i].points || a[i].world != b[i].world) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(same(lineArt(*mesh, camera, one), lineArt(*mesh, camera, two)));
+  EXPECT_TRUE(same(lineArt(*torus, camera, one), lineArt(*torus, camera, two)));
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

@@ -25,6 +25,20 @@ struct Stroke {
   std::vector<Vec3> world;
 };
 
+/// How outlineStrokes finds outlines.
+struct OutlineOptions {
+  double spacing = 2.0;    ///< pixels between the primary rays of the search grid
+  int refinements = 6;     ///< bisections of each crossing (6: 1/32 of the spacing)
+  /// A crossing whose nearer side has |n . view| below this is a silhouette; otherwise it is
+  /// a boundary (the edge of an open surface, or where two members of a set meet).
+  double grazing = 0.35;
+  /// Depth jumps smaller than this fraction of the depth are no outline (on top of what the
+  /// surface's slope explains), so that a rough surface's small self-occlusions stay quiet.
+  double minJump = 0.01;
+  double minLength = 6.0;  ///< outlines shorter than this many pixels are left out
+  int threads = 0;         ///< worker threads for the ray casts; 0: all cores
+};
+
 struct LineArtOptions {
   std::size_t seeds = 6000;     ///< hatching strokes asked for (seed points by area)
   std::size_t maxPerFace = 2;   ///< seed points per triangle at most
@@ -52,6 +66,13 @@ struct LineArtOptions {
   double separation = 0.0;
   bool silhouettes = true;      ///< silhouette edges as their own strokes
   bool boundaries = true;       ///< mesh boundary edges as their own strokes
+  /// The outline search of the generic path (outlineStrokes); meshes use their edges.
+  OutlineOptions outline;
+  /// Worker threads for tracing (0: all cores). The strokes come out in seed order, the same
+  /// for any number of threads; evenly spaced placement traces one stroke after another.
+  int threads = 0;
+  /// A progress bar on stderr (terminal only, after half a second).
+  bool progress = false;
 };
 
 /// The visible strokes of `mesh` as seen by `camera`. Visibility: every stroke point is
@@ -62,10 +83,19 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
 /// The same hatching on any surface through the generic interface (an iso-surface, an
 /// analytic or a stream surface): seeds from the view (a jittered grid of primary rays, about
 /// `options.seeds` of them), lines of curvature from SmurfPoint::curvature advanced with
-/// Smurf::step, both sides of the surface seen, hidden parts cut by ray casting. No
-/// silhouette or boundary strokes on this path (they need a mesh's edges); a PolySmurf
-/// passed as itself takes the mesh path above.
+/// Smurf::step, both sides of the surface seen, hidden parts cut by ray casting; outlines
+/// from outlineStrokes. A PolySmurf passed as itself takes the mesh path above.
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& options = {});
+
+/// The visible outlines of any surface, found in image space: primary rays on a grid every
+/// `spacing` pixels, a crossing wherever two neighbouring rays see different sheets (one
+/// misses, they hit different members of a SmurfSet, or the depth jumps by more than three
+/// times what the surface's slope explains), each crossing bisected with further rays to
+/// 1/2^refinements of the spacing and linked to its neighbours as in marching squares.
+/// Silhouettes (the nearer side grazes the view) and boundaries (open edges, members
+/// meeting) come as separate kinds; `world` holds the nearer side's surface points.
+/// Outlines narrower than the spacing can be missed.
+std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& options = {});
 
 /// Writes strokes as SVG: width x height pixels mapped to `millimetresPerPixel`, polylines
 /// with round caps, `strokeWidth` in millimetres (silhouettes and boundaries 1.8 times as

@@ -2,6 +2,7 @@
 /// @file
 /// Parallel per-pixel loops (oneTBB) with an optional progress bar.
 
+#include <cstddef>
 #include <functional>
 #include <string>
 
@@ -23,5 +24,10 @@ struct ParallelOptions {
 /// Exceptions thrown by `pixel` propagate to the caller (the first one wins).
 void parallelForPixels(int width, int height, const std::function<void(int x, int y)>& pixel,
                        const ParallelOptions& options = {});
+
+/// Calls `item(i)` for every i in [0, n), in chunks spread over the worker threads (in no
+/// particular order), with the same threads, progress and exception rules.
+void parallelFor(std::size_t n, const std::function<void(std::size_t i)>& item,
+                 const ParallelOptions& options = {});
 
 }  // namespace smurf
