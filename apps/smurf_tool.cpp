@@ -224,7 +224,7 @@ struct LineArtArgs {
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
-  bool noCross = false, noProgress = false;
+  bool noCross = false, noProgress = false, tone = false;
   int threads = 0;
 };
 
@@ -253,10 +253,12 @@ int runLineArt(const LineArtArgs& a) {
   o.threads = a.threads;
   o.outline.threads = a.threads;
   o.progress = !a.noProgress;
+  o.toneMatching = a.tone;
+  if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
+  o.strokeWidthPixels = a.width / 0.25;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
   o.separation = a.separation * surface.bounds().diagonal();
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
-  if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   const auto strokes = mesh ? smurf::lineArt(*mesh, camera, o) : smurf::lineArt(surface, camera, o);
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -356,6 +358,9 @@ int main(int argc, char** argv) {
                   "Weight of the silhouette term against the lighting in the stroke length, in [0, 1]")
       ->capture_default_str();
   art->add_flag("--no-cross-hatching", la.noCross, "Only strokes along the maximum curvature direction");
+  art->add_flag("--tone", la.tone,
+                "Tone matching: strokes are cut where the ink already matches the shading, so that the\n"
+                "picture's ink coverage follows it (instead of the paper's length rule)");
   art->add_option("-j,--threads", la.threads, "Worker threads (0: all cores)")->capture_default_str();
   art->add_flag("--no-progress", la.noProgress, "Do not show the progress bar");
   art->add_option("--separation", la.separation,

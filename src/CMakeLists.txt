@@ -18,6 +18,7 @@ add_library(smurf
   stream/stream_smurf.cpp
   npr/curvature_lines.cpp
   npr/line_art.cpp
+  npr/ink_raster.cpp
   npr/outlines.cpp
   npr/polyline.cpp
   iso/iso_smurf.cpp

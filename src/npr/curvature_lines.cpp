@@ -215,11 +215,17 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
       break;
     }
     const Curvature k = p->curvature();
-    if (std::fabs(k.k1 - k.k2) <= 1e-6 * (std::fabs(k.k1) + std::fabs(k.k2))) {
-      line.stop = LineStop::Undefined;
-      break;
-    }
+    auto umbilic = [](const Curvature& c) { return std::fabs(c.k1 - c.k2) <= 1e-6 * (std::fabs(c.k1) + std::fabs(c.k2)); };
     Vec3 d = o.family == LineFamily::Max ? k.dir1 : k.dir2;
+    if (umbilic(k)) {
+      const Vec3 n = p->normal();
+      const Vec3 t = current - glm::dot(current, n) * n;
+      if (!o.throughUmbilics || !(glm::length(t) > 0.0)) {
+        line.stop = LineStop::Undefined;
+        break;
+      }
+      d = glm::normalize(t);  // straight on
+    }
     if (glm::dot(d, current) < 0.0) d = -d;
     const double h = std::min(step, o.maxLength - line.length);
     if (o.blocked && o.blocked(p->position() + h * d)) {
@@ -231,7 +237,7 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
     // that is not a normal section, e.g. a torus's parallels, by O(step)).
     if (const auto mid = surface.step(*p, d, 0.5 * h)) {
       const Curvature km = mid->curvature();
-      if (std::fabs(km.k1 - km.k2) > 1e-6 * (std::fabs(km.k1) + std::fabs(km.k2))) {
+      if (!umbilic(km)) {
         Vec3 dm = o.family == LineFamily::Max ? km.dir1 : km.dir2;
         if (glm::dot(dm, d) < 0.0) dm = -dm;
         const Vec3 n = p->normal();

@@ -12,6 +12,7 @@
 #include "../core/atomic_write.h"
 #include "../core/progress.h"
 #include "../core/random.h"
+#include "ink_raster.h"
 #include "polyline.h"
 #include "smurf/core/error.h"
 #include "smurf/render/parallel.h"
@@ -123,12 +124,14 @@ class Hatcher {
              std::vector<Stroke>& out) {
     const bool even = o_.separation > 0.0;
     for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
-      double length = length_ * dark;
+      // The paper's rule: length from the darkness. Tone matching traces full-length
+      // candidates wherever there is tone to match and lets matchTone cut them.
+      double length = o_.toneMatching ? (dark > 0.0 ? length_ : 0.0) : length_ * dark;
       if (family == LineFamily::Min) {
         if (!o_.crossHatching || dark < 0.5) break;
-        length = length_ * (dark - 0.5) * 2.0;
+        length = o_.toneMatching ? length_ : length_ * (dark - 0.5) * 2.0;
       }
-      if (length < o_.minFraction * length_) continue;
+      if (length <= 0.0 || (!o_.toneMatching && length < o_.minFraction * length_)) continue;
       const Vec3 heading = family == LineFamily::Max ? dirMax : dirMin;
       if (heading == Vec3(0.0)) continue;
       PointGrid& grid = taken_[family == LineFamily::Max ? 0 : 1];
@@ -181,11 +184,112 @@ std::vector<Stroke> forEachSeed(std::size_t n, const LineArtOptions& o, const Se
   return out;
 }
 
+// Outlines are drawn wider than hatching (in SVG and raster alike).
+double kindWidth(StrokeKind kind) { return kind == StrokeKind::Hatching ? 1.0 : 1.8; }
+
+// Tone matching: the picture's target ink per pixel is the darkness of the surface seen there
+// (0 where no surface is seen, or only a culled back face). Hatching candidates are taken in
+// a shuffled order and each is drawn only along the runs of points where the ink already on
+// the paper, averaged over a small window, is below the target averaged over the same
+// window; runs shorter than the shortest stroke kept are dropped. Outlines go first, so
+// that the hatching makes up only what they leave.
+void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided,
+               double strokeLength, std::vector<Stroke>& strokes) {
+  const int W = camera.width(), H = camera.height();
+  std::vector<double> target(std::size_t(W) * H, 0.0);
+  ParallelOptions po;
+  po.threads = o.threads;
+  parallelForPixels(W, H, [&](int x, int y) {
+    const Ray ray = camera.ray(x + 0.5, y + 0.5);
+    const auto p = surface.firstHit(ray);
+    if (!p) return;
+    const Vec3 n = p->normal(), toEye = -ray.direction;
+    const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
+    if (facing <= o.backfaceThreshold) return;
+    target[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
+  }, po);
+  // Window means of the target from its summed-area table.
+  std::vector<double> sat(std::size_t(W + 1) * (H + 1), 0.0);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      sat[std::size_t(y + 1) * (W + 1) + x + 1] = target[std::size_t(y) * W + x] + sat[std::size_t(y) * (W + 1) + x + 1] +
+                                                  sat[std::size_t(y + 1) * (W + 1) + x] - sat[std::size_t(y) * (W + 1) + x];
+    }
+  }
+  const int R = o.toneWindow;
+  auto meanTarget = [&](double px, double py) {
+    const int cx = int(std::floor(px)), cy = int(std::floor(py));
+    const int x0 = std::clamp(cx - R, 0, W), x1 = std::clamp(cx + R + 1, 0, W);
+    const int y0 = std::clamp(cy - R, 0, H), y1 = std::clamp(cy + R + 1, 0, H);
+    if (x1 <= x0 || y1 <= y0) return 0.0;
+    const double sum = sat[std::size_t(y1) * (W + 1) + x1] - sat[std::size_t(y0) * (W + 1) + x1] -
+                       sat[std::size_t(y1) * (W + 1) + x0] + sat[std::size_t(y0) * (W + 1) + x0];
+    return sum / double((x1 - x0) * (y1 - y0));
+  };
+  detail::InkRaster ink(W, H);
+  std::vector<Stroke> out;
+  std::vector<std::size_t> hatching;
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    if (strokes[i].kind != StrokeKind::Hatching) {
+      ink.draw(strokes[i].points, o.strokeWidthPixels * kindWidth(strokes[i].kind));
+    } else {
+      hatching.push_back(i);
+    }
+  }
+  detail::SplitMix64 rng(o.seed ^ 0x746f6e65ull);  // "tone"
+  for (std::size_t i = hatching.size(); i > 1; --i) {  // Fisher-Yates
+    std::swap(hatching[i - 1], hatching[std::size_t(rng.uniform() * double(i))]);
+  }
+  // The shortest run kept: the paper's truncation, in pixels at the stroke's depth.
+  auto pixelLength = [](const Stroke& st) {
+    double l = 0.0;
+    for (std::size_t k = 1; k < st.points.size(); ++k) {
+      l += std::hypot(st.points[k].first - st.points[k - 1].first, st.points[k].second - st.points[k - 1].second);
+    }
+    return l;
+  };
+  for (std::size_t i : hatching) {
+    const Stroke& st = strokes[i];
+    const double worldLength = [&] {
+      double l = 0.0;
+      for (std::size_t k = 1; k < st.world.size(); ++k) l += glm::length(st.world[k] - st.world[k - 1]);
+      return l;
+    }();
+    const double shortest = worldLength > 0.0 ? o.minFraction * strokeLength * pixelLength(st) / worldLength : 0.0;
+    Stroke run{StrokeKind::Hatching, {}, {}, {}};
+    auto flush = [&] {
+      if (run.points.size() >= 2 && pixelLength(run) >= std::max(1.0, shortest)) {
+        ink.draw(run.points, o.strokeWidthPixels);
+        out.push_back(run);
+      }
+      run.points.clear();
+      run.world.clear();
+    };
+    for (std::size_t k = 0; k < st.points.size(); ++k) {
+      const auto [x, y] = st.points[k];
+      // Drawn where a stroke through the window brings its ink closer to the target: the
+      // ink is below it by more than half of what one stroke adds (width / window side).
+      if (ink.meanInk(x, y, R) + 0.5 * o.strokeWidthPixels / (2 * R + 1) < meanTarget(x, y)) {
+        run.points.push_back(st.points[k]);
+        run.world.push_back(st.world[k]);
+      } else {
+        flush();
+      }
+    }
+    flush();
+  }
+  for (Stroke& st : strokes) {
+    if (st.kind != StrokeKind::Hatching) out.push_back(std::move(st));
+  }
+  strokes = std::move(out);
+}
+
 void checkOptions(const LineArtOptions& o) {
   if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
-      !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light) || !(o.separation >= 0.0)) {
+      !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light) || !(o.separation >= 0.0) ||
+      !(o.strokeWidthPixels > 0.0) || o.toneWindow < 0 || o.toneWindow > 64) {
     throw InvalidArgument("LineArtOptions: strokeLength and separation >= 0, silhouetteWeight and minFraction in [0, 1], "
-                          "light finite");
+                          "light finite, strokeWidthPixels > 0, toneWindow in [0, 64]");
   }
 }
 
@@ -236,6 +340,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
       visibleRuns(mesh, camera, line, kind, tolerance, out);
     }
   }
+  if (o.toneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
   return out;
 }
 
@@ -263,7 +368,9 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
     const Curvature k = p->curvature();
     hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
                   [&](const Vec3& heading, const CurvatureLineOptions& lo) {
-                    return traceCurvatureLine(surface, *p, heading, step, lo).points;
+                    CurvatureLineOptions on = lo;
+                    on.throughUmbilics = true;
+                    return traceCurvatureLine(surface, *p, heading, step, on).points;
                   }, strokes);
   });
   if (o.silhouettes || o.boundaries) {
@@ -271,13 +378,14 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
       if (s.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries) out.push_back(std::move(s));
     }
   }
+  if (o.toneMatching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
   return out;
 }
 
 void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,
-              double millimetresPerPixel, double strokeWidth) {
-  if (width < 1 || height < 1 || !(millimetresPerPixel > 0.0) || !(strokeWidth > 0.0)) {
-    throw InvalidArgument("writeSvg: the size, millimetresPerPixel and strokeWidth must be positive");
+              double millimetresPerPixel, double strokeWidth, double simplifyPixels) {
+  if (width < 1 || height < 1 || !(millimetresPerPixel > 0.0) || !(strokeWidth > 0.0) || !(simplifyPixels >= 0.0)) {
+    throw InvalidArgument("writeSvg: the size, millimetresPerPixel and strokeWidth must be positive, simplifyPixels >= 0");
   }
   detail::writeAtomically(path, "writing SVG '" + path.string() + "'", [&](const std::filesystem::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);
@@ -296,41 +404,25 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
     const char* names[3] = {"hatching", "silhouettes", "boundaries"};
     for (int kind = 0; kind < 3; ++kind) {
       // Pen travel: from the end of one stroke to the nearest start (or end, reversed) of the
-      // rest, greedily.
-      std::vector<const Stroke*> left;
+      // rest, greedily; a stroke that starts where the last one ended continues its polyline
+      // (the pen stays down), and every polyline is simplified within `simplifyPixels`.
+      std::vector<const Stroke*> mine;
+      std::vector<std::pair<detail::Point2, detail::Point2>> ends;
       for (const Stroke& s : strokes) {
-        if (int(s.kind) == kind) left.push_back(&s);
+        if (int(s.kind) != kind || s.points.empty()) continue;
+        mine.push_back(&s);
+        ends.emplace_back(s.points.front(), s.points.back());
       }
-      const double w = (kind == 0 ? strokeWidth : 1.8 * strokeWidth) / millimetresPerPixel;
+      const double w = strokeWidth * kindWidth(StrokeKind(kind)) / millimetresPerPixel;
       out << "<g id=\"" << names[kind] << "\" fill=\"none\" stroke=\"black\" stroke-width=\"" << num(w)
           << "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
-      std::pair<double, double> pen{0.0, 0.0};
-      while (!left.empty()) {
-        std::size_t best = 0;
-        bool reversed = false;
-        double bestD = 1e300;
-        for (std::size_t i = 0; i < left.size(); ++i) {
-          const auto& a = left[i]->points.front();
-          const auto& b = left[i]->points.back();
-          const double da = std::hypot(a.first - pen.first, a.second - pen.second);
-          const double db = std::hypot(b.first - pen.first, b.second - pen.second);
-          if (da < bestD) {
-            bestD = da;
-            best = i;
-            reversed = false;
-          }
-          if (db < bestD) {
-            bestD = db;
-            best = i;
-            reversed = true;
-          }
-        }
-        std::vector<std::pair<double, double>> pts = left[best]->points;
-        if (reversed) std::reverse(pts.begin(), pts.end());
+      std::vector<detail::Point2> polyline;
+      auto emit = [&] {
+        if (polyline.empty()) return;
         out << "<polyline points=\"";
         std::pair<double, double> last{1e300, 1e300};
         bool firstPoint = true;
-        for (const auto& p : pts) {
+        for (const auto& p : detail::simplify(polyline, simplifyPixels)) {
           const double x = std::round(p.first * 100.0) / 100.0, y = std::round(p.second * 100.0) / 100.0;
           if (x == last.first && y == last.second) continue;  // no zero-length segments
           out << (firstPoint ? "" : " ") << num(x) << ',' << num(y);
@@ -338,9 +430,17 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
           firstPoint = false;
         }
         out << "\"/>\n";
-        pen = pts.back();
-        left.erase(left.begin() + std::ptrdiff_t(best));
+        polyline.clear();
+      };
+      for (const auto& [i, reversed] : detail::penTravelOrder(ends)) {
+        std::vector<detail::Point2> pts = mine[i]->points;
+        if (reversed) std::reverse(pts.begin(), pts.end());
+        const bool joins = !polyline.empty() && std::hypot(pts.front().first - polyline.back().first,
+                                                            pts.front().second - polyline.back().second) < 0.01;
+        if (!joins) emit();
+        polyline.insert(polyline.end(), pts.begin() + (joins ? 1 : 0), pts.end());
       }
+      emit();
       out << "</g>\n";
     }
     out << "</svg>\n";
@@ -350,12 +450,12 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
 }
 
 Image rasterize(const std::vector<Stroke>& strokes, int width, int height, double strokeWidthPixels) {
+  if (!(strokeWidthPixels > 0.0)) throw InvalidArgument("rasterize: the stroke width must be positive");
+  detail::InkRaster raster(width, height);
+  for (const Stroke& s : strokes) raster.draw(s.points, strokeWidthPixels * kindWidth(s.kind), s.widths.empty() ? nullptr : &s.widths);
   Image image(width, height, Vec3(1.0));
-  for (const Stroke& s : strokes) {
-    const double w = s.kind == StrokeKind::Hatching ? strokeWidthPixels : 1.8 * strokeWidthPixels;
-    for (std::size_t i = 1; i < s.points.size(); ++i) {
-      image.drawLine(s.points[i - 1].first, s.points[i - 1].second, s.points[i].first, s.points[i].second, Vec3(0.0), w);
-    }
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) image.set(x, y, Vec3(1.0 - raster.ink(x, y)));
   }
   return image;
 }

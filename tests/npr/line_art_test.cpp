@@ -307,6 +307,54 @@ TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   EXPECT_TRUE(same(lineArt(*torus, camera, one), lineArt(*torus, camera, two)));
 }
 
+// Tone matching: the rasterised ink of each 16x16 tile on a sphere follows the target
+// darkness 1 - n . l (computed here from the closed-form normal), clearly better than the
+// paper's length rule with the same seeds.
+TEST(LineArt, ToneMatchingFollowsTheTargetInk) {
+  const double R = 1.4;
+  const auto ico = PolySmurf::fromMesh(reference::icosphere(4, R).mesh, "icosphere");
+  const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
+  const Vec3 light = glm::normalize(Vec3(-0.6, 0.8, 1.0));
+  auto toneError = [&](bool matching) {
+    LineArtOptions o;
+    o.seeds = 16000;
+    o.silhouetteWeight = 0.0;
+    o.light = light;
+    o.toneMatching = matching;
+    const Image image = rasterize(lineArt(*ico, camera, o), 400, 400, 1.0);
+    double sum = 0.0;
+    int tiles = 0;
+    for (int ty = 0; ty + 16 <= 400; ty += 16) {
+      for (int tx = 0; tx + 16 <= 400; tx += 16) {
+        double want = 0.0, ink = 0.0;
+        bool inside = true;
+        for (int y = ty; y < ty + 16 && inside; ++y) {
+          for (int x = tx; x < tx + 16; ++x) {
+            const Ray r = camera.ray(x + 0.5, y + 0.5);  // the exact sphere, shrunk to stay on the mesh
+            const double b = glm::dot(r.origin, r.direction), c = glm::dot(r.origin, r.origin) - 0.97 * R * R;
+            if (b * b - c <= 0.0) {
+              inside = false;
+              break;
+            }
+            const Vec3 n = glm::normalize(r.at(-b - std::sqrt(b * b - c)));
+            want += 1.0 - std::max(0.0, glm::dot(n, light));
+            ink += 1.0 - image.at(x, y).x;
+          }
+        }
+        if (!inside) continue;
+        sum += std::fabs(ink - want) / 256.0;
+        ++tiles;
+      }
+    }
+    EXPECT_GT(tiles, 200);
+    return sum / tiles;
+  };
+  const double paper = toneError(false), matched = toneError(true);
+  std::printf("mean absolute tone error over tiles: paper's rule %.3f, tone matching %.3f\n", paper, matched);
+  EXPECT_LT(matched, 0.06);
+  EXPECT_LT(matched, 0.6 * paper);
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

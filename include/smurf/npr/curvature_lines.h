@@ -38,6 +38,10 @@ struct CurvatureLineOptions {
   /// When set, the line ends before a point for which this returns true (evenly spaced
   /// placement stops lines that come too close to others).
   std::function<bool(const Vec3&)> blocked;
+  /// Generic surfaces: at an umbilic (no principal direction; a sphere is one everywhere) go
+  /// straight on (the current heading brought into the tangent plane) instead of ending
+  /// there. Hatching uses it so that round parts get strokes too.
+  bool throughUmbilics = false;
 };
 
 /// A polyline on the mesh: every point lies in the triangle faces[i] (in its plane).
@@ -68,7 +72,8 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
 /// drift off lines that are not normal sections), each taken by Smurf::step (the
 /// surface-curve traversal), so every point lies on the surface. Ends at
 /// maxLength, where step() is empty (the surface's domain ends), where |k1 - k2| falls below
-/// 1e-6 of |k1| + |k2| (an umbilic: no principal direction), or at maxSteps.
+/// 1e-6 of |k1| + |k2| (an umbilic: no principal direction; unless throughUmbilics), or at
+/// maxSteps.
 /// Throws InvalidArgument for a non-positive step or length.
 struct SurfaceCurvatureLine {
   std::vector<Vec3> points;

@@ -23,6 +23,8 @@ struct Stroke {
   StrokeKind kind = StrokeKind::Hatching;
   std::vector<std::pair<double, double>> points;
   std::vector<Vec3> world;
+  /// Width factor per point (empty: 1 everywhere), for strokes that taper or swell.
+  std::vector<double> widths;
 };
 
 /// How outlineStrokes finds outlines.
@@ -73,6 +75,17 @@ struct LineArtOptions {
   int threads = 0;
   /// A progress bar on stderr (terminal only, after half a second).
   bool progress = false;
+  /// Tone matching instead of the paper's length rule: full-length candidate strokes are
+  /// drawn only where the ink on the paper (rasterised `strokeWidthPixels` wide, outlines
+  /// first), averaged over a (2 toneWindow + 1)^2 pixel window, lies below the target
+  /// darkness there by more than half of what one more stroke through the window adds, so
+  /// that the picture's ink coverage follows the shading (see the tone benchmark in
+  /// docs/benchmarks.md). Costs one primary ray per pixel.
+  bool toneMatching = false;
+  /// The stroke width the picture will be drawn with, in pixels (tone matching only; the
+  /// SVG's millimetres over its millimetres per pixel).
+  double strokeWidthPixels = 1.0;
+  int toneWindow = 5;
 };
 
 /// The visible strokes of `mesh` as seen by `camera`. Visibility: every stroke point is
@@ -99,12 +112,18 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
 
 /// Writes strokes as SVG: width x height pixels mapped to `millimetresPerPixel`, polylines
 /// with round caps, `strokeWidth` in millimetres (silhouettes and boundaries 1.8 times as
-/// wide), one <g> per kind, and the strokes of each kind ordered greedily so that the pen
-/// travels little between them. Whole or not at all.
+/// wide; Stroke::widths are not kept), one <g> per kind. Within a kind the strokes are
+/// ordered greedily so that the pen travels little between them, a stroke that starts where
+/// the previous one ended continues its polyline, and each polyline is simplified
+/// (Douglas-Peucker) so that no dropped point lies farther than `simplifyPixels` from it.
+/// Whole or not at all.
 void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,
-              double millimetresPerPixel = 0.25, double strokeWidth = 0.25);
+              double millimetresPerPixel = 0.25, double strokeWidth = 0.25, double simplifyPixels = 0.05);
 
-/// Rasterises strokes onto white with anti-aliased lines `width` pixels wide.
+/// Rasterises strokes onto white: anti-aliased polylines `strokeWidthPixels` wide (outlines
+/// 1.8 times as wide, Stroke::widths scaling them point by point). Each pixel's ink is the
+/// box-filtered coverage of the strip, one stroke over another as ink darkens paper, so the
+/// picture's ink coverage is what the strokes cover (the tone benchmark measures it).
 Image rasterize(const std::vector<Stroke>& strokes, int width, int height, double strokeWidthPixels = 1.0);
 
 }  // namespace smurf

@@ -1,0 +1,170 @@
+// Line art: tone reproduction and speed.
+//
+//   lineart_bench [data-dir]   (default ../shared/data)
+//
+// Tone: diffuse light only (silhouette weight 0), target ink = 1 - max(0, n . l) per pixel
+// from this program's own primary rays; the strokes are rasterised 1 pixel wide and the ink
+// coverage of every 16 x 16 tile lying wholly on the surface is compared with the tile's mean
+// target. Printed per surface and method (the paper's length rule, tone matching): the mean
+// absolute tone error over tiles and the measured-vs-target curve in ten bins.
+// Speed: curvature, tracing 25k seeds, rasterising to PNG and writing SVG, for elephant,
+// bunny and lucy, on one thread and on all threads.
+
+#include <smurf/smurf.h>
+#include <tbb/global_control.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <thread>
+
+namespace {
+
+using smurf::Vec3;
+
+double seconds(const std::function<void()>& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Tone {
+  double mae = 0.0, bias = 0.0;
+  int tiles = 0;
+  std::array<double, 10> sum{}, target{};
+  std::array<int, 10> count{};
+};
+
+// Tile statistics of `image` against the diffuse target of `surface` seen by `camera`.
+Tone measureTone(const smurf::Smurf& surface, const smurf::Camera& camera, const Vec3& light,
+                 const smurf::Image& image) {
+  const int W = camera.width(), H = camera.height(), T = 16;
+  std::vector<double> target(std::size_t(W) * H, -1.0);  // -1: no surface
+  const Vec3 l = glm::normalize(light);
+  smurf::parallelForPixels(W, H, [&](int x, int y) {
+    const smurf::Ray ray = camera.ray(x + 0.5, y + 0.5);
+    if (const auto p = surface.firstHit(ray)) {
+      Vec3 n = p->normal();
+      if (glm::dot(n, ray.direction) > 0.0) n = -n;  // the side seen
+      target[std::size_t(y) * W + x] = 1.0 - std::max(0.0, glm::dot(n, l));
+    }
+  });
+  Tone t;
+  for (int ty = 0; ty + T <= H; ty += T) {
+    for (int tx = 0; tx + T <= W; tx += T) {
+      double want = 0.0, ink = 0.0;
+      bool whole = true;
+      for (int y = ty; y < ty + T && whole; ++y) {
+        for (int x = tx; x < tx + T; ++x) {
+          const double v = target[std::size_t(y) * W + x];
+          if (v < 0.0) {
+            whole = false;
+            break;
+          }
+          want += v;
+          ink += 1.0 - image.at(x, y).x;
+        }
+      }
+      if (!whole) continue;
+      want /= T * T;
+      ink /= T * T;
+      t.mae += std::fabs(ink - want);
+      t.bias += ink - want;
+      ++t.tiles;
+      const int bin = std::min(9, int(want * 10.0));
+      t.sum[bin] += ink;
+      t.target[bin] += want;
+      ++t.count[bin];
+    }
+  }
+  if (t.tiles > 0) {
+    t.mae /= t.tiles;
+    t.bias /= t.tiles;
+  }
+  return t;
+}
+
+void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camera& camera,
+               const std::function<std::vector<smurf::Stroke>(const smurf::LineArtOptions&)>& draw) {
+  const Vec3 light = glm::normalize(camera.eye() - surface.bounds().center()) + Vec3(-0.6, 0.8, 0.0);
+  std::printf("\n%s: %dx%d, 1-pixel strokes, diffuse light only, 16x16 tiles on the surface\n", name,
+              camera.width(), camera.height());
+  std::printf("%-22s %7s %9s %8s   measured ink per target bin (0.05 0.15 ... 0.95)\n", "method", "tiles", "MAE",
+              "bias");
+  for (bool tone : {false, true}) {
+    smurf::LineArtOptions o;
+    o.seeds = 20000;
+    o.silhouetteWeight = 0.0;
+    o.light = light;
+    o.toneMatching = tone;
+    o.strokeWidthPixels = 1.0;
+    std::vector<smurf::Stroke> strokes;
+    const double s = seconds([&] { strokes = draw(o); });
+    const smurf::Image image = smurf::rasterize(strokes, camera.width(), camera.height(), 1.0);
+    const Tone t = measureTone(surface, camera, light, image);
+    std::printf("%-22s %7d %9.3f %+8.3f  ", tone ? "tone matching" : "paper's length rule", t.tiles, t.mae, t.bias);
+    for (int b = 0; b < 10; ++b) {
+      if (t.count[b] > 0) std::printf(" %.2f", t.sum[b] / t.count[b]);
+      else std::printf("   - ");
+    }
+    std::printf("   (%.2f s)\n", s);
+  }
+}
+
+void speedRow(const std::filesystem::path& file) {
+  std::printf("%-13s", file.filename().c_str());
+  std::size_t triangles = 0, strokes = 0;
+  for (int threads : {1, int(std::thread::hardware_concurrency())}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    auto mesh = smurf::PolySmurf::load(file);
+    triangles = mesh->mesh().triangles.size();
+    const auto camera = smurf::Camera::framing(mesh->bounds(), Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 800, 800);
+    smurf::LineArtOptions o;
+    o.seeds = 25000;
+    o.threads = threads;
+    const double tc = seconds([&] { (void)mesh->curvature(); });
+    std::vector<smurf::Stroke> art;
+    const double tt = seconds([&] { art = smurf::lineArt(*mesh, camera, o); });
+    strokes = art.size();
+    const auto png = std::filesystem::temp_directory_path() / "lineart_bench.png";
+    const auto svg = std::filesystem::temp_directory_path() / "lineart_bench.svg";
+    const double tp = seconds([&] { smurf::writeImage(smurf::rasterize(art, 800, 800, 1.0), png); });
+    const double ts = seconds([&] { smurf::writeSvg(art, 800, 800, svg); });
+    std::filesystem::remove(png);
+    std::filesystem::remove(svg);
+    std::printf(" | %2d thr: %6.3f %6.3f %6.3f %6.3f", threads, tc, tt, tp, ts);
+  }
+  std::printf(" | %zu tri, %zu strokes\n", triangles, strokes);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const std::filesystem::path data = argc > 1 ? argv[1] : "../shared/data";
+  const smurf::Camera sphereCam(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 800, 800);
+  const auto sphere = smurf::AnaSmurf::sphere(Vec3(0.0), 1.4);
+  toneTable("analytic sphere (generic path)", *sphere, sphereCam,
+            [&](const smurf::LineArtOptions& o) { return smurf::lineArt(*sphere, sphereCam, o); });
+  const auto ico = smurf::PolySmurf::fromMesh(smurf::reference::icosphere(5, 1.4).mesh, "icosphere 5");
+  toneTable("icosphere level 5 (mesh path)", *ico, sphereCam,
+            [&](const smurf::LineArtOptions& o) { return smurf::lineArt(*ico, sphereCam, o); });
+  const auto bunnyFile = data / "meshes/bunny.ply";
+  if (std::filesystem::exists(bunnyFile)) {
+    const auto bunny = smurf::PolySmurf::load(bunnyFile);
+    const auto cam = smurf::Camera::framing(bunny->bounds(), Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 800, 800);
+    toneTable("bunny (mesh path)", *bunny, cam, [&](const smurf::LineArtOptions& o) { return smurf::lineArt(*bunny, cam, o); });
+  }
+  std::printf("\nspeed, 800x800 view, 25k seeds; seconds for curvature (jet), tracing + shading + visibility,\n"
+              "rasterising + writing PNG, writing SVG; one thread, then all threads\n");
+  for (const char* f : {"meshes/elephant.off", "meshes/bunny.ply", "meshes/lucy.ply"}) {
+    if (std::filesystem::exists(data / f)) speedRow(data / f);
+    else std::printf("(%s not found)\n", (data / f).c_str());
+  }
+  return 0;
+} catch (const smurf::Error& e) {
+  std::fprintf(stderr, "lineart_bench: %s\n", e.what());
+  return 1;
+}
