@@ -224,6 +224,7 @@ struct LineArtArgs {
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
+  double curvatureDensity = 0.0, distanceFalloff = 0.0;
   bool noCross = false, noProgress = false, tone = false;
   int threads = 0;
 };
@@ -254,6 +255,8 @@ int runLineArt(const LineArtArgs& a) {
   o.outline.threads = a.threads;
   o.progress = !a.noProgress;
   o.toneMatching = a.tone;
+  o.curvatureThreshold = a.curvatureDensity;
+  o.distanceFalloff = a.distanceFalloff;
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   o.strokeWidthPixels = a.width / 0.25;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
@@ -361,6 +364,14 @@ int main(int argc, char** argv) {
   art->add_flag("--tone", la.tone,
                 "Tone matching: strokes are cut where the ink already matches the shading, so that the\n"
                 "picture's ink coverage follows it (instead of the paper's length rule)");
+  art->add_option("--curvature-density", la.curvatureDensity,
+                  "Meshes: three times the strokes where |k| times the bounding-box diagonal exceeds this\n"
+                  "(the paper's curvature-thresholded density; 0: off)")
+      ->capture_default_str();
+  art->add_option("--distance-falloff", la.distanceFalloff,
+                  "Meshes: thin strokes with distance, kept with probability (d0/d)^(2 F); 1 keeps their\n"
+                  "density on the picture even (0: even on the surface)")
+      ->capture_default_str();
   art->add_option("-j,--threads", la.threads, "Worker threads (0: all cores)")->capture_default_str();
   art->add_flag("--no-progress", la.noProgress, "Do not show the progress bar");
   art->add_option("--separation", la.separation,

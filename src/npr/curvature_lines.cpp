@@ -260,12 +260,25 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
 
 std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace,
                                       std::uint64_t seed) {
+  return seedPoints(mesh, count, maxPerFace, seed, std::vector<double>(mesh.mesh().triangles.size(), 1.0));
+}
+
+std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace,
+                                      std::uint64_t seed, const std::vector<double>& faceWeights) {
   const auto& m = mesh.mesh();
   if (maxPerFace == 0) throw InvalidArgument("seedPoints: maxPerFace must be at least 1");
+  if (faceWeights.size() != m.triangles.size()) {
+    throw InvalidArgument("seedPoints: " + std::to_string(faceWeights.size()) + " face weights for " +
+                          std::to_string(m.triangles.size()) + " triangles");
+  }
   std::vector<double> area(m.triangles.size());
   for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    if (!(faceWeights[f] >= 0.0) || !std::isfinite(faceWeights[f])) {
+      throw InvalidArgument("seedPoints: the weight of face " + std::to_string(f) + " must be finite and >= 0");
+    }
     const auto& t = m.triangles[f];
-    area[f] = 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+    area[f] = faceWeights[f] * 0.5 *
+              glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
   }
   const double total = std::accumulate(area.begin(), area.end(), 0.0);
   std::vector<SurfaceSample> out;

@@ -284,16 +284,63 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
   strokes = std::move(out);
 }
 
+// Throws InvalidArgument naming the first field of `o` out of its range.
 void checkOptions(const LineArtOptions& o) {
-  if (!(o.strokeLength >= 0.0) || !(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0) ||
-      !(o.minFraction >= 0.0 && o.minFraction < 1.0) || !isFinite(o.light) || !(o.separation >= 0.0) ||
-      !(o.strokeWidthPixels > 0.0) || o.toneWindow < 0 || o.toneWindow > 64) {
-    throw InvalidArgument("LineArtOptions: strokeLength and separation >= 0, silhouetteWeight and minFraction in [0, 1], "
-                          "light finite, strokeWidthPixels > 0, toneWindow in [0, 64]");
-  }
+  auto require = [](bool ok, const char* field, const char* range, double value) {
+    if (!ok) {
+      throw InvalidArgument(std::string("LineArtOptions::") + field + " must be " + range + ", got " + std::to_string(value));
+    }
+  };
+  require(o.strokeLength >= 0.0, "strokeLength", ">= 0", o.strokeLength);
+  require(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0, "silhouetteWeight", "in [0, 1]", o.silhouetteWeight);
+  require(o.minFraction >= 0.0 && o.minFraction < 1.0, "minFraction", "in [0, 1)", o.minFraction);
+  require(isFinite(o.light), "light", "finite", o.light.x + o.light.y + o.light.z);
+  require(o.separation >= 0.0, "separation", ">= 0", o.separation);
+  require(o.strokeWidthPixels > 0.0, "strokeWidthPixels", "positive", o.strokeWidthPixels);
+  require(o.toneWindow >= 0 && o.toneWindow <= 64, "toneWindow", "in [0, 64]", o.toneWindow);
+  require(o.curvatureThreshold >= 0.0, "curvatureThreshold", ">= 0", o.curvatureThreshold);
+  require(o.curvatureBoost >= 1.0 && o.curvatureBoost <= 100.0, "curvatureBoost", "in [1, 100]", o.curvatureBoost);
+  require(o.distanceFalloff >= 0.0 && o.distanceFalloff <= 4.0, "distanceFalloff", "in [0, 4]", o.distanceFalloff);
 }
 
 }  // namespace
+
+std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  checkOptions(o);
+  const auto& m = mesh.mesh();
+  std::vector<SurfaceSample> seeds;
+  if (o.curvatureThreshold > 0.0) {
+    const MeshCurvature& k = mesh.curvature();
+    const double diagonal = mesh.bounds().diagonal();
+    std::vector<double> weight(m.triangles.size(), 1.0);
+    double area = 0.0, weighted = 0.0;
+    for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+      double kmax = 0.0;
+      for (std::uint32_t v : m.triangles[f]) {
+        if (k.defined[v]) kmax = std::max({kmax, std::fabs(k.curvature[v].k1), std::fabs(k.curvature[v].k2)});
+      }
+      if (kmax * diagonal > o.curvatureThreshold) weight[f] = o.curvatureBoost;
+      const auto& t = m.triangles[f];
+      const double a = glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+      area += a;
+      weighted += a * weight[f];
+    }
+    // The boost adds seeds: the unboosted triangles keep the density `o.seeds` gives them.
+    const auto count = std::size_t(std::llround(double(o.seeds) * (area > 0.0 ? weighted / area : 1.0)));
+    seeds = seedPoints(mesh, count, o.maxPerFace, o.seed, weight);
+  } else {
+    seeds = seedPoints(mesh, o.seeds, o.maxPerFace, o.seed);
+  }
+  if (o.distanceFalloff > 0.0) {
+    const double d0 = glm::length(mesh.bounds().center() - camera.eye());
+    detail::SplitMix64 rng(o.seed ^ 0x64697374ull);  // "dist"
+    std::erase_if(seeds, [&](const SurfaceSample& s) {
+      const double keep = std::pow(d0 / glm::length(s.position - camera.eye()), 2.0 * o.distanceFalloff);
+      return rng.uniform() >= keep;
+    });
+  }
+  return seeds;
+}
 
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
@@ -301,7 +348,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   const double tolerance = 2e-3 * mesh.bounds().diagonal();
   const MeshCurvature& k = mesh.curvature();
   Hatcher hatcher(mesh, camera, o);
-  const std::vector<SurfaceSample> seeds = seedPoints(mesh, o.seeds, o.maxPerFace, o.seed);
+  const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
   std::vector<Stroke> out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) {
     const SurfaceSample& s = seeds[i];
     const Vec3 n = mesh.faceNormal(s.face);

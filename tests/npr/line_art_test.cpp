@@ -355,6 +355,96 @@ TEST(LineArt, ToneMatchingFollowsTheTargetInk) {
   EXPECT_LT(matched, 0.6 * paper);
 }
 
+// The paper's curvature-thresholded density: the more curved of the two spheres gets
+// curvatureBoost times the seeds per area, the other keeps its density.
+TEST(LineArtSeeds, CurvatureThresholdRaisesTheDensityWhereCurved) {
+  const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
+  auto perArea = [&](const LineArtOptions& o) {
+    int front = 0, back = 0;
+    for (const SurfaceSample& q : lineArtSeeds(*s, camera, o)) {
+      (std::fabs(glm::length(q.position - kBack) - 1.5) < 0.01 ? back : front)++;  // they intersect
+    }
+    const double pi = 3.14159265358979;
+    return std::pair{front / (4 * pi * 1.0), back / (4 * pi * 1.5 * 1.5)};
+  };
+  LineArtOptions o;
+  o.seeds = 20000;
+  o.maxPerFace = 100;  // no cap in the way
+  const auto plain = perArea(o);
+  // k * diagonal: front sphere 1 * 6.18, back 0.67 * 6.18; a threshold of 5 boosts the front.
+  o.curvatureThreshold = 5.0;
+  o.curvatureBoost = 3.0;
+  const auto boosted = perArea(o);
+  std::printf("seeds per area, front/back: plain %.0f/%.0f, boosted %.0f/%.0f\n", plain.first, plain.second,
+              boosted.first, boosted.second);
+  EXPECT_NEAR(boosted.first / plain.first, 3.0, 0.15);
+  EXPECT_NEAR(boosted.second / plain.second, 1.0, 0.05);
+}
+
+// Distance falloff 1: the fraction of seeds kept at distance d is (d0 / d)^2 (capped at 1).
+TEST(LineArtSeeds, DistanceFalloffThinsFarSeeds) {
+  TriangleMesh plane;  // y = 0, x in [-2, 2], z in [-30, 0], 4 x 120 quads
+  for (int j = 0; j <= 120; ++j)
+    for (int i = 0; i <= 4; ++i) plane.positions.push_back(Vec3(-2.0 + i, 0.0, -0.25 * j));
+  for (std::uint32_t j = 0; j < 120; ++j)
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      const std::uint32_t a = j * 5 + i;
+      plane.triangles.push_back({a, a + 1, a + 6});
+      plane.triangles.push_back({a, a + 6, a + 5});
+    }
+  const auto s = PolySmurf::fromMesh(plane, "plane");
+  const Camera camera(Vec3(0, 3, 4), Vec3(0, 0, -15), Vec3(0, 1, 0), 60.0, 400, 400);
+  const double d0 = glm::length(s->bounds().center() - camera.eye());
+  LineArtOptions o;
+  o.seeds = 60000;
+  o.maxPerFace = 1000;
+  const auto all = lineArtSeeds(*s, camera, o);
+  o.distanceFalloff = 1.0;
+  const auto kept = lineArtSeeds(*s, camera, o);
+  // Per band of z: kept / all against the mean expected fraction in the band.
+  for (double z0 : {-3.0, -12.0, -21.0, -28.0}) {
+    double expected = 0.0;
+    int n = 0, k = 0;
+    for (const auto& q : all) {
+      if (q.position.z > z0 || q.position.z < z0 - 2.0) continue;
+      ++n;
+      expected += std::min(1.0, std::pow(d0 / glm::length(q.position - camera.eye()), 2.0));
+    }
+    for (const auto& q : kept) k += q.position.z <= z0 && q.position.z >= z0 - 2.0;
+    ASSERT_GT(n, 500);
+    EXPECT_NEAR(double(k) / n, expected / n, 0.05) << "band at z = " << z0;
+  }
+}
+
+// Every option out of range is an error that names it.
+TEST(LineArt, BadOptionsNameTheField) {
+  const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 100, 100);
+  const std::vector<std::pair<const char*, std::function<void(LineArtOptions&)>>> bad = {
+      {"strokeLength", [](LineArtOptions& o) { o.strokeLength = -1; }},
+      {"silhouetteWeight", [](LineArtOptions& o) { o.silhouetteWeight = 2; }},
+      {"minFraction", [](LineArtOptions& o) { o.minFraction = 1; }},
+      {"light", [](LineArtOptions& o) { o.light = Vec3(std::nan(""), 0, 0); }},
+      {"separation", [](LineArtOptions& o) { o.separation = -1; }},
+      {"strokeWidthPixels", [](LineArtOptions& o) { o.strokeWidthPixels = 0; }},
+      {"toneWindow", [](LineArtOptions& o) { o.toneWindow = -1; }},
+      {"curvatureThreshold", [](LineArtOptions& o) { o.curvatureThreshold = -1; }},
+      {"curvatureBoost", [](LineArtOptions& o) { o.curvatureBoost = 0.5; }},
+      {"distanceFalloff", [](LineArtOptions& o) { o.distanceFalloff = 9; }},
+  };
+  for (const auto& [field, spoil] : bad) {
+    LineArtOptions o;
+    spoil(o);
+    try {
+      (void)lineArt(*s, camera, o);
+      ADD_FAILURE() << field << ": no error";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

@@ -94,5 +94,10 @@ struct SurfaceSample {
 /// the same points on every platform.
 std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace = 4,
                                       std::uint64_t seed = 1);
+/// The same with the expected count of triangle f proportional to area(f) * faceWeights[f]
+/// (one finite weight >= 0 per triangle; `count` is the expected total). Throws
+/// InvalidArgument for a wrong number of weights or a bad weight.
+std::vector<SurfaceSample> seedPoints(const PolySmurf& mesh, std::size_t count, std::size_t maxPerFace,
+                                      std::uint64_t seed, const std::vector<double>& faceWeights);
 
 }  // namespace smurf

@@ -61,6 +61,17 @@ struct LineArtOptions {
   /// when n . (towards the eye) > this.
   double backfaceThreshold = 0.05;
   bool crossHatching = true;    ///< also strokes along the minimum direction in dark regions
+  /// The paper's curvature-thresholded density increase (mesh path): triangles where the
+  /// largest |k| of a corner times the bounding-box diagonal exceeds this get
+  /// `curvatureBoost` times the seed density (the other triangles keep theirs). 0: off.
+  double curvatureThreshold = 0.0;
+  double curvatureBoost = 3.0;
+  /// Distance-dependent density (mesh path): a seed at distance d from the eye is kept with
+  /// probability min(1, (d0 / d)^(2 distanceFalloff)), d0 the eye's distance to the centre of
+  /// the bounds; 1 keeps the density of strokes on the picture about even near and far.
+  /// 0: off (even on the surface, the paper's default). The generic path seeds in the
+  /// picture, which is even on the picture already.
+  double distanceFalloff = 0.0;
   /// Evenly spaced placement (after Jobard & Lefer): > 0 is the separation in world length.
   /// A seed closer than it to an accepted stroke of the same family is skipped, and a stroke
   /// stops where it comes within half of it of another stroke, so strokes neither clump nor
@@ -92,6 +103,11 @@ struct LineArtOptions {
 /// tested by a ray from the eye (visible when the first hit lies within 0.2% of the mesh
 /// size of it), and strokes are split where they become hidden.
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
+
+/// The seed points lineArt(mesh, ...) starts its hatching strokes from: options.seeds of
+/// them by area (seedPoints), with the curvature-thresholded increase and the distance
+/// falloff applied; before back-face culling.
+std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
 
 /// The same hatching on any surface through the generic interface (an iso-surface, an
 /// analytic or a stream surface): seeds from the view (a jittered grid of primary rays, about
