@@ -226,6 +226,7 @@ struct LineArtArgs {
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
   double curvatureDensity = 0.0, distanceFalloff = 0.0;
   bool noCross = false, noProgress = false, tone = false;
+  std::string seeding = "view";
   int threads = 0;
 };
 
@@ -262,7 +263,16 @@ int runLineArt(const LineArtArgs& a) {
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
   o.separation = a.separation * surface.bounds().diagonal();
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
-  const auto strokes = mesh ? smurf::lineArt(*mesh, camera, o) : smurf::lineArt(surface, camera, o);
+  std::vector<smurf::Stroke> strokes;
+  if (a.seeding == "surface" && !mesh) {
+    // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream surface.
+    const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(made.get());
+    if (!stream) throw smurf::InvalidArgument("--seeding surface: needs --stream (or a mesh); other surfaces seed in the view");
+    const std::vector<smurf::SmurfPoint> seeds = stream->parameterGrid(a.strokes, a.seed);
+    strokes = smurf::lineArt(surface, camera, seeds, o);
+  } else {
+    strokes = mesh ? smurf::lineArt(*mesh, camera, o) : smurf::lineArt(surface, camera, o);
+  }
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg") {
@@ -364,6 +374,11 @@ int main(int argc, char** argv) {
   art->add_flag("--tone", la.tone,
                 "Tone matching: strokes are cut where the ink already matches the shading, so that the\n"
                 "picture's ink coverage follows it (instead of the paper's length rule)");
+  art->add_option("--seeding", la.seeding,
+                  "Where hatching starts: view (a jittered grid of primary rays; meshes always seed by area\n"
+                  "on the surface) or surface (a stream surface's own (s, t) parameters)")
+      ->check(CLI::IsMember({"view", "surface"}))
+      ->capture_default_str();
   art->add_option("--curvature-density", la.curvatureDensity,
                   "Meshes: three times the strokes where |k| times the bounding-box diagonal exceeds this\n"
                   "(the paper's curvature-thresholded density; 0: off)")

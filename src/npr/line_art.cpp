@@ -6,6 +6,8 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <map>
 #include <unordered_map>
 
@@ -391,25 +393,19 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   return out;
 }
 
-std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+namespace {
+
+// The generic path: hatching from `count` seeds (seedAt(i): the i-th seed point, or none),
+// then outlines and tone matching.
+std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o,
+                                   std::size_t count, const std::function<std::optional<SmurfPoint>(std::size_t)>& seedAt) {
   checkOptions(o);
   Hatcher hatcher(surface, camera, o);
   const double step = hatcher.strokeLength() / 16.0;
-  // Image-space seeds: one per cell of a grid over the picture, jittered.
-  const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
-  detail::SplitMix64 rng(o.seed);
-  std::vector<std::pair<double, double>> pixels;
-  for (double y = 0.0; y < camera.height(); y += cell) {
-    for (double x = 0.0; x < camera.width(); x += cell) {
-      const double px = x + rng.uniform() * cell;
-      pixels.emplace_back(px, y + rng.uniform() * cell);
-    }
-  }
-  std::vector<Stroke> out = forEachSeed(pixels.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) {
-    const Ray ray = camera.ray(pixels[i].first, pixels[i].second);
-    const auto p = surface.firstHit(ray);
+  std::vector<Stroke> out = forEachSeed(count, o, [&](std::size_t i, std::vector<Stroke>& strokes) {
+    const auto p = seedAt(i);
     if (!p) return;
-    const Vec3 n = p->normal(), toEye = -ray.direction;
+    const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
     const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
     if (facing <= o.backfaceThreshold) return;
     const Curvature k = p->curvature();
@@ -427,6 +423,36 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
   }
   if (o.toneMatching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
   return out;
+}
+
+}  // namespace
+
+std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+  // Image-space seeds: one per cell of a grid over the picture, jittered.
+  const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
+  detail::SplitMix64 rng(o.seed);
+  std::vector<std::pair<double, double>> pixels;
+  for (double y = 0.0; y < camera.height(); y += cell) {
+    for (double x = 0.0; x < camera.width(); x += cell) {
+      const double px = x + rng.uniform() * cell;
+      pixels.emplace_back(px, y + rng.uniform() * cell);
+    }
+  }
+  return genericLineArt(surface, camera, o, pixels.size(), [&](std::size_t i) {
+    return surface.firstHit(camera.ray(pixels[i].first, pixels[i].second));
+  });
+}
+
+std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const std::vector<SmurfPoint>& seeds,
+                            const LineArtOptions& o) {
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    try {
+      (void)surface.step(seeds[i], Vec3(1.0, 0.0, 0.0), 0.0);  // checks whose point it is, moves nothing
+    } catch (const InvalidArgument&) {
+      throw InvalidArgument("lineArt: seed " + std::to_string(i) + " is a point of another surface");
+    }
+  }
+  return genericLineArt(surface, camera, o, seeds.size(), [&](std::size_t i) { return std::optional<SmurfPoint>(seeds[i]); });
 }
 
 void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,

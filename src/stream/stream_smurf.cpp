@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../core/random.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -163,6 +164,27 @@ std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const V
   Hit h = interpolated(q->hit());  // (s, t) on the mesh face the walk ended in
   h.t = 0.0;
   return SmurfPoint(*this, q->position(), h);
+}
+
+std::optional<SmurfPoint> StreamSmurf::pointAtParameters(double s, double t) const {
+  if (!(s >= 0.0 && s <= 1.0 && t >= 0.0 && t <= options_.surface.maxTime)) return std::nullopt;
+  const auto x = pointAt(s, t);
+  if (!x) return std::nullopt;
+  return pointOnSurface(*x, s, t);
+}
+
+std::vector<SmurfPoint> StreamSmurf::parameterGrid(std::size_t count, std::uint64_t seed) const {
+  const auto n = std::size_t(std::max(1.0, std::round(std::sqrt(double(count)))));
+  detail::SplitMix64 rng(seed);
+  std::vector<SmurfPoint> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const double s = (double(i) + rng.uniform()) / double(n);
+      const double t = (double(j) + rng.uniform()) / double(n) * options_.surface.maxTime;
+      if (auto p = pointAtParameters(s, t)) out.push_back(std::move(*p));
+    }
+  }
+  return out;
 }
 
 // A point of the true surface at x with parameters (s, t): its mesh face is the one a short

@@ -445,6 +445,33 @@ TEST(LineArt, BadOptionsNameTheField) {
   }
 }
 
+// Seeds from a surface's own parameterisation: a stream surface's (s, t) grid. Every seed
+// lies on the true surface, hatching is drawn from them, and a seed of another surface is
+// refused.
+TEST(LineArt, StreamSurfaceSeedsFromItsParameters) {
+  StreamSmurfOptions so;
+  so.surface.maxTime = 6.283;
+  const auto helicoid = StreamSmurf::create(VectVolData::builtin("screw"),
+                                            SeedCurve::polyline({Vec3(0.3, 0, 0), Vec3(1.5, 0, 0)}), so);
+  const auto seeds = helicoid->parameterGrid(900, 5);
+  EXPECT_GT(seeds.size(), 800u);
+  for (const SmurfPoint& p : seeds) {
+    const auto [s, t] = helicoid->parameters(p);
+    const auto x = helicoid->pointAt(s, t);
+    ASSERT_TRUE(x);
+    EXPECT_LT(glm::length(*x - p.position()), 1e-12);
+  }
+  const auto camera = Camera::framing(helicoid->bounds(), Vec3(-1, -1.3, -0.9), Vec3(0, 0, 1), 30.0, 300, 300);
+  LineArtOptions o;
+  o.light = Vec3(-1, -1, 1);
+  int hatching = 0;
+  for (const Stroke& st : lineArt(*helicoid, camera, seeds, o)) hatching += st.kind == StrokeKind::Hatching;
+  EXPECT_GT(hatching, 200);
+  const auto sphere = AnaSmurf::sphere(Vec3(0.0), 1.0);
+  std::vector<SmurfPoint> foreign{*sphere->firstHit(Ray{Vec3(0, 0, 5), Vec3(0, 0, -1)})};
+  EXPECT_THROW(lineArt(*helicoid, camera, foreign, o), InvalidArgument);
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

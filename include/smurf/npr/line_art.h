@@ -116,6 +116,13 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
 /// from outlineStrokes. A PolySmurf passed as itself takes the mesh path above.
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& options = {});
 
+/// The same from caller-given seed points, for example from the surface's own
+/// parameterisation (StreamSmurf::pointAtParameters on an (s, t) grid, or points of a
+/// parametric AnaSmurf at chosen (u, v)). Throws InvalidArgument for a seed of another
+/// surface.
+std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const std::vector<SmurfPoint>& seeds,
+                            const LineArtOptions& options = {});
+
 /// The visible outlines of any surface, found in image space: primary rays on a grid every
 /// `spacing` pixels, a crossing wherever two neighbouring rays see different sheets (one
 /// misses, they hit different members of a SmurfSet, or the depth jumps by more than three

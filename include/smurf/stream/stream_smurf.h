@@ -47,6 +47,14 @@ class StreamSmurf : public Smurf {
   /// The true surface point of seed parameter s at time t: the seed curve's point at s
   /// integrated for t (empty where that streamline stops earlier).
   std::optional<Vec3> pointAt(double s, double t) const;
+  /// The full point (normal, curvature, step) of seed parameter s at time t: pointAt(s, t)
+  /// tied to the pre-integrated mesh's face there; empty where that streamline stops
+  /// earlier or the mesh does not cover the point (a tear).
+  std::optional<SmurfPoint> pointAtParameters(double s, double t) const;
+  /// About `count` points of the surface from its own parameterisation: a jittered grid of
+  /// sqrt(count) x sqrt(count) cells over s in [0, 1] and t in [0, maxTime], one point per
+  /// cell (fewer where pointAtParameters is empty); the same `seed` gives the same points.
+  std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const;
   /// (s, t) of a point of this surface.
   std::pair<double, double> parameters(const SmurfPoint& p) const { return {p.hit().u, p.hit().v}; }
 
