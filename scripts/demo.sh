@@ -36,6 +36,10 @@ if [ -d "$data/volumes" ]; then
   "$tool" curvature "$data/meshes/bunny.ply" -o "$out/bunny-curvature.csv" --timing
   "$tool" lineart "$data/meshes/bunny.ply" -o "$out/bunny-lineart.png"
   "$tool" lineart "$data/meshes/bunny.ply" -o "$out/bunny-lineart.svg"
+  "$tool" lineart "$data/meshes/bunny.ply" --tone --light 1,1,1 --strokes 20000 --silhouette-weight 0 \
+    -o "$out/bunny-lineart-tone.png"
+  "$tool" lineart --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 --kernel bspline \
+    --view 0,0,1 --up 0,-1,0 --strokes 20000 --light -1,-1,-1 -o "$out/lobster-lineart.png"
   "$build/bin/stream_surfaces" "$out" "$data"
   "$tool" render --volume "$lobster" --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 \
     --view 0,0,1 --up 0,-1,0 --size 640x640 -o "$out/lobster-shaded.png"
