@@ -224,7 +224,7 @@ struct LineArtArgs {
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
-  double curvatureDensity = 0.0, distanceFalloff = 0.0;
+  double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
   bool noCross = false, noProgress = false, tone = false;
   std::string seeding = "view";
   int threads = 0;
@@ -258,6 +258,7 @@ int runLineArt(const LineArtArgs& a) {
   o.toneMatching = a.tone;
   o.curvatureThreshold = a.curvatureDensity;
   o.distanceFalloff = a.distanceFalloff;
+  o.taper = a.taper;
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   o.strokeWidthPixels = a.width / 0.25;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
@@ -374,6 +375,9 @@ int main(int argc, char** argv) {
   art->add_flag("--tone", la.tone,
                 "Tone matching: strokes are cut where the ink already matches the shading, so that the\n"
                 "picture's ink coverage follows it (instead of the paper's length rule)");
+  art->add_option("--taper", la.taper,
+                  "Hatching strokes taper to this fraction of their width at both ends (pictures only; 1: even)")
+      ->capture_default_str();
   art->add_option("--seeding", la.seeding,
                   "Where hatching starts: view (a jittered grid of primary rays; meshes always seed by area\n"
                   "on the surface) or surface (a stream surface's own (s, t) parameters)")

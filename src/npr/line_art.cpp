@@ -25,15 +25,17 @@ namespace {
 
 // Splits a world polyline into the runs of points visible from the camera, in pixels.
 // Segments longer than a pixel are sampled at about one pixel.
+// `widths` (one per point of `line`, or null) go with the points into the runs.
 void visibleRuns(const Smurf& mesh, const Camera& camera, const std::vector<Vec3>& line, StrokeKind kind,
-                 double tolerance, std::vector<Stroke>& out) {
-  Stroke run{kind, {}, {}};
+                 double tolerance, std::vector<Stroke>& out, const std::vector<double>* widths = nullptr) {
+  Stroke run{kind, {}, {}, {}};
   auto flush = [&] {
     if (run.points.size() >= 2) out.push_back(run);
     run.points.clear();
     run.world.clear();
+    run.widths.clear();
   };
-  auto visit = [&](const Vec3& p) {
+  auto visit = [&](const Vec3& p, double width) {
     const auto px = camera.project(p);
     bool visible = bool(px);
     if (visible) {
@@ -45,20 +47,40 @@ void visibleRuns(const Smurf& mesh, const Camera& camera, const std::vector<Vec3
     if (visible) {
       run.points.push_back(*px);
       run.world.push_back(p);
+      if (widths) run.widths.push_back(width);
     } else {
       flush();
     }
   };
+  auto widthAt = [&](std::size_t i) { return widths ? (*widths)[i] : 1.0; };
   for (std::size_t i = 0; i < line.size(); ++i) {
     if (i > 0) {
       const auto a = camera.project(line[i - 1]), b = camera.project(line[i]);
       const double pixels = a && b ? std::hypot(b->first - a->first, b->second - a->second) : 1.0;
       const int n = std::clamp(int(pixels), 1, 64);
-      for (int k = 1; k < n; ++k) visit(line[i - 1] + (double(k) / n) * (line[i] - line[i - 1]));
+      for (int k = 1; k < n; ++k) {
+        const double f = double(k) / n;
+        visit(line[i - 1] + f * (line[i] - line[i - 1]), widthAt(i - 1) + f * (widthAt(i) - widthAt(i - 1)));
+      }
     }
-    visit(line[i]);
+    visit(line[i], widthAt(i));
   }
   flush();
+}
+
+// Width factors that taper a polyline from `end` at both ends to 1 over the outer quarter of
+// its length on each side (a pen put down and lifted).
+std::vector<double> taperWidths(const std::vector<Vec3>& line, double end) {
+  std::vector<double> arc(line.size(), 0.0);
+  for (std::size_t i = 1; i < line.size(); ++i) arc[i] = arc[i - 1] + glm::length(line[i] - line[i - 1]);
+  const double total = arc.empty() ? 0.0 : arc.back();
+  std::vector<double> w(line.size(), 1.0);
+  if (!(total > 0.0)) return w;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const double fromEnd = std::min(arc[i], total - arc[i]) / (0.25 * total);
+    w[i] = end + (1.0 - end) * std::min(1.0, fromEnd);
+  }
+  return w;
 }
 
 // Points of accepted strokes in a hash grid of cells `cell` wide: "is any point nearer than
@@ -148,7 +170,12 @@ class Hatcher {
       if (even) {
         for (const Vec3& q : line) grid.add(q);
       }
-      visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out);
+      if (o_.taper < 1.0) {
+        const std::vector<double> widths = taperWidths(line, o_.taper);
+        visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out, &widths);
+      } else {
+        visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out);
+      }
     }
   }
 
@@ -261,11 +288,12 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
     Stroke run{StrokeKind::Hatching, {}, {}, {}};
     auto flush = [&] {
       if (run.points.size() >= 2 && pixelLength(run) >= std::max(1.0, shortest)) {
-        ink.draw(run.points, o.strokeWidthPixels);
+        ink.draw(run.points, o.strokeWidthPixels, run.widths.empty() ? nullptr : &run.widths);
         out.push_back(run);
       }
       run.points.clear();
       run.world.clear();
+      run.widths.clear();
     };
     for (std::size_t k = 0; k < st.points.size(); ++k) {
       const auto [x, y] = st.points[k];
@@ -274,6 +302,7 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
       if (ink.meanInk(x, y, R) + 0.5 * o.strokeWidthPixels / (2 * R + 1) < meanTarget(x, y)) {
         run.points.push_back(st.points[k]);
         run.world.push_back(st.world[k]);
+        if (!st.widths.empty()) run.widths.push_back(st.widths[k]);
       } else {
         flush();
       }
@@ -303,6 +332,7 @@ void checkOptions(const LineArtOptions& o) {
   require(o.curvatureThreshold >= 0.0, "curvatureThreshold", ">= 0", o.curvatureThreshold);
   require(o.curvatureBoost >= 1.0 && o.curvatureBoost <= 100.0, "curvatureBoost", "in [1, 100]", o.curvatureBoost);
   require(o.distanceFalloff >= 0.0 && o.distanceFalloff <= 4.0, "distanceFalloff", "in [0, 4]", o.distanceFalloff);
+  require(o.taper >= 0.0 && o.taper <= 1.0, "taper", "in [0, 1]", o.taper);
 }
 
 }  // namespace

@@ -472,6 +472,43 @@ TEST(LineArt, StreamSurfaceSeedsFromItsParameters) {
   EXPECT_THROW(lineArt(*helicoid, camera, foreign, o), InvalidArgument);
 }
 
+// Tapered strokes: width factors run from the taper at the ends of a whole stroke to 1 in
+// its middle, and the picture carries less ink than with even strokes.
+TEST(LineArt, TaperedStrokesVaryInWidth) {
+  const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
+  LineArtOptions even, tapered;
+  even.seeds = tapered.seeds = 2000;
+  tapered.taper = 0.25;
+  const auto a = lineArt(*s, camera, even), b = lineArt(*s, camera, tapered);
+  ASSERT_EQ(a.size(), b.size());  // the same strokes, only their widths differ
+  double lo = 1.0, hi = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_EQ(a[i].points, b[i].points);
+    if (b[i].kind != StrokeKind::Hatching) continue;
+    ASSERT_EQ(b[i].widths.size(), b[i].points.size());
+    for (double w : b[i].widths) {
+      ASSERT_GE(w, 0.25 - 1e-12);
+      ASSERT_LE(w, 1.0 + 1e-12);
+      lo = std::min(lo, w);
+      hi = std::max(hi, w);
+    }
+  }
+  EXPECT_NEAR(lo, 0.25, 1e-9);
+  EXPECT_NEAR(hi, 1.0, 1e-9);
+  auto ink = [&](const std::vector<Stroke>& strokes) {
+    const Image im = rasterize(strokes, 300, 300, 2.0);
+    double sum = 0.0;
+    for (int y = 0; y < 300; ++y)
+      for (int x = 0; x < 300; ++x) sum += 1.0 - im.at(x, y).x;
+    return sum;
+  };
+  const double ratio = ink(b) / ink(a);
+  std::printf("ink of tapered / even strokes: %.3f\n", ratio);
+  EXPECT_LT(ratio, 0.95);
+  EXPECT_GT(ratio, 0.6);
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

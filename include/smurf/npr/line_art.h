@@ -97,6 +97,10 @@ struct LineArtOptions {
   /// SVG's millimetres over its millimetres per pixel).
   double strokeWidthPixels = 1.0;
   int toneWindow = 5;
+  /// Hatching strokes taper to this fraction of their width at both ends (over the outer
+  /// quarter of their length on each side: Stroke::widths); 1: even width. Raster output
+  /// only (SVG polylines keep one width).
+  double taper = 1.0;
 };
 
 /// The visible strokes of `mesh` as seen by `camera`. Visibility: every stroke point is
