@@ -114,16 +114,19 @@ struct GraphFit {
   Vec3 normal, frameU;
   std::array<double, 3> tensor;
 };
-std::optional<GraphFit> fitGraph(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
-                                 const Vec3& e2, const Vec3& n, double h, int degree) {
-  const int cols = (degree + 1) * (degree + 2) / 2 - 1;
+// The degree is a template parameter so that the moment loops have constant bounds (the
+// compiler unrolls them; this loop is most of the jet estimator's time).
+template <int degree>
+std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
+                                   const Vec3& e2, const Vec3& n, double h) {
+  constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
   if (int(q.size()) < cols) return std::nullopt;
   // Normal equations. Every Gram entry is a moment sum x^p y^q with p + q <= 2 degree, so
   // the points are summed into those moments (45 for degree 4, against 105 products) and
   // the matrix is filled from them. Monomials x^(d-j) y^j by degree d.
-  constexpr int kMax = 8;
-  double moment[kMax + 1][kMax + 1] = {}, rz[5][5] = {};
-  const int top = 2 * degree;
+  constexpr int kMax = 2 * degree;
+  double moment[kMax + 1][kMax + 1] = {}, rz[degree + 1][degree + 1] = {};
+  constexpr int top = 2 * degree;
   for (const Vec3& d : q) {
     const double x = glm::dot(d, e1) / h, y = glm::dot(d, e2) / h, z = glm::dot(d, n) / h;
     double xp[kMax + 1], yp[kMax + 1];
@@ -163,6 +166,16 @@ std::optional<GraphFit> fitGraph(Workspace& w, const std::vector<Vec3>& q, const
   g.frameU = t.frameU;
   g.tensor = t.tensor;
   return g;
+}
+
+std::optional<GraphFit> fitGraph(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
+                                 const Vec3& e2, const Vec3& n, double h, int degree) {
+  switch (degree) {
+    case 2: return fitGraphOf<2>(w, q, e1, e2, n, h);
+    case 3: return fitGraphOf<3>(w, q, e1, e2, n, h);
+    case 4: return fitGraphOf<4>(w, q, e1, e2, n, h);
+  }
+  throw InvalidArgument("fitGraph: degree must be 2, 3 or 4");
 }
 
 // The vertices of `ring` relative to vertex v.
