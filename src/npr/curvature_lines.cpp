@@ -21,6 +21,27 @@ std::array<double, 3> barycentric(const Vec3& a, const Vec3& b, const Vec3& c, c
   return {1.0 - u - v, u, v};
 }
 
+// Is interior vertex v a singular point of the direction field (an umbilic or a point of
+// half-integer index, where lines of curvature end)? Going once round its ordered ring, each
+// neighbour's direction oriented like the previous one, the last comes back flipped against
+// the first.
+bool singularVertex(const MeshCurvature& k, const MeshTopology& topo, std::uint32_t v, LineFamily family) {
+  if (topo.boundary(v) || !topo.ringOrdered(v)) return false;
+  const auto ring = topo.ring(v);
+  if (ring.size() < 3) return false;
+  auto direction = [&](std::uint32_t w) { return family == LineFamily::Max ? k.curvature[w].dir1 : k.curvature[w].dir2; };
+  for (std::uint32_t w : ring) {
+    if (!k.defined[w]) return false;
+  }
+  Vec3 d = direction(ring[0]);
+  for (std::size_t i = 1; i <= ring.size(); ++i) {
+    Vec3 e = direction(ring[i % ring.size()]);
+    if (glm::dot(e, d) < 0.0) e = -e;
+    d = e;
+  }
+  return glm::dot(d, direction(ring[0])) < 0.0;
+}
+
 }  // namespace
 
 CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, const Vec3& start, const Vec3& heading,
@@ -170,11 +191,48 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
           next = g;
         }
       }
-      // The probe's coordinates are of order 1e-6: a direction along an edge, projected into
-      // the neighbours' planes, may miss each of them by a few thousandths of that.
-      if (next == MeshTopology::kNone || best < -1e-7 || ++stalls > 8) {
-        line.stop = LineStop::Stalled;
+      // No neighbour lies ahead (the field turns back at this vertex): the line goes on into
+      // the one nearest ahead and the field decides there; handed round the vertex more than
+      // 8 times, it ends — at a singular point of the field, where lines of curvature end, or
+      // (elsewhere) as stalled.
+      if (next == MeshTopology::kNone || ++stalls > 8) {
+        line.stop = singularVertex(k, topo, vertex, o.family) ? LineStop::Singular : LineStop::Stalled;
         break;
+      }
+      if (stalls > 2 && k.defined[vertex] && !k.boundary[vertex]) {
+        // Handed round the vertex without getting out: the vertex's direction falls between
+        // its faces' planes (a strongly curved fan). Leave along the edge nearest to it, half
+        // way (at most a step), which lies in both faces of that edge.
+        Vec3 dv = o.family == LineFamily::Max ? k.curvature[vertex].dir1 : k.curvature[vertex].dir2;
+        if (glm::dot(dv, dir) < 0.0) dv = -dv;
+        const Vec3 V = m.positions[vertex];
+        std::uint32_t toward = MeshTopology::kNone;
+        // The vertex's direction, or where it points out of the fan altogether (a fold: the
+        // fit's tangent plane is not the faces'), the direction of travel.
+        for (const Vec3& aim : {dv, dir}) {
+          double along = 0.0;
+          for (std::uint32_t w : topo.ring(vertex)) {
+            const double c = glm::dot(glm::normalize(m.positions[w] - V), aim);
+            if (c > along) along = c, toward = w;
+          }
+          if (toward != MeshTopology::kNone) break;
+        }
+        if (toward != MeshTopology::kNone) {
+          for (std::uint32_t g : topo.faces(vertex)) {
+            const auto& tg = m.triangles[g];
+            if (tg[0] != toward && tg[1] != toward && tg[2] != toward) continue;
+            const Vec3 edge = m.positions[toward] - V;
+            const double go = std::min(h, 0.5 * glm::length(edge));
+            x = V + go * glm::normalize(edge);
+            f = g;
+            line.points.push_back(x);
+            line.faces.push_back(f);
+            line.length += go;
+            stalls = 0;
+            break;
+          }
+          if (stalls == 0) continue;
+        }
       }
       x = end;
       f = next;

@@ -115,9 +115,9 @@ TEST(CurvatureLines, CylinderCirclesAndRulingsEndAtTheBoundary) {
   EXPECT_THROW(traceCurvatureLine(*s, 1u << 30, p, Vec3(0, 0, 1), o), InvalidArgument);
 }
 
-TEST(CurvatureLines, RealMeshesNeverLeaveTheSurfaceOrStall) {
+TEST(CurvatureLines, RealMeshesNeverLeaveTheSurfaceOrStall) {  // every mesh in the data folder
   SMURF_REQUIRE_DATA("meshes");
-  for (const char* name : {"bunny.ply", "elephant.off", "horse.ply"}) {
+  for (const char* name : {"bunny.ply", "elephant.off", "horse.ply", "lucy.ply", "ellipsoid.off"}) {
     const auto s = PolySmurf::load(testing::dataDir() / "meshes" / name);
     const auto seeds = seedPoints(*s, 300, 2, 7);
     std::map<LineStop, int> stops;
@@ -132,16 +132,18 @@ TEST(CurvatureLines, RealMeshesNeverLeaveTheSurfaceOrStall) {
         off = std::max(off, worstOffFace(*s, line) / s->bounds().diagonal());
       }
     }
-    std::printf("%s: %zu seeds x 2 families: %d length, %d boundary, %d undefined, %d stalled, %d step limit; off faces %.1e\n",
+    std::printf("%s: %zu seeds x 2 families: %d length, %d boundary, %d undefined, %d singular, %d stalled, %d step "
+                "limit; off faces %.1e\n",
                 name, seeds.size(), stops[LineStop::Length], stops[LineStop::Boundary], stops[LineStop::Undefined],
-                stops[LineStop::Stalled], stops[LineStop::Steps], off);
+                stops[LineStop::Singular], stops[LineStop::Stalled], stops[LineStop::Steps], off);
     EXPECT_LT(off, 1e-12) << name;
     EXPECT_EQ(stops[LineStop::Steps], 0) << name;  // no line runs on for ever
-    // A line that meets a point where the direction field turns back on itself (a
-    // singularity of the field) stops there, cleanly, as Stalled. Measured: 2, 3 and 18 of
-    // about 600 lines on the bunny, the elephant and the horse; not yet zero (the
-    // line-art issue's target), so the bound keeps it from getting worse.
-    EXPECT_LE(stops[LineStop::Stalled], int(seeds.size()) * 2 / 25) << name;
+    // Lines end at singular vertices of the field (Singular: lucy has 2), otherwise they go
+    // on: handed round a vertex whose direction falls between its faces' planes they leave
+    // along the nearest edge. Measured: 0, 0, 1, 1, 0 stalled of about 600 lines (a vertex
+    // where neither its direction nor the travel points into its fan); the target is
+    // zero, so the bound keeps it from getting worse (it was 2, 3 and 18 on the first three).
+    EXPECT_LE(stops[LineStop::Stalled], 2) << name;
   }
 }
 

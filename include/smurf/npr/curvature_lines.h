@@ -24,6 +24,8 @@ enum class LineStop {
   Undefined,  ///< entered a triangle without defined directions (three boundary vertices,
               ///< isolated vertices) or where the direction is normal to the face
   Stalled,    ///< made no progress (a direction field that turns back on itself)
+  Singular,   ///< reached a singular vertex of the field (its directions flip once round
+              ///< the vertex's ring: an umbilic), where lines of curvature end
   Steps,      ///< maxSteps used up
   Blocked     ///< CurvatureLineOptions::blocked said so (e.g. too close to another line)
 };
