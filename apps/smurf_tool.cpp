@@ -226,7 +226,7 @@ struct LineArtArgs {
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
   double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
   bool noCross = false, noProgress = false, tone = false;
-  std::string seeding = "view";
+  std::string seeding = "view", visibility = "raycast";
   int threads = 0;
 };
 
@@ -259,6 +259,7 @@ int runLineArt(const LineArtArgs& a) {
   o.curvatureThreshold = a.curvatureDensity;
   o.distanceFalloff = a.distanceFalloff;
   o.taper = a.taper;
+  o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   o.strokeWidthPixels = a.width / 0.25;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
@@ -377,6 +378,11 @@ int main(int argc, char** argv) {
                 "picture's ink coverage follows it (instead of the paper's length rule)");
   art->add_option("--taper", la.taper,
                   "Hatching strokes taper to this fraction of their width at both ends (pictures only; 1: even)")
+      ->capture_default_str();
+  art->add_option("--visibility", la.visibility,
+                  "Hidden-part removal: raycast (a ray to every stroke point) or zbuffer (the paper's\n"
+                  "depth buffer: one ray per pixel, then stroke points against it)")
+      ->check(CLI::IsMember({"raycast", "zbuffer"}))
       ->capture_default_str();
   art->add_option("--seeding", la.seeding,
                   "Where hatching starts: view (a jittered grid of primary rays; meshes always seed by area\n"

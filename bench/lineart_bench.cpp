@@ -128,6 +128,9 @@ void speedRow(const std::filesystem::path& file) {
     const double tc = seconds([&] { (void)mesh->curvature(); });
     std::vector<smurf::Stroke> art;
     const double tt = seconds([&] { art = smurf::lineArt(*mesh, camera, o); });
+    smurf::LineArtOptions z = o;
+    z.visibility = smurf::StrokeVisibility::DepthBuffer;
+    const double tz = seconds([&] { (void)smurf::lineArt(*mesh, camera, z); });
     strokes = art.size();
     const auto png = std::filesystem::temp_directory_path() / "lineart_bench.png";
     const auto svg = std::filesystem::temp_directory_path() / "lineart_bench.svg";
@@ -135,7 +138,7 @@ void speedRow(const std::filesystem::path& file) {
     const double ts = seconds([&] { smurf::writeSvg(art, 800, 800, svg); });
     std::filesystem::remove(png);
     std::filesystem::remove(svg);
-    std::printf(" | %2d thr: %6.3f %6.3f %6.3f %6.3f", threads, tc, tt, tp, ts);
+    std::printf(" | %d thr: %6.3f %6.3f %6.3f %6.3f %6.3f", threads, tc, tt, tz, tp, ts);
   }
   std::printf(" | %zu tri, %zu strokes\n", triangles, strokes);
 }
@@ -157,8 +160,9 @@ int main(int argc, char** argv) try {
     const auto cam = smurf::Camera::framing(bunny->bounds(), Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 800, 800);
     toneTable("bunny (mesh path)", *bunny, cam, [&](const smurf::LineArtOptions& o) { return smurf::lineArt(*bunny, cam, o); });
   }
-  std::printf("\nspeed, 800x800 view, 25k seeds; seconds for curvature (jet), tracing + shading + visibility,\n"
-              "rasterising + writing PNG, writing SVG; one thread, then all threads\n");
+  std::printf("\nspeed, 800x800 view, 25k seeds; seconds for curvature (jet), tracing + shading + visibility\n"
+              "by ray casting, the same with the depth buffer, rasterising + writing PNG, writing SVG;\n"
+              "one thread, then all threads\n");
   for (const char* f : {"meshes/elephant.off", "meshes/bunny.ply", "meshes/lucy.ply"}) {
     if (std::filesystem::exists(data / f)) speedRow(data / f);
     else std::printf("(%s not found)\n", (data / f).c_str());

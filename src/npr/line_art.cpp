@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <functional>
 #include <optional>
 #include <map>
@@ -23,11 +24,57 @@ namespace smurf {
 
 namespace {
 
+// Whether a stroke point is seen from the eye. Ray casting: a ray from the eye to the point
+// meets no surface more than `tolerance` before it. The paper's depth buffer: one primary
+// ray per pixel first; a point is seen when it is no farther than the surface at the four
+// pixel centres around it (the farthest of them) plus `tolerance` (the paper's offset of the
+// strokes towards the viewer).
+class Visibility {
+ public:
+  Visibility(const Smurf& surface, const Camera& camera, const LineArtOptions& o)
+      : surface_(surface), camera_(camera), tolerance_(2e-3 * surface.bounds().diagonal()),
+        buffered_(o.visibility == StrokeVisibility::DepthBuffer) {
+    if (!buffered_) return;
+    const int W = camera.width(), H = camera.height();
+    depth_.assign(std::size_t(W) * H, std::numeric_limits<double>::infinity());
+    ParallelOptions po;
+    po.threads = o.threads;
+    parallelForPixels(W, H, [&](int x, int y) {
+      if (const auto hit = surface.firstHit(camera.ray(x + 0.5, y + 0.5))) depth_[std::size_t(y) * W + x] = hit->hit().t;
+    }, po);
+  }
+
+  bool operator()(const Vec3& p, const std::pair<double, double>& px) const {
+    const Vec3 d = p - camera_.eye();
+    const double dist = glm::length(d);
+    if (!buffered_) {
+      const auto hit = surface_.firstHit(Ray{camera_.eye(), d / dist, 0.0, dist + 10.0 * tolerance_});
+      return !hit || hit->hit().t >= dist - tolerance_;
+    }
+    const int W = camera_.width(), H = camera_.height();
+    const int x0 = int(std::floor(px.first - 0.5)), y0 = int(std::floor(px.second - 0.5));
+    double far = 0.0;
+    for (int y = y0; y <= y0 + 1; ++y) {
+      for (int x = x0; x <= x0 + 1; ++x) {
+        far = std::max(far, depth_[std::size_t(std::clamp(y, 0, H - 1)) * W + std::clamp(x, 0, W - 1)]);
+      }
+    }
+    return dist <= far + tolerance_;
+  }
+
+ private:
+  const Smurf& surface_;
+  const Camera& camera_;
+  double tolerance_;
+  bool buffered_;
+  std::vector<double> depth_;
+};
+
 // Splits a world polyline into the runs of points visible from the camera, in pixels.
-// Segments longer than a pixel are sampled at about one pixel.
-// `widths` (one per point of `line`, or null) go with the points into the runs.
-void visibleRuns(const Smurf& mesh, const Camera& camera, const std::vector<Vec3>& line, StrokeKind kind,
-                 double tolerance, std::vector<Stroke>& out, const std::vector<double>* widths = nullptr) {
+// Segments longer than a pixel are sampled at about one pixel. `widths` (one per point of
+// `line`, or null) go with the points into the runs.
+void visibleRuns(const Camera& camera, const Visibility& seen, const std::vector<Vec3>& line, StrokeKind kind,
+                 std::vector<Stroke>& out, const std::vector<double>* widths = nullptr) {
   Stroke run{kind, {}, {}, {}};
   auto flush = [&] {
     if (run.points.size() >= 2) out.push_back(run);
@@ -37,14 +84,7 @@ void visibleRuns(const Smurf& mesh, const Camera& camera, const std::vector<Vec3
   };
   auto visit = [&](const Vec3& p, double width) {
     const auto px = camera.project(p);
-    bool visible = bool(px);
-    if (visible) {
-      const Vec3 d = p - camera.eye();
-      const double dist = glm::length(d);
-      const auto hit = mesh.firstHit(Ray{camera.eye(), d / dist, 0.0, dist + 10.0 * tolerance});
-      visible = !hit || hit->hit().t >= dist - tolerance;
-    }
-    if (visible) {
+    if (px && seen(p, *px)) {
       run.points.push_back(*px);
       run.world.push_back(p);
       if (widths) run.widths.push_back(width);
@@ -136,12 +176,12 @@ double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, doubl
 class Hatcher {
  public:
   Hatcher(const Smurf& surface, const Camera& camera, const LineArtOptions& o)
-      : surface_(surface), camera_(camera), o_(o),
+      : camera_(camera), o_(o), seen_(surface, camera, o),
         length_(o.strokeLength > 0.0 ? o.strokeLength : 0.04 * surface.bounds().diagonal()),
-        tolerance_(2e-3 * surface.bounds().diagonal()),
         taken_{PointGrid(o.separation > 0.0 ? o.separation : 1.0), PointGrid(o.separation > 0.0 ? o.separation : 1.0)} {}
 
   double strokeLength() const { return length_; }
+  const Visibility& visibility() const { return seen_; }
 
   template <class Trace>
   void hatch(const Vec3& at, double dark, const Vec3& dirMax, const Vec3& dirMin, Trace&& trace,
@@ -172,18 +212,18 @@ class Hatcher {
       }
       if (o_.taper < 1.0) {
         const std::vector<double> widths = taperWidths(line, o_.taper);
-        visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out, &widths);
+        visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, &widths);
       } else {
-        visibleRuns(surface_, camera_, line, StrokeKind::Hatching, tolerance_, out);
+        visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out);
       }
     }
   }
 
  private:
-  const Smurf& surface_;
   const Camera& camera_;
   const LineArtOptions& o_;
-  double length_, tolerance_;
+  Visibility seen_;
+  double length_;
   PointGrid taken_[2];
 };
 
@@ -377,7 +417,6 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
   const auto& m = mesh.mesh();
-  const double tolerance = 2e-3 * mesh.bounds().diagonal();
   const MeshCurvature& k = mesh.curvature();
   Hatcher hatcher(mesh, camera, o);
   const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
@@ -416,7 +455,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
     for (const auto& c : detail::chainEdges(*edges)) {
       std::vector<Vec3> line;
       for (std::uint32_t v : c) line.push_back(m.positions[v]);
-      visibleRuns(mesh, camera, line, kind, tolerance, out);
+      visibleRuns(camera, hatcher.visibility(), line, kind, out);
     }
   }
   if (o.toneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);

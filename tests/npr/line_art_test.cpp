@@ -42,24 +42,34 @@ bool hiddenByFront(const Vec3& eye, const Vec3& w, double radius) {
 TEST(LineArt, HiddenStrokesAreRemovedAgainstTheClosedForm) {
   const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
   const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
-  LineArtOptions o;
-  o.seeds = 4000;
-  const auto strokes = lineArt(*s, camera, o);
-  int onBack = 0, hidden = 0, total = 0;
-  for (const Stroke& st : strokes) {
-    ASSERT_EQ(st.points.size(), st.world.size());
-    for (const Vec3& w : st.world) {
-      ++total;
-      if (std::fabs(glm::length(w - kBack) - 1.5) > 0.02) continue;  // on the front sphere
-      ++onBack;
-      // Shrunk by the mesh's chord error (~1e-3) and the visibility tolerance: a point
-      // clearly behind the front sphere must not be drawn.
-      hidden += hiddenByFront(camera.eye(), w, 0.98);
+  int drawn[2] = {0, 0};
+  for (StrokeVisibility mode : {StrokeVisibility::RayCast, StrokeVisibility::DepthBuffer}) {
+    LineArtOptions o;
+    o.seeds = 4000;
+    o.visibility = mode;
+    const auto strokes = lineArt(*s, camera, o);
+    int onBack = 0, hidden = 0, total = 0;
+    for (const Stroke& st : strokes) {
+      ASSERT_EQ(st.points.size(), st.world.size());
+      for (const Vec3& w : st.world) {
+        ++total;
+        if (std::fabs(glm::length(w - kBack) - 1.5) > 0.02) continue;  // on the front sphere
+        ++onBack;
+        // Shrunk by the mesh's chord error (~1e-3) and the visibility tolerance: a point
+        // clearly behind the front sphere must not be drawn.
+        hidden += hiddenByFront(camera.eye(), w, 0.98);
+      }
     }
+    const bool buffered = mode == StrokeVisibility::DepthBuffer;
+    drawn[buffered] = total;
+    std::printf("%s: %zu strokes, %d points, %d on the back sphere, %d of them hidden\n",
+                buffered ? "depth buffer" : "ray cast", strokes.size(), total, onBack, hidden);
+    EXPECT_GT(onBack, 100);  // the back sphere shows around the front one
+    EXPECT_EQ(hidden, 0);
   }
-  std::printf("%zu strokes, %d points, %d on the back sphere, %d of them hidden\n", strokes.size(), total, onBack, hidden);
-  EXPECT_GT(onBack, 100);  // the back sphere shows around the front one
-  EXPECT_EQ(hidden, 0);
+  // The paper's depth buffer keeps the points the exact test keeps, up to the pixels along
+  // the front sphere's outline, where its farthest-of-four-pixels rule says "seen".
+  EXPECT_NEAR(double(drawn[1]) / drawn[0], 1.0, 0.02);
 }
 
 TEST(LineArt, ToneDecidesStrokeLength) {

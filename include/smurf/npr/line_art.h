@@ -27,6 +27,13 @@ struct Stroke {
   std::vector<double> widths;
 };
 
+/// How line art decides which parts of strokes are seen.
+enum class StrokeVisibility {
+  RayCast,      ///< a ray from the eye to every stroke point (exact to the tolerance)
+  DepthBuffer,  ///< the paper's two passes: the surface's depth per pixel first (one primary
+                ///< ray each), then stroke points against it, offset towards the viewer
+};
+
 /// How outlineStrokes finds outlines.
 struct OutlineOptions {
   double spacing = 2.0;    ///< pixels between the primary rays of the search grid
@@ -97,15 +104,18 @@ struct LineArtOptions {
   /// SVG's millimetres over its millimetres per pixel).
   double strokeWidthPixels = 1.0;
   int toneWindow = 5;
+  /// Hidden-part removal (both cut strokes where they become hidden, for SVG and pictures).
+  StrokeVisibility visibility = StrokeVisibility::RayCast;
   /// Hatching strokes taper to this fraction of their width at both ends (over the outer
   /// quarter of their length on each side: Stroke::widths); 1: even width. Raster output
   /// only (SVG polylines keep one width).
   double taper = 1.0;
 };
 
-/// The visible strokes of `mesh` as seen by `camera`. Visibility: every stroke point is
-/// tested by a ray from the eye (visible when the first hit lies within 0.2% of the mesh
-/// size of it), and strokes are split where they become hidden.
+/// The visible strokes of `mesh` as seen by `camera`. Visibility (options.visibility): every
+/// stroke point is tested by a ray from the eye (visible when the first hit lies within 0.2%
+/// of the mesh size of it), or against a depth buffer with that offset; strokes are split
+/// where they become hidden.
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
 
 /// The seed points lineArt(mesh, ...) starts its hatching strokes from: options.seeds of
