@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <deque>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -420,8 +421,8 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   const MeshCurvature& k = mesh.curvature();
   Hatcher hatcher(mesh, camera, o);
   const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
-  std::vector<Stroke> out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) {
-    const SurfaceSample& s = seeds[i];
+  // One seed's hatching; `traced`, when given, collects the max-direction lines it drew.
+  auto hatchAt = [&](const SurfaceSample& s, std::vector<Stroke>& strokes, std::vector<CurvatureLine>* traced) {
     const Vec3 n = mesh.faceNormal(s.face);
     const Vec3 toEye = glm::normalize(camera.eye() - s.position);
     const double facing = glm::dot(n, toEye);
@@ -429,9 +430,56 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
     const Curvature& kv = k.curvature[m.triangles[s.face][0]];
     hatcher.hatch(s.position, darkness(n, toEye, o, facing, false), kv.dir1, kv.dir2,
                   [&](const Vec3& heading, const CurvatureLineOptions& lo) {
-                    return traceCurvatureLine(mesh, s.face, s.position, heading, lo).points;
+                    CurvatureLine line = traceCurvatureLine(mesh, s.face, s.position, heading, lo);
+                    if (traced && lo.family == LineFamily::Max) traced->push_back(line);
+                    return line.points;
                   }, strokes);
-  });
+  };
+  std::vector<Stroke> out;
+  if (o.separation > 0.0) {
+    // Evenly spaced (Jobard & Lefer): new lines start one separation to either side of the
+    // lines already drawn, every separation along them (the offset point brought onto the
+    // surface by a short ray against the normal); the random seeds only start regions no
+    // line has reached yet.
+    const double d = o.separation;
+    std::deque<SurfaceSample> offsets;
+    std::size_t next = 0;
+    detail::ProgressBar progress(o.progress, "smurf lineart", long(seeds.size()));
+    for (;;) {
+      SurfaceSample s;
+      if (!offsets.empty()) {
+        s = offsets.front();
+        offsets.pop_front();
+      } else if (next < seeds.size()) {
+        s = seeds[next++];
+        progress.add(1);
+      } else {
+        break;
+      }
+      std::vector<CurvatureLine> traced;
+      hatchAt(s, out, &traced);
+      for (const CurvatureLine& line : traced) {
+        double since = d;  // arc length since the last offset seed
+        for (std::size_t i = 0; i + 1 < line.points.size(); ++i) {
+          const Vec3 t = line.points[i + 1] - line.points[i];
+          since += glm::length(t);
+          if (since < d || !(glm::length(t) > 0.0)) continue;
+          since = 0.0;
+          const Vec3 nf = mesh.faceNormal(line.faces[i]);
+          const Vec3 side = glm::cross(nf, t);
+          if (!(glm::length(side) > 0.0)) continue;
+          for (double sign : {1.0, -1.0}) {
+            const Vec3 q = line.points[i] + sign * d * glm::normalize(side);
+            if (const auto h = mesh.firstHit(Ray{q + d * nf, -nf, 0.0, 2.0 * d})) {
+              offsets.push_back({h->hit().primitive, h->position()});
+            }
+          }
+        }
+      }
+    }
+  } else {
+    out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) { hatchAt(seeds[i], strokes, nullptr); });
+  }
   // Silhouette edges (a front- and a back-facing face meet) and boundary edges.
   const MeshTopology& topo = mesh.topology();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;

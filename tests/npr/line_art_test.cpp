@@ -138,6 +138,10 @@ TEST(LineArt, EvenlySpacedStrokesNeitherClumpNorCross) {
   EXPECT_GT(e[2], 0.3 * 0.08);
   EXPECT_LT(r[2], e[2]);   // random placement clumps
   EXPECT_LT(e[1], r[1]);   // and its spacing varies more
+  // Jobard-Lefer seeding (new lines one separation beside the drawn ones): neighbouring
+  // strokes about one separation apart, the spacing even (measured: mean 0.074, CV 0.16).
+  EXPECT_NEAR(e[0], 0.08, 0.012);
+  EXPECT_LT(e[1], 0.2);
 }
 
 class LineArtFiles : public testing::TempDirTest {};

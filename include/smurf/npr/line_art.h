@@ -80,9 +80,12 @@ struct LineArtOptions {
   /// picture, which is even on the picture already.
   double distanceFalloff = 0.0;
   /// Evenly spaced placement (after Jobard & Lefer): > 0 is the separation in world length.
-  /// A seed closer than it to an accepted stroke of the same family is skipped, and a stroke
-  /// stops where it comes within half of it of another stroke, so strokes neither clump nor
-  /// cross. 0: the paper's random placement.
+  /// On meshes new lines start one separation to either side of the lines already drawn
+  /// (every separation along them), the random seeds only where no line has reached; on
+  /// other surfaces the seeds are the view's. A seed closer than the separation to a stroke
+  /// of the same family is skipped, and a stroke stops where it comes within half of it of
+  /// another, so strokes neither clump nor cross. Traced one after another. 0: the paper's
+  /// random placement.
   double separation = 0.0;
   bool silhouettes = true;      ///< silhouette edges as their own strokes
   bool boundaries = true;       ///< mesh boundary edges as their own strokes
