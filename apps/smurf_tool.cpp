@@ -267,10 +267,18 @@ int runLineArt(const LineArtArgs& a) {
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
   std::vector<smurf::Stroke> strokes;
   if (a.seeding == "surface" && !mesh) {
-    // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream surface.
-    const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(made.get());
-    if (!stream) throw smurf::InvalidArgument("--seeding surface: needs --stream (or a mesh); other surfaces seed in the view");
-    const std::vector<smurf::SmurfPoint> seeds = stream->parameterGrid(a.strokes, a.seed);
+    // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream
+    // surface, or (u, v) grid of a parametric surface.
+    std::vector<smurf::SmurfPoint> seeds;
+    const auto* ana = dynamic_cast<const smurf::AnaSmurf*>(made.get());
+    if (const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(made.get())) {
+      seeds = stream->parameterGrid(a.strokes, a.seed);
+    } else if (ana && ana->kind() == smurf::AnaSmurf::Kind::Parametric) {
+      seeds = ana->parameterGrid(a.strokes, a.seed);
+    } else {
+      throw smurf::InvalidArgument("--seeding surface: needs --stream or a parametric --surface (or a mesh); "
+                                   "other surfaces seed in the view");
+    }
     strokes = smurf::lineArt(surface, camera, seeds, o);
   } else {
     strokes = mesh ? smurf::lineArt(*mesh, camera, o) : smurf::lineArt(surface, camera, o);
@@ -386,7 +394,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   art->add_option("--seeding", la.seeding,
                   "Where hatching starts: view (a jittered grid of primary rays; meshes always seed by area\n"
-                  "on the surface) or surface (a stream surface's own (s, t) parameters)")
+                  "on the surface) or surface (a stream surface's (s, t) or a parametric surface's (u, v))")
       ->check(CLI::IsMember({"view", "surface"}))
       ->capture_default_str();
   art->add_option("--curvature-density", la.curvatureDensity,

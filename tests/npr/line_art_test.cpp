@@ -523,6 +523,29 @@ TEST(LineArt, TaperedStrokesVaryInWidth) {
   EXPECT_GT(ratio, 0.6);
 }
 
+// A parametric surface seeds from its (u, v): the points are x(u, v) of the closed form, and
+// an implicit surface, which has no parameterisation, refuses.
+TEST(LineArt, ParametricSurfaceSeedsFromItsParameters) {
+  const double R = 2.0, r = 0.5;
+  const auto torus = AnaSmurf::parametricTorus(R, r);
+  const auto seeds = torus->parameterGrid(400, 3);
+  ASSERT_EQ(seeds.size(), 400u);
+  for (const SmurfPoint& p : seeds) {
+    const double u = p.hit().u, v = p.hit().v;
+    const Vec3 x((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    EXPECT_LT(glm::length(p.position() - x), 1e-14);
+    EXPECT_NEAR(glm::length(p.normal()), 1.0, 1e-12);
+  }
+  const Camera camera(Vec3(0, -1, 9), Vec3(0.0), Vec3(0, 1, 0), 35.0, 120, 120);
+  LineArtOptions o;
+  o.silhouettes = o.boundaries = false;
+  o.light = Vec3(-1, 1, 1);
+  int hatching = 0;
+  for (const Stroke& st : lineArt(*torus, camera, torus->parameterGrid(100, 3), o)) hatching += st.kind == StrokeKind::Hatching;
+  EXPECT_GT(hatching, 20);
+  EXPECT_THROW(AnaSmurf::torus(R, r)->parameterGrid(10), InvalidArgument);
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

@@ -140,6 +140,12 @@ class AnaSmurf : public Smurf {
   Kind kind() const { return kind_; }
   const std::string& name() const { return name_; }
 
+  /// Parametric surfaces: about `count` points from the surface's own parameterisation, one
+  /// per cell of a jittered sqrt(count) x sqrt(count) grid over the parameter domain, each
+  /// with its (u, v) in the hit record; the same `seed` gives the same points. Throws
+  /// InvalidArgument for an implicit surface (it has no parameterisation).
+  virtual std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const;
+
  protected:
   AnaSmurf(Kind kind, std::string name) : kind_(kind), name_(std::move(name)) {}
 
