@@ -199,6 +199,10 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
         line.stop = singularVertex(k, topo, vertex, o.family) ? LineStop::Singular : LineStop::Stalled;
         break;
       }
+      if (stalls > 2 && singularVertex(k, topo, vertex, o.family)) {
+        line.stop = LineStop::Singular;
+        break;
+      }
       if (stalls > 2 && k.defined[vertex] && !k.boundary[vertex]) {
         // Handed round the vertex without getting out: the vertex's direction falls between
         // its faces' planes (a strongly curved fan). Leave along the edge nearest to it, half
@@ -232,6 +236,11 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
             break;
           }
           if (stalls == 0) continue;
+        } else {
+          // Neither the vertex's direction nor the travel has a component along any edge of
+          // the fan: the field points out of the surface here (a spike or fold of the mesh).
+          line.stop = LineStop::Undefined;
+          break;
         }
       }
       x = end;

@@ -138,12 +138,13 @@ TEST(CurvatureLines, RealMeshesNeverLeaveTheSurfaceOrStall) {  // every mesh in 
                 stops[LineStop::Singular], stops[LineStop::Stalled], stops[LineStop::Steps], off);
     EXPECT_LT(off, 1e-12) << name;
     EXPECT_EQ(stops[LineStop::Steps], 0) << name;  // no line runs on for ever
-    // Lines end at singular vertices of the field (Singular: lucy has 2), otherwise they go
-    // on: handed round a vertex whose direction falls between its faces' planes they leave
-    // along the nearest edge. Measured: 0, 0, 1, 1, 0 stalled of about 600 lines (a vertex
-    // where neither its direction nor the travel points into its fan); the target is
-    // zero, so the bound keeps it from getting worse (it was 2, 3 and 18 on the first three).
-    EXPECT_LE(stops[LineStop::Stalled], 2) << name;
+    // Lines end at singular vertices of the field (Singular: lucy has 2) and where the field
+    // points out of the fan of faces at a vertex (Undefined: a spike or fold; horse and lucy
+    // have one each); otherwise they go on: handed round a vertex whose direction falls
+    // between its faces' planes they leave along the nearest edge. Before that, 2, 3 and 18
+    // lines stalled on the bunny, the elephant and the horse.
+    EXPECT_EQ(stops[LineStop::Stalled], 0) << name;
+    EXPECT_LE(stops[LineStop::Undefined] + stops[LineStop::Singular], 4) << name;
   }
 }
 
