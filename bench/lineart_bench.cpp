@@ -7,7 +7,8 @@
 // coverage of every 16 x 16 tile lying wholly on the surface is compared with the tile's mean
 // target. Printed per surface and method (the paper's length rule, tone matching): the mean
 // absolute tone error over tiles and the measured-vs-target curve in ten bins.
-// Speed: curvature, tracing 25k seeds, rasterising to PNG and writing SVG, for elephant,
+// Speed: curvature, tracing 25k candidate strokes, shading one view from them, tracing a
+// view directly (both visibility modes), rasterising to PNG and writing SVG, for elephant,
 // bunny and lucy, on one thread and on all threads.
 
 #include <smurf/smurf.h>
@@ -115,32 +116,31 @@ void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camer
 }
 
 void speedRow(const std::filesystem::path& file) {
-  std::printf("%-13s", file.filename().c_str());
-  std::size_t triangles = 0, strokes = 0;
   for (int threads : {1, int(std::thread::hardware_concurrency())}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     auto mesh = smurf::PolySmurf::load(file);
-    triangles = mesh->mesh().triangles.size();
     const auto camera = smurf::Camera::framing(mesh->bounds(), Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 800, 800);
     smurf::LineArtOptions o;
     o.seeds = 25000;
     o.threads = threads;
     const double tc = seconds([&] { (void)mesh->curvature(); });
+    smurf::StrokeCandidates candidates;
+    const double tk = seconds([&] { candidates = smurf::traceCandidates(*mesh, o); });
     std::vector<smurf::Stroke> art;
-    const double tt = seconds([&] { art = smurf::lineArt(*mesh, camera, o); });
+    const double tv = seconds([&] { art = smurf::lineArt(*mesh, candidates, camera, o); });
+    const double tt = seconds([&] { (void)smurf::lineArt(*mesh, camera, o); });
     smurf::LineArtOptions z = o;
     z.visibility = smurf::StrokeVisibility::DepthBuffer;
     const double tz = seconds([&] { (void)smurf::lineArt(*mesh, camera, z); });
-    strokes = art.size();
     const auto png = std::filesystem::temp_directory_path() / "lineart_bench.png";
     const auto svg = std::filesystem::temp_directory_path() / "lineart_bench.svg";
     const double tp = seconds([&] { smurf::writeImage(smurf::rasterize(art, 800, 800, 1.0), png); });
     const double ts = seconds([&] { smurf::writeSvg(art, 800, 800, svg); });
     std::filesystem::remove(png);
     std::filesystem::remove(svg);
-    std::printf(" | %d thr: %6.3f %6.3f %6.3f %6.3f %6.3f", threads, tc, tt, tz, tp, ts);
+    std::printf("%-13s %3d %8.3f %10.3f %8.3f %8.3f %8.3f %8.3f %8.3f %7zu %8zu\n", file.filename().c_str(), threads, tc, tk,
+                tv, tt, tz, tp, ts, mesh->mesh().triangles.size(), art.size());
   }
-  std::printf(" | %zu tri, %zu strokes\n", triangles, strokes);
 }
 
 }  // namespace
@@ -160,9 +160,11 @@ int main(int argc, char** argv) try {
     const auto cam = smurf::Camera::framing(bunny->bounds(), Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 800, 800);
     toneTable("bunny (mesh path)", *bunny, cam, [&](const smurf::LineArtOptions& o) { return smurf::lineArt(*bunny, cam, o); });
   }
-  std::printf("\nspeed, 800x800 view, 25k seeds; seconds for curvature (jet), tracing + shading + visibility\n"
-              "by ray casting, the same with the depth buffer, rasterising + writing PNG, writing SVG;\n"
-              "one thread, then all threads\n");
+  std::printf("\nspeed, 800x800 view, 25k seeds, seconds: curvature (jet); tracing the candidate strokes once;\n"
+              "one view from them (shading, culling, visibility, outlines); one view traced directly with\n"
+              "ray-cast and with depth-buffer visibility; rasterising + writing PNG; writing SVG\n");
+  std::printf("%-13s %3s %8s %10s %8s %8s %8s %8s %8s %7s %8s\n", "mesh", "thr", "curv", "candidates", "view",
+              "direct", "zbuffer", "png", "svg", "tri", "strokes");
   for (const char* f : {"meshes/elephant.off", "meshes/bunny.ply", "meshes/lucy.ply"}) {
     if (std::filesystem::exists(data / f)) speedRow(data / f);
     else std::printf("(%s not found)\n", (data / f).c_str());

@@ -168,6 +168,18 @@ double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, doubl
   return (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
 }
 
+// The drawn length of a stroke of `family` where the darkness is `dark`, the longest stroke
+// being `longest` (0: none). The paper's rule: proportional to the darkness, cross strokes
+// where it passes 1/2, short ones dropped. Tone matching draws full-length candidates
+// wherever there is tone to match and lets matchTone cut them.
+double drawnLength(LineFamily family, double dark, double longest, const LineArtOptions& o) {
+  if (family == LineFamily::Min && (!o.crossHatching || dark < 0.5)) return 0.0;
+  double length = family == LineFamily::Max ? longest * dark : longest * (dark - 0.5) * 2.0;
+  if (o.toneMatching) length = dark > 0.0 ? longest : 0.0;
+  if (!(length > 0.0) || (!o.toneMatching && length < o.minFraction * longest)) return 0.0;
+  return length;
+}
+
 // The hatching at one seed point, shared by the mesh and the generic path: a stroke along
 // the maximum direction for a length set by the darkness (and a cross stroke along the
 // minimum direction where dark), both halves traced by `trace(family, heading, options)`,
@@ -189,14 +201,8 @@ class Hatcher {
              std::vector<Stroke>& out) {
     const bool even = o_.separation > 0.0;
     for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
-      // The paper's rule: length from the darkness. Tone matching traces full-length
-      // candidates wherever there is tone to match and lets matchTone cut them.
-      double length = o_.toneMatching ? (dark > 0.0 ? length_ : 0.0) : length_ * dark;
-      if (family == LineFamily::Min) {
-        if (!o_.crossHatching || dark < 0.5) break;
-        length = o_.toneMatching ? length_ : length_ * (dark - 0.5) * 2.0;
-      }
-      if (length <= 0.0 || (!o_.toneMatching && length < o_.minFraction * length_)) continue;
+      const double length = drawnLength(family, dark, length_, o_);
+      if (length <= 0.0) continue;
       const Vec3 heading = family == LineFamily::Max ? dirMax : dirMin;
       if (heading == Vec3(0.0)) continue;
       PointGrid& grid = taken_[family == LineFamily::Max ? 0 : 1];
@@ -211,12 +217,17 @@ class Hatcher {
       if (even) {
         for (const Vec3& q : line) grid.add(q);
       }
-      if (o_.taper < 1.0) {
-        const std::vector<double> widths = taperWidths(line, o_.taper);
-        visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, &widths);
-      } else {
-        visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out);
-      }
+      emit(line, out);
+    }
+  }
+
+  // A hatching line's visible runs (tapered when asked).
+  void emit(const std::vector<Vec3>& line, std::vector<Stroke>& out) const {
+    if (o_.taper < 1.0) {
+      const std::vector<double> widths = taperWidths(line, o_.taper);
+      visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, &widths);
+    } else {
+      visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out);
     }
   }
 
@@ -378,8 +389,10 @@ void checkOptions(const LineArtOptions& o) {
 
 }  // namespace
 
-std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
-  checkOptions(o);
+namespace {
+
+// The seeds by area with the curvature-thresholded increase (view-independent).
+std::vector<SurfaceSample> surfaceSeeds(const PolySmurf& mesh, const LineArtOptions& o) {
   const auto& m = mesh.mesh();
   std::vector<SurfaceSample> seeds;
   if (o.curvatureThreshold > 0.0) {
@@ -404,16 +417,75 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
   } else {
     seeds = seedPoints(mesh, o.seeds, o.maxPerFace, o.seed);
   }
-  if (o.distanceFalloff > 0.0) {
-    const double d0 = glm::length(mesh.bounds().center() - camera.eye());
-    detail::SplitMix64 rng(o.seed ^ 0x64697374ull);  // "dist"
-    std::erase_if(seeds, [&](const SurfaceSample& s) {
-      const double keep = std::pow(d0 / glm::length(s.position - camera.eye()), 2.0 * o.distanceFalloff);
-      return rng.uniform() >= keep;
-    });
-  }
   return seeds;
 }
+
+// The distance falloff's decision for each of the seeds at `positions`, in order.
+std::vector<char> keptByDistance(const Smurf& surface, const std::vector<Vec3>& positions, const Camera& camera,
+                                 const LineArtOptions& o) {
+  std::vector<char> keep(positions.size(), 1);
+  if (!(o.distanceFalloff > 0.0)) return keep;
+  const double d0 = glm::length(surface.bounds().center() - camera.eye());
+  detail::SplitMix64 rng(o.seed ^ 0x64697374ull);  // "dist"
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const double p = std::pow(d0 / glm::length(positions[i] - camera.eye()), 2.0 * o.distanceFalloff);
+    keep[i] = rng.uniform() < p;
+  }
+  return keep;
+}
+
+}  // namespace
+
+std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  checkOptions(o);
+  std::vector<SurfaceSample> seeds = surfaceSeeds(mesh, o);
+  std::vector<Vec3> positions;
+  for (const SurfaceSample& q : seeds) positions.push_back(q.position);
+  const std::vector<char> keep = keptByDistance(mesh, positions, camera, o);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    if (keep[i]) seeds[n++] = seeds[i];
+  }
+  seeds.resize(n);
+  return seeds;
+}
+
+namespace {
+
+// The mesh path's end: silhouette edges (a front- and a back-facing face meet) and boundary
+// edges as their own strokes, then tone matching when asked.
+void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o, const Hatcher& hatcher,
+                std::vector<Stroke>& out) {
+  const auto& m = mesh.mesh();
+  const MeshTopology& topo = mesh.topology();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;
+  auto front = [&](std::uint32_t f) {
+    const auto& t = m.triangles[f];
+    const Vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0;
+    return glm::dot(mesh.faceNormal(f), camera.eye() - c) > 0.0;
+  };
+  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = m.triangles[f][e], b = m.triangles[f][(e + 1) % 3];
+      const std::uint32_t g = topo.across(f, e);
+      if (g == MeshTopology::kNone) {
+        if (o.boundaries && topo.boundary(a) && topo.boundary(b)) boundary.emplace_back(a, b);
+      } else if (o.silhouettes && f < g && front(f) != front(g)) {
+        silhouette.emplace_back(a, b);
+      }
+    }
+  }
+  for (const auto& [edges, kind] : {std::pair{&silhouette, StrokeKind::Silhouette}, std::pair{&boundary, StrokeKind::Boundary}}) {
+    for (const auto& c : detail::chainEdges(*edges)) {
+      std::vector<Vec3> line;
+      for (std::uint32_t v : c) line.push_back(m.positions[v]);
+      visibleRuns(camera, hatcher.visibility(), line, kind, out);
+    }
+  }
+  if (o.toneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
+}
+
+}  // namespace
 
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
@@ -480,33 +552,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   } else {
     out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) { hatchAt(seeds[i], strokes, nullptr); });
   }
-  // Silhouette edges (a front- and a back-facing face meet) and boundary edges.
-  const MeshTopology& topo = mesh.topology();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;
-  auto front = [&](std::uint32_t f) {
-    const auto& t = m.triangles[f];
-    const Vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0;
-    return glm::dot(mesh.faceNormal(f), camera.eye() - c) > 0.0;
-  };
-  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
-    for (int e = 0; e < 3; ++e) {
-      const std::uint32_t a = m.triangles[f][e], b = m.triangles[f][(e + 1) % 3];
-      const std::uint32_t g = topo.across(f, e);
-      if (g == MeshTopology::kNone) {
-        if (o.boundaries && topo.boundary(a) && topo.boundary(b)) boundary.emplace_back(a, b);
-      } else if (o.silhouettes && f < g && front(f) != front(g)) {
-        silhouette.emplace_back(a, b);
-      }
-    }
-  }
-  for (const auto& [edges, kind] : {std::pair{&silhouette, StrokeKind::Silhouette}, std::pair{&boundary, StrokeKind::Boundary}}) {
-    for (const auto& c : detail::chainEdges(*edges)) {
-      std::vector<Vec3> line;
-      for (std::uint32_t v : c) line.push_back(m.positions[v]);
-      visibleRuns(camera, hatcher.visibility(), line, kind, out);
-    }
-  }
-  if (o.toneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
+  finishMesh(mesh, camera, o, hatcher, out);
   return out;
 }
 
@@ -543,6 +589,101 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
 }
 
 }  // namespace
+
+StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o) {
+  checkOptions(o);
+  const auto& m = mesh.mesh();
+  const MeshCurvature& k = mesh.curvature();
+  StrokeCandidates c;
+  c.strokeLength = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * mesh.bounds().diagonal();
+  const std::vector<SurfaceSample> seeds = surfaceSeeds(mesh, o);
+  c.strokes.resize(seeds.size());
+  ParallelOptions po;
+  po.threads = o.threads;
+  po.progress = o.progress;
+  po.label = "smurf lineart: candidates";
+  parallelFor(seeds.size(), [&](std::size_t i) {
+    CandidateStroke& cs = c.strokes[i];
+    cs.seed = seeds[i];
+    const Curvature& kv = k.curvature[m.triangles[cs.seed.face][0]];
+    for (int f = 0; f < (o.crossHatching ? 2 : 1); ++f) {
+      const Vec3 heading = f == 0 ? kv.dir1 : kv.dir2;
+      if (heading == Vec3(0.0)) continue;
+      CurvatureLineOptions lo;
+      lo.family = f == 0 ? LineFamily::Max : LineFamily::Min;
+      lo.maxLength = 0.5 * c.strokeLength;
+      const auto a = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, -heading, lo).points;
+      const auto b = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, heading, lo).points;
+      cs.line[f].assign(a.rbegin(), a.rend());
+      cs.line[f].insert(cs.line[f].end(), b.begin() + 1, b.end());
+      cs.centre[f] = a.size() - 1;
+    }
+  }, po);
+  return c;
+}
+
+namespace {
+
+// The part of `line` within arc length `half` of point `centre` on either side (the ends
+// interpolated).
+std::vector<Vec3> around(const std::vector<Vec3>& line, std::size_t centre, double half) {
+  std::vector<Vec3> before, after;
+  for (int side = 0; side < 2; ++side) {
+    std::vector<Vec3>& part = side == 0 ? before : after;
+    double left = half;
+    for (std::size_t i = centre;;) {
+      const bool more = side == 0 ? i > 0 : i + 1 < line.size();
+      if (!more) break;
+      const std::size_t j = side == 0 ? i - 1 : i + 1;
+      const double l = glm::length(line[j] - line[i]);
+      if (l >= left) {
+        if (left > 0.0) part.push_back(line[i] + (left / l) * (line[j] - line[i]));
+        break;
+      }
+      left -= l;
+      part.push_back(line[j]);
+      i = j;
+    }
+  }
+  std::vector<Vec3> out(before.rbegin(), before.rend());
+  out.push_back(line[centre]);
+  out.insert(out.end(), after.begin(), after.end());
+  return out;
+}
+
+}  // namespace
+
+std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candidates, const Camera& camera,
+                            const LineArtOptions& o) {
+  checkOptions(o);
+  if (o.separation > 0.0) {
+    throw InvalidArgument("lineArt: evenly spaced placement (separation > 0) traces per view; use lineArt without candidates");
+  }
+  const double wanted = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * mesh.bounds().diagonal();
+  if (std::fabs(wanted - candidates.strokeLength) > 1e-12 * wanted) {
+    throw InvalidArgument("lineArt: the candidates were traced for another stroke length");
+  }
+  Hatcher hatcher(mesh, camera, o);
+  std::vector<Vec3> positions;
+  for (const CandidateStroke& cs : candidates.strokes) positions.push_back(cs.seed.position);
+  const std::vector<char> keep = keptByDistance(mesh, positions, camera, o);
+  std::vector<Stroke> out = forEachSeed(candidates.strokes.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) {
+    const CandidateStroke& cs = candidates.strokes[i];
+    if (!keep[i]) return;
+    const Vec3 n = mesh.faceNormal(cs.seed.face);
+    const Vec3 toEye = glm::normalize(camera.eye() - cs.seed.position);
+    const double facing = glm::dot(n, toEye);
+    if (facing <= o.backfaceThreshold) return;
+    const double dark = darkness(n, toEye, o, facing, false);
+    for (int f = 0; f < 2; ++f) {
+      const double length = drawnLength(f == 0 ? LineFamily::Max : LineFamily::Min, dark, candidates.strokeLength, o);
+      if (length <= 0.0 || cs.line[f].size() < 2) continue;
+      hatcher.emit(around(cs.line[f], cs.centre[f], 0.5 * length), strokes);
+    }
+  });
+  finishMesh(mesh, camera, o, hatcher, out);
+  return out;
+}
 
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
   // Image-space seeds: one per cell of a grid over the picture, jittered.

@@ -546,6 +546,45 @@ TEST(LineArt, ParametricSurfaceSeedsFromItsParameters) {
   EXPECT_THROW(AnaSmurf::torus(R, r)->parameterGrid(10), InvalidArgument);
 }
 
+// Candidates traced once give each view the strokes the direct path traces for it.
+TEST(LineArt, PrecomputedCandidatesShadeLikeTheDirectPath) {
+  const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  LineArtOptions o;
+  o.seeds = 1500;
+  const StrokeCandidates candidates = traceCandidates(*s, o);
+  ASSERT_EQ(candidates.strokes.size(), lineArtSeeds(*s, Camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 10, 10), o).size());
+  for (const Vec3& eye : {Vec3(0, 0, 8), Vec3(5, 3, -4)}) {
+    const Camera camera(eye, Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
+    const auto direct = lineArt(*s, camera, o), shaded = lineArt(*s, candidates, camera, o);
+    ASSERT_EQ(direct.size(), shaded.size());
+    // The same polylines up to where the last step of a line ends (the direct path stops a
+    // step exactly there, the candidate is cut on its longer step: the same point, but the
+    // pixel sampling of visibility may split that segment differently).
+    double worst = 0.0, lengthDiff = 0.0;
+    auto length = [](const Stroke& st) {
+      double l = 0.0;
+      for (std::size_t k = 1; k < st.points.size(); ++k) {
+        l += std::hypot(st.points[k].first - st.points[k - 1].first, st.points[k].second - st.points[k - 1].second);
+      }
+      return l;
+    };
+    auto gap = [](const std::pair<double, double>& a, const std::pair<double, double>& b) {
+      return std::hypot(a.first - b.first, a.second - b.second);
+    };
+    for (std::size_t i = 0; i < direct.size(); ++i) {
+      ASSERT_EQ(direct[i].kind, shaded[i].kind);
+      worst = std::max({worst, gap(direct[i].points.front(), shaded[i].points.front()),
+                        gap(direct[i].points.back(), shaded[i].points.back())});
+      lengthDiff = std::max(lengthDiff, std::fabs(length(direct[i]) - length(shaded[i])));
+    }
+    EXPECT_LT(worst, 1e-6) << "pixels";
+    EXPECT_LT(lengthDiff, 1e-6) << "pixels";
+  }
+  LineArtOptions even = o;
+  even.separation = 0.1;
+  EXPECT_THROW(lineArt(*s, candidates, Camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 50, 50), even), InvalidArgument);
+}
+
 TEST(LineArt, BunnyDrawsWithStrokesAndReportsItsTime) {
   SMURF_REQUIRE_DATA("meshes");
   const auto s = PolySmurf::load(testing::dataDir() / "meshes" / "bunny.ply");

@@ -121,6 +121,29 @@ struct LineArtOptions {
 /// where they become hidden.
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
 
+/// Candidate strokes (the paper's Sect. 3.2): from every seed point, the lines of curvature
+/// of the maximum (and, with cross-hatching, the minimum) direction traced both ways up to
+/// half the longest stroke each. They do not depend on the view: traced once, they serve
+/// every picture of the mesh (lineArt with candidates only shades, cuts and culls).
+struct CandidateStroke {
+  SurfaceSample seed;
+  std::vector<Vec3> line[2];          ///< [0] maximum, [1] minimum direction (may be empty)
+  std::size_t centre[2] = {0, 0};     ///< the seed's index in each line
+};
+struct StrokeCandidates {
+  std::vector<CandidateStroke> strokes;
+  double strokeLength = 0.0;  ///< the longest stroke, world length
+};
+/// Traces the candidates for `options` (seeds, maxPerFace, seed, strokeLength,
+/// crossHatching, curvatureThreshold, threads); on the worker threads, in seed order.
+StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& options = {});
+/// One view from precomputed candidates: each stroke cut to its drawn length around its seed
+/// (the same rule, culling, distance falloff, visibility, outlines and tone matching as
+/// lineArt above). Throws InvalidArgument for evenly spaced placement (its strokes depend on
+/// each other and are traced per view) or candidates traced with other options.
+std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candidates, const Camera& camera,
+                            const LineArtOptions& options = {});
+
 /// The seed points lineArt(mesh, ...) starts its hatching strokes from: options.seeds of
 /// them by area (seedPoints), with the curvature-thresholded increase and the distance
 /// falloff applied; before back-face culling.
