@@ -322,13 +322,7 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
     std::swap(hatching[i - 1], hatching[std::size_t(rng.uniform() * double(i))]);
   }
   // The shortest run kept: the paper's truncation, in pixels at the stroke's depth.
-  auto pixelLength = [](const Stroke& st) {
-    double l = 0.0;
-    for (std::size_t k = 1; k < st.points.size(); ++k) {
-      l += std::hypot(st.points[k].first - st.points[k - 1].first, st.points[k].second - st.points[k - 1].second);
-    }
-    return l;
-  };
+  auto pixelLength = [](const Stroke& st) { return detail::polylineLength(st.points); };
   for (std::size_t i : hatching) {
     const Stroke& st = strokes[i];
     const double worldLength = [&] {

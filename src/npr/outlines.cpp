@@ -201,13 +201,7 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
     if (run.points.size() >= 2) out.push_back(std::move(run));
   }
   // Short outlines (bumps of a rough surface occluding themselves) are left out.
-  std::erase_if(out, [&](const Stroke& st) {
-    double length = 0.0;
-    for (std::size_t k = 1; k < st.points.size(); ++k) {
-      length += std::hypot(st.points[k].first - st.points[k - 1].first, st.points[k].second - st.points[k - 1].second);
-    }
-    return length < o.minLength;
-  });
+  std::erase_if(out, [&](const Stroke& st) { return detail::polylineLength(st.points) < o.minLength; });
   return out;
 }
 

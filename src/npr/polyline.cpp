@@ -41,6 +41,14 @@ std::vector<std::vector<std::uint32_t>> chainEdges(const std::vector<std::pair<s
   return chains;
 }
 
+double polylineLength(const std::vector<Point2>& line) {
+  double l = 0.0;
+  for (std::size_t k = 1; k < line.size(); ++k) {
+    l += std::hypot(line[k].first - line[k - 1].first, line[k].second - line[k - 1].second);
+  }
+  return l;
+}
+
 std::vector<Point2> simplify(const std::vector<Point2>& line, double tolerance) {
   if (line.size() <= 2) return line;
   std::vector<char> keep(line.size(), 0);

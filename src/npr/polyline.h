@@ -14,6 +14,9 @@ std::vector<std::vector<std::uint32_t>> chainEdges(const std::vector<std::pair<s
 
 using Point2 = std::pair<double, double>;
 
+// The length of a polyline in the picture (pixels).
+double polylineLength(const std::vector<Point2>& line);
+
 // Douglas-Peucker: the points of `line` to keep so that no dropped point lies farther than
 // `tolerance` from the kept polyline (the ends are always kept; at least two points stay).
 std::vector<Point2> simplify(const std::vector<Point2>& line, double tolerance);
