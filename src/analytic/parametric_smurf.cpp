@@ -62,16 +62,11 @@ class ParametricSmurf final : public AnaSmurf {
   Bounds bounds() const override { return bounds_; }
 
   std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed) const override {
-    const auto n = std::size_t(std::max(1.0, std::round(std::sqrt(double(count)))));
-    detail::SplitMix64 rng(seed);
     std::vector<SmurfPoint> out;
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = 0; j < n; ++j) {
-        const double pu = u((double(i) + rng.uniform()) / double(n));
-        const double pv = v((double(j) + rng.uniform()) / double(n));
-        const auto x = f_.value(pu, pv);
-        out.emplace_back(*this, Vec3(x.x, x.y, x.z), Hit{0.0, pu, pv, 0, 0});
-      }
+    for (const auto& [a, b] : detail::jitteredGrid(count, seed)) {
+      const double pu = u(a), pv = v(b);
+      const auto x = f_.value(pu, pv);
+      out.emplace_back(*this, Vec3(x.x, x.y, x.z), Hit{0.0, pu, pv, 0, 0});
     }
     return out;
   }

@@ -72,8 +72,6 @@ double cubicRoot(const double c[4], double a, double b, bool positiveAtA) {
   return x;
 }
 
-// This thread's reconstructed voxel neighbourhood (shared by every IsoSmurf the thread casts:
-// entries are keyed by volume, so stacked iso-surfaces of one volume reuse each other's).
 // How far a kernel's value can leave the range of the coefficients it weights, as a factor
 // on the half-range about the mid-range: Catmull-Rom weights can overshoot (|w| sums to at
 // most 1.25 per axis); B-spline and trilinear weights are convex.
@@ -85,8 +83,10 @@ bool rangeHolds(double mn, double mx, double iso, Kernel k) {
   return std::fabs(iso - mid) <= half;
 }
 
-// The cache for one evaluation: this thread's, or with IsoOptions::voxelCache off `local`
-// emptied, so that every evaluation gathers its neighbourhood afresh.
+// The cache for one evaluation: this thread's reconstructed voxel neighbourhood (shared by
+// every IsoSmurf the thread casts: entries are keyed by volume, so stacked iso-surfaces of
+// one volume reuse each other's), or with IsoOptions::voxelCache off `local` emptied, so
+// that every evaluation gathers its neighbourhood afresh.
 VoxelCache& voxelCache(bool perThread, VoxelCache& local) {
   thread_local VoxelCache cache;
   if (perThread) return cache;

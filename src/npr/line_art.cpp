@@ -168,6 +168,13 @@ double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, doubl
   return (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
 }
 
+// One line from the two halves traced from its seed (backwards, forwards; both start there).
+std::vector<Vec3> joinHalves(const std::vector<Vec3>& back, const std::vector<Vec3>& ahead) {
+  std::vector<Vec3> line(back.rbegin(), back.rend());
+  line.insert(line.end(), ahead.begin() + 1, ahead.end());
+  return line;
+}
+
 // The drawn length of a stroke of `family` where the darkness is `dark`, the longest stroke
 // being `longest` (0: none). The paper's rule: proportional to the darkness, cross strokes
 // where it passes 1/2, short ones dropped. Tone matching draws full-length candidates
@@ -211,9 +218,7 @@ class Hatcher {
       lo.family = family;
       lo.maxLength = 0.5 * length;
       if (even) lo.blocked = [&grid, d = 0.5 * o_.separation](const Vec3& q) { return grid.near(q, d); };
-      const std::vector<Vec3> a = trace(-heading, lo), b = trace(heading, lo);
-      std::vector<Vec3> line(a.rbegin(), a.rend());
-      line.insert(line.end(), b.begin() + 1, b.end());
+      const std::vector<Vec3> line = joinHalves(trace(-heading, lo), trace(heading, lo));
       if (even) {
         for (const Vec3& q : line) grid.add(q);
       }
@@ -608,8 +613,7 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o)
       lo.maxLength = 0.5 * c.strokeLength;
       const auto a = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, -heading, lo).points;
       const auto b = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, heading, lo).points;
-      cs.line[f].assign(a.rbegin(), a.rend());
-      cs.line[f].insert(cs.line[f].end(), b.begin() + 1, b.end());
+      cs.line[f] = joinHalves(a, b);
       cs.centre[f] = a.size() - 1;
     }
   }, po);

@@ -174,15 +174,9 @@ std::optional<SmurfPoint> StreamSmurf::pointAtParameters(double s, double t) con
 }
 
 std::vector<SmurfPoint> StreamSmurf::parameterGrid(std::size_t count, std::uint64_t seed) const {
-  const auto n = std::size_t(std::max(1.0, std::round(std::sqrt(double(count)))));
-  detail::SplitMix64 rng(seed);
   std::vector<SmurfPoint> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      const double s = (double(i) + rng.uniform()) / double(n);
-      const double t = (double(j) + rng.uniform()) / double(n) * options_.surface.maxTime;
-      if (auto p = pointAtParameters(s, t)) out.push_back(std::move(*p));
-    }
+  for (const auto& [a, b] : detail::jitteredGrid(count, seed)) {
+    if (auto p = pointAtParameters(a, b * options_.surface.maxTime)) out.push_back(std::move(*p));
   }
   return out;
 }
