@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <concepts>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <unordered_map>
+#include <string_view>
 
 #include "smurf/core/error.h"
 
@@ -29,12 +31,43 @@ std::string readAll(const fs::path& path) {
   return s.str();
 }
 
+std::string describe(const char* what) { return what; }
+template <class F>
+  requires std::invocable<const F&>
+std::string describe(const F& what) {
+  return what();
+}
+
+// A number as C++ spells it, whatever the program's locale (std::from_chars; a leading '+'
+// is accepted too). Beyond a double (1e999) or below its smallest normal it is the value
+// strtod gives, so that an overflow is reported as a non-finite coordinate and an underflow
+// is kept. False when `tok` is not a number.
+bool parseNumber(std::string_view tok, double& v) {
+  const char* b = tok.data() + (tok.size() > 1 && tok[0] == '+');
+  const char* e = tok.data() + tok.size();
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
+    v = std::strtod(std::string(tok).c_str(), nullptr);
+    return true;
+  }
+  return r.ec == std::errc() && r.ptr == e && b != e;
+}
+
+// An integer at the start of `tok`; `rest` is what follows it.
+bool parseInteger(std::string_view tok, long long& v, std::string_view& rest) {
+  const char* b = tok.data() + (tok.size() > 1 && tok[0] == '+');
+  const char* e = tok.data() + tok.size();
+  const auto r = std::from_chars(b, e, v);
+  rest = std::string_view(r.ptr, std::size_t(e - r.ptr));
+  return r.ec == std::errc();
+}
+
 // Whitespace-separated tokens of a text, with line numbers for messages.
 class Tokens {
  public:
   Tokens(const std::string& text, std::size_t pos, std::string file)
       : t_(text), p_(pos), file_(std::move(file)) {}
-  bool next(std::string& tok) {
+  bool next(std::string_view& tok) {
     while (p_ < t_.size()) {
       if (t_[p_] == '#') {  // comment to end of line
         while (p_ < t_.size() && t_[p_] != '\n') ++p_;
@@ -48,26 +81,38 @@ class Tokens {
     if (p_ >= t_.size()) return false;
     const std::size_t b = p_;
     while (p_ < t_.size() && !std::isspace(static_cast<unsigned char>(t_[p_]))) ++p_;
-    tok.assign(t_, b, p_ - b);
+    tok = std::string_view(t_).substr(b, p_ - b);
     return true;
   }
-  std::string need(const std::string& what) {
-    std::string tok;
-    if (!next(tok)) fail(file_, what + ": the file ends early (truncated?)");
+  bool next(std::string& tok) {
+    std::string_view v;
+    if (!next(v)) return false;
+    tok.assign(v);
+    return true;
+  }
+  // `what` names the item for messages: a string, or a callable making one (called only
+  // when the message is needed, so that a reader's hot loop builds no strings).
+  template <class What>
+  std::string_view need(const What& what) {
+    std::string_view tok;
+    if (!next(tok)) fail(file_, describe(what) + ": the file ends early (truncated?)");
     return tok;
   }
-  double number(const std::string& what) {
-    const std::string tok = need(what);
-    char* end = nullptr;
-    const double v = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end) fail(file_, what + ": '" + tok + "' is not a number");
+  template <class What>
+  double number(const What& what) {
+    const std::string_view tok = need(what);
+    double v = 0.0;
+    if (!parseNumber(tok, v)) fail(file_, describe(what) + ": '" + std::string(tok) + "' is not a number");
     return v;
   }
-  long long integer(const std::string& what) {
-    const std::string tok = need(what);
-    char* end = nullptr;
-    const long long v = std::strtoll(tok.c_str(), &end, 10);
-    if (end == tok.c_str() || *end) fail(file_, what + ": '" + tok + "' is not an integer");
+  template <class What>
+  long long integer(const What& what) {
+    const std::string_view tok = need(what);
+    long long v = 0;
+    std::string_view rest;
+    if (!parseInteger(tok, v, rest) || !rest.empty()) {
+      fail(file_, describe(what) + ": '" + std::string(tok) + "' is not an integer");
+    }
     return v;
   }
   int line() const { return line_; }
@@ -91,7 +136,7 @@ std::uint32_t index(long long i, std::size_t nv, const std::string& file, std::s
 
 void readOff(const std::string& text, const std::string& file, std::vector<Vec3>& pos, Polygons& faces) {
   Tokens t(text, 0, file);
-  const std::string magic = t.need("header");
+  const std::string magic(t.need("header"));
   if (magic != "OFF" && magic != "COFF" && magic != "NOFF") fail(file, "header: expected OFF, got '" + magic + "'");
   const long long nv = t.integer("vertex count"), nf = t.integer("face count");
   t.integer("edge count");
@@ -99,56 +144,67 @@ void readOff(const std::string& text, const std::string& file, std::vector<Vec3>
   if (std::size_t(nv + nf) > text.size()) fail(file, "header: more vertices and faces than the file can hold");
   pos.resize(std::size_t(nv));
   for (long long i = 0; i < nv; ++i) {
-    const std::string w = "vertex " + std::to_string(i);
+    const auto w = [i] { return "vertex " + std::to_string(i); };
     // One coordinate per statement: the order of a call's arguments is unspecified.
     const double x = t.number(w), y = t.number(w), z = t.number(w);
     pos[i] = Vec3(x, y, z);
-    if (magic == "COFF") for (int c = 0; c < 4; ++c) t.number(w + " colour");
-    if (magic == "NOFF") for (int c = 0; c < 3; ++c) t.number(w + " normal");
+    if (magic == "COFF") for (int c = 0; c < 4; ++c) t.number([&] { return w() + " colour"; });
+    if (magic == "NOFF") for (int c = 0; c < 3; ++c) t.number([&] { return w() + " normal"; });
   }
   faces.resize(std::size_t(nf));
   // OFF faces may carry colours after their indices: read each face's line by count.
   for (long long f = 0; f < nf; ++f) {
-    const std::string w = "face " + std::to_string(f);
-    const long long n = t.integer(w + " size");
-    if (n < 3 || n > 1000000) fail(file, w + ": " + std::to_string(n) + " vertices (need at least 3)");
+    const auto w = [f] { return "face " + std::to_string(f); };
+    const long long n = t.integer([&] { return w() + " size"; });
+    if (n < 3 || n > 1000000) fail(file, w() + ": " + std::to_string(n) + " vertices (need at least 3)");
+    faces[f].reserve(std::size_t(n));
     for (long long k = 0; k < n; ++k) faces[f].push_back(index(t.integer(w), pos.size(), file, std::size_t(f)));
   }
 }
 
 void readObj(const std::string& text, const std::string& file, std::vector<Vec3>& pos, Polygons& faces) {
-  std::istringstream in(text);
-  std::string line;
+  std::vector<std::vector<std::pair<long long, int>>> rawFaces;  // indices as written, and the line
+  std::vector<std::string_view> tok;
   int lineNo = 0;
-  std::vector<std::pair<long long, int>> raw;  // indices as written, and the line
-  std::vector<std::vector<std::pair<long long, int>>> rawFaces;
-  while (std::getline(in, line)) {
+  for (std::size_t p = 0; p < text.size();) {
+    std::size_t e = text.find('\n', p);
+    if (e == std::string::npos) e = text.size();
+    const std::string_view line(text.data() + p, e - p);
+    p = e + 1;
     ++lineNo;
-    std::istringstream l(line);
-    std::string key;
-    if (!(l >> key) || key[0] == '#') continue;
-    if (key == "v") {
-      Vec3 p;
-      if (!(l >> p.x >> p.y >> p.z)) fail(file, "line " + std::to_string(lineNo) + ": 'v' needs three numbers");
-      pos.push_back(p);
-    } else if (key == "f") {
-      std::vector<std::pair<long long, int>> f;
-      std::string tok;
-      while (l >> tok) {
-        char* end = nullptr;
-        const long long i = std::strtoll(tok.c_str(), &end, 10);  // "i", "i/t", "i//n", "i/t/n"
-        if (end == tok.c_str() || (*end && *end != '/')) {
-          fail(file, "line " + std::to_string(lineNo) + ": '" + tok + "' is not a vertex index");
+    tok.clear();
+    for (std::size_t i = 0; i < line.size();) {
+      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      const std::size_t b = i;
+      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      if (i > b) tok.push_back(line.substr(b, i - b));
+    }
+    if (tok.empty() || tok[0][0] == '#') continue;
+    const auto where = [&] { return "line " + std::to_string(lineNo); };
+    if (tok[0] == "v") {
+      Vec3 v;
+      if (tok.size() < 4 || !parseNumber(tok[1], v.x) || !parseNumber(tok[2], v.y) || !parseNumber(tok[3], v.z)) {
+        fail(file, where() + ": 'v' needs three numbers");
+      }
+      pos.push_back(v);
+    } else if (tok[0] == "f") {
+      auto& f = rawFaces.emplace_back();
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        long long i = 0;
+        std::string_view rest;  // "i", "i/t", "i//n", "i/t/n"
+        if (!parseInteger(tok[k], i, rest) || (!rest.empty() && rest[0] != '/')) {
+          fail(file, where() + ": '" + std::string(tok[k]) + "' is not a vertex index");
         }
         f.emplace_back(i, lineNo);
       }
-      if (f.size() < 3) fail(file, "line " + std::to_string(lineNo) + ": a face needs at least 3 vertices");
-      rawFaces.push_back(std::move(f));
+      if (f.size() < 3) fail(file, where() + ": a face needs at least 3 vertices");
     }
   }
   // Indices are 1-based; negative ones count back from the vertices read so far (here: all).
+  faces.reserve(rawFaces.size());
   for (std::size_t fi = 0; fi < rawFaces.size(); ++fi) {
     std::vector<std::uint32_t> f;
+    f.reserve(rawFaces[fi].size());
     for (const auto& [i, ln] : rawFaces[fi]) {
       const long long k = i > 0 ? i - 1 : (i < 0 ? (long long)pos.size() + i : -1);
       if (k < 0 || std::size_t(k) >= pos.size()) {
@@ -161,33 +217,59 @@ void readObj(const std::string& text, const std::string& file, std::vector<Vec3>
   }
 }
 
-// PLY: types and their sizes.
-int plyTypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
+// PLY: scalar types, parsed once from the header (the body is read value by value).
+enum class PlyType : std::uint8_t { None, Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+PlyType plyType(const std::string& t) {
+  if (t == "char" || t == "int8") return PlyType::Int8;
+  if (t == "uchar" || t == "uint8") return PlyType::UInt8;
+  if (t == "short" || t == "int16") return PlyType::Int16;
+  if (t == "ushort" || t == "uint16") return PlyType::UInt16;
+  if (t == "int" || t == "int32") return PlyType::Int32;
+  if (t == "uint" || t == "uint32") return PlyType::UInt32;
+  if (t == "float" || t == "float32") return PlyType::Float32;
+  if (t == "double" || t == "float64") return PlyType::Float64;
+  return PlyType::None;
+}
+
+int plyTypeSize(PlyType t) {
+  switch (t) {
+    case PlyType::Int8: case PlyType::UInt8: return 1;
+    case PlyType::Int16: case PlyType::UInt16: return 2;
+    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
+    case PlyType::Float64: return 8;
+    case PlyType::None: break;
+  }
   return 0;
 }
 
-double plyValue(const unsigned char* p, const std::string& t, bool swap) {
+template <class T>
+double plyAs(const unsigned char* p, int n, bool swap) {
   unsigned char b[8];
-  const int n = plyTypeSize(t);
   for (int i = 0; i < n; ++i) b[i] = swap ? p[n - 1 - i] : p[i];
-  if (t == "char" || t == "int8") return double(static_cast<signed char>(b[0]));
-  if (t == "uchar" || t == "uint8") return double(b[0]);
-  if (t == "short" || t == "int16") { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-  if (t == "ushort" || t == "uint16") { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-  if (t == "int" || t == "int32") { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-  if (t == "uint" || t == "uint32") { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-  if (t == "float" || t == "float32") { float v; std::memcpy(&v, b, 4); return v; }
-  double v;
-  std::memcpy(&v, b, 8);
-  return v;
+  T v;
+  std::memcpy(&v, b, sizeof v);
+  return double(v);
+}
+
+double plyValue(const unsigned char* p, PlyType t, bool swap) {
+  switch (t) {
+    case PlyType::Int8: return plyAs<std::int8_t>(p, 1, swap);
+    case PlyType::UInt8: return plyAs<std::uint8_t>(p, 1, swap);
+    case PlyType::Int16: return plyAs<std::int16_t>(p, 2, swap);
+    case PlyType::UInt16: return plyAs<std::uint16_t>(p, 2, swap);
+    case PlyType::Int32: return plyAs<std::int32_t>(p, 4, swap);
+    case PlyType::UInt32: return plyAs<std::uint32_t>(p, 4, swap);
+    case PlyType::Float32: return plyAs<float>(p, 4, swap);
+    case PlyType::Float64: return plyAs<double>(p, 8, swap);
+    case PlyType::None: break;
+  }
+  return 0.0;
 }
 
 struct PlyProperty {
-  std::string name, type, countType;  // countType set for lists
+  std::string name;
+  PlyType type = PlyType::None, countType = PlyType::None;  // countType set for lists
 };
 struct PlyElement {
   std::string name;
@@ -217,10 +299,13 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
     } else if (key == "property") {
       if (elements.empty()) fail(file, "header: a property before any element");
       PlyProperty p;
-      l >> p.type;
-      if (p.type == "list") l >> p.countType >> p.type;
+      std::string type, countType;
+      l >> type;
+      if (type == "list") l >> countType >> type;
       l >> p.name;
-      if (!plyTypeSize(p.type) || (!p.countType.empty() && !plyTypeSize(p.countType))) {
+      p.type = plyType(type);
+      p.countType = countType.empty() ? PlyType::None : plyType(countType);
+      if (p.type == PlyType::None || (!countType.empty() && p.countType == PlyType::None)) {
         fail(file, "header: property '" + p.name + "' has an unknown type");
       }
       elements.back().props.push_back(p);
@@ -235,10 +320,14 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
   const bool ascii = format == "ascii";
   const bool swap = (format == "binary_big_endian") != (std::endian::native == std::endian::big);
   Tokens tok(text, p, file);
-  auto readScalar = [&](const std::string& type, const std::string& what) -> double {
-    if (ascii) return tok.number(what);
+  // Messages name the element and its index; they are only spelled out when needed.
+  std::string elementName;
+  std::size_t row = 0;
+  auto what = [&](const char* part = "") { return elementName + " " + std::to_string(row) + part; };
+  auto readScalar = [&](PlyType type, const char* part = "") -> double {
+    if (ascii) return tok.number([&] { return what(part); });
     const int n = plyTypeSize(type);
-    if (p + n > text.size()) fail(file, what + ": the file ends early (truncated?)");
+    if (p + n > text.size()) fail(file, what(part) + ": the file ends early (truncated?)");
     const double v = plyValue(reinterpret_cast<const unsigned char*>(text.data()) + p, type, swap);
     p += n;
     return v;
@@ -259,26 +348,28 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
     if (e.count > text.size()) fail(file, "header: element '" + e.name + "' claims more entries than the file holds");
     if (isVertex) pos.resize(e.count);
     if (isFace) faces.resize(e.count);
+    elementName = e.name;
     for (std::size_t i = 0; i < e.count; ++i) {
-      const std::string what = e.name + " " + std::to_string(i);
+      row = i;
       for (int k = 0; k < int(e.props.size()); ++k) {
         const PlyProperty& pr = e.props[k];
-        if (!pr.countType.empty()) {
-          const double n = readScalar(pr.countType, what + " list size");
-          if (!(n >= 0 && n <= 1e6)) fail(file, what + ": bad list size");
+        if (pr.countType != PlyType::None) {
+          const double n = readScalar(pr.countType, " list size");
+          if (!(n >= 0 && n <= 1e6)) fail(file, what() + ": bad list size");
+          if (isFace && k == iface) faces[i].reserve(std::size_t(n));
           for (int c = 0; c < int(n); ++c) {
-            const double v = readScalar(pr.type, what);
+            const double v = readScalar(pr.type);
             if (isFace && k == iface) {
               if (!haveVertices) fail(file, "faces come before vertices");
-              if (v != std::floor(v)) fail(file, what + ": index " + std::to_string(v) + " is not an integer");
+              if (v != std::floor(v)) fail(file, what() + ": index " + std::to_string(v) + " is not an integer");
               faces[i].push_back(index((long long)v, pos.size(), file, i));
             }
           }
           if (isFace && k == iface && faces[i].size() < 3) {
-            fail(file, what + ": " + std::to_string(faces[i].size()) + " vertices (need at least 3)");
+            fail(file, what() + ": " + std::to_string(faces[i].size()) + " vertices (need at least 3)");
           }
         } else {
-          const double v = readScalar(pr.type, what);
+          const double v = readScalar(pr.type);
           if (isVertex) {
             if (k == ix) pos[i].x = v;
             if (k == iy) pos[i].y = v;
@@ -315,7 +406,7 @@ void readStl(const std::string& text, const std::string& file, std::vector<Vec3>
   std::string w;
   while (t.next(w)) {
     if (w == "vertex") {
-      const std::string what = "vertex " + std::to_string(corners.size());
+      const auto what = [n = corners.size()] { return "vertex " + std::to_string(n); };
       const double x = t.number(what), y = t.number(what), z = t.number(what);  // in this order
       corners.emplace_back(x, y, z);
     }
@@ -357,101 +448,105 @@ TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons,
   }
   TriangleMesh mesh;
   mesh.positions = std::move(positions);
-  std::map<std::array<std::uint32_t, 3>, std::size_t> seen;  // sorted vertex triples
+  const std::size_t nv = mesh.positions.size();
+  // The fan triangles of every polygon, degenerate ones counted and dropped.
+  std::vector<std::array<std::uint32_t, 3>> fan;
+  fan.reserve(polygons.size());
   for (std::size_t f = 0; f < polygons.size(); ++f) {
     const auto& poly = polygons[f];
     if (poly.size() < 3) fail(name, "face " + std::to_string(f) + " has fewer than 3 vertices");
     for (std::uint32_t v : poly) {
-      if (v >= mesh.positions.size()) {
+      if (v >= nv) {
         fail(name, "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " is out of range");
       }
     }
     if (poly.size() > 3) ++report.polygonsTriangulated;
-    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {  // fan
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
       const std::array<std::uint32_t, 3> t{poly[0], poly[k], poly[k + 1]};
       const Vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
       if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || glm::length(glm::cross(b - a, c - a)) == 0.0) {
         ++report.degenerateFaces;
         continue;
       }
-      auto key = t;
-      std::sort(key.begin(), key.end());
-      if (!seen.emplace(key, f).second) {
-        ++report.duplicateFaces;
-        continue;
-      }
-      mesh.triangles.push_back(t);
+      fan.push_back(t);
     }
   }
-  // Edges: how many triangles use each (undirected); boundary edges are used once.
-  std::unordered_map<std::uint64_t, int> edges;
-  std::vector<int> used(mesh.positions.size(), 0);
-  auto key = [](std::uint32_t a, std::uint32_t b) {
-    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-  };
+  // Duplicates (the same vertex set as an earlier triangle): sorted by their vertex sets, the
+  // first of each run is kept. Sorting, not a tree or a hash table: no allocation per face.
+  {
+    std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> keys(fan.size());
+    for (std::size_t i = 0; i < fan.size(); ++i) {
+      keys[i] = {fan[i], std::uint32_t(i)};
+      std::sort(keys[i].first.begin(), keys[i].first.end());
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<bool> duplicate(fan.size(), false);
+    for (std::size_t i = 1; i < keys.size(); ++i) {
+      if (keys[i].first == keys[i - 1].first) duplicate[keys[i].second] = true;
+    }
+    mesh.triangles.reserve(fan.size());
+    for (std::size_t i = 0; i < fan.size(); ++i) {
+      if (duplicate[i]) ++report.duplicateFaces;
+      else mesh.triangles.push_back(fan[i]);
+    }
+  }
+  // Every vertex's triangles (compressed rows), then, vertex by vertex, the other corners of
+  // those triangles sorted: a run of equal neighbours w is the edge (v, w), its length the
+  // number of triangles on it (one: a boundary edge; three or more: non-manifold).
+  std::vector<std::uint32_t> used(nv, 0);
   for (const auto& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      ++edges[key(t[k], t[(k + 1) % 3])];
-      ++used[t[k]];
-    }
+    for (std::uint32_t v : t) ++used[v];
   }
-  report.isolatedVertices = std::size_t(std::count(used.begin(), used.end(), 0));
-  // Boundary loops: connected components of the boundary-edge graph.
-  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> boundary;
-  for (const auto& [k, n] : edges) {
-    if (n > 2) ++report.nonManifoldEdges;
-    if (n == 1) {
-      const auto a = std::uint32_t(k >> 32), b = std::uint32_t(k & 0xffffffffu);
-      boundary[a].push_back(b);
-      boundary[b].push_back(a);
-    }
-  }
-  std::unordered_map<std::uint32_t, bool> visited;
-  for (const auto& [v, nbrs] : boundary) {
-    if (visited[v]) continue;
-    ++report.boundaryLoops;
-    std::vector<std::uint32_t> stack{v};
-    visited[v] = true;
-    while (!stack.empty()) {
-      const std::uint32_t x = stack.back();
-      stack.pop_back();
-      for (std::uint32_t y : boundary[x]) {
-        if (!visited[y]) {
-          visited[y] = true;
-          stack.push_back(y);
-        }
-      }
-    }
-  }
-  // Non-manifold vertices: a vertex whose triangles form more than one fan. Triangles around
-  // v are joined when they share an edge (v, w); union-find over them, per vertex.
-  std::vector<std::vector<std::uint32_t>> around(mesh.positions.size());
+  report.isolatedVertices = std::size_t(std::count(used.begin(), used.end(), 0u));
+  std::vector<std::uint32_t> start(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] = start[v] + used[v];
+  std::vector<std::uint32_t> around(start.back()), fill(start.begin(), start.end() - 1);
   for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-    for (std::uint32_t v : mesh.triangles[f]) around[v].push_back(f);
+    for (std::uint32_t v : mesh.triangles[f]) around[fill[v]++] = f;
   }
-  std::vector<std::size_t> parent;
-  std::unordered_map<std::uint32_t, std::size_t> firstWithEdge;  // other vertex w -> face slot
-  for (std::size_t v = 0; v < around.size(); ++v) {
-    const auto& fs = around[v];
-    if (fs.size() < 2) continue;
-    parent.resize(fs.size());
-    for (std::size_t i = 0; i < fs.size(); ++i) parent[i] = i;
-    auto find = [&](std::size_t i) {
-      while (parent[i] != i) i = parent[i] = parent[parent[i]];
-      return i;
-    };
-    firstWithEdge.clear();
-    for (std::size_t i = 0; i < fs.size(); ++i) {
-      for (std::uint32_t w : mesh.triangles[fs[i]]) {
-        if (w == v) continue;
-        const auto [it, added] = firstWithEdge.emplace(w, i);
-        if (!added) parent[find(i)] = find(it->second);
+  // Union-find, for the boundary loops (over vertices) and for the fans around a vertex.
+  auto find = [](std::vector<std::uint32_t>& parent, std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<std::uint32_t> loopParent, boundaryVertices, fanParent;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> others;  // (w, slot of the triangle)
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    const std::uint32_t k = used[v];
+    others.clear();
+    fanParent.resize(k);
+    for (std::uint32_t i = 0; i < k; ++i) {
+      fanParent[i] = i;
+      for (std::uint32_t w : mesh.triangles[around[start[v] + i]]) {
+        if (w != v) others.emplace_back(w, i);
       }
     }
-    std::size_t roots = 0;
-    for (std::size_t i = 0; i < fs.size(); ++i) roots += find(i) == i;
-    if (roots > 1) ++report.nonManifoldVertices;
+    std::sort(others.begin(), others.end());
+    for (std::size_t i = 0; i < others.size();) {
+      std::size_t j = i + 1;
+      for (; j < others.size() && others[j].first == others[i].first; ++j) {
+        fanParent[find(fanParent, others[j].second)] = find(fanParent, others[i].second);
+      }
+      const std::uint32_t w = others[i].first;
+      if (v < w && j - i > 2) ++report.nonManifoldEdges;
+      if (v < w && j - i == 1) {
+        if (loopParent.empty()) {
+          loopParent.resize(nv);
+          for (std::uint32_t x = 0; x < nv; ++x) loopParent[x] = x;
+        }
+        loopParent[find(loopParent, v)] = find(loopParent, w);
+        boundaryVertices.push_back(v);
+      }
+      i = j;
+    }
+    std::uint32_t fans = 0;
+    for (std::uint32_t i = 0; i < k; ++i) fans += find(fanParent, i) == i;
+    if (fans > 1) ++report.nonManifoldVertices;
   }
+  // Boundary loops: connected components of the boundary edges.
+  for (std::uint32_t& v : boundaryVertices) v = find(loopParent, v);
+  std::sort(boundaryVertices.begin(), boundaryVertices.end());
+  report.boundaryLoops = std::size_t(std::unique(boundaryVertices.begin(), boundaryVertices.end()) - boundaryVertices.begin());
   if (mesh.triangles.empty()) fail(name, "no usable triangles (" + report.summary() + ")");
   return mesh;
 }

@@ -175,6 +175,36 @@ TEST_F(MeshFiles, DefectsAreCountedOrRejected) {
   open = open.substr(0, open.rfind("4 0 4 7 3"));
   readMesh(file("open.off", open), box);
   EXPECT_EQ(box.boundaryLoops, 1u);
+  // The cube without its top and bottom: a tube with two boundary loops.
+  MeshReport tube;
+  readMesh(file("tube.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                            "f 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"), tube);
+  EXPECT_EQ(tube.boundaryLoops, 2u);
+  EXPECT_EQ(tube.nonManifoldEdges + tube.nonManifoldVertices + tube.isolatedVertices, 0u);
+}
+
+TEST_F(MeshFiles, NumbersAreReadAsCppSpellsThem) {
+  // Full double precision, a leading '+', exponents, OBJ's i/t/n index forms, CRLF lines.
+  MeshReport r;
+  const TriangleMesh m = readMesh(file("digits.obj", "v +0.12345678901234567 0 0\r\nv 1e0 0 0\r\n"
+                                                     "v 0 1.0E+0 -0\r\nvt 0 0\r\nf 1/1 2//1 3/1/1\r\n"),
+                                  r);
+  ASSERT_EQ(m.positions.size(), 3u);
+  EXPECT_EQ(m.positions[0].x, 0.12345678901234567);
+  EXPECT_EQ(m.positions[2], Vec3(0, 1, 0));
+  EXPECT_EQ(m.triangles.size(), 1u);
+  // Not numbers, and numbers beyond a double: named errors.
+  EXPECT_NE(error("comma.off", "OFF\n3 1 0\n0,5 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").find("vertex 0: '0,5' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error("big.off", "OFF\n3 1 0\n1e999 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").find("vertex 0 has a non-finite"),
+            std::string::npos);
+  EXPECT_NE(error("short.obj", "v 0 0\n").find("line 1: 'v' needs three numbers"), std::string::npos);
+  EXPECT_NE(error("idx.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x3\n").find("line 4: 'x3' is not a vertex index"),
+            std::string::npos);
+  EXPECT_NE(error("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                               "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                               "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n").find("vertex 1: 'zero' is not a number"),
+            std::string::npos);
 }
 
 // An icosphere, counter-clockwise from outside.
