@@ -78,6 +78,10 @@ add_test(NAME tool_scene_and_surface_conflict
 set_tests_properties(tool_scene_and_surface_conflict PROPERTIES PASS_REGULAR_EXPRESSION "either a scene file")
 smurf_test(mesh_test mesh/mesh_test.cpp)
 smurf_test(mesh_curvature_test mesh/mesh_curvature_test.cpp)
+# The OpenMesh adapter is header-only: only its test (and a user's program) links OpenMesh.
+find_package(OpenMesh CONFIG REQUIRED)
+smurf_test(openmesh_adapter_test mesh/openmesh_adapter_test.cpp)
+target_link_libraries(openmesh_adapter_test PRIVATE OpenMeshCore)
 target_include_directories(mesh_curvature_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 smurf_test(curvature_tool_test apps/curvature_tool_test.cpp)
 target_compile_definitions(curvature_tool_test PRIVATE SMURF_TOOL="$<TARGET_FILE:smurf_tool>")
