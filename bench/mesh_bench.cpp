@@ -28,13 +28,15 @@ double seconds(const std::function<void()>& f) {
   return best;
 }
 
-// The peer: what a user would write with Embree alone (float scene, default flags).
+// The peer: what a user would write with Embree alone (float scene, default flags). First
+// hits run on a scene without any filter; all hits on one whose geometry has a counting
+// filter (a filter on the geometry is called for every candidate, also by first-hit rays).
 struct RawEmbree {
   RTCDevice device;
-  RTCScene scene;
-  explicit RawEmbree(const smurf::TriangleMesh& m) {
-    device = rtcNewDevice(nullptr);
-    scene = rtcNewScene(device);
+  RTCScene scene, counting, robust;
+  RTCScene build(const smurf::TriangleMesh& m, bool countingFilter, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE) const {
+    RTCScene s = rtcNewScene(device);
+    rtcSetSceneFlags(s, flags);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, m.positions.size()));
     auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, m.triangles.size()));
@@ -42,23 +44,31 @@ struct RawEmbree {
       for (int a = 0; a < 3; ++a) v[3 * k + a] = float(m.positions[k][a]);
     for (std::size_t k = 0; k < m.triangles.size(); ++k)
       for (int a = 0; a < 3; ++a) i[3 * k + a] = m.triangles[k][a];
-    rtcSetGeometryIntersectFilterFunction(g, [](const RTCFilterFunctionNArguments* args) {
-      auto* count = *reinterpret_cast<long* const*>(reinterpret_cast<const char*>(args->context) + sizeof(RTCIntersectContext));
-      if (!count) return;  // first-hit mode
-      ++*count;
-      args->valid[0] = 0;
-    });
+    if (countingFilter) {
+      rtcSetGeometryIntersectFilterFunction(g, [](const RTCFilterFunctionNArguments* args) {
+        ++**reinterpret_cast<long* const*>(reinterpret_cast<const char*>(args->context) + sizeof(RTCIntersectContext));
+        args->valid[0] = 0;
+      });
+    }
     rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
+    rtcAttachGeometry(s, g);
     rtcReleaseGeometry(g);
-    rtcCommitScene(scene);
+    rtcCommitScene(s);
+    return s;
+  }
+  explicit RawEmbree(const smurf::TriangleMesh& m) : device(rtcNewDevice(nullptr)) {
+    scene = build(m, false);
+    counting = build(m, true);
+    robust = build(m, false, RTC_SCENE_FLAG_ROBUST);  // for the breakdown of smurf's extra time
   }
   ~RawEmbree() {
     rtcReleaseScene(scene);
+    rtcReleaseScene(counting);
+    rtcReleaseScene(robust);
     rtcReleaseDevice(device);
   }
   // First hit: returns primID or -1. With `count`, counts every hit instead.
-  long cast(const smurf::Ray& r, long* count) const {
+  long cast(const smurf::Ray& r, long* count, bool robustScene = false) const {
     struct {
       RTCIntersectContext ctx;
       long* count;
@@ -75,7 +85,7 @@ struct RawEmbree {
     rh.ray.tfar = std::numeric_limits<float>::infinity();
     rh.ray.mask = 0xffffffffu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &c.ctx, &rh);
+    rtcIntersect1(count ? counting : robustScene ? robust : scene, &c.ctx, &rh);
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1 : long(rh.hit.primID);
   }
 };
@@ -107,6 +117,39 @@ void run(const std::filesystem::path& file) {
       for (const auto& r : *rays) sink = sink + double(raw.cast(r, nullptr));
     });
     std::printf("%-34s %14.0f %14.0f %8.2f\n", name, rays->size() / ts, rays->size() / te, te / ts);
+  }
+  // Where smurf's extra time on random first hits goes: Embree in robust mode (what smurf
+  // builds), then the double-precision refinement of the face it found (smurf's own
+  // triangles and vertices: memory Embree's traversal did not touch), then smurf's whole
+  // first hit without and with the Phong normal. Each as a ratio to plain Embree above.
+  {
+    volatile double sink = 0;
+    const double n = double(randRays.size());
+    const double plain = seconds([&] {
+      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr));
+    });
+    const double robustOnly = seconds([&] {
+      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, true));
+    });
+    const double refined = seconds([&] {
+      for (const auto& r : randRays) {
+        const long f = raw.cast(r, nullptr, true);
+        if (f >= 0)
+          if (auto h = s->refineHit(r, std::uint32_t(f))) sink = sink + h->t;
+      }
+    });
+    const double hitOnly = seconds([&] {
+      for (const auto& r : randRays)
+        if (auto p = s->firstHit(r)) sink = sink + p->position().x;
+    });
+    const double withNormal = seconds([&] {
+      for (const auto& r : randRays)
+        if (auto p = s->firstHit(r)) sink = sink + p->position().x + p->normal().x;
+    });
+    std::printf("  breakdown, random first hits (ns/ray, ratio to plain Embree): plain %.0f; robust %.0f (%.2f);\n"
+                "  + double refinement %.0f (%.2f); smurf position %.0f (%.2f); + Phong normal %.0f (%.2f)\n",
+                1e9 * plain / n, 1e9 * robustOnly / n, plain / robustOnly, 1e9 * refined / n, plain / refined,
+                1e9 * hitOnly / n, plain / hitOnly, 1e9 * withNormal / n, plain / withNormal);
   }
   long hitsS = 0, hitsE = 0;
   const double ts = seconds([&] {
