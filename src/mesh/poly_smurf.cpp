@@ -45,8 +45,7 @@ void filter(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     const std::uint32_t face = RTCHitN_primID(args->hit, args->N, i);
-    const bool culled = q->backfaceCulling &&
-                        glm::dot(q->self->faceNormal(face), q->ray->direction) >= 0.0;
+    const bool culled = q->backfaceCulling && !q->self->facesRay(face, q->ray->direction);
     const bool done = q->skip && std::find(q->skip->begin(), q->skip->end(), face) != q->skip->end();
     const auto h = culled || done ? std::nullopt : q->self->refineHit(*q->ray, face);
     if (h && q->collect && h->t >= q->minT) q->collect->push_back(*h);
@@ -81,6 +80,7 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
   for (const Vec3& p : mesh_.positions) bounds_ = bounds_.merged(Bounds{p, p});
   if (options_.orientOutward) report_.orientationFlipped = smurf::orientOutward(mesh_);
   topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
+  closed_ = report_.boundaryLoops == 0 && report_.nonManifoldEdges == 0;
   vertexNormals_ = smurf::vertexNormals(mesh_, options_.weighting);
 
   // The Embree scene, built once; queries are thread-safe from here on.
@@ -221,37 +221,105 @@ void PolySmurf::addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out,
   out.push_back(h);
 }
 
-void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
-  if (options_.backfaceCulling) return hitsByPasses(ray, out);
-  // One traversal whose filter records every candidate (in double precision) and rejects it,
-  // then sorted, with the copies of a crossing through an edge or a vertex merged.
-  std::vector<Hit> all;
+// One traversal whose filter records every candidate (in double precision) and rejects it.
+void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
   QueryContext q{{}, this, &ray, false, nullptr, -std::numeric_limits<double>::infinity(), &all};
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
   RTCRayHit rh = embreeRay(ray);
   rtcIntersect1(embree_->scene, &q.embree, &rh);
+}
+
+// Along a ray, crossings alternate between entering (against the face normal) and leaving,
+// and a ray with no end leaves last.
+bool PolySmurf::crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const {
+  for (std::size_t i = first; i < out.size(); ++i) {
+    const bool entering = facesRay(out[i].primitive, ray.direction);
+    if (i > first && entering == facesRay(out[i - 1].primitive, ray.direction)) return false;
+    if (i + 1 == out.size() && std::isinf(ray.tMax) && entering) return false;
+  }
+  return true;
+}
+
+// On a closed mesh: is the ray's start inside? The crossings of the ray going back from there
+// (one recording traversal) are odd in number exactly when it is. Empty when the ray has no
+// start (tMin = -inf) or the backward ray is itself not self-consistent.
+std::optional<bool> PolySmurf::startsInside(const Ray& ray) const {
+  if (!std::isfinite(ray.tMin)) return std::nullopt;
+  const Ray back{ray.at(ray.tMin), -ray.direction, 0.0, std::numeric_limits<double>::infinity()};
+  std::vector<Hit> all, crossings;
+  allCandidates(back, all);
+  std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+  for (const Hit& h : all) addCrossing(back, h, crossings, 0);
+  if (!crossingsAlternate(back, crossings, 0)) return std::nullopt;
+  return crossings.size() % 2 == 1;
+}
+
+// The last resort for a ray whose crossings Embree's single-precision traversal cannot all
+// see (measured: a ray exactly through a vertex, far from its origin, slipping between the
+// vertex's faces in every pass). Candidate faces come from the hits found so far and from
+// four rays offset sideways by 1e-6 of the mesh size, which pass beside the vertex and meet
+// one of its faces; every face around a vertex of a candidate is then tested against the
+// ray itself in double precision, a hit counting when its barycentrics are no further than
+// 1e-12 outside the triangle, and the crossings are rebuilt from those tests alone.
+void PolySmurf::rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size_t first) const {
+  std::vector<std::uint32_t> candidates;
+  for (std::size_t i = first; i < out.size(); ++i) candidates.push_back(out[i].primitive);
+  const Vec3 d = glm::normalize(ray.direction), a = anyPerpendicular(d), b = glm::cross(d, a);
+  const double offset = 1e-6 * bounds_.diagonal();
+  std::vector<Hit> found;
+  for (const Vec3& side : {a, -a, b, -b}) {
+    Ray beside = ray;
+    beside.origin += offset * side;
+    found.clear();
+    allCandidates(beside, found);
+    for (const Hit& h : found) candidates.push_back(h.primitive);
+  }
+  std::vector<std::uint32_t> faces;
+  for (std::uint32_t f : candidates) {
+    for (std::uint32_t v : mesh_.triangles[f]) {
+      for (std::uint32_t g : topology_.faces(v)) faces.push_back(g);
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  std::vector<Hit> exact;
+  for (std::uint32_t f : faces) {
+    const auto h = refineHit(ray, f);
+    if (h && std::min({1.0 - h->u - h->v, h->u, h->v}) >= -1e-12) exact.push_back(*h);
+  }
+  std::sort(exact.begin(), exact.end(), [](const Hit& x, const Hit& y) { return x.t < y.t || (x.t == y.t && x.primitive < y.primitive); });
+  out.resize(first);
+  for (const Hit& h : exact) addCrossing(ray, h, out, first);
+}
+
+void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
+  if (options_.backfaceCulling) return hitsByPasses(ray, out);
+  // One traversal recording every candidate, then sorted, with the copies of a crossing
+  // through an edge or a vertex merged.
+  std::vector<Hit> all;
+  allCandidates(ray, all);
   std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); });
   const std::size_t first = out.size();
   for (const Hit& h : all) addCrossing(ray, h, out, first);
-  // Self-consistency: along a ray, crossings alternate between entering (against the face
-  // normal) and leaving, and a ray with no end leaves last. Where Embree's single-precision
-  // traversal lost a crossing (measured at vertices, far from the ray origin) the pattern
-  // breaks, and the careful multi-pass path redoes the ray. An open mesh can break the
-  // pattern legitimately (a ray through a hole); it then just takes the careful path.
-  bool consistent = true;
-  for (std::size_t i = first; i < out.size() && consistent; ++i) {
-    const bool entering = glm::dot(faceNormal(out[i].primitive), ray.direction) < 0.0;
-    if (i > first) {
-      const bool before = glm::dot(faceNormal(out[i - 1].primitive), ray.direction) < 0.0;
-      consistent = entering != before;
-    }
-    if (i + 1 == out.size() && std::isinf(ray.tMax)) consistent = consistent && !entering;
-  }
-  if (!consistent) {
+  // Where Embree's single-precision traversal lost a crossing (measured at vertices, far
+  // from the ray origin) the crossings stop alternating, and the careful multi-pass path
+  // redoes the ray. An open mesh can break the pattern legitimately (a ray through a hole):
+  // it then just takes the careful path.
+  if (!crossingsAlternate(ray, out, first)) {
     out.resize(first);
     hitsByPasses(ray, out);
   }
+  if (closed_ && lostCrossing(ray, out, first)) rescueCrossings(ray, out, first);
+}
+
+// On a closed mesh, crossings that do not alternate have lost one; and a first crossing
+// leaves only when the ray starts inside, so a lost entry looks the same as a start inside,
+// and the ray's start tells them apart.
+bool PolySmurf::lostCrossing(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const {
+  if (!crossingsAlternate(ray, out, first)) return true;
+  const bool leavesFirst = out.size() > first && !facesRay(out[first].primitive, ray.direction);
+  return leavesFirst && startsInside(ray) == false;
 }
 
 std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
@@ -264,7 +332,15 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
     RTCRayHit rh = embreeRay(ray);
     rtcIntersect1(embree_->scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    if (auto h = refineHit(ray, rh.hit.primID)) return h;
+    if (auto h = refineHit(ray, rh.hit.primID)) {
+      // A closed mesh left first from outside: an entry was lost; the hit list finds it.
+      if (closed_ && !facesRay(h->primitive, ray.direction) && startsInside(ray) == false) {
+        std::vector<Hit> hits;
+        intersectAll(ray, hits);
+        if (!hits.empty()) return hits.front();
+      }
+      return h;
+    }
   }
   return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
 }

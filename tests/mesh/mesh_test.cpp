@@ -279,16 +279,43 @@ TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
   std::printf("1e4 rays: %ld missed, %ld missed at a vertex, %ld extra, %ld off, %ld touching\n", missed,
               missedAtVertex, extra, off, touching);
   EXPECT_EQ(missed, 0);  // rays through edges and anywhere else: nothing missed
-  // Rays exactly through a vertex: Embree's robust intersector is not watertight at
-  // vertices in single precision (its maintainers say so), and a restarted pass recovers
-  // all but about 1 in 3,300 here. Known and not yet fixed (a double-precision check of the
-  // faces around a vertex is the next step); the bound keeps it from getting worse.
-  EXPECT_LE(missedAtVertex, 2);
+  EXPECT_EQ(missedAtVertex, 0);  // see RaysExactlyThroughVerticesLoseNoCrossing
   EXPECT_EQ(extra, 0);
   EXPECT_EQ(off, 0);
   // Not a tolerance: how many rays were left out because they only touch the mesh (about
   // one in ten of the rays aimed at a vertex of this coarse sphere).
   EXPECT_LT(touching, 500) << "rays that only touch the mesh";
+}
+
+// Embree's robust intersector is not watertight at vertices in single precision: a ray
+// exactly through a vertex, far from its origin, can slip between all of the vertex's faces
+// in every pass (without the rescue path: 10 of these 10,000 rays, and the first hit was
+// then the exit). On a closed mesh PolySmurf notices (crossings that do not alternate, or a
+// first crossing that leaves while the ray starts outside) and tests the faces around the
+// candidates in double precision.
+TEST(PolySmurf, RaysExactlyThroughVerticesLoseNoCrossing) {
+  const TriangleMesh m = icosphere(3);
+  auto s = PolySmurf::fromMesh(m, "icosphere");
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N;
+  std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
+  long compared = 0, lost = 0, extra = 0, firstWrong = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const Vec3 o = 3.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{o, glm::normalize(m.positions[V(rng)] - o)};
+    const auto ref = bruteForce(m, ray);
+    if (ref.size() % 2 == 1) continue;  // only touches the sphere (see above)
+    ++compared;
+    const HitList h = s->hitList(ray);
+    lost += h.size() < ref.size();
+    extra += h.size() > ref.size();
+    const auto p = s->firstHit(ray);
+    firstWrong += !ref.empty() && (!p || std::fabs(p->hit().t - ref[0]) > 1e-12);
+  }
+  EXPECT_GT(compared, 9000);
+  EXPECT_EQ(lost, 0);
+  EXPECT_EQ(extra, 0);
+  EXPECT_EQ(firstWrong, 0);
 }
 
 TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {

@@ -38,10 +38,15 @@ struct PolyOptions {
 /// Ray casting runs on an Embree 3 scene built once at construction (robust mode; single
 /// precision inside Embree). Every hit is re-evaluated in double precision: t from the
 /// triangle's plane, barycentrics from that point. hitList reports every crossing sorted by
-/// t, one Embree pass per hit; a ray through an edge or a vertex, which meets each triangle
-/// there, counts once. A ray that only touches the mesh at a silhouette vertex or edge may or
-/// may not report the touch (Embree decides in single precision). Hit.primitive is the triangle, (Hit.u, Hit.v) the barycentrics of vertices 1
-/// and 2.
+/// t (one traversal recording every candidate; a careful pass per hit where the crossings do
+/// not alternate between entering and leaving); a ray through an edge or a vertex, which
+/// meets each triangle there, counts once. On a closed mesh (no boundary, no non-manifold
+/// edge) a crossing Embree's single-precision traversal loses at a vertex is found again:
+/// crossings that do not alternate, or a first crossing that leaves although the ray starts
+/// outside, send the ray to a double-precision test of the faces around the candidates. A
+/// ray that only touches the mesh at a silhouette vertex or edge may or may not report the
+/// touch (Embree decides in single precision). Hit.primitive is the triangle, (Hit.u, Hit.v)
+/// the barycentrics of vertices 1 and 2.
 ///
 /// Normals: the Phong interpolation of vertex normals (angle- or area-weighted face normals).
 /// Curvature: per vertex by PolyOptions::curvature (a degree-4 jet fit by default, see
@@ -79,6 +84,10 @@ class PolySmurf : public Smurf {
 
   /// Unit outward normal of triangle f.
   Vec3 faceNormal(std::size_t f) const;
+  /// True when a ray along `direction` meets triangle f from its front (outer) side.
+  bool facesRay(std::uint32_t f, const Vec3& direction) const {
+    return glm::dot(faceNormal(f), direction) < 0.0;
+  }
   /// The hit of `ray` with triangle `face` in double precision (t from its plane,
   /// barycentrics there), if t lies in (tMin, tMax) and the ray is not in its plane.
   std::optional<Hit> refineHit(const Ray& ray, std::uint32_t face) const;
@@ -95,6 +104,11 @@ class PolySmurf : public Smurf {
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   void addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const;
+  void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
+  bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
+  std::optional<bool> startsInside(const Ray& ray) const;
+  bool lostCrossing(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
+  void rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size_t first) const;
 
   TriangleMesh mesh_;
   MeshReport report_;
@@ -104,6 +118,7 @@ class PolySmurf : public Smurf {
   std::vector<Vec3> vertexNormals_;
   std::unique_ptr<Embree> embree_;
   MeshTopology topology_;
+  bool closed_ = false;  ///< no boundary and no non-manifold edge: crossings alternate
   mutable std::once_flag curvatureOnce_;
   mutable MeshCurvature curvature_;
 };
