@@ -46,5 +46,21 @@ target_compile_features(smurf PUBLIC cxx_std_20)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
-target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb PkgConfig::OIIO ZLIB::ZLIB nlohmann_json::nlohmann_json embree)
+target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb ZLIB::ZLIB nlohmann_json::nlohmann_json embree)
+# Image files go through OpenImageIO, which brings about 260 shared libraries; loading them
+# took 0.5 s at the start of every program linked with smurf. The shared build keeps the codec
+# in a module next to libsmurf, loaded on the first image read or written; a static build
+# links it in.
+if(BUILD_SHARED_LIBS)
+  add_library(smurf_oiio MODULE render/oiio_codec.cpp)
+  target_link_libraries(smurf_oiio PRIVATE PkgConfig::OIIO)
+  target_compile_options(smurf_oiio PRIVATE ${SMURF_WARNINGS})
+  target_compile_definitions(smurf PRIVATE SMURF_IMAGE_MODULE="$<TARGET_FILE_NAME:smurf_oiio>")
+  target_link_libraries(smurf PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(smurf smurf_oiio)
+  install(TARGETS smurf_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+else()
+  target_sources(smurf PRIVATE render/oiio_codec.cpp)
+  target_link_libraries(smurf PRIVATE PkgConfig::OIIO)
+endif()
 target_compile_options(smurf PRIVATE ${SMURF_WARNINGS})

@@ -22,6 +22,12 @@ smurf_test(render_test render/render_test.cpp)
 add_test(NAME tool_render_png
          COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_out
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_render_test.cmake)
+if(BUILD_SHARED_LIBS)
+  add_test(NAME tool_image_module_missing
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DLIB=$<TARGET_SONAME_FILE:smurf>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/module_missing
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/image_module_missing_test.cmake)
+endif()
 add_test(NAME tool_unknown_surface
          COMMAND $<TARGET_FILE:smurf_tool> render --surface klein-bottle --no-progress -o x.png)
 set_tests_properties(tool_unknown_surface PROPERTIES

@@ -1,14 +1,16 @@
 #include "smurf/render/image.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <atomic>
 #include <system_error>
 #include <unistd.h>
+#ifdef SMURF_IMAGE_MODULE
+#include <dlfcn.h>
+#endif
 
 #include "../core/atomic_write.h"
+#include "oiio_codec.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -70,46 +72,83 @@ void Image::drawLine(double x0, double y0, double x1, double y1, const Vec3& rgb
   }
 }
 
+namespace {
+
+// The codec's entry points: in the shared build from the module libsmurf_oiio.so next to
+// libsmurf (loaded on first use; see oiio_codec.cpp for why), in a static build linked in.
+struct Codec {
+  decltype(&smurf_oiio_write) write = nullptr;
+  decltype(&smurf_oiio_read) read = nullptr;
+};
+
+const Codec& codec(const std::string& where) {
+#ifdef SMURF_IMAGE_MODULE
+  static std::string loadError;
+  static const Codec loaded = [] {
+    Codec c;
+    Dl_info self{};
+    if (!dladdr(reinterpret_cast<const void*>(&writeImage), &self) || !self.dli_fname) {
+      loadError = "cannot find where libsmurf was loaded from";
+      return c;
+    }
+    const std::filesystem::path module = std::filesystem::path(self.dli_fname).parent_path() / SMURF_IMAGE_MODULE;
+    void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* e = dlerror();
+      loadError = "the image module could not be loaded (" + std::string(e ? e : module.string()) + ")";
+      return c;
+    }
+    c.write = reinterpret_cast<decltype(&smurf_oiio_write)>(dlsym(handle, "smurf_oiio_write"));
+    c.read = reinterpret_cast<decltype(&smurf_oiio_read)>(dlsym(handle, "smurf_oiio_read"));
+    if (!c.write || !c.read) loadError = "the image module " + module.string() + " lacks its entry points";
+    return c;
+  }();
+  if (!loaded.write || !loaded.read) throw FileError(where + ": " + loadError);
+  return loaded;
+#else
+  (void)where;
+  static const Codec linked{&smurf_oiio_write, &smurf_oiio_read};
+  return linked;
+#endif
+}
+
+}  // namespace
+
 void writeImage(const Image& image, const std::filesystem::path& path) {
   const std::string where = "writing image '" + path.string() + "'";
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) {
-    throw FileError(where + ": no image format for the extension '" +
-                    path.extension().string() + "' (" + OIIO::geterror() + ")");
-  }
-  const bool isFloat = out->format_name() == std::string("openexr");
-  OIIO::ImageSpec spec(image.width(), image.height(), 3,
-                       isFloat ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
-  std::vector<float> pixels = image.data();
-  if (!isFloat) {
-    for (float& v : pixels) v = std::clamp(v, 0.0f, 1.0f);
-  }
+  const Codec& c = codec(where);
   detail::writeAtomically(path, where, [&](const std::filesystem::path& tmp, std::string& error) {
-    bool ok = out->open(tmp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
-    if (!ok) error = out->geterror();
-    ok = out->close() && ok;
-    out.reset();
-    return ok;
+    char message[512];
+    if (c.write(path.c_str(), tmp.c_str(), image.width(), image.height(), image.data().data(), message,
+                sizeof message) == 0) {
+      return true;
+    }
+    error = message;
+    return false;
   });
 }
 
 Image readImage(const std::filesystem::path& path) {
   const std::string where = "reading image '" + path.string() + "'";
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw FileError(where + ": " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels < 3) {
-    throw FileError(where + ": expected at least 3 channels (RGB), got " +
-                    std::to_string(spec.nchannels));
-  }
-  Image image(spec.width, spec.height);
-  std::vector<float> all(std::size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
-    throw FileError(where + ": " + in->geterror());
-  }
-  for (int y = 0; y < spec.height; ++y) {
-    for (int x = 0; x < spec.width; ++x) {
-      const float* p = &all[(std::size_t(y) * spec.width + x) * spec.nchannels];
+  const Codec& c = codec(where);
+  struct Pixels {
+    int width = 0, height = 0;
+    std::vector<float> rgb;
+  } pixels;
+  const auto allocate = [](void* context, int width, int height) -> float* {
+    auto* p = static_cast<Pixels*>(context);
+    if (width < 1 || height < 1 || width > 32768 || height > 32768) return nullptr;
+    p->width = width;
+    p->height = height;
+    p->rgb.assign(std::size_t(width) * std::size_t(height) * 3, 0.0f);
+    return p->rgb.data();
+  };
+  char message[512];
+  if (c.read(path.c_str(), &pixels, allocate, message, sizeof message) != 0) throw FileError(where + ": " + message);
+  Image image(pixels.width, pixels.height);
+  for (int y = 0; y < pixels.height; ++y) {
+    for (int x = 0; x < pixels.width; ++x) {
+      const float* p = &pixels.rgb[(std::size_t(y) * pixels.width + x) * 3];
       image.set(x, y, Vec3(p[0], p[1], p[2]));
     }
   }

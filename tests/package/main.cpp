@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 int main() {
   std::shared_ptr<smurf::Smurf> s = smurf::AnaSmurf::torus(1.0, 0.4);
@@ -14,6 +15,13 @@ int main() {
   const smurf::Curvature k = p.curvature();
   if (std::fabs(k.k1 - 2.5) > 1e-9 || std::fabs(p.normal().x + 1.0) > 1e-12) return 2;
   if (!s->step(p, smurf::Vec3(0, 0, 1), 0.1)) return 3;
+  // Image files: the installed codec module is found next to the installed library.
+  const smurf::Image image(4, 3, smurf::Vec3(0.25, 0.5, 1.0));
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "smurf_package_check.png";
+  smurf::writeImage(image, file);
+  const smurf::Image back = smurf::readImage(file);
+  std::filesystem::remove(file);
+  if (back.width() != 4 || back.height() != 3 || std::fabs(back.at(2, 1).y - 0.5) > 0.01) return 4;
   std::printf("package ok: %zu hits, k1 = %.12f, K = %.6f\n", hits.size(), k.k1, k.gaussian());
   return 0;
 }
