@@ -8,10 +8,10 @@
 #include <concepts>
 #include <cstring>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <string_view>
 
+#include "mesh_parse.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -551,11 +551,10 @@ TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons,
   return mesh;
 }
 
-TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
-  const std::string file = path.string();
-  std::string ext = path.extension().string();
+namespace detail {
+
+TriangleMesh parseMesh(const std::string& text, std::string ext, const std::string& file, MeshReport& report) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  const std::string text = readAll(path);
   std::vector<Vec3> pos;
   Polygons faces;
   if (ext == ".off") {
@@ -567,18 +566,34 @@ TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
   } else if (ext == ".stl") {
     std::vector<Vec3> corners;
     readStl(text, file, corners);
-    // STL repeats the corners of every triangle: weld exact duplicates into shared vertices.
-    std::map<std::array<double, 3>, std::uint32_t> ids;
-    for (std::size_t i = 0; i < corners.size(); i += 3) {
-      std::vector<std::uint32_t> f;
-      for (int c = 0; c < 3; ++c) {
-        const Vec3& p = corners[i + c];
-        const auto [it, added] = ids.emplace(std::array<double, 3>{p.x, p.y, p.z}, std::uint32_t(pos.size()));
-        if (added) pos.push_back(p);
-        f.push_back(it->second);
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      if (!isFinite(corners[i])) {
+        fail(file, "triangle " + std::to_string(i / 3) + ", corner " + std::to_string(i % 3) +
+                       " has a non-finite coordinate");
       }
-      faces.push_back(f);
     }
+    // STL repeats the corners of every triangle: exact duplicates are welded into shared
+    // vertices, numbered in the order they first appear (sorted, not a tree: no allocation
+    // per corner).
+    std::vector<std::uint32_t> order(corners.size());
+    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto key = [&](std::uint32_t i) { return std::array<double, 3>{corners[i].x, corners[i].y, corners[i].z}; };
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return key(x) < key(y); });
+    std::vector<std::uint32_t> firstOf(corners.size());  // corner -> first corner equal to it
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      firstOf[order[k]] = k > 0 && key(order[k]) == key(order[k - 1]) ? firstOf[order[k - 1]] : order[k];
+    }
+    std::vector<std::uint32_t> id(corners.size());
+    for (std::uint32_t i = 0; i < corners.size(); ++i) {
+      if (firstOf[i] == i) {
+        id[i] = std::uint32_t(pos.size());
+        pos.push_back(corners[i]);
+      } else {
+        id[i] = id[firstOf[i]];  // an earlier corner: numbered already
+      }
+    }
+    faces.reserve(corners.size() / 3);
+    for (std::size_t i = 0; i < corners.size(); i += 3) faces.push_back({id[i], id[i + 1], id[i + 2]});
     report.weldedVertices = corners.size() - pos.size();
   } else {
     fail(file, "unknown mesh format '" + ext + "' (use .obj, .ply, .off or .stl)");
@@ -587,6 +602,12 @@ TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
   TriangleMesh mesh = validateMesh(std::move(pos), faces, file, report);
   report.weldedVertices = welded;
   return mesh;
+}
+
+}  // namespace detail
+
+TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
+  return detail::parseMesh(readAll(path), path.extension().string(), path.string(), report);
 }
 
 }  // namespace smurf
