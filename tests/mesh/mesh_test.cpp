@@ -199,6 +199,9 @@ TEST_F(MeshFiles, NumbersAreReadAsCppSpellsThem) {
   EXPECT_NE(error("big.off", "OFF\n3 1 0\n1e999 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").find("vertex 0 has a non-finite"),
             std::string::npos);
   EXPECT_NE(error("short.obj", "v 0 0\n").find("line 1: 'v' needs three numbers"), std::string::npos);
+  EXPECT_NE(error("nan.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\nvertex 0 1 0\n"
+                             "endloop\nendfacet\nendsolid x\n").find("triangle 0, corner 1 has a non-finite coordinate"),
+            std::string::npos);
   EXPECT_NE(error("idx.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x3\n").find("line 4: 'x3' is not a vertex index"),
             std::string::npos);
   EXPECT_NE(error("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
