@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <random>
+#include <span>
 #include <vector>
 
 namespace {
@@ -117,6 +118,17 @@ void run(const std::filesystem::path& file) {
       for (const auto& r : *rays) sink = sink + double(raw.cast(r, nullptr));
     });
     std::printf("%-34s %14.0f %14.0f %8.2f\n", name, rays->size() / ts, rays->size() / te, te / ts);
+    // The same rays through the batch API, 256 at a time (a renderer's row of pixels).
+    std::vector<std::optional<smurf::SmurfPoint>> batch(256);
+    const double tb = seconds([&] {
+      for (std::size_t b = 0; b < rays->size(); b += batch.size()) {
+        const std::size_t n = std::min(batch.size(), rays->size() - b);
+        s->firstHits(std::span(*rays).subspan(b, n), std::span(batch).first(n));
+        for (std::size_t i = 0; i < n; ++i)
+          if (batch[i]) sink = sink + batch[i]->position().x + batch[i]->normal().x;
+      }
+    });
+    std::printf("%-34s %14.0f %14.0f %8.2f\n", "  the same, firstHits by 256", rays->size() / tb, rays->size() / te, te / tb);
   }
   // Where smurf's extra time on random first hits goes: Embree in robust mode (what smurf
   // builds), then the double-precision refinement of the face it found (smurf's own

@@ -64,6 +64,24 @@ std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const {
   return std::nullopt;
 }
 
+void Smurf::firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const {
+  if (rays.size() != out.size()) {
+    throw InvalidArgument("Smurf::firstHits: " + std::to_string(rays.size()) + " rays but " +
+                          std::to_string(out.size()) + " results");
+  }
+  for (const Ray& ray : rays) validateRay(ray);
+  std::vector<std::optional<Hit>> hits(rays.size());
+  intersectFirstMany(rays, hits);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (hits[i]) out[i].emplace(*this, rays[i], *hits[i]);
+    else out[i].reset();
+  }
+}
+
+void Smurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
+  for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = intersectFirst(rays[i]);
+}
+
 std::optional<Hit> Smurf::intersectFirst(const Ray& ray) const {
   std::vector<Hit> hits;
   intersectAll(ray, hits);

@@ -5,6 +5,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -23,7 +24,20 @@ struct QueryContext {
   bool backfaceCulling;
   const std::vector<std::uint32_t>* skip;  // faces already reported by earlier passes
   double minT;                             // and the t they were reported at
-  std::vector<Hit>* collect;               // all-hits pass: record every valid hit, reject all
+  struct Faces* collect;                   // all-hits pass: record every candidate, reject all
+};
+
+// The candidate faces of one ray: most rays have a few, kept without allocating.
+struct Faces {
+  std::array<std::uint32_t, 32> first;
+  std::size_t count = 0;
+  std::vector<std::uint32_t> more;
+  void push(std::uint32_t f) {
+    if (count < first.size()) first[count] = f;
+    else more.push_back(f);
+    ++count;
+  }
+  std::uint32_t operator[](std::size_t i) const { return i < first.size() ? first[i] : more[i - first.size()]; }
 };
 
 }  // namespace
@@ -45,11 +59,15 @@ void filter(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     const std::uint32_t face = RTCHitN_primID(args->hit, args->N, i);
+    if (q->collect) {  // refined after the traversal (see allCandidates)
+      q->collect->push(face);
+      args->valid[i] = 0;
+      continue;
+    }
     const bool culled = q->backfaceCulling && !q->self->facesRay(face, q->ray->direction);
     const bool done = q->skip && std::find(q->skip->begin(), q->skip->end(), face) != q->skip->end();
     const auto h = culled || done ? std::nullopt : q->self->refineHit(*q->ray, face);
-    if (h && q->collect && h->t >= q->minT) q->collect->push_back(*h);
-    if (!h || h->t < q->minT || q->collect) args->valid[i] = 0;  // Embree goes on to the next candidate
+    if (!h || h->t < q->minT) args->valid[i] = 0;  // Embree goes on to the next candidate
   }
 }
 
@@ -221,13 +239,20 @@ void PolySmurf::addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out,
   out.push_back(h);
 }
 
-// One traversal whose filter records every candidate (in double precision) and rejects it.
+// One traversal whose filter records every candidate face and rejects it; the faces are
+// refined in double precision afterwards, not inside the traversal: their triangles and
+// corners are then independent loads that the processor overlaps, where inside the traversal
+// each candidate's cache misses stalled it in turn.
 void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
-  QueryContext q{{}, this, &ray, false, nullptr, -std::numeric_limits<double>::infinity(), &all};
+  Faces faces;
+  QueryContext q{{}, this, &ray, false, nullptr, -std::numeric_limits<double>::infinity(), &faces};
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
   RTCRayHit rh = embreeRay(ray);
   rtcIntersect1(embree_->scene, &q.embree, &rh);
+  for (std::size_t i = 0; i < faces.count; ++i) {
+    if (auto h = refineHit(ray, faces[i])) all.push_back(*h);
+  }
 }
 
 // Along a ray, crossings alternate between entering (against the face normal) and leaving,
@@ -322,27 +347,67 @@ bool PolySmurf::lostCrossing(const Ray& ray, const std::vector<Hit>& out, std::s
   return leavesFirst && startsInside(ray) == false;
 }
 
+// The plain traversal (no filter), then the nearest face in double precision. Should the
+// double-precision hit fall outside (tMin, tMax) — Embree sees the ray with a little slack at
+// both ends — the filtered traversal decides.
 std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
-  if (!options_.backfaceCulling) {
-    // The plain traversal (no filter), then the nearest face in double precision. Should the
-    // double-precision hit fall outside (tMin, tMax) — Embree sees the ray with a little slack
-    // at both ends — the filtered traversal decides.
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    RTCRayHit rh = embreeRay(ray);
-    rtcIntersect1(embree_->scene, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    if (auto h = refineHit(ray, rh.hit.primID)) {
-      // A closed mesh left first from outside: an entry was lost; the hit list finds it.
-      if (closed_ && !facesRay(h->primitive, ray.direction) && startsInside(ray) == false) {
-        std::vector<Hit> hits;
-        intersectAll(ray, hits);
-        if (!hits.empty()) return hits.front();
-      }
-      return h;
+  if (options_.backfaceCulling) return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh = embreeRay(ray);
+  rtcIntersect1(embree_->scene, &ctx, &rh);
+  return finishFirst(ray, rh.hit.geomID != RTC_INVALID_GEOMETRY_ID, rh.hit.primID);
+}
+
+// What the plain traversal's face (if any) becomes in double precision.
+std::optional<Hit> PolySmurf::finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const {
+  if (!embreeHit) return std::nullopt;
+  if (auto h = refineHit(ray, face)) {
+    // A closed mesh left first from outside: an entry was lost; the hit list finds it.
+    if (closed_ && !facesRay(h->primitive, ray.direction) && startsInside(ray) == false) {
+      std::vector<Hit> hits;
+      intersectAll(ray, hits);
+      if (!hits.empty()) return hits.front();
     }
+    return h;
   }
   return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
+}
+
+// Many first hits, in groups: all traversals of a group first, each followed by a prefetch
+// of its face's vertex indices; then each face's corners and vertex normals are prefetched;
+// then the faces are refined. The refinement's cache misses (measured: most of smurf's time
+// over Embree's on random rays, docs/benchmarks.md) then overlap with each other and with
+// other rays' traversals instead of stalling each ray in turn. (A rolling pipeline, stages a
+// few rays apart, was measured slower.) Results are those of intersectFirst, bit for bit.
+void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
+  if (options_.backfaceCulling) return Smurf::intersectFirstMany(rays, hits);
+  constexpr std::size_t kGroup = 32;  // 16, 32 and 64 measured alike
+  constexpr std::uint32_t kMiss = std::numeric_limits<std::uint32_t>::max();
+  std::array<std::uint32_t, kGroup> face;
+  for (std::size_t begin = 0; begin < rays.size(); begin += kGroup) {
+    const std::size_t n = std::min(kGroup, rays.size() - begin);
+    for (std::size_t i = 0; i < n; ++i) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      RTCRayHit rh = embreeRay(rays[begin + i]);
+      rtcIntersect1(embree_->scene, &ctx, &rh);
+      face[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? rh.hit.primID : kMiss;
+      if (face[i] != kMiss) __builtin_prefetch(&mesh_.triangles[face[i]]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (face[i] == kMiss) continue;
+      for (std::uint32_t v : mesh_.triangles[face[i]]) {  // both ends: a Vec3 may straddle two lines
+        __builtin_prefetch(&mesh_.positions[v]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&mesh_.positions[v]) + sizeof(Vec3) - 1);
+        __builtin_prefetch(&vertexNormals_[v]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&vertexNormals_[v]) + sizeof(Vec3) - 1);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      hits[begin + i] = finishFirst(rays[begin + i], face[i] != kMiss, face[i]);
+    }
+  }
 }
 
 const MeshCurvature& PolySmurf::curvature() const {

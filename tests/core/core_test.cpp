@@ -94,3 +94,25 @@ TEST(HitList, AtIsBoundsChecked) {
 
 }  // namespace
 }  // namespace smurf
+
+// Smurf::firstHits through the default path (ray by ray) on an analytic surface: the same
+// answers as firstHit, and a bad ray anywhere in the batch is refused with its field named.
+TEST(Smurf, FirstHitsMatchFirstHit) {
+  auto torus = smurf::AnaSmurf::torus(1.0, 0.4);
+  std::vector<smurf::Ray> rays;
+  for (int i = 0; i < 50; ++i) rays.push_back(smurf::Ray{smurf::Vec3(-3, 0.03 * i - 0.75, 0.1), smurf::Vec3(1, 0, 0)});
+  std::vector<std::optional<smurf::SmurfPoint>> out(rays.size());
+  torus->firstHits(rays, out);
+  int hits = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const auto one = torus->firstHit(rays[i]);
+    ASSERT_EQ(bool(one), bool(out[i])) << i;
+    if (one) {
+      ++hits;
+      EXPECT_EQ(one->hit().t, out[i]->hit().t) << i;
+    }
+  }
+  EXPECT_GT(hits, 10);
+  rays[7].direction = smurf::Vec3(0.0);
+  EXPECT_THROW(torus->firstHits(rays, out), smurf::InvalidArgument);
+}

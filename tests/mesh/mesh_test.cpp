@@ -321,6 +321,43 @@ TEST(PolySmurf, RaysExactlyThroughVerticesLoseNoCrossing) {
   EXPECT_EQ(firstWrong, 0);
 }
 
+// The batch API answers exactly what firstHit answers, ray by ray, on a closed and an open
+// mesh (rays at vertices, edges and anywhere, misses included), and refuses mismatched spans.
+TEST(PolySmurf, FirstHitsInBatchesAreFirstHitBitForBit) {
+  TriangleMesh open = icosphere(3);
+  open.triangles.resize(open.triangles.size() - 40);  // a hole
+  for (const TriangleMesh& m : {icosphere(3), open}) {
+    auto s = PolySmurf::fromMesh(m, "icosphere");
+    std::mt19937 rng(3);
+    std::normal_distribution<double> N;
+    std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
+    std::vector<Ray> rays;
+    for (int i = 0; i < 3000; ++i) {
+      const Vec3 o = 3.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+      const Vec3 target = i % 3 == 0 ? m.positions[V(rng)] : 1.2 * Vec3(N(rng), N(rng), N(rng));
+      rays.push_back(Ray{o, glm::normalize(target - o)});
+    }
+    std::vector<std::optional<SmurfPoint>> batch(rays.size());
+    s->firstHits(rays, batch);
+    long hits = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const auto one = s->firstHit(rays[i]);
+      ASSERT_EQ(bool(one), bool(batch[i])) << "ray " << i;
+      if (!one) continue;
+      ++hits;
+      ASSERT_EQ(one->hit().t, batch[i]->hit().t) << "ray " << i;
+      ASSERT_EQ(one->hit().primitive, batch[i]->hit().primitive) << "ray " << i;
+      ASSERT_EQ(one->normal(), batch[i]->normal()) << "ray " << i;
+    }
+    EXPECT_GT(hits, 1000);
+    EXPECT_LT(hits, 2900);  // some rays miss
+  }
+  auto s = PolySmurf::fromMesh(icosphere(1), "icosphere");
+  std::vector<Ray> two(2, Ray{Vec3(0, 0, -3), Vec3(0, 0, 1)});
+  std::vector<std::optional<SmurfPoint>> one(1);
+  EXPECT_THROW(s->firstHits(two, one), InvalidArgument);
+}
+
 TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
   const TriangleMesh m = icosphere(4);
   auto s = PolySmurf::fromMesh(m, "icosphere");

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "smurf/core/bounds.h"
@@ -40,6 +41,13 @@ class Smurf {
   /// as the nearest hit is certain.
   std::optional<SmurfPoint> firstHit(const Ray& ray) const;
 
+  /// firstHit for many rays at once: out[i] becomes firstHit(rays[i]), the same answer bit
+  /// for bit. A surface may overlap the work of several rays: PolySmurf hides the memory
+  /// latency of its double-precision refinement this way (docs/benchmarks.md). Throws
+  /// InvalidArgument when the spans differ in size or a ray cannot be cast (then `out` is
+  /// left unspecified).
+  void firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const;
+
   /// The full point for entry i of a hit list made by this surface.
   /// Throws InvalidArgument when i is out of range.
   SmurfPoint point(const HitList& hits, std::size_t i) const;
@@ -60,6 +68,9 @@ class Smurf {
   virtual void intersectAll(const Ray& ray, std::vector<Hit>& out) const = 0;
   /// The nearest hit; the default sorts intersectAll. Families override it to stop early.
   virtual std::optional<Hit> intersectFirst(const Ray& ray) const;
+  /// intersectFirst for each of the rays (all valid), hits[i] for rays[i]; the default calls
+  /// it ray by ray.
+  virtual void intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;
   /// Fills the quantities in `wanted` (and what they depend on) into the point.
   virtual void evaluate(const SmurfPoint& p, Quantities wanted) const = 0;
   /// step() with validated arguments: `tangent` is the unit projection of the direction

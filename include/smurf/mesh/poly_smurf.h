@@ -95,6 +95,7 @@ class PolySmurf : public Smurf {
  protected:
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
+  void intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const override;
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                       double distance) const override;
@@ -107,6 +108,7 @@ class PolySmurf : public Smurf {
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
   bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   std::optional<bool> startsInside(const Ray& ray) const;
+  std::optional<Hit> finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const;
   bool lostCrossing(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   void rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size_t first) const;
 
