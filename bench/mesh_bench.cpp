@@ -173,6 +173,18 @@ void run(const std::filesystem::path& file) {
     for (const auto& r : randRays) raw.cast(r, &hitsE);
   });
   std::printf("%-34s %14.0f %14.0f %8.2f\n", "all hits, 2e5 random rays", randRays.size() / ts, randRays.size() / te, te / ts);
+  std::vector<smurf::HitList> lists(256);
+  long hitsB = 0;
+  const double tb = seconds([&] {
+    hitsB = 0;
+    for (std::size_t b = 0; b < randRays.size(); b += lists.size()) {
+      const std::size_t n = std::min(lists.size(), randRays.size() - b);
+      s->hitLists(std::span(randRays).subspan(b, n), std::span(lists).first(n));
+      for (std::size_t i = 0; i < n; ++i) hitsB += long(lists[i].size());
+    }
+  });
+  std::printf("%-34s %14.0f %14.0f %8.2f\n", "  the same, hitLists by 256", randRays.size() / tb, randRays.size() / te, te / tb);
+  if (hitsB != hitsS) std::printf("  (hitLists found %ld crossings, hitList %ld: they should agree)\n", hitsB, hitsS);
   std::printf("(all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
   // Whole pictures through the renderer's tiles (TBB), 1 and 2 threads: the parallel
   // speed-up of a mesh scene (shaded: first hits + normals; transparent: full hit lists).

@@ -46,16 +46,46 @@ void SmurfPoint::prefetch(Quantities wanted) const { ensure(wanted); }
 
 Smurf::~Smurf() = default;
 
+namespace {
+
+// By t; equal t (a ray through two members of a set at one point) by member, so that the
+// order is deterministic.
+void sortHits(std::vector<Hit>& hits) {
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return a.t < b.t || (a.t == b.t && a.member < b.member);
+  });
+}
+
+void checkSpans(std::size_t rays, std::size_t out, const char* what) {
+  if (rays != out) {
+    throw InvalidArgument(std::string("Smurf::") + what + ": " + std::to_string(rays) + " rays but " +
+                          std::to_string(out) + " results");
+  }
+}
+
+}  // namespace
+
 HitList Smurf::hitList(const Ray& ray) const {
   validateRay(ray);
   std::vector<Hit> hits;
   intersectAll(ray, hits);
-  // By t; equal t (a ray through two members of a set at one point) by member, so that the
-  // order is deterministic.
-  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
-    return a.t < b.t || (a.t == b.t && a.member < b.member);
-  });
+  sortHits(hits);
   return HitList(ray, std::move(hits));
+}
+
+void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
+  checkSpans(rays.size(), out.size(), "hitLists");
+  for (const Ray& ray : rays) validateRay(ray);
+  std::vector<std::vector<Hit>> hits(rays.size());
+  intersectAllMany(rays, hits);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    sortHits(hits[i]);
+    out[i] = HitList(rays[i], std::move(hits[i]));
+  }
+}
+
+void Smurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const {
+  for (std::size_t i = 0; i < rays.size(); ++i) intersectAll(rays[i], out[i]);
 }
 
 std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const {
@@ -65,10 +95,7 @@ std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const {
 }
 
 void Smurf::firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const {
-  if (rays.size() != out.size()) {
-    throw InvalidArgument("Smurf::firstHits: " + std::to_string(rays.size()) + " rays but " +
-                          std::to_string(out.size()) + " results");
-  }
+  checkSpans(rays.size(), out.size(), "firstHits");
   for (const Ray& ray : rays) validateRay(ray);
   std::vector<std::optional<Hit>> hits(rays.size());
   intersectFirstMany(rays, hits);

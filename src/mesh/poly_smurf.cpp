@@ -13,6 +13,8 @@
 
 namespace smurf {
 
+struct CandidateFaces;
+
 namespace {
 
 // The per-query state Embree's filter callback sees (RTCIntersectContext comes first, so a
@@ -24,11 +26,13 @@ struct QueryContext {
   bool backfaceCulling;
   const std::vector<std::uint32_t>* skip;  // faces already reported by earlier passes
   double minT;                             // and the t they were reported at
-  struct Faces* collect;                   // all-hits pass: record every candidate, reject all
+  CandidateFaces* collect;                 // all-hits pass: record every candidate, reject all
 };
 
+}  // namespace
+
 // The candidate faces of one ray: most rays have a few, kept without allocating.
-struct Faces {
+struct CandidateFaces {
   std::array<std::uint32_t, 32> first;
   std::size_t count = 0;
   std::vector<std::uint32_t> more;
@@ -39,6 +43,8 @@ struct Faces {
   }
   std::uint32_t operator[](std::size_t i) const { return i < first.size() ? first[i] : more[i - first.size()]; }
 };
+
+namespace {
 
 }  // namespace
 
@@ -131,6 +137,12 @@ Vec3 PolySmurf::faceNormal(std::size_t f) const {
   const auto& t = mesh_.triangles[f];
   return glm::normalize(glm::cross(mesh_.positions[t[1]] - mesh_.positions[t[0]],
                                    mesh_.positions[t[2]] - mesh_.positions[t[0]]));
+}
+
+bool PolySmurf::facesRay(std::uint32_t f, const Vec3& direction) const {
+  const auto& t = mesh_.triangles[f];
+  const Vec3& a = mesh_.positions[t[0]];
+  return glm::dot(glm::cross(mesh_.positions[t[1]] - a, mesh_.positions[t[2]] - a), direction) < 0.0;
 }
 
 // The hit with triangle `face` in double precision: t from its plane, barycentrics there.
@@ -239,19 +251,33 @@ void PolySmurf::addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out,
   out.push_back(h);
 }
 
-// One traversal whose filter records every candidate face and rejects it; the faces are
+// One traversal whose filter records every candidate face and rejects it. The faces are
 // refined in double precision afterwards, not inside the traversal: their triangles and
 // corners are then independent loads that the processor overlaps, where inside the traversal
 // each candidate's cache misses stalled it in turn.
-void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
-  Faces faces;
+void PolySmurf::traverseRecording(const Ray& ray, CandidateFaces& faces) const {
   QueryContext q{{}, this, &ray, false, nullptr, -std::numeric_limits<double>::infinity(), &faces};
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
   RTCRayHit rh = embreeRay(ray);
   rtcIntersect1(embree_->scene, &q.embree, &rh);
+}
+
+void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
+  CandidateFaces faces;
+  traverseRecording(ray, faces);
   for (std::size_t i = 0; i < faces.count; ++i) {
     if (auto h = refineHit(ray, faces[i])) all.push_back(*h);
+  }
+}
+
+// A face's vertex indices must be in the cache already (see the batch functions).
+void PolySmurf::prefetchCorners(std::uint32_t face) const {
+  for (std::uint32_t v : mesh_.triangles[face]) {  // both ends: a Vec3 may straddle two lines
+    __builtin_prefetch(&mesh_.positions[v]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&mesh_.positions[v]) + sizeof(Vec3) - 1);
+    __builtin_prefetch(&vertexNormals_[v]);
+    __builtin_prefetch(reinterpret_cast<const char*>(&vertexNormals_[v]) + sizeof(Vec3) - 1);
   }
 }
 
@@ -320,10 +346,41 @@ void PolySmurf::rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size
 
 void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
   if (options_.backfaceCulling) return hitsByPasses(ray, out);
-  // One traversal recording every candidate, then sorted, with the copies of a crossing
-  // through an edge or a vertex merged.
+  CandidateFaces faces;
+  traverseRecording(ray, faces);
+  crossingsFrom(ray, faces, out);
+}
+
+// Hit lists in groups of 32 rays, as intersectFirstMany: all traversals first (recording the
+// candidates, prefetching their vertex indices), then the candidates' corners prefetched,
+// then each ray's crossings. Results are those of intersectAll, bit for bit.
+void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const {
+  if (options_.backfaceCulling) return Smurf::intersectAllMany(rays, out);
+  constexpr std::size_t kGroup = 32;
+  std::array<CandidateFaces, kGroup> faces;
+  for (std::size_t begin = 0; begin < rays.size(); begin += kGroup) {
+    const std::size_t n = std::min(kGroup, rays.size() - begin);
+    for (std::size_t i = 0; i < n; ++i) {
+      faces[i].count = 0;
+      faces[i].more.clear();
+      traverseRecording(rays[begin + i], faces[i]);
+      for (std::size_t k = 0; k < faces[i].count; ++k) __builtin_prefetch(&mesh_.triangles[faces[i][k]]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = 0; k < faces[i].count; ++k) prefetchCorners(faces[i][k]);
+    }
+    for (std::size_t i = 0; i < n; ++i) crossingsFrom(rays[begin + i], faces[i], out[begin + i]);
+  }
+}
+
+// The crossings of `ray` from the candidate faces of its recording traversal: refined in
+// double precision, sorted, with the copies of a crossing through an edge or a vertex merged.
+void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::vector<Hit>& out) const {
   std::vector<Hit> all;
-  allCandidates(ray, all);
+  all.reserve(faces.count);
+  for (std::size_t i = 0; i < faces.count; ++i) {
+    if (auto h = refineHit(ray, faces[i])) all.push_back(*h);
+  }
   std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); });
   const std::size_t first = out.size();
   for (const Hit& h : all) addCrossing(ray, h, out, first);
@@ -396,13 +453,7 @@ void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::opt
       if (face[i] != kMiss) __builtin_prefetch(&mesh_.triangles[face[i]]);
     }
     for (std::size_t i = 0; i < n; ++i) {
-      if (face[i] == kMiss) continue;
-      for (std::uint32_t v : mesh_.triangles[face[i]]) {  // both ends: a Vec3 may straddle two lines
-        __builtin_prefetch(&mesh_.positions[v]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&mesh_.positions[v]) + sizeof(Vec3) - 1);
-        __builtin_prefetch(&vertexNormals_[v]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&vertexNormals_[v]) + sizeof(Vec3) - 1);
-      }
+      if (face[i] != kMiss) prefetchCorners(face[i]);
     }
     for (std::size_t i = 0; i < n; ++i) {
       hits[begin + i] = finishFirst(rays[begin + i], face[i] != kMiss, face[i]);

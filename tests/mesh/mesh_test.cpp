@@ -321,9 +321,9 @@ TEST(PolySmurf, RaysExactlyThroughVerticesLoseNoCrossing) {
   EXPECT_EQ(firstWrong, 0);
 }
 
-// The batch API answers exactly what firstHit answers, ray by ray, on a closed and an open
+// The batch API answers exactly what firstHit and hitList answer, ray by ray, on a closed and an open
 // mesh (rays at vertices, edges and anywhere, misses included), and refuses mismatched spans.
-TEST(PolySmurf, FirstHitsInBatchesAreFirstHitBitForBit) {
+TEST(PolySmurf, BatchesAreFirstHitAndHitListBitForBit) {
   TriangleMesh open = icosphere(3);
   open.triangles.resize(open.triangles.size() - 40);  // a hole
   for (const TriangleMesh& m : {icosphere(3), open}) {
@@ -351,11 +351,23 @@ TEST(PolySmurf, FirstHitsInBatchesAreFirstHitBitForBit) {
     }
     EXPECT_GT(hits, 1000);
     EXPECT_LT(hits, 2900);  // some rays miss
+    std::vector<HitList> lists(rays.size());
+    s->hitLists(rays, lists);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const HitList one = s->hitList(rays[i]);
+      ASSERT_EQ(one.size(), lists[i].size()) << "ray " << i;
+      for (std::size_t k = 0; k < one.size(); ++k) {
+        ASSERT_EQ(one[k].t, lists[i][k].t) << "ray " << i;
+        ASSERT_EQ(one[k].primitive, lists[i][k].primitive) << "ray " << i;
+      }
+    }
   }
   auto s = PolySmurf::fromMesh(icosphere(1), "icosphere");
   std::vector<Ray> two(2, Ray{Vec3(0, 0, -3), Vec3(0, 0, 1)});
   std::vector<std::optional<SmurfPoint>> one(1);
   EXPECT_THROW(s->firstHits(two, one), InvalidArgument);
+  std::vector<HitList> three(3);
+  EXPECT_THROW(s->hitLists(two, three), InvalidArgument);
 }
 
 TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {

@@ -48,6 +48,10 @@ class Smurf {
   /// left unspecified).
   void firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const;
 
+  /// hitList for many rays at once: out[i] becomes hitList(rays[i]), the same answer bit for
+  /// bit (PolySmurf overlaps the rays' memory accesses as in firstHits). Throws as firstHits.
+  void hitLists(std::span<const Ray> rays, std::span<HitList> out) const;
+
   /// The full point for entry i of a hit list made by this surface.
   /// Throws InvalidArgument when i is out of range.
   SmurfPoint point(const HitList& hits, std::size_t i) const;
@@ -68,6 +72,9 @@ class Smurf {
   virtual void intersectAll(const Ray& ray, std::vector<Hit>& out) const = 0;
   /// The nearest hit; the default sorts intersectAll. Families override it to stop early.
   virtual std::optional<Hit> intersectFirst(const Ray& ray) const;
+  /// intersectAll for each of the rays (all valid) into out[i] (empty on entry); the default
+  /// calls it ray by ray.
+  virtual void intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const;
   /// intersectFirst for each of the rays (all valid), hits[i] for rays[i]; the default calls
   /// it ray by ray.
   virtual void intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;

@@ -85,9 +85,7 @@ class PolySmurf : public Smurf {
   /// Unit outward normal of triangle f.
   Vec3 faceNormal(std::size_t f) const;
   /// True when a ray along `direction` meets triangle f from its front (outer) side.
-  bool facesRay(std::uint32_t f, const Vec3& direction) const {
-    return glm::dot(faceNormal(f), direction) < 0.0;
-  }
+  bool facesRay(std::uint32_t f, const Vec3& direction) const;
   /// The hit of `ray` with triangle `face` in double precision (t from its plane,
   /// barycentrics there), if t lies in (tMin, tMax) and the ray is not in its plane.
   std::optional<Hit> refineHit(const Ray& ray, std::uint32_t face) const;
@@ -96,6 +94,7 @@ class PolySmurf : public Smurf {
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
   void intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const override;
+  void intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const override;
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                       double distance) const override;
@@ -106,6 +105,9 @@ class PolySmurf : public Smurf {
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   void addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const;
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
+  void traverseRecording(const Ray& ray, struct CandidateFaces& faces) const;
+  void crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::vector<Hit>& out) const;
+  void prefetchCorners(std::uint32_t face) const;
   bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   std::optional<bool> startsInside(const Ray& ray) const;
   std::optional<Hit> finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const;
