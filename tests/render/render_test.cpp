@@ -140,3 +140,27 @@ TEST(Render, CurvatureOfASphereIsUniform) {
 
 }  // namespace
 }  // namespace smurf
+
+// Wide images on one and two threads: a mesh's picture covers exactly the pixels whose ray
+// hits it, as firstHit says pixel by pixel.
+TEST(Render, MeshPixelsAreWhereFirstHitSaysAtEveryImageWidth) {
+  const auto s = smurf::PolySmurf::fromMesh(smurf::reference::icosphere(3).mesh, "icosphere");
+  for (int threads : {1, 2}) {
+    const auto cam = smurf::Camera::framing(s->bounds(), smurf::Vec3(0, 0, -1), smurf::Vec3(0, 1, 0), 40, 777, 41);
+    smurf::RenderOptions o;
+    o.mode = smurf::RenderMode::Shaded;
+    o.background = smurf::Vec3(1.0, 0.0, 1.0);  // a colour no shaded pixel has
+    o.parallel.threads = threads;
+    const smurf::Image image = smurf::render(*s, cam, o);
+    long wrong = 0, hits = 0;
+    for (int y = 0; y < cam.height(); ++y) {
+      for (int x = 0; x < cam.width(); ++x) {
+        const bool hit = bool(s->firstHit(cam.ray(x + 0.5, y + 0.5)));
+        hits += hit;
+        wrong += hit == (image.at(x, y) == o.background);
+      }
+    }
+    EXPECT_EQ(wrong, 0) << threads << " threads";
+    EXPECT_GT(hits, 300) << threads << " threads";  // the sphere is in the picture
+  }
+}
