@@ -13,7 +13,7 @@
 
 namespace smurf {
 
-struct CandidateFaces;
+using detail::CandidateFaces;
 
 namespace {
 
@@ -32,7 +32,7 @@ struct QueryContext {
 }  // namespace
 
 // The candidate faces of one ray: most rays have a few, kept without allocating.
-struct CandidateFaces {
+struct detail::CandidateFaces {
   std::array<std::uint32_t, 32> first;
   std::size_t count = 0;
   std::vector<std::uint32_t> more;
@@ -43,10 +43,6 @@ struct CandidateFaces {
   }
   std::uint32_t operator[](std::size_t i) const { return i < first.size() ? first[i] : more[i - first.size()]; }
 };
-
-namespace {
-
-}  // namespace
 
 struct PolySmurf::Embree {
   RTCDevice device = nullptr;
@@ -65,7 +61,7 @@ void filter(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     const std::uint32_t face = RTCHitN_primID(args->hit, args->N, i);
-    if (q->collect) {  // refined after the traversal (see allCandidates)
+    if (q->collect) {  // refined after the traversal (see traverseRecording)
       q->collect->push(face);
       args->valid[i] = 0;
       continue;

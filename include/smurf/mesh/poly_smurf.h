@@ -17,6 +17,10 @@
 
 namespace smurf {
 
+namespace detail {
+struct CandidateFaces;  // one ray's candidate faces (poly_smurf.cpp)
+}
+
 struct PolyOptions {
   NormalWeighting weighting = NormalWeighting::Angle;
   /// Report only hits on faces whose front (counter-clockwise side) faces the ray.
@@ -105,8 +109,8 @@ class PolySmurf : public Smurf {
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   void addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const;
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
-  void traverseRecording(const Ray& ray, struct CandidateFaces& faces) const;
-  void crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::vector<Hit>& out) const;
+  void traverseRecording(const Ray& ray, detail::CandidateFaces& faces) const;
+  void crossingsFrom(const Ray& ray, const detail::CandidateFaces& faces, std::vector<Hit>& out) const;
   void prefetchCorners(std::uint32_t face) const;
   bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   std::optional<bool> startsInside(const Ray& ray) const;
