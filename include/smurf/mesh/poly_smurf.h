@@ -47,10 +47,11 @@ struct PolyOptions {
 /// meets each triangle there, counts once. On a closed mesh (no boundary, no non-manifold
 /// edge) a crossing Embree's single-precision traversal loses at a vertex is found again:
 /// crossings that do not alternate, or a first crossing that leaves although the ray starts
-/// outside, send the ray to a double-precision test of the faces around the candidates. A
-/// ray that only touches the mesh at a silhouette vertex or edge may or may not report the
-/// touch (Embree decides in single precision). Hit.primitive is the triangle, (Hit.u, Hit.v)
-/// the barycentrics of vertices 1 and 2.
+/// outside, send the ray to a double-precision test of the faces around the candidates (so a
+/// ray whose first crossing leaves a closed mesh costs one more traversal: the backward ray
+/// that tells inside from outside). A ray that only touches the mesh at a silhouette vertex
+/// or edge may or may not report the touch (Embree decides in single precision).
+/// Hit.primitive is the triangle, (Hit.u, Hit.v) the barycentrics of vertices 1 and 2.
 ///
 /// Normals: the Phong interpolation of vertex normals (angle- or area-weighted face normals).
 /// Curvature: per vertex by PolyOptions::curvature (a degree-4 jet fit by default, see
