@@ -384,20 +384,23 @@ void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::
   // from the ray origin) the crossings stop alternating, and the careful multi-pass path
   // redoes the ray. An open mesh can break the pattern legitimately (a ray through a hole):
   // it then just takes the careful path.
-  if (!crossingsAlternate(ray, out, first)) {
+  bool alternate = crossingsAlternate(ray, out, first);
+  if (!alternate) {
     out.resize(first);
     hitsByPasses(ray, out);
+    alternate = closed_ && crossingsAlternate(ray, out, first);
   }
-  if (closed_ && lostCrossing(ray, out, first)) rescueCrossings(ray, out, first);
+  // On a closed mesh, crossings that still do not alternate have lost one, and so has a ray
+  // whose first crossing leaves although it starts outside.
+  if (closed_ && (!alternate || (out.size() > first && leavesFromOutside(ray, out[first].primitive)))) {
+    rescueCrossings(ray, out, first);
+  }
 }
 
-// On a closed mesh, crossings that do not alternate have lost one; and a first crossing
-// leaves only when the ray starts inside, so a lost entry looks the same as a start inside,
-// and the ray's start tells them apart.
-bool PolySmurf::lostCrossing(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const {
-  if (!crossingsAlternate(ray, out, first)) return true;
-  const bool leavesFirst = out.size() > first && !facesRay(out[first].primitive, ray.direction);
-  return leavesFirst && startsInside(ray) == false;
+// A closed mesh's first crossing (on `face`) leaves only when the ray starts inside; a lost
+// entry looks the same, and the ray's start tells them apart.
+bool PolySmurf::leavesFromOutside(const Ray& ray, std::uint32_t face) const {
+  return !facesRay(face, ray.direction) && startsInside(ray) == false;
 }
 
 // The plain traversal (no filter), then the nearest face in double precision. Should the
@@ -417,7 +420,7 @@ std::optional<Hit> PolySmurf::finishFirst(const Ray& ray, bool embreeHit, std::u
   if (!embreeHit) return std::nullopt;
   if (auto h = refineHit(ray, face)) {
     // A closed mesh left first from outside: an entry was lost; the hit list finds it.
-    if (closed_ && !facesRay(h->primitive, ray.direction) && startsInside(ray) == false) {
+    if (closed_ && leavesFromOutside(ray, h->primitive)) {
       std::vector<Hit> hits;
       intersectAll(ray, hits);
       if (!hits.empty()) return hits.front();

@@ -116,7 +116,7 @@ class PolySmurf : public Smurf {
   bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   std::optional<bool> startsInside(const Ray& ray) const;
   std::optional<Hit> finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const;
-  bool lostCrossing(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
+  bool leavesFromOutside(const Ray& ray, std::uint32_t face) const;
   void rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size_t first) const;
 
   TriangleMesh mesh_;
