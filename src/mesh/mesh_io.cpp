@@ -8,6 +8,7 @@
 #include <concepts>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -38,16 +39,25 @@ std::string describe(const F& what) {
   return what();
 }
 
+// Where a number's digits start: after a leading '+' (which std::from_chars does not take)
+// when a digit or a point follows it.
+const char* digitsOf(std::string_view tok) {
+  const bool plus = tok.size() > 1 && tok[0] == '+' && (std::isdigit(static_cast<unsigned char>(tok[1])) || tok[1] == '.');
+  return tok.data() + (plus ? 1 : 0);
+}
+
 // A number as C++ spells it, whatever the program's locale (std::from_chars; a leading '+'
-// is accepted too). Beyond a double (1e999) or below its smallest normal it is the value
-// strtod gives, so that an overflow is reported as a non-finite coordinate and an underflow
-// is kept. False when `tok` is not a number.
+// is accepted too). Beyond a double it is infinite (1e999: reported later as a non-finite
+// coordinate), below the smallest subnormal zero. False when `tok` is not a number.
 bool parseNumber(std::string_view tok, double& v) {
-  const char* b = tok.data() + (tok.size() > 1 && tok[0] == '+');
+  const char* b = digitsOf(tok);
   const char* e = tok.data() + tok.size();
   const auto r = std::from_chars(b, e, v);
   if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
-    v = std::strtod(std::string(tok).c_str(), nullptr);
+    const std::size_t exp = tok.find_first_of("eE");
+    const bool tiny = exp != std::string_view::npos && exp + 1 < tok.size() && tok[exp + 1] == '-';
+    const double magnitude = tiny ? 0.0 : std::numeric_limits<double>::infinity();
+    v = tok[0] == '-' ? -magnitude : magnitude;
     return true;
   }
   return r.ec == std::errc() && r.ptr == e && b != e;
@@ -55,9 +65,8 @@ bool parseNumber(std::string_view tok, double& v) {
 
 // An integer at the start of `tok`; `rest` is what follows it.
 bool parseInteger(std::string_view tok, long long& v, std::string_view& rest) {
-  const char* b = tok.data() + (tok.size() > 1 && tok[0] == '+');
   const char* e = tok.data() + tok.size();
-  const auto r = std::from_chars(b, e, v);
+  const auto r = std::from_chars(digitsOf(tok), e, v);
   rest = std::string_view(r.ptr, std::size_t(e - r.ptr));
   return r.ec == std::errc();
 }

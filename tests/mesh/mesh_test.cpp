@@ -198,6 +198,10 @@ TEST_F(MeshFiles, NumbersAreReadAsCppSpellsThem) {
             std::string::npos);
   EXPECT_NE(error("big.off", "OFF\n3 1 0\n1e999 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").find("vertex 0 has a non-finite"),
             std::string::npos);
+  EXPECT_NE(error("sign.off", "OFF\n3 1 0\n+-1 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").find("vertex 0: '+-1' is not a number"),
+            std::string::npos);
+  MeshReport tiny;  // below the smallest subnormal: zero, as strtod gives
+  EXPECT_EQ(readMesh(file("tiny.off", "OFF\n3 1 0\n-1e-999 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), tiny).positions[0].x, 0.0);
   EXPECT_NE(error("short.obj", "v 0 0\n").find("line 1: 'v' needs three numbers"), std::string::npos);
   EXPECT_NE(error("nan.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\nvertex 0 1 0\n"
                              "endloop\nendfacet\nendsolid x\n").find("triangle 0, corner 1 has a non-finite coordinate"),
