@@ -93,12 +93,6 @@ class Tokens {
     tok = std::string_view(t_).substr(b, p_ - b);
     return true;
   }
-  bool next(std::string& tok) {
-    std::string_view v;
-    if (!next(v)) return false;
-    tok.assign(v);
-    return true;
-  }
   // `what` names the item for messages: a string, or a callable making one (called only
   // when the message is needed, so that a reader's hot loop builds no strings).
   template <class What>
@@ -253,24 +247,25 @@ int plyTypeSize(PlyType t) {
 }
 
 template <class T>
-double plyAs(const unsigned char* p, int n, bool swap) {
-  unsigned char b[8];
+double plyAs(const unsigned char* p, bool swap) {
+  constexpr int n = sizeof(T);
+  unsigned char b[n];
   for (int i = 0; i < n; ++i) b[i] = swap ? p[n - 1 - i] : p[i];
   T v;
-  std::memcpy(&v, b, sizeof v);
+  std::memcpy(&v, b, n);
   return double(v);
 }
 
 double plyValue(const unsigned char* p, PlyType t, bool swap) {
   switch (t) {
-    case PlyType::Int8: return plyAs<std::int8_t>(p, 1, swap);
-    case PlyType::UInt8: return plyAs<std::uint8_t>(p, 1, swap);
-    case PlyType::Int16: return plyAs<std::int16_t>(p, 2, swap);
-    case PlyType::UInt16: return plyAs<std::uint16_t>(p, 2, swap);
-    case PlyType::Int32: return plyAs<std::int32_t>(p, 4, swap);
-    case PlyType::UInt32: return plyAs<std::uint32_t>(p, 4, swap);
-    case PlyType::Float32: return plyAs<float>(p, 4, swap);
-    case PlyType::Float64: return plyAs<double>(p, 8, swap);
+    case PlyType::Int8: return plyAs<std::int8_t>(p, swap);
+    case PlyType::UInt8: return plyAs<std::uint8_t>(p, swap);
+    case PlyType::Int16: return plyAs<std::int16_t>(p, swap);
+    case PlyType::UInt16: return plyAs<std::uint16_t>(p, swap);
+    case PlyType::Int32: return plyAs<std::int32_t>(p, swap);
+    case PlyType::UInt32: return plyAs<std::uint32_t>(p, swap);
+    case PlyType::Float32: return plyAs<float>(p, swap);
+    case PlyType::Float64: return plyAs<double>(p, swap);
     case PlyType::None: break;
   }
   return 0.0;
@@ -412,7 +407,7 @@ void readStl(const std::string& text, const std::string& file, std::vector<Vec3>
   }
   if (text.rfind("solid", 0) != 0) fail(file, "neither a binary STL (size does not match its triangle count) nor ASCII ('solid')");
   Tokens t(text, 0, file);
-  std::string w;
+  std::string_view w;
   while (t.next(w)) {
     if (w == "vertex") {
       const auto what = [n = corners.size()] { return "vertex " + std::to_string(n); };
