@@ -66,7 +66,9 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
   Vec3 x = line.points.back(), current = heading;
   std::size_t stalls = 0;
   for (std::size_t step = 0;; ++step) {
-    if (line.length >= o.maxLength) {
+    // Done within rounding of the length: the remainder of a sum of steps can be an ulp
+    // short of maxLength, and a step that long would repeat the last point.
+    if (line.length >= o.maxLength * (1.0 - 1e-12)) {
       line.stop = LineStop::Length;
       break;
     }

@@ -190,6 +190,39 @@ TEST(CurvatureLines, AnySurfaceThroughStepFollowsTheExactLines) {
   EXPECT_LT(worst, 0.01);  // sampled between the polyline's points (chords of short steps)
 }
 
+// A line that reaches its length stops there: no last step of a rounding remainder (which
+// repeated the last point and drew zero-length strokes), and no more than maxLength.
+TEST(CurvatureLines, StopAtTheirLengthWithoutRepeatingAPoint) {
+  const ReferenceMesh ref = reference::icosphere(4);
+  const auto s = PolySmurf::fromMesh(ref.mesh, ref.name);
+  const auto seeds = seedPoints(*s, 1500, 4, 7);
+  std::size_t lines = 0, atLength = 0;
+  double shortest = 1.0, longest = 0.0;
+  for (double maxLength : {0.0123, 0.031, 0.047, 0.1}) {
+    for (const SurfaceSample& p : seeds) {
+      const Curvature& k = s->curvature().curvature[s->mesh().triangles[p.face][0]];
+      for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
+        CurvatureLineOptions o;
+        o.family = family;
+        o.maxLength = maxLength;
+        const Vec3 heading = family == LineFamily::Max ? k.dir1 : k.dir2;
+        for (const Vec3& h : {heading, -heading}) {
+          const CurvatureLine line = traceCurvatureLine(*s, p.face, p.position, h, o);
+          ++lines;
+          atLength += line.stop == LineStop::Length;
+          for (std::size_t i = 1; i < line.points.size(); ++i) {
+            shortest = std::min(shortest, glm::length(line.points[i] - line.points[i - 1]) / maxLength);
+          }
+          longest = std::max(longest, line.length / maxLength);
+        }
+      }
+    }
+  }
+  EXPECT_GT(atLength, lines * 9 / 10);
+  EXPECT_GT(shortest, 1e-9) << "of maxLength: a step repeats a point";
+  EXPECT_LE(longest, 1.0 + 1e-12);
+}
+
 TEST(SeedPoints, RespectCountCapAndSeed) {
   const ReferenceMesh ref = reference::icosphere(3);  // 1280 faces
   const auto s = PolySmurf::fromMesh(ref.mesh, ref.name);
