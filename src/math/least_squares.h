@@ -125,47 +125,56 @@ class LeastSquares {
 };
 
 // Solves the normal equations G X = R of a least-squares fit in place (G symmetric positive
-// definite, n x n row-major; R n x rhs row-major, overwritten by X) by Cholesky after
-// scaling G to unit diagonal. False when a pivot of the scaled G falls below rcond^2, i.e.
-// the fit's columns are nearly dependent (G and R are clobbered then). Cheaper than QR by
-// about a factor three for the tall fits of the estimators; the scaling keeps its
-// conditioning to that of the columns.
-inline bool solveNormalEquations(double* G, double* r, int n, double rcond, int rhs = 1) {
-  double scale[32];
-  if (n > 32) return false;
+// definite, n x n row-major, only its upper triangle read; R n x rhs row-major, overwritten
+// by X) by an LDL^T factorisation. Only the last `wanted` unknowns are solved for; the rows
+// of R before them are left holding intermediate values. False when a pivot falls below
+// rcond^2 times its diagonal entry of G, i.e. below rcond^2 for G scaled to unit diagonal
+// (whose pivots are those of G divided by the diagonal): the fit's columns are nearly
+// dependent (G and R are clobbered then). Cheaper than QR by about a factor three for the
+// tall fits of the estimators. The sizes are compile-time and the loops unrolled (with
+// rolled loops the row updates are dominated by their bounds); LDL^T rather than Cholesky
+// because the pivots form a chain, and a square root on it doubles the chain's latency.
+template <int n, int rhs = 1>
+[[gnu::always_inline]] inline bool solveNormalEquations(double* G, double* r, double rcond, int wanted = n) {
+  static_assert(n >= 1 && rhs >= 1);
+  double diagonal[n], inverse[n];
   for (int i = 0; i < n; ++i) {
-    if (!(G[i * n + i] > 0.0)) return false;
-    scale[i] = 1.0 / std::sqrt(G[i * n + i]);
+    diagonal[i] = G[i * n + i];
+    if (!(diagonal[i] > 0.0)) return false;
   }
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j <= i; ++j) G[i * n + j] *= scale[i] * scale[j];
-    for (int c = 0; c < rhs; ++c) r[i * rhs + c] *= scale[i];
-  }
+  // G = U^T D U with U unit upper triangular, and U^T z = r alongside, row by row: each
+  // pivot row updates the rows below it at once (independent, contiguous inner loops, where
+  // a dot-product formulation would chain every step on the previous one). Row k of G ends
+  // as D_kk, U_k,k+1 ... U_k,n-1; row k of r as z_k.
   const double minPivot = rcond * rcond;
-  for (int k = 0; k < n; ++k) {  // lower triangle: G = L L^T
-    double d = G[k * n + k];
-    for (int j = 0; j < k; ++j) d -= G[k * n + j] * G[k * n + j];
-    if (!(d > minPivot)) return false;
-    d = std::sqrt(d);
-    G[k * n + k] = d;
+#pragma GCC unroll 32
+  for (int k = 0; k < n; ++k) {
+    double* gk = G + k * n;
+    const double* zk = r + k * rhs;
+    if (!(gk[k] > minPivot * diagonal[k])) return false;
+    inverse[k] = 1.0 / gk[k];
+#pragma GCC unroll 32
     for (int i = k + 1; i < n; ++i) {
-      double s = G[i * n + k];
-      for (int j = 0; j < k; ++j) s -= G[i * n + j] * G[k * n + j];
-      G[i * n + k] = s / d;
+      double* gi = G + i * n;
+      const double f = gk[i] * inverse[k];  // U_ki
+#pragma GCC unroll 32
+      for (int j = i; j < n; ++j) gi[j] -= f * gk[j];
+      for (int c = 0; c < rhs; ++c) r[i * rhs + c] -= f * zk[c];
     }
+#pragma GCC unroll 32
+    for (int j = k + 1; j < n; ++j) gk[j] *= inverse[k];
   }
-  for (int c = 0; c < rhs; ++c) {
-    for (int i = 0; i < n; ++i) {  // L y = r
-      double s = r[i * rhs + c];
-      for (int j = 0; j < i; ++j) s -= G[i * n + j] * r[j * rhs + c];
-      r[i * rhs + c] = s / G[i * n + i];
+  // D y = z, then U x = y from the last unknown back, column by column.
+  const int first = wanted < 0 || wanted > n ? 0 : n - wanted;
+  for (int i = first; i < n; ++i) {
+    for (int c = 0; c < rhs; ++c) r[i * rhs + c] *= inverse[i];
+  }
+  for (int i = n - 1; i > first; --i) {
+    const double* xi = r + i * rhs;
+    for (int j = first; j < i; ++j) {
+      const double u = G[j * n + i];
+      for (int c = 0; c < rhs; ++c) r[j * rhs + c] -= u * xi[c];
     }
-    for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-      double s = r[i * rhs + c];
-      for (int j = i + 1; j < n; ++j) s -= G[j * n + i] * r[j * rhs + c];
-      r[i * rhs + c] = s / G[i * n + i];
-    }
-    for (int i = 0; i < n; ++i) r[i * rhs + c] *= scale[i];
   }
   return true;
 }

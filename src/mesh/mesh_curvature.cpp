@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <optional>
@@ -74,7 +75,7 @@ constexpr double kRcond = 1e-7;
 // Per-thread scratch of the fitting estimators.
 struct Workspace {
   detail::LeastSquares ls;
-  std::vector<double> A, B, X, angles;
+  std::vector<double> A, B, X, angles, columns;
   std::vector<std::uint32_t> ring, mark;
   std::vector<Vec3> q;  // the neighbourhood relative to the vertex
   std::uint32_t stamp = 0;
@@ -114,51 +115,146 @@ struct GraphFit {
   Vec3 normal, frameU;
   std::array<double, 3> tensor;
 };
-// The degree is a template parameter so that the moment loops have constant bounds (the
-// compiler unrolls them; this loop is most of the jet estimator's time).
+
+// Four doubles as one value (a GCC vector): the moment sums run over four points at once.
+// The baseline and the AVX2 build of the fit below use the same four lanes in the same
+// order and neither contracts to FMA, so they give bit-for-bit the same results.
+constexpr int kLanes = 4;
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+
+// The moment sums of the normal equations: sum x^a y^b for 2 <= a + b <= 2 degree (into
+// moment[a][b], row stride 2 degree + 1) and sum z x^a y^b for 1 <= a + b <= degree (into
+// rz[a][b], row stride degree + 1), over points given as columns x, y, z padded with zeros
+// to a multiple of kLanes (a zero point adds nothing to these sums; the entries of lower
+// order are not written). Every Gram entry is such a moment (42 for degree 4, against 105
+// products).
 template <int degree>
-std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
-                                   const Vec3& e2, const Vec3& n, double h) {
-  constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
-  if (int(q.size()) < cols) return std::nullopt;
-  // Normal equations. Every Gram entry is a moment sum x^p y^q with p + q <= 2 degree, so
-  // the points are summed into those moments (45 for degree 4, against 105 products) and
-  // the matrix is filled from them. Monomials x^(d-j) y^j by degree d.
-  constexpr int kMax = 2 * degree;
-  double moment[kMax + 1][kMax + 1] = {}, rz[degree + 1][degree + 1] = {};
+[[gnu::always_inline]] inline void momentSums(const double* xs, const double* ys, const double* zs,
+                                              int count, double* moment, double* rz) {
   constexpr int top = 2 * degree;
-  for (const Vec3& d : q) {
-    const double x = glm::dot(d, e1) / h, y = glm::dot(d, e2) / h, z = glm::dot(d, n) / h;
-    double xp[kMax + 1], yp[kMax + 1];
-    xp[0] = yp[0] = 1.0;
+  constexpr int nm = (top + 1) * (top + 2) / 2 - 3, nr = (degree + 1) * (degree + 2) / 2 - 1;
+  Lanes acc[nm + nr];
+  for (Lanes& a : acc) a = Lanes{};
+  for (int i = 0; i < count; i += kLanes) {
+    Lanes x, y, z;
+    std::memcpy(&x, xs + i, sizeof x);
+    std::memcpy(&y, ys + i, sizeof y);
+    std::memcpy(&z, zs + i, sizeof z);
+    Lanes xp[top + 1], yp[top + 1];
+    xp[0] = yp[0] = Lanes{} + 1.0;
+#pragma GCC unroll 16
     for (int k = 1; k <= top; ++k) {
       xp[k] = xp[k - 1] * x;
       yp[k] = yp[k - 1] * y;
     }
+    // Unrolled completely (GCC leaves the triangular loops rolled otherwise, and the
+    // accumulators then live in memory behind computed indices: three times slower).
+    int m = 0;
+#pragma GCC unroll 16
     for (int a = 0; a <= top; ++a) {
-      for (int b = 0; a + b <= top; ++b) moment[a][b] += xp[a] * yp[b];
+#pragma GCC unroll 16
+      for (int b = a < 2 ? 2 - a : 0; a + b <= top; ++b) acc[m++] += xp[a] * yp[b];
     }
+#pragma GCC unroll 16
     for (int a = 0; a <= degree; ++a) {
-      for (int b = 0; a + b <= degree; ++b) rz[a][b] += z * xp[a] * yp[b];
+      const Lanes zx = z * xp[a];
+#pragma GCC unroll 16
+      for (int b = a < 1 ? 1 : 0; a + b <= degree; ++b) acc[m++] += zx * yp[b];
     }
   }
-  int px[14], py[14], c = 0;
-  for (int deg = 1; deg <= degree; ++deg) {
+  auto total = [](const Lanes& v) {
+    double t[kLanes];
+    std::memcpy(t, &v, sizeof t);
+    for (int width = kLanes / 2; width >= 1; width /= 2) {
+      for (int i = 0; i < width; ++i) t[i] = t[2 * i] + t[2 * i + 1];
+    }
+    return t[0];
+  };
+  int m = 0;
+  for (int a = 0; a <= top; ++a) {
+    for (int b = a < 2 ? 2 - a : 0; a + b <= top; ++b) moment[a * (top + 1) + b] = total(acc[m++]);
+  }
+  for (int a = 0; a <= degree; ++a) {
+    for (int b = a < 1 ? 1 : 0; a + b <= degree; ++b) rz[a * (degree + 1) + b] = total(acc[m++]);
+  }
+}
+
+// The least-squares height field of degree `degree` over the frame (e1, e2, n) through the
+// origin, of the `count` points q (lengths scaled by 1 / h): its coefficients of x^2, xy,
+// y^2, x and y into `coef` (scaled units); false when the fit is ill-conditioned. `columns`
+// is scratch for 3 * (count rounded up to kLanes) doubles.
+template <int degree>
+[[gnu::always_inline]] inline bool heightFit(const Vec3* q, int count, const Vec3& e1, const Vec3& e2,
+                                             const Vec3& n, double h, double* columns, double* coef) {
+  constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
+  // The points in the frame, scaled, as zero-padded columns.
+  const int padded = (count + kLanes - 1) / kLanes * kLanes;
+  double* xs = columns;
+  double* ys = xs + padded;
+  double* zs = ys + padded;
+  const double inverseH = 1.0 / h;
+  for (int i = 0; i < count; ++i) {
+    xs[i] = glm::dot(q[i], e1) * inverseH;
+    ys[i] = glm::dot(q[i], e2) * inverseH;
+    zs[i] = glm::dot(q[i], n) * inverseH;
+  }
+  for (int i = count; i < padded; ++i) xs[i] = ys[i] = zs[i] = 0.0;
+  constexpr int top = 2 * degree;
+  double moment[(top + 1) * (top + 1)], rz[(degree + 1) * (degree + 1)];
+  momentSums<degree>(xs, ys, zs, padded, moment, rz);
+  // Monomials x^(d-j) y^j by degree d, the highest degree first: the curvature needs only
+  // the coefficients of degrees 1 and 2, and as the last unknowns they are the first (and
+  // the only ones) the back substitution has to find.
+  int px[cols], py[cols], c = 0;
+  for (int deg = degree; deg >= 1; --deg) {
     for (int j = 0; j <= deg; ++j, ++c) {
       px[c] = deg - j;
       py[c] = j;
     }
   }
-  double gram[14 * 14], r[14];
+  double gram[cols * cols], r[cols];
   for (int i = 0; i < cols; ++i) {
-    r[i] = rz[px[i]][py[i]];
-    for (int j = 0; j <= i; ++j) gram[i * cols + j] = moment[px[i] + px[j]][py[i] + py[j]];
+    r[i] = rz[px[i] * (degree + 1) + py[i]];
+    for (int j = i; j < cols; ++j) gram[i * cols + j] = moment[(px[i] + px[j]) * (top + 1) + py[i] + py[j]];
   }
-  if (!detail::solveNormalEquations(gram, r, cols, kRcond)) return std::nullopt;
-  w.X.assign(r, r + cols);
-  // Coefficients: X[0] = x, X[1] = y, X[2] = x^2, X[3] = xy, X[4] = y^2 (scaled units).
-  const double hx = w.X[0], hy = w.X[1];
-  const double hxx = 2.0 * w.X[2] / h, hxy = w.X[3] / h, hyy = 2.0 * w.X[4] / h;
+  if (!detail::solveNormalEquations<cols>(gram, r, kRcond, 5)) return false;
+  std::copy(r + cols - 5, r + cols, coef);
+  return true;
+}
+
+template <int degree>
+bool heightFitBaseline(const Vec3* q, int count, const Vec3& e1, const Vec3& e2, const Vec3& n, double h,
+                       double* columns, double* coef) {
+  return heightFit<degree>(q, count, e1, e2, n, h, columns, coef);
+}
+#if defined(__GNUC__) && defined(__x86_64__)
+#define SMURF_HEIGHT_FIT_AVX2 1
+template <int degree>
+[[gnu::target("avx2")]] bool heightFitAvx2(const Vec3* q, int count, const Vec3& e1, const Vec3& e2,
+                                            const Vec3& n, double h, double* columns, double* coef) {
+  return heightFit<degree>(q, count, e1, e2, n, h, columns, coef);
+}
+#endif
+
+// The degree is a template parameter so that the moment loops have constant bounds.
+template <int degree>
+std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
+                                   const Vec3& e2, const Vec3& n, double h) {
+  constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
+  const int count = int(q.size());
+  if (count < cols) return std::nullopt;
+  w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
+  double X[5];  // x^2, xy, y^2, x, y
+#ifdef SMURF_HEIGHT_FIT_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  const bool fitted = avx2 ? heightFitAvx2<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X)
+                           : heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
+#else
+  const bool fitted = heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
+#endif
+  if (!fitted) return std::nullopt;
+  const double hx = X[3], hy = X[4];
+  const double hxx = 2.0 * X[0] / h, hxy = X[1] / h, hyy = 2.0 * X[2] / h;
   const double len = std::sqrt(1.0 + hx * hx + hy * hy);
   GraphFit g;
   g.normal = glm::normalize(n - hx * e1 - hy * e2);
@@ -297,11 +393,11 @@ void rosslKobbeltVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& me
     const double x = len * std::cos(phi), y = len * std::sin(phi);
     const double row[5] = {x, y, 0.5 * x * x, x * y, 0.5 * y * y};
     for (int i = 0; i < 5; ++i) {
-      for (int j = 0; j <= i; ++j) G[i * 5 + j] += row[i] * row[j];
+      for (int j = i; j < 5; ++j) G[i * 5 + j] += row[i] * row[j];
       for (int a = 0; a < 3; ++a) R[i * 3 + a] += row[i] * q[r][a] / h;
     }
   }
-  if (!detail::solveNormalEquations(G, R, 5, kRcond, 3)) return ringFallback(out, w, mesh, topo, v, n0, q);
+  if (!detail::solveNormalEquations<5, 3>(G, R, kRcond)) return ringFallback(out, w, mesh, topo, v, n0, q);
   // Row c of the solution holds f_u, f_v, f_uu, f_uv, f_vv (one column per coordinate).
   auto coef = [&](int c) { return Vec3(R[c * 3], R[c * 3 + 1], R[c * 3 + 2]); };
   const Vec3 fu = coef(0), fv = coef(1);

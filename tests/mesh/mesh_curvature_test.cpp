@@ -29,11 +29,11 @@ TEST(LeastSquares, OverdeterminedUnderdeterminedAndRankDeficient) {
   EXPECT_FALSE(ls.solve({1, 2, 3, 1, 2, 3}, 3, 2, {1, 2, 3}, 1, X, 1e-10));
   // Normal equations: the same fit as above, G = A^T A, r = A^T B (row-major).
   double G[4] = {4, 6, 6, 14}, r[2] = {16, 34};
-  ASSERT_TRUE(detail::solveNormalEquations(G, r, 2, 1e-12));
+  ASSERT_TRUE(detail::solveNormalEquations<2>(G, r, 1e-12));
   EXPECT_NEAR(r[0], 1.0, 1e-13);
   EXPECT_NEAR(r[1], 2.0, 1e-13);
   double S[4] = {1, 1, 1, 1}, s[2] = {1, 1};
-  EXPECT_FALSE(detail::solveNormalEquations(S, s, 2, 1e-8));
+  EXPECT_FALSE(detail::solveNormalEquations<2>(S, s, 1e-8));
 }
 
 TEST(MeshTopology, RingsAcrossAndBoundaries) {
