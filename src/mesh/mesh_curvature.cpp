@@ -283,10 +283,13 @@ void relative(const TriangleMesh& mesh, std::uint32_t v, std::span<const std::ui
   }
 }
 
-double meanLength(const std::vector<Vec3>& q) {
+// The length unit of a fit: the root mean square of the neighbours' distances (one square
+// root, where their mean length took one per neighbour, in a chain; the fits only need a
+// typical length for their conditioning).
+double typicalLength(const std::vector<Vec3>& q) {
   double s = 0.0;
-  for (const Vec3& d : q) s += glm::length(d);
-  return q.empty() ? 1.0 : s / double(q.size());
+  for (const Vec3& d : q) s += glm::dot(d, d);
+  return q.empty() || !(s > 0.0) ? 1.0 : std::sqrt(s / double(q.size()));
 }
 
 void finish(MeshCurvature& out, std::uint32_t v, const Vec3& n, const Vec3& u,
@@ -301,14 +304,14 @@ void finish(MeshCurvature& out, std::uint32_t v, const Vec3& n, const Vec3& u,
 bool quadricFallback(MeshCurvature& out, Workspace& w, std::uint32_t v, const std::vector<Vec3>& q,
                      const Vec3& n0) {
   const Vec3 e1 = anyPerpendicular(n0), e2 = glm::cross(n0, e1);
-  if (auto g = fitGraph(w, q, e1, e2, n0, meanLength(q), 2)) {
+  if (auto g = fitGraph(w, q, e1, e2, n0, typicalLength(q), 2)) {
     finish(out, v, g->normal, g->frameU, g->tensor);
     return true;
   }
   // Fewer than 5 usable neighbours: heights with u^2, uv, v^2 only, the plane fixed.
   const int rows = int(q.size());
   if (rows >= 1) {
-    const double h = meanLength(q);
+    const double h = typicalLength(q);
     w.A.assign(std::size_t(rows) * 3, 0.0);
     w.B.resize(rows);
     for (int r = 0; r < rows; ++r) {
@@ -350,7 +353,7 @@ void jetVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const
       topo.kRing(v, rings, w.ring, w.mark, ++w.stamp);
       relative(mesh, v, w.ring, q);
       if (int(q.size()) < 2 * cols) continue;
-      if (auto g = fitGraph(w, q, e1, e2, n0, meanLength(q), degree)) {
+      if (auto g = fitGraph(w, q, e1, e2, n0, typicalLength(q), degree)) {
         if (degree < 4) ++w.fallbacks;
         finish(out, v, g->normal, g->frameU, g->tensor);
         return;
@@ -383,7 +386,7 @@ void rosslKobbeltVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& me
     return ringFallback(out, w, mesh, topo, v, n0, q);
   }
   const double scale = (open ? kPi : 2.0 * kPi) / total;
-  const double h = meanLength(q);
+  const double h = typicalLength(q);
   // Normal equations of the 5-column fit, three right-hand sides (the neighbours' x, y, z).
   double G[25] = {}, R[15] = {};
   double phi = 0.0;
