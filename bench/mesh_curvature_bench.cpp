@@ -114,9 +114,13 @@ void lucyTiming(const std::filesystem::path& data) {
   const auto s = PolySmurf::fromMesh(m, "lucy subdivided", o);
   std::printf("\nlucy subdivided: %zu vertices, %zu triangles (one thread, curvature only)\n",
               m.positions.size(), m.triangles.size());
+  std::printf("  %-12s %10s %10s %14s\n", "estimator", "first call", "best of 3", "s per 1M tri");
   for (CurvatureMethod method : {CurvatureMethod::Jet, CurvatureMethod::RosslKobbelt, CurvatureMethod::Rusinkiewicz}) {
-    const double t = bestSeconds([&] { (void)estimateCurvature(s->mesh(), s->topology(), s->vertexNormals(), method); }, 1);
-    std::printf("  %-12s %.3f s\n", std::string(curvatureMethodName(method)).c_str(), t);
+    // The first call also pays for faulting in the result's fresh memory (136 bytes a vertex).
+    auto once = [&] { (void)estimateCurvature(s->mesh(), s->topology(), s->vertexNormals(), method); };
+    const double first = bestSeconds(once, 1), best = std::min(first, bestSeconds(once, 2));
+    std::printf("  %-12s %10.3f %10.3f %14.3f\n", std::string(curvatureMethodName(method)).c_str(), first, best,
+                best * 1e6 / double(m.triangles.size()));
   }
 }
 
