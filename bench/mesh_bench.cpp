@@ -34,7 +34,7 @@ double seconds(const std::function<void()>& f) {
 // filter (a filter on the geometry is called for every candidate, also by first-hit rays).
 struct RawEmbree {
   RTCDevice device;
-  RTCScene scene, counting, robust;
+  RTCScene scene, counting, robust, robustContext;
   RTCScene build(const smurf::TriangleMesh& m, bool countingFilter, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE) const {
     RTCScene s = rtcNewScene(device);
     rtcSetSceneFlags(s, flags);
@@ -61,15 +61,17 @@ struct RawEmbree {
     scene = build(m, false);
     counting = build(m, true);
     robust = build(m, false, RTC_SCENE_FLAG_ROBUST);  // for the breakdown of smurf's extra time
+    robustContext = build(m, false, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
   }
   ~RawEmbree() {
     rtcReleaseScene(scene);
     rtcReleaseScene(counting);
     rtcReleaseScene(robust);
+    rtcReleaseScene(robustContext);
     rtcReleaseDevice(device);
   }
   // First hit: returns primID or -1. With `count`, counts every hit instead.
-  long cast(const smurf::Ray& r, long* count, bool robustScene = false) const {
+  long cast(const smurf::Ray& r, long* count, int robustScene = 0) const {
     struct {
       RTCIntersectContext ctx;
       long* count;
@@ -86,7 +88,7 @@ struct RawEmbree {
     rh.ray.tfar = std::numeric_limits<float>::infinity();
     rh.ray.mask = 0xffffffffu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(count ? counting : robustScene ? robust : scene, &c.ctx, &rh);
+    rtcIntersect1(count ? counting : robustScene == 2 ? robustContext : robustScene ? robust : scene, &c.ctx, &rh);
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1 : long(rh.hit.primID);
   }
 };
@@ -143,6 +145,9 @@ void run(const std::filesystem::path& file) {
     const double robustOnly = seconds([&] {
       for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, true));
     });
+    const double robustContext = seconds([&] {
+      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, 2));
+    });
     const double refined = seconds([&] {
       for (const auto& r : randRays) {
         const long f = raw.cast(r, nullptr, true);
@@ -159,9 +164,11 @@ void run(const std::filesystem::path& file) {
         if (auto p = s->firstHit(r)) sink = sink + p->position().x + p->normal().x;
     });
     std::printf("  breakdown, random first hits (ns/ray, ratio to plain Embree): plain %.0f; robust %.0f (%.2f);\n"
-                "  + double refinement %.0f (%.2f); smurf position %.0f (%.2f); + Phong normal %.0f (%.2f)\n",
-                1e9 * plain / n, 1e9 * robustOnly / n, plain / robustOnly, 1e9 * refined / n, plain / refined,
-                1e9 * hitOnly / n, plain / hitOnly, 1e9 * withNormal / n, plain / withNormal);
+                "  robust, scene allowing context filters %.0f (%.2f); + double refinement %.0f (%.2f);\n"
+                "  smurf position %.0f (%.2f); + Phong normal %.0f (%.2f)\n",
+                1e9 * plain / n, 1e9 * robustOnly / n, plain / robustOnly, 1e9 * robustContext / n,
+                plain / robustContext, 1e9 * refined / n, plain / refined, 1e9 * hitOnly / n, plain / hitOnly,
+                1e9 * withNormal / n, plain / withNormal);
   }
   long hitsS = 0, hitsE = 0;
   const double ts = seconds([&] {
