@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <numbers>
@@ -229,6 +230,15 @@ bool heightFitBaseline(const Vec3* q, int count, const Vec3& e1, const Vec3& e2,
 }
 #if defined(__GNUC__) && defined(__x86_64__)
 #define SMURF_HEIGHT_FIT_AVX2 1
+// Whether the AVX2 build runs: the processor has AVX2 and the environment variable
+// SMURF_BASELINE_CPU is unset, empty or "0" (set, it checks that both builds agree).
+bool useAvx2() {
+  static const bool use = [] {
+    const char* baseline = std::getenv("SMURF_BASELINE_CPU");
+    return __builtin_cpu_supports("avx2") && !(baseline && *baseline && std::string_view(baseline) != "0");
+  }();
+  return use;
+}
 template <int degree>
 [[gnu::target("avx2")]] bool heightFitAvx2(const Vec3* q, int count, const Vec3& e1, const Vec3& e2,
                                             const Vec3& n, double h, double* columns, double* coef) {
@@ -246,8 +256,7 @@ std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, con
   w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
   double X[5];  // x^2, xy, y^2, x, y
 #ifdef SMURF_HEIGHT_FIT_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  const bool fitted = avx2 ? heightFitAvx2<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X)
+  const bool fitted = useAvx2() ? heightFitAvx2<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X)
                            : heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
 #else
   const bool fitted = heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);

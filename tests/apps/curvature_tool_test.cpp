@@ -28,10 +28,10 @@ class CurvatureTool : public testing::TempDirTest {
     }
     return file(name, s.str());
   }
-  // Runs the tool; returns its exit code, stderr in `err`.
-  int run(const std::string& args, std::string& err) {
+  // Runs the tool (after the environment assignments `env`); returns its exit code, stderr in `err`.
+  int run(const std::string& args, std::string& err, const std::string& env = "") {
     const auto errFile = dir_ / "stderr.txt";
-    const std::string cmd = std::string(SMURF_TOOL) + " curvature " + args + " 2> " + errFile.string();
+    const std::string cmd = env + std::string(SMURF_TOOL) + " curvature " + args + " 2> " + errFile.string();
     const int rc = std::system(cmd.c_str());
     std::ifstream in(errFile);
     err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -118,6 +118,24 @@ TEST_F(CurvatureTool, BoundaryIsolatedVerticesAndErrors) {
   // An output folder that does not exist: an error naming the file, nothing left behind.
   EXPECT_EQ(run(mesh.string() + " -o " + (dir_ / "no" / "k.csv").string(), err), 1);
   EXPECT_NE(err.find("k.csv"), std::string::npos) << err;
+}
+
+// The fits have a baseline x86-64 build and an AVX2 one picked at run time; both sum in the
+// same order without FMA, so SMURF_BASELINE_CPU=1 (the baseline build forced) must give the
+// same bytes. (On a processor without AVX2 both runs take the baseline build.)
+TEST_F(CurvatureTool, BaselineAndAvx2BuildsWriteTheSameBytes) {
+  const ReferenceMesh ref = reference::torus(48, 24, 2.0, 1.0, 0.3, 11);
+  const auto mesh = off("torus.off", ref.mesh);
+  for (const char* method : {"jet", "rk"}) {
+    std::string err;
+    const auto a = dir_ / (std::string(method) + "_native.csv"), b = dir_ / (std::string(method) + "_baseline.csv");
+    ASSERT_EQ(run(mesh.string() + " --method " + method + " -o " + a.string(), err), 0) << err;
+    ASSERT_EQ(run(mesh.string() + " --method " + method + " -o " + b.string(), err, "SMURF_BASELINE_CPU=1 "), 0) << err;
+    std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+    const std::string ca((std::istreambuf_iterator<char>(fa)), {}), cb((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_GT(ca.size(), 1000u);
+    EXPECT_TRUE(ca == cb) << method << ": the two builds disagree";
+  }
 }
 
 }  // namespace
