@@ -246,7 +246,7 @@ template <int degree>
 }
 #endif
 
-// The degree is a template parameter so that the moment loops have constant bounds.
+// The degree is a template parameter so that the fit's loops have constant bounds.
 template <int degree>
 std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
                                    const Vec3& e2, const Vec3& n, double h) {
@@ -257,7 +257,7 @@ std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, con
   double X[5];  // x^2, xy, y^2, x, y
 #ifdef SMURF_HEIGHT_FIT_AVX2
   const bool fitted = useAvx2() ? heightFitAvx2<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X)
-                           : heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
+                                : heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
 #else
   const bool fitted = heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
 #endif
