@@ -63,6 +63,7 @@ void filter(const RTCFilterFunctionNArguments* args) {
     const std::uint32_t face = RTCHitN_primID(args->hit, args->N, i);
     if (q->collect) {  // refined after the traversal (see traverseRecording)
       q->collect->push(face);
+      __builtin_prefetch(&q->self->mesh().triangles[face]);  // its indices, while Embree goes on
       args->valid[i] = 0;
       continue;
     }
@@ -267,11 +268,14 @@ void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
   }
 }
 
-// A face's vertex indices must be in the cache already (see the batch functions).
-void PolySmurf::prefetchCorners(std::uint32_t face) const {
+// A face's corner positions, and with `normals` its vertex normals; the face's vertex
+// indices should be in the cache already (the recording filter and the batch functions
+// fetch them first).
+void PolySmurf::prefetchCorners(std::uint32_t face, bool normals) const {
   for (std::uint32_t v : mesh_.triangles[face]) {  // both ends: a Vec3 may straddle two lines
     __builtin_prefetch(&mesh_.positions[v]);
     __builtin_prefetch(reinterpret_cast<const char*>(&mesh_.positions[v]) + sizeof(Vec3) - 1);
+    if (!normals) continue;
     __builtin_prefetch(&vertexNormals_[v]);
     __builtin_prefetch(reinterpret_cast<const char*>(&vertexNormals_[v]) + sizeof(Vec3) - 1);
   }
@@ -344,12 +348,13 @@ void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
   if (options_.backfaceCulling) return hitsByPasses(ray, out);
   CandidateFaces faces;
   traverseRecording(ray, faces);
+  for (std::size_t k = 0; k < faces.count; ++k) prefetchCorners(faces[k], false);  // all at once
   crossingsFrom(ray, faces, out);
 }
 
 // Hit lists in groups of 32 rays, as intersectFirstMany: all traversals first (recording the
-// candidates, prefetching their vertex indices), then the candidates' corners prefetched,
-// then each ray's crossings. Results are those of intersectAll, bit for bit.
+// candidates, whose vertex indices the filter prefetches), then the candidates' corners
+// prefetched, then each ray's crossings. Results are those of intersectAll, bit for bit.
 void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const {
   if (options_.backfaceCulling) return Smurf::intersectAllMany(rays, out);
   constexpr std::size_t kGroup = 32;
@@ -360,10 +365,9 @@ void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vecto
       faces[i].count = 0;
       faces[i].more.clear();
       traverseRecording(rays[begin + i], faces[i]);
-      for (std::size_t k = 0; k < faces[i].count; ++k) __builtin_prefetch(&mesh_.triangles[faces[i][k]]);
     }
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = 0; k < faces[i].count; ++k) prefetchCorners(faces[i][k]);
+      for (std::size_t k = 0; k < faces[i].count; ++k) prefetchCorners(faces[i][k], false);
     }
     for (std::size_t i = 0; i < n; ++i) crossingsFrom(rays[begin + i], faces[i], out[begin + i]);
   }
@@ -452,7 +456,7 @@ void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::opt
       if (face[i] != kMiss) __builtin_prefetch(&mesh_.triangles[face[i]]);
     }
     for (std::size_t i = 0; i < n; ++i) {
-      if (face[i] != kMiss) prefetchCorners(face[i]);
+      if (face[i] != kMiss) prefetchCorners(face[i], true);
     }
     for (std::size_t i = 0; i < n; ++i) {
       hits[begin + i] = finishFirst(rays[begin + i], face[i] != kMiss, face[i]);
