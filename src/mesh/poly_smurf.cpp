@@ -416,7 +416,11 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = embreeRay(ray);
   rtcIntersect1(embree_->scene, &ctx, &rh);
-  return finishFirst(ray, rh.hit.geomID != RTC_INVALID_GEOMETRY_ID, rh.hit.primID);
+  const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  // The corners and their normals at once: the refinement waits for the corners, and the
+  // normals (wanted by most callers next) then arrive in the same wait, not after it.
+  if (hit) prefetchCorners(rh.hit.primID, true);
+  return finishFirst(ray, hit, rh.hit.primID);
 }
 
 // What the plain traversal's face (if any) becomes in double precision.
