@@ -70,7 +70,8 @@ struct RawEmbree {
     rtcReleaseScene(robustContext);
     rtcReleaseDevice(device);
   }
-  // First hit: returns primID or -1. With `count`, counts every hit instead.
+  // First hit: returns primID or -1. With `count`, counts every hit instead. `robustScene`:
+  // 0 the plain scene, 1 robust, 2 robust allowing context filters.
   long cast(const smurf::Ray& r, long* count, int robustScene = 0) const {
     struct {
       RTCIntersectContext ctx;
@@ -143,14 +144,14 @@ void run(const std::filesystem::path& file) {
       for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr));
     });
     const double robustOnly = seconds([&] {
-      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, true));
+      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, 1));
     });
     const double robustContext = seconds([&] {
       for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, 2));
     });
     const double refined = seconds([&] {
       for (const auto& r : randRays) {
-        const long f = raw.cast(r, nullptr, true);
+        const long f = raw.cast(r, nullptr, 1);
         if (f >= 0)
           if (auto h = s->refineHit(r, std::uint32_t(f))) sink = sink + h->t;
       }

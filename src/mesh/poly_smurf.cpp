@@ -268,9 +268,9 @@ void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
   }
 }
 
-// A face's corner positions, and with `normals` its vertex normals; the face's vertex
-// indices should be in the cache already (the recording filter and the batch functions
-// fetch them first).
+// A face's corner positions, and with `normals` its vertex normals. Reading the face's
+// vertex indices waits for them unless they are in the cache already (the recording filter
+// and the batch functions fetch them first).
 void PolySmurf::prefetchCorners(std::uint32_t face, bool normals) const {
   for (std::uint32_t v : mesh_.triangles[face]) {  // both ends: a Vec3 may straddle two lines
     __builtin_prefetch(&mesh_.positions[v]);
