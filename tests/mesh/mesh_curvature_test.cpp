@@ -36,6 +36,41 @@ TEST(LeastSquares, OverdeterminedUnderdeterminedAndRankDeficient) {
   EXPECT_FALSE(detail::solveNormalEquations<2>(S, s, 1e-8));
 }
 
+// The normal equations' solver is invariant to the scale of the fit's columns: its pivot
+// test is relative to the diagonal, i.e. that of the unit-diagonal matrix (an absolute test
+// fails here). Columns scaled by up to 1e8, 1 and 1e-8 solve as well as unscaled ones; two
+// nearly dependent columns are refused at any scale; `wanted` solves only the trailing
+// unknowns.
+TEST(LeastSquares, NormalEquationsAreScaleInvariantAndSolveTheTrailingUnknowns) {
+  const double A[3][3] = {{4, 1, 0.5}, {1, 3, 0.25}, {0.5, 0.25, 2}};  // SPD, well conditioned
+  const double x[3] = {1.5, -2, 0.75};
+  for (double spread : {1.0, 1e4, 1e8}) {  // at 1e8 the last diagonal is 2e-16 < rcond^2
+    const double d[3] = {spread, 1.0, 1.0 / spread};
+    double G[9], r[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) G[i * 3 + j] = d[i] * A[i][j] * d[j];
+    }
+    // G (x / d) = D A x: the unknowns of the scaled system are x_i / d_i.
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) r[i] += G[i * 3 + j] * x[j] / d[j];
+    }
+    double all[3] = {r[0], r[1], r[2]}, G2[9];
+    std::copy(G, G + 9, G2);
+    ASSERT_TRUE(detail::solveNormalEquations<3>(G, all, 1e-6)) << "spread " << spread;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(all[i] * d[i], x[i], 1e-13) << i << ", spread " << spread;
+    double last[3] = {r[0], r[1], r[2]};
+    ASSERT_TRUE(detail::solveNormalEquations<3>(G2, last, 1e-6, 1));
+    EXPECT_EQ(last[2], all[2]);  // the same operations on the trailing unknown
+    // Columns 0 and 1 made nearly equal (cosine 1 - 1e-12): refused at rcond 1e-4.
+    double S[9], s[3] = {1, 1, 1};
+    const double B[3][3] = {{1, 1 - 1e-12, 0.1}, {1 - 1e-12, 1, 0.1}, {0.1, 0.1, 1}};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) S[i * 3 + j] = d[i] * B[i][j] * d[j];
+    }
+    EXPECT_FALSE(detail::solveNormalEquations<3>(S, s, 1e-4)) << "spread " << spread;
+  }
+}
+
 TEST(MeshTopology, RingsAcrossAndBoundaries) {
   const ReferenceMesh sphere = reference::icosphere(2);
   const MeshTopology t(sphere.mesh);
