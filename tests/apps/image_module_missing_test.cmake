@@ -1,17 +1,13 @@
 # libsmurf loads its image codec (libsmurf_oiio.so) from its own folder on the first image.
 # A copy of the library in a folder without the module: `smurf render` must fail with exit
 # code 1 and a message that names the module, and leave no image behind.
+include("${CMAKE_CURRENT_LIST_DIR}/tool_checks.cmake")
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}/lib")
 file(REAL_PATH "${LIB}" real)
 get_filename_component(soname "${LIB}" NAME)
 file(COPY_FILE "${real}" "${OUT}/lib/${soname}")
-execute_process(COMMAND ${CMAKE_COMMAND} -E env "LD_LIBRARY_PATH=${OUT}/lib"
-                        "${TOOL}" render --surface torus --size 32x24 --no-progress -o "${OUT}/x.png"
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 1 OR NOT err MATCHES "writing image '.*x.png': the image module could not be loaded \\(.*libsmurf_oiio.so")
-  message(FATAL_ERROR "expected exit 1 naming the missing image module, got ${rc}: ${err}")
-endif()
-if(EXISTS "${OUT}/x.png")
-  message(FATAL_ERROR "an image was written although the codec is missing")
-endif()
+tool_run(EXIT 1 NO_FILE "${OUT}/x.png"
+         STDERR "writing image '.*x.png': the image module could not be loaded \\(.*libsmurf_oiio.so"
+         COMMAND ${CMAKE_COMMAND} -E env "LD_LIBRARY_PATH=${OUT}/lib"
+                 "${TOOL}" render --surface torus --size 32x24 --no-progress -o "${OUT}/x.png")

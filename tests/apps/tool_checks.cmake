@@ -1,0 +1,28 @@
+# Shared by the tool's script tests (cmake -P): runs one command and checks what it did.
+#   tool_run(EXIT code [STDERR regex] [NO_FILE path] [FILE path MIN_BYTES n] COMMAND cmd...)
+# fails the test unless the command exits with `code`, its stderr matches `regex`, `NO_FILE`
+# does not exist afterwards (a failed run leaves nothing behind) and `FILE` has at least
+# `n` bytes.
+function(tool_run)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "EXIT;STDERR;NO_FILE;FILE;MIN_BYTES" "COMMAND")
+  execute_process(COMMAND ${arg_COMMAND} RESULT_VARIABLE rc ERROR_VARIABLE err)
+  string(JOIN " " call ${arg_COMMAND})
+  if(NOT rc EQUAL arg_EXIT)
+    message(FATAL_ERROR "${call}\nexited with ${rc}, expected ${arg_EXIT}: ${err}")
+  endif()
+  if(DEFINED arg_STDERR AND NOT err MATCHES "${arg_STDERR}")
+    message(FATAL_ERROR "${call}\nstderr does not match '${arg_STDERR}': ${err}")
+  endif()
+  if(DEFINED arg_NO_FILE AND EXISTS "${arg_NO_FILE}")
+    message(FATAL_ERROR "${call}\nfailed but left ${arg_NO_FILE} behind")
+  endif()
+  if(DEFINED arg_FILE)
+    if(NOT EXISTS "${arg_FILE}")
+      message(FATAL_ERROR "${call}\nwrote no ${arg_FILE}")
+    endif()
+    file(SIZE "${arg_FILE}" size)
+    if(size LESS arg_MIN_BYTES)
+      message(FATAL_ERROR "${call}\nwrote ${arg_FILE} of only ${size} bytes (at least ${arg_MIN_BYTES} expected)")
+    endif()
+  endif()
+endfunction()
