@@ -7,7 +7,10 @@
 #include <embree3/rtcore.h>
 #include <smurf/smurf.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -29,13 +32,27 @@ double seconds(const std::function<void()>& f) {
   return best;
 }
 
-// The peer: what a user would write with Embree alone (float scene, default flags). First
-// hits run on a scene without any filter; all hits on one whose geometry has a counting
-// filter (a filter on the geometry is called for every candidate, also by first-hit rays).
+// The peer: what a user would write with Embree alone (float scene, default flags), in two
+// versions. Bare: the traversal only, first hits on a scene without any filter, all hits on
+// one whose geometry has a counting filter (a filter on the geometry is called for every
+// candidate, also by first-hit rays). Same output: what smurf's query returns, computed in
+// single precision the way an Embree user would: for a first hit the position org + t dir and
+// the Phong normal interpolated from float vertex normals through the user's own index array
+// (rtcInterpolate would be slower: it is generic over buffers); for all hits every candidate
+// (t, face) recorded by the filter and sorted by t (edge copies are not merged).
 struct RawEmbree {
   RTCDevice device;
-  RTCScene scene, counting, robust, robustContext;
-  RTCScene build(const smurf::TriangleMesh& m, bool countingFilter, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE) const {
+  RTCScene scene, counting, recording, robust, robustContext;
+  std::vector<std::array<unsigned, 3>> triangles;
+  std::vector<std::array<float, 3>> normals;
+  // The filter's view of the context: Embree's, then the counter or the hit record.
+  struct Context {
+    RTCIntersectContext ctx;
+    long* count;
+    std::vector<std::pair<float, unsigned>>* hits;
+  };
+  enum class Filter { None, Counting, Recording };
+  RTCScene build(const smurf::TriangleMesh& m, Filter filter, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE) const {
     RTCScene s = rtcNewScene(device);
     rtcSetSceneFlags(s, flags);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -45,9 +62,15 @@ struct RawEmbree {
       for (int a = 0; a < 3; ++a) v[3 * k + a] = float(m.positions[k][a]);
     for (std::size_t k = 0; k < m.triangles.size(); ++k)
       for (int a = 0; a < 3; ++a) i[3 * k + a] = m.triangles[k][a];
-    if (countingFilter) {
+    if (filter == Filter::Counting) {
       rtcSetGeometryIntersectFilterFunction(g, [](const RTCFilterFunctionNArguments* args) {
-        ++**reinterpret_cast<long* const*>(reinterpret_cast<const char*>(args->context) + sizeof(RTCIntersectContext));
+        ++*reinterpret_cast<const Context*>(args->context)->count;
+        args->valid[0] = 0;
+      });
+    } else if (filter == Filter::Recording) {
+      rtcSetGeometryIntersectFilterFunction(g, [](const RTCFilterFunctionNArguments* args) {
+        reinterpret_cast<const Context*>(args->context)->hits->emplace_back(RTCRayN_tfar(args->ray, args->N, 0),
+                                                                            RTCHitN_primID(args->hit, args->N, 0));
         args->valid[0] = 0;
       });
     }
@@ -57,28 +80,24 @@ struct RawEmbree {
     rtcCommitScene(s);
     return s;
   }
-  explicit RawEmbree(const smurf::TriangleMesh& m) : device(rtcNewDevice(nullptr)) {
-    scene = build(m, false);
-    counting = build(m, true);
-    robust = build(m, false, RTC_SCENE_FLAG_ROBUST);  // for the breakdown of smurf's extra time
-    robustContext = build(m, false, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+  RawEmbree(const smurf::TriangleMesh& m, const std::vector<Vec3>& vertexNormals) : device(rtcNewDevice(nullptr)) {
+    scene = build(m, Filter::None);
+    counting = build(m, Filter::Counting);
+    recording = build(m, Filter::Recording);
+    robust = build(m, Filter::None, RTC_SCENE_FLAG_ROBUST);  // for the breakdown of smurf's extra time
+    robustContext = build(m, Filter::None, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+    for (const auto& t : m.triangles) triangles.push_back({t[0], t[1], t[2]});
+    for (const Vec3& n : vertexNormals) normals.push_back({float(n.x), float(n.y), float(n.z)});
   }
   ~RawEmbree() {
     rtcReleaseScene(scene);
     rtcReleaseScene(counting);
+    rtcReleaseScene(recording);
     rtcReleaseScene(robust);
     rtcReleaseScene(robustContext);
     rtcReleaseDevice(device);
   }
-  // First hit: returns primID or -1. With `count`, counts every hit instead. `robustScene`:
-  // 0 the plain scene, 1 robust, 2 robust allowing context filters.
-  long cast(const smurf::Ray& r, long* count, int robustScene = 0) const {
-    struct {
-      RTCIntersectContext ctx;
-      long* count;
-    } c;
-    rtcInitIntersectContext(&c.ctx);
-    c.count = count;
+  static RTCRayHit embreeRay(const smurf::Ray& r) {
     RTCRayHit rh{};
     rh.ray.org_x = float(r.origin.x);
     rh.ray.org_y = float(r.origin.y);
@@ -89,14 +108,46 @@ struct RawEmbree {
     rh.ray.tfar = std::numeric_limits<float>::infinity();
     rh.ray.mask = 0xffffffffu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+  }
+  // First hit: returns primID or -1. With `count`, counts every hit instead. `robustScene`:
+  // 0 the plain scene, 1 robust, 2 robust allowing context filters.
+  long cast(const smurf::Ray& r, long* count, int robustScene = 0) const {
+    Context c{{}, count, nullptr};
+    rtcInitIntersectContext(&c.ctx);
+    RTCRayHit rh = embreeRay(r);
     rtcIntersect1(count ? counting : robustScene == 2 ? robustContext : robustScene ? robust : scene, &c.ctx, &rh);
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1 : long(rh.hit.primID);
+  }
+  // First hit with position and Phong normal (same output): position.x + normal.x, or 0.
+  float shade(const smurf::Ray& r) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh = embreeRay(r);
+    rtcIntersect1(scene, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return 0.0f;
+    const auto& t = triangles[rh.hit.primID];
+    const float u = rh.hit.u, v = rh.hit.v, w = 1.0f - u - v;
+    float n[3];
+    for (int a = 0; a < 3; ++a) n[a] = w * normals[t[0]][a] + u * normals[t[1]][a] + v * normals[t[2]][a];
+    const float inverse = 1.0f / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    return rh.ray.org_x + rh.ray.tfar * rh.ray.dir_x + n[0] * inverse;
+  }
+  // All hits sorted by t (same output): the number of hits; `hits` is the caller's buffer.
+  long sortedHits(const smurf::Ray& r, std::vector<std::pair<float, unsigned>>& hits) const {
+    hits.clear();
+    Context c{{}, nullptr, &hits};
+    rtcInitIntersectContext(&c.ctx);
+    RTCRayHit rh = embreeRay(r);
+    rtcIntersect1(recording, &c.ctx, &rh);
+    std::sort(hits.begin(), hits.end());
+    return long(hits.size());
   }
 };
 
 void run(const std::filesystem::path& file) {
   auto s = smurf::PolySmurf::load(file);
-  RawEmbree raw(s->mesh());
+  RawEmbree raw(s->mesh(), s->vertexNormals());
   const smurf::Bounds b = s->bounds();
   const auto cam = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 512, 512);
   std::vector<smurf::Ray> camRays, randRays;
@@ -110,7 +161,12 @@ void run(const std::filesystem::path& file) {
     randRays.push_back(smurf::Ray{o, glm::normalize(t - o)});
   }
   std::printf("\n%s: %zu triangles\n", file.filename().c_str(), s->mesh().triangles.size());
-  std::printf("%-34s %14s %14s %8s\n", "query", "smurf rays/s", "Embree rays/s", "ratio");
+  std::printf("%-34s %14s %14s %6s %14s %6s\n", "query", "smurf rays/s", "Embree bare", "ratio", "same output",
+              "ratio");
+  auto row = [](const char* name, std::size_t rays, double smurf, double bare, double same) {
+    std::printf("%-34s %14.0f %14.0f %6.2f %14.0f %6.2f\n", name, rays / smurf, rays / bare, bare / smurf,
+                rays / same, same / smurf);
+  };
   for (const auto& [name, rays] : {std::pair{"first hit, 512^2 camera", &camRays}, std::pair{"first hit, 2e5 random rays", &randRays}}) {
     volatile double sink = 0;
     const double ts = seconds([&] {
@@ -120,7 +176,10 @@ void run(const std::filesystem::path& file) {
     const double te = seconds([&] {
       for (const auto& r : *rays) sink = sink + double(raw.cast(r, nullptr));
     });
-    std::printf("%-34s %14.0f %14.0f %8.2f\n", name, rays->size() / ts, rays->size() / te, te / ts);
+    const double tn = seconds([&] {
+      for (const auto& r : *rays) sink = sink + raw.shade(r);
+    });
+    row(name, rays->size(), ts, te, tn);
     // The same rays through the batch API, 256 at a time (a renderer's row of pixels).
     std::vector<std::optional<smurf::SmurfPoint>> batch(256);
     const double tb = seconds([&] {
@@ -131,7 +190,7 @@ void run(const std::filesystem::path& file) {
           if (batch[i]) sink = sink + batch[i]->position().x + batch[i]->normal().x;
       }
     });
-    std::printf("%-34s %14.0f %14.0f %8.2f\n", "  the same, firstHits by 256", rays->size() / tb, rays->size() / te, te / tb);
+    row("  the same, firstHits by 256", rays->size(), tb, te, tn);
   }
   // Where smurf's extra time on random first hits goes: Embree in robust mode (what smurf
   // builds), then the double-precision refinement of the face it found (smurf's own
@@ -171,7 +230,7 @@ void run(const std::filesystem::path& file) {
                 plain / robustContext, 1e9 * refined / n, plain / refined, 1e9 * hitOnly / n, plain / hitOnly,
                 1e9 * withNormal / n, plain / withNormal);
   }
-  long hitsS = 0, hitsE = 0;
+  long hitsS = 0, hitsE = 0, hitsR = 0;
   const double ts = seconds([&] {
     hitsS = 0;
     for (const auto& r : randRays) hitsS += long(s->hitList(r).size());
@@ -180,7 +239,12 @@ void run(const std::filesystem::path& file) {
     hitsE = 0;
     for (const auto& r : randRays) raw.cast(r, &hitsE);
   });
-  std::printf("%-34s %14.0f %14.0f %8.2f\n", "all hits, 2e5 random rays", randRays.size() / ts, randRays.size() / te, te / ts);
+  std::vector<std::pair<float, unsigned>> buffer;
+  const double tr = seconds([&] {
+    hitsR = 0;
+    for (const auto& r : randRays) hitsR += raw.sortedHits(r, buffer);
+  });
+  row("all hits, 2e5 random rays", randRays.size(), ts, te, tr);
   std::vector<smurf::HitList> lists(256);
   long hitsB = 0;
   const double tb = seconds([&] {
@@ -191,8 +255,9 @@ void run(const std::filesystem::path& file) {
       for (std::size_t i = 0; i < n; ++i) hitsB += long(lists[i].size());
     }
   });
-  std::printf("%-34s %14.0f %14.0f %8.2f\n", "  the same, hitLists by 256", randRays.size() / tb, randRays.size() / te, te / tb);
+  row("  the same, hitLists by 256", randRays.size(), tb, te, tr);
   if (hitsB != hitsS) std::printf("  (hitLists found %ld crossings, hitList %ld: they should agree)\n", hitsB, hitsS);
+  if (hitsR != hitsE) std::printf("  (raw Embree recorded %ld hits and counted %ld: they should agree)\n", hitsR, hitsE);
   std::printf("(all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
   // Whole pictures through the renderer's tiles (TBB), 1 and 2 threads: the parallel
   // speed-up of a mesh scene (shaded: first hits + normals; transparent: full hit lists).
