@@ -99,6 +99,7 @@ PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, con
   const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
   if (nt == 0) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
   for (const Vec3& p : mesh_.positions) bounds_ = bounds_.merged(Bounds{p, p});
+  diagonal_ = bounds_.diagonal();
   if (options_.orientOutward) report_.orientationFlipped = smurf::orientOutward(mesh_);
   topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
   closed_ = report_.boundaryLoops == 0 && report_.nonManifoldEdges == 0;
@@ -207,7 +208,7 @@ void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
   const std::size_t first = out.size();
   std::vector<std::uint32_t> reported;
   double last = -std::numeric_limits<double>::infinity();
-  const double tol = 1e-9 * bounds_.diagonal() / glm::length(ray.direction);
+  const double tol = 1e-9 * diagonal_ / glm::length(ray.direction);
   for (std::size_t pass = 0; pass <= mesh_.triangles.size(); ++pass) {
     auto h = nearest(ray, &reported, last - tol);
     if (!h && !out.empty()) {
@@ -222,7 +223,7 @@ void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
     if (!h) break;
     reported.push_back(h->primitive);
     last = std::max(last, h->t);
-    addCrossing(ray, *h, out, first);
+    addCrossing(*h, crossingTolerance(ray), out, first);
   }
 }
 
@@ -230,22 +231,27 @@ void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
 // rounding (and Embree's single-precision test accepts faces a hair outside): hits on faces
 // sharing a vertex within 1e-7 of the mesh size along the ray are one crossing, reported on
 // the face that holds it best (largest smallest barycentric). Hits on faces that share no
-// vertex are separate sheets and stay separate however close.
-void PolySmurf::addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const {
-  if (out.size() > first) {
-    Hit& last = out.back();
-    const double tol = 1e-7 * bounds_.diagonal() / glm::length(ray.direction);
-    const auto& a = mesh_.triangles[last.primitive];
-    const auto& b = mesh_.triangles[h.primitive];
-    bool adjacent = false;
-    for (std::uint32_t x : a) adjacent |= x == b[0] || x == b[1] || x == b[2];
-    if (adjacent && h.t - last.t <= tol) {
-      auto inside = [](const Hit& q) { return std::min({1.0 - q.u - q.v, q.u, q.v}); };
-      if (inside(h) > inside(last)) last = h;
-      return;
-    }
-  }
-  out.push_back(h);
+// vertex are separate sheets and stay separate however close. mergeCrossing: true when h
+// (at or after last along the ray) is last's crossing, which then keeps the better of the
+// two; `tol` is crossingTolerance. addCrossing appends h to the crossings out[first, end)
+// unless it merges into the last of them.
+bool PolySmurf::mergeCrossing(Hit& last, const Hit& h, double tol) const {
+  const auto& a = mesh_.triangles[last.primitive];
+  const auto& b = mesh_.triangles[h.primitive];
+  bool adjacent = false;
+  for (std::uint32_t x : a) adjacent |= x == b[0] || x == b[1] || x == b[2];
+  if (!adjacent || h.t - last.t > tol) return false;
+  auto inside = [](const Hit& q) { return std::min({1.0 - q.u - q.v, q.u, q.v}); };
+  if (inside(h) > inside(last)) last = h;
+  return true;
+}
+
+void PolySmurf::addCrossing(const Hit& h, double tol, std::vector<Hit>& out, std::size_t first) const {
+  if (out.size() == first || !mergeCrossing(out.back(), h, tol)) out.push_back(h);
+}
+
+double PolySmurf::crossingTolerance(const Ray& ray) const {
+  return 1e-7 * diagonal_ / glm::length(ray.direction);
 }
 
 // One traversal whose filter records every candidate face and rejects it. The faces are
@@ -301,7 +307,7 @@ std::optional<bool> PolySmurf::startsInside(const Ray& ray) const {
   std::vector<Hit> all, crossings;
   allCandidates(back, all);
   std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
-  for (const Hit& h : all) addCrossing(back, h, crossings, 0);
+  for (const Hit& h : all) addCrossing(h, crossingTolerance(back), crossings, 0);
   if (!crossingsAlternate(back, crossings, 0)) return std::nullopt;
   return crossings.size() % 2 == 1;
 }
@@ -317,7 +323,7 @@ void PolySmurf::rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size
   std::vector<std::uint32_t> candidates;
   for (std::size_t i = first; i < out.size(); ++i) candidates.push_back(out[i].primitive);
   const Vec3 d = glm::normalize(ray.direction), a = anyPerpendicular(d), b = glm::cross(d, a);
-  const double offset = 1e-6 * bounds_.diagonal();
+  const double offset = 1e-6 * diagonal_;
   std::vector<Hit> found;
   for (const Vec3& side : {a, -a, b, -b}) {
     Ray beside = ray;
@@ -341,7 +347,7 @@ void PolySmurf::rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size
   }
   std::sort(exact.begin(), exact.end(), [](const Hit& x, const Hit& y) { return x.t < y.t || (x.t == y.t && x.primitive < y.primitive); });
   out.resize(first);
-  for (const Hit& h : exact) addCrossing(ray, h, out, first);
+  for (const Hit& h : exact) addCrossing(h, crossingTolerance(ray), out, first);
 }
 
 void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
@@ -376,14 +382,20 @@ void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vecto
 // The crossings of `ray` from the candidate faces of its recording traversal: refined in
 // double precision, sorted, with the copies of a crossing through an edge or a vertex merged.
 void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::vector<Hit>& out) const {
-  std::vector<Hit> all;
-  all.reserve(faces.count);
-  for (std::size_t i = 0; i < faces.count; ++i) {
-    if (auto h = refineHit(ray, faces[i])) all.push_back(*h);
-  }
-  std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); });
+  // Refined into `out` itself (one allocation at most), sorted there, then merged in place.
   const std::size_t first = out.size();
-  for (const Hit& h : all) addCrossing(ray, h, out, first);
+  if (faces.count > 0) out.reserve(first + faces.count);
+  for (std::size_t i = 0; i < faces.count; ++i) {
+    if (auto h = refineHit(ray, faces[i])) out.push_back(*h);
+  }
+  std::sort(out.begin() + std::ptrdiff_t(first), out.end(),
+            [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); });
+  const double tol = crossingTolerance(ray);
+  std::size_t end = first;  // out[first, end) holds the crossings so far
+  for (std::size_t i = first; i < out.size(); ++i) {
+    if (end == first || !mergeCrossing(out[end - 1], out[i], tol)) out[end++] = out[i];
+  }
+  out.resize(end);
   // Where Embree's single-precision traversal lost a crossing (measured at vertices, far
   // from the ray origin) the crossings stop alternating, and the careful multi-pass path
   // redoes the ray. An open mesh can break the pattern legitimately (a ray through a hole):

@@ -108,7 +108,9 @@ class PolySmurf : public Smurf {
   struct Embree;
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
-  void addCrossing(const Ray& ray, const Hit& h, std::vector<Hit>& out, std::size_t first) const;
+  bool mergeCrossing(Hit& last, const Hit& h, double tol) const;
+  void addCrossing(const Hit& h, double tol, std::vector<Hit>& out, std::size_t first) const;
+  double crossingTolerance(const Ray& ray) const;
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
   void traverseRecording(const Ray& ray, detail::CandidateFaces& faces) const;
   void crossingsFrom(const Ray& ray, const detail::CandidateFaces& faces, std::vector<Hit>& out) const;
@@ -124,6 +126,7 @@ class PolySmurf : public Smurf {
   std::string name_;
   PolyOptions options_;
   Bounds bounds_;
+  double diagonal_ = 0.0;  ///< bounds_.diagonal(), the mesh size the tolerances scale with
   std::vector<Vec3> vertexNormals_;
   std::unique_ptr<Embree> embree_;
   MeshTopology topology_;
