@@ -6,6 +6,7 @@ add_library(smurf
   core/smurf.cpp
   core/vec.cpp
   core/atomic_write.cpp
+  core/large_arrays.cpp
   math/scalar_function.cpp
   analytic/implicit_smurf.cpp
   analytic/parametric_smurf.cpp

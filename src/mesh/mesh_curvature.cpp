@@ -18,6 +18,7 @@
 #include <span>
 
 #include "../core/atomic_write.h"
+#include "../core/large_arrays.h"
 #include "../math/least_squares.h"
 #include "smurf/core/error.h"
 
@@ -533,6 +534,12 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
   }
   MeshCurvature out;
   out.method = method;
+  // 136 bytes a vertex, on huge pages where possible (faulting in 4 KiB pages cost 0.1-0.2 s
+  // of a 1M-triangle estimate on a virtual machine, docs/benchmarks.md).
+  detail::reserveLarge(out.normal, nv);
+  detail::reserveLarge(out.frameU, nv);
+  detail::reserveLarge(out.tensor, nv);
+  detail::reserveLarge(out.curvature, nv);
   out.normal.assign(nv, Vec3(0.0));
   out.frameU.assign(nv, Vec3(1, 0, 0));
   out.tensor.assign(nv, {0.0, 0.0, 0.0});

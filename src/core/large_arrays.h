@@ -1,0 +1,23 @@
+#pragma once
+// Large result arrays backed by huge pages where the system allows it (internal).
+
+#include <cstddef>
+#include <vector>
+
+namespace smurf::detail {
+
+// Asks the kernel to back [data, data + bytes) with transparent huge pages (Linux's
+// madvise(MADV_HUGEPAGE); elsewhere, or for regions under 4 MiB, nothing). Only a hint: the
+// memory stays valid either way. It matters where a page fault is expensive: measured on a
+// virtual machine, touching 110 MB of fresh 4 KiB pages took 0.43 s, of huge pages 0.01 s.
+void adviseHugePages(void* data, std::size_t bytes);
+
+// v.reserve(n), the new storage advised for huge pages before anything touches it (so that
+// its first use faults in huge pages). Call on an empty vector, before assign or resize.
+template <class T>
+void reserveLarge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  adviseHugePages(v.data(), n * sizeof(T));
+}
+
+}  // namespace smurf::detail
