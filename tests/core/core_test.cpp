@@ -5,6 +5,7 @@
 #include <random>
 
 #include "smurf/smurf.h"
+#include "../../src/core/large_arrays.h"
 
 namespace smurf {
 namespace {
@@ -90,6 +91,31 @@ TEST(HitList, AtIsBoundsChecked) {
   EXPECT_EQ(h.size(), 2u);
   EXPECT_EQ(h.at(1).t, 2.0);
   EXPECT_THROW(h.at(2), InvalidArgument);
+}
+
+// The huge-page advice is only a hint: whatever region it is given (none, tiny, not aligned
+// to a page, large), the memory keeps its contents and stays usable, and reserveLarge
+// leaves an empty vector with the capacity asked for, which assign then fills in place.
+TEST(LargeArrays, AdviceKeepsMemoryAndReserveLargeReserves) {
+  detail::adviseHugePages(nullptr, std::size_t(1) << 30);
+  std::vector<std::uint32_t> small(100, 7u);
+  detail::adviseHugePages(small.data(), small.size() * sizeof(std::uint32_t));
+  EXPECT_EQ(small[99], 7u);
+  const std::size_t n = (std::size_t(9) << 20) / sizeof(std::uint64_t) + 3;  // 9 MiB and a bit
+  std::vector<std::uint64_t> big(n);
+  for (std::size_t i = 0; i < n; ++i) big[i] = i * 2654435761u;
+  detail::adviseHugePages(reinterpret_cast<char*>(big.data()) + 3, n * sizeof(std::uint64_t) - 5);
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < n; ++i) wrong += big[i] != i * 2654435761u;
+  EXPECT_EQ(wrong, 0u);
+  std::vector<Vec3> v;
+  detail::reserveLarge(v, n);
+  EXPECT_TRUE(v.empty());
+  ASSERT_GE(v.capacity(), n);
+  const Vec3* storage = v.data();
+  v.assign(n, Vec3(1.0, 2.0, 3.0));
+  EXPECT_EQ(v.data(), storage);  // no reallocation: the advised storage is the one used
+  EXPECT_EQ(v[n - 1], Vec3(1.0, 2.0, 3.0));
 }
 
 }  // namespace
