@@ -208,7 +208,7 @@ void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
   const std::size_t first = out.size();
   std::vector<std::uint32_t> reported;
   double last = -std::numeric_limits<double>::infinity();
-  const double tol = 1e-9 * diagonal_ / glm::length(ray.direction);
+  const double tol = 1e-9 * diagonal_ / glm::length(ray.direction), merge = crossingTolerance(ray);
   for (std::size_t pass = 0; pass <= mesh_.triangles.size(); ++pass) {
     auto h = nearest(ray, &reported, last - tol);
     if (!h && !out.empty()) {
@@ -223,7 +223,7 @@ void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
     if (!h) break;
     reported.push_back(h->primitive);
     last = std::max(last, h->t);
-    addCrossing(*h, crossingTolerance(ray), out, first);
+    addCrossing(*h, merge, out, first);
   }
 }
 
@@ -250,6 +250,7 @@ void PolySmurf::addCrossing(const Hit& h, double tol, std::vector<Hit>& out, std
   if (out.size() == first || !mergeCrossing(out.back(), h, tol)) out.push_back(h);
 }
 
+// How far apart along the ray (in t) two hits of one crossing may lie: 1e-7 of the mesh size.
 double PolySmurf::crossingTolerance(const Ray& ray) const {
   return 1e-7 * diagonal_ / glm::length(ray.direction);
 }
@@ -307,7 +308,8 @@ std::optional<bool> PolySmurf::startsInside(const Ray& ray) const {
   std::vector<Hit> all, crossings;
   allCandidates(back, all);
   std::sort(all.begin(), all.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
-  for (const Hit& h : all) addCrossing(h, crossingTolerance(back), crossings, 0);
+  const double merge = crossingTolerance(back);
+  for (const Hit& h : all) addCrossing(h, merge, crossings, 0);
   if (!crossingsAlternate(back, crossings, 0)) return std::nullopt;
   return crossings.size() % 2 == 1;
 }
@@ -347,7 +349,8 @@ void PolySmurf::rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size
   }
   std::sort(exact.begin(), exact.end(), [](const Hit& x, const Hit& y) { return x.t < y.t || (x.t == y.t && x.primitive < y.primitive); });
   out.resize(first);
-  for (const Hit& h : exact) addCrossing(h, crossingTolerance(ray), out, first);
+  const double merge = crossingTolerance(ray);
+  for (const Hit& h : exact) addCrossing(h, merge, out, first);
 }
 
 void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
