@@ -42,7 +42,7 @@ double seconds(const std::function<void()>& f) {
 // (t, face) recorded by the filter and sorted by t (edge copies are not merged).
 struct RawEmbree {
   RTCDevice device;
-  RTCScene scene, counting, recording, robust, robustContext;
+  RTCScene scene, counting, recording, robust, robustContext, robustCounting;
   std::vector<std::array<unsigned, 3>> triangles;
   std::vector<std::array<float, 3>> normals;
   // The filter's view of the context: Embree's, then the counter or the hit record.
@@ -86,6 +86,7 @@ struct RawEmbree {
     recording = build(m, Filter::Recording);
     robust = build(m, Filter::None, RTC_SCENE_FLAG_ROBUST);  // for the breakdown of smurf's extra time
     robustContext = build(m, Filter::None, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+    robustCounting = build(m, Filter::Counting, RTC_SCENE_FLAG_ROBUST);
     for (const auto& t : m.triangles) triangles.push_back({t[0], t[1], t[2]});
     for (const Vec3& n : vertexNormals) normals.push_back({float(n.x), float(n.y), float(n.z)});
   }
@@ -95,6 +96,7 @@ struct RawEmbree {
     rtcReleaseScene(recording);
     rtcReleaseScene(robust);
     rtcReleaseScene(robustContext);
+    rtcReleaseScene(robustCounting);
     rtcReleaseDevice(device);
   }
   static RTCRayHit embreeRay(const smurf::Ray& r) {
@@ -111,12 +113,14 @@ struct RawEmbree {
     return rh;
   }
   // First hit: returns primID or -1. With `count`, counts every hit instead. `robustScene`:
-  // 0 the plain scene, 1 robust, 2 robust allowing context filters.
+  // 0 the plain scene, 1 robust, 2 robust allowing context filters (with `count`: 0 plain,
+  // else robust).
   long cast(const smurf::Ray& r, long* count, int robustScene = 0) const {
     Context c{{}, count, nullptr};
     rtcInitIntersectContext(&c.ctx);
     RTCRayHit rh = embreeRay(r);
-    rtcIntersect1(count ? counting : robustScene == 2 ? robustContext : robustScene ? robust : scene, &c.ctx, &rh);
+    const RTCScene first = robustScene == 2 ? robustContext : robustScene ? robust : scene;
+    rtcIntersect1(count ? (robustScene ? robustCounting : counting) : first, &c.ctx, &rh);
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1 : long(rh.hit.primID);
   }
   // First hit with position and Phong normal (same output): position.x + normal.x, or 0.
@@ -256,6 +260,17 @@ void run(const std::filesystem::path& file) {
     }
   });
   row("  the same, hitLists by 256", randRays.size(), tb, te, tr);
+  // Where the all-hits gap comes from: the bare peer's traversal in robust mode (what smurf
+  // builds; an all-hits traversal visits every box along the ray, where robust mode's wider
+  // box test costs most).
+  long hitsRobust = 0;
+  const double tRobust = seconds([&] {
+    hitsRobust = 0;
+    for (const auto& r : randRays) raw.cast(r, &hitsRobust, 1);
+  });
+  std::printf("  breakdown, all hits (ns/ray, ratio to the bare peer): bare %.0f; robust %.0f (%.2f); smurf %.0f (%.2f)\n",
+              1e9 * te / randRays.size(), 1e9 * tRobust / randRays.size(), te / tRobust, 1e9 * ts / randRays.size(),
+              te / ts);
   if (hitsB != hitsS) std::printf("  (hitLists found %ld crossings, hitList %ld: they should agree)\n", hitsB, hitsS);
   if (hitsR != hitsE) std::printf("  (raw Embree recorded %ld hits and counted %ld: they should agree)\n", hitsR, hitsE);
   std::printf("(all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
