@@ -26,6 +26,7 @@ add_library(smurf
   mesh/mesh_io.cpp
   mesh/poly_smurf.cpp
   mesh/mesh_topology.cpp
+  mesh/vertex_faces.cpp
   mesh/mesh_geometry.cpp
   mesh/mesh_curvature.cpp
   mesh/reference_meshes.cpp

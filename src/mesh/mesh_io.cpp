@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "mesh_parse.h"
+#include "vertex_faces.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -497,17 +498,10 @@ TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons,
   // Every vertex's triangles (compressed rows), then, vertex by vertex, the other corners of
   // those triangles sorted: a run of equal neighbours w is the edge (v, w), its length the
   // number of triangles on it (one: a boundary edge; three or more: non-manifold).
-  std::vector<std::uint32_t> used(nv, 0);
-  for (const auto& t : mesh.triangles) {
-    for (std::uint32_t v : t) ++used[v];
-  }
-  report.isolatedVertices = std::size_t(std::count(used.begin(), used.end(), 0u));
-  std::vector<std::uint32_t> start(nv + 1, 0);
-  for (std::size_t v = 0; v < nv; ++v) start[v + 1] = start[v] + used[v];
-  std::vector<std::uint32_t> around(start.back()), fill(start.begin(), start.end() - 1);
-  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-    for (std::uint32_t v : mesh.triangles[f]) around[fill[v]++] = f;
-  }
+  std::vector<std::uint32_t> start, around;
+  detail::vertexFaceRows(mesh.triangles, nv, start, around);
+  report.isolatedVertices = 0;
+  for (std::size_t v = 0; v < nv; ++v) report.isolatedVertices += start[v + 1] == start[v];
   // Union-find, for the boundary loops (over vertices) and for the fans around a vertex.
   auto find = [](std::vector<std::uint32_t>& parent, std::uint32_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
@@ -516,7 +510,7 @@ TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons,
   std::vector<std::uint32_t> loopParent, boundaryVertices, fanParent;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> others;  // (w, slot of the triangle)
   for (std::uint32_t v = 0; v < nv; ++v) {
-    const std::uint32_t k = used[v];
+    const std::uint32_t k = start[v + 1] - start[v];
     others.clear();
     fanParent.resize(k);
     for (std::uint32_t i = 0; i < k; ++i) {

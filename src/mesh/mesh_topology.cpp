@@ -4,23 +4,13 @@
 
 #include <algorithm>
 
+#include "vertex_faces.h"
+
 namespace smurf {
 
 MeshTopology::MeshTopology(const TriangleMesh& mesh) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
-  // Faces per vertex, compressed rows.
-  faceStart_.assign(nv + 1, 0);
-  for (const auto& t : mesh.triangles) {
-    for (std::uint32_t v : t) ++faceStart_[v + 1];
-  }
-  for (std::size_t v = 0; v < nv; ++v) faceStart_[v + 1] += faceStart_[v];
-  faceList_.resize(faceStart_[nv]);
-  {
-    std::vector<std::uint32_t> fill(faceStart_.begin(), faceStart_.end() - 1);
-    for (std::size_t f = 0; f < nt; ++f) {
-      for (std::uint32_t v : mesh.triangles[f]) faceList_[fill[v]++] = std::uint32_t(f);
-    }
-  }
+  detail::vertexFaceRows(mesh.triangles, nv, faceStart_, faceList_);
   // The face across each edge: the one other face around the edge's first vertex that also
   // uses its second vertex; none when the edge has one face (boundary) or more than two.
   across_.assign(nt, {kNone, kNone, kNone});

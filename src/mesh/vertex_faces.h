@@ -1,0 +1,16 @@
+#pragma once
+// Every vertex's triangles as compressed rows (internal): shared by mesh validation and
+// MeshTopology.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace smurf::detail {
+
+// The triangles using vertex v are list[start[v], start[v + 1]), in face order; start has
+// vertexCount + 1 entries. Indices must be below vertexCount.
+void vertexFaceRows(const std::vector<std::array<std::uint32_t, 3>>& triangles, std::size_t vertexCount,
+                    std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& list);
+
+}  // namespace smurf::detail
