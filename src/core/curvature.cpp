@@ -6,14 +6,26 @@ namespace smurf {
 
 Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00, double s01,
                                      double s11) {
-  // Eigenvalues m +- r of [[s00, s01], [s01, s11]]; hypot keeps r accurate when the
-  // off-diagonal term dominates, and the angle form gives directions without cancellation.
+  // Eigenvalues m +- r of [[s00, s01], [s01, s11]]. The k1 eigenvector is at the angle
+  // theta = atan2(s01, h) / 2 from e1; its cosine and sine come from cos 2 theta = h / r by
+  // the half-angle formulas, each branch taking the one without cancellation (1 + |h| / r)
+  // and the other from sin 2 theta = 2 sin theta cos theta (no trigonometric calls: they were
+  // 4% of the jet estimator's time and more of the faster ones').
   const double m = 0.5 * (s00 + s11);
   const double h = 0.5 * (s00 - s11);
-  const double r = std::hypot(h, s01);
-  const double theta = 0.5 * std::atan2(s01, h);  // angle of the k1 eigenvector from e1
-  const double c = std::cos(theta);
-  const double s = std::sin(theta);
+  double r = std::sqrt(h * h + s01 * s01);
+  if (!(r > 1e-150 && r < 1e150)) r = std::hypot(h, s01);  // the squares under- or overflow
+  double c = 1.0, s = 0.0;  // an umbilic (r = 0): any frame, e1's
+  if (r > 0.0) {
+    const double cos2 = h / r, sin2 = s01 / r;  // of 2 theta
+    if (h >= 0.0) {
+      c = std::sqrt(0.5 * (1.0 + cos2));  // theta in [-pi/4, pi/4]: c >= 1 / sqrt 2
+      s = sin2 / (2.0 * c);
+    } else {
+      s = std::copysign(std::sqrt(0.5 * (1.0 - cos2)), s01);  // |theta| > pi/4, its sign s01's
+      c = sin2 / (2.0 * s);
+    }
+  }
   Curvature k;
   k.k1 = m + r;
   k.k2 = m - r;

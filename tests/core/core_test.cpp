@@ -78,6 +78,28 @@ TEST(Curvature, ShapeOperatorEigenDecomposition) {
     // (dir1, dir2, n) right-handed.
     EXPECT_NEAR(glm::dot(glm::cross(k.dir1, k.dir2), n), 1.0, 1e-13);
   }
+  // Near umbilics, off-diagonal and diagonal terms that dominate by far, both signs of a
+  // zero off-diagonal term, and magnitudes whose squares under- or overflow: the direction
+  // still solves S d = k d to a few ulps of the tensor's size (x and y below come from dot
+  // products with e1 and e2, each rounded; a wrong branch or sign misses by O(size)).
+  const double hard[][3] = {{1.0, 1e-12, 1.0},   {1.0, -1e-300, 1.0 + 1e-15}, {0.0, 1.0, 0.0},
+                            {-1.0, 0.0, 1.0},    {-1.0, -0.0, 1.0},           {1.0, 0.0, -1.0},
+                            {3.0, 1e-9, -3.0},   {-3.0, 1e-9, 3.0},           {1e-200, 3e-200, -2e-200},
+                            {1e200, -3e200, 2e200}, {1e300, 1e300, -1e300},   {5.0, -7.0, 5.0}};
+  for (const auto& t : hard) {
+    const double a = t[0], b = t[1], c = t[2];
+    const Curvature k = curvatureFromShapeOperator(e1, e2, a, b, c);
+    const double size = std::max({std::abs(a), std::abs(b), std::abs(c)});
+    EXPECT_GE(k.k1, k.k2) << a << " " << b << " " << c;
+    EXPECT_NEAR(k.k1 + k.k2, a + c, 1e-15 * size);
+    for (auto [kk, d] : {std::pair{k.k1, k.dir1}, std::pair{k.k2, k.dir2}}) {
+      const double x = glm::dot(d, e1), y = glm::dot(d, e2);
+      EXPECT_NEAR(a * x + b * y, kk * x, 2e-15 * size) << a << " " << b << " " << c;
+      EXPECT_NEAR(b * x + c * y, kk * y, 2e-15 * size) << a << " " << b << " " << c;
+      EXPECT_NEAR(glm::length(d), 1.0, 1e-15);
+    }
+    EXPECT_NEAR(glm::dot(glm::cross(k.dir1, k.dir2), n), 1.0, 1e-15);
+  }
   const Curvature u = curvatureFromShapeOperator(e1, e2, 2.0, 0.0, 2.0);  // umbilic
   EXPECT_EQ(u.k1, 2.0);
   EXPECT_EQ(u.k2, 2.0);
