@@ -181,24 +181,46 @@ template <int degree>
   }
 }
 
+// The neighbours of a fit relative to its vertex: the vectors q, or (q null) the positions
+// of the vertices ring[0 .. count) minus `origin`, so that the jet's fits read the mesh
+// directly instead of a copy.
+struct Neighbours {
+  const Vec3* q = nullptr;
+  const Vec3* positions = nullptr;
+  const std::uint32_t* ring = nullptr;
+  Vec3 origin{0.0};
+  Vec3 operator[](int i) const { return q ? q[i] : positions[ring[i]] - origin; }
+};
+
 // The least-squares height field of degree `degree` over the frame (e1, e2, n) through the
-// origin, of the `count` points q (lengths scaled by 1 / h): its coefficients of x^2, xy,
-// y^2, x and y into `coef` (scaled units); false when the fit is ill-conditioned. `columns`
-// is scratch for 3 * (count rounded up to kLanes) doubles.
+// origin, of the `count` neighbours (lengths scaled by 1 / h, h their root mean square
+// distance, as typicalLength): its coefficients of x^2, xy, y^2, x and y into `coef` (scaled
+// units) and h; false when the fit is ill-conditioned. `columns` is scratch for
+// 3 * (count rounded up to kLanes) doubles.
 template <int degree>
-[[gnu::always_inline]] inline bool heightFit(const Vec3* q, int count, const Vec3& e1, const Vec3& e2,
-                                             const Vec3& n, double h, double* columns, double* coef) {
+[[gnu::always_inline]] inline bool heightFit(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
+                                             const Vec3& n, double* columns, double* coef, double& h) {
   constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
-  // The points in the frame, scaled, as zero-padded columns.
+  // The points in the frame as zero-padded columns, then scaled (the same two roundings as
+  // scaling each dot product at once).
   const int padded = (count + kLanes - 1) / kLanes * kLanes;
   double* xs = columns;
   double* ys = xs + padded;
   double* zs = ys + padded;
+  double squares = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const Vec3 d = q[i];
+    squares += glm::dot(d, d);
+    xs[i] = glm::dot(d, e1);
+    ys[i] = glm::dot(d, e2);
+    zs[i] = glm::dot(d, n);
+  }
+  h = count == 0 || !(squares > 0.0) ? 1.0 : std::sqrt(squares / double(count));
   const double inverseH = 1.0 / h;
   for (int i = 0; i < count; ++i) {
-    xs[i] = glm::dot(q[i], e1) * inverseH;
-    ys[i] = glm::dot(q[i], e2) * inverseH;
-    zs[i] = glm::dot(q[i], n) * inverseH;
+    xs[i] *= inverseH;
+    ys[i] *= inverseH;
+    zs[i] *= inverseH;
   }
   for (int i = count; i < padded; ++i) xs[i] = ys[i] = zs[i] = 0.0;
   constexpr int top = 2 * degree;
@@ -225,9 +247,9 @@ template <int degree>
 }
 
 template <int degree>
-bool heightFitBaseline(const Vec3* q, int count, const Vec3& e1, const Vec3& e2, const Vec3& n, double h,
-                       double* columns, double* coef) {
-  return heightFit<degree>(q, count, e1, e2, n, h, columns, coef);
+bool heightFitBaseline(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2, const Vec3& n,
+                       double* columns, double* coef, double& h) {
+  return heightFit<degree>(q, count, e1, e2, n, columns, coef, h);
 }
 #if defined(__GNUC__) && defined(__x86_64__)
 #define SMURF_HEIGHT_FIT_AVX2 1
@@ -241,26 +263,25 @@ bool useAvx2() {
   return use;
 }
 template <int degree>
-[[gnu::target("avx2")]] bool heightFitAvx2(const Vec3* q, int count, const Vec3& e1, const Vec3& e2,
-                                            const Vec3& n, double h, double* columns, double* coef) {
-  return heightFit<degree>(q, count, e1, e2, n, h, columns, coef);
+[[gnu::target("avx2")]] bool heightFitAvx2(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
+                                            const Vec3& n, double* columns, double* coef, double& h) {
+  return heightFit<degree>(q, count, e1, e2, n, columns, coef, h);
 }
 #endif
 
 // The degree is a template parameter so that the fit's loops have constant bounds.
 template <int degree>
-std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
-                                   const Vec3& e2, const Vec3& n, double h) {
+std::optional<GraphFit> fitGraphOf(Workspace& w, const Neighbours& q, int count, const Vec3& e1,
+                                   const Vec3& e2, const Vec3& n) {
   constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
-  const int count = int(q.size());
   if (count < cols) return std::nullopt;
   w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
-  double X[5];  // x^2, xy, y^2, x, y
+  double X[5], h;  // x^2, xy, y^2, x, y; the length unit
 #ifdef SMURF_HEIGHT_FIT_AVX2
-  const bool fitted = useAvx2() ? heightFitAvx2<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X)
-                                : heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
+  const bool fitted = useAvx2() ? heightFitAvx2<degree>(q, count, e1, e2, n, w.columns.data(), X, h)
+                                : heightFitBaseline<degree>(q, count, e1, e2, n, w.columns.data(), X, h);
 #else
-  const bool fitted = heightFitBaseline<degree>(q.data(), count, e1, e2, n, h, w.columns.data(), X);
+  const bool fitted = heightFitBaseline<degree>(q, count, e1, e2, n, w.columns.data(), X, h);
 #endif
   if (!fitted) return std::nullopt;
   const double hx = X[3], hy = X[4];
@@ -274,12 +295,12 @@ std::optional<GraphFit> fitGraphOf(Workspace& w, const std::vector<Vec3>& q, con
   return g;
 }
 
-std::optional<GraphFit> fitGraph(Workspace& w, const std::vector<Vec3>& q, const Vec3& e1,
-                                 const Vec3& e2, const Vec3& n, double h, int degree) {
+std::optional<GraphFit> fitGraph(Workspace& w, const Neighbours& q, int count, const Vec3& e1,
+                                 const Vec3& e2, const Vec3& n, int degree) {
   switch (degree) {
-    case 2: return fitGraphOf<2>(w, q, e1, e2, n, h);
-    case 3: return fitGraphOf<3>(w, q, e1, e2, n, h);
-    case 4: return fitGraphOf<4>(w, q, e1, e2, n, h);
+    case 2: return fitGraphOf<2>(w, q, count, e1, e2, n);
+    case 3: return fitGraphOf<3>(w, q, count, e1, e2, n);
+    case 4: return fitGraphOf<4>(w, q, count, e1, e2, n);
   }
   throw InvalidArgument("fitGraph: degree must be 2, 3 or 4");
 }
@@ -314,7 +335,7 @@ void finish(MeshCurvature& out, std::uint32_t v, const Vec3& n, const Vec3& u,
 bool quadricFallback(MeshCurvature& out, Workspace& w, std::uint32_t v, const std::vector<Vec3>& q,
                      const Vec3& n0) {
   const Vec3 e1 = anyPerpendicular(n0), e2 = glm::cross(n0, e1);
-  if (auto g = fitGraph(w, q, e1, e2, n0, typicalLength(q), 2)) {
+  if (auto g = fitGraph(w, Neighbours{q.data()}, int(q.size()), e1, e2, n0, 2)) {
     finish(out, v, g->normal, g->frameU, g->tensor);
     return true;
   }
@@ -356,14 +377,15 @@ void jetVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const
   const Vec3 e1 = anyPerpendicular(n0), e2 = glm::cross(n0, e1);
   // Degree 4 wants the 3-ring (36 neighbours on a regular mesh for 14 unknowns). A sparser
   // neighbourhood (a boundary, a corner, a small mesh) first grows by up to two rings, then
-  // the degree drops.
+  // the degree drops. The fits read the ring's positions directly (kRing puts v first).
   for (int degree = 4; degree >= 2; --degree) {
     const int cols = (degree + 1) * (degree + 2) / 2 - 1;
     for (int rings = degree - 1; rings <= degree + 1; ++rings) {
       topo.kRing(v, rings, w.ring, w.mark, ++w.stamp);
-      relative(mesh, v, w.ring, q);
-      if (int(q.size()) < 2 * cols) continue;
-      if (auto g = fitGraph(w, q, e1, e2, n0, typicalLength(q), degree)) {
+      const int count = int(w.ring.size()) - 1;
+      if (count < 2 * cols) continue;
+      const Neighbours around{nullptr, mesh.positions.data(), w.ring.data() + 1, mesh.positions[v]};
+      if (auto g = fitGraph(w, around, count, e1, e2, n0, degree)) {
         if (degree < 4) ++w.fallbacks;
         finish(out, v, g->normal, g->frameU, g->tensor);
         return;
