@@ -124,6 +124,30 @@ class LeastSquares {
   std::vector<double> q_, diag_, head_, vnorm_, scale_, b_, y_;
 };
 
+// Four doubles as one value (a GCC vector), for fits that run four at once in its lanes, and
+// a comparison's result on them (each lane all ones or zero).
+constexpr int kLanes = 4;
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+typedef long LaneMask __attribute__((vector_size(kLanes * sizeof(long))));
+
+// Whether solveNormalEquations' systems are still solvable: a bool for one system, a
+// LaneMask for four in lanes.
+template <class T> struct SolveResult {
+  using type = bool;
+  static void setAll(bool& ok) { ok = true; }
+};
+template <> struct SolveResult<Lanes> {
+  using type = LaneMask;
+  static void setAll(LaneMask& ok) { ok = ~LaneMask{}; }
+};
+inline bool noneOk(bool ok) { return !ok; }
+inline bool noneOk(const LaneMask& ok) {
+  for (int i = 0; i < kLanes; ++i) {
+    if (ok[i]) return false;
+  }
+  return true;
+}
+
 // Solves the normal equations G X = R of a least-squares fit in place (G symmetric positive
 // definite, n x n row-major, only its upper triangle read; R n x rhs row-major, overwritten
 // by X) by an LDL^T factorisation. Only the last `wanted` unknowns are solved for; the rows
@@ -134,13 +158,27 @@ class LeastSquares {
 // tall fits of the estimators. The sizes are compile-time and the loops unrolled (with
 // rolled loops the row updates are dominated by their bounds); LDL^T rather than Cholesky
 // because the pivots form a chain, and a square root on it doubles the chain's latency.
-template <int n, int rhs = 1>
-[[gnu::always_inline]] inline bool solveNormalEquations(double* G, double* r, double rcond, int wanted = n) {
+//
+// With T = Lanes, four independent systems in the lanes of each entry: each lane computes
+// exactly what the double version computes for its system (the same operations in the same
+// order); the answer is whether any lane succeeded, and `lanesOk` (when given) receives the
+// lanes' mask of success (a failed lane's X is garbage). The pivot chain, which bounds one
+// system's time, is then shared by four.
+template <int n, int rhs = 1, class T = double>
+[[gnu::always_inline]] inline bool solveNormalEquations(T* G, T* r, double rcond, int wanted = n,
+                                                        typename SolveResult<T>::type* lanesOk = nullptr) {
   static_assert(n >= 1 && rhs >= 1);
-  double diagonal[n], inverse[n];
+  typename SolveResult<T>::type ok;  // every lane (or the one system) still solvable
+  SolveResult<T>::setAll(ok);
+  auto answer = [&] {
+    if (lanesOk) *lanesOk = ok;
+    return !noneOk(ok);
+  };
+  T diagonal[n], inverse[n];
   for (int i = 0; i < n; ++i) {
     diagonal[i] = G[i * n + i];
-    if (!(diagonal[i] > 0.0)) return false;
+    ok &= diagonal[i] > 0.0;
+    if (noneOk(ok)) return answer();
   }
   // G = U^T D U with U unit upper triangular, and U^T z = r alongside, row by row: each
   // pivot row updates the rows below it at once (independent, contiguous inner loops, where
@@ -149,14 +187,15 @@ template <int n, int rhs = 1>
   const double minPivot = rcond * rcond;
 #pragma GCC unroll 32
   for (int k = 0; k < n; ++k) {
-    double* gk = G + k * n;
-    const double* zk = r + k * rhs;
-    if (!(gk[k] > minPivot * diagonal[k])) return false;
+    T* gk = G + k * n;
+    const T* zk = r + k * rhs;
+    ok &= gk[k] > minPivot * diagonal[k];
+    if (noneOk(ok)) return answer();
     inverse[k] = 1.0 / gk[k];
 #pragma GCC unroll 32
     for (int i = k + 1; i < n; ++i) {
-      double* gi = G + i * n;
-      const double f = gk[i] * inverse[k];  // U_ki
+      T* gi = G + i * n;
+      const T f = gk[i] * inverse[k];  // U_ki
 #pragma GCC unroll 32
       for (int j = i; j < n; ++j) gi[j] -= f * gk[j];
       for (int c = 0; c < rhs; ++c) r[i * rhs + c] -= f * zk[c];
@@ -170,13 +209,13 @@ template <int n, int rhs = 1>
     for (int c = 0; c < rhs; ++c) r[i * rhs + c] *= inverse[i];
   }
   for (int i = n - 1; i > first; --i) {
-    const double* xi = r + i * rhs;
+    const T* xi = r + i * rhs;
     for (int j = first; j < i; ++j) {
-      const double u = G[j * n + i];
+      const T u = G[j * n + i];
       for (int c = 0; c < rhs; ++c) r[j * rhs + c] -= u * xi[c];
     }
   }
-  return true;
+  return answer();
 }
 
 }  // namespace smurf::detail

@@ -121,8 +121,8 @@ struct GraphFit {
 // Four doubles as one value (a GCC vector): the moment sums run over four points at once.
 // The baseline and the AVX2 build of the fit below use the same four lanes in the same
 // order and neither contracts to FMA, so they give bit-for-bit the same results.
-constexpr int kLanes = 4;
-typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+using detail::kLanes;
+using detail::Lanes;
 
 // The moment sums of the normal equations: sum x^a y^b for 2 <= a + b <= 2 degree (into
 // moment[a][b], row stride 2 degree + 1) and sum z x^a y^b for 1 <= a + b <= degree (into
@@ -198,9 +198,13 @@ struct Neighbours {
 // units) and h; false when the fit is ill-conditioned. `columns` is scratch for
 // 3 * (count rounded up to kLanes) doubles.
 template <int degree>
-[[gnu::always_inline]] inline bool heightFit(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
-                                             const Vec3& n, double* columns, double* coef, double& h) {
-  constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
+constexpr int fitColumns = (degree + 1) * (degree + 2) / 2 - 1;
+
+// heightFit's normal equations: `gram` (cols x cols, upper triangle written) and `r`, and h.
+template <int degree>
+[[gnu::always_inline]] inline void heightGram(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
+                                              const Vec3& n, double* columns, double* gram, double* r, double& h) {
+  constexpr int cols = fitColumns<degree>;
   // The points in the frame as zero-padded columns, then scaled (the same two roundings as
   // scaling each dot product at once).
   const int padded = (count + kLanes - 1) / kLanes * kLanes;
@@ -236,14 +240,44 @@ template <int degree>
       py[c] = j;
     }
   }
-  double gram[cols * cols], r[cols];
   for (int i = 0; i < cols; ++i) {
     r[i] = rz[px[i] * (degree + 1) + py[i]];
     for (int j = i; j < cols; ++j) gram[i * cols + j] = moment[(px[i] + px[j]) * (top + 1) + py[i] + py[j]];
   }
+}
+
+template <int degree>
+[[gnu::always_inline]] inline bool heightFit(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
+                                             const Vec3& n, double* columns, double* coef, double& h) {
+  constexpr int cols = fitColumns<degree>;
+  double gram[cols * cols], r[cols];
+  heightGram<degree>(q, count, e1, e2, n, columns, gram, r, h);
   if (!detail::solveNormalEquations<cols>(gram, r, kRcond, 5)) return false;
   std::copy(r + cols - 5, r + cols, coef);
   return true;
+}
+
+// Four degree-4 fits at once (the jet's usual case): each vertex's normal equations go into
+// one lane of `G` and `R` (jetGramLane), then one solve runs the four in the lanes
+// (jetSolveLanes), each lane bit for bit what heightFit computes for its vertex alone.
+constexpr int kJetColumns = fitColumns<4>;
+struct JetLanes {
+  Lanes G[kJetColumns * kJetColumns], R[kJetColumns];
+  detail::LaneMask ok;
+};
+[[gnu::always_inline]] inline void jetGramLane(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
+                                               const Vec3& n, double* columns, JetLanes& lanes, int lane,
+                                               double& h) {
+  constexpr int cols = kJetColumns;
+  double gram[cols * cols], r[cols];
+  heightGram<4>(q, count, e1, e2, n, columns, gram, r, h);
+  for (int i = 0; i < cols; ++i) {
+    lanes.R[i][lane] = r[i];
+    for (int j = i; j < cols; ++j) lanes.G[i * cols + j][lane] = gram[i * cols + j];
+  }
+}
+[[gnu::always_inline]] inline void jetSolveLanes(JetLanes& lanes) {
+  detail::solveNormalEquations<kJetColumns, 1, Lanes>(lanes.G, lanes.R, kRcond, 5, &lanes.ok);
 }
 
 template <int degree>
@@ -251,6 +285,11 @@ bool heightFitBaseline(const Neighbours& q, int count, const Vec3& e1, const Vec
                        double* columns, double* coef, double& h) {
   return heightFit<degree>(q, count, e1, e2, n, columns, coef, h);
 }
+void jetGramLaneBaseline(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2, const Vec3& n,
+                         double* columns, JetLanes& lanes, int lane, double& h) {
+  jetGramLane(q, count, e1, e2, n, columns, lanes, lane, h);
+}
+void jetSolveLanesBaseline(JetLanes& lanes) { jetSolveLanes(lanes); }
 #if defined(__GNUC__) && defined(__x86_64__)
 #define SMURF_HEIGHT_FIT_AVX2 1
 // Whether the AVX2 build runs: the processor has AVX2 and the environment variable
@@ -267,7 +306,26 @@ template <int degree>
                                             const Vec3& n, double* columns, double* coef, double& h) {
   return heightFit<degree>(q, count, e1, e2, n, columns, coef, h);
 }
+[[gnu::target("avx2")]] void jetGramLaneAvx2(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
+                                              const Vec3& n, double* columns, JetLanes& lanes, int lane,
+                                              double& h) {
+  jetGramLane(q, count, e1, e2, n, columns, lanes, lane, h);
+}
+[[gnu::target("avx2")]] void jetSolveLanesAvx2(JetLanes& lanes) { jetSolveLanes(lanes); }
 #endif
+
+// The fitted graph from a height fit's coefficients X (x^2, xy, y^2, x, y, in units of h).
+GraphFit graphOf(const double* X, double h, const Vec3& e1, const Vec3& e2, const Vec3& n) {
+  const double hx = X[3], hy = X[4];
+  const double hxx = 2.0 * X[0] / h, hxy = X[1] / h, hyy = 2.0 * X[2] / h;
+  const double len = std::sqrt(1.0 + hx * hx + hy * hy);
+  GraphFit g;
+  g.normal = glm::normalize(n - hx * e1 - hy * e2);
+  const FrameTensor t = shapeOperator(e1 + hx * n, e2 + hy * n, g.normal, hxx / len, hxy / len, hyy / len);
+  g.frameU = t.frameU;
+  g.tensor = t.tensor;
+  return g;
+}
 
 // The degree is a template parameter so that the fit's loops have constant bounds.
 template <int degree>
@@ -284,15 +342,7 @@ std::optional<GraphFit> fitGraphOf(Workspace& w, const Neighbours& q, int count,
   const bool fitted = heightFitBaseline<degree>(q, count, e1, e2, n, w.columns.data(), X, h);
 #endif
   if (!fitted) return std::nullopt;
-  const double hx = X[3], hy = X[4];
-  const double hxx = 2.0 * X[0] / h, hxy = X[1] / h, hyy = 2.0 * X[2] / h;
-  const double len = std::sqrt(1.0 + hx * hx + hy * hy);
-  GraphFit g;
-  g.normal = glm::normalize(n - hx * e1 - hy * e2);
-  const FrameTensor t = shapeOperator(e1 + hx * n, e2 + hy * n, g.normal, hxx / len, hxy / len, hyy / len);
-  g.frameU = t.frameU;
-  g.tensor = t.tensor;
-  return g;
+  return graphOf(X, h, e1, e2, n);
 }
 
 std::optional<GraphFit> fitGraph(Workspace& w, const Neighbours& q, int count, const Vec3& e1,
@@ -394,6 +444,75 @@ void jetVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const
     }
   }
   ringFallback(out, w, mesh, topo, v, n0, q);
+}
+
+// The jet over vertices [begin, end), four fits at a time where it can: a vertex whose
+// 3-ring holds enough neighbours for degree 4 (jetVertex's first try) has its normal
+// equations put into a lane, and every four are solved together; a vertex with too few
+// neighbours, or whose lane fails (ill-conditioned), takes jetVertex, which then makes the
+// same first try and goes on to its fallbacks. Results are jetVertex's, bit for bit.
+void jetVertices(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const MeshTopology& topo,
+                 const std::vector<Vec3>& normals, std::size_t begin, std::size_t end) {
+  struct Pending {
+    std::uint32_t v;
+    Vec3 e1, e2;
+    double h;
+  };
+  std::array<Pending, kLanes> pending;
+  JetLanes lanes;
+  int used = 0;
+  auto solve = [&] {
+    if (used == 0) return;
+    for (int l = used; l < kLanes; ++l) {  // empty lanes: the identity, solved trivially
+      for (int i = 0; i < kJetColumns; ++i) {
+        lanes.R[i][l] = 0.0;
+        for (int j = i; j < kJetColumns; ++j) lanes.G[i * kJetColumns + j][l] = i == j ? 1.0 : 0.0;
+      }
+    }
+#ifdef SMURF_HEIGHT_FIT_AVX2
+    useAvx2() ? jetSolveLanesAvx2(lanes) : jetSolveLanesBaseline(lanes);
+#else
+    jetSolveLanesBaseline(lanes);
+#endif
+    for (int l = 0; l < used; ++l) {
+      const Pending& p = pending[std::size_t(l)];
+      const Vec3& n0 = normals[p.v];
+      if (!lanes.ok[l]) {
+        jetVertex(out, w, mesh, topo, p.v, n0, w.q);
+        continue;
+      }
+      double X[5];
+      for (int i = 0; i < 5; ++i) X[i] = lanes.R[kJetColumns - 5 + i][l];
+      const GraphFit g = graphOf(X, p.h, p.e1, p.e2, n0);
+      finish(out, p.v, g.normal, g.frameU, g.tensor);
+    }
+    used = 0;
+  };
+  for (std::size_t i = begin; i != end; ++i) {
+    const auto v = std::uint32_t(i);
+    if (!out.defined[v]) continue;
+    const Vec3& n0 = normals[v];
+    topo.kRing(v, 3, w.ring, w.mark, ++w.stamp);
+    const int count = int(w.ring.size()) - 1;
+    if (count < 2 * kJetColumns) {
+      jetVertex(out, w, mesh, topo, v, n0, w.q);
+      continue;
+    }
+    Pending& p = pending[std::size_t(used)];
+    p.v = v;
+    p.e1 = anyPerpendicular(n0);
+    p.e2 = glm::cross(n0, p.e1);
+    const Neighbours around{nullptr, mesh.positions.data(), w.ring.data() + 1, mesh.positions[v]};
+    w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
+#ifdef SMURF_HEIGHT_FIT_AVX2
+    useAvx2() ? jetGramLaneAvx2(around, count, p.e1, p.e2, n0, w.columns.data(), lanes, used, p.h)
+              : jetGramLaneBaseline(around, count, p.e1, p.e2, n0, w.columns.data(), lanes, used, p.h);
+#else
+    jetGramLaneBaseline(around, count, p.e1, p.e2, n0, w.columns.data(), lanes, used, p.h);
+#endif
+    if (++used == kLanes) solve();
+  }
+  solve();
 }
 
 void rosslKobbeltVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh,
@@ -577,14 +696,10 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const auto& range) {
     Workspace& w = workspaces.local();
     if (w.mark.size() != nv) w.mark.assign(nv, 0);
+    if (method == CurvatureMethod::Jet) return jetVertices(out, w, mesh, topology, vertexNormals, range.begin(), range.end());
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       const auto v = std::uint32_t(i);
-      if (!out.defined[v]) continue;
-      if (method == CurvatureMethod::Jet) {
-        jetVertex(out, w, mesh, topology, v, vertexNormals[v], w.q);
-      } else {
-        rosslKobbeltVertex(out, w, mesh, topology, v, vertexNormals[v], w.q);
-      }
+      if (out.defined[v]) rosslKobbeltVertex(out, w, mesh, topology, v, vertexNormals[v], w.q);
     }
   });
   for (const Workspace& w : workspaces) out.fallbacks += w.fallbacks;

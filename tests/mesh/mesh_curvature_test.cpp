@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "math/least_squares.h"
 #include "smurf/smurf.h"
@@ -69,6 +70,51 @@ TEST(LeastSquares, NormalEquationsAreScaleInvariantAndSolveTheTrailingUnknowns) 
     }
     EXPECT_FALSE(detail::solveNormalEquations<3>(S, s, 1e-4)) << "spread " << spread;
   }
+}
+
+// Four systems in the lanes of Lanes solve exactly as each does alone (bit for bit, the
+// trailing unknowns and the failure of an ill-conditioned one), and a lane that fails does
+// not disturb the others.
+TEST(LeastSquares, NormalEquationsInLanesSolveAsEachSystemAlone) {
+  constexpr int n = 14;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N;
+  int failed = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    double G[4][n * n], r[4][n];
+    for (int l = 0; l < 4; ++l) {
+      double A[2 * n][n];  // G = A^T A of a random tall matrix: SPD
+      for (auto& row : A) {
+        for (double& a : row) a = N(rng);
+      }
+      if (l == trial % 4 && trial % 3 == 0) {
+        for (int i = 0; i < 2 * n; ++i) A[i][5] = A[i][9] * (1.0 + 1e-13);  // nearly dependent
+      }
+      for (int i = 0; i < n; ++i) {
+        r[l][i] = N(rng);
+        for (int j = 0; j < n; ++j) {
+          G[l][i * n + j] = 0.0;
+          for (int k = 0; k < 2 * n; ++k) G[l][i * n + j] += A[k][i] * A[k][j];
+        }
+      }
+    }
+    detail::Lanes GL[n * n], rL[n];
+    for (int i = 0; i < n * n; ++i) GL[i] = detail::Lanes{G[0][i], G[1][i], G[2][i], G[3][i]};
+    for (int i = 0; i < n; ++i) rL[i] = detail::Lanes{r[0][i], r[1][i], r[2][i], r[3][i]};
+    detail::LaneMask ok;
+    const bool any = detail::solveNormalEquations<n, 1, detail::Lanes>(GL, rL, 1e-7, 5, &ok);
+    bool anyAlone = false;
+    for (int l = 0; l < 4; ++l) {
+      const bool alone = detail::solveNormalEquations<n>(G[l], r[l], 1e-7, 5);
+      anyAlone |= alone;
+      failed += !alone;
+      EXPECT_EQ(ok[l] != 0, alone) << "trial " << trial << ", lane " << l;
+      if (!alone) continue;
+      for (int i = n - 5; i < n; ++i) EXPECT_EQ(rL[i][l], r[l][i]) << "trial " << trial << ", lane " << l;
+    }
+    EXPECT_EQ(any, anyAlone);
+  }
+  EXPECT_EQ(failed, 17);  // the nearly dependent systems, and only they
 }
 
 TEST(MeshTopology, RingsAcrossAndBoundaries) {
