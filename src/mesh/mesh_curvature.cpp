@@ -124,6 +124,9 @@ struct GraphFit {
 using detail::kLanes;
 using detail::Lanes;
 
+// The unknowns of a height fit of `degree`: the monomials x^i y^j, 1 <= i + j <= degree.
+constexpr int fitColumns(int degree) { return (degree + 1) * (degree + 2) / 2 - 1; }
+
 // The moment sums of the normal equations: sum x^a y^b for 2 <= a + b <= 2 degree (into
 // moment[a][b], row stride 2 degree + 1) and sum z x^a y^b for 1 <= a + b <= degree (into
 // rz[a][b], row stride degree + 1), over points given as columns x, y, z padded with zeros
@@ -134,7 +137,7 @@ template <int degree>
 [[gnu::always_inline]] inline void momentSums(const double* xs, const double* ys, const double* zs,
                                               int count, double* moment, double* rz) {
   constexpr int top = 2 * degree;
-  constexpr int nm = (top + 1) * (top + 2) / 2 - 3, nr = (degree + 1) * (degree + 2) / 2 - 1;
+  constexpr int nm = (top + 1) * (top + 2) / 2 - 3, nr = fitColumns(degree);
   Lanes acc[nm + nr];
   for (Lanes& a : acc) a = Lanes{};
   for (int i = 0; i < count; i += kLanes) {
@@ -192,19 +195,12 @@ struct Neighbours {
   Vec3 operator[](int i) const { return q ? q[i] : positions[ring[i]] - origin; }
 };
 
-// The least-squares height field of degree `degree` over the frame (e1, e2, n) through the
-// origin, of the `count` neighbours (lengths scaled by 1 / h, h their root mean square
-// distance, as typicalLength): its coefficients of x^2, xy, y^2, x and y into `coef` (scaled
-// units) and h; false when the fit is ill-conditioned. `columns` is scratch for
-// 3 * (count rounded up to kLanes) doubles.
-template <int degree>
-constexpr int fitColumns = (degree + 1) * (degree + 2) / 2 - 1;
-
-// heightFit's normal equations: `gram` (cols x cols, upper triangle written) and `r`, and h.
+// The normal equations of heightFit (below): `gram` (cols x cols, upper triangle written),
+// `r`, and the length unit h; `columns` is scratch for 3 * (count rounded up to kLanes) doubles.
 template <int degree>
 [[gnu::always_inline]] inline void heightGram(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
                                               const Vec3& n, double* columns, double* gram, double* r, double& h) {
-  constexpr int cols = fitColumns<degree>;
+  constexpr int cols = fitColumns(degree);
   // The points in the frame as zero-padded columns, then scaled (the same two roundings as
   // scaling each dot product at once).
   const int padded = (count + kLanes - 1) / kLanes * kLanes;
@@ -246,10 +242,14 @@ template <int degree>
   }
 }
 
+// The least-squares height field of degree `degree` over the frame (e1, e2, n) through the
+// origin, of the `count` neighbours (lengths scaled by 1 / h, h their root mean square
+// distance, as typicalLength): its coefficients of x^2, xy, y^2, x and y into `coef` (scaled
+// units) and h; false when the fit is ill-conditioned.
 template <int degree>
 [[gnu::always_inline]] inline bool heightFit(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
                                              const Vec3& n, double* columns, double* coef, double& h) {
-  constexpr int cols = fitColumns<degree>;
+  constexpr int cols = fitColumns(degree);
   double gram[cols * cols], r[cols];
   heightGram<degree>(q, count, e1, e2, n, columns, gram, r, h);
   if (!detail::solveNormalEquations<cols>(gram, r, kRcond, 5)) return false;
@@ -260,7 +260,7 @@ template <int degree>
 // Four degree-4 fits at once (the jet's usual case): each vertex's normal equations go into
 // one lane of `G` and `R` (jetGramLane), then one solve runs the four in the lanes
 // (jetSolveLanes), each lane bit for bit what heightFit computes for its vertex alone.
-constexpr int kJetColumns = fitColumns<4>;
+constexpr int kJetColumns = fitColumns(4);
 struct JetLanes {
   Lanes G[kJetColumns * kJetColumns], R[kJetColumns];
   detail::LaneMask ok;
@@ -331,8 +331,7 @@ GraphFit graphOf(const double* X, double h, const Vec3& e1, const Vec3& e2, cons
 template <int degree>
 std::optional<GraphFit> fitGraphOf(Workspace& w, const Neighbours& q, int count, const Vec3& e1,
                                    const Vec3& e2, const Vec3& n) {
-  constexpr int cols = (degree + 1) * (degree + 2) / 2 - 1;
-  if (count < cols) return std::nullopt;
+  if (count < fitColumns(degree)) return std::nullopt;
   w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
   double X[5], h;  // x^2, xy, y^2, x, y; the length unit
 #ifdef SMURF_HEIGHT_FIT_AVX2
@@ -429,7 +428,7 @@ void jetVertex(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, const
   // neighbourhood (a boundary, a corner, a small mesh) first grows by up to two rings, then
   // the degree drops. The fits read the ring's positions directly (kRing puts v first).
   for (int degree = 4; degree >= 2; --degree) {
-    const int cols = (degree + 1) * (degree + 2) / 2 - 1;
+    const int cols = fitColumns(degree);
     for (int rings = degree - 1; rings <= degree + 1; ++rings) {
       topo.kRing(v, rings, w.ring, w.mark, ++w.stamp);
       const int count = int(w.ring.size()) - 1;

@@ -164,6 +164,10 @@ std::optional<Hit> PolySmurf::refineHit(const Ray& ray, std::uint32_t face) cons
 
 namespace {
 
+// Hits in order along the ray; equal t (copies of one crossing) by face, so that merging them
+// is deterministic.
+bool alongRay(const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); }
+
 RTCRayHit embreeRay(const Ray& ray) {
   // Embree sees the ray from tMin on (it needs tnear >= 0) with a little slack at both ends;
   // the double-precision refinement decides the open interval (tMin, tMax) exactly.
@@ -347,7 +351,7 @@ void PolySmurf::rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size
     const auto h = refineHit(ray, f);
     if (h && std::min({1.0 - h->u - h->v, h->u, h->v}) >= -1e-12) exact.push_back(*h);
   }
-  std::sort(exact.begin(), exact.end(), [](const Hit& x, const Hit& y) { return x.t < y.t || (x.t == y.t && x.primitive < y.primitive); });
+  std::sort(exact.begin(), exact.end(), alongRay);
   out.resize(first);
   const double merge = crossingTolerance(ray);
   for (const Hit& h : exact) addCrossing(h, merge, out, first);
@@ -391,8 +395,7 @@ void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::
   for (std::size_t i = 0; i < faces.count; ++i) {
     if (auto h = refineHit(ray, faces[i])) out.push_back(*h);
   }
-  std::sort(out.begin() + std::ptrdiff_t(first), out.end(),
-            [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); });
+  std::sort(out.begin() + std::ptrdiff_t(first), out.end(), alongRay);
   const double tol = crossingTolerance(ray);
   std::size_t end = first;  // out[first, end) holds the crossings so far
   for (std::size_t i = first; i < out.size(); ++i) {
