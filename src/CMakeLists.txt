@@ -4,6 +4,7 @@ add_library(smurf
   core/hit_list.cpp
   core/ray.cpp
   core/smurf.cpp
+  core/smurf_set.cpp
   core/vec.cpp
   core/atomic_write.cpp
   core/large_arrays.cpp
@@ -30,7 +31,6 @@ add_library(smurf
   mesh/mesh_geometry.cpp
   mesh/mesh_curvature.cpp
   mesh/reference_meshes.cpp
-  scene/smurf_set.cpp
   scene/scene_file.cpp
   render/camera.cpp
   render/colormap.cpp

@@ -12,7 +12,7 @@ function(smurf_test name)
                        PROPERTIES ENVIRONMENT "SMURF_DATA_DIR=${SMURF_DATA_DIR}")
 endfunction()
 
-smurf_test(core_test core/core_test.cpp)
+smurf_test(core_test core/core_test.cpp core/smurf_set_test.cpp core/api_test.cpp)
 smurf_test(math_test math/interval_test.cpp math/jet_test.cpp)
 smurf_test(implicit_test analytic/implicit_test.cpp)
 smurf_test(parametric_test analytic/parametric_test.cpp)
@@ -73,8 +73,7 @@ smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
 smurf_test(iso_test iso/iso_smurf_test.cpp)
-smurf_test(scene_test scene/smurf_set_test.cpp)
-target_sources(scene_test PRIVATE scene/scene_file_test.cpp)
+smurf_test(scene_test scene/scene_file_test.cpp)
 target_compile_definitions(scene_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME tool_render_scene
          COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes/small.json --no-progress

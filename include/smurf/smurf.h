@@ -35,7 +35,7 @@
 #include "smurf/npr/curvature_lines.h"
 #include "smurf/npr/line_art.h"
 #include "smurf/scene/scene_file.h"
-#include "smurf/scene/smurf_set.h"
+#include "smurf/core/smurf_set.h"
 #include "smurf/render/camera.h"
 #include "smurf/render/colormap.h"
 #include "smurf/render/image.h"

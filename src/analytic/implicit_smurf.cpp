@@ -30,32 +30,35 @@ class ImplicitSmurf final : public AnaSmurf {
     return hits.front();
   }
 
+  // Per-point record: f's gradient and Hessian rows at the point.
+  struct PointData {
+    Vec3 gradient;
+    Vec3 hessian[3];
+    bool hasGradient, hasHessian;
+  };
+
   void evaluate(const SmurfPoint& p, Quantities wanted) const override {
-    if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
+    if (wanted.contains(Quantity::Position)) setPosition(p, rayPoint(p));
     const Vec3 x = p.position();
-    auto& mem = memory(p);
-    const bool needSecond = wanted & (bit(Quantity::Curvature) | bit(Quantity::Derivatives2));
-    const bool needFirst = needSecond || (wanted & (bit(Quantity::Normal) | bit(Quantity::Derivatives1)));
-    if (needFirst && !p.has(Quantity::Derivatives1)) {
+    auto& d = pointData<PointData>(p);
+    const bool needSecond = wanted.contains(Quantity::Curvature);
+    const bool needFirst = needSecond || wanted.contains(Quantity::Normal);
+    if (needFirst && !d.hasGradient) {
       if (solver_.exactDerivatives()) {  // one AD pass gives both orders
-        solver_.derivativesAD(x, mem.vec[0], &mem.vec[1]);
-        markReady(p, Quantity::Derivatives2);
+        solver_.derivativesAD(x, d.gradient, &d.hessian[0]);
+        d.hasHessian = true;
       } else {
-        mem.vec[0] = solver_.gradientFD(x);
+        d.gradient = solver_.gradientFD(x);
       }
-      markReady(p, Quantity::Derivatives1);
+      d.hasGradient = true;
     }
-    if (needSecond && !p.has(Quantity::Derivatives2)) {
-      solver_.hessianFD(x, &mem.vec[1]);
-      markReady(p, Quantity::Derivatives2);
+    if (needSecond && !d.hasHessian) {
+      solver_.hessianFD(x, &d.hessian[0]);
+      d.hasHessian = true;
     }
-    if (wanted & bit(Quantity::Normal)) {
-      const double l = glm::length(mem.vec[0]);
-      setNormal(p, l > 0.0 ? mem.vec[0] / l : Vec3(0.0));
-    }
-    if (wanted & bit(Quantity::Curvature)) {  // the eigen-decomposition only when asked for
-      const Vec3 H[3] = {mem.vec[1], mem.vec[2], mem.vec[3]};
-      setCurvature(p, levelSetGeometry(mem.vec[0], H).curvature);
+    if (wanted.contains(Quantity::Normal)) setNormal(p, levelSetNormal(d.gradient));
+    if (wanted.contains(Quantity::Curvature)) {  // the eigen-decomposition only when asked for
+      setCurvature(p, levelSetGeometry(d.gradient, d.hessian).curvature);
     }
   }
 
@@ -64,7 +67,7 @@ class ImplicitSmurf final : public AnaSmurf {
     const auto end = detail::stepOnLevelSet(solver_, from.position(), from.normal(), tangent,
                                             distance, solver_.scale());
     if (!end) return std::nullopt;
-    return SmurfPoint(*this, *end, Hit{});
+    return makePoint(*end, Hit{});
   }
 
  private:

@@ -66,7 +66,7 @@ class ParametricSmurf final : public AnaSmurf {
     for (const auto& [a, b] : detail::jitteredGrid(count, seed)) {
       const double pu = u(a), pv = v(b);
       const auto x = f_.value(pu, pv);
-      out.emplace_back(*this, Vec3(x.x, x.y, x.z), Hit{0.0, pu, pv, 0, 0});
+      out.push_back(makePoint(Vec3(x.x, x.y, x.z), Hit{0.0, pu, pv, 0, 0}));
     }
     return out;
   }
@@ -83,29 +83,37 @@ class ParametricSmurf final : public AnaSmurf {
                              [](const Hit& a, const Hit& b) { return a.t < b.t; });
   }
 
+  // Per-point record: the partial derivatives of x at the point's (u, v).
+  struct PointData {
+    Vec3 xu, xv, xuu, xuv, xvv;
+    bool hasDerivatives;
+  };
+
   void evaluate(const SmurfPoint& p, Quantities wanted) const override {
-    auto& mem = memory(p);
-    const bool needDerivs = wanted & (bit(Quantity::Normal) | bit(Quantity::Curvature) |
-                                      bit(Quantity::Derivatives1) | bit(Quantity::Derivatives2));
-    if (needDerivs && !p.has(Quantity::Derivatives2)) {
+    auto& d = pointData<PointData>(p);
+    const bool needDerivs = wanted.contains(Quantity::Normal) || wanted.contains(Quantity::Curvature);
+    if (needDerivs && !d.hasDerivatives) {
       const Local l = local({p.hit().u, p.hit().v});
-      mem.vec = {l.xu, l.xv, l.xuu, l.xuv, l.xvv};
-      markReady(p, Quantity::Derivatives1);
-      markReady(p, Quantity::Derivatives2);
+      d = PointData{l.xu, l.xv, l.xuu, l.xuv, l.xvv, true};
       if (!p.has(Quantity::Position)) setPosition(p, l.x);
     }
-    if ((wanted & bit(Quantity::Position)) && !p.has(Quantity::Position)) {
+    if (wanted.contains(Quantity::Position) && !p.has(Quantity::Position)) {
       const auto x = f_.value(p.hit().u, p.hit().v);
       setPosition(p, Vec3(x.x, x.y, x.z));
     }
-    const Vec3 &xu = mem.vec[0], &xv = mem.vec[1];
+    if (!needDerivs) return;
+    const Vec3 &xu = d.xu, &xv = d.xv;
     const Vec3 c = glm::cross(xu, xv);
     const double cl = glm::length(c);
-    const Vec3 n = cl > 0.0 ? c / cl : Vec3(0.0);
-    if (wanted & bit(Quantity::Normal)) setNormal(p, n);
-    if (wanted & bit(Quantity::Curvature)) {
-      if (cl == 0.0) {  // a pole or another singular parameterisation point
-        setCurvature(p, Curvature{});
+    const bool regular = cl > 0.0 && std::isfinite(cl);
+    const Vec3 n = regular ? c / cl : Vec3(0.0);
+    if (wanted.contains(Quantity::Normal)) {
+      if (regular) setNormal(p, n);
+      else setUndefinedNormal(p);  // a pole or another singular parameterisation point
+    }
+    if (wanted.contains(Quantity::Curvature)) {
+      if (!regular) {
+        setCurvature(p, Curvature::undefinedValue());
         return;
       }
       // Shape operator S = -A^-T B A^-1 in the orthonormal tangent basis (e1, e2), where
@@ -116,8 +124,8 @@ class ParametricSmurf final : public AnaSmurf {
       const double a10 = glm::dot(e2, xu), a11 = glm::dot(e2, xv);
       const double det = a00 * a11 - a01 * a10;
       const double i00 = a11 / det, i01 = -a01 / det, i10 = -a10 / det, i11 = a00 / det;
-      const double L = glm::dot(mem.vec[2], n), M = glm::dot(mem.vec[3], n),
-                   N = glm::dot(mem.vec[4], n);
+      const double L = glm::dot(d.xuu, n), M = glm::dot(d.xuv, n),
+                   N = glm::dot(d.xvv, n);
       // C = B A^-1, then S = -(A^-T C).
       const double c00 = L * i00 + M * i10, c01 = L * i01 + M * i11;
       const double c10 = M * i00 + N * i10, c11 = M * i01 + N * i11;
@@ -182,7 +190,7 @@ class ParametricSmurf final : public AnaSmurf {
     h.u = end->u;
     h.v = end->v;
     const auto x = f_.value(h.u, h.v);
-    return SmurfPoint(*this, Vec3(x.x, x.y, x.z), h);
+    return makePoint(Vec3(x.x, x.y, x.z), h);
   }
 
  private:

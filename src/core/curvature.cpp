@@ -1,6 +1,7 @@
 #include "smurf/core/curvature.h"
 
 #include <cmath>
+#include <limits>
 
 namespace smurf {
 
@@ -31,13 +32,41 @@ Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00,
   k.k2 = m - r;
   k.dir1 = glm::normalize(c * e1 + s * e2);
   k.dir2 = glm::normalize(-s * e1 + c * e2);
+  k.umbilic = 2.0 * r <= 1e-10 * 0.5 * (std::fabs(k.k1) + std::fabs(k.k2));  // Curvature::umbilic
   return k;
+}
+
+Curvature Curvature::undefinedValue() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Curvature k;
+  k.k1 = k.k2 = nan;
+  k.dir1 = k.dir2 = Vec3(nan);
+  k.defined = false;
+  return k;
+}
+
+namespace {
+
+bool usableGradientLength(double length) {
+  return length > 0.0 && length < std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+Vec3 levelSetNormal(const Vec3& g) {
+  const double gl = glm::length(g);
+  return usableGradientLength(gl) ? g / gl : Vec3(std::numeric_limits<double>::quiet_NaN());
 }
 
 LevelSetGeometry levelSetGeometry(const Vec3& g, const Vec3 (&H)[3]) {
   LevelSetGeometry r;
   const double gl = glm::length(g);
-  if (!(gl > 0.0)) return r;
+  if (!usableGradientLength(gl)) {
+    r.normal = Vec3(std::numeric_limits<double>::quiet_NaN());
+    r.curvature = Curvature::undefinedValue();
+    r.defined = false;
+    return r;
+  }
   r.normal = g / gl;
   const Vec3 e1 = anyPerpendicular(r.normal);
   const Vec3 e2 = glm::cross(r.normal, e1);

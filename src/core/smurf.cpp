@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "smurf/core/error.h"
@@ -10,33 +11,38 @@ namespace smurf {
 
 // --- SmurfPoint ------------------------------------------------------------------------
 
-SmurfPoint::SmurfPoint(const Smurf& surface, const Ray& ray, const Hit& hit)
-    : surface_(&surface), ray_(ray), hit_(hit) {}
+SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit)
+    : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit) {}
 
-SmurfPoint::SmurfPoint(const Smurf& surface, const Vec3& position, const Hit& hit)
-    : surface_(&surface), ray_{position, Vec3(0.0, 0.0, 1.0), 0.0, 0.0}, hit_(hit),
-      ready_(bit(Quantity::Position)), position_(position) {}
+SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Vec3& position, const Hit& hit)
+    : surface_(std::move(surface)), origin_(position), direction_(0.0), hit_(hit),
+      ready_(Quantity::Position), position_(position) {}
 
 void SmurfPoint::ensure(Quantities wanted) const {
   // Dependencies: curvature needs the normal, the normal needs the position.
-  if (wanted & bit(Quantity::Curvature)) wanted |= bit(Quantity::Normal);
-  if (wanted & bit(Quantity::Normal)) wanted |= bit(Quantity::Position);
-  const Quantities missing = static_cast<Quantities>(wanted & ~ready_);
-  if (missing) surface_->evaluate(*this, missing);
+  if (wanted.contains(Quantity::Curvature)) wanted |= Quantity::Normal;
+  if (wanted.contains(Quantity::Normal)) wanted |= Quantity::Position;
+  const Quantities missing = wanted.without(ready_);
+  if (!missing.empty()) surface_->evaluate(*this, missing);
 }
 
 Vec3 SmurfPoint::position() const {
-  ensure(bit(Quantity::Position));
+  ensure(Quantity::Position);
   return position_;
 }
 
 Vec3 SmurfPoint::normal() const {
-  ensure(bit(Quantity::Normal));
+  ensure(Quantity::Normal);
   return normal_;
 }
 
+bool SmurfPoint::normalDefined() const {
+  ensure(Quantity::Normal);
+  return normalDefined_;
+}
+
 Curvature SmurfPoint::curvature() const {
-  ensure(bit(Quantity::Curvature));
+  ensure(Quantity::Curvature);
   return curvature_;
 }
 
@@ -70,7 +76,7 @@ HitList Smurf::hitList(const Ray& ray) const {
   std::vector<Hit> hits;
   intersectAll(ray, hits);
   sortHits(hits);
-  return HitList(ray, std::move(hits));
+  return makeHitList(ray, std::move(hits));
 }
 
 void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
@@ -78,9 +84,10 @@ void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
   for (const Ray& ray : rays) validateRay(ray);
   std::vector<std::vector<Hit>> hits(rays.size());
   intersectAllMany(rays, hits);
+  const std::shared_ptr<const Smurf> me = self();
   for (std::size_t i = 0; i < rays.size(); ++i) {
     sortHits(hits[i]);
-    out[i] = HitList(rays[i], std::move(hits[i]));
+    out[i] = HitList(me, rays[i], std::move(hits[i]));
   }
 }
 
@@ -90,7 +97,7 @@ void Smurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hi
 
 std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const {
   validateRay(ray);
-  if (auto hit = intersectFirst(ray)) return SmurfPoint(*this, ray, *hit);
+  if (auto hit = intersectFirst(ray)) return makePoint(ray, *hit);
   return std::nullopt;
 }
 
@@ -99,8 +106,9 @@ void Smurf::firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPo
   for (const Ray& ray : rays) validateRay(ray);
   std::vector<std::optional<Hit>> hits(rays.size());
   intersectFirstMany(rays, hits);
+  const std::shared_ptr<const Smurf> me = self();
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    if (hits[i]) out[i].emplace(*this, rays[i], *hits[i]);
+    if (hits[i]) out[i] = SmurfPoint(me, rays[i], *hits[i]);
     else out[i].reset();
   }
 }
@@ -118,13 +126,78 @@ std::optional<Hit> Smurf::intersectFirst(const Ray& ray) const {
 }
 
 SmurfPoint Smurf::point(const HitList& hits, std::size_t i) const {
-  return SmurfPoint(*this, hits.ray(), hits.at(i));
+  const Hit& hit = hits.at(i);
+  if (hits.surface() != this) {
+    if (hits.surface() && owns(*hits.surface())) return hits.surface()->point(hits, i);
+    throw InvalidArgument("Smurf::point: the hit list was made by " +
+                          (hits.surface() ? hits.surface()->describe() : std::string("no surface")) +
+                          ", not by " + describe());
+  }
+  return SmurfPoint(hits.surface_, hits.ray(), hit);
+}
+
+std::shared_ptr<const Smurf> Smurf::self() const {
+  std::shared_ptr<const Smurf> me = weak_from_this().lock();
+  if (!me) {
+    throw InvalidArgument(describe() + " is not owned by a std::shared_ptr: make surfaces with "
+                          "their factories (or std::make_shared for a Smurf of your own)");
+  }
+  return me;
+}
+
+std::optional<SmurfPoint> Smurf::pointAt(const Vec3& position) const {
+  return pointAt(position, 1e-6 * bounds().diagonal());
+}
+
+std::optional<SmurfPoint> Smurf::pointAt(const Vec3& position, double tolerance) const {
+  if (!isFinite(position)) throw InvalidArgument("Smurf::pointAt: the position must be finite");
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw InvalidArgument("Smurf::pointAt: the tolerance must be finite and > 0, got " +
+                          std::to_string(tolerance));
+  }
+  return nearestPoint(position, tolerance);
+}
+
+std::optional<SmurfPoint> Smurf::nearestPoint(const Vec3& x, double tolerance) const {
+  // A surface point within `tolerance` of x lies within sqrt(3) tolerance of x along one of
+  // the axes when the surface is flat at that scale (its normal has a component >= 1/sqrt 3
+  // along some axis): each ray spans x +- reach along its axis.
+  const double reach = std::sqrt(3.0) * tolerance;
+  std::optional<SmurfPoint> best;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  auto consider = [&](const Vec3& along) {
+    const Ray ray{x - reach * along, along, 0.0, 2.0 * reach};
+    const HitList hits = hitList(ray);
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      SmurfPoint p = point(hits, i);
+      const double d = glm::length(p.position() - x);
+      if (d < bestDistance) {
+        bestDistance = d;
+        best = std::move(p);
+      }
+    }
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 e(0.0);
+    e[axis] = 1.0;
+    consider(e);
+  }
+  // Towards the foot point: along the normal of the nearest point found so far.
+  for (int iteration = 0; best && iteration < 4; ++iteration) {
+    const double before = bestDistance;
+    if (!best->normalDefined()) break;
+    consider(best->normal());
+    if (!(bestDistance < before)) break;
+  }
+  if (!best || !(bestDistance <= tolerance)) return std::nullopt;
+  return best;
 }
 
 std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direction,
                                       double distance) const {
   if (!owns(from.surface())) {
-    throw InvalidArgument("Smurf::step: the point belongs to a different surface");
+    throw InvalidArgument("Smurf::step: the point belongs to " + from.surface().describe() +
+                          ", not to " + describe());
   }
   if (!isFinite(direction) || direction == Vec3(0.0)) {
     throw InvalidArgument("Smurf::step: direction must be finite and non-zero");
@@ -134,6 +207,7 @@ std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direct
                           std::to_string(distance));
   }
   if (distance == 0.0) return from;
+  if (!from.normalDefined()) return std::nullopt;  // no tangent plane: no surface curve
   const Vec3 n = from.normal();
   const Vec3 tangent = direction - glm::dot(direction, n) * n;
   const double len = glm::length(tangent);
@@ -143,16 +217,21 @@ std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direct
 
 void Smurf::setPosition(const SmurfPoint& p, const Vec3& x) {
   p.position_ = x;
-  p.ready_ |= bit(Quantity::Position);
+  p.ready_ |= Quantity::Position;
 }
 void Smurf::setNormal(const SmurfPoint& p, const Vec3& n) {
   p.normal_ = n;
-  p.ready_ |= bit(Quantity::Normal);
+  p.normalDefined_ = isFinite(n);
+  p.ready_ |= Quantity::Normal;
 }
+
+void Smurf::setUndefinedNormal(const SmurfPoint& p) {
+  setNormal(p, Vec3(std::numeric_limits<double>::quiet_NaN()));
+}
+
 void Smurf::setCurvature(const SmurfPoint& p, const Curvature& c) {
   p.curvature_ = c;
-  p.ready_ |= bit(Quantity::Curvature);
+  p.ready_ |= Quantity::Curvature;
 }
-void Smurf::markReady(const SmurfPoint& p, Quantity q) { p.ready_ |= bit(q); }
 
 }  // namespace smurf

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <limits>
 
 #include "../core/plane_curve.h"
@@ -98,10 +100,10 @@ VoxelCache& voxelCache(bool perThread, VoxelCache& local) {
 
 std::shared_ptr<IsoSmurf> IsoSmurf::create(std::shared_ptr<const ScalVolData> volume,
                                            double isoValue, const IsoOptions& options) {
-  return std::make_shared<IsoSmurf>(std::move(volume), isoValue, options);
+  return std::make_shared<IsoSmurf>(Key{}, std::move(volume), isoValue, options);
 }
 
-IsoSmurf::IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue,
+IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoValue,
                    const IsoOptions& options)
     : volume_(std::move(volume)), iso_(isoValue), options_(options) {
   if (!volume_) throw InvalidArgument("IsoSmurf: no volume given");
@@ -336,31 +338,49 @@ Vec3 IsoSmurf::gradient(const Vec3& x) const {
   return -volume_->evaluate(x, options_.kernel, voxelCache(options_.voxelCache, local)).gradient;
 }
 
+namespace {
+
+// Per-point record: f's gradient and Hessian rows from the kernel at the point.
+struct IsoPointData {
+  Vec3 gradient;
+  Vec3 hessian[3];
+  bool hasDerivatives;
+};
+
+}  // namespace
+
 void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
-  if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
+  if (wanted.contains(Quantity::Position)) setPosition(p, rayPoint(p));
   const bool cdNormal = options_.normals == NormalScheme::CentralDifference;
-  const bool needKernel = (wanted & (bit(Quantity::Curvature) | bit(Quantity::Derivatives1) |
-                                     bit(Quantity::Derivatives2))) ||
-                          ((wanted & bit(Quantity::Normal)) && !cdNormal);
-  auto& mem = memory(p);
-  if (needKernel && !p.has(Quantity::Derivatives2)) {
+  const bool needKernel = wanted.contains(Quantity::Curvature) ||
+                          (wanted.contains(Quantity::Normal) && !cdNormal);
+  auto& d = pointData<IsoPointData>(p);
+  if (needKernel && !d.hasDerivatives) {
     VoxelCache local;
     const FieldSample f = volume_->evaluate(p.position(), options_.kernel,
                                             voxelCache(options_.voxelCache, local));
-    mem.vec = {f.gradient, f.hessian[0], f.hessian[1], f.hessian[2], Vec3(0.0)};
-    markReady(p, Quantity::Derivatives1);
-    markReady(p, Quantity::Derivatives2);
+    d = IsoPointData{f.gradient, {f.hessian[0], f.hessian[1], f.hessian[2]}, true};
   }
   // g = iso - f: negative inside (above the iso-value), so grad g = -grad f points out.
-  if (wanted & bit(Quantity::Normal)) {
-    const Vec3 g = cdNormal ? -volume_->centralDifferenceGradient(p.position()) : -mem.vec[0];
-    const double l = glm::length(g);
-    setNormal(p, l > 0.0 ? g / l : Vec3(0.0));
+  if (wanted.contains(Quantity::Normal)) {
+    setNormal(p, levelSetNormal(cdNormal ? -volume_->centralDifferenceGradient(p.position()) : -d.gradient));
   }
-  if (wanted & bit(Quantity::Curvature)) {
-    const Vec3 H[3] = {-mem.vec[1], -mem.vec[2], -mem.vec[3]};
-    setCurvature(p, levelSetGeometry(-mem.vec[0], H).curvature);
+  if (wanted.contains(Quantity::Curvature)) {
+    const Vec3 H[3] = {-d.hessian[0], -d.hessian[1], -d.hessian[2]};
+    setCurvature(p, levelSetGeometry(-d.gradient, H).curvature);
   }
+}
+
+std::string IsoSmurf::describe() const {
+  char iso[32];
+  std::snprintf(iso, sizeof iso, "%.9g", iso_);
+  return std::string("IsoSmurf (iso-value ") + iso + ")";
+}
+
+/// True once the kernel's gradient and Hessian are in the point (tests of laziness).
+bool IsoSmurf::hasKernelDerivatives(const SmurfPoint& p) const {
+  if (&p.surface() != this) throw InvalidArgument("IsoSmurf::hasKernelDerivatives: a point of " + p.surface().describe());
+  return pointData<IsoPointData>(p).hasDerivatives;
 }
 
 std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,
@@ -368,7 +388,7 @@ std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3
   const auto end = detail::stepOnLevelSet(*this, from.position(), from.normal(), tangent,
                                           distance, bounds().diagonal());
   if (!end) return std::nullopt;
-  return SmurfPoint(*this, *end, Hit{});
+  return makePoint(*end, Hit{});
 }
 
 }  // namespace smurf

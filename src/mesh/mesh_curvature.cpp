@@ -644,7 +644,7 @@ void rusinkiewicz(MeshCurvature& out, const TriangleMesh& mesh, const std::vecto
     if (weight[v] > 0.0) {
       for (double& c : out.tensor[v]) c /= weight[v];
     }
-    finish(out, std::uint32_t(v), out.normal[v], out.frameU[v], out.tensor[v]);
+    if (out.defined[v]) finish(out, std::uint32_t(v), out.normal[v], out.frameU[v], out.tensor[v]);
   }
 }
 
@@ -686,7 +686,10 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
   out.curvature.assign(nv, Curvature{});
   out.boundary = topology.boundaryVertices();
   out.defined.assign(nv, false);
-  for (std::size_t v = 0; v < nv; ++v) out.defined[v] = !topology.faces(std::uint32_t(v)).empty();
+  for (std::size_t v = 0; v < nv; ++v) {
+    out.defined[v] = !topology.faces(std::uint32_t(v)).empty();
+    if (!out.defined[v]) out.curvature[v] = Curvature::undefinedValue();  // no estimator writes it
+  }
   if (method == CurvatureMethod::Rusinkiewicz) {
     rusinkiewicz(out, mesh, vertexNormals);
     return out;
@@ -724,7 +727,7 @@ void writeCurvatureCsv(const MeshCurvature& c, const std::filesystem::path& path
     for (std::size_t v = 0; v < c.curvature.size(); ++v) {
       line.clear();
       const Curvature& k = c.curvature[v];
-      if (c.defined.empty() || c.defined[v]) {
+      if (k.defined) {
         for (double x : {k.k1, k.k2, k.dir1.x, k.dir1.y, k.dir1.z, k.dir2.x, k.dir2.y, k.dir2.z}) number(x);
       } else {
         line += "nan,nan,nan,nan,nan,nan,nan,nan,";

@@ -80,7 +80,7 @@ std::shared_ptr<PolySmurf> PolySmurf::load(const std::filesystem::path& meshFile
                                            const PolyOptions& options) {
   MeshReport report;
   TriangleMesh mesh = readMesh(meshFile, report);
-  return std::make_shared<PolySmurf>(std::move(mesh), report, meshFile.filename().string(), options);
+  return fromValidatedMesh(std::move(mesh), std::move(report), meshFile.filename().string(), options);
 }
 
 std::shared_ptr<PolySmurf> PolySmurf::fromMesh(TriangleMesh mesh, const std::string& name,
@@ -90,10 +90,16 @@ std::shared_ptr<PolySmurf> PolySmurf::fromMesh(TriangleMesh mesh, const std::str
   polys.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) polys.push_back({t[0], t[1], t[2]});
   TriangleMesh valid = validateMesh(std::move(mesh.positions), polys, name, report);
-  return std::make_shared<PolySmurf>(std::move(valid), report, name, options);
+  return fromValidatedMesh(std::move(valid), report, name, options);
 }
 
-PolySmurf::PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options)
+std::shared_ptr<PolySmurf> PolySmurf::fromValidatedMesh(TriangleMesh mesh, MeshReport report,
+                                                        const std::string& name,
+                                                        const PolyOptions& options) {
+  return std::make_shared<PolySmurf>(Key{}, std::move(mesh), std::move(report), name, options);
+}
+
+PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options)
     : mesh_(std::move(mesh)), report_(report), name_(std::move(name)), options_(options),
       embree_(std::make_unique<Embree>()) {
   const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
@@ -494,24 +500,16 @@ const MeshCurvature& PolySmurf::curvature() const {
 }
 
 void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
-  if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(p.hit().t));
+  if (wanted.contains(Quantity::Position)) setPosition(p, rayPoint(p));
   const Hit& h = p.hit();
-  auto faceNormalOnce = [&] {
-    if (!p.has(Quantity::Derivatives1)) {
-      memory(p).vec[0] = faceNormal(h.primitive);
-      markReady(p, Quantity::Derivatives1);
-    }
-    return memory(p).vec[0];
-  };
-  if (wanted & bit(Quantity::Derivatives1)) faceNormalOnce();
-  if (wanted & bit(Quantity::Normal)) {
+  if (wanted.contains(Quantity::Normal)) {
     const auto& t = mesh_.triangles[h.primitive];
     const Vec3 n = (1.0 - h.u - h.v) * vertexNormals_[t[0]] + h.u * vertexNormals_[t[1]] +
                    h.v * vertexNormals_[t[2]];
     const double l = glm::length(n);
-    setNormal(p, l > 0.0 ? n / l : faceNormalOnce());  // Phong, or flat where it cancels
+    setNormal(p, l > 0.0 ? n / l : faceNormal(h.primitive));  // Phong, or flat where it cancels
   }
-  if (wanted & bit(Quantity::Curvature)) {
+  if (wanted.contains(Quantity::Curvature)) {
     setCurvature(p, curvature().interpolate(mesh_, h.primitive, h.u, h.v, p.normal()));
   }
 }
@@ -562,7 +560,7 @@ std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint& from, const Vec
     h.u = std::clamp(glm::dot(glm::cross(x - a, c - a), n) / nn, 0.0, 1.0);
     h.v = std::clamp(glm::dot(glm::cross(b - a, x - a), n) / nn, 0.0, 1.0 - h.u);
     h.primitive = f;
-    return SmurfPoint(*this, (1.0 - h.u - h.v) * a + h.u * b + h.v * c, h);
+    return makePoint((1.0 - h.u - h.v) * a + h.u * b + h.v * c, h);
   };
   double remaining = distance;
   bool wrapped = false;

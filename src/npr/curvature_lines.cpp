@@ -284,6 +284,11 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
       break;
     }
     const Curvature k = p->curvature();
+    if (!k.defined) {  // a singular point: no tangent plane to follow
+      line.stop = LineStop::Undefined;
+      break;
+    }
+    // Wider than Curvature::umbilic: near an umbilic the directions turn too fast to follow.
     auto umbilic = [](const Curvature& c) { return std::fabs(c.k1 - c.k2) <= 1e-6 * (std::fabs(c.k1) + std::fabs(c.k2)); };
     Vec3 d = o.family == LineFamily::Max ? k.dir1 : k.dir2;
     if (umbilic(k)) {
@@ -306,7 +311,7 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
     // that is not a normal section, e.g. a torus's parallels, by O(step)).
     if (const auto mid = surface.step(*p, d, 0.5 * h)) {
       const Curvature km = mid->curvature();
-      if (!umbilic(km)) {
+      if (km.defined && !umbilic(km)) {
         Vec3 dm = o.family == LineFamily::Max ? km.dir1 : km.dir2;
         if (glm::dot(dm, d) < 0.0) dm = -dm;
         const Vec3 n = p->normal();

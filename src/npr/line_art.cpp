@@ -288,7 +288,7 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
   parallelForPixels(W, H, [&](int x, int y) {
     const Ray ray = camera.ray(x + 0.5, y + 0.5);
     const auto p = surface.firstHit(ray);
-    if (!p) return;
+    if (!p || !p->normalDefined()) return;  // a singular point has no tone
     const Vec3 n = p->normal(), toEye = -ray.direction;
     const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
     if (facing <= o.backfaceThreshold) return;
@@ -566,7 +566,7 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
   const double step = hatcher.strokeLength() / 16.0;
   std::vector<Stroke> out = forEachSeed(count, o, [&](std::size_t i, std::vector<Stroke>& strokes) {
     const auto p = seedAt(i);
-    if (!p) return;
+    if (!p || !p->normalDefined()) return;  // no hatching from a singular point
     const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
     const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
     if (facing <= o.backfaceThreshold) return;

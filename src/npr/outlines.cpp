@@ -50,7 +50,7 @@ class OutlineFinder {
     s.hit = true;
     s.t = p->hit().t;
     s.p = p->position();
-    s.facing = std::fabs(glm::dot(p->normal(), r.direction));
+    s.facing = p->normalDefined() ? std::fabs(glm::dot(p->normal(), r.direction)) : 0.0;  // singular: as grazing
     s.member = p->hit().member;
     return s;
   }

@@ -28,6 +28,7 @@ namespace {
 
 // Diffuse factor in [0, 1] of a surface with normal n seen along ray direction d.
 double diffuse(const RenderOptions& o, const Vec3& n, const Vec3& d) {
+  if (!isFinite(n)) return 0.0;  // an undefined normal (a singular point) reflects nothing
   if (o.lights.empty()) return std::fabs(glm::dot(d, n));
   double sum = 0.0;
   for (const Light& l : o.lights) sum += l.intensity * std::fabs(glm::dot(glm::normalize(l.direction), n));

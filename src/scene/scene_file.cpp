@@ -246,7 +246,7 @@ Scene loadScene(const fs::path& file) {
       r.fail(path + ".type", "'" + type + "' is not volume, analytic, mesh or stream");
     }
   }
-  scene.surfaces = r.at("surfaces", [&] { return std::make_shared<SmurfSet>(members); });
+  scene.surfaces = r.at("surfaces", [&] { return SmurfSet::create(members); });
 
   // Render options.
   if (root.contains("render")) {

@@ -13,10 +13,10 @@ namespace smurf {
 
 std::shared_ptr<StreamSmurf> StreamSmurf::create(std::shared_ptr<const VectVolData> field, SeedCurve seed,
                                                  const StreamSmurfOptions& options) {
-  return std::make_shared<StreamSmurf>(std::move(field), std::move(seed), options);
+  return std::make_shared<StreamSmurf>(Key{}, std::move(field), std::move(seed), options);
 }
 
-StreamSmurf::StreamSmurf(std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options)
+StreamSmurf::StreamSmurf(Key, std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options)
     : field_(std::move(field)), seed_(std::move(seed)), options_(options) {
   if (!field_) throw InvalidArgument("StreamSmurf: no field");
   surface_ = buildStreamSurface(*field_, seed_, options_.surface);
@@ -123,7 +123,7 @@ std::optional<Hit> StreamSmurf::intersectFirst(const Ray& ray) const {
 
 void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   const Hit& h = p.hit();
-  if (wanted & bit(Quantity::Position)) setPosition(p, p.ray().at(h.t));
+  if (wanted.contains(Quantity::Position)) setPosition(p, rayPoint(p));
   // Barycentrics of the point on its mesh face (for the mesh's normal and curvature).
   auto bary = [&] {
     const auto& tri = mesh_->mesh().triangles[h.primitive];
@@ -133,7 +133,7 @@ void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
     const double nn = glm::dot(n, n);
     return std::pair<double, double>{glm::dot(glm::cross(x - a, c - a), n) / nn, glm::dot(glm::cross(b - a, x - a), n) / nn};
   };
-  if (wanted & bit(Quantity::Normal)) {
+  if (wanted.contains(Quantity::Normal)) {
     std::optional<Vec3> n;
     if (options_.refineHits) {
       const auto v = field_->value(p.position());
@@ -152,7 +152,7 @@ void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
     }
     setNormal(p, *n);
   }
-  if (wanted & bit(Quantity::Curvature)) {
+  if (wanted.contains(Quantity::Curvature)) {
     const auto [u, w] = bary();
     setCurvature(p, mesh_->curvature().interpolate(mesh_->mesh(), h.primitive, u, w, p.normal()));
   }
@@ -163,7 +163,7 @@ std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const V
   if (!q) return std::nullopt;
   Hit h = interpolated(q->hit());  // (s, t) on the mesh face the walk ended in
   h.t = 0.0;
-  return SmurfPoint(*this, q->position(), h);
+  return makePoint(q->position(), h);
 }
 
 std::optional<SmurfPoint> StreamSmurf::pointAtParameters(double s, double t) const {
@@ -193,7 +193,7 @@ std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, double s, d
   const double reach = 0.02 * mesh_->bounds().diagonal();
   const auto hit = intersectFirstOn(*mesh_, Ray{x + reach * n, -n, 0.0, 2.0 * reach});
   if (!hit) return std::nullopt;  // the mesh does not cover this part (a tear)
-  return SmurfPoint(*this, x, Hit{0.0, s, t, hit->primitive, 0});
+  return makePoint(x, Hit{0.0, s, t, hit->primitive, 0});
 }
 
 std::optional<SmurfPoint> StreamSmurf::stepAlongFlow(const SmurfPoint& from, double length) const {
@@ -297,7 +297,7 @@ std::optional<SmurfPoint> StreamSmurf::lazyFirstHit(const Ray& ray, int samples)
   if (!p) return std::nullopt;  // on the true surface where the mesh has a tear
   Hit h = p->hit();
   h.t = (*first)[2];
-  return SmurfPoint(*this, ray, h);
+  return makePoint(ray, h);
 }
 
 }  // namespace smurf

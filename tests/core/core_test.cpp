@@ -109,10 +109,12 @@ TEST(Curvature, ShapeOperatorEigenDecomposition) {
 }
 
 TEST(HitList, AtIsBoundsChecked) {
-  HitList h(Ray{}, {Hit{1.0}, Hit{2.0}});
+  const HitList h = AnaSmurf::sphere(Vec3(0.0), 1.0)->hitList(Ray{Vec3(0, 0, -3), Vec3(0, 0, 1)});
   EXPECT_EQ(h.size(), 2u);
-  EXPECT_EQ(h.at(1).t, 2.0);
+  EXPECT_NEAR(h.at(1).t, 4.0, 1e-15);
   EXPECT_THROW(h.at(2), InvalidArgument);
+  EXPECT_EQ(HitList().size(), 0u);
+  EXPECT_EQ(HitList().surface(), nullptr);
 }
 
 // The huge-page advice is only a hint: whatever region it is given (none, tiny, not aligned

@@ -318,13 +318,13 @@ TEST(IsoSmurf, PositionAloneComputesNoDerivatives) {
     const auto p = s->firstHit(Ray{Ball{}.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
     ASSERT_TRUE(p);
     p->position();
-    EXPECT_FALSE(p->has(Quantity::Derivatives1));
+    EXPECT_FALSE(s->hasKernelDerivatives(*p));
     p->normal();
     // The paper's central-difference normals need no kernel derivatives either.
-    EXPECT_EQ(p->has(Quantity::Derivatives1), scheme == NormalScheme::Kernel);
+    EXPECT_EQ(s->hasKernelDerivatives(*p), scheme == NormalScheme::Kernel);
     EXPECT_FALSE(p->has(Quantity::Curvature));
     EXPECT_GT(p->curvature().mean(), 0.0);
-    EXPECT_TRUE(p->has(Quantity::Derivatives2));
+    EXPECT_TRUE(s->hasKernelDerivatives(*p));
   }
 }
 

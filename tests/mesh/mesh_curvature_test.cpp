@@ -319,10 +319,13 @@ TEST(MeshCurvature, BoundaryIsolatedAndBadInput) {
   for (CurvatureMethod method : {CurvatureMethod::Jet, CurvatureMethod::RosslKobbelt, CurvatureMethod::Rusinkiewicz}) {
     const MeshCurvature c = estimateCurvature(m, topo, normals, method);
     EXPECT_FALSE(c.defined.back());
+    EXPECT_FALSE(c.curvature.back().defined);  // undefined, not a flat zero
+    EXPECT_TRUE(std::isnan(c.curvature.back().k1) && std::isnan(c.curvature.back().dir2.z));
     EXPECT_TRUE(c.boundary[0]);
     EXPECT_FALSE(c.boundary[40]);  // the centre of the 9 x 9 grid
     for (std::size_t i = 0; i + 1 < m.positions.size(); ++i) {
       EXPECT_TRUE(c.defined[i]);
+      EXPECT_TRUE(c.curvature[i].defined);
       EXPECT_TRUE(std::isfinite(c.curvature[i].k1) && std::isfinite(c.curvature[i].k2)) << i;
     }
   }

@@ -577,8 +577,13 @@ TEST(RealMeshes, LoadWithTheRightCounts) {
   // (mostly convex) bunny is positive on average and a ray from outside meets a front face.
   EXPECT_TRUE(bunny->report().orientationFlipped);
   double mean = 0;
-  for (const Curvature& k : bunny->vertexCurvatures()) mean += k.mean();
+  std::size_t undefined = 0;
+  for (const Curvature& k : bunny->vertexCurvatures()) {
+    if (k.defined) mean += k.mean();
+    else ++undefined;  // isolated vertices: NaN, never a flat zero
+  }
   EXPECT_GT(mean, 0.0);
+  EXPECT_EQ(undefined, bunny->report().isolatedVertices);
   const auto q = bunny->firstHit(Ray{bunny->bounds().center() + Vec3(0, 0, 1), Vec3(0, 0, -1)});
   ASSERT_TRUE(q);
   EXPECT_LT(glm::dot(q->normal(), Vec3(0, 0, -1)), 0.0);

@@ -267,7 +267,8 @@ TEST(Outlines, TorusFromItsAxisShowsTwoCircles) {
 TEST(Outlines, WhereMembersOfASetMeetIsABoundaryOnBothSurfaces) {
   const AxisView v;
   const Vec3 c1(-0.5, 0, 0), c2(0.5, 0, 0.3);
-  SmurfSet set({{AnaSmurf::sphere(c1, 1.0), "left"}, {AnaSmurf::sphere(c2, 0.9), "right"}});
+  const auto setPtr = SmurfSet::create({{AnaSmurf::sphere(c1, 1.0), "left"}, {AnaSmurf::sphere(c2, 0.9), "right"}});
+  const SmurfSet& set = *setPtr;
   int boundary = 0;
   double worst = 0.0;
   for (const Stroke& s : outlineStrokes(set, v.camera())) {

@@ -138,6 +138,31 @@ TEST(Render, CurvatureOfASphereIsUniform) {
   EXPECT_GT(c.x, c.z);
 }
 
+TEST(Transparent, CompositingOfKnownLayers) {
+  // Two planes facing the camera at z = 0 and z = -1; head-on rays see |n . d| = 1.
+  auto front = AnaSmurf::implicit([](const auto& p) { return p.z + 0.0 * p.x; }, Bounds{Vec3(-2, -2, -0.5), Vec3(2, 2, 0.5)});
+  auto back = AnaSmurf::implicit([](const auto& p) { return p.z + 1.0 + 0.0 * p.x; }, Bounds{Vec3(-2, -2, -1.5), Vec3(2, 2, -0.5)});
+  const auto set = SmurfSet::create({{front, "front"}, {back, "back"}});
+  const Camera cam(Vec3(0, 0, 10), Vec3(0.0), Vec3(0, 1, 0), 1.0, 3, 3);
+  RenderOptions o;
+  o.mode = RenderMode::Transparent;
+  o.background = Vec3(0.0, 0.0, 1.0);
+  o.materials = {Material{Vec3(1, 0, 0), 0.25}, Material{Vec3(0, 1, 0), 0.5}};
+  const Image img = render(*set, cam, o);
+  // shade = 0.2 + 0.8 |n . d| = 1 for head-on rays (to float precision of the image).
+  const Vec3 expect = 0.25 * Vec3(1, 0, 0) + 0.75 * 0.5 * Vec3(0, 1, 0) + 0.75 * 0.5 * Vec3(0, 0, 1);
+  EXPECT_LT(glm::length(img.at(1, 1) - expect), 1e-5);
+  // Opaque front layer hides everything behind it.
+  o.materials[0].opacity = 1.0;
+  EXPECT_LT(glm::length(render(*set, cam, o).at(1, 1) - Vec3(1, 0, 0)), 1e-5);
+  // Curvature-modulated opacity: a plane has no curvature, so it vanishes.
+  o.materials[0].modulation = OpacityModulation::MaxAbsCurvature;
+  const Vec3 only = 0.5 * Vec3(0, 1, 0) + 0.5 * Vec3(0, 0, 1);
+  EXPECT_LT(glm::length(render(*set, cam, o).at(1, 1) - only), 1e-5);
+  o.materials[0].opacity = 2.0;
+  EXPECT_THROW(render(*set, cam, o), InvalidArgument);
+}
+
 }  // namespace
 }  // namespace smurf
 

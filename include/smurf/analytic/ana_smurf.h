@@ -47,7 +47,7 @@ struct ParametricFunction {
 /// **Implicit (case 6)**: the surface f(x) = 0 inside a box. Inside is where f < 0; the
 /// normal is grad f / |grad f| (outward); curvature comes from the gradient and Hessian
 /// (the shape operator P H P / |grad f| in the tangent plane, P = I - n n^T). At a singular
-/// point (grad f = 0) the normal is the zero vector and the curvature is zero.
+/// point (grad f = 0) the normal and curvature are undefined (SmurfPoint::normalDefined).
 ///
 /// For a callable written as a template (`[](const auto& p) { return ...; }`, using
 /// smurf::sqr, smurf::sqrt, ... so that it works for every number type), ray casting is
@@ -74,8 +74,8 @@ struct ParametricFunction {
 /// surface (and the plane) after every step — the iterative small-step variant of the
 /// paper's tangent step plus local ray cast.
 ///
-/// Per-point memory (SmurfPoint::Memory): implicit: vec[0] = gradient, vec[1..3] = Hessian
-/// rows; parametric: vec[0..4] = xu, xv, xuu, xuv, xvv.
+/// Per-point record: implicit: the gradient and Hessian of f; parametric: xu, xv, xuu, xuv,
+/// xvv. A singular point (grad f = 0, xu x xv = 0) has an undefined normal and curvature.
 class AnaSmurf : public Smurf {
  public:
   enum class Kind { Implicit, Parametric };
@@ -139,6 +139,7 @@ class AnaSmurf : public Smurf {
 
   Kind kind() const { return kind_; }
   const std::string& name() const { return name_; }
+  std::string describe() const override { return "AnaSmurf '" + name_ + "'"; }
 
   /// Parametric surfaces: about `count` points from the surface's own parameterisation, one
   /// per cell of a jittered sqrt(count) x sqrt(count) grid over the parameter domain, each

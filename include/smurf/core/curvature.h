@@ -11,15 +11,26 @@ namespace smurf {
 /// Sign convention: curvature is positive where the surface bends away from its (outward)
 /// normal, so a sphere of radius r has k1 = k2 = +1/r. k1 >= k2. dir1 and dir2 are unit
 /// tangent vectors with (dir1, dir2, normal) right-handed; at an umbilic (k1 == k2) any
-/// orthonormal tangent pair is returned. Units: 1 / world length.
+/// orthonormal tangent pair is returned and `umbilic` says so. Units: 1 / world length.
+///
+/// Where the curvature is undefined (no normal: a singular point of an implicit surface or a
+/// level set, a degenerate parameterisation, an isolated mesh vertex) `defined` is false and
+/// every number is NaN; it is never reported as the zero curvature of a flat point.
 struct Curvature {
   double k1 = 0.0;  ///< maximum principal curvature
   double k2 = 0.0;  ///< minimum principal curvature
   Vec3 dir1{0.0};   ///< unit direction of k1
   Vec3 dir2{0.0};   ///< unit direction of k2
+  /// False where the curvature is undefined (then all the numbers above are NaN).
+  bool defined = true;
+  /// True where k1 and k2 agree to rounding (k1 - k2 <= 1e-10 (|k1| + |k2|) / 2, a flat point
+  /// included): dir1 and dir2 are then an arbitrary orthonormal tangent pair.
+  bool umbilic = false;
 
   double gaussian() const { return k1 * k2; }
   double mean() const { return 0.5 * (k1 + k2); }
+  /// The undefined curvature: NaNs, defined = false.
+  static Curvature undefinedValue();
 };
 
 /// Principal curvatures and directions from a symmetric 2x2 shape operator
@@ -34,11 +45,16 @@ Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00,
 /// and the Hessian rows `H` of f there, for the level set oriented with normal g / |g|
 /// (the side where f is smaller is inside). The shape operator is P H P / |g| in the
 /// tangent plane, P = I - n n^T (Kindlmann et al. 2003's geometry tensor, signed for an
-/// outward normal). For g = 0 the normal is the zero vector and the curvature zero.
+/// outward normal). For g = 0 (or a non-finite g) both are undefined: `defined` is false,
+/// the normal is NaN and the curvature Curvature::undefinedValue().
 struct LevelSetGeometry {
   Vec3 normal{0.0};
   Curvature curvature{};
+  bool defined = true;
 };
 LevelSetGeometry levelSetGeometry(const Vec3& g, const Vec3 (&H)[3]);
+
+/// The normal of levelSetGeometry alone: g / |g|, or NaNs where that is undefined.
+Vec3 levelSetNormal(const Vec3& g);
 
 }  // namespace smurf

@@ -3,6 +3,7 @@
 /// Every hit of one ray, sorted by t.
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "smurf/core/hit.h"
@@ -10,12 +11,16 @@
 
 namespace smurf {
 
+class Smurf;
+
 /// All hits of `ray()` with one surface in (tMin, tMax), sorted by increasing t.
-/// Turn an entry into a full point with Smurf::point(hits, i).
+/// Turn an entry into a full point with Smurf::point(hits, i) on the surface that made the
+/// list (surface()); another surface refuses it. The list holds shared ownership of that
+/// surface (taken once per list), so it stays valid on its own. A default-constructed list
+/// is empty and belongs to no surface.
 class HitList {
  public:
   HitList() = default;
-  HitList(const Ray& ray, std::vector<Hit> hits) : ray_(ray), hits_(std::move(hits)) {}
 
   const Ray& ray() const { return ray_; }
   std::size_t size() const { return hits_.size(); }
@@ -26,8 +31,15 @@ class HitList {
   std::vector<Hit>::const_iterator begin() const { return hits_.begin(); }
   std::vector<Hit>::const_iterator end() const { return hits_.end(); }
   const std::vector<Hit>& hits() const { return hits_; }
+  /// The surface that made the list (null for a default-constructed list).
+  const Smurf* surface() const { return surface_.get(); }
 
  private:
+  friend class Smurf;  // only surfaces make hit lists
+  HitList(std::shared_ptr<const Smurf> surface, const Ray& ray, std::vector<Hit> hits)
+      : surface_(std::move(surface)), ray_(ray), hits_(std::move(hits)) {}
+
+  std::shared_ptr<const Smurf> surface_;
   Ray ray_;
   std::vector<Hit> hits_;
 };

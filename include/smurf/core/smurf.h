@@ -3,8 +3,12 @@
 /// The abstract surface: one interface to every kind of surface.
 
 #include <cstddef>
+#include <memory>
+#include <new>
 #include <optional>
 #include <span>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "smurf/core/bounds.h"
@@ -23,15 +27,23 @@ namespace smurf {
 /// is inside; curvature is positive where the surface bends away from its normal; lengths
 /// are in world units.
 ///
-/// A Smurf is immutable after construction; every const member function is safe to call
-/// from many threads at once. Copying is disabled (surfaces are shared through
-/// std::shared_ptr).
-class Smurf {
+/// Ownership: a surface always lives in a std::shared_ptr (every family makes its surfaces
+/// through factories that return one; a surface of your own, derived from Smurf, must be made
+/// with std::make_shared, or its queries throw InvalidArgument). Every HitList and SmurfPoint
+/// it hands out holds shared ownership of it, so none of them can outlive it.
+///
+/// Threads: a Smurf is immutable after construction; every const member function is safe to
+/// call from many threads at once. Surface-wide caches (a mesh's vertex curvature) are filled
+/// once under std::call_once on first use and documented where they are. Copying is disabled.
+class Smurf : public std::enable_shared_from_this<Smurf> {
  public:
   Smurf() = default;
   Smurf(const Smurf&) = delete;
   Smurf& operator=(const Smurf&) = delete;
   virtual ~Smurf();
+
+  /// A short description for messages: the family and its name ("PolySmurf 'bunny.ply'").
+  virtual std::string describe() const { return "surface"; }
 
   /// Every hit of the ray with the surface in (tMin, tMax), sorted by t.
   /// Throws InvalidArgument for a ray that cannot be cast (see validateRay).
@@ -52,9 +64,19 @@ class Smurf {
   /// bit (PolySmurf overlaps the rays' memory accesses as in firstHits). Throws as firstHits.
   void hitLists(std::span<const Ray> rays, std::span<HitList> out) const;
 
-  /// The full point for entry i of a hit list made by this surface.
-  /// Throws InvalidArgument when i is out of range.
+  /// The full point for entry i of a hit list made by this surface (a SmurfSet also takes
+  /// its members' lists and answers with the member's point). Throws InvalidArgument when i
+  /// is out of range or the list was made by another surface (naming both).
   SmurfPoint point(const HitList& hits, std::size_t i) const;
+
+  /// The point of this surface at `position`, found another way than by this surface's ray
+  /// casts (a vertex of your own mesh of it, a point from another algorithm): the surface
+  /// point nearest to `position` near it, with normal and curvature as for a hit. Empty when
+  /// no surface point lies within `tolerance` (world units) of `position`. The default
+  /// tolerance is 1e-6 of the bounds' diagonal. Throws InvalidArgument for a non-finite
+  /// position or a tolerance that is not finite and > 0.
+  std::optional<SmurfPoint> pointAt(const Vec3& position) const;
+  std::optional<SmurfPoint> pointAt(const Vec3& position, double tolerance) const;
 
   /// Surface-curve traversal (SMURF paper, Sect. 3.1). The plane through `from` spanned by
   /// its normal and `direction` cuts the surface in a curve; the result is the point on
@@ -67,7 +89,37 @@ class Smurf {
   /// A box holding the whole surface (finite).
   virtual Bounds bounds() const = 0;
 
+  /// True when points made by `surface` may be passed to this surface's step() and its
+  /// lists to point(): itself, and for a SmurfSet also its members.
+  virtual bool owns(const Smurf& surface) const { return &surface == this; }
+
  protected:
+  /// The first argument of the families' constructors: only their factories (and surfaces
+  /// of your own, derived from Smurf) can make one, so every surface lives in a shared_ptr.
+  struct Key {
+    explicit Key() = default;
+  };
+  /// Shared ownership of this surface; throws InvalidArgument when it is not owned by a
+  /// std::shared_ptr (a surface of one's own made on the stack).
+  std::shared_ptr<const Smurf> self() const;
+  /// A point of this surface found by `ray` (its position ray.at(hit.t) unless the family
+  /// refines it).
+  SmurfPoint makePoint(const Ray& ray, const Hit& hit) const { return SmurfPoint(self(), ray, hit); }
+  /// A point of this surface at a known position (the result of a step, a projection).
+  SmurfPoint makePoint(const Vec3& position, const Hit& hit) const {
+    return SmurfPoint(self(), position, hit);
+  }
+  /// A hit list of this surface (hits sorted).
+  HitList makeHitList(const Ray& ray, std::vector<Hit> hits) const {
+    return HitList(self(), ray, std::move(hits));
+  }
+
+  /// pointAt with a validated position and tolerance. The default works through the
+  /// surface's own hit lists: short rays through `position` along the three axes find
+  /// surface points nearby, then rays along the nearest one's normal walk to the foot point
+  /// (exact for a plane, to rounding for a surface smooth at the scale of the tolerance).
+  virtual std::optional<SmurfPoint> nearestPoint(const Vec3& position, double tolerance) const;
+
   /// Appends every hit in (ray.tMin, ray.tMax) to `out`, in any order. The ray is valid.
   virtual void intersectAll(const Ray& ray, std::vector<Hit>& out) const = 0;
   /// The nearest hit; the default sorts intersectAll. Families override it to stop early.
@@ -85,10 +137,6 @@ class Smurf {
   virtual std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                               double distance) const = 0;
 
-  /// True when points of `surface` may be passed to this surface's step() (itself; a
-  /// SmurfSet also owns its members' points).
-  virtual bool owns(const Smurf& surface) const { return &surface == this; }
-
   // Forwarding for composite surfaces (SmurfSet): the protected hooks of another surface.
   static void evaluateOn(const Smurf& s, const SmurfPoint& p, Quantities wanted) {
     s.evaluate(p, wanted);
@@ -105,11 +153,24 @@ class Smurf {
   }
 
   // Accessors through which families fill a point's caches.
-  static SmurfPoint::Memory& memory(const SmurfPoint& p) { return p.memory_; }
+  /// The family's own per-point record `Data` (a trivially copyable struct of at most 128
+  /// bytes, zero-initialised when the point is made). Only the surface that made the point
+  /// reads it, so the type is always the family's.
+  template <class Data>
+  static Data& pointData(const SmurfPoint& p) {
+    static_assert(std::is_trivially_copyable_v<Data> && std::is_trivially_default_constructible_v<Data>,
+                  "per-point records are plain data");
+    static_assert(sizeof(Data) <= SmurfPoint::kDataBytes && alignof(Data) <= 8,
+                  "per-point record too large for SmurfPoint");
+    return *std::launder(reinterpret_cast<Data*>(p.data_));
+  }
+  /// The ray that found the point at its parameter t (the position of a ray-cast point).
+  static Vec3 rayPoint(const SmurfPoint& p) { return p.origin_ + p.hit_.t * p.direction_; }
   static void setPosition(const SmurfPoint& p, const Vec3& x);
+  /// A unit normal, or NaNs for an undefined one (normalDefined() false).
   static void setNormal(const SmurfPoint& p, const Vec3& n);
+  static void setUndefinedNormal(const SmurfPoint& p);
   static void setCurvature(const SmurfPoint& p, const Curvature& c);
-  static void markReady(const SmurfPoint& p, Quantity q);
 
  private:
   friend class SmurfPoint;

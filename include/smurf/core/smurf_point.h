@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// SmurfPoint: the lazily filled second phase of a query.
+/// SmurfPoint: the lazily filled second phase of a query, and the Quantity flags it takes.
 
-#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <type_traits>
 
 #include "smurf/core/curvature.h"
 #include "smurf/core/hit.h"
@@ -13,76 +15,102 @@ namespace smurf {
 
 class Smurf;
 
-/// Quantities a SmurfPoint can hold; combine with `|` for SmurfPoint::prefetch.
+/// A quantity a SmurfPoint can compute; combine with `|` into Quantities.
 enum class Quantity : std::uint8_t {
   Position = 1u << 0,   ///< world-space position
   Normal = 1u << 1,     ///< unit outward normal (needs Position)
   Curvature = 1u << 2,  ///< principal curvatures and directions (needs Normal)
-  Derivatives1 = 1u << 3,  ///< surface-specific first derivatives (in Memory)
-  Derivatives2 = 1u << 4,  ///< surface-specific second derivatives (in Memory)
 };
-using Quantities = std::uint8_t;
-constexpr Quantities operator|(Quantity a, Quantity b) {
-  return static_cast<Quantities>(static_cast<Quantities>(a) | static_cast<Quantities>(b));
-}
-constexpr Quantities operator|(Quantities a, Quantity b) {
-  return static_cast<Quantities>(a | static_cast<Quantities>(b));
-}
-constexpr Quantities bit(Quantity q) { return static_cast<Quantities>(q); }
+
+/// A set of Quantity flags: `Quantity::Normal | Quantity::Curvature`.
+class Quantities {
+ public:
+  constexpr Quantities() = default;
+  constexpr Quantities(Quantity q) : bits_(static_cast<std::uint8_t>(q)) {}  // NOLINT: implicit by design
+  /// Every quantity.
+  static constexpr Quantities all() { return fromBits(0x7); }
+
+  constexpr bool contains(Quantity q) const { return (bits_ & static_cast<std::uint8_t>(q)) != 0; }
+  constexpr bool empty() const { return bits_ == 0; }
+  constexpr Quantities operator|(Quantities o) const { return fromBits(bits_ | o.bits_); }
+  constexpr Quantities operator&(Quantities o) const { return fromBits(bits_ & o.bits_); }
+  /// The quantities of this set that are not in `o`.
+  constexpr Quantities without(Quantities o) const { return fromBits(bits_ & ~o.bits_); }
+  constexpr Quantities& operator|=(Quantities o) { return *this = *this | o; }
+  constexpr bool operator==(const Quantities&) const = default;
+
+ private:
+  static constexpr Quantities fromBits(unsigned b) {
+    Quantities q;
+    q.bits_ = static_cast<std::uint8_t>(b & 0x7u);
+    return q;
+  }
+  std::uint8_t bits_ = 0;
+};
+constexpr Quantities operator|(Quantity a, Quantity b) { return Quantities(a) | Quantities(b); }
 
 /// A point on a surface whose properties are computed on first request and then kept.
 ///
-/// A SmurfPoint is a small value (no heap memory) owned by one thread. It refers to the
-/// surface it came from, which must outlive it. Asking for curvature pulls in the normal
-/// it needs; nothing is computed that nobody asked for, and nothing is computed twice.
+/// Only surfaces make SmurfPoints (Smurf::firstHit, point, pointAt, step, and the families'
+/// own queries). A SmurfPoint holds shared ownership of the surface that made it, so it stays
+/// valid after every other reference to the surface is gone. Asking for curvature pulls in
+/// the normal it needs; nothing is computed that nobody asked for, and nothing twice.
 ///
-/// Like the Smurf hierarchy it mirrors, each surface family keeps its own per-point memory
-/// in `Memory` (documented by the family: gradient and Hessian for implicit and iso
-/// surfaces, partial derivatives for parametric surfaces, face data for meshes).
+/// Like the Smurf hierarchy it mirrors, each surface family keeps its own typed per-point
+/// record inside the point (gradient and Hessian for implicit and iso-surfaces, partial
+/// derivatives for parametric surfaces, the face normal for meshes); it has no heap memory.
 ///
-/// @warning Not safe to share between threads while it is being filled (its caches are
-/// mutable); copy it instead — copies carry what was already computed.
+/// Undefined quantities: at a singular point (zero gradient, degenerate parameterisation) the
+/// normal is undefined: normalDefined() is false and normal() returns NaNs; the curvature
+/// then has Curvature::defined false. Neither is ever reported as a zero vector.
+///
+/// @warning position(), normal(), curvature() and prefetch() are const but fill the point's
+/// caches: calling them on one SmurfPoint from two threads at once is a data race. Give each
+/// thread its own copy (copies carry what was already computed, and share the surface).
 class SmurfPoint {
  public:
-  /// Per-point memory of the surface family: five vectors and two scalars whose meaning
-  /// the family defines.
-  struct Memory {
-    std::array<Vec3, 5> vec{};
-    std::array<double, 2> scalar{};
-  };
-
-  /// A point found by a ray cast (position is ray.at(hit.t) unless the family refines it).
-  SmurfPoint(const Smurf& surface, const Ray& ray, const Hit& hit);
-  /// A point at a known position (e.g. the result of Smurf::step).
-  SmurfPoint(const Smurf& surface, const Vec3& position, const Hit& hit);
-
   /// World-space position.
   Vec3 position() const;
-  /// Unit outward normal (see the surface type for which side is inside).
+  /// Unit outward normal (see the surface type for which side is inside); NaNs where the
+  /// normal is undefined (normalDefined()).
   Vec3 normal() const;
-  /// Principal curvatures and directions (DESIGN.md's sign convention).
+  /// False where the surface has no normal at this point (computes it if needed).
+  bool normalDefined() const;
+  /// Principal curvatures and directions (DESIGN.md's sign convention); Curvature::defined
+  /// is false where they are undefined, Curvature::umbilic where the directions are arbitrary.
   Curvature curvature() const;
   /// Computes several quantities at once (a family may share work between them).
   void prefetch(Quantities wanted) const;
 
   /// True when `q` has already been computed (for tests and diagnostics).
-  bool has(Quantity q) const { return (ready_ & bit(q)) != 0; }
+  bool has(Quantity q) const { return ready_.contains(q); }
+  /// The hit record the point was made from (t, and the family's (u, v), face, member).
   const Hit& hit() const { return hit_; }
-  const Ray& ray() const { return ray_; }
+  /// The surface that made this point.
   const Smurf& surface() const { return *surface_; }
+  /// Shared ownership of that surface.
+  const std::shared_ptr<const Smurf>& surfacePtr() const { return surface_; }
 
  private:
-  friend class Smurf;  // families fill the caches through Smurf's protected accessors
+  friend class Smurf;  // surfaces make points and fill their caches
+
+  /// The largest per-family record a point holds (Smurf::pointData checks at compile time).
+  static constexpr std::size_t kDataBytes = 128;
+
+  SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit);
+  SmurfPoint(std::shared_ptr<const Smurf> surface, const Vec3& position, const Hit& hit);
   void ensure(Quantities wanted) const;
 
-  const Smurf* surface_;
-  Ray ray_;
+  std::shared_ptr<const Smurf> surface_;
+  Vec3 origin_;     // of the ray that found the point (the position itself otherwise)
+  Vec3 direction_;  // of that ray (zero otherwise)
   Hit hit_;
-  mutable Quantities ready_ = 0;
+  mutable Quantities ready_;
+  mutable bool normalDefined_ = true;
   mutable Vec3 position_{0.0};
   mutable Vec3 normal_{0.0};
   mutable Curvature curvature_{};
-  mutable Memory memory_{};
+  alignas(8) mutable std::byte data_[kDataBytes]{};
 };
 
 }  // namespace smurf

@@ -59,8 +59,9 @@ struct IsoOptions {
 /// -grad f / |grad f|; curvature follows DESIGN.md's sign (a bright ball in a dark volume
 /// has positive curvature). Lengths are world units (the grid's spacing and origin apply).
 ///
-/// Hit records carry t only. Per-point memory: vec[0] = grad f, vec[1..3] = Hessian rows
-/// of f (world units), filled on first request of a normal or curvature.
+/// Hit records carry t only. Per-point record: grad f and the Hessian of f (world units),
+/// filled on first request of a normal or curvature. Where grad f = 0 the normal and
+/// curvature are undefined (SmurfPoint::normalDefined, Curvature::defined).
 ///
 /// Immutable after construction; the min/max blocks are built in the constructor.
 class IsoSmurf : public Smurf {
@@ -70,7 +71,8 @@ class IsoSmurf : public Smurf {
   static std::shared_ptr<IsoSmurf> create(std::shared_ptr<const ScalVolData> volume,
                                           double isoValue, const IsoOptions& options = {});
 
-  IsoSmurf(std::shared_ptr<const ScalVolData> volume, double isoValue, const IsoOptions& options);
+  /// Use create(); the Key keeps every IsoSmurf in a shared_ptr.
+  IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoValue, const IsoOptions& options);
   ~IsoSmurf() override;
 
   Bounds bounds() const override { return volume_->bounds(); }
@@ -84,6 +86,10 @@ class IsoSmurf : public Smurf {
   bool inDomain(const Vec3& x) const { return bounds().contains(x); }
   double value(const Vec3& x) const;
   Vec3 gradient(const Vec3& x) const;
+  /// True once the kernel's gradient and Hessian are in the point (for tests: what a
+  /// normal or curvature request computed). Throws for a point of another surface.
+  bool hasKernelDerivatives(const SmurfPoint& p) const;
+  std::string describe() const override;
 
  protected:
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;

@@ -55,7 +55,8 @@ struct MeshCurvature {
   std::vector<std::array<double, 3>> tensor;  ///< (s00, s01, s11) in (frameU, normal x frameU)
   std::vector<Curvature> curvature;
   std::vector<bool> boundary;  ///< on a boundary edge: a one-sided estimate
-  std::vector<bool> defined;   ///< false for isolated vertices (zero curvature, no frame)
+  std::vector<bool> defined;   ///< false for isolated vertices (no frame; curvature[v].defined
+                               ///< is false too, its numbers NaN)
   std::size_t fallbacks = 0;   ///< vertices where the estimator used its fallback
 
   /// The curvature at barycentrics (u, v) of `face` (weights of its vertices 1 and 2) for

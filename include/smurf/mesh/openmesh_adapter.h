@@ -50,7 +50,7 @@ std::shared_ptr<PolySmurf> polySmurfFromOpenMesh(const OpenMeshMesh& mesh, const
                                                  const PolyOptions& options = {}) {
   MeshReport report;
   TriangleMesh triangles = fromOpenMesh(mesh, name, report);
-  return std::make_shared<PolySmurf>(std::move(triangles), report, name, options);
+  return PolySmurf::fromValidatedMesh(std::move(triangles), report, name, options);
 }
 
 }  // namespace smurf

@@ -62,7 +62,7 @@ struct PolyOptions {
 /// step(): the plane through the point spanned by its normal and the direction cuts the mesh
 /// in a polyline; the walk follows it across edges into neighbouring faces until the length
 /// is reached, and is empty when it reaches a boundary (or non-manifold) edge first.
-/// Per-point memory: vec[0] = face normal.
+/// Points keep no per-point record beyond the hit (face and barycentrics).
 class PolySmurf : public Smurf {
  public:
   /// Reads, validates (see MeshReport) and builds a mesh surface.
@@ -72,13 +72,19 @@ class PolySmurf : public Smurf {
   static std::shared_ptr<PolySmurf> fromMesh(TriangleMesh mesh, const std::string& name,
                                              const PolyOptions& options = {});
 
-  PolySmurf(TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options);
+  /// A mesh that validateMesh already checked, with its report (skips validating again).
+  static std::shared_ptr<PolySmurf> fromValidatedMesh(TriangleMesh mesh, MeshReport report,
+                                                      const std::string& name,
+                                                      const PolyOptions& options = {});
+  /// Use load() or fromMesh(); the Key keeps every PolySmurf in a shared_ptr.
+  PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options);
   ~PolySmurf() override;
 
   Bounds bounds() const override { return bounds_; }
   const TriangleMesh& mesh() const { return mesh_; }
   const MeshReport& report() const { return report_; }
   const std::string& name() const { return name_; }
+  std::string describe() const override { return "PolySmurf '" + name_ + "'"; }
   const std::vector<Vec3>& vertexNormals() const { return vertexNormals_; }
   const MeshTopology& topology() const { return topology_; }
   /// Per-vertex curvature by PolyOptions::curvature; built on first use, thread-safe.

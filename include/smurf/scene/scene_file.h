@@ -38,7 +38,7 @@
 
 #include "smurf/render/camera.h"
 #include "smurf/render/renderer.h"
-#include "smurf/scene/smurf_set.h"
+#include "smurf/core/smurf_set.h"
 
 namespace smurf {
 

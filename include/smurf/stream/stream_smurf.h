@@ -37,7 +37,9 @@ class StreamSmurf : public Smurf {
  public:
   static std::shared_ptr<StreamSmurf> create(std::shared_ptr<const VectVolData> field, SeedCurve seed,
                                              const StreamSmurfOptions& options = {});
-  StreamSmurf(std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options);
+  /// Use create(); the Key keeps every StreamSmurf in a shared_ptr.
+  StreamSmurf(Key, std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options);
+  std::string describe() const override { return "StreamSmurf"; }
 
   Bounds bounds() const override;
   const VectVolData& field() const { return *field_; }

@@ -2,7 +2,6 @@
 /// @file
 /// SmurfSet: several surfaces of any kind as one (the SMURF paper's future work, Sect. 6).
 
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -23,7 +22,14 @@ namespace smurf {
 /// set unchanged: they are answered by the member that was hit.
 ///
 /// Members are shared (several sets, or stacked iso-surfaces of one volume, share their
-/// data). Immutable after construction; safe for concurrent queries.
+/// data). Immutable after construction; safe for concurrent queries. The set holds no
+/// counters or caches of its own: a query costs what its members' queries cost.
+///
+/// Sets do not nest: a hit names its member in the one Hit::member field, which a set inside
+/// a set would overwrite. Add the inner set's members instead (create() says so).
+///
+/// A set's point(hits, i) also takes a member's own hit list (and answers with the member's
+/// point); step() takes its members' points.
 class SmurfSet : public Smurf {
  public:
   struct Member {
@@ -33,7 +39,10 @@ class SmurfSet : public Smurf {
 
   /// Throws InvalidArgument for a null member, a repeated id, or a member that is itself a
   /// SmurfSet (add its members instead).
-  explicit SmurfSet(std::vector<Member> members);
+  static std::shared_ptr<SmurfSet> create(std::vector<Member> members);
+  /// Use create(); the Key keeps every SmurfSet in a shared_ptr.
+  SmurfSet(Key, std::vector<Member> members);
+  std::string describe() const override { return "SmurfSet of " + std::to_string(members_.size()) + " surfaces"; }
 
   std::size_t size() const { return members_.size(); }
   const Smurf& member(std::size_t i) const { return *members_.at(i).surface; }
@@ -43,9 +52,6 @@ class SmurfSet : public Smurf {
 
   Bounds bounds() const override { return bounds_; }
   bool owns(const Smurf& surface) const override;
-
-  /// Test hook: how many member queries ray casts made so far (all threads).
-  std::uint64_t memberQueries() const { return queries_.load(); }
 
  protected:
   void intersectAll(const Ray& ray, std::vector<Hit>& out) const override;
@@ -58,7 +64,6 @@ class SmurfSet : public Smurf {
   std::vector<Member> members_;
   std::vector<Bounds> memberBounds_;
   Bounds bounds_;
-  mutable std::atomic<std::uint64_t> queries_{0};
 };
 
 }  // namespace smurf

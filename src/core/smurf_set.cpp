@@ -1,4 +1,4 @@
-#include "smurf/scene/smurf_set.h"
+#include "smurf/core/smurf_set.h"
 
 #include <algorithm>
 #include <limits>
@@ -8,7 +8,11 @@
 
 namespace smurf {
 
-SmurfSet::SmurfSet(std::vector<Member> members) : members_(std::move(members)) {
+std::shared_ptr<SmurfSet> SmurfSet::create(std::vector<Member> members) {
+  return std::make_shared<SmurfSet>(Key{}, std::move(members));
+}
+
+SmurfSet::SmurfSet(Key, std::vector<Member> members) : members_(std::move(members)) {
   std::set<std::string> ids;
   for (std::size_t i = 0; i < members_.size(); ++i) {
     if (!members_[i].surface) {
@@ -17,8 +21,8 @@ SmurfSet::SmurfSet(std::vector<Member> members) : members_(std::move(members)) {
     }
     if (dynamic_cast<const SmurfSet*>(members_[i].surface.get())) {
       throw InvalidArgument("SmurfSet: member '" + members_[i].id +
-                            "' is itself a SmurfSet; nested sets are not supported, add its "
-                            "members instead");
+                            "' is itself a SmurfSet; sets do not nest (a hit names one member), "
+                            "add its members instead");
     }
     if (!ids.insert(members_[i].id).second) {
       throw InvalidArgument("SmurfSet: the id '" + members_[i].id + "' is used twice");
@@ -48,7 +52,6 @@ void SmurfSet::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
   std::vector<std::vector<Hit>> lists;
   for (std::size_t i = 0; i < members_.size(); ++i) {
     if (!memberBounds_[i].clip(ray)) continue;  // the ray misses this member entirely
-    ++queries_;
     std::vector<Hit> hits;
     intersectAllOn(*members_[i].surface, ray, hits);
     for (Hit& h : hits) h.member = std::uint32_t(i);
@@ -86,7 +89,6 @@ std::optional<Hit> SmurfSet::intersectFirst(const Ray& ray) const {
   std::optional<Hit> best;
   for (const auto& [entry, i] : order) {
     if (best && entry > best->t) break;
-    ++queries_;
     if (auto h = intersectFirstOn(*members_[i].surface, ray)) {
       h->member = std::uint32_t(i);
       if (!best || h->t < best->t || (h->t == best->t && h->member < best->member)) best = h;
@@ -107,7 +109,7 @@ std::optional<SmurfPoint> SmurfSet::stepAlong(const SmurfPoint& from, const Vec3
   if (&from.surface() != this) return q;  // a member's own point stays the member's
   Hit h = q->hit();
   h.member = std::uint32_t(m);
-  return SmurfPoint(*this, q->position(), h);
+  return makePoint(q->position(), h);
 }
 
 }  // namespace smurf

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <random>
 
 #include "smurf/smurf.h"
@@ -18,7 +19,7 @@ std::shared_ptr<SmurfSet> mixedSet() {
     for (int j = 0; j < 24; ++j)
       for (int i = 0; i < 24; ++i) s[g.index(i, j, k)] = float(0.8 - glm::length(g.toWorld(Vec3(i, j, k))));
   auto ball = std::make_shared<ScalVolData>(g, std::move(s), "ball");
-  return std::make_shared<SmurfSet>(std::vector<SmurfSet::Member>{
+  return SmurfSet::create(std::vector<SmurfSet::Member>{
       {AnaSmurf::torus(1.0, 0.4), "torus"},
       {AnaSmurf::sphere(Vec3(0.5, 0.2, 0.1), 0.7), "sphere"},
       {AnaSmurf::parametricTorus(1.2, 0.2), "thin torus"},
@@ -65,28 +66,58 @@ TEST(SmurfSet, MergedHitListIsTheSortedUnionOfTheMembers) {
   EXPECT_GT(total, 2000);
 }
 
+// A member that counts the ray casts asked of it (the set itself keeps no counters).
+class CountingSmurf : public Smurf {
+ public:
+  CountingSmurf(Key, std::shared_ptr<const Smurf> inner) : inner_(std::move(inner)) {}
+  static std::shared_ptr<CountingSmurf> wrap(std::shared_ptr<const Smurf> inner) {
+    return std::make_shared<CountingSmurf>(Key{}, std::move(inner));
+  }
+  Bounds bounds() const override { return inner_->bounds(); }
+  mutable std::atomic<int> queries{0};
+
+ protected:
+  void intersectAll(const Ray& ray, std::vector<Hit>& out) const override {
+    ++queries;
+    intersectAllOn(*inner_, ray, out);
+  }
+  std::optional<Hit> intersectFirst(const Ray& ray) const override {
+    ++queries;
+    return intersectFirstOn(*inner_, ray);
+  }
+  void evaluate(const SmurfPoint& p, Quantities wanted) const override { evaluateOn(*inner_, p, wanted); }
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint&, const Vec3&, double) const override { return std::nullopt; }
+
+ private:
+  std::shared_ptr<const Smurf> inner_;
+};
+
 TEST(SmurfSet, FirstHitAsksNoMemberMoreThanNeeded) {
   // Three spheres in a row along x, and one far off the ray.
-  SmurfSet set({{AnaSmurf::sphere(Vec3(0, 0, 0), 1.0), "a"},
-                {AnaSmurf::sphere(Vec3(5, 0, 0), 1.0), "b"},
-                {AnaSmurf::sphere(Vec3(10, 0, 0), 1.0), "c"},
-                {AnaSmurf::sphere(Vec3(0, 50, 0), 1.0), "off the ray"}});
+  std::vector<std::shared_ptr<CountingSmurf>> m;
+  for (const Vec3 c : {Vec3(0, 0, 0), Vec3(5, 0, 0), Vec3(10, 0, 0), Vec3(0, 50, 0)}) {
+    m.push_back(CountingSmurf::wrap(AnaSmurf::sphere(c, 1.0)));
+  }
+  auto set = SmurfSet::create({{m[0], "a"}, {m[1], "b"}, {m[2], "c"}, {m[3], "off the ray"}});
+  auto asked = [&] {
+    std::vector<int> n;
+    for (auto& s : m) n.push_back(s->queries.exchange(0));
+    return n;
+  };
   const Ray ray{Vec3(-5, 0.1, 0), Vec3(1, 0, 0)};
-  const auto before = set.memberQueries();
-  const auto p = set.firstHit(ray);
+  const auto p = set->firstHit(ray);
   ASSERT_TRUE(p);
-  EXPECT_EQ(set.memberQueries() - before, 1u);  // the nearest sphere settles it
-  EXPECT_EQ(set.id(set.memberOf(*p)), "a");
+  EXPECT_EQ(asked(), (std::vector<int>{1, 0, 0, 0}));  // the nearest sphere settles it
+  EXPECT_EQ(set->id(set->memberOf(*p)), "a");
+  EXPECT_NEAR(p->normal().x, -1.0, 0.01);  // evaluated by the member through the wrapper
   // From inside b, a is behind: b answers, c is not asked.
-  const auto q0 = set.memberQueries();
-  const auto q = set.firstHit(Ray{Vec3(5, 0, 0), Vec3(1, 0, 0)});
+  const auto q = set->firstHit(Ray{Vec3(5, 0, 0), Vec3(1, 0, 0)});
   ASSERT_TRUE(q);
-  EXPECT_EQ(set.id(set.memberOf(*q)), "b");
-  EXPECT_EQ(set.memberQueries() - q0, 1u);
+  EXPECT_EQ(set->id(set->memberOf(*q)), "b");
+  EXPECT_EQ(asked(), (std::vector<int>{0, 1, 0, 0}));
   // The full list asks every member whose bounds the ray meets, never the one off the ray.
-  const auto h0 = set.memberQueries();
-  EXPECT_EQ(set.hitList(ray).size(), 6u);
-  EXPECT_EQ(set.memberQueries() - h0, 3u);
+  EXPECT_EQ(set->hitList(ray).size(), 6u);
+  EXPECT_EQ(asked(), (std::vector<int>{1, 1, 1, 0}));
 }
 
 TEST(SmurfSet, StepWorksThroughTheSet) {
@@ -102,36 +133,11 @@ TEST(SmurfSet, StepWorksThroughTheSet) {
 }
 
 TEST(SmurfSet, BadMembers) {
-  EXPECT_THROW(SmurfSet({{nullptr, "x"}}), InvalidArgument);
-  EXPECT_THROW(SmurfSet({{AnaSmurf::torus(1, 0.4), "x"}, {AnaSmurf::torus(1, 0.4), "x"}}), InvalidArgument);
-  auto inner = std::make_shared<SmurfSet>(std::vector<SmurfSet::Member>{{AnaSmurf::torus(1, 0.4), "t"}});
-  EXPECT_THROW(SmurfSet({{inner, "nested"}}), InvalidArgument);
-  EXPECT_EQ(SmurfSet({}).hitList(Ray{}).size(), 0u);
-}
-
-TEST(Transparent, CompositingOfKnownLayers) {
-  // Two planes facing the camera at z = 0 and z = -1; head-on rays see |n . d| = 1.
-  auto front = AnaSmurf::implicit([](const auto& p) { return p.z + 0.0 * p.x; }, Bounds{Vec3(-2, -2, -0.5), Vec3(2, 2, 0.5)});
-  auto back = AnaSmurf::implicit([](const auto& p) { return p.z + 1.0 + 0.0 * p.x; }, Bounds{Vec3(-2, -2, -1.5), Vec3(2, 2, -0.5)});
-  SmurfSet set({{front, "front"}, {back, "back"}});
-  const Camera cam(Vec3(0, 0, 10), Vec3(0.0), Vec3(0, 1, 0), 1.0, 3, 3);
-  RenderOptions o;
-  o.mode = RenderMode::Transparent;
-  o.background = Vec3(0.0, 0.0, 1.0);
-  o.materials = {Material{Vec3(1, 0, 0), 0.25}, Material{Vec3(0, 1, 0), 0.5}};
-  const Image img = render(set, cam, o);
-  // shade = 0.2 + 0.8 |n . d| = 1 for head-on rays (to float precision of the image).
-  const Vec3 expect = 0.25 * Vec3(1, 0, 0) + 0.75 * 0.5 * Vec3(0, 1, 0) + 0.75 * 0.5 * Vec3(0, 0, 1);
-  EXPECT_LT(glm::length(img.at(1, 1) - expect), 1e-5);
-  // Opaque front layer hides everything behind it.
-  o.materials[0].opacity = 1.0;
-  EXPECT_LT(glm::length(render(set, cam, o).at(1, 1) - Vec3(1, 0, 0)), 1e-5);
-  // Curvature-modulated opacity: a plane has no curvature, so it vanishes.
-  o.materials[0].modulation = OpacityModulation::MaxAbsCurvature;
-  const Vec3 only = 0.5 * Vec3(0, 1, 0) + 0.5 * Vec3(0, 0, 1);
-  EXPECT_LT(glm::length(render(set, cam, o).at(1, 1) - only), 1e-5);
-  o.materials[0].opacity = 2.0;
-  EXPECT_THROW(render(set, cam, o), InvalidArgument);
+  EXPECT_THROW(SmurfSet::create({{nullptr, "x"}}), InvalidArgument);
+  EXPECT_THROW(SmurfSet::create({{AnaSmurf::torus(1, 0.4), "x"}, {AnaSmurf::torus(1, 0.4), "x"}}), InvalidArgument);
+  auto inner = SmurfSet::create({{AnaSmurf::torus(1, 0.4), "t"}});
+  EXPECT_THROW(SmurfSet::create({{inner, "nested"}}), InvalidArgument);
+  EXPECT_EQ(SmurfSet::create({})->hitList(Ray{}).size(), 0u);
 }
 
 }  // namespace
