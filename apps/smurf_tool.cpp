@@ -172,10 +172,10 @@ int runRender(const RenderArgs& a) {
   options.parallel.threads = a.threads;
   options.parallel.progress = !a.noProgress;
   options.parallel.label = "smurf render";
-  if (const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(surface.get())) {
+  if (!a.in.stream.empty()) {
     // A stream surface is coloured by its integration time (dark blue at the seed curve).
-    options.colorOf = [stream, T = a.in.time](const smurf::SmurfPoint& p) {
-      return 0.35 + 0.65 * smurf::sequentialColor(stream->parameters(p).second / T);
+    options.colorOf = [s = surface.get(), T = a.in.time](const smurf::SmurfPoint& p) {
+      return 0.35 + 0.65 * smurf::sequentialColor((*s->parametersOf(p))[1] / T);
     };
   }
   const smurf::Image image = smurf::render(*surface, *camera, options);
@@ -243,7 +243,6 @@ int runLineArt(const LineArtArgs& a) {
   }
   const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
   const smurf::Smurf& surface = *made;
-  const auto* mesh = dynamic_cast<const smurf::PolySmurf*>(made.get());
   const auto [w, h] = parseSize(a.size);
   const auto camera = smurf::Camera::framing(surface.bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
   smurf::LineArtOptions o;
@@ -266,22 +265,16 @@ int runLineArt(const LineArtArgs& a) {
   o.separation = a.separation * surface.bounds().diagonal();
   if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
   std::vector<smurf::Stroke> strokes;
-  if (a.seeding == "surface" && !mesh) {
+  if (a.seeding == "surface" && !surface.asMesh()) {
     // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream
-    // surface, or (u, v) grid of a parametric surface.
-    std::vector<smurf::SmurfPoint> seeds;
-    const auto* ana = dynamic_cast<const smurf::AnaSmurf*>(made.get());
-    if (const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(made.get())) {
-      seeds = stream->parameterGrid(a.strokes, a.seed);
-    } else if (ana && ana->kind() == smurf::AnaSmurf::Kind::Parametric) {
-      seeds = ana->parameterGrid(a.strokes, a.seed);
-    } else {
+    // surface, or (u, v) grid of a parametric surface (a mesh seeds on its faces anyway).
+    if (!surface.hasParameterisation()) {
       throw smurf::InvalidArgument("--seeding surface: needs --stream or a parametric --surface (or a mesh); "
                                    "other surfaces seed in the view");
     }
-    strokes = smurf::lineArt(surface, camera, seeds, o);
+    strokes = smurf::lineArt(surface, camera, surface.parameterGrid(a.strokes, a.seed), o);
   } else {
-    strokes = mesh ? smurf::lineArt(*mesh, camera, o) : smurf::lineArt(surface, camera, o);
+    strokes = smurf::lineArt(surface, camera, o);
   }
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));

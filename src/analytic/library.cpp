@@ -136,10 +136,6 @@ std::vector<std::string> AnaSmurf::builtinNames() {
           "tanglecube", "parametric-sphere", "parametric-torus", "enneper"};
 }
 
-std::vector<SmurfPoint> AnaSmurf::parameterGrid(std::size_t, std::uint64_t) const {
-  throw InvalidArgument("AnaSmurf '" + name_ + "': an implicit surface has no parameterisation to seed from");
-}
-
 std::shared_ptr<AnaSmurf> AnaSmurf::builtin(const std::string& name) {
   if (name == "sphere") return sphere(Vec3(0.0), 1.0);
   if (name == "ellipsoid") return ellipsoid(1.0, 2.0, 3.0);

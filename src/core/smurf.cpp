@@ -136,6 +136,18 @@ SmurfPoint Smurf::point(const HitList& hits, std::size_t i) const {
   return SmurfPoint(hits.surface_, hits.ray(), hit);
 }
 
+std::vector<SmurfPoint> Smurf::parameterGrid(std::size_t, std::uint64_t) const {
+  throw InvalidArgument(describe() + " has no parameterisation of its own to take points from");
+}
+
+std::optional<std::array<double, 2>> Smurf::parametersOf(const SmurfPoint& p) const {
+  if (&p.surface() != this) {
+    throw InvalidArgument("Smurf::parametersOf: a point of " + p.surface().describe() + ", not of " + describe());
+  }
+  if (!hasParameterisation()) return std::nullopt;
+  return std::array<double, 2>{p.hit().u, p.hit().v};
+}
+
 std::shared_ptr<const Smurf> Smurf::self() const {
   std::shared_ptr<const Smurf> me = weak_from_this().lock();
   if (!me) {

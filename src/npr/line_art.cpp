@@ -484,9 +484,9 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
   if (o.toneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }
 
-}  // namespace
-
-std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+// The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
+// triangles on the mesh's own curvature field (Rossl & Kobbelt, Sect. 3).
+std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
   const auto& m = mesh.mesh();
   const MeshCurvature& k = mesh.curvature();
@@ -554,8 +554,6 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const L
   finishMesh(mesh, camera, o, hatcher, out);
   return out;
 }
-
-namespace {
 
 // The generic path: hatching from `count` seeds (seedAt(i): the i-th seed point, or none),
 // then outlines and tone matching.
@@ -684,6 +682,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candi
 }
 
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+  if (const PolySmurf* mesh = surface.asMesh()) return meshLineArt(*mesh, camera, o);
   // Image-space seeds: one per cell of a grid over the picture, jittered.
   const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
   detail::SplitMix64 rng(o.seed);
@@ -702,10 +701,9 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const std::vector<SmurfPoint>& seeds,
                             const LineArtOptions& o) {
   for (std::size_t i = 0; i < seeds.size(); ++i) {
-    try {
-      (void)surface.step(seeds[i], Vec3(1.0, 0.0, 0.0), 0.0);  // checks whose point it is, moves nothing
-    } catch (const InvalidArgument&) {
-      throw InvalidArgument("lineArt: seed " + std::to_string(i) + " is a point of another surface");
+    if (!surface.owns(seeds[i].surface())) {
+      throw InvalidArgument("lineArt: seed " + std::to_string(i) + " is a point of " + seeds[i].surface().describe() +
+                            ", not of " + surface.describe());
     }
   }
   return genericLineArt(surface, camera, o, seeds.size(), [&](std::size_t i) { return std::optional<SmurfPoint>(seeds[i]); });

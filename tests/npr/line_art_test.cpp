@@ -322,6 +322,31 @@ TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   EXPECT_TRUE(same(lineArt(*torus, camera, one), lineArt(*torus, camera, two)));
 }
 
+// One entry for every family: a mesh held as a Smurf draws exactly what it draws held as a
+// PolySmurf (the mesh path, picked through Smurf::asMesh), and not the generic path's picture.
+TEST(LineArt, OneEntryWhateverTheStaticType) {
+  const auto mesh = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  const Smurf& asSmurf = *mesh;
+  const std::shared_ptr<const Smurf> shared = mesh;
+  const Camera camera(Vec3(0, 3, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
+  LineArtOptions o;
+  o.seeds = 800;
+  const auto direct = lineArt(*mesh, camera, o);
+  const auto viaBase = lineArt(asSmurf, camera, o);
+  const auto viaShared = lineArt(*shared, camera, o);
+  ASSERT_GT(direct.size(), 50u);
+  ASSERT_EQ(direct.size(), viaBase.size());
+  ASSERT_EQ(direct.size(), viaShared.size());
+  for (std::size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(direct[i].points, viaBase[i].points) << i;
+    EXPECT_EQ(direct[i].points, viaShared[i].points) << i;
+  }
+  EXPECT_EQ(mesh->asMesh(), mesh.get());
+  EXPECT_EQ(AnaSmurf::torus(2.0, 0.5)->asMesh(), nullptr);
+  // The mesh path draws the mesh's silhouette edges as their own strokes.
+  EXPECT_TRUE(std::any_of(direct.begin(), direct.end(), [](const Stroke& s) { return s.kind == StrokeKind::Silhouette; }));
+}
+
 // Tone matching: the rasterised ink of each 16x16 tile on a sphere follows the target
 // darkness 1 - n . l (computed here from the closed-form normal), clearly better than the
 // paper's length rule with the same seeds.

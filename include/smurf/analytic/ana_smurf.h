@@ -141,11 +141,9 @@ class AnaSmurf : public Smurf {
   const std::string& name() const { return name_; }
   std::string describe() const override { return "AnaSmurf '" + name_ + "'"; }
 
-  /// Parametric surfaces: about `count` points from the surface's own parameterisation, one
-  /// per cell of a jittered sqrt(count) x sqrt(count) grid over the parameter domain, each
-  /// with its (u, v) in the hit record; the same `seed` gives the same points. Throws
-  /// InvalidArgument for an implicit surface (it has no parameterisation).
-  virtual std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const;
+  /// Parametric surfaces have one: (u, v); parameterGrid takes points on a jittered grid of
+  /// the domain with their (u, v) in the hit record.
+  bool hasParameterisation() const override { return kind_ == Kind::Parametric; }
 
  protected:
   AnaSmurf(Kind kind, std::string name) : kind_(kind), name_(std::move(name)) {}

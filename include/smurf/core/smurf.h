@@ -2,7 +2,9 @@
 /// @file
 /// The abstract surface: one interface to every kind of surface.
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <new>
 #include <optional>
@@ -16,6 +18,8 @@
 #include "smurf/core/smurf_point.h"
 
 namespace smurf {
+
+class PolySmurf;
 
 /// A surface that answers ray casts, surface-curve traversal, normals and curvature.
 ///
@@ -92,6 +96,22 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// True when points made by `surface` may be passed to this surface's step() and its
   /// lists to point(): itself, and for a SmurfSet also its members.
   virtual bool owns(const Smurf& surface) const { return &surface == this; }
+
+  // --- capabilities that algorithms on any surface ask for ------------------------------
+  /// True for a surface with a parameterisation of its own: a parametric AnaSmurf (u, v), a
+  /// StreamSmurf (seed parameter s, time t).
+  virtual bool hasParameterisation() const { return false; }
+  /// About `count` points from the surface's own parameterisation, one per cell of a
+  /// jittered sqrt(count) x sqrt(count) grid over its parameter domain (fewer where it has
+  /// holes); the same `seed` gives the same points. Throws InvalidArgument for a surface
+  /// without one (hasParameterisation() false).
+  virtual std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const;
+  /// The parameters of a point of this surface in its own parameterisation; empty for a
+  /// surface without one. Throws InvalidArgument for a point of another surface.
+  std::optional<std::array<double, 2>> parametersOf(const SmurfPoint& p) const;
+  /// The triangle mesh behind this surface when it is one (the mesh fast paths of line art
+  /// and curvature lines take it), else null.
+  virtual const PolySmurf* asMesh() const { return nullptr; }
 
  protected:
   /// The first argument of the families' constructors: only their factories (and surfaces

@@ -85,6 +85,7 @@ class PolySmurf : public Smurf {
   const MeshReport& report() const { return report_; }
   const std::string& name() const { return name_; }
   std::string describe() const override { return "PolySmurf '" + name_ + "'"; }
+  const PolySmurf* asMesh() const override { return this; }
   const std::vector<Vec3>& vertexNormals() const { return vertexNormals_; }
   const MeshTopology& topology() const { return topology_; }
   /// Per-vertex curvature by PolyOptions::curvature; built on first use, thread-safe.

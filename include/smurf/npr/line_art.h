@@ -115,12 +115,6 @@ struct LineArtOptions {
   double taper = 1.0;
 };
 
-/// The visible strokes of `mesh` as seen by `camera`. Visibility (options.visibility): every
-/// stroke point is tested by a ray from the eye (visible when the first hit lies within 0.2%
-/// of the mesh size of it), or against a depth buffer with that offset; strokes are split
-/// where they become hidden.
-std::vector<Stroke> lineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
-
 /// Candidate strokes (the paper's Sect. 3.2): from every seed point, the lines of curvature
 /// of the maximum (and, with cross-hatching, the minimum) direction traced both ways up to
 /// half the longest stroke each. They do not depend on the view: traced once, they serve
@@ -144,22 +138,30 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& op
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candidates, const Camera& camera,
                             const LineArtOptions& options = {});
 
-/// The seed points lineArt(mesh, ...) starts its hatching strokes from: options.seeds of
+/// The seed points lineArt starts its hatching strokes from on a mesh: options.seeds of
 /// them by area (seedPoints), with the curvature-thresholded increase and the distance
 /// falloff applied; before back-face culling.
 std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
 
-/// The same hatching on any surface through the generic interface (an iso-surface, an
-/// analytic or a stream surface): seeds from the view (a jittered grid of primary rays, about
-/// `options.seeds` of them), lines of curvature from SmurfPoint::curvature advanced with
-/// Smurf::step, both sides of the surface seen, hidden parts cut by ray casting; outlines
-/// from outlineStrokes. A PolySmurf passed as itself takes the mesh path above.
+/// The visible hatching strokes and outlines of any surface as seen by `camera`: the one
+/// entry for every family, whatever static type the caller holds.
+///
+/// A mesh (Smurf::asMesh, a PolySmurf) takes the paper's mesh path: seeds by area on the
+/// faces (lineArtSeeds), lines of curvature traced across triangles on the vertex curvature
+/// field, silhouette and boundary edges of the mesh. Visibility (options.visibility): every
+/// stroke point is tested by a ray from the eye (visible when the first hit lies within 0.2%
+/// of the mesh size of it), or against a depth buffer with that offset; strokes are split
+/// where they become hidden.
+///
+/// Every other surface (an iso-surface, an analytic or a stream surface, a set) takes the
+/// generic path: seeds from the view (a jittered grid of primary rays, about `options.seeds`
+/// of them), lines of curvature from SmurfPoint::curvature advanced with Smurf::step, both
+/// sides of the surface seen, hidden parts cut by ray casting; outlines from outlineStrokes.
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& options = {});
 
-/// The same from caller-given seed points, for example from the surface's own
-/// parameterisation (StreamSmurf::pointAtParameters on an (s, t) grid, or points of a
-/// parametric AnaSmurf at chosen (u, v)). Throws InvalidArgument for a seed of another
-/// surface.
+/// The generic path from caller-given seed points, for example from the surface's own
+/// parameterisation (Smurf::parameterGrid, StreamSmurf::pointAtParameters on an (s, t)
+/// grid). Throws InvalidArgument for a seed the surface does not own (Smurf::owns).
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const std::vector<SmurfPoint>& seeds,
                             const LineArtOptions& options = {});
 

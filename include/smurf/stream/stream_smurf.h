@@ -56,7 +56,8 @@ class StreamSmurf : public Smurf {
   /// About `count` points of the surface from its own parameterisation: a jittered grid of
   /// sqrt(count) x sqrt(count) cells over s in [0, 1] and t in [0, maxTime], one point per
   /// cell (fewer where pointAtParameters is empty); the same `seed` gives the same points.
-  std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const;
+  std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const override;
+  bool hasParameterisation() const override { return true; }
   /// (s, t) of a point of this surface.
   std::pair<double, double> parameters(const SmurfPoint& p) const { return {p.hit().u, p.hit().v}; }
 
