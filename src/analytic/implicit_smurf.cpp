@@ -67,7 +67,7 @@ class ImplicitSmurf final : public AnaSmurf {
     const auto end = detail::stepOnLevelSet(solver_, from.position(), from.normal(), tangent,
                                             distance, solver_.scale());
     if (!end) return std::nullopt;
-    return makePoint(*end, Hit{});
+    return makePoint(from, *end, Hit{});
   }
 
  private:

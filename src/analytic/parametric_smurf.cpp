@@ -190,7 +190,7 @@ class ParametricSmurf final : public AnaSmurf {
     h.u = end->u;
     h.v = end->v;
     const auto x = f_.value(h.u, h.v);
-    return makePoint(Vec3(x.x, x.y, x.z), h);
+    return makePoint(from, Vec3(x.x, x.y, x.z), h);
   }
 
  private:

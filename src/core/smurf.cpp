@@ -71,12 +71,15 @@ void checkSpans(std::size_t rays, std::size_t out, const char* what) {
 
 }  // namespace
 
-HitList Smurf::hitList(const Ray& ray) const {
+HitList Smurf::hitList(const Ray& ray) const { return hitListOwnedBy(ray, nullptr); }
+
+HitList Smurf::hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
   validateRay(ray);
   std::vector<Hit> hits;
   intersectAll(ray, hits);
   sortHits(hits);
-  return makeHitList(ray, std::move(hits));
+  if (hits.empty()) return HitList(nullptr, ray, {});  // nothing to keep alive: no reference taken
+  return HitList(owner ? *owner : self(), ray, std::move(hits));
 }
 
 void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
@@ -84,9 +87,14 @@ void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
   for (const Ray& ray : rays) validateRay(ray);
   std::vector<std::vector<Hit>> hits(rays.size());
   intersectAllMany(rays, hits);
-  const std::shared_ptr<const Smurf> me = self();
+  std::shared_ptr<const Smurf> me;
   for (std::size_t i = 0; i < rays.size(); ++i) {
     sortHits(hits[i]);
+    if (hits[i].empty()) {
+      out[i] = HitList(nullptr, rays[i], {});
+      continue;
+    }
+    if (!me) me = self();
     out[i] = HitList(me, rays[i], std::move(hits[i]));
   }
 }
@@ -95,10 +103,17 @@ void Smurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hi
   for (std::size_t i = 0; i < rays.size(); ++i) intersectAll(rays[i], out[i]);
 }
 
-std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const {
+std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const { return firstHitOwnedBy(ray, nullptr); }
+
+std::optional<SmurfPoint> Smurf::firstHitOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
   validateRay(ray);
-  if (auto hit = intersectFirst(ray)) return makePoint(ray, *hit);
+  if (auto hit = intersectFirst(ray)) return SmurfPoint(owner ? *owner : self(), ray, *hit);
   return std::nullopt;
+}
+
+SurfaceLease::SurfaceLease(const Smurf& surface) {
+  auto holder = std::make_shared<const std::shared_ptr<const Smurf>>(surface.self());
+  share_ = std::shared_ptr<const Smurf>(holder, holder->get());
 }
 
 void Smurf::firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const {
@@ -149,12 +164,14 @@ std::optional<std::array<double, 2>> Smurf::parametersOf(const SmurfPoint& p) co
 }
 
 std::shared_ptr<const Smurf> Smurf::self() const {
-  std::shared_ptr<const Smurf> me = weak_from_this().lock();
-  if (!me) {
+  // shared_from_this takes one atomic step; weak_from_this().lock() would take three (it
+  // copies the weak pointer first).
+  try {
+    return shared_from_this();
+  } catch (const std::bad_weak_ptr&) {
     throw InvalidArgument(describe() + " is not owned by a std::shared_ptr: make surfaces with "
                           "their factories (or std::make_shared for a Smurf of your own)");
   }
-  return me;
 }
 
 std::optional<SmurfPoint> Smurf::pointAt(const Vec3& position) const {

@@ -109,7 +109,7 @@ std::optional<SmurfPoint> SmurfSet::stepAlong(const SmurfPoint& from, const Vec3
   if (&from.surface() != this) return q;  // a member's own point stays the member's
   Hit h = q->hit();
   h.member = std::uint32_t(m);
-  return makePoint(q->position(), h);
+  return makePoint(from, q->position(), h);
 }
 
 }  // namespace smurf

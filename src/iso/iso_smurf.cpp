@@ -388,7 +388,7 @@ std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3
   const auto end = detail::stepOnLevelSet(*this, from.position(), from.normal(), tangent,
                                           distance, bounds().diagonal());
   if (!end) return std::nullopt;
-  return makePoint(*end, Hit{});
+  return makePoint(from, *end, Hit{});
 }
 
 }  // namespace smurf

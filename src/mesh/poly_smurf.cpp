@@ -560,7 +560,7 @@ std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint& from, const Vec
     h.u = std::clamp(glm::dot(glm::cross(x - a, c - a), n) / nn, 0.0, 1.0);
     h.v = std::clamp(glm::dot(glm::cross(b - a, x - a), n) / nn, 0.0, 1.0 - h.u);
     h.primitive = f;
-    return makePoint((1.0 - h.u - h.v) * a + h.u * b + h.v * c, h);
+    return makePoint(from, (1.0 - h.u - h.v) * a + h.u * b + h.v * c, h);
   };
   double remaining = distance;
   bool wrapped = false;

@@ -17,6 +17,7 @@
 #include "../core/progress.h"
 #include "../core/random.h"
 #include "ink_raster.h"
+#include "../core/thread_leases.h"
 #include "polyline.h"
 #include "smurf/core/error.h"
 #include "smurf/render/parallel.h"
@@ -33,7 +34,7 @@ namespace {
 class Visibility {
  public:
   Visibility(const Smurf& surface, const Camera& camera, const LineArtOptions& o)
-      : surface_(surface), camera_(camera), tolerance_(2e-3 * surface.bounds().diagonal()),
+      : surface_(surface), leases_(surface), camera_(camera), tolerance_(2e-3 * surface.bounds().diagonal()),
         buffered_(o.visibility == StrokeVisibility::DepthBuffer) {
     if (!buffered_) return;
     const int W = camera.width(), H = camera.height();
@@ -41,7 +42,7 @@ class Visibility {
     ParallelOptions po;
     po.threads = o.threads;
     parallelForPixels(W, H, [&](int x, int y) {
-      if (const auto hit = surface.firstHit(camera.ray(x + 0.5, y + 0.5))) depth_[std::size_t(y) * W + x] = hit->hit().t;
+      if (const auto hit = leases_.local().firstHit(camera.ray(x + 0.5, y + 0.5))) depth_[std::size_t(y) * W + x] = hit->hit().t;
     }, po);
   }
 
@@ -49,7 +50,7 @@ class Visibility {
     const Vec3 d = p - camera_.eye();
     const double dist = glm::length(d);
     if (!buffered_) {
-      const auto hit = surface_.firstHit(Ray{camera_.eye(), d / dist, 0.0, dist + 10.0 * tolerance_});
+      const auto hit = leases_.local().firstHit(Ray{camera_.eye(), d / dist, 0.0, dist + 10.0 * tolerance_});
       return !hit || hit->hit().t >= dist - tolerance_;
     }
     const int W = camera_.width(), H = camera_.height();
@@ -65,6 +66,7 @@ class Visibility {
 
  private:
   const Smurf& surface_;
+  detail::ThreadLeases leases_;
   const Camera& camera_;
   double tolerance_;
   bool buffered_;
@@ -285,9 +287,10 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
   std::vector<double> target(std::size_t(W) * H, 0.0);
   ParallelOptions po;
   po.threads = o.threads;
+  const detail::ThreadLeases leases(surface);
   parallelForPixels(W, H, [&](int x, int y) {
     const Ray ray = camera.ray(x + 0.5, y + 0.5);
-    const auto p = surface.firstHit(ray);
+    const auto p = leases.local().firstHit(ray);
     if (!p || !p->normalDefined()) return;  // a singular point has no tone
     const Vec3 n = p->normal(), toEye = -ray.direction;
     const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
@@ -693,8 +696,9 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
       pixels.emplace_back(px, y + rng.uniform() * cell);
     }
   }
+  const detail::ThreadLeases leases(surface);
   return genericLineArt(surface, camera, o, pixels.size(), [&](std::size_t i) {
-    return surface.firstHit(camera.ray(pixels[i].first, pixels[i].second));
+    return leases.local().firstHit(camera.ray(pixels[i].first, pixels[i].second));
   });
 }
 

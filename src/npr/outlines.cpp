@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "polyline.h"
+#include "../core/thread_leases.h"
 #include "smurf/core/error.h"
 #include "smurf/npr/line_art.h"
 #include "smurf/render/parallel.h"
@@ -45,7 +46,7 @@ class OutlineFinder {
   Sample cast(double x, double y) const {
     const Ray r = camera_.ray(x, y);
     Sample s;
-    const auto p = surface_.firstHit(r);
+    const auto p = leases_.local().firstHit(r);
     if (!p) return s;
     s.hit = true;
     s.t = p->hit().t;
@@ -96,6 +97,7 @@ class OutlineFinder {
 
  private:
   const Smurf& surface_;
+  detail::ThreadLeases leases_{surface_};
   const Camera& camera_;
   const OutlineOptions& o_;
   double pixelAngle_ = 0.0;

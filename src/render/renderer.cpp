@@ -1,3 +1,4 @@
+#include "../core/thread_leases.h"
 #include "smurf/render/renderer.h"
 
 #include <algorithm>
@@ -50,9 +51,10 @@ double layerOpacity(const Material& m, const SmurfPoint& p) {
 }
 
 // Front-to-back compositing of every hit along the ray.
-Vec3 composite(const Smurf& surface, const Ray& ray, const RenderOptions& o) {
+Vec3 composite(const SurfaceLease& lease, const Ray& ray, const RenderOptions& o) {
   static const Material fallback{};
-  const HitList hits = surface.hitList(ray);
+  const Smurf& surface = lease.surface();
+  const HitList hits = lease.hitList(ray);
   Vec3 color(0.0);
   double alpha = 0.0;
   for (std::size_t i = 0; i < hits.size() && alpha < 0.999; ++i) {
@@ -84,9 +86,10 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
                             "curvatureScale be positive");
     }
   }
+  const detail::ThreadLeases leases(surface);
   if (options.mode == RenderMode::Transparent) {
     parallelForPixels(
-        w, h, [&](int x, int y) { image.set(x, y, composite(surface, camera.ray(x + 0.5, y + 0.5), options)); },
+        w, h, [&](int x, int y) { image.set(x, y, composite(leases.local(), camera.ray(x + 0.5, y + 0.5), options)); },
         options.parallel);
     return image;
   }
@@ -95,7 +98,7 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
         w, h,
         [&](int x, int y) {
           const Ray ray = camera.ray(x + 0.5, y + 0.5);
-          const auto p = surface.firstHit(ray);
+          const auto p = leases.local().firstHit(ray);
           if (!p) return;
           const double c = std::fabs(glm::dot(ray.direction, p->normal()));
           if (options.mode == RenderMode::Contour) {
@@ -118,7 +121,7 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
       w, h,
       [&](int x, int y) {
         const Ray ray = camera.ray(x + 0.5, y + 0.5);
-        const auto p = surface.firstHit(ray);
+        const auto p = leases.local().firstHit(ray);
         if (!p) return;
         const Curvature k = p->curvature();
         const std::size_t i = std::size_t(y) * w + x;

@@ -163,7 +163,7 @@ std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const V
   if (!q) return std::nullopt;
   Hit h = interpolated(q->hit());  // (s, t) on the mesh face the walk ended in
   h.t = 0.0;
-  return makePoint(q->position(), h);
+  return makePoint(from, q->position(), h);
 }
 
 std::optional<SmurfPoint> StreamSmurf::pointAtParameters(double s, double t) const {
@@ -183,7 +183,7 @@ std::vector<SmurfPoint> StreamSmurf::parameterGrid(std::size_t count, std::uint6
 
 // A point of the true surface at x with parameters (s, t): its mesh face is the one a short
 // ray along the normal (v x dx/ds) through x meets (for the mesh's normal and curvature).
-std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, double s, double t) const {
+std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, double s, double t, const SmurfPoint* source) const {
   const auto v = field_->value(x);
   const auto xs = tangentS(s, t);
   if (!v || !xs) return std::nullopt;
@@ -193,7 +193,8 @@ std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, double s, d
   const double reach = 0.02 * mesh_->bounds().diagonal();
   const auto hit = intersectFirstOn(*mesh_, Ray{x + reach * n, -n, 0.0, 2.0 * reach});
   if (!hit) return std::nullopt;  // the mesh does not cover this part (a tear)
-  return makePoint(x, Hit{0.0, s, t, hit->primitive, 0});
+  const Hit h{0.0, s, t, hit->primitive, 0};
+  return source ? makePoint(*source, x, h) : makePoint(x, h);
 }
 
 std::optional<SmurfPoint> StreamSmurf::stepAlongFlow(const SmurfPoint& from, double length) const {
@@ -205,7 +206,7 @@ std::optional<SmurfPoint> StreamSmurf::stepAlongFlow(const SmurfPoint& from, dou
   const double room = length > 0.0 ? options_.surface.maxTime - t : -t;  // time left on the surface
   const FlowEnd e = advect(*field_, from.position(), room, o);
   if (e.stop != StopReason::Length) return std::nullopt;
-  return pointOnSurface(e.position, s, t + e.time);
+  return pointOnSurface(e.position, s, t + e.time, &from);
 }
 
 std::optional<SmurfPoint> StreamSmurf::stepAlongTimeLine(const SmurfPoint& from, double length) const {
@@ -236,7 +237,7 @@ std::optional<SmurfPoint> StreamSmurf::stepAlongTimeLine(const SmurfPoint& from,
   const double s1 = s + dir * 0.5 * (lo + hi);
   const auto x = pointAt(s1, t);
   if (!x) return std::nullopt;
-  return pointOnSurface(*x, s1, t);
+  return pointOnSurface(*x, s1, t, &from);
 }
 
 // The SMURF paper's lazy alternative for a single ray (its Fig. 3): the ray's points are

@@ -202,6 +202,36 @@ TEST(PointAt, FindsThePointOfEachFamilyAndRefusesPointsOffIt) {
   EXPECT_THROW(torus->pointAt(onTorus, -1.0), InvalidArgument);
 }
 
+// A lease answers as the surface does; its points and lists keep the surface alive, and
+// count their references on the lease, not on the surface's own control block.
+TEST(Lifetime, LeasePointsKeepTheSurfaceAliveAndCountOnTheLease) {
+  std::optional<SmurfPoint> kept;
+  std::optional<SmurfPoint> stepped;
+  {
+    auto torus = AnaSmurf::torus(1.0, 0.4);
+    const Ray ray{Vec3(-3, 0.05, 0.1), Vec3(1, 0, 0)};
+    const SurfaceLease lease(*torus);
+    EXPECT_EQ(torus.use_count(), 2);  // the caller's and the lease's
+    std::vector<SmurfPoint> points;
+    for (int i = 0; i < 10; ++i) points.push_back(*lease.firstHit(ray));
+    const HitList list = lease.hitList(ray);
+    EXPECT_EQ(torus.use_count(), 2);  // ten points and a list later: still only the lease
+    EXPECT_EQ(points[0].hit().t, torus->firstHit(ray)->hit().t);
+    EXPECT_EQ(list.size(), torus->hitList(ray).size());
+    EXPECT_EQ(list.surface(), torus.get());
+    EXPECT_EQ(&torus->point(list, 1).surface(), torus.get());
+    kept = points[3];
+    stepped = torus->step(points[4], Vec3(0, 0, 1), 0.1);  // a step shares its source's lease
+    ASSERT_TRUE(stepped);
+    EXPECT_EQ(torus.use_count(), 2);
+  }
+  // Surface, lease and list are gone; the points still hold it.
+  EXPECT_NEAR(kept->normal().x, -1.0, 0.05);  // the ray meets the tube 0.1 off its equator
+  EXPECT_NEAR(glm::length(stepped->normal()), 1.0, 1e-12);
+  const PlaneZ onStack;
+  EXPECT_THROW(SurfaceLease{onStack}, InvalidArgument);
+}
+
 // docs/conventions.md: every const query of a surface is safe from many threads at once,
 // lazily built surface caches included (a mesh's vertex curvature on first use). Each thread
 // gets the same answers, bit for bit, as one thread alone.

@@ -15,9 +15,9 @@ class Smurf;
 
 /// All hits of `ray()` with one surface in (tMin, tMax), sorted by increasing t.
 /// Turn an entry into a full point with Smurf::point(hits, i) on the surface that made the
-/// list (surface()); another surface refuses it. The list holds shared ownership of that
-/// surface (taken once per list), so it stays valid on its own. A default-constructed list
-/// is empty and belongs to no surface.
+/// list (surface()); another surface refuses it. A list with hits holds shared ownership of
+/// that surface (taken once per list), so it stays valid on its own; an empty list (a miss,
+/// or default-constructed) has nothing to turn into points and holds no reference.
 class HitList {
  public:
   HitList() = default;
@@ -31,7 +31,7 @@ class HitList {
   std::vector<Hit>::const_iterator begin() const { return hits_.begin(); }
   std::vector<Hit>::const_iterator end() const { return hits_.end(); }
   const std::vector<Hit>& hits() const { return hits_; }
-  /// The surface that made the list (null for a default-constructed list).
+  /// The surface that made the list (null for an empty list).
   const Smurf* surface() const { return surface_.get(); }
 
  private:

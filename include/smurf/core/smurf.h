@@ -20,6 +20,7 @@
 namespace smurf {
 
 class PolySmurf;
+class SurfaceLease;
 
 /// A surface that answers ray casts, surface-curve traversal, normals and curvature.
 ///
@@ -125,13 +126,15 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// A point of this surface found by `ray` (its position ray.at(hit.t) unless the family
   /// refines it).
   SmurfPoint makePoint(const Ray& ray, const Hit& hit) const { return SmurfPoint(self(), ray, hit); }
-  /// A point of this surface at a known position (the result of a step, a projection).
+  /// A point of this surface at a known position (the result of a projection).
   SmurfPoint makePoint(const Vec3& position, const Hit& hit) const {
     return SmurfPoint(self(), position, hit);
   }
-  /// A hit list of this surface (hits sorted).
-  HitList makeHitList(const Ray& ray, std::vector<Hit> hits) const {
-    return HitList(self(), ray, std::move(hits));
+  /// A point of this surface derived from `source` (a step from it): it shares the source's
+  /// ownership (its SurfaceLease, or a SmurfSet's), so a worker thread's walk never counts
+  /// on the surface's own control block.
+  SmurfPoint makePoint(const SmurfPoint& source, const Vec3& position, const Hit& hit) const {
+    return SmurfPoint(std::shared_ptr<const Smurf>(source.surface_, this), position, hit);
   }
 
   /// pointAt with a validated position and tolerance. The default works through the
@@ -194,6 +197,35 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
 
  private:
   friend class SmurfPoint;
+  friend class SurfaceLease;
+  // The queries, with the ownership their results share: `owner`, or the surface's own when
+  // null (taken only when there is something to own).
+  HitList hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
+  std::optional<SmurfPoint> firstHitOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
+};
+
+/// A share of a surface for one worker thread's loop of queries. Its points and hit lists keep
+/// the surface alive, as those of the surface's own queries do, but they count their
+/// references on the lease's own control block instead of the surface's: threads that each
+/// hold their own lease never contend for one cache line. (Two threads making points of one
+/// surface directly cost 159 ns a point each instead of 11 on this project's 2-core host:
+/// docs/benchmarks.md.) The library's parallel loops (render, lineArt, outlineStrokes) use
+/// one lease per thread; make one per thread or task in your own, not one per query.
+///
+/// A lease is as safe as the surface: it keeps the surface alive itself, and its queries
+/// answer exactly as the surface's do. Copies share the lease's count; use one per thread.
+class SurfaceLease {
+ public:
+  /// Throws InvalidArgument when the surface is not owned by a std::shared_ptr.
+  explicit SurfaceLease(const Smurf& surface);
+  const Smurf& surface() const { return *share_; }
+  /// Smurf::hitList through the lease.
+  HitList hitList(const Ray& ray) const { return share_->hitListOwnedBy(ray, &share_); }
+  /// Smurf::firstHit through the lease.
+  std::optional<SmurfPoint> firstHit(const Ray& ray) const { return share_->firstHitOwnedBy(ray, &share_); }
+
+ private:
+  std::shared_ptr<const Smurf> share_;  // aliases a private holder of the surface's shared_ptr
 };
 
 }  // namespace smurf

@@ -88,7 +88,8 @@ class StreamSmurf : public Smurf {
 
  private:
   Hit interpolated(const Hit& meshHit) const;  // (s, t) blended on the face
-  std::optional<SmurfPoint> pointOnSurface(const Vec3& x, double s, double t) const;
+  // `source`: the point this one is a step from (its ownership is shared), or null.
+  std::optional<SmurfPoint> pointOnSurface(const Vec3& x, double s, double t, const SmurfPoint* source = nullptr) const;
   std::optional<std::array<double, 3>> solveOnSurface(const Ray& ray, double s, double t, double lambda) const;
   Hit fromMesh(const Ray& ray, const Hit& meshHit) const;
   std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
