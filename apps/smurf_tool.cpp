@@ -49,7 +49,7 @@ std::pair<int, int> parseSize(const std::string& text) {
 // mesh or a stream surface (render and lineart share these options).
 struct SurfaceArgs {
   std::string surface = "torus";
-  std::string volume, raw, kernel = "trilinear", mesh;
+  std::string volume, raw, kernel = "trilinear", orientation = "density", mesh;
   std::string stream, seed;
   double time = 1.0;
   int seeds = 32;
@@ -110,6 +110,11 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
   cmd->add_option("--kernel", a.kernel, "Reconstruction of the --volume")
       ->check(CLI::IsMember({"trilinear", "catmull-rom", "bspline", "bspline-interp"}))
       ->capture_default_str();
+  cmd->add_option("--orientation", a.orientation,
+                  "Which side of the --volume's iso-surface is inside: density (above the iso-value) "
+                  "or level-set (below it: signed distance fields, level sets)")
+      ->check(CLI::IsMember({"density", "level-set"}))
+      ->capture_default_str();
   return surface;
 }
 
@@ -134,6 +139,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
                               : smurf::readRaw(a.volume, smurf::parseRawFormat(a.raw));
   smurf::IsoOptions options;
   options.kernel = smurf::parseKernel(a.kernel);
+  options.orientation = smurf::parseIsoOrientation(a.orientation);
   return smurf::IsoSmurf::create(volume, a.iso, options);
 }
 

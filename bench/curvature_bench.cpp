@@ -100,7 +100,7 @@ class Gage {
 #ifdef SMURF_HAVE_TEEM
   // kernel 1: cubic B-spline, 2: Catmull-Rom. (gage's tent / central-difference set has no
   // second-derivative kernel of its own, so its curvature is not comparable and is left out.)
-  Gage(const smurf::ScalVolData& v, int kernel) : grid_(v.grid()) {
+  Gage(const smurf::SampledScalVolData& v, int kernel) : grid_(v.grid()) {
     samples_ = v.samples();
     nin_ = nrrdNew();
     nrrdWrap_va(nin_, samples_.data(), nrrdTypeFloat, 3, size_t(grid_.size[0]), size_t(grid_.size[1]),
@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
         for (int k = 0; k < n; ++k)
           for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) s[g.index(i, j, k)] = float(field.f(g.toWorld(Vec3(i, j, k))));
-        const smurf::ScalVolData v(g, std::move(s), field.name);
+        const smurf::SampledScalVolData v(g, std::move(s), field.name);
         v.coefficients(kernel);  // build the prefilter outside the timing
 #ifdef SMURF_HAVE_TEEM
         std::unique_ptr<Gage> gage = peer ? std::make_unique<Gage>(v, row - 3) : nullptr;

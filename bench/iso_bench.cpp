@@ -48,7 +48,7 @@ Run timeFirstHits(const smurf::Smurf& s, const smurf::Camera& cam, int threads, 
   return {double(hit.size()) / best, hits};
 }
 
-void table(const char* name, const std::shared_ptr<const smurf::ScalVolData>& v, double iso,
+void table(const char* name, const std::shared_ptr<const smurf::SampledScalVolData>& v, double iso,
            const smurf::Camera& cam, const std::function<double(const Vec3&)>& error) {
   smurf::IsoOptions skip, noskip;
   noskip.emptySpaceSkipping = false;
@@ -86,7 +86,7 @@ void table(const char* name, const std::shared_ptr<const smurf::ScalVolData>& v,
 
 // Cubic kernels: the per-thread voxel-neighbourhood cache on and off (same hits, digit for
 // digit: IsoRealData.VoxelCacheChangesNoResult), first hit + normal + curvature per pixel.
-void cacheTable(const std::shared_ptr<const smurf::ScalVolData>& v, double iso, const smurf::Camera& cam) {
+void cacheTable(const std::shared_ptr<const smurf::SampledScalVolData>& v, double iso, const smurf::Camera& cam) {
   std::printf("\nlobster CT, cubic kernels, first hit + normal + curvature per pixel, %dx%d camera\n",
               cam.width(), cam.height());
   std::printf("%-34s %14s %14s %10s\n", "kernel, voxel cache", "1 thread", "2 threads", "speed-up");
@@ -135,7 +135,7 @@ Accuracy sphereAccuracy(const smurf::Camera& cam, const Vec3& c, double R,
 #ifdef SMURF_HAVE_OPENVDB
 // The peer: OpenVDB's level-set ray intersector on a narrow band (3 voxels each side) built
 // from the same samples (OpenVDB's sign: negative inside).
-void openvdbPeer(const smurf::ScalVolData& v, const smurf::Camera& cam, const Vec3& c, double R,
+void openvdbPeer(const smurf::SampledScalVolData& v, const smurf::Camera& cam, const Vec3& c, double R,
                  double oursRaysPerSecond, const Accuracy& ours) {
   openvdb::initialize();
   auto grid = openvdb::FloatGrid::create(3.0f);
@@ -205,7 +205,7 @@ int main(int argc, char** argv) try {
   for (int k = 0; k < 256; ++k)
     for (int j = 0; j < 256; ++j)
       for (int i = 0; i < 256; ++i) s[g.index(i, j, k)] = float(R - glm::length(Vec3(i, j, k) - c));
-  auto sphere = std::make_shared<smurf::ScalVolData>(g, std::move(s), "sphere");
+  auto sphere = std::make_shared<smurf::SampledScalVolData>(g, std::move(s), "sphere");
   // Framed on the ball, so that most rays hit it.
   const auto cam = smurf::Camera::framing(smurf::Bounds{c - Vec3(0.8 * R), c + Vec3(0.8 * R)},
                                           Vec3(-0.3, -0.4, -1), Vec3(0, 1, 0), 30, 512, 512);

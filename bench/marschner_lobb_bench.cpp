@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   using namespace smurf;
   const int points = argc > 1 ? std::atoi(argv[1]) : 200000;
   constexpr double pi = std::numbers::pi, fM = 6.0, alpha = 0.25;
-  auto field = ScalVolData::analytic(
+  auto field = AnalyticScalVolData::create(
       [](const auto& p) {
         const auto r = smurf::sqrt(sqr(p.x) + sqr(p.y));
         const auto rho = smurf::cos(2.0 * pi * fM * smurf::cos(pi * r / 2.0));

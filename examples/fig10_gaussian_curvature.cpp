@@ -11,7 +11,7 @@
 int main(int argc, char** argv) try {
   using namespace smurf;
   // An ellipsoid density with semi-axes (0.7, 1, 1.3): inside positive.
-  auto field = ScalVolData::analytic(
+  auto field = AnalyticScalVolData::create(
       [](const auto& p) { return 1.0 - (sqr(p.x) / 0.49 + sqr(p.y) + sqr(p.z) / 1.69); },
       Bounds{Vec3(-1.5), Vec3(1.5)}, "quadric");
   Grid grid;

@@ -42,7 +42,7 @@ int main(int argc, char** argv) try {
   // A cylinder density of radius 9 voxels around a tilted axis, so that the grid does not
   // line up with the lines of curvature.
   const Vec3 axis = glm::normalize(Vec3(0.2, 0.3, 1.0)), c(16.3, 15.8, 20.0);
-  auto field = ScalVolData::analytic(
+  auto field = AnalyticScalVolData::create(
       [axis, c](const auto& p) {
         const auto dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
         const auto along = dx * axis.x + dy * axis.y + dz * axis.z;

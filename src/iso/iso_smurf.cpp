@@ -98,6 +98,16 @@ VoxelCache& voxelCache(bool perThread, VoxelCache& local) {
 
 }  // namespace
 
+std::string_view isoOrientationName(IsoOrientation orientation) {
+  return orientation == IsoOrientation::LevelSet ? "level-set" : "density";
+}
+
+IsoOrientation parseIsoOrientation(std::string_view name) {
+  if (name == "density") return IsoOrientation::Density;
+  if (name == "level-set") return IsoOrientation::LevelSet;
+  throw InvalidArgument("unknown iso-surface orientation '" + std::string(name) + "'; known: density, level-set");
+}
+
 std::shared_ptr<IsoSmurf> IsoSmurf::create(std::shared_ptr<const ScalVolData> volume,
                                            double isoValue, const IsoOptions& options) {
   return std::make_shared<IsoSmurf>(Key{}, std::move(volume), isoValue, options);
@@ -105,7 +115,8 @@ std::shared_ptr<IsoSmurf> IsoSmurf::create(std::shared_ptr<const ScalVolData> vo
 
 IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoValue,
                    const IsoOptions& options)
-    : volume_(std::move(volume)), iso_(isoValue), options_(options) {
+    : volume_(std::move(volume)), sampled_(volume_ ? volume_->asSampled() : nullptr), iso_(isoValue),
+      options_(options) {
   if (!volume_) throw InvalidArgument("IsoSmurf: no volume given");
   const std::string who = "IsoSmurf on '" + volume_->name() + "'";
   if (!std::isfinite(iso_)) throw InvalidArgument(who + ": the iso-value must be finite");
@@ -113,21 +124,24 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
   if (!(options_.sampleStep > 0.0 && options_.sampleStep <= 4.0)) {
     throw InvalidArgument(who + ": sampleStep must lie in (0, 4] cells");
   }
-  if (volume_->isAnalytic()) {  // case 2: no grid, no blocks
-    analytic_ = std::make_unique<detail::ImplicitSolver>(volume_->function()->affine(-1.0, iso_),
+  if (options_.orientation != IsoOrientation::Density && options_.orientation != IsoOrientation::LevelSet) {
+    throw InvalidArgument(who + ": orientation must be IsoOrientation::Density or LevelSet");
+  }
+  if (const AnalyticScalVolData* f = volume_->asAnalytic()) {  // case 2: no grid, no blocks
+    analytic_ = std::make_unique<detail::ImplicitSolver>(f->function().affine(-1.0, iso_),
                                                          volume_->bounds(), ImplicitOptions{},
                                                          who);
     return;
   }
   // Min/max of the coefficients each block of cells reads (the kernel's support reaches
   // radius - 1 samples beyond the cells), turned into a flag: may the block hold the surface?
-  const Grid& g = volume_->grid();
+  const Grid& g = sampled_->grid();
   const int B = options_.blockSize;
   for (int a = 0; a < 3; ++a) blocks_[a] = (g.size[a] - 2) / B + 1;
   const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
                                                                              : options_.kernel;
   // The volume's shared min/max table (one for all iso-values of this volume and kernel).
-  const auto& ranges = volume_->blockRanges(kernel, B);
+  const auto& ranges = sampled_->blockRanges(kernel, B);
   active_.assign(ranges.size(), 0);
   for (std::size_t b = 0; b < ranges.size(); ++b) {
     const auto [mn, mx] = ranges[b];
@@ -161,7 +175,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     analytic_->isolate(ray, firstOnly, out);
     return;
   }
-  const Grid& g = volume_->grid();
+  const Grid& g = sampled_->grid();
   const auto range = g.bounds().clip(ray);
   if (!range) return;
   const double t0 = range->first, t1 = range->second;
@@ -185,7 +199,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   bool havePrev = false;
   auto sampleSegment = [&](double ta, double tb) {
     auto f = [&](double t) {
-      return volume_->value(ray.at(t), kernel, voxelCache(options_.voxelCache, local)) - iso_;
+      return sampled_->value(ray.at(t), kernel, voxelCache(options_.voxelCache, local)) - iso_;
     };
     if (!havePrev || tPrev != ta) {
       tPrev = ta;
@@ -215,7 +229,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   auto sampleCell = [&](const int (&c)[3], double tc0, double tc1) {
     if (tc1 <= tc0) return false;
     if (options_.emptySpaceSkipping) {
-      const auto [mn, mx] = volume_->cellRange(c, kernel, voxelCache(options_.voxelCache, local));
+      const auto [mn, mx] = sampled_->cellRange(c, kernel, voxelCache(options_.voxelCache, local));
       if (!rangeHolds(mn, mx, iso_, kernel)) {
         havePrev = false;  // no crossing in here; the next cell evaluates its entry afresh
         return false;
@@ -228,7 +242,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   // (Marmitt et al. 2004), split at the roots of its derivative. `positive` carries the
   // sign at the cell entry from the previous cell so that a crossing on a shared face is
   // found exactly once.
-  const auto& S = volume_->samples();
+  const auto& S = sampled_->samples();
   const std::size_t sy = g.size[0], sz = std::size_t(g.size[0]) * g.size[1];
   std::optional<bool> positive;
   double tCarry = -kInf;
@@ -330,13 +344,28 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
 
 double IsoSmurf::value(const Vec3& x) const {
   VoxelCache local;
-  return iso_ - volume_->value(x, options_.kernel, voxelCache(options_.voxelCache, local));
+  return volume_->value(x, options_.kernel, voxelCache(options_.voxelCache, local));
 }
 
 Vec3 IsoSmurf::gradient(const Vec3& x) const {
   VoxelCache local;
-  return -volume_->evaluate(x, options_.kernel, voxelCache(options_.voxelCache, local)).gradient;
+  return volume_->evaluate(x, options_.kernel, voxelCache(options_.voxelCache, local)).gradient;
 }
+
+double IsoSmurf::outward() const { return options_.orientation == IsoOrientation::Density ? -1.0 : 1.0; }
+
+namespace {
+
+// The iso-surface as the level set g = 0 that step() follows: g < 0 inside, grad g outward.
+struct OutwardField {
+  const IsoSmurf& s;
+  double sign;  // -1 for density data (inside above the iso-value), +1 for level sets
+  bool inDomain(const Vec3& x) const { return s.bounds().contains(x); }
+  double value(const Vec3& x) const { return sign * (s.value(x) - s.isoValue()); }
+  Vec3 gradient(const Vec3& x) const { return sign * s.gradient(x); }
+};
+
+}  // namespace
 
 namespace {
 
@@ -351,7 +380,8 @@ struct IsoPointData {
 
 void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   if (wanted.contains(Quantity::Position)) setPosition(p, rayPoint(p));
-  const bool cdNormal = options_.normals == NormalScheme::CentralDifference;
+  // The paper's scheme needs grid points; analytic data has its exact gradient instead.
+  const bool cdNormal = options_.normals == NormalScheme::CentralDifference && sampled_;
   const bool needKernel = wanted.contains(Quantity::Curvature) ||
                           (wanted.contains(Quantity::Normal) && !cdNormal);
   auto& d = pointData<IsoPointData>(p);
@@ -361,13 +391,15 @@ void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
                                             voxelCache(options_.voxelCache, local));
     d = IsoPointData{f.gradient, {f.hessian[0], f.hessian[1], f.hessian[2]}, true};
   }
-  // g = iso - f: negative inside (above the iso-value), so grad g = -grad f points out.
+  // Density data: inside above the iso-value, so -grad f points out; a level set: grad f.
   if (wanted.contains(Quantity::Normal)) {
-    setNormal(p, levelSetNormal(cdNormal ? -volume_->centralDifferenceGradient(p.position()) : -d.gradient));
+    const double s = outward();
+    setNormal(p, levelSetNormal(s * (cdNormal ? sampled_->centralDifferenceGradient(p.position()) : d.gradient)));
   }
   if (wanted.contains(Quantity::Curvature)) {
-    const Vec3 H[3] = {-d.hessian[0], -d.hessian[1], -d.hessian[2]};
-    setCurvature(p, levelSetGeometry(-d.gradient, H).curvature);
+    const double s = outward();
+    const Vec3 H[3] = {s * d.hessian[0], s * d.hessian[1], s * d.hessian[2]};
+    setCurvature(p, levelSetGeometry(s * d.gradient, H).curvature);
   }
 }
 
@@ -385,8 +417,8 @@ bool IsoSmurf::hasKernelDerivatives(const SmurfPoint& p) const {
 
 std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                               double distance) const {
-  const auto end = detail::stepOnLevelSet(*this, from.position(), from.normal(), tangent,
-                                          distance, bounds().diagonal());
+  const auto end = detail::stepOnLevelSet(OutwardField{*this, outward()}, from.position(), from.normal(),
+                                          tangent, distance, bounds().diagonal());
   if (!end) return std::nullopt;
   return makePoint(from, *end, Hit{});
 }

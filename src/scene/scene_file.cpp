@@ -162,7 +162,7 @@ Scene loadScene(const fs::path& file) {
     const std::string id = s.contains("id") ? r.text(s["id"], path + ".id") : path;
     const Material m = s.contains("material") ? material(r, s["material"], path + ".material") : Material{};
     if (type == "volume") {
-      r.onlyKeys(s, path, {"id", "type", "file", "raw", "iso", "kernel", "material"});
+      r.onlyKeys(s, path, {"id", "type", "file", "raw", "iso", "kernel", "orientation", "material"});
       const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
       std::shared_ptr<const ScalVolData> volume;
       if (s.contains("raw")) {
@@ -172,6 +172,10 @@ Scene loadScene(const fs::path& file) {
         volume = r.at(path + ".file", [&] { return readVolume(f); });
       }
       IsoOptions options;
+      if (s.contains("orientation")) {
+        const std::string o = r.text(s["orientation"], path + ".orientation");
+        options.orientation = r.at(path + ".orientation", [&] { return parseIsoOrientation(o); });
+      }
       if (s.contains("kernel")) {
         const std::string k = r.text(s["kernel"], path + ".kernel");
         options.kernel = r.at(path + ".kernel", [&] { return parseKernel(k); });

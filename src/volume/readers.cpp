@@ -98,14 +98,14 @@ std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType 
   return out;
 }
 
-std::shared_ptr<ScalVolData> makeVolume(const fs::path& path, const Grid& grid,
+std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
                                         std::vector<float> samples) {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     if (!std::isfinite(samples[i])) {
       fail(path, "data", "sample " + std::to_string(i) + " is not finite");
     }
   }
-  return std::make_shared<ScalVolData>(grid, std::move(samples), path.filename().string());
+  return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
 }
 
 std::vector<double> numbers(const fs::path& path, const std::string& field, const std::string& text,
@@ -221,7 +221,7 @@ RawFormat parseRawFormat(const std::string& spec) {
   return f;
 }
 
-std::shared_ptr<ScalVolData> readRaw(const fs::path& path, const RawFormat& format) {
+std::shared_ptr<SampledScalVolData> readRaw(const fs::path& path, const RawFormat& format) {
   const std::size_t bytes = dataBytes(path, format.grid, format.type);
   const auto size = fileSize(path);
   if (size != format.headerBytes + bytes) {
@@ -232,7 +232,7 @@ std::shared_ptr<ScalVolData> readRaw(const fs::path& path, const RawFormat& form
   return makeVolume(path, format.grid, convert(data.data(), format.grid.sampleCount(), format.type, format.endian));
 }
 
-std::shared_ptr<ScalVolData> readNrrd(const fs::path& path) {
+std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
   const std::string text = readText(path, 1 << 20);  // headers are small; data is read apart
   if (text.rfind("NRRD000", 0) != 0) fail(path, "magic", "not a NRRD file (no 'NRRD000x' first line)");
   std::size_t pos = text.find('\n');
@@ -519,19 +519,19 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
 
 }  // namespace detail
 
-std::shared_ptr<ScalVolData> readVtkScalars(const fs::path& path, const std::string& field) {
+std::shared_ptr<SampledScalVolData> readVtkScalars(const fs::path& path, const std::string& field) {
   detail::VtkArray a = detail::readVtkArray(path, "SCALARS", field);
   return makeVolume(path, a.grid, std::move(a.values));
 }
 
-std::shared_ptr<ScalVolData> readVolume(const fs::path& path) {
+std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
   if (ext == ".nrrd" || ext == ".nhdr") return readNrrd(path);
   if (ext == ".vtk") return readVtkScalars(path);
   fail(path, "", "unknown volume format '" + ext + "' (use .nrrd, .nhdr or .vtk; raw files need an explicit format)");
 }
 
-void writeNrrd(const ScalVolData& volume, const fs::path& path) {
+void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {
   detail::writeAtomically(path, "'" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) {

@@ -165,8 +165,63 @@ void prefilterLine(std::vector<double>& c) {
 
 }  // namespace
 
-ScalVolData::ScalVolData(const Grid& grid, std::vector<float> samples, std::string name)
-    : id_(nextVolumeId()), grid_(grid), samples_(std::move(samples)), name_(std::move(name)) {
+ScalVolData::~ScalVolData() = default;
+
+double ScalVolData::value(const Vec3& world, Kernel kernel) const {
+  VoxelCache local;
+  return value(world, kernel, local);
+}
+
+FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
+  VoxelCache local;
+  return evaluate(world, kernel, local);
+}
+
+std::shared_ptr<SampledScalVolData> ScalVolData::sampledOn(const Grid& grid, std::string name) const {
+  grid.validate("sampling '" + name_ + "'");
+  std::vector<float> s(grid.sampleCount());
+  VoxelCache cache;
+  for (int k = 0; k < grid.size[2]; ++k) {
+    for (int j = 0; j < grid.size[1]; ++j) {
+      for (int i = 0; i < grid.size[0]; ++i) {
+        s[grid.index(i, j, k)] = float(value(grid.toWorld(Vec3(i, j, k)), Kernel::Trilinear, cache));
+      }
+    }
+  }
+  return std::make_shared<SampledScalVolData>(grid, std::move(s), std::move(name));
+}
+
+// --- AnalyticScalVolData ------------------------------------------------------------------
+
+AnalyticScalVolData::AnalyticScalVolData(ScalarFunction f, const Bounds& domain, std::string name)
+    : ScalVolData(std::move(name)),
+      solver_(std::make_unique<detail::ImplicitSolver>(std::move(f), domain, ImplicitOptions{},
+                                                       "analytic field '" + name_ + "'")) {}
+
+AnalyticScalVolData::~AnalyticScalVolData() = default;
+
+const ScalarFunction& AnalyticScalVolData::function() const { return solver_->function(); }
+
+Bounds AnalyticScalVolData::bounds() const { return solver_->box(); }
+
+double AnalyticScalVolData::value(const Vec3& world, Kernel, VoxelCache&) const { return solver_->value(world); }
+
+FieldSample AnalyticScalVolData::evaluate(const Vec3& world, Kernel, VoxelCache&) const {
+  FieldSample f;
+  f.value = solver_->value(world);
+  if (solver_->exactDerivatives()) {
+    solver_->derivativesAD(world, f.gradient, f.hessian);
+  } else {
+    f.gradient = solver_->gradientFD(world);
+    solver_->hessianFD(world, f.hessian);
+  }
+  return f;
+}
+
+// --- SampledScalVolData -------------------------------------------------------------------
+
+SampledScalVolData::SampledScalVolData(const Grid& grid, std::vector<float> samples, std::string name)
+    : ScalVolData(std::move(name)), id_(nextVolumeId()), grid_(grid), samples_(std::move(samples)) {
   grid_.validate("volume '" + name_ + "'");
   if (samples_.size() != grid_.sampleCount()) {
     throw InvalidArgument("volume '" + name_ + "': " + std::to_string(samples_.size()) +
@@ -184,41 +239,16 @@ ScalVolData::ScalVolData(const Grid& grid, std::vector<float> samples, std::stri
   }
 }
 
-ScalVolData::ScalVolData(ScalarFunction f, const Bounds& domain, std::string name)
-    : id_(nextVolumeId()),
-      name_(std::move(name)),
-      solver_(std::make_unique<detail::ImplicitSolver>(std::move(f), domain, ImplicitOptions{},
-                                                       "analytic field '" + name_ + "'")) {}
+SampledScalVolData::~SampledScalVolData() = default;
 
-ScalVolData::~ScalVolData() = default;
-
-const ScalarFunction* ScalVolData::function() const {
-  return solver_ ? &solver_->function() : nullptr;
-}
-
-Bounds ScalVolData::bounds() const { return solver_ ? solver_->box() : grid_.bounds(); }
-
-std::shared_ptr<ScalVolData> ScalVolData::sampledOn(const Grid& grid, std::string name) const {
-  grid.validate("sampling '" + name_ + "'");
-  std::vector<float> s(grid.sampleCount());
-  for (int k = 0; k < grid.size[2]; ++k) {
-    for (int j = 0; j < grid.size[1]; ++j) {
-      for (int i = 0; i < grid.size[0]; ++i) {
-        s[grid.index(i, j, k)] = float(value(grid.toWorld(Vec3(i, j, k)), Kernel::Trilinear));
-      }
-    }
-  }
-  return std::make_shared<ScalVolData>(grid, std::move(s), std::move(name));
-}
-
-float ScalVolData::sample(int i, int j, int k) const {
+float SampledScalVolData::sample(int i, int j, int k) const {
   i = std::clamp(i, 0, grid_.size[0] - 1);
   j = std::clamp(j, 0, grid_.size[1] - 1);
   k = std::clamp(k, 0, grid_.size[2] - 1);
   return samples_[grid_.index(i, j, k)];
 }
 
-const std::vector<float>& ScalVolData::coefficients(Kernel kernel) const {
+const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const {
   if (kernel != Kernel::BSplineInterpolating) return samples_;
   std::call_once(prefilterOnce_, [this] {
     const auto& n = grid_.size;
@@ -249,7 +279,7 @@ const std::vector<float>& ScalVolData::coefficients(Kernel kernel) const {
   return prefiltered_;
 }
 
-const double* ScalVolData::neighbourhood(const int (&base)[3], Kernel kernel,
+const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel kernel,
                                          VoxelCache& cache) const {
   // Key: which coefficients and how many taps (radius 1 gathers only the inner 2^3).
   const int r = kernelRadius(kernel);
@@ -278,9 +308,8 @@ const double* ScalVolData::neighbourhood(const int (&base)[3], Kernel kernel,
   return cache.c_;
 }
 
-std::pair<double, double> ScalVolData::cellRange(const int (&cell)[3], Kernel kernel,
+std::pair<double, double> SampledScalVolData::cellRange(const int (&cell)[3], Kernel kernel,
                                                 VoxelCache& cache) const {
-  if (isAnalytic()) throw InvalidArgument("ScalVolData '" + name_ + "': cell ranges need sampled data");
   int base[3];
   for (int a = 0; a < 3; ++a) base[a] = std::clamp(cell[a], 0, grid_.size[a] - 2);
   const double* n = neighbourhood(base, kernel, cache);
@@ -303,23 +332,7 @@ std::pair<double, double> ScalVolData::cellRange(const int (&cell)[3], Kernel ke
   return {cache.min_, cache.max_};
 }
 
-FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
-  VoxelCache local;
-  return evaluate(world, kernel, local);
-}
-
-FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
-  if (solver_) {
-    FieldSample f;
-    f.value = solver_->value(world);
-    if (solver_->exactDerivatives()) {
-      solver_->derivativesAD(world, f.gradient, f.hessian);
-    } else {
-      f.gradient = solver_->gradientFD(world);
-      solver_->hessianFD(world, f.hessian);
-    }
-    return f;
-  }
+FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   const Vec3 idx = grid_.toIndex(world);
   int base[3];
   double frac[3], w[3][4], d[3][4], dd[3][4];
@@ -378,13 +391,7 @@ FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& 
   return f;
 }
 
-double ScalVolData::value(const Vec3& world, Kernel kernel) const {
-  VoxelCache local;
-  return value(world, kernel, local);
-}
-
-double ScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
-  if (solver_) return solver_->value(world);
+double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   int base[3];
   double frac[3];
   locateCell(grid_, grid_.toIndex(world), base, frac);
@@ -416,8 +423,7 @@ double ScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) c
   return v;
 }
 
-Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {
-  if (solver_) return evaluate(world, Kernel::Trilinear).gradient;  // no grid: the exact one
+Vec3 SampledScalVolData::centralDifferenceGradient(const Vec3& world) const {
   int b[3];
   double t[3];
   locateCell(grid_, grid_.toIndex(world), b, t);
@@ -437,8 +443,7 @@ Vec3 ScalVolData::centralDifferenceGradient(const Vec3& world) const {
   return g / (2.0 * grid_.spacing);
 }
 
-const std::vector<std::pair<float, float>>& ScalVolData::blockRanges(Kernel kernel, int blockSize) const {
-  if (isAnalytic()) throw InvalidArgument("ScalVolData '" + name_ + "': block ranges need sampled data");
+const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kernel kernel, int blockSize) const {
   if (blockSize < 1) throw InvalidArgument("ScalVolData::blockRanges: blockSize must be at least 1");
   const std::vector<float>& c = coefficients(kernel);
   const int reach = kernelRadius(kernel) - 1;

@@ -124,6 +124,34 @@ TEST(Lifetime, SurfaceNotOwnedBySharedPtrIsRefused) {
   EXPECT_FALSE(shared->pointAt(Vec3(0.3, 0.2, 0.01)));
 }
 
+// Data types that cannot be misused: grid calls exist only on sampled data (issue 15: sample()
+// on an analytic field read past an empty grid).
+template <class T>
+concept HasGridSamples = requires(const T& v) { v.sample(0, 0, 0); v.grid(); v.samples(); };
+static_assert(HasGridSamples<SampledScalVolData>);
+static_assert(!HasGridSamples<AnalyticScalVolData> && !HasGridSamples<ScalVolData>);
+
+TEST(DataTypes, OneInterfaceDefinedForBothKinds) {
+  const auto analytic = AnalyticScalVolData::create([](const auto& p) { return 1.0 - (sqr(p.x) + sqr(p.y) + sqr(p.z)); },
+                                                    Bounds{Vec3(-2.0), Vec3(2.0)}, "ball");
+  Grid g;
+  g.size = {9, 9, 9};
+  g.spacing = Vec3(0.5);
+  g.origin = Vec3(-2.0);
+  const std::shared_ptr<const ScalVolData> sampled = analytic->sampledOn(g, "ball sampled");
+  const std::shared_ptr<const ScalVolData> exact = analytic;
+  for (const auto* f : {exact.get(), sampled.get()}) {
+    // Half way between samples 0.5 apart the trilinear value is off by h^2 / 4 = 0.0625; its
+    // gradient there is the exact one (a quadratic's central difference).
+    EXPECT_NEAR(f->value(Vec3(0.25, 0.0, 0.0)), 0.9375, 0.063) << f->name();
+    EXPECT_NEAR(f->evaluate(Vec3(0.25, 0.0, 0.0)).gradient.x, -0.5, 1e-12) << f->name();
+    EXPECT_EQ(f->bounds().lo, Vec3(-2.0)) << f->name();
+  }
+  EXPECT_TRUE(sampled->asSampled() && !sampled->asAnalytic());
+  EXPECT_TRUE(exact->asAnalytic() && !exact->asSampled());
+  EXPECT_EQ(sampled->asSampled()->sample(4, 4, 4), 1.0f);
+}
+
 TEST(Quantities, FlagsCombineAndPrefetchFillsThem) {
   static_assert((Quantity::Normal | Quantity::Curvature).contains(Quantity::Curvature));
   static_assert(!(Quantity::Normal | Quantity::Curvature).contains(Quantity::Position));
@@ -244,7 +272,7 @@ TEST(Threads, SharedSurfacesAnswerManyThreadsAsOne) {
   for (int k = 0; k < 20; ++k)
     for (int j = 0; j < 20; ++j)
       for (int i = 0; i < 20; ++i) samples[g.index(i, j, k)] = float(1.0 - glm::length(g.toWorld(Vec3(i, j, k))));
-  const auto volume = std::make_shared<ScalVolData>(g, std::move(samples), "ball");
+  const auto volume = std::make_shared<SampledScalVolData>(g, std::move(samples), "ball");
   std::vector<std::shared_ptr<const Smurf>> surfaces = {
       AnaSmurf::torus(1.0, 0.4), AnaSmurf::parametricTorus(1.0, 0.4),
       PolySmurf::fromMesh(reference::torus(40, 20, 1.0, 0.4).mesh, "torus mesh"),

@@ -18,7 +18,7 @@ std::shared_ptr<SmurfSet> mixedSet() {
   for (int k = 0; k < 24; ++k)
     for (int j = 0; j < 24; ++j)
       for (int i = 0; i < 24; ++i) s[g.index(i, j, k)] = float(0.8 - glm::length(g.toWorld(Vec3(i, j, k))));
-  auto ball = std::make_shared<ScalVolData>(g, std::move(s), "ball");
+  auto ball = std::make_shared<SampledScalVolData>(g, std::move(s), "ball");
   return SmurfSet::create(std::vector<SmurfSet::Member>{
       {AnaSmurf::torus(1.0, 0.4), "torus"},
       {AnaSmurf::sphere(Vec3(0.5, 0.2, 0.1), 0.7), "sphere"},

@@ -14,7 +14,7 @@ namespace {
 
 using testing::sampled;
 
-std::shared_ptr<ScalVolData> noise(int n, unsigned seed) {
+std::shared_ptr<SampledScalVolData> noise(int n, unsigned seed) {
   Grid g;
   g.size = {n, n, n};
   g.spacing = Vec3(1.0, 0.8, 1.3);
@@ -22,13 +22,13 @@ std::shared_ptr<ScalVolData> noise(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::vector<float> s(g.sampleCount());
   for (float& x : s) x = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
-  return std::make_shared<ScalVolData>(g, std::move(s), "noise");
+  return std::make_shared<SampledScalVolData>(g, std::move(s), "noise");
 }
 
 // Reference crossings of the trilinear field along a ray, in long double, by an independent
 // route: the ray is cut at every grid plane; inside each piece the field is evaluated from
 // the eight corners directly, sampled densely, and sign changes are bisected.
-std::vector<long double> referenceCrossings(const ScalVolData& v, const Ray& ray, double iso) {
+std::vector<long double> referenceCrossings(const SampledScalVolData& v, const Ray& ray, double iso) {
   const Grid& g = v.grid();
   const auto range = g.bounds().clip(ray);
   std::vector<long double> roots;
@@ -328,6 +328,49 @@ TEST(IsoSmurf, PositionAloneComputesNoDerivatives) {
   }
 }
 
+// A signed distance field (negative inside) drawn as a level set has outward normals and a
+// positive sphere curvature, exactly as the density field R - |x - c| drawn as density data;
+// drawn the wrong way round, both flip. value() is f itself, gradient() grad f, in both.
+TEST(IsoSmurf, OrientationOfDensityAndLevelSetData) {
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto density = sampled(g, ball);
+  auto distance = sampled(g, [&](const Vec3& x) { return -ball(x); });
+  IsoOptions levelSet;
+  levelSet.orientation = IsoOrientation::LevelSet;
+  levelSet.kernel = Kernel::CatmullRom;
+  IsoOptions dense;
+  dense.kernel = Kernel::CatmullRom;
+  const Ray ray{ball.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)};
+  struct Case {
+    std::shared_ptr<IsoSmurf> s;
+    double sign;  // +1: the outward normal and positive curvature
+  };
+  const Case cases[] = {{IsoSmurf::create(density, 0.0, dense), 1.0},
+                        {IsoSmurf::create(distance, 0.0, levelSet), 1.0},
+                        {IsoSmurf::create(distance, 0.0, dense), -1.0},
+                        {IsoSmurf::create(density, 0.0, levelSet), -1.0}};
+  for (const Case& c : cases) {
+    const auto p = c.s->firstHit(ray);
+    ASSERT_TRUE(p);
+    const Vec3 out = glm::normalize(p->position() - ball.c);
+    EXPECT_NEAR(glm::dot(p->normal(), out), c.sign, 1e-3);
+    EXPECT_NEAR(p->curvature().mean(), c.sign / ball.R, 2e-3);
+    // Steps follow the surface either way.
+    const auto q = c.s->step(*p, Vec3(0, 1, 0), 2.0);
+    ASSERT_TRUE(q);
+    EXPECT_NEAR(glm::length(q->position() - ball.c), ball.R, 1e-2);
+  }
+  const Vec3 x = ball.c + Vec3(3, 1, -2);
+  EXPECT_NEAR(cases[0].s->value(x), ball(x), 1e-3);  // f, not iso - f
+  EXPECT_NEAR(cases[1].s->value(x), -ball(x), 1e-3);
+  EXPECT_NEAR(glm::dot(cases[0].s->gradient(x), glm::normalize(x - ball.c)), -1.0, 1e-3);
+  EXPECT_EQ(parseIsoOrientation("level-set"), IsoOrientation::LevelSet);
+  EXPECT_EQ(parseIsoOrientation(isoOrientationName(IsoOrientation::Density)), IsoOrientation::Density);
+  EXPECT_THROW(parseIsoOrientation("inside-out"), InvalidArgument);
+}
+
 TEST(IsoSmurf, BadInput) {
   EXPECT_THROW(IsoSmurf::create(nullptr, 1.0), InvalidArgument);
   auto v = noise(4, 1);
@@ -403,13 +446,13 @@ namespace {
 TEST(IsoAnalytic, TorusDensityMatchesTheImplicitTorus) {
   const double R = 1.0, r = 0.4;
   // Density convention: inside positive. iso 0.5 of f = 0.5 - torusImplicit.
-  auto field = ScalVolData::analytic(
+  auto field = AnalyticScalVolData::create(
       [=](const auto& p) {
         const auto rho2 = sqr(p.x) + sqr(p.y);
         return 0.5 - (sqr(rho2 + sqr(p.z) + (R * R - r * r)) - 4.0 * R * R * rho2) / (4.0 * R * R);
       },
       Bounds{Vec3(-1.5, -1.5, -0.425), Vec3(1.5, 1.5, 0.425)}, "torus density");
-  EXPECT_TRUE(field->isAnalytic());
+  EXPECT_TRUE(field->asAnalytic() && !field->asSampled());
   auto iso = IsoSmurf::create(field, 0.5);
   auto ana = AnaSmurf::torus(R, r);
   std::mt19937 rng(11);
@@ -434,7 +477,7 @@ TEST(IsoAnalytic, TorusDensityMatchesTheImplicitTorus) {
 
 TEST(IsoAnalytic, SampledAnalyticFieldAgreesWithinTheMeasuredError) {
   const Ball ball;
-  auto field = ScalVolData::analytic(
+  auto field = AnalyticScalVolData::create(
       [c = ball.c, R = ball.R](const auto& p) {
         return R - sqrt(sqr(p.x - c.x) + sqr(p.y - c.y) + sqr(p.z - c.z));
       },
@@ -442,7 +485,7 @@ TEST(IsoAnalytic, SampledAnalyticFieldAgreesWithinTheMeasuredError) {
   Grid g;
   g.size = {33, 33, 33};
   auto samples = field->sampledOn(g, "ball 33^3");
-  EXPECT_FALSE(samples->isAnalytic());
+  EXPECT_TRUE(samples->asSampled() && !samples->asAnalytic());
   EXPECT_NEAR(samples->sample(16, 16, 16), ball(Vec3(16.0)), 1e-6);
   IsoOptions o;
   o.kernel = Kernel::BSplineInterpolating;
@@ -465,7 +508,7 @@ TEST(IsoAnalytic, SampledAnalyticFieldAgreesWithinTheMeasuredError) {
 }
 
 TEST(IsoAnalytic, OpaqueFieldUsesFiniteDifferences) {
-  auto field = std::make_shared<ScalVolData>(
+  auto field = std::make_shared<AnalyticScalVolData>(
       ScalarFunction::fromOpaque([](const Vec3& p) { return 4.0 - glm::dot(p, p); }),
       Bounds{Vec3(-3.0), Vec3(3.0)}, "opaque ball");
   auto iso = IsoSmurf::create(field, 0.0);  // the sphere of radius 2
@@ -475,10 +518,10 @@ TEST(IsoAnalytic, OpaqueFieldUsesFiniteDifferences) {
   EXPECT_LT(glm::length(p->normal() - glm::normalize(p->position())), 1e-8);
   EXPECT_NEAR(p->curvature().k1, 0.5, 1e-5);
   EXPECT_NEAR(p->curvature().k2, 0.5, 1e-5);
-  EXPECT_THROW(ScalVolData(ScalarFunction::fromOpaque([](const Vec3&) { return std::nan(""); }),
+  EXPECT_THROW(AnalyticScalVolData(ScalarFunction::fromOpaque([](const Vec3&) { return std::nan(""); }),
                            Bounds{Vec3(-1.0), Vec3(1.0)}, "nan"),
                InvalidArgument);
-  EXPECT_THROW(ScalVolData(ScalarFunction{}, Bounds{Vec3(-1.0), Vec3(1.0)}, "none"), InvalidArgument);
+  EXPECT_THROW(AnalyticScalVolData(ScalarFunction{}, Bounds{Vec3(-1.0), Vec3(1.0)}, "none"), InvalidArgument);
 }
 
 }  // namespace

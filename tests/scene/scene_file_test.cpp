@@ -119,7 +119,7 @@ TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {
   for (int k = 0; k < 8; ++k)
     for (int j = 0; j < 8; ++j)
       for (int i = 0; i < 8; ++i) s[g.index(i, j, k)] = float(10.0 - glm::length(Vec3(i, j, k) - Vec3(3.5)));
-  writeNrrd(ScalVolData(g, s, "ball"), dir_ / "ball.nrrd");
+  writeNrrd(SampledScalVolData(g, s, "ball"), dir_ / "ball.nrrd");
   const Scene scene = loadScene(write("v.json", R"({"surfaces": [{"id": "ball", "type": "volume", "file": "ball.nrrd", "iso": [7, 8]}], )" + kCamera + "}"));
   ASSERT_EQ(scene.surfaces->size(), 2u);
   EXPECT_EQ(scene.surfaces->id(1), "ball#1");
@@ -127,8 +127,8 @@ TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {
   const auto& b = dynamic_cast<const IsoSmurf&>(scene.surfaces->member(1));
   EXPECT_EQ(&a.volume(), &b.volume());  // one volume for both iso-surfaces
   // and one min/max block table: the volume built it for the first and hands out the same.
-  const auto& table = a.volume().blockRanges(a.options().kernel, a.options().blockSize);
-  EXPECT_EQ(&table, &b.volume().blockRanges(b.options().kernel, b.options().blockSize));
+  const auto& table = a.volume().asSampled()->blockRanges(a.options().kernel, a.options().blockSize);
+  EXPECT_EQ(&table, &b.volume().asSampled()->blockRanges(b.options().kernel, b.options().blockSize));
   EXPECT_GT(a.activeBlockFraction(), 0.0);
   // Through the centre: in and out of both nested spheres (radii 3 and 2).
   EXPECT_EQ(scene.surfaces->hitList(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)}).size(), 4u);

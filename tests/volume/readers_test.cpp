@@ -52,7 +52,7 @@ TEST_F(Readers, NrrdRoundTrip) {
   g.origin = Vec3(-1, 2, 3.25);
   std::vector<float> s(g.sampleCount());
   for (std::size_t i = 0; i < s.size(); ++i) s[i] = float(i) * 0.25f - 3.0f;
-  ScalVolData v(g, s, "ramp");
+  SampledScalVolData v(g, s, "ramp");
   writeNrrd(v, dir_ / "a.nrrd");
   auto r = readNrrd(dir_ / "a.nrrd");
   EXPECT_EQ(r->grid().size, g.size);

@@ -99,7 +99,7 @@ TEST(Kernels, DerivativesMatchFiniteDifferencesOfTheKernel) {
   std::mt19937 rng(5);
   std::vector<float> s(g.sampleCount());
   for (float& x : s) x = std::uniform_real_distribution<float>(0, 1)(rng);
-  ScalVolData v(g, s, "noise");
+  SampledScalVolData v(g, s, "noise");
   for (Kernel k : {Kernel::Trilinear, Kernel::CatmullRom, Kernel::BSpline, Kernel::BSplineInterpolating}) {
     for (const Vec3& x : interiorPoints(g, 1.5, 50, 6)) {
       const FieldSample f = v.evaluate(x, k);
@@ -174,15 +174,15 @@ TEST(VoxelCache, ReusesANeighbourhoodOnlyWhereItIsValid) {
 TEST(ScalVolData, ValidatesItsInput) {
   Grid g;
   g.size = {4, 4, 4};
-  EXPECT_THROW(ScalVolData(g, std::vector<float>(10), "short"), InvalidArgument);
+  EXPECT_THROW(SampledScalVolData(g, std::vector<float>(10), "short"), InvalidArgument);
   std::vector<float> s(64, 0.0f);
   s[7] = std::nanf("");
-  EXPECT_THROW(ScalVolData(g, s, "nan"), InvalidArgument);
+  EXPECT_THROW(SampledScalVolData(g, s, "nan"), InvalidArgument);
   g.size = {1, 4, 4};
-  EXPECT_THROW(ScalVolData(g, std::vector<float>(16), "thin"), InvalidArgument);
+  EXPECT_THROW(SampledScalVolData(g, std::vector<float>(16), "thin"), InvalidArgument);
   g.size = {4, 4, 4};
   g.spacing = Vec3(1, 0, 1);
-  EXPECT_THROW(ScalVolData(g, std::vector<float>(64), "flat"), InvalidArgument);
+  EXPECT_THROW(SampledScalVolData(g, std::vector<float>(64), "flat"), InvalidArgument);
   EXPECT_THROW(parseKernel("sinc"), InvalidArgument);
 }
 

@@ -3,6 +3,7 @@
 /// IsoSmurf: the iso-surface f = isoValue of a sampled scalar volume (SMURF case 1).
 
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "smurf/core/smurf.h"
@@ -30,7 +31,26 @@ enum class NormalScheme {
                       ///< interpolated trilinearly (curvature still uses the kernel Hessian)
 };
 
+/// Which side of an iso-surface is inside, and so where its normal points and how its
+/// curvature is signed. The one name for it everywhere (IsoOptions::orientation, the scene
+/// files' "orientation", the tool's --orientation: "density" or "level-set").
+enum class IsoOrientation {
+  /// Density data (CT, MRI, any "more is inside" field): inside where f > isoValue; the
+  /// outward normal is -grad f / |grad f|. The default.
+  Density,
+  /// A level set or signed distance field: inside where f < isoValue; the outward normal is
+  /// grad f / |grad f| (the convention of implicit surfaces and of levelSetGeometry).
+  LevelSet,
+};
+
+/// "density" or "level-set".
+std::string_view isoOrientationName(IsoOrientation orientation);
+/// The orientation named by isoOrientationName; InvalidArgument listing the names otherwise.
+IsoOrientation parseIsoOrientation(std::string_view name);
+
 struct IsoOptions {
+  /// Which side is inside (see IsoOrientation).
+  IsoOrientation orientation = IsoOrientation::Density;
   Kernel kernel = Kernel::Trilinear;
   IsoMethod method = IsoMethod::Exact;
   NormalScheme normals = NormalScheme::Kernel;
@@ -55,9 +75,11 @@ struct IsoOptions {
 /// same guaranteed interval root isolation as implicit AnaSmurfs (for template callables;
 /// sign sampling for opaque ones) on g = isoValue - f inside the field's domain.
 ///
-/// Orientation (density data): inside is where f > isoValue, so the outward normal is
-/// -grad f / |grad f|; curvature follows DESIGN.md's sign (a bright ball in a dark volume
-/// has positive curvature). Lengths are world units (the grid's spacing and origin apply).
+/// Orientation (IsoOptions::orientation): density data by default, inside where f > isoValue
+/// and the outward normal -grad f / |grad f|, so a bright ball in a dark volume has positive
+/// curvature; a level set or distance field (IsoOrientation::LevelSet) the other way round,
+/// so a signed distance field of a ball (negative inside) has positive curvature too.
+/// Lengths are world units (the grid's spacing and origin apply).
 ///
 /// Hit records carry t only. Per-point record: grad f and the Hessian of f (world units),
 /// filled on first request of a normal or curvature. Where grad f = 0 the normal and
@@ -82,9 +104,9 @@ class IsoSmurf : public Smurf {
   /// Fraction of min/max blocks that may hold the surface (1 - the empty space skipped).
   double activeBlockFraction() const;
 
-  // The field interface used by step (g = iso - f: negative inside, gradient outward).
-  bool inDomain(const Vec3& x) const { return bounds().contains(x); }
+  /// f at x, reconstructed with the surface's kernel (world units).
   double value(const Vec3& x) const;
+  /// grad f at x (world units).
   Vec3 gradient(const Vec3& x) const;
   /// True once the kernel's gradient and Hessian are in the point (for tests: what a
   /// normal or curvature request computed). Throws for a point of another surface.
@@ -101,8 +123,10 @@ class IsoSmurf : public Smurf {
  private:
   void cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const;
   bool blockActive(int bx, int by, int bz) const;
+  double outward() const;  // the sign that turns grad f into the outward normal
 
   std::shared_ptr<const ScalVolData> volume_;
+  const SampledScalVolData* sampled_;  // volume_'s grid, null for analytic data
   double iso_;
   IsoOptions options_;
   std::array<int, 3> blocks_{};

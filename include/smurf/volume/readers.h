@@ -36,23 +36,23 @@ struct RawFormat {
 RawFormat parseRawFormat(const std::string& spec);
 
 /// A raw file with the given layout; its size must be exactly headerBytes + the data.
-std::shared_ptr<ScalVolData> readRaw(const std::filesystem::path& path, const RawFormat& format);
+std::shared_ptr<SampledScalVolData> readRaw(const std::filesystem::path& path, const RawFormat& format);
 
 /// A NRRD file (attached or detached header; encodings raw and gzip; fields dimension,
 /// type, sizes, endian, encoding, spacings or space directions (axis-aligned), space origin,
 /// byte skip, data file / datafile).
-std::shared_ptr<ScalVolData> readNrrd(const std::filesystem::path& path);
+std::shared_ptr<SampledScalVolData> readNrrd(const std::filesystem::path& path);
 
 /// A VTK legacy file with DATASET STRUCTURED_POINTS and POINT_DATA SCALARS (ASCII or
 /// BINARY). `field` picks a SCALARS array by name; empty takes the first.
-std::shared_ptr<ScalVolData> readVtkScalars(const std::filesystem::path& path,
+std::shared_ptr<SampledScalVolData> readVtkScalars(const std::filesystem::path& path,
                                             const std::string& field = "");
 
 /// By extension: .nrrd / .nhdr, .vtk; raw files need readRaw.
-std::shared_ptr<ScalVolData> readVolume(const std::filesystem::path& path);
+std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path);
 
 /// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
 /// (temporary name, then rename). For tests, tools and round trips.
-void writeNrrd(const ScalVolData& volume, const std::filesystem::path& path);
+void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& path);
 
 }  // namespace smurf
