@@ -1,4 +1,4 @@
-foreach(example fig7_curvature_crosses fig9_contours fig10_gaussian_curvature fig11_curvature_lines curvature_colors transparent_layers readme_example stream_surfaces)
+foreach(example fig7_curvature_crosses fig9_contours fig10_gaussian_curvature fig11_curvature_lines curvature_colors transparent_layers readme_example stream_surfaces api_tour)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE smurf::smurf)
   target_compile_options(${example} PRIVATE ${SMURF_WARNINGS})

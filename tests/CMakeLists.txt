@@ -53,6 +53,11 @@ if(SMURF_BUILD_EXAMPLES)
   add_test(NAME example_fig9_contours COMMAND fig9_contours ${example_out}/fig9_contours.png)
   add_test(NAME example_curvature_colors COMMAND curvature_colors ${example_out})
   add_test(NAME example_readme COMMAND readme_example)
+  add_test(NAME example_api_tour COMMAND api_tour ${example_out})
+  set_tests_properties(example_api_tour PROPERTIES PASS_REGULAR_EXPRESSION "all sections answered as expected")
+  add_test(NAME doc_api_snippets
+           COMMAND ${CMAKE_COMMAND} -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/api_tour.cpp
+                   -DGUIDE=${PROJECT_SOURCE_DIR}/docs/api.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/doc_snippets_test.cmake)
   add_test(NAME example_fig10 COMMAND fig10_gaussian_curvature ${example_out}/fig10.png)
   add_test(NAME example_fig11 COMMAND fig11_curvature_lines ${example_out}/fig11.png)
   add_test(NAME example_fig7 COMMAND fig7_curvature_crosses ${example_out}/fig7.png

@@ -1,0 +1,28 @@
+# docs/api.md shows the snippets of examples/api_tour.cpp exactly: each text between
+# "// [name]" and "// [/name]" in the example must appear, character for character, in the
+# guide. The example itself runs as example_api_tour, so the guide's code compiles and works.
+#   cmake -DEXAMPLE=examples/api_tour.cpp -DGUIDE=docs/api.md -P doc_snippets_test.cmake
+file(READ "${EXAMPLE}" example)
+file(READ "${GUIDE}" guide)
+string(REGEX MATCHALL "// \\[[a-z-]+\\]\n" openings "${example}")
+list(LENGTH openings count)
+if(count EQUAL 0)
+  message(FATAL_ERROR "${EXAMPLE}: no snippets found")
+endif()
+foreach(opening IN LISTS openings)
+  string(REGEX REPLACE "// \\[([a-z-]+)\\]\n" "\\1" name "${opening}")
+  string(FIND "${example}" "${opening}" begin)
+  string(LENGTH "${opening}" length)
+  math(EXPR begin "${begin} + ${length}")
+  string(SUBSTRING "${example}" ${begin} -1 rest)
+  string(FIND "${rest}" "  // [/${name}]" end)
+  if(end LESS 0)
+    message(FATAL_ERROR "${EXAMPLE}: snippet '${name}' has no end marker")
+  endif()
+  string(SUBSTRING "${rest}" 0 ${end} snippet)
+  string(FIND "${guide}" "${snippet}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "${GUIDE}: snippet '${name}' is not shown as it is in ${EXAMPLE}")
+  endif()
+endforeach()
+message(STATUS "${count} snippets of ${GUIDE} match ${EXAMPLE}")
