@@ -124,8 +124,9 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
   if (!a.stream.empty()) {
     if (a.seed.empty()) throw smurf::InvalidArgument("--stream needs " + seedCurve + " x,y,z:x,y,z");
     const bool file = a.stream.find('.') != std::string::npos || a.stream.find('/') != std::string::npos;
-    std::shared_ptr<const smurf::VectVolData> field =
-        file ? smurf::readVtkVectors(a.stream) : smurf::VectVolData::builtin(a.stream);
+    std::shared_ptr<const smurf::VectVolData> field;
+    if (file) field = smurf::readVtkVectors(a.stream);
+    else field = smurf::VectVolData::builtin(a.stream);
     smurf::StreamSmurfOptions o;
     o.surface.maxTime = a.time;
     o.surface.seeds = a.seeds;

@@ -81,7 +81,7 @@ std::shared_ptr<VectVolData> sampled(const Flow& f) {
         const Vec3 w = f.v(g.toWorld(Vec3(i, j, k)));
         samples.insert(samples.end(), {float(w.x), float(w.y), float(w.z)});
       }
-  return std::make_shared<VectVolData>(g, std::move(samples), f.name);
+  return std::make_shared<SampledVectVolData>(g, std::move(samples), f.name);
 }
 
 int rimEdges(const TriangleMesh& m) {

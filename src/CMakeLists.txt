@@ -15,6 +15,7 @@ add_library(smurf
   volume/scal_vol_data.cpp
   volume/readers.cpp
   volume/vect_vol_data.cpp
+  volume/vector_readers.cpp
   stream/streamline.cpp
   stream/stream_surface.cpp
   stream/stream_smurf.cpp

@@ -15,8 +15,12 @@
 
 namespace smurf {
 
-VectVolData::VectVolData(const Grid& grid, std::vector<float> samples, std::string name)
-    : grid_(grid), samples_(std::move(samples)), name_(std::move(name)) {
+VectVolData::~VectVolData() = default;
+SampledVectVolData::~SampledVectVolData() = default;
+AnalyticVectVolData::~AnalyticVectVolData() = default;
+
+SampledVectVolData::SampledVectVolData(const Grid& grid, std::vector<float> samples, std::string name)
+    : VectVolData(std::move(name)), grid_(grid), samples_(std::move(samples)) {
   grid_.validate("VectVolData '" + name_ + "' grid");
   if (samples_.size() != 3 * grid_.sampleCount()) {
     throw InvalidArgument("VectVolData '" + name_ + "': " + std::to_string(samples_.size()) +
@@ -35,7 +39,7 @@ VectVolData::VectVolData(const Grid& grid, std::vector<float> samples, std::stri
 
 // The coarse spatial index of a curvilinear grid: a regular lattice of buckets over its box,
 // each listing the cells whose bounding boxes overlap it.
-struct VectVolData::Locator {
+struct SampledVectVolData::Locator {
   Bounds box;
   std::array<int, 3> n{1, 1, 1};
   Vec3 cellSize{1.0};
@@ -84,9 +88,9 @@ thread_local std::size_t hintCell = 0;
 
 }  // namespace
 
-VectVolData::VectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes, std::vector<float> samples,
-                         std::string name)
-    : samples_(std::move(samples)), nodes_(std::move(nodes)), name_(std::move(name)) {
+SampledVectVolData::SampledVectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes,
+                                       std::vector<float> samples, std::string name)
+    : VectVolData(std::move(name)), samples_(std::move(samples)), nodes_(std::move(nodes)) {
   grid_.size = dims;
   for (int a = 0; a < 3; ++a) {
     if (dims[a] < 2 || dims[a] > (1 << 20)) throw InvalidArgument("VectVolData '" + name_ + "': each dimension must lie in [2, 2^20]");
@@ -143,7 +147,7 @@ VectVolData::VectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes
   locator_ = std::move(loc);
 }
 
-void VectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const {
+void SampledVectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const {
   const int ci = grid_.size[0] - 1, cj = grid_.size[1] - 1;
   const int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
   for (int c = 0; c < 8; ++c) corner[c] = nodes_[grid_.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))];
@@ -151,7 +155,7 @@ void VectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const {
 
 // Newton's method on the trilinear map of `cell` from the guess xi; true when it converged
 // (xi may lie outside [0, 1]^3: the point is then in another cell, in that direction).
-bool VectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
+bool SampledVectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
   Vec3 c[8];
   cellCorners(cell, c);
   for (int iter = 0; iter < 30; ++iter) {
@@ -167,8 +171,7 @@ bool VectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
   return false;
 }
 
-std::optional<Vec3> VectVolData::locate(const Vec3& x) const {
-  if (isAnalytic()) return std::nullopt;
+std::optional<Vec3> SampledVectVolData::locate(const Vec3& x) const {
   if (!isCurvilinear()) {
     if (!contains(x)) return std::nullopt;
     return grid_.toIndex(x);
@@ -208,7 +211,7 @@ std::optional<Vec3> VectVolData::locate(const Vec3& x) const {
   return std::nullopt;
 }
 
-Vec3 VectVolData::toWorld(const Vec3& index) const {
+Vec3 SampledVectVolData::toWorld(const Vec3& index) const {
   if (!isCurvilinear()) return grid_.toWorld(index);
   int c[3];
   Vec3 f;
@@ -221,8 +224,9 @@ Vec3 VectVolData::toWorld(const Vec3& index) const {
   return trilinear(corner, f);
 }
 
-VectVolData::VectVolData(VectorFunction f, const Bounds& domain, std::string name)
-    : f_(std::move(f)), bounds_(domain), name_(std::move(name)) {
+AnalyticVectVolData::AnalyticVectVolData(VectorFunction f, const Bounds& domain, std::string name)
+    : VectVolData(std::move(name)), f_(std::move(f)) {
+  bounds_ = domain;
   if (!f_.value) throw InvalidArgument("VectVolData '" + name_ + "': no function");
   if (bounds_.empty() || !isFinite(bounds_.lo) || !isFinite(bounds_.hi)) {
     throw InvalidArgument("VectVolData '" + name_ + "': the domain must be a finite, non-empty box");
@@ -238,16 +242,16 @@ VectVolData::VectVolData(VectorFunction f, const Bounds& domain, std::string nam
   }
 }
 
-std::shared_ptr<VectVolData> VectVolData::fromOpaque(std::function<Vec3(const Vec3&)> f,
+std::shared_ptr<AnalyticVectVolData> VectVolData::fromOpaque(std::function<Vec3(const Vec3&)> f,
                                                      const Bounds& domain, std::string name) {
   VectorFunction fn;
   fn.value = std::move(f);
-  return std::make_shared<VectVolData>(std::move(fn), domain, std::move(name));
+  return std::make_shared<AnalyticVectVolData>(std::move(fn), domain, std::move(name));
 }
 
 std::vector<std::string> VectVolData::builtinNames() { return {"abc", "lorenz", "saddle", "screw"}; }
 
-std::shared_ptr<VectVolData> VectVolData::builtin(const std::string& name) {
+std::shared_ptr<AnalyticVectVolData> VectVolData::builtin(const std::string& name) {
   const double pi = 3.14159265358979323846;
   if (name == "abc") {
     return analytic([](const auto& p) {
@@ -284,22 +288,23 @@ bool VectVolData::contains(const Vec3& x) const {
          x.z >= bounds_.lo.z && x.z <= bounds_.hi.z;
 }
 
-std::optional<Vec3> VectVolData::value(const Vec3& x) const {
+std::optional<Vec3> AnalyticVectVolData::value(const Vec3& x) const {
   if (!contains(x)) return std::nullopt;
-  if (isAnalytic()) {
-    const Vec3 v = f_.value(x);
-    if (!isFinite(v)) return std::nullopt;
-    return v;
-  }
+  const Vec3 v = f_.value(x);
+  if (!isFinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<Vec3> SampledVectVolData::value(const Vec3& x) const {
   const auto sampled = sample(x);  // empty outside a curvilinear grid's cells
   if (!sampled) return std::nullopt;
   return sampled->value;
 }
 
-std::optional<VectorSample> VectVolData::sample(const Vec3& x) const {
-  if (!contains(x)) return std::nullopt;  // (a curvilinear grid's box; locate() decides)
+std::optional<VectorSample> AnalyticVectVolData::sample(const Vec3& x) const {
+  if (!contains(x)) return std::nullopt;
   VectorSample s;
-  if (isAnalytic()) {
+  {
     s.value = f_.value(x);
     if (!isFinite(s.value)) return std::nullopt;
     if (f_.jet) {
@@ -320,6 +325,11 @@ std::optional<VectorSample> VectVolData::sample(const Vec3& x) const {
     }
     return s;
   }
+}
+
+std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
+  if (!contains(x)) return std::nullopt;  // (a curvilinear grid's box; locate() decides)
+  VectorSample s;
   // Trilinear in the cell holding x (the last cell for points on the far faces).
   std::optional<Vec3> located;
   if (isCurvilinear()) {
@@ -366,141 +376,6 @@ std::optional<VectorSample> VectVolData::sample(const Vec3& x) const {
   dz /= grid_.spacing.z;
   for (int i = 0; i < 3; ++i) s.jacobian[i] = Vec3(dx[i], dy[i], dz[i]);
   return s;
-}
-
-std::shared_ptr<VectVolData> readVtkVectors(const std::filesystem::path& path, const std::string& field) {
-  detail::VtkArray a = detail::readVtkArray(path, "VECTORS", field);
-  for (std::size_t i = 0; i < a.values.size(); ++i) {
-    if (!std::isfinite(a.values[i])) {
-      throw FileError("'" + path.string() + "': VECTORS " + a.name + ": vector " + std::to_string(i / 3) +
-                      " is not finite");
-    }
-  }
-  if (a.nodes.empty()) return std::make_shared<VectVolData>(a.grid, std::move(a.values), path.filename().string());
-  std::vector<Vec3> nodes(a.nodes.size() / 3);
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    nodes[i] = Vec3(a.nodes[3 * i], a.nodes[3 * i + 1], a.nodes[3 * i + 2]);
-    if (!isFinite(nodes[i])) throw FileError("'" + path.string() + "': POINTS: point " + std::to_string(i) + " is not finite");
-  }
-  return std::make_shared<VectVolData>(a.grid.size, std::move(nodes), std::move(a.values), path.filename().string());
-}
-
-namespace {
-
-// A PLOT3D file's bytes, its dimensions and byte order: the three leading int32 must give a
-// file of exactly header + perPoint floats per point (tried big-endian first).
-struct Plot3dFile {
-  std::vector<unsigned char> bytes;
-  std::array<int, 3> dims{};
-  bool big = true;
-};
-Plot3dFile openPlot3d(const std::filesystem::path& path, std::size_t headerFloats, std::size_t perPoint) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw FileError("'" + path.string() + "': cannot open: " + ec.message());
-  if (size < 12) throw FileError("'" + path.string() + "': header: shorter than the three dimensions");
-  std::ifstream in(path, std::ios::binary);
-  unsigned char head[12];
-  if (!in.read(reinterpret_cast<char*>(head), 12)) throw FileError("'" + path.string() + "': header: cannot read");
-  for (bool big : {true, false}) {
-    std::array<int, 3> d{};
-    bool ok = true;
-    std::uint64_t points = 1;
-    for (int a = 0; a < 3; ++a) {
-      const unsigned char* b = head + 4 * a;
-      const std::uint32_t u = big ? (std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3])
-                                  : (std::uint32_t(b[3]) << 24 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[1]) << 8 | b[0]);
-      ok = ok && u >= 2 && u <= (1u << 20);
-      d[a] = int(u);
-      points *= u;
-    }
-    const std::uint64_t need = 12 + 4 * (headerFloats + perPoint * points);
-    if (!ok || points > (1ull << 31) || need > size || size - need > 4096) continue;
-    Plot3dFile f;
-    f.dims = d;
-    f.big = big;
-    f.bytes.resize(std::size_t(size - 12));
-    if (!in.read(reinterpret_cast<char*>(f.bytes.data()), std::streamsize(f.bytes.size()))) {
-      throw FileError("'" + path.string() + "': data: cannot read");
-    }
-    // Some writers pad the file with zeros (bluntfinq.bin has 484 such bytes); anything
-    // else after the data means the dimensions are not what the writer meant.
-    for (std::size_t i = std::size_t(need - 12); i < f.bytes.size(); ++i) {
-      if (f.bytes[i] != 0) {
-        throw FileError("'" + path.string() + "': data: " + std::to_string(size - need) +
-                        " bytes after the data the dimensions describe, not all zero padding");
-      }
-    }
-    f.bytes.resize(std::size_t(need - 12));
-    return f;
-  }
-  throw FileError("'" + path.string() + "': header: the dimensions do not match the file's " + std::to_string(size) +
-                  " bytes in either byte order (expected a whole-grid 3D single-block file without record markers)");
-}
-
-float plot3dFloat(const Plot3dFile& f, std::size_t index) {
-  const unsigned char* b = f.bytes.data() + 4 * index;
-  const std::uint32_t u = f.big ? (std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3])
-                                : (std::uint32_t(b[3]) << 24 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[1]) << 8 | b[0]);
-  return std::bit_cast<float>(u);
-}
-
-}  // namespace
-
-std::shared_ptr<VectVolData> readPlot3d(const std::filesystem::path& xyz, const std::filesystem::path& q) {
-  const Plot3dFile g = openPlot3d(xyz, 0, 3), s = openPlot3d(q, 4, 5);
-  if (g.dims != s.dims) {
-    throw FileError("'" + q.string() + "': header: dimensions " + std::to_string(s.dims[0]) + "x" + std::to_string(s.dims[1]) +
-                    "x" + std::to_string(s.dims[2]) + " differ from the grid's " + std::to_string(g.dims[0]) + "x" +
-                    std::to_string(g.dims[1]) + "x" + std::to_string(g.dims[2]));
-  }
-  const std::size_t n = std::size_t(g.dims[0]) * g.dims[1] * g.dims[2];
-  std::vector<Vec3> nodes(n);
-  std::vector<float> velocity(3 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    nodes[i] = Vec3(plot3dFloat(g, i), plot3dFloat(g, n + i), plot3dFloat(g, 2 * n + i));
-    if (!isFinite(nodes[i])) throw FileError("'" + xyz.string() + "': point " + std::to_string(i) + " is not finite");
-    const double rho = plot3dFloat(s, 4 + i);
-    if (!(rho > 0.0) || !std::isfinite(rho)) {
-      throw FileError("'" + q.string() + "': density: point " + std::to_string(i) + " has density " + std::to_string(rho) +
-                      " (must be positive)");
-    }
-    for (int a = 0; a < 3; ++a) {
-      velocity[3 * i + a] = float(plot3dFloat(s, 4 + (1 + a) * n + i) / rho);
-      if (!std::isfinite(velocity[3 * i + a])) throw FileError("'" + q.string() + "': momentum: point " + std::to_string(i) + " is not finite");
-    }
-  }
-  return std::make_shared<VectVolData>(g.dims, std::move(nodes), std::move(velocity), q.filename().string());
-}
-
-void writeVtkVectors(const VectVolData& field, const std::filesystem::path& path) {
-  if (field.isAnalytic() || field.isCurvilinear()) {
-    throw InvalidArgument("writeVtkVectors: '" + field.name() + "' is not on a regular grid");
-  }
-  detail::writeAtomically(path, "writing vectors '" + path.string() + "'",
-                          [&](const std::filesystem::path& tmp, std::string& error) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) {
-      error = "cannot open for writing";
-      return false;
-    }
-    const Grid& g = field.grid();
-    out.precision(17);
-    out << "# vtk DataFile Version 3.0\n" << field.name() << "\nBINARY\nDATASET STRUCTURED_POINTS\n"
-        << "DIMENSIONS " << g.size[0] << ' ' << g.size[1] << ' ' << g.size[2] << "\nSPACING " << g.spacing.x
-        << ' ' << g.spacing.y << ' ' << g.spacing.z << "\nORIGIN " << g.origin.x << ' ' << g.origin.y << ' '
-        << g.origin.z << "\nPOINT_DATA " << g.sampleCount() << "\nVECTORS velocity float\n";
-    std::vector<char> bytes(field.samples().size() * 4);
-    for (std::size_t i = 0; i < field.samples().size(); ++i) {
-      std::uint32_t u = std::bit_cast<std::uint32_t>(field.samples()[i]);
-      if constexpr (std::endian::native == std::endian::little) u = __builtin_bswap32(u);  // VTK binary is big-endian
-      std::memcpy(&bytes[4 * i], &u, 4);
-    }
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out << '\n';
-    out.close();
-    return bool(out);
-  });
 }
 
 }  // namespace smurf

@@ -18,7 +18,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Half a cylindrical shell: radius 1..2, angle 0..pi, height 0..1, on ni x nj x nk points,
 // with the field `v` sampled at the points.
 template <class V>
-std::shared_ptr<VectVolData> shell(int ni, int nj, int nk, V v) {
+std::shared_ptr<SampledVectVolData> shell(int ni, int nj, int nk, V v) {
   std::vector<Vec3> nodes;
   std::vector<float> samples;
   for (int k = 0; k < nk; ++k)
@@ -29,7 +29,7 @@ std::shared_ptr<VectVolData> shell(int ni, int nj, int nk, V v) {
         const Vec3 w = v(nodes.back());
         samples.insert(samples.end(), {float(w.x), float(w.y), float(w.z)});
       }
-  return std::make_shared<VectVolData>(std::array<int, 3>{ni, nj, nk}, std::move(nodes), std::move(samples), "shell");
+  return std::make_shared<SampledVectVolData>(std::array<int, 3>{ni, nj, nk}, std::move(nodes), std::move(samples), "shell");
 }
 
 TEST(Curvilinear, LocationRoundTripsTheForwardMap) {
@@ -70,7 +70,7 @@ TEST(Curvilinear, AffineGridsInterpolateLinearFieldsExactly) {
         samples.insert(samples.end(), {float(w.x), float(w.y), float(w.z)});
       }
   std::vector<Vec3> copy = nodes;
-  const VectVolData f({6, 5, 4}, std::move(nodes), samples, "sheared");
+  const SampledVectVolData f({6, 5, 4}, std::move(nodes), samples, "sheared");
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(0.05, 0.95);
   for (int n = 0; n < 300; ++n) {
@@ -82,8 +82,8 @@ TEST(Curvilinear, AffineGridsInterpolateLinearFieldsExactly) {
     for (int i = 0; i < 3; ++i) EXPECT_LT(glm::length(s->jacobian[i] - A[i]), 1e-5);
   }
   copy[3] = Vec3(std::nan(""), 0, 0);
-  EXPECT_THROW(VectVolData({6, 5, 4}, copy, samples, "nan"), InvalidArgument);
-  EXPECT_THROW(VectVolData({6, 5, 3}, copy, samples, "count"), InvalidArgument);
+  EXPECT_THROW(SampledVectVolData({6, 5, 4}, copy, samples, "nan"), InvalidArgument);
+  EXPECT_THROW(SampledVectVolData({6, 5, 3}, copy, samples, "count"), InvalidArgument);
 }
 
 class CurvilinearFiles : public testing::TempDirTest {
@@ -142,7 +142,7 @@ TEST(Curvilinear, RealFlowFiles) {
   SMURF_REQUIRE_DATA("vectors");
   const auto dir = testing::dataDir() / "vectors";
   struct Case {
-    std::shared_ptr<VectVolData> f;
+    std::shared_ptr<SampledVectVolData> f;
     std::array<int, 3> dims;
   };
   const Case cases[] = {{readPlot3d(dir / "bluntfinxyz.bin", dir / "bluntfinq.bin"), {40, 32, 32}},

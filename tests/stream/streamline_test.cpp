@@ -27,7 +27,7 @@ const Bounds kBox{Vec3(-4, -4, -4), Vec3(4, 4, 40)};
 
 TEST(VectVolData, AnalyticValuesJacobiansAndDomain) {
   const auto v = VectVolData::analytic(screw(0.5), kBox, "screw");
-  EXPECT_TRUE(v->isAnalytic());
+  EXPECT_TRUE(v->asAnalytic() && !v->asSampled());
   const auto s = v->sample(Vec3(1, 2, 3));
   ASSERT_TRUE(s);
   EXPECT_EQ(s->value, Vec3(-2, 1, 0.5));
@@ -61,7 +61,7 @@ TEST(VectVolData, TrilinearReproducesLinearFields) {
         const Vec3 v = f(g.toWorld(Vec3(i, j, k)));
         samples.insert(samples.end(), {float(v.x), float(v.y), float(v.z)});
       }
-  const VectVolData v(g, samples, "linear");
+  const SampledVectVolData v(g, samples, "linear");
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> U(0, 1);
   for (int n = 0; n < 200; ++n) {
@@ -73,9 +73,9 @@ TEST(VectVolData, TrilinearReproducesLinearFields) {
     for (int i = 0; i < 3; ++i) EXPECT_LT(glm::length(s->jacobian[i] - A[i]), 1e-12);
   }
   EXPECT_FALSE(v.value(Vec3(-1.01, 0.5, 3)));
-  EXPECT_THROW(VectVolData(g, std::vector<float>(10), "short"), InvalidArgument);
+  EXPECT_THROW(SampledVectVolData(g, std::vector<float>(10), "short"), InvalidArgument);
   samples[7] = std::nanf("");
-  EXPECT_THROW(VectVolData(g, samples, "nan"), InvalidArgument);
+  EXPECT_THROW(SampledVectVolData(g, samples, "nan"), InvalidArgument);
 }
 
 class VectorFiles : public testing::TempDirTest {};
@@ -87,7 +87,7 @@ TEST_F(VectorFiles, VtkRoundTripAndBadInput) {
   g.origin = Vec3(10, 20, 30);
   std::vector<float> samples;
   for (std::size_t i = 0; i < 3 * g.sampleCount(); ++i) samples.push_back(float(i) * 0.25f - 3.0f);
-  const VectVolData v(g, samples, "v");
+  const SampledVectVolData v(g, samples, "v");
   writeVtkVectors(v, dir_ / "v.vtk");
   const auto back = readVtkVectors(dir_ / "v.vtk");
   EXPECT_EQ(back->grid().size, g.size);
@@ -117,7 +117,15 @@ TEST_F(VectorFiles, VtkRoundTripAndBadInput) {
   EXPECT_NE(message("d.vtk", bytes.substr(0, bytes.size() - 40)).find("data truncated"), std::string::npos);
   std::string scalarsOnly = head + "\n";
   EXPECT_NE(message("e.vtk", scalarsOnly.substr(0, scalarsOnly.find("VECTORS"))).find("no vector point data"), std::string::npos);
-  EXPECT_THROW(writeVtkVectors(*VectVolData::analytic(screw(1), kBox, "a"), dir_ / "x.vtk"), InvalidArgument);
+  // Analytic data has no grid to write (writeVtkVectors takes SampledVectVolData only); a
+  // curvilinear grid is not STRUCTURED_POINTS and is refused.
+  std::vector<Vec3> nodes;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) nodes.push_back(Vec3(i + 0.1 * j, j, k));
+  const SampledVectVolData curved({2, 2, 2}, nodes, std::vector<float>(24, 1.0f), "curved");
+  EXPECT_THROW(writeVtkVectors(curved, dir_ / "x.vtk"), InvalidArgument);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "x.vtk"));
 }
 
 TEST(VectVolData, RealCarotidFlow) {

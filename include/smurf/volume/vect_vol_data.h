@@ -44,33 +44,29 @@ struct VectorSample {
   std::array<Vec3, 3> jacobian{Vec3(0.0), Vec3(0.0), Vec3(0.0)};  ///< rows
 };
 
-/// A vector field over a domain: sampled on a regular grid and reconstructed trilinearly
-/// (the SMURF paper's case 3 data), or analytic (a dynamical system, case 4). Outside the
-/// domain (the grid's box, or the analytic domain box) the field is undefined: value() and
-/// sample() are empty there, which the integrators report as leaving the domain.
+class SampledVectVolData;
+class AnalyticVectVolData;
+
+/// A vector field v(x) over a domain: the common interface of sampled data
+/// (SampledVectVolData, on a regular or curvilinear grid: the SMURF paper's case 3) and
+/// analytic dynamical systems (AnalyticVectVolData, case 4). Every call here is defined for
+/// both. Outside the domain (the grid's cells, or the analytic domain box) the field is
+/// undefined: value() and sample() are empty there, which the integrators report as leaving
+/// the domain.
 ///
 /// Immutable after construction and safe for concurrent readers.
 class VectVolData {
  public:
-  /// Sampled data: three floats per grid point (x fastest, then y, then z). Throws
-  /// InvalidArgument for a bad grid, a count that does not match or a non-finite sample.
-  VectVolData(const Grid& grid, std::vector<float> samples, std::string name);
-  /// Sampled data on a curvilinear grid: `dims` points per axis (each >= 2), their world
-  /// positions `nodes` (i fastest) and three floats per point. Cells are the hexahedra of
-  /// neighbouring nodes, mapped trilinearly from computational space; the field is
-  /// interpolated trilinearly in computational space. Throws InvalidArgument for counts that
-  /// do not match or non-finite input.
-  VectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes, std::vector<float> samples,
-              std::string name);
-  /// Analytic data on `domain` (finite, non-empty). Throws InvalidArgument for a bad domain
-  /// or a field that is not finite at the domain's centre.
-  VectVolData(VectorFunction f, const Bounds& domain, std::string name);
-  /// Analytic data from a template callable `f(const Vec3T<T>&) -> Vec3T<T>`.
+  virtual ~VectVolData();
+  VectVolData(const VectVolData&) = delete;
+  VectVolData& operator=(const VectVolData&) = delete;
+
+  /// Analytic data from a template callable `f(const Vec3T<T>&) -> Vec3T<T>` on `domain`.
   template <class F>
-  static std::shared_ptr<VectVolData> analytic(F f, const Bounds& domain, std::string name) {
-    return std::make_shared<VectVolData>(VectorFunction::fromTemplate(std::move(f)), domain,
-                                         std::move(name));
-  }
+  static std::shared_ptr<AnalyticVectVolData> analytic(F f, const Bounds& domain, std::string name);
+  /// Analytic data from an opaque callable (derivatives by central differences).
+  static std::shared_ptr<AnalyticVectVolData> fromOpaque(std::function<Vec3(const Vec3&)> f,
+                                                         const Bounds& domain, std::string name);
   /// Ready-made analytic flows by name (see builtinNames()); InvalidArgument listing the
   /// names otherwise:
   /// - "abc": the Arnold-Beltrami-Childress flow (A = sqrt 3, B = sqrt 2, C = 1) on the
@@ -79,40 +75,66 @@ class VectVolData {
   /// - "screw": v = (-y, x, 0.2) on [-2, 2]^2 x [-1, 3] (a radial seed line sweeps a
   ///   helicoid);
   /// - "saddle": the linear field v = (x, -y, 0.3) on [-3, 3]^2 x [-1, 2].
-  static std::shared_ptr<VectVolData> builtin(const std::string& name);
+  static std::shared_ptr<AnalyticVectVolData> builtin(const std::string& name);
   static std::vector<std::string> builtinNames();
-  /// Analytic data from an opaque callable (derivatives by central differences).
-  static std::shared_ptr<VectVolData> fromOpaque(std::function<Vec3(const Vec3&)> f,
-                                                 const Bounds& domain, std::string name);
 
-  bool isAnalytic() const { return bool(f_.value); }
-  bool isCurvilinear() const { return !nodes_.empty(); }
   const std::string& name() const { return name_; }
-  /// The domain: the samples' box or the analytic domain.
+  /// The domain's box: the samples' box or the analytic domain.
   const Bounds& bounds() const { return bounds_; }
+  /// True inside bounds() (a curvilinear grid's cells may cover less: value() decides).
   bool contains(const Vec3& x) const;
-  /// The grid of sampled data: points per axis for both kinds; spacing and origin for the
-  /// regular kind only (size 0 for analytic data).
+  /// The largest finite sample magnitude (sampled data), or the largest |v| at the centre and
+  /// corners of the domain (analytic): the speed scale of default integration steps.
+  double maxSpeed() const { return maxSpeed_; }
+  /// v(x); empty outside the domain (or where an analytic field is not finite).
+  virtual std::optional<Vec3> value(const Vec3& x) const = 0;
+  /// v(x) and its Jacobian; empty outside the domain.
+  virtual std::optional<VectorSample> sample(const Vec3& x) const = 0;
+
+  /// The sampled data behind this field, or null for analytic data.
+  virtual const SampledVectVolData* asSampled() const { return nullptr; }
+  /// The analytic data behind this field, or null for sampled data.
+  virtual const AnalyticVectVolData* asAnalytic() const { return nullptr; }
+
+ protected:
+  explicit VectVolData(std::string name) : name_(std::move(name)) {}
+  Bounds bounds_;
+  std::string name_;
+  double maxSpeed_ = 0.0;
+};
+
+/// A vector field sampled on a regular or a curvilinear grid, reconstructed trilinearly.
+class SampledVectVolData final : public VectVolData {
+ public:
+  /// Regular grid: three floats per grid point (x fastest, then y, then z). Throws
+  /// InvalidArgument for a bad grid, a count that does not match or a non-finite sample.
+  SampledVectVolData(const Grid& grid, std::vector<float> samples, std::string name);
+  /// Curvilinear grid: `dims` points per axis (each >= 2), their world positions `nodes` (i
+  /// fastest) and three floats per point. Cells are the hexahedra of neighbouring nodes,
+  /// mapped trilinearly from computational space; the field is interpolated trilinearly in
+  /// computational space. Throws InvalidArgument for counts that do not match or non-finite
+  /// input.
+  SampledVectVolData(const std::array<int, 3>& dims, std::vector<Vec3> nodes, std::vector<float> samples,
+                     std::string name);
+  ~SampledVectVolData() override;
+
+  std::optional<Vec3> value(const Vec3& x) const override;
+  std::optional<VectorSample> sample(const Vec3& x) const override;
+  const SampledVectVolData* asSampled() const override { return this; }
+
+  bool isCurvilinear() const { return !nodes_.empty(); }
+  /// Points per axis (both kinds); spacing and origin for the regular kind only.
   const Grid& grid() const { return grid_; }
-  /// World positions of a curvilinear grid's points (empty otherwise).
+  /// World positions of a curvilinear grid's points (empty for a regular grid).
   const std::vector<Vec3>& nodes() const { return nodes_; }
   /// The continuous grid index (i + xi, j + eta, k + zeta) of a world position: for a
   /// curvilinear grid by Newton's method on the trilinear map of a cell, walking from the
   /// cell this thread found last and, failing that, from the cells a coarse spatial index
-  /// lists for the position; for a regular grid directly. Empty outside the grid (and for
-  /// analytic data).
+  /// lists for the position; for a regular grid directly. Empty outside the grid.
   std::optional<Vec3> locate(const Vec3& x) const;
   /// The world position of a continuous grid index (the forward map; clamped to the grid).
   Vec3 toWorld(const Vec3& index) const;
   const std::vector<float>& samples() const { return samples_; }
-  /// The largest finite sample magnitude (sampled data), or the largest |v| at the centre and
-  /// corners of the domain (analytic): the speed scale of default integration steps.
-  double maxSpeed() const { return maxSpeed_; }
-
-  /// v(x); empty outside the domain (or where an analytic field is not finite).
-  std::optional<Vec3> value(const Vec3& x) const;
-  /// v(x) and its Jacobian; empty outside the domain.
-  std::optional<VectorSample> sample(const Vec3& x) const;
 
  private:
   struct Locator;
@@ -122,27 +144,28 @@ class VectVolData {
   std::vector<float> samples_;
   std::vector<Vec3> nodes_;
   std::shared_ptr<const Locator> locator_;
-  VectorFunction f_;
-  Bounds bounds_;
-  std::string name_;
-  double maxSpeed_ = 0.0;
 };
 
-/// The VECTORS array `field` (empty: the first) of a VTK legacy STRUCTURED_POINTS or
-/// STRUCTURED_GRID (curvilinear) file, ASCII or BINARY. FileError naming the file, the field
-/// and the problem otherwise.
-std::shared_ptr<VectVolData> readVtkVectors(const std::filesystem::path& path,
-                                            const std::string& field = "");
-/// A PLOT3D whole-grid pair: `xyz` holds ni nj nk (int32) then x, y, z of every point
-/// (float32), `q` holds ni nj nk, the four floats mach, alpha, reynolds, time, then density,
-/// x/y/z momentum and energy of every point; single block, 3D, no iblank, no Fortran record
-/// markers, either byte order (detected from the dimensions); up to 4 KiB of zero padding
-/// after the data is accepted. The velocity is momentum /
-/// density. FileError naming the file and the field otherwise (sizes are checked against
-/// the files before anything is allocated).
-std::shared_ptr<VectVolData> readPlot3d(const std::filesystem::path& xyz, const std::filesystem::path& q);
-/// Writes sampled vector data as a BINARY VTK legacy STRUCTURED_POINTS file with one VECTORS
-/// array named "velocity" (whole or not at all).
-void writeVtkVectors(const VectVolData& field, const std::filesystem::path& path);
+/// An analytic vector field (a dynamical system) on a finite box.
+class AnalyticVectVolData final : public VectVolData {
+ public:
+  /// Throws InvalidArgument for a missing function, a bad domain or a field that is not
+  /// finite at the domain's centre.
+  AnalyticVectVolData(VectorFunction f, const Bounds& domain, std::string name);
+  ~AnalyticVectVolData() override;
+
+  std::optional<Vec3> value(const Vec3& x) const override;
+  std::optional<VectorSample> sample(const Vec3& x) const override;
+  const AnalyticVectVolData* asAnalytic() const override { return this; }
+  const VectorFunction& function() const { return f_; }
+
+ private:
+  VectorFunction f_;
+};
+
+template <class F>
+std::shared_ptr<AnalyticVectVolData> VectVolData::analytic(F f, const Bounds& domain, std::string name) {
+  return std::make_shared<AnalyticVectVolData>(VectorFunction::fromTemplate(std::move(f)), domain, std::move(name));
+}
 
 }  // namespace smurf
