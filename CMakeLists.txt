@@ -2,29 +2,34 @@ cmake_minimum_required(VERSION 3.20)
 project(smurf VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "One interface to every kind of surface: ray hits, normals, curvature")
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# The targets carry their own C++20 requirement (compile features); a parent project that
+# adds smurf with add_subdirectory keeps its own build type, flags and output folders, and
+# gets no tests, examples or benchmarks unless it asks for them.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  find_program(CCACHE_PROGRAM ccache)
+  if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  endif()
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 endif()
 
-option(BUILD_SHARED_LIBS "Build smurf as a shared library" ON)
-option(SMURF_BUILD_TESTS "Build the unit tests" ON)
-option(SMURF_BUILD_EXAMPLES "Build the example programs" ON)
-option(SMURF_BUILD_BENCH "Build the benchmark programs" ON)
+option(BUILD_SHARED_LIBS "Build smurf as shared libraries" ON)
+option(SMURF_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(SMURF_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
+option(SMURF_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(SMURF_BUILD_TOOL "Build the smurf command-line tool" ON)
 set(SMURF_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real datasets (tests skip only when it is absent and CI is not set)")
 
-find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-endif()
-
 include(GNUInstallDirs)
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
-set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 find_package(glm CONFIG REQUIRED)
@@ -40,7 +45,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(SMURF_BUILD_TOOL OR SMURF_BUILD_TESTS)
+  add_subdirectory(apps)
+endif()
 if(SMURF_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
@@ -56,17 +63,20 @@ endif()
 # --- installable package: smurf::smurf -------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/smurf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS smurf EXPORT smurfTargets
+get_property(smurf_components GLOBAL PROPERTY SMURF_COMPONENTS)
+install(TARGETS ${smurf_components} smurf EXPORT smurfTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS smurf_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET smurf_tool)
+  install(TARGETS smurf_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 set(SMURF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smurf)
 install(EXPORT smurfTargets NAMESPACE smurf:: DESTINATION ${SMURF_CMAKE_DIR})
 configure_package_config_file(cmake/smurfConfig.cmake.in
-  "${CMAKE_BINARY_DIR}/smurfConfig.cmake" INSTALL_DESTINATION ${SMURF_CMAKE_DIR})
-write_basic_package_version_file("${CMAKE_BINARY_DIR}/smurfConfigVersion.cmake"
+  "${PROJECT_BINARY_DIR}/smurfConfig.cmake" INSTALL_DESTINATION ${SMURF_CMAKE_DIR})
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/smurfConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
-install(FILES "${CMAKE_BINARY_DIR}/smurfConfig.cmake" "${CMAKE_BINARY_DIR}/smurfConfigVersion.cmake"
+install(FILES "${PROJECT_BINARY_DIR}/smurfConfig.cmake" "${PROJECT_BINARY_DIR}/smurfConfigVersion.cmake"
         DESTINATION ${SMURF_CMAKE_DIR})

@@ -1,69 +1,85 @@
-add_library(smurf
-  core/bounds.cpp
-  core/curvature.cpp
-  core/hit_list.cpp
-  core/ray.cpp
-  core/smurf.cpp
-  core/smurf_set.cpp
-  core/vec.cpp
-  core/atomic_write.cpp
-  core/large_arrays.cpp
-  math/scalar_function.cpp
-  analytic/implicit_smurf.cpp
-  analytic/parametric_smurf.cpp
-  analytic/library.cpp
-  volume/scal_vol_data.cpp
-  volume/readers.cpp
-  volume/vect_vol_data.cpp
-  volume/vector_readers.cpp
-  stream/streamline.cpp
-  stream/stream_surface.cpp
-  stream/stream_smurf.cpp
-  npr/curvature_lines.cpp
-  npr/line_art.cpp
-  npr/ink_raster.cpp
-  npr/outlines.cpp
-  npr/polyline.cpp
-  iso/iso_smurf.cpp
-  mesh/mesh_io.cpp
-  mesh/poly_smurf.cpp
-  mesh/mesh_topology.cpp
-  mesh/vertex_faces.cpp
-  mesh/mesh_geometry.cpp
-  mesh/mesh_curvature.cpp
-  mesh/reference_meshes.cpp
-  scene/scene_file.cpp
-  render/camera.cpp
-  render/colormap.cpp
-  render/image.cpp
-  render/parallel.cpp
-  render/renderer.cpp
-)
-add_library(smurf::smurf ALIAS smurf)
-set_target_properties(smurf PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-                                       EXPORT_NAME smurf)
-target_include_directories(smurf PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(smurf PUBLIC cxx_std_20)
+# The library in components, one per family (DESIGN.md's dependency order): a program links
+# only what it uses. smurf::smurf is all of them.
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
-target_link_libraries(smurf PUBLIC glm::glm PRIVATE TBB::tbb ZLIB::ZLIB nlohmann_json::nlohmann_json embree)
+
+# smurf_component(name SOURCES ... PUBLIC deps... PRIVATE deps...)
+function(smurf_component name)
+  cmake_parse_arguments(C "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(smurf_${name} ${C_SOURCES})
+  add_library(smurf::${name} ALIAS smurf_${name})
+  set_target_properties(smurf_${name} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                                 EXPORT_NAME ${name})
+  target_include_directories(smurf_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(smurf_${name} PUBLIC cxx_std_20)
+  target_compile_options(smurf_${name} PRIVATE ${SMURF_WARNINGS})
+  target_link_libraries(smurf_${name} PUBLIC ${C_PUBLIC} PRIVATE ${C_PRIVATE})
+  if(BUILD_SHARED_LIBS AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    # Each component names every component it uses: a missing one fails here, not in a user's link.
+    target_link_options(smurf_${name} PRIVATE "LINKER:--no-undefined")
+  endif()
+  set_property(GLOBAL APPEND PROPERTY SMURF_COMPONENTS smurf_${name})
+endfunction()
+
+# core: rays, hit lists, points, curvature, sets; math; analytic surfaces.
+smurf_component(core
+  SOURCES core/bounds.cpp core/curvature.cpp core/hit_list.cpp core/ray.cpp core/smurf.cpp
+          core/smurf_set.cpp core/vec.cpp core/atomic_write.cpp core/large_arrays.cpp
+          math/scalar_function.cpp
+          analytic/implicit_smurf.cpp analytic/parametric_smurf.cpp analytic/library.cpp
+  PUBLIC glm::glm)
+# volume: scalar and vector fields, their readers, iso-surfaces.
+smurf_component(volume
+  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+          iso/iso_smurf.cpp
+  PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
+# mesh: triangle meshes, Embree ray casting, mesh curvature.
+smurf_component(mesh
+  SOURCES mesh/mesh_io.cpp mesh/poly_smurf.cpp mesh/mesh_topology.cpp mesh/vertex_faces.cpp
+          mesh/mesh_geometry.cpp mesh/mesh_curvature.cpp mesh/reference_meshes.cpp
+  PUBLIC smurf::core PRIVATE embree TBB::tbb)
+# stream: streamlines and stream surfaces (a pre-integrated stream surface is a mesh).
+smurf_component(stream
+  SOURCES stream/streamline.cpp stream/stream_surface.cpp stream/stream_smurf.cpp
+  PUBLIC smurf::core smurf::volume smurf::mesh)
+# render: cameras, images, parallel pixel loops, the renderer.
+smurf_component(render
+  SOURCES render/camera.cpp render/colormap.cpp render/image.cpp render/parallel.cpp render/renderer.cpp
+  PUBLIC smurf::core PRIVATE TBB::tbb)
+# npr: curvature lines and line art (through any Smurf; the mesh path needs the mesh).
+smurf_component(npr
+  SOURCES npr/curvature_lines.cpp npr/line_art.cpp npr/ink_raster.cpp npr/outlines.cpp npr/polyline.cpp
+  PUBLIC smurf::core smurf::mesh smurf::render PRIVATE TBB::tbb)
+# scene: JSON scene files of every kind of surface.
+smurf_component(scene
+  SOURCES scene/scene_file.cpp
+  PUBLIC smurf::core smurf::volume smurf::mesh smurf::stream smurf::render PRIVATE nlohmann_json::nlohmann_json)
+
 # Image files go through OpenImageIO, which brings about 260 shared libraries; loading them
 # took 0.5 s at the start of every program linked with smurf. The shared build keeps the codec
-# in a module next to libsmurf, loaded on the first image read or written; a static build
-# links it in.
+# in a module next to libsmurf_render, loaded on the first image read or written; a static
+# build links it in.
 if(BUILD_SHARED_LIBS)
   add_library(smurf_oiio MODULE render/oiio_codec.cpp)
-  target_link_libraries(smurf_oiio PRIVATE PkgConfig::OIIO)
+  target_include_directories(smurf_oiio PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(smurf_oiio PRIVATE PkgConfig::OIIO glm::glm)
+  target_compile_features(smurf_oiio PRIVATE cxx_std_20)
   target_compile_options(smurf_oiio PRIVATE ${SMURF_WARNINGS})
-  target_compile_definitions(smurf PRIVATE SMURF_IMAGE_MODULE="$<TARGET_FILE_NAME:smurf_oiio>")
-  target_link_libraries(smurf PRIVATE ${CMAKE_DL_LIBS})
-  add_dependencies(smurf smurf_oiio)
+  target_compile_definitions(smurf_render PRIVATE SMURF_IMAGE_MODULE="$<TARGET_FILE_NAME:smurf_oiio>")
+  target_link_libraries(smurf_render PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(smurf_render smurf_oiio)
   install(TARGETS smurf_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 else()
-  target_sources(smurf PRIVATE render/oiio_codec.cpp)
-  target_link_libraries(smurf PRIVATE PkgConfig::OIIO)
+  target_sources(smurf_render PRIVATE render/oiio_codec.cpp)
+  target_link_libraries(smurf_render PRIVATE PkgConfig::OIIO)
 endif()
-target_compile_options(smurf PRIVATE ${SMURF_WARNINGS})
+
+# smurf::smurf: everything.
+add_library(smurf INTERFACE)
+add_library(smurf::smurf ALIAS smurf)
+set_target_properties(smurf PROPERTIES EXPORT_NAME smurf)
+target_link_libraries(smurf INTERFACE smurf::core smurf::volume smurf::mesh smurf::stream smurf::render
+                                      smurf::npr smurf::scene)

@@ -24,7 +24,7 @@ add_test(NAME tool_render_png
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_render_test.cmake)
 if(BUILD_SHARED_LIBS)
   add_test(NAME tool_image_module_missing
-           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DLIB=$<TARGET_SONAME_FILE:smurf>
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DLIB=$<TARGET_SONAME_FILE:smurf_render>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/module_missing
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/image_module_missing_test.cmake)
 endif()
@@ -38,13 +38,14 @@ set_tests_properties(tool_bad_size PROPERTIES PASS_REGULAR_EXPRESSION "--size: e
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
 set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
 
-# The installed package, used from an outside project through find_package(smurf).
+# The installed package, shared and static, used from outside projects through
+# find_package(smurf), all of it and the core component alone.
 add_test(NAME package_find_package
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSMURF_SOURCE=${PROJECT_SOURCE_DIR}
                  -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_check
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
-set_tests_properties(package_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(package_find_package PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
 
 # The examples run and write their pictures.
 if(SMURF_BUILD_EXAMPLES)

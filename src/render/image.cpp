@@ -75,7 +75,7 @@ void Image::drawLine(double x0, double y0, double x1, double y1, const Vec3& rgb
 namespace {
 
 // The codec's entry points: in the shared build from the module libsmurf_oiio.so next to
-// libsmurf (loaded on first use; see oiio_codec.cpp for why), in a static build linked in.
+// libsmurf_render (loaded on first use; see oiio_codec.cpp for why), in a static build linked in.
 struct Codec {
   decltype(&smurf_oiio_write) write = nullptr;
   decltype(&smurf_oiio_read) read = nullptr;
@@ -88,7 +88,7 @@ const Codec& codec(const std::string& where) {
     Codec c;
     Dl_info self{};
     if (!dladdr(reinterpret_cast<const void*>(&writeImage), &self) || !self.dli_fname) {
-      loadError = "cannot find where libsmurf was loaded from";
+      loadError = "cannot find where libsmurf_render was loaded from";
       return c;
     }
     const std::filesystem::path module = std::filesystem::path(self.dli_fname).parent_path() / SMURF_IMAGE_MODULE;

@@ -1,5 +1,5 @@
 // Image files through OpenImageIO, behind a C interface (see oiio_codec.h). In the shared
-// build this file is its own module, libsmurf_oiio.so, which libsmurf loads on the first
+// build this file is its own module, libsmurf_oiio.so, which libsmurf_render loads on the first
 // image it reads or writes: OpenImageIO brings about 260 shared libraries with it (OpenCV,
 // FFmpeg, DCMTK, GStreamer, ...), and loading them took 0.5 s at the start of every program
 // linked with smurf, whether it touched an image or not.

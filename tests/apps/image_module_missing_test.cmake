@@ -1,4 +1,4 @@
-# libsmurf loads its image codec (libsmurf_oiio.so) from its own folder on the first image.
+# libsmurf_render loads its image codec (libsmurf_oiio.so) from its own folder on the first image.
 # A copy of the library in a folder without the module: `smurf render` must fail with exit
 # code 1 and a message that names the module, and leave no image behind.
 include("${CMAKE_CURRENT_LIST_DIR}/tool_checks.cmake")

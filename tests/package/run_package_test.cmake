@@ -1,34 +1,70 @@
-# Installs the build tree into a temporary prefix, then configures, builds and runs the
-# outside project in tests/package against it.
+# The installed package, used from outside: for the shared build tree BUILD_DIR and for a
+# static build of the same sources made here, install into a temporary prefix, then build and
+# run two outside projects against it: tests/package (everything, smurf::smurf) and
+# tests/package/core_only (COMPONENTS core). What core_only links is inspected: no Embree,
+# no OpenImageIO, no oneTBB, and (shared) no other smurf component.
+#   cmake -DBUILD_DIR=... -DSMURF_SOURCE=... -DSOURCE_DIR=tests/package -DWORK_DIR=... -P run_package_test.cmake
 file(REMOVE_RECURSE "${WORK_DIR}")
-set(prefix "${WORK_DIR}/prefix")
-execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}"
-                RESULT_VARIABLE rc OUTPUT_QUIET)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "cmake --install failed (${rc})")
-endif()
-foreach(f include/smurf/smurf.h bin/smurf)
-  if(NOT EXISTS "${prefix}/${f}")
-    message(FATAL_ERROR "not installed: ${f}")
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
   endif()
-endforeach()
-execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SOURCE_DIR}" -B "${WORK_DIR}/build"
-                        "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "configuring the outside project failed:\n${out}\n${err}")
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+# Builds and runs both outside projects against `prefix`; checks what core_only needs.
+function(check_install kind prefix)
+  foreach(f include/smurf/smurf.h lib/cmake/smurf/smurfConfig.cmake)
+    if(NOT EXISTS "${prefix}/${f}")
+      message(FATAL_ERROR "${kind} install: not installed: ${f}")
+    endif()
+  endforeach()
+  foreach(project package core_only)
+    if(project STREQUAL "package")
+      set(src "${SOURCE_DIR}")
+      set(exe package_check)
+    else()
+      set(src "${SOURCE_DIR}/core_only")
+      set(exe core_only)
+    endif()
+    set(bin "${WORK_DIR}/${kind}-${project}")
+    run("${kind}: configuring ${project}" "${CMAKE_COMMAND}" -S "${src}" -B "${bin}"
+        "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release)
+    run("${kind}: building ${project}" "${CMAKE_COMMAND}" --build "${bin}")
+    run("${kind}: running ${exe}" "${bin}/${exe}")
+    message(STATUS "${kind}: ${run_output}")
+  endforeach()
+  run("${kind}: readelf" readelf -d "${WORK_DIR}/${kind}-core_only/core_only")
+  string(REGEX MATCHALL "Shared library: \\[[^]]*\\]" needed "${run_output}")
+  message(STATUS "${kind}: core_only needs ${needed}")
+  set(forbidden "embree" "OpenImageIO" "tbb" "smurf_mesh" "smurf_render" "smurf_volume" "smurf_npr")
+  foreach(lib IN LISTS forbidden)
+    if(needed MATCHES "${lib}")
+      message(FATAL_ERROR "${kind}: a program using only smurf::core links ${lib}: ${needed}")
+    endif()
+  endforeach()
+  if(kind STREQUAL "shared" AND NOT needed MATCHES "smurf_core")
+    message(FATAL_ERROR "shared: core_only does not link libsmurf_core: ${needed}")
+  endif()
+endfunction()
+
+# Shared: the build tree under test.
+set(shared "${WORK_DIR}/shared-prefix")
+run("cmake --install (shared)" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${shared}")
+check_install(shared "${shared}")
+run("the installed tool" "${shared}/bin/smurf" surfaces)
+if(NOT run_output MATCHES "tanglecube")
+  message(FATAL_ERROR "the installed tool does not list the surfaces: ${run_output}")
 endif()
-execute_process(COMMAND "${CMAKE_COMMAND}" --build "${WORK_DIR}/build"
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "building the outside project failed:\n${out}\n${err}")
-endif()
-execute_process(COMMAND "${WORK_DIR}/build/package_check" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-message(STATUS "${out}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the outside program failed (${rc}): ${out}")
-endif()
-execute_process(COMMAND "${prefix}/bin/smurf" surfaces RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "tanglecube")
-  message(FATAL_ERROR "the installed tool does not run (${rc}): ${out}")
-endif()
+
+# Static: the library alone from the same sources.
+set(static "${WORK_DIR}/static-prefix")
+run("configuring the static build" "${CMAKE_COMMAND}" -S "${SMURF_SOURCE}" -B "${WORK_DIR}/static-build"
+    -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=OFF -DSMURF_BUILD_TESTS=OFF -DSMURF_BUILD_EXAMPLES=OFF
+    -DSMURF_BUILD_BENCH=OFF -DSMURF_BUILD_TOOL=OFF)
+cmake_host_system_information(RESULT cores QUERY NUMBER_OF_LOGICAL_CORES)
+run("building the static library" "${CMAKE_COMMAND}" --build "${WORK_DIR}/static-build" -j ${cores})
+run("cmake --install (static)" "${CMAKE_COMMAND}" --install "${WORK_DIR}/static-build" --prefix "${static}")
+check_install(static "${static}")

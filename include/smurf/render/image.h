@@ -38,7 +38,7 @@ class Image {
 
 /// Writes `image` to `path` through OpenImageIO; the format follows the extension (.png,
 /// .exr, .tif, .jpg, ...). In the shared build OpenImageIO lives in the module
-/// libsmurf_oiio.so installed next to libsmurf and loaded on the first image read or
+/// libsmurf_oiio.so installed next to libsmurf_render and loaded on the first image read or
 /// written (so programs that write no image do not load its 260 libraries).
 /// 8-bit formats get values clamped to [0, 1] and quantised; .exr keeps the floats. The
 /// file is written under a temporary name in the same folder and renamed when complete, so
