@@ -51,7 +51,8 @@ smurf_component(render
   PUBLIC smurf::core PRIVATE TBB::tbb)
 # npr: curvature lines and line art (through any Smurf; the mesh path needs the mesh).
 smurf_component(npr
-  SOURCES npr/curvature_lines.cpp npr/line_art.cpp npr/ink_raster.cpp npr/outlines.cpp npr/polyline.cpp
+  SOURCES npr/curvature_lines.cpp npr/line_art.cpp npr/visibility.cpp npr/hatching.cpp npr/tone.cpp
+          npr/svg_writer.cpp npr/ink_raster.cpp npr/outlines.cpp npr/polyline.cpp
   PUBLIC smurf::core smurf::mesh smurf::render PRIVATE TBB::tbb)
 # scene: JSON scene files of every kind of surface.
 smurf_component(scene

@@ -1,0 +1,110 @@
+// Tone matching (see tone.h).
+
+#include "tone.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "../core/random.h"
+#include "../core/thread_leases.h"
+#include "hatching.h"
+#include "ink_raster.h"
+#include "polyline.h"
+
+namespace smurf::detail {
+
+// Tone matching: the picture's target ink per pixel is the darkness of the surface seen there
+// (0 where no surface is seen, or only a culled back face). Hatching candidates are taken in
+// a shuffled order and each is drawn only along the runs of points where the ink already on
+// the paper, averaged over a small window, is below the target averaged over the same
+// window; runs shorter than the shortest stroke kept are dropped. Outlines go first, so
+// that the hatching makes up only what they leave.
+void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided,
+               double strokeLength, std::vector<Stroke>& strokes) {
+  const int W = camera.width(), H = camera.height();
+  std::vector<double> target(std::size_t(W) * H, 0.0);
+  ParallelOptions po;
+  po.threads = o.threads;
+  const detail::ThreadLeases leases(surface);
+  parallelForPixels(W, H, [&](int x, int y) {
+    const Ray ray = camera.ray(x + 0.5, y + 0.5);
+    const auto p = leases.local().firstHit(ray);
+    if (!p || !p->normalDefined()) return;  // a singular point has no tone
+    const Vec3 n = p->normal(), toEye = -ray.direction;
+    const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
+    if (facing <= o.backfaceThreshold) return;
+    target[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
+  }, po);
+  // Window means of the target from its summed-area table.
+  std::vector<double> sat(std::size_t(W + 1) * (H + 1), 0.0);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      sat[std::size_t(y + 1) * (W + 1) + x + 1] = target[std::size_t(y) * W + x] + sat[std::size_t(y) * (W + 1) + x + 1] +
+                                                  sat[std::size_t(y + 1) * (W + 1) + x] - sat[std::size_t(y) * (W + 1) + x];
+    }
+  }
+  const int R = o.toneWindow;
+  auto meanTarget = [&](double px, double py) {
+    const int cx = int(std::floor(px)), cy = int(std::floor(py));
+    const int x0 = std::clamp(cx - R, 0, W), x1 = std::clamp(cx + R + 1, 0, W);
+    const int y0 = std::clamp(cy - R, 0, H), y1 = std::clamp(cy + R + 1, 0, H);
+    if (x1 <= x0 || y1 <= y0) return 0.0;
+    const double sum = sat[std::size_t(y1) * (W + 1) + x1] - sat[std::size_t(y0) * (W + 1) + x1] -
+                       sat[std::size_t(y1) * (W + 1) + x0] + sat[std::size_t(y0) * (W + 1) + x0];
+    return sum / double((x1 - x0) * (y1 - y0));
+  };
+  detail::InkRaster ink(W, H);
+  std::vector<Stroke> out;
+  std::vector<std::size_t> hatching;
+  for (std::size_t i = 0; i < strokes.size(); ++i) {
+    if (strokes[i].kind != StrokeKind::Hatching) {
+      ink.draw(strokes[i].points, o.strokeWidthPixels * kindWidth(strokes[i].kind));
+    } else {
+      hatching.push_back(i);
+    }
+  }
+  detail::SplitMix64 rng(o.seed ^ 0x746f6e65ull);  // "tone"
+  for (std::size_t i = hatching.size(); i > 1; --i) {  // Fisher-Yates
+    std::swap(hatching[i - 1], hatching[std::size_t(rng.uniform() * double(i))]);
+  }
+  // The shortest run kept: the paper's truncation, in pixels at the stroke's depth.
+  auto pixelLength = [](const Stroke& st) { return detail::polylineLength(st.points); };
+  for (std::size_t i : hatching) {
+    const Stroke& st = strokes[i];
+    const double worldLength = [&] {
+      double l = 0.0;
+      for (std::size_t k = 1; k < st.world.size(); ++k) l += glm::length(st.world[k] - st.world[k - 1]);
+      return l;
+    }();
+    const double shortest = worldLength > 0.0 ? o.minFraction * strokeLength * pixelLength(st) / worldLength : 0.0;
+    Stroke run{StrokeKind::Hatching, {}, {}, {}};
+    auto flush = [&] {
+      if (run.points.size() >= 2 && pixelLength(run) >= std::max(1.0, shortest)) {
+        ink.draw(run.points, o.strokeWidthPixels, run.widths.empty() ? nullptr : &run.widths);
+        out.push_back(run);
+      }
+      run.points.clear();
+      run.world.clear();
+      run.widths.clear();
+    };
+    for (std::size_t k = 0; k < st.points.size(); ++k) {
+      const auto [x, y] = st.points[k];
+      // Drawn where a stroke through the window brings its ink closer to the target: the
+      // ink is below it by more than half of what one stroke adds (width / window side).
+      if (ink.meanInk(x, y, R) + 0.5 * o.strokeWidthPixels / (2 * R + 1) < meanTarget(x, y)) {
+        run.points.push_back(st.points[k]);
+        run.world.push_back(st.world[k]);
+        if (!st.widths.empty()) run.widths.push_back(st.widths[k]);
+      } else {
+        flush();
+      }
+    }
+    flush();
+  }
+  for (Stroke& st : strokes) {
+    if (st.kind != StrokeKind::Hatching) out.push_back(std::move(st));
+  }
+  strokes = std::move(out);
+}
+
+}  // namespace smurf::detail

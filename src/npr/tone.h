@@ -1,0 +1,19 @@
+#pragma once
+// Line art's tone matching: hatching cut so that the picture's ink follows the shading.
+
+#include <vector>
+
+#include "smurf/npr/line_art.h"
+
+namespace smurf::detail {
+
+// Tone matching: the picture's target ink per pixel is the darkness of the surface seen there
+// (0 where no surface is seen, or only a culled back face). Hatching candidates are taken in
+// a shuffled order and each is drawn only along the runs of points where the ink already on
+// the paper, averaged over a small window, is below the target averaged over the same
+// window; runs shorter than the shortest stroke kept are dropped. Outlines go first, so
+// that the hatching makes up only what they leave.
+void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided,
+               double strokeLength, std::vector<Stroke>& strokes);
+
+}  // namespace smurf::detail
