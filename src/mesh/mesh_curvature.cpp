@@ -8,16 +8,13 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <numbers>
 #include <optional>
 #include <span>
 
-#include "../core/atomic_write.h"
 #include "../core/large_arrays.h"
 #include "../math/least_squares.h"
 #include "smurf/core/error.h"
@@ -706,38 +703,6 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
   });
   for (const Workspace& w : workspaces) out.fallbacks += w.fallbacks;
   return out;
-}
-
-void writeCurvatureCsv(const MeshCurvature& c, const std::filesystem::path& path) {
-  detail::writeAtomically(path, "writing curvature '" + path.string() + "'",
-                          [&](const std::filesystem::path& tmp, std::string& error) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) {
-      error = "cannot open for writing";
-      return false;
-    }
-    out << "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary\n";
-    std::string line;
-    char buf[32];
-    auto number = [&](double x) {
-      const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
-      line.append(buf, r.ptr);
-      line += ',';
-    };
-    for (std::size_t v = 0; v < c.curvature.size(); ++v) {
-      line.clear();
-      const Curvature& k = c.curvature[v];
-      if (k.defined) {
-        for (double x : {k.k1, k.k2, k.dir1.x, k.dir1.y, k.dir1.z, k.dir2.x, k.dir2.y, k.dir2.z}) number(x);
-      } else {
-        line += "nan,nan,nan,nan,nan,nan,nan,nan,";
-      }
-      line += v < c.boundary.size() && c.boundary[v] ? "1\n" : "0\n";
-      out << line;
-    }
-    out.close();
-    return bool(out);
-  });
 }
 
 }  // namespace smurf
