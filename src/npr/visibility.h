@@ -20,7 +20,7 @@ namespace smurf::detail {
 class Visibility {
  public:
   Visibility(const Smurf& surface, const Camera& camera, const LineArtOptions& o)
-      : surface_(surface), leases_(surface), camera_(camera), tolerance_(2e-3 * surface.bounds().diagonal()),
+      : leases_(surface), camera_(camera), tolerance_(2e-3 * surface.bounds().diagonal()),
         buffered_(o.visibility == StrokeVisibility::DepthBuffer) {
     if (!buffered_) return;
     const int W = camera.width(), H = camera.height();
@@ -51,8 +51,7 @@ class Visibility {
   }
 
  private:
-  const Smurf& surface_;
-  detail::ThreadLeases leases_;
+  detail::ThreadLeases leases_;  // the surface, one lease per worker thread
   const Camera& camera_;
   double tolerance_;
   bool buffered_;

@@ -172,7 +172,7 @@ TEST(Undefined, DegenerateParameterisationHasNoNormalAndNoCurvature) {
   const auto line = AnaSmurf::parametric(
       [](const auto& u, const auto& v) {
         using T = std::decay_t<decltype(u)>;
-        return Vec3T<T>(u, v * 0.0, v * 0.0);
+        return Vec3T<T>{u, v * 0.0, v * 0.0};
       },
       ParamDomain{}, {}, "degenerate");
   const auto points = line->parameterGrid(4);
