@@ -87,7 +87,9 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// its normal and `direction` cuts the surface in a curve; the result is the point on
   /// that curve at curve length `distance` from `from`, on the side most aligned with
   /// `direction`. Empty when the curve ends first (the surface's domain or box ends, a
-  /// mesh boundary) or `direction` is parallel to the normal. distance >= 0.
+  /// mesh boundary), `direction` is parallel to the normal, or the normal at `from` is
+  /// undefined. distance >= 0. Throws InvalidArgument for a point this surface does not own
+  /// (naming both surfaces), a non-finite or zero direction, or a bad distance.
   std::optional<SmurfPoint> step(const SmurfPoint& from, const Vec3& direction,
                                  double distance) const;
 
@@ -110,8 +112,8 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// The parameters of a point of this surface in its own parameterisation; empty for a
   /// surface without one. Throws InvalidArgument for a point of another surface.
   std::optional<std::array<double, 2>> parametersOf(const SmurfPoint& p) const;
-  /// The triangle mesh behind this surface when it is one (the mesh fast paths of line art
-  /// and curvature lines take it), else null.
+  /// The triangle mesh behind this surface when it is one (lineArt takes its mesh path
+  /// then), else null.
   virtual const PolySmurf* asMesh() const { return nullptr; }
 
  protected:
