@@ -168,6 +168,33 @@ std::optional<Hit> PolySmurf::refineHit(const Ray& ray, std::uint32_t face) cons
   return h;
 }
 
+// Embree's single-precision traversal can report a face next to the one the ray crosses
+// (a ray through or near a vertex or an edge): its plane's t is then off by the dihedral
+// angle's second-order amount (1e-7 relative measured on an icosphere's vertices), and the
+// point lies just outside it. Walk across the edge opposite the most negative barycentric
+// weight while that brings the point closer to inside, and take the face that holds it.
+std::optional<Hit> PolySmurf::containingHit(const Ray& ray, std::uint32_t face) const {
+  auto h = refineHit(ray, face);
+  auto worst = [](const Hit& x, int& corner) {
+    const double w[3] = {1.0 - x.u - x.v, x.u, x.v};
+    corner = int(std::min_element(w, w + 3) - w);
+    return w[corner];
+  };
+  int corner = 0;
+  for (int step = 0; h && step < 8; ++step) {
+    const double inside = worst(*h, corner);
+    if (inside >= -1e-12) break;  // in the face, to rounding
+    // Edge e joins corners e and e + 1: the one opposite corner c is (c + 1) % 3.
+    const std::uint32_t g = topology_.across(h->primitive, (corner + 1) % 3);
+    if (g == MeshTopology::kNone) break;
+    const auto next = refineHit(ray, g);
+    int unused = 0;
+    if (!next || !(worst(*next, unused) > inside)) break;
+    h = next;
+  }
+  return h;
+}
+
 namespace {
 
 // Hits in order along the ray; equal t (copies of one crossing) by face, so that merging them
@@ -399,7 +426,7 @@ void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::
   const std::size_t first = out.size();
   if (faces.count > 0) out.reserve(first + faces.count);
   for (std::size_t i = 0; i < faces.count; ++i) {
-    if (auto h = refineHit(ray, faces[i])) out.push_back(*h);
+    if (auto h = containingHit(ray, faces[i])) out.push_back(*h);
   }
   std::sort(out.begin() + std::ptrdiff_t(first), out.end(), alongRay);
   const double tol = crossingTolerance(ray);
@@ -450,7 +477,7 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
 // What the plain traversal's face (if any) becomes in double precision.
 std::optional<Hit> PolySmurf::finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const {
   if (!embreeHit) return std::nullopt;
-  if (auto h = refineHit(ray, face)) {
+  if (auto h = containingHit(ray, face)) {
     // A closed mesh left first from outside: an entry was lost; the hit list finds it.
     if (closed_ && leavesFromOutside(ray, h->primitive)) {
       std::vector<Hit> hits;

@@ -217,6 +217,13 @@ TEST_F(MeshFiles, NumbersAreReadAsCppSpellsThem) {
 // An icosphere, counter-clockwise from outside.
 TriangleMesh icosphere(int levels) { return reference::icosphere(levels).mesh; }
 
+// x, then y, then z: the order of Vec3(N(rng), N(rng), N(rng))'s arguments is up to the
+// compiler (GCC and Clang differ), and with it which rays a test casts.
+Vec3 gaussian3(std::normal_distribution<double>& N, std::mt19937& rng) {
+  const double x = N(rng), y = N(rng);
+  return Vec3(x, y, N(rng));
+}
+
 // Brute force in double: every triangle crossed by the ray in (tMin, tMax).
 std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
   std::vector<double> ts;
@@ -256,9 +263,9 @@ TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
       const auto& f = m.triangles[F(rng)];
       target = 0.5 * (m.positions[f[0]] + m.positions[f[1]]);
     } else {
-      target = 0.9 * Vec3(N(rng), N(rng), N(rng)) * 0.5;
+      target = 0.9 * gaussian3(N, rng) * 0.5;
     }
-    const Vec3 o = 3.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
     const Ray ray{o, glm::normalize(target - o)};
     const auto ref = bruteForce(m, ray);
     const HitList h = s->hitList(ray);
@@ -308,7 +315,7 @@ TEST(PolySmurf, RaysExactlyThroughVerticesLoseNoCrossing) {
   std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
   long compared = 0, lost = 0, extra = 0, firstWrong = 0;
   for (int i = 0; i < 10000; ++i) {
-    const Vec3 o = 3.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
     const Ray ray{o, glm::normalize(m.positions[V(rng)] - o)};
     const auto ref = bruteForce(m, ray);
     if (ref.size() % 2 == 1) continue;  // only touches the sphere (see above)
@@ -337,8 +344,8 @@ TEST(PolySmurf, BatchesAreFirstHitAndHitListBitForBit) {
     std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
     std::vector<Ray> rays;
     for (int i = 0; i < 3000; ++i) {
-      const Vec3 o = 3.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
-      const Vec3 target = i % 3 == 0 ? m.positions[V(rng)] : 1.2 * Vec3(N(rng), N(rng), N(rng));
+      const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
+      const Vec3 target = i % 3 == 0 ? m.positions[V(rng)] : 1.2 * gaussian3(N, rng);
       rays.push_back(Ray{o, glm::normalize(target - o)});
     }
     std::vector<std::optional<SmurfPoint>> batch(rays.size());
@@ -382,7 +389,7 @@ TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
   std::normal_distribution<double> N;
   double worstNormal = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Vec3 d = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Vec3 d = glm::normalize(gaussian3(N, rng));
     const auto p = s->firstHit(Ray{3.0 * d, -d});
     ASSERT_TRUE(p);
     // On the triangle's plane to double precision.
@@ -494,10 +501,10 @@ TEST(PolySmurf, StepOnAClosedMeshStaysOnItAndWrapsAround) {
   std::normal_distribution<double> N;
   for (int i = 0; i < 300; ++i) {
     const Vec3 target(2 * std::cos(i * 0.1), 2 * std::sin(i * 0.1), 0.0);
-    const Vec3 o = target + 4.0 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Vec3 o = target + 4.0 * glm::normalize(gaussian3(N, rng));
     const auto p = s->firstHit(Ray{o, glm::normalize(target - o)});
     if (!p) continue;
-    const Vec3 dir = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Vec3 dir = glm::normalize(gaussian3(N, rng));
     const double d = 0.05 + 3.0 * std::fabs(N(rng));
     const auto q = s->step(*p, dir, d);
     ASSERT_TRUE(q);  // no boundary: every walk arrives

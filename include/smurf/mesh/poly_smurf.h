@@ -113,6 +113,7 @@ class PolySmurf : public Smurf {
 
  private:
   struct Embree;
+  std::optional<Hit> containingHit(const Ray& ray, std::uint32_t face) const;  // refineHit on the face holding the point
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   bool mergeCrossing(Hit& last, const Hit& h, double tol) const;
