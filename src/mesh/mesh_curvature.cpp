@@ -17,6 +17,7 @@
 
 #include "../core/large_arrays.h"
 #include "../math/least_squares.h"
+#include "height_fit.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -39,6 +40,15 @@ CurvatureMethod parseCurvatureMethod(std::string_view name) {
 }
 
 namespace {
+
+using detail::fitColumns;
+using detail::heightFit;
+using detail::JetLanes;
+using detail::jetGramLane;
+using detail::jetSolveLanes;
+using detail::kJetColumns;
+using detail::kLanes;
+using detail::Neighbours;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -69,7 +79,7 @@ std::array<double, 3> projectTensor(Vec3 u, Vec3 v, const std::array<double, 3>&
 }
 
 // The smallest singular value ratio the fits accept (of the column-scaled matrix).
-constexpr double kRcond = 1e-7;
+constexpr double kRcond = detail::kFitRcond;
 
 // Per-thread scratch of the fitting estimators.
 struct Workspace {
@@ -115,202 +125,6 @@ struct GraphFit {
   std::array<double, 3> tensor;
 };
 
-// Four doubles as one value (a GCC vector): the moment sums run over four points at once.
-// The baseline and the AVX2 build of the fit below use the same four lanes in the same
-// order and neither contracts to FMA, so they give bit-for-bit the same results.
-using detail::kLanes;
-using detail::Lanes;
-
-// The unknowns of a height fit of `degree`: the monomials x^i y^j, 1 <= i + j <= degree.
-constexpr int fitColumns(int degree) { return (degree + 1) * (degree + 2) / 2 - 1; }
-
-// The moment sums of the normal equations: sum x^a y^b for 2 <= a + b <= 2 degree (into
-// moment[a][b], row stride 2 degree + 1) and sum z x^a y^b for 1 <= a + b <= degree (into
-// rz[a][b], row stride degree + 1), over points given as columns x, y, z padded with zeros
-// to a multiple of kLanes (a zero point adds nothing to these sums; the entries of lower
-// order are not written). Every Gram entry is such a moment (42 for degree 4, against 105
-// products).
-template <int degree>
-[[gnu::always_inline]] inline void momentSums(const double* xs, const double* ys, const double* zs,
-                                              int count, double* moment, double* rz) {
-  constexpr int top = 2 * degree;
-  constexpr int nm = (top + 1) * (top + 2) / 2 - 3, nr = fitColumns(degree);
-  Lanes acc[nm + nr];
-  for (Lanes& a : acc) a = Lanes{};
-  for (int i = 0; i < count; i += kLanes) {
-    Lanes x, y, z;
-    std::memcpy(&x, xs + i, sizeof x);
-    std::memcpy(&y, ys + i, sizeof y);
-    std::memcpy(&z, zs + i, sizeof z);
-    Lanes xp[top + 1], yp[top + 1];
-    xp[0] = yp[0] = Lanes{} + 1.0;
-#pragma GCC unroll 16
-    for (int k = 1; k <= top; ++k) {
-      xp[k] = xp[k - 1] * x;
-      yp[k] = yp[k - 1] * y;
-    }
-    // Unrolled completely (GCC leaves the triangular loops rolled otherwise, and the
-    // accumulators then live in memory behind computed indices: three times slower).
-    int m = 0;
-#pragma GCC unroll 16
-    for (int a = 0; a <= top; ++a) {
-#pragma GCC unroll 16
-      for (int b = a < 2 ? 2 - a : 0; a + b <= top; ++b) acc[m++] += xp[a] * yp[b];
-    }
-#pragma GCC unroll 16
-    for (int a = 0; a <= degree; ++a) {
-      const Lanes zx = z * xp[a];
-#pragma GCC unroll 16
-      for (int b = a < 1 ? 1 : 0; a + b <= degree; ++b) acc[m++] += zx * yp[b];
-    }
-  }
-  auto total = [](const Lanes& v) {
-    double t[kLanes];
-    std::memcpy(t, &v, sizeof t);
-    for (int width = kLanes / 2; width >= 1; width /= 2) {
-      for (int i = 0; i < width; ++i) t[i] = t[2 * i] + t[2 * i + 1];
-    }
-    return t[0];
-  };
-  int m = 0;
-  for (int a = 0; a <= top; ++a) {
-    for (int b = a < 2 ? 2 - a : 0; a + b <= top; ++b) moment[a * (top + 1) + b] = total(acc[m++]);
-  }
-  for (int a = 0; a <= degree; ++a) {
-    for (int b = a < 1 ? 1 : 0; a + b <= degree; ++b) rz[a * (degree + 1) + b] = total(acc[m++]);
-  }
-}
-
-// The neighbours of a fit relative to its vertex: the vectors q, or (q null) the positions
-// of the vertices ring[0 .. count) minus `origin`, so that the jet's fits read the mesh
-// directly instead of a copy.
-struct Neighbours {
-  const Vec3* q = nullptr;
-  const Vec3* positions = nullptr;
-  const std::uint32_t* ring = nullptr;
-  Vec3 origin{0.0};
-  Vec3 operator[](int i) const { return q ? q[i] : positions[ring[i]] - origin; }
-};
-
-// The normal equations of heightFit (below): `gram` (cols x cols, upper triangle written),
-// `r`, and the length unit h; `columns` is scratch for 3 * (count rounded up to kLanes) doubles.
-template <int degree>
-[[gnu::always_inline]] inline void heightGram(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
-                                              const Vec3& n, double* columns, double* gram, double* r, double& h) {
-  constexpr int cols = fitColumns(degree);
-  // The points in the frame as zero-padded columns, then scaled (the same two roundings as
-  // scaling each dot product at once).
-  const int padded = (count + kLanes - 1) / kLanes * kLanes;
-  double* xs = columns;
-  double* ys = xs + padded;
-  double* zs = ys + padded;
-  double squares = 0.0;
-  for (int i = 0; i < count; ++i) {
-    const Vec3 d = q[i];
-    squares += glm::dot(d, d);
-    xs[i] = glm::dot(d, e1);
-    ys[i] = glm::dot(d, e2);
-    zs[i] = glm::dot(d, n);
-  }
-  h = count == 0 || !(squares > 0.0) ? 1.0 : std::sqrt(squares / double(count));
-  const double inverseH = 1.0 / h;
-  for (int i = 0; i < count; ++i) {
-    xs[i] *= inverseH;
-    ys[i] *= inverseH;
-    zs[i] *= inverseH;
-  }
-  for (int i = count; i < padded; ++i) xs[i] = ys[i] = zs[i] = 0.0;
-  constexpr int top = 2 * degree;
-  double moment[(top + 1) * (top + 1)], rz[(degree + 1) * (degree + 1)];
-  momentSums<degree>(xs, ys, zs, padded, moment, rz);
-  // Monomials x^(d-j) y^j by degree d, the highest degree first: the curvature needs only
-  // the coefficients of degrees 1 and 2, and as the last unknowns they are the first (and
-  // the only ones) the back substitution has to find.
-  int px[cols], py[cols], c = 0;
-  for (int deg = degree; deg >= 1; --deg) {
-    for (int j = 0; j <= deg; ++j, ++c) {
-      px[c] = deg - j;
-      py[c] = j;
-    }
-  }
-  for (int i = 0; i < cols; ++i) {
-    r[i] = rz[px[i] * (degree + 1) + py[i]];
-    for (int j = i; j < cols; ++j) gram[i * cols + j] = moment[(px[i] + px[j]) * (top + 1) + py[i] + py[j]];
-  }
-}
-
-// The least-squares height field of degree `degree` over the frame (e1, e2, n) through the
-// origin, of the `count` neighbours (lengths scaled by 1 / h, h their root mean square
-// distance, as typicalLength): its coefficients of x^2, xy, y^2, x and y into `coef` (scaled
-// units) and h; false when the fit is ill-conditioned.
-template <int degree>
-[[gnu::always_inline]] inline bool heightFit(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
-                                             const Vec3& n, double* columns, double* coef, double& h) {
-  constexpr int cols = fitColumns(degree);
-  double gram[cols * cols], r[cols];
-  heightGram<degree>(q, count, e1, e2, n, columns, gram, r, h);
-  if (!detail::solveNormalEquations<cols>(gram, r, kRcond, 5)) return false;
-  std::copy(r + cols - 5, r + cols, coef);
-  return true;
-}
-
-// Four degree-4 fits at once (the jet's usual case): each vertex's normal equations go into
-// one lane of `G` and `R` (jetGramLane), then one solve runs the four in the lanes
-// (jetSolveLanes), each lane bit for bit what heightFit computes for its vertex alone.
-constexpr int kJetColumns = fitColumns(4);
-struct JetLanes {
-  Lanes G[kJetColumns * kJetColumns], R[kJetColumns];
-  detail::LaneMask ok;
-};
-[[gnu::always_inline]] inline void jetGramLane(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
-                                               const Vec3& n, double* columns, JetLanes& lanes, int lane,
-                                               double& h) {
-  constexpr int cols = kJetColumns;
-  double gram[cols * cols], r[cols];
-  heightGram<4>(q, count, e1, e2, n, columns, gram, r, h);
-  for (int i = 0; i < cols; ++i) {
-    lanes.R[i][lane] = r[i];
-    for (int j = i; j < cols; ++j) lanes.G[i * cols + j][lane] = gram[i * cols + j];
-  }
-}
-[[gnu::always_inline]] inline void jetSolveLanes(JetLanes& lanes) {
-  detail::solveNormalEquations<kJetColumns, 1, Lanes>(lanes.G, lanes.R, kRcond, 5, &lanes.ok);
-}
-
-template <int degree>
-bool heightFitBaseline(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2, const Vec3& n,
-                       double* columns, double* coef, double& h) {
-  return heightFit<degree>(q, count, e1, e2, n, columns, coef, h);
-}
-void jetGramLaneBaseline(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2, const Vec3& n,
-                         double* columns, JetLanes& lanes, int lane, double& h) {
-  jetGramLane(q, count, e1, e2, n, columns, lanes, lane, h);
-}
-void jetSolveLanesBaseline(JetLanes& lanes) { jetSolveLanes(lanes); }
-#if defined(__GNUC__) && defined(__x86_64__)
-#define SMURF_HEIGHT_FIT_AVX2 1
-// Whether the AVX2 build runs: the processor has AVX2 and the environment variable
-// SMURF_BASELINE_CPU is unset, empty or "0" (set, it checks that both builds agree).
-bool useAvx2() {
-  static const bool use = [] {
-    const char* baseline = std::getenv("SMURF_BASELINE_CPU");
-    return __builtin_cpu_supports("avx2") && !(baseline && *baseline && std::string_view(baseline) != "0");
-  }();
-  return use;
-}
-template <int degree>
-[[gnu::target("avx2")]] bool heightFitAvx2(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
-                                            const Vec3& n, double* columns, double* coef, double& h) {
-  return heightFit<degree>(q, count, e1, e2, n, columns, coef, h);
-}
-[[gnu::target("avx2")]] void jetGramLaneAvx2(const Neighbours& q, int count, const Vec3& e1, const Vec3& e2,
-                                              const Vec3& n, double* columns, JetLanes& lanes, int lane,
-                                              double& h) {
-  jetGramLane(q, count, e1, e2, n, columns, lanes, lane, h);
-}
-[[gnu::target("avx2")]] void jetSolveLanesAvx2(JetLanes& lanes) { jetSolveLanes(lanes); }
-#endif
-
 // The fitted graph from a height fit's coefficients X (x^2, xy, y^2, x, y, in units of h).
 GraphFit graphOf(const double* X, double h, const Vec3& e1, const Vec3& e2, const Vec3& n) {
   const double hx = X[3], hy = X[4];
@@ -329,15 +143,8 @@ template <int degree>
 std::optional<GraphFit> fitGraphOf(Workspace& w, const Neighbours& q, int count, const Vec3& e1,
                                    const Vec3& e2, const Vec3& n) {
   if (count < fitColumns(degree)) return std::nullopt;
-  w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
   double X[5], h;  // x^2, xy, y^2, x, y; the length unit
-#ifdef SMURF_HEIGHT_FIT_AVX2
-  const bool fitted = useAvx2() ? heightFitAvx2<degree>(q, count, e1, e2, n, w.columns.data(), X, h)
-                                : heightFitBaseline<degree>(q, count, e1, e2, n, w.columns.data(), X, h);
-#else
-  const bool fitted = heightFitBaseline<degree>(q, count, e1, e2, n, w.columns.data(), X, h);
-#endif
-  if (!fitted) return std::nullopt;
+  if (!heightFit(degree, q, count, e1, e2, n, w.columns, X, h)) return std::nullopt;
   return graphOf(X, h, e1, e2, n);
 }
 
@@ -465,11 +272,7 @@ void jetVertices(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, con
         for (int j = i; j < kJetColumns; ++j) lanes.G[i * kJetColumns + j][l] = i == j ? 1.0 : 0.0;
       }
     }
-#ifdef SMURF_HEIGHT_FIT_AVX2
-    useAvx2() ? jetSolveLanesAvx2(lanes) : jetSolveLanesBaseline(lanes);
-#else
-    jetSolveLanesBaseline(lanes);
-#endif
+    jetSolveLanes(lanes);
     for (int l = 0; l < used; ++l) {
       const Pending& p = pending[std::size_t(l)];
       const Vec3& n0 = normals[p.v];
@@ -499,13 +302,7 @@ void jetVertices(MeshCurvature& out, Workspace& w, const TriangleMesh& mesh, con
     p.e1 = anyPerpendicular(n0);
     p.e2 = glm::cross(n0, p.e1);
     const Neighbours around{nullptr, mesh.positions.data(), w.ring.data() + 1, mesh.positions[v]};
-    w.columns.resize(3 * std::size_t((count + kLanes - 1) / kLanes * kLanes));
-#ifdef SMURF_HEIGHT_FIT_AVX2
-    useAvx2() ? jetGramLaneAvx2(around, count, p.e1, p.e2, n0, w.columns.data(), lanes, used, p.h)
-              : jetGramLaneBaseline(around, count, p.e1, p.e2, n0, w.columns.data(), lanes, used, p.h);
-#else
-    jetGramLaneBaseline(around, count, p.e1, p.e2, n0, w.columns.data(), lanes, used, p.h);
-#endif
+    jetGramLane(around, count, p.e1, p.e2, n0, w.columns, lanes, used, p.h);
     if (++used == kLanes) solve();
   }
   solve();

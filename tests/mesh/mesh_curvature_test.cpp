@@ -6,6 +6,7 @@
 #include <random>
 
 #include "math/least_squares.h"
+#include "mesh/height_fit.h"
 #include "smurf/smurf.h"
 
 namespace smurf {
@@ -340,6 +341,58 @@ TEST(MeshCurvature, BoundaryIsolatedAndBadInput) {
     EXPECT_NE(std::string(e.what()).find("'cubic'"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("rusinkiewicz"), std::string::npos);
   }
+}
+
+// The fast height fits (moments over four points at once, four fits in the lanes of one
+// LDL^T, the AVX2 build where the processor has it) against the plain reference, point by
+// point: random neighbourhoods of quartic height fields with noise, every degree. Rounding
+// differs (the sums run in another order), so the coefficients agree to 1e-9 of their scale
+// (the systems' condition numbers reach about 1e5); the lanes equal heightFit(4) bit for bit.
+TEST(HeightFit, FastPathsMatchThePlainReference) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> columns;
+  int compared = 0, inLanes = 0;
+  detail::JetLanes lanes{};
+  double laneH[detail::kLanes], aloneX[detail::kLanes][5];
+  for (int trial = 0; trial < 200; ++trial) {
+    const int degree = 2 + trial % 3;
+    const int count = detail::fitColumns(degree) + 3 + int(rng() % 40);
+    const Vec3 n = glm::normalize(Vec3(U(rng), U(rng), U(rng)));
+    const Vec3 e1 = anyPerpendicular(n), e2 = glm::cross(n, e1);
+    const double c[6] = {U(rng), U(rng), U(rng), U(rng), 0.3 * U(rng), 0.3 * U(rng)};
+    std::vector<Vec3> q;
+    for (int i = 0; i < count; ++i) {
+      const double x = 0.2 * U(rng), y = 0.2 * U(rng);
+      const double z = c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x * x * x * y + c[4] * x + c[5] * y + 1e-4 * U(rng);
+      q.push_back(x * e1 + y * e2 + z * n);
+    }
+    const detail::Neighbours around{q.data()};
+    double fast[5], ref[5], hFast = 0.0, hRef = 0.0;
+    const bool okFast = detail::heightFit(degree, around, count, e1, e2, n, columns, fast, hFast);
+    const bool okRef = detail::heightFitReference(degree, around, count, e1, e2, n, ref, hRef);
+    ASSERT_EQ(okFast, okRef) << trial;
+    if (!okFast) continue;
+    ++compared;
+    EXPECT_NEAR(hFast, hRef, 1e-15 * hRef) << trial;
+    double scale = 0.0;
+    for (double v : ref) scale = std::max(scale, std::fabs(v));
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(fast[k], ref[k], 1e-9 * scale) << "trial " << trial << " coefficient " << k;
+    if (degree == 4 && count >= 2 * detail::kJetColumns) {
+      const int lane = inLanes++ % detail::kLanes;
+      detail::jetGramLane(around, count, e1, e2, n, columns, lanes, lane, laneH[lane]);
+      std::copy(fast, fast + 5, aloneX[lane]);
+      if (lane == detail::kLanes - 1) {
+        detail::jetSolveLanes(lanes);
+        for (int l = 0; l < detail::kLanes; ++l) {
+          ASSERT_TRUE(lanes.ok[l]);
+          for (int k = 0; k < 5; ++k) EXPECT_EQ(lanes.R[detail::kJetColumns - 5 + k][l], aloneX[l][k]);
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 150);
+  EXPECT_GE(inLanes, 16);
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ constexpr Quantities operator|(Quantity a, Quantity b) { return Quantities(a) | 
 ///
 /// Like the Smurf hierarchy it mirrors, each surface family keeps its own typed per-point
 /// record inside the point (gradient and Hessian for implicit and iso-surfaces, partial
-/// derivatives for parametric surfaces, the face normal for meshes); it has no heap memory.
+/// derivatives for parametric surfaces; a mesh point needs nothing beyond its hit); it has no
+/// heap memory of its own.
 ///
 /// Undefined quantities: at a singular point (zero gradient, degenerate parameterisation) the
 /// normal is undefined: normalDefined() is false and normal() returns NaNs; the curvature
