@@ -175,7 +175,13 @@ std::shared_ptr<const Smurf> Smurf::self() const {
 }
 
 std::optional<SmurfPoint> Smurf::pointAt(const Vec3& position) const {
-  return pointAt(position, 1e-6 * bounds().diagonal());
+  const Bounds box = bounds();
+  if (box.empty()) {  // no surface at all (an empty set): nothing is near any position
+    if (!isFinite(position)) throw InvalidArgument("Smurf::pointAt: the position must be finite");
+    return std::nullopt;
+  }
+  const double tolerance = 1e-6 * box.diagonal();  // 0 for a surface of one point
+  return pointAt(position, tolerance > 0.0 ? tolerance : std::numeric_limits<double>::min());
 }
 
 std::optional<SmurfPoint> Smurf::pointAt(const Vec3& position, double tolerance) const {

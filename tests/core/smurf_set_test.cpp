@@ -138,6 +138,7 @@ TEST(SmurfSet, BadMembers) {
   auto inner = SmurfSet::create({{AnaSmurf::torus(1, 0.4), "t"}});
   EXPECT_THROW(SmurfSet::create({{inner, "nested"}}), InvalidArgument);
   EXPECT_EQ(SmurfSet::create({})->hitList(Ray{}).size(), 0u);
+  EXPECT_FALSE(SmurfSet::create({})->pointAt(Vec3(0.0)));  // no surface: nothing near, no error
 }
 
 }  // namespace
