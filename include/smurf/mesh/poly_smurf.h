@@ -40,9 +40,10 @@ struct PolyOptions {
 /// wound the other way round is flipped at load unless PolyOptions::orientOutward is off).
 ///
 /// Ray casting runs on an Embree 3 scene built once at construction (robust mode; single
-/// precision inside Embree). Every hit is re-evaluated in double precision: t from the
-/// triangle's plane, barycentrics from that point. hitList reports every crossing sorted by
-/// t (one traversal recording every candidate; a careful pass per hit where the crossings do
+/// precision inside Embree). Every hit is re-evaluated in double precision: t from the plane
+/// of the triangle that holds the point (Embree's face, or the neighbour across an edge where
+/// the float traversal reported the face next to it), barycentrics from that point. hitList
+/// reports every crossing sorted by t (one traversal recording every candidate; a careful pass per hit where the crossings do
 /// not alternate between entering and leaving); a ray through an edge or a vertex, which
 /// meets each triangle there, counts once. On a closed mesh (no boundary, no non-manifold
 /// edge) a crossing Embree's single-precision traversal loses at a vertex is found again:
