@@ -64,7 +64,6 @@ LevelSetGeometry levelSetGeometry(const Vec3& g, const Vec3 (&H)[3]) {
   if (!usableGradientLength(gl)) {
     r.normal = Vec3(std::numeric_limits<double>::quiet_NaN());
     r.curvature = Curvature::undefinedValue();
-    r.defined = false;
     return r;
   }
   r.normal = g / gl;

@@ -365,10 +365,6 @@ struct OutwardField {
   Vec3 gradient(const Vec3& x) const { return sign * s.gradient(x); }
 };
 
-}  // namespace
-
-namespace {
-
 // Per-point record: f's gradient and Hessian rows from the kernel at the point.
 struct IsoPointData {
   Vec3 gradient;
@@ -406,7 +402,7 @@ void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
 std::string IsoSmurf::describe() const {
   char iso[32];
   std::snprintf(iso, sizeof iso, "%.9g", iso_);
-  return std::string("IsoSmurf (iso-value ") + iso + ")";
+  return "IsoSmurf on '" + volume_->name() + "' at iso-value " + iso;
 }
 
 /// True once the kernel's gradient and Hessian are in the point (tests of laziness).

@@ -190,7 +190,6 @@ TEST(Undefined, DegenerateParameterisationHasNoNormalAndNoCurvature) {
 TEST(Undefined, LevelSetWithoutGradientAndUmbilics) {
   const Vec3 H[3] = {Vec3(2, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 2)};
   const LevelSetGeometry none = levelSetGeometry(Vec3(0.0), H);
-  EXPECT_FALSE(none.defined);
   EXPECT_FALSE(none.curvature.defined);
   EXPECT_TRUE(std::isnan(none.normal.x) && std::isnan(none.curvature.k1));
   EXPECT_TRUE(std::isnan(levelSetNormal(Vec3(0.0)).z));

@@ -45,12 +45,11 @@ Curvature curvatureFromShapeOperator(const Vec3& e1, const Vec3& e2, double s00,
 /// and the Hessian rows `H` of f there, for the level set oriented with normal g / |g|
 /// (the side where f is smaller is inside). The shape operator is P H P / |g| in the
 /// tangent plane, P = I - n n^T (Kindlmann et al. 2003's geometry tensor, signed for an
-/// outward normal). For g = 0 (or a non-finite g) both are undefined: `defined` is false,
-/// the normal is NaN and the curvature Curvature::undefinedValue().
+/// outward normal). For g = 0 (or a non-finite g) both are undefined: the normal is NaN and
+/// the curvature Curvature::undefinedValue() (its `defined` false).
 struct LevelSetGeometry {
   Vec3 normal{0.0};
   Curvature curvature{};
-  bool defined = true;
 };
 LevelSetGeometry levelSetGeometry(const Vec3& g, const Vec3 (&H)[3]);
 
