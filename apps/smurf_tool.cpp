@@ -253,24 +253,24 @@ int runLineArt(const LineArtArgs& a) {
   const auto [w, h] = parseSize(a.size);
   const auto camera = smurf::Camera::framing(surface.bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
   smurf::LineArtOptions o;
-  o.seeds = a.strokes;
-  o.seed = a.seed;
-  o.silhouetteWeight = a.silhouetteWeight;
-  o.crossHatching = !a.noCross;
+  o.seeds.count = a.strokes;
+  o.seeds.randomSeed = a.seed;
+  o.tone.silhouetteWeight = a.silhouetteWeight;
+  o.hatching.crossHatching = !a.noCross;
   if (a.threads < 0) throw smurf::InvalidArgument("--threads: expected 0 (all cores) or more, got " + std::to_string(a.threads));
   o.threads = a.threads;
-  o.outline.threads = a.threads;
+  o.outlines.threads = a.threads;
   o.progress = !a.noProgress;
-  o.toneMatching = a.tone;
-  o.curvatureThreshold = a.curvatureDensity;
-  o.distanceFalloff = a.distanceFalloff;
-  o.taper = a.taper;
+  o.tone.matching = a.tone;
+  o.seeds.curvatureThreshold = a.curvatureDensity;
+  o.seeds.distanceFalloff = a.distanceFalloff;
+  o.pen.taper = a.taper;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
-  o.strokeWidthPixels = a.width / 0.25;
+  o.pen.widthPixels = a.width / 0.25;
   if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
-  o.separation = a.separation * surface.bounds().diagonal();
-  if (!a.light.empty()) o.light = parseVec3(a.light, "--light");
+  o.seeds.separation = a.separation * surface.bounds().diagonal();
+  if (!a.light.empty()) o.tone.light = parseVec3(a.light, "--light");
   std::vector<smurf::Stroke> strokes;
   if (a.seeding == "surface" && !surface.asMesh()) {
     // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream

@@ -97,11 +97,11 @@ void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camer
               "bias");
   for (bool tone : {false, true}) {
     smurf::LineArtOptions o;
-    o.seeds = 20000;
-    o.silhouetteWeight = 0.0;
-    o.light = light;
-    o.toneMatching = tone;
-    o.strokeWidthPixels = 1.0;
+    o.seeds.count = 20000;
+    o.tone.silhouetteWeight = 0.0;
+    o.tone.light = light;
+    o.tone.matching = tone;
+    o.pen.widthPixels = 1.0;
     std::vector<smurf::Stroke> strokes;
     const double s = seconds([&] { strokes = draw(o); });
     const smurf::Image image = smurf::rasterize(strokes, camera.width(), camera.height(), 1.0);
@@ -121,7 +121,7 @@ void speedRow(const std::filesystem::path& file) {
     auto mesh = smurf::PolySmurf::load(file);
     const auto camera = smurf::Camera::framing(mesh->bounds(), Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 800, 800);
     smurf::LineArtOptions o;
-    o.seeds = 25000;
+    o.seeds.count = 25000;
     o.threads = threads;
     const double tc = seconds([&] { (void)mesh->curvature(); });
     smurf::StrokeCandidates candidates;

@@ -177,7 +177,7 @@ void lineArt(const std::filesystem::path& out) {
   const auto torus = AnaSmurf::torus(2.0, 0.6);
   const Camera camera(Vec3(0, -6, 5), Vec3(0.0), Vec3(0, 0, 1), 35.0, 400, 300);
   LineArtOptions options;
-  options.seeds = 600;
+  options.seeds.count = 600;
   const std::vector<Stroke> strokes = smurf::lineArt(*torus, camera, options);
   writeSvg(strokes, camera.width(), camera.height(), out / "tour_lineart.svg");
   std::printf("line art: %zu strokes\n", strokes.size());

@@ -24,10 +24,10 @@ std::vector<double> taperWidths(const std::vector<Vec3>& line, double end) {
 // The paper's stroke darkness: (1 - w) (1 - diffuse) + w (1 - facing); a two-sided
 // surface is lit on whichever side faces the light.
 double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, double facing, bool twoSided) {
-  const Vec3 l = o.light == Vec3(0.0) ? toEye : glm::normalize(o.light);
+  const Vec3 l = o.tone.light == Vec3(0.0) ? toEye : glm::normalize(o.tone.light);
   const double nl = glm::dot(n, l);
   const double tone = twoSided ? std::fabs(nl) : std::max(0.0, nl);
-  return (1.0 - o.silhouetteWeight) * (1.0 - tone) + o.silhouetteWeight * (1.0 - facing);
+  return (1.0 - o.tone.silhouetteWeight) * (1.0 - tone) + o.tone.silhouetteWeight * (1.0 - facing);
 }
 
 // One line from the two halves traced from its seed (backwards, forwards; both start there).
@@ -42,10 +42,10 @@ std::vector<Vec3> joinHalves(const std::vector<Vec3>& back, const std::vector<Ve
 // where it passes 1/2, short ones dropped. Tone matching draws full-length candidates
 // wherever there is tone to match and lets matchTone cut them.
 double drawnLength(LineFamily family, double dark, double longest, const LineArtOptions& o) {
-  if (family == LineFamily::Min && (!o.crossHatching || dark < 0.5)) return 0.0;
+  if (family == LineFamily::Min && (!o.hatching.crossHatching || dark < 0.5)) return 0.0;
   double length = family == LineFamily::Max ? longest * dark : longest * (dark - 0.5) * 2.0;
-  if (o.toneMatching) length = dark > 0.0 ? longest : 0.0;
-  if (!(length > 0.0) || (!o.toneMatching && length < o.minFraction * longest)) return 0.0;
+  if (o.tone.matching) length = dark > 0.0 ? longest : 0.0;
+  if (!(length > 0.0) || (!o.tone.matching && length < o.hatching.minFraction * longest)) return 0.0;
   return length;
 }
 

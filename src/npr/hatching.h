@@ -80,8 +80,8 @@ class Hatcher {
  public:
   Hatcher(const Smurf& surface, const Camera& camera, const LineArtOptions& o)
       : camera_(camera), o_(o), seen_(surface, camera, o),
-        length_(o.strokeLength > 0.0 ? o.strokeLength : 0.04 * surface.bounds().diagonal()),
-        taken_{PointGrid(o.separation > 0.0 ? o.separation : 1.0), PointGrid(o.separation > 0.0 ? o.separation : 1.0)} {}
+        length_(o.hatching.strokeLength > 0.0 ? o.hatching.strokeLength : 0.04 * surface.bounds().diagonal()),
+        taken_{PointGrid(o.seeds.separation > 0.0 ? o.seeds.separation : 1.0), PointGrid(o.seeds.separation > 0.0 ? o.seeds.separation : 1.0)} {}
 
   double strokeLength() const { return length_; }
   const Visibility& visibility() const { return seen_; }
@@ -89,18 +89,18 @@ class Hatcher {
   template <class Trace>
   void hatch(const Vec3& at, double dark, const Vec3& dirMax, const Vec3& dirMin, Trace&& trace,
              std::vector<Stroke>& out) {
-    const bool even = o_.separation > 0.0;
+    const bool even = o_.seeds.separation > 0.0;
     for (LineFamily family : {LineFamily::Max, LineFamily::Min}) {
       const double length = drawnLength(family, dark, length_, o_);
       if (length <= 0.0) continue;
       const Vec3 heading = family == LineFamily::Max ? dirMax : dirMin;
       if (heading == Vec3(0.0)) continue;
       PointGrid& grid = taken_[family == LineFamily::Max ? 0 : 1];
-      if (even && grid.near(at, o_.separation)) continue;
+      if (even && grid.near(at, o_.seeds.separation)) continue;
       CurvatureLineOptions lo;
       lo.family = family;
       lo.maxLength = 0.5 * length;
-      if (even) lo.blocked = [&grid, d = 0.5 * o_.separation](const Vec3& q) { return grid.near(q, d); };
+      if (even) lo.blocked = [&grid, d = 0.5 * o_.seeds.separation](const Vec3& q) { return grid.near(q, d); };
       const std::vector<Vec3> line = joinHalves(trace(-heading, lo), trace(heading, lo));
       if (even) {
         for (const Vec3& q : line) grid.add(q);
@@ -111,8 +111,8 @@ class Hatcher {
 
   // A hatching line's visible runs (tapered when asked).
   void emit(const std::vector<Vec3>& line, std::vector<Stroke>& out) const {
-    if (o_.taper < 1.0) {
-      const std::vector<double> widths = taperWidths(line, o_.taper);
+    if (o_.pen.taper < 1.0) {
+      const std::vector<double> widths = taperWidths(line, o_.pen.taper);
       visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, &widths);
     } else {
       visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out);
@@ -133,7 +133,7 @@ class Hatcher {
 template <class Seed>
 std::vector<Stroke> forEachSeed(std::size_t n, const LineArtOptions& o, const Seed& seed) {
   std::vector<std::vector<Stroke>> perSeed(n);
-  if (o.separation > 0.0) {
+  if (o.seeds.separation > 0.0) {
     detail::ProgressBar progress(o.progress, "smurf lineart", long(n));
     for (std::size_t i = 0; i < n; ++i) {
       seed(i, perSeed[i]);

@@ -34,17 +34,17 @@ void checkOptions(const LineArtOptions& o) {
       throw InvalidArgument(std::string("LineArtOptions::") + field + " must be " + range + ", got " + std::to_string(value));
     }
   };
-  require(o.strokeLength >= 0.0, "strokeLength", ">= 0", o.strokeLength);
-  require(o.silhouetteWeight >= 0.0 && o.silhouetteWeight <= 1.0, "silhouetteWeight", "in [0, 1]", o.silhouetteWeight);
-  require(o.minFraction >= 0.0 && o.minFraction < 1.0, "minFraction", "in [0, 1)", o.minFraction);
-  require(isFinite(o.light), "light", "finite", o.light.x + o.light.y + o.light.z);
-  require(o.separation >= 0.0, "separation", ">= 0", o.separation);
-  require(o.strokeWidthPixels > 0.0, "strokeWidthPixels", "positive", o.strokeWidthPixels);
-  require(o.toneWindow >= 0 && o.toneWindow <= 64, "toneWindow", "in [0, 64]", o.toneWindow);
-  require(o.curvatureThreshold >= 0.0, "curvatureThreshold", ">= 0", o.curvatureThreshold);
-  require(o.curvatureBoost >= 1.0 && o.curvatureBoost <= 100.0, "curvatureBoost", "in [1, 100]", o.curvatureBoost);
-  require(o.distanceFalloff >= 0.0 && o.distanceFalloff <= 4.0, "distanceFalloff", "in [0, 4]", o.distanceFalloff);
-  require(o.taper >= 0.0 && o.taper <= 1.0, "taper", "in [0, 1]", o.taper);
+  require(o.hatching.strokeLength >= 0.0, "hatching.strokeLength", ">= 0", o.hatching.strokeLength);
+  require(o.tone.silhouetteWeight >= 0.0 && o.tone.silhouetteWeight <= 1.0, "tone.silhouetteWeight", "in [0, 1]", o.tone.silhouetteWeight);
+  require(o.hatching.minFraction >= 0.0 && o.hatching.minFraction < 1.0, "hatching.minFraction", "in [0, 1)", o.hatching.minFraction);
+  require(isFinite(o.tone.light), "tone.light", "finite", o.tone.light.x + o.tone.light.y + o.tone.light.z);
+  require(o.seeds.separation >= 0.0, "seeds.separation", ">= 0", o.seeds.separation);
+  require(o.pen.widthPixels > 0.0, "pen.widthPixels", "positive", o.pen.widthPixels);
+  require(o.tone.window >= 0 && o.tone.window <= 64, "tone.window", "in [0, 64]", o.tone.window);
+  require(o.seeds.curvatureThreshold >= 0.0, "seeds.curvatureThreshold", ">= 0", o.seeds.curvatureThreshold);
+  require(o.seeds.curvatureBoost >= 1.0 && o.seeds.curvatureBoost <= 100.0, "seeds.curvatureBoost", "in [1, 100]", o.seeds.curvatureBoost);
+  require(o.seeds.distanceFalloff >= 0.0 && o.seeds.distanceFalloff <= 4.0, "seeds.distanceFalloff", "in [0, 4]", o.seeds.distanceFalloff);
+  require(o.pen.taper >= 0.0 && o.pen.taper <= 1.0, "pen.taper", "in [0, 1]", o.pen.taper);
 }
 
 }  // namespace
@@ -55,7 +55,7 @@ namespace {
 std::vector<SurfaceSample> surfaceSeeds(const PolySmurf& mesh, const LineArtOptions& o) {
   const auto& m = mesh.mesh();
   std::vector<SurfaceSample> seeds;
-  if (o.curvatureThreshold > 0.0) {
+  if (o.seeds.curvatureThreshold > 0.0) {
     const MeshCurvature& k = mesh.curvature();
     const double diagonal = mesh.bounds().diagonal();
     std::vector<double> weight(m.triangles.size(), 1.0);
@@ -65,17 +65,17 @@ std::vector<SurfaceSample> surfaceSeeds(const PolySmurf& mesh, const LineArtOpti
       for (std::uint32_t v : m.triangles[f]) {
         if (k.defined[v]) kmax = std::max({kmax, std::fabs(k.curvature[v].k1), std::fabs(k.curvature[v].k2)});
       }
-      if (kmax * diagonal > o.curvatureThreshold) weight[f] = o.curvatureBoost;
+      if (kmax * diagonal > o.seeds.curvatureThreshold) weight[f] = o.seeds.curvatureBoost;
       const auto& t = m.triangles[f];
       const double a = glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
       area += a;
       weighted += a * weight[f];
     }
-    // The boost adds seeds: the unboosted triangles keep the density `o.seeds` gives them.
-    const auto count = std::size_t(std::llround(double(o.seeds) * (area > 0.0 ? weighted / area : 1.0)));
-    seeds = seedPoints(mesh, count, o.maxPerFace, o.seed, weight);
+    // The boost adds seeds: the unboosted triangles keep the density `o.seeds.count` gives them.
+    const auto count = std::size_t(std::llround(double(o.seeds.count) * (area > 0.0 ? weighted / area : 1.0)));
+    seeds = seedPoints(mesh, count, o.seeds.maxPerFace, o.seeds.randomSeed, weight);
   } else {
-    seeds = seedPoints(mesh, o.seeds, o.maxPerFace, o.seed);
+    seeds = seedPoints(mesh, o.seeds.count, o.seeds.maxPerFace, o.seeds.randomSeed);
   }
   return seeds;
 }
@@ -84,11 +84,11 @@ std::vector<SurfaceSample> surfaceSeeds(const PolySmurf& mesh, const LineArtOpti
 std::vector<char> keptByDistance(const Smurf& surface, const std::vector<Vec3>& positions, const Camera& camera,
                                  const LineArtOptions& o) {
   std::vector<char> keep(positions.size(), 1);
-  if (!(o.distanceFalloff > 0.0)) return keep;
+  if (!(o.seeds.distanceFalloff > 0.0)) return keep;
   const double d0 = glm::length(surface.bounds().center() - camera.eye());
-  detail::SplitMix64 rng(o.seed ^ 0x64697374ull);  // "dist"
+  detail::SplitMix64 rng(o.seeds.randomSeed ^ 0x64697374ull);  // "dist"
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    const double p = std::pow(d0 / glm::length(positions[i] - camera.eye()), 2.0 * o.distanceFalloff);
+    const double p = std::pow(d0 / glm::length(positions[i] - camera.eye()), 2.0 * o.seeds.distanceFalloff);
     keep[i] = rng.uniform() < p;
   }
   return keep;
@@ -129,8 +129,8 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
       const std::uint32_t a = m.triangles[f][e], b = m.triangles[f][(e + 1) % 3];
       const std::uint32_t g = topo.across(f, e);
       if (g == MeshTopology::kNone) {
-        if (o.boundaries && topo.boundary(a) && topo.boundary(b)) boundary.emplace_back(a, b);
-      } else if (o.silhouettes && f < g && front(f) != front(g)) {
+        if (o.outlines.boundaries && topo.boundary(a) && topo.boundary(b)) boundary.emplace_back(a, b);
+      } else if (o.outlines.silhouettes && f < g && front(f) != front(g)) {
         silhouette.emplace_back(a, b);
       }
     }
@@ -142,7 +142,7 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
       visibleRuns(camera, hatcher.visibility(), line, kind, out);
     }
   }
-  if (o.toneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
+  if (o.tone.matching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }
 
 // The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
@@ -158,7 +158,7 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
     const Vec3 n = mesh.faceNormal(s.face);
     const Vec3 toEye = glm::normalize(camera.eye() - s.position);
     const double facing = glm::dot(n, toEye);
-    if (facing <= o.backfaceThreshold) return;
+    if (facing <= o.seeds.backfaceThreshold) return;
     const Curvature& kv = k.curvature[m.triangles[s.face][0]];
     hatcher.hatch(s.position, darkness(n, toEye, o, facing, false), kv.dir1, kv.dir2,
                   [&](const Vec3& heading, const CurvatureLineOptions& lo) {
@@ -168,12 +168,12 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
                   }, strokes);
   };
   std::vector<Stroke> out;
-  if (o.separation > 0.0) {
+  if (o.seeds.separation > 0.0) {
     // Evenly spaced (Jobard & Lefer): new lines start one separation to either side of the
     // lines already drawn, every separation along them (the offset point brought onto the
     // surface by a short ray against the normal); the random seeds only start regions no
     // line has reached yet.
-    const double d = o.separation;
+    const double d = o.seeds.separation;
     std::deque<SurfaceSample> offsets;
     std::size_t next = 0;
     detail::ProgressBar progress(o.progress, "smurf lineart", long(seeds.size()));
@@ -228,7 +228,7 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
     if (!p || !p->normalDefined()) return;  // no hatching from a singular point
     const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
     const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
-    if (facing <= o.backfaceThreshold) return;
+    if (facing <= o.seeds.backfaceThreshold) return;
     const Curvature k = p->curvature();
     hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
                   [&](const Vec3& heading, const CurvatureLineOptions& lo) {
@@ -237,12 +237,10 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
                     return traceCurvatureLine(surface, *p, heading, step, on).points;
                   }, strokes);
   });
-  if (o.silhouettes || o.boundaries) {
-    for (Stroke& s : outlineStrokes(surface, camera, o.outline)) {
-      if (s.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries) out.push_back(std::move(s));
-    }
+  if (o.outlines.silhouettes || o.outlines.boundaries) {
+    for (Stroke& s : outlineStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
   }
-  if (o.toneMatching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
+  if (o.tone.matching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
   return out;
 }
 
@@ -253,7 +251,7 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o)
   const auto& m = mesh.mesh();
   const MeshCurvature& k = mesh.curvature();
   StrokeCandidates c;
-  c.strokeLength = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * mesh.bounds().diagonal();
+  c.strokeLength = o.hatching.strokeLength > 0.0 ? o.hatching.strokeLength : 0.04 * mesh.bounds().diagonal();
   const std::vector<SurfaceSample> seeds = surfaceSeeds(mesh, o);
   c.strokes.resize(seeds.size());
   ParallelOptions po;
@@ -264,7 +262,7 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o)
     CandidateStroke& cs = c.strokes[i];
     cs.seed = seeds[i];
     const Curvature& kv = k.curvature[m.triangles[cs.seed.face][0]];
-    for (int f = 0; f < (o.crossHatching ? 2 : 1); ++f) {
+    for (int f = 0; f < (o.hatching.crossHatching ? 2 : 1); ++f) {
       const Vec3 heading = f == 0 ? kv.dir1 : kv.dir2;
       if (heading == Vec3(0.0)) continue;
       CurvatureLineOptions lo;
@@ -313,10 +311,10 @@ std::vector<Vec3> around(const std::vector<Vec3>& line, std::size_t centre, doub
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candidates, const Camera& camera,
                             const LineArtOptions& o) {
   checkOptions(o);
-  if (o.separation > 0.0) {
-    throw InvalidArgument("lineArt: evenly spaced placement (separation > 0) traces per view; use lineArt without candidates");
+  if (o.seeds.separation > 0.0) {
+    throw InvalidArgument("lineArt: evenly spaced placement (seeds.separation > 0) traces per view; use lineArt without candidates");
   }
-  const double wanted = o.strokeLength > 0.0 ? o.strokeLength : 0.04 * mesh.bounds().diagonal();
+  const double wanted = o.hatching.strokeLength > 0.0 ? o.hatching.strokeLength : 0.04 * mesh.bounds().diagonal();
   if (std::fabs(wanted - candidates.strokeLength) > 1e-12 * wanted) {
     throw InvalidArgument("lineArt: the candidates were traced for another stroke length");
   }
@@ -330,7 +328,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candi
     const Vec3 n = mesh.faceNormal(cs.seed.face);
     const Vec3 toEye = glm::normalize(camera.eye() - cs.seed.position);
     const double facing = glm::dot(n, toEye);
-    if (facing <= o.backfaceThreshold) return;
+    if (facing <= o.seeds.backfaceThreshold) return;
     const double dark = darkness(n, toEye, o, facing, false);
     for (int f = 0; f < 2; ++f) {
       const double length = drawnLength(f == 0 ? LineFamily::Max : LineFamily::Min, dark, candidates.strokeLength, o);
@@ -345,8 +343,8 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candi
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
   if (const PolySmurf* mesh = surface.asMesh()) return meshLineArt(*mesh, camera, o);
   // Image-space seeds: one per cell of a grid over the picture, jittered.
-  const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds, 1))));
-  detail::SplitMix64 rng(o.seed);
+  const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds.count, 1))));
+  detail::SplitMix64 rng(o.seeds.randomSeed);
   std::vector<std::pair<double, double>> pixels;
   for (double y = 0.0; y < camera.height(); y += cell) {
     for (double x = 0.0; x < camera.width(); x += cell) {

@@ -111,6 +111,7 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
     throw InvalidArgument("OutlineOptions: spacing must lie in [0.25, 64] pixels, refinements in [0, 40], "
                           "grazing in (0, 1), minJump and minLength >= 0");
   }
+  if (!o.silhouettes && !o.boundaries) return {};
   const OutlineFinder finder(surface, camera, o);
   const int W = camera.width(), H = camera.height();
   const int nx = int(std::ceil(W / o.spacing)) + 1, ny = int(std::ceil(H / o.spacing)) + 1;
@@ -203,7 +204,10 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
     if (run.points.size() >= 2) out.push_back(std::move(run));
   }
   // Short outlines (bumps of a rough surface occluding themselves) are left out.
-  std::erase_if(out, [&](const Stroke& st) { return detail::polylineLength(st.points) < o.minLength; });
+  std::erase_if(out, [&](const Stroke& st) {
+    const bool wanted = st.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries;
+    return !wanted || detail::polylineLength(st.points) < o.minLength;
+  });
   return out;
 }
 

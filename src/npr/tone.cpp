@@ -32,7 +32,7 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
     if (!p || !p->normalDefined()) return;  // a singular point has no tone
     const Vec3 n = p->normal(), toEye = -ray.direction;
     const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
-    if (facing <= o.backfaceThreshold) return;
+    if (facing <= o.seeds.backfaceThreshold) return;
     target[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
   }, po);
   // Window means of the target from its summed-area table.
@@ -43,7 +43,7 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
                                                   sat[std::size_t(y + 1) * (W + 1) + x] - sat[std::size_t(y) * (W + 1) + x];
     }
   }
-  const int R = o.toneWindow;
+  const int R = o.tone.window;
   auto meanTarget = [&](double px, double py) {
     const int cx = int(std::floor(px)), cy = int(std::floor(py));
     const int x0 = std::clamp(cx - R, 0, W), x1 = std::clamp(cx + R + 1, 0, W);
@@ -58,12 +58,12 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
   std::vector<std::size_t> hatching;
   for (std::size_t i = 0; i < strokes.size(); ++i) {
     if (strokes[i].kind != StrokeKind::Hatching) {
-      ink.draw(strokes[i].points, o.strokeWidthPixels * kindWidth(strokes[i].kind));
+      ink.draw(strokes[i].points, o.pen.widthPixels * kindWidth(strokes[i].kind));
     } else {
       hatching.push_back(i);
     }
   }
-  detail::SplitMix64 rng(o.seed ^ 0x746f6e65ull);  // "tone"
+  detail::SplitMix64 rng(o.seeds.randomSeed ^ 0x746f6e65ull);  // "tone"
   for (std::size_t i = hatching.size(); i > 1; --i) {  // Fisher-Yates
     std::swap(hatching[i - 1], hatching[std::size_t(rng.uniform() * double(i))]);
   }
@@ -76,11 +76,11 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
       for (std::size_t k = 1; k < st.world.size(); ++k) l += glm::length(st.world[k] - st.world[k - 1]);
       return l;
     }();
-    const double shortest = worldLength > 0.0 ? o.minFraction * strokeLength * pixelLength(st) / worldLength : 0.0;
+    const double shortest = worldLength > 0.0 ? o.hatching.minFraction * strokeLength * pixelLength(st) / worldLength : 0.0;
     Stroke run{StrokeKind::Hatching, {}, {}, {}};
     auto flush = [&] {
       if (run.points.size() >= 2 && pixelLength(run) >= std::max(1.0, shortest)) {
-        ink.draw(run.points, o.strokeWidthPixels, run.widths.empty() ? nullptr : &run.widths);
+        ink.draw(run.points, o.pen.widthPixels, run.widths.empty() ? nullptr : &run.widths);
         out.push_back(run);
       }
       run.points.clear();
@@ -91,7 +91,7 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
       const auto [x, y] = st.points[k];
       // Drawn where a stroke through the window brings its ink closer to the target: the
       // ink is below it by more than half of what one stroke adds (width / window side).
-      if (ink.meanInk(x, y, R) + 0.5 * o.strokeWidthPixels / (2 * R + 1) < meanTarget(x, y)) {
+      if (ink.meanInk(x, y, R) + 0.5 * o.pen.widthPixels / (2 * R + 1) < meanTarget(x, y)) {
         run.points.push_back(st.points[k]);
         run.world.push_back(st.world[k]);
         if (!st.widths.empty()) run.widths.push_back(st.widths[k]);

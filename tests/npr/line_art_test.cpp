@@ -45,7 +45,7 @@ TEST(LineArt, HiddenStrokesAreRemovedAgainstTheClosedForm) {
   int drawn[2] = {0, 0};
   for (StrokeVisibility mode : {StrokeVisibility::RayCast, StrokeVisibility::DepthBuffer}) {
     LineArtOptions o;
-    o.seeds = 4000;
+    o.seeds.count = 4000;
     o.visibility = mode;
     const auto strokes = lineArt(*s, camera, o);
     int onBack = 0, hidden = 0, total = 0;
@@ -78,8 +78,8 @@ TEST(LineArt, ToneDecidesStrokeLength) {
   const auto s = PolySmurf::fromMesh(reference::icosphere(4).mesh, "sphere");
   const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
   LineArtOptions o;
-  o.silhouetteWeight = 0.0;
-  o.silhouettes = false;
+  o.tone.silhouetteWeight = 0.0;
+  o.outlines.silhouettes = false;
   const auto strokes = lineArt(*s, camera, o);
   int centre = 0, rim = 0;
   for (const Stroke& st : strokes) {
@@ -114,12 +114,12 @@ TEST(LineArt, EvenlySpacedStrokesNeitherClumpNorCross) {
   const auto s = PolySmurf::fromMesh(reference::icosphere(5).mesh, "sphere");
   const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
   LineArtOptions o;
-  o.seeds = 3000;
-  o.silhouettes = false;
-  o.crossHatching = false;
-  o.silhouetteWeight = 0.6;  // strokes everywhere but the very centre
+  o.seeds.count = 3000;
+  o.outlines.silhouettes = false;
+  o.hatching.crossHatching = false;
+  o.tone.silhouetteWeight = 0.6;  // strokes everywhere but the very centre
   const auto random = neighbourDistances(lineArt(*s, camera, o));
-  o.separation = 0.08;
+  o.seeds.separation = 0.08;
   const auto evenStrokes = lineArt(*s, camera, o);
   const auto even = neighbourDistances(evenStrokes);
   auto stats = [](const std::vector<double>& d) {
@@ -150,10 +150,10 @@ TEST_F(LineArtFiles, SvgIsWellFormedDeterministicAndWithoutDuplicateSegments) {
   const auto s = PolySmurf::fromMesh(reference::torus(64, 32).mesh, "torus");
   const auto camera = Camera::framing(s->bounds(), Vec3(-0.4, -1, -0.8), Vec3(0, 0, 1), 30.0, 320, 240);
   LineArtOptions o;
-  o.seeds = 1500;
+  o.seeds.count = 1500;
   writeSvg(lineArt(*s, camera, o), 320, 240, dir_ / "a.svg");
   writeSvg(lineArt(*s, camera, o), 320, 240, dir_ / "b.svg");
-  o.seed = 2;
+  o.seeds.randomSeed = 2;
   writeSvg(lineArt(*s, camera, o), 320, 240, dir_ / "c.svg");
   auto read = [&](const char* n) {
     std::ifstream in(dir_ / n, std::ios::binary);
@@ -282,7 +282,9 @@ TEST(Outlines, WhereMembersOfASetMeetIsABoundaryOnBothSurfaces) {
   }
   std::printf("set: %d boundary points where the spheres meet, max deviation %.2e\n", boundary, worst);
   EXPECT_GT(boundary, 50);
-  EXPECT_THROW(outlineStrokes(set, v.camera(), OutlineOptions{0.1}), InvalidArgument);
+  OutlineOptions tooFine;
+  tooFine.spacing = 0.1;
+  EXPECT_THROW(outlineStrokes(set, v.camera(), tooFine), InvalidArgument);
 }
 
 // The generic line-art path draws the outlines it is asked for, and only those.
@@ -290,16 +292,21 @@ TEST(Outlines, LineArtOfAnySurfaceIncludesThem) {
   const AxisView v;
   const auto torus = AnaSmurf::torus(2.0, 0.5);
   LineArtOptions o;
-  o.seeds = 300;
+  o.seeds.count = 300;
   auto count = [&](StrokeKind kind) {
     int n = 0;
     for (const Stroke& s : lineArt(*torus, v.camera(), o)) n += s.kind == kind;
     return n;
   };
   EXPECT_GE(count(StrokeKind::Silhouette), 2);
-  o.silhouettes = false;
+  o.outlines.silhouettes = false;
   EXPECT_EQ(count(StrokeKind::Silhouette), 0);
   EXPECT_GT(count(StrokeKind::Hatching), 10);
+  // outlineStrokes itself honours the kinds asked for.
+  EXPECT_TRUE(outlineStrokes(*torus, v.camera(), o.outlines).empty());
+  o.outlines.boundaries = false;
+  o.outlines.silhouettes = true;
+  EXPECT_GE(outlineStrokes(*torus, v.camera(), o.outlines).size(), 2u);
 }
 
 // Tracing on the worker threads gives the strokes of the one-thread run, in the same order.
@@ -308,9 +315,9 @@ TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   const auto torus = AnaSmurf::torus(2.0, 0.5);
   const Camera camera(Vec3(0, 3, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
   LineArtOptions one, two;
-  one.seeds = two.seeds = 1500;
-  one.threads = one.outline.threads = 1;
-  two.threads = two.outline.threads = 2;
+  one.seeds.count = two.seeds.count = 1500;
+  one.threads = one.outlines.threads = 1;
+  two.threads = two.outlines.threads = 2;
   auto same = [](const std::vector<Stroke>& a, const std::vector<Stroke>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -330,7 +337,7 @@ TEST(LineArt, OneEntryWhateverTheStaticType) {
   const std::shared_ptr<const Smurf> shared = mesh;
   const Camera camera(Vec3(0, 3, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
   LineArtOptions o;
-  o.seeds = 800;
+  o.seeds.count = 800;
   const auto direct = lineArt(*mesh, camera, o);
   const auto viaBase = lineArt(asSmurf, camera, o);
   const auto viaShared = lineArt(*shared, camera, o);
@@ -357,10 +364,10 @@ TEST(LineArt, ToneMatchingFollowsTheTargetInk) {
   const Vec3 light = glm::normalize(Vec3(-0.6, 0.8, 1.0));
   auto toneError = [&](bool matching) {
     LineArtOptions o;
-    o.seeds = 16000;
-    o.silhouetteWeight = 0.0;
-    o.light = light;
-    o.toneMatching = matching;
+    o.seeds.count = 16000;
+    o.tone.silhouetteWeight = 0.0;
+    o.tone.light = light;
+    o.tone.matching = matching;
     const Image image = rasterize(lineArt(*ico, camera, o), 400, 400, 1.0);
     double sum = 0.0;
     int tiles = 0;
@@ -409,12 +416,12 @@ TEST(LineArtSeeds, CurvatureThresholdRaisesTheDensityWhereCurved) {
     return std::pair{front / (4 * pi * 1.0), back / (4 * pi * 1.5 * 1.5)};
   };
   LineArtOptions o;
-  o.seeds = 20000;
-  o.maxPerFace = 100;  // no cap in the way
+  o.seeds.count = 20000;
+  o.seeds.maxPerFace = 100;  // no cap in the way
   const auto plain = perArea(o);
   // k * diagonal: front sphere 1 * 6.18, back 0.67 * 6.18; a threshold of 5 boosts the front.
-  o.curvatureThreshold = 5.0;
-  o.curvatureBoost = 3.0;
+  o.seeds.curvatureThreshold = 5.0;
+  o.seeds.curvatureBoost = 3.0;
   const auto boosted = perArea(o);
   std::printf("seeds per area, front/back: plain %.0f/%.0f, boosted %.0f/%.0f\n", plain.first, plain.second,
               boosted.first, boosted.second);
@@ -437,10 +444,10 @@ TEST(LineArtSeeds, DistanceFalloffThinsFarSeeds) {
   const Camera camera(Vec3(0, 3, 4), Vec3(0, 0, -15), Vec3(0, 1, 0), 60.0, 400, 400);
   const double d0 = glm::length(s->bounds().center() - camera.eye());
   LineArtOptions o;
-  o.seeds = 60000;
-  o.maxPerFace = 1000;
+  o.seeds.count = 60000;
+  o.seeds.maxPerFace = 1000;
   const auto all = lineArtSeeds(*s, camera, o);
-  o.distanceFalloff = 1.0;
+  o.seeds.distanceFalloff = 1.0;
   const auto kept = lineArtSeeds(*s, camera, o);
   // Per band of z: kept / all against the mean expected fraction in the band.
   for (double z0 : {-3.0, -12.0, -21.0, -28.0}) {
@@ -462,16 +469,17 @@ TEST(LineArt, BadOptionsNameTheField) {
   const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
   const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 100, 100);
   const std::vector<std::pair<const char*, std::function<void(LineArtOptions&)>>> bad = {
-      {"strokeLength", [](LineArtOptions& o) { o.strokeLength = -1; }},
-      {"silhouetteWeight", [](LineArtOptions& o) { o.silhouetteWeight = 2; }},
-      {"minFraction", [](LineArtOptions& o) { o.minFraction = 1; }},
-      {"light", [](LineArtOptions& o) { o.light = Vec3(std::nan(""), 0, 0); }},
-      {"separation", [](LineArtOptions& o) { o.separation = -1; }},
-      {"strokeWidthPixels", [](LineArtOptions& o) { o.strokeWidthPixels = 0; }},
-      {"toneWindow", [](LineArtOptions& o) { o.toneWindow = -1; }},
-      {"curvatureThreshold", [](LineArtOptions& o) { o.curvatureThreshold = -1; }},
-      {"curvatureBoost", [](LineArtOptions& o) { o.curvatureBoost = 0.5; }},
-      {"distanceFalloff", [](LineArtOptions& o) { o.distanceFalloff = 9; }},
+      {"hatching.strokeLength", [](LineArtOptions& o) { o.hatching.strokeLength = -1; }},
+      {"tone.silhouetteWeight", [](LineArtOptions& o) { o.tone.silhouetteWeight = 2; }},
+      {"hatching.minFraction", [](LineArtOptions& o) { o.hatching.minFraction = 1; }},
+      {"tone.light", [](LineArtOptions& o) { o.tone.light = Vec3(std::nan(""), 0, 0); }},
+      {"seeds.separation", [](LineArtOptions& o) { o.seeds.separation = -1; }},
+      {"pen.widthPixels", [](LineArtOptions& o) { o.pen.widthPixels = 0; }},
+      {"tone.window", [](LineArtOptions& o) { o.tone.window = -1; }},
+      {"seeds.curvatureThreshold", [](LineArtOptions& o) { o.seeds.curvatureThreshold = -1; }},
+      {"seeds.curvatureBoost", [](LineArtOptions& o) { o.seeds.curvatureBoost = 0.5; }},
+      {"seeds.distanceFalloff", [](LineArtOptions& o) { o.seeds.distanceFalloff = 9; }},
+      {"pen.taper", [](LineArtOptions& o) { o.pen.taper = 2; }},
   };
   for (const auto& [field, spoil] : bad) {
     LineArtOptions o;
@@ -503,7 +511,7 @@ TEST(LineArt, StreamSurfaceSeedsFromItsParameters) {
   }
   const auto camera = Camera::framing(helicoid->bounds(), Vec3(-1, -1.3, -0.9), Vec3(0, 0, 1), 30.0, 300, 300);
   LineArtOptions o;
-  o.light = Vec3(-1, -1, 1);
+  o.tone.light = Vec3(-1, -1, 1);
   int hatching = 0;
   for (const Stroke& st : lineArt(*helicoid, camera, seeds, o)) hatching += st.kind == StrokeKind::Hatching;
   EXPECT_GT(hatching, 200);
@@ -518,8 +526,8 @@ TEST(LineArt, TaperedStrokesVaryInWidth) {
   const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
   const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 300, 300);
   LineArtOptions even, tapered;
-  even.seeds = tapered.seeds = 2000;
-  tapered.taper = 0.25;
+  even.seeds.count = tapered.seeds.count = 2000;
+  tapered.pen.taper = 0.25;
   const auto a = lineArt(*s, camera, even), b = lineArt(*s, camera, tapered);
   ASSERT_EQ(a.size(), b.size());  // the same strokes, only their widths differ
   double lo = 1.0, hi = 0.0;
@@ -564,8 +572,8 @@ TEST(LineArt, ParametricSurfaceSeedsFromItsParameters) {
   }
   const Camera camera(Vec3(0, -1, 9), Vec3(0.0), Vec3(0, 1, 0), 35.0, 120, 120);
   LineArtOptions o;
-  o.silhouettes = o.boundaries = false;
-  o.light = Vec3(-1, 1, 1);
+  o.outlines.silhouettes = o.outlines.boundaries = false;
+  o.tone.light = Vec3(-1, 1, 1);
   int hatching = 0;
   for (const Stroke& st : lineArt(*torus, camera, torus->parameterGrid(100, 3), o)) hatching += st.kind == StrokeKind::Hatching;
   EXPECT_GT(hatching, 20);
@@ -576,7 +584,7 @@ TEST(LineArt, ParametricSurfaceSeedsFromItsParameters) {
 TEST(LineArt, PrecomputedCandidatesShadeLikeTheDirectPath) {
   const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
   LineArtOptions o;
-  o.seeds = 1500;
+  o.seeds.count = 1500;
   const StrokeCandidates candidates = traceCandidates(*s, o);
   ASSERT_EQ(candidates.strokes.size(), lineArtSeeds(*s, Camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 10, 10), o).size());
   for (const Vec3& eye : {Vec3(0, 0, 8), Vec3(5, 3, -4)}) {
@@ -607,7 +615,7 @@ TEST(LineArt, PrecomputedCandidatesShadeLikeTheDirectPath) {
     EXPECT_LT(lengthDiff, 1e-6) << "pixels";
   }
   LineArtOptions even = o;
-  even.separation = 0.1;
+  even.seeds.separation = 0.1;
   EXPECT_THROW(lineArt(*s, candidates, Camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 50, 50), even), InvalidArgument);
 }
 

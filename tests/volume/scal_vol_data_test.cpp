@@ -162,7 +162,9 @@ TEST(VoxelCache, ReusesANeighbourhoodOnlyWhereItIsValid) {
       ASSERT_EQ(a.gradient, b.gradient);
       for (int r = 0; r < 3; ++r) ASSERT_EQ(a.hessian[r], b.hessian[r]);
     }
-    if (k != Kernel::Trilinear) EXPECT_GT(cache.hits(), 0u);  // trilinear values bypass it
+    if (k != Kernel::Trilinear) {
+      EXPECT_GT(cache.hits(), 0u);  // trilinear values bypass it
+    }
   }
   // Three probes of one cell of one volume: one gather, two reuses.
   VoxelCache cache;

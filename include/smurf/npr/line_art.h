@@ -34,10 +34,13 @@ enum class StrokeVisibility {
                 ///< ray each), then stroke points against it, offset towards the viewer
 };
 
-/// How outlineStrokes finds outlines.
+/// Outlines: which kinds are drawn, and how outlineStrokes (the generic path, any surface)
+/// finds them; meshes take theirs from their edges and use only `silhouettes`/`boundaries`.
 struct OutlineOptions {
-  double spacing = 2.0;    ///< pixels between the primary rays of the search grid
-  int refinements = 6;     ///< bisections of each crossing (6: 1/32 of the spacing)
+  bool silhouettes = true;  ///< silhouettes as their own strokes
+  bool boundaries = true;   ///< boundaries (open edges; where members of a set meet)
+  double spacing = 2.0;     ///< pixels between the primary rays of the search grid
+  int refinements = 6;      ///< bisections of each crossing (6: 1/32 of the spacing)
   /// A crossing whose nearer side has |n . view| below this is a silhouette; otherwise it is
   /// a boundary (the edge of an open surface, or where two members of a set meet).
   double grazing = 0.35;
@@ -48,26 +51,14 @@ struct OutlineOptions {
   int threads = 0;         ///< worker threads for the ray casts; 0: all cores
 };
 
-struct LineArtOptions {
-  std::size_t seeds = 6000;     ///< hatching strokes asked for (seed points by area)
-  std::size_t maxPerFace = 2;   ///< seed points per triangle at most
-  std::uint64_t seed = 1;       ///< the random seed of the seed points
-  /// Longest hatching stroke (world length; 0: 4% of the mesh's bounding-box diagonal),
-  /// drawn in both directions from its seed point.
-  double strokeLength = 0.0;
-  /// Where the light comes from (world direction towards the light; 0: the eye's, a
-  /// headlight). Tone = diffuse illumination n . l.
-  Vec3 light{0.0};
-  /// The paper's convex combination: darkness = (1 - w) (1 - tone) + w (1 - |n . view|), so
-  /// that strokes grow towards the silhouette.
-  double silhouetteWeight = 0.3;
-  /// Strokes whose drawn length falls below this fraction of strokeLength are left out
-  /// (the paper's truncation of short strokes).
-  double minFraction = 0.15;
+/// Stage 1, where hatching strokes start (the paper's Sect. 3.1).
+struct SeedOptions {
+  std::size_t count = 6000;     ///< hatching strokes asked for (seed points by area)
+  std::size_t maxPerFace = 2;   ///< seed points per triangle at most (mesh path)
+  std::uint64_t randomSeed = 1; ///< the random seed of the seed points
   /// Back-face culling of seeds with the paper's small positive threshold: a seed is used
   /// when n . (towards the eye) > this.
   double backfaceThreshold = 0.05;
-  bool crossHatching = true;    ///< also strokes along the minimum direction in dark regions
   /// The paper's curvature-thresholded density increase (mesh path): triangles where the
   /// largest |k| of a corner times the bounding-box diagonal exceeds this get
   /// `curvatureBoost` times the seed density (the other triangles keep theirs). 0: off.
@@ -87,32 +78,63 @@ struct LineArtOptions {
   /// another, so strokes neither clump nor cross. Traced one after another. 0: the paper's
   /// random placement.
   double separation = 0.0;
-  bool silhouettes = true;      ///< silhouette edges as their own strokes
-  bool boundaries = true;       ///< mesh boundary edges as their own strokes
-  /// The outline search of the generic path (outlineStrokes); meshes use their edges.
-  OutlineOptions outline;
+};
+
+/// Stage 2, the hatching strokes traced from each seed (Sect. 3.2).
+struct HatchingOptions {
+  /// Longest hatching stroke (world length; 0: 4% of the surface's bounding-box diagonal),
+  /// drawn in both directions from its seed point.
+  double strokeLength = 0.0;
+  bool crossHatching = true;  ///< also strokes along the minimum direction in dark regions
+  /// Strokes whose drawn length falls below this fraction of strokeLength are left out
+  /// (the paper's truncation of short strokes).
+  double minFraction = 0.15;
+};
+
+/// Stage 3, how dark the picture is where (Sect. 3.3), and how the strokes match it.
+struct ToneOptions {
+  /// Where the light comes from (world direction towards the light; 0: the eye's, a
+  /// headlight). Tone = diffuse illumination n . l.
+  Vec3 light{0.0};
+  /// The paper's convex combination: darkness = (1 - w) (1 - tone) + w (1 - |n . view|), so
+  /// that strokes grow towards the silhouette.
+  double silhouetteWeight = 0.3;
+  /// Tone matching instead of the paper's length rule: full-length candidate strokes are
+  /// drawn only where the ink on the paper (rasterised PenOptions::widthPixels wide,
+  /// outlines first), averaged over a (2 window + 1)^2 pixel window, lies below the target
+  /// darkness there by more than half of what one more stroke through the window adds, so
+  /// that the picture's ink coverage follows the shading (see the tone benchmark in
+  /// docs/benchmarks.md). Costs one primary ray per pixel.
+  bool matching = false;
+  int window = 5;
+};
+
+/// The pen the picture will be drawn with.
+struct PenOptions {
+  /// Stroke width in pixels (what tone matching counts ink with; the SVG's millimetres over
+  /// its millimetres per pixel).
+  double widthPixels = 1.0;
+  /// Hatching strokes taper to this fraction of their width at both ends (over the outer
+  /// quarter of their length on each side: Stroke::widths); 1: even width. Raster output
+  /// only (SVG polylines keep one width).
+  double taper = 1.0;
+};
+
+/// Line art's options, one group per stage: seeds, hatching, tone, hidden-part removal,
+/// outlines, the pen.
+struct LineArtOptions {
+  SeedOptions seeds;
+  HatchingOptions hatching;
+  ToneOptions tone;
+  /// Hidden-part removal (both cut strokes where they become hidden, for SVG and pictures).
+  StrokeVisibility visibility = StrokeVisibility::RayCast;
+  OutlineOptions outlines;
+  PenOptions pen;
   /// Worker threads for tracing (0: all cores). The strokes come out in seed order, the same
   /// for any number of threads; evenly spaced placement traces one stroke after another.
   int threads = 0;
   /// A progress bar on stderr (terminal only, after half a second).
   bool progress = false;
-  /// Tone matching instead of the paper's length rule: full-length candidate strokes are
-  /// drawn only where the ink on the paper (rasterised `strokeWidthPixels` wide, outlines
-  /// first), averaged over a (2 toneWindow + 1)^2 pixel window, lies below the target
-  /// darkness there by more than half of what one more stroke through the window adds, so
-  /// that the picture's ink coverage follows the shading (see the tone benchmark in
-  /// docs/benchmarks.md). Costs one primary ray per pixel.
-  bool toneMatching = false;
-  /// The stroke width the picture will be drawn with, in pixels (tone matching only; the
-  /// SVG's millimetres over its millimetres per pixel).
-  double strokeWidthPixels = 1.0;
-  int toneWindow = 5;
-  /// Hidden-part removal (both cut strokes where they become hidden, for SVG and pictures).
-  StrokeVisibility visibility = StrokeVisibility::RayCast;
-  /// Hatching strokes taper to this fraction of their width at both ends (over the outer
-  /// quarter of their length on each side: Stroke::widths); 1: even width. Raster output
-  /// only (SVG polylines keep one width).
-  double taper = 1.0;
 };
 
 /// Candidate strokes (the paper's Sect. 3.2): from every seed point, the lines of curvature
@@ -128,8 +150,9 @@ struct StrokeCandidates {
   std::vector<CandidateStroke> strokes;
   double strokeLength = 0.0;  ///< the longest stroke, world length
 };
-/// Traces the candidates for `options` (seeds, maxPerFace, seed, strokeLength,
-/// crossHatching, curvatureThreshold, threads); on the worker threads, in seed order.
+/// Traces the candidates for `options` (its seeds' count, maxPerFace, randomSeed and
+/// curvature boost; the hatching's strokeLength and crossHatching; threads); on the worker
+/// threads, in seed order.
 StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& options = {});
 /// One view from precomputed candidates: each stroke cut to its drawn length around its seed
 /// (the same rule, culling, distance falloff, visibility, outlines and tone matching as
@@ -138,8 +161,8 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& op
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candidates, const Camera& camera,
                             const LineArtOptions& options = {});
 
-/// The seed points lineArt starts its hatching strokes from on a mesh: options.seeds of
-/// them by area (seedPoints), with the curvature-thresholded increase and the distance
+/// The seed points lineArt starts its hatching strokes from on a mesh: options.seeds.count
+/// of them by area (seedPoints), with the curvature-thresholded increase and the distance
 /// falloff applied; before back-face culling.
 std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& options = {});
 
@@ -154,8 +177,8 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
 /// where they become hidden.
 ///
 /// Every other surface (an iso-surface, an analytic or a stream surface, a set) takes the
-/// generic path: seeds from the view (a jittered grid of primary rays, about `options.seeds`
-/// of them), lines of curvature from SmurfPoint::curvature advanced with Smurf::step, both
+/// generic path: seeds from the view (a jittered grid of primary rays, about
+/// `options.seeds.count` of them), lines of curvature from SmurfPoint::curvature advanced with Smurf::step, both
 /// sides of the surface seen, hidden parts cut by ray casting; outlines from outlineStrokes.
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& options = {});
 
