@@ -38,7 +38,7 @@ smurf_component(volume
   PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
 # mesh: triangle meshes, Embree ray casting, mesh curvature.
 smurf_component(mesh
-  SOURCES mesh/mesh_io.cpp mesh/poly_smurf.cpp mesh/mesh_topology.cpp mesh/vertex_faces.cpp
+  SOURCES mesh/mesh_io.cpp mesh/poly_smurf.cpp mesh/poly_batches.cpp mesh/mesh_topology.cpp mesh/vertex_faces.cpp
           mesh/mesh_geometry.cpp mesh/mesh_curvature.cpp mesh/height_fit.cpp mesh/curvature_csv.cpp mesh/reference_meshes.cpp
   PUBLIC smurf::core PRIVATE embree TBB::tbb)
 # stream: streamlines and stream surfaces (a pre-integrated stream surface is a mesh).

@@ -2,18 +2,18 @@
 
 #include "smurf/mesh/poly_smurf.h"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
+#include "embree_scene.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
 
 using detail::CandidateFaces;
+using detail::embreeRay;
 
 namespace {
 
@@ -30,28 +30,6 @@ struct QueryContext {
 };
 
 }  // namespace
-
-// The candidate faces of one ray: most rays have a few, kept without allocating.
-struct detail::CandidateFaces {
-  std::array<std::uint32_t, 32> first;
-  std::size_t count = 0;
-  std::vector<std::uint32_t> more;
-  void push(std::uint32_t f) {
-    if (count < first.size()) first[count] = f;
-    else more.push_back(f);
-    ++count;
-  }
-  std::uint32_t operator[](std::size_t i) const { return i < first.size() ? first[i] : more[i - first.size()]; }
-};
-
-struct PolySmurf::Embree {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  ~Embree() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
-  }
-};
 
 namespace {
 
@@ -201,26 +179,6 @@ namespace {
 // is deterministic.
 bool alongRay(const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.primitive < b.primitive); }
 
-RTCRayHit embreeRay(const Ray& ray) {
-  // Embree sees the ray from tMin on (it needs tnear >= 0) with a little slack at both ends;
-  // the double-precision refinement decides the open interval (tMin, tMax) exactly.
-  const double t0 = std::isfinite(ray.tMin) ? ray.tMin : 0.0;
-  const Vec3 o = ray.origin + t0 * ray.direction;
-  RTCRayHit rh{};
-  rh.ray.org_x = float(o.x);
-  rh.ray.org_y = float(o.y);
-  rh.ray.org_z = float(o.z);
-  rh.ray.dir_x = float(ray.direction.x);
-  rh.ray.dir_y = float(ray.direction.y);
-  rh.ray.dir_z = float(ray.direction.z);
-  rh.ray.tnear = 0.0f;
-  const double span = ray.tMax - t0;
-  rh.ray.tfar = std::isfinite(span) ? float(span * (1.0 + 1e-6) + 1e-6) : std::numeric_limits<float>::infinity();
-  rh.ray.mask = 0xffffffffu;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return rh;
-}
 
 }  // namespace
 
@@ -312,19 +270,6 @@ void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
   }
 }
 
-// A face's corner positions, and with `normals` its vertex normals. Reading the face's
-// vertex indices waits for them unless they are in the cache already (the recording filter
-// and the batch functions fetch them first).
-void PolySmurf::prefetchCorners(std::uint32_t face, bool normals) const {
-  for (std::uint32_t v : mesh_.triangles[face]) {  // both ends: a Vec3 may straddle two lines
-    __builtin_prefetch(&mesh_.positions[v]);
-    __builtin_prefetch(reinterpret_cast<const char*>(&mesh_.positions[v]) + sizeof(Vec3) - 1);
-    if (!normals) continue;
-    __builtin_prefetch(&vertexNormals_[v]);
-    __builtin_prefetch(reinterpret_cast<const char*>(&vertexNormals_[v]) + sizeof(Vec3) - 1);
-  }
-}
-
 // Along a ray, crossings alternate between entering (against the face normal) and leaving,
 // and a ray with no end leaves last.
 bool PolySmurf::crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const {
@@ -398,27 +343,6 @@ void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
   crossingsFrom(ray, faces, out);
 }
 
-// Hit lists in groups of 32 rays, as intersectFirstMany: all traversals first (recording the
-// candidates, whose vertex indices the filter prefetches), then the candidates' corners
-// prefetched, then each ray's crossings. Results are those of intersectAll, bit for bit.
-void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const {
-  if (options_.backfaceCulling) return Smurf::intersectAllMany(rays, out);
-  constexpr std::size_t kGroup = 32;
-  std::array<CandidateFaces, kGroup> faces;
-  for (std::size_t begin = 0; begin < rays.size(); begin += kGroup) {
-    const std::size_t n = std::min(kGroup, rays.size() - begin);
-    for (std::size_t i = 0; i < n; ++i) {
-      faces[i].count = 0;
-      faces[i].more.clear();
-      traverseRecording(rays[begin + i], faces[i]);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = 0; k < faces[i].count; ++k) prefetchCorners(faces[i][k], false);
-    }
-    for (std::size_t i = 0; i < n; ++i) crossingsFrom(rays[begin + i], faces[i], out[begin + i]);
-  }
-}
-
 // The crossings of `ray` from the candidate faces of its recording traversal: refined in
 // double precision, sorted, with the copies of a crossing through an edge or a vertex merged.
 void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::vector<Hit>& out) const {
@@ -487,36 +411,6 @@ std::optional<Hit> PolySmurf::finishFirst(const Ray& ray, bool embreeHit, std::u
     return h;
   }
   return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
-}
-
-// Many first hits, in groups: all traversals of a group first, each followed by a prefetch
-// of its face's vertex indices; then each face's corners and vertex normals are prefetched;
-// then the faces are refined. The refinement's cache misses (measured: most of smurf's time
-// over Embree's on random rays, docs/benchmarks.md) then overlap with each other and with
-// other rays' traversals instead of stalling each ray in turn. (A rolling pipeline, stages a
-// few rays apart, was measured slower.) Results are those of intersectFirst, bit for bit.
-void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
-  if (options_.backfaceCulling) return Smurf::intersectFirstMany(rays, hits);
-  constexpr std::size_t kGroup = 32;  // 16, 32 and 64 measured alike
-  constexpr std::uint32_t kMiss = std::numeric_limits<std::uint32_t>::max();
-  std::array<std::uint32_t, kGroup> face;
-  for (std::size_t begin = 0; begin < rays.size(); begin += kGroup) {
-    const std::size_t n = std::min(kGroup, rays.size() - begin);
-    for (std::size_t i = 0; i < n; ++i) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      RTCRayHit rh = embreeRay(rays[begin + i]);
-      rtcIntersect1(embree_->scene, &ctx, &rh);
-      face[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? rh.hit.primID : kMiss;
-      if (face[i] != kMiss) __builtin_prefetch(&mesh_.triangles[face[i]]);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (face[i] != kMiss) prefetchCorners(face[i], true);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      hits[begin + i] = finishFirst(rays[begin + i], face[i] != kMiss, face[i]);
-    }
-  }
 }
 
 const MeshCurvature& PolySmurf::curvature() const {

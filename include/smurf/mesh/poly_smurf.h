@@ -18,7 +18,7 @@
 namespace smurf {
 
 namespace detail {
-struct CandidateFaces;  // one ray's candidate faces (poly_smurf.cpp)
+struct CandidateFaces;  // one ray's candidate faces (src/mesh/embree_scene.h)
 }
 
 struct PolyOptions {
