@@ -61,16 +61,20 @@ if(SMURF_BUILD_EXAMPLES)
                    -DGUIDE=${PROJECT_SOURCE_DIR}/docs/api.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/doc_snippets_test.cmake)
   add_test(NAME example_fig10 COMMAND fig10_gaussian_curvature ${example_out}/fig10.png)
   add_test(NAME example_fig11 COMMAND fig11_curvature_lines ${example_out}/fig11.png)
-  add_test(NAME example_fig7 COMMAND fig7_curvature_crosses ${example_out}/fig7.png
+  # The examples on real data skip when ../shared/data is absent (never in CI).
+  set(with_data ${CMAKE_COMMAND} -DDATA=${SMURF_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/with_data.cmake --)
+  add_test(NAME example_fig7 COMMAND ${with_data} $<TARGET_FILE:fig7_curvature_crosses> ${example_out}/fig7.png
            ${SMURF_DATA_DIR}/volumes/cthead_256x256x113_uint16be.raw 256x256x113:uint16:big:1,1,2 1150)
-  add_test(NAME example_transparent_layers COMMAND transparent_layers ${example_out}/transparent.png
-           ${SMURF_DATA_DIR}/volumes/tooth_103x94x161_uint8.raw)
-  add_test(NAME example_fig8_lobster COMMAND fig9_contours ${example_out}/fig8_lobster.png
+  add_test(NAME example_transparent_layers COMMAND ${with_data} $<TARGET_FILE:transparent_layers>
+           ${example_out}/transparent.png ${SMURF_DATA_DIR}/volumes/tooth_103x94x161_uint8.raw)
+  add_test(NAME example_fig8_lobster COMMAND ${with_data} $<TARGET_FILE:fig9_contours> ${example_out}/fig8_lobster.png
            ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
-  add_test(NAME example_stream_surfaces COMMAND stream_surfaces ${example_out} ${SMURF_DATA_DIR})
+  add_test(NAME example_stream_surfaces COMMAND ${with_data} $<TARGET_FILE:stream_surfaces> ${example_out} ${SMURF_DATA_DIR})
   add_test(NAME tool_lineart
            COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DDATA=${SMURF_DATA_DIR}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_lineart_out -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_lineart_test.cmake)
+  set_tests_properties(example_fig7 example_transparent_layers example_fig8_lobster example_stream_surfaces tool_lineart
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "SMURF-SKIP")
   set_tests_properties(example_stream_surfaces PROPERTIES PASS_REGULAR_EXPRESSION "carotid .* triangles")
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()

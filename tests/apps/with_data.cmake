@@ -1,0 +1,28 @@
+# Runs the command after `--` when the dataset folder DATA exists. When it is absent (a
+# user's own clone without ../shared) the test says so and ctest counts it as skipped
+# (SKIP_REGULAR_EXPRESSION "SMURF-SKIP"); with CI=true a missing folder is a failure.
+#   cmake -DDATA=<folder> -P with_data.cmake -- <program> <arguments...>
+if(NOT EXISTS "${DATA}")
+  if("$ENV{CI}" STREQUAL "true")
+    message(FATAL_ERROR "the dataset folder ${DATA} is missing (CI=true: a failure, not a skip)")
+  endif()
+  message("SMURF-SKIP: the dataset folder ${DATA} is absent")
+  return()
+endif()
+set(command "")
+set(after OFF)
+math(EXPR last "${CMAKE_ARGC} - 1")
+foreach(i RANGE ${last})
+  if(after)
+    list(APPEND command "${CMAKE_ARGV${i}}")
+  elseif(CMAKE_ARGV${i} STREQUAL "--")
+    set(after ON)
+  endif()
+endforeach()
+if(NOT command)
+  message(FATAL_ERROR "with_data.cmake: no command after --")
+endif()
+execute_process(COMMAND ${command} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${command}: exit ${rc}")
+endif()
