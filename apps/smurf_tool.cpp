@@ -1,7 +1,6 @@
 // The `smurf` command-line tool.
 
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
 
 #include <cctype>
 #include <chrono>
@@ -118,6 +117,13 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
   return surface;
 }
 
+// -j / --threads: 0 (all cores) up to the library's cap.
+void checkThreads(int threads) {
+  if (threads < 0 || threads > 4096) {
+    throw smurf::InvalidArgument("--threads: expected 0 (all cores) to 4096, got " + std::to_string(threads));
+  }
+}
+
 std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::string& seedCurve) {
   const int inputs = !a.mesh.empty() + !a.volume.empty() + !a.stream.empty();
   if (inputs > 1) throw smurf::InvalidArgument("give one of --mesh, --volume and --stream");
@@ -149,6 +155,7 @@ int runScene(const RenderArgs& a) {
     throw smurf::InvalidArgument("give either a scene file or --surface / --volume, not both");
   }
   smurf::Scene scene = smurf::loadScene(a.scene);
+  checkThreads(a.threads);
   scene.options.parallel.threads = a.threads;
   scene.options.parallel.progress = !a.noProgress;
   scene.options.parallel.label = "smurf render";
@@ -176,6 +183,7 @@ int runRender(const RenderArgs& a) {
   options.measure = smurf::parseCurvatureMeasure(a.measure);
   options.curvatureLimit = a.limit;
   options.legend = !a.noLegend;
+  checkThreads(a.threads);
   options.parallel.threads = a.threads;
   options.parallel.progress = !a.noProgress;
   options.parallel.label = "smurf render";
@@ -199,9 +207,8 @@ struct CurvatureArgs {
 // `smurf curvature`: per-vertex curvature of a mesh file to CSV.
 int runCurvature(const CurvatureArgs& a) {
   const smurf::CurvatureMethod method = smurf::parseCurvatureMethod(a.method);
-  if (a.threads < 0) throw smurf::InvalidArgument("--threads: expected 0 (all cores) or more, got " + std::to_string(a.threads));
-  std::optional<tbb::global_control> limit;
-  if (a.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(a.threads));
+  checkThreads(a.threads);
+  smurf::setMaxThreads(a.threads);
   smurf::MeshReport report;
   smurf::TriangleMesh mesh = smurf::readMesh(a.mesh, report);
   if (mesh.triangles.empty()) throw smurf::FileError("'" + a.mesh + "': no usable triangles");
@@ -257,7 +264,7 @@ int runLineArt(const LineArtArgs& a) {
   o.seeds.randomSeed = a.seed;
   o.tone.silhouetteWeight = a.silhouetteWeight;
   o.hatching.crossHatching = !a.noCross;
-  if (a.threads < 0) throw smurf::InvalidArgument("--threads: expected 0 (all cores) or more, got " + std::to_string(a.threads));
+  checkThreads(a.threads);
   o.threads = a.threads;
   o.outlines.threads = a.threads;
   o.progress = !a.noProgress;

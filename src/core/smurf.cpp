@@ -82,7 +82,10 @@ HitList Smurf::hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>
   return HitList(owner ? *owner : self(), ray, std::move(hits));
 }
 
-void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
+void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const { hitListsOwnedBy(rays, out, nullptr); }
+
+void Smurf::hitListsOwnedBy(std::span<const Ray> rays, std::span<HitList> out,
+                            const std::shared_ptr<const Smurf>* owner) const {
   checkSpans(rays.size(), out.size(), "hitLists");
   for (const Ray& ray : rays) validateRay(ray);
   std::vector<std::vector<Hit>> hits(rays.size());
@@ -94,7 +97,7 @@ void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const {
       out[i] = HitList(nullptr, rays[i], {});
       continue;
     }
-    if (!me) me = self();
+    if (!me) me = owner ? *owner : self();
     out[i] = HitList(me, rays[i], std::move(hits[i]));
   }
 }
@@ -117,11 +120,16 @@ SurfaceLease::SurfaceLease(const Smurf& surface) {
 }
 
 void Smurf::firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const {
+  firstHitsOwnedBy(rays, out, nullptr);
+}
+
+void Smurf::firstHitsOwnedBy(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out,
+                             const std::shared_ptr<const Smurf>* owner) const {
   checkSpans(rays.size(), out.size(), "firstHits");
   for (const Ray& ray : rays) validateRay(ray);
   std::vector<std::optional<Hit>> hits(rays.size());
   intersectFirstMany(rays, hits);
-  const std::shared_ptr<const Smurf> me = self();
+  const std::shared_ptr<const Smurf> me = owner ? *owner : self();
   for (std::size_t i = 0; i < rays.size(); ++i) {
     if (hits[i]) out[i] = SmurfPoint(me, rays[i], *hits[i]);
     else out[i].reset();

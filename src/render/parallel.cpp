@@ -1,10 +1,16 @@
 #include "smurf/render/parallel.h"
 
 #include <tbb/blocked_range2d.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <memory>
+#include <mutex>
+#include <string>
+
 #include "../core/progress.h"
+#include "smurf/core/error.h"
 
 namespace smurf {
 
@@ -21,7 +27,26 @@ void inArena(int threads, const Body& body) {
   }
 }
 
+std::mutex capMutex;
+std::unique_ptr<tbb::global_control> cap;  // the setMaxThreads cap, if any
+int capThreads = 0;
+
 }  // namespace
+
+void setMaxThreads(int n) {
+  if (n < 0 || n > 4096) {
+    throw InvalidArgument("setMaxThreads: expected 0 (all cores) to 4096 threads, got " + std::to_string(n));
+  }
+  const std::lock_guard<std::mutex> lock(capMutex);
+  cap.reset();
+  if (n > 0) cap = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(n));
+  capThreads = n;
+}
+
+int maxThreads() {
+  const std::lock_guard<std::mutex> lock(capMutex);
+  return capThreads;
+}
 
 void parallelForPixels(int width, int height, const std::function<void(int x, int y)>& pixel,
                        const ParallelOptions& options) {

@@ -242,7 +242,14 @@ TEST(Lifetime, LeasePointsKeepTheSurfaceAliveAndCountOnTheLease) {
     std::vector<SmurfPoint> points;
     for (int i = 0; i < 10; ++i) points.push_back(*lease.firstHit(ray));
     const HitList list = lease.hitList(ray);
-    EXPECT_EQ(torus.use_count(), 2);  // ten points and a list later: still only the lease
+    const std::vector<Ray> rays(5, ray);
+    std::vector<std::optional<SmurfPoint>> batch(rays.size());
+    std::vector<HitList> lists(rays.size());
+    lease.firstHits(rays, batch);
+    lease.hitLists(rays, lists);
+    EXPECT_EQ(torus.use_count(), 2);  // points and lists later, batches too: still only the lease
+    EXPECT_EQ(batch[4]->hit().t, points[0].hit().t);
+    EXPECT_EQ(lists[2].size(), list.size());
     EXPECT_EQ(points[0].hit().t, torus->firstHit(ray)->hit().t);
     EXPECT_EQ(list.size(), torus->hitList(ray).size());
     EXPECT_EQ(list.surface(), torus.get());

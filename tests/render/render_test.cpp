@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
+#include <thread>
 
 #include "smurf/smurf.h"
 
@@ -161,6 +164,32 @@ TEST(Transparent, CompositingOfKnownLayers) {
   EXPECT_LT(glm::length(render(*set, cam, o).at(1, 1) - only), 1e-5);
   o.materials[0].opacity = 2.0;
   EXPECT_THROW(render(*set, cam, o), InvalidArgument);
+}
+
+// setMaxThreads caps every parallel loop of the process; 0 lifts the cap.
+TEST(Parallel, MaxThreadsCapsTheLoops) {
+  auto threadsUsed = [] {
+    std::mutex m;
+    std::set<std::thread::id> ids;
+    parallelFor(2000, [&](std::size_t) {
+      volatile double x = 0.0;
+      for (int k = 0; k < 20000; ++k) x = x + std::sqrt(double(k));
+      const std::lock_guard<std::mutex> lock(m);
+      ids.insert(std::this_thread::get_id());
+    });
+    return ids.size();
+  };
+  setMaxThreads(1);
+  EXPECT_EQ(maxThreads(), 1);
+  EXPECT_EQ(threadsUsed(), 1u);
+  setMaxThreads(0);
+  EXPECT_EQ(maxThreads(), 0);
+  if (std::thread::hardware_concurrency() > 1) {
+    EXPECT_GT(threadsUsed(), 1u);  // more than one where the machine has them
+  }
+  EXPECT_THROW(setMaxThreads(-1), InvalidArgument);
+  EXPECT_THROW(setMaxThreads(5000), InvalidArgument);
+  EXPECT_EQ(maxThreads(), 0);
 }
 
 }  // namespace

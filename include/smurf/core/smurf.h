@@ -204,6 +204,10 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   // null (taken only when there is something to own).
   HitList hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
   std::optional<SmurfPoint> firstHitOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
+  void firstHitsOwnedBy(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out,
+                        const std::shared_ptr<const Smurf>* owner) const;
+  void hitListsOwnedBy(std::span<const Ray> rays, std::span<HitList> out,
+                       const std::shared_ptr<const Smurf>* owner) const;
 };
 
 /// A share of a surface for one worker thread's loop of queries. Its points and hit lists keep
@@ -225,6 +229,12 @@ class SurfaceLease {
   HitList hitList(const Ray& ray) const { return share_->hitListOwnedBy(ray, &share_); }
   /// Smurf::firstHit through the lease.
   std::optional<SmurfPoint> firstHit(const Ray& ray) const { return share_->firstHitOwnedBy(ray, &share_); }
+  /// Smurf::firstHits through the lease.
+  void firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const {
+    share_->firstHitsOwnedBy(rays, out, &share_);
+  }
+  /// Smurf::hitLists through the lease.
+  void hitLists(std::span<const Ray> rays, std::span<HitList> out) const { share_->hitListsOwnedBy(rays, out, &share_); }
 
  private:
   std::shared_ptr<const Smurf> share_;  // aliases a private holder of the surface's shared_ptr

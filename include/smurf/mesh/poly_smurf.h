@@ -89,6 +89,7 @@ class PolySmurf : public Smurf {
   const PolySmurf* asMesh() const override { return this; }
   const std::vector<Vec3>& vertexNormals() const { return vertexNormals_; }
   const MeshTopology& topology() const { return topology_; }
+  const PolyOptions& options() const { return options_; }
   /// Per-vertex curvature by PolyOptions::curvature; built on first use, thread-safe.
   const MeshCurvature& curvature() const;
   const std::vector<Curvature>& vertexCurvatures() const { return curvature().curvature; }

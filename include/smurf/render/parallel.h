@@ -19,6 +19,15 @@ struct ParallelOptions {
   std::string label = "rendering";
 };
 
+/// Caps the worker threads of every parallel loop in this process at n: the library's
+/// (rendering, line art, mesh curvature, the Python module's batch queries) and any other
+/// oneTBB user's; ParallelOptions::threads may ask for fewer, not more. 0 lifts the cap (all
+/// cores). For many processes on one machine, so that they do not oversubscribe it. Throws
+/// InvalidArgument for n < 0 or n > 4096.
+void setMaxThreads(int n);
+/// The cap setMaxThreads set, or 0 for none.
+int maxThreads();
+
 /// Calls `pixel(x, y)` for every pixel of a width x height image, in square tiles spread
 /// over the worker threads. `pixel` must be safe to call concurrently for different pixels.
 /// Exceptions thrown by `pixel` propagate to the caller (the first one wins).
