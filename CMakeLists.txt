@@ -29,6 +29,31 @@ option(SMURF_BUILD_TOOL "Build the smurf command-line tool" ON)
 set(SMURF_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real datasets (tests skip only when it is absent and CI is not set)")
 
+# The Python module, on when Debian's interpreter, pybind11 and NumPy are there (the setup
+# script installs them): built for /usr/bin/python3 unless Python_EXECUTABLE says otherwise.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(smurf_python_found OFF)
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE smurf_numpy_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(pybind11_FOUND AND smurf_numpy_rc EQUAL 0)
+    set(smurf_python_found ON)
+  endif()
+endif()
+option(SMURF_BUILD_PYTHON "Build the Python module (pybind11, NumPy)" ${smurf_python_found})
+if(SMURF_BUILD_PYTHON AND NOT smurf_python_found)
+  message(FATAL_ERROR "SMURF_BUILD_PYTHON needs Python ${Python_EXECUTABLE} with NumPy and pybind11 "
+                      "(Debian: pybind11-dev python3-dev python3-numpy; scripts/setup-debian.sh installs them)")
+endif()
+if(SMURF_BUILD_PYTHON AND NOT BUILD_SHARED_LIBS)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # static libraries linked into the extension module
+endif()
+
 include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
@@ -45,6 +70,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_subdirectory(src)
+if(SMURF_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(SMURF_BUILD_TOOL OR SMURF_BUILD_TESTS)
   add_subdirectory(apps)
 endif()

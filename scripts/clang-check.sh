@@ -15,7 +15,7 @@ if ! command -v clang++ >/dev/null; then
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends clang
 fi
 CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSMURF_BUILD_EXAMPLES=OFF \
-      -DSMURF_BUILD_BENCH=OFF >/dev/null
+      -DSMURF_BUILD_BENCH=OFF -DSMURF_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)"
 cd "$build"
 # The package test installs and builds outside projects with the default compiler: it checks

@@ -9,6 +9,7 @@ packages=(
   libopenmesh-dev libembree-dev libopenimageio-dev zlib1g-dev
   nlohmann-json3-dev libgtest-dev libbenchmark-dev
   librsvg2-bin  # rsvg-convert: the line-art tests render the SVG they write
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
 )
 
 missing=()

@@ -35,6 +35,10 @@ set_tests_properties(tool_unknown_surface PROPERTIES
 add_test(NAME tool_bad_size
          COMMAND $<TARGET_FILE:smurf_tool> render --size 12by4 -o x.png)
 set_tests_properties(tool_bad_size PROPERTIES PASS_REGULAR_EXPRESSION "--size: expected WIDTHxHEIGHT")
+foreach(j -1 100000)
+  add_test(NAME tool_bad_threads_${j} COMMAND $<TARGET_FILE:smurf_tool> render --surface torus -j ${j} -o x.png)
+  set_tests_properties(tool_bad_threads_${j} PROPERTIES PASS_REGULAR_EXPRESSION "--threads: expected 0 \\(all cores\\) to 4096, got ${j}")
+endforeach()
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
 set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
 
@@ -44,6 +48,7 @@ add_test(NAME package_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSMURF_SOURCE=${PROJECT_SOURCE_DIR}
                  -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_check
+                 -DPYTHON=$<$<BOOL:${SMURF_BUILD_PYTHON}>:${Python_EXECUTABLE}>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties(package_find_package PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE)
 
@@ -104,3 +109,23 @@ add_dependencies(curvature_tool_test smurf_tool)
 smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp stream/curvilinear_test.cpp)
 smurf_test(npr_test npr/curvature_lines_test.cpp npr/line_art_test.cpp npr/polyline_test.cpp)
 target_include_directories(npr_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# The Python module: its pytest suite, one ctest test per file, with Debian's interpreter.
+if(SMURF_BUILD_PYTHON)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest" RESULT_VARIABLE smurf_pytest_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(smurf_pytest_rc EQUAL 0)
+    add_executable(python_reference_hits python/reference_hits.cpp)
+    target_link_libraries(python_reference_hits PRIVATE smurf::smurf)
+    foreach(file test_families test_cpp_agreement test_arrays_and_errors test_pickle_threads_drawing)
+      add_test(NAME python_${file}
+               COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider -r s
+                       ${CMAKE_CURRENT_SOURCE_DIR}/python/${file}.py)
+      set_tests_properties(python_${file} PROPERTIES ENVIRONMENT
+        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SMURF_DATA_DIR=${SMURF_DATA_DIR};SMURF_REFERENCE_HITS=$<TARGET_FILE:python_reference_hits>")
+    endforeach()
+  else()
+    message(WARNING "pytest is missing for ${Python_EXECUTABLE} (Debian: python3-pytest): "
+                    "the Python module's tests are not run")
+  endif()
+endif()

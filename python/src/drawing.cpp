@@ -1,0 +1,163 @@
+// Rendering and line art in the Python module: pictures come back as (height, width, 3)
+// float32 arrays (linear RGB in [0, 1], row 0 at the top), strokes as a LineArt object.
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cstring>
+
+#include "bindings.h"
+
+namespace smurf::python {
+
+namespace {
+
+// The camera of a picture: eye and target when given, else the surface framed from `view`.
+Camera makeCamera(const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
+                  py::handle eye, py::handle target) {
+  const auto [w, h] = size;
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) {
+    throw py::value_error("size: expected (width, height) from 1 to 16384, got (" + std::to_string(w) + ", " +
+                          std::to_string(h) + ")");
+  }
+  const Vec3 u = vec3(up, "up");
+  if (!eye.is_none()) {
+    const Vec3 t = target.is_none() ? surface.bounds().center() : vec3(target, "target");
+    return Camera(vec3(eye, "eye"), t, u, fov, w, h);
+  }
+  return Camera::framing(surface.bounds(), vec3(view, "view"), u, fov, w, h);
+}
+
+py::array_t<float> pixels(const Image& image) {
+  py::array_t<float> a({py::ssize_t(image.height()), py::ssize_t(image.width()), py::ssize_t(3)});
+  std::memcpy(a.mutable_data(), image.data().data(), image.data().size() * sizeof(float));
+  return a;
+}
+
+Image fromPixels(py::handle value) {
+  auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 3 || a.shape(2) != 3) throw py::value_error("image: expected a (height, width, 3) array");
+  Image image(int(a.shape(1)), int(a.shape(0)));
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const float* p = a.data() + (std::size_t(y) * image.width() + x) * 3;
+      image.set(x, y, Vec3(p[0], p[1], p[2]));
+    }
+  }
+  return image;
+}
+
+// Strokes with the picture size they were drawn for.
+struct LineArt {
+  std::vector<Stroke> strokes;
+  int width = 0, height = 0;
+};
+
+const char* kindName(StrokeKind k) {
+  switch (k) {
+    case StrokeKind::Hatching: return "hatching";
+    case StrokeKind::Silhouette: return "silhouette";
+    case StrokeKind::Boundary: return "boundary";
+  }
+  return "?";
+}
+
+const char* kCameraDoc = R"doc(
+size: (width, height) in pixels. The camera looks along `view` at the whole surface (its
+bounds framed), with `up` upwards and a vertical field of view of `fov` degrees; give `eye`
+(and optionally `target`, default the bounds' centre) to place it yourself.)doc";
+
+}  // namespace
+
+void bindDrawing(py::module_& m) {
+  m.def("render", [](const Smurf& surface, const std::string& mode, std::pair<int, int> size, py::handle view,
+                     py::handle up, double fov, py::handle eye, py::handle target, const std::string& curvature,
+                     double limit, bool legend) {
+    const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
+    RenderOptions o;
+    o.mode = parseRenderMode(mode);
+    o.measure = parseCurvatureMeasure(curvature);
+    o.curvatureLimit = limit;
+    o.legend = legend;
+    std::optional<Image> image;
+    {
+      py::gil_scoped_release release;
+      image.emplace(render(surface, camera, o));
+    }
+    return pixels(*image);
+  }, py::arg("surface"), py::arg("mode") = "shaded", py::arg("size") = std::pair<int, int>(512, 512),
+     py::arg("view") = py::make_tuple(0.0, 0.0, -1.0), py::arg("up") = py::make_tuple(0.0, 1.0, 0.0),
+     py::arg("fov") = 30.0, py::arg("eye") = py::none(), py::arg("target") = py::none(),
+     py::arg("curvature") = "mean", py::arg("limit") = 0.0, py::arg("legend") = true,
+     (std::string(R"doc(Ray casts a picture of the surface: an (height, width, 3) float32 array.
+
+mode: "shaded", "contour" (the SMURF paper's Fig. 9), "curvature" (mean or Gaussian
+curvature, `curvature`, on a diverging scale clipped at `limit`, 0: automatic; with a
+legend), "transparent" (every layer).)doc") + kCameraDoc).c_str());
+
+  m.def("write_image", [](py::handle image, const std::filesystem::path& path) { writeImage(fromPixels(image), path); },
+        py::arg("image"), py::arg("path"),
+        "Writes an (height, width, 3) array in [0, 1] as an image file (PNG, EXR, ... by extension).");
+
+  py::class_<LineArt>(m, "LineArt", R"doc(
+Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (y down).)doc")
+      .def("__len__", [](const LineArt& a) { return a.strokes.size(); })
+      .def_readonly("width", &LineArt::width)
+      .def_readonly("height", &LineArt::height)
+      .def_property_readonly("kinds", [](const LineArt& a) {
+        std::vector<std::string> k;
+        for (const Stroke& s : a.strokes) k.emplace_back(kindName(s.kind));
+        return k;
+      }, "Each stroke's kind: hatching, silhouette or boundary.")
+      .def("points", [](const LineArt& a, std::size_t i) {
+        if (i >= a.strokes.size()) throw py::index_error("stroke " + std::to_string(i) + " of " + std::to_string(a.strokes.size()));
+        const auto& p = a.strokes[i].points;
+        py::array_t<double> out({py::ssize_t(p.size()), py::ssize_t(2)});
+        for (std::size_t k = 0; k < p.size(); ++k) {
+          out.mutable_data()[2 * k] = p[k].first;
+          out.mutable_data()[2 * k + 1] = p[k].second;
+        }
+        return out;
+      }, py::arg("i"), "Stroke i's points, a (K, 2) array of pixel coordinates.")
+      .def("write_svg", [](const LineArt& a, const std::filesystem::path& path, double mmPerPixel, double width) {
+        writeSvg(a.strokes, a.width, a.height, path, mmPerPixel, width);
+      }, py::arg("path"), py::arg("mm_per_pixel") = 0.25, py::arg("stroke_width") = 0.25,
+      "Writes the strokes as a plotter-ready SVG (stroke width in millimetres).")
+      .def("rasterize", [](const LineArt& a, double widthPixels) {
+        return pixels(rasterize(a.strokes, a.width, a.height, widthPixels));
+      }, py::arg("stroke_width") = 1.0, "The strokes drawn on white: an (height, width, 3) float32 array.");
+
+  m.def("line_art", [](const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
+                       py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone,
+                       py::handle light, bool crossHatching, bool silhouettes, bool boundaries) {
+    LineArt art;
+    const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
+    LineArtOptions o;
+    o.seeds.count = strokes;
+    o.seeds.randomSeed = seed;
+    o.tone.matching = tone;
+    if (!light.is_none()) o.tone.light = vec3(light, "light");
+    o.hatching.crossHatching = crossHatching;
+    o.outlines.silhouettes = silhouettes;
+    o.outlines.boundaries = boundaries;
+    {
+      py::gil_scoped_release release;
+      art.strokes = lineArt(surface, camera, o);
+    }
+    art.width = camera.width();
+    art.height = camera.height();
+    return art;
+  }, py::arg("surface"), py::arg("size") = std::pair<int, int>(800, 800),
+     py::arg("view") = py::make_tuple(0.0, 0.0, -1.0), py::arg("up") = py::make_tuple(0.0, 1.0, 0.0),
+     py::arg("fov") = 30.0, py::arg("eye") = py::none(), py::arg("target") = py::none(), py::arg("strokes") = 6000,
+     py::arg("seed") = 1, py::arg("tone") = false, py::arg("light") = py::none(), py::arg("cross_hatching") = true,
+     py::arg("silhouettes") = true, py::arg("boundaries") = true,
+     (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
+hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
+
+strokes: hatching strokes asked for; seed: their random placement; tone: tone matching (the
+ink follows the shading) instead of the paper's length rule; light: direction towards the
+light (default a headlight).)doc") + kCameraDoc).c_str());
+}
+
+}  // namespace smurf::python

@@ -1,0 +1,287 @@
+// The surface, volume and flow classes of the Python module. Names follow Python (snake_case);
+// every surface lives in a std::shared_ptr that Python and the surface's points share.
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <limits>
+
+#include "bindings.h"
+
+namespace smurf::python {
+
+namespace {
+
+using SmurfClass = py::class_<Smurf, std::shared_ptr<Smurf>>;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A read-only NumPy view of `count` rows of `columns` doubles owned by `owner` (no copy).
+template <class T>
+py::array view(const T* data, std::size_t count, std::size_t columns, py::handle owner) {
+  std::vector<py::ssize_t> shape{py::ssize_t(count)};
+  if (columns > 1) shape.push_back(py::ssize_t(columns));
+  py::array a(py::dtype::of<double>(), shape, reinterpret_cast<const double*>(data), owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+void bindSmurf(py::module_& m) {
+  SmurfClass(m, "Smurf", py::dynamic_attr(), R"doc(
+A surface: every hit of a ray (sorted), the normal and the principal curvatures there.
+
+The families are AnaSmurf (analytic implicit and parametric), IsoSmurf (iso-surfaces of
+volumes), PolySmurf (triangle meshes), StreamSmurf (stream surfaces of flows) and SmurfSet
+(several surfaces as one). Normals point outward; curvature is positive where the surface
+bends away from its normal.)doc")
+      .def("__repr__", [](const Smurf& s) { return "<smurf." + s.describe() + ">"; })
+      .def("describe", &Smurf::describe, "What the surface is, in words.")
+      .def_property_readonly("bounds", [](const Smurf& s) { return boundsArray(s.bounds()); },
+                             "(2, 3) array: the lower and upper corner of the bounding box.")
+      .def("_first_hits", &firstHits, py::arg("origins"), py::arg("directions"),
+           py::arg("quantities") = py::make_tuple("position", "normal"), py::arg("t_min") = 0.0,
+           py::arg("t_max") = kInf, "The arrays of Smurf.first_hits, as a dict.")
+      .def("_hit_lists", &hitLists, py::arg("origins"), py::arg("directions"), py::arg("quantities") = py::tuple(),
+           py::arg("t_min") = 0.0, py::arg("t_max") = kInf,
+           "The arrays of Smurf.hit_lists, as a dict.");
+}
+
+void bindAnalytic(py::module_& m) {
+  py::class_<AnaSmurf, Smurf, std::shared_ptr<AnaSmurf>>(m, "AnaSmurf", py::dynamic_attr(), R"doc(
+Analytic surfaces: implicit f(x) = 0 (hits with guaranteed roots by interval arithmetic,
+normals and curvature from exact derivatives) and parametric x(u, v).)doc")
+      .def_static("sphere", [](py::handle c, double r) { return AnaSmurf::sphere(vec3(c, "center"), r); },
+                  py::arg("center"), py::arg("radius"), "The implicit sphere |x - center| = radius.")
+      .def_static("torus", &AnaSmurf::torus, py::arg("R"), py::arg("r"),
+                  "The implicit torus about the z axis: tube radius r at distance R from the axis.")
+      .def_static("ellipsoid", &AnaSmurf::ellipsoid, py::arg("a"), py::arg("b"), py::arg("c"),
+                  "The implicit ellipsoid (x/a)^2 + (y/b)^2 + (z/c)^2 = 1.")
+      .def_static("builtin", &AnaSmurf::builtin, py::arg("name"),
+                  "A built-in surface by name (see builtin_names()).")
+      .def_static("builtin_names", &AnaSmurf::builtinNames, "The names builtin() knows.")
+      .def_property_readonly("name", &AnaSmurf::name)
+      .def_property_readonly("kind", [](const AnaSmurf& s) {
+        return s.kind() == AnaSmurf::Kind::Implicit ? "implicit" : "parametric";
+      });
+}
+
+void bindMesh(py::module_& m) {
+  py::class_<PolySmurf, Smurf, std::shared_ptr<PolySmurf>>(m, "PolySmurf", py::dynamic_attr(), R"doc(
+A triangle mesh (Embree ray casting, hits refined in double precision, Phong normals,
+per-vertex curvature interpolated on the faces).
+
+PolySmurf(vertices, faces, name="mesh"): vertices (V, 3) float64, faces (F, 3) integer
+indices into them. Both are copied (the mesh keeps its own arrays, and Embree its own
+single-precision copy of the vertices). Meshes are checked as files are: a bad index or a
+non-finite coordinate is a smurf.InvalidArgument.)doc")
+      .def(py::init([](py::handle vertices, py::handle faces, const std::string& name) {
+             const std::vector<Vec3> v = rows3(vertices, "vertices");
+             py::array fa = py::array::ensure(faces);
+             if (!fa || (fa.dtype().kind() != 'i' && fa.dtype().kind() != 'u')) {
+               throw py::type_error("faces: expected an (F, 3) array of integers");
+             }
+             auto f = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(fa);
+             if (f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected an (F, 3) array");
+             TriangleMesh mesh;
+             mesh.positions = v;
+             mesh.triangles.resize(std::size_t(f.shape(0)));
+             const std::int64_t* p = f.data();
+             for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+               for (int a = 0; a < 3; ++a) {
+                 const std::int64_t k = p[3 * i + a];
+                 if (k < 0 || k >= std::int64_t(v.size())) {
+                   throw py::value_error("faces[" + std::to_string(i) + "]: vertex index " + std::to_string(k) +
+                                         " out of range (" + std::to_string(v.size()) + " vertices)");
+                 }
+                 mesh.triangles[i][a] = std::uint32_t(k);
+               }
+             }
+             return PolySmurf::fromMesh(std::move(mesh), name);
+           }),
+           py::arg("vertices"), py::arg("faces"), py::arg("name") = "mesh")
+      .def_static("load", [](const std::filesystem::path& path) { return PolySmurf::load(path); }, py::arg("path"),
+                  "Reads a mesh file: PLY (ASCII and binary), OFF, OBJ, STL.")
+      .def_property_readonly("name", &PolySmurf::name)
+      .def_property_readonly("vertices", [](py::object self) {
+        const auto& m = self.cast<const PolySmurf&>().mesh();
+        return view(m.positions.data(), m.positions.size(), 3, self);
+      }, "(V, 3) float64, read-only view of the mesh's vertices (as validated and oriented).")
+      .def_property_readonly("faces", [](const PolySmurf& s) {
+        const auto& t = s.mesh().triangles;
+        py::array_t<std::int64_t> a({py::ssize_t(t.size()), py::ssize_t(3)});
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          for (int k = 0; k < 3; ++k) a.mutable_data()[3 * i + k] = t[i][k];
+        }
+        return a;
+      }, "(F, 3) int64: the triangles (a copy).")
+      .def("_vertex_curvature", &vertexCurvature, py::arg("method") = "jet");
+}
+
+void bindVolumes(py::module_& m) {
+  py::class_<ScalVolData, std::shared_ptr<ScalVolData>>(m, "Volume", py::dynamic_attr(), R"doc(
+A scalar field on a volume: samples on a regular grid (read from a file or given as an
+array), reconstructed by the kernel the iso-surface asks for.
+
+Volume(samples, spacing=(1, 1, 1), origin=(0, 0, 0), name="array"): samples is a 3-D array
+indexed samples[z, y, x] (C order, so x varies fastest in memory, as the library's grids);
+it is copied into single precision (the grids store float32).)doc")
+      .def(py::init([](py::handle samples, py::handle spacing, py::handle origin, const std::string& name) {
+             const auto a = float64Array(samples, "samples");
+             if (a.ndim() != 3) throw py::value_error("samples: expected a 3-D array indexed [z, y, x]");
+             Grid g;
+             g.size = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
+             g.spacing = vec3(spacing, "spacing");
+             g.origin = vec3(origin, "origin");
+             std::vector<float> v(std::size_t(a.size()));
+             for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(a.data()[i]);
+             return std::shared_ptr<ScalVolData>(std::make_shared<SampledScalVolData>(g, std::move(v), name));
+           }),
+           py::arg("samples"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
+           py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("name") = "array")
+      .def("__repr__", [](const ScalVolData& v) { return "<smurf.Volume '" + v.name() + "'>"; })
+      .def_property_readonly("name", &ScalVolData::name)
+      .def_property_readonly("bounds", [](const ScalVolData& v) { return boundsArray(v.bounds()); })
+      .def_property_readonly("shape", [](const ScalVolData& v) {
+        const SampledScalVolData* s = v.asSampled();
+        if (!s) throw py::value_error("an analytic volume has no grid");
+        return py::make_tuple(s->grid().size[2], s->grid().size[1], s->grid().size[0]);
+      }, "(nz, ny, nx): the grid's size in the order samples are indexed.")
+      .def_property_readonly("spacing", [](const ScalVolData& v) {
+        const SampledScalVolData* s = v.asSampled();
+        if (!s) throw py::value_error("an analytic volume has no grid");
+        return py::make_tuple(s->grid().spacing.x, s->grid().spacing.y, s->grid().spacing.z);
+      })
+      .def_property_readonly("origin", [](const ScalVolData& v) {
+        const SampledScalVolData* s = v.asSampled();
+        if (!s) throw py::value_error("an analytic volume has no grid");
+        return py::make_tuple(s->grid().origin.x, s->grid().origin.y, s->grid().origin.z);
+      })
+      .def_property_readonly("samples", [](py::object self) {
+        const SampledScalVolData* s = self.cast<const ScalVolData&>().asSampled();
+        if (!s) throw py::value_error("an analytic volume has no samples");
+        const Grid& g = s->grid();
+        py::array a(py::dtype::of<float>(), {g.size[2], g.size[1], g.size[0]}, s->samples().data(), self);
+        py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+        return a;
+      }, "float32 [z, y, x], a read-only view (no copy).")
+      .def("values", [](const ScalVolData& v, py::handle points, const std::string& kernel) {
+        const std::vector<Vec3> x = rows3(points, "points");
+        const Kernel k = parseKernel(kernel);
+        py::array_t<double> out(py::ssize_t(x.size()));
+        double* p = out.mutable_data();
+        {
+          py::gil_scoped_release release;
+          VoxelCache cache;
+          for (std::size_t i = 0; i < x.size(); ++i) p[i] = v.value(x[i], k, cache);
+        }
+        return out;
+      }, py::arg("points"), py::arg("kernel") = "trilinear",
+      "The field at (N, 3) world points, reconstructed with `kernel`.");
+
+  m.def("read_volume", [](const std::filesystem::path& path, const std::string& raw) {
+    if (raw.empty()) return std::shared_ptr<ScalVolData>(readVolume(path));
+    return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
+  }, py::arg("path"), py::arg("raw") = "", R"doc(
+Reads a volume: NRRD (.nrrd, .nhdr; raw and gzip) and VTK legacy (.vtk) by extension, or a
+headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
+raw="301x324x56:uint8:little:1,1,1.4".)doc");
+
+  py::class_<IsoSmurf, Smurf, std::shared_ptr<IsoSmurf>>(m, "IsoSmurf", py::dynamic_attr(), R"doc(
+The iso-surface f(x) = iso_value of a volume, ray cast without meshing: exact crossings of the
+reconstructed field, normals and curvature from the kernel's derivatives.
+
+IsoSmurf(volume, iso_value, kernel="trilinear", orientation="density"):
+kernel: "trilinear", "catmull-rom", "bspline" (approximating, smooths), "bspline-interp";
+orientation: "density" (inside where f is above the iso-value: CT, densities) or
+"level-set" (inside where f is below it: signed distance fields, level sets).)doc")
+      .def(py::init([](std::shared_ptr<ScalVolData> volume, double iso, const std::string& kernel,
+                       const std::string& orientation) {
+             IsoOptions o;
+             o.kernel = parseKernel(kernel);
+             o.orientation = parseIsoOrientation(orientation);
+             return IsoSmurf::create(std::move(volume), iso, o);
+           }),
+           py::arg("volume"), py::arg("iso_value"), py::arg("kernel") = "trilinear", py::arg("orientation") = "density")
+      .def_property_readonly("iso_value", &IsoSmurf::isoValue)
+      .def_property_readonly("kernel", [](const IsoSmurf& s) { return std::string(kernelName(s.options().kernel)); })
+      .def_property_readonly("orientation",
+                             [](const IsoSmurf& s) { return std::string(isoOrientationName(s.options().orientation)); });
+}
+
+void bindStreams(py::module_& m) {
+  py::class_<VectVolData, std::shared_ptr<VectVolData>>(m, "VectorField", py::dynamic_attr(), R"doc(
+A vector field: samples on a regular or curvilinear grid, or a built-in analytic flow.)doc")
+      .def("__repr__", [](const VectVolData& v) { return "<smurf.VectorField '" + v.name() + "'>"; })
+      .def_property_readonly("name", &VectVolData::name)
+      .def_property_readonly("bounds", [](const VectVolData& v) { return boundsArray(v.bounds()); })
+      .def_static("builtin", [](const std::string& name) { return std::shared_ptr<VectVolData>(VectVolData::builtin(name)); },
+                  py::arg("name"), "A built-in analytic flow: abc, lorenz, screw, saddle.")
+      .def_static("builtin_names", &VectVolData::builtinNames);
+  m.def("read_vector_field", [](const std::filesystem::path& path, const std::filesystem::path& q) {
+    if (!q.empty()) return std::shared_ptr<VectVolData>(readPlot3d(path, q));
+    return std::shared_ptr<VectVolData>(readVtkVectors(path));
+  }, py::arg("path"), py::arg("q") = std::filesystem::path(), R"doc(
+Reads a vector field: VTK legacy (.vtk, structured points or curvilinear structured grid), or
+PLOT3D with the grid file as path and the Q file as q.)doc");
+
+  py::class_<StreamSmurf, Smurf, std::shared_ptr<StreamSmurf>>(m, "StreamSmurf", py::dynamic_attr(), R"doc(
+The stream surface of a flow: the streamlines from a seed polyline, integrated for `time`.
+
+StreamSmurf(flow, seed, time, seeds=32, refine_hits=True): flow is a VectorField or the name
+of a built-in flow; seed is an (M, 3) polyline (M >= 2); seeds the streamlines started on it
+(more are inserted where they diverge).)doc")
+      .def(py::init([](py::object flow, py::handle seed, double time, int seeds, bool refine) {
+             std::shared_ptr<VectVolData> field;
+             if (py::isinstance<py::str>(flow)) field = VectVolData::builtin(flow.cast<std::string>());
+             else field = flow.cast<std::shared_ptr<VectVolData>>();
+             std::vector<Vec3> points = rows3(seed, "seed");
+             if (points.size() < 2) throw py::value_error("seed: expected at least two points");
+             StreamSmurfOptions o;
+             o.surface.maxTime = time;
+             o.surface.seeds = seeds;
+             o.refineHits = refine;
+             py::gil_scoped_release release;  // integrating the surface takes a while
+             return StreamSmurf::create(std::move(field), SeedCurve::polyline(std::move(points)), o);
+           }),
+           py::arg("flow"), py::arg("seed"), py::arg("time"), py::arg("seeds") = 32, py::arg("refine_hits") = true);
+}
+
+void bindSets(py::module_& m) {
+  py::class_<SmurfSet, Smurf, std::shared_ptr<SmurfSet>>(m, "SmurfSet", py::dynamic_attr(), R"doc(
+Several surfaces as one: hit lists merge the members' (sorted by t), and each hit's `member`
+says whose it is.
+
+SmurfSet(surfaces, ids=None): ids name the members (default "0", "1", ...).)doc")
+      .def(py::init([](const std::vector<std::shared_ptr<Smurf>>& surfaces, std::optional<std::vector<std::string>> ids) {
+             if (ids && ids->size() != surfaces.size()) {
+               throw py::value_error("ids: " + std::to_string(ids->size()) + " names for " +
+                                     std::to_string(surfaces.size()) + " surfaces");
+             }
+             std::vector<SmurfSet::Member> members;
+             for (std::size_t i = 0; i < surfaces.size(); ++i) {
+               if (!surfaces[i]) throw py::type_error("surfaces[" + std::to_string(i) + "] is None");
+               members.push_back({surfaces[i], ids ? (*ids)[i] : std::to_string(i)});
+             }
+             return SmurfSet::create(std::move(members));
+           }),
+           py::arg("surfaces"), py::arg("ids") = py::none())
+      .def("__len__", &SmurfSet::size)
+      .def_property_readonly("ids", [](const SmurfSet& s) {
+        std::vector<std::string> ids;
+        for (std::size_t i = 0; i < s.size(); ++i) ids.push_back(s.id(i));
+        return ids;
+      });
+}
+
+}  // namespace
+
+void bindSurfaces(py::module_& m) {
+  bindSmurf(m);
+  bindAnalytic(m);
+  bindMesh(m);
+  bindVolumes(m);
+  bindStreams(m);
+  bindSets(m);
+}
+
+}  // namespace smurf::python

@@ -1,0 +1,158 @@
+"""Closed forms through the Python API, family by family."""
+
+import numpy as np
+import pytest
+
+import smurf
+from conftest import sphere_mesh
+
+
+def random_rays(n, seed, spread=1.0, distance=6.0):
+    rng = np.random.default_rng(seed)
+    o = rng.normal(size=(n, 3))
+    o *= distance / np.linalg.norm(o, axis=1, keepdims=True)
+    target = spread * rng.normal(size=(n, 3))
+    return o, target - o
+
+
+def test_sphere_hits_normals_and_curvature_are_the_closed_forms():
+    c, r = np.array([0.5, -0.25, 1.0]), 1.5
+    s = smurf.AnaSmurf.sphere(c, r)
+    o, d = random_rays(2000, 1)
+    o += c
+    h = s.first_hits(o, d, quantities=("position", "normal", "curvature"))
+    # |o + t d - c| = r: the smaller root of a quadratic.
+    oc = o - c
+    a, b, cc = (d * d).sum(1), 2 * (oc * d).sum(1), (oc * oc).sum(1) - r * r
+    disc = b * b - 4 * a * cc
+    hit = disc > 0
+    assert hit.sum() > 500 and (~hit).sum() > 100
+    np.testing.assert_array_equal(h.hit, hit)
+    t = (-b[hit] - np.sqrt(disc[hit])) / (2 * a[hit])
+    np.testing.assert_allclose(h.t[hit], t, rtol=1e-12, atol=1e-12)
+    assert np.all(np.isinf(h.t[~hit])) and np.all(np.isnan(h.normal[~hit]))
+    np.testing.assert_allclose(h.normal[hit], (h.position[hit] - c) / r, atol=1e-12)
+    # Curvature 1/r in every direction; the directions are arbitrary and flagged so.
+    np.testing.assert_allclose(h.k1[hit], 1 / r, rtol=1e-10)
+    np.testing.assert_allclose(h.k2[hit], 1 / r, rtol=1e-10)
+    assert h.umbilic[hit].all()
+
+
+def torus_crossings(y0, z0, R, r):
+    """Crossings of the ray (-10, y0, z0) + t (1, 0, 0) with the torus about z, sorted."""
+    s = np.sqrt(r * r - z0 * z0)
+    xs = []
+    for rho in (R - s, R + s):
+        if rho * rho > y0 * y0:
+            x = np.sqrt(rho * rho - y0 * y0)
+            xs += [-x, x]
+    return np.sort(np.array(xs) + 10.0)
+
+
+def test_torus_hit_lists_and_curvature_are_the_closed_forms():
+    R, r = 2.0, 0.5
+    s = smurf.AnaSmurf.torus(R, r)
+    rng = np.random.default_rng(2)
+    y0 = rng.uniform(-2.4, 2.4, 500)
+    z0 = rng.uniform(-0.49, 0.49, 500)
+    o = np.stack([np.full_like(y0, -10.0), y0, z0], axis=1)
+    lists = s.hit_lists(o, np.array([1.0, 0, 0]), quantities=("normal", "curvature"))
+    assert lists.offsets.shape == (501,)
+    for i in range(500):
+        expected = torus_crossings(y0[i], z0[i], R, r)
+        got = lists.t[lists.of(i)]
+        assert len(got) == len(expected), i
+        np.testing.assert_allclose(got, expected, rtol=1e-10, atol=1e-10)
+    # Normal and curvature: k1 = 1/r around the tube, k2 = cos v / (R + r cos v) along it.
+    p = o[np.repeat(np.arange(500), lists.counts)] + lists.t[:, None] * np.array([1.0, 0, 0])
+    rho = np.hypot(p[:, 0], p[:, 1])
+    centre = np.stack([R * p[:, 0] / rho, R * p[:, 1] / rho, np.zeros_like(rho)], axis=1)
+    np.testing.assert_allclose(lists.normal, (p - centre) / r, atol=1e-8)
+    cosv = (rho - R) / r
+    k = np.stack([np.full_like(rho, 1 / r), cosv / (R + r * cosv)], axis=1)
+    np.testing.assert_allclose(lists.k1, k.max(1), rtol=1e-8, atol=1e-8)
+    np.testing.assert_allclose(lists.k2, k.min(1), rtol=1e-8, atol=1e-8)
+
+
+def test_mesh_from_arrays_hits_and_vertex_curvature():
+    v, f = sphere_mesh(48, 2.0)
+    m = smurf.PolySmurf(v, f, name="uv sphere")
+    assert m.vertices.shape == v.shape and not m.vertices.flags.writeable
+    np.testing.assert_array_equal(m.faces, f)
+    o, d = random_rays(1000, 3, spread=1.0)
+    lists = m.hit_lists(o, d)
+    assert set(np.unique(lists.counts)) <= {0, 2}  # a closed mesh: in and out
+    h = m.first_hits(o, d, quantities=("normal",))
+    np.testing.assert_allclose(np.linalg.norm(h.position[h.hit], axis=1), 2.0, atol=0.01)
+    np.testing.assert_allclose(np.linalg.norm(h.normal[h.hit], axis=1), 1.0, atol=1e-12)
+    for method in ("jet", "rk", "rusinkiewicz"):
+        k = m.vertex_curvature(method)
+        assert k.method == method
+        assert k.defined.all() and not k.boundary.any()
+        np.testing.assert_allclose(k.k1, 0.5, rtol=0.02)
+        np.testing.assert_allclose(k.k2, 0.5, rtol=0.02)
+
+
+def test_isolated_vertex_curvature_is_undefined_not_zero():
+    v, f = sphere_mesh(16)
+    m = smurf.PolySmurf(np.vstack([v, [[5.0, 5.0, 5.0]]]), f)
+    k = m.vertex_curvature()
+    assert not k.defined[-1] and k.defined[:-1].all()
+    assert np.isnan(k.k1[-1]) and np.isnan(k.dir1[-1]).all()
+
+
+def test_sampled_analytic_volume_within_its_measured_error():
+    # f = |x|^2 sampled on [-2, 2]^3 every 0.1, indexed [z, y, x]; the iso-surface f = 1 is
+    # the unit sphere. Catmull-Rom reproduces quadratics: the hits are exact to rounding of
+    # the float32 samples.
+    h = 0.1
+    ax = np.arange(-2.0, 2.0 + h / 2, h)
+    z, y, x = np.meshgrid(ax, ax, ax, indexing="ij")
+    vol = smurf.Volume(x * x + y * y + z * z, spacing=(h, h, h), origin=(-2.0, -2.0, -2.0))
+    assert vol.shape == (len(ax),) * 3 and vol.samples.dtype == np.float32
+    # |x|^2 grows outwards: inside (below the iso-value) is the level-set orientation.
+    s = smurf.IsoSmurf(vol, 1.0, kernel="catmull-rom", orientation="level-set")
+    assert s.orientation == "level-set" and s.kernel == "catmull-rom"
+    o, d = random_rays(500, 4, spread=0.5, distance=1.9)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    hit = s.first_hits(o, d, quantities=("normal", "curvature"))
+    assert hit.hit.sum() > 400
+    p = hit.position[hit.hit]
+    np.testing.assert_allclose(np.linalg.norm(p, axis=1), 1.0, atol=2e-6)
+    np.testing.assert_allclose(hit.normal[hit.hit], p, atol=1e-5)
+    np.testing.assert_allclose(hit.k1[hit.hit], 1.0, atol=1e-4)
+    np.testing.assert_allclose(hit.k2[hit.hit], 1.0, atol=1e-4)
+    # The density orientation (inside above the iso-value) turns normals and curvature over.
+    flipped = smurf.IsoSmurf(vol, 1.0, kernel="catmull-rom").first_hits(o, d, quantities="curvature")
+    np.testing.assert_allclose(flipped.normal[hit.hit], -hit.normal[hit.hit], atol=1e-12)
+    np.testing.assert_allclose(flipped.k1[hit.hit], -hit.k2[hit.hit], atol=1e-9)
+
+
+def test_volume_axis_order_is_z_y_x():
+    nz, ny, nx = 4, 5, 6
+    samples = np.zeros((nz, ny, nx))
+    samples += np.arange(nx)[None, None, :]  # f = x
+    vol = smurf.Volume(samples, spacing=(1, 1, 1))
+    np.testing.assert_allclose(vol.values([[2.5, 1.0, 3.0], [4.0, 3.0, 1.0]]), [2.5, 4.0])
+    np.testing.assert_allclose(vol.bounds, [[0, 0, 0], [nx - 1, ny - 1, nz - 1]])
+
+
+def test_stream_surface_of_a_builtin_flow():
+    # The screw flow v = (-y, x, 0.2) sweeps a radial seed line into a helicoid.
+    s = smurf.StreamSmurf("screw", np.array([[0.2, 0, 0], [1.5, 0, 0]]), time=3.0)
+    lists = s.hit_lists(np.array([[0.0, 0.0, 5.0]]) + np.array([[0.8, 0.3, 0]]), np.array([0, 0, -1.0]))
+    assert lists.counts[0] >= 1
+    h = s.first_hits(np.array([[0.8, 0.3, 5.0]]), np.array([0, 0, -1.0]), quantities=("normal",))
+    assert h.hit[0] and abs(np.linalg.norm(h.normal[0]) - 1) < 1e-9
+
+
+def test_set_reports_its_members():
+    a = smurf.AnaSmurf.sphere([0, 0, 0], 1.0)
+    b = smurf.AnaSmurf.sphere([3, 0, 0], 1.0)
+    both = smurf.SmurfSet([a, b], ids=["a", "b"])
+    assert len(both) == 2 and both.ids == ["a", "b"]
+    lists = both.hit_lists([[-5.0, 0, 0]], [[1.0, 0, 0]])
+    np.testing.assert_allclose(lists.t, [4, 6, 7, 9])
+    np.testing.assert_array_equal(lists.member, [0, 0, 1, 1])
+    with pytest.raises(ValueError):
+        smurf.SmurfSet([a, b], ids=["only one"])

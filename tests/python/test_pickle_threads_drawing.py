@@ -1,0 +1,96 @@
+"""Pickling as recipes, concurrent Python threads, pictures and line art."""
+
+import pickle
+import threading
+
+import numpy as np
+import pytest
+
+import smurf
+from conftest import sphere_mesh
+
+RAYS_O = np.array([[-5.0, 0.1, 0.05], [0.2, -5.0, 0.3], [0.05, 0.1, 5.0], [-4.0, -4.0, 0.2]])
+RAYS_D = -RAYS_O + np.array([0.0, 0.05, 0.0])
+
+
+def same_hits(a, b):
+    x, y = a.hit_lists(RAYS_O, RAYS_D), b.hit_lists(RAYS_O, RAYS_D)
+    np.testing.assert_array_equal(x.offsets, y.offsets)
+    np.testing.assert_array_equal(x.t, y.t)
+    np.testing.assert_array_equal(x.member, y.member)
+
+
+def test_every_family_pickles_as_its_recipe(tmp_path):
+    raw = tmp_path / "ball.raw"
+    ax = np.linspace(-1.5, 1.5, 21)
+    z, y, x = np.meshgrid(ax, ax, ax, indexing="ij")
+    (x * x + y * y + z * z).astype(np.float32).tofile(raw)
+    v, f = sphere_mesh(12)
+    surfaces = [
+        smurf.AnaSmurf.sphere([0, 0, 0], 1.0),
+        smurf.AnaSmurf.torus(2.0, 0.5),
+        smurf.AnaSmurf.builtin("tanglecube"),
+        smurf.PolySmurf(v, f, name="uv"),
+        smurf.IsoSmurf(smurf.read_volume(raw, raw="21x21x21:float32:little:0.15,0.15,0.15"), 1.0, kernel="bspline"),
+        smurf.IsoSmurf(smurf.Volume(x * x + y * y + z * z, spacing=(0.15,) * 3, origin=(-1.5,) * 3), 1.0),
+        smurf.SmurfSet([smurf.AnaSmurf.sphere([0, 0, 0], 1.0), smurf.AnaSmurf.sphere([0, 0, 0], 0.5)]),
+        smurf.StreamSmurf("screw", [[0.2, 0, 0], [1.5, 0, 0]], time=2.0),
+    ]
+    for s in surfaces:
+        data = pickle.dumps(s)
+        back = pickle.loads(data)
+        assert type(back) is type(s)
+        same_hits(s, back)
+    # A volume read from a file travels as its path, not its samples.
+    assert len(pickle.dumps(surfaces[4])) < 1000
+    with pytest.raises(TypeError, match="cannot pickle"):
+        pickle.dumps(_unrecorded())
+
+
+def _unrecorded():
+    s = smurf.AnaSmurf.torus(1.0, 0.25)
+    del s._recipe
+    return s
+
+
+def test_two_python_threads_share_one_surface():
+    mesh = smurf.PolySmurf(*sphere_mesh(64))
+    rng = np.random.default_rng(9)
+    o = rng.normal(size=(20000, 3)) * 3
+    d = -o + 0.5 * rng.normal(size=(20000, 3))
+    ref = mesh.first_hits(o, d, quantities=("normal", "curvature"))
+    results = [None, None]
+
+    def work(i):
+        results[i] = mesh.first_hits(o, d, quantities=("normal", "curvature"))
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r.t, ref.t)
+        np.testing.assert_array_equal(r.k1, ref.k1)
+
+
+def test_render_and_line_art(tmp_path):
+    torus = smurf.AnaSmurf.torus(2.0, 0.6)
+    img = smurf.render(torus, mode="shaded", size=(64, 48), view=(0, -1, -1), up=(0, 0, 1))
+    assert img.shape == (48, 64, 3) and img.dtype == np.float32
+    assert (img == 1.0).all(axis=2).sum() > 100  # white background around the torus
+    assert (img < 0.99).any(axis=2).sum() > 300  # and the shaded torus (462 of 3072 pixels)
+    smurf.write_image(img, tmp_path / "torus.png")
+    assert (tmp_path / "torus.png").stat().st_size > 100
+    art = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), strokes=300)
+    assert len(art) > 20 and "silhouette" in art.kinds and "hatching" in art.kinds
+    p = art.points(0)
+    assert p.ndim == 2 and p.shape[1] == 2 and ((p >= -1) & (p <= 201)).all()
+    art.write_svg(tmp_path / "torus.svg")
+    assert (tmp_path / "torus.svg").read_text().startswith("<?xml")
+    ink = art.rasterize()
+    assert ink.shape == (150, 200, 3) and ink.min() < 0.5
+    with pytest.raises(ValueError, match="size"):
+        smurf.render(torus, size=(0, 10))
+    with pytest.raises(IndexError):
+        art.points(len(art))
