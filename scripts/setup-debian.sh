@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libgtest-dev libbenchmark-dev
   librsvg2-bin  # rsvg-convert: the line-art tests render the SVG they write
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
+  python3-matplotlib python3-distributed  # its examples (a plot; frames over a Dask cluster)
 )
 
 missing=()

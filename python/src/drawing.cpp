@@ -101,9 +101,9 @@ legend), "transparent" (every layer).)doc") + kCameraDoc).c_str());
 
   py::class_<LineArt>(m, "LineArt", R"doc(
 Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (y down).)doc")
-      .def("__len__", [](const LineArt& a) { return a.strokes.size(); })
-      .def_readonly("width", &LineArt::width)
-      .def_readonly("height", &LineArt::height)
+      .def("__len__", [](const LineArt& a) { return a.strokes.size(); }, "The number of strokes.")
+      .def_readonly("width", &LineArt::width, "The picture's width in pixels.")
+      .def_readonly("height", &LineArt::height, "The picture's height in pixels.")
       .def_property_readonly("kinds", [](const LineArt& a) {
         std::vector<std::string> k;
         for (const Stroke& s : a.strokes) k.emplace_back(kindName(s.kind));

@@ -59,10 +59,10 @@ normals and curvature from exact derivatives) and parametric x(u, v).)doc")
       .def_static("builtin", &AnaSmurf::builtin, py::arg("name"),
                   "A built-in surface by name (see builtin_names()).")
       .def_static("builtin_names", &AnaSmurf::builtinNames, "The names builtin() knows.")
-      .def_property_readonly("name", &AnaSmurf::name)
+      .def_property_readonly("name", &AnaSmurf::name, "The surface's name.")
       .def_property_readonly("kind", [](const AnaSmurf& s) {
         return s.kind() == AnaSmurf::Kind::Implicit ? "implicit" : "parametric";
-      });
+      }, "\"implicit\" or \"parametric\".");
 }
 
 void bindMesh(py::module_& m) {
@@ -101,7 +101,7 @@ non-finite coordinate is a smurf.InvalidArgument.)doc")
            py::arg("vertices"), py::arg("faces"), py::arg("name") = "mesh")
       .def_static("load", [](const std::filesystem::path& path) { return PolySmurf::load(path); }, py::arg("path"),
                   "Reads a mesh file: PLY (ASCII and binary), OFF, OBJ, STL.")
-      .def_property_readonly("name", &PolySmurf::name)
+      .def_property_readonly("name", &PolySmurf::name, "The mesh's name (its file name when loaded).")
       .def_property_readonly("vertices", [](py::object self) {
         const auto& m = self.cast<const PolySmurf&>().mesh();
         return view(m.positions.data(), m.positions.size(), 3, self);
@@ -139,8 +139,9 @@ it is copied into single precision (the grids store float32).)doc")
            py::arg("samples"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
            py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("name") = "array")
       .def("__repr__", [](const ScalVolData& v) { return "<smurf.Volume '" + v.name() + "'>"; })
-      .def_property_readonly("name", &ScalVolData::name)
-      .def_property_readonly("bounds", [](const ScalVolData& v) { return boundsArray(v.bounds()); })
+      .def_property_readonly("name", &ScalVolData::name, "The volume's name (its file name when read).")
+      .def_property_readonly("bounds", [](const ScalVolData& v) { return boundsArray(v.bounds()); },
+                             "(2, 3) array: the first and the last grid point's world position.")
       .def_property_readonly("shape", [](const ScalVolData& v) {
         const SampledScalVolData* s = v.asSampled();
         if (!s) throw py::value_error("an analytic volume has no grid");
@@ -150,12 +151,12 @@ it is copied into single precision (the grids store float32).)doc")
         const SampledScalVolData* s = v.asSampled();
         if (!s) throw py::value_error("an analytic volume has no grid");
         return py::make_tuple(s->grid().spacing.x, s->grid().spacing.y, s->grid().spacing.z);
-      })
+      }, "(sx, sy, sz): the world distance between neighbouring samples along x, y, z.")
       .def_property_readonly("origin", [](const ScalVolData& v) {
         const SampledScalVolData* s = v.asSampled();
         if (!s) throw py::value_error("an analytic volume has no grid");
         return py::make_tuple(s->grid().origin.x, s->grid().origin.y, s->grid().origin.z);
-      })
+      }, "(x, y, z): the world position of samples[0, 0, 0].")
       .def_property_readonly("samples", [](py::object self) {
         const SampledScalVolData* s = self.cast<const ScalVolData&>().asSampled();
         if (!s) throw py::value_error("an analytic volume has no samples");
@@ -202,21 +203,24 @@ orientation: "density" (inside where f is above the iso-value: CT, densities) or
              return IsoSmurf::create(std::move(volume), iso, o);
            }),
            py::arg("volume"), py::arg("iso_value"), py::arg("kernel") = "trilinear", py::arg("orientation") = "density")
-      .def_property_readonly("iso_value", &IsoSmurf::isoValue)
-      .def_property_readonly("kernel", [](const IsoSmurf& s) { return std::string(kernelName(s.options().kernel)); })
+      .def_property_readonly("iso_value", &IsoSmurf::isoValue, "The iso-value.")
+      .def_property_readonly("kernel", [](const IsoSmurf& s) { return std::string(kernelName(s.options().kernel)); },
+                             "The reconstruction kernel's name.")
       .def_property_readonly("orientation",
-                             [](const IsoSmurf& s) { return std::string(isoOrientationName(s.options().orientation)); });
+                             [](const IsoSmurf& s) { return std::string(isoOrientationName(s.options().orientation)); },
+                             "\"density\" or \"level-set\": which side is inside.");
 }
 
 void bindStreams(py::module_& m) {
   py::class_<VectVolData, std::shared_ptr<VectVolData>>(m, "VectorField", py::dynamic_attr(), R"doc(
 A vector field: samples on a regular or curvilinear grid, or a built-in analytic flow.)doc")
       .def("__repr__", [](const VectVolData& v) { return "<smurf.VectorField '" + v.name() + "'>"; })
-      .def_property_readonly("name", &VectVolData::name)
-      .def_property_readonly("bounds", [](const VectVolData& v) { return boundsArray(v.bounds()); })
+      .def_property_readonly("name", &VectVolData::name, "The field's name.")
+      .def_property_readonly("bounds", [](const VectVolData& v) { return boundsArray(v.bounds()); },
+                             "(2, 3) array: the domain's box.")
       .def_static("builtin", [](const std::string& name) { return std::shared_ptr<VectVolData>(VectVolData::builtin(name)); },
                   py::arg("name"), "A built-in analytic flow: abc, lorenz, screw, saddle.")
-      .def_static("builtin_names", &VectVolData::builtinNames);
+      .def_static("builtin_names", &VectVolData::builtinNames, "The names builtin() knows.");
   m.def("read_vector_field", [](const std::filesystem::path& path, const std::filesystem::path& q) {
     if (!q.empty()) return std::shared_ptr<VectVolData>(readPlot3d(path, q));
     return std::shared_ptr<VectVolData>(readVtkVectors(path));
@@ -265,12 +269,12 @@ SmurfSet(surfaces, ids=None): ids name the members (default "0", "1", ...).)doc"
              return SmurfSet::create(std::move(members));
            }),
            py::arg("surfaces"), py::arg("ids") = py::none())
-      .def("__len__", &SmurfSet::size)
+      .def("__len__", &SmurfSet::size, "The number of members.")
       .def_property_readonly("ids", [](const SmurfSet& s) {
         std::vector<std::string> ids;
         for (std::size_t i = 0; i < s.size(); ++i) ids.push_back(s.id(i));
         return ids;
-      });
+      }, "The members' names, in member order (the `member` of a hit indexes them).");
 }
 
 }  // namespace

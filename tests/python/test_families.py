@@ -156,3 +156,16 @@ def test_set_reports_its_members():
     np.testing.assert_array_equal(lists.member, [0, 0, 1, 1])
     with pytest.raises(ValueError):
         smurf.SmurfSet([a, b], ids=["only one"])
+
+
+def test_real_scanned_mesh_from_a_file():
+    from conftest import require_data
+
+    bunny = smurf.PolySmurf.load(require_data("meshes/bunny.ply"))
+    k = bunny.vertex_curvature()
+    assert k.boundary.any()  # the scan has holes at the bottom
+    assert np.isfinite(k.k1[k.defined]).all() and (k.k1[k.defined] >= k.k2[k.defined]).all()
+    lo, hi = bunny.bounds
+    centre = 0.5 * (lo + hi)
+    lists = bunny.hit_lists(centre - np.array([1.0, 0, 0]), np.array([1.0, 0, 0]))
+    assert lists.counts[0] >= 2 and (np.diff(lists.t) > 0).all()
