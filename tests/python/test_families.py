@@ -137,13 +137,27 @@ def test_volume_axis_order_is_z_y_x():
     np.testing.assert_allclose(vol.bounds, [[0, 0, 0], [nx - 1, ny - 1, nz - 1]])
 
 
-def test_stream_surface_of_a_builtin_flow():
-    # The screw flow v = (-y, x, 0.2) sweeps a radial seed line into a helicoid.
-    s = smurf.StreamSmurf("screw", np.array([[0.2, 0, 0], [1.5, 0, 0]]), time=3.0)
-    lists = s.hit_lists(np.array([[0.0, 0.0, 5.0]]) + np.array([[0.8, 0.3, 0]]), np.array([0, 0, -1.0]))
-    assert lists.counts[0] >= 1
-    h = s.first_hits(np.array([[0.8, 0.3, 5.0]]), np.array([0, 0, -1.0]), quantities=("normal",))
-    assert h.hit[0] and abs(np.linalg.norm(h.normal[0]) - 1) < 1e-9
+def test_stream_surface_of_a_builtin_flow_is_its_helicoid():
+    # The screw flow v = (-y, x, 0.2) sweeps the radial seed line from (0.2, 0, 0) to
+    # (1.5, 0, 0) into the helicoid (r cos a, r sin a, c a), c = 0.2, a in [0, time]: a minimal
+    # surface with normal ~ (c sin a, -c cos a, r) and curvatures +-c / (r^2 + c^2).
+    c, time = 0.2, 3.0
+    s = smurf.StreamSmurf("screw", np.array([[0.2, 0, 0], [1.5, 0, 0]]), time=time)
+    rng = np.random.default_rng(3)
+    r, a = rng.uniform(0.3, 1.4, 200), rng.uniform(0.05, time - 0.1, 200)
+    o = np.stack([r * np.cos(a), r * np.sin(a), np.full(200, 5.0)], axis=1)
+    h = s.first_hits(o, [0, 0, -1.0], quantities="curvature")
+    assert h.hit.all()
+    np.testing.assert_allclose(h.position[:, 2], c * a, atol=1e-8)  # measured 3e-11
+    n = np.stack([c * np.sin(a), -c * np.cos(a), r], axis=1)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    np.testing.assert_allclose(np.abs((h.normal * n).sum(axis=1)), 1.0, atol=1e-9)
+    # Curvature comes from the jet fit on the integrated mesh: measured within 0.009 of
+    # c / (r^2 + c^2), which ranges from 0.1 to 2.2 here.
+    np.testing.assert_allclose(h.k1, c / (r * r + c * c), atol=0.02)
+    np.testing.assert_allclose(h.k2, -c / (r * r + c * c), atol=0.02)
+    lists = s.hit_lists(o[:5], [0, 0, -1.0])
+    assert (lists.counts == 1).all()  # one turn: each vertical line meets the sheet once
 
 
 def test_set_reports_its_members():
