@@ -2,16 +2,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <new>
 #include <sstream>
-#include <unistd.h>
 
 #include "smurf/smurf.h"
 
@@ -434,6 +436,12 @@ int main(int argc, char** argv) {
     if (curv->parsed()) return runCurvature(c);
     if (art->parsed()) return runLineArt(la);
   } catch (const smurf::Error& e) {
+    std::cerr << "smurf: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "smurf: error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {  // never a signal: anything else is reported, too
     std::cerr << "smurf: error: " << e.what() << '\n';
     return 1;
   }

@@ -93,6 +93,8 @@ target_compile_definitions(scene_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE
 add_test(NAME tool_render_scene
          COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes/small.json --no-progress
                  -o ${CMAKE_CURRENT_BINARY_DIR}/tool_scene.png)
+add_test(NAME tool_scene_is_a_directory COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes -o x.png)
+set_tests_properties(tool_scene_is_a_directory PROPERTIES PASS_REGULAR_EXPRESSION "scenes': a directory, not a scene file")
 add_test(NAME tool_scene_and_surface_conflict
          COMMAND smurf_tool render ${CMAKE_CURRENT_SOURCE_DIR}/scene/scenes/small.json --surface torus -o x.png)
 set_tests_properties(tool_scene_and_surface_conflict PROPERTIES PASS_REGULAR_EXPRESSION "either a scene file")

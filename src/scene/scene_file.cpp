@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -139,14 +140,32 @@ std::shared_ptr<const Smurf> analytic(const Reader& r, const json& j, const std:
 
 Scene loadScene(const fs::path& file) {
   const Reader r(file);
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw FileError("'" + file.string() + "': a directory, not a scene file");
   std::ifstream in(file);
   if (!in) throw FileError("'" + file.string() + "': cannot open the scene file");
   json root;
+  // JSON objects with a key twice are refused (nlohmann keeps the last one silently): the
+  // parser's callback keeps each open object's keys.
+  std::vector<std::vector<std::string>> keys;
+  std::string duplicate;
+  const json::parser_callback_t noDuplicates = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.empty() && duplicate.empty()) {
+      const std::string key = parsed.get<std::string>();
+      auto& seen = keys.back();
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) duplicate = key;
+      seen.push_back(key);
+    }
+    return true;
+  };
   try {
-    root = json::parse(in);
-  } catch (const json::parse_error& e) {
+    root = json::parse(in, noDuplicates);
+  } catch (const json::exception& e) {  // syntax errors, numbers out of range (1e400)
     throw FileError("'" + file.string() + "': not valid JSON: " + e.what());
   }
+  if (!duplicate.empty()) throw FileError("'" + file.string() + "': the key '" + duplicate + "' appears twice in one object");
   r.onlyKeys(root, "(top level)", {"surfaces", "camera", "lights", "render"});
   Scene scene;
 

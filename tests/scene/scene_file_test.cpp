@@ -61,6 +61,9 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
   };
   const std::vector<Case> cases = {
       {"{not json", "not valid JSON"},
+      {R"({"surfaces": [{"type": "analytic", "name": "sphere", "radius": 1e400}], )" + kCamera + "}", "not valid JSON: [json.exception.out_of_range.406] number overflow"},
+      {R"({"surfaces": [)" + torus + R"(], )" + kCamera + ", " + kCamera + "}", "the key 'camera' appears twice"},
+      {R"({"surfaces": [{"type": "analytic", "name": "torus", "R": 2, "R": 3}], )" + kCamera + "}", "the key 'R' appears twice"},
       {"[]", "(top level): expected an object"},
       {R"({"surfaces": [], )" + kCamera + "}", "surfaces: expected a non-empty array"},
       {R"({"surfaces": [)" + torus + R"(], "extra": 1, )" + kCamera + "}", "extra: unknown key"},
