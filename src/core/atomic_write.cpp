@@ -34,8 +34,10 @@ void writeAtomically(const std::filesystem::path& path, const std::string& where
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw FileError(where + ": cannot move the finished file into place: " + ec.message());
+    const std::string reason = ec.message();  // before the removal below resets ec
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw FileError(where + ": cannot move the finished file into place: " + reason);
   }
 }
 

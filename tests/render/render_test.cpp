@@ -98,6 +98,17 @@ TEST(Image, WriteErrorsAreFileErrorsAndLeaveNothing) {
   }
   EXPECT_THROW(writeImage(img, dir.path() / "a.unknown-format"), FileError);
   EXPECT_EQ(dir.count(), 0u);
+  // An output path that is a directory: the rename's own reason, not the cleanup's "Success".
+  std::filesystem::create_directory(dir.path() / "taken.png");
+  try {
+    writeImage(img, dir.path() / "taken.png");
+    FAIL() << "no throw";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("Is a directory"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("Success"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(dir.count(), 1u);  // the directory, and no temporary file beside it
+  std::filesystem::remove(dir.path() / "taken.png");
   EXPECT_THROW(readImage(dir.path() / "nope.png"), FileError);
   std::ofstream(dir.path() / "garbage.png") << "not a png";
   EXPECT_THROW(readImage(dir.path() / "garbage.png"), FileError);
