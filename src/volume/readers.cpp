@@ -34,8 +34,57 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+// Header text as it may appear in a message: bytes that are not printable ASCII as \xNN,
+// and no more than 400 characters of it (a binary file is not echoed to the terminal).
+std::string printable(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (out.size() >= 400) return out + "...";
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += char(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
 [[noreturn]] void fail(const fs::path& path, const std::string& field, const std::string& problem) {
-  throw FileError("'" + path.string() + "': " + (field.empty() ? "" : field + ": ") + problem);
+  throw FileError("'" + path.string() + "': " + (field.empty() ? "" : printable(field) + ": ") + printable(problem));
+}
+
+// A decimal number as the formats write them: [+-]digits[.digits][(e|E)[+-]digits]. Nothing
+// else (strtod also takes hexadecimal, "inf", "nan" and leading blanks).
+bool decimal(const std::string& t) {
+  std::size_t i = 0;
+  auto digits = [&] {
+    const std::size_t from = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
+    return i - from;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == t.size();
+}
+
+// A decimal number (see decimal()), or a FileError naming the field.
+double parseNumber(const fs::path& path, const std::string& field, const std::string& t) {
+  if (!decimal(t)) fail(path, field, "'" + t + "' is not a number");
+  return std::strtod(t.c_str(), nullptr);
 }
 
 std::uintmax_t fileSize(const fs::path& path) {
@@ -113,12 +162,7 @@ std::vector<double> numbers(const fs::path& path, const std::string& field, cons
   std::istringstream s(text);
   std::vector<double> v;
   std::string tok;
-  while (s >> tok) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') fail(path, field, "'" + tok + "' is not a number");
-    v.push_back(x);
-  }
+  while (s >> tok) v.push_back(parseNumber(path, field, tok));
   if (v.size() != want) {
     fail(path, field, "expected " + std::to_string(want) + " numbers, got " + std::to_string(v.size()));
   }
@@ -327,7 +371,11 @@ std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
     fail(path, "endian", "missing (required for multi-byte types)");
   }
   long long byteSkip = 0;
-  if (const auto* b = get("byte skip")) byteSkip = std::atoll(b->c_str());
+  if (const auto* b = get("byte skip")) {
+    const double skip = parseNumber(path, "byte skip", *b);
+    if (skip != std::floor(skip) || std::fabs(skip) > 1e15) fail(path, "byte skip", "'" + *b + "' is not an integer");
+    byteSkip = static_cast<long long>(skip);
+  }
   if (byteSkip < -1) fail(path, "byte skip", "must be >= -1");
   if (byteSkip == -1 && encoding != "raw") fail(path, "byte skip", "-1 is only valid for raw encoding");
   const std::size_t bytes = dataBytes(path, grid, type);
@@ -399,11 +447,7 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
     return t;
   };
   auto number = [&](const char* what) {
-    const std::string t = token(what);
-    char* end = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
-    if (end == t.c_str() || *end) fail(path, what, "'" + t + "' is not a number");
-    return v;
+    return parseNumber(path, what, token(what));
   };
   // `count` numbers of type t: big-endian binary, or ASCII.
   auto readValues = [&](std::size_t count, VoxelType t, const std::string& what) {
@@ -491,7 +535,11 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
       std::size_t comps = word == "SCALARS" ? 1 : 3;
       std::string rest;
       std::getline(in, rest);
-      if (word == "SCALARS" && !trim(rest).empty()) comps = std::size_t(std::atoi(trim(rest).c_str()));
+      if (word == "SCALARS" && !trim(rest).empty()) {
+        const double n = parseNumber(path, "SCALARS " + name + " components", trim(rest));
+        if (!(n >= 1 && n <= 4) || n != std::floor(n)) fail(path, "SCALARS " + name, "components must be 1 to 4");
+        comps = std::size_t(n);
+      }
       if (word == "SCALARS") {
         std::string lut = token("LOOKUP_TABLE");
         if (lut != "LOOKUP_TABLE") fail(path, "SCALARS " + name, "expected LOOKUP_TABLE, got '" + lut + "'");

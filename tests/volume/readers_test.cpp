@@ -136,6 +136,12 @@ TEST_F(Readers, MalformedNrrdHeaders) {
       {"gzipjunk", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\nnot gzip at all", "data"},
       {"nodatafile", "NRRD0004\n" + ok + "data file: missing.raw\n", "cannot open"},
       {"line", "NRRD0004\ntype uchar\n\n", "header"},
+      // Numbers are decimal: no hexadecimal, no silent zero, no inf or nan.
+      {"hexsizes", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 0x2 2 2\nencoding: raw\n\n" + std::string(8, 'a'), "sizes: '0x2' is not a number"},
+      {"nansizes", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: nan 2 2\nencoding: raw\n\n" + std::string(8, 'a'), "sizes: 'nan' is not a number"},
+      {"skipword", "NRRD0004\n" + ok + "byte skip: abc\n\n" + std::string(8, 'a'), "byte skip: 'abc' is not a number"},
+      {"skipfraction", "NRRD0004\n" + ok + "byte skip: 1.5\n\n" + std::string(9, 'a'), "byte skip: '1.5' is not an integer"},
+      {"infspacing", "NRRD0004\n" + ok + "spacings: 1 inf 1\n\n" + std::string(8, 'a'), "spacings: 'inf' is not a number"},
   };
   for (const Case& c : cases) {
     const fs::path p = file(c.name + ".nrrd", c.content);
@@ -150,6 +156,21 @@ TEST_F(Readers, MalformedNrrdHeaders) {
   }
 }
 
+// A binary file that starts like NRRD: its bytes are not echoed raw (escaped, and cut short).
+TEST_F(Readers, BinaryHeaderIsNotEchoed) {
+  std::string junk = "NRRD0004\n";
+  for (int i = 0; i < 20000; ++i) junk += char(i * 37 % 251 + 1 == '\n' ? 1 : i * 37 % 251 + 1);
+  try {
+    readNrrd(file("binary.nrrd", junk));
+    FAIL() << "no error";
+  } catch (const FileError& e) {
+    const std::string m = e.what();
+    EXPECT_LT(m.size(), 600u) << m;
+    for (char c : m) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "byte " << int(static_cast<unsigned char>(c)) << " in " << m;
+    EXPECT_NE(m.find("\\x"), std::string::npos) << m;
+  }
+}
+
 TEST_F(Readers, MalformedVtk) {
   const std::string head = "# vtk DataFile Version 3.0\nvolume\n";
   EXPECT_THROW(readVtkScalars(file("a.vtk", "hello\n")), FileError);
@@ -159,6 +180,11 @@ TEST_F(Readers, MalformedVtk) {
   EXPECT_THROW(readVtkScalars(file("e.vtk", head + "BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n" + std::string(10, 'a'))), FileError);
   EXPECT_THROW(readVtkScalars(file("f.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3\n")), FileError);
   EXPECT_THROW(readVolume(file("g.xyz", "")), FileError);
+  for (const char* comps : {"x", "0", "0x1", "5"}) {  // strict: no silent zero, no hexadecimal
+    EXPECT_THROW(readVtkScalars(file("k.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float " +
+                                          comps + "\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n")),
+                 FileError) << comps;
+  }
   // A header claiming 2^34 ASCII numbers in a tiny file: refused before allocating.
   EXPECT_THROW(readVtkScalars(file("h.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 1048576 1048576 16\nPOINT_DATA 17592186044416\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3\n")), FileError);
 }
