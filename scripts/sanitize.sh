@@ -12,11 +12,13 @@ bash "$root/scripts/setup-debian.sh"
 flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 link="-fsanitize=address,undefined"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Sanitize -DSMURF_BUILD_EXAMPLES=OFF -DSMURF_BUILD_BENCH=OFF \
+      -DSMURF_BUILD_PYTHON=OFF \
       "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=$link" "-DCMAKE_SHARED_LINKER_FLAGS=$link" \
       "-DCMAKE_MODULE_LINKER_FLAGS=$link" >/dev/null
 tests=(core_test math_test implicit_test parametric_test iso_test volume_test mesh_test stream_test scene_test)
 cmake --build "$build" -j "$(nproc)" --target "${tests[@]}" smurf_tool
 cd "$build"
+# The Python module is left out: an interpreter that is not instrumented cannot load it.
 # Leak checking is off: Embree and TBB keep their thread pools to the end of the process.
 export ASAN_OPTIONS="detect_leaks=0:halt_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

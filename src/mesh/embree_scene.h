@@ -4,12 +4,15 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
+#include "smurf/core/error.h"
 #include "smurf/mesh/poly_smurf.h"
 
 namespace smurf {
@@ -38,26 +41,66 @@ struct PolySmurf::Embree {
 
 namespace detail {
 
-// The ray as Embree's single-precision traversal sees it.
-inline RTCRayHit embreeRay(const Ray& ray) {
-  // Embree sees the ray from tMin on (it needs tnear >= 0) with a little slack at both ends;
-  // the double-precision refinement decides the open interval (tMin, tMax) exactly.
-  const double t0 = std::isfinite(ray.tMin) ? ray.tMin : 0.0;
-  const Vec3 o = ray.origin + t0 * ray.direction;
-  RTCRayHit rh{};
-  rh.ray.org_x = float(o.x);
-  rh.ray.org_y = float(o.y);
-  rh.ray.org_z = float(o.z);
-  rh.ray.dir_x = float(ray.direction.x);
-  rh.ray.dir_y = float(ray.direction.y);
-  rh.ray.dir_z = float(ray.direction.z);
-  rh.ray.tnear = 0.0f;
-  const double span = ray.tMax - t0;
-  rh.ray.tfar = std::isfinite(span) ? float(span * (1.0 + 1e-6) + 1e-6) : std::numeric_limits<float>::infinity();
+// The ray as Embree's single-precision traversal sees it: clipped in double precision to the
+// mesh's box (`box`, padded by `pad`), so that no coordinate Embree gets lies far outside the
+// mesh, however far away the ray starts (Embree refuses coordinates beyond about 1.8e18) or
+// whether it starts at all (tMin = -inf); with a unit direction, so that no direction scale
+// underflows or overflows in float; with a little slack at both ends. The double-precision
+// refinement decides the open interval (tMin, tMax) exactly. False for a ray that misses the
+// box (nothing to traverse); InvalidArgument for a ray from so far away that double precision
+// cannot tell where it meets the box, or whether.
+inline bool embreeRay(const Ray& ray, const Bounds& box, double pad, RTCRayHit& rh) {
+  rh = RTCRayHit{};
   rh.ray.mask = 0xffffffffu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  return rh;
+  // |d| without overflow or underflow: the largest component times the length of d over it.
+  const Vec3& d = ray.direction;
+  const double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  const Vec3 u = d / m;
+  const double len = m * glm::length(u);
+  const Vec3 dir = u / glm::length(u);
+  // The distances along dir where the ray is inside the padded box.
+  double s0 = ray.tMin * len, s1 = ray.tMax * len;
+  // From far away (about 1e12 mesh sizes), nothing computed from the origin in double places
+  // the ray near the box within its size: only a clear miss can be answered; anything else is
+  // an error, which beats a wrong answer.
+  const Vec3 c = box.center();
+  const double radius = 0.5 * glm::length(box.hi - box.lo) + pad;
+  const double dist = glm::length(ray.origin - c), unresolved = 1e-15 * dist;
+  if (unresolved > 1e-3 * radius) {
+    const Vec3 oc = c - ray.origin;
+    const double along = glm::dot(oc, dir), closest = glm::length(oc - along * dir);
+    const double margin = radius + unresolved;
+    if (closest > margin || along + margin < s0 || along - margin > s1) return false;
+    char what[160];
+    std::snprintf(what, sizeof what, "PolySmurf: a ray that starts %.3g mesh sizes away is too far for double "
+                  "precision to find where it meets the mesh; start it nearer along its direction", dist / (2.0 * radius));
+    throw InvalidArgument(what);
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double lo = box.lo[a] - pad, hi = box.hi[a] + pad;
+    if (dir[a] == 0.0) {
+      if (ray.origin[a] < lo || ray.origin[a] > hi) return false;
+      continue;
+    }
+    double ta = (lo - ray.origin[a]) / dir[a], tb = (hi - ray.origin[a]) / dir[a];
+    if (ta > tb) std::swap(ta, tb);
+    s0 = std::max(s0, ta);
+    s1 = std::min(s1, tb);
+  }
+  if (!(s0 <= s1)) return false;  // misses the box
+  s0 -= pad;  // start a little before the box, end a little after it
+  const Vec3 o = ray.origin + s0 * dir;
+  rh.ray.org_x = float(o.x);
+  rh.ray.org_y = float(o.y);
+  rh.ray.org_z = float(o.z);
+  rh.ray.dir_x = float(dir.x);
+  rh.ray.dir_y = float(dir.y);
+  rh.ray.dir_z = float(dir.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = float((s1 - s0) * (1.0 + 1e-6) + pad);
+  return true;
 }
 
 }  // namespace detail

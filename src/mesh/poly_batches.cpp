@@ -65,7 +65,9 @@ void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::opt
     for (std::size_t i = 0; i < n; ++i) {
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
-      RTCRayHit rh = embreeRay(rays[begin + i]);
+      RTCRayHit rh;
+      face[i] = kMiss;
+      if (!embreeRay(rays[begin + i], bounds_, embreePad(), rh)) continue;
       rtcIntersect1(embree_->scene, &ctx, &rh);
       face[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? rh.hit.primID : kMiss;
       if (face[i] != kMiss) __builtin_prefetch(&mesh_.triangles[face[i]]);

@@ -189,7 +189,8 @@ std::optional<Hit> PolySmurf::nearest(const Ray& ray, const std::vector<std::uin
   QueryContext q{{}, this, &ray, options_.backfaceCulling, skip, minT, nullptr};
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
-  RTCRayHit rh = embreeRay(ray);
+  RTCRayHit rh;
+  if (!embreeRay(ray, bounds_, embreePad(), rh)) return std::nullopt;
   rtcIntersect1(embree_->scene, &q.embree, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   return refineHit(ray, rh.hit.primID);
@@ -258,8 +259,8 @@ void PolySmurf::traverseRecording(const Ray& ray, CandidateFaces& faces) const {
   QueryContext q{{}, this, &ray, false, nullptr, -std::numeric_limits<double>::infinity(), &faces};
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
-  RTCRayHit rh = embreeRay(ray);
-  rtcIntersect1(embree_->scene, &q.embree, &rh);
+  RTCRayHit rh;
+  if (embreeRay(ray, bounds_, embreePad(), rh)) rtcIntersect1(embree_->scene, &q.embree, &rh);
 }
 
 void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
@@ -389,7 +390,8 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
   if (options_.backfaceCulling) return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh = embreeRay(ray);
+  RTCRayHit rh;
+  if (!embreeRay(ray, bounds_, embreePad(), rh)) return std::nullopt;
   rtcIntersect1(embree_->scene, &ctx, &rh);
   const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   // The corners and their normals at once: the refinement waits for the corners, and the

@@ -381,6 +381,54 @@ TEST(PolySmurf, BatchesAreFirstHitAndHitListBitForBit) {
   EXPECT_THROW(s->hitLists(two, three), InvalidArgument);
 }
 
+// Rays Embree's single precision cannot take as they are (issue #19): far origins (beyond
+// about 1.8e18 Embree's validity check aborted the process), direction scales from 1e-300 to
+// 1e300, and rays that start at -infinity or far behind. Each meets the faces the plain ray
+// meets, at the t that scale implies. From about 1e15 mesh sizes away, o + t d in double
+// cannot place the ray's entry near the mesh at all: a clear InvalidArgument.
+TEST(PolySmurf, FarOriginsDirectionScalesAndOpenStarts) {
+  auto s = PolySmurf::fromMesh(icosphere(3), "icosphere");
+  const Vec3 d(1.0, 0.02, 0.01);
+  const Ray plain{Vec3(-3, 0.1, 0.05), d};
+  const HitList ref = s->hitList(plain);
+  ASSERT_EQ(ref.size(), 2u);
+  auto sameFaces = [&](const HitList& l, const std::string& what) {
+    ASSERT_EQ(l.size(), ref.size()) << what;
+    for (std::size_t k = 0; k < l.size(); ++k) EXPECT_EQ(l[k].primitive, ref[k].primitive) << what;
+  };
+  for (double far : {1e3, 1e6, 1e9, 1e12}) {
+    const Ray r{plain.origin - far * d, d};
+    sameFaces(s->hitList(r), "origin " + std::to_string(far) + " away");
+    ASSERT_TRUE(s->firstHit(r)) << far;
+    EXPECT_EQ(s->firstHit(r)->hit().primitive, ref[0].primitive) << far;
+  }
+  for (double far : {1e18, 2e18, 1e30, 1e100, 1e300}) {  // a clear error, never an abort
+    const Ray r{plain.origin - far * d, d};
+    std::vector<std::optional<SmurfPoint>> batch(4);
+    EXPECT_THROW(s->hitList(r), InvalidArgument) << far;
+    EXPECT_THROW(s->firstHit(r), InvalidArgument) << far;
+    EXPECT_THROW(s->firstHits(std::vector<Ray>(4, r), batch), InvalidArgument) << far;
+  }
+  for (double scale : {1e-300, 1e-30, 1e-8, 1e8, 1e30, 1e300}) {
+    const Ray r{plain.origin, scale * d};
+    const HitList l = s->hitList(r);
+    sameFaces(l, "direction scaled by " + std::to_string(scale));
+    for (std::size_t k = 0; k < l.size(); ++k) EXPECT_NEAR(l[k].t * scale, ref[k].t, 1e-12 * ref[k].t) << scale;
+  }
+  // Open and far-behind starts: a ray from beyond the mesh that points away meets it behind.
+  for (double tMin : {-std::numeric_limits<double>::infinity(), -1e18, -10.0}) {
+    const Ray back{plain.origin + 10.0 * d, d, tMin};
+    const HitList l = s->hitList(back);
+    sameFaces(l, "tMin " + std::to_string(tMin));
+    for (std::size_t k = 0; k < l.size(); ++k) EXPECT_NEAR(l[k].t, ref[k].t - 10.0, 1e-12) << tMin;
+    ASSERT_TRUE(s->firstHit(back)) << tMin;
+    EXPECT_NEAR(s->firstHit(back)->hit().t, ref[0].t - 10.0, 1e-12) << tMin;
+  }
+  // A ray that misses the box has no hits (and is not traversed).
+  EXPECT_TRUE(s->hitList(Ray{Vec3(-3, 5, 0), d}).empty());
+  EXPECT_FALSE(s->firstHit(Ray{Vec3(-3, 5, 0), d}));
+}
+
 TEST(PolySmurf, PositionsAndNormalsInDoublePrecision) {
   const TriangleMesh m = icosphere(4);
   auto s = PolySmurf::fromMesh(m, "icosphere");
