@@ -121,7 +121,6 @@ class PolySmurf : public Smurf {
   bool mergeCrossing(Hit& last, const Hit& h, double tol) const;
   void addCrossing(const Hit& h, double tol, std::vector<Hit>& out, std::size_t first) const;
   double crossingTolerance(const Ray& ray) const;
-  double embreePad() const { return 1e-6 * diagonal_ + 1e-300; }  // Embree's rays: the box's margin
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
   void traverseRecording(const Ray& ray, detail::CandidateFaces& faces) const;
   void crossingsFrom(const Ray& ray, const detail::CandidateFaces& faces, std::vector<Hit>& out) const;
