@@ -7,6 +7,7 @@
 #include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -79,6 +80,13 @@ bool decimal(const std::string& t) {
     if (digits() == 0) return false;
   }
   return i == t.size();
+}
+
+// A number in a message, as %g prints it (std::to_string of 1e63 is 64 digits long).
+std::string printNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
 }
 
 // A decimal number (see decimal()), or a FileError naming the field.
@@ -490,7 +498,7 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
       if (!haveDims) fail(path, "POINTS", "before DIMENSIONS");
       const double n = number("POINTS");
       if (n != double(grid.sampleCount())) {
-        fail(path, "POINTS", std::to_string(std::size_t(n)) + " points for DIMENSIONS of " + std::to_string(grid.sampleCount()));
+        fail(path, "POINTS", printNumber(n) + " points for DIMENSIONS of " + std::to_string(grid.sampleCount()));
       }
       VoxelType type;
       try {
@@ -513,7 +521,9 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
     } else if (word == "ORIGIN") {
       for (int a = 0; a < 3; ++a) grid.origin[a] = number("ORIGIN");
     } else if (word == "POINT_DATA") {
-      points = std::size_t(number("POINT_DATA"));
+      const double n = number("POINT_DATA");
+      if (!(n >= 1 && n <= 1e15) || n != std::floor(n)) fail(path, "POINT_DATA", printNumber(n) + " is not a point count");
+      points = std::size_t(n);
       if (!haveDims) fail(path, "POINT_DATA", "before DIMENSIONS");
       try {
         grid.validate("DIMENSIONS/SPACING");

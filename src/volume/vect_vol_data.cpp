@@ -15,6 +15,21 @@
 
 namespace smurf {
 
+namespace {
+
+// floor(g) clamped to [lo, hi], NaN giving lo (casting NaN, or a value beyond int's range, to
+// int is undefined: a degenerate grid gives both).
+int clampedFloor(double g, int lo, int hi) {
+  if (!(g >= double(lo))) return lo;
+  if (g >= double(hi)) return hi;
+  return int(std::floor(g));
+}
+
+// The cell of grid coordinate g along an axis of n points.
+int clampedCell(double g, int n) { return clampedFloor(g, 0, n - 2); }
+
+}  // namespace
+
 VectVolData::~VectVolData() = default;
 SampledVectVolData::~SampledVectVolData() = default;
 AnalyticVectVolData::~AnalyticVectVolData() = default;
@@ -46,7 +61,7 @@ struct SampledVectVolData::Locator {
   std::vector<std::uint32_t> start, cells;  // compressed rows per bucket
 
   int bucketIndex(const Vec3& x, int a) const {
-    return std::clamp(int((x[a] - box.lo[a]) / cellSize[a]), 0, n[a] - 1);
+    return clampedFloor((x[a] - box.lo[a]) / cellSize[a], 0, n[a] - 1);
   }
   std::span<const std::uint32_t> at(const Vec3& x) const {
     const std::size_t b = (std::size_t(bucketIndex(x, 2)) * n[1] + bucketIndex(x, 1)) * n[0] + bucketIndex(x, 0);
@@ -116,7 +131,7 @@ SampledVectVolData::SampledVectVolData(const std::array<int, 3>& dims, std::vect
   const Vec3 ext = bounds_.hi - bounds_.lo;
   const double unit = std::max({ext.x, ext.y, ext.z}) / perAxis;
   for (int a = 0; a < 3; ++a) {
-    loc->n[a] = std::clamp(int(std::ceil(ext[a] / unit)), 1, 1024);
+    loc->n[a] = clampedFloor(std::ceil(ext[a] / unit), 1, 1024);  // all nodes in one point: 0 / 0
     loc->cellSize[a] = std::max(ext[a], 1e-300) / loc->n[a];
   }
   const std::size_t buckets = std::size_t(loc->n[0]) * loc->n[1] * loc->n[2];
@@ -216,7 +231,7 @@ Vec3 SampledVectVolData::toWorld(const Vec3& index) const {
   int c[3];
   Vec3 f;
   for (int a = 0; a < 3; ++a) {
-    c[a] = std::clamp(int(std::floor(index[a])), 0, grid_.size[a] - 2);
+    c[a] = clampedCell(index[a], grid_.size[a]);
     f[a] = std::clamp(index[a] - c[a], 0.0, 1.0);
   }
   Vec3 corner[8];
@@ -337,10 +352,11 @@ std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
     if (!located) return std::nullopt;
   }
   const Vec3 g = located ? *located : grid_.toIndex(x);
+  if (!isFinite(g)) return std::nullopt;  // a degenerate curvilinear cell gives no index
   int c[3];
   double f[3];
   for (int a = 0; a < 3; ++a) {
-    c[a] = std::clamp(int(std::floor(g[a])), 0, grid_.size[a] - 2);
+    c[a] = clampedCell(g[a], grid_.size[a]);
     f[a] = g[a] - c[a];
   }
   auto at = [&](int i, int j, int k) {

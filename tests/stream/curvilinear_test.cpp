@@ -55,6 +55,31 @@ TEST(Curvilinear, LocationRoundTripsTheForwardMap) {
   EXPECT_NEAR(std::hypot(e.position.x, e.position.y), 1.5, 2e-3);
 }
 
+// Degenerate grids (a flattened layer; every node in one point: cells of zero volume, a box
+// of zero size) give no index to interpolate at: sampling answers a finite value or nothing,
+// with no undefined conversion of a NaN to int (the fuzzing of issue #19 found one; UBSan in
+// scripts/sanitize.sh checks).
+TEST(Curvilinear, DegenerateGridsAnswerFinitelyOrNothing) {
+  for (const bool onePoint : {false, true}) {
+    std::vector<Vec3> nodes;
+    std::vector<float> samples;
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+          nodes.push_back(onePoint ? Vec3(0.5) : Vec3(double(i), double(j), 0.0));  // both layers at z = 0
+          samples.insert(samples.end(), {1.0f, 0.0f, 0.0f});
+        }
+    const SampledVectVolData f({2, 2, 2}, std::move(nodes), std::move(samples), "flat");
+    for (const Vec3& x : {Vec3(0.5, 0.5, 0.0), Vec3(0.25, 0.75, 0.0), Vec3(0.5)}) {
+      const auto s = f.sample(x);
+      if (s) {
+        EXPECT_TRUE(isFinite(s->value)) << x.x;
+      }
+    }
+    EXPECT_FALSE(f.sample(Vec3(0.5, 0.5, 1.0)));
+  }
+}
+
 TEST(Curvilinear, AffineGridsInterpolateLinearFieldsExactly) {
   // A sheared, scaled grid: the trilinear map is affine, so a field linear in space is
   // reproduced with its Jacobian (through the chain rule of the cell map).

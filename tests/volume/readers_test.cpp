@@ -180,6 +180,13 @@ TEST_F(Readers, MalformedVtk) {
   EXPECT_THROW(readVtkScalars(file("e.vtk", head + "BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n" + std::string(10, 'a'))), FileError);
   EXPECT_THROW(readVtkScalars(file("f.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3\n")), FileError);
   EXPECT_THROW(readVolume(file("g.xyz", "")), FileError);
+  // A point count beyond any integer type (UBSan: an undefined float-to-integer conversion).
+  try {
+    readVtkScalars(file("l.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 1.15e63\n"));
+    ADD_FAILURE() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("POINT_DATA: 1.15e+63 is not a point count"), std::string::npos) << e.what();
+  }
   for (const char* comps : {"x", "0", "0x1", "5"}) {  // strict: no silent zero, no hexadecimal
     EXPECT_THROW(readVtkScalars(file("k.vtk", head + "ASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float " +
                                           comps + "\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n")),
