@@ -102,7 +102,9 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
                   "saddle, screw), with " + seedCurve + ", --time and --seeds");
   cmd->add_option(seedCurve, a.seed, "Seed polyline of --stream: x,y,z:x,y,z[:x,y,z...]");
   cmd->add_option("--time", a.time, "Integration time of --stream")->capture_default_str();
-  cmd->add_option("--seeds", a.seeds, "Streamlines started on the seed curve of --stream")->capture_default_str();
+  cmd->add_option("--seeds", a.seeds, "Streamlines started on the seed curve of --stream (2 to 100000, as in scene files)")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
   cmd->add_flag("--no-refine", a.noRefine, "--stream: use the pre-integrated mesh's hits (faster)");
   cmd->add_option("--raw", a.raw,
                   "Layout of a raw --volume: SXxSYxSZ:TYPE[:little|big][:DX,DY,DZ], e.g. "
@@ -378,7 +380,9 @@ int main(int argc, char** argv) {
   art->add_option("mesh", la.meshFile, "Mesh file (OBJ, PLY, OFF, STL); or one of the surface options below");
   auto* artSurfaceOption = addSurfaceOptions(art, la.in, "--seed-curve");
   art->add_option("-o,--output", la.output, "Output: .svg, or an image file (.png, .exr, ...)")->required();
-  art->add_option("--strokes", la.strokes, "Hatching strokes asked for (seed points)")->capture_default_str();
+  art->add_option("--strokes", la.strokes, "Hatching strokes asked for (seed points, 1 to 5000000)")
+      ->check(CLI::Range(1, 5000000))
+      ->capture_default_str();
   art->add_option("--seed", la.seed, "Random seed of the stroke placement")->capture_default_str();
   art->add_option("--light", la.light, "Direction towards the light x,y,z (default: a headlight)");
   art->add_option("--view", la.view, "View direction x,y,z")->capture_default_str();

@@ -204,6 +204,7 @@ Scene loadScene(const fs::path& file) {
       if (iso.is_number()) {
         values.push_back(r.number(iso, path + ".iso"));
       } else if (iso.is_array() && !iso.empty()) {
+        if (iso.size() > 256) r.fail(path + ".iso", "at most 256 iso-values, got " + std::to_string(iso.size()));
         for (std::size_t k = 0; k < iso.size(); ++k) values.push_back(r.number(iso[k], path + ".iso[" + std::to_string(k) + "]"));
       } else {
         r.fail(path + ".iso", "expected a number or an array of numbers");

@@ -59,6 +59,8 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
   struct Case {
     std::string text, expect;
   };
+  std::string manyIsoValues = "1";
+  for (int i = 1; i < 300; ++i) manyIsoValues += ", 1";
   const std::vector<Case> cases = {
       {"{not json", "not valid JSON"},
       {R"({"surfaces": [{"type": "analytic", "name": "sphere", "radius": 1e400}], )" + kCamera + "}", "not valid JSON: [json.exception.out_of_range.406] number overflow"},
@@ -86,6 +88,7 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
       {R"({"surfaces": [{"type": "volume", "file": "s.json", "raw": "2x2:uint8", "iso": 1}], )" + kCamera + "}", "surfaces[0].raw: raw format"},
       {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x3:uint8", "iso": 1}], )" + kCamera + "}", "surfaces[0].raw: '" + (dir_ / "v.raw").string() + "': size: the file has 8 bytes"},
       {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x2:uint8", "iso": "high"}], )" + kCamera + "}", "surfaces[0].iso: expected a number or an array"},
+      {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x2:uint8", "iso": [)" + manyIsoValues + "]}], " + kCamera + "}", "surfaces[0].iso: at most 256 iso-values, got 300"},
       {R"({"surfaces": [{"type": "volume", "file": "v.raw", "raw": "2x2x2:uint8", "iso": 1, "kernel": "sinc"}], )" + kCamera + "}", "surfaces[0].kernel: unknown kernel"},
       {R"({"surfaces": [)" + torus + R"(], "render": {"mode": "wireframe"}, )" + kCamera + "}", "render.mode: unknown render mode"},
       {R"({"surfaces": [{"type": "analytic", "name": "torus", "material": {"opacity": 2}}], )" + kCamera + "}", "surfaces[0].material.opacity: must lie in [0, 1]"},
