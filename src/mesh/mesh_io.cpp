@@ -349,8 +349,18 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
     }
     if (isVertex && (ix < 0 || iy < 0 || iz < 0)) fail(file, "header: the vertex element has no x, y, z");
     if (isFace && iface < 0) fail(file, "header: the face element has no vertex_indices list");
-    // Each element needs at least one byte per scalar: refuse counts the file cannot hold.
-    if (e.count > text.size()) fail(file, "header: element '" + e.name + "' claims more entries than the file holds");
+    // Refuse counts the rest of the file cannot hold before allocating for them: an entry takes
+    // at least its scalars' sizes (binary; a list at least its count) or two characters a
+    // scalar (ASCII: a digit and a separator).
+    std::size_t least = 0;
+    for (const PlyProperty& pr : e.props) {
+      const PlyType t = pr.countType != PlyType::None ? pr.countType : pr.type;
+      least += ascii ? 2 : std::size_t(plyTypeSize(t));
+    }
+    if (e.count > 0 && std::max<std::size_t>(least, 1) > (text.size() - p) / e.count) {
+      fail(file, "header: element '" + e.name + "' claims " + std::to_string(e.count) +
+                     " entries, more than the rest of the file holds");
+    }
     if (isVertex) pos.resize(e.count);
     if (isFace) faces.resize(e.count);
     elementName = e.name;

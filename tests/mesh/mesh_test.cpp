@@ -150,6 +150,17 @@ TEST_F(MeshFiles, DefectsAreCountedOrRejected) {
   EXPECT_NE(error("huge.off", "OFF\n2000000000 1 0\n").find("more vertices and faces than the file"), std::string::npos);
   EXPECT_NE(error("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").find("line 4 (face 0): vertex index 9"), std::string::npos);
   EXPECT_NE(error("x.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n").find("unknown format"), std::string::npos);
+  // A header that claims far more entries than the rest of the file holds is refused before
+  // anything is allocated for them (50M vertices of 12 bytes in 1 MB: 1.2 GB was allocated).
+  const std::string claims = "ply\nformat binary_little_endian 1.0\nelement vertex 50000000\nproperty float x\n"
+                             "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                             "end_header\n" + std::string(1 << 20, '\x01');
+  EXPECT_NE(error("claims.ply", claims).find("element 'vertex' claims 50000000 entries, more than the rest of the file holds"),
+            std::string::npos);
+  const std::string asciiClaims = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                  "property float z\nelement face 100\nproperty list uchar int vertex_indices\nend_header\n"
+                                  "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_NE(error("claims2.ply", asciiClaims).find("element 'face' claims 100 entries"), std::string::npos);
   EXPECT_NE(error("x.xyz", "").find("unknown mesh format"), std::string::npos);
   EXPECT_NE(error("deg.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n").find("no usable triangles"), std::string::npos);
   // Repairable: counted.
