@@ -88,7 +88,7 @@ if(SMURF_BUILD_EXAMPLES)
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()
 
-smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp)
+smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
 smurf_test(iso_test iso/iso_smurf_test.cpp)

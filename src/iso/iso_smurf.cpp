@@ -2,6 +2,8 @@
 
 #include "smurf/iso/iso_smurf.h"
 
+#include <glm/mat3x3.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -175,12 +177,16 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     analytic_->isolate(ray, firstOnly, out);
     return;
   }
+  // The ray in index space (t unchanged: the grid's map is affine), clipped to the grid.
   const Grid& g = sampled_->grid();
-  const auto range = g.bounds().clip(ray);
+  const bool aligned = g.axisAligned();
+  const Vec3 o = g.toIndex(ray.origin);
+  const Vec3 d = aligned ? ray.direction / g.spacing : g.indexFromWorld() * ray.direction;
+  const auto range = aligned ? g.bounds().clip(ray)
+                             : Bounds{Vec3(0.0), Vec3(g.size[0] - 1, g.size[1] - 1, g.size[2] - 1)}.clip(
+                                   Ray{o, d, ray.tMin, ray.tMax});
   if (!range) return;
   const double t0 = range->first, t1 = range->second;
-  const Vec3 o = g.toIndex(ray.origin);
-  const Vec3 d = ray.direction / g.spacing;
   const int B = options_.blockSize;
   const bool exactTrilinear = options_.method == IsoMethod::Exact && options_.kernel == Kernel::Trilinear;
   const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear

@@ -339,20 +339,25 @@ std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
     grid.spacing = Vec3(s[0], s[1], s[2]);
   }
   if (const auto* dirs = get("space directions")) {
-    // Axis-aligned only: "(dx,0,0) (0,dy,0) (0,0,dz)".
+    // "(ax,ay,az) (bx,by,bz) (cx,cy,cz)": the world step of each index axis. Their lengths
+    // are the spacings, their directions the grid's (axis-aligned when they are the axes).
     std::string t = *dirs;
     for (char& c : t) {
       if (c == '(' || c == ')' || c == ',') c = ' ';
     }
     const auto d = numbers(path, "space directions", t, 9);
     for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b) {
-        if (a != b && d[3 * a + b] != 0.0) {
-          fail(path, "space directions", "only axis-aligned grids are supported");
-        }
-      }
-      grid.spacing[a] = d[4 * a];
+      const Vec3 step(d[3 * a], d[3 * a + 1], d[3 * a + 2]);
+      grid.spacing[a] = glm::length(step);
+      if (!(grid.spacing[a] > 0.0)) fail(path, "space directions", "axis " + std::to_string(a) + " has a zero step");
+      grid.direction[a] = step / grid.spacing[a];
     }
+    // Steps along the world axes, positive: exactly the axis-aligned grid (no rounding).
+    bool axes = true;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) axes = axes && (a == b ? d[3 * a + b] > 0.0 : d[3 * a + b] == 0.0);
+    }
+    if (axes) grid.direction = glm::dmat3(1.0);
   }
   if (const auto* org = get("space origin")) {
     std::string t = *org;
@@ -599,9 +604,13 @@ void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {
     const Grid& g = volume.grid();
     out.precision(17);
     out << "NRRD0004\n# written by smurf\ntype: float\ndimension: 3\nsizes: " << g.size[0] << ' '
-        << g.size[1] << ' ' << g.size[2] << "\nspace dimension: 3\nspace directions: (" << g.spacing.x
-        << ",0,0) (0," << g.spacing.y << ",0) (0,0," << g.spacing.z << ")\nspace origin: (" << g.origin.x
-        << ',' << g.origin.y << ',' << g.origin.z << ")\nendian: little\nencoding: raw\n\n";
+        << g.size[1] << ' ' << g.size[2] << "\nspace dimension: 3\nspace directions:";
+    for (int a = 0; a < 3; ++a) {  // each index axis's world step
+      const Vec3 step = g.axisAligned() ? Vec3(a == 0, a == 1, a == 2) * g.spacing[a] : g.direction[a] * g.spacing[a];
+      out << " (" << step.x << ',' << step.y << ',' << step.z << ')';
+    }
+    out << "\nspace origin: (" << g.origin.x << ',' << g.origin.y << ',' << g.origin.z
+        << ")\nendian: little\nencoding: raw\n\n";
     static_assert(std::endian::native == std::endian::little, "writeNrrd assumes a little-endian host");
     out.write(reinterpret_cast<const char*>(volume.samples().data()),
               std::streamsize(volume.samples().size() * sizeof(float)));

@@ -6,6 +6,9 @@
 #include <limits>
 #include <sstream>
 
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
 #include "../math/implicit_solver.h"
 #include "smurf/core/error.h"
 
@@ -27,9 +30,33 @@ void Grid::validate(const std::string& what) const {
     }
   }
   if (!isFinite(origin)) throw InvalidArgument(what + ": origin must be finite");
+  if (!axisAligned()) {
+    const double scale = glm::length(direction[0]) * glm::length(direction[1]) * glm::length(direction[2]);
+    const double det = glm::determinant(direction);
+    if (!std::isfinite(scale) || !(std::fabs(det) > 1e-9 * scale)) {
+      throw InvalidArgument(what + ": the directions of the index axes must be finite and independent");
+    }
+  }
   if (double(size[0]) * size[1] * size[2] > double(1ull << 34)) {
     throw InvalidArgument(what + ": more than 2^34 samples");
   }
+}
+
+glm::dmat3 Grid::indexFromWorld() const {
+  glm::dmat3 a = direction;
+  for (int c = 0; c < 3; ++c) a[c] *= spacing[c];  // column c: the world step of index c
+  return glm::inverse(a);
+}
+
+Bounds Grid::bounds() const {
+  const Vec3 last(size[0] - 1, size[1] - 1, size[2] - 1);
+  if (axisAligned()) return Bounds{origin, toWorld(last)};
+  Bounds b;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p = toWorld(Vec3(corner & 1 ? last.x : 0.0, corner & 2 ? last.y : 0.0, corner & 4 ? last.z : 0.0));
+    b = b.merged(Bounds{p, p});
+  }
+  return b;
 }
 
 Kernel parseKernel(const std::string& name) {
@@ -223,6 +250,8 @@ FieldSample AnalyticScalVolData::evaluate(const Vec3& world, Kernel, VoxelCache&
 SampledScalVolData::SampledScalVolData(const Grid& grid, std::vector<float> samples, std::string name)
     : ScalVolData(std::move(name)), id_(nextVolumeId()), grid_(grid), samples_(std::move(samples)) {
   grid_.validate("volume '" + name_ + "'");
+  aligned_ = grid_.axisAligned();
+  toIndex_ = grid_.indexFromWorld();
   if (samples_.size() != grid_.sampleCount()) {
     throw InvalidArgument("volume '" + name_ + "': " + std::to_string(samples_.size()) +
                           " samples for a grid of " + std::to_string(grid_.sampleCount()));
@@ -333,7 +362,7 @@ std::pair<double, double> SampledScalVolData::cellRange(const int (&cell)[3], Ke
 }
 
 FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
-  const Vec3 idx = grid_.toIndex(world);
+  const Vec3 idx = indexOf(world);
   int base[3];
   double frac[3], w[3][4], d[3][4], dd[3][4];
   locateCell(grid_, idx, base, frac);
@@ -380,21 +409,32 @@ FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, Voxel
   const Vec3& h = grid_.spacing;
   FieldSample f;
   f.value = v;
-  f.gradient = Vec3(inside[0] ? gx / h.x : 0.0, inside[1] ? gy / h.y : 0.0,
-                    inside[2] ? gz / h.z : 0.0);
   const double Hm[3][3] = {{hxx, hxy, hxz}, {hxy, hyy, hyz}, {hxz, hyz, hzz}};
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
+  if (aligned_) {
+    f.gradient = Vec3(inside[0] ? gx / h.x : 0.0, inside[1] ? gy / h.y : 0.0,
+                      inside[2] ? gz / h.z : 0.0);
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
+      }
     }
+    return f;
   }
+  // An oriented grid: the index-space derivatives through the world-to-index matrix M.
+  glm::dmat3 Hi(0.0);
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) Hi[b][a] = inside[a] && inside[b] ? Hm[a][b] : 0.0;
+  }
+  f.gradient = worldGradient(Vec3(inside[0] ? gx : 0.0, inside[1] ? gy : 0.0, inside[2] ? gz : 0.0));
+  const glm::dmat3 Hw = glm::transpose(toIndex_) * Hi * toIndex_;
+  for (int a = 0; a < 3; ++a) f.hessian[a] = Vec3(Hw[0][a], Hw[1][a], Hw[2][a]);  // row a
   return f;
 }
 
 double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   int base[3];
   double frac[3];
-  locateCell(grid_, grid_.toIndex(world), base, frac);
+  locateCell(grid_, indexOf(world), base, frac);
   if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no cache
     const std::size_t sy = grid_.size[0], sz = std::size_t(grid_.size[0]) * grid_.size[1];
     const float* s = samples_.data() + grid_.index(base[0], base[1], base[2]);
@@ -426,7 +466,7 @@ double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& c
 Vec3 SampledScalVolData::centralDifferenceGradient(const Vec3& world) const {
   int b[3];
   double t[3];
-  locateCell(grid_, grid_.toIndex(world), b, t);
+  locateCell(grid_, indexOf(world), b, t);
   Vec3 g(0.0);
   for (int k = 0; k < 2; ++k) {
     for (int j = 0; j < 2; ++j) {
@@ -440,8 +480,10 @@ Vec3 SampledScalVolData::centralDifferenceGradient(const Vec3& world) const {
       }
     }
   }
-  return g / (2.0 * grid_.spacing);
+  return aligned_ ? g / (2.0 * grid_.spacing) : worldGradient(0.5 * g);
 }
+
+Vec3 SampledScalVolData::worldGradient(const Vec3& g) const { return glm::transpose(toIndex_) * g; }
 
 const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kernel kernel, int blockSize) const {
   if (blockSize < 1) throw InvalidArgument("ScalVolData::blockRanges: blockSize must be at least 1");

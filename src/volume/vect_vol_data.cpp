@@ -2,6 +2,9 @@
 
 #include "smurf/volume/vect_vol_data.h"
 
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -170,6 +173,19 @@ void SampledVectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const 
 
 // Newton's method on the trilinear map of `cell` from the guess xi; true when it converged
 // (xi may lie outside [0, 1]^3: the point is then in another cell, in that direction).
+// The continuous index of x on a regular grid, or nothing outside the grid (an oriented
+// grid's box holds more than its samples).
+std::optional<Vec3> SampledVectVolData::regularIndex(const Vec3& x) const {
+  if (!contains(x)) return std::nullopt;
+  const Vec3 g = grid_.toIndex(x);
+  if (grid_.axisAligned()) return g;
+  constexpr double eps = 1e-9;
+  for (int a = 0; a < 3; ++a) {
+    if (!(g[a] >= -eps && g[a] <= grid_.size[a] - 1 + eps)) return std::nullopt;
+  }
+  return g;
+}
+
 bool SampledVectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
   Vec3 c[8];
   cellCorners(cell, c);
@@ -187,10 +203,7 @@ bool SampledVectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) 
 }
 
 std::optional<Vec3> SampledVectVolData::locate(const Vec3& x) const {
-  if (!isCurvilinear()) {
-    if (!contains(x)) return std::nullopt;
-    return grid_.toIndex(x);
-  }
+  if (!isCurvilinear()) return regularIndex(x);
   if (!contains(x)) return std::nullopt;
   const int ci = grid_.size[0] - 1, cj = grid_.size[1] - 1, ck = grid_.size[2] - 1;
   const std::size_t cells = std::size_t(ci) * cj * ck;
@@ -351,7 +364,11 @@ std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
     located = locate(x);
     if (!located) return std::nullopt;
   }
-  const Vec3 g = located ? *located : grid_.toIndex(x);
+  if (!isCurvilinear()) {
+    located = regularIndex(x);
+    if (!located) return std::nullopt;  // (an oriented grid covers less than its box)
+  }
+  const Vec3 g = *located;
   if (!isFinite(g)) return std::nullopt;  // a degenerate curvilinear cell gives no index
   int c[3];
   double f[3];
@@ -385,6 +402,11 @@ std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
     if (!(std::fabs(det) > 0.0)) return std::nullopt;
     const Vec3 r0 = glm::cross(d[1], d[2]) / det, r1 = glm::cross(d[2], d[0]) / det, r2 = glm::cross(d[0], d[1]) / det;
     for (int i = 0; i < 3; ++i) s.jacobian[i] = dx[i] * r0 + dy[i] * r1 + dz[i] * r2;
+    return s;
+  }
+  if (!grid_.axisAligned()) {  // index-space rows through the world-to-index matrix M: M^T g
+    const glm::dmat3 mt = glm::transpose(grid_.indexFromWorld());
+    for (int i = 0; i < 3; ++i) s.jacobian[i] = mt * Vec3(dx[i], dy[i], dz[i]);
     return s;
   }
   dx /= grid_.spacing.x;

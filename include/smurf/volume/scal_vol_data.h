@@ -150,8 +150,18 @@ class SampledScalVolData final : public ScalVolData {
   // The neighbourhood of cell `base` in `cache` (gathered unless it is already there).
   const double* neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const;
 
+  // The continuous index of a world position (the grid's transform, its inverse kept).
+  Vec3 indexOf(const Vec3& world) const {
+    return aligned_ ? (world - grid_.origin) / grid_.spacing : toIndex_ * (world - grid_.origin);
+  }
+  // Index-space derivatives (per index unit) to world space: g -> M^T g, H -> M^T H M for the
+  // world-to-index matrix M (a division by the spacing on an axis-aligned grid).
+  Vec3 worldGradient(const Vec3& g) const;
+
   std::uint64_t id_;  // identity for VoxelCache keys, unique over the process
   Grid grid_;
+  bool aligned_ = true;        // grid_.axisAligned()
+  glm::dmat3 toIndex_{1.0};    // grid_.indexFromWorld()
   std::vector<float> samples_;
   float min_ = 0.0f, max_ = 0.0f;
   mutable std::once_flag prefilterOnce_;

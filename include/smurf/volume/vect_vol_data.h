@@ -137,6 +137,7 @@ class SampledVectVolData final : public VectVolData {
   const std::vector<float>& samples() const { return samples_; }
 
  private:
+  std::optional<Vec3> regularIndex(const Vec3& x) const;
   struct Locator;
   bool solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const;
   void cellCorners(std::size_t cell, Vec3 (&corner)[8]) const;
