@@ -138,6 +138,9 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
   // Min/max of the coefficients each block of cells reads (the kernel's support reaches
   // radius - 1 samples beyond the cells), turned into a flag: may the block hold the surface?
   const Grid& g = sampled_->grid();
+  aligned_ = g.axisAligned();
+  indexFromWorld_ = g.indexFromWorld();
+  clipBox_ = aligned_ ? g.bounds() : Bounds{Vec3(0.0), Vec3(g.size[0] - 1, g.size[1] - 1, g.size[2] - 1)};
   const int B = options_.blockSize;
   for (int a = 0; a < 3; ++a) blocks_[a] = (g.size[a] - 2) / B + 1;
   const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
@@ -179,12 +182,9 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   }
   // The ray in index space (t unchanged: the grid's map is affine), clipped to the grid.
   const Grid& g = sampled_->grid();
-  const bool aligned = g.axisAligned();
-  const Vec3 o = g.toIndex(ray.origin);
-  const Vec3 d = aligned ? ray.direction / g.spacing : g.indexFromWorld() * ray.direction;
-  const auto range = aligned ? g.bounds().clip(ray)
-                             : Bounds{Vec3(0.0), Vec3(g.size[0] - 1, g.size[1] - 1, g.size[2] - 1)}.clip(
-                                   Ray{o, d, ray.tMin, ray.tMax});
+  const Vec3 o = aligned_ ? (ray.origin - g.origin) / g.spacing : indexFromWorld_ * (ray.origin - g.origin);
+  const Vec3 d = aligned_ ? ray.direction / g.spacing : indexFromWorld_ * ray.direction;
+  const auto range = clipBox_.clip(aligned_ ? ray : Ray{o, d, ray.tMin, ray.tMax});
   if (!range) return;
   const double t0 = range->first, t1 = range->second;
   const int B = options_.blockSize;

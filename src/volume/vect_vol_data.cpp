@@ -40,6 +40,8 @@ AnalyticVectVolData::~AnalyticVectVolData() = default;
 SampledVectVolData::SampledVectVolData(const Grid& grid, std::vector<float> samples, std::string name)
     : VectVolData(std::move(name)), grid_(grid), samples_(std::move(samples)) {
   grid_.validate("VectVolData '" + name_ + "' grid");
+  aligned_ = grid_.axisAligned();
+  indexFromWorld_ = grid_.indexFromWorld();
   if (samples_.size() != 3 * grid_.sampleCount()) {
     throw InvalidArgument("VectVolData '" + name_ + "': " + std::to_string(samples_.size()) +
                           " values for a grid of " + std::to_string(grid_.sampleCount()) +
@@ -177,8 +179,8 @@ void SampledVectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const 
 // grid's box holds more than its samples).
 std::optional<Vec3> SampledVectVolData::regularIndex(const Vec3& x) const {
   if (!contains(x)) return std::nullopt;
-  const Vec3 g = grid_.toIndex(x);
-  if (grid_.axisAligned()) return g;
+  if (aligned_) return (x - grid_.origin) / grid_.spacing;
+  const Vec3 g = indexFromWorld_ * (x - grid_.origin);
   constexpr double eps = 1e-9;
   for (int a = 0; a < 3; ++a) {
     if (!(g[a] >= -eps && g[a] <= grid_.size[a] - 1 + eps)) return std::nullopt;
@@ -404,8 +406,8 @@ std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
     for (int i = 0; i < 3; ++i) s.jacobian[i] = dx[i] * r0 + dy[i] * r1 + dz[i] * r2;
     return s;
   }
-  if (!grid_.axisAligned()) {  // index-space rows through the world-to-index matrix M: M^T g
-    const glm::dmat3 mt = glm::transpose(grid_.indexFromWorld());
+  if (!aligned_) {  // index-space rows through the world-to-index matrix M: M^T g
+    const glm::dmat3 mt = glm::transpose(indexFromWorld_);
     for (int i = 0; i < 3; ++i) s.jacobian[i] = mt * Vec3(dx[i], dy[i], dz[i]);
     return s;
   }

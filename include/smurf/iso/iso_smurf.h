@@ -127,6 +127,11 @@ class IsoSmurf : public Smurf {
 
   std::shared_ptr<const ScalVolData> volume_;
   const SampledScalVolData* sampled_;  // volume_'s grid, null for analytic data
+  // The grid's map as cast() needs it, kept: axis-aligned or not, world to index, the box
+  // rays are clipped to (in world space when aligned, in index space otherwise).
+  bool aligned_ = true;
+  glm::dmat3 indexFromWorld_{1.0};
+  Bounds clipBox_;
   double iso_;
   IsoOptions options_;
   std::array<int, 3> blocks_{};

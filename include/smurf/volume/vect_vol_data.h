@@ -138,6 +138,8 @@ class SampledVectVolData final : public VectVolData {
 
  private:
   std::optional<Vec3> regularIndex(const Vec3& x) const;
+  bool aligned_ = true;  // grid_.axisAligned(), kept for the regular grid's queries
+  glm::dmat3 indexFromWorld_{1.0};
   struct Locator;
   bool solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const;
   void cellCorners(std::size_t cell, Vec3 (&corner)[8]) const;
