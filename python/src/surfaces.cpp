@@ -122,22 +122,36 @@ void bindVolumes(py::module_& m) {
 A scalar field on a volume: samples on a regular grid (read from a file or given as an
 array), reconstructed by the kernel the iso-surface asks for.
 
-Volume(samples, spacing=(1, 1, 1), origin=(0, 0, 0), name="array"): samples is a 3-D array
-indexed samples[z, y, x] (C order, so x varies fastest in memory, as the library's grids);
-it is copied into single precision (the grids store float32).)doc")
-      .def(py::init([](py::handle samples, py::handle spacing, py::handle origin, const std::string& name) {
+Volume(samples, spacing=(1, 1, 1), origin=(0, 0, 0), direction=None, name="array"): samples
+is a 3-D array indexed samples[z, y, x] (C order, so x varies fastest in memory, as the
+library's grids); it is copied into single precision (the grids store float32). spacing and
+origin are (x, y, z). direction, for an oriented grid, is a (3, 3) array whose column a is the
+world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); sample
+[k, j, i] then sits at origin + direction @ ((i, j, k) * spacing). None: axis-aligned.)doc")
+      .def(py::init([](py::handle samples, py::handle spacing, py::handle origin, py::handle direction,
+                       const std::string& name) {
              const auto a = float64Array(samples, "samples");
              if (a.ndim() != 3) throw py::value_error("samples: expected a 3-D array indexed [z, y, x]");
              Grid g;
              g.size = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
              g.spacing = vec3(spacing, "spacing");
              g.origin = vec3(origin, "origin");
+             if (!direction.is_none()) {
+               const auto m = float64Array(direction, "direction");
+               if (m.ndim() != 2 || m.shape(0) != 3 || m.shape(1) != 3) {
+                 throw py::value_error("direction: expected a (3, 3) array");
+               }
+               for (int r = 0; r < 3; ++r) {
+                 for (int c = 0; c < 3; ++c) g.direction[c][r] = m.data()[3 * r + c];  // column c: axis c
+               }
+             }
              std::vector<float> v(std::size_t(a.size()));
              for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(a.data()[i]);
              return std::shared_ptr<ScalVolData>(std::make_shared<SampledScalVolData>(g, std::move(v), name));
            }),
            py::arg("samples"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
-           py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("name") = "array")
+           py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = py::none(),
+           py::arg("name") = "array")
       .def("__repr__", [](const ScalVolData& v) { return "<smurf.Volume '" + v.name() + "'>"; })
       .def_property_readonly("name", &ScalVolData::name, "The volume's name (its file name when read).")
       .def_property_readonly("bounds", [](const ScalVolData& v) { return boundsArray(v.bounds()); },
@@ -152,6 +166,15 @@ it is copied into single precision (the grids store float32).)doc")
         if (!s) throw py::value_error("an analytic volume has no grid");
         return py::make_tuple(s->grid().spacing.x, s->grid().spacing.y, s->grid().spacing.z);
       }, "(sx, sy, sz): the world distance between neighbouring samples along x, y, z.")
+      .def_property_readonly("direction", [](const ScalVolData& v) {
+        const SampledScalVolData* s = v.asSampled();
+        if (!s) throw py::value_error("an analytic volume has no grid");
+        py::array_t<double> m({py::ssize_t(3), py::ssize_t(3)});
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c) m.mutable_data()[3 * r + c] = s->grid().direction[c][r];
+        }
+        return m;
+      }, "(3, 3): column a is the world direction of index axis a (x, y, z); the identity when axis-aligned.")
       .def_property_readonly("origin", [](const ScalVolData& v) {
         const SampledScalVolData* s = v.asSampled();
         if (!s) throw py::value_error("an analytic volume has no grid");

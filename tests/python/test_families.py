@@ -183,3 +183,30 @@ def test_real_scanned_mesh_from_a_file():
     centre = 0.5 * (lo + hi)
     lists = bunny.hit_lists(centre - np.array([1.0, 0, 0]), np.array([1.0, 0, 0]))
     assert lists.counts[0] >= 2 and (np.diff(lists.t) > 0).all()
+
+
+def test_oriented_volume_gives_the_world_surface():
+    # A grid rotated 90 degrees about z (index x runs along world y, index y along world -x)
+    # of |x - c|^2: the unit sphere about c in world space, whatever the grid's orientation.
+    c = np.array([0.2, -0.1, 0.3])
+    rot = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # columns: the index axes
+    n, h = 33, 0.1
+    origin = c - rot @ (0.5 * (n - 1) * h * np.ones(3))
+    k, j, i = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing="ij")
+    idx = np.stack([i, j, k], axis=-1) * h
+    world = origin + idx @ rot.T
+    samples = ((world - c) ** 2).sum(axis=-1)
+    vol = smurf.Volume(samples, spacing=(h, h, h), origin=origin, direction=rot)
+    np.testing.assert_array_equal(vol.direction, rot)
+    s = smurf.IsoSmurf(vol, 1.0, kernel="catmull-rom", orientation="level-set")
+    o, d = random_rays(300, 6, spread=0.3, distance=1.5)
+    hit = s.first_hits(o + c, d, quantities="curvature")
+    assert hit.hit.sum() > 200
+    p = hit.position[hit.hit] - c
+    np.testing.assert_allclose(np.linalg.norm(p, axis=1), 1.0, atol=1e-6)
+    np.testing.assert_allclose(hit.normal[hit.hit], p, atol=1e-5)
+    np.testing.assert_allclose(hit.k1[hit.hit], 1.0, atol=1e-4)
+    with pytest.raises(ValueError, match="direction"):
+        smurf.Volume(samples, direction=np.eye(2))
+    with pytest.raises(smurf.InvalidArgument, match="independent"):
+        smurf.Volume(samples, direction=np.zeros((3, 3)))
