@@ -80,7 +80,7 @@ if(SMURF_BUILD_EXAMPLES)
            ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
   add_test(NAME example_stream_surfaces COMMAND ${with_data} $<TARGET_FILE:stream_surfaces> ${example_out} ${SMURF_DATA_DIR})
   add_test(NAME tool_lineart
-           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DDATA=${SMURF_DATA_DIR}
+           COMMAND ${with_data} ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DDATA=${SMURF_DATA_DIR}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_lineart_out -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_lineart_test.cmake)
   set_tests_properties(example_fig7 example_transparent_layers example_fig8_lobster example_stream_surfaces tool_lineart
                        PROPERTIES SKIP_REGULAR_EXPRESSION "SMURF-SKIP")

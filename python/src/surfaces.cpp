@@ -26,6 +26,13 @@ py::array view(const T* data, std::size_t count, std::size_t columns, py::handle
   return a;
 }
 
+// A volume's grid, or ValueError for analytic data (which has none).
+const Grid& gridOf(const ScalVolData& v) {
+  const SampledScalVolData* s = v.asSampled();
+  if (!s) throw py::value_error("an analytic volume has no grid");
+  return s->grid();
+}
+
 void bindSmurf(py::module_& m) {
   SmurfClass(m, "Smurf", py::dynamic_attr(), R"doc(
 A surface: every hit of a ray (sorted), the normal and the principal curvatures there.
@@ -157,28 +164,24 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
       .def_property_readonly("bounds", [](const ScalVolData& v) { return boundsArray(v.bounds()); },
                              "(2, 3) array: the first and the last grid point's world position.")
       .def_property_readonly("shape", [](const ScalVolData& v) {
-        const SampledScalVolData* s = v.asSampled();
-        if (!s) throw py::value_error("an analytic volume has no grid");
-        return py::make_tuple(s->grid().size[2], s->grid().size[1], s->grid().size[0]);
+        const Grid& g = gridOf(v);
+        return py::make_tuple(g.size[2], g.size[1], g.size[0]);
       }, "(nz, ny, nx): the grid's size in the order samples are indexed.")
       .def_property_readonly("spacing", [](const ScalVolData& v) {
-        const SampledScalVolData* s = v.asSampled();
-        if (!s) throw py::value_error("an analytic volume has no grid");
-        return py::make_tuple(s->grid().spacing.x, s->grid().spacing.y, s->grid().spacing.z);
+        const Grid& g = gridOf(v);
+        return py::make_tuple(g.spacing.x, g.spacing.y, g.spacing.z);
       }, "(sx, sy, sz): the world distance between neighbouring samples along x, y, z.")
       .def_property_readonly("direction", [](const ScalVolData& v) {
-        const SampledScalVolData* s = v.asSampled();
-        if (!s) throw py::value_error("an analytic volume has no grid");
+        const Grid& g = gridOf(v);
         py::array_t<double> m({py::ssize_t(3), py::ssize_t(3)});
         for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c) m.mutable_data()[3 * r + c] = s->grid().direction[c][r];
+          for (int c = 0; c < 3; ++c) m.mutable_data()[3 * r + c] = g.direction[c][r];
         }
         return m;
       }, "(3, 3): column a is the world direction of index axis a (x, y, z); the identity when axis-aligned.")
       .def_property_readonly("origin", [](const ScalVolData& v) {
-        const SampledScalVolData* s = v.asSampled();
-        if (!s) throw py::value_error("an analytic volume has no grid");
-        return py::make_tuple(s->grid().origin.x, s->grid().origin.y, s->grid().origin.z);
+        const Grid& g = gridOf(v);
+        return py::make_tuple(g.origin.x, g.origin.y, g.origin.z);
       }, "(x, y, z): the world position of samples[0, 0, 0].")
       .def_property_readonly("samples", [](py::object self) {
         const SampledScalVolData* s = self.cast<const ScalVolData&>().asSampled();

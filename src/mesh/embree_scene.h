@@ -47,6 +47,18 @@ struct EmbreeBox {
         nearSq(1e12 * radius * radius) {}
 };
 
+// Embree's ray from o along d, from 0 to tfar, in single precision.
+inline void setEmbreeRay(RTCRayHit& rh, const Vec3& o, const Vec3& d, float tfar) {
+  rh.ray.org_x = float(o.x);
+  rh.ray.org_y = float(o.y);
+  rh.ray.org_z = float(o.z);
+  rh.ray.dir_x = float(d.x);
+  rh.ray.dir_y = float(d.y);
+  rh.ray.dir_z = float(d.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = tfar;
+}
+
 // The ray as Embree's single-precision traversal sees it, with a little slack at both ends (the
 // double-precision refinement decides the open interval (tMin, tMax) exactly). An ordinary
 // ray (its start within a million mesh sizes, a direction of ordinary length) goes as it is,
@@ -66,15 +78,8 @@ inline bool embreeRay(const Ray& ray, const EmbreeBox& b, RTCRayHit& rh) {
   if (std::isfinite(ray.tMin) && dd > 1e-20 && dd < 1e20) {
     const Vec3 o = ray.origin + ray.tMin * d;
     if (glm::dot(o - b.centre, o - b.centre) < b.nearSq) {
-      rh.ray.org_x = float(o.x);
-      rh.ray.org_y = float(o.y);
-      rh.ray.org_z = float(o.z);
-      rh.ray.dir_x = float(d.x);
-      rh.ray.dir_y = float(d.y);
-      rh.ray.dir_z = float(d.z);
-      rh.ray.tnear = 0.0f;
       const double span = ray.tMax - ray.tMin;
-      rh.ray.tfar = std::isfinite(span) ? float(span * (1.0 + 1e-6) + 1e-6) : std::numeric_limits<float>::infinity();
+      setEmbreeRay(rh, o, d, std::isfinite(span) ? float(span * (1.0 + 1e-6) + 1e-6) : std::numeric_limits<float>::infinity());
       return true;
     }
   }
@@ -110,15 +115,7 @@ inline bool embreeRay(const Ray& ray, const EmbreeBox& b, RTCRayHit& rh) {
   }
   if (!(s0 <= s1)) return false;  // misses the box
   s0 -= b.pad;  // start a little before the box, end a little after it
-  const Vec3 o = ray.origin + s0 * dir;
-  rh.ray.org_x = float(o.x);
-  rh.ray.org_y = float(o.y);
-  rh.ray.org_z = float(o.z);
-  rh.ray.dir_x = float(dir.x);
-  rh.ray.dir_y = float(dir.y);
-  rh.ray.dir_z = float(dir.z);
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = float((s1 - s0) * (1.0 + 1e-6) + b.pad);
+  setEmbreeRay(rh, ray.origin + s0 * dir, dir, float((s1 - s0) * (1.0 + 1e-6) + b.pad));
   return true;
 }
 

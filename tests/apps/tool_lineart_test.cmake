@@ -1,12 +1,5 @@
 # Runs `smurf lineart` on a real mesh to SVG and PNG and checks the outputs and a bad call.
 include("${CMAKE_CURRENT_LIST_DIR}/tool_checks.cmake")
-if(NOT EXISTS "${DATA}")  # a clone without ../shared: skipped (never in CI)
-  if("$ENV{CI}" STREQUAL "true")
-    message(FATAL_ERROR "the dataset folder ${DATA} is missing (CI=true: a failure, not a skip)")
-  endif()
-  message("SMURF-SKIP: the dataset folder ${DATA} is absent")
-  return()
-endif()
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 foreach(ext svg png)
