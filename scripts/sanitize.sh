@@ -9,7 +9,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SMURF_SANITIZE_DIR:-$root/build-sanitize}"
 bash "$root/scripts/setup-debian.sh"
-flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+flags="-O1 -g1 -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer"
 link="-fsanitize=address,undefined"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Sanitize -DSMURF_BUILD_EXAMPLES=OFF -DSMURF_BUILD_BENCH=OFF \
       -DSMURF_BUILD_PYTHON=OFF \

@@ -57,8 +57,8 @@ TEST(Curvilinear, LocationRoundTripsTheForwardMap) {
 
 // Degenerate grids (a flattened layer; every node in one point: cells of zero volume, a box
 // of zero size) give no index to interpolate at: sampling answers a finite value or nothing,
-// with no undefined conversion of a NaN to int (the fuzzing of issue #19 found one; UBSan in
-// scripts/sanitize.sh checks).
+// with no undefined conversion of a NaN to int (the fuzzing of issue #19 found one;
+// scripts/sanitize.sh runs this with -fsanitize=float-cast-overflow, which catches it).
 TEST(Curvilinear, DegenerateGridsAnswerFinitelyOrNothing) {
   for (const bool onePoint : {false, true}) {
     std::vector<Vec3> nodes;
