@@ -17,6 +17,9 @@ they were made from), so they can be sent to other processes (multiprocessing, D
 """
 
 import functools as _functools
+import os as _os
+
+import numpy as _np
 
 from . import _smurf
 from ._smurf import (  # noqa: F401  (the public names)
@@ -152,14 +155,33 @@ def _reduce(self):
     recipe = getattr(self, "_recipe", None)
     if recipe is None:
         raise TypeError(f"cannot pickle {self!r}: it was not made by a smurf factory or constructor")
-    return (_rebuild, recipe)
+    name, args, kwargs = recipe
+    # Made from arrays: the arrays the object holds now (the caller's may have changed since,
+    # and keeping them for a pickle that may never come would double the memory).
+    if name == "PolySmurf":
+        args, kwargs = (_np.array(self.vertices), self.faces), {"name": self.name}
+    elif name == "Volume":
+        args = (_np.array(self.samples),)
+        kwargs = {"spacing": self.spacing, "origin": self.origin, "direction": self.direction, "name": self.name}
+    return (_rebuild, (name, args, kwargs))
 
 
-def _recorded_factory(owner, attribute, name):
+def _absolute(args):
+    """The first argument, a file path, made absolute: a worker may run in another folder."""
+    if args and isinstance(args[0], (str, _os.PathLike)):
+        return (_os.path.abspath(_os.fspath(args[0])),) + tuple(args[1:])
+    return args
+
+
+def _recorded_factory(owner, attribute, name, paths=False):
     factory = getattr(owner, attribute)
 
     @_functools.wraps(factory)
     def make(*args, **kwargs):
+        if paths:
+            args = _absolute(args)
+            if "q" in kwargs:  # read_vector_field's PLOT3D Q file
+                kwargs = dict(kwargs, q=_absolute((kwargs["q"],))[0])
         made = factory(*args, **kwargs)
         made._recipe = (name, args, kwargs)
         return made
@@ -167,27 +189,43 @@ def _recorded_factory(owner, attribute, name):
     return make
 
 
-def _recorded_init(cls, name):
+def _recorded_init(cls, name, kept=lambda args, kwargs: (args, kwargs)):
     init = cls.__init__
 
     @_functools.wraps(init)
     def __init__(self, *args, **kwargs):
         init(self, *args, **kwargs)
-        self._recipe = (name, args, kwargs)
+        self._recipe = (name, *kept(args, kwargs))
 
     cls.__init__ = __init__
 
 
+def _nothing(args, kwargs):
+    return (), {}  # rebuilt from the object's own arrays (see _reduce)
+
+
+def _seed_copied(args, kwargs):
+    args = list(args)
+    if len(args) > 1:
+        args[1] = _np.array(args[1], dtype=float)
+    if "seed" in kwargs:
+        kwargs = dict(kwargs, seed=_np.array(kwargs["seed"], dtype=float))
+    return tuple(args), kwargs
+
+
 for _cls in (Smurf, Volume, VectorField):
     _cls.__reduce__ = _reduce
-for _cls, _name in ((PolySmurf, "PolySmurf"), (Volume, "Volume"), (IsoSmurf, "IsoSmurf"),
-                    (StreamSmurf, "StreamSmurf"), (SmurfSet, "SmurfSet")):
-    _recorded_init(_cls, _name)
+_recorded_init(PolySmurf, "PolySmurf", _nothing)
+_recorded_init(Volume, "Volume", _nothing)
+_recorded_init(IsoSmurf, "IsoSmurf")
+_recorded_init(StreamSmurf, "StreamSmurf", _seed_copied)
+_recorded_init(SmurfSet, "SmurfSet", lambda args, kwargs: (tuple(list(a) if isinstance(a, list) else a for a in args), kwargs))
 for _owner, _attribute, _name in ((AnaSmurf, "sphere", "AnaSmurf.sphere"), (AnaSmurf, "torus", "AnaSmurf.torus"),
                                   (AnaSmurf, "ellipsoid", "AnaSmurf.ellipsoid"),
-                                  (AnaSmurf, "builtin", "AnaSmurf.builtin"), (PolySmurf, "load", "PolySmurf.load"),
+                                  (AnaSmurf, "builtin", "AnaSmurf.builtin"),
                                   (VectorField, "builtin", "VectorField.builtin")):
     setattr(_owner, _attribute, staticmethod(_recorded_factory(_owner, _attribute, _name)))
-read_volume = _recorded_factory(_smurf, "read_volume", "read_volume")
-read_vector_field = _recorded_factory(_smurf, "read_vector_field", "read_vector_field")
-del _cls, _name, _owner, _attribute
+PolySmurf.load = staticmethod(_recorded_factory(PolySmurf, "load", "PolySmurf.load", paths=True))
+read_volume = _recorded_factory(_smurf, "read_volume", "read_volume", paths=True)
+read_vector_field = _recorded_factory(_smurf, "read_vector_field", "read_vector_field", paths=True)
+del _owner, _attribute, _name

@@ -20,7 +20,7 @@ def same_hits(a, b):
     np.testing.assert_array_equal(x.member, y.member)
 
 
-def test_every_family_pickles_as_its_recipe(tmp_path):
+def test_every_family_pickles_as_its_recipe(tmp_path, monkeypatch):
     raw = tmp_path / "ball.raw"
     ax = np.linspace(-1.5, 1.5, 21)
     z, y, x = np.meshgrid(ax, ax, ax, indexing="ij")
@@ -41,8 +41,17 @@ def test_every_family_pickles_as_its_recipe(tmp_path):
         back = pickle.loads(data)
         assert type(back) is type(s)
         same_hits(s, back)
-    # A volume read from a file travels as its path, not its samples.
+    # A volume read from a file travels as its path (made absolute), not its samples.
     assert len(pickle.dumps(surfaces[4])) < 1000
+    monkeypatch.chdir(tmp_path)
+    relative = smurf.read_volume("ball.raw", raw="21x21x21:float32:little:0.15,0.15,0.15")
+    assert relative._recipe[1][0] == str(raw)
+    # A mesh made from arrays travels as the arrays it holds, not the caller's, which may change.
+    vv, ff = v.copy(), f.copy()
+    mesh = smurf.PolySmurf(vv, ff, name="uv")
+    vv *= 2.0
+    same_hits(surfaces[3], pickle.loads(pickle.dumps(mesh)))
+    assert "_recipe" in mesh.__dict__ and mesh._recipe[1] == ()  # the caller's arrays are not kept
     with pytest.raises(TypeError, match="cannot pickle"):
         pickle.dumps(_unrecorded())
 
