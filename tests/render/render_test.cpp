@@ -54,6 +54,29 @@ TEST(Camera, BadArgumentsThrow) {
   EXPECT_THROW(Camera(Vec3(0, 0, 1), Vec3(0.0), Vec3(0, 1, 0), 40, 0, 10), InvalidArgument);
 }
 
+// Framing names what is wrong: the field of view (not the eye it would make), a box whose
+// diagonal overflows (a mesh with coordinates near 1e308), not a "non-finite eye".
+TEST(Camera, FramingErrorsNameTheirCause) {
+  const Bounds box{Vec3(-1.0), Vec3(1.0)};
+  auto message = [](const auto& call) {
+    try {
+      call();
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([&] { (void)Camera::framing(box, Vec3(0, 0, -1), Vec3(0, 1, 0), 0.0, 10, 10); })
+                .find("vertical field of view must lie in (0, 180) degrees, got 0"),
+            std::string::npos);
+  EXPECT_NE(message([&] { (void)Camera::framing(box, Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 0, 10); }).find("image size"),
+            std::string::npos);
+  const Bounds huge{Vec3(-1e308), Vec3(1e308)};
+  EXPECT_NE(message([&] { (void)Camera::framing(huge, Vec3(0, 0, -1), Vec3(0, 1, 0), 30.0, 10, 10); })
+                .find("too large to frame"),
+            std::string::npos);
+}
+
 TEST(Camera, FramingShowsTheWholeBox) {
   const Bounds b{Vec3(-1.0, -2.0, -0.5), Vec3(1.0, 2.0, 0.5)};
   const Camera c = Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 200, 100);

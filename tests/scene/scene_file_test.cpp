@@ -95,7 +95,7 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
       {R"({"surfaces": [)" + torus + R"(], "lights": [{"direction": [0, 0, 0]}], )" + kCamera + "}", "lights[0].direction: must not be zero"},
       {R"({"surfaces": [)" + torus + R"(], "camera": {"eye": [0, 0, 5]}})", "camera.target: missing"},
       {R"({"surfaces": [)" + torus + R"(], "camera": {"size": [10.5, 3]}})", "camera.size: expected [width, height]"},
-      {R"({"surfaces": [)" + torus + R"(], "camera": {"view": [0, 0, 1], "fov": 200}})", "camera: Camera: vertical field of view"},
+      {R"({"surfaces": [)" + torus + R"(], "camera": {"view": [0, 0, 1], "fov": 200}})", "camera: Camera::framing: vertical field of view must lie in (0, 180) degrees, got 200"},
   };
   write("v.raw", std::string(8, '\x10'));  // a valid 2x2x2 uint8 volume
   for (const Case& c : cases) {
