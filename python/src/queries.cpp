@@ -126,12 +126,17 @@ struct PointArrays {
   }
 };
 
-std::size_t chunks(std::size_t n) { return (n + kChunk - 1) / kChunk; }
-
-ParallelOptions workers() {
+// Calls chunk(begin, count) for the rays [begin, begin + count) of n, kChunk at a time, on
+// the library's worker threads with the GIL released.
+template <class Chunk>
+void forChunks(std::size_t n, const Chunk& chunk) {
+  py::gil_scoped_release release;
   ParallelOptions po;
   po.label = "smurf";
-  return po;
+  parallelFor((n + kChunk - 1) / kChunk, [&](std::size_t c) {
+    const std::size_t begin = c * kChunk;
+    chunk(begin, std::min(kChunk, n - begin));
+  }, po);
 }
 
 }  // namespace
@@ -148,23 +153,19 @@ py::dict firstHits(const Smurf& surface, py::handle origins, py::handle directio
   bool* hitP = hit.mutable_data();
   double* tP = t.mutable_data();
   std::int64_t* memberP = member.mutable_data();
-  {
-    py::gil_scoped_release release;
-    parallelFor(chunks(n), [&](std::size_t c) {
-      const std::size_t begin = c * kChunk, count = std::min(kChunk, n - begin);
-      const SurfaceLease lease(surface);
-      std::vector<std::optional<SmurfPoint>> found(count);
-      lease.firstHits(std::span<const Ray>(rays).subspan(begin, count), found);
-      for (std::size_t k = 0; k < count; ++k) {
-        const std::size_t i = begin + k;
-        hitP[i] = bool(found[k]);
-        memberP[i] = found[k] ? std::int64_t(found[k]->hit().member) : -1;
-        if (!found[k]) continue;
-        tP[i] = found[k]->hit().t;
-        points.fill(i, *found[k]);
-      }
-    }, workers());
-  }
+  forChunks(n, [&](std::size_t begin, std::size_t count) {
+    const SurfaceLease lease(surface);
+    std::vector<std::optional<SmurfPoint>> found(count);
+    lease.firstHits(std::span<const Ray>(rays).subspan(begin, count), found);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = begin + k;
+      hitP[i] = bool(found[k]);
+      memberP[i] = found[k] ? std::int64_t(found[k]->hit().member) : -1;
+      if (!found[k]) continue;
+      tP[i] = found[k]->hit().t;
+      points.fill(i, *found[k]);
+    }
+  });
   py::dict out = points.arrays;
   out["hit"] = hit;
   out["t"] = t;
@@ -178,14 +179,10 @@ py::dict hitLists(const Smurf& surface, py::handle origins, py::handle direction
   const std::vector<Ray> rays = makeRays(origins, directions, tMin, tMax);
   const std::size_t n = rays.size();
   std::vector<HitList> lists(n);
-  {
-    py::gil_scoped_release release;
-    parallelFor(chunks(n), [&](std::size_t c) {
-      const std::size_t begin = c * kChunk, count = std::min(kChunk, n - begin);
-      const SurfaceLease lease(surface);
-      lease.hitLists(std::span<const Ray>(rays).subspan(begin, count), std::span<HitList>(lists).subspan(begin, count));
-    }, workers());
-  }
+  forChunks(n, [&](std::size_t begin, std::size_t count) {
+    const SurfaceLease lease(surface);
+    lease.hitLists(std::span<const Ray>(rays).subspan(begin, count), std::span<HitList>(lists).subspan(begin, count));
+  });
   auto offsets = py::array_t<std::int64_t>(py::ssize_t(n + 1));
   std::int64_t* off = offsets.mutable_data();
   off[0] = 0;
@@ -196,21 +193,17 @@ py::dict hitLists(const Smurf& surface, py::handle origins, py::handle direction
   PointArrays points(w, total);
   double* tP = t.mutable_data();
   std::int64_t* memberP = member.mutable_data();
-  {
-    py::gil_scoped_release release;
-    const bool evaluate = w.position || w.normal || w.curvature;
-    parallelFor(chunks(n), [&](std::size_t c) {
-      const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
-      for (std::size_t i = begin; i < end; ++i) {
-        for (std::size_t k = 0; k < lists[i].size(); ++k) {
-          const std::size_t j = std::size_t(off[i]) + k;
-          tP[j] = lists[i][k].t;
-          memberP[j] = lists[i][k].member;
-          if (evaluate) points.fill(j, surface.point(lists[i], k));
-        }
+  const bool evaluate = w.position || w.normal || w.curvature;
+  forChunks(n, [&](std::size_t begin, std::size_t count) {
+    for (std::size_t i = begin; i < begin + count; ++i) {
+      for (std::size_t k = 0; k < lists[i].size(); ++k) {
+        const std::size_t j = std::size_t(off[i]) + k;
+        tP[j] = lists[i][k].t;
+        memberP[j] = lists[i][k].member;
+        if (evaluate) points.fill(j, surface.point(lists[i], k));
       }
-    }, workers());
-  }
+    }
+  });
   py::dict out = points.arrays;
   out["offsets"] = offsets;
   out["t"] = t;

@@ -83,14 +83,15 @@ def test_mesh_from_arrays_hits_and_vertex_curvature():
     lists = m.hit_lists(o, d)
     assert set(np.unique(lists.counts)) <= {0, 2}  # a closed mesh: in and out
     h = m.first_hits(o, d, quantities=("normal",))
-    np.testing.assert_allclose(np.linalg.norm(h.position[h.hit], axis=1), 2.0, atol=0.01)
+    np.testing.assert_allclose(np.linalg.norm(h.position[h.hit], axis=1), 2.0, atol=3e-3)  # chords: 2.1e-3
     np.testing.assert_allclose(np.linalg.norm(h.normal[h.hit], axis=1), 1.0, atol=1e-12)
-    for method in ("jet", "rk", "rusinkiewicz"):
+    # Measured relative errors: jet 3e-4, rk 5e-13 (exact on a sphere's vertices), rusinkiewicz 0.0104.
+    for method, rtol in (("jet", 1e-3), ("rk", 1e-10), ("rusinkiewicz", 0.02)):
         k = m.vertex_curvature(method)
         assert k.method == method
         assert k.defined.all() and not k.boundary.any()
-        np.testing.assert_allclose(k.k1, 0.5, rtol=0.02)
-        np.testing.assert_allclose(k.k2, 0.5, rtol=0.02)
+        np.testing.assert_allclose(k.k1, 0.5, rtol=rtol)
+        np.testing.assert_allclose(k.k2, 0.5, rtol=rtol)
 
 
 def test_isolated_vertex_curvature_is_undefined_not_zero():
