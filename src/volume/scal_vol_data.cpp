@@ -155,39 +155,75 @@ void locateCell(const Grid& g, const Vec3& idx, int (&base)[3], double (&frac)[3
   }
 }
 
-// Cubic B-spline prefilter of one line in place (Unser 1999; Thevenaz et al. 2000), mirror
-// boundary conditions: afterwards the B-spline through the coefficients interpolates.
-void prefilterLine(std::vector<double>& c) {
-  const double z = std::sqrt(3.0) - 2.0;
+// Beyond a border the interpolating B-spline's coefficients continue by extrapolation, the same
+// in the prefilter and in evaluation: cubic (c[-1] = 4 c[0] - 6 c[1] + 4 c[2] - c[3], the
+// not-a-knot condition: the spline is one cubic over the first two cells, so cubics are
+// reproduced up to the border) on lines of 4 or more nodes, linear (c[-1] = 2 c[0] - c[1])
+// on shorter ones. Weights of c[border], c[border -+ 1], ... for a line of n nodes:
+struct Extrapolation {
+  int taps;
+  double w[4];
+};
+Extrapolation extrapolation(int n) {
+  if (n >= 4) return {4, {4.0, -6.0, 4.0, -1.0}};
+  return {2, {2.0, -1.0, 0.0, 0.0}};
+}
+
+// Cubic B-spline prefilter of one line in place: afterwards the B-spline through the
+// coefficients c interpolates the samples s, (c[k-1] + 4 c[k] + c[k+1]) / 6 = s[k] at every
+// node, with c[-1] and c[n] the extrapolation above. For n >= 4 the rows of nodes 0, 1, 2
+// combine (row 0 + row 2 - 8 row 1) to c[1] = (8 s[1] - s[0] - s[2]) / 6, and likewise at the
+// far end; the rows of nodes 2 .. n-3 are then a tridiagonal system with c[1] and c[n-2] as
+// its ends (solved in double precision by the Thomas algorithm), and rows 1 and n-2 give
+// c[0] and c[n-1]. A line of 3 nodes is the natural spline, of 2 the line through them.
+void prefilterLine(std::vector<double>& c, std::vector<double>& upper) {
   const int n = int(c.size());
-  for (double& x : c) x *= 6.0;  // gain (1 - z)(1 - 1/z)
-  // Initial causal coefficient.
-  const int horizon = int(std::ceil(std::log(1e-17) / std::log(std::fabs(z))));
-  double sum;
-  if (horizon < n) {
-    double zn = z;
-    sum = c[0];
-    for (int k = 1; k < horizon; ++k) {
-      sum += zn * c[k];
-      zn *= z;
-    }
-  } else {
-    double zn = z;
-    const double iz = 1.0 / z;
-    double z2n = std::pow(z, n - 1);
-    sum = c[0] + z2n * c[n - 1];
-    z2n *= z2n * iz;
-    for (int k = 1; k <= n - 2; ++k) {
-      sum += (zn + z2n) * c[k];
-      zn *= z;
-      z2n *= iz;
-    }
-    sum /= 1.0 - zn * zn;
+  if (n == 2) return;
+  if (n == 3) {
+    const double mid = 0.5 * (c[0] + c[2]);
+    c[1] = mid + 1.5 * (c[1] - mid);  // e[1] = 6 (s[1] - L(1)) / 4 on top of the line L
+    return;
   }
-  c[0] = sum;
-  for (int k = 1; k < n; ++k) c[k] += z * c[k - 1];
-  c[n - 1] = (z / (z * z - 1.0)) * (z * c[n - 2] + c[n - 1]);
-  for (int k = n - 2; k >= 0; --k) c[k] = z * (c[k + 1] - c[k]);
+  const std::vector<double> s(c);  // the samples
+  c[1] = (8.0 * s[1] - s[0] - s[2]) / 6.0;
+  c[n - 2] = (8.0 * s[n - 2] - s[n - 1] - s[n - 3]) / 6.0;
+  // Forward sweep over rows 2 .. n-3: c[k-1] + 4 c[k] + c[k+1] = 6 s[k].
+  upper.assign(n, 0.0);
+  double prevUpper = 0.0, prev = c[1];
+  for (int k = 2; k <= n - 3; ++k) {
+    const double denom = 4.0 - prevUpper;
+    upper[k] = 1.0 / denom;
+    prev = (6.0 * s[k] - (k == 2 ? c[1] : prev) - (k == n - 3 ? c[n - 2] : 0.0)) / denom;
+    c[k] = prev;
+    prevUpper = upper[k];
+  }
+  double next = 0.0;
+  for (int k = n - 3; k >= 2; --k) {
+    next = c[k] - upper[k] * next;
+    c[k] = next;
+  }
+  c[0] = 6.0 * s[1] - 4.0 * c[1] - c[2];
+  c[n - 1] = 6.0 * s[n - 2] - 4.0 * c[n - 2] - c[n - 3];
+}
+
+// A coefficient of the interpolating B-spline at any index within one node of the grid,
+// extrapolated per axis beyond the borders.
+double extendedCoefficient(const std::vector<float>& c, const Grid& g, int i, int j, int k) {
+  const int idx[3] = {i, j, k};
+  for (int a = 0; a < 3; ++a) {
+    const int n = g.size[a];
+    if (idx[a] >= 0 && idx[a] < n) continue;
+    const Extrapolation x = extrapolation(n);
+    const int edge = idx[a] < 0 ? 0 : n - 1, step = idx[a] < 0 ? 1 : -1;
+    double v = 0.0;
+    for (int t = 0; t < x.taps; ++t) {
+      int q[3] = {i, j, k};
+      q[a] = edge + t * step;
+      v += x.w[t] * extendedCoefficient(c, g, q[0], q[1], q[2]);
+    }
+    return v;
+  }
+  return c[g.index(i, j, k)];
 }
 
 }  // namespace
@@ -282,7 +318,7 @@ const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const 
   std::call_once(prefilterOnce_, [this] {
     const auto& n = grid_.size;
     std::vector<double> c(samples_.begin(), samples_.end());
-    std::vector<double> line;
+    std::vector<double> line, scratch;
     for (int axis = 0; axis < 3; ++axis) {
       const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
       line.resize(n[axis]);
@@ -295,7 +331,7 @@ const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const 
             idx[axis] = i;
             line[i] = c[grid_.index(idx[0], idx[1], idx[2])];
           }
-          prefilterLine(line);
+          prefilterLine(line, scratch);
           for (int i = 0; i < n[axis]; ++i) {
             idx[axis] = i;
             c[grid_.index(idx[0], idx[1], idx[2])] = line[i];
@@ -321,6 +357,26 @@ const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel ker
   ++cache.misses_;
   const std::vector<float>& c = coefficients(kernel);
   const int lo = 2 - r, hi = 2 + r;  // tap range inside [0, 4)
+  bool interior = true;
+  for (int a = 0; a < 3; ++a) interior = interior && base[a] + lo - 1 >= 0 && base[a] + hi - 2 < grid_.size[a];
+  if (kernel == Kernel::BSplineInterpolating && !interior) {
+    // Taps beyond the border: the interpolating spline's coefficients extended the way its
+    // prefilter assumed, so that it interpolates the border samples too (issue #19 item 9).
+    for (int kk = lo; kk < hi; ++kk) {
+      for (int jj = lo; jj < hi; ++jj) {
+        for (int ii = lo; ii < hi; ++ii) {
+          cache.c_[16 * kk + 4 * jj + ii] =
+              extendedCoefficient(c, grid_, base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1);
+        }
+      }
+    }
+    cache.volume_ = id_;
+    cache.array_ = array;
+    cache.haveRange_ = false;
+    for (int a = 0; a < 3; ++a) cache.base_[a] = base[a];
+    return cache.c_;
+  }
+  // The other kernels repeat the border sample.
   for (int kk = lo; kk < hi; ++kk) {
     const int k = std::clamp(base[2] + kk - 1, 0, grid_.size[2] - 1);
     for (int jj = lo; jj < hi; ++jj) {
@@ -504,14 +560,27 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
     for (int by = 0; by < n[1]; ++by) {
       for (int bx = 0; bx < n[0]; ++bx) {
         const int b[3] = {bx, by, bz};
+        // The interpolating spline reads one extended coefficient beyond each border.
+        const int beyond = &c == &samples_ ? 0 : 1;
         int lo[3], hi[3];
+        bool border = false;
         for (int a = 0; a < 3; ++a) {
-          lo[a] = std::max(0, b[a] * B - reach);
-          hi[a] = std::min(g.size[a] - 1, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
+          lo[a] = std::max(-beyond, b[a] * B - reach);
+          hi[a] = std::min(g.size[a] - 1 + beyond, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
+          border = border || lo[a] < 0 || hi[a] > g.size[a] - 1;
         }
         float mn = std::numeric_limits<float>::infinity(), mx = -mn;
         for (int k = lo[2]; k <= hi[2]; ++k) {
           for (int j = lo[1]; j <= hi[1]; ++j) {
+            if (border) {
+              for (int i = lo[0]; i <= hi[0]; ++i) {
+                const double e = extendedCoefficient(c, g, i, j, k);
+                // Rounded outwards to float, so that the range still encloses the spline.
+                mn = std::min(mn, std::nextafter(float(e), -std::numeric_limits<float>::infinity()));
+                mx = std::max(mx, std::nextafter(float(e), std::numeric_limits<float>::infinity()));
+              }
+              continue;
+            }
             const float* row = &c[g.index(0, j, k)];
             for (int i = lo[0]; i <= hi[0]; ++i) {
               mn = std::min(mn, row[i]);

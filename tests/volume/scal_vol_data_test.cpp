@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -64,13 +65,13 @@ TEST(Kernels, CatmullRomReproducesQuadratics) {
   }
 }
 
-TEST(Kernels, InterpolatingBSplineReproducesCubicsInTheInterior) {
+TEST(Kernels, InterpolatingBSplineReproducesCubicsUpToTheBorder) {
   const Grid g = testGrid();
   auto f = [](const Vec3& x) { return 0.1 * x.x * x.x * x.x - 0.2 * x.y * x.y * x.z + x.x * x.y + 0.3 * x.z; };
   auto v = sampled(g, f);
-  // Mirror boundary conditions disturb the prefilter near the border; the disturbance
-  // decays like (2 - sqrt 3)^n, below float precision 8 samples in.
-  for (const Vec3& x : interiorPoints(g, 8.0, 100, 3)) {
+  // The not-a-knot extrapolation beyond the borders reproduces cubics in the border cells too
+  // (a mirror boundary condition disturbed the 8 samples nearest each border).
+  for (const Vec3& x : interiorPoints(g, 0.0, 300, 3)) {
     const FieldSample s = v->evaluate(x, Kernel::BSplineInterpolating);
     EXPECT_NEAR(s.value, f(x), 2e-4);
     const Vec3 grad(0.3 * x.x * x.x + x.y, -0.4 * x.y * x.z + x.x, -0.2 * x.y * x.y + 0.3);
@@ -80,6 +81,73 @@ TEST(Kernels, InterpolatingBSplineReproducesCubicsInTheInterior) {
   }
   // It interpolates: at grid points it returns the samples.
   EXPECT_NEAR(v->value(g.toWorld(Vec3(9, 9, 10)), Kernel::BSplineInterpolating), v->sample(9, 9, 10), 1e-4);
+}
+
+// Issue #19 item 9: the prefilter assumed mirrored coefficients while evaluation repeated the
+// border ones, so the spline missed the border samples by 0.02-0.19 of a sphere field's range.
+// Now every node, border and corner included, returns its sample (to float storage of the
+// coefficients: 1e-5 of the unit range).
+TEST(Kernels, InterpolatingBSplineInterpolatesAtEveryNodeIncludingTheBorders) {
+  for (const std::array<int, 3>& size : {std::array<int, 3>{7, 6, 9}, std::array<int, 3>{2, 3, 5}}) {
+    Grid g;
+    g.size = size;
+    g.spacing = Vec3(0.5, 0.25, 0.75);
+    std::mt19937 rng(11);
+    std::vector<float> s(g.sampleCount());
+    for (float& x : s) x = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+    const SampledScalVolData v(g, s, "noise");
+    double worst = 0;
+    for (int k = 0; k < g.size[2]; ++k) {
+      for (int j = 0; j < g.size[1]; ++j) {
+        for (int i = 0; i < g.size[0]; ++i) {
+          const Vec3 x = g.toWorld(Vec3(i, j, k));
+          worst = std::max(worst, std::fabs(v.value(x, Kernel::BSplineInterpolating) - v.sample(i, j, k)));
+          EXPECT_NEAR(v.evaluate(x, Kernel::BSplineInterpolating).value, v.sample(i, j, k), 1e-5)
+              << "node " << i << " " << j << " " << k << " of " << size[0] << "x" << size[1] << "x" << size[2];
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-5);
+  }
+}
+
+// Near the border the interpolating spline's curvature is as good as in the interior: points of
+// a sphere (distance field, radius 1, spacing 0.1) 2 to 7 voxels from the grid's x = 0 face,
+// against the same points on a grid extended 12 voxels beyond that face. With the clamped taps
+// of before, the border grid's RMS curvature error was several times the extended grid's.
+TEST(Kernels, InterpolatingBSplineCurvatureNearTheBorderMatchesTheInterior) {
+  auto f = [](const Vec3& x) { return glm::length(x); };
+  auto rmsError = [&](const Grid& g, const std::vector<Vec3>& pts) {
+    auto v = sampled(g, f);
+    double se = 0;
+    for (const Vec3& p : pts) {
+      const FieldSample s = v->evaluate(p, Kernel::BSplineInterpolating);
+      const Vec3 H[3] = {s.hessian[0], s.hessian[1], s.hessian[2]};
+      const Curvature k = levelSetGeometry(s.gradient, H).curvature;
+      // |x| = 1 with the normal outwards: k1 = k2 = -1 in the level-set convention used here.
+      se += std::pow(std::fabs(k.k1) - 1.0, 2) + std::pow(std::fabs(k.k2) - 1.0, 2);
+    }
+    return std::sqrt(se / (2.0 * double(pts.size())));
+  };
+  Grid cut;  // x from -0.75 (the sphere's x = -0.75 .. -0.05 lies 0 .. 7 voxels inside)
+  cut.size = {20, 40, 40};
+  cut.spacing = Vec3(0.1);
+  cut.origin = Vec3(-0.75, -1.95, -1.95);
+  Grid extended = cut;
+  extended.size[0] += 12;
+  extended.origin.x -= 1.2;
+  std::mt19937 rng(3);
+  std::vector<Vec3> pts;
+  while (pts.size() < 400) {
+    Vec3 d(std::normal_distribution<double>()(rng), std::normal_distribution<double>()(rng),
+           std::normal_distribution<double>()(rng));
+    d = glm::normalize(d);
+    const double voxelsIn = (d.x - cut.origin.x) / cut.spacing.x;
+    if (voxelsIn >= 2.0 && voxelsIn <= 7.0) pts.push_back(d);
+  }
+  const double border = rmsError(cut, pts), interior = rmsError(extended, pts);
+  std::printf("curvature RMS error 2-7 voxels from the border %.3e, same points inside %.3e\n", border, interior);
+  EXPECT_LT(border, 1.1 * interior);
 }
 
 TEST(Kernels, ApproximatingBSplineReproducesLinearFunctions) {
