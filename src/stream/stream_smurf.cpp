@@ -97,28 +97,213 @@ std::optional<std::array<double, 3>> StreamSmurf::solveOnSurface(const Ray& ray,
   return std::nullopt;
 }
 
-Hit StreamSmurf::fromMesh(const Ray& ray, const Hit& mh) const {
+// The surface point nearest y, by Gauss-Newton on (s, t) from a guess, kept inside the
+// parameter range: (s, t, signed distance of y along the normal v x dx/ds). Empty where a
+// streamline stops, or where the nearest point of the patch lies on its edge with y off to the
+// side (beyond the surface's edge there is no signed distance to cross).
+std::optional<std::array<double, 3>> StreamSmurf::project(const Vec3& y, double s, double t) const {
+  const double scale = field_->bounds().diagonal();
+  const double tMax = options_.surface.maxTime;
+  for (int iter = 0; iter < 16; ++iter) {
+    const auto x = pointAt(s, t);
+    const auto xs = tangentS(s, t);
+    if (!x || !xs) return std::nullopt;
+    const auto v = field_->value(*x);
+    if (!v) return std::nullopt;
+    const Vec3 r = y - *x;
+    const double a = glm::dot(*xs, *xs), b = glm::dot(*xs, *v), c = glm::dot(*v, *v);
+    const double e = glm::dot(*xs, r), f = glm::dot(*v, r), det = a * c - b * b;
+    if (!(det > 0.0)) return std::nullopt;
+    const double ds = (c * e - b * f) / det, dt = (a * f - b * e) / det;
+    const double s1 = std::clamp(s + ds, 0.0, 1.0), t1 = std::clamp(t + dt, 0.0, tMax);
+    const double moved = glm::length((s1 - s) * *xs + (t1 - t) * *v);
+    s = s1;
+    t = t1;
+    if (moved < 1e-12 * scale) {
+      const Vec3 n = glm::cross(*v, *xs);
+      if (!(glm::length(n) > 0.0)) return std::nullopt;
+      const Vec3 nn = glm::normalize(n);
+      const double d = glm::dot(r, nn);
+      // On the patch's edge, y must still lie along the normal (no tangential residual).
+      if (glm::length(r - d * nn) > 1e-9 * scale) return std::nullopt;
+      return std::array<double, 3>{s, t, d};
+    }
+  }
+  return std::nullopt;
+}
+
+// The crossing of the ray with the surface between ray parameters a and b where the signed
+// distance (project) changes sign: false position (Illinois) on the distance, each projection
+// started from the last, then Newton's method on x(s, t) = ray(lambda) to polish.
+std::optional<Hit> StreamSmurf::crossingBetween(const Ray& ray, const Hit& mh, double a, std::array<double, 3> pa,
+                                                double b, std::array<double, 3> pb) const {
+  const double scale = field_->bounds().diagonal();
+  int side = 0;
+  for (int iter = 0; iter < 60; ++iter) {
+    double m = (a * pb[2] - b * pa[2]) / (pb[2] - pa[2]);
+    if (!(m > a && m < b)) m = 0.5 * (a + b);
+    const auto pm = project(ray.at(m), pa[0], pa[1]);
+    if (!pm) return std::nullopt;
+    if (std::fabs((*pm)[2]) < 1e-11 * scale || b - a < 1e-14 * std::max(1.0, std::fabs(m))) {
+      Hit h = mh;
+      const auto r = solveOnSurface(ray, (*pm)[0], (*pm)[1], m);
+      const bool polished = r && std::fabs((*r)[2] - m) <= b - a;
+      h.u = polished ? (*r)[0] : (*pm)[0];
+      h.v = polished ? (*r)[1] : (*pm)[1];
+      h.t = polished ? (*r)[2] : m;
+      return h;
+    }
+    if (((*pm)[2] < 0.0) == (pa[2] < 0.0)) {
+      a = m;
+      pa = *pm;
+      if (side == -1) pb[2] *= 0.5;
+      side = -1;
+    } else {
+      b = m;
+      pb = *pm;
+      if (side == 1) pa[2] *= 0.5;
+      side = 1;
+    }
+  }
+  return std::nullopt;
+}
+
+// The crossings of the true surface with the ray near a mesh hit where Newton's method from the
+// mesh hit does not converge (grazing rays: the mesh's chords put the hit far along the ray
+// from the true one, or the mesh crosses where the surface does not). The signed distance of
+// ray points to the surface is sampled over four face diameters either way at half a diameter,
+// and each sign change gives a crossing. False when no ray point could be placed at all.
+bool StreamSmurf::crossingsNear(const Ray& ray, const Hit& mh, std::vector<Hit>& out) const {
+  const double L = faceDiameter(mh.primitive) / glm::length(ray.direction);
+  const double lo = std::max(ray.tMin, mh.t - 4.0 * L), hi = std::min(ray.tMax, mh.t + 4.0 * L);
+  const Hit guess = interpolated(mh);
+  const int samples = 17;
+  std::optional<std::array<double, 3>> prev;
+  double prevLambda = lo;
+  bool placed = false;
+  for (int k = 0; k < samples; ++k) {
+    const double lambda = lo + (hi - lo) * k / (samples - 1);
+    auto cur = project(ray.at(lambda), prev ? (*prev)[0] : guess.u, prev ? (*prev)[1] : guess.v);
+    if (!cur) cur = project(ray.at(lambda), guess.u, guess.v);
+    if (!cur) {
+      prev.reset();
+      continue;
+    }
+    placed = true;
+    if (prev && ((*prev)[2] < 0.0) != ((*cur)[2] < 0.0)) {
+      if (const auto h = crossingBetween(ray, mh, prevLambda, *prev, lambda, *cur)) out.push_back(*h);
+    }
+    prev = cur;
+    prevLambda = lambda;
+  }
+  return placed;
+}
+
+// A grazing ray may cross the curved surface twice where the mesh's chords cross once. From the
+// refined crossing at lambda, the signed distance d half a face diameter either way gives d'
+// and d''; where the parabola d' x + d'' x^2 / 2 has its second root within four diameters,
+// the distance is checked for a sign change around it.
+void StreamSmurf::otherCrossing(const Ray& ray, const Hit& refined, std::vector<Hit>& out) const {
+  const double h = 0.5 * faceDiameter(refined.primitive) / glm::length(ray.direction);
+  const auto minus = project(ray.at(refined.t - h), refined.u, refined.v);
+  const auto plus = project(ray.at(refined.t + h), refined.u, refined.v);
+  if (!minus || !plus) return;
+  const double d1 = ((*plus)[2] - (*minus)[2]) / (2.0 * h), d2 = ((*plus)[2] + (*minus)[2]) / (h * h);
+  if (!(std::fabs(d2) > 0.0)) return;
+  const double root = -2.0 * d1 / d2;  // from refined.t
+  if (!(std::fabs(root) > h && std::fabs(root) < 8.0 * h)) return;
+  const double a = refined.t + 0.5 * root, b = refined.t + 1.5 * root;
+  const double lo = std::max(ray.tMin, std::min(a, b)), hi = std::min(ray.tMax, std::max(a, b));
+  if (!(lo < hi)) return;
+  const auto& near = root > 0 ? *plus : *minus;
+  const auto pl = project(ray.at(lo), near[0], near[1]);
+  const auto ph = project(ray.at(hi), near[0], near[1]);
+  if (pl && ph && ((*pl)[2] < 0.0) != ((*ph)[2] < 0.0)) {
+    if (const auto x = crossingBetween(ray, refined, lo, *pl, hi, *ph)) out.push_back(*x);
+  }
+}
+
+double StreamSmurf::faceDiameter(std::uint32_t face) const {
+  const auto& tri = mesh_->mesh().triangles[face];
+  const auto& P = mesh_->mesh().positions;
+  return std::max({glm::length(P[tri[0]] - P[tri[1]]), glm::length(P[tri[1]] - P[tri[2]]),
+                   glm::length(P[tri[2]] - P[tri[0]])});
+}
+
+// The refined hits of one mesh hit: Newton's method from the mesh hit, or, where that does not
+// converge near it, the crossings along the ray nearby (none where the true surface has none:
+// the mesh crossed where the surface does not). Without refinement, or where no point of the
+// ray nearby could be placed on the surface, the mesh hit (isRefined tells).
+void StreamSmurf::fromMesh(const Ray& ray, const Hit& mh, std::vector<Hit>& out) const {
   Hit h = interpolated(mh);
-  if (!options_.refineHits) return h;
+  if (!options_.refineHits) {
+    out.push_back(h);
+    return;
+  }
   const auto r = solveOnSurface(ray, h.u, h.v, mh.t);
   // Accept only a point near the mesh hit (Newton may run off to another sheet).
-  if (!r || glm::length(ray.at((*r)[2]) - ray.at(mh.t)) > 0.05 * field_->bounds().diagonal()) return h;
-  h.u = (*r)[0];
-  h.v = (*r)[1];
-  h.t = (*r)[2];
-  return h;
+  if (r && glm::length(ray.at((*r)[2]) - ray.at(mh.t)) <= 0.05 * field_->bounds().diagonal()) {
+    h.u = (*r)[0];
+    h.v = (*r)[1];
+    h.t = (*r)[2];
+    out.push_back(h);
+    // A grazing ray (within about 6 degrees of the tangent plane): the other crossing nearby.
+    const Vec3 n = mesh_->faceNormal(mh.primitive);
+    if (std::fabs(glm::dot(n, ray.direction)) < 0.1 * glm::length(ray.direction)) otherCrossing(ray, h, out);
+    return;
+  }
+  if (!crossingsNear(ray, mh, out)) out.push_back(h);
+}
+
+// Refined hits of neighbouring mesh hits may find the same crossing: one of each.
+void StreamSmurf::dropDuplicates(std::vector<Hit>& hits, std::size_t from) const {
+  std::sort(hits.begin() + std::ptrdiff_t(from), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+  const double tol = 1e-9 * field_->bounds().diagonal();
+  std::size_t keep = from;
+  for (std::size_t i = from; i < hits.size(); ++i) {
+    if (keep > from && std::fabs(hits[i].t - hits[keep - 1].t) <= tol && std::fabs(hits[i].u - hits[keep - 1].u) <= 1e-7 &&
+        std::fabs(hits[i].v - hits[keep - 1].v) <= 1e-7) {
+      continue;
+    }
+    hits[keep++] = hits[i];
+  }
+  hits.resize(keep);
 }
 
 void StreamSmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
   std::vector<Hit> mesh;
   intersectAllOn(*mesh_, ray, mesh);
-  for (const Hit& m : mesh) out.push_back(fromMesh(ray, m));
+  const std::size_t from = out.size();
+  for (const Hit& m : mesh) fromMesh(ray, m, out);
+  if (options_.refineHits) dropDuplicates(out, from);
 }
 
 std::optional<Hit> StreamSmurf::intersectFirst(const Ray& ray) const {
-  const auto m = intersectFirstOn(*mesh_, ray);
-  if (!m) return std::nullopt;
-  return fromMesh(ray, *m);
+  if (!options_.refineHits) {
+    const auto m = intersectFirstOn(*mesh_, ray);
+    if (!m) return std::nullopt;
+    return interpolated(*m);
+  }
+  // The first mesh hit may refine to nothing (a crossing of the mesh's chords alone) or to a
+  // crossing behind a later one: the hits in order until one refines.
+  std::vector<Hit> mesh, refined;
+  const auto first = intersectFirstOn(*mesh_, ray);
+  if (!first) return std::nullopt;
+  fromMesh(ray, *first, refined);
+  if (refined.empty()) {
+    intersectAllOn(*mesh_, ray, mesh);
+    for (const Hit& m : mesh) {
+      fromMesh(ray, m, refined);
+      if (!refined.empty()) break;
+    }
+  }
+  if (refined.empty()) return std::nullopt;
+  return *std::min_element(refined.begin(), refined.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+}
+
+bool StreamSmurf::isRefined(const SmurfPoint& p) const {
+  const auto x = pointAt(p.hit().u, p.hit().v);
+  return x && glm::length(*x - p.position()) <= 1e-8 * field_->bounds().diagonal();
 }
 
 void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {

@@ -285,5 +285,82 @@ TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
   EXPECT_LT(glm::length(st->position() - helicoid(ss, tt)), 2e-3);  // the mesh's chord error
 }
 
+// The crossings of a ray with the exact helicoid patch (s in [0, 1], t in [0, 2 pi]) over its
+// interval: sign changes of the angle between the point's azimuth and z / kLead, bisected.
+std::vector<double> exactHelicoidCrossings(const Ray& ray) {
+  auto phi = [&](double l) {
+    const Vec3 x = ray.at(l);
+    return std::remainder(std::atan2(x.y, x.x) - x.z / kLead, 2 * kPi);
+  };
+  auto onPatch = [&](double l) {
+    const Vec3 x = ray.at(l);
+    const double r = std::hypot(x.x, x.y), t = x.z / kLead;
+    return r > 0.5 && r < 1.5 && t > 0.0 && t < 2 * kPi;
+  };
+  std::vector<double> out;
+  const int n = 99999;  // odd: the crossing at the interval's middle is not a sample
+  double pl = ray.tMin, pv = phi(pl);
+  for (int i = 1; i <= n; ++i) {
+    const double l = ray.tMin + (ray.tMax - ray.tMin) * i / n, v = phi(l);
+    if (pv * v < 0.0 && std::fabs(pv - v) < 1.0) {  // not the jump of the azimuth by 2 pi
+      double a = pl, b = l;
+      for (int k = 0; k < 80; ++k) (phi(a) * phi(0.5 * (a + b)) <= 0.0 ? b : a) = 0.5 * (a + b);
+      if (onPatch(0.5 * (a + b))) out.push_back(0.5 * (a + b));
+    }
+    pl = l;
+    pv = v;
+  }
+  return out;
+}
+
+// Issue #19 item 7: rays within 0.2-1 degree of the tangent plane through exact surface
+// points. Before, Newton's method left the (s, t) range on some of them and the mesh hit came
+// back unrefined (6 hits up to 1.3e-3 off the surface, nothing saying so), and 20 true
+// crossings of 675 were missed. Now every hit lies on the true surface and is a true crossing, and the
+// search along the ray finds all but a few of the crossings a grazing ray has (the others lie
+// where the mesh has no hit near them: 11 of 675 on these rays).
+TEST(StreamSmurf, GrazingRaysGetRefinedHitsOnly) {
+  StreamSmurfOptions o;
+  o.surface.maxTime = 2 * kPi;
+  o.surface.seeds = 16;
+  const auto sm = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.05, 0.95);
+  int hits = 0, crossings = 0, off = 0, spurious = 0, missed = 0;
+  double worst = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const double s = U(rng), t = (0.1 + 0.8 * U(rng)) * 2 * kPi;
+    const Vec3 p = helicoid(s, t), n = helicoidNormal(s, t);
+    const Vec3 xs(std::cos(t), std::sin(t), 0.0), v = glm::normalize(glm::cross(n, xs));
+    const double a = std::uniform_real_distribution<double>(0.0, 2 * kPi)(rng);
+    const double alpha = std::uniform_real_distribution<double>(0.2, 1.0)(rng) * kPi / 180;
+    const Vec3 d = glm::normalize(std::cos(alpha) * (std::cos(a) * xs + std::sin(a) * v) - std::sin(alpha) * n);
+    const Ray ray{p - 0.3 * d, d, 0.0, 0.6};
+    const HitList list = sm->hitList(ray);
+    const std::vector<double> exact = exactHelicoidCrossings(ray);
+    crossings += int(exact.size());
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      ++hits;
+      const SmurfPoint q = sm->point(list, k);
+      const auto [hs, ht] = sm->parameters(q);
+      const double e = glm::length(q.position() - helicoid(hs, ht));
+      worst = std::max(worst, e);
+      off += e > 1e-8;
+      EXPECT_TRUE(sm->isRefined(q));
+      spurious += std::none_of(exact.begin(), exact.end(), [&](double l) { return std::fabs(l - list[k].t) < 1e-6; });
+    }
+    for (double l : exact) {
+      bool found = false;
+      for (std::size_t k = 0; k < list.size(); ++k) found = found || std::fabs(l - list[k].t) < 1e-6;
+      missed += !found;
+    }
+  }
+  std::printf("grazing rays: %d hits of %d true crossings, %d off the surface (worst %.2e), %d not true, %d missed\n",
+              hits, crossings, off, worst, spurious, missed);
+  EXPECT_EQ(off, 0);
+  EXPECT_EQ(spurious, 0);
+  EXPECT_LE(missed, crossings / 50);  // 11 of 675 today; 20 before
+}
+
 }  // namespace
 }  // namespace smurf

@@ -17,7 +17,11 @@ struct StreamSmurfOptions {
   StreamSurfaceOptions surface;
   /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
   /// x(s, t) = ray(lambda), with x(s, t) integrated from the seed curve (Dormand-Prince) and
-  /// dx/ds by central differences in s. Off: hits, normals and (s, t) are the mesh's.
+  /// dx/ds by central differences in s. Where Newton does not converge near the mesh hit
+  /// (grazing rays), the ray's signed distance to the surface is searched for sign changes
+  /// over a few face diameters around it: a mesh hit may become two true crossings, or none
+  /// where only the mesh's chords cross. StreamSmurf::isRefined tells the rare hit that could
+  /// not be placed (kept as the mesh hit). Off: hits, normals and (s, t) are the mesh's.
   bool refineHits = true;
   /// Mesh curvature estimator of the pre-integrated surface (curvature is the mesh's).
   CurvatureMethod curvature = CurvatureMethod::Jet;
@@ -58,6 +62,10 @@ class StreamSmurf : public Smurf {
   /// cell (fewer where pointAtParameters is empty); the same `seed` gives the same points.
   std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed = 1) const override;
   bool hasParameterisation() const override { return true; }
+  /// Whether a point lies on the true surface at its (s, t) (to 1e-8 of the field's
+  /// diagonal): every hit is, with refineHits on, except a mesh hit that Newton's method and
+  /// the search along the ray could not place (a streamline that stops on the way).
+  bool isRefined(const SmurfPoint& p) const;
   /// (s, t) of a point of this surface.
   std::pair<double, double> parameters(const SmurfPoint& p) const { return {p.hit().u, p.hit().v}; }
 
@@ -91,7 +99,14 @@ class StreamSmurf : public Smurf {
   // `source`: the point this one is a step from (its ownership is shared), or null.
   std::optional<SmurfPoint> pointOnSurface(const Vec3& x, double s, double t, const SmurfPoint* source = nullptr) const;
   std::optional<std::array<double, 3>> solveOnSurface(const Ray& ray, double s, double t, double lambda) const;
-  Hit fromMesh(const Ray& ray, const Hit& meshHit) const;
+  std::optional<std::array<double, 3>> project(const Vec3& y, double s, double t) const;
+  std::optional<Hit> crossingBetween(const Ray& ray, const Hit& meshHit, double a, std::array<double, 3> pa, double b,
+                                     std::array<double, 3> pb) const;
+  bool crossingsNear(const Ray& ray, const Hit& meshHit, std::vector<Hit>& out) const;
+  void otherCrossing(const Ray& ray, const Hit& refined, std::vector<Hit>& out) const;
+  double faceDiameter(std::uint32_t face) const;
+  void fromMesh(const Ray& ray, const Hit& meshHit, std::vector<Hit>& out) const;
+  void dropDuplicates(std::vector<Hit>& hits, std::size_t from) const;
   std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
 
   std::shared_ptr<const VectVolData> field_;
