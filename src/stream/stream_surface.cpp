@@ -38,6 +38,11 @@ struct Particle {
   double s;
   Vec3 x;
   std::uint32_t vertex = 0;
+  // Left the domain during the last step: x is its exit point (on the boundary) at time
+  // `time`, a vertex of the last strip; it leaves the front after that strip.
+  bool exited = false;
+  double time = 0.0;
+  bool anchored = false;  // exited earlier and kept as the front's end at the boundary
 };
 
 // A front: particles sorted by s, and torn[i] for the link between i and i + 1.
@@ -87,11 +92,13 @@ class Builder {
         const double step = speed > 0.0 ? maxEdge_ / speed : o_.maxTime;
         next = std::min(o_.maxTime, t + std::clamp(step, 1e-6 * o_.maxTime, 0.1 * o_.maxTime));
       }
-      Front ahead = advance(front, next - t, next);
+      Front ahead = advance(front, next - t, t);
       refine(ahead, next);
-      for (Particle& q : ahead.p) q.vertex = vertex(q.x, q.s, next);
+      for (Particle& q : ahead.p) {
+        if (!q.anchored) q.vertex = vertex(q.x, q.s, q.exited ? q.time : next);
+      }
       strip(front, ahead);
-      front = std::move(ahead);
+      front = withoutExited(std::move(ahead));
       t = next;
     }
     return std::move(out_);
@@ -106,22 +113,49 @@ class Builder {
   }
 
   // Every particle one time step on; those that stop early leave the front, and the link
-  // over them is torn when their neighbours cannot be joined later.
-  Front advance(const Front& front, double step, double) {
+  // over them is torn when their neighbours cannot be joined later. A particle that leaves the
+  // domain stays for this step at its exit point (advect stops it on the boundary), so that
+  // the surface reaches the boundary rather than ending a whole step short of it.
+  Front advance(const Front& front, double step, double now) {
     Front ahead;
     bool tornSince = false;  // a torn link since the last survivor
     for (std::size_t i = 0; i < front.p.size(); ++i) {
       if (i > 0 && front.torn[i - 1]) tornSince = true;
-      const FlowEnd e = smurf::advect(field_, front.p[i].x, step, o_.integration);
-      if (e.stop != StopReason::Time) {
-        ++out_.stopped;
+      if (front.p[i].exited) {  // an exit point the front still ends at: it stays where it is
+        if (!ahead.p.empty()) ahead.torn.push_back(tornSince);
+        ahead.p.push_back(front.p[i]);
+        ahead.p.back().anchored = true;
+        tornSince = false;
         continue;
       }
+      const FlowEnd e = smurf::advect(field_, front.p[i].x, step, o_.integration);
+      if (e.stop != StopReason::Time) ++out_.stopped;
+      const bool exited = e.stop == StopReason::LeftDomain && e.time > 0.0;
+      if (e.stop != StopReason::Time && !exited) continue;
       if (!ahead.p.empty()) ahead.torn.push_back(tornSince);
-      ahead.p.push_back({front.p[i].s, e.position});
+      ahead.p.push_back({front.p[i].s, e.position, 0, exited, now + e.time});
       tornSince = false;
     }
     return ahead;
+  }
+
+  // The front after a strip: a particle that exited the domain stays (fixed, at its exit
+  // point) while a neighbour across an untorn link still moves, so that the streamlines
+  // inserted between them later fill the wedge between that neighbour and the boundary; then
+  // it leaves.
+  static Front withoutExited(Front f) {
+    const std::size_t n = f.p.size();
+    auto live = [&](std::size_t i, std::size_t j) { return !f.torn[std::min(i, j)] && !f.p[j].exited; };
+    Front kept;
+    bool tornSince = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0 && f.torn[i - 1]) tornSince = true;
+      if (f.p[i].exited && !(i > 0 && live(i, i - 1)) && !(i + 1 < n && live(i, i + 1))) continue;
+      if (!kept.p.empty()) kept.torn.push_back(tornSince);
+      kept.p.push_back(f.p[i]);
+      tornSince = false;
+    }
+    return kept;
   }
 
   // Inserts streamlines (from the seed curve, integrated to `time`) where neighbours are
@@ -153,13 +187,17 @@ class Builder {
       }
       const Vec3 x0 = seed_.at(s);
       const FlowEnd e = field_.contains(x0) ? smurf::advect(field_, x0, time, o_.integration) : FlowEnd{x0, 0.0, 0.0, StopReason::LeftDomain};
-      if (e.stop != StopReason::Time) {
-        f.torn[i] = true;  // the new streamline stops early: the surface parts here
+      // A new streamline that leaves the domain before `time` joins at its exit point (this
+      // fills the wedge between the boundary and a neighbour that stays inside); one that
+      // stops otherwise parts the surface here.
+      const bool exited = e.stop == StopReason::LeftDomain && e.time > 0.0;
+      if (e.stop != StopReason::Time && !exited) {
+        f.torn[i] = true;
         ++out_.tears;
         ++i;
         continue;
       }
-      f.p.insert(f.p.begin() + std::ptrdiff_t(i) + 1, Particle{s, e.position});
+      f.p.insert(f.p.begin() + std::ptrdiff_t(i) + 1, Particle{s, e.position, 0, exited, e.time});
       f.torn.insert(f.torn.begin() + std::ptrdiff_t(i) + 1, false);
       ++out_.inserted;  // and look at the left half again
     }
@@ -167,7 +205,7 @@ class Builder {
       const bool close = glm::length(f.p[i].x - f.p[i - 1].x) < minEdge_ || glm::length(f.p[i + 1].x - f.p[i].x) < minEdge_;
       // (A particle where the front bends is kept: removing it would cut the corner.)
       if (!f.torn[i - 1] && !f.torn[i] && close && glm::length(f.p[i + 1].x - f.p[i - 1].x) < 0.5 * maxEdge_ &&
-          bend(i) < 0.5 * maxAngle_) {
+          bend(i) < 0.5 * maxAngle_ && !f.p[i].exited) {
         f.p.erase(f.p.begin() + std::ptrdiff_t(i));
         f.torn.erase(f.torn.begin() + std::ptrdiff_t(i));
         ++out_.removed;
@@ -196,6 +234,8 @@ class Builder {
       return g;
     }();
     auto emit = [&](const Particle& p, const Particle& q, const Particle& r) {
+      // (A boundary exit point kept on both fronts would close a triangle onto itself.)
+      if (p.vertex == q.vertex || q.vertex == r.vertex || r.vertex == p.vertex) return;
       const double lo = std::min({p.s, q.s, r.s}), hi = std::max({p.s, q.s, r.s});
       for (const auto& [g0, g1] : gaps) {
         if (lo < g1 && hi > g0) return;  // overlaps a tear

@@ -105,14 +105,58 @@ TEST(StreamSurface, SaddleFlowInsertsStreamlinesAndLosesThoseThatLeave) {
   const auto [once, more] = edgeUse(s.mesh);
   EXPECT_EQ(more, 0);
   // Along every time line the neighbours stay within maxEdge (1.5 x the seed spacing 0.25).
+  // (Vertices where a streamline left the domain, at |x| = 3, carry their own exit times.)
   std::map<double, std::vector<std::pair<double, Vec3>>> lines;
-  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) lines[s.t[i]].emplace_back(s.s[i], s.mesh.positions[i]);
+  for (std::size_t i = 0; i < s.mesh.positions.size(); ++i) {
+    if (std::fabs(s.mesh.positions[i].x) < 3.0 - 1e-9) lines[s.t[i]].emplace_back(s.s[i], s.mesh.positions[i]);
+  }
   double longest = 0.0;
   for (auto& [t, pts] : lines) {
     std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t k = 0; k + 1 < pts.size(); ++k) longest = std::max(longest, glm::length(pts[k + 1].second - pts[k].second));
   }
   EXPECT_LE(longest, 1.5 * 0.25 + 1e-12);
+}
+
+// Issue #19 item 8: a particle whose step ended outside the domain was dropped with its whole
+// step, so the surface stopped up to a front step short of the boundary (coverage 0.97 of the
+// exact surface inside the domain, every uncovered point late in its streamline's time). Now
+// the front keeps the exit point: rays along the exact normal through points of the exact
+// saddle surface inside the domain all meet the stream surface there.
+TEST(StreamSurface, SaddleSurfaceReachesTheDomainBoundary) {
+  const auto field = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{p.x, -p.y, T(0.3)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 2)}, "saddle");
+  StreamSmurfOptions o;
+  o.surface.maxTime = 2.0;
+  o.surface.seeds = 9;
+  const auto sm = StreamSmurf::create(field, SeedCurve::line(Vec3(-1, 1, 0), Vec3(1, 1, 0)), o);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int inside = 0, covered = 0, nearBoundary = 0;
+  double worst = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const double s = U(rng), t = 2.0 * U(rng), x0 = -1.0 + 2.0 * s;
+    const Vec3 p(x0 * std::exp(t), std::exp(-t), 0.3 * t);
+    if (std::fabs(p.x) > 3.0 - 1e-3) continue;  // outside (or within a hair of) the domain
+    ++inside;
+    nearBoundary += std::fabs(p.x) > 2.5;
+    const Vec3 xs(2.0 * std::exp(t), 0.0, 0.0), v(p.x, -p.y, 0.3);
+    const Vec3 n = glm::normalize(glm::cross(v, xs));
+    const auto hit = sm->firstHit(Ray{p + 0.05 * n, -n, 0.0, 0.1});
+    if (!hit) {
+      ADD_FAILURE() << "no hit at s " << s << " t " << t << " (x " << p.x << ")";
+      continue;
+    }
+    ++covered;
+    worst = std::max(worst, glm::length(hit->position() - p));
+  }
+  std::printf("saddle coverage %d of %d exact points (%d with |x| > 2.5), worst distance %.2e\n", covered, inside,
+              nearBoundary, worst);
+  EXPECT_GT(nearBoundary, 100);
+  EXPECT_EQ(covered, inside);
+  EXPECT_LT(worst, 1e-8);
 }
 
 TEST(StreamSurface, InsertsWhereTheFrontBends) {

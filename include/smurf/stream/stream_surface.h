@@ -4,8 +4,11 @@
 /// that inserts a streamline where neighbours drift apart or the front bends, seeded afresh
 /// on the seed curve
 /// (Garth et al. 2008), removes streamlines where the front converges and tears where
-/// neighbours diverge around an obstacle or a critical point. The result is a watertight
-/// triangle mesh (no T-junctions) with the seed parameter s and the time t at every vertex.
+/// neighbours diverge around an obstacle or a critical point. A streamline that leaves the
+/// field's domain ends at its exit point on the boundary (its vertex carries its own exit
+/// time), and streamlines inserted beside it fill the surface up to the boundary. The result
+/// is a watertight triangle mesh (no T-junctions) with the seed parameter s and the time t at
+/// every vertex.
 
 #include <cstddef>
 #include <functional>

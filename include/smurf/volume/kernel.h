@@ -12,7 +12,8 @@ enum class Kernel {
   CatmullRom,  ///< interpolating cubic (C1), reproduces quadratics
   BSpline,     ///< cubic B-spline (C2), approximating: smooths the data
   BSplineInterpolating,  ///< cubic B-spline on prefiltered coefficients: interpolates, C2,
-                         ///< reproduces cubics (Unser 1999's recursive prefilter)
+                         ///< reproduces cubics up to the grid's border (not-a-knot ends:
+                         ///< the coefficients continue by cubic extrapolation beyond it)
 };
 
 /// "trilinear", "catmull-rom", "bspline", "bspline-interp"; throws InvalidArgument.
