@@ -22,5 +22,6 @@ cd "$build"
 # Leak checking is off: Embree and TBB keep their thread pools to the end of the process.
 export ASAN_OPTIONS="detect_leaks=0:halt_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# Tests of programs not built here show as *_NOT_BUILT; the package test checks CMake, not memory.
-ctest --output-on-failure -j "$(nproc)" -E "_NOT_BUILT$|^package_|^example_|^doc_" "$@"
+# Tests of programs not built here show as *_NOT_BUILT; the package test checks CMake, not memory;
+# the memory-limit test sets an address-space limit that ASan's shadow memory cannot run under.
+ctest --output-on-failure -j "$(nproc)" -E "_NOT_BUILT$|^package_|^example_|^doc_|^tool_memory_limit$" "$@"

@@ -43,6 +43,11 @@ add_test(NAME tool_too_many_seeds COMMAND $<TARGET_FILE:smurf_tool> render --str
 set_tests_properties(tool_too_many_seeds PROPERTIES PASS_REGULAR_EXPRESSION "--seeds: Value 100000000 not in range 2 to 100000")
 add_test(NAME tool_too_many_strokes COMMAND $<TARGET_FILE:smurf_tool> lineart --surface torus --strokes 100000000 -o x.svg)
 set_tests_properties(tool_too_many_strokes PROPERTIES PASS_REGULAR_EXPRESSION "--strokes: Value 100000000 not in range")
+# A gzip bomb under a memory limit: a clear error, not an abort (not under the sanitizers,
+# whose shadow memory needs more address space than any such limit allows).
+add_test(NAME tool_memory_limit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_memory_limit_test.sh $<TARGET_FILE:smurf_tool>
+                 ${CMAKE_CURRENT_BINARY_DIR}/memory_limit)
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
 set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
 

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <new>
 #include <sstream>
 #include <unistd.h>
 
@@ -194,7 +195,13 @@ std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsign
     const std::size_t old = out.size();
     // One byte beyond `expected` lets a too-long stream show itself.
     const std::size_t grow = std::min(kChunk, expected + 1 - old);
-    out.resize(old + grow);
+    try {
+      out.resize(old + grow);
+    } catch (const std::bad_alloc&) {
+      inflateEnd(&zs);
+      fail(path, "data", "out of memory after inflating " + std::to_string(old) + " of the " +
+                             std::to_string(expected) + " bytes the sizes claim");
+    }
     zs.next_out = out.data() + old;
     zs.avail_out = uInt(grow);
     rc = inflate(&zs, Z_NO_FLUSH);
