@@ -32,6 +32,23 @@ Vec3 helicoidNormal(double s, double t) {  // v x dx/ds
   return glm::normalize(glm::cross(v, xs));
 }
 
+// v = (x, -y, 0.3): neighbours separate like e^t along x; |x| > 3 leaves the domain.
+std::shared_ptr<VectVolData> saddleField() {
+  return VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{p.x, -p.y, T(0.3)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 2)}, "saddle");
+}
+
+// The StreamSmurf of that helicoid over one turn, from 16 seeds.
+std::shared_ptr<StreamSmurf> helicoidSmurf(bool refineHits = true) {
+  StreamSmurfOptions o;
+  o.surface.maxTime = 2 * kPi;
+  o.surface.seeds = 16;
+  o.refineHits = refineHits;
+  return StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+}
+
 // Edges used once (boundary) and more than twice (non-manifold) of a mesh.
 std::pair<int, int> edgeUse(const TriangleMesh& m) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> use;
@@ -80,11 +97,7 @@ TEST(StreamSurface, HelicoidIsAccurateAndWatertight) {
 }
 
 TEST(StreamSurface, SaddleFlowInsertsStreamlinesAndLosesThoseThatLeave) {
-  // v = (x, -y, 0.3): neighbours separate like e^t along x; |x| > 3 leaves the domain.
-  const auto field = VectVolData::analytic([](const auto& p) {
-    using T = std::decay_t<decltype(p.x)>;
-    return Vec3T<T>{p.x, -p.y, T(0.3)};
-  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 2)}, "saddle");
+  const auto field = saddleField();
   StreamSurfaceOptions o;
   o.maxTime = 2.0;
   o.seeds = 9;
@@ -124,10 +137,7 @@ TEST(StreamSurface, SaddleFlowInsertsStreamlinesAndLosesThoseThatLeave) {
 // the front keeps the exit point: rays along the exact normal through points of the exact
 // saddle surface inside the domain all meet the stream surface there.
 TEST(StreamSurface, SaddleSurfaceReachesTheDomainBoundary) {
-  const auto field = VectVolData::analytic([](const auto& p) {
-    using T = std::decay_t<decltype(p.x)>;
-    return Vec3T<T>{p.x, -p.y, T(0.3)};
-  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 2)}, "saddle");
+  const auto field = saddleField();
   StreamSmurfOptions o;
   o.surface.maxTime = 2.0;
   o.surface.seeds = 9;
@@ -224,10 +234,7 @@ TEST(StreamSurface, TearsAtACriticalPoint) {
 }
 
 TEST(StreamSmurf, LazyBackStreamSurfaceHitsAgreeWithTheMesh) {
-  StreamSmurfOptions o;
-  o.surface.maxTime = 2 * kPi;
-  o.surface.seeds = 16;
-  const auto s = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  const auto s = helicoidSmurf();
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   int agreed = 0, both = 0;
@@ -264,12 +271,7 @@ TEST(StreamSurface, BadInput) {
 }
 
 TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
-  StreamSmurfOptions o;
-  o.surface.maxTime = 2 * kPi;
-  o.surface.seeds = 16;
-  const auto refined = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
-  o.refineHits = false;
-  const auto coarse = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  const auto refined = helicoidSmurf(), coarse = helicoidSmurf(false);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> U(0.02, 0.98);
   double worstRefined = 0.0, worstCoarse = 0.0, worstNormal = 0.0, worstParam = 0.0;
@@ -364,10 +366,7 @@ std::vector<double> exactHelicoidCrossings(const Ray& ray) {
 // search along the ray finds all but a few of the crossings a grazing ray has (the others lie
 // where the mesh has no hit near them: 11 of 675 on these rays).
 TEST(StreamSmurf, GrazingRaysGetRefinedHitsOnly) {
-  StreamSmurfOptions o;
-  o.surface.maxTime = 2 * kPi;
-  o.surface.seeds = 16;
-  const auto sm = StreamSmurf::create(screwField(), SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+  const auto sm = helicoidSmurf();
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(0.05, 0.95);
   int hits = 0, crossings = 0, off = 0, spurious = 0, missed = 0;
