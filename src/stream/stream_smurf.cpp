@@ -148,6 +148,9 @@ std::optional<Hit> StreamSmurf::crossingBetween(const Ray& ray, const Hit& mh, d
       Hit h = mh;
       const auto r = solveOnSurface(ray, (*pm)[0], (*pm)[1], m);
       const bool polished = r && std::fabs((*r)[2] - m) <= b - a;
+      // A sign change that is a jump of the distance (the projection moved to another sheet)
+      // is no crossing.
+      if (!polished && !(std::fabs((*pm)[2]) < 1e-9 * scale)) return std::nullopt;
       h.u = polished ? (*r)[0] : (*pm)[0];
       h.v = polished ? (*r)[1] : (*pm)[1];
       h.t = polished ? (*r)[2] : m;
