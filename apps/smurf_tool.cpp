@@ -243,6 +243,7 @@ struct LineArtArgs {
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
   double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
+  double fieldScale = smurf::HatchingOptions{}.fieldScale, maxTurning = smurf::HatchingOptions{}.maxTurning;
   bool noCross = false, noProgress = false, tone = false;
   std::string seeding = "view", visibility = "raycast";
   int threads = 0;
@@ -276,6 +277,8 @@ int runLineArt(const LineArtArgs& a) {
   o.seeds.curvatureThreshold = a.curvatureDensity;
   o.seeds.distanceFalloff = a.distanceFalloff;
   o.pen.taper = a.taper;
+  o.hatching.fieldScale = a.fieldScale;
+  o.hatching.maxTurning = a.maxTurning;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
   if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   o.pen.widthPixels = a.width / 0.25;
@@ -423,6 +426,17 @@ int main(int argc, char** argv) {
   art->add_option("--separation", la.separation,
                   "Evenly spaced strokes this far apart, as a fraction of the mesh's bounding-box\n"
                   "diagonal (0: the paper's random placement)")
+      ->capture_default_str();
+  art->add_option("--field-scale", la.fieldScale,
+                  "Meshes: strokes follow the curvature field smoothed at this many pixels (a scan's\n"
+                  "noise left out); -1: twice the spacing of the strokes, 2 sqrt(pixels / strokes);\n"
+                  "0: the curvature estimator's own field")
+      ->check(CLI::Range(-1.0, 1000.0))
+      ->capture_default_str();
+  art->add_option("--max-turning", la.maxTurning,
+                  "Each half of a hatching stroke ends before it turns by more than this many degrees\n"
+                  "(curls and loops are cut; 1e9: no limit)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   try {
     app.parse(argc, argv);

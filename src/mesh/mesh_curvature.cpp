@@ -458,6 +458,76 @@ Curvature MeshCurvature::interpolate(const TriangleMesh& mesh, std::uint32_t fac
   return curvatureFromShapeOperator(up, vp, k[0], k[1], k[2]);
 }
 
+double meanEdgeLength(const TriangleMesh& mesh) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto& t : mesh.triangles) {
+    for (int i = 0; i < 3; ++i) sum += glm::length(mesh.positions[t[(i + 1) % 3]] - mesh.positions[t[i]]);
+    n += 3;
+  }
+  return n ? sum / double(n) : 0.0;
+}
+
+namespace {
+
+int smoothingPasses(const TriangleMesh& mesh, double scale) {
+  if (!(scale >= 0.0) || !std::isfinite(scale)) {
+    throw InvalidArgument("smoothCurvature: the scale must be finite and >= 0, got " + std::to_string(scale));
+  }
+  const double e = meanEdgeLength(mesh);
+  if (!(e > 0.0)) return 0;
+  // One pass of one-ring averaging spreads a tensor like a Gaussian of variance about
+  // 0.43 e^2 (six neighbours one mean edge e away, the vertex itself weighted like each).
+  const double passes = scale * scale / (0.43 * e * e);
+  // At most 200 passes, and at most about 2e8 neighbour visits in all (a mesh of 10M
+  // vertices gets 2 passes): the cost stays within a few seconds on any mesh.
+  const double budget = 2e8 / (7.0 * double(std::max<std::size_t>(mesh.positions.size(), 1)));
+  return int(std::min({200.0, std::floor(budget), std::round(passes)}));
+}
+
+}  // namespace
+
+MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topology, const MeshCurvature& field,
+                              double scale) {
+  const std::size_t nv = mesh.positions.size();
+  if (field.tensor.size() != nv || topology.vertexCount() != nv) {
+    throw InvalidArgument("smoothCurvature: " + std::to_string(nv) + " vertices but a field of " +
+                          std::to_string(field.tensor.size()) + " and a topology of " +
+                          std::to_string(topology.vertexCount()));
+  }
+  const int passes = smoothingPasses(mesh, scale);
+  MeshCurvature out = field;
+  if (passes == 0) return out;
+  std::vector<std::array<double, 3>> next(nv);
+  for (int pass = 0; pass < passes; ++pass) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 2048), [&](const auto& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        const auto v = std::uint32_t(i);
+        next[v] = out.tensor[v];
+        if (!out.defined[v]) continue;
+        const Vec3 u = out.frameU[v], w = glm::cross(out.normal[v], u);
+        std::array<double, 3> sum = out.tensor[v];
+        int count = 1;
+        for (std::uint32_t q : topology.ring(v)) {
+          if (!out.defined[q]) continue;
+          // Neighbours whose normal faces away (a fold, the two sides of a thin sheet) are
+          // no part of this side's field.
+          if (glm::dot(out.normal[q], out.normal[v]) <= 0.0) continue;
+          const auto t = projectTensor(out.frameU[q], glm::cross(out.normal[q], out.frameU[q]), out.tensor[q], u, w);
+          for (int c = 0; c < 3; ++c) sum[c] += t[c];
+          ++count;
+        }
+        for (int c = 0; c < 3; ++c) next[v][c] = sum[c] / count;
+      }
+    });
+    out.tensor.swap(next);
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (out.defined[v]) finish(out, std::uint32_t(v), out.normal[v], out.frameU[v], out.tensor[v]);
+  }
+  return out;
+}
+
 MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& topology,
                                 const std::vector<Vec3>& vertexNormals, CurvatureMethod method) {
   const std::size_t nv = mesh.positions.size();

@@ -13,6 +13,19 @@ namespace smurf {
 
 namespace {
 
+// The heading's turning about the surface normal, summed with its sign along a line: true
+// once its magnitude passes the limit (degrees).
+struct Turning {
+  double total = 0.0;
+  bool passes(const Vec3& before, const Vec3& after, const Vec3& normal, double limitDegrees) {
+    if (!std::isfinite(limitDegrees)) return false;
+    const Vec3 b = before - glm::dot(before, normal) * normal;
+    if (!(glm::length(b) > 0.0)) return false;
+    total += std::atan2(glm::dot(glm::cross(b, after), normal), glm::dot(b, after));
+    return std::fabs(total) * (180.0 / 3.14159265358979323846) > limitDegrees;
+  }
+};
+
 // Barycentric coordinates of p with respect to triangle (a, b, c), in the triangle's plane.
 std::array<double, 3> barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
   const Vec3 n = glm::cross(b - a, c - a);
@@ -48,10 +61,14 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
                                  const CurvatureLineOptions& o) {
   const auto& m = mesh.mesh();
   if (face >= m.triangles.size()) throw InvalidArgument("traceCurvatureLine: face " + std::to_string(face) + " out of range");
-  if (!(o.maxLength > 0.0) || !(o.stepScale > 0.0) || !isFinite(start) || !isFinite(heading)) {
-    throw InvalidArgument("traceCurvatureLine: maxLength and stepScale must be positive, start and heading finite");
+  if (!(o.maxLength > 0.0) || !(o.stepScale > 0.0) || !isFinite(start) || !isFinite(heading) || !(o.maxTurning > 0.0)) {
+    throw InvalidArgument("traceCurvatureLine: maxLength, stepScale and maxTurning must be positive, start and heading finite");
   }
-  const MeshCurvature& k = mesh.curvature();
+  const MeshCurvature& k = o.field ? *o.field : mesh.curvature();
+  if (k.tensor.size() != m.positions.size()) {
+    throw InvalidArgument("traceCurvatureLine: the field has " + std::to_string(k.tensor.size()) +
+                          " vertices, the mesh " + std::to_string(m.positions.size()));
+  }
   const MeshTopology& topo = mesh.topology();
   CurvatureLine line;
   std::uint32_t f = face;
@@ -65,6 +82,7 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
   }
   Vec3 x = line.points.back(), current = heading;
   std::size_t stalls = 0;
+  Turning turning;
   for (std::size_t step = 0;; ++step) {
     // Done within rounding of the length: the remainder of a sum of steps can be an ulp
     // short of maxLength, and a step that long would repeat the last point.
@@ -126,6 +144,10 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
                               o.stepScale * circumference / (2.0 * (1.0 + spread) * (1.0 + spread)));
     const Vec3 y = x + h * dir;
     const auto by = barycentric(p[0], p[1], p[2], y);
+    if (line.points.size() > 1 && turning.passes(current, dir, nf, o.maxTurning)) {
+      line.stop = LineStop::Turned;
+      break;
+    }
     current = dir;
     // Inside (up to rounding: a line running along an edge has a coordinate of +-1e-17 there).
     constexpr double kInside = -1e-10;
@@ -267,13 +289,14 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
 
 SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& start, const Vec3& heading,
                                         double step, const CurvatureLineOptions& o) {
-  if (!(step > 0.0) || !(o.maxLength > 0.0) || !isFinite(heading)) {
-    throw InvalidArgument("traceCurvatureLine: step and maxLength must be positive, heading finite");
+  if (!(step > 0.0) || !(o.maxLength > 0.0) || !isFinite(heading) || !(o.maxTurning > 0.0)) {
+    throw InvalidArgument("traceCurvatureLine: step, maxLength and maxTurning must be positive, heading finite");
   }
   SurfaceCurvatureLine line;
   line.points.push_back(start.position());
   std::optional<SmurfPoint> p = start;
   Vec3 current = heading;
+  Turning turning;
   for (std::size_t n = 0;; ++n) {
     if (line.length >= o.maxLength) {
       line.stop = LineStop::Length;
@@ -318,6 +341,10 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
         const Vec3 t = dm - glm::dot(dm, n) * n;
         if (glm::length(t) > 0.0) d = glm::normalize(t);
       }
+    }
+    if (n > 0 && turning.passes(current, d, p->normal(), o.maxTurning)) {
+      line.stop = LineStop::Turned;
+      break;
     }
     auto q = surface.step(*p, d, h);
     if (!q) {

@@ -45,6 +45,10 @@ void checkOptions(const LineArtOptions& o) {
   require(o.seeds.curvatureBoost >= 1.0 && o.seeds.curvatureBoost <= 100.0, "seeds.curvatureBoost", "in [1, 100]", o.seeds.curvatureBoost);
   require(o.seeds.distanceFalloff >= 0.0 && o.seeds.distanceFalloff <= 4.0, "seeds.distanceFalloff", "in [0, 4]", o.seeds.distanceFalloff);
   require(o.pen.taper >= 0.0 && o.pen.taper <= 1.0, "pen.taper", "in [0, 1]", o.pen.taper);
+  require(o.hatching.maxTurning > 0.0, "hatching.maxTurning", "positive (degrees; infinite: no limit)",
+          o.hatching.maxTurning);
+  require(o.hatching.fieldScale <= 1000.0, "hatching.fieldScale", "at most 1000 (pixels; < 0: automatic)",
+          o.hatching.fieldScale);
 }
 
 }  // namespace
@@ -147,10 +151,23 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
 
 // The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
 // triangles on the mesh's own curvature field (Rossl & Kobbelt, Sect. 3).
+// The field the mesh path's strokes follow: the mesh's own, smoothed at hatching.fieldScale
+// pixels back-projected at the distance of the bounds' centre.
+MeshCurvature drawingField(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  const double d = glm::length(mesh.bounds().center() - camera.eye());
+  const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
+  const double perPixel = glm::length(camera.ray(cx + 1.0, cy).at(d) - camera.ray(cx, cy).at(d));
+  const double pixels = o.hatching.fieldScale >= 0.0
+                            ? o.hatching.fieldScale
+                            : 2.0 * std::sqrt(double(camera.width()) * camera.height() /
+                                              double(std::max<std::size_t>(o.seeds.count, 1)));
+  return smoothCurvature(mesh.mesh(), mesh.topology(), mesh.curvature(), pixels * perPixel);
+}
+
 std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
   const auto& m = mesh.mesh();
-  const MeshCurvature& k = mesh.curvature();
+  const MeshCurvature k = drawingField(mesh, camera, o);
   Hatcher hatcher(mesh, camera, o);
   const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
   // One seed's hatching; `traced`, when given, collects the max-direction lines it drew.
@@ -161,7 +178,8 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
     if (facing <= o.seeds.backfaceThreshold) return;
     const Curvature& kv = k.curvature[m.triangles[s.face][0]];
     hatcher.hatch(s.position, darkness(n, toEye, o, facing, false), kv.dir1, kv.dir2,
-                  [&](const Vec3& heading, const CurvatureLineOptions& lo) {
+                  [&](const Vec3& heading, CurvatureLineOptions lo) {
+                    lo.field = &k;
                     CurvatureLine line = traceCurvatureLine(mesh, s.face, s.position, heading, lo);
                     if (traced && lo.family == LineFamily::Max) traced->push_back(line);
                     return line.points;
@@ -268,6 +286,7 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o)
       CurvatureLineOptions lo;
       lo.family = f == 0 ? LineFamily::Max : LineFamily::Min;
       lo.maxLength = 0.5 * c.strokeLength;
+      lo.maxTurning = o.hatching.maxTurning;
       const auto a = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, -heading, lo).points;
       const auto b = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, heading, lo).points;
       cs.line[f] = joinHalves(a, b);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "math/least_squares.h"
@@ -393,6 +394,84 @@ TEST(HeightFit, FastPathsMatchThePlainReference) {
   }
   EXPECT_GT(compared, 150);
   EXPECT_GE(inLanes, 16);
+}
+
+// Smoothing of the curvature field (issue #18 item 1): the RMS of max(|k1 - k1'|, |k2 - k2'|)
+// over the defined vertices, relative to maxK, and the RMS angle (degrees, mod 180) between
+// the maximum directions where both fields have k1 - k2 > 0.2 maxK.
+struct FieldDifference {
+  double k = 0.0, degrees = 0.0;
+};
+FieldDifference difference(const std::vector<Curvature>& a, const std::vector<Curvature>& b, double maxK) {
+  double sk = 0.0, sd = 0.0;
+  std::size_t nk = 0, nd = 0;
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    if (!a[v].defined || !b[v].defined) continue;
+    const double e = std::max(std::fabs(a[v].k1 - b[v].k1), std::fabs(a[v].k2 - b[v].k2)) / maxK;
+    sk += e * e;
+    ++nk;
+    if (a[v].k1 - a[v].k2 > 0.2 * maxK && b[v].k1 - b[v].k2 > 0.2 * maxK) {
+      const double c = std::min(1.0, std::fabs(glm::dot(glm::normalize(a[v].dir1), glm::normalize(b[v].dir1))));
+      sd += std::pow(std::acos(c) * 180.0 / kPi, 2);
+      ++nd;
+    }
+  }
+  return {std::sqrt(sk / double(std::max<std::size_t>(nk, 1))), std::sqrt(sd / double(std::max<std::size_t>(nd, 1)))};
+}
+
+TEST(SmoothCurvature, ConvergesToTheFieldAsTheScaleShrinks) {
+  const ReferenceMesh t = reference::torus(96, 48, 2.0, 1.0, 0.3, 3);
+  const auto mesh = PolySmurf::fromMesh(t.mesh, "torus");
+  const MeshCurvature& raw = mesh->curvature();
+  const double e = meanEdgeLength(mesh->mesh());
+  // Scale 0, and scales below the spread of one pass, give the field bit for bit.
+  for (double scale : {0.0, 0.3 * e}) {
+    const MeshCurvature same = smoothCurvature(mesh->mesh(), mesh->topology(), raw, scale);
+    EXPECT_EQ(same.tensor, raw.tensor) << "scale " << scale;
+  }
+  double previous = std::numeric_limits<double>::infinity();
+  for (double f : {8.0, 4.0, 2.0, 1.0}) {
+    const MeshCurvature s = smoothCurvature(mesh->mesh(), mesh->topology(), raw, f * e);
+    const FieldDifference d = difference(s.curvature, raw.curvature, t.maxAbsCurvature);
+    std::printf("torus: scale %.0f edges, field moved by k %.2e, directions %.3f deg\n", f, d.k, d.degrees);
+    // Halving the scale moves the field at least 1.8 times less (a Gaussian's bias goes
+    // like its variance: 4 times; 2.8-3.5 here, where the finest scales are a few passes).
+    EXPECT_LT(d.k, previous / 1.8);
+    EXPECT_GT(d.k, 0.0);
+    previous = d.k;
+  }
+  EXPECT_LT(previous, 0.012);  // 1.1% of max |k| at one mean edge
+  EXPECT_THROW(smoothCurvature(mesh->mesh(), mesh->topology(), raw, -1.0), InvalidArgument);
+  EXPECT_THROW(smoothCurvature(mesh->mesh(), mesh->topology(), raw, std::nan("")), InvalidArgument);
+}
+
+// On a smooth field the smoothing keeps the directions (the ellipsoid's closed form: 0.01 ->
+// 0.5 degrees at 3 mean edges) and biases the curvatures by the averaging (1.7e-4 -> 2.5e-2 of
+// max |k|: the smoothing is not exact there); on a noisy one it removes the noise: the same
+// ellipsoid with every vertex moved along its normal by up to a tenth of the mean edge
+// (40.9 -> 2.6 degrees, 0.59 -> 0.025).
+TEST(SmoothCurvature, KeepsASmoothFieldAndRemovesNoise) {
+  const ReferenceMesh clean = reference::ellipsoid(5, Vec3(1, 2, 3), 0.3, 5);
+  ReferenceMesh noisy = clean;
+  const double e = meanEdgeLength(clean.mesh);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> U(-0.1, 0.1);
+  for (std::size_t v = 0; v < noisy.mesh.positions.size(); ++v) noisy.mesh.positions[v] += U(rng) * e * clean.normal[v];
+  for (const ReferenceMesh* m : {&clean, static_cast<const ReferenceMesh*>(&noisy)}) {
+    const auto mesh = PolySmurf::fromMesh(m->mesh, m == &clean ? "clean" : "noisy");
+    const FieldDifference before = difference(mesh->curvature().curvature, clean.curvature, clean.maxAbsCurvature);
+    const MeshCurvature s = smoothCurvature(mesh->mesh(), mesh->topology(), mesh->curvature(), 3.0 * e);
+    const FieldDifference after = difference(s.curvature, clean.curvature, clean.maxAbsCurvature);
+    std::printf("ellipsoid %s: error k %.2e -> %.2e, directions %.2f -> %.2f deg (3 edges)\n",
+                m == &clean ? "clean" : "noisy", before.k, after.k, before.degrees, after.degrees);
+    if (m == &clean) {
+      EXPECT_LT(after.k, 0.04);
+      EXPECT_LT(after.degrees, before.degrees + 1.0);
+    } else {
+      EXPECT_LT(after.k, 0.1 * before.k);
+      EXPECT_LT(after.degrees, 0.1 * before.degrees);
+    }
+  }
 }
 
 }  // namespace

@@ -79,6 +79,32 @@ TEST(CurvatureLines, TorusMeridiansAndParallels) {
   EXPECT_LT(off, 1e-12);  // never off the surface
 }
 
+// The turning limit (issue #18 item 2): the parallel over the top of the torus R = 2, r = 1 is
+// a horizontal circle of radius 2 lying in its tangent planes, so its heading turns by its
+// arc length / 2 radians; with maxTurning 90 degrees a line along it ends after pi (a quarter
+// of the circle), on the mesh and through the generic interface alike, and without the
+// limit it runs the whole way round.
+TEST(CurvatureLines, EndBeforeTurningMoreThanTheLimit) {
+  const ReferenceMesh ref = reference::torus(128, 64);
+  const auto s = PolySmurf::fromMesh(ref.mesh, ref.name);
+  const auto top = s->firstHit(Ray{Vec3(2, 0, 3), Vec3(0, 0, -1)});
+  ASSERT_TRUE(top);
+  CurvatureLineOptions o;
+  o.family = LineFamily::Min;
+  o.maxLength = 0.95 * 2 * kPi * 2.0;
+  const CurvatureLine free = traceCurvatureLine(*s, top->hit().primitive, top->position(), Vec3(0, 1, 0), o);
+  EXPECT_EQ(free.stop, LineStop::Length);
+  o.maxTurning = 90.0;
+  const CurvatureLine cut = traceCurvatureLine(*s, top->hit().primitive, top->position(), Vec3(0, 1, 0), o);
+  EXPECT_EQ(cut.stop, LineStop::Turned);
+  EXPECT_NEAR(cut.length, kPi, 0.1);  // within a step of the quarter circle
+  const SurfaceCurvatureLine generic = traceCurvatureLine(static_cast<const Smurf&>(*s), *top, Vec3(0, 1, 0), 0.02, o);
+  EXPECT_EQ(generic.stop, LineStop::Turned);
+  EXPECT_NEAR(generic.length, kPi, 0.05);
+  o.maxTurning = 0.0;
+  EXPECT_THROW(traceCurvatureLine(*s, top->hit().primitive, top->position(), Vec3(0, 1, 0), o), InvalidArgument);
+}
+
 TEST(CurvatureLines, CylinderCirclesAndRulingsEndAtTheBoundary) {
   // An open cylinder of radius 1 around z, 64 x 17 vertices, z in [0, 2], wound outward.
   TriangleMesh m;

@@ -1,11 +1,13 @@
 // Line art: visibility against closed-form occlusion, tone, SVG structure and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <array>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -37,6 +39,61 @@ bool hiddenByFront(const Vec3& eye, const Vec3& w, double radius) {
   if (disc <= 0.0) return false;
   const double t0 = (-b - std::sqrt(disc)) / (2 * a);
   return t0 > 0.0 && t0 < 1.0;
+}
+
+// The median turning of hatching strokes per 10 pixels along them (degrees), sampled every 2
+// pixels: what ../shared/tools/lineart_stats.py reports as turn_per10px_median.
+double medianTurningPer10px(const std::vector<Stroke>& strokes) {
+  std::vector<double> turns;
+  for (const Stroke& st : strokes) {
+    if (st.kind != StrokeKind::Hatching) continue;
+    std::vector<std::array<double, 2>> dirs;
+    double carry = 0.0;
+    for (std::size_t i = 0; i + 1 < st.points.size(); ++i) {
+      const double dx = st.points[i + 1].first - st.points[i].first, dy = st.points[i + 1].second - st.points[i].second;
+      const double len = std::hypot(dx, dy);
+      if (len == 0.0) continue;
+      double t = carry;
+      for (; t < len; t += 2.0) dirs.push_back({dx / len, dy / len});
+      carry = t - len;
+    }
+    for (std::size_t i = 0; i + 5 < dirs.size(); ++i) {
+      const double c = dirs[i][0] * dirs[i + 5][0] + dirs[i][1] * dirs[i + 5][1];
+      turns.push_back(std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979);
+    }
+  }
+  if (turns.empty()) return 0.0;
+  std::nth_element(turns.begin(), turns.begin() + std::ptrdiff_t(turns.size() / 2), turns.end());
+  return turns[turns.size() / 2];
+}
+
+// Issue #18 item 1: on a mesh with noise (an ellipsoid's vertices moved along their normals
+// by up to a tenth of the mean edge, as a scan's are), strokes that follow the estimator's own
+// field turn with the noise; the default field scale (the field smoothed at twice the stroke
+// spacing) makes them follow the shape again, nearly as on the same mesh without noise.
+TEST(LineArt, StrokesOnANoisyMeshFollowTheSmoothedField) {
+  ReferenceMesh r = reference::ellipsoid(5, Vec3(1, 1.5, 2.2), 0.3, 4);
+  const double e = meanEdgeLength(r.mesh);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> U(-0.1, 0.1);
+  for (std::size_t v = 0; v < r.mesh.positions.size(); ++v) r.mesh.positions[v] += U(rng) * e * r.normal[v];
+  const auto s = PolySmurf::fromMesh(r.mesh, "noisy ellipsoid");
+  const Camera camera = Camera::framing(s->bounds(), Vec3(-0.3, -1, -0.5), Vec3(0, 0, 1), 30.0, 500, 500);
+  LineArtOptions o;
+  o.seeds.count = 3000;
+  o.outlines.silhouettes = o.outlines.boundaries = false;
+  const double smoothed = medianTurningPer10px(lineArt(*s, camera, o));
+  o.hatching.fieldScale = 0.0;
+  const double raw = medianTurningPer10px(lineArt(*s, camera, o));
+  const double clean = medianTurningPer10px(lineArt(*PolySmurf::fromMesh(reference::ellipsoid(5, Vec3(1, 1.5, 2.2), 0.3, 4).mesh, "clean"), camera, o));
+  std::printf("noisy ellipsoid: stroke turning per 10 px, median %.1f deg on the estimator's field, %.1f smoothed; clean %.1f\n",
+              raw, smoothed, clean);
+  // The clean ellipsoid's lines of curvature turn by themselves (5.5 degrees); the noise
+  // added 8.6 to that, of which the smoothed field keeps less than a third (1.8 today).
+  EXPECT_LT(smoothed - clean, 0.3 * (raw - clean));
+  EXPECT_GT(raw - clean, 4.0);
+  o.hatching.fieldScale = std::nan("");
+  EXPECT_THROW(lineArt(*s, camera, o), InvalidArgument);
 }
 
 TEST(LineArt, HiddenStrokesAreRemovedAgainstTheClosedForm) {
@@ -585,6 +642,7 @@ TEST(LineArt, PrecomputedCandidatesShadeLikeTheDirectPath) {
   const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
   LineArtOptions o;
   o.seeds.count = 1500;
+  o.hatching.fieldScale = 0.0;  // candidates follow the estimator's own field (they have no view)
   const StrokeCandidates candidates = traceCandidates(*s, o);
   ASSERT_EQ(candidates.strokes.size(), lineArtSeeds(*s, Camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 10, 10), o).size());
   for (const Vec3& eye : {Vec3(0, 0, 8), Vec3(5, 3, -4)}) {

@@ -72,6 +72,22 @@ struct MeshCurvature {
 MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& topology,
                                 const std::vector<Vec3>& vertexNormals, CurvatureMethod method);
 
+/// The curvature field at a length scale: the vertex tensors averaged over their one-rings
+/// (each neighbour's tensor rotated into the vertex's frame, Rusinkiewicz's way; neighbours
+/// whose normal faces away left out), repeated so that the averaging spreads like a Gaussian
+/// of standard deviation `scale` (world length; the passes are (scale / mean edge)^2 / 0.43,
+/// at most 200 and at most 2.8e7 / vertices: a mesh of 10M vertices gets 2, a smaller scale
+/// than asked). Normals and frames stay; principal curvatures and directions are those of
+/// the averaged tensors. Scale 0 (or below about half a mean edge) returns the field as it
+/// is. Line art draws along it so that strokes follow the shape at the scale of the drawing
+/// rather than a scan's noise (Hertzmann & Zorin 2000, Sect. 4, smooth their direction
+/// field for the same reason). Throws InvalidArgument for a negative or non-finite scale or
+/// a field of another mesh.
+MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topology, const MeshCurvature& field,
+                              double scale);
+/// The mean edge length of a mesh's triangles (0 for none).
+double meanEdgeLength(const TriangleMesh& mesh);
+
 /// Writes `curvature` as CSV, one row per vertex in order, under the header
 /// `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary` (boundary is 0 or 1; numbers round-trip, 17
 /// significant digits). Undefined (isolated) vertices get `nan` in every curvature column.

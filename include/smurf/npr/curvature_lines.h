@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "smurf/mesh/poly_smurf.h"
@@ -27,7 +28,8 @@ enum class LineStop {
   Singular,   ///< reached a singular vertex of the field (its directions flip once round
               ///< the vertex's ring: an umbilic), where lines of curvature end
   Steps,      ///< maxSteps used up
-  Blocked     ///< CurvatureLineOptions::blocked said so (e.g. too close to another line)
+  Blocked,    ///< CurvatureLineOptions::blocked said so (e.g. too close to another line)
+  Turned      ///< turned by more than CurvatureLineOptions::maxTurning (a curl, a loop)
 };
 
 struct CurvatureLineOptions {
@@ -44,6 +46,15 @@ struct CurvatureLineOptions {
   /// straight on (the current heading brought into the tangent plane) instead of ending
   /// there. Hatching uses it so that round parts get strokes too.
   bool throughUmbilics = false;
+  /// Meshes: the curvature field whose directions the line follows (for example
+  /// smoothCurvature of the mesh's); null: the mesh's own (PolySmurf::curvature). It must
+  /// belong to the mesh traced on; it is not copied.
+  const MeshCurvature* field = nullptr;
+  /// The line ends before its heading has turned by more than this many degrees in all,
+  /// measured in the tangent plane with its sign (a line that curls round or follows noise
+  /// back and forth ends; one that wiggles about a straight course does not). Infinite: no
+  /// limit.
+  double maxTurning = std::numeric_limits<double>::infinity();
 };
 
 /// A polyline on the mesh: every point lies in the triangle faces[i] (in its plane).
@@ -56,7 +67,8 @@ struct CurvatureLine {
 
 /// Traces the line of curvature from `start`, a point of face `face`, leaving in the
 /// direction of the principal direction closest to `heading` (the sign is chosen by it).
-/// Directions are the mesh's vertex curvature directions (PolySmurf::curvature), oriented
+/// Directions are the mesh's vertex curvature directions (PolySmurf::curvature, or
+/// options.field), oriented
 /// at each triangle along the current direction of travel, interpolated with barycentric
 /// coordinates, projected into the triangle's plane and integrated by Euler steps (the
 /// paper's Eq. 14); where a step leaves the triangle the line goes on from the crossing

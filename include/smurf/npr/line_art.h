@@ -89,6 +89,19 @@ struct HatchingOptions {
   /// Strokes whose drawn length falls below this fraction of strokeLength are left out
   /// (the paper's truncation of short strokes).
   double minFraction = 0.15;
+  /// Meshes: the scale, in pixels of the picture, at which the curvature field the strokes
+  /// follow is taken: the mesh's field smoothed (smoothCurvature) with this many pixels,
+  /// back-projected onto the surface at the distance of its bounds' centre, as the standard
+  /// deviation; then strokes follow the shape at the scale of the drawing rather than a
+  /// scan's noise. < 0 (the default): twice the spacing of seeds.count strokes spread over
+  /// the whole picture, 2 sqrt(width height / count) (21 px at 800 x 800 and 6000 strokes).
+  /// 0: the estimator's own field. (traceCandidates, which has no view, uses the
+  /// estimator's own field.)
+  double fieldScale = -1.0;
+  /// Each half of a hatching stroke (traced from its seed either way) ends before it has
+  /// turned by more than this many degrees (CurvatureLineOptions::maxTurning): curls and
+  /// loops where the field is unreliable are cut. Infinite: no limit.
+  double maxTurning = 90.0;
 };
 
 /// Stage 3, how dark the picture is where (Sect. 3.3), and how the strokes match it.
