@@ -129,7 +129,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
 
   m.def("line_art", [](const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
                        py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone,
-                       py::handle light, bool crossHatching, bool silhouettes, bool boundaries) {
+                       py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
+                       double maxTurning) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -138,6 +139,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.tone.matching = tone;
     if (!light.is_none()) o.tone.light = vec3(light, "light");
     o.hatching.crossHatching = crossHatching;
+    o.hatching.fieldScale = fieldScale;
+    o.hatching.maxTurning = maxTurning;
     o.outlines.silhouettes = silhouettes;
     o.outlines.boundaries = boundaries;
     {
@@ -152,12 +155,15 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("fov") = 30.0, py::arg("eye") = py::none(), py::arg("target") = py::none(), py::arg("strokes") = 6000,
      py::arg("seed") = 1, py::arg("tone") = false, py::arg("light") = py::none(), py::arg("cross_hatching") = true,
      py::arg("silhouettes") = true, py::arg("boundaries") = true,
+     py::arg("field_scale") = HatchingOptions{}.fieldScale, py::arg("max_turning") = HatchingOptions{}.maxTurning,
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
 strokes: hatching strokes asked for; seed: their random placement; tone: tone matching (the
 ink follows the shading) instead of the paper's length rule; light: direction towards the
-light (default a headlight).)doc") + kCameraDoc).c_str());
+light (default a headlight); field_scale: meshes, the pixels at which the curvature field
+strokes follow is smoothed (< 0: twice the stroke spacing; 0: the estimator's own field);
+max_turning: degrees a stroke half may turn before it ends.)doc") + kCameraDoc).c_str());
 }
 
 }  // namespace smurf::python

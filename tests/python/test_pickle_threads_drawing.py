@@ -103,3 +103,8 @@ def test_render_and_line_art(tmp_path):
         smurf.render(torus, size=(0, 10))
     with pytest.raises(IndexError):
         art.points(len(art))
+    # The hatching options reach the library (which checks them).
+    with pytest.raises(ValueError, match="maxTurning"):
+        smurf.line_art(torus, size=(64, 48), strokes=10, max_turning=0.0)
+    with pytest.raises(ValueError, match="fieldScale"):
+        smurf.line_art(torus, size=(64, 48), strokes=10, field_scale=float("nan"))
