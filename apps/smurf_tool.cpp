@@ -244,6 +244,8 @@ struct LineArtArgs {
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
   double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
   double fieldScale = smurf::HatchingOptions{}.fieldScale, maxTurning = smurf::HatchingOptions{}.maxTurning;
+  double minLength = 0.5;  // millimetres
+  bool timing = false;
   bool noCross = false, noProgress = false, tone = false;
   std::string seeding = "view", visibility = "raycast";
   int threads = 0;
@@ -251,6 +253,7 @@ struct LineArtArgs {
 
 // `smurf lineart`: pen-and-ink strokes along lines of curvature, to SVG or an image.
 int runLineArt(const LineArtArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
   SurfaceArgs in = a.in;
   if (!a.meshFile.empty()) {
     if (!in.mesh.empty()) throw smurf::InvalidArgument("give the mesh file once (as the argument or --mesh)");
@@ -286,6 +289,7 @@ int runLineArt(const LineArtArgs& a) {
   o.seeds.separation = a.separation * surface.bounds().diagonal();
   if (!a.light.empty()) o.tone.light = parseVec3(a.light, "--light");
   std::vector<smurf::Stroke> strokes;
+  const auto t0 = std::chrono::steady_clock::now();
   if (a.seeding == "surface" && !surface.asMesh()) {
     // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream
     // surface, or (u, v) grid of a parametric surface (a mesh seeds on its faces anyway).
@@ -297,14 +301,21 @@ int runLineArt(const LineArtArgs& a) {
   } else {
     strokes = smurf::lineArt(surface, camera, o);
   }
+  const auto t1 = std::chrono::steady_clock::now();
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg") {
-    smurf::writeSvg(strokes, w, h, a.output, 0.25, a.width);
+    smurf::writeSvg(strokes, w, h, a.output, 0.25, a.width, 0.05, a.minLength);
   } else {
     smurf::writeImage(smurf::rasterize(strokes, w, h, a.width / 0.25), a.output);
   }
   std::cerr << "smurf lineart: " << strokes.size() << " strokes\n";
+  if (a.timing) {
+    const auto t2 = std::chrono::steady_clock::now();
+    std::cerr << "seconds: surface " << std::chrono::duration<double>(t0 - start).count() << ", strokes "
+              << std::chrono::duration<double>(t1 - t0).count() << ", output "
+              << std::chrono::duration<double>(t2 - t1).count() << '\n';
+  }
   return 0;
 }
 
@@ -433,6 +444,11 @@ int main(int argc, char** argv) {
                   "0: the curvature estimator's own field")
       ->check(CLI::Range(-1.0, 1000.0))
       ->capture_default_str();
+  art->add_option("--min-length", la.minLength,
+                  "SVG: polylines shorter than this many millimetres are left out (a plotter draws them as blots)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  art->add_flag("--timing", la.timing, "Print the seconds spent making the surface, the strokes and the output");
   art->add_option("--max-turning", la.maxTurning,
                   "Each half of a hatching stroke ends before it turns by more than this many degrees\n"
                   "(curls and loops are cut; 1e9: no limit)")

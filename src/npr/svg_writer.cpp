@@ -15,10 +15,13 @@
 namespace smurf {
 
 void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,
-              double millimetresPerPixel, double strokeWidth, double simplifyPixels) {
-  if (width < 1 || height < 1 || !(millimetresPerPixel > 0.0) || !(strokeWidth > 0.0) || !(simplifyPixels >= 0.0)) {
-    throw InvalidArgument("writeSvg: the size, millimetresPerPixel and strokeWidth must be positive, simplifyPixels >= 0");
+              double millimetresPerPixel, double strokeWidth, double simplifyPixels, double minLengthMillimetres) {
+  if (width < 1 || height < 1 || !(millimetresPerPixel > 0.0) || !(strokeWidth > 0.0) || !(simplifyPixels >= 0.0) ||
+      !(minLengthMillimetres >= 0.0)) {
+    throw InvalidArgument("writeSvg: the size, millimetresPerPixel and strokeWidth must be positive, simplifyPixels and "
+                          "minLengthMillimetres >= 0");
   }
+  const double minLength = minLengthMillimetres / millimetresPerPixel;  // pixels
   detail::writeAtomically(path, "writing SVG '" + path.string() + "'", [&](const std::filesystem::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) {
@@ -50,11 +53,17 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
           << "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
       std::vector<detail::Point2> polyline;
       auto emit = [&] {
-        if (polyline.empty()) return;
+        const std::vector<detail::Point2> simple = detail::simplify(polyline, simplifyPixels);
+        polyline.clear();
+        double length = 0.0;
+        for (std::size_t k = 1; k < simple.size(); ++k) {
+          length += std::hypot(simple[k].first - simple[k - 1].first, simple[k].second - simple[k - 1].second);
+        }
+        if (simple.empty() || length < minLength) return;
         out << "<polyline points=\"";
         std::pair<double, double> last{1e300, 1e300};
         bool firstPoint = true;
-        for (const auto& p : detail::simplify(polyline, simplifyPixels)) {
+        for (const auto& p : simple) {
           const double x = std::round(p.first * 100.0) / 100.0, y = std::round(p.second * 100.0) / 100.0;
           if (x == last.first && y == last.second) continue;  // no zero-length segments
           out << (firstPoint ? "" : " ") << num(x) << ',' << num(y);
@@ -62,7 +71,6 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
           firstPoint = false;
         }
         out << "\"/>\n";
-        polyline.clear();
       };
       for (const auto& [i, reversed] : detail::penTravelOrder(ends)) {
         std::vector<detail::Point2> pts = mine[i]->points;

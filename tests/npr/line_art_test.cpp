@@ -203,6 +203,48 @@ TEST(LineArt, EvenlySpacedStrokesNeitherClumpNorCross) {
 
 class LineArtFiles : public testing::TempDirTest {};
 
+// Polyline lengths (viewBox pixels) of an SVG written by writeSvg, and the number of polylines.
+std::vector<double> svgPolylineLengths(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string a((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex polyline(R"re(<polyline points="([^"]*)"/>)re");
+  std::vector<double> lengths;
+  for (auto it = std::sregex_iterator(a.begin(), a.end(), polyline); it != std::sregex_iterator(); ++it) {
+    std::istringstream pts((*it)[1].str());
+    double x, y, px = 0, py = 0, length = 0;
+    char comma;
+    bool first = true;
+    while (pts >> x >> comma >> y) {
+      if (!first) length += std::hypot(x - px, y - py);
+      px = x;
+      py = y;
+      first = false;
+    }
+    lengths.push_back(length);
+  }
+  return lengths;
+}
+
+// Issue #18 item 5: plotter output holds no polyline under the minimum length (here 2.5 mm,
+// 10 pixels at 0.25 mm each); without the minimum there are such polylines to drop.
+TEST_F(LineArtFiles, SvgLeavesOutPolylinesUnderTheMinimumLength) {
+  const auto s = PolySmurf::fromMesh(reference::torus(64, 32).mesh, "torus");
+  const auto camera = Camera::framing(s->bounds(), Vec3(-0.4, -1, -0.8), Vec3(0, 0, 1), 30.0, 320, 240);
+  LineArtOptions o;
+  o.seeds.count = 1500;
+  const auto strokes = lineArt(*s, camera, o);
+  writeSvg(strokes, 320, 240, dir_ / "all.svg");
+  writeSvg(strokes, 320, 240, dir_ / "long.svg", 0.25, 0.25, 0.05, 2.5);
+  const auto all = svgPolylineLengths(dir_ / "all.svg"), kept = svgPolylineLengths(dir_ / "long.svg");
+  const auto shortOnes = std::count_if(all.begin(), all.end(), [](double l) { return l < 10.0; });
+  EXPECT_GT(shortOnes, 10);
+  EXPECT_EQ(kept.size(), all.size() - std::size_t(shortOnes));
+  // (0.05 px: the points are written rounded to 0.01 px.)
+  for (double l : kept) EXPECT_GE(l, 10.0 - 0.05);
+  EXPECT_THROW(writeSvg(strokes, 320, 240, dir_ / "bad.svg", 0.25, 0.25, 0.05, -1.0), InvalidArgument);
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "bad.svg"));
+}
+
 TEST_F(LineArtFiles, SvgIsWellFormedDeterministicAndWithoutDuplicateSegments) {
   const auto s = PolySmurf::fromMesh(reference::torus(64, 32).mesh, "torus");
   const auto camera = Camera::framing(s->bounds(), Vec3(-0.4, -1, -0.8), Vec3(0, 0, 1), 30.0, 320, 240);

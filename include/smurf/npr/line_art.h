@@ -217,9 +217,11 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
 /// ordered greedily so that the pen travels little between them, a stroke that starts where
 /// the previous one ended continues its polyline, and each polyline is simplified
 /// (Douglas-Peucker) so that no dropped point lies farther than `simplifyPixels` from it.
-/// Whole or not at all.
+/// Polylines shorter than `minLengthMillimetres` (after joining) are left out: a plotter
+/// draws them as blots. Whole or not at all.
 void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,
-              double millimetresPerPixel = 0.25, double strokeWidth = 0.25, double simplifyPixels = 0.05);
+              double millimetresPerPixel = 0.25, double strokeWidth = 0.25, double simplifyPixels = 0.05,
+              double minLengthMillimetres = 0.0);
 
 /// Rasterises strokes onto white: anti-aliased polylines `strokeWidthPixels` wide (outlines
 /// 1.8 times as wide, Stroke::widths scaling them point by point). Each pixel's ink is the
