@@ -149,11 +149,11 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
   if (o.tone.matching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }
 
-// The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
-// triangles on the mesh's own curvature field (Rossl & Kobbelt, Sect. 3).
-// The field the mesh path's strokes follow: the mesh's own, smoothed at hatching.fieldScale
-// pixels back-projected at the distance of the bounds' centre.
-MeshCurvature drawingField(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+// The field the mesh path's strokes follow: the mesh's own smoothed at hatching.fieldScale
+// pixels back-projected at the distance of the bounds' centre; empty for scale 0 (the
+// mesh's own field itself, not a copy).
+std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  if (o.hatching.fieldScale == 0.0) return std::nullopt;
   const double d = glm::length(mesh.bounds().center() - camera.eye());
   const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
   const double perPixel = glm::length(camera.ray(cx + 1.0, cy).at(d) - camera.ray(cx, cy).at(d));
@@ -164,10 +164,14 @@ MeshCurvature drawingField(const PolySmurf& mesh, const Camera& camera, const Li
   return smoothCurvature(mesh.mesh(), mesh.topology(), mesh.curvature(), pixels * perPixel);
 }
 
+// The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
+// triangles on the mesh's curvature field at the scale of the drawing (Rossl & Kobbelt,
+// Sect. 3).
 std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkOptions(o);
   const auto& m = mesh.mesh();
-  const MeshCurvature k = drawingField(mesh, camera, o);
+  const std::optional<MeshCurvature> smoothed = drawingField(mesh, camera, o);
+  const MeshCurvature& k = smoothed ? *smoothed : mesh.curvature();
   Hatcher hatcher(mesh, camera, o);
   const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
   // One seed's hatching; `traced`, when given, collects the max-direction lines it drew.

@@ -38,8 +38,8 @@ struct Particle {
   double s;
   Vec3 x;
   std::uint32_t vertex = 0;
-  // Left the domain during the last step: x is its exit point (on the boundary) at time
-  // `time`, a vertex of the last strip; it leaves the front after that strip.
+  // Left the domain: x is its exit point (on the boundary) at time `time`; it stays on the
+  // front, fixed there, while a neighbour still moves (see withoutExited).
   bool exited = false;
   double time = 0.0;
   bool anchored = false;  // exited earlier and kept as the front's end at the boundary
