@@ -89,7 +89,8 @@ TEST(LineArt, StrokesOnANoisyMeshFollowTheSmoothedField) {
   std::printf("noisy ellipsoid: stroke turning per 10 px, median %.1f deg on the estimator's field, %.1f smoothed; clean %.1f\n",
               raw, smoothed, clean);
   // The clean ellipsoid's lines of curvature turn by themselves (5.5 degrees); the noise
-  // added 8.6 to that, of which the smoothed field keeps less than a third (1.8 today).
+  // added 7.0 to that (12.5 on the raw field, with the default turning limit), of which the
+  // smoothed field keeps less than a third (1.8 today).
   EXPECT_LT(smoothed - clean, 0.3 * (raw - clean));
   EXPECT_GT(raw - clean, 4.0);
   o.hatching.fieldScale = std::nan("");
