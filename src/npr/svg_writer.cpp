@@ -55,11 +55,7 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
       auto emit = [&] {
         const std::vector<detail::Point2> simple = detail::simplify(polyline, simplifyPixels);
         polyline.clear();
-        double length = 0.0;
-        for (std::size_t k = 1; k < simple.size(); ++k) {
-          length += std::hypot(simple[k].first - simple[k - 1].first, simple[k].second - simple[k - 1].second);
-        }
-        if (simple.empty() || length < minLength) return;
+        if (simple.empty() || detail::polylineLength(simple) < minLength) return;
         out << "<polyline points=\"";
         std::pair<double, double> last{1e300, 1e300};
         bool firstPoint = true;

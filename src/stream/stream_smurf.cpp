@@ -296,6 +296,7 @@ std::optional<Hit> StreamSmurf::intersectFirst(const Ray& ray) const {
   if (refined.empty()) {
     intersectAllOn(*mesh_, ray, mesh);
     for (const Hit& m : mesh) {
+      if (m.primitive == first->primitive && m.t == first->t) continue;  // tried above
       fromMesh(ray, m, refined);
       if (!refined.empty()) break;
     }

@@ -176,7 +176,7 @@ Extrapolation extrapolation(int n) {
 // far end; the rows of nodes 2 .. n-3 are then a tridiagonal system with c[1] and c[n-2] as
 // its ends (solved in double precision by the Thomas algorithm), and rows 1 and n-2 give
 // c[0] and c[n-1]. A line of 3 nodes is the natural spline, of 2 the line through them.
-void prefilterLine(std::vector<double>& c, std::vector<double>& upper) {
+void prefilterLine(std::vector<double>& c, std::vector<double>& s, std::vector<double>& upper) {
   const int n = int(c.size());
   if (n == 2) return;
   if (n == 3) {
@@ -184,7 +184,7 @@ void prefilterLine(std::vector<double>& c, std::vector<double>& upper) {
     c[1] = mid + 1.5 * (c[1] - mid);  // e[1] = 6 (s[1] - L(1)) / 4 on top of the line L
     return;
   }
-  const std::vector<double> s(c);  // the samples
+  s.assign(c.begin(), c.end());  // the samples (a scratch line kept by the caller)
   c[1] = (8.0 * s[1] - s[0] - s[2]) / 6.0;
   c[n - 2] = (8.0 * s[n - 2] - s[n - 1] - s[n - 3]) / 6.0;
   // Forward sweep over rows 2 .. n-3: c[k-1] + 4 c[k] + c[k+1] = 6 s[k].
@@ -318,7 +318,7 @@ const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const 
   std::call_once(prefilterOnce_, [this] {
     const auto& n = grid_.size;
     std::vector<double> c(samples_.begin(), samples_.end());
-    std::vector<double> line, scratch;
+    std::vector<double> line, samples, scratch;
     for (int axis = 0; axis < 3; ++axis) {
       const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
       line.resize(n[axis]);
@@ -331,7 +331,7 @@ const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const 
             idx[axis] = i;
             line[i] = c[grid_.index(idx[0], idx[1], idx[2])];
           }
-          prefilterLine(line, scratch);
+          prefilterLine(line, samples, scratch);
           for (int i = 0; i < n[axis]; ++i) {
             idx[axis] = i;
             c[grid_.index(idx[0], idx[1], idx[2])] = line[i];
