@@ -95,7 +95,7 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
   auto* surface = cmd->add_option("-s,--surface", a.surface, "Built-in analytic surface (see 'smurf surfaces')")
                       ->capture_default_str();
   cmd->add_option("--volume", a.volume,
-                  "The iso-surface of a volume instead: a .nrrd/.nhdr or .vtk file, or a raw file with --raw");
+                  "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd or .vtk file, or a raw file with --raw");
   cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off or .stl");
   cmd->add_option("--stream", a.stream,
                   "Stream surface of a flow: a VTK vectors file (.vtk) or a built-in flow (abc, lorenz,\n"

@@ -33,7 +33,7 @@ smurf_component(core
   PUBLIC glm::glm)
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
-  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/reader_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
   PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
 # mesh: triangle meshes, Embree ray casting, mesh curvature.

@@ -48,6 +48,11 @@ set_tests_properties(tool_too_many_strokes PROPERTIES PASS_REGULAR_EXPRESSION "-
 add_test(NAME tool_memory_limit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_memory_limit_test.sh $<TARGET_FILE:smurf_tool>
                  ${CMAKE_CURRENT_BINARY_DIR}/memory_limit)
+# Volumes by extension: NIfTI (gzip), a MetaImage with a detached data file, a NIfTI pair.
+foreach(f nifti1_int16_sform.nii.gz meta_short.mhd pair_uint8.img)
+  add_test(NAME tool_volume_${f} COMMAND $<TARGET_FILE:smurf_tool> render --volume ${PROJECT_SOURCE_DIR}/data/formats/${f}
+                                         --iso 150 --size 64x64 --no-progress -o ${CMAKE_CURRENT_BINARY_DIR}/volume_${f}.png)
+endforeach()
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
 set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
 
@@ -93,9 +98,12 @@ if(SMURF_BUILD_EXAMPLES)
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()
 
-smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp)
+smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
+           volume/formats_test.cpp)
 find_package(ZLIB REQUIRED)
-target_link_libraries(volume_test PRIVATE ZLIB::ZLIB)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smurf_test(iso_test iso/iso_smurf_test.cpp)
 smurf_test(scene_test scene/scene_file_test.cpp)
 target_compile_definitions(scene_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,215 +16,21 @@
 #include <unistd.h>
 
 #include "../core/atomic_write.h"
+#include "reader_util.h"
 #include "vtk_array.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-// Header text as it may appear in a message: bytes that are not printable ASCII as \xNN,
-// and no more than 400 characters of it (a binary file is not echoed to the terminal).
-std::string printable(const std::string& text) {
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (out.size() >= 400) return out + "...";
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += char(c);
-    } else {
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
-  return out;
-}
-
-[[noreturn]] void fail(const fs::path& path, const std::string& field, const std::string& problem) {
-  throw FileError("'" + path.string() + "': " + (field.empty() ? "" : printable(field) + ": ") + printable(problem));
-}
-
-// A decimal number as the formats write them: [+-]digits[.digits][(e|E)[+-]digits]. Nothing
-// else (strtod also takes hexadecimal, "inf", "nan" and leading blanks).
-bool decimal(const std::string& t) {
-  std::size_t i = 0;
-  auto digits = [&] {
-    const std::size_t from = i;
-    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
-    return i - from;
-  };
-  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-  std::size_t mantissa = digits();
-  if (i < t.size() && t[i] == '.') {
-    ++i;
-    mantissa += digits();
-  }
-  if (mantissa == 0) return false;
-  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
-    ++i;
-    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == t.size();
-}
-
-// A number in a message, as %g prints it (std::to_string of 1e63 is 64 digits long).
-std::string printNumber(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
-// A decimal number (see decimal()), or a FileError naming the field.
-double parseNumber(const fs::path& path, const std::string& field, const std::string& t) {
-  if (!decimal(t)) fail(path, field, "'" + t + "' is not a number");
-  return std::strtod(t.c_str(), nullptr);
-}
-
-std::uintmax_t fileSize(const fs::path& path) {
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  if (ec) fail(path, "", "cannot open: " + ec.message());
-  return size;
-}
-
-// Bytes [offset, offset + count) of a file, after checking the file holds them.
-std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset, std::size_t count) {
-  const auto size = fileSize(path);
-  if (offset > size || size - offset < count) {
-    fail(path, "data", "the file has " + std::to_string(size) + " bytes, but the header needs " +
-                           std::to_string(offset) + " + " + std::to_string(count) +
-                           " (truncated file?)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "", "cannot open for reading");
-  in.seekg(std::streamoff(offset));
-  std::vector<unsigned char> bytes(count);
-  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(count));
-  if (!in) fail(path, "data", "read error");
-  return bytes;
-}
-
-std::string readText(const fs::path& path, std::size_t limit) {
-  const auto size = fileSize(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "", "cannot open for reading");
-  std::string s(std::min<std::uintmax_t>(size, limit), '\0');
-  in.read(s.data(), std::streamsize(s.size()));
-  return s;
-}
-
-// The data size in bytes of a grid of a voxel type, refusing overflow.
-std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
-  g.validate("'" + path.string() + "' sizes");
-  return g.sampleCount() * voxelBytes(t);
-}
-
-std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
-  std::vector<float> out(count);
-  const std::size_t n = voxelBytes(t);
-  const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
-  unsigned char buf[8];
-  for (std::size_t i = 0; i < count; ++i, p += n) {
-    for (std::size_t b = 0; b < n; ++b) buf[b] = swap ? p[n - 1 - b] : p[b];
-    switch (t) {
-      case VoxelType::UInt8: out[i] = float(buf[0]); break;
-      case VoxelType::Int8: out[i] = float(static_cast<signed char>(buf[0])); break;
-      case VoxelType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
-      case VoxelType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
-      case VoxelType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
-      case VoxelType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
-      case VoxelType::Float32: { float v; std::memcpy(&v, buf, 4); out[i] = v; break; }
-      case VoxelType::Float64: { double v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
-    }
-  }
-  return out;
-}
-
-std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
-                                        std::vector<float> samples) {
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!std::isfinite(samples[i])) {
-      fail(path, "data", "sample " + std::to_string(i) + " is not finite");
-    }
-  }
-  return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
-}
-
-std::vector<double> numbers(const fs::path& path, const std::string& field, const std::string& text,
-                            std::size_t want) {
-  std::istringstream s(text);
-  std::vector<double> v;
-  std::string tok;
-  while (s >> tok) v.push_back(parseNumber(path, field, tok));
-  if (v.size() != want) {
-    fail(path, field, "expected " + std::to_string(want) + " numbers, got " + std::to_string(v.size()));
-  }
-  return v;
-}
-
-// Inflates gzip (or zlib) data that must hold exactly `expected` bytes. The output grows as
-// data actually arrives (a header that claims more than the stream holds allocates no more
-// than the stream gives), and more data than expected is an error.
-std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsigned char>& in,
-                                  std::size_t expected) {
-  std::vector<unsigned char> out;
-  z_stream zs{};
-  if (inflateInit2(&zs, 15 + 32) != Z_OK) fail(path, "encoding", "zlib initialisation failed");
-  zs.next_in = const_cast<unsigned char*>(in.data());
-  zs.avail_in = uInt(std::min<std::size_t>(in.size(), 0x7fffffff));
-  constexpr std::size_t kChunk = std::size_t(1) << 22;
-  int rc = Z_OK;
-  while (rc == Z_OK) {
-    if (out.size() > expected) break;
-    const std::size_t old = out.size();
-    // One byte beyond `expected` lets a too-long stream show itself.
-    const std::size_t grow = std::min(kChunk, expected + 1 - old);
-    try {
-      out.resize(old + grow);
-    } catch (const std::bad_alloc&) {
-      inflateEnd(&zs);
-      fail(path, "data", "out of memory after inflating " + std::to_string(old) + " of the " +
-                             std::to_string(expected) + " bytes the sizes claim");
-    }
-    zs.next_out = out.data() + old;
-    zs.avail_out = uInt(grow);
-    rc = inflate(&zs, Z_NO_FLUSH);
-    out.resize(old + grow - zs.avail_out);
-    if (rc == Z_BUF_ERROR && zs.avail_in == 0) break;  // input ended before the stream did
-  }
-  inflateEnd(&zs);
-  if (out.size() > expected) fail(path, "data", "the gzip data holds more than the sizes say");
-  if (out.size() < expected || (rc != Z_STREAM_END)) {
-    fail(path, "data", "gzip data ends after " + std::to_string(out.size()) + " of " +
-                           std::to_string(expected) + " bytes (truncated or corrupt)");
-  }
-  return out;
-}
-
-}  // namespace
+using namespace detail;
 
 std::size_t voxelBytes(VoxelType t) {
   switch (t) {
     case VoxelType::UInt8: case VoxelType::Int8: return 1;
     case VoxelType::Int16: case VoxelType::UInt16: return 2;
     case VoxelType::Int32: case VoxelType::UInt32: case VoxelType::Float32: return 4;
-    case VoxelType::Float64: return 8;
+    case VoxelType::Int64: case VoxelType::UInt64: case VoxelType::Float64: return 8;
   }
   return 1;
 }
@@ -237,10 +43,12 @@ VoxelType parseVoxelType(const std::string& name) {
   if (n == "uint16" || n == "ushort" || n == "unsigned short" || n == "unsigned short int" || n == "uint16_t" || n == "unsigned_short") return VoxelType::UInt16;
   if (n == "int32" || n == "int" || n == "signed int" || n == "int32_t") return VoxelType::Int32;
   if (n == "uint32" || n == "uint" || n == "unsigned int" || n == "uint32_t" || n == "unsigned_int") return VoxelType::UInt32;
+  if (n == "int64" || n == "long long" || n == "long long int" || n == "signed long long" || n == "signed long long int" || n == "longlong" || n == "int64_t") return VoxelType::Int64;
+  if (n == "uint64" || n == "unsigned long long" || n == "unsigned long long int" || n == "ulonglong" || n == "uint64_t") return VoxelType::UInt64;
   if (n == "float32" || n == "float") return VoxelType::Float32;
   if (n == "float64" || n == "double") return VoxelType::Float64;
   throw InvalidArgument("unknown voxel type '" + name +
-                        "'; use uint8, int8, int16, uint16, int32, uint32, float32 or float64");
+                        "'; use uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32 or float64");
 }
 
 RawFormat parseRawFormat(const std::string& spec) {
@@ -353,18 +161,8 @@ std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
       if (c == '(' || c == ')' || c == ',') c = ' ';
     }
     const auto d = numbers(path, "space directions", t, 9);
-    for (int a = 0; a < 3; ++a) {
-      const Vec3 step(d[3 * a], d[3 * a + 1], d[3 * a + 2]);
-      grid.spacing[a] = glm::length(step);
-      if (!(grid.spacing[a] > 0.0)) fail(path, "space directions", "axis " + std::to_string(a) + " has a zero step");
-      grid.direction[a] = step / grid.spacing[a];
-    }
-    // Steps along the world axes, positive: exactly the axis-aligned grid (no rounding).
-    bool axes = true;
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b) axes = axes && (a == b ? d[3 * a + b] > 0.0 : d[3 * a + b] == 0.0);
-    }
-    if (axes) grid.direction = glm::dmat3(1.0);
+    const Vec3 steps[3] = {Vec3(d[0], d[1], d[2]), Vec3(d[3], d[4], d[5]), Vec3(d[6], d[7], d[8])};
+    setAxisSteps(grid, steps, path, "space directions");
   }
   if (const auto* org = get("space origin")) {
     std::string t = *org;
@@ -595,10 +393,15 @@ std::shared_ptr<SampledScalVolData> readVtkScalars(const fs::path& path, const s
 }
 
 std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
-  const std::string ext = lower(path.extension().string());
+  std::string name = lower(path.filename().string());
+  if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
+  const std::string ext = lower(fs::path(name).extension().string());
   if (ext == ".nrrd" || ext == ".nhdr") return readNrrd(path);
+  if (ext == ".nii" || ext == ".hdr" || ext == ".img") return readNifti(path);
+  if (ext == ".mha" || ext == ".mhd") return readMetaImage(path);
   if (ext == ".vtk") return readVtkScalars(path);
-  fail(path, "", "unknown volume format '" + ext + "' (use .nrrd, .nhdr or .vtk; raw files need an explicit format)");
+  fail(path, "", "unknown volume format '" + ext +
+                     "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd or .vtk; raw files need an explicit format)");
 }
 
 void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {

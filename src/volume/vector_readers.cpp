@@ -123,6 +123,9 @@ void writeVtkVectors(const SampledVectVolData& field, const std::filesystem::pat
   if (field.isCurvilinear()) {
     throw InvalidArgument("writeVtkVectors: '" + field.name() + "' is not on a regular grid");
   }
+  if (!field.grid().axisAligned()) {  // STRUCTURED_POINTS has no direction matrix
+    throw InvalidArgument("writeVtkVectors: '" + field.name() + "' is on an oriented grid, which VTK legacy files cannot hold");
+  }
   detail::writeAtomically(path, "writing vectors '" + path.string() + "'",
                           [&](const std::filesystem::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);

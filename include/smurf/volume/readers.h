@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Readers and writers of volume data: scalar volumes (NRRD, plain raw, VTK legacy
-/// STRUCTURED_POINTS) and vector fields (VTK legacy STRUCTURED_POINTS / STRUCTURED_GRID,
+/// Readers and writers of volume data: scalar volumes (NRRD, NIfTI-1/2, MetaImage, plain raw,
+/// VTK legacy STRUCTURED_POINTS) and vector fields (VTK legacy STRUCTURED_POINTS / STRUCTURED_GRID,
 /// PLOT3D). They make the data types of scal_vol_data.h and vect_vol_data.h, which know
 /// nothing of files.
 ///
@@ -18,7 +18,7 @@
 
 namespace smurf {
 
-enum class VoxelType { UInt8, Int8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+enum class VoxelType { UInt8, Int8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
 enum class Endian { Little, Big };
 
 /// Bytes per voxel of a type.
@@ -52,7 +52,37 @@ std::shared_ptr<SampledScalVolData> readNrrd(const std::filesystem::path& path);
 std::shared_ptr<SampledScalVolData> readVtkScalars(const std::filesystem::path& path,
                                             const std::string& field = "");
 
-/// By extension: .nrrd / .nhdr, .vtk; raw files need readRaw.
+/// A NIfTI-1 or NIfTI-2 image: a single file (.nii, or gzip-compressed .nii.gz) or a header and
+/// image pair (.hdr / .img, either name given; .img.gz too), either byte order, every integer
+/// and float datatype (uint8 ... uint64, float32, float64). Each value is scl_slope * stored +
+/// scl_inter when scl_slope is non-zero (NaN or 0: the stored value). World coordinates are the
+/// file's (NIfTI's RAS+ millimetres): the sform when sform_code > 0, else the qform when
+/// qform_code > 0 (quaternion, offsets, pixdim and qfac), else pixdim's scaling from the origin
+/// (NIfTI's "method 1"), the order nibabel applies. The image must be 3D:
+/// dim[4..7] of 1 (a time series or vector image is a FileError naming dim[4]), every size
+/// at least 2.
+std::shared_ptr<SampledScalVolData> readNifti(const std::filesystem::path& path);
+/// Writes a NIfTI-1 file (.nii, or .nii.gz compressed), float32, atomically: the grid's
+/// index-to-world map as the sform (sform_code 1, "scanner"), and as the qform too when the
+/// direction is a rotation or a mirrored one (within 1e-6); the header's numbers are float32,
+/// as NIfTI-1 stores them.
+void writeNifti(const SampledScalVolData& volume, const std::filesystem::path& path);
+
+/// A MetaImage (ITK's format): a .mha with the data after its header (ElementDataFile = LOCAL)
+/// or a .mhd whose ElementDataFile names the data file, a list of slice files (LIST) or a
+/// printf pattern of them ("slice%03d.raw 1 40 1"). Fields: NDims 3, DimSize, ElementType
+/// (MET_CHAR ... MET_ULONG_LONG, MET_FLOAT, MET_DOUBLE), ElementSpacing (or ElementSize),
+/// Offset (or Position, Origin), TransformMatrix (or Rotation, Orientation: the world
+/// direction of index axis 0, then 1, then 2, as ITK writes it), BinaryDataByteOrderMSB (or
+/// ElementByteOrderMSB), CompressedData (zlib), HeaderSize (-1: the data ends the file),
+/// ElementNumberOfChannels 1. World coordinates are the file's (ITK's LPS for medical images).
+std::shared_ptr<SampledScalVolData> readMetaImage(const std::filesystem::path& path);
+/// Writes a .mha (data after the header), float32, little endian, zlib-compressed when
+/// `compress`, atomically.
+void writeMetaImage(const SampledScalVolData& volume, const std::filesystem::path& path, bool compress = false);
+
+/// By extension: .nrrd / .nhdr, .nii / .nii.gz / .hdr / .img, .mha / .mhd, .vtk; raw files
+/// need readRaw.
 std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path);
 
 /// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
@@ -74,7 +104,7 @@ std::shared_ptr<SampledVectVolData> readVtkVectors(const std::filesystem::path& 
 std::shared_ptr<SampledVectVolData> readPlot3d(const std::filesystem::path& xyz, const std::filesystem::path& q);
 /// Writes vector data on a regular grid as a BINARY VTK legacy STRUCTURED_POINTS file with
 /// one VECTORS array named "velocity" (whole or not at all); InvalidArgument for a
-/// curvilinear grid.
+/// curvilinear or an oriented grid (the format has no direction matrix).
 void writeVtkVectors(const SampledVectVolData& field, const std::filesystem::path& path);
 
 }  // namespace smurf

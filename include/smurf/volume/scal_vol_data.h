@@ -102,9 +102,10 @@ class ScalVolData {
 };
 
 /// A scalar field sampled on a regular grid and reconstructed with a kernel (SMURF case 1).
-/// Samples are stored as float; readers convert every voxel type to it exactly (uint8,
-/// int16, uint16 and float32 are exact in float; float64 is rounded). Outside the grid the
-/// nearest border sample is used (clamp to edge), so reconstruction is defined everywhere.
+/// Samples are stored as float; readers convert every voxel type to it (8- and 16-bit
+/// integers and float32 exactly; 32- and 64-bit integers beyond 2^24 and float64 rounded).
+/// Outside the grid the nearest border sample is used (clamp to edge), so reconstruction is
+/// defined everywhere.
 ///
 /// Immutable after construction and safe for concurrent readers; the prefiltered B-spline
 /// coefficients and the block ranges are built once, on first use, under a lock.

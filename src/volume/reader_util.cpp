@@ -1,0 +1,285 @@
+// What every volume reader needs (see reader_util.h).
+
+#include "reader_util.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <new>
+#include <sstream>
+
+#include "smurf/core/error.h"
+
+namespace smurf::detail {
+namespace fs = std::filesystem;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+// Header text as it may appear in a message: bytes that are not printable ASCII as \xNN,
+// and no more than 400 characters of it (a binary file is not echoed to the terminal).
+std::string printable(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (out.size() >= 400) return out + "...";
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += char(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
+[[noreturn]] void fail(const fs::path& path, const std::string& field, const std::string& problem) {
+  throw FileError("'" + path.string() + "': " + (field.empty() ? "" : printable(field) + ": ") + printable(problem));
+}
+
+// A decimal number as the formats write them: [+-]digits[.digits][(e|E)[+-]digits]. Nothing
+// else (strtod also takes hexadecimal, "inf", "nan" and leading blanks).
+bool decimal(const std::string& t) {
+  std::size_t i = 0;
+  auto digits = [&] {
+    const std::size_t from = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
+    return i - from;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == t.size();
+}
+
+// A number in a message, as %g prints it (std::to_string of 1e63 is 64 digits long).
+std::string printNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
+// A decimal number (see decimal()), or a FileError naming the field.
+double parseNumber(const fs::path& path, const std::string& field, const std::string& t) {
+  if (!decimal(t)) fail(path, field, "'" + t + "' is not a number");
+  return std::strtod(t.c_str(), nullptr);
+}
+
+std::uintmax_t fileSize(const fs::path& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) fail(path, "", "cannot open: " + ec.message());
+  return size;
+}
+
+// Bytes [offset, offset + count) of a file, after checking the file holds them.
+std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset, std::size_t count) {
+  const auto size = fileSize(path);
+  if (offset > size || size - offset < count) {
+    fail(path, "data", "the file has " + std::to_string(size) + " bytes, but the header needs " +
+                           std::to_string(offset) + " + " + std::to_string(count) +
+                           " (truncated file?)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "cannot open for reading");
+  in.seekg(std::streamoff(offset));
+  std::vector<unsigned char> bytes(count);
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(count));
+  if (!in) fail(path, "data", "read error");
+  return bytes;
+}
+
+std::string readText(const fs::path& path, std::size_t limit) {
+  const auto size = fileSize(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "cannot open for reading");
+  std::string s(std::min<std::uintmax_t>(size, limit), '\0');
+  in.read(s.data(), std::streamsize(s.size()));
+  return s;
+}
+
+// The data size in bytes of a grid of a voxel type, refusing overflow.
+std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
+  g.validate("'" + path.string() + "' sizes");
+  return g.sampleCount() * voxelBytes(t);
+}
+
+std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
+  std::vector<float> out(count);
+  const std::size_t n = voxelBytes(t);
+  const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
+  unsigned char buf[8];
+  for (std::size_t i = 0; i < count; ++i, p += n) {
+    for (std::size_t b = 0; b < n; ++b) buf[b] = swap ? p[n - 1 - b] : p[b];
+    switch (t) {
+      case VoxelType::UInt8: out[i] = float(buf[0]); break;
+      case VoxelType::Int8: out[i] = float(static_cast<signed char>(buf[0])); break;
+      case VoxelType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
+      case VoxelType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
+      case VoxelType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
+      case VoxelType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
+      case VoxelType::Int64: { std::int64_t v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
+      case VoxelType::UInt64: { std::uint64_t v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
+      case VoxelType::Float32: { float v; std::memcpy(&v, buf, 4); out[i] = v; break; }
+      case VoxelType::Float64: { double v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
+    }
+  }
+  return out;
+}
+
+std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
+                                        std::vector<float> samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!std::isfinite(samples[i])) {
+      fail(path, "data", "sample " + std::to_string(i) + " is not finite");
+    }
+  }
+  return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
+}
+
+std::vector<double> numbers(const fs::path& path, const std::string& field, const std::string& text,
+                            std::size_t want) {
+  std::istringstream s(text);
+  std::vector<double> v;
+  std::string tok;
+  while (s >> tok) v.push_back(parseNumber(path, field, tok));
+  if (v.size() != want) {
+    fail(path, field, "expected " + std::to_string(want) + " numbers, got " + std::to_string(v.size()));
+  }
+  return v;
+}
+
+long long integer(const fs::path& path, const std::string& field, double value, long long lo, long long hi) {
+  if (!(value >= double(lo) && value <= double(hi)) || value != std::floor(value)) {
+    fail(path, field, printNumber(value) + " is not an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+  }
+  return static_cast<long long>(value);
+}
+
+void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const fs::path& path, const std::string& field) {
+  bool axes = true;
+  for (int a = 0; a < 3; ++a) {
+    grid.spacing[a] = glm::length(steps[a]);
+    if (!(grid.spacing[a] > 0.0) || !std::isfinite(grid.spacing[a])) {
+      fail(path, field, "axis " + std::to_string(a) + (grid.spacing[a] == 0.0 ? " has a zero step" : " has a step that is not finite"));
+    }
+    grid.direction[a] = steps[a] / grid.spacing[a];
+    for (int b = 0; b < 3; ++b) axes = axes && (a == b ? steps[a][b] > 0.0 : steps[a][b] == 0.0);
+  }
+  if (axes) grid.direction = glm::dmat3(1.0);
+}
+
+Grid withUnitDirections(const Grid& grid) {
+  Grid g = grid;
+  if (g.axisAligned()) return g;
+  for (int a = 0; a < 3; ++a) {
+    const double length = glm::length(grid.direction[a]);
+    g.spacing[a] = grid.spacing[a] * length;
+    g.direction[a] = grid.direction[a] / length;
+  }
+  return g;
+}
+
+namespace {
+constexpr std::size_t kInflateChunk = std::size_t(1) << 22;  // output grows by at most 4 MiB a step
+constexpr std::size_t kInflateFeed = std::size_t(1) << 30;   // zlib counts input in 32 bits
+}  // namespace
+
+Inflater::Inflater(const fs::path& path, const unsigned char* data, std::size_t size)
+    : path_(path), zs_(std::make_unique<z_stream>()), data_(data), size_(size) {
+  *zs_ = z_stream{};
+  if (inflateInit2(zs_.get(), 15 + 32) != Z_OK) fail(path, "data", "zlib initialisation failed");
+}
+
+Inflater::~Inflater() { inflateEnd(zs_.get()); }
+
+std::size_t Inflater::inflateInto(unsigned char* out, std::size_t n) {
+  z_stream& zs = *zs_;
+  zs.next_out = out;
+  zs.avail_out = uInt(n);
+  const std::size_t fed = std::size_t(zs.next_in ? zs.next_in - data_ : 0);
+  if (zs.avail_in == 0 && fed < size_) {
+    zs.next_in = const_cast<unsigned char*>(data_ + fed);
+    zs.avail_in = uInt(std::min(kInflateFeed, size_ - fed));
+  }
+  const int rc = inflate(&zs, Z_NO_FLUSH);
+  const std::size_t got = n - zs.avail_out;
+  produced_ += got;
+  const std::size_t left = size_ - std::size_t(zs.next_in - data_);
+  if (rc == Z_STREAM_END) {
+    // Another gzip member may follow (concatenated .gz files, as parallel gzip writes them).
+    const unsigned char* next = zs.next_in;
+    if (!(left >= 2 && next[0] == 0x1f && next[1] == 0x8b && inflateReset(&zs) == Z_OK)) ended_ = true;
+  } else if (rc == Z_BUF_ERROR && left == 0) {
+    ended_ = true;  // the input ends inside the stream
+  } else if (rc != Z_OK && rc != Z_BUF_ERROR) {
+    fail(path_, "data", "corrupt compressed data after " + std::to_string(produced_) + " bytes (zlib: " +
+                            (zs.msg ? std::string(zs.msg) : "error " + std::to_string(rc)) + ")");
+  }
+  return got;
+}
+
+std::vector<unsigned char> Inflater::read(std::size_t count) {
+  std::vector<unsigned char> out;
+  while (out.size() < count) {
+    if (ended_) {
+      fail(path_, "data", "the compressed data ends after " + std::to_string(produced_) + " bytes; the header needs " +
+                              std::to_string(produced_ + count - out.size()) + " (truncated or corrupt)");
+    }
+    const std::size_t old = out.size();
+    const std::size_t grow = std::min(kInflateChunk, count - old);
+    try {
+      out.resize(old + grow);
+    } catch (const std::bad_alloc&) {
+      fail(path_, "data", "out of memory after inflating " + std::to_string(produced_) + " of the " +
+                              std::to_string(produced_ + count - old) + " bytes the sizes claim");
+    }
+    out.resize(old + inflateInto(out.data() + old, grow));
+  }
+  return out;
+}
+
+void Inflater::expectEnd() {
+  unsigned char extra;
+  while (!ended_) {
+    if (inflateInto(&extra, 1) != 0) {
+      fail(path_, "data", "the compressed data holds more than the " + std::to_string(produced_ - 1) +
+                              " bytes the sizes say");
+    }
+  }
+}
+
+std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsigned char>& in, std::size_t expected) {
+  Inflater inflater(path, in.data(), in.size());
+  auto out = inflater.read(expected);
+  inflater.expectEnd();
+  return out;
+}
+
+}  // namespace smurf::detail

@@ -1,0 +1,93 @@
+#pragma once
+// What every volume reader needs (internal): messages that name the file and the field,
+// strict decimal numbers, bounded reads, voxel conversion, zlib/gzip inflation that grows
+// only as data arrives, and the grid of three index-axis steps.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "smurf/volume/readers.h"
+
+typedef struct z_stream_s z_stream;
+
+namespace smurf::detail {
+
+std::string lower(std::string s);
+std::string trim(const std::string& s);
+// Header text as it may appear in a message: bytes that are not printable ASCII as \xNN,
+// and no more than 400 characters of it (a binary file is not echoed to the terminal).
+std::string printable(const std::string& text);
+// A FileError "'path': field: problem" (the field left out when empty).
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& field, const std::string& problem);
+
+// A decimal number as the formats write them: [+-]digits[.digits][(e|E)[+-]digits]. Nothing
+// else (strtod also takes hexadecimal, "inf", "nan" and leading blanks).
+bool decimal(const std::string& t);
+// A number in a message, as %g prints it.
+std::string printNumber(double x);
+// A decimal number, or a FileError naming the field.
+double parseNumber(const std::filesystem::path& path, const std::string& field, const std::string& t);
+// Exactly `want` decimal numbers separated by blanks, or a FileError naming the field.
+std::vector<double> numbers(const std::filesystem::path& path, const std::string& field, const std::string& text,
+                            std::size_t want);
+// An integer in [lo, hi], or a FileError naming the field.
+long long integer(const std::filesystem::path& path, const std::string& field, double value, long long lo, long long hi);
+
+std::uintmax_t fileSize(const std::filesystem::path& path);
+// Bytes [offset, offset + count) of a file, after checking the file holds them.
+std::vector<unsigned char> readBytes(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count);
+// The first `limit` bytes of a file (all of a shorter one).
+std::string readText(const std::filesystem::path& path, std::size_t limit);
+
+// The data size in bytes of a grid of a voxel type (the grid validated, so no overflow).
+std::size_t dataBytes(const std::filesystem::path& path, const Grid& g, VoxelType t);
+// `count` voxels of type t and byte order e from p, as float (integers and float32 exactly,
+// wider types rounded).
+std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e);
+// The volume of these samples, named by the file; a non-finite sample is a FileError.
+std::shared_ptr<SampledScalVolData> makeVolume(const std::filesystem::path& path, const Grid& grid,
+                                               std::vector<float> samples);
+// Sets the grid's spacing and direction from the world steps of the index axes (the columns
+// of an index-to-world matrix): a zero or non-finite step is a FileError naming `field`.
+// Steps along the positive world axes give exactly the axis-aligned grid (no rounding).
+void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const std::filesystem::path& path, const std::string& field);
+
+// The same index-to-world map with unit direction columns, their lengths moved into the
+// spacing (what the formats that store directions and spacings apart write).
+Grid withUnitDirections(const Grid& grid);
+
+// zlib or gzip data (detected from its first bytes; concatenated gzip members are read on),
+// inflated a piece at a time. The output grows as data actually arrives: a header that claims
+// more than the stream holds allocates no more than the stream gives.
+class Inflater {
+ public:
+  Inflater(const std::filesystem::path& path, const unsigned char* data, std::size_t size);
+  ~Inflater();
+  Inflater(const Inflater&) = delete;
+  Inflater& operator=(const Inflater&) = delete;
+  // The next `count` bytes; a FileError when the stream ends before them (truncated or
+  // corrupt data) or memory runs out.
+  std::vector<unsigned char> read(std::size_t count);
+  // A FileError when the stream holds more than has been read.
+  void expectEnd();
+
+ private:
+  // One inflate call into out[0, n): the bytes it gave (ended_ set at the stream's end).
+  std::size_t inflateInto(unsigned char* out, std::size_t n);
+  std::filesystem::path path_;
+  std::unique_ptr<z_stream> zs_;
+  const unsigned char* data_;
+  std::size_t size_;
+  std::size_t produced_ = 0;
+  bool ended_ = false;
+};
+
+// All of a zlib or gzip stream, which must inflate to exactly `expected` bytes.
+std::vector<unsigned char> gunzip(const std::filesystem::path& path, const std::vector<unsigned char>& in,
+                                  std::size_t expected);
+
+}  // namespace smurf::detail

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""Writes the small volume files of data/formats/ with other projects' writers (nibabel for
+NIfTI, VTK for MetaImage and VTK XML) and, in expected.json, those projects' own reading of
+each file: the index-to-world matrix and every voxel value. The reader tests compare smurf's
+reading with these, so each format is checked against an independent implementation.
+
+Run by developers when a fixture is added (Debian: python3-nibabel python3-vtk9):
+    /usr/bin/python3 tests/volume/make_format_fixtures.py data/formats
+The tests only read the committed files; they need neither package.
+"""
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+out = sys.argv[1] if len(sys.argv) > 1 else "data/formats"
+os.makedirs(out, exist_ok=True)
+expected = {}
+
+SIZE = (5, 4, 3)  # x fastest in the files
+
+
+def field(dtype, offset=0.0):
+    """v(i, j, k) = i + 10 j + 100 k (+ offset), as an array indexed [i, j, k]."""
+    i, j, k = np.meshgrid(*[np.arange(n) for n in SIZE], indexing="ij")
+    return (i + 10 * j + 100 * k + offset).astype(dtype)
+
+
+def rotation(axis, degrees):
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    t = math.radians(degrees)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(t) * k + (1 - math.cos(t)) * k @ k
+
+
+def affine(linear, origin):
+    m = np.eye(4)
+    m[:3, :3] = linear
+    m[:3, 3] = origin
+    return m
+
+
+def record(name, world, values):
+    """world: 4x4 index-to-world matrix; values: array [i, j, k] as the other project reads it."""
+    expected[name] = {
+        "size": list(SIZE),
+        "index_to_world": [[float(x) for x in row] for row in world[:3]],
+        "values_x_fastest": [float(v) for v in np.asarray(values, float).transpose(2, 1, 0).ravel()],
+    }
+
+
+def nifti():
+    import nibabel as nib
+
+    spacing = np.diag([0.8, 1.1, 1.7])
+    rot = rotation((1, 2, 3), 30)
+    shear = np.array([[1, 0.25, 0], [0, 1, -0.1], [0, 0, 1]])
+    # 1. NIfTI-1 .nii.gz, int16, a sheared sform (code 2) beside a different qform (code 1):
+    #    the sform wins.
+    img = nib.Nifti1Image(field(np.int16), None)
+    img.set_qform(affine(rot @ spacing, (5, -3, 2)), code=1)
+    img.set_sform(affine(rot @ shear @ spacing, (-12.5, 30.25, 7)), code=2)
+    nib.save(img, os.path.join(out, "nifti1_int16_sform.nii.gz"))
+    back = nib.load(os.path.join(out, "nifti1_int16_sform.nii.gz"))
+    record("nifti1_int16_sform.nii.gz", back.affine, back.get_fdata())
+    # 2. NIfTI-1 .nii, big-endian uint16, qform only with a mirrored k axis (qfac -1),
+    #    scl_slope 2 and scl_inter -5.
+    hdr = nib.Nifti1Header(endianness=">")
+    img = nib.Nifti1Image(field(np.uint16), None, hdr)
+    mirror = rotation((0, 0, 1), 90) @ np.diag([1, 1, -1])
+    img.set_qform(affine(mirror @ np.diag([0.5, 0.75, 2.0]), (100, -50, 25)), code=1)
+    img.set_sform(None, code=0)
+    img.header.set_slope_inter(2.0, -5.0)
+    img.set_data_dtype(np.dtype(">u2"))
+    nib.save(img, os.path.join(out, "nifti1_uint16be_qform.nii"))
+    back = nib.load(os.path.join(out, "nifti1_uint16be_qform.nii"))
+    record("nifti1_uint16be_qform.nii", back.affine, back.get_fdata())
+    # 3. NIfTI-2, float64, an oblique sform.
+    img = nib.Nifti2Image(field(np.float64, 0.5), affine(rotation((0, 1, 1), -40) @ spacing, (1, 2, 3)))
+    nib.save(img, os.path.join(out, "nifti2_float64.nii"))
+    back = nib.load(os.path.join(out, "nifti2_float64.nii"))
+    record("nifti2_float64.nii", back.affine, back.get_fdata())
+    # 4. A NIfTI-1 pair (.hdr + .img), uint8, axis-aligned scaling only (no qform or sform).
+    img = nib.Nifti1Pair(field(np.uint8), None)
+    img.set_qform(None, code=0)
+    img.set_sform(None, code=0)
+    img.header.set_zooms((1.5, 2.0, 2.5))
+    nib.save(img, os.path.join(out, "pair_uint8.hdr"))
+    back = nib.load(os.path.join(out, "pair_uint8.hdr"))
+    record("pair_uint8.hdr", back.affine, back.get_fdata())
+
+
+def vtk_image(values, spacing, origin):
+    import vtk
+    from vtk.util import numpy_support
+
+    image = vtk.vtkImageData()
+    image.SetDimensions(*SIZE)
+    image.SetSpacing(*spacing)
+    image.SetOrigin(*origin)
+    flat = np.ascontiguousarray(values.transpose(2, 1, 0).ravel())
+    array = numpy_support.numpy_to_vtk(flat, deep=True)
+    array.SetName("density")
+    image.GetPointData().SetScalars(array)
+    return image
+
+
+def metaimage():
+    import vtk
+    from vtk.util import numpy_support
+
+    spacing, origin = (0.5, 0.25, 2.0), (-1.0, 2.0, 3.5)
+    for name, dtype, compress in (("meta_short.mhd", np.int16, False), ("meta_float_zlib.mha", np.float32, True)):
+        image = vtk_image(field(dtype, 0.25 if dtype == np.float32 else 0), spacing, origin)
+        w = vtk.vtkMetaImageWriter()
+        w.SetFileName(os.path.join(out, name))
+        if name.endswith(".mhd"):
+            w.SetRAWFileName(os.path.join(out, name[:-4] + ".raw"))
+        w.SetCompression(compress)
+        w.SetInputData(image)
+        w.Write()
+        r = vtk.vtkMetaImageReader()
+        r.SetFileName(os.path.join(out, name))
+        r.Update()
+        img = r.GetOutput()
+        world = affine(np.diag(img.GetSpacing()), img.GetOrigin())
+        values = numpy_support.vtk_to_numpy(img.GetPointData().GetScalars()).reshape(SIZE[::-1]).transpose(2, 1, 0)
+        record(name, world, values)
+
+
+if __name__ == "__main__":
+    nifti()
+    metaimage()
+    with open(os.path.join(out, "expected.json"), "w") as f:
+        json.dump(expected, f, indent=1)
+        f.write("\n")
+    print("wrote", ", ".join(sorted(expected)), "to", out)
