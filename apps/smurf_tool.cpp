@@ -95,10 +95,10 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
   auto* surface = cmd->add_option("-s,--surface", a.surface, "Built-in analytic surface (see 'smurf surfaces')")
                       ->capture_default_str();
   cmd->add_option("--volume", a.volume,
-                  "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd or .vtk file, or a raw file with --raw");
+                  "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd, .vtk or .vti file, or a raw file with --raw");
   cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off or .stl");
   cmd->add_option("--stream", a.stream,
-                  "Stream surface of a flow: a VTK vectors file (.vtk) or a built-in flow (abc, lorenz,\n"
+                  "Stream surface of a flow: a VTK vectors file (.vtk, .vti, .vts) or a built-in flow (abc, lorenz,\n"
                   "saddle, screw), with " + seedCurve + ", --time and --seeds");
   cmd->add_option(seedCurve, a.seed, "Seed polyline of --stream: x,y,z:x,y,z[:x,y,z...]");
   cmd->add_option("--time", a.time, "Integration time of --stream")->capture_default_str();
@@ -135,7 +135,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
     if (a.seed.empty()) throw smurf::InvalidArgument("--stream needs " + seedCurve + " x,y,z:x,y,z");
     const bool file = a.stream.find('.') != std::string::npos || a.stream.find('/') != std::string::npos;
     std::shared_ptr<const smurf::VectVolData> field;
-    if (file) field = smurf::readVtkVectors(a.stream);
+    if (file) field = smurf::readVectorField(a.stream);
     else field = smurf::VectVolData::builtin(a.stream);
     smurf::StreamSmurfOptions o;
     o.surface.maxTime = a.time;

@@ -1,6 +1,7 @@
 # The library in components, one per family (DESIGN.md's dependency order): a program links
 # only what it uses. smurf::smurf is all of them.
 find_package(ZLIB REQUIRED)
+find_package(EXPAT REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 
@@ -33,9 +34,9 @@ smurf_component(core
   PUBLIC glm::glm)
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
-  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/reader_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/reader_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
-  PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
+  PUBLIC smurf::core PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 # mesh: triangle meshes, Embree ray casting, mesh curvature.
 smurf_component(mesh
   SOURCES mesh/mesh_io.cpp mesh/poly_smurf.cpp mesh/poly_batches.cpp mesh/mesh_topology.cpp mesh/vertex_faces.cpp

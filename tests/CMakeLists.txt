@@ -48,11 +48,14 @@ set_tests_properties(tool_too_many_strokes PROPERTIES PASS_REGULAR_EXPRESSION "-
 add_test(NAME tool_memory_limit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_memory_limit_test.sh $<TARGET_FILE:smurf_tool>
                  ${CMAKE_CURRENT_BINARY_DIR}/memory_limit)
-# Volumes by extension: NIfTI (gzip), a MetaImage with a detached data file, a NIfTI pair.
-foreach(f nifti1_int16_sform.nii.gz meta_short.mhd pair_uint8.img)
+# Volumes by extension: NIfTI (gzip), a MetaImage with a detached data file, a NIfTI pair,
+# VTK XML image data; a stream surface of a VTK XML curvilinear grid.
+foreach(f nifti1_int16_sform.nii.gz meta_short.mhd pair_uint8.img vti_appended_zlib_be.vti)
   add_test(NAME tool_volume_${f} COMMAND $<TARGET_FILE:smurf_tool> render --volume ${PROJECT_SOURCE_DIR}/data/formats/${f}
                                          --iso 150 --size 64x64 --no-progress -o ${CMAKE_CURRENT_BINARY_DIR}/volume_${f}.png)
 endforeach()
+add_test(NAME tool_stream_vts COMMAND $<TARGET_FILE:smurf_tool> render --stream ${PROJECT_SOURCE_DIR}/data/formats/vts_appended_zlib.vts
+                                       --seed 1,0.5,1:1,2.5,1 --time 0.3 --size 64x64 --no-progress -o ${CMAKE_CURRENT_BINARY_DIR}/stream_vts.png)
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
 set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
 
@@ -99,7 +102,7 @@ if(SMURF_BUILD_EXAMPLES)
 endif()
 
 smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
-           volume/formats_test.cpp)
+           volume/formats_test.cpp volume/vtk_xml_test.cpp)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)

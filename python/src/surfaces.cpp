@@ -210,7 +210,7 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
     return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
   }, py::arg("path"), py::arg("raw") = "", R"doc(
 Reads a volume by extension: NRRD (.nrrd, .nhdr; raw and gzip), NIfTI-1/2 (.nii, .nii.gz, a
-.hdr/.img pair), MetaImage (.mha, .mhd) and VTK legacy (.vtk), or a
+.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk) and VTK XML image data (.vti), or a
 headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
 raw="301x324x56:uint8:little:1,1,1.4".)doc");
 
@@ -250,9 +250,10 @@ A vector field: samples on a regular or curvilinear grid, or a built-in analytic
       .def_static("builtin_names", &VectVolData::builtinNames, "The names builtin() knows.");
   m.def("read_vector_field", [](const std::filesystem::path& path, const std::filesystem::path& q) {
     if (!q.empty()) return std::shared_ptr<VectVolData>(readPlot3d(path, q));
-    return std::shared_ptr<VectVolData>(readVtkVectors(path));
+    return std::shared_ptr<VectVolData>(readVectorField(path));
   }, py::arg("path"), py::arg("q") = std::filesystem::path(), R"doc(
-Reads a vector field: VTK legacy (.vtk, structured points or curvilinear structured grid), or
+Reads a vector field: VTK legacy (.vtk, structured points or curvilinear structured grid), VTK
+XML (.vti image data, .vts curvilinear structured grid), or
 PLOT3D with the grid file as path and the Q file as q.)doc");
 
   py::class_<StreamSmurf, Smurf, std::shared_ptr<StreamSmurf>>(m, "StreamSmurf", py::dynamic_attr(), R"doc(

@@ -242,10 +242,10 @@ Scene loadScene(const fs::path& file) {
     } else if (type == "stream") {
       r.onlyKeys(s, path, {"id", "type", "field", "flow", "seed", "time", "timeStep", "seeds", "refine", "material"});
       std::shared_ptr<const VectVolData> field;
-      if (s.contains("field") == s.contains("flow")) r.fail(path, "give either field (a VTK vectors file) or flow (a built-in flow)");
+      if (s.contains("field") == s.contains("flow")) r.fail(path, "give either field (a VTK vectors file: .vtk, .vti, .vts) or flow (a built-in flow)");
       if (s.contains("field")) {
         const fs::path f = r.file(s["field"], path + ".field");
-        field = r.at(path + ".field", [&] { return readVtkVectors(f); });
+        field = r.at(path + ".field", [&] { return readVectorField(f); });
       } else {
         const std::string name = r.text(s["flow"], path + ".flow");
         field = r.at(path + ".flow", [&] { return VectVolData::builtin(name); });

@@ -130,28 +130,31 @@ std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
   return g.sampleCount() * voxelBytes(t);
 }
 
-std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
-  std::vector<float> out(count);
+template <class T>
+std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
+  std::vector<T> out(count);
   const std::size_t n = voxelBytes(t);
   const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
   unsigned char buf[8];
   for (std::size_t i = 0; i < count; ++i, p += n) {
     for (std::size_t b = 0; b < n; ++b) buf[b] = swap ? p[n - 1 - b] : p[b];
     switch (t) {
-      case VoxelType::UInt8: out[i] = float(buf[0]); break;
-      case VoxelType::Int8: out[i] = float(static_cast<signed char>(buf[0])); break;
-      case VoxelType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
-      case VoxelType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out[i] = float(v); break; }
-      case VoxelType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
-      case VoxelType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out[i] = float(v); break; }
-      case VoxelType::Int64: { std::int64_t v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
-      case VoxelType::UInt64: { std::uint64_t v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
-      case VoxelType::Float32: { float v; std::memcpy(&v, buf, 4); out[i] = v; break; }
-      case VoxelType::Float64: { double v; std::memcpy(&v, buf, 8); out[i] = float(v); break; }
+      case VoxelType::UInt8: out[i] = T(buf[0]); break;
+      case VoxelType::Int8: out[i] = T(static_cast<signed char>(buf[0])); break;
+      case VoxelType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out[i] = T(v); break; }
+      case VoxelType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out[i] = T(v); break; }
+      case VoxelType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out[i] = T(v); break; }
+      case VoxelType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out[i] = T(v); break; }
+      case VoxelType::Int64: { std::int64_t v; std::memcpy(&v, buf, 8); out[i] = T(v); break; }
+      case VoxelType::UInt64: { std::uint64_t v; std::memcpy(&v, buf, 8); out[i] = T(v); break; }
+      case VoxelType::Float32: { float v; std::memcpy(&v, buf, 4); out[i] = T(v); break; }
+      case VoxelType::Float64: { double v; std::memcpy(&v, buf, 8); out[i] = T(v); break; }
     }
   }
   return out;
 }
+template std::vector<float> convertTo<float>(const unsigned char*, std::size_t, VoxelType, Endian);
+template std::vector<double> convertTo<double>(const unsigned char*, std::size_t, VoxelType, Endian);
 
 std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
                                         std::vector<float> samples) {

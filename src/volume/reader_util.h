@@ -45,9 +45,14 @@ std::string readText(const std::filesystem::path& path, std::size_t limit);
 
 // The data size in bytes of a grid of a voxel type (the grid validated, so no overflow).
 std::size_t dataBytes(const std::filesystem::path& path, const Grid& g, VoxelType t);
-// `count` voxels of type t and byte order e from p, as float (integers and float32 exactly,
-// wider types rounded).
-std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e);
+// `count` voxels of type t and byte order e from p, as T (float: integers up to 16 bits and
+// float32 exactly, wider types rounded; double: all but 64-bit integers beyond 2^53 exactly).
+// Instantiated for float and double.
+template <class T>
+std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e);
+inline std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
+  return convertTo<float>(p, count, t, e);
+}
 // The volume of these samples, named by the file; a non-finite sample is a FileError.
 std::shared_ptr<SampledScalVolData> makeVolume(const std::filesystem::path& path, const Grid& grid,
                                                std::vector<float> samples);

@@ -400,8 +400,9 @@ std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
   if (ext == ".nii" || ext == ".hdr" || ext == ".img") return readNifti(path);
   if (ext == ".mha" || ext == ".mhd") return readMetaImage(path);
   if (ext == ".vtk") return readVtkScalars(path);
+  if (ext == ".vti") return readVtiScalars(path);
   fail(path, "", "unknown volume format '" + ext +
-                     "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd or .vtk; raw files need an explicit format)");
+                     "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd, .vtk or .vti; raw files need an explicit format)");
 }
 
 void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {

@@ -130,9 +130,105 @@ def metaimage():
         record(name, world, values)
 
 
+def vtk_xml():
+    import vtk
+    from vtk.util import numpy_support
+
+    def oblique_image(dtype):
+        image = vtk_image(field(dtype, 0.5 if dtype in (np.float32, np.float64) else 0), (0.5, 0.75, 1.25), (3, -2, 1))
+        image.SetExtent(2, 2 + SIZE[0] - 1, -1, -1 + SIZE[1] - 1, 5, 5 + SIZE[2] - 1)  # an extent not at 0
+        m = vtk.vtkMatrix3x3()
+        linear = rotation((1, -2, 2), 35)
+        for r in range(3):
+            for c in range(3):
+                m.SetElement(r, c, linear[r, c])
+        image.SetDirectionMatrix(m)
+        return image
+
+    def index_to_world(image):
+        e = image.GetExtent()
+        def at(i, j, k):
+            p = [0.0, 0.0, 0.0]
+            image.TransformIndexToPhysicalPoint(e[0] + i, e[2] + j, e[4] + k, p)
+            return np.array(p)
+        o = at(0, 0, 0)
+        return affine(np.column_stack([at(1, 0, 0) - o, at(0, 1, 0) - o, at(0, 0, 1) - o]), o)
+
+    variants = (  # name, dtype, data mode, compressed, byte order, header type, encode appended, pieces
+        ("vti_ascii.vti", np.int16, "Ascii", False, "Little", "UInt32", False, 1),
+        ("vti_binary.vti", np.float32, "Binary", False, "Little", "UInt32", False, 1),
+        ("vti_binary_zlib.vti", np.float64, "Binary", True, "Little", "UInt64", False, 1),
+        ("vti_appended_raw.vti", np.uint16, "Appended", False, "Little", "UInt64", False, 1),
+        ("vti_appended_zlib_be.vti", np.int32, "Appended", True, "Big", "UInt32", False, 1),
+        ("vti_appended_base64_zlib.vti", np.float32, "Appended", True, "Little", "UInt64", True, 1),
+        ("vti_binary_be_pieces.vti", np.uint8, "Binary", False, "Big", "UInt64", False, 3),
+    )
+    for name, dtype, mode, compressed, order, header, encode, pieces in variants:
+        image = oblique_image(dtype)
+        w = vtk.vtkXMLImageDataWriter()
+        w.SetFileName(os.path.join(out, name))
+        w.SetInputData(image)
+        getattr(w, "SetDataModeTo" + mode)()
+        w.SetCompressorTypeToZLib() if compressed else w.SetCompressorTypeToNone()
+        if compressed:
+            w.SetBlockSize(64)  # several blocks, the last one short
+        getattr(w, "SetByteOrderTo" + order + "Endian")()
+        getattr(w, "SetHeaderTypeTo" + header)()
+        w.SetEncodeAppendedData(encode)
+        w.SetNumberOfPieces(pieces)
+        w.Write()
+        r = vtk.vtkXMLImageDataReader()
+        r.SetFileName(os.path.join(out, name))
+        r.Update()
+        img = r.GetOutput()
+        values = numpy_support.vtk_to_numpy(img.GetPointData().GetScalars()).reshape(SIZE[::-1]).transpose(2, 1, 0)
+        record(name, index_to_world(img), values)
+
+    # Curvilinear grids with vectors: a bent grid x = (i + 0.1 j^2, j + 0.05 i k, k) and the
+    # velocity (1 + x_i, 2 j, -k) per point.
+    for name, mode, compressed in (("vts_appended_zlib.vts", "Appended", True), ("vts_ascii.vts", "Ascii", False)):
+        points = vtk.vtkPoints()
+        vectors = []
+        for k in range(SIZE[2]):
+            for j in range(SIZE[1]):
+                for i in range(SIZE[0]):
+                    points.InsertNextPoint(i + 0.1 * j * j, j + 0.05 * i * k, k)
+                    vectors.append((1 + i * 0.5, 2.0 * j, -1.0 * k))
+        grid = vtk.vtkStructuredGrid()
+        grid.SetDimensions(*SIZE)
+        grid.SetPoints(points)
+        array = numpy_support.numpy_to_vtk(np.array(vectors, np.float32), deep=True)
+        array.SetName("velocity")
+        grid.GetPointData().SetVectors(array)
+        pressure = numpy_support.numpy_to_vtk(np.arange(len(vectors), dtype=np.float32), deep=True)
+        pressure.SetName("pressure")
+        grid.GetPointData().AddArray(pressure)
+        w = vtk.vtkXMLStructuredGridWriter()
+        w.SetFileName(os.path.join(out, name))
+        w.SetInputData(grid)
+        getattr(w, "SetDataModeTo" + mode)()
+        w.SetCompressorTypeToZLib() if compressed else w.SetCompressorTypeToNone()
+        w.Write()
+        r = vtk.vtkXMLStructuredGridReader()
+        r.SetFileName(os.path.join(out, name))
+        r.Update()
+        g = r.GetOutput()
+        expected_vectors[name] = {
+            "size": list(SIZE),
+            "points_x_fastest": [float(x) for x in numpy_support.vtk_to_numpy(g.GetPoints().GetData()).ravel()],
+            "vectors_x_fastest": [float(x) for x in numpy_support.vtk_to_numpy(g.GetPointData().GetVectors()).ravel()],
+        }
+
+
+expected_vectors = {}
+
 if __name__ == "__main__":
     nifti()
     metaimage()
+    vtk_xml()
+    with open(os.path.join(out, "expected_vectors.json"), "w") as f:
+        json.dump(expected_vectors, f, indent=1)
+        f.write("\n")
     with open(os.path.join(out, "expected.json"), "w") as f:
         json.dump(expected, f, indent=1)
         f.write("\n")

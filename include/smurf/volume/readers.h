@@ -81,19 +81,41 @@ std::shared_ptr<SampledScalVolData> readMetaImage(const std::filesystem::path& p
 /// `compress`, atomically.
 void writeMetaImage(const SampledScalVolData& volume, const std::filesystem::path& path, bool compress = false);
 
-/// By extension: .nrrd / .nhdr, .nii / .nii.gz / .hdr / .img, .mha / .mhd, .vtk; raw files
-/// need readRaw.
+/// The point-data array `field` of a VTK XML ImageData file (.vti): by name, else the active
+/// scalars, else the first one-component array. ASCII, base64 ("binary") and appended data
+/// (raw or base64), zlib-compressed or not, either byte order, UInt32 or UInt64 headers, every
+/// numeric type; the Direction matrix; several pieces assembled over the WholeExtent. Uses
+/// expat for the XML (not VTK). FileError naming the file, the element and the problem.
+std::shared_ptr<SampledScalVolData> readVtiScalars(const std::filesystem::path& path, const std::string& field = "");
+
+/// By extension: .nrrd / .nhdr, .nii / .nii.gz / .hdr / .img, .mha / .mhd, .vtk, .vti; raw
+/// files need readRaw.
 std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path);
 
 /// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
 /// (temporary name, then rename). For tests, tools and round trips.
 void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& path);
 
+/// How the VTK XML writers store arrays: ASCII text, base64 inside the XML, or raw bytes in
+/// the appended section (the smallest and fastest; what ParaView writes by default).
+enum class VtkXmlFormat { Ascii, Binary, Appended };
+/// Writes a VTK XML ImageData file (.vti) ParaView opens: the grid (origin, spacing, Direction)
+/// and the samples as a float32 point array "values", zlib-compressed when `compress` (not for
+/// ASCII), atomically.
+void writeVti(const SampledScalVolData& volume, const std::filesystem::path& path,
+              VtkXmlFormat format = VtkXmlFormat::Appended, bool compress = true);
+
 /// The VECTORS array `field` (empty: the first) of a VTK legacy STRUCTURED_POINTS or
 /// STRUCTURED_GRID (curvilinear) file, ASCII or BINARY. FileError naming the file, the field
 /// and the problem otherwise.
 std::shared_ptr<SampledVectVolData> readVtkVectors(const std::filesystem::path& path,
                                                    const std::string& field = "");
+/// The vectors of a VTK XML file: ImageData (.vti) or StructuredGrid (.vts, curvilinear, with
+/// its Points), as readVtiScalars reads arrays (`field` by name, else the active vectors, else
+/// the first three-component array).
+std::shared_ptr<SampledVectVolData> readVtkXmlVectors(const std::filesystem::path& path, const std::string& field = "");
+/// By extension: .vtk (legacy), .vti, .vts.
+std::shared_ptr<SampledVectVolData> readVectorField(const std::filesystem::path& path, const std::string& field = "");
 /// A PLOT3D whole-grid pair: `xyz` holds ni nj nk (int32) then x, y, z of every point
 /// (float32), `q` holds ni nj nk, the four floats mach, alpha, reynolds, time, then density,
 /// x/y/z momentum and energy of every point; single block, 3D, no iblank, no Fortran record
@@ -106,5 +128,10 @@ std::shared_ptr<SampledVectVolData> readPlot3d(const std::filesystem::path& xyz,
 /// one VECTORS array named "velocity" (whole or not at all); InvalidArgument for a
 /// curvilinear or an oriented grid (the format has no direction matrix).
 void writeVtkVectors(const SampledVectVolData& field, const std::filesystem::path& path);
+/// Writes vector data as VTK XML: a regular grid as ImageData (.vti), a curvilinear one as a
+/// StructuredGrid (.vts) with float64 points; the vectors as the float32 array "velocity".
+/// InvalidArgument when the path's extension is the other one of the two.
+void writeVtkXmlVectors(const SampledVectVolData& field, const std::filesystem::path& path,
+                        VtkXmlFormat format = VtkXmlFormat::Appended, bool compress = true);
 
 }  // namespace smurf
