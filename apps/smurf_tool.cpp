@@ -96,7 +96,7 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
                       ->capture_default_str();
   cmd->add_option("--volume", a.volume,
                   "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd, .vtk or .vti file, or a raw file with --raw");
-  cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off or .stl");
+  cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off, .stl or .vtp");
   cmd->add_option("--stream", a.stream,
                   "Stream surface of a flow: a VTK vectors file (.vtk, .vti, .vts) or a built-in flow (abc, lorenz,\n"
                   "saddle, screw), with " + seedCurve + ", --time and --seeds");
@@ -208,7 +208,7 @@ struct CurvatureArgs {
   int threads = 0;
 };
 
-// `smurf curvature`: per-vertex curvature of a mesh file to CSV.
+// `smurf curvature`: per-vertex curvature of a mesh file to CSV, VTK XML PolyData or PLY.
 int runCurvature(const CurvatureArgs& a) {
   const smurf::CurvatureMethod method = smurf::parseCurvatureMethod(a.method);
   checkThreads(a.threads);
@@ -223,7 +223,10 @@ int runCurvature(const CurvatureArgs& a) {
   const smurf::MeshTopology topology(mesh);
   const smurf::MeshCurvature curvature = smurf::estimateCurvature(mesh, topology, normals, method);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  smurf::writeCurvatureCsv(curvature, a.output);
+  std::string ext = std::filesystem::path(a.output).extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".vtp" || ext == ".ply") smurf::writePolyData(smurf::curvaturePolyData(mesh, curvature), a.output);
+  else smurf::writeCurvatureCsv(curvature, a.output);
   std::istringstream notes(report.summary());
   for (std::string line; std::getline(notes, line);) {
     if (!line.empty()) std::cerr << "smurf: note: " << a.mesh << ": " << line << '\n';
@@ -236,6 +239,41 @@ int runCurvature(const CurvatureArgs& a) {
   return 0;
 }
 
+struct ExportArgs {
+  SurfaceArgs in;
+  std::string meshFile, output;
+  int threads = 0;
+};
+
+// `smurf export`: a stream surface or a mesh with its curvature (and a stream surface's s, t)
+// as VTK XML PolyData or PLY.
+int runExport(const ExportArgs& a) {
+  SurfaceArgs in = a.in;
+  if (!a.meshFile.empty()) {
+    if (!in.mesh.empty()) throw smurf::InvalidArgument("give the mesh file once (as the argument or --mesh)");
+    in.mesh = a.meshFile;
+  }
+  if (!in.volume.empty() || in.surfaceGiven || (in.mesh.empty() == in.stream.empty())) {
+    throw smurf::InvalidArgument("give one surface that has a mesh: a mesh file or --stream FLOW "
+                                 "(iso-surfaces and analytic surfaces are not meshed)");
+  }
+  checkThreads(a.threads);
+  smurf::setMaxThreads(a.threads);
+  const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed");
+  const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(made.get());
+  const smurf::PolySmurf& mesh = stream ? stream->mesh() : *made->asMesh();
+  smurf::PolyData data = smurf::curvaturePolyData(mesh.mesh(), mesh.curvature());
+  if (stream) {
+    data.addArray("s", 1, stream->surface().s);
+    data.addArray("t", 1, stream->surface().t);
+  }
+  smurf::writePolyData(data, a.output);
+  std::cerr << "smurf export: " << data.points.size() << " points, " << data.triangles.size() << " triangles, arrays";
+  for (const auto& arr : data.pointData) std::cerr << ' ' << arr.name;
+  std::cerr << '\n';
+  return 0;
+}
+
 struct LineArtArgs {
   SurfaceArgs in;
   std::string meshFile, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
@@ -245,6 +283,7 @@ struct LineArtArgs {
   double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
   double fieldScale = smurf::HatchingOptions{}.fieldScale, maxTurning = smurf::HatchingOptions{}.maxTurning;
   double minLength = 0.5;  // millimetres
+  std::string exportFile;  // strokes as polylines (.vtp / .ply)
   bool timing = false;
   bool noCross = false, noProgress = false, tone = false;
   std::string seeding = "view", visibility = "raycast";
@@ -309,6 +348,7 @@ int runLineArt(const LineArtArgs& a) {
   } else {
     smurf::writeImage(smurf::rasterize(strokes, w, h, a.width / 0.25), a.output);
   }
+  if (!a.exportFile.empty()) smurf::writePolyData(smurf::strokePolyData(strokes), a.exportFile);
   std::cerr << "smurf lineart: " << strokes.size() << " strokes\n";
   if (a.timing) {
     const auto t2 = std::chrono::steady_clock::now();
@@ -367,8 +407,10 @@ int main(int argc, char** argv) {
   CurvatureArgs c;
   auto* curv = app.add_subcommand(
       "curvature",
-      "Per-vertex principal curvatures and directions of a mesh (OBJ, PLY, OFF, STL) to CSV:\n"
-      "one row per vertex in file order, header k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary.\n"
+      "Per-vertex principal curvatures and directions of a mesh (OBJ, PLY, OFF, STL, VTP) to CSV:\n"
+      "one row per vertex in file order, header k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary; or, for\n"
+      "-o *.vtp / *.ply, the mesh with the point arrays Normals, k1, k2, mean, gaussian, d1, d2,\n"
+      "defined and boundary (ParaView, MeshLab).\n"
       "Signs: an outward-wound sphere of radius r has k1 = k2 = 1/r (meshes wound the other\n"
       "way round are turned outward first unless --keep-winding).");
   curv->add_option("mesh", c.mesh, "Mesh file")->required();
@@ -381,7 +423,20 @@ int main(int argc, char** argv) {
   curv->add_option("-j,--threads", c.threads, "Worker threads (0: all cores)")->capture_default_str();
   curv->add_flag("--keep-winding", c.keepWinding, "Do not turn inward-wound meshes outward");
   curv->add_flag("--area-weights", c.areaWeights, "Area-weighted vertex normals (default: angle)");
-  curv->add_option("-o,--output", c.output, "Output CSV file")->required();
+  curv->add_option("-o,--output", c.output, "Output file: .csv, .vtp or .ply")->required();
+  ExportArgs ex;
+  auto* exp = app.add_subcommand(
+      "export",
+      "Write a mesh or a stream surface with its per-vertex curvature (Normals, k1, k2, mean, gaussian,\n"
+      "d1, d2, defined, boundary; a stream surface also s and t) as VTK XML PolyData (.vtp, ParaView)\n"
+      "or PLY (.ply, MeshLab), chosen by the output's extension.\n"
+      "Examples: smurf export bunny.ply -o bunny.vtp\n"
+      "          smurf export --stream screw --seed 0.2,0,0:1.5,0,0 --time 3 -o helicoid.vtp");
+  exp->add_option("mesh", ex.meshFile, "Mesh file (OBJ, PLY, OFF, STL, VTP); or --mesh / --stream");
+  auto* expSurfaceOption = addSurfaceOptions(exp, ex.in, "--seed");
+  exp->add_option("-o,--output", ex.output, "Output file: .vtp or .ply")->required();
+  exp->add_option("-j,--threads", ex.threads, "Worker threads (0: all cores)")->capture_default_str();
+
   LineArtArgs la;
   auto* art = app.add_subcommand(
       "lineart",
@@ -391,7 +446,7 @@ int main(int argc, char** argv) {
       "kind) or, for other extensions, an image.\n"
       "Examples: smurf lineart bunny.ply -o bunny.svg\n"
       "          smurf lineart --volume lobster.raw --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 -o l.png");
-  art->add_option("mesh", la.meshFile, "Mesh file (OBJ, PLY, OFF, STL); or one of the surface options below");
+  art->add_option("mesh", la.meshFile, "Mesh file (OBJ, PLY, OFF, STL, VTP); or one of the surface options below");
   auto* artSurfaceOption = addSurfaceOptions(art, la.in, "--seed-curve");
   art->add_option("-o,--output", la.output, "Output: .svg, or an image file (.png, .exr, ...)")->required();
   art->add_option("--strokes", la.strokes, "Hatching strokes asked for (seed points, 1 to 5000000)")
@@ -449,6 +504,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   art->add_flag("--timing", la.timing, "Print the seconds spent making the surface, the strokes and the output");
+  art->add_option("--export", la.exportFile,
+                  "Also write the strokes as 3D polylines on the surface (.vtp or .ply) with the point arrays\n"
+                  "kind, width, image (pixel x, y) and stroke");
   art->add_option("--max-turning", la.maxTurning,
                   "Each half of a hatching stroke ends before it turns by more than this many degrees\n"
                   "(curls and loops are cut; 1e9: no limit)")
@@ -466,9 +524,11 @@ int main(int argc, char** argv) {
     }
     a.in.surfaceGiven = surfaceOption->count() > 0;
     la.in.surfaceGiven = artSurfaceOption->count() > 0;
+    ex.in.surfaceGiven = expSurfaceOption->count() > 0;
     if (render->parsed()) return runRender(a);
     if (curv->parsed()) return runCurvature(c);
     if (art->parsed()) return runLineArt(la);
+    if (exp->parsed()) return runExport(ex);
   } catch (const smurf::Error& e) {
     std::cerr << "smurf: error: " << e.what() << '\n';
     return 1;

@@ -210,6 +210,32 @@ void threads() {
   check(meanCurvature[0] > 0.0 && meanCurvature[1] > 0.0, "threads");
 }
 
+void files(const std::filesystem::path& out) {
+  // [files]
+  // Volumes come by extension (NRRD, NIfTI, MetaImage, VTK legacy and XML), with their
+  // index-to-world map; meshes, stream surfaces and strokes go out as VTK XML PolyData or PLY
+  // with named arrays, for ParaView and MeshLab.
+  Grid g;
+  g.size = {16, 16, 16};
+  g.spacing = Vec3(0.2);
+  g.origin = Vec3(-1.5);
+  std::vector<float> samples(g.sampleCount());
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 16; ++j)
+      for (int i = 0; i < 16; ++i) samples[g.index(i, j, k)] = float(glm::length(g.toWorld(Vec3(i, j, k))));
+  writeNifti(SampledScalVolData(g, samples, "distance"), out / "tour_distance.nii.gz");
+  const auto volume = readVolume(out / "tour_distance.nii.gz");
+  std::printf("NIfTI: %d x %d x %d samples from %.2f to %.2f\n", volume->grid().size[0], volume->grid().size[1],
+              volume->grid().size[2], volume->minValue(), volume->maxValue());
+  const auto sphere = PolySmurf::fromMesh(reference::icosphere(3, 1.0).mesh, "sphere");
+  PolyData data = curvaturePolyData(sphere->mesh(), sphere->curvature());  // Normals, k1, k2, ...
+  writeVtp(data, out / "tour_sphere.vtp");
+  std::printf("VTK XML: %zu points with %zu arrays\n", data.points.size(), data.pointData.size());
+  // [/files]
+  check(volume->samples() == samples && readVtp(out / "tour_sphere.vtp").array("k1")->values == data.array("k1")->values,
+        "files");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -224,6 +250,7 @@ int main(int argc, char** argv) try {
   sets();
   lineArt(out);
   threads();
+  files(out);
   if (failures) return 1;
   std::printf("api_tour: all sections answered as expected\n");
   return 0;

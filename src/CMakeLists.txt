@@ -28,19 +28,19 @@ endfunction()
 # core: rays, hit lists, points, curvature, sets; math; analytic surfaces.
 smurf_component(core
   SOURCES core/bounds.cpp core/curvature.cpp core/hit_list.cpp core/ray.cpp core/smurf.cpp
-          core/smurf_set.cpp core/vec.cpp core/atomic_write.cpp core/large_arrays.cpp
+          core/smurf_set.cpp core/vec.cpp core/atomic_write.cpp core/large_arrays.cpp core/reader_util.cpp core/vtk_xml.cpp core/poly_data.cpp
           math/scalar_function.cpp
           analytic/implicit_smurf.cpp analytic/parametric_smurf.cpp analytic/library.cpp
-  PUBLIC glm::glm)
+  PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
-  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/reader_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
-  PUBLIC smurf::core PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
+  PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
 # mesh: triangle meshes, Embree ray casting, mesh curvature.
 smurf_component(mesh
   SOURCES mesh/mesh_io.cpp mesh/poly_smurf.cpp mesh/poly_batches.cpp mesh/mesh_topology.cpp mesh/vertex_faces.cpp
-          mesh/mesh_geometry.cpp mesh/mesh_curvature.cpp mesh/height_fit.cpp mesh/curvature_csv.cpp mesh/reference_meshes.cpp
+          mesh/mesh_geometry.cpp mesh/mesh_curvature.cpp mesh/height_fit.cpp mesh/curvature_output.cpp mesh/reference_meshes.cpp
   PUBLIC smurf::core PRIVATE embree TBB::tbb)
 # stream: streamlines and stream surfaces (a pre-integrated stream surface is a mesh).
 smurf_component(stream
@@ -53,7 +53,7 @@ smurf_component(render
 # npr: curvature lines and line art (through any Smurf; the mesh path needs the mesh).
 smurf_component(npr
   SOURCES npr/curvature_lines.cpp npr/line_art.cpp npr/visibility.cpp npr/hatching.cpp npr/tone.cpp
-          npr/svg_writer.cpp npr/ink_raster.cpp npr/outlines.cpp npr/polyline.cpp
+          npr/svg_writer.cpp npr/line_export.cpp npr/ink_raster.cpp npr/outlines.cpp npr/polyline.cpp
   PUBLIC smurf::core smurf::mesh smurf::render PRIVATE TBB::tbb)
 # scene: JSON scene files of every kind of surface.
 smurf_component(scene

@@ -12,7 +12,10 @@ function(smurf_test name)
                        PROPERTIES ENVIRONMENT "SMURF_DATA_DIR=${SMURF_DATA_DIR}")
 endfunction()
 
-smurf_test(core_test core/core_test.cpp core/smurf_set_test.cpp core/api_test.cpp)
+smurf_test(core_test core/core_test.cpp core/smurf_set_test.cpp core/api_test.cpp core/poly_data_test.cpp)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(core_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(core_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smurf_test(math_test math/interval_test.cpp math/jet_test.cpp)
 smurf_test(implicit_test analytic/implicit_test.cpp)
 smurf_test(parametric_test analytic/parametric_test.cpp)
@@ -56,6 +59,18 @@ foreach(f nifti1_int16_sform.nii.gz meta_short.mhd pair_uint8.img vti_appended_z
 endforeach()
 add_test(NAME tool_stream_vts COMMAND $<TARGET_FILE:smurf_tool> render --stream ${PROJECT_SOURCE_DIR}/data/formats/vts_appended_zlib.vts
                                        --seed 1,0.5,1:1,2.5,1 --time 0.3 --size 64x64 --no-progress -o ${CMAKE_CURRENT_BINARY_DIR}/stream_vts.png)
+# Exports ParaView and MeshLab open: a stream surface with curvature and s, t; a VTK XML
+# mesh's curvature as PLY; line-art strokes as polylines.
+add_test(NAME tool_export_stream COMMAND $<TARGET_FILE:smurf_tool> export --stream screw --seed 0.2,0,0:1.5,0,0 --time 2
+                                         -o ${CMAKE_CURRENT_BINARY_DIR}/helicoid.vtp)
+set_tests_properties(tool_export_stream PROPERTIES
+  PASS_REGULAR_EXPRESSION "smurf export: [0-9]+ points, [0-9]+ triangles, arrays Normals k1 k2 mean gaussian d1 d2 defined boundary s t")
+add_test(NAME tool_curvature_ply COMMAND $<TARGET_FILE:smurf_tool> curvature ${PROJECT_SOURCE_DIR}/data/formats/vtp_binary.vtp
+                                         -o ${CMAKE_CURRENT_BINARY_DIR}/sphere_curvature.ply)
+add_test(NAME tool_export_volume_refused COMMAND $<TARGET_FILE:smurf_tool> export --volume x.nrrd --iso 1 -o x.vtp)
+set_tests_properties(tool_export_volume_refused PROPERTIES PASS_REGULAR_EXPRESSION "give one surface that has a mesh")
+add_test(NAME tool_lineart_export COMMAND $<TARGET_FILE:smurf_tool> lineart --surface torus --strokes 200 --no-progress
+                                          -o ${CMAKE_CURRENT_BINARY_DIR}/torus_art.svg --export ${CMAKE_CURRENT_BINARY_DIR}/torus_strokes.vtp)
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)
 set_tests_properties(tool_help PROPERTIES PASS_REGULAR_EXPRESSION "contour: the SMURF paper")
 
@@ -104,7 +119,6 @@ endif()
 smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
            volume/formats_test.cpp volume/vtk_xml_test.cpp)
 find_package(ZLIB REQUIRED)
-find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smurf_test(iso_test iso/iso_smurf_test.cpp)

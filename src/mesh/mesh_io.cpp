@@ -15,6 +15,7 @@
 #include "mesh_parse.h"
 #include "vertex_faces.h"
 #include "smurf/core/error.h"
+#include "smurf/core/poly_data.h"
 
 namespace smurf {
 namespace fs = std::filesystem;
@@ -604,7 +605,7 @@ TriangleMesh parseMesh(const std::string& text, std::string ext, const std::stri
     for (std::size_t i = 0; i < corners.size(); i += 3) faces.push_back({id[i], id[i + 1], id[i + 2]});
     report.weldedVertices = corners.size() - pos.size();
   } else {
-    fail(file, "unknown mesh format '" + ext + "' (use .obj, .ply, .off or .stl)");
+    fail(file, "unknown mesh format '" + ext + "' (use .obj, .ply, .off, .stl or .vtp)");
   }
   const std::size_t welded = report.weldedVertices;
   TriangleMesh mesh = validateMesh(std::move(pos), faces, file, report);
@@ -615,7 +616,16 @@ TriangleMesh parseMesh(const std::string& text, std::string ext, const std::stri
 }  // namespace detail
 
 TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
-  return detail::parseMesh(readAll(path), path.extension().string(), path.string(), report);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".vtp") {  // VTK XML PolyData: its polygons, through the same checks
+    PolyData data = readVtp(path);
+    Polygons faces;
+    faces.reserve(data.triangles.size());
+    for (const auto& t : data.triangles) faces.push_back({t[0], t[1], t[2]});
+    return validateMesh(std::move(data.points), faces, path.string(), report);
+  }
+  return detail::parseMesh(readAll(path), ext, path.string(), report);
 }
 
 }  // namespace smurf

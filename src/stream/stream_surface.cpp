@@ -293,4 +293,13 @@ StreamSurface buildStreamSurface(const VectVolData& field, const SeedCurve& seed
   return Builder(field, seed, options).run();
 }
 
+PolyData streamSurfacePolyData(const StreamSurface& surface) {
+  PolyData out;
+  out.points = surface.mesh.positions;
+  out.triangles = surface.mesh.triangles;
+  out.addArray("s", 1, surface.s);
+  out.addArray("t", 1, surface.t);
+  return out;
+}
+
 }  // namespace smurf

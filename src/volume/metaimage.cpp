@@ -11,7 +11,7 @@
 #include <zlib.h>
 
 #include "../core/atomic_write.h"
-#include "reader_util.h"
+#include "grid_util.h"
 #include "smurf/core/error.h"
 #include "smurf/volume/readers.h"
 

@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #include "../core/atomic_write.h"
-#include "reader_util.h"
+#include "grid_util.h"
 #include "vtk_array.h"
 #include "smurf/core/error.h"
 
@@ -24,32 +24,6 @@ namespace smurf {
 namespace fs = std::filesystem;
 
 using namespace detail;
-
-std::size_t voxelBytes(VoxelType t) {
-  switch (t) {
-    case VoxelType::UInt8: case VoxelType::Int8: return 1;
-    case VoxelType::Int16: case VoxelType::UInt16: return 2;
-    case VoxelType::Int32: case VoxelType::UInt32: case VoxelType::Float32: return 4;
-    case VoxelType::Int64: case VoxelType::UInt64: case VoxelType::Float64: return 8;
-  }
-  return 1;
-}
-
-VoxelType parseVoxelType(const std::string& name) {
-  const std::string n = lower(trim(name));
-  if (n == "uint8" || n == "uchar" || n == "unsigned char" || n == "uint8_t" || n == "unsigned_char") return VoxelType::UInt8;
-  if (n == "int8" || n == "signed char" || n == "int8_t" || n == "char") return VoxelType::Int8;
-  if (n == "int16" || n == "short" || n == "short int" || n == "signed short" || n == "signed short int" || n == "int16_t") return VoxelType::Int16;
-  if (n == "uint16" || n == "ushort" || n == "unsigned short" || n == "unsigned short int" || n == "uint16_t" || n == "unsigned_short") return VoxelType::UInt16;
-  if (n == "int32" || n == "int" || n == "signed int" || n == "int32_t") return VoxelType::Int32;
-  if (n == "uint32" || n == "uint" || n == "unsigned int" || n == "uint32_t" || n == "unsigned_int") return VoxelType::UInt32;
-  if (n == "int64" || n == "long long" || n == "long long int" || n == "signed long long" || n == "signed long long int" || n == "longlong" || n == "int64_t") return VoxelType::Int64;
-  if (n == "uint64" || n == "unsigned long long" || n == "unsigned long long int" || n == "ulonglong" || n == "uint64_t") return VoxelType::UInt64;
-  if (n == "float32" || n == "float") return VoxelType::Float32;
-  if (n == "float64" || n == "double") return VoxelType::Float64;
-  throw InvalidArgument("unknown voxel type '" + name +
-                        "'; use uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32 or float64");
-}
 
 RawFormat parseRawFormat(const std::string& spec) {
   std::vector<std::string> parts;

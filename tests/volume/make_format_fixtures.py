@@ -220,15 +220,58 @@ def vtk_xml():
         }
 
 
+def vtk_polydata():
+    import vtk
+    from vtk.util import numpy_support
+
+    sphere = vtk.vtkSphereSource()
+    sphere.SetThetaResolution(8)
+    sphere.SetPhiResolution(6)
+    sphere.Update()
+    mesh = sphere.GetOutput()
+    height = numpy_support.numpy_to_vtk(numpy_support.vtk_to_numpy(mesh.GetPoints().GetData())[:, 2].copy(), deep=True)
+    height.SetName("height")
+    mesh.GetPointData().AddArray(height)
+    lines = vtk.vtkCellArray()
+    lines.InsertNextCell(3, [0, 2, 3])
+    mesh.SetLines(lines)
+    for name, mode, compressed in (("vtp_appended_zlib.vtp", "Appended", True), ("vtp_binary.vtp", "Binary", False)):
+        w = vtk.vtkXMLPolyDataWriter()
+        w.SetFileName(os.path.join(out, name))
+        w.SetInputData(mesh)
+        getattr(w, "SetDataModeTo" + mode)()
+        w.SetCompressorTypeToZLib() if compressed else w.SetCompressorTypeToNone()
+        w.Write()
+        r = vtk.vtkXMLPolyDataReader()
+        r.SetFileName(os.path.join(out, name))
+        r.Update()
+        g = r.GetOutput()
+        polys = []
+        ids = vtk.vtkIdList()
+        g.GetPolys().InitTraversal()
+        while g.GetPolys().GetNextCell(ids):
+            polys.append([ids.GetId(k) for k in range(ids.GetNumberOfIds())])
+        expected_polydata[name] = {
+            "points": [float(x) for x in numpy_support.vtk_to_numpy(g.GetPoints().GetData()).ravel()],
+            "polys": polys,
+            "lines": [[0, 2, 3]],
+            "height": [float(x) for x in numpy_support.vtk_to_numpy(g.GetPointData().GetArray("height"))],
+            "Normals": [float(x) for x in numpy_support.vtk_to_numpy(g.GetPointData().GetArray("Normals")).ravel()],
+        }
+
+
 expected_vectors = {}
+expected_polydata = {}
 
 if __name__ == "__main__":
     nifti()
     metaimage()
     vtk_xml()
-    with open(os.path.join(out, "expected_vectors.json"), "w") as f:
-        json.dump(expected_vectors, f, indent=1)
-        f.write("\n")
+    vtk_polydata()
+    for name, table in (("expected_vectors.json", expected_vectors), ("expected_polydata.json", expected_polydata)):
+        with open(os.path.join(out, name), "w") as f:
+            json.dump(table, f, indent=1)
+            f.write("\n")
     with open(os.path.join(out, "expected.json"), "w") as f:
         json.dump(expected, f, indent=1)
         f.write("\n")

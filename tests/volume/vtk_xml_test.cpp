@@ -152,7 +152,7 @@ TEST_F(VtkXml, HostileFiles) {
       {"few.vti", vti(asciiPiece("0 2 0 1 0 1", "0 1 2 3 4 5 6 7 8 9 10")), "DataArray: 11 numbers; the extent needs 12"},
       {"many.vti", vti(asciiPiece("0 2 0 1 0 1", "0 1 2 3 4 5 6 7 8 9 10 11 12")), "DataArray: more numbers than the extent's 12"},
       {"word.vti", vti(asciiPiece("0 2 0 1 0 1", "0 1 2 3 4 5 6 7 8 9 10 eleven")), "'eleven' is not a number"},
-      {"nan.vti", vti(asciiPiece("0 2 0 1 0 1", "0 1 2 3 4 5 6 7 8 9 10 nan")), "'nan' is not a number"},
+      {"nan.vti", vti(asciiPiece("0 2 0 1 0 1", "0 1 2 3 4 5 6 7 8 9 10 nan")), "data: sample 11 is not finite"},
       {"string.vti", vti(asciiPiece("0 2 0 1 0 1", "a", "type=\"String\" Name=\"d\"")), "type 'String' is not a numeric type"},
       {"notype.vti", vti(asciiPiece("0 2 0 1 0 1", "1", "Name=\"d\"")), "DataArray: no type"},
       {"format.vti", vti("<Piece Extent=\"0 2 0 1 0 1\"><PointData><DataArray type=\"UInt8\" format=\"hex\"/></PointData></Piece>"), "format 'hex' is not ascii, binary or appended"},

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "smurf/core/curvature.h"
+#include "smurf/core/poly_data.h"
 #include "smurf/mesh/mesh_io.h"
 #include "smurf/mesh/mesh_topology.h"
 
@@ -93,5 +94,10 @@ double meanEdgeLength(const TriangleMesh& mesh);
 /// significant digits). Undefined (isolated) vertices get `nan` in every curvature column.
 /// The file appears whole or not at all; FileError names it otherwise.
 void writeCurvatureCsv(const MeshCurvature& curvature, const std::filesystem::path& path);
+/// The mesh with its curvature as named point arrays, for writeVtp / writePly (ParaView,
+/// MeshLab): Normals (3, the estimator's frame normal), k1, k2, mean, gaussian, d1 and d2 (3
+/// each, the principal directions), defined and boundary (0 or 1). Undefined (isolated)
+/// vertices get NaN in every curvature array. InvalidArgument for a field of another mesh.
+PolyData curvaturePolyData(const TriangleMesh& mesh, const MeshCurvature& curvature);
 
 }  // namespace smurf

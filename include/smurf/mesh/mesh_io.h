@@ -38,8 +38,9 @@ struct MeshReport {
   std::string summary() const;
 };
 
-/// Reads a mesh by its extension (.obj, .ply, .off, .stl), triangulates polygons, removes
-/// degenerate and duplicate faces and counts the other defects into `report`.
+/// Reads a mesh by its extension (.obj, .ply, .off, .stl, .vtp: VTK XML PolyData's polygons),
+/// triangulates polygons, removes degenerate and duplicate faces and counts the other defects
+/// into `report`.
 TriangleMesh readMesh(const std::filesystem::path& path, MeshReport& report);
 
 /// Validates and repairs triangles made in code the same way (name is used in messages).

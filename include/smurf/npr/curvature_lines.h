@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "smurf/core/poly_data.h"
 #include "smurf/mesh/poly_smurf.h"
 
 namespace smurf {
@@ -64,6 +65,11 @@ struct CurvatureLine {
   double length = 0.0;
   LineStop stop = LineStop::Length;
 };
+
+/// Lines of curvature as polylines for writeVtp / writePly, with the point arrays line (the
+/// index in `lines`) and arc_length (world length from the line's start). Lines of fewer than 2
+/// points are left out.
+PolyData curvatureLinePolyData(const std::vector<CurvatureLine>& lines);
 
 /// Traces the line of curvature from `start`, a point of face `face`, leaving in the
 /// direction of the principal direction closest to `heading` (the sign is chosen by it).

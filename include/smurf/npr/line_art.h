@@ -211,6 +211,13 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const st
 /// Outlines narrower than the spacing can be missed.
 std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& options = {});
 
+/// The strokes as polylines for writeVtp / writePly (ParaView, Blender): each stroke's surface
+/// points (or, for a stroke without them, its picture points at z = 0) with the point arrays
+/// kind (0 hatching, 1 silhouette, 2 boundary), width (the stroke's width factor), image (2:
+/// pixel x, y) and stroke (its index in `strokes`). Strokes of fewer than 2 points are left
+/// out.
+PolyData strokePolyData(const std::vector<Stroke>& strokes);
+
 /// Writes strokes as SVG: width x height pixels mapped to `millimetresPerPixel`, polylines
 /// with round caps, `strokeWidth` in millimetres (silhouettes and boundaries 1.8 times as
 /// wide; Stroke::widths are not kept), one <g> per kind. Within a kind the strokes are

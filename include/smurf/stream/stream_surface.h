@@ -14,6 +14,7 @@
 #include <functional>
 #include <vector>
 
+#include "smurf/core/poly_data.h"
 #include "smurf/mesh/mesh_io.h"
 #include "smurf/stream/streamline.h"
 
@@ -65,6 +66,10 @@ struct StreamSurface {
   std::size_t tears = 0;      ///< front links torn (neighbours that could not be joined)
   std::size_t stopped = 0;    ///< streamlines ended early (left the domain, critical point)
 };
+
+/// The surface's mesh with the point arrays s (seed parameter) and t (time) for writeVtp /
+/// writePly (ParaView, MeshLab).
+PolyData streamSurfacePolyData(const StreamSurface& surface);
 
 /// Builds the surface swept by the seed curve's points through `field` for maxTime.
 /// Throws InvalidArgument for bad options or a seed curve that gives non-finite points.

@@ -13,19 +13,12 @@
 #include <memory>
 #include <string>
 
+#include "smurf/core/poly_data.h"
+#include "smurf/core/scalar_types.h"
 #include "smurf/volume/scal_vol_data.h"
 #include "smurf/volume/vect_vol_data.h"
 
 namespace smurf {
-
-enum class VoxelType { UInt8, Int8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
-enum class Endian { Little, Big };
-
-/// Bytes per voxel of a type.
-std::size_t voxelBytes(VoxelType t);
-/// "uint8", "int16", "uint16", "float32", ... (also NRRD's and VTK's spellings: "uchar",
-/// "unsigned short", "float", "double", ...); throws InvalidArgument.
-VoxelType parseVoxelType(const std::string& name);
 
 /// The layout of a headerless raw file.
 struct RawFormat {
@@ -96,9 +89,6 @@ std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path
 /// (temporary name, then rename). For tests, tools and round trips.
 void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& path);
 
-/// How the VTK XML writers store arrays: ASCII text, base64 inside the XML, or raw bytes in
-/// the appended section (the smallest and fastest; what ParaView writes by default).
-enum class VtkXmlFormat { Ascii, Binary, Appended };
 /// Writes a VTK XML ImageData file (.vti) ParaView opens: the grid (origin, spacing, Direction)
 /// and the samples as a float32 point array "values", zlib-compressed when `compress` (not for
 /// ASCII), atomically.

@@ -1,7 +1,7 @@
 #pragma once
-// What every volume reader needs (internal): messages that name the file and the field,
-// strict decimal numbers, bounded reads, voxel conversion, zlib/gzip inflation that grows
-// only as data arrives, and the grid of three index-axis steps.
+// What every file reader needs (internal): messages that name the file and the field,
+// strict decimal numbers, bounded reads, conversion of binary numbers, and zlib/gzip
+// inflation that grows only as data arrives.
 
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "smurf/volume/readers.h"
+#include "smurf/core/scalar_types.h"
+#include "smurf/core/vec.h"
 
 typedef struct z_stream_s z_stream;
 
@@ -43,8 +44,6 @@ std::vector<unsigned char> readBytes(const std::filesystem::path& path, std::uin
 // The first `limit` bytes of a file (all of a shorter one).
 std::string readText(const std::filesystem::path& path, std::size_t limit);
 
-// The data size in bytes of a grid of a voxel type (the grid validated, so no overflow).
-std::size_t dataBytes(const std::filesystem::path& path, const Grid& g, VoxelType t);
 // `count` voxels of type t and byte order e from p, as T (float: integers up to 16 bits and
 // float32 exactly, wider types rounded; double: all but 64-bit integers beyond 2^53 exactly).
 // Instantiated for float and double.
@@ -53,18 +52,6 @@ std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t,
 inline std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   return convertTo<float>(p, count, t, e);
 }
-// The volume of these samples, named by the file; a non-finite sample is a FileError.
-std::shared_ptr<SampledScalVolData> makeVolume(const std::filesystem::path& path, const Grid& grid,
-                                               std::vector<float> samples);
-// Sets the grid's spacing and direction from the world steps of the index axes (the columns
-// of an index-to-world matrix): a zero or non-finite step is a FileError naming `field`.
-// Steps along the positive world axes give exactly the axis-aligned grid (no rounding).
-void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const std::filesystem::path& path, const std::string& field);
-
-// The same index-to-world map with unit direction columns, their lengths moved into the
-// spacing (what the formats that store directions and spacings apart write).
-Grid withUnitDirections(const Grid& grid);
-
 // zlib or gzip data (detected from its first bytes; concatenated gzip members are read on),
 // inflated a piece at a time. The output grows as data actually arrives: a header that claims
 // more than the stream holds allocates no more than the stream gives.

@@ -1,4 +1,4 @@
-// What every volume reader needs (see reader_util.h).
+// What every file reader needs (see reader_util.h), and the scalar types of scalar_types.h.
 
 #include "reader_util.h"
 
@@ -16,7 +16,37 @@
 
 #include "smurf/core/error.h"
 
-namespace smurf::detail {
+namespace smurf {
+using detail::lower;
+using detail::trim;
+
+std::size_t voxelBytes(VoxelType t) {
+  switch (t) {
+    case VoxelType::UInt8: case VoxelType::Int8: return 1;
+    case VoxelType::Int16: case VoxelType::UInt16: return 2;
+    case VoxelType::Int32: case VoxelType::UInt32: case VoxelType::Float32: return 4;
+    case VoxelType::Int64: case VoxelType::UInt64: case VoxelType::Float64: return 8;
+  }
+  return 1;
+}
+
+VoxelType parseVoxelType(const std::string& name) {
+  const std::string n = lower(trim(name));
+  if (n == "uint8" || n == "uchar" || n == "unsigned char" || n == "uint8_t" || n == "unsigned_char") return VoxelType::UInt8;
+  if (n == "int8" || n == "signed char" || n == "int8_t" || n == "char") return VoxelType::Int8;
+  if (n == "int16" || n == "short" || n == "short int" || n == "signed short" || n == "signed short int" || n == "int16_t") return VoxelType::Int16;
+  if (n == "uint16" || n == "ushort" || n == "unsigned short" || n == "unsigned short int" || n == "uint16_t" || n == "unsigned_short") return VoxelType::UInt16;
+  if (n == "int32" || n == "int" || n == "signed int" || n == "int32_t") return VoxelType::Int32;
+  if (n == "uint32" || n == "uint" || n == "unsigned int" || n == "uint32_t" || n == "unsigned_int") return VoxelType::UInt32;
+  if (n == "int64" || n == "long long" || n == "long long int" || n == "signed long long" || n == "signed long long int" || n == "longlong" || n == "int64_t") return VoxelType::Int64;
+  if (n == "uint64" || n == "unsigned long long" || n == "unsigned long long int" || n == "ulonglong" || n == "uint64_t") return VoxelType::UInt64;
+  if (n == "float32" || n == "float") return VoxelType::Float32;
+  if (n == "float64" || n == "double") return VoxelType::Float64;
+  throw InvalidArgument("unknown voxel type '" + name +
+                        "'; use uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32 or float64");
+}
+
+namespace detail {
 namespace fs = std::filesystem;
 
 std::string lower(std::string s) {
@@ -124,12 +154,6 @@ std::string readText(const fs::path& path, std::size_t limit) {
   return s;
 }
 
-// The data size in bytes of a grid of a voxel type, refusing overflow.
-std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
-  g.validate("'" + path.string() + "' sizes");
-  return g.sampleCount() * voxelBytes(t);
-}
-
 template <class T>
 std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   std::vector<T> out(count);
@@ -156,16 +180,6 @@ std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t,
 template std::vector<float> convertTo<float>(const unsigned char*, std::size_t, VoxelType, Endian);
 template std::vector<double> convertTo<double>(const unsigned char*, std::size_t, VoxelType, Endian);
 
-std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
-                                        std::vector<float> samples) {
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!std::isfinite(samples[i])) {
-      fail(path, "data", "sample " + std::to_string(i) + " is not finite");
-    }
-  }
-  return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
-}
-
 std::vector<double> numbers(const fs::path& path, const std::string& field, const std::string& text,
                             std::size_t want) {
   std::istringstream s(text);
@@ -183,30 +197,6 @@ long long integer(const fs::path& path, const std::string& field, double value, 
     fail(path, field, printNumber(value) + " is not an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
   }
   return static_cast<long long>(value);
-}
-
-void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const fs::path& path, const std::string& field) {
-  bool axes = true;
-  for (int a = 0; a < 3; ++a) {
-    grid.spacing[a] = glm::length(steps[a]);
-    if (!(grid.spacing[a] > 0.0) || !std::isfinite(grid.spacing[a])) {
-      fail(path, field, "axis " + std::to_string(a) + (grid.spacing[a] == 0.0 ? " has a zero step" : " has a step that is not finite"));
-    }
-    grid.direction[a] = steps[a] / grid.spacing[a];
-    for (int b = 0; b < 3; ++b) axes = axes && (a == b ? steps[a][b] > 0.0 : steps[a][b] == 0.0);
-  }
-  if (axes) grid.direction = glm::dmat3(1.0);
-}
-
-Grid withUnitDirections(const Grid& grid) {
-  Grid g = grid;
-  if (g.axisAligned()) return g;
-  for (int a = 0; a < 3; ++a) {
-    const double length = glm::length(grid.direction[a]);
-    g.spacing[a] = grid.spacing[a] * length;
-    g.direction[a] = grid.direction[a] / length;
-  }
-  return g;
 }
 
 namespace {
@@ -285,4 +275,5 @@ std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsign
   return out;
 }
 
-}  // namespace smurf::detail
+}  // namespace detail
+}  // namespace smurf

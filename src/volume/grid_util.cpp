@@ -1,0 +1,50 @@
+// Grids and volumes as the volume readers make them (see grid_util.h).
+
+#include "grid_util.h"
+
+#include <cmath>
+
+namespace smurf::detail {
+namespace fs = std::filesystem;
+
+// The data size in bytes of a grid of a voxel type, refusing overflow.
+std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
+  g.validate("'" + path.string() + "' sizes");
+  return g.sampleCount() * voxelBytes(t);
+}
+
+std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
+                                        std::vector<float> samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!std::isfinite(samples[i])) {
+      fail(path, "data", "sample " + std::to_string(i) + " is not finite");
+    }
+  }
+  return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
+}
+
+void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const fs::path& path, const std::string& field) {
+  bool axes = true;
+  for (int a = 0; a < 3; ++a) {
+    grid.spacing[a] = glm::length(steps[a]);
+    if (!(grid.spacing[a] > 0.0) || !std::isfinite(grid.spacing[a])) {
+      fail(path, field, "axis " + std::to_string(a) + (grid.spacing[a] == 0.0 ? " has a zero step" : " has a step that is not finite"));
+    }
+    grid.direction[a] = steps[a] / grid.spacing[a];
+    for (int b = 0; b < 3; ++b) axes = axes && (a == b ? steps[a][b] > 0.0 : steps[a][b] == 0.0);
+  }
+  if (axes) grid.direction = glm::dmat3(1.0);
+}
+
+Grid withUnitDirections(const Grid& grid) {
+  Grid g = grid;
+  if (g.axisAligned()) return g;
+  for (int a = 0; a < 3; ++a) {
+    const double length = glm::length(grid.direction[a]);
+    g.spacing[a] = grid.spacing[a] * length;
+    g.direction[a] = grid.direction[a] / length;
+  }
+  return g;
+}
+
+}  // namespace smurf::detail

@@ -1,0 +1,28 @@
+#pragma once
+// Grids and volumes as the volume readers make them (internal).
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../core/reader_util.h"
+#include "smurf/volume/readers.h"
+
+namespace smurf::detail {
+
+// The data size in bytes of a grid of a voxel type (the grid validated, so no overflow).
+std::size_t dataBytes(const std::filesystem::path& path, const Grid& g, VoxelType t);
+// The volume of these samples, named by the file; a non-finite sample is a FileError.
+std::shared_ptr<SampledScalVolData> makeVolume(const std::filesystem::path& path, const Grid& grid,
+                                               std::vector<float> samples);
+// Sets the grid's spacing and direction from the world steps of the index axes (the columns
+// of an index-to-world matrix): a zero or non-finite step is a FileError naming `field`.
+// Steps along the positive world axes give exactly the axis-aligned grid (no rounding).
+void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const std::filesystem::path& path, const std::string& field);
+
+// The same index-to-world map with unit direction columns, their lengths moved into the
+// spacing (what the formats that store directions and spacings apart write).
+Grid withUnitDirections(const Grid& grid);
+
+}  // namespace smurf::detail
