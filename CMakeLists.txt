@@ -102,6 +102,11 @@ if(TARGET smurf_tool)
 endif()
 set(SMURF_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smurf)
 install(EXPORT smurfTargets NAMESPACE smurf:: DESTINATION ${SMURF_CMAKE_DIR})
+if(SMURF_HAVE_GDCM)
+  set(SMURF_HAVE_GDCM_CONFIG TRUE)
+else()
+  set(SMURF_HAVE_GDCM_CONFIG FALSE)
+endif()
 configure_package_config_file(cmake/smurfConfig.cmake.in
   "${PROJECT_BINARY_DIR}/smurfConfig.cmake" INSTALL_DESTINATION ${SMURF_CMAKE_DIR})
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/smurfConfigVersion.cmake"

@@ -95,7 +95,8 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
   auto* surface = cmd->add_option("-s,--surface", a.surface, "Built-in analytic surface (see 'smurf surfaces')")
                       ->capture_default_str();
   cmd->add_option("--volume", a.volume,
-                  "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd, .vtk or .vti file, or a raw file with --raw");
+                  "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd, .vtk or .vti file, a DICOM\n"
+                  "series' folder, or a raw file with --raw");
   cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off, .stl or .vtp");
   cmd->add_option("--stream", a.stream,
                   "Stream surface of a flow: a VTK vectors file (.vtk, .vti, .vts) or a built-in flow (abc, lorenz,\n"

@@ -34,9 +34,20 @@ smurf_component(core
   PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
-  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
   PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
+# DICOM series through GDCM (Debian libgdcm-dev), when it is installed: optional at build
+# time (readDicomSeries says how to get it otherwise); the setup script installs it.
+find_package(GDCM CONFIG QUIET)
+if(GDCM_FOUND AND TARGET gdcmMSFF)
+  target_compile_definitions(smurf_volume PRIVATE SMURF_HAVE_GDCM)
+  target_link_libraries(smurf_volume PRIVATE gdcmMSFF)
+  set(SMURF_HAVE_GDCM ON PARENT_SCOPE)
+  message(STATUS "smurf: DICOM series through GDCM ${GDCM_VERSION}")
+else()
+  message(STATUS "smurf: GDCM not found; DICOM series cannot be read (Debian: libgdcm-dev)")
+endif()
 # mesh: triangle meshes, Embree ray casting, mesh curvature.
 smurf_component(mesh
   SOURCES mesh/mesh_io.cpp mesh/poly_smurf.cpp mesh/poly_batches.cpp mesh/mesh_topology.cpp mesh/vertex_faces.cpp

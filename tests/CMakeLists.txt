@@ -117,7 +117,7 @@ if(SMURF_BUILD_EXAMPLES)
 endif()
 
 smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
-           volume/formats_test.cpp volume/vtk_xml_test.cpp)
+           volume/formats_test.cpp volume/vtk_xml_test.cpp volume/dicom_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -210,7 +210,8 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
     return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
   }, py::arg("path"), py::arg("raw") = "", R"doc(
 Reads a volume by extension: NRRD (.nrrd, .nhdr; raw and gzip), NIfTI-1/2 (.nii, .nii.gz, a
-.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk) and VTK XML image data (.vti), or a
+.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk), VTK XML image data (.vti) and DICOM series (a
+folder), or a
 headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
 raw="301x324x56:uint8:little:1,1,1.4".)doc");
 

@@ -151,6 +151,7 @@ std::string readText(const fs::path& path, std::size_t limit) {
   if (!in) fail(path, "", "cannot open for reading");
   std::string s(std::min<std::uintmax_t>(size, limit), '\0');
   in.read(s.data(), std::streamsize(s.size()));
+  if (in.gcount() != std::streamsize(s.size())) fail(path, "", "read error (the file changed while it was read?)");
   return s;
 }
 

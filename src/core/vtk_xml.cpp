@@ -134,16 +134,16 @@ std::uint64_t headerInteger(const VtkXmlFile& f, const unsigned char* p) {
 }
 
 // The `bytes` bytes of an array's data from its binary form at p (header first), size bytes
-// available.
-std::vector<unsigned char> unpack(const VtkXmlFile& f, const std::string& what, const unsigned char* p, std::size_t size,
-                                  std::size_t bytes) {
+// available: inflated into `out` when compressed, else a pointer into p itself (no copy).
+const unsigned char* unpack(const VtkXmlFile& f, const std::string& what, const unsigned char* p, std::size_t size,
+                            std::size_t bytes, std::vector<unsigned char>& out) {
   const std::size_t h = f.headerBytes;
   if (!f.zlib) {
     if (size < h) fail(f.path, what, "the data ends inside its header");
     const std::uint64_t count = headerInteger(f, p);
     if (count != bytes) fail(f.path, what, "holds " + std::to_string(count) + " bytes; the extent needs " + std::to_string(bytes));
     if (size - h < bytes) fail(f.path, what, "the data ends after " + std::to_string(size - h) + " of its " + std::to_string(bytes) + " bytes");
-    return std::vector<unsigned char>(p + h, p + h + bytes);
+    return p + h;
   }
   if (size < 3 * h) fail(f.path, what, "the data ends inside its compression header");
   const std::uint64_t blocks = headerInteger(f, p), blockSize = headerInteger(f, p + h), last = headerInteger(f, p + 2 * h);
@@ -155,7 +155,7 @@ std::vector<unsigned char> unpack(const VtkXmlFile& f, const std::string& what, 
   }
   if ((size - 3 * h) / h < blocks) fail(f.path, what, "the data ends inside its compression header");
   std::size_t at = std::size_t(3 * h + blocks * h);
-  std::vector<unsigned char> out;  // grows as the blocks inflate (no reserve on the header's word)
+  out.clear();  // grows as the blocks inflate (no reserve on the header's word)
   for (std::uint64_t b = 0; b < blocks; ++b) {
     const std::uint64_t packed = headerInteger(f, p + 3 * h + b * h);
     if (packed > size - at) fail(f.path, what, "block " + std::to_string(b) + " runs past the end of the data");
@@ -165,7 +165,7 @@ std::vector<unsigned char> unpack(const VtkXmlFile& f, const std::string& what, 
     out.insert(out.end(), part.begin(), part.end());
     at += std::size_t(packed);
   }
-  return out;
+  return out.data();
 }
 
 std::string base64Text(const unsigned char* p, std::size_t n) {
@@ -227,9 +227,7 @@ VtkXmlFile openVtkXml(const fs::path& path) {
   VtkXmlFile f;
   f.path = path;
   {
-    const auto size = fileSize(path);
-    const auto data = readBytes(path, 0, std::size_t(size));
-    f.bytes.assign(data.begin(), data.end());
+    f.bytes = readText(path, std::size_t(fileSize(path)));
   }
   // Raw appended data is not XML: the parser sees the file up to <AppendedData ...>, closed.
   std::string xml;
@@ -298,10 +296,11 @@ std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_
     return out;
   }
   const std::size_t bytes = count * voxelBytes(type);
-  std::vector<unsigned char> data;
+  std::vector<unsigned char> decoded, inflated;
+  const unsigned char* data = nullptr;
   if (format == "binary") {
-    const auto decoded = base64(f.path, what, array.text.data(), array.text.size());
-    data = unpack(f, what, decoded.data(), decoded.size(), bytes);
+    decoded = base64(f.path, what, array.text.data(), array.text.size());
+    data = unpack(f, what, decoded.data(), decoded.size(), bytes, inflated);
   } else if (format == "appended") {
     if (!f.appended) fail(f.path, what, "format appended, but the file has no <AppendedData>");
     const std::string* offsetText = array.attribute("offset");
@@ -309,15 +308,15 @@ std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_
     const auto offset = std::size_t(integer(f.path, what + " offset", parseNumber(f.path, what + " offset", *offsetText), 0,
                                             (long long)f.appendedSize));
     if (f.appendedBase64) {
-      const auto decoded = base64(f.path, what, f.appended + offset, f.appendedSize - offset);
-      data = unpack(f, what, decoded.data(), decoded.size(), bytes);
+      decoded = base64(f.path, what, f.appended + offset, f.appendedSize - offset);
+      data = unpack(f, what, decoded.data(), decoded.size(), bytes, inflated);
     } else {
-      data = unpack(f, what, reinterpret_cast<const unsigned char*>(f.appended) + offset, f.appendedSize - offset, bytes);
+      data = unpack(f, what, reinterpret_cast<const unsigned char*>(f.appended) + offset, f.appendedSize - offset, bytes, inflated);
     }
   } else {
     fail(f.path, what, "format '" + format + "' is not ascii, binary or appended");
   }
-  return convertTo<T>(data.data(), count, type, f.endian);
+  return convertTo<T>(data, count, type, f.endian);
 }
 
 template std::vector<float> arrayValues<float>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);

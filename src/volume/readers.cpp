@@ -367,6 +367,8 @@ std::shared_ptr<SampledScalVolData> readVtkScalars(const fs::path& path, const s
 }
 
 std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return readDicomSeries(path);
   std::string name = lower(path.filename().string());
   if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
   const std::string ext = lower(fs::path(name).extension().string());

@@ -1,5 +1,6 @@
-// NIfTI and MetaImage: files written by other projects (data/formats/, made by
-// make_format_fixtures.py with nibabel and VTK) read as those projects read them, round trips
+// NIfTI, MetaImage, VTK XML image data and DICOM series: files written by other projects
+// (data/formats/, made by make_format_fixtures.py with nibabel, VTK, pydicom and GDCM) read as
+// those projects read them (DICOM: at the positions the standard's formula gives), round trips
 // through smurf's writers, every datatype and byte order, the layout variants, and tables of
 // hostile files that must give a FileError naming the file and the field.
 
@@ -57,6 +58,7 @@ TEST(FormatFixtures, ReadAsNibabelAndVtkReadThem) {
   ASSERT_GE(expected.size(), 6u);
   for (const auto& [name, e] : expected.items()) {
     SCOPED_TRACE(name);
+    if (fs::is_directory(kFixtures / name) && !dicomSupported()) continue;  // dicom_test checks the message
     const auto volume = readVolume(kFixtures / name);
     const Grid& g = volume->grid();
     const auto size = e["size"].get<std::vector<int>>();

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Writes the small volume files of data/formats/ with other projects' writers (nibabel for
-NIfTI, VTK for MetaImage and VTK XML) and, in expected.json, those projects' own reading of
+NIfTI, VTK for MetaImage and VTK XML, pydicom and GDCM's gdcmconv for DICOM) and, in expected.json, those projects' own reading of
 each file: the index-to-world matrix and every voxel value. The reader tests compare smurf's
 reading with these, so each format is checked against an independent implementation.
 
-Run by developers when a fixture is added (Debian: python3-nibabel python3-vtk9):
+Run by developers when a fixture is added (Debian: python3-nibabel python3-vtk9
+python3-pydicom libgdcm-tools):
     /usr/bin/python3 tests/volume/make_format_fixtures.py data/formats
 The tests only read the committed files; they need neither package.
 """
@@ -260,6 +261,76 @@ def vtk_polydata():
         }
 
 
+def dicom():
+    """A CT series of 5 oblique slices (6 columns x 4 rows, int16, rescale slope 2, intercept
+    -1024), written slice by slice with pydicom; then the same series converted by GDCM's
+    gdcmconv to JPEG lossless and RLE. The expected world positions follow the standard's
+    formula: P(c, r) = ImagePositionPatient + X * colSpacing * c + Y * rowSpacing * r, with X, Y
+    the ImageOrientationPatient's row and column directions and PixelSpacing = (row spacing,
+    column spacing)."""
+    import subprocess
+    import pydicom
+    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+
+    cols, rows, slices = 6, 4, 5
+    X = rotation((0, 0, 1), 20) @ np.array([1.0, 0, 0])
+    Y = rotation((0, 0, 1), 20) @ rotation((1, 0, 0), 10) @ np.array([0, 1.0, 0])
+    normal = np.cross(X, Y)
+    row_spacing, col_spacing, slice_spacing = 0.7, 0.45, 1.25
+    origin = np.array([-30.0, 12.5, 100.0])
+    study = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
+    stored = np.zeros((slices, rows, cols), np.int16)
+    # The series, written in a shuffled order with names that do not sort by position (the
+    # reader sorts); then two slices of another series (for the reader's mixed-series error).
+    for folder, order in (("dicom_ct", (3, 0, 4, 1, 2)), ("dicom_other_series", (0, 1))):
+        series = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
+        folder = os.path.join(out, folder)
+        os.makedirs(folder, exist_ok=True)
+        for n, k in enumerate(order):
+            meta = FileMetaDataset()
+            meta.MediaStorageSOPClassUID = "1.2.840.10008.5.1.4.1.1.2"
+            meta.MediaStorageSOPInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
+            meta.TransferSyntaxUID = ExplicitVRLittleEndian
+            ds = Dataset()
+            ds.file_meta = meta
+            ds.SOPClassUID = meta.MediaStorageSOPClassUID
+            ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
+            ds.Modality = "CT"
+            ds.PatientName = "Phantom^Fixture"
+            ds.StudyInstanceUID = study
+            ds.SeriesInstanceUID = series
+            ds.InstanceNumber = n + 1
+            ds.ImagePositionPatient = [float(v) for v in origin + normal * slice_spacing * k]
+            ds.ImageOrientationPatient = [float(v) for v in np.concatenate([X, Y])]
+            ds.PixelSpacing = [row_spacing, col_spacing]
+            ds.SliceThickness = 5.0  # deliberately wrong, as scanners often write it
+            ds.Rows, ds.Columns = rows, cols
+            ds.SamplesPerPixel = 1
+            ds.PhotometricInterpretation = "MONOCHROME2"
+            ds.BitsAllocated, ds.BitsStored, ds.HighBit, ds.PixelRepresentation = 16, 16, 15, 1
+            ds.RescaleSlope, ds.RescaleIntercept = 2, -1024
+            r, c = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
+            image = (c + 10 * r + 100 * k - 40).astype(np.int16)
+            stored[k] = image
+            ds.PixelData = image.tobytes()
+            ds.is_little_endian, ds.is_implicit_VR = True, False
+            ds.save_as(os.path.join(folder, "IM%04d" % (7 * n + 3)), write_like_original=False)
+    world = affine(np.column_stack([X * col_spacing, Y * row_spacing, normal * slice_spacing]), origin)
+    values = (2.0 * stored - 1024).transpose(2, 1, 0)  # [c, r, k]: x fastest
+    global SIZE
+    size, SIZE = SIZE, (cols, rows, slices)
+    folder = os.path.join(out, "dicom_ct")
+    for name, option in (("dicom_ct", None), ("dicom_ct_jpegls", "--jpegls"), ("dicom_ct_rle", "--rle")):
+        if option:
+            target = os.path.join(out, name)
+            os.makedirs(target, exist_ok=True)
+            for f in sorted(os.listdir(folder)):
+                subprocess.run(["gdcmconv", option, os.path.join(folder, f), os.path.join(target, f)], check=True)
+        record(name, world, values)
+    SIZE = size
+
+
 expected_vectors = {}
 expected_polydata = {}
 
@@ -268,6 +339,7 @@ if __name__ == "__main__":
     metaimage()
     vtk_xml()
     vtk_polydata()
+    dicom()
     for name, table in (("expected_vectors.json", expected_vectors), ("expected_polydata.json", expected_polydata)):
         with open(os.path.join(out, name), "w") as f:
             json.dump(table, f, indent=1)

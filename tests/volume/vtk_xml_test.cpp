@@ -38,7 +38,9 @@ TEST(VtkXmlFixtures, StructuredGridsReadAsVtkReadsThem) {
   ASSERT_TRUE(in);
   const auto expected = nlohmann::json::parse(in);
   ASSERT_GE(expected.size(), 2u);
-  for (const auto& [name, e] : expected.items()) {
+  for (const auto& item : expected.items()) {
+    const std::string name = item.key();
+    const auto& e = item.value();
     SCOPED_TRACE(name);
     const auto field = readVectorField(kFixtures / name);
     ASSERT_TRUE(field->isCurvilinear());

@@ -18,9 +18,10 @@
 /// }
 /// ```
 ///
-/// Surface types: "volume" (file .nrrd/.nhdr/.nii/.nii.gz/.hdr/.mha/.mhd/.vtk/.vti, or a raw
-/// file with "raw"; "iso" one value or a list of stacked iso-values sharing the volume;
-/// "kernel"; "orientation" "density", the default, or "level-set" for distance fields),
+/// Surface types: "volume" (file .nrrd/.nhdr/.nii/.nii.gz/.hdr/.mha/.mhd/.vtk/.vti, a DICOM
+/// series' folder, or a raw file with "raw"; "iso" one value or a list of stacked iso-values
+/// sharing the volume; "kernel"; "orientation" "density", the default, or "level-set" for
+/// distance fields),
 /// "analytic" (a ready-made AnaSmurf by "name" with its parameters: sphere center/radius,
 /// ellipsoid axes, torus R/r, cylinder radius/halfLength, plane and saddle halfSize,
 /// tanglecube, parametric-sphere center/radius, parametric-torus R/r, enneper extent), "mesh"
@@ -28,8 +29,7 @@
 /// "scale" and "translate"), "stream" (a built-in "flow" or a VTK vectors "field" file
 /// .vtk/.vti/.vts, a "seed" polyline, the integration "time", optional "seeds", "timeStep" and
 /// "refine"; docs/scenes.md). The camera either gives "eye" and "target" or a "view" direction
-/// from which it frames the whole scene. Relative file names are relative
-/// to the scene file.
+/// from which it frames the whole scene. Relative file names are relative to the scene file.
 ///
 /// Errors (unknown keys, wrong types, missing files, bad values) are FileErrors naming the
 /// scene file and the JSON path of the problem, e.g. `scene.json: surfaces[1].iso: expected a

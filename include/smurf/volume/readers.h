@@ -81,8 +81,22 @@ void writeMetaImage(const SampledScalVolData& volume, const std::filesystem::pat
 /// expat for the XML (not VTK). FileError naming the file, the element and the problem.
 std::shared_ptr<SampledScalVolData> readVtiScalars(const std::filesystem::path& path, const std::string& field = "");
 
-/// By extension: .nrrd / .nhdr, .nii / .nii.gz / .hdr / .img, .mha / .mhd, .vtk, .vti; raw
-/// files need readRaw.
+/// A DICOM series: the images of one folder (one SeriesInstanceUID; files without the DICM
+/// mark after the 128-byte preamble, such as notes, are passed over; a DICOM file that cannot
+/// be read is an error), decoded by GDCM (every transfer syntax it decodes: JPEG,
+/// JPEG-LS, JPEG 2000, RLE, deflate), sorted by position along the slices' normal, each value
+/// RescaleSlope * stored + RescaleIntercept. The slice step comes from the positions
+/// (SliceThickness is not trusted) and must be even: a missing or repeated slice is a
+/// FileError naming the two files around the gap. A tilted gantry's shear is kept (the grid's
+/// third axis follows the positions). Multi-frame files are a FileError (not supported yet). World
+/// coordinates are DICOM's patient frame (LPS, millimetres). Without GDCM at build time
+/// (dicomSupported() false) a FileError says how to get it.
+std::shared_ptr<SampledScalVolData> readDicomSeries(const std::filesystem::path& directory);
+/// True when smurf was built with GDCM (readDicomSeries works).
+bool dicomSupported();
+
+/// By extension: .nrrd / .nhdr, .nii / .nii.gz / .hdr / .img, .mha / .mhd, .vtk, .vti; a
+/// directory is a DICOM series; raw files need readRaw.
 std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path);
 
 /// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically

@@ -1,0 +1,246 @@
+// DICOM series through GDCM (see readDicomSeries in readers.h). Built when GDCM is found
+// (SMURF_HAVE_GDCM); otherwise readDicomSeries explains how to get it.
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <set>
+
+#include "grid_util.h"
+#include "smurf/core/error.h"
+#include "smurf/volume/readers.h"
+
+#ifdef SMURF_HAVE_GDCM
+#include <gdcmAttribute.h>
+#include <gdcmImageReader.h>
+#include <gdcmReader.h>
+#include <gdcmPixelFormat.h>
+#include <gdcmTrace.h>
+#endif
+
+namespace smurf {
+namespace fs = std::filesystem;
+using namespace detail;
+
+bool dicomSupported() {
+#ifdef SMURF_HAVE_GDCM
+  return true;
+#else
+  return false;
+#endif
+}
+
+#ifndef SMURF_HAVE_GDCM
+
+std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
+  fail(directory, "", "smurf was built without GDCM, so it cannot read DICOM series (Debian: apt-get install "
+                      "libgdcm-dev, then configure and build smurf again)");
+}
+
+#else
+
+namespace {
+
+// One slice file: its geometry, its voxels as float and where they came from.
+struct Slice {
+  fs::path file;
+  std::string series;
+  Vec3 position{0.0}, row{0.0}, column{0.0};  // ImagePositionPatient, the orientation's X and Y
+  double spacing[2] = {0, 0};                 // between columns (x), between rows (y)
+  unsigned size[2] = {0, 0};                  // columns, rows
+  unsigned frames = 1;
+  std::vector<float> values;
+};
+
+VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
+  if (pf.GetSamplesPerPixel() != 1) {
+    fail(file, "SamplesPerPixel", std::to_string(pf.GetSamplesPerPixel()) + " (colour); smurf reads grey-scale images");
+  }
+  const bool signedValues = pf.GetPixelRepresentation() == 1;
+  switch (pf.GetScalarType()) {
+    case gdcm::PixelFormat::FLOAT32: return VoxelType::Float32;
+    case gdcm::PixelFormat::FLOAT64: return VoxelType::Float64;
+    default: break;
+  }
+  switch (pf.GetBitsAllocated()) {
+    case 8: return signedValues ? VoxelType::Int8 : VoxelType::UInt8;
+    case 16: return signedValues ? VoxelType::Int16 : VoxelType::UInt16;
+    case 32: return signedValues ? VoxelType::Int32 : VoxelType::UInt32;
+    default: break;
+  }
+  fail(file, "BitsAllocated", std::to_string(pf.GetBitsAllocated()) + " is not 8, 16 or 32");
+}
+
+// The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte
+// preamble: a note, a thumbnail). A DICOM file that cannot be read is an error: leaving out a
+// truncated slice would shorten the volume silently.
+std::optional<Slice> readSlice(const fs::path& file) {
+  {
+    const std::string head = readText(file, 132);
+    if (head.size() < 132 || head.compare(128, 4, "DICM") != 0) return std::nullopt;
+  }
+  gdcm::ImageReader reader;
+  reader.SetFileName(file.c_str());
+  if (!reader.Read()) fail(file, "", "a DICOM file GDCM cannot read as an image (truncated or corrupt?)");
+  // Uncompressed pixel data cut short: GDCM reads on (with a warning) and pads with zeros, so
+  // the file must hold the element's whole value from where it starts (where a reader that
+  // skips the value stops).
+  const gdcm::DataSet& data = reader.GetFile().GetDataSet();
+  const gdcm::Tag pixelData(0x7fe0, 0x0010);
+  if (data.FindDataElement(pixelData) && data.GetDataElement(pixelData).GetByteValue()) {
+    gdcm::Reader upTo;
+    upTo.SetFileName(file.c_str());
+    upTo.ReadUpToTag(pixelData, {pixelData});
+    const std::uintmax_t end = std::uintmax_t(upTo.GetStreamCurrentPosition()) + std::uintmax_t(data.GetDataElement(pixelData).GetVL());
+    if (fileSize(file) < end) {
+      fail(file, "PixelData", "the file ends " + std::to_string(end - fileSize(file)) +
+                                  " bytes before its pixel data does (truncated)");
+    }
+  }
+  const gdcm::Image& image = reader.GetImage();
+  const gdcm::DataSet& ds = data;
+  Slice s;
+  s.file = file;
+  gdcm::Attribute<0x0020, 0x000e> series;
+  series.SetFromDataSet(ds);
+  s.series = series.GetValue();
+  const unsigned dims = image.GetNumberOfDimensions();
+  const unsigned* d = image.GetDimensions();
+  s.size[0] = d[0], s.size[1] = d[1];
+  s.frames = dims > 2 ? d[2] : 1;
+  const double* origin = image.GetOrigin();
+  const double* cosines = image.GetDirectionCosines();
+  const double* spacing = image.GetSpacing();
+  s.position = Vec3(origin[0], origin[1], origin[2]);
+  s.row = Vec3(cosines[0], cosines[1], cosines[2]);
+  s.column = Vec3(cosines[3], cosines[4], cosines[5]);
+  s.spacing[0] = spacing[0], s.spacing[1] = spacing[1];
+  if (!isFinite(s.position) || !isFinite(s.row) || !isFinite(s.column) || !(std::fabs(glm::length(s.row) - 1.0) < 1e-3) ||
+      !(std::fabs(glm::length(s.column) - 1.0) < 1e-3) || !(std::fabs(glm::dot(s.row, s.column)) < 1e-3)) {
+    fail(file, "ImageOrientationPatient/ImagePositionPatient", "missing or not two orthonormal directions and a position");
+  }
+  for (double sp : s.spacing) {
+    if (!(sp > 0.0) || !std::isfinite(sp)) fail(file, "PixelSpacing", "missing or not positive");
+  }
+  const VoxelType type = typeOf(file, image.GetPixelFormat());
+  const std::size_t count = std::size_t(s.size[0]) * s.size[1] * s.frames;
+  if (image.GetBufferLength() != count * voxelBytes(type)) {
+    fail(file, "PixelData", std::to_string(image.GetBufferLength()) + " bytes decoded; the image needs " +
+                                std::to_string(count * voxelBytes(type)));
+  }
+  std::vector<unsigned char> buffer(image.GetBufferLength());
+  if (!image.GetBuffer(reinterpret_cast<char*>(buffer.data()))) fail(file, "PixelData", "cannot be decoded");
+  // GDCM hands the pixels over in the machine's byte order, whatever the transfer syntax.
+  s.values = convert(buffer.data(), count, type, std::endian::native == std::endian::little ? Endian::Little : Endian::Big);
+  const double slope = image.GetSlope(), intercept = image.GetIntercept();
+  if (!std::isfinite(slope) || !std::isfinite(intercept) || slope == 0.0) {
+    fail(file, "RescaleSlope/RescaleIntercept", printNumber(slope) + " / " + printNumber(intercept));
+  }
+  if (slope != 1.0 || intercept != 0.0) {
+    for (float& v : s.values) v = float(slope * double(v) + intercept);
+  }
+  return s;
+}
+
+std::string name(const Slice& s) { return "'" + s.file.filename().string() + "'"; }
+
+}  // namespace
+
+std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
+  gdcm::Trace::SetWarning(false);  // what matters is reported as a FileError
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) fail(directory, "", "not a directory (a DICOM series is read from its folder)");
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(directory, ec)) {
+    if (entry.is_regular_file(ec)) files.push_back(entry.path());
+  }
+  if (ec) fail(directory, "", "cannot list: " + ec.message());
+  std::sort(files.begin(), files.end());
+  std::vector<Slice> slices;  // files that are not DICOM images (DICOMDIR, notes) are passed over
+  for (const auto& f : files) {
+    if (auto s = readSlice(f)) slices.push_back(std::move(*s));
+  }
+  if (slices.empty()) {
+    fail(directory, "", "no DICOM images among its " + std::to_string(files.size()) + " files");
+  }
+  std::set<std::string> series;
+  for (const auto& s : slices) series.insert(s.series);
+  if (series.size() > 1) {
+    std::string list;
+    for (const auto& uid : series) list += (list.empty() ? "" : ", ") + uid;
+    fail(directory, "SeriesInstanceUID", "the folder holds " + std::to_string(series.size()) + " series (" + list +
+                                             "); put each in a folder of its own");
+  }
+  const Slice& first = slices.front();
+  for (const auto& s : slices) {
+    if (s.size[0] != first.size[0] || s.size[1] != first.size[1]) {
+      fail(directory, "Rows/Columns", name(s) + " is " + std::to_string(s.size[0]) + "x" + std::to_string(s.size[1]) + ", " +
+                                          name(first) + " " + std::to_string(first.size[0]) + "x" + std::to_string(first.size[1]));
+    }
+    if (glm::length(s.row - first.row) > 1e-4 || glm::length(s.column - first.column) > 1e-4) {
+      fail(directory, "ImageOrientationPatient", name(s) + " is oriented differently from " + name(first));
+    }
+    if (std::fabs(s.spacing[0] - first.spacing[0]) > 1e-6 * first.spacing[0] ||
+        std::fabs(s.spacing[1] - first.spacing[1]) > 1e-6 * first.spacing[1]) {
+      fail(directory, "PixelSpacing", name(s) + " differs from " + name(first));
+    }
+  }
+  for (const auto& s : slices) {
+    if (s.frames != 1) {
+      fail(directory, "NumberOfFrames", name(s) + " has " + std::to_string(s.frames) + " frames; multi-frame files are not supported");
+    }
+  }
+  if (slices.size() < 2) fail(directory, "", "one slice is not a volume (smurf needs at least 2)");
+  // Slices in order along the normal; their spacing from their positions (SliceThickness and
+  // SpacingBetweenSlices are often wrong), which must be even.
+  const Vec3 normal = glm::cross(first.row, first.column);
+  std::sort(slices.begin(), slices.end(), [&](const Slice& a, const Slice& b) {
+    return glm::dot(a.position, normal) < glm::dot(b.position, normal);
+  });
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < slices.size(); ++k) gaps.push_back(glm::dot(slices[k].position - slices[k - 1].position, normal));
+  std::vector<double> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  const double typical = sorted[sorted.size() / 2];
+  for (std::size_t k = 0; k < gaps.size(); ++k) {
+    const std::string between = name(slices[k]) + " and " + name(slices[k + 1]);
+    if (!(gaps[k] > 1e-6 * std::max(1.0, typical))) {
+      fail(directory, "ImagePositionPatient", between + " lie at the same position (a repeated slice, or two series?)");
+    }
+    if (std::fabs(gaps[k] - typical) > 1e-3 * typical + 1e-4) {
+      fail(directory, "ImagePositionPatient", "the slices are not evenly spaced: " + printNumber(gaps[k]) + " mm between " +
+                                                  between + " where the others are " + printNumber(typical) + " mm apart" +
+                                                  (gaps[k] > 1.5 * typical ? " (a missing slice?)" : ""));
+    }
+  }
+  // A tilted gantry shears the stack: the third axis follows the positions, which must lie on
+  // one line.
+  const Vec3 step = (slices.back().position - slices.front().position) / double(slices.size() - 1);
+  for (std::size_t k = 0; k < slices.size(); ++k) {
+    const Vec3 expected = slices.front().position + step * double(k);
+    if (glm::length(slices[k].position - expected) > 1e-3 * glm::length(step) + 1e-4) {
+      fail(directory, "ImagePositionPatient", name(slices[k]) + " is off the line of the others' positions");
+    }
+  }
+  Grid grid;
+  grid.size = {int(first.size[0]), int(first.size[1]), int(slices.size())};
+  std::vector<float> samples;
+  samples.reserve(std::size_t(grid.size[0]) * grid.size[1] * slices.size());
+  for (const auto& s : slices) samples.insert(samples.end(), s.values.begin(), s.values.end());
+  const Slice& origin = slices.front();
+  const Vec3 steps[3] = {origin.row * origin.spacing[0], origin.column * origin.spacing[1], step};
+  setAxisSteps(grid, steps, directory, "ImageOrientationPatient/PixelSpacing/ImagePositionPatient");
+  grid.origin = origin.position;
+  try {
+    grid.validate("DICOM series");
+  } catch (const InvalidArgument& e) {
+    fail(directory, "", e.what());
+  }
+  return makeVolume(directory, grid, std::move(samples));
+}
+
+#endif
+
+}  // namespace smurf
