@@ -260,14 +260,7 @@ int runExport(const ExportArgs& a) {
   }
   checkThreads(a.threads);
   smurf::setMaxThreads(a.threads);
-  const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed");
-  const auto* stream = dynamic_cast<const smurf::StreamSmurf*>(made.get());
-  const smurf::PolySmurf& mesh = stream ? stream->mesh() : *made->asMesh();
-  smurf::PolyData data = smurf::curvaturePolyData(mesh.mesh(), mesh.curvature());
-  if (stream) {
-    data.addArray("s", 1, stream->surface().s);
-    data.addArray("t", 1, stream->surface().t);
-  }
+  const smurf::PolyData data = smurf::surfacePolyData(*makeSurface(in, "--seed"));
   smurf::writePolyData(data, a.output);
   std::cerr << "smurf export: " << data.points.size() << " points, " << data.triangles.size() << " triangles, arrays";
   for (const auto& arr : data.pointData) std::cerr << ' ' << arr.name;

@@ -36,6 +36,7 @@ from ._smurf import (  # noqa: F401  (the public names)
     StreamSmurf,
     VectorField,
     Volume,
+    export_surface,
     get_num_threads,
     line_art,
     read_vector_field,
@@ -43,13 +44,14 @@ from ._smurf import (  # noqa: F401  (the public names)
     render,
     set_num_threads,
     write_image,
+    write_volume,
 )
 
 __all__ = [
     "AnaSmurf", "Error", "FileError", "FirstHits", "HitLists", "InvalidArgument", "IsoSmurf",
     "LineArt", "NumericalError", "PolySmurf", "Smurf", "SmurfSet", "StreamSmurf",
-    "VectorField", "VertexCurvature", "Volume", "get_num_threads", "line_art",
-    "read_vector_field", "read_volume", "render", "set_num_threads", "write_image",
+    "VectorField", "VertexCurvature", "Volume", "export_surface", "get_num_threads", "line_art",
+    "read_vector_field", "read_volume", "render", "set_num_threads", "write_image", "write_volume",
 ]
 
 

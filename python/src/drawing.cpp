@@ -123,6 +123,11 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
         writeSvg(a.strokes, a.width, a.height, path, mmPerPixel, width);
       }, py::arg("path"), py::arg("mm_per_pixel") = 0.25, py::arg("stroke_width") = 0.25,
       "Writes the strokes as a plotter-ready SVG (stroke width in millimetres).")
+      .def("write_polylines", [](const LineArt& a, const std::filesystem::path& path) {
+        writePolyData(strokePolyData(a.strokes), path);
+      }, py::arg("path"),
+      "Writes the strokes as 3D polylines on the surface (.vtp or .ply) with the point arrays kind,\n"
+      "width, image (pixel x, y) and stroke.")
       .def("rasterize", [](const LineArt& a, double widthPixels) {
         return pixels(rasterize(a.strokes, a.width, a.height, widthPixels));
       }, py::arg("stroke_width") = 1.0, "The strokes drawn on white: an (height, width, 3) float32 array.");

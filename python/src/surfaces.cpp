@@ -205,14 +205,33 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
       }, py::arg("points"), py::arg("kernel") = "trilinear",
       "The field at (N, 3) world points, reconstructed with `kernel`.");
 
+  m.def("write_volume", [](const ScalVolData& volume, const std::filesystem::path& path) {
+    const auto* sampled = volume.asSampled();
+    if (!sampled) throw InvalidArgument("write_volume: '" + volume.name() + "' is analytic; only sampled volumes are written");
+    writeVolume(*sampled, path);
+  }, py::arg("volume"), py::arg("path"), R"doc(
+Writes a sampled volume by extension: .nrrd, .nii / .nii.gz, .mha (zlib), .vti (VTK XML, zlib),
+with its grid's index-to-world map.)doc");
+
+  m.def("export_surface", [](const Smurf& surface, const std::filesystem::path& path) {
+    PolyData data;
+    {
+      py::gil_scoped_release release;
+      data = surfacePolyData(surface);
+    }
+    writePolyData(data, path);
+  }, py::arg("surface"), py::arg("path"), R"doc(
+Writes a mesh (PolySmurf) or a stream surface (StreamSmurf) with its per-vertex curvature as VTK
+XML PolyData (.vtp, ParaView) or PLY (.ply, MeshLab): the arrays Normals, k1, k2, mean,
+gaussian, d1, d2, defined, boundary, and a stream surface's s and t.)doc");
+
   m.def("read_volume", [](const std::filesystem::path& path, const std::string& raw) {
     if (raw.empty()) return std::shared_ptr<ScalVolData>(readVolume(path));
     return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
   }, py::arg("path"), py::arg("raw") = "", R"doc(
 Reads a volume by extension: NRRD (.nrrd, .nhdr; raw and gzip), NIfTI-1/2 (.nii, .nii.gz, a
-.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk), VTK XML image data (.vti) and DICOM series (a
-folder), or a
-headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
+.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk), VTK XML image data (.vti), or a
+DICOM series (a folder); or a headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
 raw="301x324x56:uint8:little:1,1,1.4".)doc");
 
   py::class_<IsoSmurf, Smurf, std::shared_ptr<IsoSmurf>>(m, "IsoSmurf", py::dynamic_attr(), R"doc(

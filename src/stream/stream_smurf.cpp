@@ -490,4 +490,19 @@ std::optional<SmurfPoint> StreamSmurf::lazyFirstHit(const Ray& ray, int samples)
   return makePoint(ray, h);
 }
 
+PolyData surfacePolyData(const Smurf& surface) {
+  const auto* stream = dynamic_cast<const StreamSmurf*>(&surface);
+  const PolySmurf* mesh = stream ? &stream->mesh() : surface.asMesh();
+  if (!mesh) {
+    throw InvalidArgument("surfacePolyData: the " + surface.describe() +
+                          " has no mesh (only meshes and stream surfaces are exported; analytic and iso-surfaces are not meshed)");
+  }
+  PolyData data = curvaturePolyData(mesh->mesh(), mesh->curvature());
+  if (stream) {
+    data.addArray("s", 1, stream->surface().s);
+    data.addArray("t", 1, stream->surface().t);
+  }
+  return data;
+}
+
 }  // namespace smurf

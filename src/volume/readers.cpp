@@ -381,6 +381,17 @@ std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
                      "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd, .vtk or .vti; raw files need an explicit format)");
 }
 
+void writeVolume(const SampledScalVolData& volume, const fs::path& path) {
+  std::string name = lower(path.filename().string());
+  if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
+  const std::string ext = lower(fs::path(name).extension().string());
+  if (ext == ".nrrd") return writeNrrd(volume, path);
+  if (ext == ".nii") return writeNifti(volume, path);
+  if (ext == ".mha") return writeMetaImage(volume, path, true);
+  if (ext == ".vti") return writeVti(volume, path);
+  throw InvalidArgument("writeVolume: '" + path.string() + "': unknown format '" + ext + "' (use .nrrd, .nii, .nii.gz, .mha or .vti)");
+}
+
 void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {
   detail::writeAtomically(path, "'" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);

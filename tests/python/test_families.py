@@ -211,3 +211,38 @@ def test_oriented_volume_gives_the_world_surface():
         smurf.Volume(samples, direction=np.eye(2))
     with pytest.raises(smurf.InvalidArgument, match="independent"):
         smurf.Volume(samples, direction=np.zeros((3, 3)))
+
+
+def test_formats_round_trip_and_exports(tmp_path):
+    """Volumes written in every format read back with the same samples and world map; a stream
+    surface and line art go out as VTK XML PolyData with their arrays (read back by the C++
+    reader through a mesh)."""
+    import numpy as np
+
+    z, y, x = np.meshgrid(np.linspace(-1, 1, 6), np.linspace(-1, 1, 5), np.linspace(-1, 1, 4), indexing="ij")
+    samples = (x * x + y * y + z * z).astype(np.float64)
+    c, s = np.cos(0.5), np.sin(0.5)
+    vol = smurf.Volume(samples, spacing=(0.4, 0.5, 0.3), origin=(1, 2, 3),
+                       direction=np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]))
+    for name in ("v.nrrd", "v.nii", "v.nii.gz", "v.mha", "v.vti"):
+        smurf.write_volume(vol, tmp_path / name)
+        back = smurf.read_volume(tmp_path / name)
+        assert np.array_equal(back.samples, vol.samples), name
+        assert np.allclose(back.direction, vol.direction, atol=1e-6), name
+        assert np.allclose(back.origin, vol.origin, atol=1e-6), name
+    with pytest.raises(smurf.Error, match="unknown format"):
+        smurf.write_volume(vol, tmp_path / "v.xyz")
+
+    helicoid = smurf.StreamSmurf("screw", np.array([[0.2, 0, 0], [1.5, 0, 0]]), time=2.0)
+    smurf.export_surface(helicoid, tmp_path / "helicoid.vtp")
+    text = (tmp_path / "helicoid.vtp").read_bytes()
+    for array in (b'Name="k1"', b'Name="Normals"', b'Name="s"', b'Name="t"'):
+        assert array in text
+    mesh = smurf.PolySmurf.load(tmp_path / "helicoid.vtp")
+    assert len(mesh.faces) > 100
+    with pytest.raises(smurf.Error, match="has no mesh"):
+        smurf.export_surface(smurf.AnaSmurf.sphere([0, 0, 0], 1.0), tmp_path / "sphere.vtp")
+
+    art = smurf.line_art(smurf.AnaSmurf.torus(2.0, 0.5), size=(200, 200), strokes=200)
+    art.write_polylines(tmp_path / "strokes.vtp")
+    assert b'Name="kind"' in (tmp_path / "strokes.vtp").read_bytes()

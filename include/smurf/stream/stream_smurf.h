@@ -116,4 +116,10 @@ class StreamSmurf : public Smurf {
   std::shared_ptr<PolySmurf> mesh_;
 };
 
+/// A surface with a mesh as PolyData with its per-vertex curvature (curvaturePolyData: Normals,
+/// k1, k2, mean, gaussian, d1, d2, defined, boundary): a PolySmurf, or a StreamSmurf's
+/// pre-integrated mesh with its s and t as well. What `smurf export` writes. InvalidArgument
+/// for surfaces without a mesh (analytic and iso-surfaces, sets).
+PolyData surfacePolyData(const Smurf& surface);
+
 }  // namespace smurf

@@ -103,6 +103,9 @@ std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path
 /// (temporary name, then rename). For tests, tools and round trips.
 void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& path);
 
+/// Writes a volume by extension: .nrrd, .nii / .nii.gz, .mha, .vti (compressed where the
+/// format allows: .nii.gz, .vti); InvalidArgument for another one.
+void writeVolume(const SampledScalVolData& volume, const std::filesystem::path& path);
 /// Writes a VTK XML ImageData file (.vti) ParaView opens: the grid (origin, spacing, Direction)
 /// and the samples as a float32 point array "values", zlib-compressed when `compress` (not for
 /// ASCII), atomically.
