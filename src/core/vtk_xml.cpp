@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -86,8 +87,8 @@ std::vector<unsigned char> base64(const fs::path& path, const std::string& what,
     for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(alphabet[i])] = static_cast<signed char>(i);
     return t;
   }();
-  std::vector<unsigned char> out;
-  out.reserve(size / 4 * 3);
+  std::vector<unsigned char> out(size / 4 * 3 + 3);  // at most; cut to what was decoded
+  std::size_t o = 0;
   unsigned quad[4];
   int n = 0, pad = 0;
   for (std::size_t i = 0; i < size; ++i) {
@@ -103,12 +104,13 @@ std::vector<unsigned char> base64(const fs::path& path, const std::string& what,
     }
     if (n == 4) {
       const unsigned v = quad[0] << 18 | quad[1] << 12 | quad[2] << 6 | quad[3];
-      out.push_back(static_cast<unsigned char>(v >> 16));
-      if (pad < 2) out.push_back(static_cast<unsigned char>(v >> 8));
-      if (pad < 1) out.push_back(static_cast<unsigned char>(v));
+      out[o++] = static_cast<unsigned char>(v >> 16);
+      if (pad < 2) out[o++] = static_cast<unsigned char>(v >> 8);
+      if (pad < 1) out[o++] = static_cast<unsigned char>(v);
       n = 0, pad = 0;
     }
   }
+  out.resize(o);
   if (n) fail(path, what, "base64 data ends inside a group of four characters");
   return out;
 }
@@ -280,8 +282,14 @@ std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_
     // before allocating for it.
     if (count > array.text.size() / 2 + 1) fail(f.path, what, "the text holds fewer than the extent's " + std::to_string(count) + " numbers");
     out.reserve(count);
-    std::istringstream s(array.text);
-    for (std::string t; s >> t;) {
+    const std::string& text = array.text;
+    std::string t;
+    for (std::size_t i = 0; i < text.size();) {
+      while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      const std::size_t start = i;
+      while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      if (i == start) break;
+      t.assign(text, start, i - start);
       if (out.size() == count) fail(f.path, what, "more numbers than the extent's " + std::to_string(count));
       // NaN and infinities are values in arrays (an undefined curvature); a volume refuses
       // them as samples later, naming the sample.
