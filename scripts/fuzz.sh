@@ -30,7 +30,7 @@ fuzz_volume() {
   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$root/include" -I"$glm_include" "$root/tests/fuzz/volume_reader_fuzz.cpp" \
     "$root"/src/core/{reader_util,vtk_xml,poly_data,atomic_write,vec,bounds}.cpp \
-    "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,vect_vol_data,vector_readers}.cpp \
+    "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vect_vol_data,vector_readers}.cpp \
     -lz -lexpat -o "$out/volume_reader_fuzz"
   # Seeds: the first byte picks the reader (0 nrrd, 1 nii, 2 nii.gz, 3 mha, 4 vtk, 5 vti,
   # 6 vts, 7 vtp), the rest is a valid file of it.
