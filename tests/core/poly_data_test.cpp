@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "smurf/smurf.h"
+#include "support/files.h"
 #include "support/temp_dir.h"
 
 namespace smurf {
@@ -22,17 +23,7 @@ namespace fs = std::filesystem;
 
 class PolyDataFiles : public testing::TempDirTest {};
 
-const fs::path kFixtures = fs::path(SMURF_SOURCE_DIR) / "data" / "formats";
-
-template <class F>
-std::string errorOf(F read) {
-  try {
-    read();
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+const fs::path kFixtures = testing::formatFixtures();
 
 // A small mesh with two polylines and arrays of 1, 2 and 3 components.
 PolyData sample() {
@@ -247,7 +238,7 @@ TEST_F(PolyDataFiles, BadArraysAndHostileVtpFiles) {
   };
   for (const Case& c : cases) {
     const fs::path p = file(c.name, c.content);
-    const std::string m = errorOf([&] { readVtp(p); });
+    const std::string m = testing::fileErrorOf([&] { readVtp(p); });
     EXPECT_NE(m.find(c.message), std::string::npos) << c.name << ": " << m;
     EXPECT_NE(m.find(c.name), std::string::npos) << c.name << ": " << m;
   }

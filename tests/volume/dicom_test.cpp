@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "smurf/smurf.h"
+#include "support/files.h"
 #include "support/temp_dir.h"
 
 namespace smurf {
@@ -22,26 +23,16 @@ class Dicom : public testing::TempDirTest {
   fs::path series(const std::string& name) {
     const fs::path to = dir_ / name;
     fs::create_directories(to);
-    for (const auto& f : fs::directory_iterator(fs::path(SMURF_SOURCE_DIR) / "data" / "formats" / "dicom_ct")) {
+    for (const auto& f : fs::directory_iterator(testing::formatFixtures() / "dicom_ct")) {
       fs::copy_file(f.path(), to / f.path().filename());
     }
     return to;
   }
 };
 
-template <class F>
-std::string errorOf(F read) {
-  try {
-    read();
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   if (!dicomSupported()) {
-    EXPECT_NE(errorOf([&] { readVolume(series("x")); }).find("built without GDCM"), std::string::npos);
+    EXPECT_NE(testing::fileErrorOf([&] { readVolume(series("x")); }).find("built without GDCM"), std::string::npos);
     GTEST_SKIP() << "built without GDCM";
   }
   // The fixture's slice files by position: IM0010, IM0024, IM0031, IM0003, IM0017.
@@ -51,32 +42,32 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
 
   const fs::path gap = series("gap");
   fs::remove(gap / "IM0031");
-  EXPECT_NE(errorOf([&] { readVolume(gap); })
+  EXPECT_NE(testing::fileErrorOf([&] { readVolume(gap); })
                 .find("ImagePositionPatient: the slices are not evenly spaced: 2.5 mm between 'IM0024' and 'IM0003' where the "
                       "others are 1.25 mm apart (a missing slice?)"),
             std::string::npos)
-      << errorOf([&] { readVolume(gap); });
+      << testing::fileErrorOf([&] { readVolume(gap); });
 
   const fs::path twice = series("twice");
   fs::copy_file(twice / "IM0031", twice / "IM9999");
-  EXPECT_NE(errorOf([&] { readVolume(twice); }).find("lie at the same position"), std::string::npos);
+  EXPECT_NE(testing::fileErrorOf([&] { readVolume(twice); }).find("lie at the same position"), std::string::npos);
 
   const fs::path mixed = series("mixed");
-  fs::copy_file(fs::path(SMURF_SOURCE_DIR) / "data" / "formats" / "dicom_other_series" / "IM0003", mixed / "IM9999");
-  EXPECT_NE(errorOf([&] { readVolume(mixed); }).find("SeriesInstanceUID: the folder holds 2 series"), std::string::npos);
+  fs::copy_file(testing::formatFixtures() / "dicom_other_series" / "IM0003", mixed / "IM9999");
+  EXPECT_NE(testing::fileErrorOf([&] { readVolume(mixed); }).find("SeriesInstanceUID: the folder holds 2 series"), std::string::npos);
 
   const fs::path cut = series("cut");
   fs::resize_file(cut / "IM0017", fs::file_size(cut / "IM0017") - 40);
-  const std::string truncated = errorOf([&] { readVolume(cut); });
+  const std::string truncated = testing::fileErrorOf([&] { readVolume(cut); });
   EXPECT_NE(truncated.find("IM0017"), std::string::npos) << truncated;
 
   const fs::path one = series("one");
   for (const char* f : {"IM0010", "IM0024", "IM0031", "IM0003"}) fs::remove(one / f);
-  EXPECT_NE(errorOf([&] { readVolume(one); }).find("one slice is not a volume"), std::string::npos);
+  EXPECT_NE(testing::fileErrorOf([&] { readVolume(one); }).find("one slice is not a volume"), std::string::npos);
 
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
-  EXPECT_NE(errorOf([&] { readVolume(dir_ / "empty"); }).find("no DICOM images among its 1 files"), std::string::npos);
+  EXPECT_NE(testing::fileErrorOf([&] { readVolume(dir_ / "empty"); }).find("no DICOM images among its 1 files"), std::string::npos);
 }
 
 }  // namespace

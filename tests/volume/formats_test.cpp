@@ -5,7 +5,6 @@
 // hostile files that must give a FileError naming the file and the field.
 
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <bit>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "smurf/smurf.h"
+#include "support/files.h"
 #include "support/temp_dir.h"
 
 namespace smurf {
@@ -24,32 +24,7 @@ namespace fs = std::filesystem;
 
 class Formats : public testing::TempDirTest {};
 
-const fs::path kFixtures = fs::path(SMURF_SOURCE_DIR) / "data" / "formats";
-
-std::string gzipped(const std::string& data) {
-  z_stream zs{};
-  deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&zs, uLong(data.size())) + 64, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  zs.avail_in = uInt(data.size());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = uInt(out.size());
-  deflate(&zs, Z_FINISH);
-  out.resize(zs.total_out);
-  deflateEnd(&zs);
-  return out;
-}
-
-// The message of the FileError `read` throws (a test failure when it throws none).
-template <class F>
-std::string errorOf(F read) {
-  try {
-    read();
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+const fs::path kFixtures = testing::formatFixtures();
 
 TEST(FormatFixtures, ReadAsNibabelAndVtkReadThem) {
   std::ifstream in(kFixtures / "expected.json");
@@ -200,12 +175,12 @@ TEST_F(Formats, NiftiEveryDatatypeByteOrderVersionAndLayout) {
         const int layout = files++ % 4;
         fs::path path;
         if (layout < 2) {
-          path = layout == 0 ? file(name + ".nii", s.file()) : file(name + ".nii.gz", gzipped(s.file()));
+          path = layout == 0 ? file(name + ".nii", s.file()) : file(name + ".nii.gz", testing::gzipped(s.file()));
         } else {
           s.singleFile = false;
           file(name + ".hdr", s.header());
           const std::string img = s.voxels(s.count());
-          file(name + (layout == 2 ? ".img" : ".img.gz"), layout == 2 ? img : gzipped(img));
+          file(name + (layout == 2 ? ".img" : ".img.gz"), layout == 2 ? img : testing::gzipped(img));
           path = dir_ / (name + (layout == 2 ? ".img" : ".hdr"));  // either name opens the pair
         }
         SCOPED_TRACE(path.filename().string());
@@ -296,8 +271,8 @@ TEST_F(Formats, HostileNiftiFiles) {
   cases.push_back({"cut.nii", good.substr(0, 200), "header: the file ends after 200 of the header's 348 bytes"});
   cases.push_back({"data.nii", good.substr(0, good.size() - 1), "data: the file has 363 bytes, the header needs 352 + 12"});
   cases.push_back({"long.nii", good + "x", "data: the file has 365 bytes"});
-  cases.push_back({"gzcut.nii.gz", gzipped(good).substr(0, 30), "data"});
-  cases.push_back({"gzlong.nii.gz", gzipped(good + "xyz"), "data: the compressed data holds more"});
+  cases.push_back({"gzcut.nii.gz", testing::gzipped(good).substr(0, 30), "data"});
+  cases.push_back({"gzlong.nii.gz", testing::gzipped(good + "xyz"), "data: the compressed data holds more"});
   cases.push_back({"gzjunk.nii.gz", std::string("\x1f\x8b") + std::string(400, 'q'), "data"});
   NiftiSpec s = ok;
   s.magic = std::string(4, '\0');
@@ -353,7 +328,7 @@ TEST_F(Formats, HostileNiftiFiles) {
   cases.push_back({"single.hdr", ok.header(), "magic: says the data follows the header in one file"});
   for (const Case& c : cases) {
     const fs::path p = file(c.name, c.content);
-    const std::string m = errorOf([&] { readVolume(p); });
+    const std::string m = testing::fileErrorOf([&] { readVolume(p); });
     EXPECT_NE(m.find(c.message), std::string::npos) << c.name << ": " << m;
     EXPECT_NE(m.find(c.name.substr(0, c.name.find('.'))), std::string::npos) << c.name << ": " << m;
   }
@@ -381,7 +356,7 @@ TEST_F(Formats, MetaImageLayoutsAndOrientation) {
   };
   expectRamp(*readVolume(file("local.mha", metaHeader("", "LOCAL") + metaVoxels(0, 12, false))), "LOCAL");
   expectRamp(*readVolume(file("msb.mha", metaHeader("BinaryDataByteOrderMSB = True\n", "LOCAL") + metaVoxels(0, 12, true))), "MSB");
-  expectRamp(*readVolume(file("zlib.mha", metaHeader("CompressedData = True\n", "LOCAL") + gzipped(metaVoxels(0, 12, false)))), "compressed");
+  expectRamp(*readVolume(file("zlib.mha", metaHeader("CompressedData = True\n", "LOCAL") + testing::gzipped(metaVoxels(0, 12, false)))), "compressed");
   file("one.raw", "HEADER" + metaVoxels(0, 12, false));
   expectRamp(*readVolume(file("skip.mhd", metaHeader("HeaderSize = 6\n", "one.raw"))), "HeaderSize");
   expectRamp(*readVolume(file("end.mhd", metaHeader("HeaderSize = -1\n", "one.raw"))), "HeaderSize -1");
@@ -442,10 +417,10 @@ TEST_F(Formats, HostileMetaImageFiles) {
       {"zeroaxis.mha", metaHeader("TransformMatrix = 1 0 0 0 0 0 0 0 1\n", "LOCAL") + data, "TransformMatrix: the direction of index axis 1 is zero"},
       {"cut.mha", metaHeader("", "LOCAL") + data.substr(0, 23), "data: the file has"},
       {"long.mha", metaHeader("", "LOCAL") + data + "x", "data: the file has"},
-      {"zcut.mha", metaHeader("CompressedData = True\n", "LOCAL") + gzipped(data).substr(0, 12), "data"},
-      {"zlong.mha", metaHeader("CompressedData = True\n", "LOCAL") + gzipped(data + data), "data: the compressed data holds more"},
-      {"zsize.mha", metaHeader("CompressedData = True\nCompressedDataSize = 100000\n", "LOCAL") + gzipped(data), "CompressedDataSize: 100000 bytes, but the file holds"},
-      {"zbomb.mha", "NDims = 3\nDimSize = 4096 4096 1024\nElementType = MET_DOUBLE\nCompressedData = True\nElementDataFile = LOCAL\n" + gzipped(data), "data: the compressed data ends after 24 bytes"},
+      {"zcut.mha", metaHeader("CompressedData = True\n", "LOCAL") + testing::gzipped(data).substr(0, 12), "data"},
+      {"zlong.mha", metaHeader("CompressedData = True\n", "LOCAL") + testing::gzipped(data + data), "data: the compressed data holds more"},
+      {"zsize.mha", metaHeader("CompressedData = True\nCompressedDataSize = 100000\n", "LOCAL") + testing::gzipped(data), "CompressedDataSize: 100000 bytes, but the file holds"},
+      {"zbomb.mha", "NDims = 3\nDimSize = 4096 4096 1024\nElementType = MET_DOUBLE\nCompressedData = True\nElementDataFile = LOCAL\n" + testing::gzipped(data), "data: the compressed data ends after 24 bytes"},
       {"skipall.mha", metaHeader("HeaderSize = -1\nCompressedData = True\n", "LOCAL"), "HeaderSize: -1 is only valid for uncompressed data"},
       {"missing.mhd", metaHeader("", "nowhere.raw"), "nowhere.raw': cannot open"},
       {"shortfile.mhd", metaHeader("", "short.raw"), "short.raw': data: the file has 20 bytes, the header needs 0 + 24"},
@@ -458,7 +433,7 @@ TEST_F(Formats, HostileMetaImageFiles) {
   };
   for (const Case& c : cases) {
     const fs::path p = file(c.name, c.content);
-    const std::string m = errorOf([&] { readVolume(p); });
+    const std::string m = testing::fileErrorOf([&] { readVolume(p); });
     EXPECT_NE(m.find(c.message), std::string::npos) << c.name << ": " << m;
     EXPECT_NE(m.find(".mh") == std::string::npos ? m.find(".raw") : m.find(".mh"), std::string::npos) << c.name << ": " << m;
   }

@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "smurf/smurf.h"
+#include "support/files.h"
 #include "support/temp_dir.h"
 #include "support/data_dir.h"
 
@@ -23,20 +23,6 @@ std::string bytesOf(const std::vector<std::uint16_t>& v, bool big) {
     s += big ? std::string{hi, lo} : std::string{lo, hi};
   }
   return s;
-}
-
-std::string gzip(const std::string& data) {
-  z_stream zs{};
-  deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  std::string out(data.size() + 1024, '\0');
-  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  zs.avail_in = uInt(data.size());
-  zs.next_out = reinterpret_cast<Bytef*>(out.data());
-  zs.avail_out = uInt(out.size());
-  deflate(&zs, Z_FINISH);
-  out.resize(zs.total_out);
-  deflateEnd(&zs);
-  return out;
 }
 
 std::vector<std::uint16_t> ramp(std::size_t n) {
@@ -67,7 +53,7 @@ TEST_F(Readers, NrrdEncodingsEndiannessAndDetachedData) {
   const std::string header = "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 2 3 4\nspacings: 1 2 3\n";
   const auto big = readNrrd(file("big.nrrd", header + "endian: big\nencoding: raw\n\n" + bytesOf(v, true)));
   const auto little = readNrrd(file("little.nrrd", header + "endian: little\nencoding: raw\n\n" + bytesOf(v, false)));
-  const auto gz = readNrrd(file("gz.nrrd", header + "endian: little\nencoding: gzip\n\n" + gzip(bytesOf(v, false))));
+  const auto gz = readNrrd(file("gz.nrrd", header + "endian: little\nencoding: gzip\n\n" + testing::gzipped(bytesOf(v, false))));
   file("data.raw", bytesOf(v, true));
   const auto detached = readNrrd(file("d.nhdr", header + "endian: big\nencoding: raw\ndata file: data.raw\n"));
   for (const auto& r : {big, little, gz, detached}) {
@@ -131,9 +117,9 @@ TEST_F(Readers, MalformedNrrdHeaders) {
       {"zerostep", "NRRD0004\n" + ok + "space directions: (0,0,0) (0,1,0) (0,0,1)\n\n" + std::string(8, 'a'), "space directions: axis 0 has a zero step"},
       {"dependent", "NRRD0004\n" + ok + "space directions: (1,0,0) (2,0,0) (0,0,1)\n\n" + std::string(8, 'a'), "must be finite and independent"},
       {"spacing", "NRRD0004\n" + ok + "spacings: 1 0 1\n\n" + std::string(8, 'a'), "spacing"},
-      {"gzipshort", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n" + gzip("abc"), "data"},
-      {"gziplong", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n" + gzip(std::string(100, 'x')), "data"},
-      {"gziphuge", "NRRD0004\ntype: double\ndimension: 3\nsizes: 2048 2048 4096\nendian: little\nencoding: gzip\n\n" + gzip("abc"), "data"},
+      {"gzipshort", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n" + testing::gzipped("abc"), "data"},
+      {"gziplong", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n" + testing::gzipped(std::string(100, 'x')), "data"},
+      {"gziphuge", "NRRD0004\ntype: double\ndimension: 3\nsizes: 2048 2048 4096\nendian: little\nencoding: gzip\n\n" + testing::gzipped("abc"), "data"},
       {"gzipjunk", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\nnot gzip at all", "data"},
       {"nodatafile", "NRRD0004\n" + ok + "data file: missing.raw\n", "cannot open"},
       {"line", "NRRD0004\ntype uchar\n\n", "header"},

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "smurf/smurf.h"
+#include "support/files.h"
 #include "support/temp_dir.h"
 
 namespace smurf {
@@ -21,17 +22,7 @@ namespace fs = std::filesystem;
 
 class VtkXml : public testing::TempDirTest {};
 
-const fs::path kFixtures = fs::path(SMURF_SOURCE_DIR) / "data" / "formats";
-
-template <class F>
-std::string errorOf(F read) {
-  try {
-    read();
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+const fs::path kFixtures = testing::formatFixtures();
 
 TEST(VtkXmlFixtures, StructuredGridsReadAsVtkReadsThem) {
   std::ifstream in(kFixtures / "expected_vectors.json");
@@ -54,7 +45,7 @@ TEST(VtkXmlFixtures, StructuredGridsReadAsVtkReadsThem) {
     for (std::size_t i = 0; i < vectors.size(); ++i) ASSERT_EQ(field->samples()[i], float(vectors[i])) << "value " << i;
     // The array by name, and a one-component array refused as vectors.
     EXPECT_EQ(readVectorField(kFixtures / name, "velocity")->samples(), field->samples());
-    EXPECT_NE(errorOf([&] { readVectorField(kFixtures / name, "pressure"); }).find("DataArray pressure: has 1 components; need 3"),
+    EXPECT_NE(testing::fileErrorOf([&] { readVectorField(kFixtures / name, "pressure"); }).find("DataArray pressure: has 1 components; need 3"),
               std::string::npos);
   }
 }
@@ -116,7 +107,7 @@ TEST_F(VtkXml, PiecesAssembleOverTheWholeExtent) {
   const auto v = readVolume(file("pieces.vti", vti(asciiPiece("0 2 0 1 1 1", "6 7 8 9 10 11") + asciiPiece("0 2 0 1 0 0", "0 1 2 3 4 5"))));
   ASSERT_EQ(v->samples().size(), 12u);
   for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(v->samples()[i], float(i));
-  EXPECT_NE(errorOf([&] { readVolume(file("gap.vti", vti(asciiPiece("0 2 0 1 0 0", "0 1 2 3 4 5") + asciiPiece("0 2 0 0 0 1", "0 1 2 3 4 5")))); })
+  EXPECT_NE(testing::fileErrorOf([&] { readVolume(file("gap.vti", vti(asciiPiece("0 2 0 1 0 0", "0 1 2 3 4 5") + asciiPiece("0 2 0 0 0 1", "0 1 2 3 4 5")))); })
                 .find("Piece: point 9 is in no piece"),
             std::string::npos);
 }
@@ -129,7 +120,7 @@ TEST_F(VtkXml, HostileFiles) {
   };
   // 12 bytes with a UInt32 header of 12: base64 of 0c000000 000102030405060708090a0b.
   const std::string good = "DAAAAAABAgMEBQYHCAkKCw==";
-  ASSERT_EQ(errorOf([&] { readVolume(file("good.vti", vti(binary(good, "")))); }), "(no error)");
+  ASSERT_EQ(testing::fileErrorOf([&] { readVolume(file("good.vti", vti(binary(good, "")))); }), "(no error)");
   struct Case {
     std::string name, content, message;
   };
@@ -169,7 +160,7 @@ TEST_F(VtkXml, HostileFiles) {
   };
   for (const Case& c : cases) {
     const fs::path p = file(c.name, c.content);
-    const std::string m = errorOf([&] { readVolume(p); });
+    const std::string m = testing::fileErrorOf([&] { readVolume(p); });
     EXPECT_NE(m.find(c.message), std::string::npos) << c.name << ": " << m;
     EXPECT_NE(m.find(c.name), std::string::npos) << c.name << ": " << m;
   }
@@ -202,7 +193,7 @@ TEST_F(VtkXml, HostileFiles) {
   };
   for (const Case& c : binaryCases) {
     const fs::path p = appended(c.name, c.name == "offset.vti" || c.name == "nomark.vti" ? "" : zlib, c.name == "offset.vti" ? "99" : "0", c.content);
-    const std::string m = errorOf([&] { readVolume(p); });
+    const std::string m = testing::fileErrorOf([&] { readVolume(p); });
     EXPECT_NE(m.find(c.message), std::string::npos) << c.name << ": " << m;
     EXPECT_NE(m.find(c.name), std::string::npos) << c.name << ": " << m;
   }
