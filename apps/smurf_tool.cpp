@@ -240,6 +240,15 @@ int runCurvature(const CurvatureArgs& a) {
   return 0;
 }
 
+// The output of an export: .vtp or .ply, checked before the work that fills it.
+void checkPolyDataOutput(const std::string& path, const std::string& option) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext != ".vtp" && ext != ".ply") {
+    throw smurf::InvalidArgument(option + ": '" + path + "' is not a .vtp (VTK XML PolyData) or .ply file");
+  }
+}
+
 struct ExportArgs {
   SurfaceArgs in;
   std::string meshFile, output;
@@ -258,6 +267,7 @@ int runExport(const ExportArgs& a) {
     throw smurf::InvalidArgument("give one surface that has a mesh: a mesh file or --stream FLOW "
                                  "(iso-surfaces and analytic surfaces are not meshed)");
   }
+  checkPolyDataOutput(a.output, "--output");
   checkThreads(a.threads);
   smurf::setMaxThreads(a.threads);
   const smurf::PolyData data = smurf::surfacePolyData(*makeSurface(in, "--seed"));
@@ -296,6 +306,7 @@ int runLineArt(const LineArtArgs& a) {
   if (inputs != 1) {
     throw smurf::InvalidArgument("give one surface: a mesh file, --surface NAME, --volume FILE --iso V or --stream FLOW");
   }
+  if (!a.exportFile.empty()) checkPolyDataOutput(a.exportFile, "--export");
   const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
   const smurf::Smurf& surface = *made;
   const auto [w, h] = parseSize(a.size);

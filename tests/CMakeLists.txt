@@ -70,6 +70,8 @@ add_test(NAME tool_curvature_ply COMMAND $<TARGET_FILE:smurf_tool> curvature ${P
                                          -o ${CMAKE_CURRENT_BINARY_DIR}/sphere_curvature.ply)
 add_test(NAME tool_export_volume_refused COMMAND $<TARGET_FILE:smurf_tool> export --volume x.nrrd --iso 1 -o x.vtp)
 set_tests_properties(tool_export_volume_refused PROPERTIES PASS_REGULAR_EXPRESSION "give one surface that has a mesh")
+add_test(NAME tool_export_bad_extension COMMAND $<TARGET_FILE:smurf_tool> lineart --surface torus -o x.svg --export x.obj)
+set_tests_properties(tool_export_bad_extension PROPERTIES PASS_REGULAR_EXPRESSION "--export: 'x.obj' is not a .vtp")
 add_test(NAME tool_lineart_export COMMAND $<TARGET_FILE:smurf_tool> lineart --surface torus --strokes 200 --no-progress
                                           -o ${CMAKE_CURRENT_BINARY_DIR}/torus_art.svg --export ${CMAKE_CURRENT_BINARY_DIR}/torus_strokes.vtp)
 add_test(NAME tool_help COMMAND $<TARGET_FILE:smurf_tool> render --help)

@@ -149,7 +149,13 @@ std::string name(const Slice& s) { return "'" + s.file.filename().string() + "'"
 }  // namespace
 
 std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
-  gdcm::Trace::SetWarning(false);  // what matters is reported as a FileError
+  // GDCM's warnings go quiet while the series is read (what matters is a FileError), and come
+  // back as they were for the caller's own use of GDCM.
+  struct QuietWarnings {
+    bool was = gdcm::Trace::GetWarningFlag();
+    QuietWarnings() { gdcm::Trace::SetWarning(false); }
+    ~QuietWarnings() { gdcm::Trace::SetWarning(was); }
+  } quiet;
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) fail(directory, "", "not a directory (a DICOM series is read from its folder)");
   std::vector<fs::path> files;

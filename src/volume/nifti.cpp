@@ -200,9 +200,8 @@ bool endsWith(const std::string& s, const std::string& tail) {
 
 bool gzipped(const fs::path& path) { return endsWith(lower(path.filename().string()), ".gz"); }
 
-// The file's bytes [offset, offset + count): inflated from `inflater` for a .gz file, read
-// directly otherwise (where the file must end with them: a longer file means the header is
-// not what the writer meant).
+// Bytes [offset, offset + count) of an uncompressed file, which must end with them (a longer
+// file means the header is not what the writer meant).
 std::vector<unsigned char> dataOf(const fs::path& path, std::uintmax_t offset, std::size_t count) {
   const auto size = fileSize(path);
   if (size != offset + count) {
@@ -322,11 +321,11 @@ void writeNifti(const SampledScalVolData& volume, const fs::path& path) {
   const auto& samples = volume.samples();
   // The header, an empty extension flag, the voxels.
   std::vector<unsigned char> h(kNifti1Bytes + 4 + samples.size() * sizeof(float), 0);
-  put<std::int32_t>(h, 0, 348);
-  const std::int16_t dim[8] = {3, std::int16_t(g.size[0]), std::int16_t(g.size[1]), std::int16_t(g.size[2]), 1, 1, 1, 1};
   if (g.size[0] > 32767 || g.size[1] > 32767 || g.size[2] > 32767) {
     throw InvalidArgument("writeNifti: '" + path.string() + "': NIfTI-1 sizes are at most 32767");
   }
+  put<std::int32_t>(h, 0, 348);
+  const std::int16_t dim[8] = {3, std::int16_t(g.size[0]), std::int16_t(g.size[1]), std::int16_t(g.size[2]), 1, 1, 1, 1};
   for (int i = 0; i < 8; ++i) put(h, 40 + 2 * i, dim[i]);
   put<std::int16_t>(h, 70, 16);  // float32
   put<std::int16_t>(h, 72, 32);
