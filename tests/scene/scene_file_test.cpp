@@ -159,5 +159,39 @@ TEST(SceneReference, SmallAnalyticSceneMatchesTheReferenceImage) {
   EXPECT_LE(worst, 1.0 / 255.0 + 1e-6);  // 8-bit quantisation of the reference
 }
 
+// Volumes of every format by their file's extension, a DICOM series by its folder, and a
+// stream surface of a VTK XML curvilinear grid: the same iso-surface hit from a NRRD, NIfTI,
+// MetaImage and VTK XML copy of one volume.
+TEST_F(SceneFile, VolumesAndFlowsOfEveryFormat) {
+  Grid g;
+  g.size = {8, 8, 8};
+  std::vector<float> s(g.sampleCount());
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) s[g.index(i, j, k)] = float(10.0 - glm::length(Vec3(i, j, k) - Vec3(3.5)));
+  const SampledScalVolData ball(g, s, "ball");
+  std::vector<double> hits;
+  for (const char* name : {"ball.nrrd", "ball.nii.gz", "ball.mha", "ball.vti"}) {
+    writeVolume(ball, dir_ / name);
+    const Scene scene = loadScene(write("v.json", std::string(R"({"surfaces": [{"type": "volume", "file": ")") + name +
+                                                      R"(", "iso": 7}], )" + kCamera + "}"));
+    const auto p = scene.surfaces->firstHit(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)});
+    ASSERT_TRUE(p) << name;
+    hits.push_back(p->position().z);
+  }
+  EXPECT_NEAR(hits[0], 0.5, 0.1);  // radius 3 about z = 3.5, trilinear on the distance samples
+  for (std::size_t f = 1; f < hits.size(); ++f) EXPECT_EQ(hits[f], hits[0]) << f;  // bit for bit as NRRD
+  const fs::path formats = fs::path(SMURF_SOURCE_DIR) / "data" / "formats";
+  if (dicomSupported()) {
+    const Scene ct = loadScene(write("ct.json", R"({"surfaces": [{"type": "volume", "file": ")" + (formats / "dicom_ct").string() +
+                                                    R"(", "iso": -700}], )" + kCamera + "}"));
+    EXPECT_EQ(ct.surfaces->size(), 1u);
+  }
+  const Scene flow = loadScene(write("f.json", R"({"surfaces": [{"type": "stream", "field": ")" +
+                                                   (formats / "vts_appended_zlib.vts").string() +
+                                                   R"(", "seed": [[1, 0.5, 1], [1, 2.5, 1]], "time": 0.3}], )" + kCamera + "}"));
+  EXPECT_EQ(flow.surfaces->size(), 1u);
+}
+
 }  // namespace
 }  // namespace smurf

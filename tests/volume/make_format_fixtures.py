@@ -282,8 +282,11 @@ def dicom():
     study = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
     stored = np.zeros((slices, rows, cols), np.int16)
     # The series, written in a shuffled order with names that do not sort by position (the
-    # reader sorts); then two slices of another series (for the reader's mixed-series error).
-    for folder, order in (("dicom_ct", (3, 0, 4, 1, 2)), ("dicom_other_series", (0, 1))):
+    # reader sorts); two slices of another series (for the reader's mixed-series error); and
+    # the series of a tilted gantry, each slice shifted 0.3 mm along the column direction.
+    tilt = 0.3
+    for folder, order, shift in (("dicom_ct", (3, 0, 4, 1, 2), 0.0), ("dicom_other_series", (0, 1), 0.0),
+                                 ("dicom_tilted", (4, 2, 0, 1, 3), tilt)):
         series = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
         folder = os.path.join(out, folder)
         os.makedirs(folder, exist_ok=True)
@@ -301,7 +304,7 @@ def dicom():
             ds.StudyInstanceUID = study
             ds.SeriesInstanceUID = series
             ds.InstanceNumber = n + 1
-            ds.ImagePositionPatient = [float(v) for v in origin + normal * slice_spacing * k]
+            ds.ImagePositionPatient = [float(v) for v in origin + normal * slice_spacing * k + Y * shift * k]
             ds.ImageOrientationPatient = [float(v) for v in np.concatenate([X, Y])]
             ds.PixelSpacing = [row_spacing, col_spacing]
             ds.SliceThickness = 5.0  # deliberately wrong, as scanners often write it
@@ -328,6 +331,8 @@ def dicom():
             for f in sorted(os.listdir(folder)):
                 subprocess.run(["gdcmconv", option, os.path.join(folder, f), os.path.join(target, f)], check=True)
         record(name, world, values)
+    record("dicom_tilted", affine(np.column_stack([X * col_spacing, Y * row_spacing, normal * slice_spacing + Y * tilt]),
+                                  origin), values)
     SIZE = size
 
 
