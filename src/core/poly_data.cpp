@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -118,6 +119,7 @@ PolyData readVtp(const fs::path& path) {
       return t ? std::size_t(integer(path, std::string("Piece ") + key, parseNumber(path, std::string("Piece ") + key, *t), 0, 1ll << 31)) : 0;
     };
     const std::size_t points = count("NumberOfPoints"), base = out.points.size();
+    if (base + points > std::size_t(UINT32_MAX)) fail(path, "Piece NumberOfPoints", "the pieces hold more than 2^32 points");
     if (count("NumberOfVerts") || count("NumberOfStrips")) fail(path, "Piece", "vertices and triangle strips are not supported");
     if (points) {
       const XmlNode* p = piece->child("Points");

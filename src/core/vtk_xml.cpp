@@ -228,9 +228,7 @@ std::vector<unsigned char> packArray(const unsigned char* data, std::size_t byte
 VtkXmlFile openVtkXml(const fs::path& path) {
   VtkXmlFile f;
   f.path = path;
-  {
-    f.bytes = readText(path, std::size_t(fileSize(path)));
-  }
+  f.bytes = readText(path, std::size_t(fileSize(path)));
   // Raw appended data is not XML: the parser sees the file up to <AppendedData ...>, closed.
   std::string xml;
   const auto appendedTag = f.bytes.find("<AppendedData");

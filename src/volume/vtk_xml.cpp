@@ -38,9 +38,12 @@ std::vector<T> assemble(const VtkXmlFile& f, const XmlNode& dataset, const std::
                     nz = std::size_t(whole[5] - whole[4] + 1);
   const auto pieces = dataset.all("Piece");
   if (pieces.empty()) fail(f.path, "Piece", "none");
-  std::size_t inPieces = 0;  // the pieces must cover the extent before it is allocated
+  std::size_t inPieces = 0;  // the pieces must lie in the extent and cover it before it is allocated
   for (const XmlNode* piece : pieces) {
     const auto e = extentOf(f.path, *piece, "Extent");
+    for (int a = 0; a < 3; ++a) {
+      if (e[2 * a] < whole[2 * a] || e[2 * a + 1] > whole[2 * a + 1]) fail(f.path, "Piece Extent", "reaches beyond the WholeExtent");
+    }
     inPieces += std::size_t(e[1] - e[0] + 1) * std::size_t(e[3] - e[2] + 1) * std::size_t(e[5] - e[4] + 1);
   }
   if (inPieces < nx * ny * nz) {
@@ -50,9 +53,6 @@ std::vector<T> assemble(const VtkXmlFile& f, const XmlNode& dataset, const std::
   std::vector<bool> covered;
   for (const XmlNode* piece : pieces) {
     const auto e = extentOf(f.path, *piece, "Extent");
-    for (int a = 0; a < 3; ++a) {
-      if (e[2 * a] < whole[2 * a] || e[2 * a + 1] > whole[2 * a + 1]) fail(f.path, "Piece Extent", "reaches beyond the WholeExtent");
-    }
     const std::size_t px = std::size_t(e[1] - e[0] + 1), py = std::size_t(e[3] - e[2] + 1), pz = std::size_t(e[5] - e[4] + 1);
     const std::vector<T> values = arrayValues<T>(f, arrayOf(*piece), px * py * pz * std::size_t(components), what);
     if (pieces.size() == 1 && px == nx && py == ny && pz == nz) return values;  // the usual case: no copy
