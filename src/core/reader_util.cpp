@@ -225,7 +225,7 @@ std::size_t Inflater::inflateInto(unsigned char* out, std::size_t n) {
   const int rc = inflate(&zs, Z_NO_FLUSH);
   const std::size_t got = n - zs.avail_out;
   produced_ += got;
-  const std::size_t left = size_ - std::size_t(zs.next_in - data_);
+  const std::size_t left = zs.next_in ? size_ - std::size_t(zs.next_in - data_) : size_;
   if (rc == Z_STREAM_END) {
     // Another gzip member may follow (concatenated .gz files, as parallel gzip writes them).
     const unsigned char* next = zs.next_in;

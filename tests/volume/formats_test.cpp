@@ -272,6 +272,7 @@ TEST_F(Formats, HostileNiftiFiles) {
   cases.push_back({"data.nii", good.substr(0, good.size() - 1), "data: the file has 363 bytes, the header needs 352 + 12"});
   cases.push_back({"long.nii", good + "x", "data: the file has 365 bytes"});
   cases.push_back({"gzcut.nii.gz", testing::gzipped(good).substr(0, 30), "data"});
+  cases.push_back({"gzempty.nii.gz", "", "data: the compressed data ends after 0 bytes"});
   cases.push_back({"gzlong.nii.gz", testing::gzipped(good + "xyz"), "data: the compressed data holds more"});
   cases.push_back({"gzjunk.nii.gz", std::string("\x1f\x8b") + std::string(400, 'q'), "data"});
   NiftiSpec s = ok;
@@ -418,6 +419,7 @@ TEST_F(Formats, HostileMetaImageFiles) {
       {"cut.mha", metaHeader("", "LOCAL") + data.substr(0, 23), "data: the file has"},
       {"long.mha", metaHeader("", "LOCAL") + data + "x", "data: the file has"},
       {"zcut.mha", metaHeader("CompressedData = True\n", "LOCAL") + testing::gzipped(data).substr(0, 12), "data"},
+      {"zempty.mha", metaHeader("CompressedData = True\n", "LOCAL"), "data: the compressed data ends after 0 bytes"},
       {"zlong.mha", metaHeader("CompressedData = True\n", "LOCAL") + testing::gzipped(data + data), "data: the compressed data holds more"},
       {"zsize.mha", metaHeader("CompressedData = True\nCompressedDataSize = 100000\n", "LOCAL") + testing::gzipped(data), "CompressedDataSize: 100000 bytes, but the file holds"},
       {"zbomb.mha", "NDims = 3\nDimSize = 4096 4096 1024\nElementType = MET_DOUBLE\nCompressedData = True\nElementDataFile = LOCAL\n" + testing::gzipped(data), "data: the compressed data ends after 24 bytes"},
