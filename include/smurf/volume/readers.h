@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// Readers and writers of volume data: scalar volumes (NRRD, NIfTI-1/2, MetaImage, plain raw,
-/// VTK legacy STRUCTURED_POINTS) and vector fields (VTK legacy STRUCTURED_POINTS / STRUCTURED_GRID,
-/// PLOT3D). They make the data types of scal_vol_data.h and vect_vol_data.h, which know
-/// nothing of files.
+/// Readers and writers of volume data: scalar volumes (NRRD, NIfTI-1/2, MetaImage, VTK legacy
+/// STRUCTURED_POINTS, VTK XML ImageData, DICOM series, plain raw) and vector fields (VTK legacy
+/// STRUCTURED_POINTS / STRUCTURED_GRID, VTK XML ImageData / StructuredGrid, PLOT3D). They make
+/// the data types of scal_vol_data.h and vect_vol_data.h, which know nothing of files.
 ///
 /// Every reader checks the header against the file before it allocates: a size product
 /// that overflows, a file shorter or longer than the header says, an unknown type or
@@ -36,8 +36,8 @@ RawFormat parseRawFormat(const std::string& spec);
 std::shared_ptr<SampledScalVolData> readRaw(const std::filesystem::path& path, const RawFormat& format);
 
 /// A NRRD file (attached or detached header; encodings raw and gzip; fields dimension,
-/// type, sizes, endian, encoding, spacings or space directions (axis-aligned), space origin,
-/// byte skip, data file / datafile).
+/// type, sizes, endian, encoding, spacings or space directions (any orientation: the grid's
+/// direction), space origin, byte skip, data file / datafile).
 std::shared_ptr<SampledScalVolData> readNrrd(const std::filesystem::path& path);
 
 /// A VTK legacy file with DATASET STRUCTURED_POINTS and POINT_DATA SCALARS (ASCII or
