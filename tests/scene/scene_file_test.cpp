@@ -118,14 +118,19 @@ TEST_F(SceneFile, StreamSurfaces) {
   EXPECT_NEAR(hits[0].t, 5.0 - 0.2 * 2 * 3.14159265358979323846, 1e-8);  // the t = 2 pi sheet, refined
 }
 
-TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {
+// 8^3 samples of 10 - |x - (3.5, 3.5, 3.5)|: nested spheres about the grid's centre.
+SampledScalVolData ball() {
   Grid g;
   g.size = {8, 8, 8};
   std::vector<float> s(g.sampleCount());
   for (int k = 0; k < 8; ++k)
     for (int j = 0; j < 8; ++j)
       for (int i = 0; i < 8; ++i) s[g.index(i, j, k)] = float(10.0 - glm::length(Vec3(i, j, k) - Vec3(3.5)));
-  writeNrrd(SampledScalVolData(g, s, "ball"), dir_ / "ball.nrrd");
+  return SampledScalVolData(g, std::move(s), "ball");
+}
+
+TEST_F(SceneFile, StackedIsoValuesShareTheVolume) {
+  writeNrrd(ball(), dir_ / "ball.nrrd");
   const Scene scene = loadScene(write("v.json", R"({"surfaces": [{"id": "ball", "type": "volume", "file": "ball.nrrd", "iso": [7, 8]}], )" + kCamera + "}"));
   ASSERT_EQ(scene.surfaces->size(), 2u);
   EXPECT_EQ(scene.surfaces->id(1), "ball#1");
@@ -163,16 +168,10 @@ TEST(SceneReference, SmallAnalyticSceneMatchesTheReferenceImage) {
 // stream surface of a VTK XML curvilinear grid: the same iso-surface hit from a NRRD, NIfTI,
 // MetaImage and VTK XML copy of one volume.
 TEST_F(SceneFile, VolumesAndFlowsOfEveryFormat) {
-  Grid g;
-  g.size = {8, 8, 8};
-  std::vector<float> s(g.sampleCount());
-  for (int k = 0; k < 8; ++k)
-    for (int j = 0; j < 8; ++j)
-      for (int i = 0; i < 8; ++i) s[g.index(i, j, k)] = float(10.0 - glm::length(Vec3(i, j, k) - Vec3(3.5)));
-  const SampledScalVolData ball(g, s, "ball");
+  const SampledScalVolData volume = ball();
   std::vector<double> hits;
   for (const char* name : {"ball.nrrd", "ball.nii.gz", "ball.mha", "ball.vti"}) {
-    writeVolume(ball, dir_ / name);
+    writeVolume(volume, dir_ / name);
     const Scene scene = loadScene(write("v.json", std::string(R"({"surfaces": [{"type": "volume", "file": ")") + name +
                                                       R"(", "iso": 7}], )" + kCamera + "}"));
     const auto p = scene.surfaces->firstHit(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)});
