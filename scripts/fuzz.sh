@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers for a while (default 300 s each) with libFuzzer, AddressSanitizer
 # and UndefinedBehaviorSanitizer: `mesh` (OBJ, PLY, OFF, STL), `volume` (NRRD, NIfTI,
-# MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp) or `all` (the default), one after the other.
+# MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D) or `all` (the default), one after the other.
 #   bash scripts/fuzz.sh [seconds] [mesh|volume|all]
 # Needs clang++ and its runtime (Debian: clang, libclang-rt-14-dev or the clang package's own).
 # Crashing inputs are written to build-fuzz/ (crash-*); the seed corpora are small valid files
@@ -33,9 +33,16 @@ fuzz_volume() {
     "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vect_vol_data,vector_readers}.cpp \
     -lz -lexpat -o "$out/volume_reader_fuzz"
   # Seeds: the first byte picks the reader (0 nrrd, 1 nii, 2 nii.gz, 3 mha, 4 vtk, 5 vti,
-  # 6 vts, 7 vtp), the rest is a valid file of it.
+  # 6 vts, 7 vtp, 8 PLOT3D: the second byte splits the rest into grid and Q file), the rest is
+  # a valid file of it.
   printf '\0NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n12345678' > "$out/volume-corpus/nrrd"
   printf '\4# vtk DataFile Version 3.0\nv\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n' > "$out/volume-corpus/vtk"
+  # PLOT3D, big-endian 2x2x2: the grid (padded with 81 zero bytes, which the reader accepts, so
+  # that split byte 128 cuts exactly there) and a Q file of positive densities.
+  python3 -c 'import struct, sys
+xyz = struct.pack(">3i", 2, 2, 2) + struct.pack(">24f", *[float(i % 2) for i in range(24)]) + bytes(81)
+q = struct.pack(">3i", 2, 2, 2) + struct.pack(">4f", 0.5, 0, 1e6, 0) + struct.pack(">40f", *([1.0] * 8 + [0.1 * i for i in range(32)]))
+sys.stdout.buffer.write(bytes([8, 128]) + xyz + q)' > "$out/volume-corpus/plot3d"
   for f in "$root"/data/formats/*; do
     case "$f" in
       *.nii) tag='\1' ;; *.nii.gz) tag='\2' ;; *.mha) tag='\3' ;; *.vti) tag='\5' ;; *.vts) tag='\6' ;; *.vtp) tag='\7' ;;

@@ -1,7 +1,8 @@
 // libFuzzer target for the volume, vector-field and PolyData readers (NRRD, NIfTI, MetaImage,
-// VTK legacy, VTK XML .vti/.vts/.vtp): any input must give data or a smurf::Error, never a
-// crash, a hang, a huge allocation or undefined behaviour. The first byte picks the format, the
-// rest is the file (written to a temporary folder, since the readers take paths).
+// VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D): any input must give data or a smurf::Error,
+// never a crash, a hang, a huge allocation or undefined behaviour. The first byte picks the
+// format, the rest is the file (written to a temporary folder, since the readers take paths);
+// for PLOT3D the second byte says where the rest splits into the grid and the Q file.
 //
 //   bash scripts/fuzz.sh [seconds] volume
 
@@ -19,15 +20,23 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static const char* const formats[] = {".nrrd", ".nii", ".nii.gz", ".mha", ".vtk", ".vti", ".vts", ".vtp"};
+  static const char* const formats[] = {".nrrd", ".nii", ".nii.gz", ".mha", ".vtk", ".vti", ".vts", ".vtp", ".xyz"};
   static const std::filesystem::path dir = [] {
     auto d = std::filesystem::temp_directory_path() / ("smurf-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
-  const int format = data[0] % 8;
+  const int format = data[0] % 9;
   const auto path = dir / (std::string("input") + formats[format]);
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data) + 1, std::streamsize(size - 1));
+  const auto q = dir / "input.q";
+  if (format == 8) {  // PLOT3D: the grid file, then the Q file
+    if (size < 2) return 0;
+    const std::size_t rest = size - 2, split = rest * data[1] / 255;
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data) + 2, std::streamsize(split));
+    std::ofstream(q, std::ios::binary).write(reinterpret_cast<const char*>(data) + 2 + split, std::streamsize(rest - split));
+  } else {
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data) + 1, std::streamsize(size - 1));
+  }
   try {
     if (format < 6) {
       const auto volume = smurf::readVolume(path);
@@ -36,6 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     } else if (format == 6) {
       smurf::readVectorField(path);
+    } else if (format == 8) {
+      smurf::readPlot3d(path, q);
     } else {
       const smurf::PolyData d = smurf::readVtp(path);
       for (const auto& t : d.triangles) {
