@@ -63,7 +63,7 @@ void PolyData::validate(const std::string& what) const {
 
 namespace {
 
-OutArray bytesOf(const std::string& name, int components, const char* type, const void* data, std::size_t bytes) {
+OutArray bytesOf(const std::string& name, int components, VoxelType type, const void* data, std::size_t bytes) {
   return OutArray{name, components, type, static_cast<const unsigned char*>(data), bytes};
 }
 
@@ -85,10 +85,10 @@ void writeVtp(const PolyData& data, const fs::path& path, VtkXmlFormat format, b
   OutSection pointData{"PointData", "", {}};
   for (const auto& a : data.pointData) {
     if (a.name == "Normals" && a.components == 3) pointData.attributes = " Normals=\"Normals\"";
-    pointData.arrays.push_back(bytesOf(a.name, a.components, "Float64", a.values.data(), a.values.size() * sizeof(double)));
+    pointData.arrays.push_back(bytesOf(a.name, a.components, VoxelType::Float64, a.values.data(), a.values.size() * sizeof(double)));
   }
   sections.push_back(pointData);
-  sections.push_back({"Points", "", {bytesOf("Points", 3, "Float64", data.points.data(), data.points.size() * sizeof(Vec3))}});
+  sections.push_back({"Points", "", {bytesOf("Points", 3, VoxelType::Float64, data.points.data(), data.points.size() * sizeof(Vec3))}});
   std::vector<std::int64_t> polyConnectivity, polyOffsets, lineConnectivity, lineOffsets;
   for (const auto& t : data.triangles) {
     polyConnectivity.insert(polyConnectivity.end(), t.begin(), t.end());
@@ -96,8 +96,8 @@ void writeVtp(const PolyData& data, const fs::path& path, VtkXmlFormat format, b
   }
   cells(data.lines, lineConnectivity, lineOffsets);
   auto cellSection = [&](const char* name, const std::vector<std::int64_t>& connectivity, const std::vector<std::int64_t>& offsets) {
-    sections.push_back({name, "", {bytesOf("connectivity", 1, "Int64", connectivity.data(), connectivity.size() * 8),
-                                   bytesOf("offsets", 1, "Int64", offsets.data(), offsets.size() * 8)}});
+    sections.push_back({name, "", {bytesOf("connectivity", 1, VoxelType::Int64, connectivity.data(), connectivity.size() * 8),
+                                   bytesOf("offsets", 1, VoxelType::Int64, offsets.data(), offsets.size() * 8)}});
   };
   cellSection("Lines", lineConnectivity, lineOffsets);
   cellSection("Polys", polyConnectivity, polyOffsets);

@@ -115,15 +115,25 @@ std::vector<unsigned char> base64(const fs::path& path, const std::string& what,
   return out;
 }
 
+// VTK's names of the numeric types, in VoxelType's order.
+constexpr std::pair<const char*, VoxelType> kVtkTypes[] = {
+    {"UInt8", VoxelType::UInt8},   {"Int8", VoxelType::Int8},     {"Int16", VoxelType::Int16},
+    {"UInt16", VoxelType::UInt16}, {"Int32", VoxelType::Int32},   {"UInt32", VoxelType::UInt32},
+    {"Int64", VoxelType::Int64},   {"UInt64", VoxelType::UInt64}, {"Float32", VoxelType::Float32},
+    {"Float64", VoxelType::Float64}};
+
 VoxelType vtkType(const fs::path& path, const std::string& what, const std::string& name) {
-  static const std::map<std::string, VoxelType> types = {
-      {"Int8", VoxelType::Int8},     {"UInt8", VoxelType::UInt8},     {"Int16", VoxelType::Int16},
-      {"UInt16", VoxelType::UInt16}, {"Int32", VoxelType::Int32},     {"UInt32", VoxelType::UInt32},
-      {"Int64", VoxelType::Int64},   {"UInt64", VoxelType::UInt64},   {"Float32", VoxelType::Float32},
-      {"Float64", VoxelType::Float64}};
-  const auto it = types.find(name);
-  if (it == types.end()) fail(path, what, "type '" + name + "' is not a numeric type (Int8 ... UInt64, Float32, Float64)");
-  return it->second;
+  for (const auto& [vtk, type] : kVtkTypes) {
+    if (name == vtk) return type;
+  }
+  fail(path, what, "type '" + name + "' is not a numeric type (Int8 ... UInt64, Float32, Float64)");
+}
+
+const char* vtkTypeName(VoxelType type) {
+  for (const auto& [vtk, t] : kVtkTypes) {
+    if (t == type) return vtk;
+  }
+  return "UInt8";  // not reached: every VoxelType is in the table
 }
 
 std::uint64_t headerInteger(const VtkXmlFile& f, const unsigned char* p) {
@@ -386,16 +396,14 @@ void writeVtkXml(const fs::path& path, const std::string& type, const std::strin
   for (const OutSection& section : sections) {
     xml << "      <" << section.name << section.attributes << ">\n";
     for (const OutArray& a : section.arrays) {
-      xml << "        <DataArray type=\"" << a.type << "\" Name=\"" << a.name << "\" NumberOfComponents=\"" << a.components
+      xml << "        <DataArray type=\"" << vtkTypeName(a.type) << "\" Name=\"" << a.name << "\" NumberOfComponents=\"" << a.components
           << "\" format=\"" << (format == VtkXmlFormat::Ascii ? "ascii" : format == VtkXmlFormat::Binary ? "binary" : "appended")
           << "\"";
       if (format == VtkXmlFormat::Ascii) {
         xml << ">\n";
-        const VoxelType t = parseVoxelType(std::strcmp(a.type, "Float32") == 0 ? "float32" : std::strcmp(a.type, "Float64") == 0 ? "float64"
-                                           : std::strcmp(a.type, "Int64") == 0 ? "int64" : "uint8");
         // Numbers that read back exactly: 9 digits for float32, 17 for float64, integers whole.
-        const auto values = convertTo<double>(a.data, a.bytes / voxelBytes(t), t, Endian::Little);
-        xml << std::setprecision(t == VoxelType::Float32 ? 9 : 17);
+        const auto values = convertTo<double>(a.data, a.bytes / voxelBytes(a.type), a.type, Endian::Little);
+        xml << std::setprecision(a.type == VoxelType::Float32 ? 9 : 17);
         for (std::size_t i = 0; i < values.size(); ++i) xml << values[i] << ((i + 1) % 9 == 0 || i + 1 == values.size() ? '\n' : ' ');
         xml << std::setprecision(17) << "        </DataArray>\n";
       } else if (format == VtkXmlFormat::Binary) {

@@ -68,11 +68,11 @@ std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_
 const XmlNode& pickArray(const std::filesystem::path& path, const XmlNode& piece, const std::string& field,
                          const char* active, int components);
 
-// An array to write: `bytes` of `type` ("Float32", "Float64", "Int64", "UInt8"), little endian.
+// An array to write: `bytes` of `type`, little endian.
 struct OutArray {
   std::string name;
   int components = 1;
-  const char* type = "Float32";
+  VoxelType type = VoxelType::Float32;
   const unsigned char* data = nullptr;
   std::size_t bytes = 0;
 };

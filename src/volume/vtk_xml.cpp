@@ -192,7 +192,7 @@ std::string extentText(const std::array<int, 3>& size) {
 }
 
 OutArray floats(const std::string& name, int components, const std::vector<float>& v) {
-  return OutArray{name, components, "Float32", reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(float)};
+  return OutArray{name, components, VoxelType::Float32, reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(float)};
 }
 
 }  // namespace
@@ -218,7 +218,7 @@ void writeVtkXmlVectors(const SampledVectVolData& field, const fs::path& path, V
   }
   const auto& nodes = field.nodes();
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is three packed doubles");
-  sections.push_back({"Points", "", {{"Points", 3, "Float64", reinterpret_cast<const unsigned char*>(nodes.data()), nodes.size() * sizeof(Vec3)}}});
+  sections.push_back({"Points", "", {{"Points", 3, VoxelType::Float64, reinterpret_cast<const unsigned char*>(nodes.data()), nodes.size() * sizeof(Vec3)}}});
   writeVtkXml(path, "StructuredGrid", " WholeExtent=\"" + extent + "\"", " Extent=\"" + extent + "\"", sections, format, compress);
 }
 

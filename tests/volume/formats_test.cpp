@@ -239,6 +239,7 @@ TEST_F(Formats, NiftiRoundTripThroughTheWriter) {
   std::vector<float> samples(g.sampleCount());
   for (std::size_t i = 0; i < samples.size(); ++i) samples[i] = float(i) * 0.375f - 11.0f;
   int n = 0;
+  double worstWorld = 0.0;
   for (const glm::dmat3& d : {glm::dmat3(1.0), rotated, mirrored, sheared}) {
     g.direction = d;
     for (const char* ext : {".nii", ".nii.gz"}) {
@@ -247,11 +248,15 @@ TEST_F(Formats, NiftiRoundTripThroughTheWriter) {
       const auto back = readVolume(path);
       EXPECT_EQ(back->samples(), samples) << path;
       for (const Vec3 index : {Vec3(0), Vec3(5, 0, 0), Vec3(0, 4, 0), Vec3(0, 0, 3), Vec3(5, 4, 3)}) {
-        // The header's numbers are float32 in NIfTI-1.
-        EXPECT_LT(glm::length(back->grid().toWorld(index) - g.toWorld(index)), 1e-5) << path;
+        // The header's numbers are float32 in NIfTI-1: relative 6e-8 of coordinates up to about
+        // 15 (measured 2.3e-7).
+        const double error = glm::length(back->grid().toWorld(index) - g.toWorld(index));
+        worstWorld = std::max(worstWorld, error);
+        EXPECT_LT(error, 1e-6) << path;
       }
     }
   }
+  std::printf("NIfTI-1 round trips: world positions within %.1e\n", worstWorld);
 }
 
 TEST_F(Formats, HostileNiftiFiles) {
@@ -474,7 +479,7 @@ TEST_F(Formats, EveryFormatGivesTheHitsOfTheSameSamplesInNrrd) {
   o.kernel = Kernel::CatmullRom;
   o.orientation = IsoOrientation::LevelSet;
   const auto reference = IsoSmurf::create(readVolume(dir_ / "v.nrrd"), 0.8, o);
-  for (const auto& [name, tolerance] : {std::pair{"v.nii", 1e-5}, {"v.nii.gz", 1e-5}, {"v.mha", 1e-12}}) {
+  for (const auto& [name, tolerance] : {std::pair{"v.nii", 1e-6}, {"v.nii.gz", 1e-6}, {"v.mha", 1e-12}}) {
     const auto read = readVolume(dir_ / name);
     EXPECT_EQ(read->samples(), samples) << name;
     const auto surface = IsoSmurf::create(read, 0.8, o);
