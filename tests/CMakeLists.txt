@@ -12,7 +12,8 @@ function(smurf_test name)
                        PROPERTIES ENVIRONMENT "SMURF_DATA_DIR=${SMURF_DATA_DIR}")
 endfunction()
 
-smurf_test(core_test core/core_test.cpp core/smurf_set_test.cpp core/api_test.cpp core/poly_data_test.cpp)
+smurf_test(core_test core/core_test.cpp core/smurf_set_test.cpp core/api_test.cpp core/poly_data_test.cpp
+           core/extreme_rays_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 target_link_libraries(core_test PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "ray_frame.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -12,7 +13,10 @@ namespace smurf {
 // --- SmurfPoint ------------------------------------------------------------------------
 
 SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit)
-    : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit) {}
+    : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit), rayT_(hit.t) {}
+
+SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, double rayT, const Hit& hit)
+    : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit), rayT_(rayT) {}
 
 SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Vec3& position, const Hit& hit)
     : surface_(std::move(surface)), origin_(position), direction_(0.0), hit_(hit),
@@ -69,12 +73,72 @@ void checkSpans(std::size_t rays, std::size_t out, const char* what) {
   }
 }
 
+// Validates every ray of a batch; true when all are ordinary for the box.
+bool validateRays(std::span<const Ray> rays, const detail::RayBox& box) {
+  bool ordinary = true;
+  for (const Ray& ray : rays) {
+    validateRay(ray);
+    ordinary = ordinary && detail::ordinaryRay(ray, box);
+  }
+  return ordinary;
+}
+
 }  // namespace
 
 HitList Smurf::hitList(const Ray& ray) const { return hitListOwnedBy(ray, nullptr); }
 
+void Smurf::RayBoxDeleter::operator()(const detail::RayBox* box) const { delete box; }
+
+const detail::RayBox& Smurf::rayBox() const {
+  std::call_once(rayBoxOnce_, [this] { rayBox_.reset(new detail::RayBox(bounds())); });
+  return *rayBox_;
+}
+
+HitList Smurf::framedHitList(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
+  const auto frame = detail::frameRay(ray, rayBox(), *this);
+  if (!frame) return HitList(nullptr, ray, {});
+  std::vector<Hit> hits;
+  intersectAll(frame->local, hits);
+  sortHits(hits);
+  std::vector<double> local;
+  local.reserve(hits.size());
+  std::size_t kept = 0;
+  for (Hit h : hits) {
+    const double t = frame->userT(h.t);
+    if (!std::isfinite(t) && ray.tMax == std::numeric_limits<double>::infinity()) {
+      throw InvalidArgument(describe() + ": a hit lies beyond the largest ray parameter double can hold "
+                            "(the ray's direction is too short for its distance); lengthen the direction");
+    }
+    if (!(t > ray.tMin && t < ray.tMax)) continue;  // rounded onto or past an end of the range
+    local.push_back(h.t);
+    h.t = t;
+    hits[kept++] = h;
+  }
+  hits.resize(kept);
+  if (hits.empty()) return HitList(nullptr, ray, {});
+  HitList list(owner ? *owner : self(), ray, std::move(hits));
+  list.frame_ = frame->local;
+  list.frameT_ = std::move(local);
+  return list;
+}
+
+std::optional<SmurfPoint> Smurf::framedFirstHit(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
+  const auto frame = detail::frameRay(ray, rayBox(), *this);
+  if (!frame) return std::nullopt;
+  const auto hit = intersectFirst(frame->local);
+  if (!hit) return std::nullopt;
+  Hit h = *hit;
+  h.t = frame->userT(hit->t);
+  if (h.t > ray.tMin && h.t < ray.tMax) return SmurfPoint(owner ? *owner : self(), frame->local, hit->t, h);
+  // Rounded onto an end of the range (or beyond double's range): the whole list decides.
+  const HitList all = framedHitList(ray, owner);
+  if (all.empty()) return std::nullopt;
+  return point(all, 0);
+}
+
 HitList Smurf::hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
   validateRay(ray);
+  if (!detail::ordinaryRay(ray, rayBox())) return framedHitList(ray, owner);
   std::vector<Hit> hits;
   intersectAll(ray, hits);
   sortHits(hits);
@@ -87,7 +151,10 @@ void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const { 
 void Smurf::hitListsOwnedBy(std::span<const Ray> rays, std::span<HitList> out,
                             const std::shared_ptr<const Smurf>* owner) const {
   checkSpans(rays.size(), out.size(), "hitLists");
-  for (const Ray& ray : rays) validateRay(ray);
+  if (!validateRays(rays, rayBox())) {  // rare: one ray at a time, each framed as it needs
+    for (std::size_t i = 0; i < rays.size(); ++i) out[i] = hitListOwnedBy(rays[i], owner);
+    return;
+  }
   std::vector<std::vector<Hit>> hits(rays.size());
   intersectAllMany(rays, hits);
   std::shared_ptr<const Smurf> me;
@@ -110,6 +177,7 @@ std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const { return firstHi
 
 std::optional<SmurfPoint> Smurf::firstHitOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
   validateRay(ray);
+  if (!detail::ordinaryRay(ray, rayBox())) return framedFirstHit(ray, owner);
   if (auto hit = intersectFirst(ray)) return SmurfPoint(owner ? *owner : self(), ray, *hit);
   return std::nullopt;
 }
@@ -126,7 +194,10 @@ void Smurf::firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPo
 void Smurf::firstHitsOwnedBy(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out,
                              const std::shared_ptr<const Smurf>* owner) const {
   checkSpans(rays.size(), out.size(), "firstHits");
-  for (const Ray& ray : rays) validateRay(ray);
+  if (!validateRays(rays, rayBox())) {  // rare: one ray at a time, each framed as it needs
+    for (std::size_t i = 0; i < rays.size(); ++i) out[i] = firstHitOwnedBy(rays[i], owner);
+    return;
+  }
   std::vector<std::optional<Hit>> hits(rays.size());
   intersectFirstMany(rays, hits);
   const std::shared_ptr<const Smurf> me = owner ? *owner : self();
@@ -156,6 +227,7 @@ SmurfPoint Smurf::point(const HitList& hits, std::size_t i) const {
                           (hits.surface() ? hits.surface()->describe() : std::string("no surface")) +
                           ", not by " + describe());
   }
+  if (!hits.frameT_.empty()) return SmurfPoint(hits.surface_, hits.frame_, hits.frameT_[i], hit);
   return SmurfPoint(hits.surface_, hits.ray(), hit);
 }
 

@@ -67,7 +67,7 @@ void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::opt
       rtcInitIntersectContext(&ctx);
       RTCRayHit rh;
       face[i] = kMiss;
-      if (!embreeRay(rays[begin + i], embree_->box, rh)) continue;
+      if (!embreeRay(rays[begin + i], embree_->box, *this, rh)) continue;
       rtcIntersect1(embree_->scene, &ctx, &rh);
       face[i] = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? rh.hit.primID : kMiss;
       if (face[i] != kMiss) __builtin_prefetch(&mesh_.triangles[face[i]]);

@@ -93,7 +93,7 @@ PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name
   embree_->device = rtcNewDevice(nullptr);
   if (!embree_->device) throw Error("PolySmurf '" + name_ + "': Embree device creation failed");
   embree_->scene = rtcNewScene(embree_->device);
-  embree_->box = detail::EmbreeBox(bounds_, diagonal_);
+  embree_->box = detail::RayBox(bounds_);
   // Filters are passed per query (only the queries that need one pay for it).
   rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   RTCGeometry geom = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -191,7 +191,7 @@ std::optional<Hit> PolySmurf::nearest(const Ray& ray, const std::vector<std::uin
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
   RTCRayHit rh;
-  if (!embreeRay(ray, embree_->box, rh)) return std::nullopt;
+  if (!embreeRay(ray, embree_->box, *this, rh)) return std::nullopt;
   rtcIntersect1(embree_->scene, &q.embree, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   return refineHit(ray, rh.hit.primID);
@@ -261,7 +261,7 @@ void PolySmurf::traverseRecording(const Ray& ray, CandidateFaces& faces) const {
   rtcInitIntersectContext(&q.embree);
   q.embree.filter = filter;
   RTCRayHit rh;
-  if (embreeRay(ray, embree_->box, rh)) rtcIntersect1(embree_->scene, &q.embree, &rh);
+  if (embreeRay(ray, embree_->box, *this, rh)) rtcIntersect1(embree_->scene, &q.embree, &rh);
 }
 
 void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {
@@ -392,7 +392,7 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
-  if (!embreeRay(ray, embree_->box, rh)) return std::nullopt;
+  if (!embreeRay(ray, embree_->box, *this, rh)) return std::nullopt;
   rtcIntersect1(embree_->scene, &ctx, &rh);
   const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   // The corners and their normals at once: the refinement waits for the corners, and the

@@ -42,6 +42,10 @@ class HitList {
   std::shared_ptr<const Smurf> surface_;
   Ray ray_;
   std::vector<Hit> hits_;
+  // For a ray with extreme numbers, the ray near the surface that the hits were found on and
+  // their parameters along it (empty otherwise): points are placed from these.
+  Ray frame_;
+  std::vector<double> frameT_;
 };
 
 }  // namespace smurf

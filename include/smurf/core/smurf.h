@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <span>
@@ -21,6 +22,9 @@ namespace smurf {
 
 class PolySmurf;
 class SurfaceLease;
+namespace detail {
+struct RayBox;
+}
 
 /// A surface that answers ray casts, surface-curve traversal, normals and curvature.
 ///
@@ -190,7 +194,7 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
     return *std::launder(reinterpret_cast<Data*>(p.data_));
   }
   /// The ray that found the point at its parameter t (the position of a ray-cast point).
-  static Vec3 rayPoint(const SmurfPoint& p) { return p.origin_ + p.hit_.t * p.direction_; }
+  static Vec3 rayPoint(const SmurfPoint& p) { return p.origin_ + p.rayT_ * p.direction_; }
   static void setPosition(const SmurfPoint& p, const Vec3& x);
   /// A unit normal, or NaNs for an undefined one (normalDefined() false).
   static void setNormal(const SmurfPoint& p, const Vec3& n);
@@ -208,6 +212,18 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
                         const std::shared_ptr<const Smurf>* owner) const;
   void hitListsOwnedBy(std::span<const Ray> rays, std::span<HitList> out,
                        const std::shared_ptr<const Smurf>* owner) const;
+  // A ray whose numbers are not ordinary for the surface's box (a far origin, a tiny or huge
+  // direction, an open start: detail::ordinaryRay) is cast on a copy near the box, and its
+  // hits are reported on the caller's ray.
+  HitList framedHitList(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
+  std::optional<SmurfPoint> framedFirstHit(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
+  // bounds() as the queries frame rays against it, taken on first use.
+  const detail::RayBox& rayBox() const;
+  mutable std::once_flag rayBoxOnce_;
+  struct RayBoxDeleter {  // out of line: RayBox is internal
+    void operator()(const detail::RayBox* box) const;
+  };
+  mutable std::unique_ptr<const detail::RayBox, RayBoxDeleter> rayBox_;
 };
 
 /// A share of a surface for one worker thread's loop of queries. Its points and hit lists keep

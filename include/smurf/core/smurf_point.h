@@ -99,6 +99,9 @@ class SmurfPoint {
   static constexpr std::size_t kDataBytes = 128;
 
   SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit);
+  // A point found along `ray` at its parameter rayT, reported to the caller as `hit` (whose t
+  // is on the caller's own ray: Smurf re-expresses rays with extreme numbers near the surface).
+  SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, double rayT, const Hit& hit);
   SmurfPoint(std::shared_ptr<const Smurf> surface, const Vec3& position, const Hit& hit);
   void ensure(Quantities wanted) const;
 
@@ -106,6 +109,7 @@ class SmurfPoint {
   Vec3 origin_;     // of the ray that found the point (the position itself otherwise)
   Vec3 direction_;  // of that ray (zero otherwise)
   Hit hit_;
+  double rayT_ = 0.0;  // the point's parameter on that ray (hit_.t unless the ray was reframed)
   mutable Quantities ready_;
   mutable bool normalDefined_ = true;
   mutable Vec3 position_{0.0};
