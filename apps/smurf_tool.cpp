@@ -21,6 +21,26 @@ namespace {
 
 using smurf::Vec3;
 
+// A mistake in the command line (an option's value, a missing or contradictory option): exit
+// code 2, as for CLI11's own parse errors. Every other error (a file, the library's work) exits
+// with 1.
+struct UsageError : smurf::InvalidArgument {
+  using smurf::InvalidArgument::InvalidArgument;
+};
+
+// A library lookup of an option's value (a name, a layout): its InvalidArgument is the command
+// line's mistake.
+template <class Lookup>
+auto fromOption(const Lookup& lookup) -> decltype(lookup()) {
+  try {
+    return lookup();
+  } catch (const UsageError&) {
+    throw;
+  } catch (const smurf::InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 // "x,y,z" -> Vec3, for CLI11 options.
 Vec3 parseVec3(const std::string& text, const std::string& option) {
   std::istringstream s(text);
@@ -28,7 +48,7 @@ Vec3 parseVec3(const std::string& text, const std::string& option) {
   char c1 = 0, c2 = 0;
   if (!(s >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !s.eof() ||
       !smurf::isFinite(v)) {
-    throw smurf::InvalidArgument(option + ": expected three finite numbers 'x,y,z', got '" +
+    throw UsageError(option + ": expected three finite numbers 'x,y,z', got '" +
                                  text + "'");
   }
   return v;
@@ -40,7 +60,7 @@ std::pair<int, int> parseSize(const std::string& text) {
   int w = 0, h = 0;
   char x = 0;
   if (!(s >> w >> x >> h) || x != 'x' || !s.eof() || w < 1 || h < 1 || w > 16384 || h > 16384) {
-    throw smurf::InvalidArgument("--size: expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" +
+    throw UsageError("--size: expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" +
                                  text + "'");
   }
   return {w, h};
@@ -85,7 +105,7 @@ std::vector<Vec3> parseSeed(const std::string& text, const std::string& option) 
     points.push_back(parseVec3(text.substr(start, end - start), option));
     start = end + 1;
   }
-  if (points.size() < 2) throw smurf::InvalidArgument(option + ": expected at least two points 'x,y,z:x,y,z', got '" + text + "'");
+  if (points.size() < 2) throw UsageError(option + ": expected at least two points 'x,y,z:x,y,z', got '" + text + "'");
   return points;
 }
 
@@ -122,22 +142,34 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
   return surface;
 }
 
+// An output file's path, checked before any work is done for it: not a folder, in a folder
+// that exists (the writers themselves refuse these too, but only after the work).
+void checkOutputFile(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw smurf::FileError("'" + path + "' (" + option + "): is a directory, not a file");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    throw smurf::FileError("'" + path + "' (" + option + "): the folder '" + parent.string() + "' does not exist");
+  }
+}
+
 // -j / --threads: 0 (all cores) up to the library's cap.
 void checkThreads(int threads) {
   if (threads < 0 || threads > 4096) {
-    throw smurf::InvalidArgument("--threads: expected 0 (all cores) to 4096, got " + std::to_string(threads));
+    throw UsageError("--threads: expected 0 (all cores) to 4096, got " + std::to_string(threads));
   }
 }
 
 std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::string& seedCurve) {
   const int inputs = !a.mesh.empty() + !a.volume.empty() + !a.stream.empty();
-  if (inputs > 1) throw smurf::InvalidArgument("give one of --mesh, --volume and --stream");
+  if (inputs > 1) throw UsageError("give one of --mesh, --volume and --stream");
   if (!a.stream.empty()) {
-    if (a.seed.empty()) throw smurf::InvalidArgument("--stream needs " + seedCurve + " x,y,z:x,y,z");
+    if (a.seed.empty()) throw UsageError("--stream needs " + seedCurve + " x,y,z:x,y,z");
     const bool file = a.stream.find('.') != std::string::npos || a.stream.find('/') != std::string::npos;
     std::shared_ptr<const smurf::VectVolData> field;
     if (file) field = smurf::readVectorField(a.stream);
-    else field = smurf::VectVolData::builtin(a.stream);
+    else field = fromOption([&] { return smurf::VectVolData::builtin(a.stream); });
     smurf::StreamSmurfOptions o;
     o.surface.maxTime = a.time;
     o.surface.seeds = a.seeds;
@@ -145,22 +177,23 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
     return smurf::StreamSmurf::create(field, smurf::SeedCurve::polyline(parseSeed(a.seed, seedCurve)), o);
   }
   if (!a.mesh.empty()) return smurf::PolySmurf::load(a.mesh);
-  if (a.volume.empty()) return smurf::AnaSmurf::builtin(a.surface);
-  if (std::isnan(a.iso)) throw smurf::InvalidArgument("--volume needs --iso VALUE");
+  if (a.volume.empty()) return fromOption([&] { return smurf::AnaSmurf::builtin(a.surface); });
+  if (std::isnan(a.iso)) throw UsageError("--volume needs --iso VALUE");
   auto volume = a.raw.empty() ? smurf::readVolume(a.volume)
-                              : smurf::readRaw(a.volume, smurf::parseRawFormat(a.raw));
+                              : smurf::readRaw(a.volume, fromOption([&] { return smurf::parseRawFormat(a.raw); }));
   smurf::IsoOptions options;
-  options.kernel = smurf::parseKernel(a.kernel);
-  options.orientation = smurf::parseIsoOrientation(a.orientation);
+  options.kernel = fromOption([&] { return smurf::parseKernel(a.kernel); });
+  options.orientation = fromOption([&] { return smurf::parseIsoOrientation(a.orientation); });
   return smurf::IsoSmurf::create(volume, a.iso, options);
 }
 
 int runScene(const RenderArgs& a) {
   if (a.in.surfaceGiven || !a.in.volume.empty() || !a.in.mesh.empty() || !a.in.stream.empty()) {
-    throw smurf::InvalidArgument("give either a scene file or --surface / --volume, not both");
+    throw UsageError("give either a scene file or --surface / --volume, not both");
   }
-  smurf::Scene scene = smurf::loadScene(a.scene);
   checkThreads(a.threads);
+  checkOutputFile(a.output, "--output");
+  smurf::Scene scene = smurf::loadScene(a.scene);
   scene.options.parallel.threads = a.threads;
   scene.options.parallel.progress = !a.noProgress;
   scene.options.parallel.label = "smurf render";
@@ -171,24 +204,28 @@ int runScene(const RenderArgs& a) {
 
 int runRender(const RenderArgs& a) {
   if (!a.scene.empty()) return runScene(a);
-  auto surface = makeSurface(a.in, "--seed");
+  // The command line first, then the work.
   const auto [w, h] = parseSize(a.size);
   const Vec3 up = parseVec3(a.up, "--up");
+  const bool placed = !a.eye.empty() || !a.target.empty();
+  if (placed && (a.eye.empty() || a.target.empty())) {
+    throw UsageError("--eye and --target go together (or use --view to frame the surface)");
+  }
+  const Vec3 view = placed ? Vec3(0.0) : parseVec3(a.view, "--view");
+  checkThreads(a.threads);
+  checkOutputFile(a.output, "--output");
+  auto surface = makeSurface(a.in, "--seed");
   std::optional<smurf::Camera> camera;
-  if (!a.eye.empty() || !a.target.empty()) {
-    if (a.eye.empty() || a.target.empty()) {
-      throw smurf::InvalidArgument("--eye and --target go together (or use --view to frame the surface)");
-    }
+  if (placed) {
     camera.emplace(parseVec3(a.eye, "--eye"), parseVec3(a.target, "--target"), up, a.fov, w, h);
   } else {
-    camera = smurf::Camera::framing(surface->bounds(), parseVec3(a.view, "--view"), up, a.fov, w, h);
+    camera = smurf::Camera::framing(surface->bounds(), view, up, a.fov, w, h);
   }
   smurf::RenderOptions options;
   options.mode = smurf::parseRenderMode(a.mode);
   options.measure = smurf::parseCurvatureMeasure(a.measure);
   options.curvatureLimit = a.limit;
   options.legend = !a.noLegend;
-  checkThreads(a.threads);
   options.parallel.threads = a.threads;
   options.parallel.progress = !a.noProgress;
   options.parallel.label = "smurf render";
@@ -211,8 +248,9 @@ struct CurvatureArgs {
 
 // `smurf curvature`: per-vertex curvature of a mesh file to CSV, VTK XML PolyData or PLY.
 int runCurvature(const CurvatureArgs& a) {
-  const smurf::CurvatureMethod method = smurf::parseCurvatureMethod(a.method);
+  const smurf::CurvatureMethod method = fromOption([&] { return smurf::parseCurvatureMethod(a.method); });
   checkThreads(a.threads);
+  checkOutputFile(a.output, "--output");
   smurf::setMaxThreads(a.threads);
   smurf::MeshReport report;
   smurf::TriangleMesh mesh = smurf::readMesh(a.mesh, report);
@@ -245,7 +283,7 @@ void checkPolyDataOutput(const std::string& path, const std::string& option) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
   if (ext != ".vtp" && ext != ".ply") {
-    throw smurf::InvalidArgument(option + ": '" + path + "' is not a .vtp (VTK XML PolyData) or .ply file");
+    throw UsageError(option + ": '" + path + "' is not a .vtp (VTK XML PolyData) or .ply file");
   }
 }
 
@@ -260,14 +298,15 @@ struct ExportArgs {
 int runExport(const ExportArgs& a) {
   SurfaceArgs in = a.in;
   if (!a.meshFile.empty()) {
-    if (!in.mesh.empty()) throw smurf::InvalidArgument("give the mesh file once (as the argument or --mesh)");
+    if (!in.mesh.empty()) throw UsageError("give the mesh file once (as the argument or --mesh)");
     in.mesh = a.meshFile;
   }
   if (!in.volume.empty() || in.surfaceGiven || (in.mesh.empty() == in.stream.empty())) {
-    throw smurf::InvalidArgument("give one surface that has a mesh: a mesh file or --stream FLOW "
+    throw UsageError("give one surface that has a mesh: a mesh file or --stream FLOW "
                                  "(iso-surfaces and analytic surfaces are not meshed)");
   }
   checkPolyDataOutput(a.output, "--output");
+  checkOutputFile(a.output, "--output");
   checkThreads(a.threads);
   smurf::setMaxThreads(a.threads);
   const smurf::PolyData data = smurf::surfacePolyData(*makeSurface(in, "--seed"));
@@ -299,24 +338,33 @@ int runLineArt(const LineArtArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   SurfaceArgs in = a.in;
   if (!a.meshFile.empty()) {
-    if (!in.mesh.empty()) throw smurf::InvalidArgument("give the mesh file once (as the argument or --mesh)");
+    if (!in.mesh.empty()) throw UsageError("give the mesh file once (as the argument or --mesh)");
     in.mesh = a.meshFile;
   }
   const int inputs = !in.mesh.empty() + !in.volume.empty() + !in.stream.empty() + in.surfaceGiven;
   if (inputs != 1) {
-    throw smurf::InvalidArgument("give one surface: a mesh file, --surface NAME, --volume FILE --iso V or --stream FLOW");
+    throw UsageError("give one surface: a mesh file, --surface NAME, --volume FILE --iso V or --stream FLOW");
   }
-  if (!a.exportFile.empty()) checkPolyDataOutput(a.exportFile, "--export");
+  if (!a.exportFile.empty()) {
+    checkPolyDataOutput(a.exportFile, "--export");
+    checkOutputFile(a.exportFile, "--export");
+  }
+  checkOutputFile(a.output, "--output");
+  // The command line first, then the work.
+  const auto [w, h] = parseSize(a.size);
+  const Vec3 view = parseVec3(a.view, "--view"), up = parseVec3(a.up, "--up");
+  checkThreads(a.threads);
+  if (!(a.width > 0.0)) throw UsageError("--width: must be positive (millimetres)");
+  if (!(a.separation >= 0.0)) throw UsageError("--separation: must be >= 0 (a fraction of the mesh's size)");
+  const std::optional<Vec3> light = a.light.empty() ? std::nullopt : std::optional(parseVec3(a.light, "--light"));
   const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
   const smurf::Smurf& surface = *made;
-  const auto [w, h] = parseSize(a.size);
-  const auto camera = smurf::Camera::framing(surface.bounds(), parseVec3(a.view, "--view"), parseVec3(a.up, "--up"), a.fov, w, h);
+  const auto camera = smurf::Camera::framing(surface.bounds(), view, up, a.fov, w, h);
   smurf::LineArtOptions o;
   o.seeds.count = a.strokes;
   o.seeds.randomSeed = a.seed;
   o.tone.silhouetteWeight = a.silhouetteWeight;
   o.hatching.crossHatching = !a.noCross;
-  checkThreads(a.threads);
   o.threads = a.threads;
   o.outlines.threads = a.threads;
   o.progress = !a.noProgress;
@@ -327,18 +375,16 @@ int runLineArt(const LineArtArgs& a) {
   o.hatching.fieldScale = a.fieldScale;
   o.hatching.maxTurning = a.maxTurning;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
-  if (!(a.width > 0.0)) throw smurf::InvalidArgument("--width: must be positive (millimetres)");
   o.pen.widthPixels = a.width / 0.25;
-  if (!(a.separation >= 0.0)) throw smurf::InvalidArgument("--separation: must be >= 0 (a fraction of the mesh's size)");
   o.seeds.separation = a.separation * surface.bounds().diagonal();
-  if (!a.light.empty()) o.tone.light = parseVec3(a.light, "--light");
+  if (light) o.tone.light = *light;
   std::vector<smurf::Stroke> strokes;
   const auto t0 = std::chrono::steady_clock::now();
   if (a.seeding == "surface" && !surface.asMesh()) {
     // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream
     // surface, or (u, v) grid of a parametric surface (a mesh seeds on its faces anyway).
     if (!surface.hasParameterisation()) {
-      throw smurf::InvalidArgument("--seeding surface: needs --stream or a parametric --surface (or a mesh); "
+      throw UsageError("--seeding surface: needs --stream or a parametric --surface (or a mesh); "
                                    "other surfaces seed in the view");
     }
     strokes = smurf::lineArt(surface, camera, surface.parameterGrid(a.strokes, a.seed), o);
@@ -520,7 +566,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 2;  // --help is no error
   }
   try {
     if (list->parsed()) {
@@ -534,6 +580,9 @@ int main(int argc, char** argv) {
     if (curv->parsed()) return runCurvature(c);
     if (art->parsed()) return runLineArt(la);
     if (exp->parsed()) return runExport(ex);
+  } catch (const UsageError& e) {
+    std::cerr << "smurf: error: " << e.what() << '\n';
+    return 2;
   } catch (const smurf::Error& e) {
     std::cerr << "smurf: error: " << e.what() << '\n';
     return 1;

@@ -23,5 +23,7 @@ cd "$build"
 export ASAN_OPTIONS="detect_leaks=0:halt_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # Tests of programs not built here show as *_NOT_BUILT; the package test checks CMake, not memory;
-# the memory-limit test sets an address-space limit that ASan's shadow memory cannot run under.
-ctest --output-on-failure -j "$(nproc)" -E "_NOT_BUILT$|^package_|^example_|^doc_|^tool_memory_limit$" "$@"
+# the hostile-input table runs without its address-space limit, which ASan's shadow memory cannot
+# run under (its messages, exit codes and leftover files are still checked).
+export SMURF_HOSTILE_NO_LIMIT=1
+ctest --output-on-failure -j "$(nproc)" -E "_NOT_BUILT$|^package_|^example_|^doc_" "$@"

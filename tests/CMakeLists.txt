@@ -48,11 +48,14 @@ add_test(NAME tool_too_many_seeds COMMAND $<TARGET_FILE:smurf_tool> render --str
 set_tests_properties(tool_too_many_seeds PROPERTIES PASS_REGULAR_EXPRESSION "--seeds: Value 100000000 not in range 2 to 100000")
 add_test(NAME tool_too_many_strokes COMMAND $<TARGET_FILE:smurf_tool> lineart --surface torus --strokes 100000000 -o x.svg)
 set_tests_properties(tool_too_many_strokes PROPERTIES PASS_REGULAR_EXPRESSION "--strokes: Value 100000000 not in range")
-# A gzip bomb under a memory limit: a clear error, not an abort (not under the sanitizers,
-# whose shadow memory needs more address space than any such limit allows).
-add_test(NAME tool_memory_limit
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_memory_limit_test.sh $<TARGET_FILE:smurf_tool>
-                 ${CMAKE_CURRENT_BINARY_DIR}/memory_limit)
+# Hostile inputs as a table (lying headers, bombs, truncation, bad numbers, options out of range),
+# each under a memory limit: a clear error naming file and field, the right exit code, nothing
+# left behind, memory bounded (not under the sanitizers, whose shadow memory needs more address
+# space than any such limit allows). Any Python 3 runs it; Debian's is the one the build uses.
+find_program(SMURF_PYTHON3 NAMES python3 HINTS /usr/bin)
+add_test(NAME tool_hostile_inputs
+         COMMAND ${SMURF_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_hostile_inputs_test.py $<TARGET_FILE:smurf_tool>
+                 ${CMAKE_CURRENT_BINARY_DIR}/hostile_inputs)
 # Volumes by extension: NIfTI (gzip), a MetaImage with a detached data file, a NIfTI pair,
 # VTK XML image data; a stream surface of a VTK XML curvilinear grid.
 foreach(f nifti1_int16_sform.nii.gz meta_short.mhd pair_uint8.img vti_appended_zlib_be.vti)

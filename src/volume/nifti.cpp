@@ -189,7 +189,9 @@ Grid gridOf(const fs::path& path, const NiftiHeader& h) {
   try {
     grid.validate("grid");
   } catch (const InvalidArgument& e) {
-    fail(path, h.sformCode > 0 ? "srow_x/y/z" : h.qformCode > 0 ? "qform" : "pixdim", e.what());
+    // The sizes are checked first (a count beyond 2^34 samples): the dims are to blame then.
+    const bool tooMany = double(grid.size[0]) * grid.size[1] * grid.size[2] > double(1ull << 34);
+    fail(path, tooMany ? "dim[1..3]" : h.sformCode > 0 ? "srow_x/y/z" : h.qformCode > 0 ? "qform" : "pixdim", e.what());
   }
   return grid;
 }

@@ -104,15 +104,15 @@ TEST_F(CurvatureTool, BoundaryIsolatedVerticesAndErrors) {
   EXPECT_TRUE(std::isnan(rows.back().k[0]));
   EXPECT_NE(err.find("1 isolated vertices have no curvature"), std::string::npos) << err;
   EXPECT_EQ(err.find("reversed"), std::string::npos) << "an open sheet is not flipped: " << err;
-  // Bad input: a clear message, exit code 1, no output file.
+  // Bad input: a clear message, exit code 1 (2 for a bad option), no output file.
   const auto none = dir_ / "none.csv";
-  EXPECT_EQ(run(mesh.string() + " --method cubic -o " + none.string(), err), 1);
+  EXPECT_EQ(run(mesh.string() + " --method cubic -o " + none.string(), err), 2);
   EXPECT_NE(err.find("unknown curvature method 'cubic'"), std::string::npos) << err;
   EXPECT_EQ(run(file("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n").string() + " -o " + none.string(), err), 1);
   EXPECT_NE(err.find("bad.off"), std::string::npos) << err;
   EXPECT_EQ(run((dir_ / "missing.ply").string() + " -o " + none.string(), err), 1);
   EXPECT_NE(err.find("missing.ply"), std::string::npos) << err;
-  EXPECT_EQ(run(mesh.string() + " -j -2 -o " + none.string(), err), 1);
+  EXPECT_EQ(run(mesh.string() + " -j -2 -o " + none.string(), err), 2);
   EXPECT_NE(err.find("--threads"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(none));
   // An output folder that does not exist: an error naming the file, nothing left behind.

@@ -11,7 +11,7 @@ file(READ "${OUT}/elephant.svg" svg LIMIT 200)
 if(NOT svg MATCHES "^<\\?xml version=\"1.0\" encoding=\"UTF-8\"\\?>\n<svg ")
   message(FATAL_ERROR "elephant.svg does not start like an SVG file: ${svg}")
 endif()
-tool_run(EXIT 1 STDERR "--width: must be positive" NO_FILE "${OUT}/bad.svg"
+tool_run(EXIT 2 STDERR "--width: must be positive" NO_FILE "${OUT}/bad.svg"
          COMMAND "${TOOL}" lineart "${DATA}/meshes/elephant.off" --width -1 -o "${OUT}/bad.svg")
 # Any surface: a volume's iso-surface (the lobster) and a built-in analytic surface, with
 # outline strokes in the SVG.
@@ -25,6 +25,6 @@ if(NOT outline)
   message(FATAL_ERROR "lobster.svg has no silhouette strokes")
 endif()
 foreach(call "--surface;torus;--mesh;${DATA}/meshes/elephant.off" "--volume;${DATA}/volumes/nucleon.nrrd")
-  tool_run(EXIT 1 STDERR "give one surface|--volume needs --iso" NO_FILE "${OUT}/bad2.svg"
+  tool_run(EXIT 2 STDERR "give one surface|--volume needs --iso" NO_FILE "${OUT}/bad2.svg"
            COMMAND "${TOOL}" lineart ${call} -o "${OUT}/bad2.svg")
 endforeach()

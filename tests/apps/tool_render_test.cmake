@@ -6,13 +6,13 @@ foreach(mode contour shaded curvature)
   tool_run(EXIT 0 FILE "${OUT}/${mode}.png" MIN_BYTES 100
            COMMAND "${TOOL}" render --surface torus --mode ${mode} --size 96x64 --no-progress -o "${OUT}/${mode}.png")
 endforeach()
-# A stream surface (built-in flow), and bad ones: exit code 1 with the message, no file.
+# A stream surface (built-in flow), and bad options: exit code 2 (a usage error) with the message, no file.
 tool_run(EXIT 0 FILE "${OUT}/stream.png" MIN_BYTES 100
          COMMAND "${TOOL}" render --stream screw --seed 0.3,0,0:1.5,0,0 --time 6.28 --seeds 8
                  --mode contour --size 64x48 --no-progress -o "${OUT}/stream.png")
-tool_run(EXIT 1 STDERR "unknown flow 'vortex' \\(known: abc" NO_FILE "${OUT}/bad.png"
+tool_run(EXIT 2 STDERR "unknown flow 'vortex' \\(known: abc" NO_FILE "${OUT}/bad.png"
          COMMAND "${TOOL}" render --stream vortex --seed 0,0,0:1,0,0 --no-progress -o "${OUT}/bad.png")
-tool_run(EXIT 1 STDERR "--seed: expected at least two points" NO_FILE "${OUT}/bad.png"
+tool_run(EXIT 2 STDERR "--seed: expected at least two points" NO_FILE "${OUT}/bad.png"
          COMMAND "${TOOL}" render --stream screw --seed 0,0,0 --no-progress -o "${OUT}/bad.png")
 file(GLOB leftovers "${OUT}/.*")
 if(leftovers)
