@@ -2,8 +2,6 @@
 
 #include "smurf/mesh/mesh_curvature.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -16,6 +14,7 @@
 #include <span>
 
 #include "../core/large_arrays.h"
+#include "../core/parallel_chunks.h"
 #include "../math/least_squares.h"
 #include "height_fit.h"
 #include "smurf/core/error.h"
@@ -500,8 +499,8 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
   if (passes == 0) return out;
   std::vector<std::array<double, 3>> next(nv);
   for (int pass = 0; pass < passes; ++pass) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 2048), [&](const auto& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    detail::parallelChunks(nv, 2048, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i) {
         const auto v = std::uint32_t(i);
         next[v] = out.tensor[v];
         if (!out.defined[v]) continue;
@@ -559,11 +558,11 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
     return out;
   }
   tbb::enumerable_thread_specific<Workspace> workspaces;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 1024), [&](const auto& range) {
+  detail::parallelChunks(nv, 1024, 0, [&](std::size_t begin, std::size_t end) {
     Workspace& w = workspaces.local();
     if (w.mark.size() != nv) w.mark.assign(nv, 0);
-    if (method == CurvatureMethod::Jet) return jetVertices(out, w, mesh, topology, vertexNormals, range.begin(), range.end());
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+    if (method == CurvatureMethod::Jet) return jetVertices(out, w, mesh, topology, vertexNormals, begin, end);
+    for (std::size_t i = begin; i != end; ++i) {
       const auto v = std::uint32_t(i);
       if (out.defined[v]) rosslKobbeltVertex(out, w, mesh, topology, v, vertexNormals[v], w.q);
     }

@@ -6,12 +6,12 @@
 // bisected with further rays to a fraction of a pixel, and the crossings are linked square by
 // square as in marching squares, then chained into polylines.
 
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "polyline.h"
+#include "../core/parallel_chunks.h"
 #include "../core/thread_leases.h"
 #include "smurf/core/error.h"
 #include "smurf/npr/line_art.h"
@@ -136,10 +136,12 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
     }
   }
   std::vector<Crossing> crossings(candidates.size());
-  tbb::parallel_for(std::size_t(0), candidates.size(), [&](std::size_t k) {
-    const auto [i, j, vertical] = candidates[k];
-    const int i2 = vertical ? i : i + 1, j2 = vertical ? j + 1 : j;
-    crossings[k] = finder.refine(at(i, j), px(i), py(j), at(i2, j2), px(i2), py(j2));
+  detail::parallelChunks(candidates.size(), 1, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto [i, j, vertical] = candidates[k];
+      const int i2 = vertical ? i : i + 1, j2 = vertical ? j + 1 : j;
+      crossings[k] = finder.refine(at(i, j), px(i), py(j), at(i2, j2), px(i2), py(j2));
+    }
   });
   constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<std::uint32_t> hId(grid.size(), kNone), vId(grid.size(), kNone);

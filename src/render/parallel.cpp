@@ -1,31 +1,19 @@
 #include "smurf/render/parallel.h"
 
-#include <tbb/blocked_range2d.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <string>
 
+#include "../core/parallel_chunks.h"
 #include "../core/progress.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
 
 namespace {
-
-// Runs `body` on `threads` worker threads (0: TBB's default, all cores).
-template <class Body>
-void inArena(int threads, const Body& body) {
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute(body);
-  } else {
-    body();
-  }
-}
 
 std::mutex capMutex;
 std::unique_ptr<tbb::global_control> cap;  // the setMaxThreads cap, if any
@@ -52,26 +40,26 @@ void parallelForPixels(int width, int height, const std::function<void(int x, in
                        const ParallelOptions& options) {
   if (width <= 0 || height <= 0) return;
   detail::ProgressBar progress(options.progress, options.label, long(width) * height);
-  inArena(options.threads, [&] {
-    constexpr int kTile = 16;
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
-                      [&](const tbb::blocked_range2d<int>& r) {
-                        for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
-                          for (int x = r.cols().begin(); x < r.cols().end(); ++x) pixel(x, y);
-                        }
-                        progress.add(long(r.rows().size()) * long(r.cols().size()));
-                      });
+  constexpr int kTile = 16;  // square tiles, row by row
+  const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+  detail::parallelChunks(std::size_t(tilesX) * tilesY, 1, options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t) {
+      const int x0 = int(t % tilesX) * kTile, y0 = int(t / tilesX) * kTile;
+      const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) pixel(x, y);
+      }
+      progress.add(long(x1 - x0) * (y1 - y0));
+    }
   });
 }
 
 void parallelFor(std::size_t n, const std::function<void(std::size_t i)>& item, const ParallelOptions& options) {
   if (n == 0) return;
   detail::ProgressBar progress(options.progress, options.label, long(n));
-  inArena(options.threads, [&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) item(i);
-      progress.add(long(r.size()));
-    });
+  detail::parallelChunks(n, 1, options.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) item(i);
+    progress.add(long(end - begin));
   });
 }
 

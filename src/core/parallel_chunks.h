@@ -1,0 +1,75 @@
+#pragma once
+// The one parallel loop the components' work goes through (internal; each component that
+// includes it links oneTBB itself, so that the core links no thread library): oneTBB in the
+// library, plain std::threads when SMURF_STD_THREADS is defined (the ThreadSanitizer build,
+// scripts/tsan.sh), where oneTBB's scheduler is not instrumented and its hand-offs between
+// threads would show as races.
+
+#include <algorithm>
+#include <cstddef>
+#include <functional>
+
+#include <tbb/global_control.h>
+
+#ifdef SMURF_STD_THREADS
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+#else
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
+namespace smurf::detail {
+
+// Calls body(begin, end) for consecutive chunks covering [0, n), chunks of at least `grain`
+// items, on `threads` worker threads (0: all of the library's, as setMaxThreads caps them), and
+// returns when all are done. The first exception thrown by a chunk is rethrown here (with
+// std::threads the chunks not yet started are then skipped).
+inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
+                           const std::function<void(std::size_t begin, std::size_t end)>& body) {
+  if (n == 0) return;
+  const std::size_t chunk = std::max<std::size_t>(grain, 1);
+#ifdef SMURF_STD_THREADS
+  // Workers take chunks from a shared counter: every hand-off is a thread's start or join or an
+  // atomic, all of which ThreadSanitizer sees. setMaxThreads' cap is oneTBB's global_control.
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  const std::size_t cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  const std::size_t workers = std::min({chunks, cap, threads > 0 ? std::size_t(threads) : std::max<std::size_t>(2, cap)});
+  std::atomic<std::size_t> next{0};
+  std::mutex errorMutex;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (std::size_t c; (c = next.fetch_add(1)) < chunks;) {
+      try {
+        body(c * chunk, std::min(n, (c + 1) * chunk));
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(errorMutex);
+        if (!error) error = std::current_exception();
+        next = chunks;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t i = 1; i < workers; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+#else
+  auto loop = [&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, chunk),
+                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+  };
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(loop);
+  } else {
+    loop();
+  }
+#endif
+}
+
+}  // namespace smurf::detail
