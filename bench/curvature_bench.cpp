@@ -46,6 +46,15 @@ std::vector<Field> fields() {
                  [](const Vec3&) { return smurf::Curvature{1.0, 1.0, {}, {}}; },
                  [](const Vec3& x) { return glm::normalize(x); },
                  nullptr});
+  // The same sphere moved towards the +x face: its surface comes within 0.15 of the grid's
+  // border (1.5 / 3 / 6 voxels at N = 32 / 64 / 128), where the kernels' border handling shows.
+  const Vec3 off(0.35, 0.0, 0.0);
+  out.push_back({"sphere near the border (r = 1, centre 0.35, 0, 0)",
+                 [=](const Vec3& x) { return 1.0 - glm::length(x - off); },
+                 [=](std::mt19937& rng) { return off + randomDirection(rng); },
+                 [](const Vec3&) { return smurf::Curvature{1.0, 1.0, {}, {}}; },
+                 [=](const Vec3& x) { return glm::normalize(x - off); },
+                 nullptr});
   const double R = 1.0, r = 0.4;
   out.push_back({"torus distance (R = 1, r = 0.4)",
                  [=](const Vec3& x) { return r - std::hypot(std::hypot(x.x, x.y) - R, x.z); },
@@ -98,17 +107,42 @@ struct Probe {
 class Gage {
  public:
 #ifdef SMURF_HAVE_TEEM
-  // kernel 1: cubic B-spline, 2: Catmull-Rom. (gage's tent / central-difference set has no
-  // second-derivative kernel of its own, so its curvature is not comparable and is left out.)
+  // kernel 1: cubic B-spline, 2: Catmull-Rom, 3: cubic B-spline on samples prefiltered with
+  // teem's nrrdKernelBSpline3ApproxInverse (the interpolating B-spline, as teem makes it).
+  // (gage's tent / central-difference set has no second-derivative kernel of its own, so its
+  // curvature is not comparable and is left out.)
   Gage(const smurf::SampledScalVolData& v, int kernel) : grid_(v.grid()) {
     samples_ = v.samples();
     nin_ = nrrdNew();
     nrrdWrap_va(nin_, samples_.data(), nrrdTypeFloat, 3, size_t(grid_.size[0]), size_t(grid_.size[1]),
                 size_t(grid_.size[2]));
     nrrdAxisInfoSet_va(nin_, nrrdAxisInfoSpacing, grid_.spacing.x, grid_.spacing.y, grid_.spacing.z);
+    nrrdAxisInfoSet_va(nin_, nrrdAxisInfoCenter, nrrdCenterNode, nrrdCenterNode, nrrdCenterNode);
+    if (kernel == 3) {  // the same number of samples along each axis, through the inverse kernel
+      double none[NRRD_KERNEL_PARMS_NUM] = {0.0};
+      NrrdResampleContext* rs = nrrdResampleContextNew();
+      prefiltered_ = nrrdNew();
+      bool bad = nrrdResampleDefaultCenterSet(rs, nrrdCenterNode) || nrrdResampleInputSet(rs, nin_) ||
+                 nrrdResampleBoundarySet(rs, nrrdBoundaryBleed) || nrrdResampleTypeOutSet(rs, nrrdTypeFloat) ||
+                 nrrdResampleRenormalizeSet(rs, AIR_FALSE);
+      for (unsigned a = 0; a < 3 && !bad; ++a) {
+        bad = nrrdResampleKernelSet(rs, a, nrrdKernelBSpline3ApproxInverse, none) ||
+              nrrdResampleSamplesSet(rs, a, size_t(grid_.size[a])) || nrrdResampleRangeFullSet(rs, a);
+      }
+      bad = bad || nrrdResampleExecute(rs, prefiltered_);
+      nrrdResampleContextNix(rs);
+      if (bad) {
+        char* err = biffGetDone(NRRD);
+        std::fprintf(stderr, "teem prefilter: %s\n", err);
+        free(err);
+        return;
+      }
+      nrrdAxisInfoSet_va(prefiltered_, nrrdAxisInfoSpacing, grid_.spacing.x, grid_.spacing.y, grid_.spacing.z);
+      kernel = 1;
+    }
     ctx_ = gageContextNew();
     gageParmSet(ctx_, gageParmOrientationFromSpacing, AIR_TRUE);
-    pvl_ = gagePerVolumeNew(ctx_, nin_, gageKindScl);
+    pvl_ = gagePerVolumeNew(ctx_, prefiltered_ ? prefiltered_ : nin_, gageKindScl);
     gagePerVolumeAttach(ctx_, pvl_);
     double parm[NRRD_KERNEL_PARMS_NUM] = {1.0, 0.0, 0.5};
     if (kernel == 0) {
@@ -137,6 +171,7 @@ class Gage {
   ~Gage() {
     gageContextNix(ctx_);
     nrrdNix(nin_);
+    if (prefiltered_) nrrdNuke(prefiltered_);
   }
   Probe probe(const Vec3& world) {
     Probe p;
@@ -149,12 +184,15 @@ class Gage {
     p.normal = -Vec3(n_[0], n_[1], n_[2]);
     return p;
   }
-  static const char* name(int kernel) { return kernel == 0 ? "gage tent/cd" : kernel == 1 ? "gage bspline" : "gage catmull-rom"; }
+  static const char* name(int kernel) {
+    return kernel == 0 ? "gage tent/cd" : kernel == 1 ? "gage bspline" : kernel == 2 ? "gage catmull-rom" : "gage bspl prefilt";
+  }
 
  private:
   smurf::Grid grid_;
   std::vector<float> samples_;
   Nrrd* nin_ = nullptr;
+  Nrrd* prefiltered_ = nullptr;  // kernel 3's prefiltered samples (teem's own copy)
   gageContext* ctx_ = nullptr;
   gagePerVolume* pvl_ = nullptr;
   bool ok_ = false;
@@ -188,8 +226,9 @@ int main(int argc, char** argv) {
       const auto k = field.exact(p);
       kmax = std::max({kmax, std::fabs(k.k1), std::fabs(k.k2)});
     }
-    // Rows: our four kernels, then gage's B-spline and Catmull-Rom (when built with teem).
-    const int rows = 4 + (haveGage ? 2 : 0);
+    // Rows: our four kernels, then gage's B-spline, Catmull-Rom and prefiltered B-spline (when
+    // built with teem).
+    const int rows = 4 + (haveGage ? 3 : 0);
     for (int row = 0; row < rows; ++row) {
       const bool peer = row >= 4;
       const smurf::Kernel kernel = peer ? smurf::Kernel::Trilinear : kernels[row];
