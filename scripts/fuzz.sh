@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers for a while (default 300 s each) with libFuzzer, AddressSanitizer
-# and UndefinedBehaviorSanitizer: `mesh` (OBJ, PLY, OFF, STL), `volume` (NRRD, NIfTI,
-# MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D) or `all` (the default), one after the other.
-#   bash scripts/fuzz.sh [seconds] [mesh|volume|all]
+# and UndefinedBehaviorSanitizer: `mesh` (OBJ, PLY, OFF, STL), `volume` (NRRD attached and
+# detached, NIfTI, MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D, raw), `scene` (JSON
+# scene files, every surface type built) or `all` (the default), one after the other.
+#   bash scripts/fuzz.sh [seconds] [mesh|volume|scene|all]
 # Needs clang++ and its runtime (Debian: clang, libclang-rt-14-dev or the clang package's own).
 # Crashing inputs are written to build-fuzz/ (crash-*); the seed corpora are small valid files
 # of each format (data/formats/ for the volume readers).
@@ -23,7 +24,7 @@ fuzz_mesh() {
   printf '\1ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/corpus/ply"
   printf '\2OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n4 0 3 2 1\n' > "$out/corpus/off"
   printf '\3solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' > "$out/corpus/stl"
-  (cd "$out" && ./mesh_reader_fuzz -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 -timeout=10 corpus)
+  (cd "$out" && ./mesh_reader_fuzz -max_total_time="$seconds" -max_len=16384 -rss_limit_mb=2048 -timeout=10 corpus)
 }
 
 fuzz_volume() {
@@ -33,8 +34,8 @@ fuzz_volume() {
     "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vect_vol_data,vector_readers}.cpp \
     -lz -lexpat -o "$out/volume_reader_fuzz"
   # Seeds: the first byte picks the reader (0 nrrd, 1 nii, 2 nii.gz, 3 mha, 4 vtk, 5 vti,
-  # 6 vts, 7 vtp, 8 PLOT3D: the second byte splits the rest into grid and Q file), the rest is
-  # a valid file of it.
+  # 6 vts, 7 vtp, 8 PLOT3D, 9 detached NRRD, 10 raw: for these three the second byte splits the
+  # rest into two files; 11 VTK legacy vectors), the rest is a valid file of it.
   printf '\0NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n12345678' > "$out/volume-corpus/nrrd"
   printf '\4# vtk DataFile Version 3.0\nv\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n' > "$out/volume-corpus/vtk"
   # PLOT3D, big-endian 2x2x2: the grid (padded with 81 zero bytes, which the reader accepts, so
@@ -43,6 +44,17 @@ fuzz_volume() {
 xyz = struct.pack(">3i", 2, 2, 2) + struct.pack(">24f", *[float(i % 2) for i in range(24)]) + bytes(81)
 q = struct.pack(">3i", 2, 2, 2) + struct.pack(">4f", 0.5, 0, 1e6, 0) + struct.pack(">40f", *([1.0] * 8 + [0.1 * i for i in range(32)]))
 sys.stdout.buffer.write(bytes([8, 128]) + xyz + q)' > "$out/volume-corpus/plot3d"
+  # A detached NRRD (split byte 233: the header's 84 bytes, then its data file input.data) and a
+  # raw volume (split byte 128: its 16-byte layout, then 16 bytes of data).
+  printf '\11\351NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: input.data\n\n12345678' \
+    > "$out/volume-corpus/nhdr"
+  printf '\12\200%s' '2x2x2:uint16:big0123456789abcdef' > "$out/volume-corpus/raw"
+  # VTK legacy vectors (11) and a gzip NRRD.
+  printf '\13# vtk DataFile Version 3.0\nv\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nVECTORS v float\n1 0 0 1 0 0 1 0 0 1 0 0 0 1 0 0 1 0 0 1 0 0 1 0\n' \
+    > "$out/volume-corpus/vtk-vectors"
+  python3 -c 'import gzip, sys
+sys.stdout.buffer.write(b"\0NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: gzip\n\n" + gzip.compress(bytes(range(16))))' \
+    > "$out/volume-corpus/nrrd-gzip"
   for f in "$root"/data/formats/*; do
     case "$f" in
       *.nii) tag='\1' ;; *.nii.gz) tag='\2' ;; *.mha) tag='\3' ;; *.vti) tag='\5' ;; *.vts) tag='\6' ;; *.vtp) tag='\7' ;;
@@ -53,9 +65,30 @@ sys.stdout.buffer.write(bytes([8, 128]) + xyz + q)' > "$out/volume-corpus/plot3d
   (cd "$out" && ./volume_reader_fuzz -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=2048 -timeout=10 volume-corpus)
 }
 
+# Scene files through loadScene: the whole library, instrumented for the fuzzer, in a static Clang
+# build (build-fuzz/scene-build). Seeds: the scenes of docs/scenes/ with their files replaced by
+# the small ones the target writes next to its input (ball.nrrd, tetra.off, flow.vtk).
+fuzz_scene() {
+  local b="$out/scene-build" flags="-O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined"
+  CXX=clang++ cmake -S "$root" -B "$b" -DCMAKE_BUILD_TYPE=Fuzz -DBUILD_SHARED_LIBS=OFF -DSMURF_FUZZ=ON \
+        -DSMURF_BUILD_EXAMPLES=OFF -DSMURF_BUILD_BENCH=OFF -DSMURF_BUILD_PYTHON=OFF -DSMURF_BUILD_TOOL=OFF \
+        "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
+  cmake --build "$b" -j "$(nproc)" --target scene_fuzz
+  mkdir -p "$out/scene-corpus"
+  for f in "$root"/docs/scenes/*.json; do
+    sed -E -e 's#"file": "[^"]*\.(raw|nrrd)"#"file": "ball.nrrd"#' -e 's#"raw": "[^"]*", ##' \
+           -e 's#"file": "[^"]*\.(ply|off|obj)"#"file": "tetra.off"#' "$f" > "$out/scene-corpus/$(basename "$f")"
+  done
+  printf '{"surfaces": [{"type": "mesh", "file": "tetra.off", "scale": 2}, {"type": "stream", "field": "flow.vtk", '\
+'"seed": [[0, 0.2, 0.2], [0, 0.8, 0.8]], "time": 0.5, "seeds": 4}], "camera": {"view": [1, 0, 0]}}' \
+    > "$out/scene-corpus/mesh_stream.json"
+  (cd "$out" && "$b/bin/scene_fuzz" -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 -timeout=20 scene-corpus)
+}
+
 case "$which" in
   mesh) fuzz_mesh ;;
   volume) fuzz_volume ;;
-  all) fuzz_mesh && fuzz_volume ;;
-  *) echo "fuzz.sh: expected mesh, volume or all, got '$which'" >&2; exit 2 ;;
+  scene) fuzz_scene ;;
+  all) fuzz_mesh && fuzz_volume && fuzz_scene ;;
+  *) echo "fuzz.sh: expected mesh, volume, scene or all, got '$which'" >&2; exit 2 ;;
 esac

@@ -196,3 +196,12 @@ if(SMURF_BUILD_PYTHON)
     smurf_python_example(dask_frames NEEDS distributed ARGS -o ${py_out}/frames --frames 8 --size 160x120)
   endif()
 endif()
+
+# The libFuzzer target of scene files (scripts/fuzz.sh scene), only in a Clang build with
+# SMURF_FUZZ on, whose flags instrument the whole library for the fuzzer.
+option(SMURF_FUZZ "Build the libFuzzer target of scene files (Clang; scripts/fuzz.sh)" OFF)
+if(SMURF_FUZZ)
+  add_executable(scene_fuzz fuzz/scene_fuzz.cpp)
+  target_link_libraries(scene_fuzz PRIVATE smurf::scene nlohmann_json::nlohmann_json)
+  target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer)
+endif()

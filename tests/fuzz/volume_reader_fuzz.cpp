@@ -1,8 +1,10 @@
-// libFuzzer target for the volume, vector-field and PolyData readers (NRRD, NIfTI, MetaImage,
-// VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D): any input must give data or a smurf::Error,
-// never a crash, a hang, a huge allocation or undefined behaviour. The first byte picks the
-// format, the rest is the file (written to a temporary folder, since the readers take paths);
-// for PLOT3D the second byte says where the rest splits into the grid and the Q file.
+// libFuzzer target for the volume, vector-field and PolyData readers (NRRD attached and
+// detached, NIfTI, MetaImage, VTK legacy scalars and vectors, VTK XML .vti/.vts/.vtp, PLOT3D, raw): any input must
+// give data or a smurf::Error, never a crash, a hang, a huge allocation or undefined behaviour.
+// The first byte picks the format, the rest is the file (written to a temporary folder, since
+// the readers take paths). Two-file formats split the rest where the second byte says: PLOT3D
+// into the grid and the Q file, a detached NRRD into the .nhdr header and its data file
+// (input.raw), a raw volume into its layout (readRaw's "SXxSYxSZ:TYPE..." text) and its data.
 //
 //   bash scripts/fuzz.sh [seconds] volume
 
@@ -20,33 +22,40 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  static const char* const formats[] = {".nrrd", ".nii", ".nii.gz", ".mha", ".vtk", ".vti", ".vts", ".vtp", ".xyz"};
+  static const char* const formats[] = {".nrrd", ".nii", ".nii.gz", ".mha", ".vtk", ".vti", ".vts", ".vtp", ".xyz",
+                                        ".nhdr", ".raw", ".vtk"};
   static const std::filesystem::path dir = [] {
     auto d = std::filesystem::temp_directory_path() / ("smurf-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
-  const int format = data[0] % 9;
+  const int format = data[0] % 12;
   const auto path = dir / (std::string("input") + formats[format]);
-  const auto q = dir / "input.q";
-  if (format == 8) {  // PLOT3D: the grid file, then the Q file
+  const auto second = dir / (format == 8 ? "input.q" : "input.data");
+  std::string layout;
+  if (format >= 8 && format <= 10) {  // two files: the first, then the second
     if (size < 2) return 0;
     const std::size_t rest = size - 2, split = rest * data[1] / 255;
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data) + 2, std::streamsize(split));
-    std::ofstream(q, std::ios::binary).write(reinterpret_cast<const char*>(data) + 2 + split, std::streamsize(rest - split));
+    const char* first = reinterpret_cast<const char*>(data) + 2;
+    if (format == 10) {
+      layout.assign(first, split);
+    } else {
+      std::ofstream(path, std::ios::binary).write(first, std::streamsize(split));
+    }
+    std::ofstream(format == 10 ? path : second, std::ios::binary).write(first + split, std::streamsize(rest - split));
   } else {
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data) + 1, std::streamsize(size - 1));
   }
   try {
-    if (format < 6) {
-      const auto volume = smurf::readVolume(path);
+    if (format < 6 || format == 9 || format == 10) {
+      const auto volume = format == 10 ? smurf::readRaw(path, smurf::parseRawFormat(layout)) : smurf::readVolume(path);
       for (float v : volume->samples()) {
         if (!(v == v)) __builtin_trap();  // a reader let a NaN through
       }
-    } else if (format == 6) {
+    } else if (format == 6 || format == 11) {  // VTK XML curvilinear, VTK legacy vectors
       smurf::readVectorField(path);
     } else if (format == 8) {
-      smurf::readPlot3d(path, q);
+      smurf::readPlot3d(path, second);
     } else {
       const smurf::PolyData d = smurf::readVtp(path);
       for (const auto& t : d.triangles) {
