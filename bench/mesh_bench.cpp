@@ -18,6 +18,8 @@
 #include <span>
 #include <vector>
 
+#include "embree_buffers.h"
+
 namespace {
 
 using smurf::Vec3;
@@ -56,12 +58,7 @@ struct RawEmbree {
     RTCScene s = rtcNewScene(device);
     rtcSetSceneFlags(s, flags);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, m.positions.size()));
-    auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, m.triangles.size()));
-    for (std::size_t k = 0; k < m.positions.size(); ++k)
-      for (int a = 0; a < 3; ++a) v[3 * k + a] = float(m.positions[k][a]);
-    for (std::size_t k = 0; k < m.triangles.size(); ++k)
-      for (int a = 0; a < 3; ++a) i[3 * k + a] = m.triangles[k][a];
+    smurf::bench::setTriangleBuffers(g, m);
     if (filter == Filter::Counting) {
       rtcSetGeometryIntersectFilterFunction(g, [](const RTCFilterFunctionNArguments* args) {
         ++*reinterpret_cast<const Context*>(args->context)->count;

@@ -2,6 +2,8 @@
 
 #include "reader_util.h"
 
+#include "large_arrays.h"
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <type_traits>
 #include <fstream>
 #include <new>
 #include <sstream>
@@ -139,7 +142,9 @@ std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "", "cannot open for reading");
   in.seekg(std::streamoff(offset));
-  std::vector<unsigned char> bytes(count);
+  std::vector<unsigned char> bytes;
+  reserveLarge(bytes, count);  // a volume's bytes: huge pages fault in hundreds of times faster
+  bytes.resize(count);
   in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(count));
   if (!in) fail(path, "data", "read error");
   return bytes;
@@ -155,26 +160,67 @@ std::string readText(const fs::path& path, std::size_t limit) {
   return s;
 }
 
+namespace {
+
+// n samples of type S at p (byte-swapped when `swap`) into out as T: one tight loop per type.
+template <class S, class T>
+void convertSamples(const unsigned char* p, std::size_t n, bool swap, T* out) {
+  using Bits = std::conditional_t<sizeof(S) == 1, std::uint8_t,
+               std::conditional_t<sizeof(S) == 2, std::uint16_t, std::conditional_t<sizeof(S) == 4, std::uint32_t, std::uint64_t>>>;
+  for (std::size_t i = 0; i < n; ++i) {
+    Bits b;
+    std::memcpy(&b, p + i * sizeof(S), sizeof(S));
+    if constexpr (sizeof(S) == 2) {
+      if (swap) b = __builtin_bswap16(b);
+    } else if constexpr (sizeof(S) == 4) {
+      if (swap) b = __builtin_bswap32(b);
+    } else if constexpr (sizeof(S) == 8) {
+      if (swap) b = __builtin_bswap64(b);
+    }
+    S v;
+    std::memcpy(&v, &b, sizeof(S));
+    out[i] = T(v);
+  }
+}
+
+}  // namespace
+
+std::size_t firstNonFinite(const float* samples, std::size_t n) {
+  constexpr std::size_t kBlock = 4096;
+  for (std::size_t b = 0; b < n; b += kBlock) {
+    const std::size_t e = std::min(n, b + kBlock);
+    std::uint32_t bad = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      std::uint32_t u;
+      std::memcpy(&u, samples + i, 4);
+      bad |= std::uint32_t((u & 0x7f800000u) == 0x7f800000u);  // all exponent bits: inf or NaN
+    }
+    if (bad) {
+      for (std::size_t i = b; i < e; ++i) {
+        if (!std::isfinite(samples[i])) return i;
+      }
+    }
+  }
+  return n;
+}
+
 template <class T>
 std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
-  std::vector<T> out(count);
-  const std::size_t n = voxelBytes(t);
+  std::vector<T> out;
+  reserveLarge(out, count);
+  out.resize(count);
   const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
-  unsigned char buf[8];
-  for (std::size_t i = 0; i < count; ++i, p += n) {
-    for (std::size_t b = 0; b < n; ++b) buf[b] = swap ? p[n - 1 - b] : p[b];
-    switch (t) {
-      case VoxelType::UInt8: out[i] = T(buf[0]); break;
-      case VoxelType::Int8: out[i] = T(static_cast<signed char>(buf[0])); break;
-      case VoxelType::Int16: { std::int16_t v; std::memcpy(&v, buf, 2); out[i] = T(v); break; }
-      case VoxelType::UInt16: { std::uint16_t v; std::memcpy(&v, buf, 2); out[i] = T(v); break; }
-      case VoxelType::Int32: { std::int32_t v; std::memcpy(&v, buf, 4); out[i] = T(v); break; }
-      case VoxelType::UInt32: { std::uint32_t v; std::memcpy(&v, buf, 4); out[i] = T(v); break; }
-      case VoxelType::Int64: { std::int64_t v; std::memcpy(&v, buf, 8); out[i] = T(v); break; }
-      case VoxelType::UInt64: { std::uint64_t v; std::memcpy(&v, buf, 8); out[i] = T(v); break; }
-      case VoxelType::Float32: { float v; std::memcpy(&v, buf, 4); out[i] = T(v); break; }
-      case VoxelType::Float64: { double v; std::memcpy(&v, buf, 8); out[i] = T(v); break; }
-    }
+  switch (t) {
+    case VoxelType::UInt8: convertSamples<std::uint8_t>(p, count, swap, out.data()); break;
+    case VoxelType::Int8: convertSamples<std::int8_t>(p, count, swap, out.data()); break;
+    case VoxelType::Int16: convertSamples<std::int16_t>(p, count, swap, out.data()); break;
+    case VoxelType::UInt16: convertSamples<std::uint16_t>(p, count, swap, out.data()); break;
+    case VoxelType::Int32: convertSamples<std::int32_t>(p, count, swap, out.data()); break;
+    case VoxelType::UInt32: convertSamples<std::uint32_t>(p, count, swap, out.data()); break;
+    case VoxelType::Int64: convertSamples<std::int64_t>(p, count, swap, out.data()); break;
+    case VoxelType::UInt64: convertSamples<std::uint64_t>(p, count, swap, out.data()); break;
+    case VoxelType::Float32: convertSamples<float>(p, count, swap, out.data()); break;
+    case VoxelType::Float64: convertSamples<double>(p, count, swap, out.data()); break;
   }
   return out;
 }

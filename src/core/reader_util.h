@@ -44,6 +44,9 @@ std::vector<unsigned char> readBytes(const std::filesystem::path& path, std::uin
 // The first `limit` bytes of a file (all of a shorter one).
 std::string readText(const std::filesystem::path& path, std::size_t limit);
 
+// The index of the first sample that is NaN or infinite, or n: the exponent bits scanned block by
+// block (a loop the compiler vectorises), the offending block then sample by sample.
+std::size_t firstNonFinite(const float* samples, std::size_t n);
 // `count` voxels of type t and byte order e from p, as T (float: integers up to 16 bits and
 // float32 exactly, wider types rounded; double: all but 64-bit integers beyond 2^53 exactly).
 // Instantiated for float and double.

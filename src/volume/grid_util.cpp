@@ -15,11 +15,8 @@ std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
 
 std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
                                         std::vector<float> samples) {
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!std::isfinite(samples[i])) {
-      fail(path, "data", "sample " + std::to_string(i) + " is not finite");
-    }
-  }
+  const std::size_t bad = firstNonFinite(samples.data(), samples.size());
+  if (bad < samples.size()) fail(path, "data", "sample " + std::to_string(bad) + " is not finite");
   return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
 }
 

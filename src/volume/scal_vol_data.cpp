@@ -1,6 +1,7 @@
 #include "smurf/volume/scal_vol_data.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
+#include "../core/reader_util.h"
 #include "../math/implicit_solver.h"
 #include "smurf/core/error.h"
 
@@ -292,16 +294,27 @@ SampledScalVolData::SampledScalVolData(const Grid& grid, std::vector<float> samp
     throw InvalidArgument("volume '" + name_ + "': " + std::to_string(samples_.size()) +
                           " samples for a grid of " + std::to_string(grid_.sampleCount()));
   }
-  min_ = max_ = samples_[0];
-  for (std::size_t i = 0; i < samples_.size(); ++i) {
-    const float v = samples_[i];
-    if (!std::isfinite(v)) {
-      throw InvalidArgument("volume '" + name_ + "': sample " + std::to_string(i) +
-                            " is not finite");
-    }
-    min_ = std::min(min_, v);
-    max_ = std::max(max_, v);
+  const std::size_t bad = detail::firstNonFinite(samples_.data(), samples_.size());
+  if (bad < samples_.size()) {
+    throw InvalidArgument("volume '" + name_ + "': sample " + std::to_string(bad) + " is not finite");
   }
+  // Eight running minima and maxima: independent chains the processor overlaps.
+  std::array<float, 8> lo, hi;
+  lo.fill(samples_[0]);
+  hi.fill(samples_[0]);
+  const std::size_t n = samples_.size(), whole = n - n % 8;
+  for (std::size_t i = 0; i < whole; i += 8) {
+    for (int k = 0; k < 8; ++k) {
+      lo[k] = std::min(lo[k], samples_[i + k]);
+      hi[k] = std::max(hi[k], samples_[i + k]);
+    }
+  }
+  for (std::size_t i = whole; i < n; ++i) {
+    lo[0] = std::min(lo[0], samples_[i]);
+    hi[0] = std::max(hi[0], samples_[i]);
+  }
+  min_ = *std::min_element(lo.begin(), lo.end());
+  max_ = *std::max_element(hi.begin(), hi.end());
 }
 
 SampledScalVolData::~SampledScalVolData() = default;

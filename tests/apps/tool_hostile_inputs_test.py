@@ -24,6 +24,7 @@ TOOL, OUT = sys.argv[1], sys.argv[2]
 ONLY = set(sys.argv[3:])
 LIMIT = 1200 * 1024 * 1024  # address space: what a bomb may reach before it must fail
 NO_LIMIT = os.environ.get("SMURF_HOSTILE_NO_LIMIT") == "1"
+LIMITED = "(under the limit) "  # a message piece that holds only under the address-space limit
 os.makedirs(OUT, exist_ok=True)
 
 
@@ -78,8 +79,11 @@ def build_cases():
     # --- volumes ---
     f = write("bomb.nrrd", b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4096 4096 1024\nencoding: gzip\n\n"
               + gzip_of_zeros(768 << 20))
+    # Under the limit the inflation runs out of memory; without it (the sanitizer build) the data
+    # ends first.
     case("nrrd_gzip_bomb", render_volume(f), 1,
-         [r"bomb\.nrrd': data: out of memory after inflating \d+ of the 17179869184 bytes the sizes claim"], rss_mb=1200)
+         [r"bomb\.nrrd': data: ", LIMITED + r"out of memory after inflating \d+ of the 17179869184 bytes the sizes claim"],
+         rss_mb=1200)
     f = write("short_raw.nrrd", b"NRRD0004\ntype: float\ndimension: 3\nsizes: 4096 4096 1024\nendian: little\nencoding: raw\n\n" + bytes(1024))
     case("nrrd_raw_claims_64GiB", render_volume(f), 1, [r"short_raw\.nrrd'", r"(sizes|data)", r"68719476736"])
     f = write("hex.nrrd", b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 0x4 4 4\nencoding: raw\n\n" + bytes(64))
@@ -172,6 +176,10 @@ def run(name):
     if rc != code:
         problems.append(f"exit code {rc}, expected {code}")
     for piece in pieces:
+        if piece.startswith(LIMITED):
+            if NO_LIMIT:
+                continue
+            piece = piece[len(LIMITED):]
         if not re.search(piece, err):
             problems.append(f"message lacks /{piece}/")
     if any(os.path.exists(out_file) for out_file in outputs) or any(n.startswith(".") for n in os.listdir(OUT)):
