@@ -86,7 +86,9 @@ std::uint8_t phantom(int i, int j, int k, int n) {
   const double x = (i + 0.5) / n - 0.5, y = (j + 0.5) / n - 0.5, z = (k + 0.5) / n - 0.5;
   const double r = std::sqrt(x * x / 0.16 + y * y / 0.12 + z * z / 0.1);  // 1 on the outer surface
   const double w = 2.0 / n;                                               // transition width
-  auto step = [w](double d) { return 1.0 / (1.0 + std::exp(-d / w)); };  // 0 outside, 1 inside
+  auto step = [w](double d) {  // 0 outside, 1 inside (exp only where it is not yet 0 or 1)
+    return d > 20.0 * w ? 1.0 : d < -20.0 * w ? 0.0 : 1.0 / (1.0 + std::exp(-d / w));
+  };
   const double tissue = step(1.0 - r), bone = tissue * step(r - 0.9);
   std::uint32_t h = std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u ^ std::uint32_t(k) * 83492791u;
   h = (h ^ (h >> 13)) * 0x5bd1e995u;
