@@ -204,23 +204,54 @@ std::size_t firstNonFinite(const float* samples, std::size_t n) {
   return n;
 }
 
+// `count` voxels at p into out[0, count).
+template <class T>
+void convertInto(const unsigned char* p, std::size_t count, VoxelType t, Endian e, T* out) {
+  const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
+  switch (t) {
+    case VoxelType::UInt8: convertSamples<std::uint8_t>(p, count, swap, out); break;
+    case VoxelType::Int8: convertSamples<std::int8_t>(p, count, swap, out); break;
+    case VoxelType::Int16: convertSamples<std::int16_t>(p, count, swap, out); break;
+    case VoxelType::UInt16: convertSamples<std::uint16_t>(p, count, swap, out); break;
+    case VoxelType::Int32: convertSamples<std::int32_t>(p, count, swap, out); break;
+    case VoxelType::UInt32: convertSamples<std::uint32_t>(p, count, swap, out); break;
+    case VoxelType::Int64: convertSamples<std::int64_t>(p, count, swap, out); break;
+    case VoxelType::UInt64: convertSamples<std::uint64_t>(p, count, swap, out); break;
+    case VoxelType::Float32: convertSamples<float>(p, count, swap, out); break;
+    case VoxelType::Float64: convertSamples<double>(p, count, swap, out); break;
+  }
+}
+
 template <class T>
 std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   std::vector<T> out;
   reserveLarge(out, count);
   out.resize(count);
-  const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
-  switch (t) {
-    case VoxelType::UInt8: convertSamples<std::uint8_t>(p, count, swap, out.data()); break;
-    case VoxelType::Int8: convertSamples<std::int8_t>(p, count, swap, out.data()); break;
-    case VoxelType::Int16: convertSamples<std::int16_t>(p, count, swap, out.data()); break;
-    case VoxelType::UInt16: convertSamples<std::uint16_t>(p, count, swap, out.data()); break;
-    case VoxelType::Int32: convertSamples<std::int32_t>(p, count, swap, out.data()); break;
-    case VoxelType::UInt32: convertSamples<std::uint32_t>(p, count, swap, out.data()); break;
-    case VoxelType::Int64: convertSamples<std::int64_t>(p, count, swap, out.data()); break;
-    case VoxelType::UInt64: convertSamples<std::uint64_t>(p, count, swap, out.data()); break;
-    case VoxelType::Float32: convertSamples<float>(p, count, swap, out.data()); break;
-    case VoxelType::Float64: convertSamples<double>(p, count, swap, out.data()); break;
+  convertInto(p, count, t, e, out.data());
+  return out;
+}
+
+std::vector<float> readSamples(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e) {
+  const std::size_t n = voxelBytes(t), bytes = count * n;
+  const auto size = fileSize(path);
+  if (offset > size || size - offset < bytes) {
+    fail(path, "data", "the file has " + std::to_string(size) + " bytes, but the header needs " +
+                           std::to_string(offset) + " + " + std::to_string(bytes) + " (truncated file?)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "cannot open for reading");
+  in.seekg(std::streamoff(offset));
+  std::vector<float> out;
+  reserveLarge(out, count);
+  out.resize(count);
+  constexpr std::size_t kChunk = std::size_t(1) << 22;  // bytes read at a time
+  const std::size_t perChunk = kChunk / n;
+  std::vector<unsigned char> buffer(perChunk * n);
+  for (std::size_t done = 0; done < count; done += perChunk) {
+    const std::size_t m = std::min(perChunk, count - done);
+    in.read(reinterpret_cast<char*>(buffer.data()), std::streamsize(m * n));
+    if (!in) fail(path, "data", "read error");
+    convertInto(buffer.data(), m, t, e, out.data() + done);
   }
   return out;
 }

@@ -55,6 +55,10 @@ std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t,
 inline std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   return convertTo<float>(p, count, t, e);
 }
+// `count` voxels of a file from `offset` on, as float: read and converted a few MiB at a time
+// (no copy of the file's bytes is held), after checking the file holds them.
+std::vector<float> readSamples(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count,
+                               VoxelType t, Endian e);
 // zlib or gzip data (detected from its first bytes; concatenated gzip members are read on),
 // inflated a piece at a time. The output grows as data actually arrives: a header that claims
 // more than the stream holds allocates no more than the stream gives.

@@ -69,8 +69,8 @@ std::shared_ptr<SampledScalVolData> readRaw(const fs::path& path, const RawForma
     fail(path, "size", "the file has " + std::to_string(size) + " bytes, the format needs " +
                            std::to_string(format.headerBytes) + " + " + std::to_string(bytes));
   }
-  const auto data = readBytes(path, format.headerBytes, bytes);
-  return makeVolume(path, format.grid, convert(data.data(), format.grid.sampleCount(), format.type, format.endian));
+  return makeVolume(path, format.grid,
+                    readSamples(path, format.headerBytes, format.grid.sampleCount(), format.type, format.endian));
 }
 
 std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
@@ -185,7 +185,6 @@ std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
   } else if (!blankLine) {
     fail(path, "header", "no blank line before the data and no 'data file' field");
   }
-  std::vector<unsigned char> data;
   if (encoding == "raw") {
     if (byteSkip == -1) {
       const auto size = fileSize(dataPath);
@@ -198,16 +197,13 @@ std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
       fail(path, "data", "the file has " + std::to_string(fileSize(dataPath)) + " bytes, the header needs " +
                              std::to_string(offset) + " + " + std::to_string(bytes));
     }
-    data = readBytes(dataPath, offset, bytes);
-  } else {
-    const auto size = fileSize(dataPath);
-    if (offset > size) fail(dataPath, "data", "missing");
-    const auto compressed = readBytes(dataPath, offset, std::size_t(size - offset));
-    data = gunzip(dataPath, compressed, bytes + std::size_t(byteSkip));
-    data.erase(data.begin(), data.begin() + byteSkip);
+    return makeVolume(dataPath, grid, readSamples(dataPath, offset, grid.sampleCount(), type, endian));
   }
-  auto vol = makeVolume(dataPath, grid, convert(data.data(), grid.sampleCount(), type, endian));
-  return vol;
+  const auto size = fileSize(dataPath);
+  if (offset > size) fail(dataPath, "data", "missing");
+  const auto compressed = readBytes(dataPath, offset, std::size_t(size - offset));
+  const auto data = gunzip(dataPath, compressed, bytes + std::size_t(byteSkip));
+  return makeVolume(dataPath, grid, convert(data.data() + byteSkip, grid.sampleCount(), type, endian));
 }
 
 namespace detail {
