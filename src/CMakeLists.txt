@@ -36,7 +36,7 @@ smurf_component(core
 smurf_component(volume
   SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
-  PUBLIC smurf::core PRIVATE ZLIB::ZLIB)
+  PUBLIC smurf::core PRIVATE ZLIB::ZLIB TBB::tbb)
 # DICOM series through GDCM (Debian libgdcm-dev), when it is installed: optional at build
 # time (readDicomSeries says how to get it otherwise); the setup script installs it.
 find_package(GDCM CONFIG QUIET)

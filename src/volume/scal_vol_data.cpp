@@ -10,6 +10,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
+#include "../core/parallel_chunks.h"
 #include "../core/reader_util.h"
 #include "../math/implicit_solver.h"
 #include "smurf/core/error.h"
@@ -569,42 +570,45 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
   int n[3];
   for (int a = 0; a < 3; ++a) n[a] = (g.size[a] - 2) / B + 1;
   auto table = std::make_unique<std::vector<std::pair<float, float>>>(std::size_t(n[0]) * n[1] * n[2]);
-  for (int bz = 0; bz < n[2]; ++bz) {
-    for (int by = 0; by < n[1]; ++by) {
-      for (int bx = 0; bx < n[0]; ++bx) {
-        const int b[3] = {bx, by, bz};
-        // The interpolating spline reads one extended coefficient beyond each border.
-        const int beyond = &c == &samples_ ? 0 : 1;
-        int lo[3], hi[3];
-        bool border = false;
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::max(-beyond, b[a] * B - reach);
-          hi[a] = std::min(g.size[a] - 1 + beyond, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
-          border = border || lo[a] < 0 || hi[a] > g.size[a] - 1;
-        }
-        float mn = std::numeric_limits<float>::infinity(), mx = -mn;
-        for (int k = lo[2]; k <= hi[2]; ++k) {
-          for (int j = lo[1]; j <= hi[1]; ++j) {
-            if (border) {
-              for (int i = lo[0]; i <= hi[0]; ++i) {
-                const double e = extendedCoefficient(c, g, i, j, k);
-                // Rounded outwards to float, so that the range still encloses the spline.
-                mn = std::min(mn, std::nextafter(float(e), -std::numeric_limits<float>::infinity()));
-                mx = std::max(mx, std::nextafter(float(e), std::numeric_limits<float>::infinity()));
+  // Slabs of blocks in parallel: each writes its own entries.
+  detail::parallelChunks(std::size_t(n[2]), 1, 0, [&](std::size_t zBegin, std::size_t zEnd) {
+    for (int bz = int(zBegin); bz < int(zEnd); ++bz) {
+      for (int by = 0; by < n[1]; ++by) {
+        for (int bx = 0; bx < n[0]; ++bx) {
+          const int b[3] = {bx, by, bz};
+          // The interpolating spline reads one extended coefficient beyond each border.
+          const int beyond = &c == &samples_ ? 0 : 1;
+          int lo[3], hi[3];
+          bool border = false;
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = std::max(-beyond, b[a] * B - reach);
+            hi[a] = std::min(g.size[a] - 1 + beyond, std::min((b[a] + 1) * B, g.size[a] - 1) + reach);
+            border = border || lo[a] < 0 || hi[a] > g.size[a] - 1;
+          }
+          float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+          for (int k = lo[2]; k <= hi[2]; ++k) {
+            for (int j = lo[1]; j <= hi[1]; ++j) {
+              if (border) {
+                for (int i = lo[0]; i <= hi[0]; ++i) {
+                  const double e = extendedCoefficient(c, g, i, j, k);
+                  // Rounded outwards to float, so that the range still encloses the spline.
+                  mn = std::min(mn, std::nextafter(float(e), -std::numeric_limits<float>::infinity()));
+                  mx = std::max(mx, std::nextafter(float(e), std::numeric_limits<float>::infinity()));
+                }
+                continue;
               }
-              continue;
-            }
-            const float* row = &c[g.index(0, j, k)];
-            for (int i = lo[0]; i <= hi[0]; ++i) {
-              mn = std::min(mn, row[i]);
-              mx = std::max(mx, row[i]);
+              const float* row = &c[g.index(0, j, k)];
+              for (int i = lo[0]; i <= hi[0]; ++i) {
+                mn = std::min(mn, row[i]);
+                mx = std::max(mx, row[i]);
+              }
             }
           }
+          (*table)[(std::size_t(bz) * n[1] + by) * n[0] + bx] = {mn, mx};
         }
-        (*table)[(std::size_t(bz) * n[1] + by) * n[0] + bx] = {mn, mx};
       }
     }
-  }
+  });
   slot = std::move(table);
   return *slot;
 }
