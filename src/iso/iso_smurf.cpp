@@ -152,6 +152,16 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
     const auto [mn, mx] = ranges[b];
     active_[b] = rangeHolds(mn, mx, iso_, kernel) || !options_.emptySpaceSkipping;
   }
+  for (int a = 0; a < 3; ++a) macros_[a] = (blocks_[a] + kMacro - 1) / kMacro;
+  macroActive_.assign(std::size_t(macros_[0]) * macros_[1] * macros_[2], 0);
+  for (int bz = 0; bz < blocks_[2]; ++bz) {
+    for (int by = 0; by < blocks_[1]; ++by) {
+      for (int bx = 0; bx < blocks_[0]; ++bx) {
+        if (!blockActive(bx, by, bz)) continue;
+        macroActive_[(std::size_t(bz / kMacro) * macros_[1] + by / kMacro) * macros_[0] + bx / kMacro] = 1;
+      }
+    }
+  }
 }
 
 IsoSmurf::~IsoSmurf() = default;
@@ -322,29 +332,46 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     return false;
   };
 
+  // Three levels: groups of blocks (skipped whole where none of their blocks is active), the
+  // blocks of an active group, the cells of an active block.
   const int zero[3] = {0, 0, 0};
-  const int lastBlock[3] = {blocks_[0] - 1, blocks_[1] - 1, blocks_[2] - 1};
-  Dda blocks(o, d, t0, double(B), zero, lastBlock);
-  double ta = t0;
-  while (ta < t1) {
-    const double tb = std::min(blocks.exit(), t1);
-    if (tb > ta && blockActive(blocks.cell[0], blocks.cell[1], blocks.cell[2])) {
-      int lo[3], hi[3];
+  const int lastMacro[3] = {macros_[0] - 1, macros_[1] - 1, macros_[2] - 1};
+  Dda macros(o, d, t0, double(B) * kMacro, zero, lastMacro);
+  double tm = t0;
+  while (tm < t1) {
+    const double tmEnd = std::min(macros.exit(), t1);
+    const int(&m)[3] = macros.cell;
+    if (tmEnd > tm && macroActive_[(std::size_t(m[2]) * macros_[1] + m[1]) * macros_[0] + m[0]]) {
+      int blo[3], bhi[3];
       for (int a = 0; a < 3; ++a) {
-        lo[a] = blocks.cell[a] * B;
-        hi[a] = std::min(lo[a] + B, g.size[a] - 1) - 1;
+        blo[a] = m[a] * kMacro;
+        bhi[a] = std::min(blo[a] + kMacro, blocks_[a]) - 1;
       }
-      Dda cells(o, d, ta, 1.0, lo, hi);
-      double tc = ta;
-      while (tc < tb) {
-        const double te = std::min(cells.exit(), tb);
-        if (exactTrilinear ? cellRoots(cells.cell, tc, te) : sampleCell(cells.cell, tc, te)) return;
-        tc = te;
-        if (!cells.advance()) break;
+      Dda blocks(o, d, tm, double(B), blo, bhi);
+      double ta = tm;
+      while (ta < tmEnd) {
+        const double tb = std::min(blocks.exit(), tmEnd);
+        if (tb > ta && blockActive(blocks.cell[0], blocks.cell[1], blocks.cell[2])) {
+          int lo[3], hi[3];
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = blocks.cell[a] * B;
+            hi[a] = std::min(lo[a] + B, g.size[a] - 1) - 1;
+          }
+          Dda cells(o, d, ta, 1.0, lo, hi);
+          double tc = ta;
+          while (tc < tb) {
+            const double te = std::min(cells.exit(), tb);
+            if (exactTrilinear ? cellRoots(cells.cell, tc, te) : sampleCell(cells.cell, tc, te)) return;
+            tc = te;
+            if (!cells.advance()) break;
+          }
+        }
+        ta = tb;
+        if (!blocks.advance()) break;
       }
     }
-    ta = tb;
-    if (!blocks.advance()) break;
+    tm = tmEnd;
+    if (!macros.advance()) break;
   }
 }
 

@@ -136,6 +136,11 @@ class IsoSmurf : public Smurf {
   IsoOptions options_;
   std::array<int, 3> blocks_{};
   std::vector<std::uint8_t> active_;  // per block: may hold the iso-surface
+  // A coarser level for the traversal: groups of kMacro^3 blocks, active when any of theirs is,
+  // so that a ray crosses empty space a group at a time.
+  static constexpr int kMacro = 8;
+  std::array<int, 3> macros_{};
+  std::vector<std::uint8_t> macroActive_;
   std::unique_ptr<detail::ImplicitSolver> analytic_;  // case 2: roots of iso - f
 };
 
