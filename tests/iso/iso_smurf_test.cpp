@@ -176,6 +176,34 @@ TEST(IsoTrilinear, EmptySpaceSkippingChangesNothing) {
   EXPECT_GT(hits, 200);  // not vacuous
 }
 
+// Groups of blocks with no active block are skipped whole: a blob at one end of a long empty
+// volume (blocks of 4 cells, groups of 8 blocks: 5 x 2 x 2 groups, the blob in the first), rays
+// along the volume from the empty end and across it. The hits are those of the traversal that
+// skips nothing.
+TEST(IsoTrilinear, SkippingEmptyGroupsOfBlocksChangesNothing) {
+  Grid g;
+  g.size = {160, 40, 40};
+  auto v = sampled(g, [](const Vec3& x) { return 100.0 * std::exp(-glm::dot(x - Vec3(14, 20, 20), x - Vec3(14, 20, 20)) / 40.0); });
+  IsoOptions with, without;
+  with.blockSize = 4;
+  without.emptySpaceSkipping = false;
+  auto a = IsoSmurf::create(v, 50.0, with), b = IsoSmurf::create(v, 50.0, without);
+  EXPECT_LT(a->activeBlockFraction(), 0.02);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> U(8, 32);
+  int hits = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 from = i % 2 ? Vec3(170.0, U(rng), U(rng)) : Vec3(U(rng), U(rng), -10.0);
+    const Vec3 to = i % 2 ? Vec3(-5.0, U(rng), U(rng)) : Vec3(U(rng), U(rng), 50.0);
+    const Ray ray{from, glm::normalize(to - from)};
+    const HitList ha = a->hitList(ray), hb = b->hitList(ray);
+    ASSERT_EQ(ha.size(), hb.size()) << i;
+    for (std::size_t k = 0; k < ha.size(); ++k) EXPECT_NEAR(ha[k].t, hb[k].t, 1e-11);
+    hits += int(ha.size());
+  }
+  EXPECT_GT(hits, 1000);  // not vacuous
+}
+
 // A ball of radius R: f = R - |x - c| (inside positive, as density data), sampled.
 struct Ball {
   Vec3 c{16.2, 15.7, 16.4};
