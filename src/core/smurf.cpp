@@ -90,7 +90,11 @@ HitList Smurf::hitList(const Ray& ray) const { return hitListOwnedBy(ray, nullpt
 void Smurf::RayBoxDeleter::operator()(const detail::RayBox* box) const { delete box; }
 
 const detail::RayBox& Smurf::rayBox() const {
-  std::call_once(rayBoxOnce_, [this] { rayBox_.reset(new detail::RayBox(bounds())); });
+  if (const detail::RayBox* box = rayBoxReady_.load(std::memory_order_acquire)) return *box;
+  std::call_once(rayBoxOnce_, [this] {
+    rayBox_.reset(new detail::RayBox(bounds()));
+    rayBoxReady_.store(rayBox_.get(), std::memory_order_release);
+  });
   return *rayBox_;
 }
 

@@ -3,6 +3,7 @@
 /// The abstract surface: one interface to every kind of surface.
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -217,8 +218,10 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   // hits are reported on the caller's ray.
   HitList framedHitList(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
   std::optional<SmurfPoint> framedFirstHit(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
-  // bounds() as the queries frame rays against it, taken on first use.
+  // bounds() as the queries frame rays against it, taken on first use (every query asks: after
+  // the first, one atomic load, not std::call_once's slower path).
   const detail::RayBox& rayBox() const;
+  mutable std::atomic<const detail::RayBox*> rayBoxReady_{nullptr};
   mutable std::once_flag rayBoxOnce_;
   struct RayBoxDeleter {  // out of line: RayBox is internal
     void operator()(const detail::RayBox* box) const;
