@@ -48,8 +48,7 @@ Vec3 parseVec3(const std::string& text, const std::string& option) {
   char c1 = 0, c2 = 0;
   if (!(s >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !s.eof() ||
       !smurf::isFinite(v)) {
-    throw UsageError(option + ": expected three finite numbers 'x,y,z', got '" +
-                                 text + "'");
+    throw UsageError(option + ": expected three finite numbers 'x,y,z', got '" + text + "'");
   }
   return v;
 }
@@ -60,8 +59,7 @@ std::pair<int, int> parseSize(const std::string& text) {
   int w = 0, h = 0;
   char x = 0;
   if (!(s >> w >> x >> h) || x != 'x' || !s.eof() || w < 1 || h < 1 || w > 16384 || h > 16384) {
-    throw UsageError("--size: expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" +
-                                 text + "'");
+    throw UsageError("--size: expected WIDTHxHEIGHT between 1x1 and 16384x16384, got '" + text + "'");
   }
   return {w, h};
 }
@@ -166,6 +164,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
   if (inputs > 1) throw UsageError("give one of --mesh, --volume and --stream");
   if (!a.stream.empty()) {
     if (a.seed.empty()) throw UsageError("--stream needs " + seedCurve + " x,y,z:x,y,z");
+    const std::vector<Vec3> seed = parseSeed(a.seed, seedCurve);  // before the field is read
     const bool file = a.stream.find('.') != std::string::npos || a.stream.find('/') != std::string::npos;
     std::shared_ptr<const smurf::VectVolData> field;
     if (file) field = smurf::readVectorField(a.stream);
@@ -174,7 +173,7 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
     o.surface.maxTime = a.time;
     o.surface.seeds = a.seeds;
     o.refineHits = !a.noRefine;
-    return smurf::StreamSmurf::create(field, smurf::SeedCurve::polyline(parseSeed(a.seed, seedCurve)), o);
+    return smurf::StreamSmurf::create(field, smurf::SeedCurve::polyline(seed), o);
   }
   if (!a.mesh.empty()) return smurf::PolySmurf::load(a.mesh);
   if (a.volume.empty()) return fromOption([&] { return smurf::AnaSmurf::builtin(a.surface); });
@@ -303,7 +302,7 @@ int runExport(const ExportArgs& a) {
   }
   if (!in.volume.empty() || in.surfaceGiven || (in.mesh.empty() == in.stream.empty())) {
     throw UsageError("give one surface that has a mesh: a mesh file or --stream FLOW "
-                                 "(iso-surfaces and analytic surfaces are not meshed)");
+                     "(iso-surfaces and analytic surfaces are not meshed)");
   }
   checkPolyDataOutput(a.output, "--output");
   checkOutputFile(a.output, "--output");
@@ -385,7 +384,7 @@ int runLineArt(const LineArtArgs& a) {
     // surface, or (u, v) grid of a parametric surface (a mesh seeds on its faces anyway).
     if (!surface.hasParameterisation()) {
       throw UsageError("--seeding surface: needs --stream or a parametric --surface (or a mesh); "
-                                   "other surfaces seed in the view");
+                       "other surfaces seed in the view");
     }
     strokes = smurf::lineArt(surface, camera, surface.parameterGrid(a.strokes, a.seed), o);
   } else {

@@ -2,8 +2,6 @@
 
 #include "reader_util.h"
 
-#include "large_arrays.h"
-
 #include <zlib.h>
 
 #include <algorithm>
@@ -12,11 +10,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <type_traits>
 #include <fstream>
 #include <new>
 #include <sstream>
+#include <type_traits>
 
+#include "large_arrays.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -132,7 +131,9 @@ std::uintmax_t fileSize(const fs::path& path) {
 }
 
 // Bytes [offset, offset + count) of a file, after checking the file holds them.
-std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset, std::size_t count) {
+namespace {
+// The file opened at `offset`, after checking that it holds `count` bytes from there.
+std::ifstream openHolding(const fs::path& path, std::uintmax_t offset, std::size_t count) {
   const auto size = fileSize(path);
   if (offset > size || size - offset < count) {
     fail(path, "data", "the file has " + std::to_string(size) + " bytes, but the header needs " +
@@ -142,8 +143,14 @@ std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "", "cannot open for reading");
   in.seekg(std::streamoff(offset));
+  return in;
+}
+}  // namespace
+
+std::vector<unsigned char> readBytes(const fs::path& path, std::uintmax_t offset, std::size_t count) {
+  std::ifstream in = openHolding(path, offset, count);
   std::vector<unsigned char> bytes;
-  reserveLarge(bytes, count);  // a volume's bytes: huge pages fault in hundreds of times faster
+  reserveLarge(bytes, count);  // a volume's bytes: fresh huge pages fault in tens of times faster
   bytes.resize(count);
   in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(count));
   if (!in) fail(path, "data", "read error");
@@ -232,15 +239,8 @@ std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t,
 }
 
 std::vector<float> readSamples(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e) {
-  const std::size_t n = voxelBytes(t), bytes = count * n;
-  const auto size = fileSize(path);
-  if (offset > size || size - offset < bytes) {
-    fail(path, "data", "the file has " + std::to_string(size) + " bytes, but the header needs " +
-                           std::to_string(offset) + " + " + std::to_string(bytes) + " (truncated file?)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "", "cannot open for reading");
-  in.seekg(std::streamoff(offset));
+  const std::size_t n = voxelBytes(t);
+  std::ifstream in = openHolding(path, offset, count * n);
   std::vector<float> out;
   reserveLarge(out, count);
   out.resize(count);
