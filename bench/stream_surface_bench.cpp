@@ -6,6 +6,9 @@
 // With VTK installed (Debian libvtk9-dev, found by CMake) vtkStreamSurface runs on the same
 // sampled field and seed points in the same run, simple and iterative, its output cut at
 // the same integration time (VTK limits propagation by arc length).
+// Then ray queries on a StreamSmurf of the analytic screw flow (rayQueries below): rays per
+// second with hits refined onto the true surface and with the mesh's own hits, the hits'
+// distance from the closed form, and the true crossings that the hit lists miss.
 //
 //   stream_surface_bench [data-dir]   (default ../shared/data, for the blunt fin)
 
@@ -19,6 +22,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <random>
 
 #ifdef SMURF_HAVE_VTK
 #include "vtk_stream_peer.h"
@@ -164,6 +168,103 @@ void reintegrate(const std::string& name, const std::shared_ptr<VectVolData>& fi
               name.c_str(), s.mesh.triangles.size(), seconds, s.inserted, s.tears, worst);
 }
 
+
+// The helicoid x(s, t) = ((0.5 + s) cos t, (0.5 + s) sin t, c t) swept by the screw flow
+// v = (-y, x, c) from the seed line (0.5, 0, 0)-(1.5, 0, 0) over t in [0, 2 pi].
+constexpr double kScrew = 0.2;
+Vec3 helicoidAt(double s, double t) { return Vec3((0.5 + s) * std::cos(t), (0.5 + s) * std::sin(t), kScrew * t); }
+Vec3 helicoidNormal(double s, double t) {
+  const Vec3 v(-(0.5 + s) * std::sin(t), (0.5 + s) * std::cos(t), kScrew), xs(std::cos(t), std::sin(t), 0.0);
+  return glm::normalize(glm::cross(v, xs));
+}
+
+// Crossings of a ray with the helicoid patch: sign changes of the azimuth's offset from the
+// nearest sheet at 20000 samples, bisected.
+std::vector<double> helicoidCrossings(const Ray& ray) {
+  auto phi = [&](double l) {
+    const Vec3 x = ray.at(l);
+    return std::remainder(std::atan2(x.y, x.x) - x.z / kScrew, 2 * kPi);
+  };
+  std::vector<double> out;
+  const int n = 19999;
+  double pl = ray.tMin, pv = phi(pl);
+  for (int i = 1; i <= n; ++i) {
+    const double l = ray.tMin + (ray.tMax - ray.tMin) * i / n, v = phi(l);
+    if (pv * v < 0.0 && std::fabs(pv - v) < 1.0) {  // not the azimuth's jump by 2 pi
+      double a = pl, b = l;
+      for (int k = 0; k < 80; ++k) (phi(a) * phi(0.5 * (a + b)) <= 0.0 ? b : a) = 0.5 * (a + b);
+      const Vec3 x = ray.at(0.5 * (a + b));
+      const double r = std::hypot(x.x, x.y), t = x.z / kScrew;
+      if (r > 0.5 && r < 1.5 && t > 0.0 && t < 2 * kPi) out.push_back(0.5 * (a + b));
+    }
+    pl = l;
+    pv = v;
+  }
+  return out;
+}
+
+void rayQueries() {
+  const auto screw = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{-p.y, p.x, T(kScrew)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 3)}, "screw");
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Ray> camera, grazing;
+  for (int i = 0; i < 1000; ++i) {  // slanted rays from above through the helicoid's region
+    const Vec3 target(1.6 * U(rng) - 0.8, 1.6 * U(rng) - 0.8, 0.1 + 1.2 * U(rng));
+    const Vec3 from = target + Vec3(5 * U(rng) - 2.5, 5 * U(rng) - 2.5, 3.0);
+    camera.push_back(Ray{from, glm::normalize(target - from), 0.0, 8.0});
+  }
+  for (int i = 0; i < 300; ++i) {  // 0.2-1 degree from the tangent plane at a surface point
+    const double s = 0.05 + 0.9 * U(rng), t = (0.1 + 0.8 * U(rng)) * 2 * kPi;
+    const Vec3 p = helicoidAt(s, t), n = helicoidNormal(s, t);
+    const Vec3 xs(std::cos(t), std::sin(t), 0.0), v = glm::normalize(glm::cross(n, xs));
+    const double a = 2 * kPi * U(rng), alpha = (0.2 + 0.8 * U(rng)) * kPi / 180;
+    const Vec3 d = glm::normalize(std::cos(alpha) * (std::cos(a) * xs + std::sin(a) * v) - std::sin(alpha) * n);
+    grazing.push_back(Ray{p - 0.3 * d, d, 0.0, 0.6});
+  }
+  std::printf("\nray queries on the helicoid of the analytic screw flow (16 seeds, t to 2 pi), one thread\n");
+  std::printf("  %-22s %-8s %12s %12s %12s %9s %8s\n", "", "rays", "lists/s", "firsts/s", "worst err", "crossings", "missed");
+  for (bool refine : {true, false}) {
+    StreamSmurfOptions o;
+    o.surface.maxTime = 2 * kPi;
+    o.surface.seeds = 16;
+    o.refineHits = refine;
+    const auto sm = StreamSmurf::create(screw, SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), o);
+    for (const auto& [name, rays] : {std::pair<const char*, const std::vector<Ray>&>{"camera", camera}, {"grazing", grazing}}) {
+      sm->firstHit(rays.front());  // the first refined query builds the shell: not timed
+      std::size_t hits = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const Ray& r : rays) hits += sm->hitList(r).size();
+      const auto t1 = std::chrono::steady_clock::now();
+      for (const Ray& r : rays) hits += bool(sm->firstHit(r));
+      const auto t2 = std::chrono::steady_clock::now();
+      double worst = 0.0;
+      int crossings = 0, missed = 0;
+      for (const Ray& r : rays) {
+        const HitList list = sm->hitList(r);
+        for (std::size_t k = 0; k < list.size(); ++k) {
+          const SmurfPoint q = sm->point(list, k);
+          const auto [hs, ht] = sm->parameters(q);
+          worst = std::max(worst, glm::length(q.position() - helicoidAt(hs, ht)));
+        }
+        for (double l : helicoidCrossings(r)) {
+          ++crossings;
+          bool found = false;
+          for (std::size_t k = 0; k < list.size(); ++k) found = found || std::fabs(list[k].t - l) < 1e-6;
+          missed += !found;
+        }
+      }
+      const double lists = double(rays.size()) / std::chrono::duration<double>(t1 - t0).count();
+      const double firsts = double(rays.size()) / std::chrono::duration<double>(t2 - t1).count();
+      const std::string who = refine ? "refined" : "mesh hits";
+      std::printf("  %-22s %-8s %12.0f %12.0f %12.2e %9d %8d\n", who.c_str(), name, lists, firsts, worst, crossings, missed);
+      if (hits == 0) std::printf("  (no hits at all)\n");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -198,5 +299,6 @@ int main(int argc, char** argv) {
   } else {
     std::printf("\n(%s not found: the blunt fin is left out)\n", xyz.c_str());
   }
+  rayQueries();
   return 0;
 }

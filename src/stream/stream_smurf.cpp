@@ -171,58 +171,110 @@ std::optional<Hit> StreamSmurf::crossingBetween(const Ray& ray, const Hit& mh, d
   return std::nullopt;
 }
 
-// The crossings of the true surface with the ray near a mesh hit where Newton's method from the
-// mesh hit does not converge (grazing rays: the mesh's chords put the hit far along the ray
-// from the true one, or the mesh crosses where the surface does not). The signed distance of
-// ray points to the surface is sampled over four face diameters either way at half a diameter,
-// and each sign change gives a crossing. False when no ray point could be placed at all.
-bool StreamSmurf::crossingsNear(const Ray& ray, const Hit& mh, std::vector<Hit>& out) const {
-  const double L = faceDiameter(mh.primitive) / glm::length(ray.direction);
-  const double lo = std::max(ray.tMin, mh.t - 4.0 * L), hi = std::min(ray.tMax, mh.t + 4.0 * L);
-  const Hit guess = interpolated(mh);
-  const int samples = 17;
-  std::optional<std::array<double, 3>> prev;
-  double prevLambda = lo;
+// The crossings of the true surface with the ray near a hit: a mesh hit where Newton's method
+// does not converge (grazing rays: the mesh's chords put the hit far along the ray from the
+// true one, or the mesh crosses where the surface does not), a refined grazing hit (a second
+// crossing nearby), a pass through the shell. The signed distance of ray points to the surface
+// is sampled at half a face diameter from the hit outwards, four diameters either way, or
+// until the distance exceeds `reach` (farther crossings are not near this hit: the mesh or the
+// shell sees them). Each sign change gives a crossing; so does a dip of the distance towards
+// zero between samples of one sign that turns out to cross (two crossings closer than the
+// samples). The part of the ray searched goes to `searched`. False when no ray point could be
+// placed at all.
+bool StreamSmurf::crossingsNear(const Ray& ray, const Hit& guess, double reach, Windows& searched,
+                                std::vector<Hit>& out) const {
+  const double L = faceDiameter(guess.primitive) / glm::length(ray.direction);
+  const double lo = std::max(ray.tMin, guess.t - 4.0 * L), hi = std::min(ray.tMax, guess.t + 4.0 * L);
+  const double centre = std::clamp(guess.t, lo, hi), step = 0.5 * L;
+  struct Sample {
+    double lambda;
+    std::optional<std::array<double, 3>> p;
+  };
   bool placed = false;
-  for (int k = 0; k < samples; ++k) {
-    const double lambda = lo + (hi - lo) * k / (samples - 1);
-    auto cur = project(ray.at(lambda), prev ? (*prev)[0] : guess.u, prev ? (*prev)[1] : guess.v);
-    if (!cur) cur = project(ray.at(lambda), guess.u, guess.v);
-    if (!cur) {
-      prev.reset();
-      continue;
+  // Outwards from the centre at half steps (no sample falls on the crossing at the centre, a
+  // refined hit's, whose sign would be noise), ending at the window's end.
+  auto walk = [&](double dir) {
+    std::vector<Sample> w;
+    for (int k = 0;; ++k) {
+      const double lambda = std::clamp(centre + dir * (k + 0.5) * step, lo, hi);
+      const auto& prev = w.empty() ? std::nullopt : w.back().p;
+      auto cur = project(ray.at(lambda), prev ? (*prev)[0] : guess.u, prev ? (*prev)[1] : guess.v);
+      if (!cur) cur = project(ray.at(lambda), guess.u, guess.v);
+      placed = placed || cur;
+      w.push_back({lambda, cur});
+      if (lambda == lo || lambda == hi || (cur && std::fabs((*cur)[2]) > reach)) return w;
     }
-    placed = true;
-    if (prev && ((*prev)[2] < 0.0) != ((*cur)[2] < 0.0)) {
-      if (const auto h = crossingBetween(ray, mh, prevLambda, *prev, lambda, *cur)) out.push_back(*h);
+  };
+  std::vector<Sample> line = walk(-1.0);
+  std::reverse(line.begin(), line.end());
+  for (const Sample& x : walk(1.0)) line.push_back(x);
+  searched.emplace_back(line.front().lambda, line.back().lambda);
+  // Where the ray leaves the part of space that projects onto the surface (past its edge), the
+  // last point that does, by bisection: a crossing near the edge lies before it.
+  for (std::size_t k = 1; k < line.size(); ++k) {
+    if (bool(line[k - 1].p) == bool(line[k].p)) continue;
+    Sample in = line[k - 1].p ? line[k - 1] : line[k];
+    double outside = line[k - 1].p ? line[k].lambda : line[k - 1].lambda;
+    for (int i = 0; i < 12; ++i) {
+      const double mid = 0.5 * (in.lambda + outside);
+      if (const auto q = project(ray.at(mid), (*in.p)[0], (*in.p)[1])) in = {mid, q};
+      else outside = mid;
     }
-    prev = cur;
-    prevLambda = lambda;
+    line.insert(line.begin() + std::ptrdiff_t(k), in);
+    ++k;
+  }
+  auto sign = [](const std::array<double, 3>& p) { return p[2] < 0.0; };
+  for (std::size_t k = 1; k < line.size(); ++k) {
+    const auto &a = line[k - 1], &b = line[k];
+    if (a.p && b.p && sign(*a.p) != sign(*b.p)) {
+      if (const auto h = crossingBetween(ray, guess, a.lambda, *a.p, b.lambda, *b.p)) out.push_back(*h);
+    }
+  }
+  for (std::size_t k = 1; k + 1 < line.size(); ++k) {
+    const auto &a = line[k - 1], &b = line[k], &c = line[k + 1];
+    if (!a.p || !b.p || !c.p || sign(*a.p) != sign(*b.p) || sign(*b.p) != sign(*c.p)) continue;
+    if (std::fabs((*b.p)[2]) <= std::fabs((*a.p)[2]) && std::fabs((*b.p)[2]) <= std::fabs((*c.p)[2])) {
+      crossingsInDip(ray, guess, {a.lambda, *a.p}, {b.lambda, *b.p}, {c.lambda, *c.p}, out);
+    }
   }
   return placed;
 }
 
-// A grazing ray may cross the curved surface twice where the mesh's chords cross once. From the
-// refined crossing at lambda, the signed distance d half a face diameter either way gives d'
-// and d''; where the parabola d' x + d'' x^2 / 2 has its second root within four diameters,
-// the distance is checked for a sign change around it.
-void StreamSmurf::otherCrossing(const Ray& ray, const Hit& refined, std::vector<Hit>& out) const {
-  const double h = 0.5 * faceDiameter(refined.primitive) / glm::length(ray.direction);
-  const auto minus = project(ray.at(refined.t - h), refined.u, refined.v);
-  const auto plus = project(ray.at(refined.t + h), refined.u, refined.v);
-  if (!minus || !plus) return;
-  const double d1 = ((*plus)[2] - (*minus)[2]) / (2.0 * h), d2 = ((*plus)[2] + (*minus)[2]) / (h * h);
-  if (!(std::fabs(d2) > 0.0)) return;
-  const double root = -2.0 * d1 / d2;  // from refined.t
-  if (!(std::fabs(root) > h && std::fabs(root) < 8.0 * h)) return;
-  const double a = refined.t + 0.5 * root, b = refined.t + 1.5 * root;
-  const double lo = std::max(ray.tMin, std::min(a, b)), hi = std::min(ray.tMax, std::max(a, b));
-  if (!(lo < hi)) return;
-  const auto& near = root > 0 ? *plus : *minus;
-  const auto pl = project(ray.at(lo), near[0], near[1]);
-  const auto ph = project(ray.at(hi), near[0], near[1]);
-  if (pl && ph && ((*pl)[2] < 0.0) != ((*ph)[2] < 0.0)) {
-    if (const auto x = crossingBetween(ray, refined, lo, *pl, hi, *ph)) out.push_back(*x);
+// Between three ray points whose signed distances have one sign and dip in the middle: the
+// least distance by successive parabolas through the three (the bracket kept around the
+// least); where a point of the other sign turns up, the two crossings on either side of it.
+void StreamSmurf::crossingsInDip(const Ray& ray, const Hit& mh, RaySample a, RaySample b, RaySample c,
+                                 std::vector<Hit>& out) const {
+  const double scale = field_->bounds().diagonal();
+  const bool side = b.p[2] < 0.0;
+  for (int iter = 0; iter < 24 && c.lambda - a.lambda > 1e-12 * std::max(1.0, std::fabs(b.lambda)); ++iter) {
+    const double fa = std::fabs(a.p[2]), fb = std::fabs(b.p[2]), fc = std::fabs(c.p[2]);
+    if (fb < 1e-11 * scale) return;  // touches the surface: a tangent ray, no crossing
+    // The vertex of the parabola through (a, fa), (b, fb), (c, fc); the middle of the larger
+    // half where it is not strictly inside.
+    const double p = (b.lambda - a.lambda) * (fb - fc), q = (b.lambda - c.lambda) * (fb - fa);
+    const double den = 2.0 * (p - q);
+    double x = den != 0.0 ? b.lambda - ((b.lambda - a.lambda) * p - (b.lambda - c.lambda) * q) / den : b.lambda;
+    if (!(x > a.lambda && x < c.lambda) || x == b.lambda) {
+      x = b.lambda - a.lambda > c.lambda - b.lambda ? 0.5 * (a.lambda + b.lambda) : 0.5 * (b.lambda + c.lambda);
+    }
+    const auto px = project(ray.at(x), b.p[0], b.p[1]);
+    if (!px) return;
+    const RaySample m{x, *px};
+    if (((*px)[2] < 0.0) != side) {  // the dip crosses: a crossing on either side of m
+      if (const auto h = crossingBetween(ray, mh, a.lambda, a.p, m.lambda, m.p)) out.push_back(*h);
+      if (const auto h = crossingBetween(ray, mh, m.lambda, m.p, c.lambda, c.p)) out.push_back(*h);
+      return;
+    }
+    const double fm = std::fabs((*px)[2]);
+    if (fm < fb) {  // m is the new least: the bracket closes around it
+      if (x < b.lambda) c = b;
+      else a = b;
+      b = m;
+    } else {  // b stays the least: m becomes a bracket end
+      if (x < b.lambda) a = m;
+      else c = m;
+    }
   }
 }
 
@@ -237,7 +289,7 @@ double StreamSmurf::faceDiameter(std::uint32_t face) const {
 // converge near it, the crossings along the ray nearby (none where the true surface has none:
 // the mesh crossed where the surface does not). Without refinement, or where no point of the
 // ray nearby could be placed on the surface, the mesh hit (isRefined tells).
-void StreamSmurf::fromMesh(const Ray& ray, const Hit& mh, std::vector<Hit>& out) const {
+void StreamSmurf::fromMesh(const Ray& ray, const Hit& mh, Windows& searched, std::vector<Hit>& out) const {
   Hit h = interpolated(mh);
   if (!options_.refineHits) {
     out.push_back(h);
@@ -250,18 +302,27 @@ void StreamSmurf::fromMesh(const Ray& ray, const Hit& mh, std::vector<Hit>& out)
     h.v = (*r)[1];
     h.t = (*r)[2];
     out.push_back(h);
-    // A grazing ray (within about 6 degrees of the tangent plane): the other crossing nearby.
+    // A grazing ray (within about 6 degrees of the tangent plane) may cross the curved surface
+    // again nearby where the mesh's chords cross once. A steeper one passes the shell within
+    // a fraction of a face of the crossing.
     const Vec3 n = mesh_->faceNormal(mh.primitive);
-    if (std::fabs(glm::dot(n, ray.direction)) < 0.1 * glm::length(ray.direction)) otherCrossing(ray, h, out);
+    if (std::fabs(glm::dot(n, ray.direction)) < 0.1 * glm::length(ray.direction)) {
+      crossingsNear(ray, h, searchReach(h), searched, out);
+    } else {
+      const double half = 0.5 * faceDiameter(h.primitive) / glm::length(ray.direction);
+      searched.emplace_back(std::min(h.t, mh.t) - half, std::max(h.t, mh.t) + half);
+    }
     return;
   }
-  if (!crossingsNear(ray, mh, out)) out.push_back(h);
+  if (!crossingsNear(ray, h, std::numeric_limits<double>::infinity(), searched, out)) out.push_back(h);
 }
 
-// Refined hits of neighbouring mesh hits may find the same crossing: one of each.
-void StreamSmurf::dropDuplicates(std::vector<Hit>& hits, std::size_t from) const {
+// Refined hits of neighbouring mesh hits may find the same crossing: one of each. The same
+// crossing has the same (s, t); its ray parameter is less certain on a grazing ray (an error
+// of the distance divided by the sine of the angle), so the check along the ray is loose.
+void StreamSmurf::dropDuplicates(const Ray& ray, std::vector<Hit>& hits, std::size_t from) const {
   std::sort(hits.begin() + std::ptrdiff_t(from), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
-  const double tol = 1e-9 * field_->bounds().diagonal();
+  const double tol = 1e-6 * field_->bounds().diagonal() / glm::length(ray.direction);
   std::size_t keep = from;
   for (std::size_t i = from; i < hits.size(); ++i) {
     if (keep > from && std::fabs(hits[i].t - hits[keep - 1].t) <= tol && std::fabs(hits[i].u - hits[keep - 1].u) <= 1e-7 &&
@@ -273,12 +334,103 @@ void StreamSmurf::dropDuplicates(std::vector<Hit>& hits, std::size_t from) const
   hits.resize(keep);
 }
 
+// The true surface bulges out of the mesh's flat faces between their vertices (which lie on
+// it), by about h theta / 8 over an edge of length h whose vertex normals differ by theta (the
+// sagitta of a circular arc). A ray that passes through that gap crosses or grazes the surface
+// without meeting the mesh. The shell is the mesh moved out and in along the vertex normals by
+// twice the largest such gap of the faces around each vertex; a ray that enters it where no
+// mesh hit is near is searched there as a mesh hit whose Newton's method failed is
+// (crossingsNear). Built on the first refined query: create() does not pay for it.
+const PolySmurf& StreamSmurf::shell() const {
+  std::call_once(shellOnce_, [this] {
+    const TriangleMesh& m = mesh_->mesh();
+    const auto& n = mesh_->vertexNormals();
+    const std::size_t nv = m.positions.size();
+    std::vector<double>& gap = shellGap_;
+    gap.assign(nv, 0.0);
+    for (const auto& tri : m.triangles) {
+      double g = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
+        const double cosine = std::clamp(glm::dot(n[a], n[b]), -1.0, 1.0);
+        g = std::max(g, glm::length(m.positions[a] - m.positions[b]) * std::acos(cosine) / 8.0);
+      }
+      for (std::uint32_t v : tri) gap[v] = std::max(gap[v], 2.0 * g);
+    }
+    // Three sheets: out, in, and the mesh itself (for passes beyond the ray's ends).
+    TriangleMesh s;
+    s.positions.reserve(3 * nv);
+    for (double side : {1.0, -1.0, 0.0}) {
+      for (std::size_t v = 0; v < nv; ++v) s.positions.push_back(m.positions[v] + side * gap[v] * n[v]);
+    }
+    const auto nt = m.triangles.size();
+    for (std::uint32_t sheet = 0; sheet < 3; ++sheet) {
+      const auto shift = static_cast<std::uint32_t>(sheet * nv);
+      for (const auto& tri : m.triangles) s.triangles.push_back({tri[0] + shift, tri[1] + shift, tri[2] + shift});
+    }
+    PolyOptions po;
+    po.orientOutward = false;
+    shell_ = PolySmurf::fromMesh(std::move(s), "shell of the stream surface of '" + field_->name() + "'", po);
+    // Validation may drop faces (one squashed flat by the offsets) but keeps their order: walk
+    // both lists together to tie each shell face to its mesh face.
+    const auto& kept = shell_->mesh().triangles;
+    shellFace_.resize(kept.size());
+    std::size_t next = 0;
+    for (std::size_t f = 0; f < kept.size(); ++f) {
+      auto same = [&](std::size_t i) {
+        const auto off = static_cast<std::uint32_t>(i / nt * nv);
+        const auto& b = m.triangles[i % nt];
+        return kept[f][0] == b[0] + off && kept[f][1] == b[1] + off && kept[f][2] == b[2] + off;
+      };
+      while (next < 3 * nt && !same(next)) ++next;
+      if (next == 3 * nt) throw Error("StreamSmurf: the shell's faces changed in validation");
+      shellFace_[f] = static_cast<std::uint32_t>(next++ % nt);
+    }
+    for (std::uint32_t f = 0; f < nt; ++f) maxFaceDiameter_ = std::max(maxFaceDiameter_, faceDiameter(f));
+  });
+  return *shell_;
+}
+
+// How far from the surface a crossing near the hit's face can lie and not be seen by the mesh
+// or the shell: twice the shell's gap at the face's vertices.
+double StreamSmurf::searchReach(const Hit& near) const {
+  shell();
+  const auto& tri = mesh_->mesh().triangles[near.primitive];
+  return 2.0 * std::max({shellGap_[tri[0]], shellGap_[tri[1]], shellGap_[tri[2]]});
+}
+
+// Crossings of the ray where it passes through the shell away from the parts of the ray already
+// searched. The shell is cast on the ray lengthened by four face diameters either way, so that
+// a ray that starts or ends inside it is searched too (within its own interval).
+void StreamSmurf::nearMisses(const Ray& ray, Windows& searched, std::vector<Hit>& out) const {
+  const PolySmurf& sh = shell();
+  const double margin = 4.0 * maxFaceDiameter_ / glm::length(ray.direction);
+  Ray longer = ray;
+  longer.tMin -= margin;
+  longer.tMax += margin;
+  std::vector<Hit> passes;
+  intersectAllOn(sh, longer, passes);
+  for (Hit h : passes) {
+    const double t = std::clamp(h.t, ray.tMin, ray.tMax);
+    if (std::any_of(searched.begin(), searched.end(), [&](const auto& w) { return t >= w.first && t <= w.second; })) {
+      continue;
+    }
+    h.primitive = shellFace_[h.primitive];  // same vertex order: the barycentrics carry over
+    Hit near = interpolated(h);
+    near.t = t;
+    crossingsNear(ray, near, searchReach(near), searched, out);
+  }
+}
+
 void StreamSmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
   std::vector<Hit> mesh;
   intersectAllOn(*mesh_, ray, mesh);
   const std::size_t from = out.size();
-  for (const Hit& m : mesh) fromMesh(ray, m, out);
-  if (options_.refineHits) dropDuplicates(out, from);
+  Windows searched;
+  for (const Hit& m : mesh) fromMesh(ray, m, searched, out);
+  if (!options_.refineHits) return;
+  nearMisses(ray, searched, out);
+  dropDuplicates(ray, out, from);
 }
 
 std::optional<Hit> StreamSmurf::intersectFirst(const Ray& ray) const {
@@ -287,20 +439,25 @@ std::optional<Hit> StreamSmurf::intersectFirst(const Ray& ray) const {
     if (!m) return std::nullopt;
     return interpolated(*m);
   }
-  // The first mesh hit may refine to nothing (a crossing of the mesh's chords alone) or to a
-  // crossing behind a later one: the hits in order until one refines.
-  std::vector<Hit> mesh, refined;
-  const auto first = intersectFirstOn(*mesh_, ray);
-  if (!first) return std::nullopt;
-  fromMesh(ray, *first, refined);
-  if (refined.empty()) {
-    intersectAllOn(*mesh_, ray, mesh);
-    for (const Hit& m : mesh) {
-      if (m.primitive == first->primitive && m.t == first->t) continue;  // tried above
-      fromMesh(ray, m, refined);
-      if (!refined.empty()) break;
+  // The first mesh hit may refine to nothing (a crossing of the mesh's chords alone): the hits
+  // in order until one refines. A crossing without a mesh hit (nearMisses) may come before it.
+  std::vector<Hit> refined;
+  Windows searched;
+  if (const auto first = intersectFirstOn(*mesh_, ray)) {
+    fromMesh(ray, *first, searched, refined);
+    if (refined.empty()) {
+      std::vector<Hit> mesh;
+      intersectAllOn(*mesh_, ray, mesh);
+      for (const Hit& m : mesh) {
+        if (m.primitive == first->primitive && m.t == first->t) continue;  // tried above
+        fromMesh(ray, m, searched, refined);
+        if (!refined.empty()) break;
+      }
     }
   }
+  Ray before = ray;
+  for (const Hit& h : refined) before.tMax = std::min(before.tMax, h.t);
+  nearMisses(before, searched, refined);
   if (refined.empty()) return std::nullopt;
   return *std::min_element(refined.begin(), refined.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
 }

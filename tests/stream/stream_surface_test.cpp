@@ -382,6 +382,14 @@ TEST(StreamSmurf, GrazingRaysGetRefinedHitsOnly) {
     const HitList list = sm->hitList(ray);
     const std::vector<double> exact = exactHelicoidCrossings(ray);
     crossings += int(exact.size());
+    // The first hit is the hit list's first (its own search, with the same near misses), to
+    // the 1e-6 that the crossings are matched with below: 0.2 degrees from the tangent plane a
+    // crossing's place along the ray is 300 times less certain than its distance to the surface.
+    const auto first = sm->firstHit(ray);
+    ASSERT_EQ(bool(first), !list.empty()) << "ray " << i;
+    if (first) {
+      EXPECT_NEAR(first->hit().t, list[0].t, 1e-6) << "ray " << i;
+    }
     for (std::size_t k = 0; k < list.size(); ++k) {
       ++hits;
       const SmurfPoint q = sm->point(list, k);
@@ -402,7 +410,12 @@ TEST(StreamSmurf, GrazingRaysGetRefinedHitsOnly) {
               hits, crossings, off, worst, spurious, missed);
   EXPECT_EQ(off, 0);
   EXPECT_EQ(spurious, 0);
-  EXPECT_LE(missed, crossings / 50);  // 11 of 675 today; 20 before
+  // Every true crossing is found: 20 were missed with Newton's method from the mesh hits alone;
+  // 11 with the search along the ray around hits that Newton could not place; 9 with the shell
+  // (rays that meet no face); 0 with a dip search between samples of one sign (two crossings
+  // closer than the samples), a refined grazing hit searched around, and the surface's edge
+  // bisected (six other seeds of this generator: 0 of 4063 missed).
+  EXPECT_EQ(missed, 0);
 }
 
 }  // namespace

@@ -3,9 +3,12 @@
 /// StreamSmurf: the stream surface of a seed curve in a flow (SMURF cases 3 and 4).
 
 #include <array>
+#include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "smurf/core/smurf.h"
 #include "smurf/mesh/poly_smurf.h"
@@ -17,11 +20,16 @@ struct StreamSmurfOptions {
   StreamSurfaceOptions surface;
   /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
   /// x(s, t) = ray(lambda), with x(s, t) integrated from the seed curve (Dormand-Prince) and
-  /// dx/ds by central differences in s. Where Newton does not converge near the mesh hit
-  /// (grazing rays), the ray's signed distance to the surface is searched for sign changes
-  /// over a few face diameters around it: a mesh hit may become two true crossings, or none
-  /// where only the mesh's chords cross. StreamSmurf::isRefined tells the rare hit that could
-  /// not be placed (kept as the mesh hit). Off: hits, normals and (s, t) are the mesh's.
+  /// dx/ds by central differences in s. Where Newton does not converge near the mesh hit, and
+  /// around every hit of a grazing ray (within about 6 degrees of the tangent plane), the
+  /// ray's signed distance to the surface is searched for sign changes and for dips that cross
+  /// (two crossings closer than the samples) over a few face diameters: a mesh hit may become
+  /// two true crossings, or none where only the mesh's chords cross. Crossings where the ray
+  /// meets no face (the surface bulges out of the flat faces between the vertices) are found
+  /// through a shell around the mesh, its vertices moved out and in along the normals by twice
+  /// the estimated gap (edge length times the normals' angle over 8), built on the first
+  /// refined query. StreamSmurf::isRefined tells the rare hit that could not be placed (kept
+  /// as the mesh hit). Off: hits, normals and (s, t) are the mesh's.
   bool refineHits = true;
   /// Mesh curvature estimator of the pre-integrated surface (curvature is the mesh's).
   CurvatureMethod curvature = CurvatureMethod::Jet;
@@ -102,11 +110,22 @@ class StreamSmurf : public Smurf {
   std::optional<std::array<double, 3>> project(const Vec3& y, double s, double t) const;
   std::optional<Hit> crossingBetween(const Ray& ray, const Hit& meshHit, double a, std::array<double, 3> pa, double b,
                                      std::array<double, 3> pb) const;
-  bool crossingsNear(const Ray& ray, const Hit& meshHit, std::vector<Hit>& out) const;
-  void otherCrossing(const Ray& ray, const Hit& refined, std::vector<Hit>& out) const;
+  using Windows = std::vector<std::pair<double, double>>;  // parts of a ray already searched
+  bool crossingsNear(const Ray& ray, const Hit& guess, double reach, Windows& searched, std::vector<Hit>& out) const;
+  double searchReach(const Hit& near) const;
+  struct RaySample {
+    double lambda;                // ray parameter
+    std::array<double, 3> p;      // project(): s, t, signed distance
+  };
+  void crossingsInDip(const Ray& ray, const Hit& meshHit, RaySample a, RaySample b, RaySample c,
+                      std::vector<Hit>& out) const;
+  // The shell around the mesh (built on first use) and the crossings of rays that pass
+  // through it where no mesh hit is near (see nearMisses in the .cpp).
+  const PolySmurf& shell() const;
+  void nearMisses(const Ray& ray, Windows& searched, std::vector<Hit>& out) const;
   double faceDiameter(std::uint32_t face) const;
-  void fromMesh(const Ray& ray, const Hit& meshHit, std::vector<Hit>& out) const;
-  void dropDuplicates(std::vector<Hit>& hits, std::size_t from) const;
+  void fromMesh(const Ray& ray, const Hit& meshHit, Windows& searched, std::vector<Hit>& out) const;
+  void dropDuplicates(const Ray& ray, std::vector<Hit>& hits, std::size_t from) const;
   std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
 
   std::shared_ptr<const VectVolData> field_;
@@ -114,6 +133,11 @@ class StreamSmurf : public Smurf {
   StreamSmurfOptions options_;
   StreamSurface surface_;
   std::shared_ptr<PolySmurf> mesh_;
+  mutable std::once_flag shellOnce_;
+  mutable std::shared_ptr<PolySmurf> shell_;
+  mutable std::vector<std::uint32_t> shellFace_;  // the mesh face each shell face lies over
+  mutable std::vector<double> shellGap_;          // the shell's offset at each mesh vertex
+  mutable double maxFaceDiameter_ = 0.0;
 };
 
 /// A surface with a mesh as PolyData with its per-vertex curvature (curvaturePolyData: Normals,
