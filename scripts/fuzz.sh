@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers for a while (default 300 s each) with libFuzzer, AddressSanitizer
 # and UndefinedBehaviorSanitizer: `mesh` (OBJ, PLY, OFF, STL), `volume` (NRRD attached and
-# detached, NIfTI, MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D, raw), `scene` (JSON
+# detached, NIfTI, MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D, raw, and DICOM series
+# through GDCM when libgdcm-dev is installed; GDCM itself is not instrumented), `scene` (JSON
 # scene files, every surface type built) or `all` (the default), one after the other.
 #   bash scripts/fuzz.sh [seconds] [mesh|volume|scene|all]
 # Needs clang++ and its runtime (Debian: clang, libclang-rt-14-dev or the clang package's own).
-# Crashing inputs are written to build-fuzz/ (crash-*); the seed corpora are small valid files
-# of each format (data/formats/ for the volume readers).
+# Crashing inputs are written to build-fuzz/ (crash-*). The seed corpora are small valid files
+# of each format (data/formats/ for the volume readers) and, where ../shared/data exists, the
+# beginnings of the real datasets (their headers and first samples: real headers' variety).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-300}"
 which="${2:-all}"
 out="$root/build-fuzz"
+shared="$root/../shared/data"
 mkdir -p "$out/corpus" "$out/volume-corpus"
+# seed TAG FILE NAME DIR: the tag byte(s) (printf escapes) and the first 6000 bytes of FILE.
+seed() { { printf "$1"; head -c 6000 "$2"; } > "$4/$3"; }
 glm_include="$(dirname "$(dirname "$(find /usr/include -name glm.hpp -path '*glm/glm.hpp' | head -1)")")"
 fuzz_mesh() {
   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
@@ -24,15 +29,27 @@ fuzz_mesh() {
   printf '\1ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$out/corpus/ply"
   printf '\2OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n4 0 3 2 1\n' > "$out/corpus/off"
   printf '\3solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' > "$out/corpus/stl"
+  for f in "$shared"/meshes/*.ply "$shared"/meshes/*.off; do
+    [ -f "$f" ] || continue
+    case "$f" in *.ply) seed '\1' "$f" "real-$(basename "$f")" "$out/corpus" ;; *.off) seed '\2' "$f" "real-$(basename "$f")" "$out/corpus" ;; esac
+  done
   (cd "$out" && ./mesh_reader_fuzz -max_total_time="$seconds" -max_len=16384 -rss_limit_mb=2048 -timeout=10 corpus)
 }
 
 fuzz_volume() {
-  clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+  local gdcm=()
+  if [ -d /usr/include/gdcm-3.0 ]; then
+    gdcm=(-DSMURF_HAVE_GDCM -I/usr/include/gdcm-3.0 -lgdcmMSFF -lgdcmDSED -lgdcmDICT -lgdcmIOD -lgdcmCommon)
+  else
+    echo "fuzz.sh: GDCM not installed (libgdcm-dev): DICOM series are not fuzzed" >&2
+  fi
+  # SMURF_STD_THREADS: the block table's parallel loop on std::thread, not (uninstrumented) TBB
+  # (which still gives the thread cap: -ltbb).
+  clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -DSMURF_STD_THREADS \
     -I"$root/include" -I"$glm_include" "$root/tests/fuzz/volume_reader_fuzz.cpp" \
-    "$root"/src/core/{reader_util,vtk_xml,poly_data,atomic_write,vec,bounds}.cpp \
+    "$root"/src/core/{reader_util,large_arrays,vtk_xml,poly_data,atomic_write,vec,bounds}.cpp \
     "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vect_vol_data,vector_readers}.cpp \
-    -lz -lexpat -o "$out/volume_reader_fuzz"
+    "${gdcm[@]}" -lz -lexpat -ltbb -o "$out/volume_reader_fuzz"
   # Seeds: the first byte picks the reader (0 nrrd, 1 nii, 2 nii.gz, 3 mha, 4 vtk, 5 vti,
   # 6 vts, 7 vtp, 8 PLOT3D, 9 detached NRRD, 10 raw: for these three the second byte splits the
   # rest into two files; 11 VTK legacy vectors), the rest is a valid file of it.
@@ -62,6 +79,51 @@ sys.stdout.buffer.write(b"\0NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\ne
     esac
     { printf "$tag"; cat "$f"; } > "$out/volume-corpus/$(basename "$f")"
   done
+  # DICOM (12): the first two slices of each series in data/formats/ (first one's length in two
+  # bytes). The real datasets: nucleon's detached NRRD (its data file renamed to input.data, as
+  # the target names it), the VTK legacy and PLOT3D flows, the raw volumes (their layout from
+  # their names), each cut to its first bytes.
+  python3 - "$root/data/formats" "$shared" "$out/volume-corpus" <<'PY'
+import pathlib, re, struct, sys
+formats, shared, corpus = map(pathlib.Path, sys.argv[1:])
+cut = 3000
+for series in sorted(formats.glob("dicom_*")):
+    a, b = sorted(series.iterdir())[:2]
+    one = a.read_bytes()
+    (corpus / series.name).write_bytes(bytes([12]) + struct.pack("<H", len(one)) + one + b.read_bytes())
+def split(tag, first, second):  # formats 8 and 9: the second byte says where the first file ends
+    rest = first + second
+    for k in range(1, 256):
+        if len(rest) * k // 255 == len(first):
+            return bytes([tag, k]) + rest
+    return None
+if shared.is_dir():
+    v, f = shared / "volumes", shared / "vectors"
+    if (v / "nucleon.nrrd").exists():
+        header = re.sub(rb"datafile: .*", b"datafile: input.data", (v / "nucleon.nrrd").read_bytes())
+        data = (v / "nucleon.raw").read_bytes()[: cut]
+        for extra in range(255):  # shorten the data until a split byte falls on the header's end
+            s = split(9, header, data[: cut - extra])
+            if s: (corpus / "real-nucleon").write_bytes(s); break
+    for name in ("carotid.vtk", "office.binary.vtk"):
+        if (f / name).exists():
+            (corpus / ("real-" + name)).write_bytes(bytes([11]) + (f / name).read_bytes()[:cut])
+    for grid in ("bluntfin", "comb"):
+        xyz, q = f / (grid + "xyz.bin"), f / (grid + "q.bin")
+        if xyz.exists() and q.exists():
+            for extra in range(255):
+                s = split(8, xyz.read_bytes()[: 2000 - extra], q.read_bytes()[:1000])
+                if s: (corpus / ("real-" + grid)).write_bytes(s); break
+    for raw in sorted(v.glob("*.raw")):
+        m = re.search(r"_(\d+)x(\d+)x(\d+)_(u?int\d+)(be)?\.raw$", raw.name)
+        if not m: continue
+        layout = f"{m[1]}x{m[2]}x{m[3]}:{m[4]}" + (":big" if m[5] else "")
+        body = raw.read_bytes()[:cut]
+        rest = layout.encode() + body
+        for k in range(1, 256):
+            if len(rest) * k // 255 == len(layout):
+                (corpus / ("real-" + raw.stem)).write_bytes(bytes([10, k]) + rest); break
+PY
   (cd "$out" && ./volume_reader_fuzz -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=2048 -timeout=10 volume-corpus)
 }
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <set>
@@ -73,13 +75,55 @@ VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
   fail(file, "BitsAllocated", std::to_string(pf.GetBitsAllocated()) + " is not 8, 16 or 32");
 }
 
+// The file meta information (group 0002 after "DICM", explicit VR little endian, PS3.10
+// 7.1), checked before GDCM reads it: GDCM (as Debian builds it) aborts the process on an
+// element there whose VR is not one of DICOM's. Each element's VR must be one, its length
+// defined and inside the file.
+constexpr std::size_t kHead = 1 << 16;  // bytes read for the preamble and the meta information
+
+void checkMetaInformation(const fs::path& file, const std::string& head) {
+  static const std::set<std::string> vrs = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO",
+                                            "LT", "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ",
+                                            "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+  static const std::set<std::string> longLength = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
+  auto u16 = [&](std::size_t at) { return unsigned(std::uint8_t(head[at])) | unsigned(std::uint8_t(head[at + 1])) << 8; };
+  std::size_t at = 132;
+  while (at + 4 <= head.size() && u16(at) == 0x0002) {
+    char tag[12];
+    std::snprintf(tag, sizeof tag, "(0002,%04x)", u16(at + 2));
+    if (at + 8 > head.size()) fail(file, tag, "the file meta information ends inside the element");
+    const std::string vr = head.substr(at + 4, 2);
+    if (!vrs.count(vr)) {
+      char shown[16];
+      std::snprintf(shown, sizeof shown, "0x%02x 0x%02x", unsigned(std::uint8_t(vr[0])), unsigned(std::uint8_t(vr[1])));
+      fail(file, tag, std::string("its VR (bytes ") + shown + ") is not a DICOM value representation");
+    }
+    std::uint64_t length = 0;
+    std::size_t value = at + 8;
+    if (longLength.count(vr)) {
+      if (at + 12 > head.size()) fail(file, tag, "the file meta information ends inside the element");
+      length = u16(at + 8) | std::uint64_t(u16(at + 10)) << 16;
+      value = at + 12;
+      if (length == 0xffffffffu) fail(file, tag, "undefined length in the file meta information");
+    } else {
+      length = u16(at + 6);
+    }
+    if (value + length > head.size()) {
+      if (head.size() == kHead) break;  // a meta information this long: GDCM reads the rest
+      fail(file, tag, "its value of " + std::to_string(length) + " bytes runs past the end of the file");
+    }
+    at = std::size_t(value + length);
+  }
+}
+
 // The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte
 // preamble: a note, a thumbnail). A DICOM file that cannot be read is an error: leaving out a
 // truncated slice would shorten the volume silently.
 std::optional<Slice> readSlice(const fs::path& file) {
   {
-    const std::string head = readText(file, 132);
+    const std::string head = readText(file, kHead);
     if (head.size() < 132 || head.compare(128, 4, "DICM") != 0) return std::nullopt;
+    checkMetaInformation(file, head);
   }
   gdcm::ImageReader reader;
   reader.SetFileName(file.c_str());

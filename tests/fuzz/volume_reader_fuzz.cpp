@@ -1,15 +1,19 @@
 // libFuzzer target for the volume, vector-field and PolyData readers (NRRD attached and
-// detached, NIfTI, MetaImage, VTK legacy scalars and vectors, VTK XML .vti/.vts/.vtp, PLOT3D, raw): any input must
+// detached, NIfTI, MetaImage, VTK legacy scalars and vectors, VTK XML .vti/.vts/.vtp, PLOT3D, raw, DICOM series
+// through GDCM when the target is built with it): any input must
 // give data or a smurf::Error, never a crash, a hang, a huge allocation or undefined behaviour.
 // The first byte picks the format, the rest is the file (written to a temporary folder, since
 // the readers take paths). Two-file formats split the rest where the second byte says: PLOT3D
 // into the grid and the Q file, a detached NRRD into the .nhdr header and its data file
 // (input.raw), a raw volume into its layout (readRaw's "SXxSYxSZ:TYPE..." text) and its data.
+// A DICOM series (format 12) is two slice files in a folder: the second and third bytes give the
+// first file's length (little-endian), the rest is the second file.
 //
 //   bash scripts/fuzz.sh [seconds] volume
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -29,7 +33,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::filesystem::create_directories(d);
     return d;
   }();
-  const int format = data[0] % 12;
+  const int format = data[0] % 13;
+  if (format == 12) {  // a DICOM series of two slices
+    if (size < 3) return 0;
+    const std::size_t rest = size - 3, first = std::min<std::size_t>(rest, data[1] | std::size_t(data[2]) << 8);
+    const auto folder = dir / "dicom";
+    std::filesystem::create_directories(folder);
+    const char* bytes = reinterpret_cast<const char*>(data) + 3;
+    std::ofstream(folder / "a", std::ios::binary).write(bytes, std::streamsize(first));
+    std::ofstream(folder / "b", std::ios::binary).write(bytes + first, std::streamsize(rest - first));
+    try {
+      const auto volume = smurf::readDicomSeries(folder);
+      for (float v : volume->samples()) {
+        if (!(v == v)) __builtin_trap();
+      }
+    } catch (const smurf::Error&) {
+    }
+    return 0;
+  }
   const auto path = dir / (std::string("input") + formats[format]);
   const auto second = dir / (format == 8 ? "input.q" : "input.data");
   std::string layout;

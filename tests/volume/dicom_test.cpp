@@ -1,12 +1,14 @@
 // DICOM series (GDCM): the series of data/formats/ (written by pydicom, compressed by GDCM's
 // gdcmconv; their expected world positions and values are in expected.json, read by
 // FormatFixtures) and the ways a series goes wrong: a missing slice, a repeated one, two
-// series in one folder, a truncated file, no images.
+// series in one folder, a truncated file, a broken file meta information, no images.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "smurf/smurf.h"
 #include "support/files.h"
@@ -64,6 +66,32 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   const fs::path one = series("one");
   for (const char* f : {"IM0010", "IM0024", "IM0031", "IM0003"}) fs::remove(one / f);
   EXPECT_NE(testing::fileErrorOf([&] { readVolume(one); }).find("one slice is not a volume"), std::string::npos);
+
+  // A VR in the file meta information that DICOM does not have (found by fuzzing): GDCM
+  // aborts the process on it, so the reader checks the meta information first.
+  const fs::path badVr = series("bad-vr");
+  {
+    std::fstream f(badVr / "IM0017", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), {});
+    const auto at = bytes.find(std::string("\x02\x00\x03\x00UI", 6));  // MediaStorageSOPInstanceUID
+    ASSERT_NE(at, std::string::npos);
+    f.seekp(std::streamoff(at + 4));
+    f.write("TI", 2);
+  }
+  const std::string vr = testing::fileErrorOf([&] { readVolume(badVr); });
+  EXPECT_NE(vr.find("IM0017"), std::string::npos) << vr;
+  EXPECT_NE(vr.find("(0002,0003): its VR (bytes 0x54 0x49) is not a DICOM value representation"), std::string::npos) << vr;
+  const fs::path longValue = series("long-value");
+  {
+    std::fstream f(longValue / "IM0024", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), {});
+    const auto at = bytes.find(std::string("\x02\x00\x10\x00UI", 6));  // TransferSyntaxUID
+    ASSERT_NE(at, std::string::npos);
+    f.seekp(std::streamoff(at + 6));
+    f.write("\xff\xff", 2);
+  }
+  const std::string past = testing::fileErrorOf([&] { readVolume(longValue); });
+  EXPECT_NE(past.find("(0002,0010): its value of 65535 bytes runs past the end of the file"), std::string::npos) << past;
 
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
