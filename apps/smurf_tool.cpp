@@ -327,7 +327,7 @@ struct LineArtArgs {
   double minLength = 0.5;  // millimetres
   std::string exportFile;  // strokes as polylines (.vtp / .ply)
   bool timing = false;
-  bool noCross = false, noProgress = false, tone = false;
+  bool noCross = false, noProgress = false, tone = false, suggestive = false, edgeSilhouettes = false;
   std::string seeding = "view", visibility = "raycast";
   int threads = 0;
 };
@@ -373,6 +373,8 @@ int runLineArt(const LineArtArgs& a) {
   o.pen.taper = a.taper;
   o.hatching.fieldScale = a.fieldScale;
   o.hatching.maxTurning = a.maxTurning;
+  o.outlines.suggestive = a.suggestive;
+  o.outlines.smoothSilhouettes = !a.edgeSilhouettes;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
   o.pen.widthPixels = a.width / 0.25;
   o.seeds.separation = a.separation * surface.bounds().diagonal();
@@ -554,6 +556,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   art->add_flag("--timing", la.timing, "Print the seconds spent making the surface, the strokes and the output");
+  art->add_flag("--suggestive", la.suggestive,
+                "Meshes: also draw suggestive contours (DeCarlo et al. 2003: where the curvature towards the\n"
+                "viewer is zero and grows towards the viewer), from the field the strokes follow");
+  art->add_flag("--edge-silhouettes", la.edgeSilhouettes,
+                "Meshes: silhouettes along the mesh edges where front and back faces meet, instead of the\n"
+                "smooth curve where the interpolated normal meets the view at a right angle");
   art->add_option("--export", la.exportFile,
                   "Also write the strokes as 3D polylines on the surface (.vtp or .ply) with the point arrays\n"
                   "kind, width, image (pixel x, y) and stroke");

@@ -58,6 +58,7 @@ const char* kindName(StrokeKind k) {
     case StrokeKind::Hatching: return "hatching";
     case StrokeKind::Silhouette: return "silhouette";
     case StrokeKind::Boundary: return "boundary";
+    case StrokeKind::Suggestive: return "suggestive";
   }
   return "?";
 }
@@ -135,7 +136,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
   m.def("line_art", [](const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
                        py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone,
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
-                       double maxTurning) {
+                       double maxTurning, bool suggestive, bool smoothSilhouettes) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -148,6 +149,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.hatching.maxTurning = maxTurning;
     o.outlines.silhouettes = silhouettes;
     o.outlines.boundaries = boundaries;
+    o.outlines.suggestive = suggestive;
+    o.outlines.smoothSilhouettes = smoothSilhouettes;
     {
       py::gil_scoped_release release;
       art.strokes = lineArt(surface, camera, o);
@@ -161,6 +164,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("seed") = 1, py::arg("tone") = false, py::arg("light") = py::none(), py::arg("cross_hatching") = true,
      py::arg("silhouettes") = true, py::arg("boundaries") = true,
      py::arg("field_scale") = HatchingOptions{}.fieldScale, py::arg("max_turning") = HatchingOptions{}.maxTurning,
+     py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true,
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
@@ -168,7 +172,9 @@ strokes: hatching strokes asked for; seed: their random placement; tone: tone ma
 ink follows the shading) instead of the paper's length rule; light: direction towards the
 light (default a headlight); field_scale: meshes, the pixels at which the curvature field
 strokes follow is smoothed (< 0: twice the stroke spacing; 0: the estimator's own field);
-max_turning: degrees a stroke half may turn before it ends.)doc") + kCameraDoc).c_str());
+max_turning: degrees a stroke half may turn before it ends; suggestive: meshes, suggestive
+contours too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
+silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges).)doc") + kCameraDoc).c_str());
 }
 
 }  // namespace smurf::python

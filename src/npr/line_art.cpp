@@ -16,6 +16,7 @@
 #include "../core/thread_leases.h"
 #include "hatching.h"
 #include "ink_raster.h"
+#include "mesh_contours.h"
 #include "polyline.h"
 #include "smurf/core/error.h"
 #include "tone.h"
@@ -35,6 +36,8 @@ void checkOptions(const LineArtOptions& o) {
     }
   };
   require(o.hatching.strokeLength >= 0.0, "hatching.strokeLength", ">= 0", o.hatching.strokeLength);
+  require(o.outlines.suggestiveThreshold >= 0.0 && std::isfinite(o.outlines.suggestiveThreshold),
+          "outlines.suggestiveThreshold", "finite and >= 0", o.outlines.suggestiveThreshold);
   require(o.tone.silhouetteWeight >= 0.0 && o.tone.silhouetteWeight <= 1.0, "tone.silhouetteWeight", "in [0, 1]", o.tone.silhouetteWeight);
   require(o.hatching.minFraction >= 0.0 && o.hatching.minFraction < 1.0, "hatching.minFraction", "in [0, 1)", o.hatching.minFraction);
   require(isFinite(o.tone.light), "tone.light", "finite", o.tone.light.x + o.tone.light.y + o.tone.light.z);
@@ -116,10 +119,11 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
 
 namespace {
 
-// The mesh path's end: silhouette edges (a front- and a back-facing face meet) and boundary
-// edges as their own strokes, then tone matching when asked.
-void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o, const Hatcher& hatcher,
-                std::vector<Stroke>& out) {
+// The mesh path's end: silhouettes (smooth, or the edges where a front- and a back-facing
+// face meet), suggestive contours and boundary edges as their own strokes, the visible runs
+// shorter than outlines.minLength pixels left out; then tone matching when asked.
+void finishMesh(const PolySmurf& mesh, const MeshCurvature& field, const Camera& camera, const LineArtOptions& o,
+                const Hatcher& hatcher, std::vector<Stroke>& out) {
   const auto& m = mesh.mesh();
   const MeshTopology& topo = mesh.topology();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;
@@ -128,22 +132,39 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
     const Vec3 c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3.0;
     return glm::dot(mesh.faceNormal(f), camera.eye() - c) > 0.0;
   };
+  const bool edgeSilhouettes = o.outlines.silhouettes && !o.outlines.smoothSilhouettes;
   for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
     for (int e = 0; e < 3; ++e) {
       const std::uint32_t a = m.triangles[f][e], b = m.triangles[f][(e + 1) % 3];
       const std::uint32_t g = topo.across(f, e);
       if (g == MeshTopology::kNone) {
         if (o.outlines.boundaries && topo.boundary(a) && topo.boundary(b)) boundary.emplace_back(a, b);
-      } else if (o.outlines.silhouettes && f < g && front(f) != front(g)) {
+      } else if (edgeSilhouettes && f < g && front(f) != front(g)) {
         silhouette.emplace_back(a, b);
       }
     }
   }
+  std::vector<std::pair<detail::ContourLine, StrokeKind>> lines;
   for (const auto& [edges, kind] : {std::pair{&silhouette, StrokeKind::Silhouette}, std::pair{&boundary, StrokeKind::Boundary}}) {
     for (const auto& c : detail::chainEdges(*edges)) {
-      std::vector<Vec3> line;
-      for (std::uint32_t v : c) line.push_back(m.positions[v]);
-      visibleRuns(camera, hatcher.visibility(), line, kind, out);
+      detail::ContourLine line;
+      for (std::uint32_t v : c) line.points.push_back(m.positions[v]);
+      lines.emplace_back(std::move(line), kind);
+    }
+  }
+  if (o.outlines.silhouettes && o.outlines.smoothSilhouettes) {
+    for (auto& line : detail::smoothSilhouettes(mesh, camera)) lines.emplace_back(std::move(line), StrokeKind::Silhouette);
+  }
+  if (o.outlines.suggestive) {
+    for (auto& line : detail::suggestiveContours(mesh, field, camera, o.outlines.suggestiveThreshold)) {
+      lines.emplace_back(std::move(line), StrokeKind::Suggestive);
+    }
+  }
+  for (const auto& [line, kind] : lines) {
+    std::vector<Stroke> runs;
+    visibleRuns(camera, hatcher.visibility(), line.points, kind, runs, nullptr, line.probes.empty() ? nullptr : &line.probes);
+    for (Stroke& r : runs) {
+      if (detail::polylineLength(r.points) >= o.outlines.minLength) out.push_back(std::move(r));
     }
   }
   if (o.tone.matching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
@@ -234,7 +255,7 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
   } else {
     out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) { hatchAt(seeds[i], strokes, nullptr); });
   }
-  finishMesh(mesh, camera, o, hatcher, out);
+  finishMesh(mesh, k, camera, o, hatcher, out);
   return out;
 }
 
@@ -359,7 +380,9 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candi
       hatcher.emit(around(cs.line[f], cs.centre[f], 0.5 * length), strokes);
     }
   });
-  finishMesh(mesh, camera, o, hatcher, out);
+  // Suggestive contours from the field at the drawing's scale, as the mesh path draws them.
+  const std::optional<MeshCurvature> smoothed = o.outlines.suggestive ? drawingField(mesh, camera, o) : std::nullopt;
+  finishMesh(mesh, smoothed ? *smoothed : mesh.curvature(), camera, o, hatcher, out);
   return out;
 }
 

@@ -5,7 +5,9 @@
 
 namespace smurf::detail {
 
-// Outlines are drawn wider than hatching (in SVG and raster alike).
-inline double kindWidth(StrokeKind kind) { return kind == StrokeKind::Hatching ? 1.0 : 1.8; }
+// Outlines are drawn wider than hatching (in SVG and raster alike), suggestive contours between.
+inline double kindWidth(StrokeKind kind) {
+  return kind == StrokeKind::Hatching ? 1.0 : kind == StrokeKind::Suggestive ? 1.4 : 1.8;
+}
 
 }  // namespace smurf::detail

@@ -11,7 +11,7 @@ namespace smurf::detail {
 // Segments longer than a pixel are sampled at about one pixel. `widths` (one per point of
 // `line`, or null) go with the points into the runs.
 void visibleRuns(const Camera& camera, const Visibility& seen, const std::vector<Vec3>& line, StrokeKind kind,
-                 std::vector<Stroke>& out, const std::vector<double>* widths) {
+                 std::vector<Stroke>& out, const std::vector<double>* widths, const std::vector<Vec3>* probes) {
   Stroke run{kind, {}, {}, {}};
   auto flush = [&] {
     if (run.points.size() >= 2) out.push_back(run);
@@ -19,9 +19,9 @@ void visibleRuns(const Camera& camera, const Visibility& seen, const std::vector
     run.world.clear();
     run.widths.clear();
   };
-  auto visit = [&](const Vec3& p, double width) {
+  auto visit = [&](const Vec3& p, double width, const Vec3& probe) {
     const auto px = camera.project(p);
-    if (px && seen(p, *px)) {
+    if (px && seen(p + probe, *px)) {
       run.points.push_back(*px);
       run.world.push_back(p);
       if (widths) run.widths.push_back(width);
@@ -30,6 +30,7 @@ void visibleRuns(const Camera& camera, const Visibility& seen, const std::vector
     }
   };
   auto widthAt = [&](std::size_t i) { return widths ? (*widths)[i] : 1.0; };
+  auto probeAt = [&](std::size_t i) { return probes ? (*probes)[i] : Vec3(0.0); };
   for (std::size_t i = 0; i < line.size(); ++i) {
     if (i > 0) {
       const auto a = camera.project(line[i - 1]), b = camera.project(line[i]);
@@ -37,10 +38,11 @@ void visibleRuns(const Camera& camera, const Visibility& seen, const std::vector
       const int n = std::clamp(int(pixels), 1, 64);
       for (int k = 1; k < n; ++k) {
         const double f = double(k) / n;
-        visit(line[i - 1] + f * (line[i] - line[i - 1]), widthAt(i - 1) + f * (widthAt(i) - widthAt(i - 1)));
+        visit(line[i - 1] + f * (line[i] - line[i - 1]), widthAt(i - 1) + f * (widthAt(i) - widthAt(i - 1)),
+              probeAt(i - 1) + f * (probeAt(i) - probeAt(i - 1)));
       }
     }
-    visit(line[i], widthAt(i));
+    visit(line[i], widthAt(i), probeAt(i));
   }
   flush();
 }

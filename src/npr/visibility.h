@@ -60,8 +60,11 @@ class Visibility {
 
 // Splits a world polyline into the runs of points visible from the camera, in pixels.
 // Segments longer than a pixel are sampled at about one pixel. `widths` (one per point of
-// `line`, or null) go with the points into the runs.
+// `line`, or null) go with the points into the runs. `probes` (one offset per point, or null):
+// each point's visibility is tested at the point plus its offset (a smooth silhouette's
+// points, moved off the faces that stick out past them).
 void visibleRuns(const Camera& camera, const Visibility& seen, const std::vector<Vec3>& line, StrokeKind kind,
-                 std::vector<Stroke>& out, const std::vector<double>* widths = nullptr);
+                 std::vector<Stroke>& out, const std::vector<double>* widths = nullptr,
+                 const std::vector<Vec3>* probes = nullptr);
 
 }  // namespace smurf::detail

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "../core/random.h"
+#include "../mesh/chord_gap.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -335,8 +336,8 @@ void StreamSmurf::dropDuplicates(const Ray& ray, std::vector<Hit>& hits, std::si
 }
 
 // The true surface bulges out of the mesh's flat faces between their vertices (which lie on
-// it), by about h theta / 8 over an edge of length h whose vertex normals differ by theta (the
-// sagitta of a circular arc). A ray that passes through that gap crosses or grazes the surface
+// it), by about h theta / 8 over an edge of length h whose vertex normals differ by theta
+// (chordGap). A ray that passes through that gap crosses or grazes the surface
 // without meeting the mesh. The shell is the mesh moved out and in along the vertex normals by
 // twice the largest such gap of the faces around each vertex; a ray that enters it where no
 // mesh hit is near is searched there as a mesh hit whose Newton's method failed is
@@ -352,8 +353,7 @@ const PolySmurf& StreamSmurf::shell() const {
       double g = 0.0;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
-        const double cosine = std::clamp(glm::dot(n[a], n[b]), -1.0, 1.0);
-        g = std::max(g, glm::length(m.positions[a] - m.positions[b]) * std::acos(cosine) / 8.0);
+        g = std::max(g, detail::chordGap(m.positions[a], m.positions[b], n[a], n[b]));
       }
       for (std::uint32_t v : tri) gap[v] = std::max(gap[v], 2.0 * g);
     }

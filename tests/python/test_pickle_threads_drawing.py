@@ -108,3 +108,15 @@ def test_render_and_line_art(tmp_path):
         smurf.line_art(torus, size=(64, 48), strokes=10, max_turning=0.0)
     with pytest.raises(ValueError, match="fieldScale"):
         smurf.line_art(torus, size=(64, 48), strokes=10, field_scale=float("nan"))
+    # Suggestive contours on a mesh torus seen obliquely (none without the option).
+    nu, nv = 128, 64
+    u, v = np.meshgrid(np.arange(nu) * 2 * np.pi / nu, np.arange(nv) * 2 * np.pi / nv, indexing="ij")
+    vertices = np.stack([(2 + np.cos(v)) * np.cos(u), (2 + np.cos(v)) * np.sin(u), np.sin(v)], axis=-1).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(nu), np.arange(nv), indexing="ij")
+    a, b, c, d = i * nv + j, ((i + 1) % nu) * nv + j, ((i + 1) % nu) * nv + (j + 1) % nv, i * nv + (j + 1) % nv
+    faces = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    mesh = smurf.PolySmurf(vertices, faces, name="torus")
+    view = dict(size=(200, 150), view=(0.3, -1, -0.7), up=(0, 0, 1), strokes=0)
+    assert "suggestive" in smurf.line_art(mesh, suggestive=True, **view).kinds
+    assert "suggestive" not in smurf.line_art(mesh, **view).kinds
+    assert "silhouette" in smurf.line_art(mesh, smooth_silhouettes=False, **view).kinds

@@ -15,7 +15,7 @@
 
 namespace smurf {
 
-enum class StrokeKind { Hatching, Silhouette, Boundary };
+enum class StrokeKind { Hatching, Silhouette, Boundary, Suggestive };
 
 /// A visible polyline in image coordinates (pixels, y down) with its kind, and the surface
 /// points it was projected from.
@@ -35,10 +35,22 @@ enum class StrokeVisibility {
 };
 
 /// Outlines: which kinds are drawn, and how outlineStrokes (the generic path, any surface)
-/// finds them; meshes take theirs from their edges and use only `silhouettes`/`boundaries`.
+/// finds them. Meshes take theirs from the mesh itself (smoothSilhouettes, suggestive, the
+/// open edges) and use only the flags and minLength.
 struct OutlineOptions {
   bool silhouettes = true;  ///< silhouettes as their own strokes
   bool boundaries = true;   ///< boundaries (open edges; where members of a set meet)
+  /// Meshes: the silhouette as the zero set of n . (eye - x) with the vertex normals, linear
+  /// over each face (a smooth curve across the faces). False: the mesh edges where a front-
+  /// and a back-facing face meet (a zig-zag chain of edges on a fine or bumpy mesh).
+  bool smoothSilhouettes = true;
+  /// Meshes: suggestive contours (DeCarlo et al. 2003), the zeros of the radial curvature (the
+  /// normal curvature towards the eye) on front-facing faces where it grows towards the eye,
+  /// drawn as StrokeKind::Suggestive; from the field the hatching follows.
+  bool suggestive = false;
+  /// Suggestive contours only where the radial curvature's derivative along the view, times
+  /// the square of the bounds' diagonal, exceeds this (0: every zero where it grows).
+  double suggestiveThreshold = 2.0;
   double spacing = 2.0;     ///< pixels between the primary rays of the search grid
   int refinements = 6;      ///< bisections of each crossing (6: 1/32 of the spacing)
   /// A crossing whose nearer side has |n . view| below this is a silhouette; otherwise it is
@@ -213,7 +225,7 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
 
 /// The strokes as polylines for writeVtp / writePly (ParaView, Blender): each stroke's surface
 /// points (or, for a stroke without them, its picture points at z = 0) with the point arrays
-/// kind (0 hatching, 1 silhouette, 2 boundary), width (the stroke's width factor), image (2:
+/// kind (0 hatching, 1 silhouette, 2 boundary, 3 suggestive contour), width (the stroke's width factor), image (2:
 /// pixel x, y) and stroke (its index in `strokes`). Strokes of fewer than 2 points are left
 /// out.
 PolyData strokePolyData(const std::vector<Stroke>& strokes);
