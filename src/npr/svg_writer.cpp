@@ -36,7 +36,7 @@ void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const s
     out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\""
         << num(width * millimetresPerPixel) << "mm\" height=\"" << num(height * millimetresPerPixel) << "mm\" viewBox=\"0 0 "
         << width << ' ' << height << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    const char* names[4] = {"hatching", "silhouettes", "boundaries", "suggestive-contours"};
+    const char* names[4] = {"hatching", "silhouettes", "boundaries", "suggestive"};
     for (int kind = 0; kind < 4; ++kind) {
       // Pen travel: from the end of one stroke to the nearest start (or end, reversed) of the
       // rest, greedily; a stroke that starts where the last one ended continues its polyline

@@ -232,7 +232,8 @@ PolyData strokePolyData(const std::vector<Stroke>& strokes);
 
 /// Writes strokes as SVG: width x height pixels mapped to `millimetresPerPixel`, polylines
 /// with round caps, `strokeWidth` in millimetres (silhouettes and boundaries 1.8 times as
-/// wide; Stroke::widths are not kept), one <g> per kind. Within a kind the strokes are
+/// wide, suggestive contours 1.4; Stroke::widths are not kept), one <g> per kind: ids
+/// hatching, silhouettes, boundaries (always) and suggestive (when drawn). Within a kind the strokes are
 /// ordered greedily so that the pen travels little between them, a stroke that starts where
 /// the previous one ended continues its polyline, and each polyline is simplified
 /// (Douglas-Peucker) so that no dropped point lies farther than `simplifyPixels` from it.
