@@ -124,7 +124,8 @@ if shared.is_dir():
             if len(rest) * k // 255 == len(layout):
                 (corpus / ("real-" + raw.stem)).write_bytes(bytes([10, k]) + rest); break
 PY
-  (cd "$out" && ./volume_reader_fuzz -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=2048 -timeout=10 volume-corpus)
+  (cd "$out" && LSAN_OPTIONS="suppressions=$root/scripts/fuzz_lsan.supp" \
+    ./volume_reader_fuzz -max_total_time="$seconds" -max_len=8192 -rss_limit_mb=2048 -timeout=10 volume-corpus)
 }
 
 # Scene files through loadScene: the whole library, instrumented for the fuzzer, in a static Clang

@@ -75,55 +75,159 @@ VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
   fail(file, "BitsAllocated", std::to_string(pf.GetBitsAllocated()) + " is not 8, 16 or 32");
 }
 
-// The file meta information (group 0002 after "DICM", explicit VR little endian, PS3.10
-// 7.1), checked before GDCM reads it: GDCM (as Debian builds it) aborts the process on an
-// element there whose VR is not one of DICOM's. Each element's VR must be one, its length
-// defined and inside the file.
-constexpr std::size_t kHead = 1 << 16;  // bytes read for the preamble and the meta information
+// The file's structure, checked before GDCM reads it: GDCM (as Debian builds it, with its
+// assertions) aborts the process on some broken files, such as an element in the file meta
+// information whose VR is not one of DICOM's, or an element whose value runs past the end of
+// the file. Checked: the file meta information (group 0002, explicit VR little endian, PS3.10
+// 7.1), then the data set in its transfer syntax (PS3.5 7: explicit or implicit VR, either byte
+// order; sequences and items of defined or undefined length; encapsulated pixel data): every
+// element's VR one of DICOM's, every value inside the file and inside the item holding it. A
+// deflated data set is left to GDCM.
+class StructureCheck {
+ public:
+  StructureCheck(const fs::path& file, const std::string& bytes) : file_(file), b_(bytes) {}
 
-void checkMetaInformation(const fs::path& file, const std::string& head) {
-  static const std::set<std::string> vrs = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO",
-                                            "LT", "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ",
-                                            "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
-  static const std::set<std::string> longLength = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
-  auto u16 = [&](std::size_t at) { return unsigned(std::uint8_t(head[at])) | unsigned(std::uint8_t(head[at + 1])) << 8; };
-  std::size_t at = 132;
-  while (at + 4 <= head.size() && u16(at) == 0x0002) {
-    char tag[12];
-    std::snprintf(tag, sizeof tag, "(0002,%04x)", u16(at + 2));
-    if (at + 8 > head.size()) fail(file, tag, "the file meta information ends inside the element");
-    const std::string vr = head.substr(at + 4, 2);
-    if (!vrs.count(vr)) {
-      char shown[16];
-      std::snprintf(shown, sizeof shown, "0x%02x 0x%02x", unsigned(std::uint8_t(vr[0])), unsigned(std::uint8_t(vr[1])));
-      fail(file, tag, std::string("its VR (bytes ") + shown + ") is not a DICOM value representation");
+  void run() {
+    std::size_t at = 132;
+    std::string syntax;
+    while (at + 4 <= b_.size() && u16(at, false) == 0x0002) {
+      const Element e = element(at, b_.size(), true, false);
+      if (e.length == kUndefined) bad(e, "undefined length in the file meta information");
+      if (e.elem == 0x0010) {
+        syntax = b_.substr(e.value, e.length);
+        while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+      }
+      at = e.value + e.length;
     }
-    std::uint64_t length = 0;
-    std::size_t value = at + 8;
-    if (longLength.count(vr)) {
-      if (at + 12 > head.size()) fail(file, tag, "the file meta information ends inside the element");
-      length = u16(at + 8) | std::uint64_t(u16(at + 10)) << 16;
-      value = at + 12;
-      if (length == 0xffffffffu) fail(file, tag, "undefined length in the file meta information");
-    } else {
-      length = u16(at + 6);
-    }
-    if (value + length > head.size()) {
-      if (head.size() == kHead) break;  // a meta information this long: GDCM reads the rest
-      fail(file, tag, "its value of " + std::to_string(length) + " bytes runs past the end of the file");
-    }
-    at = std::size_t(value + length);
+    if (syntax == "1.2.840.10008.1.2.1.99") return;  // deflated: GDCM inflates it
+    big_ = syntax == "1.2.840.10008.1.2.2";
+    dataset(at, b_.size(), syntax != "1.2.840.10008.1.2", 0, false);
   }
-}
+
+ private:
+  static constexpr std::uint32_t kUndefined = 0xffffffffu;
+  struct Element {
+    unsigned group = 0, elem = 0;
+    std::string vr;  // empty: implicit VR, or an item tag
+    std::size_t value = 0;
+    std::uint32_t length = 0;
+  };
+
+  unsigned u16(std::size_t at, bool big) const {
+    const unsigned a = std::uint8_t(b_[at]), b = std::uint8_t(b_[at + 1]);
+    return big ? a << 8 | b : a | b << 8;
+  }
+  std::uint32_t u32(std::size_t at, bool big) const {
+    const std::uint32_t lo = u16(at, big), hi = u16(at + 2, big);
+    return big ? lo << 16 | hi : lo | hi << 16;
+  }
+  [[noreturn]] void bad(const Element& e, const std::string& what) const {
+    char tag[16];
+    std::snprintf(tag, sizeof tag, "(%04x,%04x)", e.group, e.elem);
+    fail(file_, tag, what);
+  }
+
+  // The element whose header starts at `at`; its value must end by `end` (the file's, or the
+  // item's holding it) unless its length is undefined.
+  Element element(std::size_t at, std::size_t end, bool explicitVR, bool big) const {
+    static const std::set<std::string> vrs = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO", "LT",
+                                              "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ", "SS", "ST",
+                                              "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+    static const std::set<std::string> longLength = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                                     "SV", "UC", "UN", "UR", "UT", "UV"};
+    if (at + 8 > end) fail(file_, "", "the data ends inside the header of an element at byte " + std::to_string(at));
+    Element e;
+    e.group = u16(at, big);
+    e.elem = u16(at + 2, big);
+    if (e.group == 0xfffe || !explicitVR) {  // item tags have no VR
+      e.length = u32(at + 4, big);
+      e.value = at + 8;
+    } else {
+      e.vr = b_.substr(at + 4, 2);
+      if (!vrs.count(e.vr)) {
+        char shown[16];
+        std::snprintf(shown, sizeof shown, "0x%02x 0x%02x", unsigned(std::uint8_t(e.vr[0])), unsigned(std::uint8_t(e.vr[1])));
+        bad(e, std::string("its VR (bytes ") + shown + ") is not a DICOM value representation");
+      }
+      if (longLength.count(e.vr)) {
+        if (at + 12 > end) fail(file_, "", "the data ends inside the header of an element at byte " + std::to_string(at));
+        e.length = u32(at + 8, big);
+        e.value = at + 12;
+      } else {
+        e.length = u16(at + 6, big);
+        e.value = at + 8;
+      }
+    }
+    if (e.length != kUndefined && e.value + e.length > end) {
+      bad(e, "its value of " + std::to_string(e.length) + " bytes runs past the end of the " +
+                 (end == b_.size() ? "file" : "item holding it"));
+    }
+    return e;
+  }
+
+  // Elements from `at` to `end`, or to the item delimitation (FFFE,E00D) of an item of undefined
+  // length; the offset after them.
+  std::size_t dataset(std::size_t at, std::size_t end, bool explicitVR, int depth, bool delimited) const {
+    if (depth > 32) fail(file_, "", "sequences nested more than 32 deep");
+    while (at < end) {
+      if (!delimited && depth == 0 && at + 8 > end) return end;  // a few bytes of trailing padding
+      const Element e = element(at, end, explicitVR, big_);
+      if (e.group == 0xfffe) {
+        if (delimited && e.elem == 0xe00d) return e.value;
+        bad(e, "an item tag where a data element belongs");
+      }
+      if (e.length == kUndefined) {
+        const bool pixels = e.group == 0x7fe0 && e.elem == 0x0010 && (e.vr == "OB" || e.vr == "OW");
+        if (!pixels && e.vr != "SQ" && e.vr != "UN" && !e.vr.empty()) bad(e, "undefined length for VR " + e.vr);
+        // A UN of undefined length holds implicit VR little endian items (PS3.5 6.2.2).
+        at = items(e.value, end, e.vr == "UN" ? false : explicitVR, depth + 1, pixels, false);
+      } else {
+        if (e.vr == "SQ") items(e.value, e.value + e.length, explicitVR, depth + 1, false, true);
+        at = e.value + e.length;
+      }
+    }
+    if (delimited) fail(file_, "", "an item of undefined length has no item delimitation before the data ends");
+    return at;
+  }
+
+  // The items (FFFE,E000) of a sequence or of encapsulated pixel data (`fragments`) from `at`:
+  // to `end` for a sequence of defined length, else to the sequence delimitation (FFFE,E0DD).
+  std::size_t items(std::size_t at, std::size_t end, bool explicitVR, int depth, bool fragments, bool defined) const {
+    for (;;) {
+      if (defined && at == end) return at;
+      const Element it = element(at, end, false, big_);
+      if (it.group != 0xfffe) bad(it, "a data element where an item of a sequence belongs");
+      if (it.elem == 0xe0dd) {
+        if (defined) bad(it, "a sequence delimitation in a sequence of defined length");
+        return it.value;
+      }
+      if (it.elem != 0xe000) bad(it, "not an item");
+      if (fragments) {
+        if (it.length == kUndefined) bad(it, "a pixel data fragment of undefined length");
+        at = it.value + it.length;
+      } else if (it.length == kUndefined) {
+        at = dataset(it.value, end, explicitVR, depth, true);
+      } else {
+        dataset(it.value, it.value + it.length, explicitVR, depth, false);
+        at = it.value + it.length;
+      }
+    }
+  }
+
+  const fs::path& file_;
+  const std::string& b_;
+  bool big_ = false;
+};
 
 // The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte
 // preamble: a note, a thumbnail). A DICOM file that cannot be read is an error: leaving out a
 // truncated slice would shorten the volume silently.
 std::optional<Slice> readSlice(const fs::path& file) {
   {
-    const std::string head = readText(file, kHead);
+    const std::string head = readText(file, 132);
     if (head.size() < 132 || head.compare(128, 4, "DICM") != 0) return std::nullopt;
-    checkMetaInformation(file, head);
+    const std::string bytes = readText(file, std::size_t(fileSize(file)));
+    StructureCheck(file, bytes).run();
   }
   gdcm::ImageReader reader;
   reader.SetFileName(file.c_str());

@@ -92,6 +92,27 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   }
   const std::string past = testing::fileErrorOf([&] { readVolume(longValue); });
   EXPECT_NE(past.find("(0002,0010): its value of 65535 bytes runs past the end of the file"), std::string::npos) << past;
+  // An element of the data set whose length runs past the end of the file (found by fuzzing:
+  // GDCM asserts in FileMetaInformation::ReadCompat), and an item tag among the elements.
+  const fs::path longElement = series("long-element");
+  const fs::path itemTag = series("item-tag");
+  for (const auto& [folder, patch] : {std::pair{longElement, std::string("\x61\x6e", 2)}, std::pair{itemTag, std::string()}}) {
+    std::fstream f(folder / "IM0003", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), {});
+    const auto at = bytes.find(std::string("\x18\x00\x50\x00" "DS", 6));  // SliceThickness
+    ASSERT_NE(at, std::string::npos);
+    if (patch.empty()) {
+      f.seekp(std::streamoff(at));
+      f.write("\xfe\xff\x00\xe0\0\0\0\0", 8);  // an item of length 0
+    } else {
+      f.seekp(std::streamoff(at + 6));
+      f.write(patch.data(), 2);
+    }
+  }
+  const std::string element = testing::fileErrorOf([&] { readVolume(longElement); });
+  EXPECT_NE(element.find("(0018,0050): its value of 28257 bytes runs past the end of the file"), std::string::npos) << element;
+  const std::string item = testing::fileErrorOf([&] { readVolume(itemTag); });
+  EXPECT_NE(item.find("(fffe,e000): an item tag where a data element belongs"), std::string::npos) << item;
 
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
