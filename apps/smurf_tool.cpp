@@ -557,8 +557,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   art->add_flag("--timing", la.timing, "Print the seconds spent making the surface, the strokes and the output");
   art->add_flag("--suggestive", la.suggestive,
-                "Meshes: also draw suggestive contours (DeCarlo et al. 2003: where the curvature towards the\n"
-                "viewer is zero and grows towards the viewer), from the field the strokes follow");
+                "Also draw suggestive contours (DeCarlo et al. 2003: where the curvature towards the viewer\n"
+                "is zero and grows towards the viewer); on meshes from the field the strokes follow");
   art->add_flag("--edge-silhouettes", la.edgeSilhouettes,
                 "Meshes: silhouettes along the mesh edges where front and back faces meet, instead of the\n"
                 "smooth curve where the interpolated normal meets the view at a right angle");

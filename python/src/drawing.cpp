@@ -172,8 +172,8 @@ strokes: hatching strokes asked for; seed: their random placement; tone: tone ma
 ink follows the shading) instead of the paper's length rule; light: direction towards the
 light (default a headlight); field_scale: meshes, the pixels at which the curvature field
 strokes follow is smoothed (< 0: twice the stroke spacing; 0: the estimator's own field);
-max_turning: degrees a stroke half may turn before it ends; suggestive: meshes, suggestive
-contours too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
+max_turning: degrees a stroke half may turn before it ends; suggestive: suggestive contours
+too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
 silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges).)doc") + kCameraDoc).c_str());
 }
 

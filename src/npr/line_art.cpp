@@ -283,6 +283,9 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
   if (o.outlines.silhouettes || o.outlines.boundaries) {
     for (Stroke& s : outlineStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
   }
+  if (o.outlines.suggestive) {
+    for (Stroke& s : suggestiveContourStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
+  }
   if (o.tone.matching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
   return out;
 }

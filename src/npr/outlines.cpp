@@ -4,11 +4,14 @@
 // passes when they lie on different sheets (one ray misses, they hit different members of a
 // set, or the depth jumps by more than the surface's slope explains). Each such crossing is
 // bisected with further rays to a fraction of a pixel, and the crossings are linked square by
-// square as in marching squares, then chained into polylines.
+// square as in marching squares, then chained into polylines. Suggestive contours take the
+// same grid and linking, with the radial curvature's sign changes as the crossings.
 
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "polyline.h"
 #include "../core/parallel_chunks.h"
@@ -26,6 +29,10 @@ struct Sample {
   Vec3 p{0.0};
   double facing = 0.0;  // |n . towards the eye|
   std::uint32_t member = 0;
+  // Radial curvature with the normal turned towards the eye (suggestive contours; NaN where
+  // the normal or the view's direction in the tangent plane is undefined), and that direction.
+  double radial = std::numeric_limits<double>::quiet_NaN();
+  Vec3 w{0.0};
 };
 
 struct Crossing {
@@ -43,7 +50,7 @@ class OutlineFinder {
     pixelAngle_ = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
   }
 
-  Sample cast(double x, double y) const {
+  Sample cast(double x, double y, bool radial = false) const {
     const Ray r = camera_.ray(x, y);
     Sample s;
     const auto p = leases_.local().firstHit(r);
@@ -53,7 +60,50 @@ class OutlineFinder {
     s.p = p->position();
     s.facing = p->normalDefined() ? std::fabs(glm::dot(p->normal(), r.direction)) : 0.0;  // singular: as grazing
     s.member = p->hit().member;
+    if (radial && p->normalDefined()) {
+      // DeCarlo et al. 2003, Sect. 2: kappa_r = II(w, w) / |w|^2 with w the direction to the eye
+      // in the tangent plane; seen from the side the normal points away from, the curvature's
+      // sign turns with the normal.
+      const Vec3 n = p->normal(), view = -r.direction;
+      const Vec3 w = view - glm::dot(view, n) * n;
+      const double ww = glm::dot(w, w);
+      if (ww > 1e-12) {
+        const Curvature k = p->curvature();
+        const double a = glm::dot(w, k.dir1), b = glm::dot(w, k.dir2);
+        s.radial = (k.k1 * a * a + k.k2 * b * b) / ww * (glm::dot(n, view) >= 0.0 ? 1.0 : -1.0);
+        s.w = w / std::sqrt(ww);
+      }
+    }
     return s;
+  }
+
+  // The zero of the radial curvature between samples a and b of one sheet (opposite signs),
+  // bisected with further rays; none where a ray in between leaves the sheet or finds no
+  // radial curvature (next to a silhouette: the bracket would stay wide).
+  std::optional<Crossing> refineRadial(Sample a, double xa, double ya, Sample b, double xb, double yb) const {
+    // At least `refinements` bisections, and on until the bracket is short on the surface too
+    // (near a silhouette a sliver of the picture spans much of it).
+    for (int i = 0; i < std::max(o_.refinements, 24) && (i < o_.refinements || glm::length(b.p - a.p) > 1e-3 * diagonal_); ++i) {
+      const double xm = 0.5 * (xa + xb), ym = 0.5 * (ya + yb);
+      const Sample m = cast(xm, ym, true);
+      if (!m.hit || std::isnan(m.radial) || differ(a, m, std::hypot(xm - xa, ym - ya)) ||
+          differ(m, b, std::hypot(xb - xm, yb - ym))) {
+        return std::nullopt;
+      }
+      if ((m.radial < 0.0) == (a.radial < 0.0)) {
+        a = m, xa = xm, ya = ym;
+      } else {
+        b = m, xb = xm, yb = ym;
+      }
+    }
+    if (glm::length(b.p - a.p) > 1e-3 * diagonal_) return std::nullopt;  // still not placed
+    const double f = a.radial / (a.radial - b.radial);  // linear between the last two
+    Crossing c;
+    c.x = xa + f * (xb - xa);
+    c.y = ya + f * (yb - ya);
+    c.world = a.p + f * (b.p - a.p);
+    c.kind = StrokeKind::Suggestive;
+    return c;
   }
 
   // Do samples `pixels` apart lie on different sheets? On one smooth sheet the depth of
@@ -101,53 +151,63 @@ class OutlineFinder {
   const Camera& camera_;
   const OutlineOptions& o_;
   double pixelAngle_ = 0.0;
+  double diagonal_ = surface_.bounds().diagonal();
 };
 
-}  // namespace
+// The search grid: nx x ny samples over the picture, every about `spacing` pixels.
+struct Grid {
+  int nx = 0, ny = 0;
+  double W = 0.0, H = 0.0;
+  std::vector<Sample> samples;
+  double x(int i) const { return double(i) * W / (nx - 1); }
+  double y(int j) const { return double(j) * H / (ny - 1); }
+  const Sample& at(int i, int j) const { return samples[std::size_t(j) * nx + i]; }
+};
 
-std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& o) {
-  if (!(o.spacing >= 0.25 && o.spacing <= 64.0) || o.refinements < 0 || o.refinements > 40 ||
-      !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0)) {
-    throw InvalidArgument("OutlineOptions: spacing must lie in [0.25, 64] pixels, refinements in [0, 40], "
-                          "grazing in (0, 1), minJump and minLength >= 0");
-  }
-  if (!o.silhouettes && !o.boundaries) return {};
-  const OutlineFinder finder(surface, camera, o);
-  const int W = camera.width(), H = camera.height();
-  const int nx = int(std::ceil(W / o.spacing)) + 1, ny = int(std::ceil(H / o.spacing)) + 1;
-  auto px = [&](int i) { return double(i) * W / (nx - 1); };
-  auto py = [&](int j) { return double(j) * H / (ny - 1); };
-  std::vector<Sample> grid(std::size_t(nx) * ny);
+Grid castGrid(const OutlineFinder& finder, const Camera& camera, const OutlineOptions& o, bool radial) {
+  Grid g;
+  g.W = camera.width(), g.H = camera.height();
+  g.nx = int(std::ceil(g.W / o.spacing)) + 1, g.ny = int(std::ceil(g.H / o.spacing)) + 1;
+  g.samples.resize(std::size_t(g.nx) * g.ny);
   ParallelOptions po;
   po.threads = o.threads;
-  parallelForPixels(nx, ny, [&](int i, int j) { grid[std::size_t(j) * nx + i] = finder.cast(px(i), py(j)); }, po);
-  auto at = [&](int i, int j) -> const Sample& { return grid[std::size_t(j) * nx + i]; };
+  parallelForPixels(g.nx, g.ny, [&](int i, int j) { g.samples[std::size_t(j) * g.nx + i] = finder.cast(g.x(i), g.y(j), radial); }, po);
+  return g;
+}
 
-  // Crossings on the grid's edges: horizontal edge (i, j)-(i+1, j) and vertical (i, j)-(i, j+1).
-  struct Candidate {
-    int i, j;
-    bool vertical;
-  };
+// A crossing on the grid edge from sample (i, j) to its right (vertical false) or lower neighbour.
+struct Candidate {
+  int i, j;
+  bool vertical;
+};
+
+// The crossings of the grid's edges where `crossed` says, placed by `refine` (in parallel),
+// linked square by square as in marching squares, chained into polylines and split where the
+// kind changes (the junction point belongs to both runs).
+template <class Crossed, class Refine>
+std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine) {
   std::vector<Candidate> candidates;
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      if (i + 1 < nx && finder.differ(at(i, j), at(i + 1, j), px(i + 1) - px(i))) candidates.push_back({i, j, false});
-      if (j + 1 < ny && finder.differ(at(i, j), at(i, j + 1), py(j + 1) - py(j))) candidates.push_back({i, j, true});
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      if (i + 1 < g.nx && crossed(i, j, i + 1, j)) candidates.push_back({i, j, false});
+      if (j + 1 < g.ny && crossed(i, j, i, j + 1)) candidates.push_back({i, j, true});
     }
   }
-  std::vector<Crossing> crossings(candidates.size());
+  std::vector<std::optional<Crossing>> placed(candidates.size());
   detail::parallelChunks(candidates.size(), 1, 0, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
-      const auto [i, j, vertical] = candidates[k];
-      const int i2 = vertical ? i : i + 1, j2 = vertical ? j + 1 : j;
-      crossings[k] = finder.refine(at(i, j), px(i), py(j), at(i2, j2), px(i2), py(j2));
+      const Candidate c = candidates[k];
+      placed[k] = refine(c.i, c.j, c.vertical ? c.i : c.i + 1, c.vertical ? c.j + 1 : c.j);
     }
   });
+  std::vector<Crossing> crossings;
   constexpr std::uint32_t kNone = 0xffffffffu;
-  std::vector<std::uint32_t> hId(grid.size(), kNone), vId(grid.size(), kNone);
+  std::vector<std::uint32_t> hId(g.samples.size(), kNone), vId(g.samples.size(), kNone);
   for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (!placed[k]) continue;
     const auto& c = candidates[k];
-    (c.vertical ? vId : hId)[std::size_t(c.j) * nx + c.i] = std::uint32_t(k);
+    (c.vertical ? vId : hId)[std::size_t(c.j) * g.nx + c.i] = std::uint32_t(crossings.size());
+    crossings.push_back(*placed[k]);
   }
 
   // Marching squares: link the crossings on the sides of each square of four samples.
@@ -155,7 +215,8 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
   auto dist = [&](std::uint32_t a, std::uint32_t b) {
     return std::hypot(crossings[a].x - crossings[b].x, crossings[a].y - crossings[b].y);
   };
-  for (int j = 0; j + 1 < ny; ++j) {
+  const int nx = g.nx;
+  for (int j = 0; j + 1 < g.ny; ++j) {
     for (int i = 0; i + 1 < nx; ++i) {
       const std::size_t q = std::size_t(j) * nx + i;
       std::uint32_t side[4] = {hId[q], vId[q + 1], hId[q + nx], vId[q]};  // top, right, bottom, left
@@ -166,7 +227,7 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
       }
       if (n == 2) {
         segments.emplace_back(s[0], s[1]);
-      } else if (n == 3) {  // an outline ends on another one: join the closest two
+      } else if (n == 3) {  // a contour ends on another one: join the closest two
         int bi = 0;
         double best = 1e300;
         for (int a = 0; a < 3; ++a) {
@@ -174,7 +235,7 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
           if (d < best) best = d, bi = a;
         }
         segments.emplace_back(s[bi], s[(bi + 1) % 3]);
-      } else if (n == 4) {  // two outlines pass: pair the sides so that they stay short
+      } else if (n == 4) {  // two contours pass: pair the sides so that they stay short
         if (dist(s[0], s[1]) + dist(s[2], s[3]) <= dist(s[0], s[3]) + dist(s[1], s[2])) {
           segments.emplace_back(s[0], s[1]);
           segments.emplace_back(s[2], s[3]);
@@ -186,7 +247,6 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
     }
   }
 
-  // Polylines, split where the kind changes (the junction point belongs to both runs).
   std::vector<Stroke> out;
   for (const auto& chain : detail::chainEdges(segments)) {
     Stroke run;
@@ -205,11 +265,76 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
     }
     if (run.points.size() >= 2) out.push_back(std::move(run));
   }
+  return out;
+}
+
+void checkOutlineOptions(const OutlineOptions& o) {
+  if (!(o.spacing >= 0.25 && o.spacing <= 64.0) || o.refinements < 0 || o.refinements > 40 ||
+      !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0)) {
+    throw InvalidArgument("OutlineOptions: spacing must lie in [0.25, 64] pixels, refinements in [0, 40], "
+                          "grazing in (0, 1), minJump and minLength >= 0");
+  }
+}
+
+}  // namespace
+
+std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& o) {
+  checkOutlineOptions(o);
+  if (!o.silhouettes && !o.boundaries) return {};
+  const OutlineFinder finder(surface, camera, o);
+  const Grid g = castGrid(finder, camera, o, false);
+  std::vector<Stroke> out = contourStrokes(
+      g, [&](int i, int j, int i2, int j2) { return finder.differ(g.at(i, j), g.at(i2, j2), std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j))); },
+      [&](int i, int j, int i2, int j2) {
+        return std::optional(finder.refine(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2)));
+      });
   // Short outlines (bumps of a rough surface occluding themselves) are left out.
   std::erase_if(out, [&](const Stroke& st) {
     const bool wanted = st.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries;
     return !wanted || detail::polylineLength(st.points) < o.minLength;
   });
+  return out;
+}
+
+std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& o) {
+  checkOutlineOptions(o);
+  if (!(o.suggestiveThreshold >= 0.0 && std::isfinite(o.suggestiveThreshold))) {
+    throw InvalidArgument("OutlineOptions: suggestiveThreshold must be finite and >= 0");
+  }
+  const OutlineFinder finder(surface, camera, o);
+  const Grid g = castGrid(finder, camera, o, true);
+  const double D = surface.bounds().diagonal(), threshold = o.suggestiveThreshold / (D * D);
+  // The derivative of kappa_r along w at sample (i, j), world units: kappa_r's picture gradient
+  // (central differences over the grid, one-sided at its edges and next to other sheets) times
+  // the picture's displacement of a small step along w, over the step.
+  auto derivative = [&](int i, int j) {
+    const Sample& s = g.at(i, j);
+    auto slope = [&](int di, int dj) {
+      const int i0 = std::max(i - di, 0), j0 = std::max(j - dj, 0);
+      const int i1 = std::min(i + di, g.nx - 1), j1 = std::min(j + dj, g.ny - 1);
+      const Sample &a = g.at(i0, j0), &b = g.at(i1, j1);
+      const double span = std::hypot(g.x(i1) - g.x(i0), g.y(j1) - g.y(j0));
+      if (!(span > 0.0) || std::isnan(a.radial) || std::isnan(b.radial) || finder.differ(a, b, span)) return 0.0;
+      return (b.radial - a.radial) / span;
+    };
+    const double gx = slope(1, 0), gy = slope(0, 1);
+    const double step = 1e-3 * D;
+    const auto p0 = camera.project(s.p), p1 = camera.project(s.p + step * s.w);
+    if (!p0 || !p1) return 0.0;
+    return (gx * (p1->first - p0->first) + gy * (p1->second - p0->second)) / step;
+  };
+  std::vector<Stroke> out = contourStrokes(
+      g,
+      [&](int i, int j, int i2, int j2) {
+        const Sample &a = g.at(i, j), &b = g.at(i2, j2);
+        return a.hit && b.hit && !std::isnan(a.radial) && !std::isnan(b.radial) && (a.radial < 0.0) != (b.radial < 0.0) &&
+               !finder.differ(a, b, std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j)));
+      },
+      [&](int i, int j, int i2, int j2) -> std::optional<Crossing> {
+        if (!(0.5 * (derivative(i, j) + derivative(i2, j2)) > threshold)) return std::nullopt;  // shrinking towards the eye
+        return finder.refineRadial(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2));
+      });
+  std::erase_if(out, [&](const Stroke& st) { return detail::polylineLength(st.points) < o.minLength; });
   return out;
 }
 

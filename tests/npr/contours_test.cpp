@@ -196,21 +196,12 @@ TEST(MeshContours, SmoothSilhouettesOfASphereAndATorusLieOnTheClosedForms) {
   EXPECT_GT(smoothTorus.points, edgeTorus.points * 3 / 2);
 }
 
-TEST(MeshContours, SuggestiveContoursVanishOnASphereAndFollowTheTorusClosedForm) {
-  const auto sphere = PolySmurf::fromMesh(reference::icosphere(4).mesh, "sphere");
-  const Camera sc(Vec3(0.3, 0.4, 3.96), Vec3(0.0), Vec3(0, 1, 0), 35.0, 300, 300);
-  int onSphere = 0;
-  for (const Stroke& st : outlines(*sphere, sc, true, true)) onSphere += st.kind == StrokeKind::Suggestive;
-  EXPECT_EQ(onSphere, 0);  // the radial curvature is 1 everywhere
-
-  const auto torus = PolySmurf::fromMesh(reference::torus(256, 128).mesh, "torus");
-  const Camera tc = Camera::framing(torus->bounds(), Vec3(0.3, -1.0, -0.7), Vec3(0, 0, 1), 35.0, 300, 300);
-  const Vec3 eye = tc.eye();
-  // Every drawn point against the closed form: its distance from the exact radial
-  // curvature's zero set, to first order |kappa_r| / |grad kappa_r| (the gradient on the
-  // surface, by central differences in u and v).
+// The suggestive strokes' points' distances from the exact radial curvature's zero set, to
+// first order |kappa_r| / |grad kappa_r| (the gradient on the surface, by central differences
+// in u and v; r = 1, so that radians along a meridian are world units), sorted.
+std::vector<double> zeroDistances(const std::vector<Stroke>& strokes, const Vec3& eye) {
   std::vector<double> errors;
-  for (const Stroke& st : outlines(*torus, tc, true, true)) {
+  for (const Stroke& st : strokes) {
     if (st.kind != StrokeKind::Suggestive) continue;
     for (const Vec3& w : st.world) {
       const double u = std::atan2(w.y, w.x), v = std::atan2(w.z, std::hypot(w.x, w.y) - 2.0), h = 1e-5;
@@ -219,12 +210,14 @@ TEST(MeshContours, SuggestiveContoursVanishOnASphereAndFollowTheTorusClosedForm)
       errors.push_back(std::fabs(torusRadialCurvature(u, v, eye)) / std::hypot(ku, kv));
     }
   }
-  ASSERT_GT(errors.size(), 80u);
   std::sort(errors.begin(), errors.end());
-  const double median = errors[errors.size() / 2], p95 = errors[errors.size() * 95 / 100];
-  // Coverage: the exact zeros on a grid of parallels, front-facing, growing towards the eye
-  // and seen, that have a drawn point within 0.03.
-  const auto drawn = outlines(*torus, tc, true, true);
+  return errors;
+}
+
+// Coverage: the exact zeros on a grid of parallels, front-facing, clearly growing towards the
+// eye and seen (`seen`'s first hit is there), and how many of them have a drawn point within
+// 0.03: (covered, exact).
+std::pair<int, int> zeroCoverage(const Smurf& seen, const Vec3& eye, const std::vector<Stroke>& drawn) {
   int exact = 0, covered = 0;
   for (int i = 0; i < 720; ++i) {
     const double u = 2 * kPi * i / 720;
@@ -244,8 +237,8 @@ TEST(MeshContours, SuggestiveContoursVanishOnASphereAndFollowTheTorusClosedForm)
       const double du = h * glm::dot(w, eu) / (2 + std::cos(v)), dv = h * glm::dot(w, ev);
       const double derivative = (torusRadialCurvature(u + du, v + dv, eye) - torusRadialCurvature(u - du, v - dv, eye)) / (2 * h);
       if (!(derivative > 0.05)) continue;
-      const auto seen = torus->firstHit(Ray{eye, glm::normalize(x - eye)});
-      if (!seen || glm::length(seen->position() - x) > 0.02) continue;  // hidden
+      const auto hit = seen.firstHit(Ray{eye, glm::normalize(x - eye)});
+      if (!hit || glm::length(hit->position() - x) > 0.02) continue;  // hidden
       ++exact;
       bool near = false;
       for (const Stroke& st : drawn) {
@@ -256,6 +249,25 @@ TEST(MeshContours, SuggestiveContoursVanishOnASphereAndFollowTheTorusClosedForm)
       covered += near;
     }
   }
+  return {covered, exact};
+}
+
+TEST(MeshContours, SuggestiveContoursVanishOnASphereAndFollowTheTorusClosedForm) {
+  const auto sphere = PolySmurf::fromMesh(reference::icosphere(4).mesh, "sphere");
+  const Camera sc(Vec3(0.3, 0.4, 3.96), Vec3(0.0), Vec3(0, 1, 0), 35.0, 300, 300);
+  int onSphere = 0;
+  for (const Stroke& st : outlines(*sphere, sc, true, true)) onSphere += st.kind == StrokeKind::Suggestive;
+  EXPECT_EQ(onSphere, 0);  // the radial curvature is 1 everywhere
+
+  const auto torus = PolySmurf::fromMesh(reference::torus(256, 128).mesh, "torus");
+  const Camera tc = Camera::framing(torus->bounds(), Vec3(0.3, -1.0, -0.7), Vec3(0, 0, 1), 35.0, 300, 300);
+  const Vec3 eye = tc.eye();
+  // Every drawn point against the closed form, and the exact zeros that are drawn.
+  const auto drawn = outlines(*torus, tc, true, true);
+  const std::vector<double> errors = zeroDistances(drawn, eye);
+  ASSERT_GT(errors.size(), 80u);
+  const double median = errors[errors.size() / 2], p95 = errors[errors.size() * 95 / 100];
+  const auto [covered, exact] = zeroCoverage(*torus, eye, drawn);
   std::printf("torus suggestive contours: %zu points drawn, distance to the exact zero median %.4f, p95 %.4f, worst %.4f; "
               "%d of %d exact visible zeros covered\n",
               errors.size(), median, p95, errors.back(), covered, exact);
@@ -264,6 +276,41 @@ TEST(MeshContours, SuggestiveContoursVanishOnASphereAndFollowTheTorusClosedForm)
   EXPECT_LT(errors.back(), 1e-2);
   ASSERT_GT(exact, 50);
   EXPECT_GT(covered, 0.95 * exact);
+}
+
+TEST(Contours, SuggestiveContoursOfAnySurfaceInImageSpace) {
+  // The analytic sphere has none; the analytic torus's lie on the exact radial curvature's
+  // zeros (the same closed form and view as the mesh test above).
+  const auto sphere = AnaSmurf::sphere(Vec3(0.0), 1.0);
+  const Camera sc(Vec3(0.3, 0.4, 3.96), Vec3(0.0), Vec3(0, 1, 0), 35.0, 300, 300);
+  OutlineOptions o;
+  o.suggestiveThreshold = 0.0;
+  EXPECT_TRUE(suggestiveContourStrokes(*sphere, sc, o).empty());
+  const auto torus = AnaSmurf::torus(2.0, 1.0);
+  const Camera tc = Camera::framing(torus->bounds(), Vec3(0.3, -1.0, -0.7), Vec3(0, 0, 1), 35.0, 300, 300);
+  const auto strokes = suggestiveContourStrokes(*torus, tc, o);
+  for (const Stroke& st : strokes) EXPECT_EQ(st.kind, StrokeKind::Suggestive);
+  const std::vector<double> errors = zeroDistances(strokes, tc.eye());
+  ASSERT_GT(errors.size(), 40u);
+  const auto [covered, exact] = zeroCoverage(*torus, tc.eye(), strokes);
+  std::printf("analytic torus, image-space suggestive contours: %zu strokes, %zu points, distance to the exact zero "
+              "median %.2e, worst %.2e; %d of %d exact visible zeros covered\n", strokes.size(), errors.size(),
+              errors[errors.size() / 2], errors.back(), covered, exact);
+  EXPECT_LT(errors[errors.size() / 2], 1e-3);
+  EXPECT_LT(errors.back(), 1e-2);
+  ASSERT_GT(exact, 50);
+  // 57 of 68 today: the misses lie where the zero set's derivative along the view is small
+  // (0.1-0.15, near the torus's top circle, where one principal curvature vanishes) or the
+  // view grazes; the picture's finite differences do not clear the threshold there. The mesh
+  // path, with its per-face gradients, covers all 68.
+  EXPECT_GT(covered, 0.8 * exact);
+  // lineArt draws them on request, for this surface through the same search.
+  LineArtOptions la;
+  la.seeds.count = 0;
+  la.outlines.suggestive = true;
+  int drawn = 0;
+  for (const Stroke& st : lineArt(*torus, tc, la)) drawn += st.kind == StrokeKind::Suggestive;
+  EXPECT_GT(drawn, 0);
 }
 
 TEST(MeshContours, ZeroSetOfALinearFieldIsItsPlaneSection) {

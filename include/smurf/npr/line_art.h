@@ -34,9 +34,10 @@ enum class StrokeVisibility {
                 ///< ray each), then stroke points against it, offset towards the viewer
 };
 
-/// Outlines: which kinds are drawn, and how outlineStrokes (the generic path, any surface)
-/// finds them. Meshes take theirs from the mesh itself (smoothSilhouettes, suggestive, the
-/// open edges) and use only the flags and minLength.
+/// Outlines: which kinds are drawn, and how outlineStrokes and suggestiveContourStrokes (the
+/// generic path, any surface) find them. Meshes take theirs from the mesh itself
+/// (smoothSilhouettes, suggestive, the open edges) and use only the flags, the threshold and
+/// minLength.
 struct OutlineOptions {
   bool silhouettes = true;  ///< silhouettes as their own strokes
   bool boundaries = true;   ///< boundaries (open edges; where members of a set meet)
@@ -44,9 +45,10 @@ struct OutlineOptions {
   /// over each face (a smooth curve across the faces). False: the mesh edges where a front-
   /// and a back-facing face meet (a zig-zag chain of edges on a fine or bumpy mesh).
   bool smoothSilhouettes = true;
-  /// Meshes: suggestive contours (DeCarlo et al. 2003), the zeros of the radial curvature (the
-  /// normal curvature towards the eye) on front-facing faces where it grows towards the eye,
-  /// drawn as StrokeKind::Suggestive; from the field the hatching follows.
+  /// Suggestive contours (DeCarlo et al. 2003), the zeros of the radial curvature (the normal
+  /// curvature towards the eye) where it grows towards the eye, drawn as StrokeKind::Suggestive:
+  /// on meshes over the faces (front-facing ones), from the field the hatching follows; on
+  /// every other surface in image space (suggestiveContourStrokes).
   bool suggestive = false;
   /// Suggestive contours only where the radial curvature's derivative along the view, times
   /// the square of the bounds' diagonal, exceeds this (0: every zero where it grows).
@@ -222,6 +224,15 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const st
 /// meeting) come as separate kinds; `world` holds the nearer side's surface points.
 /// Outlines narrower than the spacing can be missed.
 std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& options = {});
+
+/// Suggestive contours of any surface (DeCarlo et al. 2003), found in image space on the
+/// search grid of outlineStrokes (options.spacing, refinements): where the radial curvature
+/// (the normal curvature towards the eye, the normal turned to face it) changes sign between
+/// neighbouring samples of one sheet, bisected with further rays, kept where it grows towards
+/// the eye faster than options.suggestiveThreshold over the bounds' diagonal squared. Kind
+/// StrokeKind::Suggestive; seen by construction (each point is a primary ray's hit).
+std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera& camera,
+                                             const OutlineOptions& options = {});
 
 /// The strokes as polylines for writeVtp / writePly (ParaView, Blender): each stroke's surface
 /// points (or, for a stroke without them, its picture points at z = 0) with the point arrays
