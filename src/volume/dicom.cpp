@@ -102,6 +102,14 @@ class StructureCheck {
     if (syntax == "1.2.840.10008.1.2.1.99") return;  // deflated: GDCM inflates it
     big_ = syntax == "1.2.840.10008.1.2.2";
     dataset(at, b_.size(), syntax != "1.2.840.10008.1.2", 0, false);
+    // GDCM's codecs assert on some impossible pixel descriptions (an RLE frame of 144 bits
+    // allocated): those that smurf cannot read anyway are refused here.
+    if (bitsAllocated_ && *bitsAllocated_ != 8 && *bitsAllocated_ != 16 && *bitsAllocated_ != 32 && *bitsAllocated_ != 64) {
+      fail(file_, "BitsAllocated", std::to_string(*bitsAllocated_) + " is not 8, 16, 32 or 64");
+    }
+    if (samplesPerPixel_ && *samplesPerPixel_ != 1) {
+      fail(file_, "SamplesPerPixel", std::to_string(*samplesPerPixel_) + ": only single-sample (grey) images are read");
+    }
   }
 
  private:
@@ -176,6 +184,9 @@ class StructureCheck {
         if (delimited && e.elem == 0xe00d) return e.value;
         bad(e, "an item tag where a data element belongs");
       }
+      if (depth == 0 && e.group == 0x0028 && e.length == 2 && (e.elem == 0x0100 || e.elem == 0x0002)) {
+        (e.elem == 0x0100 ? bitsAllocated_ : samplesPerPixel_) = u16(e.value, big_);
+      }
       if (e.length == kUndefined) {
         const bool pixels = e.group == 0x7fe0 && e.elem == 0x0010 && (e.vr == "OB" || e.vr == "OW");
         if (!pixels && e.vr != "SQ" && e.vr != "UN" && !e.vr.empty()) bad(e, "undefined length for VR " + e.vr);
@@ -217,6 +228,7 @@ class StructureCheck {
   const fs::path& file_;
   const std::string& b_;
   bool big_ = false;
+  mutable std::optional<unsigned> bitsAllocated_, samplesPerPixel_;  // (0028,0100), (0028,0002)
 };
 
 // The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte

@@ -111,6 +111,18 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   }
   const std::string element = testing::fileErrorOf([&] { readVolume(longElement); });
   EXPECT_NE(element.find("(0018,0050): its value of 28257 bytes runs past the end of the file"), std::string::npos) << element;
+  // An impossible BitsAllocated (found by fuzzing: GDCM's RLE codec asserts on 144).
+  const fs::path bits = series("bits");
+  {
+    std::fstream f(bits / "IM0010", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), {});
+    const auto at = bytes.find(std::string("\x28\x00\x00\x01US\x02\x00", 8));  // BitsAllocated
+    ASSERT_NE(at, std::string::npos);
+    f.seekp(std::streamoff(at + 8));
+    f.write("\x90\x00", 2);
+  }
+  const std::string bitsError = testing::fileErrorOf([&] { readVolume(bits); });
+  EXPECT_NE(bitsError.find("IM0010': BitsAllocated: 144 is not 8, 16, 32 or 64"), std::string::npos) << bitsError;
   const std::string item = testing::fileErrorOf([&] { readVolume(itemTag); });
   EXPECT_NE(item.find("(fffe,e000): an item tag where a data element belongs"), std::string::npos) << item;
 
