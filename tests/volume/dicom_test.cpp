@@ -67,64 +67,44 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   for (const char* f : {"IM0010", "IM0024", "IM0031", "IM0003"}) fs::remove(one / f);
   EXPECT_NE(testing::fileErrorOf([&] { readVolume(one); }).find("one slice is not a volume"), std::string::npos);
 
-  // A VR in the file meta information that DICOM does not have (found by fuzzing): GDCM
-  // aborts the process on it, so the reader checks the meta information first.
-  const fs::path badVr = series("bad-vr");
-  {
-    std::fstream f(badVr / "IM0017", std::ios::in | std::ios::out | std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(f)), {});
-    const auto at = bytes.find(std::string("\x02\x00\x03\x00UI", 6));  // MediaStorageSOPInstanceUID
-    ASSERT_NE(at, std::string::npos);
-    f.seekp(std::streamoff(at + 4));
-    f.write("TI", 2);
-  }
-  const std::string vr = testing::fileErrorOf([&] { readVolume(badVr); });
-  EXPECT_NE(vr.find("IM0017"), std::string::npos) << vr;
-  EXPECT_NE(vr.find("(0002,0003): its VR (bytes 0x54 0x49) is not a DICOM value representation"), std::string::npos) << vr;
-  const fs::path longValue = series("long-value");
-  {
-    std::fstream f(longValue / "IM0024", std::ios::in | std::ios::out | std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(f)), {});
-    const auto at = bytes.find(std::string("\x02\x00\x10\x00UI", 6));  // TransferSyntaxUID
-    ASSERT_NE(at, std::string::npos);
-    f.seekp(std::streamoff(at + 6));
-    f.write("\xff\xff", 2);
-  }
-  const std::string past = testing::fileErrorOf([&] { readVolume(longValue); });
-  EXPECT_NE(past.find("(0002,0010): its value of 65535 bytes runs past the end of the file"), std::string::npos) << past;
-  // An element of the data set whose length runs past the end of the file (found by fuzzing:
-  // GDCM asserts in FileMetaInformation::ReadCompat), and an item tag among the elements.
-  const fs::path longElement = series("long-element");
-  const fs::path itemTag = series("item-tag");
-  for (const auto& [folder, patch] : {std::pair{longElement, std::string("\x61\x6e", 2)}, std::pair{itemTag, std::string()}}) {
-    std::fstream f(folder / "IM0003", std::ios::in | std::ios::out | std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(f)), {});
-    const auto at = bytes.find(std::string("\x18\x00\x50\x00" "DS", 6));  // SliceThickness
-    ASSERT_NE(at, std::string::npos);
-    if (patch.empty()) {
-      f.seekp(std::streamoff(at));
-      f.write("\xfe\xff\x00\xe0\0\0\0\0", 8);  // an item of length 0
-    } else {
-      f.seekp(std::streamoff(at + 6));
-      f.write(patch.data(), 2);
+  // Broken elements, each in a copy of the series (the first three found by fuzzing: GDCM
+  // aborts the process on them, so the reader checks the file's structure first). `element`:
+  // the bytes that start the element in the fixture; `at`: where the new bytes go from there.
+  struct Broken {
+    const char* name;
+    const char* file;
+    std::string element;
+    std::size_t at;
+    std::string bytes;
+    const char* message;
+  };
+  const Broken cases[] = {
+      {"bad-vr", "IM0017", std::string("\x02\x00\x03\x00UI", 6), 4, "TI",  // MediaStorageSOPInstanceUID
+       "IM0017': (0002,0003): its VR (bytes 0x54 0x49) is not a DICOM value representation"},
+      {"long-value", "IM0024", std::string("\x02\x00\x10\x00UI", 6), 6, "\xff\xff",  // TransferSyntaxUID
+       "(0002,0010): its value of 65535 bytes runs past the end of the file"},
+      // A data set element running past the end (GDCM asserts in FileMetaInformation::ReadCompat).
+      {"long-element", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 6, "\x61\x6e",  // SliceThickness
+       "(0018,0050): its value of 28257 bytes runs past the end of the file"},
+      // An impossible BitsAllocated (GDCM's RLE codec asserts on 144).
+      {"bits", "IM0010", std::string("\x28\x00\x00\x01US\x02\x00", 8), 8, std::string("\x90\x00", 2),
+       "IM0010': BitsAllocated: 144 is not 8, 16, 32 or 64"},
+      {"item-tag", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 0, std::string("\xfe\xff\x00\xe0\0\0\0\0", 8),
+       "(fffe,e000): an item tag where a data element belongs"},
+  };
+  for (const Broken& c : cases) {
+    const fs::path folder = series(c.name);
+    {
+      std::fstream f(folder / c.file, std::ios::in | std::ios::out | std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(f)), {});
+      const auto at = bytes.find(c.element);
+      ASSERT_NE(at, std::string::npos) << c.name;
+      f.seekp(std::streamoff(at + c.at));
+      f.write(c.bytes.data(), std::streamsize(c.bytes.size()));
     }
+    const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
+    EXPECT_NE(error.find(c.message), std::string::npos) << c.name << ": " << error;
   }
-  const std::string element = testing::fileErrorOf([&] { readVolume(longElement); });
-  EXPECT_NE(element.find("(0018,0050): its value of 28257 bytes runs past the end of the file"), std::string::npos) << element;
-  // An impossible BitsAllocated (found by fuzzing: GDCM's RLE codec asserts on 144).
-  const fs::path bits = series("bits");
-  {
-    std::fstream f(bits / "IM0010", std::ios::in | std::ios::out | std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(f)), {});
-    const auto at = bytes.find(std::string("\x28\x00\x00\x01US\x02\x00", 8));  // BitsAllocated
-    ASSERT_NE(at, std::string::npos);
-    f.seekp(std::streamoff(at + 8));
-    f.write("\x90\x00", 2);
-  }
-  const std::string bitsError = testing::fileErrorOf([&] { readVolume(bits); });
-  EXPECT_NE(bitsError.find("IM0010': BitsAllocated: 144 is not 8, 16, 32 or 64"), std::string::npos) << bitsError;
-  const std::string item = testing::fileErrorOf([&] { readVolume(itemTag); });
-  EXPECT_NE(item.find("(fffe,e000): an item tag where a data element belongs"), std::string::npos) << item;
 
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
