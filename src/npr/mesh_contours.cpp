@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "../mesh/chord_gap.h"
@@ -29,6 +30,7 @@ std::vector<std::vector<EdgePoint>> meshZeroSet(const TriangleMesh& m, const std
   std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
   for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
     const auto& t = m.triangles[f];
+    if (std::isnan(g[t[0]]) || std::isnan(g[t[1]]) || std::isnan(g[t[2]])) continue;  // undefined there
     const bool s0 = g[t[0]] < 0.0, s1 = g[t[1]] < 0.0, s2 = g[t[2]] < 0.0;
     if ((s0 == s1 && s1 == s2) || !use(f)) continue;
     std::uint32_t ends[2];
@@ -75,6 +77,10 @@ std::vector<double> radialCurvature(const PolySmurf& mesh, const MeshCurvature& 
   std::vector<double> kr(P.size());
   for (std::size_t v = 0; v < P.size(); ++v) {
     const Curvature& c = field.curvature[v];
+    if (!field.defined[v]) {
+      kr[v] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     const Vec3 view = camera.eye() - P[v];
     const Vec3 w = view - glm::dot(view, N[v]) * N[v];
     const double ww = glm::dot(w, w);

@@ -23,7 +23,7 @@ struct EdgePoint {
 // The zero set of g (one value per vertex), linear over each face: one point on every edge
 // whose ends differ in sign (zero counts as positive, so every face it crosses has exactly
 // two such edges), joined face by face into polylines (closed ones end where they start).
-// Faces for which use(face) is false are left out.
+// Faces for which use(face) is false, or where g is NaN at a vertex, are left out.
 std::vector<std::vector<EdgePoint>> meshZeroSet(const TriangleMesh& m, const std::vector<double>& g,
                                                 const std::function<bool(std::uint32_t)>& use);
 
@@ -43,7 +43,8 @@ std::vector<ContourLine> smoothSilhouettes(const PolySmurf& mesh, const Camera& 
 // Radial curvature at each vertex: the normal curvature of `field` along w, the direction to
 // the eye projected onto the tangent plane (DeCarlo et al. 2003, Sect. 2). Where w vanishes
 // (the eye straight along the normal) the mean curvature, which keeps such a vertex off
-// the zero set unless the surface is flat-saddled there.
+// the zero set unless the surface is flat-saddled there; NaN where the field is undefined
+// (such faces have no contour).
 std::vector<double> radialCurvature(const PolySmurf& mesh, const MeshCurvature& field, const Camera& camera);
 
 // Suggestive contours: the zero set of the radial curvature on front-facing faces where its

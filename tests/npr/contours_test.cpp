@@ -324,6 +324,17 @@ TEST(MeshContours, ZeroSetOfALinearFieldIsItsPlaneSection) {
   EXPECT_GT(lines[0].size(), 20u);
   EXPECT_EQ(glm::length(lines[0].front().position - lines[0].back().position), 0.0);  // closed
   for (const auto& p : lines[0]) EXPECT_NEAR(p.position.z, 0.3, 1e-12);
+  // An undefined value (NaN) at a vertex on the circle: its faces are left out, no point is NaN.
+  std::vector<double> holed = g;
+  std::size_t on = 0;
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    if (std::fabs(m.positions[v].z - 0.3) < std::fabs(m.positions[on].z - 0.3)) on = v;
+  }
+  holed[on] = std::nan("");
+  const auto opened = detail::meshZeroSet(m, holed, [](std::uint32_t) { return true; });
+  ASSERT_EQ(opened.size(), 1u);
+  EXPECT_LT(opened[0].size(), lines[0].size());
+  for (const auto& p : opened[0]) EXPECT_TRUE(std::isfinite(p.position.x) && std::isfinite(p.position.z));
   // Leaving out the faces with x < 0 opens it into one arc.
   const auto half = detail::meshZeroSet(m, g, [&](std::uint32_t f) { return m.positions[m.triangles[f][0]].x > 0.0; });
   ASSERT_EQ(half.size(), 1u);
