@@ -325,6 +325,7 @@ struct LineArtArgs {
   double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
   double fieldScale = smurf::HatchingOptions{}.fieldScale, maxTurning = smurf::HatchingOptions{}.maxTurning;
   double minLength = 0.5;  // millimetres
+  double minAnisotropy = 0.0;
   std::string exportFile;  // strokes as polylines (.vtp / .ply)
   bool timing = false;
   bool noCross = false, noProgress = false, tone = false, suggestive = false, edgeSilhouettes = false;
@@ -373,6 +374,7 @@ int runLineArt(const LineArtArgs& a) {
   o.pen.taper = a.taper;
   o.hatching.fieldScale = a.fieldScale;
   o.hatching.maxTurning = a.maxTurning;
+  o.hatching.minAnisotropy = a.minAnisotropy;
   o.outlines.suggestive = a.suggestive;
   o.outlines.smoothSilhouettes = !a.edgeSilhouettes;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
@@ -565,6 +567,11 @@ int main(int argc, char** argv) {
   art->add_option("--export", la.exportFile,
                   "Also write the strokes as 3D polylines on the surface (.vtp or .ply) with the point arrays\n"
                   "kind, width, image (pixel x, y) and stroke");
+  art->add_option("--min-anisotropy", la.minAnisotropy,
+                  "Strokes end where the curvature is nearly the same in every direction, |k1 - k2| below\n"
+                  "this fraction of |k1| + |k2| (round parts, flat noise; 0: only at umbilics)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
   art->add_option("--max-turning", la.maxTurning,
                   "Each half of a hatching stroke ends before it turns by more than this many degrees\n"
                   "(curls and loops are cut; 1e9: no limit)")

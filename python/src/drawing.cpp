@@ -136,7 +136,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
   m.def("line_art", [](const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
                        py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone,
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
-                       double maxTurning, bool suggestive, bool smoothSilhouettes) {
+                       double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -147,6 +147,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.hatching.crossHatching = crossHatching;
     o.hatching.fieldScale = fieldScale;
     o.hatching.maxTurning = maxTurning;
+    o.hatching.minAnisotropy = minAnisotropy;
     o.outlines.silhouettes = silhouettes;
     o.outlines.boundaries = boundaries;
     o.outlines.suggestive = suggestive;
@@ -164,7 +165,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("seed") = 1, py::arg("tone") = false, py::arg("light") = py::none(), py::arg("cross_hatching") = true,
      py::arg("silhouettes") = true, py::arg("boundaries") = true,
      py::arg("field_scale") = HatchingOptions{}.fieldScale, py::arg("max_turning") = HatchingOptions{}.maxTurning,
-     py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true,
+     py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true, py::arg("min_anisotropy") = 0.0,
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
@@ -174,7 +175,8 @@ light (default a headlight); field_scale: meshes, the pixels at which the curvat
 strokes follow is smoothed (< 0: twice the stroke spacing; 0: the estimator's own field);
 max_turning: degrees a stroke half may turn before it ends; suggestive: suggestive contours
 too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
-silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges).)doc") + kCameraDoc).c_str());
+silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges);
+min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|).)doc") + kCameraDoc).c_str());
 }
 
 }  // namespace smurf::python

@@ -61,8 +61,10 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
                                  const CurvatureLineOptions& o) {
   const auto& m = mesh.mesh();
   if (face >= m.triangles.size()) throw InvalidArgument("traceCurvatureLine: face " + std::to_string(face) + " out of range");
-  if (!(o.maxLength > 0.0) || !(o.stepScale > 0.0) || !isFinite(start) || !isFinite(heading) || !(o.maxTurning > 0.0)) {
-    throw InvalidArgument("traceCurvatureLine: maxLength, stepScale and maxTurning must be positive, start and heading finite");
+  if (!(o.maxLength > 0.0) || !(o.stepScale > 0.0) || !isFinite(start) || !isFinite(heading) || !(o.maxTurning > 0.0) ||
+      !(o.minAnisotropy >= 0.0 && o.minAnisotropy < 1.0)) {
+    throw InvalidArgument("traceCurvatureLine: maxLength, stepScale and maxTurning must be positive, start and heading "
+                          "finite, minAnisotropy in [0, 1)");
   }
   const MeshCurvature& k = o.field ? *o.field : mesh.curvature();
   if (k.tensor.size() != m.positions.size()) {
@@ -114,6 +116,20 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
       break;
     }
     auto b = barycentric(p[0], p[1], p[2], x);
+    if (o.minAnisotropy > 0.0) {
+      double spread = 0.0, size = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        if (!use[i]) continue;
+        const Curvature& c = k.curvature[t[i]];
+        const double w = std::max(b[i], 0.0);
+        spread += w * std::fabs(c.k1 - c.k2);
+        size += w * (std::fabs(c.k1) + std::fabs(c.k2));
+      }
+      if (spread < o.minAnisotropy * size) {
+        line.stop = LineStop::Isotropic;
+        break;
+      }
+    }
     Vec3 dir(0.0);
     for (int i = 0; i < 3; ++i) {
       if (use[i]) dir += std::max(b[i], 0.0) * d[i];
@@ -289,8 +305,10 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
 
 SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& start, const Vec3& heading,
                                         double step, const CurvatureLineOptions& o) {
-  if (!(step > 0.0) || !(o.maxLength > 0.0) || !isFinite(heading) || !(o.maxTurning > 0.0)) {
-    throw InvalidArgument("traceCurvatureLine: step, maxLength and maxTurning must be positive, heading finite");
+  if (!(step > 0.0) || !(o.maxLength > 0.0) || !isFinite(heading) || !(o.maxTurning > 0.0) ||
+      !(o.minAnisotropy >= 0.0 && o.minAnisotropy < 1.0)) {
+    throw InvalidArgument("traceCurvatureLine: step, maxLength and maxTurning must be positive, heading finite, "
+                          "minAnisotropy in [0, 1)");
   }
   SurfaceCurvatureLine line;
   line.points.push_back(start.position());
@@ -311,14 +329,16 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
       line.stop = LineStop::Undefined;
       break;
     }
-    // Wider than Curvature::umbilic: near an umbilic the directions turn too fast to follow.
-    auto umbilic = [](const Curvature& c) { return std::fabs(c.k1 - c.k2) <= 1e-6 * (std::fabs(c.k1) + std::fabs(c.k2)); };
+    // Wider than Curvature::umbilic: near an umbilic the directions turn too fast to follow;
+    // minAnisotropy widens it further.
+    const double isotropic = std::max(1e-6, o.minAnisotropy);
+    auto umbilic = [&](const Curvature& c) { return std::fabs(c.k1 - c.k2) <= isotropic * (std::fabs(c.k1) + std::fabs(c.k2)); };
     Vec3 d = o.family == LineFamily::Max ? k.dir1 : k.dir2;
     if (umbilic(k)) {
       const Vec3 n = p->normal();
       const Vec3 t = current - glm::dot(current, n) * n;
       if (!o.throughUmbilics || !(glm::length(t) > 0.0)) {
-        line.stop = LineStop::Undefined;
+        line.stop = std::fabs(k.k1 - k.k2) <= 1e-6 * (std::fabs(k.k1) + std::fabs(k.k2)) ? LineStop::Undefined : LineStop::Isotropic;
         break;
       }
       d = glm::normalize(t);  // straight on

@@ -101,6 +101,7 @@ class Hatcher {
       lo.family = family;
       lo.maxLength = 0.5 * length;
       lo.maxTurning = o_.hatching.maxTurning;
+      lo.minAnisotropy = o_.hatching.minAnisotropy;
       if (even) lo.blocked = [&grid, d = 0.5 * o_.seeds.separation](const Vec3& q) { return grid.near(q, d); };
       const std::vector<Vec3> line = joinHalves(trace(-heading, lo), trace(heading, lo));
       if (even) {

@@ -48,6 +48,8 @@ void checkOptions(const LineArtOptions& o) {
   require(o.seeds.curvatureBoost >= 1.0 && o.seeds.curvatureBoost <= 100.0, "seeds.curvatureBoost", "in [1, 100]", o.seeds.curvatureBoost);
   require(o.seeds.distanceFalloff >= 0.0 && o.seeds.distanceFalloff <= 4.0, "seeds.distanceFalloff", "in [0, 4]", o.seeds.distanceFalloff);
   require(o.pen.taper >= 0.0 && o.pen.taper <= 1.0, "pen.taper", "in [0, 1]", o.pen.taper);
+  require(o.hatching.minAnisotropy >= 0.0 && o.hatching.minAnisotropy < 1.0, "hatching.minAnisotropy", "in [0, 1)",
+          o.hatching.minAnisotropy);
   require(o.hatching.maxTurning > 0.0, "hatching.maxTurning", "positive (degrees; infinite: no limit)",
           o.hatching.maxTurning);
   require(o.hatching.fieldScale <= 1000.0, "hatching.fieldScale", "at most 1000 (pixels; < 0: automatic)",
@@ -315,6 +317,7 @@ StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o)
       lo.family = f == 0 ? LineFamily::Max : LineFamily::Min;
       lo.maxLength = 0.5 * c.strokeLength;
       lo.maxTurning = o.hatching.maxTurning;
+      lo.minAnisotropy = o.hatching.minAnisotropy;
       const auto a = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, -heading, lo).points;
       const auto b = traceCurvatureLine(mesh, cs.seed.face, cs.seed.position, heading, lo).points;
       cs.line[f] = joinHalves(a, b);

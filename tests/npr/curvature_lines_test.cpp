@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <cstdio>
 #include <map>
 
@@ -103,6 +104,78 @@ TEST(CurvatureLines, EndBeforeTurningMoreThanTheLimit) {
   EXPECT_NEAR(generic.length, kPi, 0.05);
   o.maxTurning = 0.0;
   EXPECT_THROW(traceCurvatureLine(*s, top->hit().primitive, top->position(), Vec3(0, 1, 0), o), InvalidArgument);
+}
+
+// The exact anisotropy |k1 - k2| / (|k1| + |k2|) = sqrt(H^2 - K) / H of the ellipsoid
+// x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 at p brought radially onto it: K = 1 / (a^2 b^2 c^2 g^2),
+// H = (a^2 + b^2 + c^2 - |q|^2) / (2 a^2 b^2 c^2 g^(3/2)) with g = x^2/a^4 + y^2/b^4 + z^2/c^4.
+double ellipsoidAnisotropy(const Vec3& p, const Vec3& r) {
+  const Vec3 q = p / std::sqrt(glm::dot(p / r, p / r));
+  const double abc2 = r.x * r.x * r.y * r.y * r.z * r.z;
+  const double g = glm::dot(q * q / (r * r), 1.0 / (r * r));
+  const double K = 1.0 / (abc2 * g * g), H = (glm::dot(r, r) - glm::dot(q, q)) / (2.0 * abc2 * std::pow(g, 1.5));
+  return std::sqrt(std::max(H * H - K, 0.0)) / H;
+}
+
+TEST(CurvatureLines, EndWhereTheFieldIsNearlyIsotropic) {
+  // An ellipsoid 1 x 1.5 x 2.2 has four umbilics in its xz plane; around them the field is
+  // nearly isotropic. Lines of maximum curvature from points all over it, with minAnisotropy
+  // 0.1: those that end there end where the exact anisotropy has fallen to 0.1, and nowhere
+  // before; without the option none ends so.
+  const Vec3 radii(1.0, 1.5, 2.2);
+  const auto mesh = PolySmurf::fromMesh(reference::ellipsoid(5, radii).mesh, "ellipsoid");
+  const auto exact = AnaSmurf::ellipsoid(radii.x, radii.y, radii.z);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int meshEnded = 0, genericEnded = 0;
+  double meshWorstEnd = 0.0, meshWorstBefore = 1.0, genericWorstEnd = 0.0, genericWorstBefore = 1.0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 d = glm::normalize(Vec3(U(rng), U(rng), U(rng)));
+    const Ray ray{3.0 * d, -d};
+    CurvatureLineOptions o;
+    o.maxLength = 6.0;
+    o.minAnisotropy = 0.1;
+    if (const auto hit = mesh->firstHit(ray)) {
+      const CurvatureLine line = traceCurvatureLine(*mesh, hit->hit().primitive, hit->position(), hit->curvature().dir1, o);
+      if (line.stop == LineStop::Isotropic && line.points.size() > 1) {
+        ++meshEnded;
+        meshWorstEnd = std::max(meshWorstEnd, ellipsoidAnisotropy(line.points.back(), radii));
+        for (std::size_t k = 0; k + 1 < line.points.size(); ++k) {
+          meshWorstBefore = std::min(meshWorstBefore, ellipsoidAnisotropy(line.points[k], radii));
+        }
+      }
+      CurvatureLineOptions off = o;
+      off.minAnisotropy = 0.0;
+      EXPECT_NE(traceCurvatureLine(*mesh, hit->hit().primitive, hit->position(), hit->curvature().dir1, off).stop,
+                LineStop::Isotropic);
+    }
+    if (const auto hit = exact->firstHit(ray)) {
+      const SurfaceCurvatureLine line = traceCurvatureLine(*exact, *hit, hit->curvature().dir1, 0.01, o);
+      if (line.stop == LineStop::Isotropic && line.points.size() > 1) {
+        ++genericEnded;
+        genericWorstEnd = std::max(genericWorstEnd, ellipsoidAnisotropy(line.points.back(), radii));
+        for (std::size_t k = 0; k + 1 < line.points.size(); ++k) {
+          genericWorstBefore = std::min(genericWorstBefore, ellipsoidAnisotropy(line.points[k], radii));
+        }
+      }
+    }
+  }
+  std::printf("isotropic ends (minAnisotropy 0.1): mesh %d lines, exact anisotropy at the end <= %.3f, before >= %.3f; "
+              "analytic %d lines, at the end <= %.4f, before >= %.4f\n",
+              meshEnded, meshWorstEnd, meshWorstBefore, genericEnded, genericWorstEnd, genericWorstBefore);
+  EXPECT_GE(meshEnded, 5);  // 10 and 14 of the 300 today
+  EXPECT_GE(genericEnded, 5);
+  // The analytic surface's curvature is exact: it ends within a step of the threshold (0.1000
+  // and 0.1004 today). The mesh's estimated field blended on the faces: 0.099 and 0.102.
+  EXPECT_LT(genericWorstEnd, 0.1005);
+  EXPECT_GT(genericWorstBefore, 0.099);
+  EXPECT_LT(meshWorstEnd, 0.11);
+  EXPECT_GT(meshWorstBefore, 0.09);
+  CurvatureLineOptions bad;
+  bad.minAnisotropy = 1.0;
+  const auto hit = mesh->firstHit(Ray{Vec3(3, 0, 0), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(hit);
+  EXPECT_THROW(traceCurvatureLine(*mesh, hit->hit().primitive, hit->position(), Vec3(0, 1, 0), bad), InvalidArgument);
 }
 
 TEST(CurvatureLines, CylinderCirclesAndRulingsEndAtTheBoundary) {

@@ -108,6 +108,8 @@ def test_render_and_line_art(tmp_path):
         smurf.line_art(torus, size=(64, 48), strokes=10, max_turning=0.0)
     with pytest.raises(ValueError, match="fieldScale"):
         smurf.line_art(torus, size=(64, 48), strokes=10, field_scale=float("nan"))
+    with pytest.raises(ValueError, match="minAnisotropy"):
+        smurf.line_art(torus, size=(64, 48), strokes=10, min_anisotropy=1.5)
     # Suggestive contours on a mesh torus seen obliquely (none without the option).
     nu, nv = 128, 64
     u, v = np.meshgrid(np.arange(nu) * 2 * np.pi / nu, np.arange(nv) * 2 * np.pi / nv, indexing="ij")

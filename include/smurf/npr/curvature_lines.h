@@ -30,7 +30,8 @@ enum class LineStop {
               ///< the vertex's ring: an umbilic), where lines of curvature end
   Steps,      ///< maxSteps used up
   Blocked,    ///< CurvatureLineOptions::blocked said so (e.g. too close to another line)
-  Turned      ///< turned by more than CurvatureLineOptions::maxTurning (a curl, a loop)
+  Turned,     ///< turned by more than CurvatureLineOptions::maxTurning (a curl, a loop)
+  Isotropic   ///< reached a nearly isotropic part of the field (CurvatureLineOptions::minAnisotropy)
 };
 
 struct CurvatureLineOptions {
@@ -56,6 +57,12 @@ struct CurvatureLineOptions {
   /// back and forth ends; one that wiggles about a straight course does not). Infinite: no
   /// limit.
   double maxTurning = std::numeric_limits<double>::infinity();
+  /// The line ends (LineStop::Isotropic) before a point where the field is nearly isotropic:
+  /// |k1 - k2| < minAnisotropy (|k1| + |k2|), where its directions say little and turn fast
+  /// (round parts, and noise on a flat one). On meshes from the vertices' values blended on
+  /// the face; on other surfaces at each step, where throughUmbilics goes straight on there
+  /// instead, as at an umbilic. 0: only at umbilics.
+  double minAnisotropy = 0.0;
 };
 
 /// A polyline on the mesh: every point lies in the triangle faces[i] (in its plane).

@@ -116,6 +116,10 @@ struct HatchingOptions {
   /// turned by more than this many degrees (CurvatureLineOptions::maxTurning): curls and
   /// loops where the field is unreliable are cut. Infinite: no limit.
   double maxTurning = 90.0;
+  /// Strokes end where the field is nearly isotropic, |k1 - k2| < minAnisotropy (|k1| + |k2|)
+  /// (CurvatureLineOptions::minAnisotropy; on surfaces other than meshes they go straight on
+  /// there instead). 0: only at umbilics.
+  double minAnisotropy = 0.0;
 };
 
 /// Stage 3, how dark the picture is where (Sect. 3.3), and how the strokes match it.
