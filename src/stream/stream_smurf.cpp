@@ -196,7 +196,9 @@ bool StreamSmurf::crossingsNear(const Ray& ray, const Hit& guess, double reach, 
   // refined hit's, whose sign would be noise), ending at the window's end.
   auto walk = [&](double dir) {
     std::vector<Sample> w;
-    for (int k = 0;; ++k) {
+    // Eight half-diameter steps reach the window's end; the bound keeps a step too small to
+    // move lambda (rounding) from looping for ever.
+    for (int k = 0; k < 16; ++k) {
       const double lambda = std::clamp(centre + dir * (k + 0.5) * step, lo, hi);
       const auto& prev = w.empty() ? std::nullopt : w.back().p;
       auto cur = project(ray.at(lambda), prev ? (*prev)[0] : guess.u, prev ? (*prev)[1] : guess.v);
@@ -205,6 +207,7 @@ bool StreamSmurf::crossingsNear(const Ray& ray, const Hit& guess, double reach, 
       w.push_back({lambda, cur});
       if (lambda == lo || lambda == hi || (cur && std::fabs((*cur)[2]) > reach)) return w;
     }
+    return w;
   };
   std::vector<Sample> line = walk(-1.0);
   std::reverse(line.begin(), line.end());
