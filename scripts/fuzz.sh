@@ -22,7 +22,8 @@ glm_include="$(dirname "$(dirname "$(find /usr/include -name glm.hpp -path '*glm
 fuzz_mesh() {
   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$root/include" -I"$glm_include" \
-    "$root/tests/fuzz/mesh_reader_fuzz.cpp" "$root/src/mesh/mesh_io.cpp" "$root/src/mesh/vertex_faces.cpp" "$root/src/core/vec.cpp" \
+    "$root/tests/fuzz/mesh_reader_fuzz.cpp" "$root/src/mesh/mesh_io.cpp" "$root/src/mesh/vertex_faces.cpp" \
+    "$root"/src/core/{vec,bounds,reader_util,large_arrays,vtk_xml,poly_data,atomic_write}.cpp -lz -lexpat \
     -o "$out/mesh_reader_fuzz"
   # Seeds: small valid files of each format (first byte: 0 obj, 1 ply, 2 off, 3 stl).
   printf '\0v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 2 3 4/1/1\nf 1 3 4\n' > "$out/corpus/obj"
