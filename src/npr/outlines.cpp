@@ -270,9 +270,10 @@ std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine
 
 void checkOutlineOptions(const OutlineOptions& o) {
   if (!(o.spacing >= 0.25 && o.spacing <= 64.0) || o.refinements < 0 || o.refinements > 40 ||
-      !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0)) {
+      !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0) ||
+      !(o.suggestiveThreshold >= 0.0 && std::isfinite(o.suggestiveThreshold))) {
     throw InvalidArgument("OutlineOptions: spacing must lie in [0.25, 64] pixels, refinements in [0, 40], "
-                          "grazing in (0, 1), minJump and minLength >= 0");
+                          "grazing in (0, 1), minJump and minLength >= 0, suggestiveThreshold finite and >= 0");
   }
 }
 
@@ -298,9 +299,6 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
 
 std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& o) {
   checkOutlineOptions(o);
-  if (!(o.suggestiveThreshold >= 0.0 && std::isfinite(o.suggestiveThreshold))) {
-    throw InvalidArgument("OutlineOptions: suggestiveThreshold must be finite and >= 0");
-  }
   const OutlineFinder finder(surface, camera, o);
   const Grid g = castGrid(finder, camera, o, true);
   const double D = surface.bounds().diagonal(), threshold = o.suggestiveThreshold / (D * D);

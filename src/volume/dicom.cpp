@@ -175,7 +175,7 @@ class StructureCheck {
 
   // Elements from `at` to `end`, or to the item delimitation (FFFE,E00D) of an item of undefined
   // length; the offset after them.
-  std::size_t dataset(std::size_t at, std::size_t end, bool explicitVR, int depth, bool delimited) const {
+  std::size_t dataset(std::size_t at, std::size_t end, bool explicitVR, int depth, bool delimited) {
     if (depth > 32) fail(file_, "", "sequences nested more than 32 deep");
     while (at < end) {
       if (!delimited && depth == 0 && at + 8 > end) return end;  // a few bytes of trailing padding
@@ -203,7 +203,7 @@ class StructureCheck {
 
   // The items (FFFE,E000) of a sequence or of encapsulated pixel data (`fragments`) from `at`:
   // to `end` for a sequence of defined length, else to the sequence delimitation (FFFE,E0DD).
-  std::size_t items(std::size_t at, std::size_t end, bool explicitVR, int depth, bool fragments, bool defined) const {
+  std::size_t items(std::size_t at, std::size_t end, bool explicitVR, int depth, bool fragments, bool defined) {
     for (;;) {
       if (defined && at == end) return at;
       const Element it = element(at, end, false, big_);
@@ -228,7 +228,7 @@ class StructureCheck {
   const fs::path& file_;
   const std::string& b_;
   bool big_ = false;
-  mutable std::optional<unsigned> bitsAllocated_, samplesPerPixel_;  // (0028,0100), (0028,0002)
+  std::optional<unsigned> bitsAllocated_, samplesPerPixel_;  // (0028,0100), (0028,0002)
 };
 
 // The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte

@@ -286,6 +286,9 @@ TEST(Contours, SuggestiveContoursOfAnySurfaceInImageSpace) {
   OutlineOptions o;
   o.suggestiveThreshold = 0.0;
   EXPECT_TRUE(suggestiveContourStrokes(*sphere, sc, o).empty());
+  OutlineOptions bad;
+  bad.suggestiveThreshold = std::nan("");
+  EXPECT_THROW(suggestiveContourStrokes(*sphere, sc, bad), InvalidArgument);
   const auto torus = AnaSmurf::torus(2.0, 1.0);
   const Camera tc = Camera::framing(torus->bounds(), Vec3(0.3, -1.0, -0.7), Vec3(0, 0, 1), 35.0, 300, 300);
   const auto strokes = suggestiveContourStrokes(*torus, tc, o);
