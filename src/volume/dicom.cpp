@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <optional>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "grid_util.h"
 #include "smurf/core/error.h"
@@ -81,8 +84,8 @@ VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
 // the file. Checked: the file meta information (group 0002, explicit VR little endian, PS3.10
 // 7.1), then the data set in its transfer syntax (PS3.5 7: explicit or implicit VR, either byte
 // order; sequences and items of defined or undefined length; encapsulated pixel data): every
-// element's VR one of DICOM's, every value inside the file and inside the item holding it. A
-// deflated data set is left to GDCM.
+// element's VR one of DICOM's, every value inside the file and inside the item holding it;
+// RLE-compressed pixels decode to the image's size (rle()). A deflated data set is left to GDCM.
 class StructureCheck {
  public:
   StructureCheck(const fs::path& file, const std::string& bytes) : file_(file), b_(bytes) {}
@@ -110,6 +113,7 @@ class StructureCheck {
     if (samplesPerPixel_ && *samplesPerPixel_ != 1) {
       fail(file_, "SamplesPerPixel", std::to_string(*samplesPerPixel_) + ": only single-sample (grey) images are read");
     }
+    if (syntax == "1.2.840.10008.1.2.5" && !fragments_.empty()) rle();
   }
 
  private:
@@ -184,9 +188,13 @@ class StructureCheck {
         if (delimited && e.elem == 0xe00d) return e.value;
         bad(e, "an item tag where a data element belongs");
       }
-      if (depth == 0 && e.group == 0x0028 && e.length == 2 && (e.elem == 0x0100 || e.elem == 0x0002)) {
-        (e.elem == 0x0100 ? bitsAllocated_ : samplesPerPixel_) = u16(e.value, big_);
+      if (depth == 0 && e.group == 0x0028 && e.length == 2) {
+        for (auto [elem, value] : {std::pair{0x0100u, &bitsAllocated_}, std::pair{0x0002u, &samplesPerPixel_},
+                                   std::pair{0x0010u, &rows_}, std::pair{0x0011u, &columns_}}) {
+          if (e.elem == elem) *value = u16(e.value, big_);
+        }
       }
+      if (depth == 0 && e.group == 0x0028 && e.elem == 0x0008) frames_ = numberOfFrames(e);
       if (e.length == kUndefined) {
         const bool pixels = e.group == 0x7fe0 && e.elem == 0x0010 && (e.vr == "OB" || e.vr == "OW");
         if (!pixels && e.vr != "SQ" && e.vr != "UN" && !e.vr.empty()) bad(e, "undefined length for VR " + e.vr);
@@ -215,6 +223,7 @@ class StructureCheck {
       if (it.elem != 0xe000) bad(it, "not an item");
       if (fragments) {
         if (it.length == kUndefined) bad(it, "a pixel data fragment of undefined length");
+        if (depth == 1) fragments_.push_back(b_.substr(it.value, it.length));  // the image's own pixels
         at = it.value + it.length;
       } else if (it.length == kUndefined) {
         at = dataset(it.value, end, explicitVR, depth, true);
@@ -225,10 +234,85 @@ class StructureCheck {
     }
   }
 
+  // NumberOfFrames (IS): empty is one frame.
+  unsigned numberOfFrames(const Element& e) const {
+    std::string text = b_.substr(e.value, e.length);
+    while (!text.empty() && (text.back() == ' ' || text.back() == '\0')) text.pop_back();
+    while (!text.empty() && text.front() == ' ') text.erase(0, 1);
+    if (text.empty()) return 1;
+    unsigned n = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (ec != std::errc() || end != text.data() + text.size() || n == 0) bad(e, "NumberOfFrames is not a positive integer");
+    return n;
+  }
+
+  // RLE Lossless pixel data (PS3.5 annex G), checked before GDCM decodes it: its codec asserts
+  // (so the process aborts) on a header whose segment count does not match BitsAllocated or
+  // whose first segment is not at byte 64, and on a segment that decodes to more or fewer
+  // bytes than the image's rows x columns or runs past the end of its frame. One frame is the
+  // fragments after the basic offset table, joined; several frames are a fragment each.
+  void rle() const {
+    const std::size_t plane = std::size_t(rows_.value_or(0)) * columns_.value_or(0);
+    if (plane == 0) fail(file_, "Rows/Columns", "missing or zero in an RLE-compressed image");
+    const unsigned bits = bitsAllocated_.value_or(0);
+    if (bits != 8 && bits != 16 && bits != 32) {
+      fail(file_, "BitsAllocated", std::to_string(bits) + " in an RLE-compressed image (it has 8, 16 or 32)");
+    }
+    std::vector<std::string> frames(fragments_.begin() + 1, fragments_.end());
+    if (frames_ == 1) {
+      std::string joined;
+      for (const auto& f : frames) joined += f;
+      frames.assign(1, joined);
+    } else if (frames.size() != frames_) {
+      fail(file_, "PixelData", std::to_string(frames.size()) + " RLE fragments for " + std::to_string(frames_) + " frames");
+    }
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const std::string& d = frames[f];
+      const std::string frame = frames.size() > 1 ? "frame " + std::to_string(f + 1) + ": " : "";
+      auto error = [&](const std::string& what) { fail(file_, "PixelData", "RLE " + frame + what); };
+      auto le32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        for (int k = 3; k >= 0; --k) v = v << 8 | std::uint8_t(d[at + std::size_t(k)]);
+        return v;
+      };
+      if (d.size() < 64) error("the data (" + std::to_string(d.size()) + " bytes) is shorter than its 64-byte header");
+      const std::uint32_t segments = le32(0);
+      if (segments != bits / 8) {
+        error("the header lists " + std::to_string(segments) + " segments; BitsAllocated " + std::to_string(bits) + " needs " +
+              std::to_string(bits / 8));
+      }
+      for (std::uint32_t i = 0; i < segments; ++i) {
+        const std::size_t start = le32(4 + 4 * i);
+        const std::string segment = "segment " + std::to_string(i + 1) + " ";
+        if (i == 0 && start != 64) error(segment + "starts at byte " + std::to_string(start) + ", not 64");
+        if (start >= d.size()) {
+          error(segment + "starts at byte " + std::to_string(start) + ", beyond the data's " + std::to_string(d.size()));
+        }
+        // PackBits: n in 0..127 copies n + 1 bytes, -127..-1 repeats the next byte 1 - n times.
+        std::size_t at = start, out = 0;
+        while (out < plane) {
+          if (at >= d.size()) error(segment + "ends after " + std::to_string(out) + " of its " + std::to_string(plane) + " bytes");
+          const int n = std::int8_t(d[at++]);
+          if (n == -128) continue;
+          const std::size_t taken = n >= 0 ? std::size_t(n) + 1 : 1, made = n >= 0 ? taken : std::size_t(1 - n);
+          if (at + taken > d.size()) error(segment + "runs past the end of the data");
+          at += taken;
+          out += made;
+        }
+        if (out > plane) {
+          error(segment + "decodes to " + std::to_string(out) + " bytes; rows x columns is " + std::to_string(plane));
+        }
+      }
+    }
+  }
+
   const fs::path& file_;
   const std::string& b_;
   bool big_ = false;
-  std::optional<unsigned> bitsAllocated_, samplesPerPixel_;  // (0028,0100), (0028,0002)
+  // (0028,0100), (0028,0002), (0028,0010), (0028,0011)
+  std::optional<unsigned> bitsAllocated_, samplesPerPixel_, rows_, columns_;
+  unsigned frames_ = 1;                 // (0028,0008)
+  std::vector<std::string> fragments_;  // of the image's encapsulated pixel data, the offset table first
 };
 
 // The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte

@@ -22,10 +22,10 @@ namespace fs = std::filesystem;
 class Dicom : public testing::TempDirTest {
  protected:
   // A copy of the fixture series in the test's folder, to break.
-  fs::path series(const std::string& name) {
+  fs::path series(const std::string& name, const char* fixture = "dicom_ct") {
     const fs::path to = dir_ / name;
     fs::create_directories(to);
-    for (const auto& f : fs::directory_iterator(testing::formatFixtures() / "dicom_ct")) {
+    for (const auto& f : fs::directory_iterator(testing::formatFixtures() / fixture)) {
       fs::copy_file(f.path(), to / f.path().filename());
     }
     return to;
@@ -77,7 +77,13 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
     std::size_t at;
     std::string bytes;
     const char* message;
+    const char* fixture = "dicom_ct";
   };
+  // The RLE fixture's frame header (2 segments, at bytes 64 and 72); its image is 6 x 4 pixels
+  // of 16 bits, so each segment decodes to 24 bytes. GDCM's RLE codec reads segment offsets
+  // beyond its 15-entry header when the count is larger (a segfault, found by fuzzing); on the
+  // others it says only that the pixels cannot be decoded.
+  const std::string rle("\x02\0\0\0\x40\0\0\0\x48\0\0\0", 12);
   const Broken cases[] = {
       {"bad-vr", "IM0017", std::string("\x02\x00\x03\x00UI", 6), 4, "TI",  // MediaStorageSOPInstanceUID
        "IM0017': (0002,0003): its VR (bytes 0x54 0x49) is not a DICOM value representation"},
@@ -91,9 +97,20 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
        "IM0010': BitsAllocated: 144 is not 8, 16, 32 or 64"},
       {"item-tag", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 0, std::string("\xfe\xff\x00\xe0\0\0\0\0", 8),
        "(fffe,e000): an item tag where a data element belongs"},
+      {"rle-segments", "IM0003", rle, 2, "\xf6",
+       "IM0003': PixelData: RLE the header lists 16121858 segments; BitsAllocated 16 needs 2", "dicom_ct_rle"},
+      {"rle-3-segments", "IM0003", rle, 0, "\x03", "PixelData: RLE the header lists 3 segments", "dicom_ct_rle"},
+      {"rle-first", "IM0003", rle, 4, "\x41", "PixelData: RLE segment 1 starts at byte 65, not 64", "dicom_ct_rle"},
+      {"rle-beyond", "IM0003", rle, 8, "\xff", "PixelData: RLE segment 2 starts at byte 255, beyond the data's 100",
+       "dicom_ct_rle"},
+      // Segment 1's first run (6 copies of a byte) made 128 copies.
+      {"rle-long", "IM0003", rle, 64, "\x81", "PixelData: RLE segment 1 decodes to 128 bytes; rows x columns is 24",
+       "dicom_ct_rle"},
+      // Segment 2's last run (6 literal bytes, the fragment's last) made 128 bytes.
+      {"rle-past-end", "IM0003", rle, 93, "\x7f", "PixelData: RLE segment 2 runs past the end of the data", "dicom_ct_rle"},
   };
   for (const Broken& c : cases) {
-    const fs::path folder = series(c.name);
+    const fs::path folder = series(c.name, c.fixture);
     {
       std::fstream f(folder / c.file, std::ios::in | std::ios::out | std::ios::binary);
       const std::string bytes((std::istreambuf_iterator<char>(f)), {});
