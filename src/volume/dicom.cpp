@@ -182,7 +182,9 @@ class StructureCheck {
   std::size_t dataset(std::size_t at, std::size_t end, bool explicitVR, int depth, bool delimited) {
     if (depth > 32) fail(file_, "", "sequences nested more than 32 deep");
     while (at < end) {
-      if (!delimited && depth == 0 && at + 8 > end) return end;  // a few bytes of trailing padding
+      // Up to 3 bytes of trailing padding pass (GDCM reads them as the end); from 4 on, the start
+      // of an element that must be whole (GDCM asserts on 4-7 bytes: found by fuzzing).
+      if (!delimited && depth == 0 && at + 4 > end) return end;
       const Element e = element(at, end, explicitVR, big_);
       if (e.group == 0xfffe) {
         if (delimited && e.elem == 0xe00d) return e.value;

@@ -123,6 +123,20 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
     EXPECT_NE(error.find(c.message), std::string::npos) << c.name << ": " << error;
   }
 
+  // Bytes after the last element: up to 3 pass, from 4 on they start an element that must be
+  // whole (GDCM aborts on 4 to 7 of them; found by fuzzing).
+  for (int extra : {3, 4, 7}) {
+    const fs::path folder = series("trailing-" + std::to_string(extra));
+    std::ofstream(folder / "IM0010", std::ios::app | std::ios::binary) << std::string(std::size_t(extra), '\0');
+    if (extra == 3) {
+      EXPECT_EQ(readVolume(folder)->grid().size[2], 5);
+    } else {
+      const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
+      EXPECT_NE(error.find("IM0010': the data ends inside the header of an element at byte 984"), std::string::npos)
+          << extra << ": " << error;
+    }
+  }
+
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
   EXPECT_NE(testing::fileErrorOf([&] { readVolume(dir_ / "empty"); }).find("no DICOM images among its 1 files"), std::string::npos);
