@@ -19,6 +19,9 @@
 
 #ifdef SMURF_HAVE_GDCM
 #include <gdcmAttribute.h>
+#include <gdcmDict.h>
+#include <gdcmDicts.h>
+#include <gdcmGlobal.h>
 #include <gdcmImageReader.h>
 #include <gdcmReader.h>
 #include <gdcmPixelFormat.h>
@@ -190,6 +193,7 @@ class StructureCheck {
         if (delimited && e.elem == 0xe00d) return e.value;
         bad(e, "an item tag where a data element belongs");
       }
+      if (depth == 0 && !e.vr.empty()) dictionaryVr(e);
       if (depth == 0 && e.group == 0x0028 && e.length == 2) {
         for (auto [elem, value] : {std::pair{0x0100u, &bitsAllocated_}, std::pair{0x0002u, &samplesPerPixel_},
                                    std::pair{0x0010u, &rows_}, std::pair{0x0011u, &columns_}}) {
@@ -234,6 +238,19 @@ class StructureCheck {
         at = it.value + it.length;
       }
     }
+  }
+
+  // The element's VR against the dictionary's for the groups GDCM reads while it makes the
+  // image (file meta, identification, acquisition, relationship, image pixel, pixel data):
+  // GDCM asserts when one of those it reads has another VR (a RescaleIntercept of VR DA,
+  // found by fuzzing). UN and the dictionary's alternatives (US or SS, OB or OW) pass.
+  void dictionaryVr(const Element& e) const {
+    static const std::set<unsigned> groups = {0x0002, 0x0008, 0x0018, 0x0020, 0x0028, 0x7fe0};
+    if (!groups.count(e.group)) return;
+    const gdcm::DictEntry& entry = gdcm::Global::GetInstance().GetDicts().GetDictEntry(gdcm::Tag(e.group, e.elem));
+    const gdcm::VR expected = entry.GetVR();
+    if (expected == gdcm::VR::INVALID || expected.Compatible(gdcm::VR::GetVRType(e.vr.c_str()))) return;
+    bad(e, std::string(entry.GetName()) + " has VR " + e.vr + " where DICOM has " + gdcm::VR::GetVRString(expected));
   }
 
   // NumberOfFrames (IS): empty is one frame.

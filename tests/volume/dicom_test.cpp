@@ -97,6 +97,9 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
        "IM0010': BitsAllocated: 144 is not 8, 16, 32 or 64"},
       {"item-tag", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 0, std::string("\xfe\xff\x00\xe0\0\0\0\0", 8),
        "(fffe,e000): an item tag where a data element belongs"},
+      // A RescaleIntercept whose VR is not DS (GDCM asserts reading it; found by fuzzing).
+      {"vr", "IM0024", std::string("\x28\x00\x52\x10" "DS", 6), 4, "DA",
+       "IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"},
       {"rle-segments", "IM0003", rle, 2, "\xf6",
        "IM0003': PixelData: RLE the header lists 16121858 segments; BitsAllocated 16 needs 2", "dicom_ct_rle"},
       {"rle-3-segments", "IM0003", rle, 0, "\x03", "PixelData: RLE the header lists 3 segments", "dicom_ct_rle"},
