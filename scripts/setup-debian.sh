@@ -8,6 +8,7 @@ packages=(
   libglm-dev libeigen3-dev libtbb-dev libcli11-dev
   libopenmesh-dev libembree-dev libopenimageio-dev zlib1g-dev libexpat1-dev
   libgdcm-dev  # DICOM series (optional at build time)
+  libopenvdb-dev libboost-dev  # OpenVDB grids (optional at build time; its headers need boost's)
   nlohmann-json3-dev libgtest-dev libbenchmark-dev
   librsvg2-bin  # rsvg-convert: the line-art tests render the SVG they write
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests

@@ -34,7 +34,7 @@ smurf_component(core
   PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
-  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/vdb.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
   PUBLIC smurf::core PRIVATE ZLIB::ZLIB TBB::tbb)
 # DICOM series through GDCM (Debian libgdcm-dev), when it is installed: optional at build
@@ -47,6 +47,22 @@ if(GDCM_FOUND AND TARGET gdcmMSFF)
   message(STATUS "smurf: DICOM series through GDCM ${GDCM_VERSION}")
 else()
   message(STATUS "smurf: GDCM not found; DICOM series cannot be read (Debian: libgdcm-dev)")
+endif()
+# OpenVDB grids (Debian libopenvdb-dev, which ships no CMake config; its headers need boost's
+# and it links Imath), when installed: optional at build time (readVdb says how to get it
+# otherwise); the setup script installs it. Only volume/vdb.cpp includes its headers.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_path(BOOST_CONVERSION_DIR boost/numeric/conversion/conversion_traits.hpp)
+find_library(OPENVDB_LIBRARY openvdb)
+find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath)
+if(OPENVDB_INCLUDE_DIR AND BOOST_CONVERSION_DIR AND OPENVDB_LIBRARY AND IMATH_LIBRARY)
+  set_source_files_properties(volume/vdb.cpp PROPERTIES COMPILE_DEFINITIONS SMURF_HAVE_OPENVDB)
+  target_include_directories(smurf_volume SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(smurf_volume PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY})
+  set(SMURF_HAVE_OPENVDB ON PARENT_SCOPE)
+  message(STATUS "smurf: OpenVDB grids through ${OPENVDB_LIBRARY}")
+else()
+  message(STATUS "smurf: OpenVDB not found; .vdb grids cannot be read (Debian: libopenvdb-dev)")
 endif()
 # mesh: triangle meshes, Embree ray casting, mesh curvature.
 smurf_component(mesh

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
+#include <array>
 #include <limits>
+#include <string>
+#include <unordered_set>
 
 #include "../core/plane_curve.h"
 #include "../math/implicit_solver.h"
@@ -16,9 +18,30 @@
 #include "smurf/core/error.h"
 
 namespace smurf {
+
+namespace detail {
+
+// IsoSmurf's blocks of a sparse volume: those whose cells may reconstruct the iso-value, and
+// groups of kMacro^3 of them (any active), each a set of block indices.
+struct SparseBlocks {
+  struct Hash {
+    std::size_t operator()(const std::array<int, 3>& b) const {
+      return std::size_t(b[0]) * 73856093u ^ std::size_t(b[1]) * 19349663u ^ std::size_t(b[2]) * 83492791u;
+    }
+  };
+  std::unordered_set<std::array<int, 3>, Hash> blocks, groups;
+  std::size_t candidates = 0;     // blocks that read more than one value
+  std::array<int, 3> lo{}, hi{};  // the candidates' box, in blocks
+};
+
+}  // namespace detail
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Blocks per side of a group, the traversal's coarsest level: a ray crosses empty space a
+// group at a time.
+constexpr int kMacro = 8;
 
 // Amanatides-Woo traversal of cells of size `cellSize` (index units) along an index-space
 // ray, with the cell index clamped to [lo, hi] per axis.
@@ -100,6 +123,11 @@ VoxelCache& voxelCache(bool perThread, VoxelCache& local) {
 
 }  // namespace
 
+IsoOrientation naturalOrientation(const ScalVolData& volume) {
+  const SparseScalVolData* sparse = volume.asSparse();
+  return sparse && sparse->levelSet() ? IsoOrientation::LevelSet : IsoOrientation::Density;
+}
+
 std::string_view isoOrientationName(IsoOrientation orientation) {
   return orientation == IsoOrientation::LevelSet ? "level-set" : "density";
 }
@@ -135,6 +163,32 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
                                                          who);
     return;
   }
+  const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
+                                                                             : options_.kernel;
+  if (const SparseScalVolData* sparse = volume_->asSparse()) {
+    if (kernel == Kernel::BSplineInterpolating) {
+      throw InvalidArgument(who + ": the interpolating B-spline needs a dense grid's prefilter; a sparse (OpenVDB) grid "
+                                  "takes trilinear, catmull-rom or bspline");
+    }
+    // The blocks that read more than one value, flagged by their ranges; every other block
+    // reads one tile's value or the background: no crossing.
+    auto b = std::make_unique<detail::SparseBlocks>();
+    const auto& ranges = sparse->blockRanges(kernel);
+    b->candidates = ranges.size();
+    b->lo = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
+    b->hi = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
+    for (const auto& r : ranges) {
+      for (int a = 0; a < 3; ++a) {
+        b->lo[a] = std::min(b->lo[a], r.block[a]);
+        b->hi[a] = std::max(b->hi[a], r.block[a]);
+      }
+      if (!rangeHolds(r.min, r.max, iso_, kernel)) continue;
+      b->blocks.insert(r.block);
+      b->groups.insert({r.block[0] >> 3, r.block[1] >> 3, r.block[2] >> 3});
+    }
+    sparseBlocks_ = std::move(b);
+    return;
+  }
   // Min/max of the coefficients each block of cells reads (the kernel's support reaches
   // radius - 1 samples beyond the cells), turned into a flag: may the block hold the surface?
   const Grid& g = sampled_->grid();
@@ -143,8 +197,6 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
   clipBox_ = aligned_ ? g.bounds() : Bounds{Vec3(0.0), Vec3(g.size[0] - 1, g.size[1] - 1, g.size[2] - 1)};
   const int B = options_.blockSize;
   for (int a = 0; a < 3; ++a) blocks_[a] = (g.size[a] - 2) / B + 1;
-  const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
-                                                                             : options_.kernel;
   // The volume's shared min/max table (one for all iso-values of this volume and kernel).
   const auto& ranges = sampled_->blockRanges(kernel, B);
   active_.assign(ranges.size(), 0);
@@ -167,6 +219,9 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
 IsoSmurf::~IsoSmurf() = default;
 
 double IsoSmurf::activeBlockFraction() const {
+  if (sparseBlocks_) {  // of the blocks that read more than one value (the others are skipped too)
+    return sparseBlocks_->candidates ? double(sparseBlocks_->blocks.size()) / double(sparseBlocks_->candidates) : 0.0;
+  }
   if (active_.empty()) return 1.0;  // analytic data: nothing is skipped
   return double(std::count(active_.begin(), active_.end(), 1)) / double(active_.size());
 }
@@ -185,19 +240,78 @@ std::optional<Hit> IsoSmurf::intersectFirst(const Ray& ray) const {
   return hits.front();
 }
 
-void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const {
-  if (analytic_) {
-    analytic_->isolate(ray, firstOnly, out);
-    return;
+namespace {
+
+// A sampled field as the traversal reads it (castCells): the ray in index space, clipped;
+// blocks of `block` cells per side and groups of kMacro^3 blocks, each with a flag; the 8
+// corners of a cell, a cell's coefficient range and the reconstructed value.
+struct DenseCells {
+  const SampledScalVolData& v;
+  const Grid& g;
+  bool aligned;
+  const glm::dmat3& toIndex;
+  const Bounds& clipBox;
+  int block;
+  std::array<int, 3> blocks, macros;
+  const std::vector<std::uint8_t>& active;
+  const std::vector<std::uint8_t>& macroActive;
+
+  std::optional<std::pair<double, double>> clip(const Ray& ray, Vec3& o, Vec3& d) const {
+    o = aligned ? (ray.origin - g.origin) / g.spacing : toIndex * (ray.origin - g.origin);
+    d = aligned ? ray.direction / g.spacing : toIndex * ray.direction;
+    return clipBox.clip(aligned ? ray : Ray{o, d, ray.tMin, ray.tMax});
   }
-  // The ray in index space (t unchanged: the grid's map is affine), clipped to the grid.
-  const Grid& g = sampled_->grid();
-  const Vec3 o = aligned_ ? (ray.origin - g.origin) / g.spacing : indexFromWorld_ * (ray.origin - g.origin);
-  const Vec3 d = aligned_ ? ray.direction / g.spacing : indexFromWorld_ * ray.direction;
-  const auto range = clipBox_.clip(aligned_ ? ray : Ray{o, d, ray.tMin, ray.tMax});
+  int blockMin(int) const { return 0; }
+  int blockMax(int a) const { return blocks[a] - 1; }
+  int cellMax(int a) const { return g.size[a] - 2; }
+  bool macroOn(const int (&m)[3]) const { return macroActive[(std::size_t(m[2]) * macros[1] + m[1]) * macros[0] + m[0]] != 0; }
+  bool blockOn(const int (&b)[3]) const { return active[(std::size_t(b[2]) * blocks[1] + b[1]) * blocks[0] + b[0]] != 0; }
+  void corners(const int (&c)[3], float (&c8)[8]) const {
+    const std::size_t sy = g.size[0], sz = std::size_t(g.size[0]) * g.size[1];
+    const float* s = &v.samples()[g.index(c[0], c[1], c[2])];
+    const float all[8] = {s[0], s[1], s[sy], s[sy + 1], s[sz], s[sz + 1], s[sz + sy], s[sz + sy + 1]};
+    std::copy(all, all + 8, c8);
+  }
+  std::pair<double, double> cellRange(const int (&c)[3], Kernel k, VoxelCache& cache) const { return v.cellRange(c, k, cache); }
+  double value(const Vec3& p, Kernel k, VoxelCache& cache) const { return v.value(p, k, cache); }
+};
+
+struct SparseCells {
+  static constexpr int block = SparseScalVolData::kBlock;
+  const SparseScalVolData& v;
+  const detail::SparseBlocks& b;
+  bool skipping;  // IsoOptions::emptySpaceSkipping
+
+  std::optional<std::pair<double, double>> clip(const Ray& ray, Vec3& o, Vec3& d) const {
+    if (b.candidates == 0) return std::nullopt;  // one value everywhere: no surface
+    o = v.indexFromWorld() * (ray.origin - v.origin());
+    d = v.indexFromWorld() * ray.direction;
+    const int B = SparseScalVolData::kBlock;
+    const Bounds box{Vec3(b.lo[0] * B, b.lo[1] * B, b.lo[2] * B), Vec3((b.hi[0] + 1) * B, (b.hi[1] + 1) * B, (b.hi[2] + 1) * B)};
+    return box.clip(Ray{o, d, ray.tMin, ray.tMax});
+  }
+  int blockMin(int a) const { return b.lo[a]; }
+  int blockMax(int a) const { return b.hi[a]; }
+  int cellMax(int) const { return std::numeric_limits<int>::max(); }
+  bool macroOn(const int (&m)[3]) const { return !skipping || b.groups.count({m[0], m[1], m[2]}) != 0; }
+  bool blockOn(const int (&c)[3]) const { return !skipping || b.blocks.count({c[0], c[1], c[2]}) != 0; }
+  void corners(const int (&c)[3], float (&c8)[8]) const { v.cellCorners(c, c8); }
+  std::pair<double, double> cellRange(const int (&c)[3], Kernel k, VoxelCache& cache) const { return v.cellRange(c, k, cache); }
+  double value(const Vec3& p, Kernel k, VoxelCache& cache) const { return v.value(p, k, cache); }
+};
+
+// Every crossing of `iso` along the ray through the cells (the first only with `firstOnly`),
+// in order: three levels of traversal (groups of blocks, skipped whole where none of their
+// blocks is active; the blocks of an active group; the cells of an active block), then
+// IsoOptions::method inside each cell.
+template <class Cells>
+void castCells(const Cells& cells, const Ray& ray, bool firstOnly, std::vector<Hit>& out, double iso_,
+               const IsoOptions& options_) {
+  Vec3 o, d;
+  const auto range = cells.clip(ray, o, d);
   if (!range) return;
   const double t0 = range->first, t1 = range->second;
-  const int B = options_.blockSize;
+  const int B = cells.block;
   const bool exactTrilinear = options_.method == IsoMethod::Exact && options_.kernel == Kernel::Trilinear;
   const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
                                                                              : options_.kernel;
@@ -215,7 +329,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   bool havePrev = false;
   auto sampleSegment = [&](double ta, double tb) {
     auto f = [&](double t) {
-      return sampled_->value(ray.at(t), kernel, voxelCache(options_.voxelCache, local)) - iso_;
+      return cells.value(ray.at(t), kernel, voxelCache(options_.voxelCache, local)) - iso_;
     };
     if (!havePrev || tPrev != ta) {
       tPrev = ta;
@@ -245,7 +359,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   auto sampleCell = [&](const int (&c)[3], double tc0, double tc1) {
     if (tc1 <= tc0) return false;
     if (options_.emptySpaceSkipping) {
-      const auto [mn, mx] = sampled_->cellRange(c, kernel, voxelCache(options_.voxelCache, local));
+      const auto [mn, mx] = cells.cellRange(c, kernel, voxelCache(options_.voxelCache, local));
       if (!rangeHolds(mn, mx, iso_, kernel)) {
         havePrev = false;  // no crossing in here; the next cell evaluates its entry afresh
         return false;
@@ -258,16 +372,14 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
   // (Marmitt et al. 2004), split at the roots of its derivative. `positive` carries the
   // sign at the cell entry from the previous cell so that a crossing on a shared face is
   // found exactly once.
-  const auto& S = sampled_->samples();
-  const std::size_t sy = g.size[0], sz = std::size_t(g.size[0]) * g.size[1];
   std::optional<bool> positive;
   double tCarry = -kInf;
   auto cellRoots = [&](const int (&c)[3], double tc0, double tc1) {
     if (tc1 <= tc0) return false;
-    const float* s = &S[g.index(c[0], c[1], c[2])];
+    float s[8];  // the corners, x fastest
+    cells.corners(c, s);
     {  // A trilinear cell stays within its corner values: most cells need no cubic at all.
-      const float c8[8] = {s[0], s[1], s[sy], s[sy + 1], s[sz], s[sz + 1], s[sz + sy], s[sz + sy + 1]};
-      const float mn = *std::min_element(c8, c8 + 8), mx = *std::max_element(c8, c8 + 8);
+      const float mn = *std::min_element(s, s + 8), mx = *std::max_element(s, s + 8);
       if (mn > iso_ || mx < iso_) {
         positive = mn > iso_;
         tCarry = tc1;
@@ -277,9 +389,8 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     const double u0 = o.x + tc0 * d.x - c[0], v0 = o.y + tc0 * d.y - c[1], w0 = o.z + tc0 * d.z - c[2];
     // Along x: four lines l0 + l1 s.
     double l0[4], l1[4];
-    const std::size_t off[4] = {0, sy, sz, sy + sz};
     for (int q = 0; q < 4; ++q) {
-      const double a = s[off[q]], b = s[off[q] + 1];
+      const double a = s[2 * q], b = s[2 * q + 1];
       l0[q] = a + (b - a) * u0;
       l1[q] = (b - a) * d.x;
     }
@@ -332,38 +443,37 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     return false;
   };
 
-  // Three levels: groups of blocks (skipped whole where none of their blocks is active), the
-  // blocks of an active group, the cells of an active block.
-  const int zero[3] = {0, 0, 0};
-  const int lastMacro[3] = {macros_[0] - 1, macros_[1] - 1, macros_[2] - 1};
-  Dda macros(o, d, t0, double(B) * kMacro, zero, lastMacro);
+  const int lastMacro[3] = {cells.blockMax(0) >> 3, cells.blockMax(1) >> 3, cells.blockMax(2) >> 3};
+  const int firstMacro[3] = {cells.blockMin(0) >> 3, cells.blockMin(1) >> 3, cells.blockMin(2) >> 3};
+  static_assert(kMacro == 8, "groups are found by shifting block indices");
+  Dda macros(o, d, t0, double(B) * kMacro, firstMacro, lastMacro);
   double tm = t0;
   while (tm < t1) {
     const double tmEnd = std::min(macros.exit(), t1);
     const int(&m)[3] = macros.cell;
-    if (tmEnd > tm && macroActive_[(std::size_t(m[2]) * macros_[1] + m[1]) * macros_[0] + m[0]]) {
+    if (tmEnd > tm && cells.macroOn(m)) {
       int blo[3], bhi[3];
       for (int a = 0; a < 3; ++a) {
-        blo[a] = m[a] * kMacro;
-        bhi[a] = std::min(blo[a] + kMacro, blocks_[a]) - 1;
+        blo[a] = std::max(m[a] * kMacro, cells.blockMin(a));
+        bhi[a] = std::min(m[a] * kMacro + kMacro - 1, cells.blockMax(a));
       }
       Dda blocks(o, d, tm, double(B), blo, bhi);
       double ta = tm;
       while (ta < tmEnd) {
         const double tb = std::min(blocks.exit(), tmEnd);
-        if (tb > ta && blockActive(blocks.cell[0], blocks.cell[1], blocks.cell[2])) {
+        if (tb > ta && cells.blockOn(blocks.cell)) {
           int lo[3], hi[3];
           for (int a = 0; a < 3; ++a) {
             lo[a] = blocks.cell[a] * B;
-            hi[a] = std::min(lo[a] + B, g.size[a] - 1) - 1;
+            hi[a] = std::min(lo[a] + B - 1, cells.cellMax(a));
           }
-          Dda cells(o, d, ta, 1.0, lo, hi);
+          Dda cellWalk(o, d, ta, 1.0, lo, hi);
           double tc = ta;
           while (tc < tb) {
-            const double te = std::min(cells.exit(), tb);
-            if (exactTrilinear ? cellRoots(cells.cell, tc, te) : sampleCell(cells.cell, tc, te)) return;
+            const double te = std::min(cellWalk.exit(), tb);
+            if (exactTrilinear ? cellRoots(cellWalk.cell, tc, te) : sampleCell(cellWalk.cell, tc, te)) return;
             tc = te;
-            if (!cells.advance()) break;
+            if (!cellWalk.advance()) break;
           }
         }
         ta = tb;
@@ -373,6 +483,23 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     tm = tmEnd;
     if (!macros.advance()) break;
   }
+}
+
+}  // namespace
+
+void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const {
+  if (analytic_) {
+    analytic_->isolate(ray, firstOnly, out);
+    return;
+  }
+  if (sparseBlocks_) {
+    castCells(SparseCells{*volume_->asSparse(), *sparseBlocks_, options_.emptySpaceSkipping}, ray, firstOnly, out, iso_,
+              options_);
+    return;
+  }
+  castCells(DenseCells{*sampled_, sampled_->grid(), aligned_, indexFromWorld_, clipBox_, options_.blockSize, blocks_, macros_,
+                       active_, macroActive_},
+            ray, firstOnly, out, iso_, options_);
 }
 
 double IsoSmurf::value(const Vec3& x) const {

@@ -362,25 +362,36 @@ std::shared_ptr<SampledScalVolData> readVtkScalars(const fs::path& path, const s
   return makeVolume(path, a.grid, std::move(a.values));
 }
 
+namespace {
+// The extension that names a volume's format, lower case, a trailing .gz left out.
+std::string volumeExtension(const fs::path& path) {
+  std::string name = lower(path.filename().string());
+  if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
+  return lower(fs::path(name).extension().string());
+}
+}  // namespace
+
 std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return readDicomSeries(path);
-  std::string name = lower(path.filename().string());
-  if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
-  const std::string ext = lower(fs::path(name).extension().string());
+  const std::string ext = volumeExtension(path);
   if (ext == ".nrrd" || ext == ".nhdr") return readNrrd(path);
   if (ext == ".nii" || ext == ".hdr" || ext == ".img") return readNifti(path);
   if (ext == ".mha" || ext == ".mhd") return readMetaImage(path);
   if (ext == ".vtk") return readVtkScalars(path);
   if (ext == ".vti") return readVtiScalars(path);
+  if (ext == ".vdb") fail(path, "", "an OpenVDB grid stays sparse: read it with readScalarField or readVdb");
   fail(path, "", "unknown volume format '" + ext +
-                     "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd, .vtk or .vti; raw files need an explicit format)");
+                     "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd, .vtk, .vti or .vdb; raw files need an explicit format)");
+}
+
+std::shared_ptr<ScalVolData> readScalarField(const fs::path& path) {
+  if (volumeExtension(path) == ".vdb") return readVdb(path);
+  return readVolume(path);
 }
 
 void writeVolume(const SampledScalVolData& volume, const fs::path& path) {
-  std::string name = lower(path.filename().string());
-  if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
-  const std::string ext = lower(fs::path(name).extension().string());
+  const std::string ext = volumeExtension(path);
   if (ext == ".nrrd") return writeNrrd(volume, path);
   if (ext == ".nii") return writeNifti(volume, path);
   if (ext == ".mha") return writeMetaImage(volume, path, true);

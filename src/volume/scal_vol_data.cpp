@@ -13,9 +13,16 @@
 #include "../core/parallel_chunks.h"
 #include "../core/reader_util.h"
 #include "../math/implicit_solver.h"
+#include "kernel_sums.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
+
+using detail::IndexSample;
+using detail::kernelSample;
+using detail::kernelValue;
+using detail::nextVolumeId;
+using detail::worldSample;
 
 void Grid::validate(const std::string& what) const {
   for (int a = 0; a < 3; ++a) {
@@ -82,71 +89,6 @@ const char* kernelName(Kernel k) {
 }
 
 namespace {
-
-// Weights of the 1D kernel for taps at offsets -1, 0, 1, 2 from the cell's lower sample, at
-// fraction t in [0, 1].
-void valueWeights(Kernel k, double t, double w[4]) {
-  const double t2 = t * t, t3 = t2 * t;
-  switch (k) {
-    case Kernel::Trilinear:
-      w[0] = 0; w[1] = 1 - t; w[2] = t; w[3] = 0;
-      return;
-    case Kernel::CatmullRom:
-      w[0] = 0.5 * (-t3 + 2 * t2 - t);
-      w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
-      w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
-      w[3] = 0.5 * (t3 - t2);
-      return;
-    case Kernel::BSpline:
-    case Kernel::BSplineInterpolating: {
-      const double s = 1 - t;
-      w[0] = s * s * s / 6;
-      w[1] = (3 * t3 - 6 * t2 + 4) / 6;
-      w[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6;
-      w[3] = t3 / 6;
-      return;
-    }
-  }
-}
-
-// First and second derivatives of those weights with respect to t.
-void derivativeWeights(Kernel k, double t, double d[4], double dd[4]) {
-  const double t2 = t * t;
-  switch (k) {
-    case Kernel::Trilinear:
-      d[0] = 0; d[1] = -1; d[2] = 1; d[3] = 0;
-      dd[0] = dd[1] = dd[2] = dd[3] = 0;
-      return;
-    case Kernel::CatmullRom:
-      d[0] = 0.5 * (-3 * t2 + 4 * t - 1);
-      d[1] = 0.5 * (9 * t2 - 10 * t);
-      d[2] = 0.5 * (-9 * t2 + 8 * t + 1);
-      d[3] = 0.5 * (3 * t2 - 2 * t);
-      dd[0] = 0.5 * (-6 * t + 4);
-      dd[1] = 0.5 * (18 * t - 10);
-      dd[2] = 0.5 * (-18 * t + 8);
-      dd[3] = 0.5 * (6 * t - 2);
-      return;
-    case Kernel::BSpline:
-    case Kernel::BSplineInterpolating: {
-      const double s = 1 - t;
-      d[0] = -0.5 * s * s;
-      d[1] = 0.5 * (3 * t2 - 4 * t);
-      d[2] = 0.5 * (-3 * t2 + 2 * t + 1);
-      d[3] = 0.5 * t2;
-      dd[0] = s;
-      dd[1] = 3 * t - 2;
-      dd[2] = -3 * t + 1;
-      dd[3] = t;
-      return;
-    }
-  }
-}
-
-std::uint64_t nextVolumeId() {
-  static std::atomic<std::uint64_t> counter{0};
-  return ++counter;
-}
 
 // The cell holding a continuous index (clamped to the grid: outside, the border cell) and the
 // position inside it, in [0, 1] per axis.
@@ -434,70 +376,21 @@ std::pair<double, double> SampledScalVolData::cellRange(const int (&cell)[3], Ke
 FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   const Vec3 idx = indexOf(world);
   int base[3];
-  double frac[3], w[3][4], d[3][4], dd[3][4];
+  double frac[3];
   locateCell(grid_, idx, base, frac);
-  for (int a = 0; a < 3; ++a) {
-    valueWeights(kernel, frac[a], w[a]);
-    derivativeWeights(kernel, frac[a], d[a], dd[a]);
-  }
-  const double* n = neighbourhood(base, kernel, cache);
-  const int r = kernelRadius(kernel);
-  const int lo = 2 - r, hi = 2 + r;
-  // Separable accumulation: along x, then y, then z (10 sums for value, gradient, Hessian).
-  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hxy = 0, hyy = 0, hxz = 0, hyz = 0, hzz = 0;
-  for (int kk = lo; kk < hi; ++kk) {
-    double yv = 0, ydx = 0, ydy = 0, yddx = 0, ydxdy = 0, yddy = 0;
-    for (int jj = lo; jj < hi; ++jj) {
-      double xv = 0, xd = 0, xdd = 0;
-      for (int ii = lo; ii < hi; ++ii) {
-        const double s = n[16 * kk + 4 * jj + ii];
-        xv += w[0][ii] * s;
-        xd += d[0][ii] * s;
-        xdd += dd[0][ii] * s;
-      }
-      yv += w[1][jj] * xv;
-      ydx += w[1][jj] * xd;
-      ydy += d[1][jj] * xv;
-      yddx += w[1][jj] * xdd;
-      ydxdy += d[1][jj] * xd;
-      yddy += dd[1][jj] * xv;
-    }
-    v += w[2][kk] * yv;
-    gx += w[2][kk] * ydx;
-    gy += w[2][kk] * ydy;
-    gz += d[2][kk] * yv;
-    hxx += w[2][kk] * yddx;
-    hxy += w[2][kk] * ydxdy;
-    hyy += w[2][kk] * yddy;
-    hxz += d[2][kk] * ydx;
-    hyz += d[2][kk] * ydy;
-    hzz += dd[2][kk] * yv;
-  }
+  const IndexSample s = kernelSample(neighbourhood(base, kernel, cache), kernel, frac);
   // Outside the grid (clamped) the field is constant along the clamped axes.
   bool inside[3];
   for (int a = 0; a < 3; ++a) inside[a] = idx[a] >= 0.0 && idx[a] <= grid_.size[a] - 1;
+  if (!aligned_) return worldSample(s, inside, toIndex_);
   const Vec3& h = grid_.spacing;
   FieldSample f;
-  f.value = v;
-  const double Hm[3][3] = {{hxx, hxy, hxz}, {hxy, hyy, hyz}, {hxz, hyz, hzz}};
-  if (aligned_) {
-    f.gradient = Vec3(inside[0] ? gx / h.x : 0.0, inside[1] ? gy / h.y : 0.0,
-                      inside[2] ? gz / h.z : 0.0);
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b < 3; ++b) {
-        f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
-      }
-    }
-    return f;
-  }
-  // An oriented grid: the index-space derivatives through the world-to-index matrix M.
-  glm::dmat3 Hi(0.0);
+  f.value = s.v;
+  const double Hm[3][3] = {{s.hxx, s.hxy, s.hxz}, {s.hxy, s.hyy, s.hyz}, {s.hxz, s.hyz, s.hzz}};
+  f.gradient = Vec3(inside[0] ? s.gx / h.x : 0.0, inside[1] ? s.gy / h.y : 0.0, inside[2] ? s.gz / h.z : 0.0);
   for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) Hi[b][a] = inside[a] && inside[b] ? Hm[a][b] : 0.0;
+    for (int b = 0; b < 3; ++b) f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
   }
-  f.gradient = worldGradient(Vec3(inside[0] ? gx : 0.0, inside[1] ? gy : 0.0, inside[2] ? gz : 0.0));
-  const glm::dmat3 Hw = glm::transpose(toIndex_) * Hi * toIndex_;
-  for (int a = 0; a < 3; ++a) f.hessian[a] = Vec3(Hw[0][a], Hw[1][a], Hw[2][a]);  // row a
   return f;
 }
 
@@ -516,21 +409,7 @@ double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& c
     const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
     return c0 + t[2] * (c1 - c0);
   }
-  // Cubic kernels: the value sums of evaluate(), in the same order (identical results).
-  double w[3][4];
-  for (int a = 0; a < 3; ++a) valueWeights(kernel, frac[a], w[a]);
-  const double* n = neighbourhood(base, kernel, cache);
-  double v = 0;
-  for (int kk = 0; kk < 4; ++kk) {
-    double yv = 0;
-    for (int jj = 0; jj < 4; ++jj) {
-      const double* row = n + 16 * kk + 4 * jj;
-      const double xv = ((w[0][0] * row[0] + w[0][1] * row[1]) + w[0][2] * row[2]) + w[0][3] * row[3];
-      yv += w[1][jj] * xv;
-    }
-    v += w[2][kk] * yv;
-  }
-  return v;
+  return kernelValue(neighbourhood(base, kernel, cache), kernel, frac);
 }
 
 Vec3 SampledScalVolData::centralDifferenceGradient(const Vec3& world) const {
@@ -612,5 +491,87 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
   slot = std::move(table);
   return *slot;
 }
+
+// --- the kernels' sums, shared with SparseScalVolData ------------------------------------
+
+namespace detail {
+
+std::uint64_t nextVolumeId() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
+IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]) {
+  double w[3][4], d[3][4], dd[3][4];
+  for (int a = 0; a < 3; ++a) {
+    valueWeights(kernel, frac[a], w[a]);
+    derivativeWeights(kernel, frac[a], d[a], dd[a]);
+  }
+  const int r = kernelRadius(kernel);
+  const int lo = 2 - r, hi = 2 + r;
+  // Separable accumulation: along x, then y, then z (10 sums for value, gradient, Hessian).
+  IndexSample s{};
+  for (int kk = lo; kk < hi; ++kk) {
+    double yv = 0, ydx = 0, ydy = 0, yddx = 0, ydxdy = 0, yddy = 0;
+    for (int jj = lo; jj < hi; ++jj) {
+      double xv = 0, xd = 0, xdd = 0;
+      for (int ii = lo; ii < hi; ++ii) {
+        const double c = n[16 * kk + 4 * jj + ii];
+        xv += w[0][ii] * c;
+        xd += d[0][ii] * c;
+        xdd += dd[0][ii] * c;
+      }
+      yv += w[1][jj] * xv;
+      ydx += w[1][jj] * xd;
+      ydy += d[1][jj] * xv;
+      yddx += w[1][jj] * xdd;
+      ydxdy += d[1][jj] * xd;
+      yddy += dd[1][jj] * xv;
+    }
+    s.v += w[2][kk] * yv;
+    s.gx += w[2][kk] * ydx;
+    s.gy += w[2][kk] * ydy;
+    s.gz += d[2][kk] * yv;
+    s.hxx += w[2][kk] * yddx;
+    s.hxy += w[2][kk] * ydxdy;
+    s.hyy += w[2][kk] * yddy;
+    s.hxz += d[2][kk] * ydx;
+    s.hyz += d[2][kk] * ydy;
+    s.hzz += dd[2][kk] * yv;
+  }
+  return s;
+}
+
+double kernelValue(const double* n, Kernel kernel, const double (&frac)[3]) {
+  double w[3][4];
+  for (int a = 0; a < 3; ++a) valueWeights(kernel, frac[a], w[a]);
+  double v = 0;
+  for (int kk = 0; kk < 4; ++kk) {
+    double yv = 0;
+    for (int jj = 0; jj < 4; ++jj) {
+      const double* row = n + 16 * kk + 4 * jj;
+      const double xv = ((w[0][0] * row[0] + w[0][1] * row[1]) + w[0][2] * row[2]) + w[0][3] * row[3];
+      yv += w[1][jj] * xv;
+    }
+    v += w[2][kk] * yv;
+  }
+  return v;
+}
+
+FieldSample worldSample(const IndexSample& s, const bool (&inside)[3], const glm::dmat3& toIndex) {
+  const double Hm[3][3] = {{s.hxx, s.hxy, s.hxz}, {s.hxy, s.hyy, s.hyz}, {s.hxz, s.hyz, s.hzz}};
+  glm::dmat3 Hi(0.0);
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) Hi[b][a] = inside[a] && inside[b] ? Hm[a][b] : 0.0;
+  }
+  FieldSample f;
+  f.value = s.v;
+  f.gradient = glm::transpose(toIndex) * Vec3(inside[0] ? s.gx : 0.0, inside[1] ? s.gy : 0.0, inside[2] ? s.gz : 0.0);
+  const glm::dmat3 Hw = glm::transpose(toIndex) * Hi * toIndex;
+  for (int a = 0; a < 3; ++a) f.hessian[a] = Vec3(Hw[0][a], Hw[1][a], Hw[2][a]);  // row a
+  return f;
+}
+
+}  // namespace detail
 
 }  // namespace smurf

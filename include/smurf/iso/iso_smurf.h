@@ -11,6 +11,10 @@
 
 namespace smurf {
 
+namespace detail {
+struct SparseBlocks;
+}
+
 /// How hits are found along a ray.
 enum class IsoMethod {
   /// Trilinear kernel: the exact cubic along the ray in every cell (Marmitt et al. 2004),
@@ -42,6 +46,11 @@ enum class IsoOrientation {
   /// grad f / |grad f| (the convention of implicit surfaces and of levelSetGeometry).
   LevelSet,
 };
+
+/// The orientation a field's own description gives: LevelSet for an OpenVDB grid of class
+/// level set (SparseScalVolData::levelSet), Density for everything else. The tool and scene
+/// files use it when no orientation is given.
+IsoOrientation naturalOrientation(const ScalVolData& volume);
 
 /// "density" or "level-set".
 std::string_view isoOrientationName(IsoOrientation orientation);
@@ -136,12 +145,12 @@ class IsoSmurf : public Smurf {
   IsoOptions options_;
   std::array<int, 3> blocks_{};
   std::vector<std::uint8_t> active_;  // per block: may hold the iso-surface
-  // A coarser level for the traversal: groups of kMacro^3 blocks, active when any of theirs is,
-  // so that a ray crosses empty space a group at a time.
-  static constexpr int kMacro = 8;
+  // A coarser level for the traversal: groups of 8^3 blocks, active when any of theirs is, so
+  // that a ray crosses empty space a group at a time.
   std::array<int, 3> macros_{};
   std::vector<std::uint8_t> macroActive_;
   std::unique_ptr<detail::ImplicitSolver> analytic_;  // case 2: roots of iso - f
+  std::unique_ptr<detail::SparseBlocks> sparseBlocks_;  // a sparse volume's active blocks and groups
 };
 
 }  // namespace smurf

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "smurf/core/poly_data.h"
@@ -98,6 +99,32 @@ bool dicomSupported();
 /// By extension: .nrrd / .nhdr, .nii / .nii.gz / .hdr / .img, .mha / .mhd, .vtk, .vti; a
 /// directory is a DICOM series; raw files need readRaw.
 std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path);
+
+/// A float (or double, read as float) grid of an OpenVDB file (.vdb): the one named `grid`,
+/// else the file's only scalar grid (a file of several is a FileError listing them). Kept sparse (SparseScalVolData: its tree, nothing made
+/// dense), with its linear transform (any rotation, scale, shear; a frustum map is a
+/// FileError), its background and its class (a level set: levelSet()). A file OpenVDB cannot
+/// read, a grid of another value type, non-finite values or a voxel index beyond +-2^23 are
+/// FileErrors naming the file and the grid. Without OpenVDB at build time (vdbSupported()
+/// false) a FileError says how to get it.
+std::shared_ptr<SparseScalVolData> readVdb(const std::filesystem::path& path, const std::string& grid = "");
+/// True when smurf was built with OpenVDB (readVdb and writeVdb work).
+bool vdbSupported();
+struct VdbWriteOptions {
+  std::string gridName = "density";
+  /// The value of every voxel not stored (inactive); unset: the sample at index (0, 0, 0).
+  /// Samples equal to it are left out, and blocks of one value become tiles (exactly).
+  std::optional<float> background;
+  bool levelSet = false;  ///< the grid's class: level set (negative inside) or unknown
+};
+/// Writes the samples as a sparse OpenVDB float grid (.vdb) with the grid's index-to-world map
+/// as its linear transform, atomically. Past the samples the written grid holds the
+/// background, where SampledScalVolData repeats its border samples: the two fields agree
+/// everywhere when the border samples are the background.
+void writeVdb(const SampledScalVolData& volume, const std::filesystem::path& path, const VdbWriteOptions& options = {});
+
+/// A scalar field by extension: .vdb (readVdb, sparse), else readVolume's formats (dense).
+std::shared_ptr<ScalVolData> readScalarField(const std::filesystem::path& path);
 
 /// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
 /// (temporary name, then rename). For tests, tools and round trips.

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// ScalVolData: a scalar field, sampled on a grid (SampledScalVolData) or analytic
-/// (AnalyticScalVolData).
+/// ScalVolData: a scalar field, sampled on a grid (SampledScalVolData), sampled sparsely in an
+/// OpenVDB tree (SparseScalVolData) or analytic (AnalyticScalVolData).
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -31,6 +32,7 @@ struct FieldSample {
 
 class ScalVolData;
 class SampledScalVolData;
+class SparseScalVolData;
 class AnalyticScalVolData;
 
 /// A reconstructed voxel neighbourhood: the coefficients a kernel reads for one cell (4^3 for
@@ -50,6 +52,7 @@ class VoxelCache {
 
  private:
   friend class SampledScalVolData;
+  friend class SparseScalVolData;
   std::uint64_t volume_ = 0;  // SampledScalVolData identity, 0 = empty
   int array_ = -1;            // 0 samples, 1 prefiltered coefficients
   int base_[3] = {0, 0, 0};
@@ -95,6 +98,8 @@ class ScalVolData {
   virtual const SampledScalVolData* asSampled() const { return nullptr; }
   /// The analytic data behind this field, or null for sampled data.
   virtual const AnalyticScalVolData* asAnalytic() const { return nullptr; }
+  /// The sparse data (an OpenVDB grid) behind this field, or null.
+  virtual const SparseScalVolData* asSparse() const { return nullptr; }
 
  protected:
   explicit ScalVolData(std::string name) : name_(std::move(name)) {}
@@ -169,6 +174,79 @@ class SampledScalVolData final : public ScalVolData {
   mutable std::vector<float> prefiltered_;
   mutable std::mutex rangesMutex_;
   mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<std::pair<float, float>>>> ranges_;
+};
+
+/// A scalar field sampled sparsely: an OpenVDB float grid (readVdb), kept as its tree (leaf
+/// nodes of 8^3 voxels, tiles of one value, the background value everywhere else), so that a
+/// narrow-band level set costs its band whatever its extent; nothing is made dense. Voxel
+/// (i, j, k) sits at origin() + axes() * (i, j, k) (the grid's linear transform: OpenVDB's voxel
+/// centres, any rotation, scale or shear). Reconstructed with the kernels of sampled data
+/// (trilinear, Catmull-Rom, B-spline, with the same arithmetic as SampledScalVolData, so the
+/// same samples give the same values bit for bit); Kernel::BSplineInterpolating needs a dense
+/// prefilter and is an InvalidArgument. There is no border: past the tree's nodes the field is
+/// the background.
+///
+/// Immutable and safe for concurrent readers (each thread reads the tree through its own
+/// accessor); the block ranges are built once per kernel reach, on first use, under a lock.
+class SparseScalVolData final : public ScalVolData {
+ public:
+  struct Impl;  // the OpenVDB grid (only src/volume/vdb.cpp sees OpenVDB)
+  SparseScalVolData(std::unique_ptr<Impl> impl, std::string name);
+  ~SparseScalVolData() override;
+
+  /// The world box of the cells whose reconstruction may differ from the background.
+  Bounds bounds() const override;
+  using ScalVolData::evaluate;
+  using ScalVolData::value;
+  double value(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
+  FieldSample evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
+  const SparseScalVolData* asSparse() const override { return this; }
+
+  /// The grid's name in its file.
+  const std::string& gridName() const;
+  /// True for a grid of class level set (negative inside: its iso-surfaces are oriented as
+  /// IsoOrientation::LevelSet by default, see naturalOrientation in iso_smurf.h).
+  bool levelSet() const;
+  float background() const;
+  std::size_t leafCount() const;
+  std::size_t activeVoxelCount() const;
+  /// Bytes the tree holds.
+  std::size_t memoryBytes() const;
+  /// The index-to-world map: world = origin() + axes() * index.
+  const Vec3& origin() const { return origin_; }
+  const glm::dmat3& axes() const { return axes_; }
+  const glm::dmat3& indexFromWorld() const { return toIndex_; }
+  float voxel(int i, int j, int k) const;  ///< the tree's value at voxel (i, j, k)
+
+  /// For iso-surfaces (IsoSmurf): the values at the 8 corners of the cell whose lower corner is
+  /// voxel `cell`, x fastest.
+  void cellCorners(const int (&cell)[3], float (&corners)[8]) const;
+  /// The smallest and largest coefficient `kernel` reads in cell `cell`, from the neighbourhood
+  /// in `cache` (as SampledScalVolData::cellRange).
+  std::pair<double, double> cellRange(const int (&cell)[3], Kernel kernel, VoxelCache& cache) const;
+  /// A block of kBlock^3 cells (cell (i, j, k) lies in block (i, j, k) / kBlock, rounded down:
+  /// the tree's leaf nodes) and a range that holds every coefficient its cells read.
+  static constexpr int kBlock = 8;
+  struct BlockRange {
+    std::array<int, 3> block;
+    float min, max;
+  };
+  /// The blocks whose cells may read more than one value (those touching a leaf node or a
+  /// boundary between tiles or the background), with their ranges (a superset: the union of
+  /// the ranges of the nodes the cells touch); the cells of every other block read a single
+  /// tile or the background, a constant. Built on first use per kernel reach.
+  const std::vector<BlockRange>& blockRanges(Kernel kernel) const;
+
+ private:
+  const double* neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const;
+
+  std::unique_ptr<Impl> impl_;
+  std::uint64_t id_;
+  Vec3 origin_{0.0};
+  glm::dmat3 axes_{1.0}, toIndex_{1.0};
+  Bounds bounds_;
+  mutable std::mutex rangesMutex_;
+  mutable std::map<int, std::unique_ptr<std::vector<BlockRange>>> ranges_;  // by kernel reach
 };
 
 /// An analytic scalar field f(x) on a box (SMURF case 2; the box is where iso-surfaces are

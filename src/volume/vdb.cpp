@@ -1,0 +1,569 @@
+// OpenVDB grids: SparseScalVolData (scal_vol_data.h), readVdb and writeVdb (readers.h). Built
+// with OpenVDB when it is found (SMURF_HAVE_OPENVDB); otherwise readVdb says how to get it.
+// This is the one file that sees OpenVDB's headers.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include <glm/matrix.hpp>
+
+#include "../core/atomic_write.h"
+#include "../core/reader_util.h"
+#include "kernel_sums.h"
+#include "smurf/core/error.h"
+#include "smurf/volume/readers.h"
+
+#ifdef SMURF_HAVE_OPENVDB
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Prune.h>
+#include <openvdb/tree/ValueAccessor.h>
+#endif
+
+namespace smurf {
+namespace fs = std::filesystem;
+
+bool vdbSupported() {
+#ifdef SMURF_HAVE_OPENVDB
+  return true;
+#else
+  return false;
+#endif
+}
+
+#ifndef SMURF_HAVE_OPENVDB
+
+namespace {
+[[noreturn]] void noOpenVdb(const fs::path& path) {
+  detail::fail(path, "", "smurf was built without OpenVDB, so it cannot read or write .vdb grids (Debian: apt-get "
+                         "install libopenvdb-dev, then configure and build smurf again)");
+}
+}  // namespace
+
+struct SparseScalVolData::Impl {};
+SparseScalVolData::SparseScalVolData(std::unique_ptr<Impl> impl, std::string name)
+    : ScalVolData(std::move(name)), impl_(std::move(impl)), id_(0) {
+  throw InvalidArgument("SparseScalVolData: smurf was built without OpenVDB");
+}
+SparseScalVolData::~SparseScalVolData() = default;
+Bounds SparseScalVolData::bounds() const { return bounds_; }
+double SparseScalVolData::value(const Vec3&, Kernel, VoxelCache&) const { return 0.0; }
+FieldSample SparseScalVolData::evaluate(const Vec3&, Kernel, VoxelCache&) const { return {}; }
+const std::string& SparseScalVolData::gridName() const { return name_; }
+bool SparseScalVolData::levelSet() const { return false; }
+float SparseScalVolData::background() const { return 0.0f; }
+std::size_t SparseScalVolData::leafCount() const { return 0; }
+std::size_t SparseScalVolData::activeVoxelCount() const { return 0; }
+std::size_t SparseScalVolData::memoryBytes() const { return 0; }
+float SparseScalVolData::voxel(int, int, int) const { return 0.0f; }
+void SparseScalVolData::cellCorners(const int (&)[3], float (&corners)[8]) const { std::fill(corners, corners + 8, 0.0f); }
+std::pair<double, double> SparseScalVolData::cellRange(const int (&)[3], Kernel, VoxelCache&) const { return {0.0, 0.0}; }
+const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges(Kernel) const {
+  static const std::vector<BlockRange> none;
+  return none;
+}
+
+std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::string&) { noOpenVdb(path); }
+void writeVdb(const SampledScalVolData&, const fs::path& path, const VdbWriteOptions&) { noOpenVdb(path); }
+
+#else
+
+using FloatTree = openvdb::FloatTree;
+using Accessor = openvdb::tree::ValueAccessor<const FloatTree, false>;  // not registered: the tree never changes
+using LeafNode = FloatTree::LeafNodeType;
+constexpr int kB = SparseScalVolData::kBlock;
+static_assert(LeafNode::DIM == kB, "a block is a leaf node");
+
+struct SparseScalVolData::Impl {
+  openvdb::FloatGrid::ConstPtr grid;
+  std::string gridName;
+  bool levelSet = false;
+  float background = 0.0f;
+  // The smallest and largest of each leaf node's values, by block key.
+  std::unordered_map<std::uint64_t, std::pair<float, float>> leafRanges;
+  openvdb::CoordBBox nodes;  // the voxels of the leaves and of the tiles not at the background value
+};
+
+namespace {
+
+// Block coordinates packed into a key: 21 bits per axis about an offset, so blocks within
+// +-2^20 (voxels within +-2^23, which readVdb checks with a margin).
+constexpr int kKeyOffset = 1 << 20;
+constexpr int kMaxVoxel = (1 << 23) - 64;
+std::uint64_t blockKey(int x, int y, int z) {
+  return std::uint64_t(x + kKeyOffset) << 42 | std::uint64_t(y + kKeyOffset) << 21 | std::uint64_t(z + kKeyOffset);
+}
+
+bool beyond(const openvdb::CoordBBox& box) {
+  const openvdb::Coord &lo = box.min(), &hi = box.max();
+  return std::min({lo.x(), lo.y(), lo.z()}) < -kMaxVoxel || std::max({hi.x(), hi.y(), hi.z()}) > kMaxVoxel;
+}
+
+// This thread's accessor of the volume with identity `id` (made anew when the thread turns to
+// another volume; identities are never reused, so a stale one is never used).
+Accessor& accessorOf(const SparseScalVolData::Impl& impl, std::uint64_t id) {
+  struct Slot {
+    std::uint64_t id = 0;
+    std::optional<Accessor> accessor;
+  };
+  thread_local Slot slot;
+  if (slot.id != id) {
+    slot.accessor.emplace(impl.grid->tree());
+    slot.id = id;
+  }
+  return *slot.accessor;
+}
+
+// The cell holding continuous index `idx` and the position inside it; false when the index
+// lies beyond any voxel the tree can hold (the field is the background there) or is NaN.
+bool locate(const Vec3& idx, int (&base)[3], double (&frac)[3]) {
+  for (int a = 0; a < 3; ++a) {
+    if (!(std::fabs(idx[a]) < double(kMaxVoxel))) return false;
+    base[a] = int(std::floor(idx[a]));
+    frac[a] = idx[a] - base[a];
+  }
+  return true;
+}
+
+}  // namespace
+
+SparseScalVolData::SparseScalVolData(std::unique_ptr<Impl> impl, std::string name)
+    : ScalVolData(std::move(name)), impl_(std::move(impl)), id_(detail::nextVolumeId()) {
+  if (!impl_ || !impl_->grid) throw InvalidArgument("SparseScalVolData: no grid");
+  const openvdb::math::Mat4d m = impl_->grid->transform().baseMap()->getAffineMap()->getMat4();
+  // OpenVDB maps row vectors: world = (i, j, k, 1) * m, so row a is the world step of index axis a.
+  for (int a = 0; a < 3; ++a) axes_[a] = Vec3(m(a, 0), m(a, 1), m(a, 2));
+  origin_ = Vec3(m(3, 0), m(3, 1), m(3, 2));
+  toIndex_ = glm::inverse(axes_);
+  const openvdb::CoordBBox& n = impl_->nodes;
+  if (n.empty()) return;  // the background everywhere: an empty box
+  // Cells up to kernelRadius (2) voxels beyond the nodes read them.
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 index((corner & 1 ? n.max().x() + 2 : n.min().x() - 2), (corner & 2 ? n.max().y() + 2 : n.min().y() - 2),
+                     (corner & 4 ? n.max().z() + 2 : n.min().z() - 2));
+    const Vec3 p = origin_ + axes_ * index;
+    bounds_.lo = glm::min(bounds_.lo, p);
+    bounds_.hi = glm::max(bounds_.hi, p);
+  }
+}
+
+SparseScalVolData::~SparseScalVolData() = default;
+
+Bounds SparseScalVolData::bounds() const { return bounds_; }
+const std::string& SparseScalVolData::gridName() const { return impl_->gridName; }
+bool SparseScalVolData::levelSet() const { return impl_->levelSet; }
+float SparseScalVolData::background() const { return impl_->background; }
+std::size_t SparseScalVolData::leafCount() const { return std::size_t(impl_->grid->tree().leafCount()); }
+std::size_t SparseScalVolData::activeVoxelCount() const { return std::size_t(impl_->grid->tree().activeVoxelCount()); }
+std::size_t SparseScalVolData::memoryBytes() const { return std::size_t(impl_->grid->tree().memUsage()); }
+
+float SparseScalVolData::voxel(int i, int j, int k) const {
+  return accessorOf(*impl_, id_).getValue(openvdb::Coord(i, j, k));
+}
+
+void SparseScalVolData::cellCorners(const int (&c)[3], float (&out)[8]) const {
+  Accessor& acc = accessorOf(*impl_, id_);
+  const int lx = c[0] & (kB - 1), ly = c[1] & (kB - 1), lz = c[2] & (kB - 1);
+  if (lx < kB - 1 && ly < kB - 1 && lz < kB - 1) {  // all eight in one leaf: read its buffer
+    if (const LeafNode* leaf = acc.probeConstLeaf(openvdb::Coord(c[0], c[1], c[2]))) {
+      const float* v = leaf->buffer().data();
+      const int o = lx * kB * kB + ly * kB + lz;  // OpenVDB's leaf order: z fastest
+      const int dx = kB * kB, dy = kB;
+      out[0] = v[o], out[1] = v[o + dx], out[2] = v[o + dy], out[3] = v[o + dx + dy];
+      out[4] = v[o + 1], out[5] = v[o + dx + 1], out[6] = v[o + dy + 1], out[7] = v[o + dx + dy + 1];
+      return;
+    }
+  }
+  for (int q = 0; q < 8; ++q) out[q] = acc.getValue(openvdb::Coord(c[0] + (q & 1), c[1] + (q >> 1 & 1), c[2] + (q >> 2)));
+}
+
+const double* SparseScalVolData::neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const {
+  if (kernel == Kernel::BSplineInterpolating) {
+    throw InvalidArgument("volume '" + name_ + "': the interpolating B-spline needs a dense grid's prefilter; a sparse "
+                          "(OpenVDB) grid takes trilinear, catmull-rom or bspline");
+  }
+  const int r = kernelRadius(kernel);
+  const int array = r - 1;
+  if (cache.volume_ == id_ && cache.array_ == array && cache.base_[0] == base[0] && cache.base_[1] == base[1] &&
+      cache.base_[2] == base[2]) {
+    ++cache.hits_;
+    return cache.c_;
+  }
+  ++cache.misses_;
+  Accessor& acc = accessorOf(*impl_, id_);
+  const int lo = 2 - r, hi = 2 + r;
+  for (int kk = lo; kk < hi; ++kk) {
+    for (int jj = lo; jj < hi; ++jj) {
+      for (int ii = lo; ii < hi; ++ii) {
+        cache.c_[16 * kk + 4 * jj + ii] = acc.getValue(openvdb::Coord(base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1));
+      }
+    }
+  }
+  cache.volume_ = id_;
+  cache.array_ = array;
+  cache.haveRange_ = false;
+  for (int a = 0; a < 3; ++a) cache.base_[a] = base[a];
+  return cache.c_;
+}
+
+std::pair<double, double> SparseScalVolData::cellRange(const int (&cell)[3], Kernel kernel, VoxelCache& cache) const {
+  const double* n = neighbourhood(cell, kernel, cache);
+  if (!cache.haveRange_) {
+    const int r = kernelRadius(kernel);
+    const int lo = 2 - r, hi = 2 + r;
+    double mn = n[16 * lo + 4 * lo + lo], mx = mn;
+    for (int kk = lo; kk < hi; ++kk) {
+      for (int jj = lo; jj < hi; ++jj) {
+        for (int ii = lo; ii < hi; ++ii) {
+          mn = std::min(mn, n[16 * kk + 4 * jj + ii]);
+          mx = std::max(mx, n[16 * kk + 4 * jj + ii]);
+        }
+      }
+    }
+    cache.min_ = mn;
+    cache.max_ = mx;
+    cache.haveRange_ = true;
+  }
+  return {cache.min_, cache.max_};
+}
+
+double SparseScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  int base[3];
+  double frac[3];
+  if (!locate(toIndex_ * (world - origin_), base, frac)) return impl_->background;
+  if (kernel == Kernel::Trilinear) {  // as SampledScalVolData's, term for term
+    float s[8];
+    cellCorners(base, s);
+    const double* t = frac;
+    const double c00 = s[0] + t[0] * (s[1] - s[0]);
+    const double c10 = s[2] + t[0] * (s[3] - s[2]);
+    const double c01 = s[4] + t[0] * (s[5] - s[4]);
+    const double c11 = s[6] + t[0] * (s[7] - s[6]);
+    const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
+    return c0 + t[2] * (c1 - c0);
+  }
+  return detail::kernelValue(neighbourhood(base, kernel, cache), kernel, frac);
+}
+
+FieldSample SparseScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  int base[3];
+  double frac[3];
+  if (!locate(toIndex_ * (world - origin_), base, frac)) {
+    FieldSample far;
+    far.value = impl_->background;
+    return far;
+  }
+  const bool inside[3] = {true, true, true};  // no border: nothing is clamped
+  return detail::worldSample(detail::kernelSample(neighbourhood(base, kernel, cache), kernel, frac), inside, toIndex_);
+}
+
+const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges(Kernel kernel) const {
+  // The cells of block b read voxels [8b - (r - 1), 8b + 7 + r]: blocks b - below .. b + 1.
+  const int below = kernelRadius(kernel) - 1;
+  std::lock_guard<std::mutex> lock(rangesMutex_);
+  auto& slot = ranges_[below];
+  if (slot) return *slot;
+  const Impl& impl = *impl_;
+  Accessor acc(impl.grid->tree());
+  // A block's own values: a leaf's range, else the one value of the tile or background there.
+  auto own = [&](int x, int y, int z) -> std::pair<float, float> {
+    const auto leaf = impl.leafRanges.find(blockKey(x, y, z));
+    if (leaf != impl.leafRanges.end()) return leaf->second;
+    const float v = acc.getValue(openvdb::Coord(x * kB, y * kB, z * kB));
+    return {v, v};
+  };
+  std::unordered_set<std::uint64_t> seen;
+  auto table = std::make_unique<std::vector<BlockRange>>();
+  auto consider = [&](int x, int y, int z) {
+    if (!seen.insert(blockKey(x, y, z)).second) return;
+    float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+    for (int k = z - below; k <= z + 1; ++k) {
+      for (int j = y - below; j <= y + 1; ++j) {
+        for (int i = x - below; i <= x + 1; ++i) {
+          const auto [lo, hi] = own(i, j, k);
+          mn = std::min(mn, lo);
+          mx = std::max(mx, hi);
+        }
+      }
+    }
+    table->push_back({{x, y, z}, mn, mx});
+  };
+  // Blocks whose cells read a leaf: those from the leaf's block - 1 to + below.
+  for (const auto& [key, range] : impl.leafRanges) {
+    const int b[3] = {int(key >> 42) - kKeyOffset, int(key >> 21 & 0x1fffff) - kKeyOffset, int(key & 0x1fffff) - kKeyOffset};
+    for (int z = b[2] - 1; z <= b[2] + below; ++z) {
+      for (int y = b[1] - 1; y <= b[1] + below; ++y) {
+        for (int x = b[0] - 1; x <= b[0] + below; ++x) consider(x, y, z);
+      }
+    }
+  }
+  // Blocks whose cells read a tile and something else: the shell of blocks about each tile's
+  // boundary (a tile at the background value is the same as the background around it).
+  FloatTree::ValueAllCIter tile = impl.grid->tree().cbeginValueAll();
+  tile.setMaxDepth(FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
+  for (; tile; ++tile) {
+    if (*tile == impl.background) continue;
+    const openvdb::CoordBBox box = tile.getBoundingBox();
+    const int t0[3] = {box.min().x() >> 3, box.min().y() >> 3, box.min().z() >> 3};
+    const int t1[3] = {box.max().x() >> 3, box.max().y() >> 3, box.max().z() >> 3};
+    // Block b reads blocks [b - below, b + 1]: it is in the shell when that range meets the
+    // tile's blocks [t0, t1] without lying inside them.
+    auto interior = [&](int a, int b) { return b - below >= t0[a] && b + 1 <= t1[a]; };
+    for (int z = t0[2] - 1; z <= t1[2] + below; ++z) {
+      for (int y = t0[1] - 1; y <= t1[1] + below; ++y) {
+        const bool inner = interior(2, z) && interior(1, y);
+        for (int x = t0[0] - 1; x <= t1[0] + below; ++x) {
+          if (inner && interior(0, x)) x = t1[0] - 1;  // jump to the last interior block (the loop's ++ leaves it)
+          else consider(x, y, z);
+        }
+      }
+    }
+  }
+  slot = std::move(table);
+  return *slot;
+}
+
+namespace {
+
+// The grids' byte ranges as the file's grid descriptors give them, checked against the file's
+// size before OpenVDB reads it: OpenVDB reads a file cut short inside a grid's uncompressed
+// values without a word (the missing values are then whatever the stream left). The layout
+// (OpenVDB's io::Archive): magic, format version, library version, a flag for grid offsets,
+// the UUID as 36 characters, the file's metadata (a count, then name, type name, size and
+// value of each), the grid count, then each grid's descriptor (name, type name, instance
+// parent's name from version 216, then the positions of its start, its data blocks and its
+// end) before its data, the next descriptor at the end. Files without offsets (older than
+// version 212, or written to a stream) are left to OpenVDB.
+void checkGridOffsets(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const std::int64_t size = std::int64_t(in.tellg());
+  in.seekg(0);
+  std::int64_t at = 0;
+  auto read = [&](void* to, std::int64_t n, const char* what) {
+    if (n < 0 || at + n > size) detail::fail(path, "", std::string("the file ends inside its ") + what + " (truncated)");
+    in.read(static_cast<char*>(to), std::streamsize(n));
+    at += n;
+  };
+  auto skip = [&](std::int64_t n, const char* what) {
+    if (n < 0 || at + n > size) detail::fail(path, "", std::string("the file ends inside its ") + what + " (truncated)");
+    at += n;
+    in.seekg(at);
+  };
+  auto u32 = [&](const char* what) {
+    std::uint32_t v = 0;
+    read(&v, 4, what);
+    return v;
+  };
+  auto text = [&](const char* what) {
+    const std::uint32_t n = u32(what);
+    std::string s(std::min<std::int64_t>(n, std::max<std::int64_t>(0, size - at)), '\0');
+    read(s.data(), n, what);
+    return s;
+  };
+  std::int64_t magic = 0;
+  if (size < 8) return;  // OpenVDB says what it is not
+  read(&magic, 8, "header");
+  if (magic != 0x56444220) return;  // "VDB ": not ours to judge
+  const std::uint32_t version = u32("header");
+  if (version < 212) return;
+  skip(8, "header");  // library version
+  char offsets = 0;
+  read(&offsets, 1, "header");
+  if (!offsets) return;
+  if (version >= openvdb::OPENVDB_FILE_VERSION_SELECTIVE_COMPRESSION && version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) {
+    skip(1, "header");
+  }
+  skip(version >= openvdb::OPENVDB_FILE_VERSION_BOOST_UUID ? 36 : 16, "header");
+  const std::uint32_t entries = u32("metadata");
+  for (std::uint32_t e = 0; e < entries; ++e) {
+    skip(u32("metadata"), "metadata");  // name
+    skip(u32("metadata"), "metadata");  // type name
+    skip(u32("metadata"), "metadata");  // value
+  }
+  const std::uint32_t grids = u32("grid count");
+  for (std::uint32_t g = 0; g < grids; ++g) {
+    std::string name = text("grid descriptors");
+    for (char& c : name) c = c == '\x1e' ? '#' : c;  // OpenVDB's suffix separator of repeated names
+    skip(u32("grid descriptors"), "grid descriptors");  // type name
+    if (version >= openvdb::OPENVDB_FILE_VERSION_GRID_INSTANCING) skip(u32("grid descriptors"), "grid descriptors");
+    std::int64_t pos[3];
+    read(pos, sizeof pos, "grid descriptors");
+    if (!(pos[0] == at && pos[0] <= pos[1] && pos[1] <= pos[2])) {
+      detail::fail(path, "grid '" + name + "'", "its descriptor's offsets (" + std::to_string(pos[0]) + ", " + std::to_string(pos[1]) +
+                                                    ", " + std::to_string(pos[2]) + ") are not in order after it");
+    }
+    if (pos[2] > size) {
+      detail::fail(path, "grid '" + name + "'", "its data ends at byte " + std::to_string(pos[2]) + ", beyond the file's " +
+                                                    std::to_string(size) + " (truncated)");
+    }
+    at = pos[2];
+    in.seekg(at);
+  }
+}
+
+struct OpenVdbOnce {
+  OpenVdbOnce() { openvdb::initialize(); }
+};
+void initializeOpenVdb() { static OpenVdbOnce once; }
+
+// The grid named `wanted` (empty: the file's only scalar grid) of an open file, as a float grid.
+openvdb::FloatGrid::Ptr scalarGrid(openvdb::io::File& file, const fs::path& path, const std::string& wanted) {
+  const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();  // in OpenVDB's order: by name
+  auto scalar = [](const openvdb::GridBase& g) { return g.isType<openvdb::FloatGrid>() || g.isType<openvdb::DoubleGrid>(); };
+  std::string list;
+  int scalars = 0;
+  for (const auto& g : *grids) {
+    list += (list.empty() ? "" : ", ") + ("'" + g->getName() + "' (" + g->valueType() + ")");
+    scalars += scalar(*g);
+  }
+  if (grids->empty()) detail::fail(path, "", "the file holds no grids");
+  if (wanted.empty() && scalars > 1) {
+    detail::fail(path, "grid", "the file holds " + std::to_string(scalars) + " scalar grids among " + list + "; name the one to read");
+  }
+  for (const auto& g : *grids) {
+    if (!wanted.empty() && g->getName() != wanted) continue;
+    if (!scalar(*g)) {
+      if (wanted.empty()) continue;
+      detail::fail(path, "grid '" + wanted + "'", "holds " + g->valueType() + " values; smurf reads float and double grids");
+    }
+    const openvdb::GridBase::Ptr base = file.readGrid(g->getName());
+    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) return f;
+    const auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base);
+    // Values to float, as every sampled volume stores them (the tree's shape kept).
+    auto f = openvdb::FloatGrid::create(float(d->background()));
+    f->setTree(std::make_shared<FloatTree>(d->tree()));
+    f->setTransform(d->transform().copy());
+    f->setName(d->getName());
+    f->setGridClass(d->getGridClass());
+    return f;
+  }
+  if (!wanted.empty()) detail::fail(path, "grid '" + wanted + "'", "not in the file, which holds " + list);
+  detail::fail(path, "", "no float or double grid among " + list);
+}
+
+}  // namespace
+
+std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::string& gridName) {
+  initializeOpenVdb();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) detail::fail(path, "", fs::exists(path, ec) ? "not a regular file" : "cannot open for reading");
+  checkGridOffsets(path);
+  auto impl = std::make_unique<SparseScalVolData::Impl>();
+  openvdb::FloatGrid::Ptr grid;
+  try {
+    openvdb::io::File file(path.string());
+    file.open(false);  // no delayed loading: the tree is read whole, now
+    grid = scalarGrid(file, path, gridName);
+    file.close();
+  } catch (const FileError&) {
+    throw;
+  } catch (const std::exception& e) {  // openvdb::Exception, bad_alloc, ...
+    detail::fail(path, "", std::string("OpenVDB cannot read it: ") + e.what());
+  }
+  const std::string field = "grid '" + grid->getName() + "'";
+  if (!grid->transform().isLinear()) {
+    detail::fail(path, field + " transform", "'" + grid->transform().mapType() + "' is not a linear map (a frustum?); smurf reads linear transforms");
+  }
+  const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
+  glm::dmat3 axes(1.0);
+  for (int a = 0; a < 3; ++a) axes[a] = Vec3(m(a, 0), m(a, 1), m(a, 2));
+  const double det = glm::determinant(axes);
+  if (!std::isfinite(det) || det == 0.0 || !std::isfinite(m(3, 0)) || !std::isfinite(m(3, 1)) || !std::isfinite(m(3, 2))) {
+    detail::fail(path, field + " transform", "not finite and invertible");
+  }
+  const FloatTree& tree = grid->tree();
+  impl->background = tree.background();
+  if (!std::isfinite(impl->background)) detail::fail(path, field + " background", "is not finite");
+  // Every value finite; the leaves' ranges and the nodes' box on the way.
+  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
+    const float* v = leaf->buffer().data();
+    float mn = v[0], mx = v[0];
+    for (openvdb::Index i = 0; i < LeafNode::SIZE; ++i) {
+      if (!std::isfinite(v[i])) {
+        const openvdb::Coord c = leaf->offsetToGlobalCoord(i);
+        detail::fail(path, field, "the value at voxel (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
+                                      std::to_string(c.z()) + ") is not finite");
+      }
+      mn = std::min(mn, v[i]);
+      mx = std::max(mx, v[i]);
+    }
+    const openvdb::Coord o = leaf->origin();
+    impl->nodes.expand(leaf->getNodeBoundingBox());
+    impl->leafRanges.emplace(blockKey(o.x() >> 3, o.y() >> 3, o.z() >> 3), std::make_pair(mn, mx));
+    if (beyond(impl->nodes)) {
+      detail::fail(path, field, "a leaf node at (" + std::to_string(o.x()) + ", " + std::to_string(o.y()) + ", " +
+                                    std::to_string(o.z()) + ") lies beyond the +-" + std::to_string(kMaxVoxel) +
+                                    " voxels smurf indexes");
+    }
+  }
+  FloatTree::ValueAllCIter tile = tree.cbeginValueAll();
+  tile.setMaxDepth(FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
+  for (; tile; ++tile) {
+    if (!std::isfinite(*tile)) detail::fail(path, field, "a tile's value is not finite");
+    if (*tile == impl->background) continue;
+    const openvdb::CoordBBox box = tile.getBoundingBox();
+    impl->nodes.expand(box);
+    if (beyond(box)) {
+      detail::fail(path, field, "a tile reaches beyond the +-" + std::to_string(kMaxVoxel) + " voxels smurf indexes");
+    }
+  }
+  impl->gridName = grid->getName();
+  impl->levelSet = grid->getGridClass() == openvdb::GRID_LEVEL_SET;
+  impl->grid = grid;
+  return std::make_shared<SparseScalVolData>(std::move(impl), path.string());
+}
+
+void writeVdb(const SampledScalVolData& volume, const fs::path& path, const VdbWriteOptions& options) {
+  initializeOpenVdb();
+  const Grid& g = volume.grid();
+  const float background = options.background.value_or(volume.sample(0, 0, 0));
+  if (!std::isfinite(background)) throw InvalidArgument("writeVdb: the background must be finite");
+  auto grid = openvdb::FloatGrid::create(background);
+  {
+    openvdb::tree::ValueAccessor<FloatTree> acc(grid->tree());
+    for (int k = 0; k < g.size[2]; ++k) {
+      for (int j = 0; j < g.size[1]; ++j) {
+        for (int i = 0; i < g.size[0]; ++i) {
+          const float v = volume.samples()[g.index(i, j, k)];
+          if (v != background) acc.setValue(openvdb::Coord(i, j, k), v);
+        }
+      }
+    }
+  }
+  openvdb::tools::prune(grid->tree());  // leaves of one value become tiles (exactly: no tolerance)
+  openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+  const glm::dmat3 axes = g.direction * glm::dmat3(g.spacing.x, 0, 0, 0, g.spacing.y, 0, 0, 0, g.spacing.z);
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) m(a, b) = axes[a][b];
+    m(3, a) = g.origin[a];
+  }
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
+  grid->setName(options.gridName);
+  grid->setGridClass(options.levelSet ? openvdb::GRID_LEVEL_SET : openvdb::GRID_UNKNOWN);
+  detail::writeAtomically(path, "writing OpenVDB grid '" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
+    try {
+      openvdb::io::File file(tmp.string());
+      file.write({grid});
+      file.close();
+      return true;
+    } catch (const std::exception& e) {
+      error = e.what();
+      return false;
+    }
+  });
+}
+
+#endif
+
+}  // namespace smurf
