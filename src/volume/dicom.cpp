@@ -99,6 +99,12 @@ class StructureCheck {
     while (at + 4 <= b_.size() && u16(at, false) == 0x0002) {
       const Element e = element(at, b_.size(), true, false);
       if (e.length == kUndefined) bad(e, "undefined length in the file meta information");
+      // GDCM reads as many bytes of meta information as the group length says (and asserts
+      // when the file ends first: found by fuzzing).
+      if (e.elem == 0x0000 && e.length == 4 && e.value + 4 + std::uint64_t(u32(e.value, false)) > b_.size()) {
+        bad(e, "the file meta information's group length (" + std::to_string(u32(e.value, false)) +
+                   " bytes) runs past the end of the file");
+      }
       if (e.elem == 0x0010) {
         syntax = b_.substr(e.value, e.length);
         while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();

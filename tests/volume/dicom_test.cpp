@@ -140,6 +140,24 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
     }
   }
 
+  {  // A file that ends 2 bytes after its meta information, whose group length claims more
+     // (GDCM asserts reading the next meta element; found by fuzzing).
+    const fs::path folder = series("group-length");
+    std::string bytes;
+    {
+      std::ifstream in(folder / "IM0031", std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    bytes.resize(352);  // the meta information ends at byte 350
+    bytes[132 + 8] = '\xf2';  // (0002,0000) says 242 bytes follow it
+    std::ofstream(folder / "IM0031", std::ios::binary | std::ios::trunc) << bytes;
+    const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
+    EXPECT_NE(error.find("IM0031': (0002,0000): the file meta information's group length (242 bytes) runs past the end of "
+                         "the file"),
+              std::string::npos)
+        << error;
+  }
+
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
   EXPECT_NE(testing::fileErrorOf([&] { readVolume(dir_ / "empty"); }).find("no DICOM images among its 1 files"), std::string::npos);
