@@ -11,6 +11,8 @@ namespace smurf::detail {
 /// opposite signs: superlinear, never leaves the bracket, stops at full double precision.
 template <class F>
 double illinoisRoot(const F& f, double a, double b, double fa, double fb) {
+  if (fa == 0.0) return a;  // an end on the root (the steps below would treat 0 as a sign)
+  if (fb == 0.0) return b;
   int side = 0;
   double x = a;
   for (int i = 0; i < 200 && b - a > 2.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(a)); ++i) {

@@ -356,6 +356,29 @@ TEST(IsoSmurf, PositionAloneComputesNoDerivatives) {
   }
 }
 
+// A sample of the sign search that lands exactly on the iso-value ends its bracket on the root:
+// the hit is that sample's point. (The root refinement once took the zero for a sign and
+// returned the bracket's other end, a sample step away: found on OpenVDB's level set sphere,
+// whose voxels hold exact distances.) f = z on integer samples, a ray down the z axis from an
+// integer height, samples every quarter cell: one lands on z = 3.
+TEST(IsoSmurf, ASampleOnTheIsoValueIsTheHit) {
+  Grid g;
+  g.size = {4, 4, 8};
+  std::vector<float> samples(g.sampleCount());
+  for (int k = 0; k < 8; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < 4; ++i) samples[g.index(i, j, k)] = float(k);
+    }
+  }
+  const auto v = std::make_shared<SampledScalVolData>(g, std::move(samples), "ramp");
+  for (Kernel kernel : {Kernel::CatmullRom, Kernel::BSpline}) {
+    const auto s = IsoSmurf::create(v, 3.0, IsoOptions{.kernel = kernel});
+    const auto p = s->firstHit(Ray{Vec3(1.5, 1.5, 6.0), Vec3(0, 0, -1)});
+    ASSERT_TRUE(p) << kernelName(kernel);
+    EXPECT_NEAR(p->position().z, 3.0, 1e-12) << kernelName(kernel);
+  }
+}
+
 // A signed distance field (negative inside) drawn as a level set has outward normals and a
 // positive sphere curvature, exactly as the density field R - |x - c| drawn as density data;
 // drawn the wrong way round, both flip. value() is f itself, gradient() grad f, in both.
