@@ -68,7 +68,7 @@ std::pair<int, int> parseSize(const std::string& text) {
 // mesh or a stream surface (render and lineart share these options).
 struct SurfaceArgs {
   std::string surface = "torus";
-  std::string volume, raw, kernel = "trilinear", orientation = "density", mesh;
+  std::string volume, raw, grid, kernel = "trilinear", orientation, mesh;
   std::string stream, seed;
   double time = 1.0;
   int seeds = 32;
@@ -114,7 +114,8 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
                       ->capture_default_str();
   cmd->add_option("--volume", a.volume,
                   "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd, .vtk or .vti file, a DICOM\n"
-                  "series' folder, or a raw file with --raw");
+                  "series' folder, an OpenVDB grid (.vdb, kept sparse) or a raw file with --raw");
+  cmd->add_option("--grid", a.grid, "The grid of a .vdb --volume that holds several scalar grids, by name");
   cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off, .stl or .vtp");
   cmd->add_option("--stream", a.stream,
                   "Stream surface of a flow: a VTK vectors file (.vtk, .vti, .vts) or a built-in flow (abc, lorenz,\n"
@@ -134,9 +135,9 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
       ->capture_default_str();
   cmd->add_option("--orientation", a.orientation,
                   "Which side of the --volume's iso-surface is inside: density (above the iso-value) "
-                  "or level-set (below it: signed distance fields, level sets)")
-      ->check(CLI::IsMember({"density", "level-set"}))
-      ->capture_default_str();
+                  "or level-set (below it: signed distance fields, level sets); default: level-set for an\n"
+                  "OpenVDB level set, else density")
+      ->check(CLI::IsMember({"density", "level-set"}));
   return surface;
 }
 
@@ -178,11 +179,15 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
   if (!a.mesh.empty()) return smurf::PolySmurf::load(a.mesh);
   if (a.volume.empty()) return fromOption([&] { return smurf::AnaSmurf::builtin(a.surface); });
   if (std::isnan(a.iso)) throw UsageError("--volume needs --iso VALUE");
-  auto volume = a.raw.empty() ? smurf::readVolume(a.volume)
-                              : smurf::readRaw(a.volume, fromOption([&] { return smurf::parseRawFormat(a.raw); }));
+  if (!a.grid.empty() && !a.raw.empty()) throw UsageError("--grid names a grid of a .vdb --volume, not of a --raw one");
+  std::shared_ptr<const smurf::ScalVolData> volume;
+  if (!a.raw.empty()) volume = smurf::readRaw(a.volume, fromOption([&] { return smurf::parseRawFormat(a.raw); }));
+  else if (!a.grid.empty()) volume = smurf::readVdb(a.volume, a.grid);
+  else volume = smurf::readScalarField(a.volume);
   smurf::IsoOptions options;
   options.kernel = fromOption([&] { return smurf::parseKernel(a.kernel); });
-  options.orientation = fromOption([&] { return smurf::parseIsoOrientation(a.orientation); });
+  options.orientation = a.orientation.empty() ? smurf::naturalOrientation(*volume)
+                                              : fromOption([&] { return smurf::parseIsoOrientation(a.orientation); });
   return smurf::IsoSmurf::create(volume, a.iso, options);
 }
 

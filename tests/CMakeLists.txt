@@ -130,8 +130,17 @@ target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_jso
 target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smurf_test(iso_test iso/iso_smurf_test.cpp)
 # OpenVDB grids: the test writes its files with OpenVDB itself, when smurf was built with it.
+if(SMURF_HAVE_OPENVDB)
+  add_test(NAME tool_render_vdb_level_set
+           COMMAND smurf_tool render --volume ${PROJECT_SOURCE_DIR}/data/formats/vdb_sphere_levelset.vdb --iso 0
+                   --kernel catmull-rom --mode curvature --size 96x96 --no-progress -o ${CMAKE_CURRENT_BINARY_DIR}/tool_vdb.png)
+  add_test(NAME tool_vdb_grid_not_found
+           COMMAND smurf_tool render --volume ${PROJECT_SOURCE_DIR}/data/formats/vdb_sheared.vdb --grid pressure --iso 0 -o x.png)
+  set_tests_properties(tool_vdb_grid_not_found PROPERTIES
+    PASS_REGULAR_EXPRESSION "vdb_sheared.vdb': grid 'pressure': not in the file, which holds 'field' \\(float\\)")
+endif()
 smurf_test(vdb_test volume/vdb_test.cpp)
-target_link_libraries(vdb_test PRIVATE ZLIB::ZLIB)
+target_link_libraries(vdb_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(vdb_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(SMURF_HAVE_OPENVDB)
   target_compile_definitions(vdb_test PRIVATE SMURF_HAVE_OPENVDB)

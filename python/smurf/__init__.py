@@ -43,6 +43,7 @@ from ._smurf import (  # noqa: F401  (the public names)
     read_volume,
     render,
     set_num_threads,
+    vdb_supported,
     write_image,
     write_volume,
 )
@@ -51,7 +52,7 @@ __all__ = [
     "AnaSmurf", "Error", "FileError", "FirstHits", "HitLists", "InvalidArgument", "IsoSmurf",
     "LineArt", "NumericalError", "PolySmurf", "Smurf", "SmurfSet", "StreamSmurf",
     "VectorField", "VertexCurvature", "Volume", "export_surface", "get_num_threads", "line_art",
-    "read_vector_field", "read_volume", "render", "set_num_threads", "write_image", "write_volume",
+    "read_vector_field", "read_volume", "render", "set_num_threads", "vdb_supported", "write_image", "write_volume",
 ]
 
 

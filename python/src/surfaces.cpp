@@ -29,7 +29,7 @@ py::array view(const T* data, std::size_t count, std::size_t columns, py::handle
 // A volume's grid, or ValueError for analytic data (which has none).
 const Grid& gridOf(const ScalVolData& v) {
   const SampledScalVolData* s = v.asSampled();
-  if (!s) throw py::value_error("an analytic volume has no grid");
+  if (!s) throw py::value_error(v.asSparse() ? "a sparse (OpenVDB) volume has no dense grid" : "an analytic volume has no grid");
   return s->grid();
 }
 
@@ -161,6 +161,10 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
            py::arg("name") = "array")
       .def("__repr__", [](const ScalVolData& v) { return "<smurf.Volume '" + v.name() + "'>"; })
       .def_property_readonly("name", &ScalVolData::name, "The volume's name (its file name when read).")
+      .def_property_readonly("sparse", [](const ScalVolData& v) { return v.asSparse() != nullptr; },
+                             "True for an OpenVDB grid, kept as its tree (no shape, samples or grid arrays).")
+      .def_property_readonly("level_set", [](const ScalVolData& v) { return v.asSparse() && v.asSparse()->levelSet(); },
+                             "True for an OpenVDB grid of class level set (its iso-surfaces default to orientation \"level-set\").")
       .def_property_readonly("bounds", [](const ScalVolData& v) { return boundsArray(v.bounds()); },
                              "(2, 3) array: the first and the last grid point's world position.")
       .def_property_readonly("shape", [](const ScalVolData& v) {
@@ -205,13 +209,15 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
       }, py::arg("points"), py::arg("kernel") = "trilinear",
       "The field at (N, 3) world points, reconstructed with `kernel`.");
 
+  m.def("vdb_supported", &vdbSupported, "True when smurf was built with OpenVDB (.vdb volumes read and write).");
   m.def("write_volume", [](const ScalVolData& volume, const std::filesystem::path& path) {
     const auto* sampled = volume.asSampled();
     if (!sampled) throw InvalidArgument("write_volume: '" + volume.name() + "' is analytic; only sampled volumes are written");
     writeVolume(*sampled, path);
   }, py::arg("volume"), py::arg("path"), R"doc(
 Writes a sampled volume by extension: .nrrd, .nii / .nii.gz, .mha (zlib), .vti (VTK XML, zlib),
-with its grid's index-to-world map.)doc");
+.vdb (OpenVDB, sparse: samples equal to the one at index (0, 0, 0) are left out as the
+background), with its grid's index-to-world map.)doc");
 
   m.def("export_surface", [](const Smurf& surface, const std::filesystem::path& path) {
     PolyData data;
@@ -225,31 +231,37 @@ Writes a mesh (PolySmurf) or a stream surface (StreamSmurf) with its per-vertex 
 XML PolyData (.vtp, ParaView) or PLY (.ply, MeshLab): the arrays Normals, k1, k2, mean,
 gaussian, d1, d2, defined, boundary, and a stream surface's s and t.)doc");
 
-  m.def("read_volume", [](const std::filesystem::path& path, const std::string& raw) {
-    if (raw.empty()) return std::shared_ptr<ScalVolData>(readVolume(path));
-    return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
-  }, py::arg("path"), py::arg("raw") = "", R"doc(
+  m.def("read_volume", [](const std::filesystem::path& path, const std::string& raw, const std::string& grid) {
+    if (!raw.empty() && !grid.empty()) throw InvalidArgument("read_volume: grid names a grid of a .vdb file, not of a raw one");
+    if (!raw.empty()) return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
+    if (!grid.empty()) return std::shared_ptr<ScalVolData>(readVdb(path, grid));
+    return readScalarField(path);
+  }, py::arg("path"), py::arg("raw") = "", py::arg("grid") = "", R"doc(
 Reads a volume by extension: NRRD (.nrrd, .nhdr; raw and gzip), NIfTI-1/2 (.nii, .nii.gz, a
-.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk), VTK XML image data (.vti), or a
-DICOM series (a folder); or a headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
+.hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk), VTK XML image data (.vti), a
+DICOM series (a folder) or an OpenVDB grid (.vdb, kept sparse: grid="name" picks one of a file
+of several); or a headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
 raw="301x324x56:uint8:little:1,1,1.4".)doc");
 
   py::class_<IsoSmurf, Smurf, std::shared_ptr<IsoSmurf>>(m, "IsoSmurf", py::dynamic_attr(), R"doc(
 The iso-surface f(x) = iso_value of a volume, ray cast without meshing: exact crossings of the
 reconstructed field, normals and curvature from the kernel's derivatives.
 
-IsoSmurf(volume, iso_value, kernel="trilinear", orientation="density"):
-kernel: "trilinear", "catmull-rom", "bspline" (approximating, smooths), "bspline-interp";
+IsoSmurf(volume, iso_value, kernel="trilinear", orientation=None):
+kernel: "trilinear", "catmull-rom", "bspline" (approximating, smooths), "bspline-interp" (not
+for a sparse .vdb volume);
 orientation: "density" (inside where f is above the iso-value: CT, densities) or
-"level-set" (inside where f is below it: signed distance fields, level sets).)doc")
+"level-set" (inside where f is below it: signed distance fields, level sets); None: level-set
+for an OpenVDB level set, else density.)doc")
       .def(py::init([](std::shared_ptr<ScalVolData> volume, double iso, const std::string& kernel,
-                       const std::string& orientation) {
+                       const std::optional<std::string>& orientation) {
+             if (!volume) throw InvalidArgument("IsoSmurf: no volume given");
              IsoOptions o;
              o.kernel = parseKernel(kernel);
-             o.orientation = parseIsoOrientation(orientation);
+             o.orientation = orientation ? parseIsoOrientation(*orientation) : naturalOrientation(*volume);
              return IsoSmurf::create(std::move(volume), iso, o);
            }),
-           py::arg("volume"), py::arg("iso_value"), py::arg("kernel") = "trilinear", py::arg("orientation") = "density")
+           py::arg("volume"), py::arg("iso_value"), py::arg("kernel") = "trilinear", py::arg("orientation") = py::none())
       .def_property_readonly("iso_value", &IsoSmurf::isoValue, "The iso-value.")
       .def_property_readonly("kernel", [](const IsoSmurf& s) { return std::string(kernelName(s.options().kernel)); },
                              "The reconstruction kernel's name.")

@@ -181,16 +181,21 @@ Scene loadScene(const fs::path& file) {
     const std::string id = s.contains("id") ? r.text(s["id"], path + ".id") : path;
     const Material m = s.contains("material") ? material(r, s["material"], path + ".material") : Material{};
     if (type == "volume") {
-      r.onlyKeys(s, path, {"id", "type", "file", "raw", "iso", "kernel", "orientation", "material"});
+      r.onlyKeys(s, path, {"id", "type", "file", "raw", "grid", "iso", "kernel", "orientation", "material"});
       const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
       std::shared_ptr<const ScalVolData> volume;
+      if (s.contains("raw") && s.contains("grid")) r.fail(path + ".grid", "names a grid of a .vdb file, not of a raw one");
       if (s.contains("raw")) {
         const std::string spec = r.text(s["raw"], path + ".raw");
         volume = r.at(path + ".raw", [&] { return readRaw(f, parseRawFormat(spec)); });
+      } else if (s.contains("grid")) {
+        const std::string grid = r.text(s["grid"], path + ".grid");
+        volume = r.at(path + ".grid", [&] { return readVdb(f, grid); });
       } else {
-        volume = r.at(path + ".file", [&] { return readVolume(f); });
+        volume = r.at(path + ".file", [&] { return readScalarField(f); });
       }
       IsoOptions options;
+      options.orientation = naturalOrientation(*volume);
       if (s.contains("orientation")) {
         const std::string o = r.text(s["orientation"], path + ".orientation");
         options.orientation = r.at(path + ".orientation", [&] { return parseIsoOrientation(o); });

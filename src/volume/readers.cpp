@@ -396,7 +396,9 @@ void writeVolume(const SampledScalVolData& volume, const fs::path& path) {
   if (ext == ".nii") return writeNifti(volume, path);
   if (ext == ".mha") return writeMetaImage(volume, path, true);
   if (ext == ".vti") return writeVti(volume, path);
-  throw InvalidArgument("writeVolume: '" + path.string() + "': unknown format '" + ext + "' (use .nrrd, .nii, .nii.gz, .mha or .vti)");
+  if (ext == ".vdb") return writeVdb(volume, path);
+  throw InvalidArgument("writeVolume: '" + path.string() + "': unknown format '" + ext +
+                        "' (use .nrrd, .nii, .nii.gz, .mha, .vti or .vdb)");
 }
 
 void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {

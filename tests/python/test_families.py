@@ -246,3 +246,31 @@ def test_formats_round_trip_and_exports(tmp_path):
     art = smurf.line_art(smurf.AnaSmurf.torus(2.0, 0.5), size=(200, 200), strokes=200)
     art.write_polylines(tmp_path / "strokes.vtp")
     assert b'Name="kind"' in (tmp_path / "strokes.vtp").read_bytes()
+
+
+@pytest.mark.skipif(not smurf.vdb_supported(), reason="smurf was built without OpenVDB")
+def test_openvdb_volume_is_sparse_and_gives_the_dense_hits(tmp_path):
+    """A ball of density, zero towards the border, written as an OpenVDB grid and read back
+    sparse: the same hits, normals and curvature as the dense samples."""
+    n, h = 24, 0.1
+    k, j, i = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing="ij")
+    r2 = ((np.stack([i, j, k], axis=-1) * h - 0.5 * (n - 1) * h) ** 2).sum(axis=-1)
+    samples = np.where(r2 < 0.9, 0.9 - r2, 0.0)
+    dense = smurf.Volume(samples, spacing=(h, h, h))
+    smurf.write_volume(dense, tmp_path / "ball.vdb")
+    sparse = smurf.read_volume(tmp_path / "ball.vdb")
+    assert sparse.sparse and not dense.sparse and not sparse.level_set
+    with pytest.raises(ValueError, match="sparse"):
+        sparse.shape
+    assert smurf.read_volume(tmp_path / "ball.vdb", grid="density").sparse
+    with pytest.raises(smurf.Error, match="grid 'nope': not in the file"):
+        smurf.read_volume(tmp_path / "ball.vdb", grid="nope")
+    o, d = random_rays(400, 3, spread=0.3, distance=2.0)
+    centre = np.full(3, 0.5 * (n - 1) * h)
+    a = smurf.IsoSmurf(dense, 0.5, kernel="catmull-rom").first_hits(o + centre, d, quantities="curvature")
+    b = smurf.IsoSmurf(sparse, 0.5, kernel="catmull-rom").first_hits(o + centre, d, quantities="curvature")
+    assert a.hit.sum() > 200
+    np.testing.assert_array_equal(a.hit, b.hit)
+    np.testing.assert_allclose(a.t[a.hit], b.t[b.hit], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.normal[a.hit], b.normal[b.hit], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.k1[a.hit], b.k1[b.hit], rtol=1e-9)

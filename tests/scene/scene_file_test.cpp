@@ -180,6 +180,25 @@ TEST_F(SceneFile, VolumesAndFlowsOfEveryFormat) {
   }
   EXPECT_NEAR(hits[0], 0.5, 0.1);  // radius 3 about z = 3.5, trilinear on the distance samples
   for (std::size_t f = 1; f < hits.size(); ++f) EXPECT_EQ(hits[f], hits[0]) << f;  // bit for bit as NRRD
+  if (vdbSupported()) {  // sparse: the same samples (its traversal clips differently: the last bits)
+    writeVdb(volume, dir_ / "ball.vdb", VdbWriteOptions{.gridName = "ball", .background = 0.0f, .levelSet = true});
+    const Scene scene = loadScene(write("v.json", std::string(R"({"surfaces": [{"type": "volume", "file": "ball.vdb", "iso": 7}], )") + kCamera + "}"));
+    const auto& iso = dynamic_cast<const IsoSmurf&>(scene.surfaces->member(0));
+    EXPECT_TRUE(iso.volume().asSparse());
+    EXPECT_EQ(iso.options().orientation, IsoOrientation::LevelSet);  // the grid's class, no "orientation" given
+    const auto p = scene.surfaces->firstHit(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)});
+    ASSERT_TRUE(p);
+    EXPECT_NEAR(p->position().z, hits[0], 1e-12);
+    const Scene named = loadScene(write("g.json", std::string(R"({"surfaces": [{"type": "volume", "file": "ball.vdb", "grid": "ball", "iso": 7, "orientation": "density"}], )") + kCamera + "}"));
+    EXPECT_EQ(dynamic_cast<const IsoSmurf&>(named.surfaces->member(0)).options().orientation, IsoOrientation::Density);
+    try {
+      loadScene(write("n.json", std::string(R"({"surfaces": [{"type": "volume", "file": "ball.vdb", "grid": "nope", "iso": 7}], )") + kCamera + "}"));
+      ADD_FAILURE() << "no error for a missing grid";
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find("surfaces[0].grid"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("grid 'nope': not in the file, which holds 'ball' (float)"), std::string::npos) << e.what();
+    }
+  }
   const fs::path formats = fs::path(SMURF_SOURCE_DIR) / "data" / "formats";
   if (dicomSupported()) {
     const Scene ct = loadScene(write("ct.json", R"({"surfaces": [{"type": "volume", "file": ")" + (formats / "dicom_ct").string() +

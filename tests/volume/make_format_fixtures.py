@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Writes the small volume files of data/formats/ with other projects' writers (nibabel for
-NIfTI, VTK for MetaImage and VTK XML, pydicom and GDCM's gdcmconv for DICOM) and, in expected.json, those projects' own reading of
+NIfTI, VTK for MetaImage and VTK XML, pydicom and GDCM's gdcmconv for DICOM, pyopenvdb for
+OpenVDB) and, in expected.json (expected_vdb.json for the sparse grids), those projects' own reading of
 each file: the index-to-world matrix and every voxel value. The reader tests compare smurf's
 reading with these, so each format is checked against an independent implementation.
 
 Run by developers when a fixture is added (Debian: python3-nibabel python3-vtk9
-python3-pydicom libgdcm-tools):
+python3-pydicom libgdcm-tools python3-openvdb):
     /usr/bin/python3 tests/volume/make_format_fixtures.py data/formats
 The tests only read the committed files; they need neither package.
 """
@@ -336,8 +337,43 @@ def dicom():
     SIZE = size
 
 
+def openvdb():
+    """A float grid on an oblique, sheared lattice (every voxel of SIZE stored, the background -1
+    elsewhere) and OpenVDB's own level set of a sphere; pyopenvdb reads back the map and the
+    values."""
+    import pyopenvdb as vdb
+
+    linear = rotation((2, -1, 1), 40) @ np.array([[1, 0.2, 0], [0, 1, 0.15], [0, 0, 1]]) @ np.diag([0.7, 0.9, 1.3])
+    world = affine(linear, (1.5, -2.0, 0.5))
+    grid = vdb.FloatGrid(-1.0)
+    grid.copyFromArray(field(np.float32, 0.5), ijk=(0, 0, 0), tolerance=0)
+    grid.transform = vdb.createLinearTransform(world.T.tolist())  # OpenVDB maps row vectors
+    grid.name = "field"
+    sphere = vdb.createLevelSetSphere(radius=1.25, center=(0.5, -0.25, 1.0), voxelSize=0.25, halfWidth=2.0)
+    sphere.name = "sphere"
+    vdb.write(os.path.join(out, "vdb_sheared.vdb"), grids=[grid])
+    vdb.write(os.path.join(out, "vdb_sphere_levelset.vdb"), grids=[sphere])
+    for name, g in (("vdb_sheared.vdb", "field"), ("vdb_sphere_levelset.vdb", "sphere")):
+        back = vdb.read(os.path.join(out, name), g)
+        acc = back.getConstAccessor()
+        lo, hi = back.evalActiveVoxelBoundingBox()
+        m = np.eye(4)
+        for a in range(3):
+            step = np.array(back.transform.indexToWorld(tuple(int(a == b) for b in range(3)))) - np.array(back.transform.indexToWorld((0, 0, 0)))
+            m[:3, a] = step
+        m[:3, 3] = back.transform.indexToWorld((0, 0, 0))
+        expected_vdb[name] = {
+            "grid": g, "level_set": str(back.gridClass) == "level set", "background": float(back.background),
+            "index_to_world": [[float(x) for x in row] for row in m[:3]],
+            "box": [list(lo), list(hi)],
+            "values_x_fastest": [float(acc.getValue((i, j, k))) for k in range(lo[2], hi[2] + 1)
+                                 for j in range(lo[1], hi[1] + 1) for i in range(lo[0], hi[0] + 1)],
+        }
+
+
 expected_vectors = {}
 expected_polydata = {}
+expected_vdb = {}
 
 if __name__ == "__main__":
     nifti()
@@ -345,7 +381,9 @@ if __name__ == "__main__":
     vtk_xml()
     vtk_polydata()
     dicom()
-    for name, table in (("expected_vectors.json", expected_vectors), ("expected_polydata.json", expected_polydata)):
+    openvdb()
+    for name, table in (("expected_vectors.json", expected_vectors), ("expected_polydata.json", expected_polydata),
+                        ("expected_vdb.json", expected_vdb)):
         with open(os.path.join(out, name), "w") as f:
             json.dump(table, f, indent=1)
             f.write("\n")

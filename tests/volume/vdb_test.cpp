@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <glm/matrix.hpp>
+#include <nlohmann/json.hpp>
 
 #include "smurf/smurf.h"
 #include "support/files.h"
@@ -275,6 +276,44 @@ TEST_F(Vdb, TileBoundariesAreSurfacesToo) {
 }
 
 #endif  // SMURF_HAVE_OPENVDB
+
+// Files pyopenvdb wrote (tests/volume/make_format_fixtures.py) against pyopenvdb's own reading
+// of them (expected_vdb.json): the map to 1e-12, every voxel of the active box exactly.
+TEST_F(Vdb, ReadsWhatPyopenvdbWrote) {
+  const fs::path formats = testing::formatFixtures();
+  std::ifstream in(formats / "expected_vdb.json");
+  ASSERT_TRUE(in);
+  const auto expected = nlohmann::json::parse(in);
+  ASSERT_EQ(expected.size(), 2u);
+  for (const auto& [name, e] : expected.items()) {
+    SCOPED_TRACE(name);
+    const auto v = readVdb(formats / name);
+    EXPECT_EQ(v->gridName(), e["grid"].get<std::string>());
+    EXPECT_EQ(v->levelSet(), e["level_set"].get<bool>());
+    EXPECT_EQ(v->background(), e["background"].get<float>());
+    const auto m = e["index_to_world"].get<std::vector<std::vector<double>>>();
+    for (int r = 0; r < 3; ++r) {
+      EXPECT_NEAR(v->origin()[r], m[r][3], 1e-12);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(v->axes()[a][r], m[r][a], 1e-12) << r << " " << a;
+    }
+    const auto box = e["box"].get<std::vector<std::vector<int>>>();
+    const auto values = e["values_x_fastest"].get<std::vector<double>>();
+    std::size_t q = 0;
+    for (int k = box[0][2]; k <= box[1][2]; ++k) {
+      for (int j = box[0][1]; j <= box[1][1]; ++j) {
+        for (int i = box[0][0]; i <= box[1][0]; ++i) ASSERT_EQ(v->voxel(i, j, k), float(values[q++])) << i << " " << j << " " << k;
+      }
+    }
+    EXPECT_EQ(q, values.size());
+  }
+  // OpenVDB's level set of a sphere (radius 1.25 about (0.5, -0.25, 1), voxels of 0.25).
+  const auto sphere = readVdb(formats / "vdb_sphere_levelset.vdb");
+  const auto s = IsoSmurf::create(sphere, 0.0, IsoOptions{.orientation = naturalOrientation(*sphere), .kernel = Kernel::CatmullRom});
+  const auto p = s->firstHit(Ray{Vec3(0.5, -0.25, 6.0), Vec3(0, 0, -1)});
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->position().z, 2.25, 0.01);
+  EXPECT_GT(p->normal().z, 0.999);
+}
 
 // A density ball on an oblique grid, zero at the border (the background of the sparse copy).
 std::shared_ptr<SampledScalVolData> denseBall() {

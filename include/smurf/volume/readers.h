@@ -131,7 +131,7 @@ std::shared_ptr<ScalVolData> readScalarField(const std::filesystem::path& path);
 void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& path);
 
 /// Writes a volume by extension: .nrrd, .nii / .nii.gz, .mha, .vti (compressed where the
-/// format allows: .nii.gz, .vti); InvalidArgument for another one.
+/// format allows: .nii.gz, .vti), .vdb (writeVdb's defaults); InvalidArgument for another one.
 void writeVolume(const SampledScalVolData& volume, const std::filesystem::path& path);
 /// Writes a VTK XML ImageData file (.vti) ParaView opens: the grid (origin, spacing, Direction)
 /// and the samples as a float32 point array "values", zlib-compressed when `compress` (not for
