@@ -119,6 +119,19 @@ class StructureCheck {
     if (bitsAllocated_ && *bitsAllocated_ != 8 && *bitsAllocated_ != 16 && *bitsAllocated_ != 32 && *bitsAllocated_ != 64) {
       fail(file_, "BitsAllocated", std::to_string(*bitsAllocated_) + " is not 8, 16, 32 or 64");
     }
+    // GDCM asserts BitsStored <= BitsAllocated and HighBit < BitsStored as it reads the pixel
+    // format, taking a missing BitsAllocated for 8 (found by fuzzing: a JPEG-LS image without it).
+    if (pixels_ && !bitsAllocated_) fail(file_, "BitsAllocated", "missing in an image with pixel data");
+    if (bitsStored_ && (*bitsStored_ == 0 || (bitsAllocated_ && *bitsStored_ > *bitsAllocated_))) {
+      fail(file_, "BitsStored", std::to_string(*bitsStored_) + " is not between 1 and BitsAllocated (" +
+                                    (bitsAllocated_ ? std::to_string(*bitsAllocated_) : "missing") + ")");
+    }
+    if (highBit_ && bitsStored_ && *highBit_ >= *bitsStored_) {
+      fail(file_, "HighBit", std::to_string(*highBit_) + " is not below BitsStored (" + std::to_string(*bitsStored_) + ")");
+    }
+    if (pixelRepresentation_ && *pixelRepresentation_ > 1) {
+      fail(file_, "PixelRepresentation", std::to_string(*pixelRepresentation_) + " is neither 0 (unsigned) nor 1 (signed)");
+    }
     if (samplesPerPixel_ && *samplesPerPixel_ != 1) {
       fail(file_, "SamplesPerPixel", std::to_string(*samplesPerPixel_) + ": only single-sample (grey) images are read");
     }
@@ -201,12 +214,15 @@ class StructureCheck {
       }
       if (depth == 0 && !e.vr.empty()) dictionaryVr(e);
       if (depth == 0 && e.group == 0x0028 && e.length == 2) {
-        for (auto [elem, value] : {std::pair{0x0100u, &bitsAllocated_}, std::pair{0x0002u, &samplesPerPixel_},
-                                   std::pair{0x0010u, &rows_}, std::pair{0x0011u, &columns_}}) {
+        for (auto [elem, value] : {std::pair{0x0100u, &bitsAllocated_}, std::pair{0x0101u, &bitsStored_},
+                                   std::pair{0x0102u, &highBit_}, std::pair{0x0103u, &pixelRepresentation_},
+                                   std::pair{0x0002u, &samplesPerPixel_}, std::pair{0x0010u, &rows_},
+                                   std::pair{0x0011u, &columns_}}) {
           if (e.elem == elem) *value = u16(e.value, big_);
         }
       }
       if (depth == 0 && e.group == 0x0028 && e.elem == 0x0008) frames_ = numberOfFrames(e);
+      if (depth == 0 && e.group == 0x7fe0 && e.elem == 0x0010) pixels_ = true;
       if (e.length == kUndefined) {
         const bool pixels = e.group == 0x7fe0 && e.elem == 0x0010 && (e.vr == "OB" || e.vr == "OW");
         if (!pixels && e.vr != "SQ" && e.vr != "UN" && !e.vr.empty()) bad(e, "undefined length for VR " + e.vr);
@@ -334,9 +350,10 @@ class StructureCheck {
   const fs::path& file_;
   const std::string& b_;
   bool big_ = false;
-  // (0028,0100), (0028,0002), (0028,0010), (0028,0011)
-  std::optional<unsigned> bitsAllocated_, samplesPerPixel_, rows_, columns_;
+  // (0028,0100) to (0028,0103), (0028,0002), (0028,0010), (0028,0011)
+  std::optional<unsigned> bitsAllocated_, bitsStored_, highBit_, pixelRepresentation_, samplesPerPixel_, rows_, columns_;
   unsigned frames_ = 1;                 // (0028,0008)
+  bool pixels_ = false;                 // (7fe0,0010) at the top level
   std::vector<std::string> fragments_;  // of the image's encapsulated pixel data, the offset table first
 };
 

@@ -97,6 +97,12 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
        "IM0010': BitsAllocated: 144 is not 8, 16, 32 or 64"},
       {"item-tag", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 0, std::string("\xfe\xff\x00\xe0\0\0\0\0", 8),
        "(fffe,e000): an item tag where a data element belongs"},
+      // BitsStored above BitsAllocated, HighBit not below BitsStored (GDCM asserts on both when
+      // it meets them; see the missing BitsAllocated below).
+      {"bits-stored", "IM0017", std::string("\x28\x00\x01\x01US\x02\x00", 8), 8, std::string("\x11\x00", 2),
+       "IM0017': BitsStored: 17 is not between 1 and BitsAllocated (16)"},
+      {"high-bit", "IM0017", std::string("\x28\x00\x02\x01US\x02\x00", 8), 8, std::string("\x10\x00", 2),
+       "IM0017': HighBit: 16 is not below BitsStored (16)"},
       // A RescaleIntercept whose VR is not DS (GDCM asserts reading it; found by fuzzing).
       {"vr", "IM0024", std::string("\x28\x00\x52\x10" "DS", 6), 4, "DA",
        "IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"},
@@ -156,6 +162,23 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
                          "the file"),
               std::string::npos)
         << error;
+  }
+
+  {  // The fuzzer's input, reduced to the four bytes it needs: a JPEG-LS slice whose BitsAllocated
+     // tag became (0000,0100) (and whose meta group tag, and a UID's byte, changed). GDCM then
+     // takes BitsAllocated for less than BitsStored's 16 and asserts BitsStored <= BitsAllocated.
+    const fs::path folder = series("no-bits-allocated", "dicom_ct_jpegls");
+    std::string bytes;
+    {
+      std::ifstream in(folder / "IM0003", std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    for (auto [at, value] : {std::pair{132, '\x0a'}, std::pair{412, '0'}, std::pair{935, '\x10'}, std::pair{936, '\0'}}) {
+      bytes[std::size_t(at)] = value;
+    }
+    std::ofstream(folder / "IM0003", std::ios::binary | std::ios::trunc) << bytes;
+    const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
+    EXPECT_NE(error.find("IM0003': BitsAllocated: missing in an image with pixel data"), std::string::npos) << error;
   }
 
   fs::create_directories(dir_ / "empty");
