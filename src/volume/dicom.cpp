@@ -88,7 +88,8 @@ VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
 // 7.1), then the data set in its transfer syntax (PS3.5 7: explicit or implicit VR, either byte
 // order; sequences and items of defined or undefined length; encapsulated pixel data): every
 // element's VR one of DICOM's, every value inside the file and inside the item holding it;
-// RLE-compressed pixels decode to the image's size (rle()). A deflated data set is left to GDCM.
+// RLE-compressed pixels decode to the image's size (rle()), a JPEG or JPEG-LS stream's header
+// agrees with the image's (jpegHeader()). A deflated data set, and JPEG 2000, are left to GDCM.
 class StructureCheck {
  public:
   StructureCheck(const fs::path& file, const std::string& bytes) : file_(file), b_(bytes) {}
@@ -136,6 +137,10 @@ class StructureCheck {
       fail(file_, "SamplesPerPixel", std::to_string(*samplesPerPixel_) + ": only single-sample (grey) images are read");
     }
     if (syntax == "1.2.840.10008.1.2.5" && !fragments_.empty()) rle();
+    static const std::set<std::string> jpeg = {"1.2.840.10008.1.2.4.50", "1.2.840.10008.1.2.4.51", "1.2.840.10008.1.2.4.57",
+                                               "1.2.840.10008.1.2.4.70"};
+    if (jpeg.count(syntax) && !fragments_.empty()) jpegHeader("JPEG");
+    if ((syntax == "1.2.840.10008.1.2.4.80" || syntax == "1.2.840.10008.1.2.4.81") && !fragments_.empty()) jpegHeader("JPEG-LS");
   }
 
  private:
@@ -287,6 +292,66 @@ class StructureCheck {
     return n;
   }
 
+  // The compressed frames of encapsulated pixel data: one frame is the fragments after the basic
+  // offset table, joined; several frames are a fragment each.
+  std::vector<std::string> frameStreams(const std::string& codec) const {
+    std::vector<std::string> frames(fragments_.begin() + 1, fragments_.end());
+    if (frames.empty()) fail(file_, "PixelData", codec + ": no compressed frame after the offset table");
+    if (frames_ == 1) {
+      std::string joined;
+      for (const auto& f : frames) joined += f;
+      frames.assign(1, joined);
+    } else if (frames.size() != frames_) {
+      fail(file_, "PixelData", std::to_string(frames.size()) + " " + codec + " fragments for " + std::to_string(frames_) + " frames");
+    }
+    return frames;
+  }
+
+  // A JPEG or JPEG-LS frame's own header against the data set's: GDCM's codecs assert when the
+  // stream decodes to another size than Rows x Columns says (found by fuzzing: a JPEG-LS slice
+  // whose Rows was changed). The frame header (SOF0..SOF15, or JPEG-LS's SOF55) gives the
+  // precision, the rows, the columns and the components; it must come before the scan.
+  void jpegHeader(const std::string& codec) const {
+    const std::vector<std::string> frames = frameStreams(codec);
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      const std::string& d = frames[f];
+      const std::string frame = codec + (frames.size() > 1 ? " frame " + std::to_string(f + 1) : "") + ": ";
+      auto error = [&](const std::string& what) { fail(file_, "PixelData", frame + what); };
+      auto byte = [&](std::size_t at) { return unsigned(std::uint8_t(d[at])); };
+      if (d.size() < 4 || byte(0) != 0xff || byte(1) != 0xd8) error("the stream does not start with a JPEG start-of-image marker");
+      std::size_t at = 2;
+      for (;;) {
+        while (at < d.size() && byte(at) == 0xff && at + 1 < d.size() && byte(at + 1) == 0xff) ++at;  // fill bytes
+        if (at + 4 > d.size() || byte(at) != 0xff) error("the stream ends or breaks before its frame header");
+        const unsigned marker = byte(at + 1);
+        const std::size_t length = byte(at + 2) << 8 | byte(at + 3);
+        const bool sof = (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc) || marker == 0xf7;
+        if (marker == 0xda) error("the scan starts before any frame header");
+        if (length < 2 || at + 2 + length > d.size()) error("a marker segment runs past the end of the stream");
+        if (!sof) {
+          at += 2 + length;
+          continue;
+        }
+        if (length < 8) error("its frame header is too short");
+        const unsigned precision = byte(at + 4), rows = byte(at + 5) << 8 | byte(at + 6), columns = byte(at + 7) << 8 | byte(at + 8),
+                       components = byte(at + 9);
+        if (rows != rows_.value_or(0) || columns != columns_.value_or(0)) {
+          error("the stream is " + std::to_string(columns) + " x " + std::to_string(rows) + " pixels where Columns x Rows say " +
+                std::to_string(columns_.value_or(0)) + " x " + std::to_string(rows_.value_or(0)));
+        }
+        if (components != samplesPerPixel_.value_or(1)) {
+          error("the stream has " + std::to_string(components) + " components where SamplesPerPixel says " +
+                std::to_string(samplesPerPixel_.value_or(1)));
+        }
+        if (precision < 2 || precision > bitsAllocated_.value_or(0)) {
+          error("the stream's precision of " + std::to_string(precision) + " bits does not fit BitsAllocated (" +
+                std::to_string(bitsAllocated_.value_or(0)) + ")");
+        }
+        break;
+      }
+    }
+  }
+
   // RLE Lossless pixel data (PS3.5 annex G), checked before GDCM decodes it: its codec asserts
   // (so the process aborts) on a header whose segment count does not match BitsAllocated or
   // whose first segment is not at byte 64, and on a segment that decodes to more or fewer
@@ -299,14 +364,7 @@ class StructureCheck {
     if (bits != 8 && bits != 16 && bits != 32) {
       fail(file_, "BitsAllocated", std::to_string(bits) + " in an RLE-compressed image (it has 8, 16 or 32)");
     }
-    std::vector<std::string> frames(fragments_.begin() + 1, fragments_.end());
-    if (frames_ == 1) {
-      std::string joined;
-      for (const auto& f : frames) joined += f;
-      frames.assign(1, joined);
-    } else if (frames.size() != frames_) {
-      fail(file_, "PixelData", std::to_string(frames.size()) + " RLE fragments for " + std::to_string(frames_) + " frames");
-    }
+    const std::vector<std::string> frames = frameStreams("RLE");
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const std::string& d = frames[f];
       const std::string frame = frames.size() > 1 ? "frame " + std::to_string(f + 1) + ": " : "";

@@ -32,6 +32,20 @@ class Dicom : public testing::TempDirTest {
   }
 };
 
+// The fixture series compressed by GDCM's gdcmconv (JPEG-LS, RLE, lossless JPEG process 14)
+// decode to the uncompressed series' voxels on the same grid.
+TEST_F(Dicom, CompressedSeriesDecodeToTheUncompressedOne) {
+  if (!dicomSupported()) GTEST_SKIP() << "built without GDCM";
+  const auto plain = readVolume(testing::formatFixtures() / "dicom_ct");
+  for (const char* name : {"dicom_ct_jpegls", "dicom_ct_rle", "dicom_ct_jpeg"}) {
+    const auto v = readVolume(testing::formatFixtures() / name);
+    EXPECT_EQ(v->grid().size, plain->grid().size) << name;
+    EXPECT_EQ(v->grid().origin, plain->grid().origin) << name;
+    EXPECT_EQ(v->grid().direction, plain->grid().direction) << name;
+    EXPECT_EQ(v->samples(), plain->samples()) << name;
+  }
+}
+
 TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   if (!dicomSupported()) {
     EXPECT_NE(testing::fileErrorOf([&] { readVolume(series("x")); }).find("built without GDCM"), std::string::npos);
@@ -106,6 +120,14 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
       // A RescaleIntercept whose VR is not DS (GDCM asserts reading it; found by fuzzing).
       {"vr", "IM0024", std::string("\x28\x00\x52\x10" "DS", 6), 4, "DA",
        "IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"},
+      // A JPEG-LS slice whose Rows (4) became 1028: GDCM's codec asserts that the stream
+      // decodes to the size the data set says (found by fuzzing); a JPEG one whose Columns
+      // became 7, which GDCM decodes without a word into a wrong image. The streams' own frame
+      // headers say 6 x 4.
+      {"jpegls-rows", "IM0003", std::string("\x28\x00\x10\x00US\x02\x00", 8), 9, "\x04",
+       "IM0003': PixelData: JPEG-LS: the stream is 6 x 4 pixels where Columns x Rows say 6 x 1028", "dicom_ct_jpegls"},
+      {"jpeg-columns", "IM0003", std::string("\x28\x00\x11\x00US\x02\x00", 8), 8, "\x07",
+       "IM0003': PixelData: JPEG: the stream is 6 x 4 pixels where Columns x Rows say 7 x 4", "dicom_ct_jpeg"},
       {"rle-segments", "IM0003", rle, 2, "\xf6",
        "IM0003': PixelData: RLE the header lists 16121858 segments; BitsAllocated 16 needs 2", "dicom_ct_rle"},
       {"rle-3-segments", "IM0003", rle, 0, "\x03", "PixelData: RLE the header lists 3 segments", "dicom_ct_rle"},

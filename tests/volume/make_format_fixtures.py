@@ -265,7 +265,7 @@ def vtk_polydata():
 def dicom():
     """A CT series of 5 oblique slices (6 columns x 4 rows, int16, rescale slope 2, intercept
     -1024), written slice by slice with pydicom; then the same series converted by GDCM's
-    gdcmconv to JPEG lossless and RLE. The expected world positions follow the standard's
+    gdcmconv to JPEG-LS, RLE and lossless JPEG (process 14). The expected world positions follow the standard's
     formula: P(c, r) = ImagePositionPatient + X * colSpacing * c + Y * rowSpacing * r, with X, Y
     the ImageOrientationPatient's row and column directions and PixelSpacing = (row spacing,
     column spacing)."""
@@ -325,7 +325,8 @@ def dicom():
     global SIZE
     size, SIZE = SIZE, (cols, rows, slices)
     folder = os.path.join(out, "dicom_ct")
-    for name, option in (("dicom_ct", None), ("dicom_ct_jpegls", "--jpegls"), ("dicom_ct_rle", "--rle")):
+    for name, option in (("dicom_ct", None), ("dicom_ct_jpegls", "--jpegls"), ("dicom_ct_rle", "--rle"),
+                         ("dicom_ct_jpeg", "--jpeg")):
         if option:
             target = os.path.join(out, name)
             os.makedirs(target, exist_ok=True)
