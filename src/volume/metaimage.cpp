@@ -34,6 +34,55 @@ VoxelType metaType(const fs::path& path, const std::string& name) {
   return it->second;
 }
 
+// `count` values of an ASCII data block (BinaryData = False): decimal numbers separated by
+// blanks, each of the element type (an integer type takes integers in its range), as float.
+std::vector<float> asciiValues(const fs::path& path, const std::string& text, std::size_t count, VoxelType type) {
+  // Every number takes at least two bytes (a digit and a blank, but the last).
+  if (count > text.size() / 2 + 1) {
+    fail(path, "data", "the ASCII data (" + std::to_string(text.size()) + " bytes) is too short for " + std::to_string(count) +
+                           " values");
+  }
+  const bool integral = type != VoxelType::Float32 && type != VoxelType::Float64;
+  double lo = 0, hi = 0;
+  switch (type) {
+    case VoxelType::Int8: lo = -128, hi = 127; break;
+    case VoxelType::UInt8: lo = 0, hi = 255; break;
+    case VoxelType::Int16: lo = -32768, hi = 32767; break;
+    case VoxelType::UInt16: lo = 0, hi = 65535; break;
+    case VoxelType::Int32: lo = -2147483648.0, hi = 2147483647.0; break;
+    case VoxelType::UInt32: lo = 0, hi = 4294967295.0; break;
+    case VoxelType::Int64: lo = -9223372036854775808.0, hi = 9223372036854775807.0; break;
+    case VoxelType::UInt64: lo = 0, hi = 18446744073709551615.0; break;
+    default: break;
+  }
+  std::vector<float> values;
+  values.reserve(count);
+  std::size_t at = 0;
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  for (;;) {
+    while (at < text.size() && blank(text[at])) ++at;
+    if (at == text.size()) break;
+    std::size_t end = at;
+    while (end < text.size() && !blank(text[end])) ++end;
+    const std::string token = text.substr(at, end - at);
+    const std::string which = "ASCII value " + std::to_string(values.size());
+    if (values.size() == count) fail(path, "data", "more than the " + std::to_string(count) + " values DimSize says");
+    const double v = parseNumber(path, which, token);
+    if (integral && (v != std::floor(v) || v < lo || v > hi)) {
+      fail(path, which, "'" + token + "' is not an integer of the element type");
+    }
+    if (!integral && type == VoxelType::Float32 && std::isfinite(v) && std::fabs(v) > 3.4028234663852886e38) {
+      fail(path, which, "'" + token + "' is beyond float32's range");
+    }
+    values.push_back(float(v));
+    at = end;
+  }
+  if (values.size() != count) {
+    fail(path, "data", std::to_string(values.size()) + " ASCII values where DimSize says " + std::to_string(count));
+  }
+  return values;
+}
+
 bool boolean(const fs::path& path, const std::string& field, const std::string& value) {
   const std::string v = lower(value);
   if (v == "true" || v == "1") return true;
@@ -140,9 +189,7 @@ std::shared_ptr<SampledScalVolData> readMetaImage(const fs::path& path) {
   if (const auto* c = get("ElementNumberOfChannels"); c && *c != "1") {
     fail(path, "ElementNumberOfChannels", "'" + *c + "'; smurf reads scalar images (1 channel)");
   }
-  if (const auto* b = get("BinaryData"); b && !boolean(path, "BinaryData", *b)) {
-    fail(path, "BinaryData", "ASCII data is not supported");
-  }
+  const bool ascii = get("BinaryData") && !boolean(path, "BinaryData", *get("BinaryData"));
   Grid grid;
   {
     const auto d = numbers(path, "DimSize", need("DimSize"), 3);
@@ -178,6 +225,7 @@ std::shared_ptr<SampledScalVolData> readMetaImage(const fs::path& path) {
     endian = boolean(path, key, *v) ? Endian::Big : Endian::Little;
   }
   const bool compressed = get("CompressedData") && boolean(path, "CompressedData", *get("CompressedData"));
+  if (compressed && ascii) fail(path, "CompressedData", "True with ASCII data (BinaryData = False)");
   long long headerSize = 0;
   if (const auto* h = get("HeaderSize")) {
     headerSize = integer(path, "HeaderSize", parseNumber(path, "HeaderSize", *h), -1, 1ll << 40);
@@ -217,11 +265,18 @@ std::shared_ptr<SampledScalVolData> readMetaImage(const fs::path& path) {
   if (files.size() > 1 && compressedSize) fail(path, "CompressedDataSize", "not supported with several data files");
 
   std::vector<unsigned char> data;  // grows as the files give their data (no reserve on the header's word)
+  std::vector<float> asciiData;
   const std::size_t perFile = bytes / files.size();
   for (const auto& file : files) {
     const auto size = fileSize(file);
     std::uintmax_t offset = file == path && dfLower == "local" ? localOffset : std::uintmax_t(std::max(headerSize, 0ll));
-    if (compressed) {
+    if (ascii) {
+      if (offset > size) fail(file, "data", "missing (the file ends with the header)");
+      if (headerSize == -1) fail(path, "HeaderSize", "-1 is only valid for binary data");
+      const auto bytesOf = readBytes(file, offset, std::size_t(size - offset));
+      const auto part = asciiValues(file, std::string(bytesOf.begin(), bytesOf.end()), perFile / voxelBytes(type), type);
+      asciiData.insert(asciiData.end(), part.begin(), part.end());
+    } else if (compressed) {
       if (offset > size) fail(file, "data", "missing (the file ends with the header)");
       const std::uintmax_t available = size - offset;
       if (compressedSize > available) {
@@ -246,6 +301,7 @@ std::shared_ptr<SampledScalVolData> readMetaImage(const fs::path& path) {
       else data.insert(data.end(), part.begin(), part.end());
     }
   }
+  if (ascii) return makeVolume(path, grid, std::move(asciiData));
   return makeVolume(path, grid, convert(data.data(), grid.sampleCount(), type, endian));
 }
 

@@ -373,6 +373,16 @@ TEST_F(Formats, MetaImageLayoutsAndOrientation) {
   file("slice007.raw", metaVoxels(0, 6, false));
   file("slice009.raw", metaVoxels(6, 6, false));
   expectRamp(*readVolume(file("pattern.mhd", metaHeader("", "slice%03d.raw 7 9 2"))), "pattern");
+  // ASCII data (BinaryData = False): numbers separated by blanks, after the header or in files.
+  auto asciiVoxels = [](std::size_t from, std::size_t count) {
+    std::string out;
+    for (std::size_t n = from; n < from + count; ++n) out += std::to_string(5 * n + 1) + (n % 3 == 2 ? "\n" : " \t ");
+    return out;
+  };
+  expectRamp(*readVolume(file("ascii.mha", metaHeader("BinaryData = False\n", "LOCAL") + asciiVoxels(0, 12))), "ASCII");
+  file("a0.txt", asciiVoxels(0, 6));
+  file("a1.txt", asciiVoxels(6, 6));
+  expectRamp(*readVolume(file("asciilist.mhd", metaHeader("BinaryData = False\n", "LIST\na0.txt\na1.txt"))), "ASCII LIST");
 
   // TransformMatrix lists the world direction of index axis 0, then 1, then 2 (as ITK writes it).
   const auto v = readVolume(file("oriented.mha", metaHeader("TransformMatrix = 0 1 0 -1 0 0 0 0 1\nOffset = 10 20 30\n"
@@ -416,7 +426,16 @@ TEST_F(Formats, HostileMetaImageFiles) {
       {"huge.mha", "NDims = 3\nDimSize = 1048576 1048576 1048576\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n", "more than 2^34 samples"},
       {"type.mha", metaHeader("", "LOCAL").replace(metaHeader("", "LOCAL").find("MET_USHORT"), 10, "MET_STRING"), "ElementType: 'MET_STRING' is not a scalar type"},
       {"channels.mha", metaHeader("ElementNumberOfChannels = 3\n", "LOCAL") + data + data + data, "ElementNumberOfChannels: '3'"},
-      {"ascii.mha", metaHeader("BinaryData = False\n", "LOCAL"), "BinaryData: ASCII data is not supported"},
+      {"ascii.mha", metaHeader("BinaryData = False\n", "LOCAL") + "1 2 3 4 5 6 7 8 9 10 11", "data: 11 ASCII values where DimSize says 12"},
+      {"asciilong.mha", metaHeader("BinaryData = False\n", "LOCAL") + "1 2 3 4 5 6 7 8 9 10 11 12 13", "data: more than the 12 values"},
+      {"asciihex.mha", metaHeader("BinaryData = False\n", "LOCAL") + "1 2 3 4 5 0x6 7 8 9 10 11 12", "ASCII value 5: '0x6' is not a number"},
+      {"asciirange.mha", metaHeader("BinaryData = False\n", "LOCAL") + "1 2 3 4 5 65536 7 8 9 10 11 12",
+       "ASCII value 5: '65536' is not an integer of the element type"},
+      {"asciifrac.mha", metaHeader("BinaryData = False\n", "LOCAL") + "1 2 3 4 5 6.5 7 8 9 10 11 12",
+       "ASCII value 5: '6.5' is not an integer of the element type"},
+      {"asciibomb.mha", "NDims = 3\nDimSize = 4096 4096 1024\nElementType = MET_FLOAT\nBinaryData = False\nElementDataFile = LOCAL\n1 2 3",
+       "data: the ASCII data (5 bytes) is too short for 17179869184 values"},
+      {"asciizlib.mha", metaHeader("BinaryData = False\nCompressedData = True\n", "LOCAL") + "1", "CompressedData: True with ASCII data"},
       {"bool.mha", metaHeader("CompressedData = Maybe\n", "LOCAL") + data, "CompressedData: 'Maybe' is not True or False"},
       {"spacing.mha", metaHeader("ElementSpacing = 1 -1 1\n", "LOCAL") + data, "spacing"},
       {"matrix.mha", metaHeader("TransformMatrix = 1 0 0 1 0 0 0 0 1\n", "LOCAL") + data, "independent"},

@@ -69,6 +69,7 @@ void writeNifti(const SampledScalVolData& volume, const std::filesystem::path& p
 /// Offset (or Position, Origin), TransformMatrix (or Rotation, Orientation: the world
 /// direction of index axis 0, then 1, then 2, as ITK writes it), BinaryDataByteOrderMSB (or
 /// ElementByteOrderMSB), CompressedData (zlib), HeaderSize (-1: the data ends the file),
+/// BinaryData (False: the values as ASCII decimal numbers, each of the element type),
 /// ElementNumberOfChannels 1. World coordinates are the file's (ITK's LPS for medical images).
 std::shared_ptr<SampledScalVolData> readMetaImage(const std::filesystem::path& path);
 /// Writes a .mha (data after the header), float32, little endian, zlib-compressed when
