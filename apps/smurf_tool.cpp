@@ -69,6 +69,7 @@ std::pair<int, int> parseSize(const std::string& text) {
 struct SurfaceArgs {
   std::string surface = "torus";
   std::string volume, raw, grid, kernel = "trilinear", orientation, mesh;
+  int frame = -1;
   std::string stream, seed;
   double time = 1.0;
   int seeds = 32;
@@ -116,6 +117,7 @@ CLI::Option* addSurfaceOptions(CLI::App* cmd, SurfaceArgs& a, const std::string&
                   "The iso-surface of a volume instead: a .nrrd/.nhdr, .nii/.nii.gz/.hdr, .mha/.mhd, .vtk or .vti file, a DICOM\n"
                   "series' folder, an OpenVDB grid (.vdb, kept sparse) or a raw file with --raw");
   cmd->add_option("--grid", a.grid, "The grid of a .vdb --volume that holds several scalar grids, by name");
+  cmd->add_option("--frame", a.frame, "The volume of a NIfTI time series --volume, from 0")->check(CLI::Range(0, 1 << 20));
   cmd->add_option("--mesh", a.mesh, "A triangle mesh instead: .ply, .obj, .off, .stl or .vtp");
   cmd->add_option("--stream", a.stream,
                   "Stream surface of a flow: a VTK vectors file (.vtk, .vti, .vts) or a built-in flow (abc, lorenz,\n"
@@ -179,11 +181,10 @@ std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::strin
   if (!a.mesh.empty()) return smurf::PolySmurf::load(a.mesh);
   if (a.volume.empty()) return fromOption([&] { return smurf::AnaSmurf::builtin(a.surface); });
   if (std::isnan(a.iso)) throw UsageError("--volume needs --iso VALUE");
-  if (!a.grid.empty() && !a.raw.empty()) throw UsageError("--grid names a grid of a .vdb --volume, not of a --raw one");
+  if (!a.raw.empty() && (!a.grid.empty() || a.frame >= 0)) throw UsageError("--grid and --frame do not apply to a --raw volume");
   std::shared_ptr<const smurf::ScalVolData> volume;
   if (!a.raw.empty()) volume = smurf::readRaw(a.volume, fromOption([&] { return smurf::parseRawFormat(a.raw); }));
-  else if (!a.grid.empty()) volume = smurf::readVdb(a.volume, a.grid);
-  else volume = smurf::readScalarField(a.volume);
+  else volume = smurf::readScalarField(a.volume, smurf::VolumeSelection{a.grid, a.frame});
   smurf::IsoOptions options;
   options.kernel = fromOption([&] { return smurf::parseKernel(a.kernel); });
   options.orientation = a.orientation.empty() ? smurf::naturalOrientation(*volume)

@@ -129,6 +129,15 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smurf_test(iso_test iso/iso_smurf_test.cpp)
+# --frame picks a volume of a NIfTI series, --grid a grid of an OpenVDB file; each is refused
+# for the other formats.
+add_test(NAME tool_frame_beyond_the_series
+         COMMAND smurf_tool render --volume ${PROJECT_SOURCE_DIR}/data/formats/nifti1_int16_sform.nii.gz --iso 0 --frame 1 -o x.png)
+set_tests_properties(tool_frame_beyond_the_series PROPERTIES
+  PASS_REGULAR_EXPRESSION "dim\\[4\\]: volume 1 asked for, but the series has 1 \\(from 0\\)")
+add_test(NAME tool_grid_of_a_nifti
+         COMMAND smurf_tool render --volume ${PROJECT_SOURCE_DIR}/data/formats/nifti1_int16_sform.nii.gz --iso 0 --grid d -o x.png)
+set_tests_properties(tool_grid_of_a_nifti PROPERTIES PASS_REGULAR_EXPRESSION "grid: names a grid of an OpenVDB \\(.vdb\\) file")
 # OpenVDB grids: the test writes its files with OpenVDB itself, when smurf was built with it.
 if(SMURF_HAVE_OPENVDB)
   add_test(NAME tool_render_vdb_level_set

@@ -231,16 +231,15 @@ Writes a mesh (PolySmurf) or a stream surface (StreamSmurf) with its per-vertex 
 XML PolyData (.vtp, ParaView) or PLY (.ply, MeshLab): the arrays Normals, k1, k2, mean,
 gaussian, d1, d2, defined, boundary, and a stream surface's s and t.)doc");
 
-  m.def("read_volume", [](const std::filesystem::path& path, const std::string& raw, const std::string& grid) {
-    if (!raw.empty() && !grid.empty()) throw InvalidArgument("read_volume: grid names a grid of a .vdb file, not of a raw one");
+  m.def("read_volume", [](const std::filesystem::path& path, const std::string& raw, const std::string& grid, int frame) {
+    if (!raw.empty() && (!grid.empty() || frame >= 0)) throw InvalidArgument("read_volume: grid and frame do not apply to a raw volume");
     if (!raw.empty()) return std::shared_ptr<ScalVolData>(readRaw(path, parseRawFormat(raw)));
-    if (!grid.empty()) return std::shared_ptr<ScalVolData>(readVdb(path, grid));
-    return readScalarField(path);
-  }, py::arg("path"), py::arg("raw") = "", py::arg("grid") = "", R"doc(
+    return readScalarField(path, VolumeSelection{grid, frame});
+  }, py::arg("path"), py::arg("raw") = "", py::arg("grid") = "", py::arg("frame") = -1, R"doc(
 Reads a volume by extension: NRRD (.nrrd, .nhdr; raw and gzip), NIfTI-1/2 (.nii, .nii.gz, a
 .hdr/.img pair), MetaImage (.mha, .mhd), VTK legacy (.vtk), VTK XML image data (.vti), a
 DICOM series (a folder) or an OpenVDB grid (.vdb, kept sparse: grid="name" picks one of a file
-of several); or a headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
+of several; frame=k picks volume k of a NIfTI time series); or a headerless raw file with raw="NXxNYxNZ:type[:endian[:sx,sy,sz]]", for example
 raw="301x324x56:uint8:little:1,1,1.4".)doc");
 
   py::class_<IsoSmurf, Smurf, std::shared_ptr<IsoSmurf>>(m, "IsoSmurf", py::dynamic_attr(), R"doc(

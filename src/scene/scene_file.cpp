@@ -181,18 +181,25 @@ Scene loadScene(const fs::path& file) {
     const std::string id = s.contains("id") ? r.text(s["id"], path + ".id") : path;
     const Material m = s.contains("material") ? material(r, s["material"], path + ".material") : Material{};
     if (type == "volume") {
-      r.onlyKeys(s, path, {"id", "type", "file", "raw", "grid", "iso", "kernel", "orientation", "material"});
+      r.onlyKeys(s, path, {"id", "type", "file", "raw", "grid", "frame", "iso", "kernel", "orientation", "material"});
       const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
       std::shared_ptr<const ScalVolData> volume;
-      if (s.contains("raw") && s.contains("grid")) r.fail(path + ".grid", "names a grid of a .vdb file, not of a raw one");
+      for (const char* key : {"grid", "frame"}) {
+        if (s.contains("raw") && s.contains(key)) r.fail(path + "." + key, "does not apply to a raw volume");
+      }
       if (s.contains("raw")) {
         const std::string spec = r.text(s["raw"], path + ".raw");
         volume = r.at(path + ".raw", [&] { return readRaw(f, parseRawFormat(spec)); });
-      } else if (s.contains("grid")) {
-        const std::string grid = r.text(s["grid"], path + ".grid");
-        volume = r.at(path + ".grid", [&] { return readVdb(f, grid); });
       } else {
-        volume = r.at(path + ".file", [&] { return readScalarField(f); });
+        VolumeSelection which;
+        if (s.contains("grid")) which.grid = r.text(s["grid"], path + ".grid");
+        if (s.contains("frame")) {
+          const double frame = r.number(s["frame"], path + ".frame");
+          if (frame < 0 || frame > (1 << 20) || frame != std::floor(frame)) r.fail(path + ".frame", "must be an integer from 0");
+          which.frame = int(frame);
+        }
+        volume = r.at(path + (s.contains("grid") ? ".grid" : s.contains("frame") ? ".frame" : ".file"),
+                      [&] { return readScalarField(f, which); });
       }
       IsoOptions options;
       options.orientation = naturalOrientation(*volume);

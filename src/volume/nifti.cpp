@@ -137,16 +137,22 @@ NiftiHeader parseHeader(const fs::path& path, const unsigned char* p, std::size_
   return h;
 }
 
-// The grid (sizes and index-to-world map) the header describes.
-Grid gridOf(const fs::path& path, const NiftiHeader& h) {
+// The number of 3D volumes in the image: dim[4] of a time series (dim[5..7] must be 1: vector
+// and higher-dimensional images are not read).
+long long volumesOf(const fs::path& path, const NiftiHeader& h) {
   const long long rank = integer(path, "dim[0]", h.dim[0], 1, 7);
   if (rank < 3) fail(path, "dim[0]", "a " + std::to_string(rank) + "D image; smurf reads 3D volumes");
-  for (int i = 4; i <= rank; ++i) {
+  for (int i = 5; i <= rank; ++i) {
     if (h.dim[i] != 1) {
-      fail(path, "dim[" + std::to_string(i) + "]", printNumber(h.dim[i]) +
-                     " (a time series or vector image); only single 3D volumes are read");
+      fail(path, "dim[" + std::to_string(i) + "]", printNumber(h.dim[i]) + " (a vector or higher-dimensional image); "
+                                                   "smurf reads 3D volumes and 4D time series of them");
     }
   }
+  return rank >= 4 ? integer(path, "dim[4]", h.dim[4], 1, 1ll << 20) : 1;
+}
+
+// The grid (sizes and index-to-world map) the header describes.
+Grid gridOf(const fs::path& path, const NiftiHeader& h) {
   Grid grid;
   for (int a = 0; a < 3; ++a) {
     grid.size[a] = int(integer(path, "dim[" + std::to_string(a + 1) + "]", h.dim[a + 1], 2, 1 << 20));
@@ -202,17 +208,6 @@ bool endsWith(const std::string& s, const std::string& tail) {
 
 bool gzipped(const fs::path& path) { return endsWith(lower(path.filename().string()), ".gz"); }
 
-// Bytes [offset, offset + count) of an uncompressed file, which must end with them (a longer
-// file means the header is not what the writer meant).
-std::vector<unsigned char> dataOf(const fs::path& path, std::uintmax_t offset, std::size_t count) {
-  const auto size = fileSize(path);
-  if (size != offset + count) {
-    fail(path, "data", "the file has " + std::to_string(size) + " bytes, the header needs " + std::to_string(offset) +
-                           " + " + std::to_string(count) + " (vox_offset + the voxels)");
-  }
-  return readBytes(path, offset, count);
-}
-
 // One of a .hdr / .img pair beside `path`: the same stem with `ext`, or `ext`.gz.
 fs::path partner(const fs::path& path, const std::string& ext) {
   std::string name = path.filename().string();
@@ -225,7 +220,7 @@ fs::path partner(const fs::path& path, const std::string& ext) {
 
 }  // namespace
 
-std::shared_ptr<SampledScalVolData> readNifti(const fs::path& path) {
+std::shared_ptr<SampledScalVolData> readNifti(const fs::path& path, int volume) {
   const std::string name = lower(path.filename().string());
   const std::string base = gzipped(path) ? name.substr(0, name.size() - 3) : name;
   const bool pair = endsWith(base, ".hdr") || endsWith(base, ".img");
@@ -253,6 +248,16 @@ std::shared_ptr<SampledScalVolData> readNifti(const fs::path& path) {
                                    : "says the data is in a separate .img file (ni1/ni2); open the .hdr or .img");
   }
   const Grid grid = gridOf(headerPath, h);
+  const long long volumes = volumesOf(headerPath, h);
+  if (volume < 0 && volumes > 1) {
+    fail(headerPath, "dim[4]", std::to_string(volumes) + " volumes (a time series): pick one (readNifti's volume, the tool's "
+                                                         "--frame, a scene's or read_volume's frame)");
+  }
+  if (volume >= volumes) {
+    fail(headerPath, "dim[4]", "volume " + std::to_string(volume) + " asked for, but the series has " + std::to_string(volumes) +
+                                   " (from 0)");
+  }
+  const std::size_t wanted = volume < 0 ? 0 : std::size_t(volume);
   const VoxelType type = voxelTypeOf(headerPath, h.datatype);
   if (std::size_t(h.bitpix) != 8 * voxelBytes(type)) {
     fail(headerPath, "bitpix", std::to_string(h.bitpix) + " does not match the datatype's " +
@@ -261,20 +266,36 @@ std::shared_ptr<SampledScalVolData> readNifti(const fs::path& path) {
   const std::size_t minOffset = pair ? 0 : h.bytes;
   const long long offset = integer(headerPath, "vox_offset", h.voxOffset, (long long)minOffset, 1ll << 40);
   const std::size_t bytes = dataBytes(headerPath, grid, type);
+  if (double(bytes) * double(volumes) > double(1ull << 40)) fail(headerPath, "dim[4]", "the series holds more than 2^40 bytes");
 
+  // Volume `wanted` of the series; the compressed stream inflated to its end (one volume at a
+  // time, the others dropped), so that a cut or padded stream is still an error.
+  auto pick = [&](Inflater& in) {
+    std::vector<unsigned char> mine;
+    for (long long v = 0; v < volumes; ++v) {
+      auto part = in.read(bytes);
+      if (std::size_t(v) == wanted) mine = std::move(part);
+    }
+    in.expectEnd();
+    return mine;
+  };
   std::vector<unsigned char> data;
   if (!pair && inflater) {
     inflater->read(std::size_t(offset) - h.bytes);  // extensions: not needed
-    data = inflater->read(bytes);
-    inflater->expectEnd();
+    data = pick(*inflater);
   } else if (gzipped(dataPath)) {
     const auto compressed = readBytes(dataPath, 0, std::size_t(fileSize(dataPath)));
     Inflater image(dataPath, compressed.data(), compressed.size());
     image.read(std::size_t(offset));
-    data = image.read(bytes);
-    image.expectEnd();
+    data = pick(image);
   } else {
-    data = dataOf(dataPath, std::uintmax_t(offset), bytes);
+    const std::uintmax_t all = std::uintmax_t(bytes) * std::uintmax_t(volumes);
+    const auto size = fileSize(dataPath);
+    if (size != std::uintmax_t(offset) + all) {
+      fail(dataPath, "data", "the file has " + std::to_string(size) + " bytes, the header needs " + std::to_string(offset) +
+                                 " + " + std::to_string(all) + " (vox_offset + the voxels)");
+    }
+    data = readBytes(dataPath, std::uintmax_t(offset) + wanted * bytes, bytes);
   }
   std::vector<float> samples = convert(data.data(), grid.sampleCount(), type, h.endian);
   if (std::isinf(h.sclSlope) || (h.sclSlope != 0.0 && !std::isnan(h.sclSlope) && !std::isfinite(h.sclInter))) {

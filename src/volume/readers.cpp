@@ -385,8 +385,13 @@ std::shared_ptr<SampledScalVolData> readVolume(const fs::path& path) {
                      "' (use .nrrd, .nhdr, .nii, .nii.gz, .hdr/.img, .mha, .mhd, .vtk, .vti or .vdb; raw files need an explicit format)");
 }
 
-std::shared_ptr<ScalVolData> readScalarField(const fs::path& path) {
-  if (volumeExtension(path) == ".vdb") return readVdb(path);
+std::shared_ptr<ScalVolData> readScalarField(const fs::path& path, const VolumeSelection& which) {
+  const std::string ext = volumeExtension(path);
+  const bool nifti = ext == ".nii" || ext == ".hdr" || ext == ".img";
+  if (!which.grid.empty() && ext != ".vdb") fail(path, "grid", "names a grid of an OpenVDB (.vdb) file");
+  if (which.frame >= 0 && !nifti) fail(path, "frame", "picks a volume of a NIfTI time series");
+  if (ext == ".vdb") return readVdb(path, which.grid);
+  if (nifti) return readNifti(path, which.frame);
   return readVolume(path);
 }
 

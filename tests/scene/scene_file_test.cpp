@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "smurf/smurf.h"
 #include "support/temp_dir.h"
@@ -180,6 +181,21 @@ TEST_F(SceneFile, VolumesAndFlowsOfEveryFormat) {
   }
   EXPECT_NEAR(hits[0], 0.5, 0.1);  // radius 3 about z = 3.5, trilinear on the distance samples
   for (std::size_t f = 1; f < hits.size(); ++f) EXPECT_EQ(hits[f], hits[0]) << f;  // bit for bit as NRRD
+  {  // "frame" picks a volume of a NIfTI series (a single volume is frame 0)
+    const Scene scene = loadScene(write("f0.json", std::string(R"({"surfaces": [{"type": "volume", "file": "ball.nii.gz", "frame": 0, "iso": 7}], )") + kCamera + "}"));
+    EXPECT_EQ(scene.surfaces->firstHit(Ray{Vec3(3.5, 3.5, -5), Vec3(0, 0, 1)})->position().z, hits[0]);
+    for (const auto& [file, frame, message] : {std::tuple{"ball.nii.gz", "1", "surfaces[0].frame: '"},
+                                               std::tuple{"ball.nrrd", "0", "frame: picks a volume of a NIfTI time series"},
+                                               std::tuple{"ball.nii.gz", "0.5", "surfaces[0].frame: must be an integer from 0"}}) {
+      try {
+        loadScene(write("f.json", std::string(R"({"surfaces": [{"type": "volume", "file": ")") + file + R"(", "frame": )" + frame +
+                                      R"(, "iso": 7}], )" + kCamera + "}"));
+        ADD_FAILURE() << "no error for frame " << frame << " of " << file;
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      }
+    }
+  }
   if (vdbSupported()) {  // sparse: the same samples (its traversal clips differently: the last bits)
     writeVdb(volume, dir_ / "ball.vdb", VdbWriteOptions{.gridName = "ball", .background = 0.0f, .levelSet = true});
     const Scene scene = loadScene(write("v.json", std::string(R"({"surfaces": [{"type": "volume", "file": "ball.vdb", "iso": 7}], )") + kCamera + "}"));

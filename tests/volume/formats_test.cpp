@@ -259,6 +259,46 @@ TEST_F(Formats, NiftiRoundTripThroughTheWriter) {
   std::printf("NIfTI-1 round trips: world positions within %.1e\n", worstWorld);
 }
 
+// A 4D time series of 3 volumes in every layout: one volume read by its index, none without one.
+TEST_F(Formats, NiftiTimeSeriesGivesTheVolumeAskedFor) {
+  NiftiSpec s;
+  s.dim[0] = 4, s.dim[4] = 3;
+  const std::string all = s.voxels(36);  // voxel n holds 3n: volume v's voxel i is 3 (12 v + i)
+  std::vector<fs::path> paths = {file("series.nii", s.header() + all), file("series.nii.gz", testing::gzipped(s.header() + all))};
+  s.singleFile = false;
+  file("pair.hdr", s.header());
+  file("pair.img.gz", testing::gzipped(all));
+  paths.push_back(dir_ / "pair.hdr");
+  for (const fs::path& p : paths) {
+    SCOPED_TRACE(p.filename().string());
+    for (int volume = 0; volume < 3; ++volume) {
+      const auto v = readNifti(p, volume);
+      ASSERT_EQ(v->samples().size(), 12u);
+      for (std::size_t i = 0; i < 12; ++i) ASSERT_EQ(v->samples()[i], float(3 * (12 * volume + int(i))));
+    }
+    EXPECT_EQ(std::dynamic_pointer_cast<const SampledScalVolData>(readScalarField(p, VolumeSelection{.grid = "", .frame = 1}))->samples()[0], 36.0f);
+    EXPECT_NE(testing::fileErrorOf([&] { readVolume(p); }).find("dim[4]: 3 volumes (a time series): pick one"), std::string::npos);
+    EXPECT_NE(testing::fileErrorOf([&] { readNifti(p, 3); }).find("dim[4]: volume 3 asked for, but the series has 3 (from 0)"),
+              std::string::npos);
+  }
+  // Cut short in its last volume: an error whichever volume is asked for.
+  s.singleFile = true;
+  const fs::path cut = file("cut.nii", s.header() + all.substr(0, all.size() - 1));
+  EXPECT_NE(testing::fileErrorOf([&] { readNifti(cut, 0); }).find("data: the file has 387 bytes, the header needs 352 + 36"),
+            std::string::npos)
+      << testing::fileErrorOf([&] { readNifti(cut, 0); });
+  const fs::path gzcut = file("cut.nii.gz", testing::gzipped(s.header() + all.substr(0, all.size() - 1)));
+  EXPECT_NE(testing::fileErrorOf([&] { readNifti(gzcut, 0); }).find("data"), std::string::npos);
+  // A frame is for NIfTI; a grid for OpenVDB.
+  writeNrrd(*readNifti(paths[0], 0), dir_ / "one.nrrd");
+  EXPECT_NE(testing::fileErrorOf([&] { readScalarField(dir_ / "one.nrrd", VolumeSelection{.grid = "", .frame = 0}); })
+                .find("frame: picks a volume of a NIfTI time series"),
+            std::string::npos);
+  EXPECT_NE(testing::fileErrorOf([&] { readScalarField(dir_ / "one.nrrd", VolumeSelection{.grid = "density"}); })
+                .find("grid: names a grid of an OpenVDB (.vdb) file"),
+            std::string::npos);
+}
+
 TEST_F(Formats, HostileNiftiFiles) {
   struct Case {
     std::string name;
@@ -290,7 +330,9 @@ TEST_F(Formats, HostileNiftiFiles) {
   s = ok, s.dim[0] = 9;
   add("rank", s, "dim[0]: 9 is not an integer from 1 to 7");
   s = ok, s.dim[0] = 4, s.dim[4] = 5;
-  add("series", s, "dim[4]: 5 (a time series or vector image)");
+  add("series", s, "dim[4]: 5 volumes (a time series): pick one");
+  s = ok, s.dim[0] = 5, s.dim[5] = 3;
+  add("vector", s, "dim[5]: 3 (a vector or higher-dimensional image)");
   s = ok, s.dim[2] = 1;
   add("flat", s, "dim[2]: 1 is not an integer from 2 to 1048576");
   s = ok, s.dim[1] = -3;

@@ -52,10 +52,12 @@ std::shared_ptr<SampledScalVolData> readVtkScalars(const std::filesystem::path& 
 /// scl_inter when scl_slope is non-zero (NaN or 0: the stored value). World coordinates are the
 /// file's (NIfTI's RAS+ millimetres): the sform when sform_code > 0, else the qform when
 /// qform_code > 0 (quaternion, offsets, pixdim and qfac), else pixdim's scaling from the origin
-/// (NIfTI's "method 1"), the order nibabel applies. The image must be 3D:
-/// dim[4..7] of 1 (a time series or vector image is a FileError naming dim[4]), every size
-/// at least 2.
-std::shared_ptr<SampledScalVolData> readNifti(const std::filesystem::path& path);
+/// (NIfTI's "method 1"), the order nibabel applies. The image is 3D, or a 4D time series of
+/// dim[4] volumes of which `volume` (from 0) is read; -1, the default, takes the only one (a
+/// series is then a FileError naming dim[4] and its count). dim[5..7] must be 1 (vector
+/// images are not read), every size at least 2. A compressed series is inflated to its end
+/// (the volumes before and after the one read are dropped as they come).
+std::shared_ptr<SampledScalVolData> readNifti(const std::filesystem::path& path, int volume = -1);
 /// Writes a NIfTI-1 file (.nii, or .nii.gz compressed), float32, atomically: the grid's
 /// index-to-world map as the sform (sform_code 1, "scanner"), and as the qform too when the
 /// direction is a rotation or a mirrored one (within 1e-6); the header's numbers are float32,
@@ -124,8 +126,15 @@ struct VdbWriteOptions {
 /// everywhere when the border samples are the background.
 void writeVdb(const SampledScalVolData& volume, const std::filesystem::path& path, const VdbWriteOptions& options = {});
 
-/// A scalar field by extension: .vdb (readVdb, sparse), else readVolume's formats (dense).
-std::shared_ptr<ScalVolData> readScalarField(const std::filesystem::path& path);
+/// Which part of a file readScalarField reads.
+struct VolumeSelection {
+  std::string grid;  ///< an OpenVDB file's grid by name (empty: the file's only scalar grid)
+  int frame = -1;    ///< a NIfTI time series' volume, from 0 (-1: the file's only volume)
+};
+/// A scalar field by extension: .vdb (readVdb, sparse), else readVolume's formats (dense);
+/// `which` picks a grid of an OpenVDB file or a volume of a NIfTI series (for another format
+/// either is a FileError).
+std::shared_ptr<ScalVolData> readScalarField(const std::filesystem::path& path, const VolumeSelection& which = {});
 
 /// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
 /// (temporary name, then rename). For tests, tools and round trips.
