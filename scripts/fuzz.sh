@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers for a while (default 300 s each) with libFuzzer, AddressSanitizer
 # and UndefinedBehaviorSanitizer: `mesh` (OBJ, PLY, OFF, STL), `volume` (NRRD attached and
-# detached, NIfTI, MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D, raw, and DICOM series
-# through GDCM when libgdcm-dev is installed; GDCM itself is not instrumented), `scene` (JSON
+# detached, NIfTI, MetaImage, VTK legacy, VTK XML .vti/.vts/.vtp, PLOT3D, raw, DICOM series
+# through GDCM when libgdcm-dev is installed and OpenVDB grids when libopenvdb-dev is; neither
+# library is instrumented), `scene` (JSON
 # scene files, every surface type built) or `all` (the default), one after the other.
 #   bash scripts/fuzz.sh [seconds] [mesh|volume|scene|all]
 # Needs clang++ and its runtime (Debian: clang, libclang-rt-14-dev or the clang package's own).
@@ -44,16 +45,23 @@ fuzz_volume() {
   else
     echo "fuzz.sh: GDCM not installed (libgdcm-dev): DICOM series are not fuzzed" >&2
   fi
+  local vdb=()
+  if [ -f /usr/include/openvdb/openvdb.h ]; then
+    vdb=(-DSMURF_HAVE_OPENVDB -lopenvdb -lImath-3_1)
+  else
+    echo "fuzz.sh: OpenVDB not installed (libopenvdb-dev): .vdb grids are not fuzzed" >&2
+  fi
   # SMURF_STD_THREADS: the block table's parallel loop on std::thread, not (uninstrumented) TBB
   # (which still gives the thread cap: -ltbb).
   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -DSMURF_STD_THREADS \
     -I"$root/include" -I"$glm_include" "$root/tests/fuzz/volume_reader_fuzz.cpp" \
     "$root"/src/core/{reader_util,large_arrays,vtk_xml,poly_data,atomic_write,vec,bounds}.cpp \
-    "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vect_vol_data,vector_readers}.cpp \
-    "${gdcm[@]}" -lz -lexpat -ltbb -o "$out/volume_reader_fuzz"
+    "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vdb,vect_vol_data,vector_readers}.cpp \
+    "${gdcm[@]}" "${vdb[@]}" -lz -lexpat -ltbb -o "$out/volume_reader_fuzz"
   # Seeds: the first byte picks the reader (0 nrrd, 1 nii, 2 nii.gz, 3 mha, 4 vtk, 5 vti,
   # 6 vts, 7 vtp, 8 PLOT3D, 9 detached NRRD, 10 raw: for these three the second byte splits the
-  # rest into two files; 11 VTK legacy vectors), the rest is a valid file of it.
+  # rest into two files; 11 VTK legacy vectors; 12 a DICOM series, 13 an OpenVDB grid), the rest
+  # is a valid file of it.
   printf '\0NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n12345678' > "$out/volume-corpus/nrrd"
   printf '\4# vtk DataFile Version 3.0\nv\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n' > "$out/volume-corpus/vtk"
   # PLOT3D, big-endian 2x2x2: the grid (padded with 81 zero bytes, which the reader accepts, so
@@ -76,6 +84,7 @@ sys.stdout.buffer.write(b"\0NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\ne
   for f in "$root"/data/formats/*; do
     case "$f" in
       *.nii) tag='\1' ;; *.nii.gz) tag='\2' ;; *.mha) tag='\3' ;; *.vti) tag='\5' ;; *.vts) tag='\6' ;; *.vtp) tag='\7' ;;
+      *.vdb) tag='\15' ;;
       *) continue ;;
     esac
     { printf "$tag"; cat "$f"; } > "$out/volume-corpus/$(basename "$f")"

@@ -335,78 +335,89 @@ const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges
 
 namespace {
 
-// The grids' byte ranges as the file's grid descriptors give them, checked against the file's
-// size before OpenVDB reads it: OpenVDB reads a file cut short inside a grid's uncompressed
-// values without a word (the missing values are then whatever the stream left). The layout
-// (OpenVDB's io::Archive): magic, format version, library version, a flag for grid offsets,
-// the UUID as 36 characters, the file's metadata (a count, then name, type name, size and
-// value of each), the grid count, then each grid's descriptor (name, type name, instance
-// parent's name from version 216, then the positions of its start, its data blocks and its
-// end) before its data, the next descriptor at the end. Files without offsets (older than
-// version 212, or written to a stream) are left to OpenVDB.
-void checkGridOffsets(const fs::path& path) {
+// The file's layout checked before OpenVDB reads it, as far as lengths and offsets go: OpenVDB
+// reads a file cut short inside a grid's uncompressed values without a word (the missing
+// values are then whatever the stream left), and allocates whatever a metadata string's length
+// says (4 GiB for a lying one: found by fuzzing). The layout (OpenVDB's io::Archive): magic,
+// format version, library version, a flag for grid offsets, the UUID as 36 characters, the
+// file's metadata (a count, then name, type name, size and value of each), the grid count, then
+// each grid's descriptor (name, type name, instance parent's name, then the positions of its
+// start, its data blocks and its end), and at its start the grid's compression flags and its
+// own metadata. Every length must fit in what holds it (the file, the grid).
+void checkLayout(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(0, std::ios::end);
   const std::int64_t size = std::int64_t(in.tellg());
   in.seekg(0);
-  std::int64_t at = 0;
-  auto read = [&](void* to, std::int64_t n, const char* what) {
-    if (n < 0 || at + n > size) detail::fail(path, "", std::string("the file ends inside its ") + what + " (truncated)");
+  std::int64_t at = 0, limit = size;
+  std::string where = "header";
+  auto fits = [&](std::int64_t n) {
+    if (n >= 0 && at + n <= limit) return;
+    detail::fail(path, where, std::to_string(n) + " bytes at byte " + std::to_string(at) + " run past the end of the " +
+                                  (limit == size ? "file (truncated, or a length that lies)" : "grid's data"));
+  };
+  auto read = [&](void* to, std::int64_t n) {
+    fits(n);
     in.read(static_cast<char*>(to), std::streamsize(n));
     at += n;
   };
-  auto skip = [&](std::int64_t n, const char* what) {
-    if (n < 0 || at + n > size) detail::fail(path, "", std::string("the file ends inside its ") + what + " (truncated)");
+  auto skip = [&](std::int64_t n) {
+    fits(n);
     at += n;
     in.seekg(at);
   };
-  auto u32 = [&](const char* what) {
+  auto u32 = [&] {
     std::uint32_t v = 0;
-    read(&v, 4, what);
+    read(&v, 4);
     return v;
   };
-  auto text = [&](const char* what) {
-    const std::uint32_t n = u32(what);
-    std::string s(std::min<std::int64_t>(n, std::max<std::int64_t>(0, size - at)), '\0');
-    read(s.data(), n, what);
-    return s;
+  auto metadata = [&] {  // a MetaMap: a count, then each entry's name, type name and value
+    const std::uint32_t entries = u32();
+    for (std::uint32_t e = 0; e < entries; ++e) {
+      for (int part = 0; part < 3; ++part) skip(u32());
+    }
   };
   std::int64_t magic = 0;
   if (size < 8) return;  // OpenVDB says what it is not
-  read(&magic, 8, "header");
-  if (magic != 0x56444220) return;  // "VDB ": not ours to judge
-  const std::uint32_t version = u32("header");
-  if (version < 212) return;
-  skip(8, "header");  // library version
+  read(&magic, 8);
+  if (magic != 0x56444220) return;  // "VDB ": OpenVDB says what it is not
+  const std::uint32_t version = u32();
+  if (version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) {
+    detail::fail(path, "header", "format version " + std::to_string(version) + "; smurf reads OpenVDB files of version " +
+                                     std::to_string(openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) + " and later");
+  }
+  skip(8);  // library version
   char offsets = 0;
-  read(&offsets, 1, "header");
-  if (!offsets) return;
-  if (version >= openvdb::OPENVDB_FILE_VERSION_SELECTIVE_COMPRESSION && version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) {
-    skip(1, "header");
-  }
-  skip(version >= openvdb::OPENVDB_FILE_VERSION_BOOST_UUID ? 36 : 16, "header");
-  const std::uint32_t entries = u32("metadata");
-  for (std::uint32_t e = 0; e < entries; ++e) {
-    skip(u32("metadata"), "metadata");  // name
-    skip(u32("metadata"), "metadata");  // type name
-    skip(u32("metadata"), "metadata");  // value
-  }
-  const std::uint32_t grids = u32("grid count");
+  read(&offsets, 1);
+  if (!offsets) detail::fail(path, "header", "written without grid offsets (to a stream); smurf reads .vdb files with them");
+  skip(36);  // the UUID
+  where = "metadata";
+  metadata();
+  where = "grid descriptors";
+  const std::uint32_t grids = u32();
   for (std::uint32_t g = 0; g < grids; ++g) {
-    std::string name = text("grid descriptors");
+    where = "grid descriptors";
+    limit = size;
+    const std::uint32_t length = u32();
+    std::string name(std::size_t(std::min<std::int64_t>(length, std::max<std::int64_t>(0, size - at))), '\0');
+    read(name.data(), length);
     for (char& c : name) c = c == '\x1e' ? '#' : c;  // OpenVDB's suffix separator of repeated names
-    skip(u32("grid descriptors"), "grid descriptors");  // type name
-    if (version >= openvdb::OPENVDB_FILE_VERSION_GRID_INSTANCING) skip(u32("grid descriptors"), "grid descriptors");
+    skip(u32());  // type name
+    skip(u32());  // instance parent's name
     std::int64_t pos[3];
-    read(pos, sizeof pos, "grid descriptors");
+    read(pos, sizeof pos);
+    where = "grid '" + name + "'";
     if (!(pos[0] == at && pos[0] <= pos[1] && pos[1] <= pos[2])) {
-      detail::fail(path, "grid '" + name + "'", "its descriptor's offsets (" + std::to_string(pos[0]) + ", " + std::to_string(pos[1]) +
-                                                    ", " + std::to_string(pos[2]) + ") are not in order after it");
+      detail::fail(path, where, "its descriptor's offsets (" + std::to_string(pos[0]) + ", " + std::to_string(pos[1]) + ", " +
+                                    std::to_string(pos[2]) + ") are not in order after it");
     }
     if (pos[2] > size) {
-      detail::fail(path, "grid '" + name + "'", "its data ends at byte " + std::to_string(pos[2]) + ", beyond the file's " +
-                                                    std::to_string(size) + " (truncated)");
+      detail::fail(path, where, "its data ends at byte " + std::to_string(pos[2]) + ", beyond the file's " + std::to_string(size) +
+                                    " (truncated)");
     }
+    limit = pos[2];
+    skip(4);  // compression flags
+    metadata();
     at = pos[2];
     in.seekg(at);
   }
@@ -458,7 +469,7 @@ std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::stri
   initializeOpenVdb();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) detail::fail(path, "", fs::exists(path, ec) ? "not a regular file" : "cannot open for reading");
-  checkGridOffsets(path);
+  checkLayout(path);
   auto impl = std::make_unique<SparseScalVolData::Impl>();
   openvdb::FloatGrid::Ptr grid;
   try {

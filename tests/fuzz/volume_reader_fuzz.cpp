@@ -1,13 +1,14 @@
 // libFuzzer target for the volume, vector-field and PolyData readers (NRRD attached and
 // detached, NIfTI, MetaImage, VTK legacy scalars and vectors, VTK XML .vti/.vts/.vtp, PLOT3D, raw, DICOM series
-// through GDCM when the target is built with it): any input must
+// through GDCM and OpenVDB grids when the target is built with them): any input must
 // give data or a smurf::Error, never a crash, a hang, a huge allocation or undefined behaviour.
 // The first byte picks the format, the rest is the file (written to a temporary folder, since
 // the readers take paths). Two-file formats split the rest where the second byte says: PLOT3D
 // into the grid and the Q file, a detached NRRD into the .nhdr header and its data file
 // (input.raw), a raw volume into its layout (readRaw's "SXxSYxSZ:TYPE..." text) and its data.
 // A DICOM series (format 12) is two slice files in a folder: the second and third bytes give the
-// first file's length (little-endian), the rest is the second file.
+// first file's length (little-endian), the rest is the second file. Format 13 is an OpenVDB grid
+// (when the target is built with OpenVDB), read sparse: its block ranges and a few values too.
 //
 //   bash scripts/fuzz.sh [seconds] volume
 
@@ -27,13 +28,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   static const char* const formats[] = {".nrrd", ".nii", ".nii.gz", ".mha", ".vtk", ".vti", ".vts", ".vtp", ".xyz",
-                                        ".nhdr", ".raw", ".vtk"};
+                                        ".nhdr", ".raw", ".vtk", "", ".vdb"};
   static const std::filesystem::path dir = [] {
     auto d = std::filesystem::temp_directory_path() / ("smurf-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
-  const int format = data[0] % 13;
+  const int format = data[0] % 14;
   if (format == 12) {  // a DICOM series of two slices
     if (size < 3) return 0;
     const std::size_t rest = size - 3, first = std::min<std::size_t>(rest, data[1] | std::size_t(data[2]) << 8);
@@ -68,6 +69,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data) + 1, std::streamsize(size - 1));
   }
   try {
+    if (format == 13) {
+      const auto volume = smurf::readVdb(path);
+      for (smurf::Kernel k : {smurf::Kernel::Trilinear, smurf::Kernel::CatmullRom}) {
+        for (const auto& b : volume->blockRanges(k)) {
+          if (!(b.min <= b.max)) __builtin_trap();  // a range that holds nothing
+        }
+      }
+      const smurf::Bounds box = volume->bounds();
+      if (!box.empty() && !(volume->value(box.center()) == volume->value(box.center()))) __builtin_trap();
+      return 0;
+    }
     if (format < 6 || format == 9 || format == 10) {
       const auto volume = format == 10 ? smurf::readRaw(path, smurf::parseRawFormat(layout)) : smurf::readVolume(path);
       for (float v : volume->samples()) {

@@ -417,7 +417,7 @@ TEST_F(Vdb, HostileFilesAreErrorsNamingTheFileAndGrid) {
   };
   // Cut short anywhere: a FileError, never a crash or a partial volume.
   for (std::size_t cut : {std::size_t(8), std::size_t(100), good.size() / 3, good.size() / 2, good.size() - 20, good.size() - 1}) {
-    cases.push_back({"cut" + std::to_string(cut) + ".vdb", good.substr(0, cut), "(truncated)"});
+    cases.push_back({"cut" + std::to_string(cut) + ".vdb", good.substr(0, cut), "truncated"});
   }
   for (const Case& c : cases) {
     const fs::path p = file(c.name, c.bytes);
@@ -461,6 +461,29 @@ TEST_F(Vdb, HostileFilesAreErrorsNamingTheFileAndGrid) {
     far->setName("far");
     EXPECT_NE(testing::fileErrorOf([&] { readVdb(write("far.vdb", far)); }).find("grid 'far': a leaf node at (16777216, 0, 0) lies beyond"),
               std::string::npos);
+    // A file metadata string whose length lies (OpenVDB allocates what it says: found by
+    // fuzzing), a grid metadata value whose size runs past the grid.
+    auto noted = openvdb::FloatGrid::create(0.0f);
+    noted->setName("noted");
+    noted->insertMeta("remark", openvdb::StringMetadata("grid note"));
+    openvdb::MetaMap fileMeta;
+    fileMeta.insertMeta("comment", openvdb::StringMetadata("file note"));
+    openvdb::io::File((dir_ / "noted.vdb").string()).write({noted}, fileMeta);
+    std::string bytes;
+    {
+      std::ifstream in(dir_ / "noted.vdb", std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    for (const auto& [note, message] : {std::pair{std::string("file note"), "metadata: 2147483647 bytes at byte "},
+                                        std::pair{std::string("grid note"), "grid 'noted': 2147483647 bytes at byte "}}) {
+      std::string lying = bytes;
+      const auto at = lying.find(note);
+      ASSERT_NE(at, std::string::npos) << note;
+      lying.replace(at - 4, 4, std::string("\xff\xff\xff\x7f", 4));  // the value's size, before it
+      const fs::path p = file("lying.vdb", lying);
+      const std::string error = testing::fileErrorOf([&] { readVdb(p); });
+      EXPECT_NE(error.find(message), std::string::npos) << error;
+    }
     // A double grid is read as float.
     auto doubles = openvdb::DoubleGrid::create(0.0);
     doubles->tree().setValue(openvdb::Coord(2, 2, 2), 0.1);
