@@ -2,7 +2,8 @@
 // (the lobster, 301x324x56, from ../shared/data, converted to float32 as the readers store
 // it) or, without the data folder, a synthetic 256x256x128 field. Each format is written by
 // smurf's own writer into a temporary folder, then read best of 5; the ratio is NRRD's time
-// over the format's (above 1: faster than NRRD).
+// over the format's (above 1: faster than NRRD). OpenVDB (when built with it) is read sparse,
+// as its tree.
 //
 //   build/bin/format_bench [data folder]
 
@@ -76,6 +77,20 @@ int main(int argc, char** argv) try {
     if (f.file == "v.nrrd") nrrd = t;
     std::printf("| %s | %.1f | %.1f | %.2f | %s |\n", f.name.c_str(), double(fs::file_size(path)) * 1e-6, t * 1e3, nrrd / t,
                 back->samples() == volume->samples() ? "yes" : "NO");
+  }
+  if (vdbSupported()) {  // OpenVDB: written sparse (samples equal to the corner one left out), read as its tree
+    const fs::path path = dir / "v.vdb";
+    writeVdb(*volume, path);
+    std::shared_ptr<SparseScalVolData> back;
+    const double t = bestOf(5, [&] { back = readVdb(path); });
+    bool same = true;
+    for (int k = 0; k < g.size[2] && same; ++k) {
+      for (int j = 0; j < g.size[1] && same; ++j) {
+        for (int i = 0; i < g.size[0]; ++i) same = same && back->voxel(i, j, k) == volume->sample(i, j, k);
+      }
+    }
+    std::printf("| OpenVDB (sparse, %.1f MB in memory) | %.1f | %.1f | %.2f | %s |\n", double(back->memoryBytes()) * 1e-6,
+                double(fs::file_size(path)) * 1e-6, t * 1e3, nrrd / t, same ? "yes" : "NO");
   }
   fs::remove_all(dir);
   return 0;

@@ -1,17 +1,21 @@
 // IsoSmurf first-hit ray casting: rays/s for a 512x512 camera on the lobster CT and on a
 // sampled sphere (256^3), with and without empty-space skipping, on 1 and 2 threads; the
-// sphere's hit error against the exact sphere beside it.
+// sphere's hit error against the exact sphere beside it; the same samples as an OpenVDB tree
+// (SparseScalVolData) against the dense grid.
 //
 //   iso_bench [data-dir]   (default ../shared/data)
 
 #include <smurf/smurf.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
+
+#include <unistd.h>
 
 #ifdef SMURF_HAVE_OPENVDB
 #include <openvdb/openvdb.h>
@@ -184,6 +188,37 @@ void openvdbPeer(const smurf::SampledScalVolData& v, const smurf::Camera& cam, c
 }
 #endif
 
+// The same samples dense and sparse (written as an OpenVDB grid by writeVdb, read back as its
+// tree by readVdb): trilinear exact first hits on one thread, alternating runs, and the memory
+// each holds.
+void sparseTable(const char* name, const std::shared_ptr<const smurf::SampledScalVolData>& dense, double iso,
+                 const smurf::Camera& cam) {
+  if (!smurf::vdbSupported()) {
+    std::printf("\n(%s: smurf built without OpenVDB: no sparse row)\n", name);
+    return;
+  }
+  const auto path = std::filesystem::temp_directory_path() / ("smurf-iso-bench-" + std::to_string(::getpid()) + ".vdb");
+  smurf::writeVdb(*dense, path);
+  const auto sparse = smurf::readVdb(path);
+  std::filesystem::remove(path);
+  const auto a = smurf::IsoSmurf::create(dense, iso), b = smurf::IsoSmurf::create(sparse, iso);
+  double da = 0, db = 0;
+  long ha = 0, hb = 0;
+  for (int round = 0; round < 3; ++round) {
+    const Run ra = timeFirstHits(*a, cam, 1), rb = timeFirstHits(*b, cam, 1);
+    da = std::max(da, ra.raysPerSecond);
+    db = std::max(db, rb.raysPerSecond);
+    ha = ra.hits;
+    hb = rb.hits;
+  }
+  std::printf("\n%s, the same samples dense and as an OpenVDB tree (%zu leaves, %.1f MB against %.1f MB dense), one "
+              "thread, trilinear exact first hits:\n",
+              name, sparse->leafCount(), double(sparse->memoryBytes()) * 1e-6, double(dense->samples().size()) * 4e-6);
+  std::printf("%-34s %12.0f/s  (%ld hits)\n", "dense (SampledScalVolData)", da, ha);
+  std::printf("%-34s %12.0f/s  (%ld hits)\n", "sparse (SparseScalVolData)", db, hb);
+  std::printf("%-34s %14.2f\n", "sparse / dense", db / da);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -194,6 +229,7 @@ int main(int argc, char** argv) try {
     const auto cam = smurf::Camera::framing(lobster->grid().bounds(), Vec3(0, 0, 1), Vec3(0, -1, 0), 30, 512, 512);
     table("lobster CT", lobster, 50.0, cam, nullptr);
     cacheTable(lobster, 50.0, cam);
+    sparseTable("lobster CT", lobster, 50.0, cam);
   } else {
     std::printf("(lobster skipped: %s not found)\n", lobsterFile.c_str());
   }
@@ -211,6 +247,13 @@ int main(int argc, char** argv) try {
                                           Vec3(-0.3, -0.4, -1), Vec3(0, 1, 0), 30, 512, 512);
   table("sampled sphere (R - |x - c|, R = 100)", sphere, 0.0, cam,
         [&](const Vec3& x) { return glm::length(x - c) - R; });
+  {  // A narrow band: the distance clamped to 3 voxels, as a level set stores it (sparse: tiles
+     // inside and outside, leaves along the band).
+    std::vector<float> band(sphere->samples());
+    for (float& v : band) v = std::clamp(v, -3.0f, 3.0f);
+    sparseTable("sampled sphere, a band of 3 voxels", std::make_shared<smurf::SampledScalVolData>(g, std::move(band), "band"),
+                0.0, cam);
+  }
   auto iso = smurf::IsoSmurf::create(sphere, 0.0);
   const Accuracy ours = sphereAccuracy(cam, c, R, [&](const smurf::Ray& r, Vec3& p, Vec3& n) {
     const auto h = iso->firstHit(r);

@@ -19,9 +19,11 @@
 /// ```
 ///
 /// Surface types: "volume" (file .nrrd/.nhdr/.nii/.nii.gz/.hdr/.mha/.mhd/.vtk/.vti, a DICOM
-/// series' folder, or a raw file with "raw"; "iso" one value or a list of stacked iso-values
-/// sharing the volume; "kernel"; "orientation" "density", the default, or "level-set" for
-/// distance fields),
+/// series' folder, an OpenVDB .vdb grid (kept sparse; "grid" names one of a file of several),
+/// or a raw file with "raw"; "frame" picks a volume of a NIfTI time series; "iso" one value
+/// or a list of stacked iso-values sharing the volume; "kernel"; "orientation" "density" or
+/// "level-set" for distance fields, by default level-set for an OpenVDB level set and density
+/// otherwise),
 /// "analytic" (a ready-made AnaSmurf by "name" with its parameters: sphere center/radius,
 /// ellipsoid axes, torus R/r, cylinder radius/halfLength, plane and saddle halfSize,
 /// tanglecube, parametric-sphere center/radius, parametric-torus R/r, enneper extent), "mesh"
