@@ -101,8 +101,9 @@ class StructureCheck {
       const Element e = element(at, b_.size(), true, false);
       if (e.length == kUndefined) bad(e, "undefined length in the file meta information");
       // GDCM reads as many bytes of meta information as the group length says (and asserts
-      // when the file ends first: found by fuzzing).
-      if (e.elem == 0x0000 && e.length == 4 && e.value + 4 + std::uint64_t(u32(e.value, false)) > b_.size()) {
+      // when the file ends first: found by fuzzing, as was a group length of 260 bytes).
+      if (e.elem == 0x0000 && e.length != 4) bad(e, "the group length's value has " + std::to_string(e.length) + " bytes, not 4");
+      if (e.elem == 0x0000 && e.value + 4 + std::uint64_t(u32(e.value, false)) > b_.size()) {
         bad(e, "the file meta information's group length (" + std::to_string(u32(e.value, false)) +
                    " bytes) runs past the end of the file");
       }

@@ -117,6 +117,11 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
        "IM0017': BitsStored: 17 is not between 1 and BitsAllocated (16)"},
       {"high-bit", "IM0017", std::string("\x28\x00\x02\x01US\x02\x00", 8), 8, std::string("\x10\x00", 2),
        "IM0017': HighBit: 16 is not below BitsStored (16)"},
+      // A group length whose value is not 4 bytes: the fuzzer's was 260 bytes in a file that ended
+      // inside them, and GDCM asserted (here the file goes on, and the element after it is
+      // broken too; the group length is named first).
+      {"group-length-size", "IM0031", std::string("\x02\x00\x00\x00UL\x04\x00", 8), 6, std::string("\x04\x01", 2),
+       "IM0031': (0002,0000): the group length's value has 260 bytes, not 4"},
       // A RescaleIntercept whose VR is not DS (GDCM asserts reading it; found by fuzzing).
       {"vr", "IM0024", std::string("\x28\x00\x52\x10" "DS", 6), 4, "DA",
        "IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"},
