@@ -353,24 +353,27 @@ std::pair<double, double> SampledScalVolData::cellRange(const int (&cell)[3], Ke
                                                 VoxelCache& cache) const {
   int base[3];
   for (int a = 0; a < 3; ++a) base[a] = std::clamp(cell[a], 0, grid_.size[a] - 2);
-  const double* n = neighbourhood(base, kernel, cache);
-  if (!cache.haveRange_) {
-    const int r = kernelRadius(kernel);
-    const int lo = 2 - r, hi = 2 + r;
-    double mn = n[16 * lo + 4 * lo + lo], mx = mn;
+  neighbourhood(base, kernel, cache);
+  return cache.range(kernelRadius(kernel));
+}
+
+std::pair<double, double> VoxelCache::range(int radius) {
+  if (!haveRange_) {
+    const int lo = 2 - radius, hi = 2 + radius;
+    double mn = c_[16 * lo + 4 * lo + lo], mx = mn;
     for (int kk = lo; kk < hi; ++kk) {
       for (int jj = lo; jj < hi; ++jj) {
         for (int ii = lo; ii < hi; ++ii) {
-          mn = std::min(mn, n[16 * kk + 4 * jj + ii]);
-          mx = std::max(mx, n[16 * kk + 4 * jj + ii]);
+          mn = std::min(mn, c_[16 * kk + 4 * jj + ii]);
+          mx = std::max(mx, c_[16 * kk + 4 * jj + ii]);
         }
       }
     }
-    cache.min_ = mn;
-    cache.max_ = mx;
-    cache.haveRange_ = true;
+    min_ = mn;
+    max_ = mx;
+    haveRange_ = true;
   }
-  return {cache.min_, cache.max_};
+  return {min_, max_};
 }
 
 FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {

@@ -217,24 +217,8 @@ const double* SparseScalVolData::neighbourhood(const int (&base)[3], Kernel kern
 }
 
 std::pair<double, double> SparseScalVolData::cellRange(const int (&cell)[3], Kernel kernel, VoxelCache& cache) const {
-  const double* n = neighbourhood(cell, kernel, cache);
-  if (!cache.haveRange_) {
-    const int r = kernelRadius(kernel);
-    const int lo = 2 - r, hi = 2 + r;
-    double mn = n[16 * lo + 4 * lo + lo], mx = mn;
-    for (int kk = lo; kk < hi; ++kk) {
-      for (int jj = lo; jj < hi; ++jj) {
-        for (int ii = lo; ii < hi; ++ii) {
-          mn = std::min(mn, n[16 * kk + 4 * jj + ii]);
-          mx = std::max(mx, n[16 * kk + 4 * jj + ii]);
-        }
-      }
-    }
-    cache.min_ = mn;
-    cache.max_ = mx;
-    cache.haveRange_ = true;
-  }
-  return {cache.min_, cache.max_};
+  neighbourhood(cell, kernel, cache);
+  return cache.range(kernelRadius(kernel));
 }
 
 double SparseScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {

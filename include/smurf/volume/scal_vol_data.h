@@ -53,6 +53,9 @@ class VoxelCache {
  private:
   friend class SampledScalVolData;
   friend class SparseScalVolData;
+  // The smallest and largest of the neighbourhood's taps for a kernel of `radius` (the range
+  // cellRange answers), kept until the next gather.
+  std::pair<double, double> range(int radius);
   std::uint64_t volume_ = 0;  // SampledScalVolData identity, 0 = empty
   int array_ = -1;            // 0 samples, 1 prefiltered coefficients
   int base_[3] = {0, 0, 0};
