@@ -209,6 +209,9 @@ class StructureCheck {
   // length; the offset after them.
   std::size_t dataset(std::size_t at, std::size_t end, bool explicitVR, int depth, bool delimited) {
     if (depth > 32) fail(file_, "", "sequences nested more than 32 deep");
+    // A tag appears once in a data set: GDCM keeps the first of two (a SamplesPerPixel of 256
+    // before one of 1, which the checks here read last, made it assert: found by fuzzing).
+    std::set<std::uint32_t> tags;
     while (at < end) {
       // Up to 3 bytes of trailing padding pass (GDCM reads them as the end); from 4 on, the start
       // of an element that must be whole (GDCM asserts on 4-7 bytes: found by fuzzing).
@@ -218,6 +221,7 @@ class StructureCheck {
         if (delimited && e.elem == 0xe00d) return e.value;
         bad(e, "an item tag where a data element belongs");
       }
+      if (!tags.insert(std::uint32_t(e.group) << 16 | e.elem).second) bad(e, "appears twice in one data set");
       if (depth == 0 && !e.vr.empty()) dictionaryVr(e);
       if (depth == 0 && e.group == 0x0028 && e.length == 2) {
         for (auto [elem, value] : {std::pair{0x0100u, &bitsAllocated_}, std::pair{0x0101u, &bitsStored_},

@@ -122,6 +122,11 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
       // broken too; the group length is named first).
       {"group-length-size", "IM0031", std::string("\x02\x00\x00\x00UL\x04\x00", 8), 6, std::string("\x04\x01", 2),
        "IM0031': (0002,0000): the group length's value has 260 bytes, not 4"},
+      // SliceThickness made a second InstanceNumber (0020,0013), ahead of the first: GDCM keeps
+      // the first of two and the checks here read the last (the fuzzer's was SamplesPerPixel,
+      // 256 then 1, and GDCM asserted).
+      {"twice-tag", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 0, std::string("\x20\x00\x13\x00IS", 6),
+       "IM0003': (0020,0013): appears twice in one data set"},
       // A RescaleIntercept whose VR is not DS (GDCM asserts reading it; found by fuzzing).
       {"vr", "IM0024", std::string("\x28\x00\x52\x10" "DS", 6), 4, "DA",
        "IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"},
