@@ -97,9 +97,15 @@ class StructureCheck {
   void run() {
     std::size_t at = 132;
     std::string syntax;
+    std::optional<std::size_t> metaEnd;  // where the group length says the meta information ends
     while (at + 4 <= b_.size() && u16(at, false) == 0x0002) {
       const Element e = element(at, b_.size(), true, false);
       if (e.length == kUndefined) bad(e, "undefined length in the file meta information");
+      // An element that starts inside the group length's extent must end inside it (GDCM
+      // asserts on one that runs across its end: found by fuzzing).
+      if (metaEnd && at < *metaEnd && e.value + e.length > *metaEnd) {
+        bad(e, "runs past byte " + std::to_string(*metaEnd) + ", where the group length ends the file meta information");
+      }
       // GDCM reads as many bytes of meta information as the group length says (and asserts
       // when the file ends first: found by fuzzing, as was a group length of 260 bytes).
       if (e.elem == 0x0000 && e.length != 4) bad(e, "the group length's value has " + std::to_string(e.length) + " bytes, not 4");
@@ -107,6 +113,7 @@ class StructureCheck {
         bad(e, "the file meta information's group length (" + std::to_string(u32(e.value, false)) +
                    " bytes) runs past the end of the file");
       }
+      if (e.elem == 0x0000) metaEnd = e.value + 4 + std::size_t(u32(e.value, false));
       if (e.elem == 0x0010) {
         syntax = b_.substr(e.value, e.length);
         while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();

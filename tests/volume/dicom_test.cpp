@@ -127,6 +127,10 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
       // 256 then 1, and GDCM asserted).
       {"twice-tag", "IM0003", std::string("\x18\x00\x50\x00" "DS", 6), 0, std::string("\x20\x00\x13\x00IS", 6),
        "IM0003': (0020,0013): appears twice in one data set"},
+      // A meta element running across the end the group length gives: the fuzzer's SourceApplicationName
+      // (0002,0013) of 780 bytes (GDCM asserted); here the last meta element, 14 bytes long, made 15.
+      {"meta-end", "IM0031", std::string("\x02\x00\x13\x00SH", 6), 6, std::string("\x0f\x00", 2),
+       "IM0031': (0002,0013): runs past byte 350, where the group length ends the file meta information"},
       // A RescaleIntercept whose VR is not DS (GDCM asserts reading it; found by fuzzing).
       {"vr", "IM0024", std::string("\x28\x00\x52\x10" "DS", 6), 4, "DA",
        "IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"},
