@@ -120,6 +120,9 @@ class StructureCheck {
       }
       at = e.value + e.length;
     }
+    // A data set must follow (GDCM asserts reading on for meta information when only a few
+    // bytes are left: found by fuzzing).
+    if (at + 8 > b_.size()) fail(file_, "", "the file ends after its file meta information (no data set)");
     if (syntax == "1.2.840.10008.1.2.1.99") return;  // deflated: GDCM inflates it
     big_ = syntax == "1.2.840.10008.1.2.2";
     dataset(at, b_.size(), syntax != "1.2.840.10008.1.2", 0, false);

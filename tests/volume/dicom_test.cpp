@@ -217,6 +217,15 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
     EXPECT_NE(error.find("IM0003': BitsAllocated: missing in an image with pixel data"), std::string::npos) << error;
   }
 
+  {  // The fuzzer's input, remade: the preamble, DICM, one meta element (0002,4300) of 260 bytes
+     // and 3 bytes more. GDCM reads on for more meta information and asserts.
+    const fs::path folder = series("no-data-set");
+    std::ofstream(folder / "IM0031", std::ios::binary | std::ios::trunc)
+        << std::string(128, '\0') << "DICM" << std::string("\x02\x00\x00\x43SL\x04\x01", 8) << std::string(263, '\0');
+    const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
+    EXPECT_NE(error.find("IM0031': the file ends after its file meta information (no data set)"), std::string::npos) << error;
+  }
+
   fs::create_directories(dir_ / "empty");
   std::ofstream(dir_ / "empty" / "a.txt") << "x";
   EXPECT_NE(testing::fileErrorOf([&] { readVolume(dir_ / "empty"); }).find("no DICOM images among its 1 files"), std::string::npos);
