@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -29,6 +30,16 @@ class Dicom : public testing::TempDirTest {
       fs::copy_file(f.path(), to / f.path().filename());
     }
     return to;
+  }
+  // Reads `file`, lets `edit` change its bytes, writes them back.
+  static void rewrite(const fs::path& file, const std::function<void(std::string&)>& edit) {
+    std::string bytes;
+    {
+      std::ifstream in(file, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    edit(bytes);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
   }
 };
 
@@ -185,14 +196,10 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   {  // A file that ends 2 bytes after its meta information, whose group length claims more
      // (GDCM asserts reading the next meta element; found by fuzzing).
     const fs::path folder = series("group-length");
-    std::string bytes;
-    {
-      std::ifstream in(folder / "IM0031", std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    bytes.resize(352);  // the meta information ends at byte 350
-    bytes[132 + 8] = '\xf2';  // (0002,0000) says 242 bytes follow it
-    std::ofstream(folder / "IM0031", std::ios::binary | std::ios::trunc) << bytes;
+    rewrite(folder / "IM0031", [](std::string& bytes) {
+      bytes.resize(352);        // the meta information ends at byte 350
+      bytes[132 + 8] = '\xf2';  // (0002,0000) says 242 bytes follow it
+    });
     const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
     EXPECT_NE(error.find("IM0031': (0002,0000): the file meta information's group length (242 bytes) runs past the end of "
                          "the file"),
@@ -204,15 +211,11 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
      // tag became (0000,0100) (and whose meta group tag, and a UID's byte, changed). GDCM then
      // takes BitsAllocated for less than BitsStored's 16 and asserts BitsStored <= BitsAllocated.
     const fs::path folder = series("no-bits-allocated", "dicom_ct_jpegls");
-    std::string bytes;
-    {
-      std::ifstream in(folder / "IM0003", std::ios::binary);
-      bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    for (auto [at, value] : {std::pair{132, '\x0a'}, std::pair{412, '0'}, std::pair{935, '\x10'}, std::pair{936, '\0'}}) {
-      bytes[std::size_t(at)] = value;
-    }
-    std::ofstream(folder / "IM0003", std::ios::binary | std::ios::trunc) << bytes;
+    rewrite(folder / "IM0003", [](std::string& bytes) {
+      for (auto [at, value] : {std::pair{132, '\x0a'}, std::pair{412, '0'}, std::pair{935, '\x10'}, std::pair{936, '\0'}}) {
+        bytes[std::size_t(at)] = value;
+      }
+    });
     const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
     EXPECT_NE(error.find("IM0003': BitsAllocated: missing in an image with pixel data"), std::string::npos) << error;
   }

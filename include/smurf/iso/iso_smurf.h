@@ -32,7 +32,8 @@ enum class IsoMethod {
 enum class NormalScheme {
   Kernel,             ///< the analytic gradient of the reconstruction kernel
   CentralDifference,  ///< the paper's scheme: central differences at the grid points,
-                      ///< interpolated trilinearly (curvature still uses the kernel Hessian)
+                      ///< interpolated trilinearly (curvature still uses the kernel Hessian);
+                      ///< analytic and sparse volumes use the kernel's gradient instead
 };
 
 /// Which side of an iso-surface is inside, and so where its normal points and how its
@@ -67,7 +68,8 @@ struct IsoOptions {
   /// cubic kernels and for double reconstruction. Crossings closer together than this can
   /// be missed there (never with the exact trilinear method).
   double sampleStep = 0.25;
-  /// Cells per side of the min/max blocks used to skip empty space.
+  /// Cells per side of the min/max blocks used to skip empty space (a sparse volume's blocks
+  /// are its tree's leaves, 8^3 cells, whatever this says).
   int blockSize = 8;
   /// Skip blocks whose value range cannot hold the iso-value (3D DDA over the blocks).
   bool emptySpaceSkipping = true;

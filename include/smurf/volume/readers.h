@@ -107,7 +107,9 @@ std::shared_ptr<SampledScalVolData> readVolume(const std::filesystem::path& path
 /// else the file's only scalar grid (a file of several is a FileError listing them). Kept sparse (SparseScalVolData: its tree, nothing made
 /// dense), with its linear transform (any rotation, scale, shear; a frustum map is a
 /// FileError), its background and its class (a level set: levelSet()). A file OpenVDB cannot
-/// read, a grid of another value type, non-finite values or a voxel index beyond +-2^23 are
+/// read, a grid of another value type, non-finite values, a voxel index beyond +-2^23, a
+/// format version before 222, a file written without grid offsets (to a stream), and lengths
+/// or offsets that run past the file or the grid (checked before OpenVDB reads them) are
 /// FileErrors naming the file and the grid. Without OpenVDB at build time (vdbSupported()
 /// false) a FileError says how to get it.
 std::shared_ptr<SparseScalVolData> readVdb(const std::filesystem::path& path, const std::string& grid = "");
