@@ -334,7 +334,7 @@ struct LineArtArgs {
   double minAnisotropy = 0.0;
   std::string exportFile;  // strokes as polylines (.vtp / .ply)
   bool timing = false;
-  bool noCross = false, noProgress = false, tone = false, suggestive = false, edgeSilhouettes = false;
+  bool noCross = false, noProgress = false, tone = false, toneMatching = false, suggestive = false, edgeSilhouettes = false;
   std::string seeding = "view", visibility = "raycast";
   int threads = 0;
 };
@@ -374,7 +374,11 @@ int runLineArt(const LineArtArgs& a) {
   o.threads = a.threads;
   o.outlines.threads = a.threads;
   o.progress = !a.noProgress;
-  o.tone.matching = a.tone;
+  if (a.tone && a.toneMatching) throw UsageError("--tone and --tone-matching: give one of them");
+  if (a.tone && a.seeding == "surface") throw UsageError("--seeding surface: --tone places its own strokes in the picture");
+  o.tone.placement = a.tone           ? smurf::HatchPlacement::EvenTone
+                     : a.toneMatching ? smurf::HatchPlacement::ToneMatching
+                                      : smurf::HatchPlacement::LengthRule;
   o.seeds.curvatureThreshold = a.curvatureDensity;
   o.seeds.distanceFalloff = a.distanceFalloff;
   o.pen.taper = a.taper;
@@ -524,8 +528,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   art->add_flag("--no-cross-hatching", la.noCross, "Only strokes along the maximum curvature direction");
   art->add_flag("--tone", la.tone,
-                "Tone matching: strokes are cut where the ink already matches the shading, so that the\n"
-                "picture's ink coverage follows it (instead of the paper's length rule)");
+                "Tone-driven hatching: long strokes evenly spaced in the picture, closer where the shading\n"
+                "is darker (cross-hatched where one layer cannot reach it), none in the highlights\n"
+                "(instead of the paper's length rule)");
+  art->add_flag("--tone-matching", la.toneMatching,
+                "Tone matching: the paper's strokes, cut where the ink already matches the shading");
   art->add_option("--taper", la.taper,
                   "Hatching strokes taper to this fraction of their width at both ends (pictures only; 1: even)")
       ->capture_default_str();

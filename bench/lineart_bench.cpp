@@ -100,7 +100,7 @@ void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camer
     o.seeds.count = 20000;
     o.tone.silhouetteWeight = 0.0;
     o.tone.light = light;
-    o.tone.matching = tone;
+    o.tone.placement = tone ? smurf::HatchPlacement::ToneMatching : smurf::HatchPlacement::LengthRule;
     o.pen.widthPixels = 1.0;
     std::vector<smurf::Stroke> strokes;
     const double s = seconds([&] { strokes = draw(o); });

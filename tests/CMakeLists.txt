@@ -128,7 +128,7 @@ smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp vol
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-smurf_test(iso_test iso/iso_smurf_test.cpp)
+smurf_test(iso_test iso/iso_smurf_test.cpp iso/scale_space_test.cpp)
 # --frame picks a volume of a NIfTI series, --grid a grid of an OpenVDB file; each is refused
 # for the other formats.
 add_test(NAME tool_frame_beyond_the_series
@@ -177,7 +177,8 @@ smurf_test(curvature_tool_test apps/curvature_tool_test.cpp)
 target_compile_definitions(curvature_tool_test PRIVATE SMURF_TOOL="$<TARGET_FILE:smurf_tool>")
 add_dependencies(curvature_tool_test smurf_tool)
 smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp stream/curvilinear_test.cpp)
-smurf_test(npr_test npr/curvature_lines_test.cpp npr/line_art_test.cpp npr/polyline_test.cpp npr/contours_test.cpp)
+smurf_test(npr_test npr/curvature_lines_test.cpp npr/line_art_test.cpp npr/polyline_test.cpp npr/contours_test.cpp
+          npr/even_tone_test.cpp)
 target_include_directories(npr_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # The Python module: its pytest suite, one ctest test per file, with Debian's interpreter.

@@ -134,7 +134,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
       }, py::arg("stroke_width") = 1.0, "The strokes drawn on white: an (height, width, 3) float32 array.");
 
   m.def("line_art", [](const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
-                       py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone,
+                       py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone, bool toneMatching,
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
                        double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy) {
     LineArt art;
@@ -142,7 +142,10 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     LineArtOptions o;
     o.seeds.count = strokes;
     o.seeds.randomSeed = seed;
-    o.tone.matching = tone;
+    if (tone && toneMatching) throw InvalidArgument("line_art: tone and tone_matching: give one of them");
+    o.tone.placement = tone           ? HatchPlacement::EvenTone
+                       : toneMatching ? HatchPlacement::ToneMatching
+                                      : HatchPlacement::LengthRule;
     if (!light.is_none()) o.tone.light = vec3(light, "light");
     o.hatching.crossHatching = crossHatching;
     o.hatching.fieldScale = fieldScale;
@@ -162,17 +165,20 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
   }, py::arg("surface"), py::arg("size") = std::pair<int, int>(800, 800),
      py::arg("view") = py::make_tuple(0.0, 0.0, -1.0), py::arg("up") = py::make_tuple(0.0, 1.0, 0.0),
      py::arg("fov") = 30.0, py::arg("eye") = py::none(), py::arg("target") = py::none(), py::arg("strokes") = 6000,
-     py::arg("seed") = 1, py::arg("tone") = false, py::arg("light") = py::none(), py::arg("cross_hatching") = true,
+     py::arg("seed") = 1, py::arg("tone") = false, py::arg("tone_matching") = false, py::arg("light") = py::none(), py::arg("cross_hatching") = true,
      py::arg("silhouettes") = true, py::arg("boundaries") = true,
      py::arg("field_scale") = HatchingOptions{}.fieldScale, py::arg("max_turning") = HatchingOptions{}.maxTurning,
      py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true, py::arg("min_anisotropy") = 0.0,
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
-strokes: hatching strokes asked for; seed: their random placement; tone: tone matching (the
-ink follows the shading) instead of the paper's length rule; light: direction towards the
-light (default a headlight); field_scale: meshes, the pixels at which the curvature field
-strokes follow is smoothed (< 0: twice the stroke spacing; 0: the estimator's own field);
+strokes: hatching strokes asked for; seed: their random placement; tone: tone-driven hatching
+(long strokes evenly spaced in the picture, closer where darker, cross-hatched where one layer
+cannot reach the shading, none in the highlights) instead of the paper's length rule;
+tone_matching: the paper's strokes cut where the ink already matches the shading; light:
+direction towards the light (default a headlight); field_scale: the pixels at which the
+curvature field strokes follow is smoothed (meshes, iso-surfaces of sampled volumes; < 0:
+twice the stroke spacing, with tone 24; 0: the estimator's own field);
 max_turning: degrees a stroke half may turn before it ends; suggestive: suggestive contours
 too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
 silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges);

@@ -239,6 +239,16 @@ std::vector<SmurfPoint> Smurf::parameterGrid(std::size_t, std::uint64_t) const {
   throw InvalidArgument(describe() + " has no parameterisation of its own to take points from");
 }
 
+CurvatureField Smurf::curvatureAtScale(double scale) const {
+  if (!(scale >= 0.0) || !std::isfinite(scale)) {
+    throw InvalidArgument("Smurf::curvatureAtScale: the scale of " + describe() + " must be finite and >= 0, got " +
+                          std::to_string(scale));
+  }
+  return scale > 0.0 ? scaledCurvature(scale) : CurvatureField{};
+}
+
+CurvatureField Smurf::scaledCurvature(double) const { return {}; }
+
 std::optional<std::array<double, 2>> Smurf::parametersOf(const SmurfPoint& p) const {
   if (&p.surface() != this) {
     throw InvalidArgument("Smurf::parametersOf: a point of " + p.surface().describe() + ", not of " + describe());

@@ -559,6 +559,25 @@ void IsoSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   }
 }
 
+CurvatureField IsoSmurf::scaledCurvature(double scale) const {
+  if (!sampled_) return {};
+  const Kernel kernel = options_.kernel == Kernel::Trilinear ? Kernel::CatmullRom : options_.kernel;
+  return [blurred = std::shared_ptr<const SampledScalVolData>(sampled_->blurred(scale)), kernel,
+          s = outward()](const SmurfPoint& p) {
+    const FieldSample f = blurred->evaluate(p.position(), kernel);
+    const Vec3 H[3] = {s * f.hessian[0], s * f.hessian[1], s * f.hessian[2]};
+    Curvature k = levelSetGeometry(s * f.gradient, H).curvature;
+    if (!k.defined || !p.normalDefined()) return Curvature::undefinedValue();
+    // Into the point's own tangent plane (the blurred level set's is tilted a little).
+    const Vec3 n = p.normal();
+    const Vec3 d1 = k.dir1 - glm::dot(k.dir1, n) * n;
+    if (!(glm::length(d1) > 1e-6)) return Curvature::undefinedValue();  // the two planes at right angles
+    k.dir1 = glm::normalize(d1);
+    k.dir2 = glm::cross(n, k.dir1);
+    return k;
+  };
+}
+
 std::string IsoSmurf::describe() const {
   char iso[32];
   std::snprintf(iso, sizeof iso, "%.9g", iso_);

@@ -324,7 +324,7 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
       line.stop = LineStop::Steps;
       break;
     }
-    const Curvature k = p->curvature();
+    const Curvature k = o.curvature ? o.curvature(*p) : p->curvature();
     if (!k.defined) {  // a singular point: no tangent plane to follow
       line.stop = LineStop::Undefined;
       break;
@@ -353,7 +353,7 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
     // steers the full step (second order; plain Euler steps drift off a line of curvature
     // that is not a normal section, e.g. a torus's parallels, by O(step)).
     if (const auto mid = surface.step(*p, d, 0.5 * h)) {
-      const Curvature km = mid->curvature();
+      const Curvature km = o.curvature ? o.curvature(*mid) : mid->curvature();
       if (km.defined && !umbilic(km)) {
         Vec3 dm = o.family == LineFamily::Max ? km.dir1 : km.dir2;
         if (glm::dot(dm, d) < 0.0) dm = -dm;

@@ -44,8 +44,9 @@ std::vector<Vec3> joinHalves(const std::vector<Vec3>& back, const std::vector<Ve
 double drawnLength(LineFamily family, double dark, double longest, const LineArtOptions& o) {
   if (family == LineFamily::Min && (!o.hatching.crossHatching || dark < 0.5)) return 0.0;
   double length = family == LineFamily::Max ? longest * dark : longest * (dark - 0.5) * 2.0;
-  if (o.tone.matching) length = dark > 0.0 ? longest : 0.0;
-  if (!(length > 0.0) || (!o.tone.matching && length < o.hatching.minFraction * longest)) return 0.0;
+  const bool matching = o.tone.placement == HatchPlacement::ToneMatching;
+  if (matching) length = dark > 0.0 ? longest : 0.0;
+  if (!(length > 0.0) || (!matching && length < o.hatching.minFraction * longest)) return 0.0;
   return length;
 }
 

@@ -14,6 +14,7 @@
 
 #include "../core/random.h"
 #include "../core/thread_leases.h"
+#include "even_tone.h"
 #include "hatching.h"
 #include "ink_raster.h"
 #include "mesh_contours.h"
@@ -52,6 +53,18 @@ void checkOptions(const LineArtOptions& o) {
           o.hatching.minAnisotropy);
   require(o.hatching.maxTurning > 0.0, "hatching.maxTurning", "positive (degrees; infinite: no limit)",
           o.hatching.maxTurning);
+  const EvenToneOptions& e = o.tone.even;
+  require(e.white >= 0.0 && e.white < 1.0, "tone.even.white", "in [0, 1)", e.white);
+  require(e.ceiling > 0.0 && e.ceiling <= 1.0, "tone.even.ceiling", "in (0, 1]", e.ceiling);
+  require(e.minSpacing >= o.pen.widthPixels && e.minSpacing <= 1000.0, "tone.even.minSpacing",
+          "at least the pen's width and at most 1000 (pixels)", e.minSpacing);
+  require(e.maxSpacing >= e.minSpacing && e.maxSpacing <= 1000.0, "tone.even.maxSpacing",
+          "at least minSpacing and at most 1000 (pixels)", e.maxSpacing);
+  require(e.seedFactor >= e.testFactor && e.seedFactor <= 4.0, "tone.even.seedFactor", "in [testFactor, 4]", e.seedFactor);
+  require(e.testFactor > 0.0 && e.testFactor <= 1.0, "tone.even.testFactor", "in (0, 1]", e.testFactor);
+  require(e.minPixels >= 0.0 && e.minPixels <= e.maxPixels, "tone.even.minPixels", "in [0, maxPixels]", e.minPixels);
+  require(e.maxPixels > 0.0 && e.maxPixels <= 1e5, "tone.even.maxPixels", "in (0, 1e5]", e.maxPixels);
+  require(e.stepPixels >= 0.1 && e.stepPixels <= 100.0, "tone.even.stepPixels", "in [0.1, 100]", e.stepPixels);
   require(o.hatching.fieldScale <= 1000.0, "hatching.fieldScale", "at most 1000 (pixels; < 0: automatic)",
           o.hatching.fieldScale);
 }
@@ -169,22 +182,31 @@ void finishMesh(const PolySmurf& mesh, const MeshCurvature& field, const Camera&
       if (detail::polylineLength(r.points) >= o.outlines.minLength) out.push_back(std::move(r));
     }
   }
-  if (o.tone.matching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
+  if (o.tone.placement == HatchPlacement::ToneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }
 
-// The field the mesh path's strokes follow: the mesh's own smoothed at hatching.fieldScale
-// pixels back-projected at the distance of the bounds' centre; empty for scale 0 (the
-// mesh's own field itself, not a copy).
-std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
-  if (o.hatching.fieldScale == 0.0) return std::nullopt;
-  const double d = glm::length(mesh.bounds().center() - camera.eye());
+// The scale of the drawing in world length: hatching.fieldScale pixels (or its default: twice
+// the spacing of seeds.count strokes over the picture, EvenTone's widest spacing)
+// back-projected at the distance of the bounds' centre.
+double drawingScale(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+  const double d = glm::length(surface.bounds().center() - camera.eye());
   const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
   const double perPixel = glm::length(camera.ray(cx + 1.0, cy).at(d) - camera.ray(cx, cy).at(d));
-  const double pixels = o.hatching.fieldScale >= 0.0
-                            ? o.hatching.fieldScale
-                            : 2.0 * std::sqrt(double(camera.width()) * camera.height() /
-                                              double(std::max<std::size_t>(o.seeds.count, 1)));
-  return smoothCurvature(mesh.mesh(), mesh.topology(), mesh.curvature(), pixels * perPixel);
+  const double spacing = std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds.count, 1)));
+  double pixels = 2.0 * spacing;
+  if (o.hatching.fieldScale >= 0.0) {
+    pixels = o.hatching.fieldScale;
+  } else if (o.tone.placement == HatchPlacement::EvenTone) {
+    pixels = o.tone.even.maxSpacing;
+  }
+  return pixels * perPixel;
+}
+
+// The field the mesh path's strokes follow: the mesh's own smoothed at the drawing's scale;
+// empty for scale 0 (the mesh's own field itself, not a copy).
+std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  if (o.hatching.fieldScale == 0.0) return std::nullopt;
+  return smoothCurvature(mesh.mesh(), mesh.topology(), mesh.curvature(), drawingScale(mesh, camera, o));
 }
 
 // The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
@@ -213,7 +235,21 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
                   }, strokes);
   };
   std::vector<Stroke> out;
-  if (o.seeds.separation > 0.0) {
+  if (o.tone.placement == HatchPlacement::EvenTone) {
+    out = evenToneHatching(mesh, camera, o, false, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+      const Ray ray = camera.ray(x, y);
+      const auto h = mesh.firstHit(ray);
+      if (!h) return std::nullopt;
+      const std::uint32_t face = h->hit().primitive;
+      if (glm::dot(mesh.faceNormal(face), -ray.direction) <= o.seeds.backfaceThreshold) return std::nullopt;
+      const Curvature& kv = k.curvature[m.triangles[face][0]];
+      const Vec3 at = h->position();
+      return ToneSeed{at, {kv.dir1, kv.dir2}, [&mesh, &k, face, at](const Vec3& heading, CurvatureLineOptions lo) {
+                        lo.field = &k;
+                        return traceCurvatureLine(mesh, face, at, heading, lo).points;
+                      }};
+    });
+  } else if (o.seeds.separation > 0.0) {
     // Evenly spaced (Jobard & Lefer): new lines start one separation to either side of the
     // lines already drawn, every separation along them (the offset point brought onto the
     // surface by a short ray against the normal); the random seeds only start regions no
@@ -268,27 +304,51 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
   checkOptions(o);
   Hatcher hatcher(surface, camera, o);
   const double step = hatcher.strokeLength() / 16.0;
-  std::vector<Stroke> out = forEachSeed(count, o, [&](std::size_t i, std::vector<Stroke>& strokes) {
-    const auto p = seedAt(i);
-    if (!p || !p->normalDefined()) return;  // no hatching from a singular point
-    const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
-    const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
-    if (facing <= o.seeds.backfaceThreshold) return;
-    const Curvature k = p->curvature();
-    hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
-                  [&](const Vec3& heading, const CurvatureLineOptions& lo) {
-                    CurvatureLineOptions on = lo;
-                    on.throughUmbilics = true;
-                    return traceCurvatureLine(surface, *p, heading, step, on).points;
-                  }, strokes);
-  });
+  // The curvature strokes follow: the surface's at the drawing's scale where it has one.
+  const CurvatureField field = o.hatching.fieldScale == 0.0 ? CurvatureField{}
+                                                            : surface.curvatureAtScale(drawingScale(surface, camera, o));
+  auto curvatureAt = [&](const SmurfPoint& p) { return field ? field(p) : p.curvature(); };
+  std::vector<Stroke> out;
+  if (o.tone.placement == HatchPlacement::EvenTone) {
+    const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
+    const double pixelAngle = glm::length(camera.ray(cx + 1.0, cy).direction - camera.ray(cx, cy).direction);
+    out = evenToneHatching(surface, camera, o, true, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+      const Ray ray = camera.ray(x, y);
+      const auto p = surface.firstHit(ray);
+      if (!p || !p->normalDefined()) return std::nullopt;  // no hatching from a singular point
+      if (std::fabs(glm::dot(p->normal(), ray.direction)) <= o.seeds.backfaceThreshold) return std::nullopt;
+      const Curvature k = curvatureAt(*p);
+      const double h = o.tone.even.stepPixels * pixelAngle * p->hit().t;
+      return ToneSeed{p->position(), {k.dir1, k.dir2}, [&surface, &field, at = *p, h](const Vec3& heading, CurvatureLineOptions lo) {
+                        lo.throughUmbilics = true;
+                        lo.curvature = field;
+                        return traceCurvatureLine(surface, at, heading, h, lo).points;
+                      }};
+    });
+  } else {
+    out = forEachSeed(count, o, [&](std::size_t i, std::vector<Stroke>& strokes) {
+      const auto p = seedAt(i);
+      if (!p || !p->normalDefined()) return;  // no hatching from a singular point
+      const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
+      const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
+      if (facing <= o.seeds.backfaceThreshold) return;
+      const Curvature k = curvatureAt(*p);
+      hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
+                    [&](const Vec3& heading, const CurvatureLineOptions& lo) {
+                      CurvatureLineOptions on = lo;
+                      on.throughUmbilics = true;
+                      on.curvature = field;
+                      return traceCurvatureLine(surface, *p, heading, step, on).points;
+                    }, strokes);
+    });
+  }
   if (o.outlines.silhouettes || o.outlines.boundaries) {
     for (Stroke& s : outlineStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
   }
   if (o.outlines.suggestive) {
     for (Stroke& s : suggestiveContourStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
   }
-  if (o.tone.matching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
+  if (o.tone.placement == HatchPlacement::ToneMatching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
   return out;
 }
 
@@ -364,6 +424,9 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candi
   if (o.seeds.separation > 0.0) {
     throw InvalidArgument("lineArt: evenly spaced placement (seeds.separation > 0) traces per view; use lineArt without candidates");
   }
+  if (o.tone.placement == HatchPlacement::EvenTone) {
+    throw InvalidArgument("lineArt: tone.placement EvenTone places and traces its strokes per view; use lineArt without candidates");
+  }
   const double wanted = o.hatching.strokeLength > 0.0 ? o.hatching.strokeLength : 0.04 * mesh.bounds().diagonal();
   if (std::fabs(wanted - candidates.strokeLength) > 1e-12 * wanted) {
     throw InvalidArgument("lineArt: the candidates were traced for another stroke length");
@@ -412,6 +475,9 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
 
 std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const std::vector<SmurfPoint>& seeds,
                             const LineArtOptions& o) {
+  if (o.tone.placement == HatchPlacement::EvenTone) {
+    throw InvalidArgument("lineArt: tone.placement EvenTone places its own seeds; give no seed points");
+  }
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     if (!surface.owns(seeds[i].surface())) {
       throw InvalidArgument("lineArt: seed " + std::to_string(i) + " is a point of " + seeds[i].surface().describe() +

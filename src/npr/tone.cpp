@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../core/random.h"
 #include "../core/thread_leases.h"
@@ -12,6 +13,28 @@
 #include "polyline.h"
 
 namespace smurf::detail {
+
+ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided) {
+  ToneTarget out;
+  const int W = out.width = camera.width(), H = out.height = camera.height();
+  out.darkness.assign(std::size_t(W) * H, 0.0);
+  out.depth.assign(std::size_t(W) * H, std::numeric_limits<double>::infinity());
+  ParallelOptions po;
+  po.threads = o.threads;
+  const detail::ThreadLeases leases(surface);
+  parallelForPixels(W, H, [&](int x, int y) {
+    const Ray ray = camera.ray(x + 0.5, y + 0.5);
+    const auto p = leases.local().firstHit(ray);
+    if (!p) return;
+    out.depth[std::size_t(y) * W + x] = p->hit().t;
+    if (!p->normalDefined()) return;  // a singular point has no tone
+    const Vec3 n = p->normal(), toEye = -ray.direction;
+    const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
+    if (facing <= o.seeds.backfaceThreshold) return;
+    out.darkness[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
+  }, po);
+  return out;
+}
 
 // Tone matching: the picture's target ink per pixel is the darkness of the surface seen there
 // (0 where no surface is seen, or only a culled back face). Hatching candidates are taken in
@@ -22,19 +45,7 @@ namespace smurf::detail {
 void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided,
                double strokeLength, std::vector<Stroke>& strokes) {
   const int W = camera.width(), H = camera.height();
-  std::vector<double> target(std::size_t(W) * H, 0.0);
-  ParallelOptions po;
-  po.threads = o.threads;
-  const detail::ThreadLeases leases(surface);
-  parallelForPixels(W, H, [&](int x, int y) {
-    const Ray ray = camera.ray(x + 0.5, y + 0.5);
-    const auto p = leases.local().firstHit(ray);
-    if (!p || !p->normalDefined()) return;  // a singular point has no tone
-    const Vec3 n = p->normal(), toEye = -ray.direction;
-    const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
-    if (facing <= o.seeds.backfaceThreshold) return;
-    target[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
-  }, po);
+  const std::vector<double> target = toneTarget(surface, camera, o, twoSided).darkness;
   // Window means of the target from its summed-area table.
   std::vector<double> sat(std::size_t(W + 1) * (H + 1), 0.0);
   for (int y = 0; y < H; ++y) {

@@ -7,6 +7,18 @@
 
 namespace smurf::detail {
 
+// What the picture's pixels see, for tone-driven hatching: the darkness of the surface at
+// each pixel centre (0 where no surface is seen, or a singular point, or a culled back face)
+// and the distance to it (infinite where no surface is seen), row by row.
+struct ToneTarget {
+  int width = 0, height = 0;
+  std::vector<double> darkness;
+  std::vector<double> depth;
+  double darknessAt(int x, int y) const { return darkness[std::size_t(y) * width + x]; }
+};
+// One primary ray per pixel on the worker threads.
+ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided);
+
 // Tone matching: the picture's target ink per pixel is the darkness of the surface seen there
 // (0 where no surface is seen, or only a culled back face). Hatching candidates are taken in
 // a shuffled order and each is drawn only along the runs of points where the ink already on

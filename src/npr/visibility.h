@@ -2,6 +2,8 @@
 // Line art's hidden-part removal (Rossl & Kobbelt, Sect. 4): whether a stroke point is seen,
 // and a polyline cut into its visible runs.
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -39,16 +41,25 @@ class Visibility {
       const auto hit = leases_.local().firstHit(Ray{camera_.eye(), d / dist, 0.0, dist + 10.0 * tolerance_});
       return !hit || hit->hit().t >= dist - tolerance_;
     }
-    const int W = camera_.width(), H = camera_.height();
+    return seenInDepth(depth_, camera_.width(), camera_.height(), dist, px, tolerance_);
+  }
+
+  // The depth buffer's test: a point `dist` from the eye, seen at image position px, is seen
+  // when it is no farther than the surface at the four pixel centres around it (the
+  // farthest of them; `depth` row by row, infinite where nothing is seen) plus `tolerance`.
+  static bool seenInDepth(const std::vector<double>& depth, int W, int H, double dist,
+                          const std::pair<double, double>& px, double tolerance) {
     const int x0 = int(std::floor(px.first - 0.5)), y0 = int(std::floor(px.second - 0.5));
     double far = 0.0;
     for (int y = y0; y <= y0 + 1; ++y) {
       for (int x = x0; x <= x0 + 1; ++x) {
-        far = std::max(far, depth_[std::size_t(std::clamp(y, 0, H - 1)) * W + std::clamp(x, 0, W - 1)]);
+        far = std::max(far, depth[std::size_t(std::clamp(y, 0, H - 1)) * W + std::clamp(x, 0, W - 1)]);
       }
     }
-    return dist <= far + tolerance_;
+    return dist <= far + tolerance;
   }
+
+  double tolerance() const { return tolerance_; }
 
  private:
   detail::ThreadLeases leases_;  // the surface, one lease per worker thread

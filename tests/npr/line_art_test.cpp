@@ -97,6 +97,49 @@ TEST(LineArt, StrokesOnANoisyMeshFollowTheSmoothedField) {
   EXPECT_THROW(lineArt(*s, camera, o), InvalidArgument);
 }
 
+// The same for an iso-surface: a CT-like density of an ellipsoid with noise per sample.
+// Strokes that follow the kernel's own curvature turn with the noise; at the default field
+// scale (curvature from the volume blurred at twice the stroke spacing) they follow the shape,
+// in both placements.
+TEST(LineArt, StrokesOnANoisyVolumeFollowTheFieldAtTheDrawingsScale) {
+  Grid g;
+  g.size = {49, 65, 89};
+  g.spacing = Vec3(0.05);
+  g.origin = Vec3(-1.2, -1.6, -2.2);
+  auto density = [](const Vec3& x) { return 2.0 - glm::length(x / Vec3(1.0, 1.4, 2.0)); };
+  std::vector<float> clean(g.sampleCount()), noisy(g.sampleCount());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(-0.015f, 0.015f);
+  for (int k = 0; k < g.size[2]; ++k) {
+    for (int j = 0; j < g.size[1]; ++j) {
+      for (int i = 0; i < g.size[0]; ++i) {
+        const std::size_t n = g.index(i, j, k);
+        clean[n] = float(density(g.toWorld(Vec3(i, j, k))));
+        noisy[n] = clean[n] + U(rng);
+      }
+    }
+  }
+  const IsoOptions cubic{.kernel = Kernel::CatmullRom};
+  const auto s = IsoSmurf::create(std::make_shared<SampledScalVolData>(g, noisy, "noisy"), 1.0, cubic);
+  const auto c = IsoSmurf::create(std::make_shared<SampledScalVolData>(g, clean, "clean"), 1.0, cubic);
+  const Camera camera = Camera::framing(s->bounds(), Vec3(-0.3, -1, -0.5), Vec3(0, 0, 1), 30.0, 400, 400);
+  for (HatchPlacement placement : {HatchPlacement::LengthRule, HatchPlacement::EvenTone}) {
+    LineArtOptions o;
+    o.seeds.count = 2000;
+    o.tone.placement = placement;
+    o.outlines.silhouettes = o.outlines.boundaries = false;
+    const double smoothed = medianTurningPer10px(lineArt(*s, camera, o));
+    const double clean = medianTurningPer10px(lineArt(*c, camera, o));
+    o.hatching.fieldScale = 0.0;
+    const double raw = medianTurningPer10px(lineArt(*s, camera, o));
+    std::printf("noisy ellipsoid volume, %s: stroke turning per 10 px, median %.1f deg on the kernel's field, %.1f at "
+                "the drawing's scale; clean %.1f\n",
+                placement == HatchPlacement::EvenTone ? "even tone" : "length rule", raw, smoothed, clean);
+    EXPECT_GT(raw - clean, 4.0);
+    EXPECT_LT(smoothed - clean, 0.3 * (raw - clean));
+  }
+}
+
 TEST(LineArt, HiddenStrokesAreRemovedAgainstTheClosedForm) {
   const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
   const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
@@ -467,7 +510,7 @@ TEST(LineArt, ToneMatchingFollowsTheTargetInk) {
     o.seeds.count = 16000;
     o.tone.silhouetteWeight = 0.0;
     o.tone.light = light;
-    o.tone.matching = matching;
+    o.tone.placement = matching ? HatchPlacement::ToneMatching : HatchPlacement::LengthRule;
     const Image image = rasterize(lineArt(*ico, camera, o), 400, 400, 1.0);
     double sum = 0.0;
     int tiles = 0;

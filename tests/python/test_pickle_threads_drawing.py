@@ -110,6 +110,15 @@ def test_render_and_line_art(tmp_path):
         smurf.line_art(torus, size=(64, 48), strokes=10, field_scale=float("nan"))
     with pytest.raises(ValueError, match="minAnisotropy"):
         smurf.line_art(torus, size=(64, 48), strokes=10, min_anisotropy=1.5)
+    # Tone-driven hatching: every hatching stroke at least 12 px long (its minimum), none
+    # with tone matching asked for as well.
+    toned = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), tone=True, light=(-1, 1, 1))
+    lengths = [np.linalg.norm(np.diff(toned.points(i), axis=0), axis=1).sum()
+               for i in range(len(toned)) if toned.kinds[i] == "hatching"]
+    assert len(lengths) > 10 and min(lengths) >= 12.0
+    with pytest.raises(ValueError, match="tone_matching"):
+        smurf.line_art(torus, size=(64, 48), tone=True, tone_matching=True)
+    assert len(smurf.line_art(torus, size=(64, 48), strokes=50, tone_matching=True)) > 0
     # Suggestive contours on a mesh torus seen obliquely (none without the option).
     nu, nv = 128, 64
     u, v = np.meshgrid(np.arange(nu) * 2 * np.pi / nu, np.arange(nv) * 2 * np.pi / nv, indexing="ij")

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -26,6 +27,9 @@ class SurfaceLease;
 namespace detail {
 struct RayBox;
 }
+
+/// A curvature field over a surface's points (Smurf::curvatureAtScale).
+using CurvatureField = std::function<Curvature(const SmurfPoint&)>;
 
 /// A surface that answers ray casts, surface-curve traversal, normals and curvature.
 ///
@@ -120,6 +124,18 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// The triangle mesh behind this surface when it is one (lineArt takes its mesh path
   /// then), else null.
   virtual const PolySmurf* asMesh() const { return nullptr; }
+  /// The curvature of this surface at a coarser scale, as a function of its points: at each
+  /// point, the principal curvatures and directions of the surface smoothed by a Gaussian of
+  /// standard deviation `scale` (world length), the directions brought into the point's own
+  /// tangent plane. For algorithms that follow the shape rather than its detail (line art
+  /// draws along it). IsoSmurf on sampled data takes it from the derivatives of its volume
+  /// blurred by that Gaussian (Kindlmann et al. 2003), blurred once here; the points stay
+  /// where the surface's own reconstruction puts them. Empty where a family has nothing
+  /// coarser than its own curvature (analytic surfaces, sets, stream surfaces, sparse
+  /// volumes; a mesh smooths its vertex field with smoothCurvature), and for scale 0. The
+  /// field may be called from any number of threads and keeps what it needs alive. Throws
+  /// InvalidArgument for a negative or non-finite scale.
+  CurvatureField curvatureAtScale(double scale) const;
 
  protected:
   /// The first argument of the families' constructors: only their factories (and surfaces
@@ -162,6 +178,8 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   virtual void intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const;
   /// Fills the quantities in `wanted` (and what they depend on) into the point.
   virtual void evaluate(const SmurfPoint& p, Quantities wanted) const = 0;
+  /// curvatureAtScale for a scale > 0; the default has nothing coarser (empty).
+  virtual CurvatureField scaledCurvature(double scale) const;
   /// step() with validated arguments: `tangent` is the unit projection of the direction
   /// onto the tangent plane at `from`, distance > 0.
   virtual std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,

@@ -130,6 +130,11 @@ class IsoSmurf : public Smurf {
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                       double distance) const override;
+  /// Sampled data: the level set through the point of the volume blurred by `scale`
+  /// (SampledScalVolData::blurred), oriented as this surface, its derivatives taken with the
+  /// surface's kernel (Catmull-Rom for a trilinear surface, whose Hessian has no pure second
+  /// derivatives). Analytic and sparse data: empty.
+  CurvatureField scaledCurvature(double scale) const override;
 
  private:
   void cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const;

@@ -52,6 +52,9 @@ struct CurvatureLineOptions {
   /// smoothCurvature of the mesh's); null: the mesh's own (PolySmurf::curvature). It must
   /// belong to the mesh traced on; it is not copied.
   const MeshCurvature* field = nullptr;
+  /// Surfaces other than meshes: the curvature field whose directions the line follows (for
+  /// example Smurf::curvatureAtScale's); empty: each point's own (SmurfPoint::curvature).
+  CurvatureField curvature;
   /// The line ends before its heading has turned by more than this many degrees in all,
   /// measured in the tangent plane with its sign (a line that curls round or follows noise
   /// back and forth ends; one that wiggles about a straight course does not). Infinite: no

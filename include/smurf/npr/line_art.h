@@ -103,12 +103,15 @@ struct HatchingOptions {
   /// Strokes whose drawn length falls below this fraction of strokeLength are left out
   /// (the paper's truncation of short strokes).
   double minFraction = 0.15;
-  /// Meshes: the scale, in pixels of the picture, at which the curvature field the strokes
-  /// follow is taken: the mesh's field smoothed (smoothCurvature) with this many pixels,
-  /// back-projected onto the surface at the distance of its bounds' centre, as the standard
-  /// deviation; then strokes follow the shape at the scale of the drawing rather than a
-  /// scan's noise. < 0 (the default): twice the spacing of seeds.count strokes spread over
-  /// the whole picture, 2 sqrt(width height / count) (21 px at 800 x 800 and 6000 strokes).
+  /// The scale, in pixels of the picture, at which the curvature field the strokes follow is
+  /// taken, back-projected onto the surface at the distance of its bounds' centre as the
+  /// standard deviation of a Gaussian; then strokes follow the shape at the scale of the
+  /// drawing rather than a scan's or a CT's noise. Meshes: the mesh's field smoothed
+  /// (smoothCurvature). Other surfaces: Smurf::curvatureAtScale where the family has it
+  /// (iso-surfaces of sampled volumes: derivatives of the volume blurred by that Gaussian),
+  /// the geometry (hits, outlines) still the surface's own. < 0 (the default): twice the
+  /// spacing of seeds.count strokes spread over the whole picture, 2 sqrt(width height /
+  /// count) (21 px at 800 x 800 and 6000 strokes); for EvenTone placement its maxSpacing.
   /// 0: the estimator's own field. (traceCandidates, which has no view, uses the
   /// estimator's own field.)
   double fieldScale = -1.0;
@@ -122,7 +125,52 @@ struct HatchingOptions {
   double minAnisotropy = 0.0;
 };
 
-/// Stage 3, how dark the picture is where (Sect. 3.3), and how the strokes match it.
+/// How hatching strokes are placed and how much of each is drawn.
+enum class HatchPlacement {
+  /// The paper's length rule: seeds spread at random (or evenly in world length,
+  /// SeedOptions::separation), each stroke drawn for a length proportional to the darkness at
+  /// its seed, cross strokes where it passes 1/2, short ones dropped (HatchingOptions).
+  LengthRule,
+  /// Full-length strokes from the same seeds, drawn only where the ink on the paper (outlines
+  /// first), averaged over a (2 window + 1)^2 pixel window, lies below the darkness there by
+  /// more than half of what one more stroke through the window adds. Costs one primary ray
+  /// per pixel.
+  ToneMatching,
+  /// Tone-driven, evenly spaced hatching in image space (EvenToneOptions): Jobard & Lefer's
+  /// streamline placement with a separation in pixels that the target tone sets, long strokes
+  /// that run until they near a neighbour, a second, crossing layer only where one layer
+  /// cannot reach the tone. Costs one primary ray per pixel; strokes are traced one after
+  /// another.
+  EvenTone,
+};
+
+/// Tone-driven, evenly spaced hatching (HatchPlacement::EvenTone). The target ink per pixel
+/// is the tone curve of the darkness: 0 (paper white) up to `white`, rising linearly to
+/// `ceiling` at darkness 1. One layer of lines of the pen's width w at spacing d covers w / d,
+/// so the maximum-direction layer is spaced w / ink, but no closer than minSpacing; where
+/// that cannot reach the ink, the minimum-direction layer crosses it (cross-hatching), spaced
+/// for the rest. Tones a layer would space wider than maxSpacing leave it out.
+///
+/// Placement: a new stroke starts only where no stroke of its layer lies within
+/// `seedFactor` times the spacing there (seeds tried one spacing to either side of every
+/// stroke drawn, every spacing along it, then on a grid over the picture) and runs both ways
+/// until it comes within `testFactor` times the spacing of another stroke of its layer,
+/// leaves the picture, goes out of sight (the depth buffer), turns by the hatching's
+/// maxTurning, or reaches a tone that spaces it wider than twice maxSpacing (the decision's
+/// hysteresis). Strokes shorter than minPixels are not drawn.
+struct EvenToneOptions {
+  double white = 0.15;     ///< darkness up to which the paper stays white
+  double ceiling = 0.5;    ///< the ink the curve asks for at darkness 1
+  double minSpacing = 3.0;   ///< pixels: the closest strokes of one layer are drawn
+  double maxSpacing = 24.0;  ///< pixels: the widest spacing drawn
+  double seedFactor = 0.85;  ///< a stroke starts this many spacings from its neighbours or more
+  double testFactor = 0.5;   ///< a stroke ends this many spacings before a neighbour
+  double minPixels = 12.0;   ///< strokes shorter than this many pixels are left out
+  double maxPixels = 250.0;  ///< the longest stroke, in pixels (both halves)
+  double stepPixels = 2.0;   ///< surfaces other than meshes: the tracing step in pixels
+};
+
+/// Stage 3, how dark the picture is where (Sect. 3.3), and how the strokes follow it.
 struct ToneOptions {
   /// Where the light comes from (world direction towards the light; 0: the eye's, a
   /// headlight). Tone = diffuse illumination n . l.
@@ -130,14 +178,11 @@ struct ToneOptions {
   /// The paper's convex combination: darkness = (1 - w) (1 - tone) + w (1 - |n . view|), so
   /// that strokes grow towards the silhouette.
   double silhouetteWeight = 0.3;
-  /// Tone matching instead of the paper's length rule: full-length candidate strokes are
-  /// drawn only where the ink on the paper (rasterised PenOptions::widthPixels wide,
-  /// outlines first), averaged over a (2 window + 1)^2 pixel window, lies below the target
-  /// darkness there by more than half of what one more stroke through the window adds, so
-  /// that the picture's ink coverage follows the shading (see the tone benchmark in
-  /// docs/benchmarks.md). Costs one primary ray per pixel.
-  bool matching = false;
-  int window = 5;
+  /// How hatching follows the darkness (see HatchPlacement; the tone benchmark in
+  /// docs/benchmarks.md measures each).
+  HatchPlacement placement = HatchPlacement::LengthRule;
+  int window = 5;  ///< ToneMatching's window radius in pixels
+  EvenToneOptions even;  ///< HatchPlacement::EvenTone
 };
 
 /// The pen the picture will be drawn with.

@@ -144,6 +144,12 @@ class SampledScalVolData final : public ScalVolData {
   /// The SMURF paper's normal scheme: central differences at the grid points, interpolated
   /// trilinearly (world units).
   Vec3 centralDifferenceGradient(const Vec3& world) const;
+  /// The samples blurred by a Gaussian of standard deviation `sigma` (world length) along each
+  /// index axis, on the same grid (separable, truncated at 3 sigma and renormalised, the
+  /// border clamped as the reconstruction clamps it): a field for derivatives at a coarser
+  /// scale (IsoSmurf's curvatureAtScale). A new volume of the same size. Throws
+  /// InvalidArgument for a sigma that is not finite and positive.
+  std::shared_ptr<SampledScalVolData> blurred(double sigma) const;
   /// The coefficients the kernel weights: the samples, or the prefiltered B-spline
   /// coefficients for Kernel::BSplineInterpolating.
   const std::vector<float>& coefficients(Kernel kernel) const;

@@ -1,0 +1,42 @@
+#pragma once
+// Tone-driven, evenly spaced hatching in image space (HatchPlacement::EvenTone; see
+// EvenToneOptions in line_art.h): Jobard & Lefer's streamline placement with a separation in
+// pixels that the target tone sets, per layer (the maximum direction first, the crossing
+// minimum direction where one layer cannot reach the tone).
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "hatching.h"
+#include "smurf/npr/line_art.h"
+
+namespace smurf::detail {
+
+// A point to start hatching from, seen through a pixel: where it is, its principal
+// directions (maximum, minimum; zero where undefined), and how to trace a line of curvature
+// from it (the line's options as given, heading picking the direction and its sign).
+struct ToneSeed {
+  Vec3 position;
+  Vec3 direction[2];
+  std::function<std::vector<Vec3>(const Vec3& heading, const CurvatureLineOptions&)> trace;
+};
+
+// The hatching strokes of EvenTone placement. seedAt(x, y): the seed seen through image
+// position (x, y), or none (nothing there, a back face, no directions). Strokes are cut into
+// their visible runs by `hatcher` (and tapered as it is asked to).
+std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera, const LineArtOptions& o,
+                                     bool twoSided, const Hatcher& hatcher,
+                                     const std::function<std::optional<ToneSeed>(double, double)>& seedAt);
+
+// The ink EvenTone's tone curve asks for at `darkness`.
+double toneCurve(double darkness, const EvenToneOptions& e);
+
+// The spacing in pixels of hatching layer `layer` (0: maximum direction, 1: the crossing
+// minimum direction) where the tone curve asks for `ink`, for a pen `width` pixels wide;
+// infinite where the layer is not drawn. `reach` >= 1 widens the spacing that is still drawn
+// (the hysteresis of a stroke already running).
+double layerSpacing(int layer, double ink, double width, const EvenToneOptions& e, bool crossHatching,
+                    double reach = 1.0);
+
+}  // namespace smurf::detail

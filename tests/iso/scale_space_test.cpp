@@ -1,0 +1,148 @@
+// Curvature at the scale of a drawing: SampledScalVolData::blurred and
+// Smurf::curvatureAtScale on iso-surfaces, against closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "smurf/smurf.h"
+#include "support/sampling.h"
+
+namespace smurf {
+namespace {
+
+using testing::sampled;
+
+// A ball of radius 1 centred in an n^3 grid of spacing h: the density 2 - |x| (iso-value 1;
+// every level set a sphere), with uniform noise of amplitude `noise` per sample.
+std::shared_ptr<SampledScalVolData> ball(double h, double noise, unsigned seed = 3) {
+  Grid g;
+  const int n = int(std::lround(3.2 / h)) + 1;
+  g.size = {n, n, n};
+  g.spacing = Vec3(h);
+  g.origin = Vec3(-1.6);
+  auto clean = sampled(g, [](const Vec3& x) { return 2.0 - glm::length(x); });
+  if (noise == 0.0) return clean;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> U(float(-noise), float(noise));
+  std::vector<float> s = clean->samples();
+  for (float& x : s) x += U(rng);
+  return std::make_shared<SampledScalVolData>(g, std::move(s), "noisy ball");
+}
+
+// Points of the surface seen along rays from all round.
+std::vector<SmurfPoint> pointsOn(const IsoSmurf& s, int count) {
+  std::vector<SmurfPoint> out;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N(0.0, 1.0);
+  while (int(out.size()) < count) {
+    const Vec3 d = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    if (auto p = s.firstHit(Ray{-3.0 * d, d, 0.0, 10.0})) out.push_back(*p);
+  }
+  return out;
+}
+
+// RMS of k1 and k2 against 1 / |x|, the curvature of the sphere through the point (the
+// level sets of a radial field stay spheres under a Gaussian blur).
+double curvatureError(const std::vector<SmurfPoint>& points, const CurvatureField& field) {
+  double sum = 0.0;
+  for (const SmurfPoint& p : points) {
+    const Curvature k = field ? field(p) : p.curvature();
+    const double exact = 1.0 / glm::length(p.position());
+    sum += (k.k1 - exact) * (k.k1 - exact) + (k.k2 - exact) * (k.k2 - exact);
+  }
+  return std::sqrt(sum / (2.0 * points.size()));
+}
+
+TEST(Blurred, KeepsConstantsAndRampsAndSpreadsAnImpulseBySigma) {
+  Grid g;
+  g.size = {41, 37, 33};
+  g.spacing = Vec3(0.5, 0.25, 1.0);
+  const auto ramp = sampled(g, [](const Vec3& x) { return 3.0 + 0.5 * x.x - 0.25 * x.y + x.z; });
+  const auto b = ramp->blurred(1.0);
+  // Interior samples (farther than 3 sigma from every face) of a linear field are unchanged.
+  double worst = 0.0;
+  for (int k = 3; k < 30; ++k) {
+    for (int j = 12; j < 25; ++j) {
+      for (int i = 6; i < 35; ++i) worst = std::max(worst, double(std::fabs(b->sample(i, j, k) - ramp->sample(i, j, k))));
+    }
+  }
+  EXPECT_LT(worst, 2e-5);
+  // An impulse spreads with standard deviation sigma in world length along every axis: 2, 4
+  // and 1 samples here (the 3-sigma truncation takes about 1% off the variance).
+  std::vector<float> impulse(g.sampleCount(), 0.0f);
+  impulse[g.index(20, 18, 16)] = 1.0f;
+  const auto spread = std::make_shared<SampledScalVolData>(g, impulse, "impulse")->blurred(1.0);
+  double total = 0.0, m2[3] = {0.0, 0.0, 0.0};
+  for (int k = 0; k < 33; ++k) {
+    for (int j = 0; j < 37; ++j) {
+      for (int i = 0; i < 41; ++i) {
+        const double v = spread->sample(i, j, k);
+        total += v;
+        m2[0] += v * (i - 20) * (i - 20) * 0.25;
+        m2[1] += v * (j - 18) * (j - 18) * 0.0625;
+        m2[2] += v * (k - 16) * (k - 16) * 1.0;
+      }
+    }
+  }
+  EXPECT_NEAR(total, 1.0, 1e-6);
+  for (double m : m2) EXPECT_NEAR(m / total, 1.0, 0.02);
+  EXPECT_THROW(ramp->blurred(0.0), InvalidArgument);
+  EXPECT_THROW(ramp->blurred(std::nan("")), InvalidArgument);
+}
+
+// Item 1 of issue #18: the field converges to the surface's own curvature as the scale goes
+// to zero, and below a tenth of a sample it is that curvature to float rounding.
+TEST(CurvatureAtScale, ConvergesToTheSurfacesOwnAsTheScaleShrinks) {
+  const auto s = IsoSmurf::create(ball(0.1, 0.02), 1.0, IsoOptions{.kernel = Kernel::CatmullRom});
+  const std::vector<SmurfPoint> points = pointsOn(*s, 300);
+  double previous = std::numeric_limits<double>::infinity();
+  for (double scale : {0.2, 0.1, 0.05, 0.025, 0.01}) {
+    const CurvatureField field = s->curvatureAtScale(scale);
+    ASSERT_TRUE(field);
+    double sum = 0.0;
+    for (const SmurfPoint& p : points) {
+      const Curvature a = field(p), b = p.curvature();
+      sum += (a.k1 - b.k1) * (a.k1 - b.k1) + (a.k2 - b.k2) * (a.k2 - b.k2);
+    }
+    const double rms = std::sqrt(sum / (2.0 * points.size()));
+    std::printf("scale %.3f: RMS difference from the surface's own curvature %.3g\n", scale, rms);
+    EXPECT_LT(rms, previous);
+    previous = rms;
+  }
+  EXPECT_LT(previous, 1e-4);
+  EXPECT_FALSE(s->curvatureAtScale(0.0));
+  EXPECT_THROW(s->curvatureAtScale(-1.0), InvalidArgument);
+  EXPECT_THROW(s->curvatureAtScale(std::nan("")), InvalidArgument);
+  EXPECT_FALSE(AnaSmurf::sphere(Vec3(0.0), 1.0)->curvatureAtScale(0.1));  // analytic: nothing coarser
+}
+
+// On a clean ball the field at a scale is the sphere's curvature as the surface's own is; on a
+// noisy one (noise of +-0.05 in a density that changes by 0.1 per sample, a signal-to-noise
+// ratio a CT scan would be ashamed of) it removes nearly all of the error the noise made.
+TEST(CurvatureAtScale, RemovesNoiseAndKeepsTheShape) {
+  for (Kernel kernel : {Kernel::Trilinear, Kernel::CatmullRom, Kernel::BSpline}) {
+    const auto clean = IsoSmurf::create(ball(0.1, 0.0), 1.0, IsoOptions{.kernel = kernel});
+    const auto noisy = IsoSmurf::create(ball(0.1, 0.05), 1.0, IsoOptions{.kernel = kernel});
+    const std::vector<SmurfPoint> onClean = pointsOn(*clean, 300), onNoisy = pointsOn(*noisy, 300);
+    const double cleanOwn = curvatureError(onClean, {}), cleanScaled = curvatureError(onClean, clean->curvatureAtScale(0.15));
+    const double noisyOwn = curvatureError(onNoisy, {}), noisyScaled = curvatureError(onNoisy, noisy->curvatureAtScale(0.15));
+    std::printf("%s: RMS curvature error, clean %.3g own / %.3g at 1.5 samples; noisy %.3g own / %.3g\n",
+                kernelName(kernel), cleanOwn, cleanScaled, noisyOwn, noisyScaled);
+    // Clean: no worse than the kernel's own error (Catmull-Rom 0.041, B-spline 7.1e-4 here);
+    // a trilinear surface's own comes from its Hessian, which has no pure second derivatives
+    // (0.82), and its field at a scale from Catmull-Rom (0.040).
+    if (kernel == Kernel::Trilinear) {
+      EXPECT_LT(cleanScaled, 0.05);
+    } else {
+      EXPECT_LT(cleanScaled, 1.02 * cleanOwn) << kernelName(kernel);
+    }
+    // Noisy (measured: 2.7-11 own, 0.09-0.13 at 1.5 samples, of curvatures about 1).
+    EXPECT_LT(noisyScaled, 0.05 * noisyOwn) << kernelName(kernel);
+    EXPECT_LT(noisyScaled, 0.15) << kernelName(kernel);
+  }
+}
+
+}  // namespace
+}  // namespace smurf

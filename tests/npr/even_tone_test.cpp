@@ -1,0 +1,180 @@
+// Tone-driven, evenly spaced hatching (HatchPlacement::EvenTone): spacing in the picture,
+// the tone it reaches, white highlights, stroke lengths, option errors, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "npr/even_tone.h"
+#include "npr/polyline.h"
+#include "smurf/smurf.h"
+
+namespace smurf {
+namespace {
+
+LineArtOptions evenTone() {
+  LineArtOptions o;
+  o.tone.placement = HatchPlacement::EvenTone;
+  o.tone.silhouetteWeight = 0.0;
+  o.outlines.silhouettes = false;
+  o.outlines.boundaries = false;
+  return o;
+}
+
+std::vector<Stroke> hatching(const std::vector<Stroke>& strokes) {
+  std::vector<Stroke> out;
+  for (const Stroke& s : strokes) {
+    if (s.kind == StrokeKind::Hatching) out.push_back(s);
+  }
+  return out;
+}
+
+// The closest two points of different strokes come (pixels), over all pairs of strokes.
+double closestApproach(const std::vector<Stroke>& strokes) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < strokes.size(); ++a) {
+    for (std::size_t b = a + 1; b < strokes.size(); ++b) {
+      for (const auto& p : strokes[a].points) {
+        for (const auto& q : strokes[b].points) best = std::min(best, std::hypot(p.first - q.first, p.second - q.second));
+      }
+    }
+  }
+  return best;
+}
+
+// One layer (no cross-hatching) on convex surfaces seen whole, so that no stroke is cut by
+// visibility: no two strokes come closer than testFactor * minSpacing anywhere. The test
+// stops a stroke at its traced points; between them (a mesh's steps across a face, the
+// generic path's steps of stepPixels) a polyline may come a little closer, hence 0.9 of it.
+TEST(EvenTone, StrokesOfOneLayerKeepTheirSpacing) {
+  const Camera camera(Vec3(0, 0, 7), Vec3(0.0), Vec3(0, 1, 0), 40.0, 300, 300);
+  LineArtOptions o = evenTone();
+  o.hatching.crossHatching = false;
+  o.tone.light = glm::normalize(Vec3(-1, 1, 1));
+  const auto analytic = AnaSmurf::ellipsoid(1.2, 1.6, 1.0);
+  const auto mesh = PolySmurf::fromMesh(reference::ellipsoid(5, Vec3(1.2, 1.6, 1.0)).mesh, "ellipsoid");
+  for (const Smurf* s : {static_cast<const Smurf*>(analytic.get()), static_cast<const Smurf*>(mesh.get())}) {
+    const std::vector<Stroke> strokes = hatching(lineArt(*s, camera, o));
+    ASSERT_GT(strokes.size(), 40u) << s->describe();
+    const double closest = closestApproach(strokes);
+    std::printf("%s: %zu strokes, closest approach %.2f px (bound %.2f)\n", s->describe().c_str(), strokes.size(),
+                closest, o.tone.even.testFactor * o.tone.even.minSpacing);
+    EXPECT_GE(closest, 0.9 * o.tone.even.testFactor * o.tone.even.minSpacing) << s->describe();
+    for (const Stroke& st : strokes) EXPECT_GE(detail::polylineLength(st.points), o.tone.even.minPixels);
+  }
+}
+
+// The separation each layer gets from the ink asked for: one layer of a w-pixel pen spaced d
+// covers w / d; the second layer starts where the first reaches its closest spacing.
+TEST(EvenTone, LayerSpacingFollowsTheInk) {
+  EvenToneOptions e;
+  e.minSpacing = 3.0;
+  e.maxSpacing = 20.0;
+  EXPECT_DOUBLE_EQ(detail::layerSpacing(0, 0.1, 1.0, e, true), 10.0);
+  EXPECT_DOUBLE_EQ(detail::layerSpacing(0, 0.5, 1.0, e, true), 3.0);
+  EXPECT_TRUE(std::isinf(detail::layerSpacing(1, 0.1, 1.0, e, true)));
+  // 1 - (1 - 1/3)(1 - 1/4) = 0.5: the crossing layer at 4 pixels.
+  EXPECT_NEAR(detail::layerSpacing(1, 0.5, 1.0, e, true), 4.0, 1e-12);
+  EXPECT_TRUE(std::isinf(detail::layerSpacing(1, 0.5, 1.0, e, false)));
+  EXPECT_TRUE(std::isinf(detail::layerSpacing(0, 0.04, 1.0, e, true)));  // wider than 20 px
+  EXPECT_DOUBLE_EQ(detail::layerSpacing(0, 0.04, 1.0, e, true, 2.0), 25.0);  // a running stroke goes on
+  EXPECT_TRUE(std::isinf(detail::layerSpacing(0, 0.0, 1.0, e, true, 2.0)));
+  EXPECT_DOUBLE_EQ(detail::toneCurve(0.1, e), 0.0);
+  EXPECT_NEAR(detail::toneCurve(1.0, e), e.ceiling, 1e-15);
+}
+
+// The rasterised ink of 16x16 tiles on a sphere follows the tone curve of the closed-form
+// darkness 1 - n . l; highlights stay paper white.
+TEST(EvenTone, InkFollowsTheToneCurve) {
+  const double R = 1.4;
+  const auto ico = PolySmurf::fromMesh(reference::icosphere(5, R).mesh, "icosphere");
+  const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
+  const Vec3 light = glm::normalize(Vec3(-0.6, 0.8, 1.0));
+  LineArtOptions o = evenTone();
+  o.tone.light = light;
+  const Image image = rasterize(lineArt(*ico, camera, o), 400, 400, 1.0);
+  double sum = 0.0, bias = 0.0, whiteInk = 0.0;
+  int tiles = 0, white = 0;
+  for (int ty = 0; ty + 16 <= 400; ty += 16) {
+    for (int tx = 0; tx + 16 <= 400; tx += 16) {
+      double want = 0.0, ink = 0.0;
+      bool inside = true;
+      for (int y = ty; y < ty + 16 && inside; ++y) {
+        for (int x = tx; x < tx + 16; ++x) {
+          const Ray r = camera.ray(x + 0.5, y + 0.5);  // the exact sphere, shrunk to stay on the mesh
+          const double b = glm::dot(r.origin, r.direction), c = glm::dot(r.origin, r.origin) - 0.97 * R * R;
+          if (b * b - c <= 0.0) {
+            inside = false;
+            break;
+          }
+          const Vec3 n = glm::normalize(r.at(-b - std::sqrt(b * b - c)));
+          const double dark = 1.0 - std::max(0.0, glm::dot(n, light));
+          want += detail::toneCurve(dark, o.tone.even);
+          ink += 1.0 - image.at(x, y).x;
+          if (dark < 0.5 * o.tone.even.white) {
+            whiteInk += 1.0 - image.at(x, y).x;
+            ++white;
+          }
+        }
+      }
+      if (!inside) continue;
+      sum += std::fabs(ink - want) / 256.0;
+      bias += (ink - want) / 256.0;
+      ++tiles;
+    }
+  }
+  ASSERT_GT(tiles, 200);
+  ASSERT_GT(white, 1000);
+  std::printf("tiles %d: mean absolute tone error %.3f, bias %+.3f; mean ink in the highlight %.4f (%d px)\n", tiles,
+              sum / tiles, bias / tiles, whiteInk / white, white);
+  EXPECT_LT(sum / tiles, 0.05);
+  EXPECT_LT(whiteInk / white, 0.002);
+}
+
+TEST(EvenTone, SameStrokesOnAnyNumberOfThreads) {
+  const auto torus = AnaSmurf::torus(2.0, 0.7);
+  const Camera camera(Vec3(0, -6, 5), Vec3(0.0), Vec3(0, 0, 1), 40.0, 240, 200);
+  LineArtOptions o = evenTone();
+  o.threads = 1;
+  const auto one = lineArt(*torus, camera, o);
+  o.threads = 2;
+  const auto two = lineArt(*torus, camera, o);
+  ASSERT_GT(one.size(), 20u);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) EXPECT_EQ(one[i].points, two[i].points) << i;
+}
+
+TEST(EvenTone, BadOptionsAreRefusedByName) {
+  const auto mesh = PolySmurf::fromMesh(reference::icosphere(2).mesh, "icosphere");
+  const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 64, 64);
+  auto message = [&](const LineArtOptions& o) {
+    try {
+      lineArt(*mesh, camera, o);
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  LineArtOptions o = evenTone();
+  o.tone.even.minSpacing = 0.5;  // closer than the pen is wide
+  EXPECT_NE(message(o).find("tone.even.minSpacing"), std::string::npos) << message(o);
+  o = evenTone();
+  o.tone.even.maxSpacing = 2.0;
+  EXPECT_NE(message(o).find("tone.even.maxSpacing"), std::string::npos) << message(o);
+  o = evenTone();
+  o.tone.even.ceiling = std::nan("");
+  EXPECT_NE(message(o).find("tone.even.ceiling"), std::string::npos) << message(o);
+  o = evenTone();
+  o.tone.even.testFactor = 0.0;
+  EXPECT_NE(message(o).find("tone.even.testFactor"), std::string::npos) << message(o);
+  // Its strokes depend on the view and on each other: no precomputed candidates, no seeds.
+  o = evenTone();
+  EXPECT_THROW(lineArt(*mesh, traceCandidates(*mesh), camera, o), InvalidArgument);
+  const auto p = mesh->firstHit(camera.ray(32, 32));
+  ASSERT_TRUE(p);
+  EXPECT_THROW(lineArt(*mesh, camera, std::vector<SmurfPoint>{*p}, o), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace smurf
