@@ -245,6 +245,13 @@ int runRender(const RenderArgs& a) {
   return 0;
 }
 
+// A file name's extension in lower case (".stl").
+std::string lowercaseExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return ext;
+}
+
 struct CurvatureArgs {
   std::string mesh, method = "jet", output;
   bool timing = false, keepWinding = false, areaWeights = false;
@@ -267,8 +274,7 @@ int runCurvature(const CurvatureArgs& a) {
   const smurf::MeshTopology topology(mesh);
   const smurf::MeshCurvature curvature = smurf::estimateCurvature(mesh, topology, normals, method);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::string ext = std::filesystem::path(a.output).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = lowercaseExtension(a.output);
   if (ext == ".vtp" || ext == ".ply") smurf::writePolyData(smurf::curvaturePolyData(mesh, curvature), a.output);
   else smurf::writeCurvatureCsv(curvature, a.output);
   std::istringstream notes(report.summary());
@@ -285,8 +291,7 @@ int runCurvature(const CurvatureArgs& a) {
 
 // The output of an export: .vtp or .ply, checked before the work that fills it.
 void checkPolyDataOutput(const std::string& path, const std::string& option) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string ext = lowercaseExtension(path);
   if (ext != ".vtp" && ext != ".ply") {
     throw UsageError(option + ": '" + path + "' is not a .vtp (VTK XML PolyData) or .ply file");
   }
@@ -324,7 +329,7 @@ int runExport(const ExportArgs& a) {
 
 struct LineArtArgs {
   SurfaceArgs in;
-  std::string meshFile, output, size = "800x800", view = "0,0,-1", up = "0,1,0", light;
+  std::string meshFile, output, size = "800x800", view = "auto", up = "auto", light;
   std::size_t strokes = 6000;
   std::uint64_t seed = 1;
   double width = 0.25, silhouetteWeight = 0.3, fov = 30.0, separation = 0.0;
@@ -358,7 +363,12 @@ int runLineArt(const LineArtArgs& a) {
   checkOutputFile(a.output, "--output");
   // The command line first, then the work.
   const auto [w, h] = parseSize(a.size);
-  const Vec3 view = parseVec3(a.view, "--view"), up = parseVec3(a.up, "--up");
+  // The side of the model, a little from above: mesh files (scans, OBJ, PLY, OFF, VTP) are
+  // y-up; STL (CAD, 3D printing), volumes (z the slice axis), stream and built-in surfaces
+  // z-up.
+  const bool yUp = !in.mesh.empty() && lowercaseExtension(in.mesh) != ".stl";
+  const Vec3 view = a.view == "auto" ? (yUp ? Vec3(0.35, -0.45, -1.0) : Vec3(0.35, 1.0, -0.45)) : parseVec3(a.view, "--view");
+  const Vec3 up = a.up == "auto" ? (yUp ? Vec3(0.0, 1.0, 0.0) : Vec3(0.0, 0.0, 1.0)) : parseVec3(a.up, "--up");
   checkThreads(a.threads);
   if (!(a.width > 0.0)) throw UsageError("--width: must be positive (millimetres)");
   if (!(a.separation >= 0.0)) throw UsageError("--separation: must be >= 0 (a fraction of the mesh's size)");
@@ -518,8 +528,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   art->add_option("--seed", la.seed, "Random seed of the stroke placement")->capture_default_str();
   art->add_option("--light", la.light, "Direction towards the light x,y,z (default: a headlight)");
-  art->add_option("--view", la.view, "View direction x,y,z")->capture_default_str();
-  art->add_option("--up", la.up, "Upward direction of the picture x,y,z")->capture_default_str();
+  art->add_option("--view", la.view,
+                  "View direction x,y,z; auto: the model's side from a little above, for a y-up model\n"
+                  "(mesh files other than STL: 0.35,-0.45,-1) or a z-up one (STL, volumes, stream and\n"
+                  "built-in surfaces: 0.35,1,-0.45)")
+      ->capture_default_str();
+  art->add_option("--up", la.up, "Upward direction of the picture x,y,z; auto: y or z as for --view")
+      ->capture_default_str();
   art->add_option("--fov", la.fov, "Vertical field of view in degrees")->capture_default_str();
   art->add_option("--size", la.size, "Picture size WIDTHxHEIGHT in pixels (0.25 mm each in SVG)")->capture_default_str();
   art->add_option("--width", la.width, "Hatching stroke width in millimetres")->capture_default_str();

@@ -81,7 +81,7 @@ smurf_component(render
 smurf_component(npr
   SOURCES npr/curvature_lines.cpp npr/line_art.cpp npr/visibility.cpp npr/hatching.cpp npr/tone.cpp
           npr/svg_writer.cpp npr/line_export.cpp npr/ink_raster.cpp npr/outlines.cpp npr/polyline.cpp
-          npr/mesh_contours.cpp npr/even_tone.cpp
+          npr/mesh_contours.cpp npr/even_tone.cpp npr/merge.cpp
   PUBLIC smurf::core smurf::mesh smurf::render PRIVATE TBB::tbb)
 # scene: JSON scene files of every kind of surface.
 smurf_component(scene

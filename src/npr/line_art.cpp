@@ -17,6 +17,7 @@
 #include "even_tone.h"
 #include "hatching.h"
 #include "ink_raster.h"
+#include "merge.h"
 #include "mesh_contours.h"
 #include "polyline.h"
 #include "smurf/core/error.h"
@@ -39,6 +40,9 @@ void checkOptions(const LineArtOptions& o) {
   require(o.hatching.strokeLength >= 0.0, "hatching.strokeLength", ">= 0", o.hatching.strokeLength);
   require(o.outlines.suggestiveThreshold >= 0.0 && std::isfinite(o.outlines.suggestiveThreshold),
           "outlines.suggestiveThreshold", "finite and >= 0", o.outlines.suggestiveThreshold);
+  require(o.outlines.joinGap >= 0.0 && o.outlines.joinGap <= 100.0, "outlines.joinGap", "in [0, 100] (pixels)",
+          o.outlines.joinGap);
+  require(o.outlines.minLength >= 0.0, "outlines.minLength", ">= 0 (pixels)", o.outlines.minLength);
   require(o.tone.silhouetteWeight >= 0.0 && o.tone.silhouetteWeight <= 1.0, "tone.silhouetteWeight", "in [0, 1]", o.tone.silhouetteWeight);
   require(o.hatching.minFraction >= 0.0 && o.hatching.minFraction < 1.0, "hatching.minFraction", "in [0, 1)", o.hatching.minFraction);
   require(isFinite(o.tone.light), "tone.light", "finite", o.tone.light.x + o.tone.light.y + o.tone.light.z);
@@ -135,8 +139,9 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
 namespace {
 
 // The mesh path's end: silhouettes (smooth, or the edges where a front- and a back-facing
-// face meet), suggestive contours and boundary edges as their own strokes, the visible runs
-// shorter than outlines.minLength pixels left out; then tone matching when asked.
+// face meet), suggestive contours and boundary edges as their own strokes, their visible runs
+// joined where they continue one another and those shorter than outlines.minLength pixels
+// left out; then tone matching when asked.
 void finishMesh(const PolySmurf& mesh, const MeshCurvature& field, const Camera& camera, const LineArtOptions& o,
                 const Hatcher& hatcher, std::vector<Stroke>& out) {
   const auto& m = mesh.mesh();
@@ -175,12 +180,13 @@ void finishMesh(const PolySmurf& mesh, const MeshCurvature& field, const Camera&
       lines.emplace_back(std::move(line), StrokeKind::Suggestive);
     }
   }
+  std::vector<Stroke> runs;
   for (const auto& [line, kind] : lines) {
-    std::vector<Stroke> runs;
     visibleRuns(camera, hatcher.visibility(), line.points, kind, runs, nullptr, line.probes.empty() ? nullptr : &line.probes);
-    for (Stroke& r : runs) {
-      if (detail::polylineLength(r.points) >= o.outlines.minLength) out.push_back(std::move(r));
-    }
+  }
+  detail::mergeFragments(runs, o.outlines.joinGap, detail::kJoinTurn);
+  for (Stroke& r : runs) {
+    if (detail::polylineLength(r.points) >= o.outlines.minLength) out.push_back(std::move(r));
   }
   if (o.tone.placement == HatchPlacement::ToneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }

@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 
+#include "merge.h"
 #include "polyline.h"
 #include "../core/parallel_chunks.h"
 #include "../core/thread_leases.h"
@@ -271,9 +272,10 @@ std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine
 void checkOutlineOptions(const OutlineOptions& o) {
   if (!(o.spacing >= 0.25 && o.spacing <= 64.0) || o.refinements < 0 || o.refinements > 40 ||
       !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0) ||
-      !(o.suggestiveThreshold >= 0.0 && std::isfinite(o.suggestiveThreshold))) {
+      !(o.joinGap >= 0.0 && o.joinGap <= 100.0) || !(o.suggestiveThreshold >= 0.0 && std::isfinite(o.suggestiveThreshold))) {
     throw InvalidArgument("OutlineOptions: spacing must lie in [0.25, 64] pixels, refinements in [0, 40], "
-                          "grazing in (0, 1), minJump and minLength >= 0, suggestiveThreshold finite and >= 0");
+                          "grazing in (0, 1), minJump and minLength >= 0, joinGap in [0, 100] pixels, "
+                          "suggestiveThreshold finite and >= 0");
   }
 }
 
@@ -289,7 +291,9 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
       [&](int i, int j, int i2, int j2) {
         return std::optional(finder.refine(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2)));
       });
-  // Short outlines (bumps of a rough surface occluding themselves) are left out.
+  // Pieces that continue one another joined; short outlines (bumps of a rough surface
+  // occluding themselves) left out.
+  detail::mergeFragments(out, o.joinGap, detail::kJoinTurn);
   std::erase_if(out, [&](const Stroke& st) {
     const bool wanted = st.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries;
     return !wanted || detail::polylineLength(st.points) < o.minLength;
@@ -332,6 +336,7 @@ std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera&
         if (!(0.5 * (derivative(i, j) + derivative(i2, j2)) > threshold)) return std::nullopt;  // shrinking towards the eye
         return finder.refineRadial(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2));
       });
+  detail::mergeFragments(out, o.joinGap, detail::kJoinTurn);
   std::erase_if(out, [&](const Stroke& st) { return detail::polylineLength(st.points) < o.minLength; });
   return out;
 }

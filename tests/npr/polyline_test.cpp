@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "../src/core/random.h"
+#include "npr/merge.h"
 #include "npr/polyline.h"
 
 namespace smurf::detail {
@@ -68,3 +69,57 @@ TEST(Polyline, PenTravelOrderIsTheGreedyNearestEnd) {
 
 }  // namespace
 }  // namespace smurf::detail
+
+namespace smurf {
+namespace {
+
+// A circle of radius 50 px cut into four arcs with gaps of 0.5 px, the second one reversed,
+// plus a spur meeting it at a right angle and a silhouette of another kind touching it:
+// the arcs join into one closed outline (the reversed one turned round, its world points and
+// widths with it), the spur and the other kind stay apart.
+TEST(MergeFragments, JoinsPiecesThatContinueOneAnother) {
+  auto arc = [](double a0, double a1, StrokeKind kind) {
+    Stroke s{kind, {}, {}, {}};
+    for (int k = 0; k <= 40; ++k) {
+      const double a = a0 + (a1 - a0) * k / 40.0;
+      s.points.emplace_back(100.0 + 50.0 * std::cos(a), 100.0 + 50.0 * std::sin(a));
+      s.world.emplace_back(std::cos(a), std::sin(a), 0.0);
+      s.widths.push_back(1.0 + a);
+    }
+    return s;
+  };
+  const double q = 0.5 * 3.14159265358979323846, gap = 0.5 / 50.0;
+  std::vector<Stroke> strokes{arc(0.0, q - gap, StrokeKind::Silhouette), arc(2 * q - gap, q, StrokeKind::Silhouette),
+                              arc(2 * q, 3 * q - gap, StrokeKind::Silhouette), arc(3 * q, 4 * q - gap, StrokeKind::Silhouette)};
+  Stroke spur{StrokeKind::Silhouette, {{150.3, 100.0}, {170.0, 100.0}}, {}, {}};
+  Stroke other = arc(0.05, 0.5, StrokeKind::Boundary);
+  strokes.push_back(spur);
+  strokes.push_back(other);
+  detail::mergeFragments(strokes, 3.0, detail::kJoinTurn);
+  ASSERT_EQ(strokes.size(), 3u);
+  const Stroke& ring = strokes[0];
+  EXPECT_EQ(ring.kind, StrokeKind::Silhouette);
+  ASSERT_EQ(ring.points.size(), 4u * 41 + 1);  // closed: back to its first point
+  EXPECT_EQ(ring.points.front(), ring.points.back());
+  ASSERT_EQ(ring.world.size(), ring.points.size());
+  ASSERT_EQ(ring.widths.size(), ring.points.size());
+  // It runs round the circle one way: consecutive points never jump, the angle only grows.
+  double turned = 0.0;
+  for (std::size_t k = 1; k < ring.points.size(); ++k) {
+    const double a0 = std::atan2(ring.points[k - 1].second - 100.0, ring.points[k - 1].first - 100.0);
+    const double a1 = std::atan2(ring.points[k].second - 100.0, ring.points[k].first - 100.0);
+    double d = a1 - a0;
+    if (d < -3.14159) d += 2 * 3.14159265358979323846;
+    EXPECT_GE(d, -1e-9) << k;
+    EXPECT_LT(std::hypot(ring.points[k].first - ring.points[k - 1].first, ring.points[k].second - ring.points[k - 1].second), 4.0);
+    // The world points go with their picture points.
+    EXPECT_NEAR(100.0 + 50.0 * ring.world[k].x, ring.points[k].first, 1e-9);
+    turned += d;
+  }
+  EXPECT_NEAR(turned, 2 * 3.14159265358979323846, 1e-6);
+  EXPECT_EQ(strokes[1].points, spur.points);
+  EXPECT_EQ(strokes[2].points, other.points);
+}
+
+}  // namespace
+}  // namespace smurf

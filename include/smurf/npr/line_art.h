@@ -61,7 +61,10 @@ struct OutlineOptions {
   /// Depth jumps smaller than this fraction of the depth are no outline (on top of what the
   /// surface's slope explains), so that a rough surface's small self-occlusions stay quiet.
   double minJump = 0.01;
-  double minLength = 6.0;  ///< outlines shorter than this many pixels are left out
+  /// Outline pieces whose ends lie within this many pixels and continue one another (turning
+  /// by less than 60 degrees there) are joined into one, before short ones are left out.
+  double joinGap = 3.0;
+  double minLength = 12.0;  ///< outlines shorter than this many pixels (3 mm in the default SVG) are left out
   int threads = 0;         ///< worker threads for the ray casts; 0: all cores
 };
 

@@ -1,0 +1,21 @@
+#pragma once
+// Joining stroke fragments that continue one another (internal): outlines come out of
+// visibility cuts and contour chaining in pieces whose ends nearly meet.
+
+#include <vector>
+
+#include "smurf/npr/line_art.h"
+
+namespace smurf::detail {
+
+// Joins strokes of the same kind whose ends lie within `gap` pixels of each other and whose
+// directions there (over the last `gap` * 2 pixels) continue one another, turning by less
+// than `maxTurnDegrees`: nearest pairs first, each end joined once, a chain that comes back to
+// its start closed. The merged stroke's points, world points and widths follow the chain
+// (pieces reversed where needed). Strokes are otherwise kept in their order.
+// The turn outlines are joined across (OutlineOptions::joinGap).
+constexpr double kJoinTurn = 60.0;
+
+void mergeFragments(std::vector<Stroke>& strokes, double gap, double maxTurnDegrees);
+
+}  // namespace smurf::detail
