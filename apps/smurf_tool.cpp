@@ -14,6 +14,7 @@
 #include <limits>
 #include <new>
 #include <sstream>
+#include <tuple>
 
 #include "smurf/smurf.h"
 
@@ -51,6 +52,17 @@ Vec3 parseVec3(const std::string& text, const std::string& option) {
     throw UsageError(option + ": expected three finite numbers 'x,y,z', got '" + text + "'");
   }
   return v;
+}
+
+// "a,b" -> (a, b), both finite.
+std::pair<double, double> parsePair(const std::string& text, const std::string& option) {
+  std::istringstream s(text);
+  double a = 0.0, b = 0.0;
+  char c = 0;
+  if (!(s >> a >> c >> b) || c != ',' || !s.eof() || !std::isfinite(a) || !std::isfinite(b)) {
+    throw UsageError(option + ": expected two finite numbers 'a,b', got '" + text + "'");
+  }
+  return {a, b};
 }
 
 // "WxH" -> (W, H).
@@ -341,6 +353,7 @@ struct LineArtArgs {
   bool timing = false;
   bool noCross = false, noProgress = false, tone = false, toneMatching = false, suggestive = false, edgeSilhouettes = false;
   std::string seeding = "view", visibility = "raycast";
+  std::string spacing = "3,24", toneCurve = "0.15,0.5";  // --tone's spacing (pixels) and tone curve
   int threads = 0;
 };
 
@@ -373,9 +386,6 @@ int runLineArt(const LineArtArgs& a) {
   if (!(a.width > 0.0)) throw UsageError("--width: must be positive (millimetres)");
   if (!(a.separation >= 0.0)) throw UsageError("--separation: must be >= 0 (a fraction of the mesh's size)");
   const std::optional<Vec3> light = a.light.empty() ? std::nullopt : std::optional(parseVec3(a.light, "--light"));
-  const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
-  const smurf::Smurf& surface = *made;
-  const auto camera = smurf::Camera::framing(surface.bounds(), view, up, a.fov, w, h);
   smurf::LineArtOptions o;
   o.seeds.count = a.strokes;
   o.seeds.randomSeed = a.seed;
@@ -399,8 +409,14 @@ int runLineArt(const LineArtArgs& a) {
   o.outlines.smoothSilhouettes = !a.edgeSilhouettes;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
   o.pen.widthPixels = a.width / 0.25;
-  o.seeds.separation = a.separation * surface.bounds().diagonal();
   if (light) o.tone.light = *light;
+  std::tie(o.tone.even.minSpacing, o.tone.even.maxSpacing) = parsePair(a.spacing, "--spacing");
+  std::tie(o.tone.even.white, o.tone.even.ceiling) = parsePair(a.toneCurve, "--tone-curve");
+  fromOption([&] { smurf::checkLineArtOptions(o); });  // before any file is read
+  const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
+  const smurf::Smurf& surface = *made;
+  const auto camera = smurf::Camera::framing(surface.bounds(), view, up, a.fov, w, h);
+  o.seeds.separation = a.separation * surface.bounds().diagonal();
   std::vector<smurf::Stroke> strokes;
   const auto t0 = std::chrono::steady_clock::now();
   if (a.seeding == "surface" && !surface.asMesh()) {
@@ -546,6 +562,13 @@ int main(int argc, char** argv) {
                 "Tone-driven hatching: long strokes evenly spaced in the picture, closer where the shading\n"
                 "is darker (cross-hatched where one layer cannot reach it), none in the highlights\n"
                 "(instead of the paper's length rule)");
+  art->add_option("--spacing", la.spacing,
+                  "--tone: the closest and the widest spacing of strokes of one layer, MIN,MAX pixels")
+      ->capture_default_str();
+  art->add_option("--tone-curve", la.toneCurve,
+                  "--tone: WHITE,CEILING: paper white up to darkness WHITE, then the ink rising to CEILING\n"
+                  "at darkness 1")
+      ->capture_default_str();
   art->add_flag("--tone-matching", la.toneMatching,
                 "Tone matching: the paper's strokes, cut where the ink already matches the shading");
   art->add_option("--taper", la.taper,

@@ -5,7 +5,8 @@
 // Tone: diffuse light only (silhouette weight 0), target ink = 1 - max(0, n . l) per pixel
 // from this program's own primary rays; the strokes are rasterised 1 pixel wide and the ink
 // coverage of every 16 x 16 tile lying wholly on the surface is compared with the tile's mean
-// target. Printed per surface and method (the paper's length rule, tone matching): the mean
+// target. Printed per surface and method (the paper's length rule, tone matching, even tone
+// hatching against its tone curve): the mean
 // absolute tone error over tiles and the measured-vs-target curve in ten bins.
 // Speed: curvature, tracing 25k candidate strokes, shading one view from them, tracing a
 // view directly (both visibility modes), rasterising to PNG and writing SVG, for elephant,
@@ -19,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <thread>
 
@@ -41,7 +43,7 @@ struct Tone {
 
 // Tile statistics of `image` against the diffuse target of `surface` seen by `camera`.
 Tone measureTone(const smurf::Smurf& surface, const smurf::Camera& camera, const Vec3& light,
-                 const smurf::Image& image) {
+                 const smurf::Image& image, const std::function<double(double)>& curve) {
   const int W = camera.width(), H = camera.height(), T = 16;
   std::vector<double> target(std::size_t(W) * H, -1.0);  // -1: no surface
   const Vec3 l = glm::normalize(light);
@@ -50,7 +52,7 @@ Tone measureTone(const smurf::Smurf& surface, const smurf::Camera& camera, const
     if (const auto p = surface.firstHit(ray)) {
       Vec3 n = p->normal();
       if (glm::dot(n, ray.direction) > 0.0) n = -n;  // the side seen
-      target[std::size_t(y) * W + x] = 1.0 - std::max(0.0, glm::dot(n, l));
+      target[std::size_t(y) * W + x] = curve(1.0 - std::max(0.0, glm::dot(n, l)));
     }
   });
   Tone t;
@@ -95,18 +97,25 @@ void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camer
               camera.width(), camera.height());
   std::printf("%-22s %7s %9s %8s   measured ink per target bin (0.05 0.15 ... 0.95)\n", "method", "tiles", "MAE",
               "bias");
-  for (bool tone : {false, true}) {
+  using smurf::HatchPlacement;
+  for (HatchPlacement placement : {HatchPlacement::LengthRule, HatchPlacement::ToneMatching, HatchPlacement::EvenTone}) {
     smurf::LineArtOptions o;
     o.seeds.count = 20000;
     o.tone.silhouetteWeight = 0.0;
     o.tone.light = light;
-    o.tone.placement = tone ? smurf::HatchPlacement::ToneMatching : smurf::HatchPlacement::LengthRule;
+    o.tone.placement = placement;
     o.pen.widthPixels = 1.0;
     std::vector<smurf::Stroke> strokes;
     const double s = seconds([&] { strokes = draw(o); });
     const smurf::Image image = smurf::rasterize(strokes, camera.width(), camera.height(), 1.0);
-    const Tone t = measureTone(surface, camera, light, image);
-    std::printf("%-22s %7d %9.3f %+8.3f  ", tone ? "tone matching" : "paper's length rule", t.tiles, t.mae, t.bias);
+    // Even tone hatching is held against its tone curve (paper white, the ink ceiling), the
+    // others against the darkness itself.
+    const bool even = placement == HatchPlacement::EvenTone;
+    const Tone t = measureTone(surface, camera, light, image, [&](double d) { return even ? smurf::toneCurve(d, o.tone.even) : d; });
+    const char* name = placement == HatchPlacement::LengthRule     ? "paper's length rule"
+                       : placement == HatchPlacement::ToneMatching ? "tone matching"
+                                                                   : "even tone (its curve)";
+    std::printf("%-22s %7d %9.3f %+8.3f  ", name, t.tiles, t.mae, t.bias);
     for (int b = 0; b < 10; ++b) {
       if (t.count[b] > 0) std::printf(" %.2f", t.sum[b] / t.count[b]);
       else std::printf("   - ");

@@ -5,6 +5,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <cstring>
+#include <tuple>
 
 #include "bindings.h"
 
@@ -136,7 +137,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
   m.def("line_art", [](const Smurf& surface, std::pair<int, int> size, py::handle view, py::handle up, double fov,
                        py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone, bool toneMatching,
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
-                       double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy) {
+                       double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy,
+                       std::pair<double, double> spacing, std::pair<double, double> toneCurve) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -155,6 +157,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.outlines.boundaries = boundaries;
     o.outlines.suggestive = suggestive;
     o.outlines.smoothSilhouettes = smoothSilhouettes;
+    std::tie(o.tone.even.minSpacing, o.tone.even.maxSpacing) = spacing;
+    std::tie(o.tone.even.white, o.tone.even.ceiling) = toneCurve;
     {
       py::gil_scoped_release release;
       art.strokes = lineArt(surface, camera, o);
@@ -169,6 +173,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("silhouettes") = true, py::arg("boundaries") = true,
      py::arg("field_scale") = HatchingOptions{}.fieldScale, py::arg("max_turning") = HatchingOptions{}.maxTurning,
      py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true, py::arg("min_anisotropy") = 0.0,
+     py::arg("spacing") = std::pair(EvenToneOptions{}.minSpacing, EvenToneOptions{}.maxSpacing),
+     py::arg("tone_curve") = std::pair(EvenToneOptions{}.white, EvenToneOptions{}.ceiling),
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
@@ -182,7 +188,9 @@ twice the stroke spacing, with tone 24; 0: the estimator's own field);
 max_turning: degrees a stroke half may turn before it ends; suggestive: suggestive contours
 too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
 silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges);
-min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|).)doc") + kCameraDoc).c_str());
+min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|); spacing: with
+tone, the closest and the widest spacing of one layer's strokes in pixels; tone_curve: with
+tone, (white, ceiling): paper white up to darkness white, the ink rising to ceiling at 1.)doc") + kCameraDoc).c_str());
 }
 
 }  // namespace smurf::python

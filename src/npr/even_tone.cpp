@@ -8,14 +8,19 @@
 #include <limits>
 
 #include "../core/random.h"
+#include "merge.h"
 #include "polyline.h"
 #include "tone.h"
 
-namespace smurf::detail {
+namespace smurf {
 
 double toneCurve(double darkness, const EvenToneOptions& e) {
   return e.ceiling * std::clamp((darkness - e.white) / (1.0 - e.white), 0.0, 1.0);
 }
+
+}  // namespace smurf
+
+namespace smurf::detail {
 
 double layerSpacing(int layer, double ink, double width, const EvenToneOptions& e, bool crossHatching, double reach) {
   constexpr double kNone = std::numeric_limits<double>::infinity();
@@ -175,6 +180,9 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
       }
     }
   }
+  // Pieces of one stroke cut by visibility, and strokes that end where another of their layer
+  // goes on, join where their ends meet (closer than any two strokes of a layer may come).
+  mergeFragments(out, e.testFactor * e.minSpacing, kJoinTurn);
   return out;
 }
 

@@ -29,9 +29,6 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
                                      bool twoSided, const Hatcher& hatcher,
                                      const std::function<std::optional<ToneSeed>(double, double)>& seedAt);
 
-// The ink EvenTone's tone curve asks for at `darkness`.
-double toneCurve(double darkness, const EvenToneOptions& e);
-
 // The spacing in pixels of hatching layer `layer` (0: maximum direction, 1: the crossing
 // minimum direction) where the tone curve asks for `ink`, for a pen `width` pixels wide;
 // infinite where the layer is not drawn. `reach` >= 1 widens the spacing that is still drawn

@@ -28,10 +28,7 @@ namespace smurf {
 
 using namespace detail;  // the stages: visibility.h, hatching.h, tone.h
 
-namespace {
-
-// Throws InvalidArgument naming the first field of `o` out of its range.
-void checkOptions(const LineArtOptions& o) {
+void checkLineArtOptions(const LineArtOptions& o) {
   auto require = [](bool ok, const char* field, const char* range, double value) {
     if (!ok) {
       throw InvalidArgument(std::string("LineArtOptions::") + field + " must be " + range + ", got " + std::to_string(value));
@@ -72,8 +69,6 @@ void checkOptions(const LineArtOptions& o) {
   require(o.hatching.fieldScale <= 1000.0, "hatching.fieldScale", "at most 1000 (pixels; < 0: automatic)",
           o.hatching.fieldScale);
 }
-
-}  // namespace
 
 namespace {
 
@@ -123,7 +118,7 @@ std::vector<char> keptByDistance(const Smurf& surface, const std::vector<Vec3>& 
 }  // namespace
 
 std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
-  checkOptions(o);
+  checkLineArtOptions(o);
   std::vector<SurfaceSample> seeds = surfaceSeeds(mesh, o);
   std::vector<Vec3> positions;
   for (const SurfaceSample& q : seeds) positions.push_back(q.position);
@@ -219,7 +214,7 @@ std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& c
 // triangles on the mesh's curvature field at the scale of the drawing (Rossl & Kobbelt,
 // Sect. 3).
 std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
-  checkOptions(o);
+  checkLineArtOptions(o);
   const auto& m = mesh.mesh();
   const std::optional<MeshCurvature> smoothed = drawingField(mesh, camera, o);
   const MeshCurvature& k = smoothed ? *smoothed : mesh.curvature();
@@ -307,7 +302,7 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
 // then outlines and tone matching.
 std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o,
                                    std::size_t count, const std::function<std::optional<SmurfPoint>(std::size_t)>& seedAt) {
-  checkOptions(o);
+  checkLineArtOptions(o);
   Hatcher hatcher(surface, camera, o);
   const double step = hatcher.strokeLength() / 16.0;
   // The curvature strokes follow: the surface's at the drawing's scale where it has one.
@@ -361,7 +356,7 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
 }  // namespace
 
 StrokeCandidates traceCandidates(const PolySmurf& mesh, const LineArtOptions& o) {
-  checkOptions(o);
+  checkLineArtOptions(o);
   const auto& m = mesh.mesh();
   const MeshCurvature& k = mesh.curvature();
   StrokeCandidates c;
@@ -426,7 +421,7 @@ std::vector<Vec3> around(const std::vector<Vec3>& line, std::size_t centre, doub
 
 std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candidates, const Camera& camera,
                             const LineArtOptions& o) {
-  checkOptions(o);
+  checkLineArtOptions(o);
   if (o.seeds.separation > 0.0) {
     throw InvalidArgument("lineArt: evenly spaced placement (seeds.separation > 0) traces per view; use lineArt without candidates");
   }

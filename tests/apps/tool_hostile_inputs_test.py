@@ -143,6 +143,11 @@ def build_cases():
     case("unknown_surface", ["render", "--surface", "klein", "--no-progress", "-o", path("out.png")], 2,
          [r"unknown surface 'klein'"])
     case("negative_width", ["lineart", "--surface", "torus", "--width", "-1", "-o", path("out.svg")], 2, [r"--width"])
+    # Refused before the volume is read: its file does not even exist.
+    case("spacing_below_the_pen", ["lineart", "--volume", path("missing.nrrd"), "--iso", "1", "--tone", "--spacing", "0.5,24",
+                                   "-o", path("out.svg")], 2, [r"tone\.even\.minSpacing", r"pen's width"])
+    case("tone_curve_not_numbers", ["lineart", "--surface", "torus", "--tone", "--tone-curve", "0.2,dark", "-o", path("out.svg")],
+         2, [r"--tone-curve", r"two finite numbers"])
     case("output_folder_missing", ["render", "--surface", "torus", "--no-progress", "-o", path("no/such/out.png")], 1,
          [r"out\.png", r"does not exist"])
     case("threads_out_of_range", ["render", "--surface", "torus", "-j", "100000", "-o", path("out.png")], 2, [r"--threads"])

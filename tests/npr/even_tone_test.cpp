@@ -80,8 +80,8 @@ TEST(EvenTone, LayerSpacingFollowsTheInk) {
   EXPECT_TRUE(std::isinf(detail::layerSpacing(0, 0.04, 1.0, e, true)));  // wider than 20 px
   EXPECT_DOUBLE_EQ(detail::layerSpacing(0, 0.04, 1.0, e, true, 2.0), 25.0);  // a running stroke goes on
   EXPECT_TRUE(std::isinf(detail::layerSpacing(0, 0.0, 1.0, e, true, 2.0)));
-  EXPECT_DOUBLE_EQ(detail::toneCurve(0.1, e), 0.0);
-  EXPECT_NEAR(detail::toneCurve(1.0, e), e.ceiling, 1e-15);
+  EXPECT_DOUBLE_EQ(toneCurve(0.1, e), 0.0);
+  EXPECT_NEAR(toneCurve(1.0, e), e.ceiling, 1e-15);
 }
 
 // The rasterised ink of 16x16 tiles on a sphere follows the tone curve of the closed-form
@@ -110,7 +110,7 @@ TEST(EvenTone, InkFollowsTheToneCurve) {
           }
           const Vec3 n = glm::normalize(r.at(-b - std::sqrt(b * b - c)));
           const double dark = 1.0 - std::max(0.0, glm::dot(n, light));
-          want += detail::toneCurve(dark, o.tone.even);
+          want += toneCurve(dark, o.tone.even);
           ink += 1.0 - image.at(x, y).x;
           if (dark < 0.5 * o.tone.even.white) {
             whiteInk += 1.0 - image.at(x, y).x;

@@ -116,6 +116,11 @@ def test_render_and_line_art(tmp_path):
     lengths = [np.linalg.norm(np.diff(toned.points(i), axis=0), axis=1).sum()
                for i in range(len(toned)) if toned.kinds[i] == "hatching"]
     assert len(lengths) > 10 and min(lengths) >= 12.0
+    with pytest.raises(ValueError, match="minSpacing"):
+        smurf.line_art(torus, size=(64, 48), tone=True, spacing=(0.5, 24))
+    denser = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), tone=True, light=(-1, 1, 1),
+                            spacing=(3, 24), tone_curve=(0.05, 0.8))
+    assert len(denser) > len(toned)  # more ink asked for: more strokes
     with pytest.raises(ValueError, match="tone_matching"):
         smurf.line_art(torus, size=(64, 48), tone=True, tone_matching=True)
     assert len(smurf.line_art(torus, size=(64, 48), strokes=50, tone_matching=True)) > 0

@@ -173,6 +173,10 @@ struct EvenToneOptions {
   double stepPixels = 2.0;   ///< surfaces other than meshes: the tracing step in pixels
 };
 
+/// The ink EvenTone's tone curve asks for at `darkness`: 0 up to e.white, then rising
+/// linearly to e.ceiling at darkness 1.
+double toneCurve(double darkness, const EvenToneOptions& e);
+
 /// Stage 3, how dark the picture is where (Sect. 3.3), and how the strokes follow it.
 struct ToneOptions {
   /// Where the light comes from (world direction towards the light; 0: the eye's, a
@@ -215,6 +219,10 @@ struct LineArtOptions {
   /// A progress bar on stderr (terminal only, after half a second).
   bool progress = false;
 };
+
+/// Throws InvalidArgument naming the first field of `options` out of its range (what every
+/// lineArt call checks first), so that a program can check options before it reads a surface.
+void checkLineArtOptions(const LineArtOptions& options);
 
 /// Candidate strokes (the paper's Sect. 3.2): from every seed point, the lines of curvature
 /// of the maximum (and, with cross-hatching, the minimum) direction traced both ways up to
