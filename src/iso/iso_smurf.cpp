@@ -564,7 +564,8 @@ CurvatureField IsoSmurf::scaledCurvature(double scale) const {
   const Kernel kernel = options_.kernel == Kernel::Trilinear ? Kernel::CatmullRom : options_.kernel;
   return [blurred = std::shared_ptr<const SampledScalVolData>(sampled_->blurred(scale)), kernel,
           s = outward()](const SmurfPoint& p) {
-    const FieldSample f = blurred->evaluate(p.position(), kernel);
+    thread_local VoxelCache cache;  // a line's steps stay in a cell or two
+    const FieldSample f = blurred->evaluate(p.position(), kernel, cache);
     const Vec3 H[3] = {s * f.hessian[0], s * f.hessian[1], s * f.hessian[2]};
     Curvature k = levelSetGeometry(s * f.gradient, H).curvature;
     if (!k.defined || !p.normalDefined()) return Curvature::undefinedValue();

@@ -149,6 +149,7 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
         const auto px = camera.project(q);
         if (!px || !inside(*px)) return true;
         if (!Visibility::seenInDepth(target.depth, W, H, glm::length(q - camera.eye()), *px, tolerance)) return true;
+        if (target.facing[std::size_t(px->second) * W + std::size_t(px->first)] < e.minFacing) return true;
         const double dq = spacing(*px, 2.0);  // hysteresis: a running stroke goes on into lighter tones
         return !std::isfinite(dq) || grid.near(*px, e.testFactor * dq);
       };

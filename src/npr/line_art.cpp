@@ -63,6 +63,7 @@ void checkLineArtOptions(const LineArtOptions& o) {
           "at least minSpacing and at most 1000 (pixels)", e.maxSpacing);
   require(e.seedFactor >= e.testFactor && e.seedFactor <= 4.0, "tone.even.seedFactor", "in [testFactor, 4]", e.seedFactor);
   require(e.testFactor > 0.0 && e.testFactor <= 1.0, "tone.even.testFactor", "in (0, 1]", e.testFactor);
+  require(e.minFacing >= 0.0 && e.minFacing < 1.0, "tone.even.minFacing", "in [0, 1)", e.minFacing);
   require(e.minPixels >= 0.0 && e.minPixels <= e.maxPixels, "tone.even.minPixels", "in [0, maxPixels]", e.minPixels);
   require(e.maxPixels > 0.0 && e.maxPixels <= 1e5, "tone.even.maxPixels", "in (0, 1e5]", e.maxPixels);
   require(e.stepPixels >= 0.1 && e.stepPixels <= 100.0, "tone.even.stepPixels", "in [0.1, 100]", e.stepPixels);

@@ -19,6 +19,7 @@ ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtO
   const int W = out.width = camera.width(), H = out.height = camera.height();
   out.darkness.assign(std::size_t(W) * H, 0.0);
   out.depth.assign(std::size_t(W) * H, std::numeric_limits<double>::infinity());
+  out.facing.assign(std::size_t(W) * H, 0.0);
   ParallelOptions po;
   po.threads = o.threads;
   const detail::ThreadLeases leases(surface);
@@ -31,6 +32,7 @@ ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtO
     const Vec3 n = p->normal(), toEye = -ray.direction;
     const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
     if (facing <= o.seeds.backfaceThreshold) return;
+    out.facing[std::size_t(y) * W + x] = facing;
     out.darkness[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
   }, po);
   return out;

@@ -9,11 +9,13 @@ namespace smurf::detail {
 
 // What the picture's pixels see, for tone-driven hatching: the darkness of the surface at
 // each pixel centre (0 where no surface is seen, or a singular point, or a culled back face)
-// and the distance to it (infinite where no surface is seen), row by row.
+// and the distance to it (infinite where no surface is seen), and how squarely it faces the
+// eye, row by row.
 struct ToneTarget {
   int width = 0, height = 0;
   std::vector<double> darkness;
   std::vector<double> depth;
+  std::vector<double> facing;  // |n . view| (one-sided: n . view) where seen, else 0
   double darknessAt(int x, int y) const { return darkness[std::size_t(y) * width + x]; }
 };
 // One primary ray per pixel on the worker threads.

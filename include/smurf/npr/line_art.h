@@ -158,9 +158,10 @@ enum class HatchPlacement {
 /// `seedFactor` times the spacing there (seeds tried one spacing to either side of every
 /// stroke drawn, every spacing along it, then on a grid over the picture) and runs both ways
 /// until it comes within `testFactor` times the spacing of another stroke of its layer,
-/// leaves the picture, goes out of sight (the depth buffer), turns by the hatching's
-/// maxTurning, or reaches a tone that spaces it wider than twice maxSpacing (the decision's
-/// hysteresis). Strokes shorter than minPixels are not drawn.
+/// leaves the picture, goes out of sight (the depth buffer) or nearly edge-on (minFacing),
+/// turns by the hatching's maxTurning, or reaches a tone that spaces it wider than twice
+/// maxSpacing (the decision's hysteresis). Strokes shorter than minPixels are not drawn; pieces
+/// whose ends meet are joined.
 struct EvenToneOptions {
   double white = 0.15;     ///< darkness up to which the paper stays white
   double ceiling = 0.5;    ///< the ink the curve asks for at darkness 1
@@ -168,6 +169,9 @@ struct EvenToneOptions {
   double maxSpacing = 24.0;  ///< pixels: the widest spacing drawn
   double seedFactor = 0.85;  ///< a stroke starts this many spacings from its neighbours or more
   double testFactor = 0.5;   ///< a stroke ends this many spacings before a neighbour
+  /// Strokes end where the surface turns away from the view, |n . v| below this: there the
+  /// outline draws the form, and lines of curvature bend sharply in the picture.
+  double minFacing = 0.15;
   double minPixels = 12.0;   ///< strokes shorter than this many pixels are left out
   double maxPixels = 250.0;  ///< the longest stroke, in pixels (both halves)
   double stepPixels = 2.0;   ///< surfaces other than meshes: the tracing step in pixels
