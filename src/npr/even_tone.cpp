@@ -111,28 +111,11 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
     // Where strokes start: one spacing beside the strokes drawn (queued as they are drawn),
     // and when none is left, the next point of a jittered grid over the picture.
     std::deque<Point2> beside;
-    std::vector<Point2> fallback;
-    {
-      detail::SplitMix64 rng(o.seeds.randomSeed ^ (0x6576656eull + std::uint64_t(layer)));  // "even"
-      const double cell = 0.5 * e.maxSpacing;
-      for (double y = 0.0; y < H; y += cell) {
-        for (double x = 0.0; x < W; x += cell) {
-          const double px = x + rng.uniform() * cell;
-          fallback.emplace_back(px, y + rng.uniform() * cell);
-        }
-      }
-    }
+    detail::SplitMix64 rng(o.seeds.randomSeed ^ (0x6576656eull + std::uint64_t(layer)));  // "even"
+    const std::vector<Point2> fallback = jitteredPixels(W, H, 0.5 * e.maxSpacing, rng);
     std::size_t next = 0;
-    for (;;) {
-      Point2 at;
-      if (!beside.empty()) {
-        at = beside.front();
-        beside.pop_front();
-      } else if (next < fallback.size()) {
-        at = fallback[next++];
-      } else {
-        break;
-      }
+    while (const std::optional<Point2> seedPixel = nextSeed(beside, fallback, next)) {
+      const Point2 at = *seedPixel;
       if (!inside(at)) continue;
       const double d = spacing(at, 1.0);
       if (!std::isfinite(d) || grid.near(at, e.seedFactor * d)) continue;

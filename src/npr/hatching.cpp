@@ -21,6 +21,17 @@ std::vector<double> taperWidths(const std::vector<Vec3>& line, double end) {
   return w;
 }
 
+std::vector<std::pair<double, double>> jitteredPixels(int width, int height, double cell, detail::SplitMix64& rng) {
+  std::vector<std::pair<double, double>> out;
+  for (double y = 0.0; y < height; y += cell) {
+    for (double x = 0.0; x < width; x += cell) {
+      const double px = x + rng.uniform() * cell;
+      out.emplace_back(px, y + rng.uniform() * cell);
+    }
+  }
+  return out;
+}
+
 // The paper's stroke darkness: (1 - w) (1 - diffuse) + w (1 - facing); a two-sided
 // surface is lit on whichever side faces the light.
 double darkness(const Vec3& n, const Vec3& toEye, const LineArtOptions& o, double facing, bool twoSided) {

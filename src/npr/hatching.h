@@ -6,10 +6,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
 #include "../core/progress.h"
+#include "../core/random.h"
 #include "smurf/npr/curvature_lines.h"
 #include "smurf/npr/line_art.h"
 #include "smurf/render/parallel.h"
@@ -56,6 +59,26 @@ class PointGrid {
   double cell_;
   std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
 };
+
+// One point per cell of a grid of `cell`-pixel squares over a width x height picture, placed
+// at random inside its cell (row by row; the same rng state gives the same points).
+std::vector<std::pair<double, double>> jitteredPixels(int width, int height, double cell, detail::SplitMix64& rng);
+
+// Where evenly spaced placement (Jobard & Lefer) starts its next line: the front of `beside`
+// (seeds one separation beside the lines drawn), else the next of `fallback` (counted in
+// `next`), none when both are used up. `fromFallback` says which.
+template <class Seed>
+std::optional<Seed> nextSeed(std::deque<Seed>& beside, const std::vector<Seed>& fallback, std::size_t& next,
+                             bool* fromFallback = nullptr) {
+  if (fromFallback) *fromFallback = beside.empty() && next < fallback.size();
+  if (!beside.empty()) {
+    Seed s = beside.front();
+    beside.pop_front();
+    return s;
+  }
+  if (next < fallback.size()) return fallback[next++];
+  return std::nullopt;
+}
 
 // The paper's stroke darkness: (1 - w) (1 - diffuse) + w (1 - facing); a two-sided
 // surface is lit on whichever side faces the light.

@@ -260,19 +260,11 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
     std::deque<SurfaceSample> offsets;
     std::size_t next = 0;
     detail::ProgressBar progress(o.progress, "smurf lineart", long(seeds.size()));
-    for (;;) {
-      SurfaceSample s;
-      if (!offsets.empty()) {
-        s = offsets.front();
-        offsets.pop_front();
-      } else if (next < seeds.size()) {
-        s = seeds[next++];
-        progress.add(1);
-      } else {
-        break;
-      }
+    bool fresh = false;
+    while (const std::optional<SurfaceSample> s = nextSeed(offsets, seeds, next, &fresh)) {
+      if (fresh) progress.add(1);
       std::vector<CurvatureLine> traced;
-      hatchAt(s, out, &traced);
+      hatchAt(*s, out, &traced);
       for (const CurvatureLine& line : traced) {
         double since = d;  // arc length since the last offset seed
         for (std::size_t i = 0; i + 1 < line.points.size(); ++i) {
@@ -462,13 +454,7 @@ std::vector<Stroke> lineArt(const Smurf& surface, const Camera& camera, const Li
   // Image-space seeds: one per cell of a grid over the picture, jittered.
   const double cell = std::max(1.0, std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds.count, 1))));
   detail::SplitMix64 rng(o.seeds.randomSeed);
-  std::vector<std::pair<double, double>> pixels;
-  for (double y = 0.0; y < camera.height(); y += cell) {
-    for (double x = 0.0; x < camera.width(); x += cell) {
-      const double px = x + rng.uniform() * cell;
-      pixels.emplace_back(px, y + rng.uniform() * cell);
-    }
-  }
+  const std::vector<std::pair<double, double>> pixels = jitteredPixels(camera.width(), camera.height(), cell, rng);
   const detail::ThreadLeases leases(surface);
   return genericLineArt(surface, camera, o, pixels.size(), [&](std::size_t i) {
     return leases.local().firstHit(camera.ray(pixels[i].first, pixels[i].second));

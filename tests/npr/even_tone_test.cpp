@@ -8,6 +8,7 @@
 
 #include "npr/even_tone.h"
 #include "npr/polyline.h"
+#include "sphere_tone.h"
 #include "smurf/smurf.h"
 
 namespace smurf {
@@ -94,42 +95,14 @@ TEST(EvenTone, InkFollowsTheToneCurve) {
   LineArtOptions o = evenTone();
   o.tone.light = light;
   const Image image = rasterize(lineArt(*ico, camera, o), 400, 400, 1.0);
-  double sum = 0.0, bias = 0.0, whiteInk = 0.0;
-  int tiles = 0, white = 0;
-  for (int ty = 0; ty + 16 <= 400; ty += 16) {
-    for (int tx = 0; tx + 16 <= 400; tx += 16) {
-      double want = 0.0, ink = 0.0;
-      bool inside = true;
-      for (int y = ty; y < ty + 16 && inside; ++y) {
-        for (int x = tx; x < tx + 16; ++x) {
-          const Ray r = camera.ray(x + 0.5, y + 0.5);  // the exact sphere, shrunk to stay on the mesh
-          const double b = glm::dot(r.origin, r.direction), c = glm::dot(r.origin, r.origin) - 0.97 * R * R;
-          if (b * b - c <= 0.0) {
-            inside = false;
-            break;
-          }
-          const Vec3 n = glm::normalize(r.at(-b - std::sqrt(b * b - c)));
-          const double dark = 1.0 - std::max(0.0, glm::dot(n, light));
-          want += toneCurve(dark, o.tone.even);
-          ink += 1.0 - image.at(x, y).x;
-          if (dark < 0.5 * o.tone.even.white) {
-            whiteInk += 1.0 - image.at(x, y).x;
-            ++white;
-          }
-        }
-      }
-      if (!inside) continue;
-      sum += std::fabs(ink - want) / 256.0;
-      bias += (ink - want) / 256.0;
-      ++tiles;
-    }
-  }
-  ASSERT_GT(tiles, 200);
-  ASSERT_GT(white, 1000);
-  std::printf("tiles %d: mean absolute tone error %.3f, bias %+.3f; mean ink in the highlight %.4f (%d px)\n", tiles,
-              sum / tiles, bias / tiles, whiteInk / white, white);
-  EXPECT_LT(sum / tiles, 0.05);
-  EXPECT_LT(whiteInk / white, 0.002);
+  const testing::SphereTone t = testing::sphereTone(
+      camera, R, light, image, [&](double dark) { return toneCurve(dark, o.tone.even); }, 0.5 * o.tone.even.white);
+  ASSERT_GT(t.tiles, 200);
+  ASSERT_GT(t.highlightPixels, 1000);
+  std::printf("tiles %d: mean absolute tone error %.3f, bias %+.3f; mean ink in the highlight %.4f (%d px)\n", t.tiles,
+              t.meanError, t.bias, t.highlightInk, t.highlightPixels);
+  EXPECT_LT(t.meanError, 0.05);
+  EXPECT_LT(t.highlightInk, 0.002);
 }
 
 TEST(EvenTone, SameStrokesOnAnyNumberOfThreads) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "smurf/smurf.h"
+#include "sphere_tone.h"
 #include "support/data_dir.h"
 #include "support/temp_dir.h"
 
@@ -512,32 +513,9 @@ TEST(LineArt, ToneMatchingFollowsTheTargetInk) {
     o.tone.light = light;
     o.tone.placement = matching ? HatchPlacement::ToneMatching : HatchPlacement::LengthRule;
     const Image image = rasterize(lineArt(*ico, camera, o), 400, 400, 1.0);
-    double sum = 0.0;
-    int tiles = 0;
-    for (int ty = 0; ty + 16 <= 400; ty += 16) {
-      for (int tx = 0; tx + 16 <= 400; tx += 16) {
-        double want = 0.0, ink = 0.0;
-        bool inside = true;
-        for (int y = ty; y < ty + 16 && inside; ++y) {
-          for (int x = tx; x < tx + 16; ++x) {
-            const Ray r = camera.ray(x + 0.5, y + 0.5);  // the exact sphere, shrunk to stay on the mesh
-            const double b = glm::dot(r.origin, r.direction), c = glm::dot(r.origin, r.origin) - 0.97 * R * R;
-            if (b * b - c <= 0.0) {
-              inside = false;
-              break;
-            }
-            const Vec3 n = glm::normalize(r.at(-b - std::sqrt(b * b - c)));
-            want += 1.0 - std::max(0.0, glm::dot(n, light));
-            ink += 1.0 - image.at(x, y).x;
-          }
-        }
-        if (!inside) continue;
-        sum += std::fabs(ink - want) / 256.0;
-        ++tiles;
-      }
-    }
-    EXPECT_GT(tiles, 200);
-    return sum / tiles;
+    const testing::SphereTone t = testing::sphereTone(camera, R, light, image, [](double dark) { return dark; });
+    EXPECT_GT(t.tiles, 200);
+    return t.meanError;
   };
   const double paper = toneError(false), matched = toneError(true);
   std::printf("mean absolute tone error over tiles: paper's rule %.3f, tone matching %.3f\n", paper, matched);
