@@ -381,7 +381,10 @@ int runLineArt(const LineArtArgs& a) {
   // z-up.
   const bool yUp = !in.mesh.empty() && lowercaseExtension(in.mesh) != ".stl";
   const Vec3 view = a.view == "auto" ? (yUp ? Vec3(0.35, -0.45, -1.0) : Vec3(0.35, 1.0, -0.45)) : parseVec3(a.view, "--view");
-  const Vec3 up = a.up == "auto" ? (yUp ? Vec3(0.0, 1.0, 0.0) : Vec3(0.0, 0.0, 1.0)) : parseVec3(a.up, "--up");
+  Vec3 up = a.up == "auto" ? (yUp ? Vec3(0.0, 1.0, 0.0) : Vec3(0.0, 0.0, 1.0)) : parseVec3(a.up, "--up");
+  if (a.up == "auto" && std::fabs(glm::dot(glm::normalize(view), up)) > 0.99) {
+    up = yUp ? Vec3(0.0, 0.0, -1.0) : Vec3(0.0, 1.0, 0.0);  // a view straight down the usual up axis
+  }
   checkThreads(a.threads);
   if (!(a.width > 0.0)) throw UsageError("--width: must be positive (millimetres)");
   if (!(a.separation >= 0.0)) throw UsageError("--separation: must be >= 0 (a fraction of the mesh's size)");
@@ -549,7 +552,9 @@ int main(int argc, char** argv) {
                   "(mesh files other than STL: 0.35,-0.45,-1) or a z-up one (STL, volumes, stream and\n"
                   "built-in surfaces: 0.35,1,-0.45)")
       ->capture_default_str();
-  art->add_option("--up", la.up, "Upward direction of the picture x,y,z; auto: y or z as for --view")
+  art->add_option("--up", la.up,
+                  "Upward direction of the picture x,y,z; auto: y or z as for --view (for a view along that\n"
+                  "axis, the other one)")
       ->capture_default_str();
   art->add_option("--fov", la.fov, "Vertical field of view in degrees")->capture_default_str();
   art->add_option("--size", la.size, "Picture size WIDTHxHEIGHT in pixels (0.25 mm each in SVG)")->capture_default_str();

@@ -54,19 +54,22 @@ void checkLineArtOptions(const LineArtOptions& o) {
           o.hatching.minAnisotropy);
   require(o.hatching.maxTurning > 0.0, "hatching.maxTurning", "positive (degrees; infinite: no limit)",
           o.hatching.maxTurning);
-  const EvenToneOptions& e = o.tone.even;
-  require(e.white >= 0.0 && e.white < 1.0, "tone.even.white", "in [0, 1)", e.white);
-  require(e.ceiling > 0.0 && e.ceiling <= 1.0, "tone.even.ceiling", "in (0, 1]", e.ceiling);
-  require(e.minSpacing >= o.pen.widthPixels && e.minSpacing <= 1000.0, "tone.even.minSpacing",
-          "at least the pen's width and at most 1000 (pixels)", e.minSpacing);
-  require(e.maxSpacing >= e.minSpacing && e.maxSpacing <= 1000.0, "tone.even.maxSpacing",
-          "at least minSpacing and at most 1000 (pixels)", e.maxSpacing);
-  require(e.seedFactor >= e.testFactor && e.seedFactor <= 4.0, "tone.even.seedFactor", "in [testFactor, 4]", e.seedFactor);
-  require(e.testFactor > 0.0 && e.testFactor <= 1.0, "tone.even.testFactor", "in (0, 1]", e.testFactor);
-  require(e.minFacing >= 0.0 && e.minFacing < 1.0, "tone.even.minFacing", "in [0, 1)", e.minFacing);
-  require(e.minPixels >= 0.0 && e.minPixels <= e.maxPixels, "tone.even.minPixels", "in [0, maxPixels]", e.minPixels);
-  require(e.maxPixels > 0.0 && e.maxPixels <= 1e5, "tone.even.maxPixels", "in (0, 1e5]", e.maxPixels);
-  require(e.stepPixels >= 0.1 && e.stepPixels <= 100.0, "tone.even.stepPixels", "in [0.1, 100]", e.stepPixels);
+  // EvenTone's options when it is asked for (a wide pen without --tone needs no spacing).
+  if (o.tone.placement == HatchPlacement::EvenTone) {
+    const EvenToneOptions& e = o.tone.even;
+    require(e.white >= 0.0 && e.white < 1.0, "tone.even.white", "in [0, 1)", e.white);
+    require(e.ceiling > 0.0 && e.ceiling <= 1.0, "tone.even.ceiling", "in (0, 1]", e.ceiling);
+    require(e.minSpacing >= o.pen.widthPixels && e.minSpacing <= 1000.0, "tone.even.minSpacing",
+            "at least the pen's width and at most 1000 (pixels)", e.minSpacing);
+    require(e.maxSpacing >= e.minSpacing && e.maxSpacing <= 1000.0, "tone.even.maxSpacing",
+            "at least minSpacing and at most 1000 (pixels)", e.maxSpacing);
+    require(e.seedFactor >= e.testFactor && e.seedFactor <= 4.0, "tone.even.seedFactor", "in [testFactor, 4]", e.seedFactor);
+    require(e.testFactor > 0.0 && e.testFactor <= 1.0, "tone.even.testFactor", "in (0, 1]", e.testFactor);
+    require(e.minFacing >= 0.0 && e.minFacing < 1.0, "tone.even.minFacing", "in [0, 1)", e.minFacing);
+    require(e.minPixels >= 0.0 && e.minPixels <= e.maxPixels, "tone.even.minPixels", "in [0, maxPixels]", e.minPixels);
+    require(e.maxPixels > 0.0 && e.maxPixels <= 1e5, "tone.even.maxPixels", "in (0, 1e5]", e.maxPixels);
+    require(e.stepPixels >= 0.1 && e.stepPixels <= 100.0, "tone.even.stepPixels", "in [0.1, 100]", e.stepPixels);
+  }
   require(o.hatching.fieldScale <= 1000.0, "hatching.fieldScale", "at most 1000 (pixels; < 0: automatic)",
           o.hatching.fieldScale);
 }

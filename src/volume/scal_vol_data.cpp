@@ -420,18 +420,20 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) co
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {
     throw InvalidArgument("SampledScalVolData::blurred: sigma must be finite and positive, got " + std::to_string(sigma));
   }
-  std::vector<float> a = samples_, b(samples_.size());
+  // One copy, blurred in place: each pass reads a line into a buffer and writes it back, and
+  // the lines of a pass are disjoint.
+  std::vector<float> a = samples_;
   const std::array<int, 3> n = grid_.size;
   const std::size_t stride[3] = {1, std::size_t(n[0]), std::size_t(n[0]) * n[1]};
   for (int axis = 0; axis < 3; ++axis) {
     // One index step along this axis is spacing times its direction's length in world space.
     const double step = grid_.spacing[axis] * glm::length(grid_.direction[axis]);
     const double s = sigma / step;
-    const int radius = std::min(int(std::ceil(3.0 * s)), n[axis] - 1);
+    const int radius = int(std::min(std::ceil(3.0 * s), double(n[axis] - 1)));
     std::vector<double> w(std::size_t(radius) + 1);
     double total = 0.0;
     for (int r = 0; r <= radius; ++r) {
-      w[r] = std::exp(-0.5 * r * r / (s * s));
+      w[r] = r == 0 ? 1.0 : std::exp(-0.5 * r * r / (s * s));  // (s * s may underflow)
       total += r == 0 ? w[r] : 2.0 * w[r];
     }
     for (double& x : w) x /= total;
@@ -439,21 +441,19 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) co
     const int len = n[axis], nu = n[(axis + 1) % 3];
     const std::size_t along = stride[axis], su = stride[(axis + 1) % 3], sv = stride[(axis + 2) % 3];
     const std::size_t lines = std::size_t(nu) * n[(axis + 2) % 3];
-    const float* from = a.data();
-    float* to = b.data();
-    detail::parallelChunks(lines, 256, 0, [from, to, len, nu, along, su, sv, radius, &w](std::size_t begin, std::size_t end) {
+    float* data = a.data();
+    detail::parallelChunks(lines, 256, 0, [data, len, nu, along, su, sv, radius, &w](std::size_t begin, std::size_t end) {
       std::vector<double> line(static_cast<std::size_t>(len));
       for (std::size_t l = begin; l < end; ++l) {
         const std::size_t first = (l % nu) * su + (l / nu) * sv;
-        for (int i = 0; i < len; ++i) line[i] = from[first + std::size_t(i) * along];
+        for (int i = 0; i < len; ++i) line[i] = data[first + std::size_t(i) * along];
         for (int i = 0; i < len; ++i) {
           double sum = w[0] * line[i];
           for (int r = 1; r <= radius; ++r) sum += w[r] * (line[std::max(i - r, 0)] + line[std::min(i + r, len - 1)]);
-          to[first + std::size_t(i) * along] = float(sum);
+          data[first + std::size_t(i) * along] = float(sum);
         }
       }
     });
-    std::swap(a, b);
   }
   char scale[32];
   std::snprintf(scale, sizeof scale, "%.6g", sigma);

@@ -88,6 +88,14 @@ TEST(Blurred, KeepsConstantsAndRampsAndSpreadsAnImpulseBySigma) {
   }
   EXPECT_NEAR(total, 1.0, 1e-6);
   for (double m : m2) EXPECT_NEAR(m / total, 1.0, 0.02);
+  // Extreme scales: far below a sample the data itself (no 0/0 weight); far above it, weights
+  // equal over the whole line and its clamped extension, finite (no overflowing tap count)
+  // and within the data's range.
+  EXPECT_EQ(ramp->blurred(1e-300)->samples(), ramp->samples());
+  const auto flat = ramp->blurred(1e300);
+  for (float v : flat->samples()) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_GE(flat->minValue(), ramp->minValue());
+  EXPECT_LE(flat->maxValue(), ramp->maxValue());
   EXPECT_THROW(ramp->blurred(0.0), InvalidArgument);
   EXPECT_THROW(ramp->blurred(std::nan("")), InvalidArgument);
 }

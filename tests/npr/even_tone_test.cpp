@@ -141,6 +141,12 @@ TEST(EvenTone, BadOptionsAreRefusedByName) {
   o = evenTone();
   o.tone.even.testFactor = 0.0;
   EXPECT_NE(message(o).find("tone.even.testFactor"), std::string::npos) << message(o);
+  // Checked only when asked for: a pen wider than the closest spacing is no error otherwise.
+  o = evenTone();
+  o.pen.widthPixels = 4.0;
+  EXPECT_NE(message(o).find("tone.even.minSpacing"), std::string::npos) << message(o);
+  o.tone.placement = HatchPlacement::LengthRule;
+  EXPECT_EQ(message(o), "no error");
   // Its strokes depend on the view and on each other: no precomputed candidates, no seeds.
   o = evenTone();
   EXPECT_THROW(lineArt(*mesh, traceCandidates(*mesh), camera, o), InvalidArgument);
