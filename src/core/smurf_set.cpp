@@ -112,4 +112,18 @@ std::optional<SmurfPoint> SmurfSet::stepAlong(const SmurfPoint& from, const Vec3
   return makePoint(from, q->position(), h);
 }
 
+CurvatureField SmurfSet::scaledCurvature(double scale) const {
+  std::vector<CurvatureField> fields;
+  bool any = false;
+  for (const Member& m : members_) {
+    fields.push_back(m.surface->curvatureAtScale(scale));
+    any = any || bool(fields.back());
+  }
+  if (!any) return {};
+  return [set = std::static_pointer_cast<const SmurfSet>(self()), fields = std::move(fields)](const SmurfPoint& p) {
+    const CurvatureField& field = fields[set->memberOf(p)];
+    return field ? field(p) : p.curvature();
+  };
+}
+
 }  // namespace smurf

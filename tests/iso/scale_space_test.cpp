@@ -152,5 +152,25 @@ TEST(CurvatureAtScale, RemovesNoiseAndKeepsTheShape) {
   }
 }
 
+// A set answers with its members' fields: a point of the set seen on the iso-surface member
+// gets that member's field, one on an analytic member (no field of its own) its own curvature.
+TEST(CurvatureAtScale, SetsAnswerWithTheirMembersFields) {
+  const auto iso = IsoSmurf::create(ball(0.1, 0.05), 1.0, IsoOptions{.kernel = Kernel::CatmullRom});
+  const auto sphere = AnaSmurf::sphere(Vec3(5.0, 0.0, 0.0), 0.5);
+  const auto set = SmurfSet::create({{iso, "ball"}, {sphere, "sphere"}});
+  const CurvatureField field = set->curvatureAtScale(0.15), own = iso->curvatureAtScale(0.15);
+  ASSERT_TRUE(field);
+  const auto onBall = set->firstHit(Ray{Vec3(0.3, 0.2, -3.0), Vec3(0, 0, 1), 0.0, 10.0});
+  const auto onMember = iso->firstHit(Ray{Vec3(0.3, 0.2, -3.0), Vec3(0, 0, 1), 0.0, 10.0});
+  ASSERT_TRUE(onBall && onMember);
+  EXPECT_EQ(set->memberOf(*onBall), 0u);
+  EXPECT_EQ(field(*onBall).k1, own(*onMember).k1);
+  EXPECT_EQ(field(*onBall).k2, own(*onMember).k2);
+  const auto onSphere = set->firstHit(Ray{Vec3(5.0, 0.1, -3.0), Vec3(0, 0, 1), 0.0, 10.0});
+  ASSERT_TRUE(onSphere);
+  EXPECT_NEAR(field(*onSphere).k1, 2.0, 1e-9);
+  EXPECT_FALSE(SmurfSet::create({{sphere, "sphere"}})->curvatureAtScale(0.15));
+}
+
 }  // namespace
 }  // namespace smurf

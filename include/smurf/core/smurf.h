@@ -131,8 +131,9 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// draws along it). IsoSmurf on sampled data takes it from the derivatives of its volume
   /// blurred by that Gaussian (Kindlmann et al. 2003), blurred once here; the points stay
   /// where the surface's own reconstruction puts them. Empty where a family has nothing
-  /// coarser than its own curvature (analytic surfaces, sets, stream surfaces, sparse
-  /// volumes; a mesh smooths its vertex field with smoothCurvature), and for scale 0. The
+  /// coarser than its own curvature (analytic surfaces, stream surfaces, sparse volumes; a
+  /// mesh smooths its vertex field with smoothCurvature; a SmurfSet has its members'), and
+  /// for scale 0. The
   /// field may be called from any number of threads and keeps what it needs alive. Throws
   /// InvalidArgument for a negative or non-finite scale.
   CurvatureField curvatureAtScale(double scale) const;

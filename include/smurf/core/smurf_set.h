@@ -59,6 +59,9 @@ class SmurfSet : public Smurf {
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
                                       double distance) const override;
+  /// Each member's field at the scale (its own curvature where a member has none); empty when
+  /// no member has one.
+  CurvatureField scaledCurvature(double scale) const override;
 
  private:
   std::vector<Member> members_;
