@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <unordered_map>
 
 #include "polyline.h"
@@ -14,18 +13,20 @@ namespace smurf::detail {
 namespace {
 
 // The unit direction in which a stroke leaves through one end (end 0: its first point, 1:
-// its last), from the point `reach` pixels inside it to the end; zero for a stroke shorter
-// than that.
+// its last), from the first point `reach` pixels inside it (or, for a shorter stroke, its
+// other end) to the end; zero for a stroke of one point.
 Point2 outward(const Stroke& s, int end, double reach) {
   const auto& p = s.points;
   const std::size_t n = p.size();
   const Point2 tip = end == 0 ? p.front() : p.back();
+  Point2 direction{0.0, 0.0};
   for (std::size_t k = 1; k < n; ++k) {
     const Point2 q = end == 0 ? p[k] : p[n - 1 - k];
     const double dx = tip.first - q.first, dy = tip.second - q.second, l = std::hypot(dx, dy);
-    if (l >= reach) return {dx / l, dy / l};
+    if (l > 0.0) direction = {dx / l, dy / l};
+    if (l >= reach) break;
   }
-  return {0.0, 0.0};
+  return direction;
 }
 
 }  // namespace
@@ -76,20 +77,14 @@ void mergeFragments(std::vector<Stroke>& strokes, double gap, double maxTurnDegr
   std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
     return x.distance != y.distance ? x.distance < y.distance : x.a != y.a ? x.a < y.a : x.b < y.b;
   });
-  // link[e]: the end e is joined to (each end once).
+  // link[e]: the end e is joined to (each end once; a chain joined back to its start is
+  // closed, which the walk below finds).
   constexpr std::size_t kFree = std::size_t(-1);
-  std::vector<std::size_t> link(2 * n, kFree), parent(n);
-  std::iota(parent.begin(), parent.end(), std::size_t(0));
-  auto root = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  std::vector<std::size_t> link(2 * n, kFree);
   for (const Pair& p : pairs) {
     if (link[p.a] != kFree || link[p.b] != kFree) continue;
-    const std::size_t ra = root(p.a / 2), rb = root(p.b / 2);
     link[p.a] = p.b;
     link[p.b] = p.a;
-    if (ra != rb) parent[ra] = rb;  // else the chain comes back to its start: closed
   }
   // Walk each chain from a free end (or, for a closed one, from anywhere) and concatenate.
   std::vector<char> used(n, 0);

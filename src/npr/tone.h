@@ -16,7 +16,6 @@ struct ToneTarget {
   std::vector<double> darkness;
   std::vector<double> depth;
   std::vector<double> facing;  // |n . view| (one-sided: n . view) where seen, else 0
-  double darknessAt(int x, int y) const { return darkness[std::size_t(y) * width + x]; }
 };
 // One primary ray per pixel on the worker threads.
 ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided);

@@ -121,5 +121,20 @@ TEST(MergeFragments, JoinsPiecesThatContinueOneAnother) {
   EXPECT_EQ(strokes[2].points, other.points);
 }
 
+// A piece shorter than the reach over which end directions are measured still has a direction
+// (from its other end): a 3 px dash that continues a line across a 1 px gap joins it, one at
+// a right angle does not.
+TEST(MergeFragments, JoinsShortPiecesByTheirOtherEnd) {
+  const Stroke line{StrokeKind::Silhouette, {{0.0, 0.0}, {10.0, 0.0}, {20.0, 0.0}}, {}, {}};
+  const Stroke dash{StrokeKind::Silhouette, {{21.0, 0.0}, {24.0, 0.0}}, {}, {}};
+  const Stroke across{StrokeKind::Silhouette, {{-1.0, 0.0}, {-1.0, 3.0}}, {}, {}};
+  std::vector<Stroke> strokes{line, dash, across};
+  detail::mergeFragments(strokes, 3.0, detail::kJoinTurn);
+  ASSERT_EQ(strokes.size(), 2u);
+  EXPECT_EQ(strokes[0].points.size(), 5u);
+  EXPECT_EQ(strokes[0].points.back(), (std::pair<double, double>(24.0, 0.0)));
+  EXPECT_EQ(strokes[1].points, across.points);
+}
+
 }  // namespace
 }  // namespace smurf

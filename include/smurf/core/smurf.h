@@ -133,9 +133,8 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// where the surface's own reconstruction puts them. Empty where a family has nothing
   /// coarser than its own curvature (analytic surfaces, stream surfaces, sparse volumes; a
   /// mesh smooths its vertex field with smoothCurvature; a SmurfSet has its members'), and
-  /// for scale 0. The
-  /// field may be called from any number of threads and keeps what it needs alive. Throws
-  /// InvalidArgument for a negative or non-finite scale.
+  /// for scale 0. The field may be called from any number of threads and keeps what it needs
+  /// alive. Throws InvalidArgument for a negative or non-finite scale.
   CurvatureField curvatureAtScale(double scale) const;
 
  protected:
