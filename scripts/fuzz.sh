@@ -56,7 +56,7 @@ fuzz_volume() {
   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -DSMURF_STD_THREADS \
     -I"$root/include" -I"$glm_include" "$root/tests/fuzz/volume_reader_fuzz.cpp" \
     "$root"/src/core/{reader_util,large_arrays,vtk_xml,poly_data,atomic_write,vec,bounds}.cpp \
-    "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,vdb,vect_vol_data,vector_readers}.cpp \
+    "$root"/src/volume/{scal_vol_data,readers,grid_util,nifti,metaimage,vtk_xml,dicom,child_process,vdb,vect_vol_data,vector_readers}.cpp \
     "${gdcm[@]}" "${vdb[@]}" -lz -lexpat -ltbb -o "$out/volume_reader_fuzz"
   # Seeds: the first byte picks the reader (0 nrrd, 1 nii, 2 nii.gz, 3 mha, 4 vtk, 5 vti,
   # 6 vts, 7 vtp, 8 PLOT3D, 9 detached NRRD, 10 raw: for these three the second byte splits the

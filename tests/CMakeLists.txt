@@ -124,9 +124,10 @@ if(SMURF_BUILD_EXAMPLES)
 endif()
 
 smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
-           volume/formats_test.cpp volume/vtk_xml_test.cpp volume/dicom_test.cpp)
+           volume/formats_test.cpp volume/vtk_xml_test.cpp volume/dicom_test.cpp volume/child_process_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
+target_include_directories(volume_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(volume_test PRIVATE SMURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smurf_test(iso_test iso/iso_smurf_test.cpp iso/scale_space_test.cpp)
 # --frame picks a volume of a NIfTI series, --grid a grid of an OpenVDB file; each is refused

@@ -282,10 +282,10 @@ constexpr std::size_t kInflateChunk = std::size_t(1) << 22;  // output grows by 
 constexpr std::size_t kInflateFeed = std::size_t(1) << 30;   // zlib counts input in 32 bits
 }  // namespace
 
-Inflater::Inflater(const fs::path& path, const unsigned char* data, std::size_t size)
+Inflater::Inflater(const fs::path& path, const unsigned char* data, std::size_t size, bool raw)
     : path_(path), zs_(std::make_unique<z_stream>()), data_(data), size_(size) {
   *zs_ = z_stream{};
-  if (inflateInit2(zs_.get(), 15 + 32) != Z_OK) fail(path, "data", "zlib initialisation failed");
+  if (inflateInit2(zs_.get(), raw ? -15 : 15 + 32) != Z_OK) fail(path, "data", "zlib initialisation failed");
 }
 
 Inflater::~Inflater() { inflateEnd(zs_.get()); }
@@ -344,6 +344,25 @@ void Inflater::expectEnd() {
                               " bytes the sizes say");
     }
   }
+}
+
+std::vector<unsigned char> Inflater::readToEnd(std::size_t limit) {
+  std::vector<unsigned char> out;
+  while (!ended_) {
+    const std::size_t old = out.size();
+    if (old >= limit) {
+      unsigned char extra;
+      if (inflateInto(&extra, 1) == 0) continue;
+      fail(path_, "data", "the compressed data inflates to more than " + std::to_string(limit) + " bytes");
+    }
+    try {
+      out.resize(old + std::min(kInflateChunk, limit - old));
+    } catch (const std::bad_alloc&) {
+      fail(path_, "data", "out of memory after inflating " + std::to_string(produced_) + " bytes");
+    }
+    out.resize(old + inflateInto(out.data() + old, out.size() - old));
+  }
+  return out;
 }
 
 std::vector<unsigned char> gunzip(const fs::path& path, const std::vector<unsigned char>& in, std::size_t expected) {

@@ -64,7 +64,8 @@ std::vector<float> readSamples(const std::filesystem::path& path, std::uintmax_t
 // more than the stream holds allocates no more than the stream gives.
 class Inflater {
  public:
-  Inflater(const std::filesystem::path& path, const unsigned char* data, std::size_t size);
+  // `raw`: a bare deflate stream, without zlib's or gzip's header (DICOM's deflated syntax).
+  Inflater(const std::filesystem::path& path, const unsigned char* data, std::size_t size, bool raw = false);
   ~Inflater();
   Inflater(const Inflater&) = delete;
   Inflater& operator=(const Inflater&) = delete;
@@ -73,6 +74,9 @@ class Inflater {
   std::vector<unsigned char> read(std::size_t count);
   // A FileError when the stream holds more than has been read.
   void expectEnd();
+  // The rest of the stream, which must end (inside `data`) before it gives more than `limit`
+  // bytes (a FileError otherwise).
+  std::vector<unsigned char> readToEnd(std::size_t limit);
 
  private:
   // One inflate call into out[0, n): the bytes it gave (ended_ set at the stream's end).

@@ -4,15 +4,18 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <optional>
+#include <string_view>
 #include <set>
 #include <utility>
 #include <vector>
 
+#include "child_process.h"
 #include "grid_util.h"
 #include "smurf/core/error.h"
 #include "smurf/volume/readers.h"
@@ -62,25 +65,6 @@ struct Slice {
   std::vector<float> values;
 };
 
-VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
-  if (pf.GetSamplesPerPixel() != 1) {
-    fail(file, "SamplesPerPixel", std::to_string(pf.GetSamplesPerPixel()) + " (colour); smurf reads grey-scale images");
-  }
-  const bool signedValues = pf.GetPixelRepresentation() == 1;
-  switch (pf.GetScalarType()) {
-    case gdcm::PixelFormat::FLOAT32: return VoxelType::Float32;
-    case gdcm::PixelFormat::FLOAT64: return VoxelType::Float64;
-    default: break;
-  }
-  switch (pf.GetBitsAllocated()) {
-    case 8: return signedValues ? VoxelType::Int8 : VoxelType::UInt8;
-    case 16: return signedValues ? VoxelType::Int16 : VoxelType::UInt16;
-    case 32: return signedValues ? VoxelType::Int32 : VoxelType::UInt32;
-    default: break;
-  }
-  fail(file, "BitsAllocated", std::to_string(pf.GetBitsAllocated()) + " is not 8, 16 or 32");
-}
-
 // The file's structure, checked before GDCM reads it: GDCM (as Debian builds it, with its
 // assertions) aborts the process on some broken files, such as an element in the file meta
 // information whose VR is not one of DICOM's, or an element whose value runs past the end of
@@ -88,18 +72,19 @@ VoxelType typeOf(const fs::path& file, const gdcm::PixelFormat& pf) {
 // 7.1), then the data set in its transfer syntax (PS3.5 7: explicit or implicit VR, either byte
 // order; sequences and items of defined or undefined length; encapsulated pixel data): every
 // element's VR one of DICOM's, every value inside the file and inside the item holding it;
-// RLE-compressed pixels decode to the image's size (rle()), a JPEG or JPEG-LS stream's header
-// agrees with the image's (jpegHeader()). A deflated data set, and JPEG 2000, are left to GDCM.
+// RLE-compressed pixels decode to the image's size (rle()), a JPEG, JPEG-LS or JPEG 2000
+// stream's header agrees with the image's (jpegHeader(), j2kHeader()). A deflated data set is
+// checked inflated.
 class StructureCheck {
  public:
-  StructureCheck(const fs::path& file, const std::string& bytes) : file_(file), b_(bytes) {}
+  StructureCheck(const fs::path& file, const std::string& bytes) : file_(file), b_(&bytes) {}
 
   void run() {
     std::size_t at = 132;
     std::string syntax;
     std::optional<std::size_t> metaEnd;  // where the group length says the meta information ends
-    while (at + 4 <= b_.size() && u16(at, false) == 0x0002) {
-      const Element e = element(at, b_.size(), true, false);
+    while (at + 4 <= b().size() && u16(at, false) == 0x0002) {
+      const Element e = element(at, b().size(), true, false);
       if (e.length == kUndefined) bad(e, "undefined length in the file meta information");
       // An element that starts inside the group length's extent must end inside it (GDCM
       // asserts on one that runs across its end: found by fuzzing).
@@ -109,23 +94,32 @@ class StructureCheck {
       // GDCM reads as many bytes of meta information as the group length says (and asserts
       // when the file ends first: found by fuzzing, as was a group length of 260 bytes).
       if (e.elem == 0x0000 && e.length != 4) bad(e, "the group length's value has " + std::to_string(e.length) + " bytes, not 4");
-      if (e.elem == 0x0000 && e.value + 4 + std::uint64_t(u32(e.value, false)) > b_.size()) {
+      if (e.elem == 0x0000 && e.value + 4 + std::uint64_t(u32(e.value, false)) > b().size()) {
         bad(e, "the file meta information's group length (" + std::to_string(u32(e.value, false)) +
                    " bytes) runs past the end of the file");
       }
       if (e.elem == 0x0000) metaEnd = e.value + 4 + std::size_t(u32(e.value, false));
       if (e.elem == 0x0010) {
-        syntax = b_.substr(e.value, e.length);
+        syntax = b().substr(e.value, e.length);
         while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
       }
       at = e.value + e.length;
     }
     // A data set must follow (GDCM asserts reading on for meta information when only a few
     // bytes are left: found by fuzzing).
-    if (at + 8 > b_.size()) fail(file_, "", "the file ends after its file meta information (no data set)");
-    if (syntax == "1.2.840.10008.1.2.1.99") return;  // deflated: GDCM inflates it
+    if (at + 8 > b().size()) fail(file_, "", "the file ends after its file meta information (no data set)");
+    if (syntax == "1.2.840.10008.1.2.1.99") {
+      // A deflated data set is checked as GDCM will read it, inflated: the file's bytes up to
+      // it, then what its deflate stream gives (at most deflate's own ratio, 1032 to 1).
+      const auto* stream = reinterpret_cast<const unsigned char*>(b().data() + at);
+      Inflater inflater(file_, stream, b().size() - at, true);
+      const std::vector<unsigned char> inflated = inflater.readToEnd(1032 * (b().size() - at) + 64);
+      inflated_ = b().substr(0, at);
+      inflated_.append(inflated.begin(), inflated.end());
+      b_ = &inflated_;
+    }
     big_ = syntax == "1.2.840.10008.1.2.2";
-    dataset(at, b_.size(), syntax != "1.2.840.10008.1.2", 0, false);
+    dataset(at, b().size(), syntax != "1.2.840.10008.1.2", 0, false);
     // GDCM's codecs assert on some impossible pixel descriptions (an RLE frame of 144 bits
     // allocated): those that smurf cannot read anyway are refused here.
     if (bitsAllocated_ && *bitsAllocated_ != 8 && *bitsAllocated_ != 16 && *bitsAllocated_ != 32 && *bitsAllocated_ != 64) {
@@ -152,6 +146,7 @@ class StructureCheck {
                                                "1.2.840.10008.1.2.4.70"};
     if (jpeg.count(syntax) && !fragments_.empty()) jpegHeader("JPEG");
     if ((syntax == "1.2.840.10008.1.2.4.80" || syntax == "1.2.840.10008.1.2.4.81") && !fragments_.empty()) jpegHeader("JPEG-LS");
+    if ((syntax == "1.2.840.10008.1.2.4.90" || syntax == "1.2.840.10008.1.2.4.91") && !fragments_.empty()) j2kHeader();
   }
 
  private:
@@ -164,8 +159,8 @@ class StructureCheck {
   };
 
   unsigned u16(std::size_t at, bool big) const {
-    const unsigned a = std::uint8_t(b_[at]), b = std::uint8_t(b_[at + 1]);
-    return big ? a << 8 | b : a | b << 8;
+    const unsigned first = std::uint8_t(b()[at]), second = std::uint8_t(b()[at + 1]);
+    return big ? first << 8 | second : first | second << 8;
   }
   std::uint32_t u32(std::size_t at, bool big) const {
     const std::uint32_t lo = u16(at, big), hi = u16(at + 2, big);
@@ -193,7 +188,7 @@ class StructureCheck {
       e.length = u32(at + 4, big);
       e.value = at + 8;
     } else {
-      e.vr = b_.substr(at + 4, 2);
+      e.vr = b().substr(at + 4, 2);
       if (!vrs.count(e.vr)) {
         char shown[16];
         std::snprintf(shown, sizeof shown, "0x%02x 0x%02x", unsigned(std::uint8_t(e.vr[0])), unsigned(std::uint8_t(e.vr[1])));
@@ -210,7 +205,7 @@ class StructureCheck {
     }
     if (e.length != kUndefined && e.value + e.length > end) {
       bad(e, "its value of " + std::to_string(e.length) + " bytes runs past the end of the " +
-                 (end == b_.size() ? "file" : "item holding it"));
+                 (end == b().size() ? "file" : "item holding it"));
     }
     return e;
   }
@@ -271,7 +266,7 @@ class StructureCheck {
       if (it.elem != 0xe000) bad(it, "not an item");
       if (fragments) {
         if (it.length == kUndefined) bad(it, "a pixel data fragment of undefined length");
-        if (depth == 1) fragments_.push_back(b_.substr(it.value, it.length));  // the image's own pixels
+        if (depth == 1) fragments_.push_back(b().substr(it.value, it.length));  // the image's own pixels
         at = it.value + it.length;
       } else if (it.length == kUndefined) {
         at = dataset(it.value, end, explicitVR, depth, true);
@@ -297,7 +292,7 @@ class StructureCheck {
 
   // NumberOfFrames (IS): empty is one frame.
   unsigned numberOfFrames(const Element& e) const {
-    std::string text = b_.substr(e.value, e.length);
+    std::string text = b().substr(e.value, e.length);
     while (!text.empty() && (text.back() == ' ' || text.back() == '\0')) text.pop_back();
     while (!text.empty() && text.front() == ' ') text.erase(0, 1);
     if (text.empty()) return 1;
@@ -367,6 +362,77 @@ class StructureCheck {
     }
   }
 
+  // A JPEG 2000 frame's image and tile size (SIZ, ITU-T T.800 A.5.1) against the data set's,
+  // before GDCM decodes it: GDCM asserts on a stream with another number of components than
+  // SamplesPerPixel, returns a wrongly sized image for other dimensions than Rows x Columns,
+  // and a stream claiming 60000 x 60000 pixels for a 6 x 4 image kept it busy for minutes (all
+  // three found by hand, after the fuzzer's findings in the other codecs). A JP2 file's boxes
+  // (GDCM accepts them in place of the bare code stream) are passed to its code stream box.
+  void j2kHeader() const {
+    const std::vector<std::string> frames = frameStreams("JPEG 2000");
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      std::string_view d = frames[f];
+      const std::string frame = std::string("JPEG 2000") + (frames.size() > 1 ? " frame " + std::to_string(f + 1) : "") + ": ";
+      auto error = [&](const std::string& what) { fail(file_, "PixelData", frame + what); };
+      auto be = [&](std::size_t at, int bytes) {
+        std::uint64_t v = 0;
+        for (int k = 0; k < bytes; ++k) v = v << 8 | std::uint8_t(d[at + std::size_t(k)]);
+        return v;
+      };
+      if (d.size() >= 12 && be(0, 4) == 12 && d.substr(4, 4) == "jP  ") {
+        std::size_t at = 0;
+        for (;;) {
+          if (at + 8 > d.size()) error("a JP2 file without a code stream box (jp2c)");
+          std::uint64_t length = be(at, 4), header = 8;
+          if (length == 1) {
+            if (at + 16 > d.size()) error("a JP2 box runs past the end of the stream");
+            length = be(at + 8, 8), header = 16;
+          } else if (length == 0) {
+            length = d.size() - at;
+          }
+          if (length < header || length > d.size() - at) error("a JP2 box runs past the end of the stream");
+          if (d.substr(at + 4, 4) == "jp2c") {
+            d = d.substr(at + header, length - header);
+            break;
+          }
+          at += length;
+        }
+      }
+      if (d.size() < 4 || be(0, 2) != 0xff4f || be(2, 2) != 0xff51) {
+        error("the stream does not start with a start-of-codestream and an image size (SIZ) marker");
+      }
+      if (d.size() < 6) error("the stream ends inside its image size (SIZ) segment");
+      const std::size_t length = be(4, 2);
+      if (length < 41 || 2 + 2 + length > d.size()) error("the image size (SIZ) segment is too short or runs past the stream's end");
+      const std::uint64_t width = be(8, 4), height = be(12, 4), x0 = be(16, 4), y0 = be(20, 4), tileW = be(24, 4), tileH = be(28, 4),
+                          tileX = be(32, 4), tileY = be(36, 4), components = be(40, 2);
+      if (x0 >= width || y0 >= height || tileW == 0 || tileH == 0 || tileX > x0 || tileY > y0 || tileX + tileW <= x0 ||
+          tileY + tileH <= y0) {
+        error("its image or tile grid (SIZ) is impossible");
+      }
+      if (width - x0 != columns_.value_or(0) || height - y0 != rows_.value_or(0)) {
+        error("the stream is " + std::to_string(width - x0) + " x " + std::to_string(height - y0) +
+              " pixels where Columns x Rows say " + std::to_string(columns_.value_or(0)) + " x " + std::to_string(rows_.value_or(0)));
+      }
+      const std::uint64_t tiles = ((width - tileX + tileW - 1) / tileW) * ((height - tileY + tileH - 1) / tileH);
+      if (tiles > 65535) error(std::to_string(tiles) + " tiles, more than a stream can index (65535)");
+      if (components != samplesPerPixel_.value_or(1)) {
+        error("the stream has " + std::to_string(components) + " components where SamplesPerPixel says " +
+              std::to_string(samplesPerPixel_.value_or(1)));
+      }
+      if (length != 38 + 3 * components) error("the image size (SIZ) segment's length does not fit its component count");
+      for (std::uint64_t c = 0; c < components; ++c) {
+        const std::size_t at = 42 + 3 * std::size_t(c);
+        const unsigned precision = unsigned(be(at, 1) & 0x7f) + 1;
+        if (precision > bitsAllocated_.value_or(0)) {
+          error("the stream's precision of " + std::to_string(precision) + " bits does not fit BitsAllocated (" +
+                std::to_string(bitsAllocated_.value_or(0)) + ")");
+        }
+        if (be(at + 1, 1) != 1 || be(at + 2, 1) != 1) error("a subsampled component (the image would not be Rows x Columns)");
+      }
+    }
+  }
+
   // RLE Lossless pixel data (PS3.5 annex G), checked before GDCM decodes it: its codec asserts
   // (so the process aborts) on a header whose segment count does not match BitsAllocated or
   // whose first segment is not at byte 64, and on a segment that decodes to more or fewer
@@ -420,8 +486,11 @@ class StructureCheck {
     }
   }
 
+  const std::string& b() const { return *b_; }
+
   const fs::path& file_;
-  const std::string& b_;
+  const std::string* b_;   // the file's bytes, or inflated_
+  std::string inflated_;   // a deflated file's bytes as GDCM reads them
   bool big_ = false;
   // (0028,0100) to (0028,0103), (0028,0002), (0028,0010), (0028,0011)
   std::optional<unsigned> bitsAllocated_, bitsStored_, highBit_, pixelRepresentation_, samplesPerPixel_, rows_, columns_;
@@ -430,16 +499,32 @@ class StructureCheck {
   std::vector<std::string> fragments_;  // of the image's encapsulated pixel data, the offset table first
 };
 
-// The slice in `file`, or nothing when it is not a DICOM file (no "DICM" after the 128-byte
-// preamble: a note, a thumbnail). A DICOM file that cannot be read is an error: leaving out a
-// truncated slice would shorten the volume silently.
-std::optional<Slice> readSlice(const fs::path& file) {
-  {
-    const std::string head = readText(file, 132);
-    if (head.size() < 132 || head.compare(128, 4, "DICM") != 0) return std::nullopt;
-    const std::string bytes = readText(file, std::size_t(fileSize(file)));
-    StructureCheck(file, bytes).run();
-  }
+// Whether `file` is a DICOM file (DICM after the 128-byte preamble: not a note, a
+// thumbnail); one that is must hold a well-formed data set (StructureCheck). A DICOM file that
+// cannot be read is an error: leaving out a truncated slice would shorten the volume silently.
+bool isCheckedDicomFile(const fs::path& file) {
+  const std::string head = readText(file, 132);
+  if (head.size() < 132 || head.compare(128, 4, "DICM") != 0) return false;
+  const std::string bytes = readText(file, std::size_t(fileSize(file)));
+  StructureCheck(file, bytes).run();
+  return true;
+}
+
+// What GDCM made of one slice file, as the child process that decoded it sends it back: this
+// header, then the SeriesInstanceUID's bytes, then the decoded pixels' bytes.
+struct DecodedHeader {
+  unsigned dimensions = 0, size[3] = {0, 0, 0};
+  double origin[3] = {0, 0, 0}, cosines[6] = {0, 0, 0, 0, 0, 0}, spacing[2] = {0, 0};
+  unsigned samplesPerPixel = 0, pixelRepresentation = 0, bitsAllocated = 0;
+  int scalarType = 0;  // gdcm::PixelFormat::ScalarType
+  double slope = 1, intercept = 0;
+  std::uint64_t seriesBytes = 0, pixelBytes = 0;
+};
+
+// GDCM's reading and decoding of one slice file (in the child process: its assertions end
+// only the child), sent to the parent: a DecodedHeader, the series UID, the pixels (which
+// GDCM decodes straight into the message).
+void decodeWithGdcm(const fs::path& file, ChildChannel& parent) {
   gdcm::ImageReader reader;
   reader.SetFileName(file.c_str());
   if (!reader.Read()) fail(file, "", "a DICOM file GDCM cannot read as an image (truncated or corrupt?)");
@@ -448,7 +533,8 @@ std::optional<Slice> readSlice(const fs::path& file) {
   // skips the value stops).
   const gdcm::DataSet& data = reader.GetFile().GetDataSet();
   const gdcm::Tag pixelData(0x7fe0, 0x0010);
-  if (data.FindDataElement(pixelData) && data.GetDataElement(pixelData).GetByteValue()) {
+  const bool deflated = reader.GetFile().GetHeader().GetDataSetTransferSyntax() == gdcm::TransferSyntax::DeflatedExplicitVRLittleEndian;
+  if (!deflated && data.FindDataElement(pixelData) && data.GetDataElement(pixelData).GetByteValue()) {
     gdcm::Reader upTo;
     upTo.SetFileName(file.c_str());
     upTo.ReadUpToTag(pixelData, {pixelData});
@@ -459,23 +545,66 @@ std::optional<Slice> readSlice(const fs::path& file) {
     }
   }
   const gdcm::Image& image = reader.GetImage();
-  const gdcm::DataSet& ds = data;
+  gdcm::Attribute<0x0020, 0x000e> seriesUid;
+  seriesUid.SetFromDataSet(data);
+  const std::string series = seriesUid.GetValue();
+  DecodedHeader h;
+  h.dimensions = image.GetNumberOfDimensions();
+  for (unsigned k = 0; k < std::min(h.dimensions, 3u); ++k) h.size[k] = image.GetDimensions()[k];
+  std::copy_n(image.GetOrigin(), 3, h.origin);
+  std::copy_n(image.GetDirectionCosines(), 6, h.cosines);
+  std::copy_n(image.GetSpacing(), 2, h.spacing);
+  const gdcm::PixelFormat& pf = image.GetPixelFormat();
+  h.samplesPerPixel = pf.GetSamplesPerPixel();
+  h.pixelRepresentation = pf.GetPixelRepresentation();
+  h.bitsAllocated = pf.GetBitsAllocated();
+  h.scalarType = int(pf.GetScalarType());
+  h.slope = image.GetSlope();
+  h.intercept = image.GetIntercept();
+  h.seriesBytes = series.size();
+  h.pixelBytes = image.GetBufferLength();
+  parent.send(sizeof h + series.size() + h.pixelBytes, [&](char* message) {
+    std::memcpy(message, &h, sizeof h);
+    std::memcpy(message + sizeof h, series.data(), series.size());
+    if (!image.GetBuffer(message + sizeof h + series.size())) fail(file, "PixelData", "cannot be decoded");
+  });
+}
+
+VoxelType typeOf(const fs::path& file, const DecodedHeader& h) {
+  if (h.samplesPerPixel != 1) {
+    fail(file, "SamplesPerPixel", std::to_string(h.samplesPerPixel) + " (colour); smurf reads grey-scale images");
+  }
+  const bool signedValues = h.pixelRepresentation == 1;
+  switch (h.scalarType) {
+    case gdcm::PixelFormat::FLOAT32: return VoxelType::Float32;
+    case gdcm::PixelFormat::FLOAT64: return VoxelType::Float64;
+    default: break;
+  }
+  switch (h.bitsAllocated) {
+    case 8: return signedValues ? VoxelType::Int8 : VoxelType::UInt8;
+    case 16: return signedValues ? VoxelType::Int16 : VoxelType::UInt16;
+    case 32: return signedValues ? VoxelType::Int32 : VoxelType::UInt32;
+    default: break;
+  }
+  fail(file, "BitsAllocated", std::to_string(h.bitsAllocated) + " is not 8, 16 or 32");
+}
+
+// The slice that GDCM's `message` (decodeWithGdcm) describes, checked: its geometry, its pixel
+// format, its voxels as float after the rescale.
+Slice sliceOf(const fs::path& file, std::string_view message) {
+  DecodedHeader h;
+  if (message.size() < sizeof h) throw Error("DICOM: a short message from the decoding process");
+  std::memcpy(&h, message.data(), sizeof h);
+  if (message.size() != sizeof h + h.seriesBytes + h.pixelBytes) throw Error("DICOM: a message of the wrong size from the decoding process");
   Slice s;
   s.file = file;
-  gdcm::Attribute<0x0020, 0x000e> series;
-  series.SetFromDataSet(ds);
-  s.series = series.GetValue();
-  const unsigned dims = image.GetNumberOfDimensions();
-  const unsigned* d = image.GetDimensions();
-  s.size[0] = d[0], s.size[1] = d[1];
-  s.frames = dims > 2 ? d[2] : 1;
-  const double* origin = image.GetOrigin();
-  const double* cosines = image.GetDirectionCosines();
-  const double* spacing = image.GetSpacing();
-  s.position = Vec3(origin[0], origin[1], origin[2]);
-  s.row = Vec3(cosines[0], cosines[1], cosines[2]);
-  s.column = Vec3(cosines[3], cosines[4], cosines[5]);
-  s.spacing[0] = spacing[0], s.spacing[1] = spacing[1];
+  s.series.assign(message.data() + sizeof h, std::size_t(h.seriesBytes));
+  s.size[0] = h.size[0], s.size[1] = h.size[1];
+  s.frames = h.dimensions > 2 ? h.size[2] : 1;
+  s.position = Vec3(h.origin[0], h.origin[1], h.origin[2]);
+  s.row = Vec3(h.cosines[0], h.cosines[1], h.cosines[2]);
+  s.column = Vec3(h.cosines[3], h.cosines[4], h.cosines[5]);
+  s.spacing[0] = h.spacing[0], s.spacing[1] = h.spacing[1];
   if (!isFinite(s.position) || !isFinite(s.row) || !isFinite(s.column) || !(std::fabs(glm::length(s.row) - 1.0) < 1e-3) ||
       !(std::fabs(glm::length(s.column) - 1.0) < 1e-3) || !(std::fabs(glm::dot(s.row, s.column)) < 1e-3)) {
     fail(file, "ImageOrientationPatient/ImagePositionPatient", "missing or not two orthonormal directions and a position");
@@ -483,24 +612,44 @@ std::optional<Slice> readSlice(const fs::path& file) {
   for (double sp : s.spacing) {
     if (!(sp > 0.0) || !std::isfinite(sp)) fail(file, "PixelSpacing", "missing or not positive");
   }
-  const VoxelType type = typeOf(file, image.GetPixelFormat());
+  const VoxelType type = typeOf(file, h);
   const std::size_t count = std::size_t(s.size[0]) * s.size[1] * s.frames;
-  if (image.GetBufferLength() != count * voxelBytes(type)) {
-    fail(file, "PixelData", std::to_string(image.GetBufferLength()) + " bytes decoded; the image needs " +
-                                std::to_string(count * voxelBytes(type)));
+  if (h.pixelBytes != count * voxelBytes(type)) {
+    fail(file, "PixelData", std::to_string(h.pixelBytes) + " bytes decoded; the image needs " + std::to_string(count * voxelBytes(type)));
   }
-  std::vector<unsigned char> buffer(image.GetBufferLength());
-  if (!image.GetBuffer(reinterpret_cast<char*>(buffer.data()))) fail(file, "PixelData", "cannot be decoded");
   // GDCM hands the pixels over in the machine's byte order, whatever the transfer syntax.
-  s.values = convert(buffer.data(), count, type, std::endian::native == std::endian::little ? Endian::Little : Endian::Big);
-  const double slope = image.GetSlope(), intercept = image.GetIntercept();
-  if (!std::isfinite(slope) || !std::isfinite(intercept) || slope == 0.0) {
-    fail(file, "RescaleSlope/RescaleIntercept", printNumber(slope) + " / " + printNumber(intercept));
+  const auto* pixels = reinterpret_cast<const unsigned char*>(message.data() + sizeof h + h.seriesBytes);
+  s.values = convert(pixels, count, type, std::endian::native == std::endian::little ? Endian::Little : Endian::Big);
+  if (!std::isfinite(h.slope) || !std::isfinite(h.intercept) || h.slope == 0.0) {
+    fail(file, "RescaleSlope/RescaleIntercept", printNumber(h.slope) + " / " + printNumber(h.intercept));
   }
-  if (slope != 1.0 || intercept != 0.0) {
-    for (float& v : s.values) v = float(slope * double(v) + intercept);
+  if (h.slope != 1.0 || h.intercept != 0.0) {
+    for (float& v : s.values) v = float(h.slope * double(v) + h.intercept);
   }
   return s;
+}
+
+// GDCM may still abort (an assertion) or loop on a file that passed StructureCheck, so it
+// decodes the slices in a child process: a file that ends the child is an error naming it.
+// How long one slice may take before it counts as a hang: decoding a 4096 x 4096 JPEG 2000
+// slice takes seconds.
+constexpr std::chrono::seconds kSliceTimeLimit{60};
+
+std::vector<Slice> decodeSlices(const std::vector<fs::path>& files) {
+  std::vector<Slice> slices;
+  slices.reserve(files.size());
+  runInChild(
+      [&](ChildChannel& channel) {
+        gdcm::Trace::SetWarning(false);  // what matters is a FileError
+        for (const auto& f : files) decodeWithGdcm(f, channel);
+      },
+      [&](std::string_view message) { slices.push_back(sliceOf(files[slices.size()], message)); },
+      [&](const std::string& how) {
+        if (slices.size() < files.size()) fail(files[slices.size()], "PixelData", "GDCM's decoding " + how);
+        fail(files.back().parent_path(), "", "GDCM's decoding " + how);
+      },
+      kSliceTimeLimit);
+  return slices;
 }
 
 std::string name(const Slice& s) { return "'" + s.file.filename().string() + "'"; }
@@ -508,13 +657,6 @@ std::string name(const Slice& s) { return "'" + s.file.filename().string() + "'"
 }  // namespace
 
 std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
-  // GDCM's warnings go quiet while the series is read (what matters is a FileError), and come
-  // back as they were for the caller's own use of GDCM.
-  struct QuietWarnings {
-    bool was = gdcm::Trace::GetWarningFlag();
-    QuietWarnings() { gdcm::Trace::SetWarning(false); }
-    ~QuietWarnings() { gdcm::Trace::SetWarning(was); }
-  } quiet;
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) fail(directory, "", "not a directory (a DICOM series is read from its folder)");
   std::vector<fs::path> files;
@@ -523,10 +665,11 @@ std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
   }
   if (ec) fail(directory, "", "cannot list: " + ec.message());
   std::sort(files.begin(), files.end());
-  std::vector<Slice> slices;  // files that are not DICOM images (DICOMDIR, notes) are passed over
+  std::vector<fs::path> dicom;  // files that are not DICOM (notes, thumbnails) are passed over
   for (const auto& f : files) {
-    if (auto s = readSlice(f)) slices.push_back(std::move(*s));
+    if (isCheckedDicomFile(f)) dicom.push_back(f);
   }
+  std::vector<Slice> slices = dicom.empty() ? std::vector<Slice>() : decodeSlices(dicom);
   if (slices.empty()) {
     fail(directory, "", "no DICOM images among its " + std::to_string(files.size()) + " files");
   }

@@ -43,12 +43,13 @@ class Dicom : public testing::TempDirTest {
   }
 };
 
-// The fixture series compressed by GDCM's gdcmconv (JPEG-LS, RLE, lossless JPEG process 14)
-// decode to the uncompressed series' voxels on the same grid.
+// The fixture series compressed by GDCM's gdcmconv (JPEG-LS, RLE, lossless JPEG process 14),
+// by OpenJPEG (lossless JPEG 2000) and deflated by pydicom decode to the uncompressed series'
+// voxels on the same grid.
 TEST_F(Dicom, CompressedSeriesDecodeToTheUncompressedOne) {
   if (!dicomSupported()) GTEST_SKIP() << "built without GDCM";
   const auto plain = readVolume(testing::formatFixtures() / "dicom_ct");
-  for (const char* name : {"dicom_ct_jpegls", "dicom_ct_rle", "dicom_ct_jpeg"}) {
+  for (const char* name : {"dicom_ct_jpegls", "dicom_ct_rle", "dicom_ct_jpeg", "dicom_ct_j2k", "dicom_ct_deflated"}) {
     const auto v = readVolume(testing::formatFixtures() / name);
     EXPECT_EQ(v->grid().size, plain->grid().size) << name;
     EXPECT_EQ(v->grid().origin, plain->grid().origin) << name;
@@ -109,6 +110,9 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   // beyond its 15-entry header when the count is larger (a segfault, found by fuzzing); on the
   // others it says only that the pixels cannot be decoded.
   const std::string rle("\x02\0\0\0\x40\0\0\0\x48\0\0\0", 12);
+  // The JPEG 2000 fixture's code stream: SOC, then SIZ (length 41; 6 x 4 pixels from 0, one
+  // 6 x 4 tile; 1 component, signed 16 bits, not subsampled).
+  const std::string j2k("\xff\x4f\xff\x51\x00\x29", 6);
   const Broken cases[] = {
       {"bad-vr", "IM0017", std::string("\x02\x00\x03\x00UI", 6), 4, "TI",  // MediaStorageSOPInstanceUID
        "IM0017': (0002,0003): its VR (bytes 0x54 0x49) is not a DICOM value representation"},
@@ -162,6 +166,25 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
       // Segment 1's first run (6 copies of a byte) made 128 copies.
       {"rle-long", "IM0003", rle, 64, "\x81", "PixelData: RLE segment 1 decodes to 128 bytes; rows x columns is 24",
        "dicom_ct_rle"},
+      // JPEG 2000 streams that do not fit the data set: 3 components (GDCM asserts that the
+      // decoded image has SamplesPerPixel's), 60000 x 60000 pixels (GDCM decoded for minutes),
+      // 7 x 3 pixels (GDCM decoded a wrong image without a word), 21 bits, subsampled, a tile
+      // grid that misses the image, no start-of-codestream marker. Found by hand.
+      {"j2k-components", "IM0003", j2k, 41, "\x03",
+       "IM0003': PixelData: JPEG 2000: the stream has 3 components where SamplesPerPixel says 1", "dicom_ct_j2k"},
+      {"j2k-huge", "IM0003", j2k, 8, std::string("\0\0\xea\x60\0\0\xea\x60", 8),
+       "PixelData: JPEG 2000: the stream is 60000 x 60000 pixels where Columns x Rows say 6 x 4", "dicom_ct_j2k"},
+      {"j2k-size", "IM0003", j2k, 11, std::string("\x07\0\0\0\x03", 5),
+       "PixelData: JPEG 2000: the stream is 7 x 3 pixels where Columns x Rows say 6 x 4", "dicom_ct_j2k"},
+      {"j2k-precision", "IM0003", j2k, 42, "\x94",
+       "PixelData: JPEG 2000: the stream's precision of 21 bits does not fit BitsAllocated (16)", "dicom_ct_j2k"},
+      {"j2k-subsampled", "IM0003", j2k, 43, "\x02",
+       "PixelData: JPEG 2000: a subsampled component (the image would not be Rows x Columns)", "dicom_ct_j2k"},
+      {"j2k-tiles", "IM0003", j2k, 27, std::string("\0", 1), "PixelData: JPEG 2000: its image or tile grid (SIZ) is impossible",
+       "dicom_ct_j2k"},
+      {"j2k-start", "IM0003", j2k, 1, "\x4e",
+       "PixelData: JPEG 2000: the stream does not start with a start-of-codestream and an image size (SIZ) marker",
+       "dicom_ct_j2k"},
       // Segment 2's last run (6 literal bytes, the fragment's last) made 128 bytes.
       {"rle-past-end", "IM0003", rle, 93, "\x7f", "PixelData: RLE segment 2 runs past the end of the data", "dicom_ct_rle"},
   };
@@ -227,6 +250,26 @@ TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
         << std::string(128, '\0') << "DICM" << std::string("\x02\x00\x00\x43SL\x04\x01", 8) << std::string(263, '\0');
     const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
     EXPECT_NE(error.find("IM0031': the file ends after its file meta information (no data set)"), std::string::npos) << error;
+  }
+
+  {  // A deflated slice is checked inflated: its RescaleIntercept made VR DA (unchecked, GDCM
+     // asserted in the child process that decodes the slices).
+    const fs::path folder = series("deflated-vr", "dicom_ct_deflated");
+    rewrite(folder / "IM0024", [](std::string& bytes) {
+      const std::size_t start = 132 + 12 + std::size_t(std::uint8_t(bytes[140])) + (std::size_t(std::uint8_t(bytes[141])) << 8);
+      std::string data = testing::inflateRaw(bytes.substr(start));
+      const auto at = data.find(std::string("\x28\x00\x52\x10" "DS", 6));
+      ASSERT_NE(at, std::string::npos);
+      data.replace(at + 4, 2, "DA");
+      bytes = bytes.substr(0, start) + testing::deflateRaw(data);
+    });
+    const std::string error = testing::fileErrorOf([&] { readVolume(folder); });
+    EXPECT_NE(error.find("IM0024': (0028,1052): Rescale Intercept has VR DA where DICOM has DS"), std::string::npos) << error;
+    // Cut short, it inflates to less than its pixel data.
+    const fs::path cut = series("deflated-cut", "dicom_ct_deflated");
+    fs::resize_file(cut / "IM0010", fs::file_size(cut / "IM0010") - 20);
+    const std::string short_ = testing::fileErrorOf([&] { readVolume(cut); });
+    EXPECT_NE(short_.find("IM0010': (7fe0,0010): its value of 48 bytes runs past the end of the file"), std::string::npos) << short_;
   }
 
   fs::create_directories(dir_ / "empty");

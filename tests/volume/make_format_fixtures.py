@@ -6,8 +6,9 @@ each file: the index-to-world matrix and every voxel value. The reader tests com
 reading with these, so each format is checked against an independent implementation.
 
 Run by developers when a fixture is added (Debian: python3-nibabel python3-vtk9
-python3-pydicom libgdcm-tools python3-openvdb):
-    /usr/bin/python3 tests/volume/make_format_fixtures.py data/formats
+python3-pydicom libgdcm-tools libopenjp2-tools python3-openvdb):
+    /usr/bin/python3 tests/volume/make_format_fixtures.py data/formats [MAKER ...]
+(MAKER: a function below, such as dicom_more_syntaxes; all of them by default).
 The tests only read the committed files; they need neither package.
 """
 import json
@@ -338,6 +339,41 @@ def dicom():
     SIZE = size
 
 
+def dicom_more_syntaxes():
+    """The committed dicom_ct series in two more transfer syntaxes, written from pydicom's
+    reading of it: lossless JPEG 2000 (each slice's stored values encoded by OpenJPEG's
+    opj_compress, 2 resolution levels for the 6 x 4 image; gdcmconv --j2k crashes on it) and
+    deflated explicit VR little endian (pydicom). Their expected values are dicom_ct's."""
+    import subprocess
+    import tempfile
+    import pydicom
+    from pydicom.encaps import encapsulate
+    from pydicom.uid import DeflatedExplicitVRLittleEndian, JPEG2000Lossless
+
+    source = os.path.join(out, "dicom_ct")
+    for name in ("dicom_ct_j2k", "dicom_ct_deflated"):
+        os.makedirs(os.path.join(out, name), exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        for f in sorted(os.listdir(source)):
+            ds = pydicom.dcmread(os.path.join(source, f))
+            ds.file_meta.TransferSyntaxUID = DeflatedExplicitVRLittleEndian
+            ds.save_as(os.path.join(out, "dicom_ct_deflated", f), write_like_original=False)
+            ds = pydicom.dcmread(os.path.join(source, f))
+            raw, j2k = os.path.join(tmp, f + ".rawl"), os.path.join(tmp, f + ".j2k")
+            with open(raw, "wb") as r:
+                r.write(ds.pixel_array.astype("<i2").tobytes())
+            subprocess.run(["opj_compress", "-i", raw, "-o", j2k, "-F", "%d,%d,1,16,s" % (ds.Columns, ds.Rows), "-n", "2"],
+                           check=True, stdout=subprocess.DEVNULL)
+            with open(j2k, "rb") as c:
+                ds.PixelData = encapsulate([c.read()])
+            ds["PixelData"].is_undefined_length = True
+            ds["PixelData"].VR = "OB"
+            ds.file_meta.TransferSyntaxUID = JPEG2000Lossless
+            ds.save_as(os.path.join(out, "dicom_ct_j2k", f), write_like_original=False)
+    for name in ("dicom_ct_j2k", "dicom_ct_deflated"):
+        expected[name] = expected["dicom_ct"]
+
+
 def openvdb():
     """A float grid on an oblique, sheared lattice (every voxel of SIZE stored, the background -1
     elsewhere) and OpenVDB's own level set of a sphere; pyopenvdb reads back the map and the
@@ -377,12 +413,17 @@ expected_polydata = {}
 expected_vdb = {}
 
 if __name__ == "__main__":
-    nifti()
-    metaimage()
-    vtk_xml()
-    vtk_polydata()
-    dicom()
-    openvdb()
+    # Fixtures by name after the folder (all of them by default); those not named keep their
+    # committed files and expected values.
+    makers = {f.__name__: f for f in (nifti, metaimage, vtk_xml, vtk_polydata, dicom, dicom_more_syntaxes, openvdb)}
+    chosen = sys.argv[2:] or list(makers)
+    if sys.argv[2:]:
+        for name, table in (("expected.json", expected), ("expected_vectors.json", expected_vectors),
+                            ("expected_polydata.json", expected_polydata), ("expected_vdb.json", expected_vdb)):
+            with open(os.path.join(out, name)) as f:
+                table.update(json.load(f))
+    for name in chosen:
+        makers[name]()
     for name, table in (("expected_vectors.json", expected_vectors), ("expected_polydata.json", expected_polydata),
                         ("expected_vdb.json", expected_vdb)):
         with open(os.path.join(out, name), "w") as f:

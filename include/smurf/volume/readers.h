@@ -95,6 +95,14 @@ std::shared_ptr<SampledScalVolData> readVtiScalars(const std::filesystem::path& 
 /// third axis follows the positions). Multi-frame files are a FileError (not supported yet). World
 /// coordinates are DICOM's patient frame (LPS, millimetres). Without GDCM at build time
 /// (dicomSupported() false) a FileError says how to get it.
+///
+/// Each file's structure is checked before GDCM reads it (every element inside the file and
+/// of a DICOM VR; a deflated data set inflated first; an RLE, JPEG, JPEG-LS or JPEG 2000
+/// stream's header against Rows, Columns, SamplesPerPixel and BitsAllocated). GDCM then
+/// decodes the series in a child process (fork), so that an assertion inside GDCM, a crash
+/// or a decoder busy for more than 60 s on one slice is a FileError naming the file and what
+/// GDCM last said, not the end of the caller's process. GDCM's messages do not reach the
+/// caller's standard error.
 std::shared_ptr<SampledScalVolData> readDicomSeries(const std::filesystem::path& directory);
 /// True when smurf was built with GDCM (readDicomSeries works).
 bool dicomSupported();
