@@ -98,9 +98,10 @@ import pathlib, re, struct, sys
 formats, shared, corpus = map(pathlib.Path, sys.argv[1:])
 cut = 3000
 for series in sorted(formats.glob("dicom_*")):
-    a, b = sorted(series.iterdir())[:2]
-    one = a.read_bytes()
-    (corpus / series.name).write_bytes(bytes([12]) + struct.pack("<H", len(one)) + one + b.read_bytes())
+    files = sorted(series.iterdir())[:2]  # a multi-frame image is one file (the second left empty)
+    one = files[0].read_bytes()
+    two = files[1].read_bytes() if len(files) > 1 else b""
+    (corpus / series.name).write_bytes(bytes([12]) + struct.pack("<H", len(one)) + one + two)
 def split(tag, first, second):  # formats 8 and 9: the second byte says where the first file ends
     rest = first + second
     for k in range(1, 256):

@@ -27,6 +27,7 @@
 #include <gdcmGlobal.h>
 #include <gdcmImageReader.h>
 #include <gdcmReader.h>
+#include <gdcmSequenceOfItems.h>
 #include <gdcmPixelFormat.h>
 #include <gdcmTrace.h>
 #endif
@@ -55,13 +56,14 @@ std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
 namespace {
 
 // One slice file: its geometry, its voxels as float and where they came from.
+// One slice of the volume: a single-frame file, or a frame of a multi-frame one.
 struct Slice {
   fs::path file;
+  unsigned frame = 0, frames = 1;  // which of the file's frames (from 0), of how many
   std::string series;
   Vec3 position{0.0}, row{0.0}, column{0.0};  // ImagePositionPatient, the orientation's X and Y
   double spacing[2] = {0, 0};                 // between columns (x), between rows (y)
   unsigned size[2] = {0, 0};                  // columns, rows
-  unsigned frames = 1;
   std::vector<float> values;
 };
 
@@ -510,20 +512,100 @@ bool isCheckedDicomFile(const fs::path& file) {
   return true;
 }
 
-// What GDCM made of one slice file, as the child process that decoded it sends it back: this
-// header, then the SeriesInstanceUID's bytes, then the decoded pixels' bytes.
+// What GDCM made of one file, as the child process that decoded it sends it back: this
+// header, a FrameGeometry per frame, the SeriesInstanceUID's bytes, the decoded pixels' bytes.
 struct DecodedHeader {
-  unsigned dimensions = 0, size[3] = {0, 0, 0};
-  double origin[3] = {0, 0, 0}, cosines[6] = {0, 0, 0, 0, 0, 0}, spacing[2] = {0, 0};
+  unsigned size[2] = {0, 0};  // columns, rows
+  std::uint64_t frames = 0;
   unsigned samplesPerPixel = 0, pixelRepresentation = 0, bitsAllocated = 0;
   int scalarType = 0;  // gdcm::PixelFormat::ScalarType
-  double slope = 1, intercept = 0;
   std::uint64_t seriesBytes = 0, pixelBytes = 0;
 };
+// One frame's place and rescale: GDCM's for a single-frame file; for a multi-frame one, its
+// functional groups' (PS3.3 C.7.6.16: the per-frame group's macro, else the shared one's).
+struct FrameGeometry {
+  double position[3] = {0, 0, 0}, cosines[6] = {0, 0, 0, 0, 0, 0};
+  double spacing[2] = {0, 0};  // between columns (x), between rows (y)
+  double slope = 1, intercept = 0;
+};
 
-// GDCM's reading and decoding of one slice file (in the child process: its assertions end
-// only the child), sent to the parent: a DecodedHeader, the series UID, the pixels (which
-// GDCM decodes straight into the message).
+// The items of sequence `tag` in `ds` (none when it is missing or not a sequence).
+class Items {
+ public:
+  Items(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
+    if (ds.FindDataElement(tag)) sq_ = ds.GetDataElement(tag).GetValueAsSQ();
+  }
+  std::size_t size() const { return sq_ ? sq_->GetNumberOfItems() : 0; }
+  const gdcm::DataSet& operator[](std::size_t i) const { return sq_->GetItem(i + 1).GetNestedDataSet(); }
+
+ private:
+  gdcm::SmartPointer<gdcm::SequenceOfItems> sq_;  // keeps a sequence GDCM made from the bytes alive
+};
+
+// The `count` numbers of the DS element `tag` of a functional group macro (`sequence`'s first
+// item) for one frame: from its per-frame group, else from the shared group; empty when neither
+// has it.
+std::vector<double> groupNumbers(const fs::path& file, const char* field, const gdcm::DataSet* perFrame,
+                                 const gdcm::DataSet* shared, gdcm::Tag sequence, gdcm::Tag tag, std::size_t count) {
+  for (const gdcm::DataSet* group : {perFrame, shared}) {
+    if (!group) continue;
+    const Items macro(*group, sequence);
+    if (macro.size() == 0 || !macro[0].FindDataElement(tag)) continue;
+    const gdcm::ByteValue* value = macro[0].GetDataElement(tag).GetByteValue();
+    const std::string text = value ? std::string(value->GetPointer(), value->GetLength()) : std::string();
+    std::vector<double> numbers;
+    for (std::size_t at = 0; at <= text.size();) {
+      const std::size_t end = std::min(text.find('\\', at), text.size());
+      std::string item = text.substr(at, end - at);
+      while (!item.empty() && (item.back() == ' ' || item.back() == '\0')) item.pop_back();
+      while (!item.empty() && item.front() == ' ') item.erase(0, 1);
+      numbers.push_back(parseNumber(file, field, item));
+      at = end + 1;
+    }
+    if (numbers.size() != count) {
+      fail(file, field, std::to_string(numbers.size()) + " values where " + std::to_string(count) + " belong");
+    }
+    return numbers;
+  }
+  return {};
+}
+
+// The frames of a multi-frame image from its functional groups: each frame's position, and
+// the orientation, pixel spacing and rescale, per frame or shared.
+void functionalGroups(const fs::path& file, const gdcm::DataSet& data, std::vector<FrameGeometry>& frames) {
+  const Items shared(data, gdcm::Tag(0x5200, 0x9229)), perFrame(data, gdcm::Tag(0x5200, 0x9230));
+  if (perFrame.size() != frames.size()) {
+    fail(file, "PerFrameFunctionalGroupsSequence", std::to_string(perFrame.size()) + " items for " +
+                                                       std::to_string(frames.size()) +
+                                                       " frames (a multi-frame image is read by its frames' own positions)");
+  }
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const std::string frame = " of frame " + std::to_string(k + 1);
+    auto numbers = [&](const std::string& field, unsigned seqElem, unsigned group, unsigned elem, std::size_t count) {
+      const std::string named = field + frame;
+      return groupNumbers(file, named.c_str(), &perFrame[k], shared.size() ? &shared[0] : nullptr,
+                          gdcm::Tag(group, seqElem), gdcm::Tag(group, elem), count);
+    };
+    const auto position = numbers("ImagePositionPatient", 0x9113, 0x0020, 0x0032, 3);
+    const auto orientation = numbers("ImageOrientationPatient", 0x9116, 0x0020, 0x0037, 6);
+    const auto spacing = numbers("PixelSpacing", 0x9110, 0x0028, 0x0030, 2);
+    const auto slope = numbers("RescaleSlope", 0x9145, 0x0028, 0x1053, 1);
+    const auto intercept = numbers("RescaleIntercept", 0x9145, 0x0028, 0x1052, 1);
+    if (position.empty()) fail(file, "PlanePositionSequence", "frame " + std::to_string(k + 1) + " has no ImagePositionPatient");
+    if (orientation.empty()) fail(file, "PlaneOrientationSequence", "frame " + std::to_string(k + 1) + " has no ImageOrientationPatient");
+    if (spacing.empty()) fail(file, "PixelMeasuresSequence", "frame " + std::to_string(k + 1) + " has no PixelSpacing");
+    FrameGeometry& g = frames[k];
+    std::copy(position.begin(), position.end(), g.position);
+    std::copy(orientation.begin(), orientation.end(), g.cosines);
+    g.spacing[0] = spacing[1], g.spacing[1] = spacing[0];  // PixelSpacing is (between rows, between columns)
+    if (!slope.empty()) g.slope = slope[0];
+    if (!intercept.empty()) g.intercept = intercept[0];
+  }
+}
+
+// GDCM's reading and decoding of one file (in the child process: its assertions end only the
+// child), sent to the parent: a DecodedHeader, the frames' geometry, the series UID, the
+// pixels (which GDCM decodes straight into the message).
 void decodeWithGdcm(const fs::path& file, ChildChannel& parent) {
   gdcm::ImageReader reader;
   reader.SetFileName(file.c_str());
@@ -549,24 +631,32 @@ void decodeWithGdcm(const fs::path& file, ChildChannel& parent) {
   seriesUid.SetFromDataSet(data);
   const std::string series = seriesUid.GetValue();
   DecodedHeader h;
-  h.dimensions = image.GetNumberOfDimensions();
-  for (unsigned k = 0; k < std::min(h.dimensions, 3u); ++k) h.size[k] = image.GetDimensions()[k];
-  std::copy_n(image.GetOrigin(), 3, h.origin);
-  std::copy_n(image.GetDirectionCosines(), 6, h.cosines);
-  std::copy_n(image.GetSpacing(), 2, h.spacing);
+  h.size[0] = image.GetDimensions()[0], h.size[1] = image.GetDimensions()[1];
+  h.frames = image.GetNumberOfDimensions() > 2 ? image.GetDimensions()[2] : 1;
+  std::vector<FrameGeometry> frames(h.frames);
+  if (h.frames == 1) {
+    FrameGeometry& g = frames[0];
+    std::copy_n(image.GetOrigin(), 3, g.position);
+    std::copy_n(image.GetDirectionCosines(), 6, g.cosines);
+    std::copy_n(image.GetSpacing(), 2, g.spacing);
+    g.slope = image.GetSlope();
+    g.intercept = image.GetIntercept();
+  } else {
+    functionalGroups(file, data, frames);
+  }
   const gdcm::PixelFormat& pf = image.GetPixelFormat();
   h.samplesPerPixel = pf.GetSamplesPerPixel();
   h.pixelRepresentation = pf.GetPixelRepresentation();
   h.bitsAllocated = pf.GetBitsAllocated();
   h.scalarType = int(pf.GetScalarType());
-  h.slope = image.GetSlope();
-  h.intercept = image.GetIntercept();
   h.seriesBytes = series.size();
   h.pixelBytes = image.GetBufferLength();
-  parent.send(sizeof h + series.size() + h.pixelBytes, [&](char* message) {
+  const std::size_t table = frames.size() * sizeof(FrameGeometry);
+  parent.send(sizeof h + table + series.size() + h.pixelBytes, [&](char* message) {
     std::memcpy(message, &h, sizeof h);
-    std::memcpy(message + sizeof h, series.data(), series.size());
-    if (!image.GetBuffer(message + sizeof h + series.size())) fail(file, "PixelData", "cannot be decoded");
+    std::memcpy(message + sizeof h, frames.data(), table);
+    std::memcpy(message + sizeof h + table, series.data(), series.size());
+    if (!image.GetBuffer(message + sizeof h + table + series.size())) fail(file, "PixelData", "cannot be decoded");
   });
 }
 
@@ -589,44 +679,57 @@ VoxelType typeOf(const fs::path& file, const DecodedHeader& h) {
   fail(file, "BitsAllocated", std::to_string(h.bitsAllocated) + " is not 8, 16 or 32");
 }
 
-// The slice that GDCM's `message` (decodeWithGdcm) describes, checked: its geometry, its pixel
-// format, its voxels as float after the rescale.
-Slice sliceOf(const fs::path& file, std::string_view message) {
+// The slices (frames) that GDCM's `message` (decodeWithGdcm) describes, checked: their
+// geometry, the pixel format, the voxels as float after the rescale.
+std::vector<Slice> slicesOf(const fs::path& file, std::string_view message) {
   DecodedHeader h;
   if (message.size() < sizeof h) throw Error("DICOM: a short message from the decoding process");
   std::memcpy(&h, message.data(), sizeof h);
-  if (message.size() != sizeof h + h.seriesBytes + h.pixelBytes) throw Error("DICOM: a message of the wrong size from the decoding process");
-  Slice s;
-  s.file = file;
-  s.series.assign(message.data() + sizeof h, std::size_t(h.seriesBytes));
-  s.size[0] = h.size[0], s.size[1] = h.size[1];
-  s.frames = h.dimensions > 2 ? h.size[2] : 1;
-  s.position = Vec3(h.origin[0], h.origin[1], h.origin[2]);
-  s.row = Vec3(h.cosines[0], h.cosines[1], h.cosines[2]);
-  s.column = Vec3(h.cosines[3], h.cosines[4], h.cosines[5]);
-  s.spacing[0] = h.spacing[0], s.spacing[1] = h.spacing[1];
-  if (!isFinite(s.position) || !isFinite(s.row) || !isFinite(s.column) || !(std::fabs(glm::length(s.row) - 1.0) < 1e-3) ||
-      !(std::fabs(glm::length(s.column) - 1.0) < 1e-3) || !(std::fabs(glm::dot(s.row, s.column)) < 1e-3)) {
-    fail(file, "ImageOrientationPatient/ImagePositionPatient", "missing or not two orthonormal directions and a position");
+  if (h.frames == 0 || h.frames > message.size() / sizeof(FrameGeometry) ||
+      message.size() != sizeof h + h.frames * sizeof(FrameGeometry) + h.seriesBytes + h.pixelBytes) {
+    throw Error("DICOM: a message of the wrong size from the decoding process");
   }
-  for (double sp : s.spacing) {
-    if (!(sp > 0.0) || !std::isfinite(sp)) fail(file, "PixelSpacing", "missing or not positive");
-  }
+  std::vector<FrameGeometry> frames(h.frames);
+  std::memcpy(frames.data(), message.data() + sizeof h, frames.size() * sizeof(FrameGeometry));
+  const char* series = message.data() + sizeof h + frames.size() * sizeof(FrameGeometry);
   const VoxelType type = typeOf(file, h);
-  const std::size_t count = std::size_t(s.size[0]) * s.size[1] * s.frames;
-  if (h.pixelBytes != count * voxelBytes(type)) {
-    fail(file, "PixelData", std::to_string(h.pixelBytes) + " bytes decoded; the image needs " + std::to_string(count * voxelBytes(type)));
+  const std::size_t count = std::size_t(h.size[0]) * h.size[1];
+  if (h.pixelBytes != count * frames.size() * voxelBytes(type)) {
+    fail(file, "PixelData", std::to_string(h.pixelBytes) + " bytes decoded; the image needs " +
+                                std::to_string(count * frames.size() * voxelBytes(type)));
   }
   // GDCM hands the pixels over in the machine's byte order, whatever the transfer syntax.
-  const auto* pixels = reinterpret_cast<const unsigned char*>(message.data() + sizeof h + h.seriesBytes);
-  s.values = convert(pixels, count, type, std::endian::native == std::endian::little ? Endian::Little : Endian::Big);
-  if (!std::isfinite(h.slope) || !std::isfinite(h.intercept) || h.slope == 0.0) {
-    fail(file, "RescaleSlope/RescaleIntercept", printNumber(h.slope) + " / " + printNumber(h.intercept));
+  const auto* pixels = reinterpret_cast<const unsigned char*>(series + h.seriesBytes);
+  std::vector<Slice> slices(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const FrameGeometry& g = frames[k];
+    Slice& s = slices[k];
+    s.file = file;
+    s.frame = unsigned(k), s.frames = unsigned(frames.size());
+    s.series.assign(series, std::size_t(h.seriesBytes));
+    s.size[0] = h.size[0], s.size[1] = h.size[1];
+    s.position = Vec3(g.position[0], g.position[1], g.position[2]);
+    s.row = Vec3(g.cosines[0], g.cosines[1], g.cosines[2]);
+    s.column = Vec3(g.cosines[3], g.cosines[4], g.cosines[5]);
+    s.spacing[0] = g.spacing[0], s.spacing[1] = g.spacing[1];
+    const std::string frame = frames.size() > 1 ? " of frame " + std::to_string(k + 1) : "";
+    if (!isFinite(s.position) || !isFinite(s.row) || !isFinite(s.column) || !(std::fabs(glm::length(s.row) - 1.0) < 1e-3) ||
+        !(std::fabs(glm::length(s.column) - 1.0) < 1e-3) || !(std::fabs(glm::dot(s.row, s.column)) < 1e-3)) {
+      fail(file, "ImageOrientationPatient/ImagePositionPatient" + frame, "missing or not two orthonormal directions and a position");
+    }
+    for (double sp : s.spacing) {
+      if (!(sp > 0.0) || !std::isfinite(sp)) fail(file, "PixelSpacing" + frame, "missing or not positive");
+    }
+    if (!std::isfinite(g.slope) || !std::isfinite(g.intercept) || g.slope == 0.0) {
+      fail(file, "RescaleSlope/RescaleIntercept" + frame, printNumber(g.slope) + " / " + printNumber(g.intercept));
+    }
+    s.values = convert(pixels + k * count * voxelBytes(type), count, type,
+                       std::endian::native == std::endian::little ? Endian::Little : Endian::Big);
+    if (g.slope != 1.0 || g.intercept != 0.0) {
+      for (float& v : s.values) v = float(g.slope * double(v) + g.intercept);
+    }
   }
-  if (h.slope != 1.0 || h.intercept != 0.0) {
-    for (float& v : s.values) v = float(h.slope * double(v) + h.intercept);
-  }
-  return s;
+  return slices;
 }
 
 // GDCM may still abort (an assertion) or loop on a file that passed StructureCheck, so it
@@ -638,21 +741,27 @@ constexpr std::chrono::seconds kSliceTimeLimit{60};
 std::vector<Slice> decodeSlices(const std::vector<fs::path>& files) {
   std::vector<Slice> slices;
   slices.reserve(files.size());
+  std::size_t decoded = 0;  // files
   runInChild(
       [&](ChildChannel& channel) {
         gdcm::Trace::SetWarning(false);  // what matters is a FileError
         for (const auto& f : files) decodeWithGdcm(f, channel);
       },
-      [&](std::string_view message) { slices.push_back(sliceOf(files[slices.size()], message)); },
+      [&](std::string_view message) {
+        for (Slice& s : slicesOf(files[decoded], message)) slices.push_back(std::move(s));
+        ++decoded;
+      },
       [&](const std::string& how) {
-        if (slices.size() < files.size()) fail(files[slices.size()], "PixelData", "GDCM's decoding " + how);
-        fail(files.back().parent_path(), "", "GDCM's decoding " + how);
+        if (decoded < files.size()) fail(files[decoded], "", "GDCM's reading and decoding " + how);
+        fail(files.back().parent_path(), "", "GDCM's reading and decoding " + how);
       },
       kSliceTimeLimit);
   return slices;
 }
 
-std::string name(const Slice& s) { return "'" + s.file.filename().string() + "'"; }
+std::string name(const Slice& s) {
+  return "'" + s.file.filename().string() + "'" + (s.frames > 1 ? " frame " + std::to_string(s.frame + 1) : "");
+}
 
 }  // namespace
 
@@ -693,11 +802,6 @@ std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
     if (std::fabs(s.spacing[0] - first.spacing[0]) > 1e-6 * first.spacing[0] ||
         std::fabs(s.spacing[1] - first.spacing[1]) > 1e-6 * first.spacing[1]) {
       fail(directory, "PixelSpacing", name(s) + " differs from " + name(first));
-    }
-  }
-  for (const auto& s : slices) {
-    if (s.frames != 1) {
-      fail(directory, "NumberOfFrames", name(s) + " has " + std::to_string(s.frames) + " frames; multi-frame files are not supported");
     }
   }
   if (slices.size() < 2) fail(directory, "", "one slice is not a volume (smurf needs at least 2)");

@@ -6,8 +6,9 @@
 // the readers take paths). Two-file formats split the rest where the second byte says: PLOT3D
 // into the grid and the Q file, a detached NRRD into the .nhdr header and its data file
 // (input.raw), a raw volume into its layout (readRaw's "SXxSYxSZ:TYPE..." text) and its data.
-// A DICOM series (format 12) is two slice files in a folder: the second and third bytes give the
-// first file's length (little-endian), the rest is the second file. Format 13 is an OpenVDB grid
+// A DICOM series (format 12) is two files in a folder (slices, or multi-frame images): the
+// second and third bytes give the first file's length (little-endian), the rest is the second
+// file. Format 13 is an OpenVDB grid
 // (when the target is built with OpenVDB), read sparse: its block ranges and a few values too.
 //
 //   bash scripts/fuzz.sh [seconds] volume

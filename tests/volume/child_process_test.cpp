@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,7 +37,15 @@ std::string endOf(const std::function<void(ChildChannel&)>& work, std::chrono::m
   return "(finished)";
 }
 
+// The process's open file descriptors: runInChild closes each of its own, however it ends.
+std::size_t openDescriptors() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
 TEST(RunInChild, MessagesArriveWholeAndInOrder) {
+  const std::size_t descriptors = openDescriptors();
   std::vector<std::string> got;
   const std::string big(5'000'000, 'x');  // more than a pipe holds: sent while the parent reads
   runInChild(
@@ -52,6 +61,7 @@ TEST(RunInChild, MessagesArriveWholeAndInOrder) {
   EXPECT_EQ(got[1], "");
   EXPECT_EQ(got[2], big);
   EXPECT_EQ(got[3], std::string("a\0b", 3));
+  EXPECT_EQ(openDescriptors(), descriptors);
 }
 
 TEST(RunInChild, TheChildsExceptionsComeBackAsTheSameKind) {
@@ -111,6 +121,7 @@ TEST(RunInChild, AChildThatSendsNothingIsStopped) {
 }
 
 TEST(RunInChild, AnErrorInTheParentStopsTheChild) {
+  const std::size_t descriptors = openDescriptors();
   const auto start = std::chrono::steady_clock::now();
   EXPECT_THROW(runInChild(
                    [](ChildChannel& c) {
@@ -121,6 +132,9 @@ TEST(RunInChild, AnErrorInTheParentStopsTheChild) {
                    60s),
                FileError);
   EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);  // not the 60 s of the time limit
+  EXPECT_EQ(openDescriptors(), descriptors);
+  EXPECT_EQ(endOf([](ChildChannel&) { std::abort(); }).substr(0, 22), "was stopped by signal ");
+  EXPECT_EQ(openDescriptors(), descriptors);
 }
 
 }  // namespace

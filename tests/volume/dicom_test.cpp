@@ -58,6 +58,46 @@ TEST_F(Dicom, CompressedSeriesDecodeToTheUncompressedOne) {
   }
 }
 
+// An Enhanced CT image holds the series as frames (data/formats/dicom_enhanced, read against
+// pydicom by FormatFixtures: frames sorted by their positions, per-frame rescale in
+// dicom_enhanced_rescale); its broken forms name the file, the frame and the sequence.
+TEST_F(Dicom, MultiFrameImagesAreReadByTheirFramesPositions) {
+  if (!dicomSupported()) GTEST_SKIP() << "built without GDCM";
+  const auto plain = readVolume(testing::formatFixtures() / "dicom_ct");
+  const auto frames = readVolume(testing::formatFixtures() / "dicom_enhanced");
+  EXPECT_EQ(frames->grid().size, plain->grid().size);
+  EXPECT_EQ(frames->samples(), plain->samples());
+  // The frames in file order lie at slices 3, 0, 4, 1, 2 of the series. `at`: the n-th
+  // occurrence of `element` (0: the first).
+  auto patch = [&](const std::string& name, const std::string& element, int n, std::size_t at, const std::string& bytes) {
+    const fs::path folder = series(name, "dicom_enhanced");
+    rewrite(folder / "ENHANCED", [&](std::string& b) {
+      std::size_t found = b.find(element);
+      for (int k = 0; k < n && found != std::string::npos; ++k) found = b.find(element, found + 1);
+      ASSERT_NE(found, std::string::npos) << name;
+      b.replace(found + at, bytes.size(), bytes);
+    });
+    return testing::fileErrorOf([&] { readVolume(folder); });
+  };
+  const std::string position("\x20\x00\x32\x00" "DS", 6);  // ImagePositionPatient, in each frame's group
+  // Frame 3's position tag made (0020,0033).
+  const std::string missing = patch("no-position", position, 2, 2, "\x33");
+  EXPECT_NE(missing.find("ENHANCED': PlanePositionSequence: frame 3 has no ImagePositionPatient"), std::string::npos) << missing;
+  // Frame 4 (slice 1) given frame 2's position (slice 0), padded to its length.
+  std::string repeated = "-30.0\\12.5\\100.0";
+  repeated.resize(58, ' ');
+  const std::string twice = patch("repeated", position, 3, 8, repeated);
+  EXPECT_NE(twice.find("lie at the same position"), std::string::npos) << twice;
+  EXPECT_NE(twice.find("'ENHANCED' frame 2"), std::string::npos) << twice;
+  EXPECT_NE(twice.find("'ENHANCED' frame 4"), std::string::npos) << twice;
+  // NumberOfFrames 5 made 4: the per-frame groups no longer match.
+  const std::string count = patch("frames", std::string("\x28\x00\x08\x00" "IS", 6), 0, 8, "4");
+  EXPECT_NE(count.find("ENHANCED': PerFrameFunctionalGroupsSequence: 5 items for 4 frames"), std::string::npos) << count;
+  // A position that is not three numbers.
+  const std::string two = patch("two-numbers", position, 0, 8, "1\\2" + std::string(55, ' '));
+  EXPECT_NE(two.find("ENHANCED': ImagePositionPatient of frame 1: 2 values where 3 belong"), std::string::npos) << two;
+}
+
 TEST_F(Dicom, BrokenSeriesAreErrorsNamingTheFiles) {
   if (!dicomSupported()) {
     EXPECT_NE(testing::fileErrorOf([&] { readVolume(series("x")); }).find("built without GDCM"), std::string::npos);

@@ -374,6 +374,87 @@ def dicom_more_syntaxes():
         expected[name] = expected["dicom_ct"]
 
 
+def dicom_enhanced():
+    """The dicom_ct series as one Enhanced CT image (multi-frame, PS3.3 C.7.6.16 functional
+    groups), written with pydicom from its reading of dicom_ct: the orientation, pixel spacing and
+    rescale in the shared groups, each frame's ImagePositionPatient in its own per-frame group;
+    the frames stored in dicom_ct's file order (not by position), so the reader must sort them.
+    Its expected values are dicom_ct's. Also a copy whose rescale is per frame (slope 2,
+    intercept -1024 + 10 k for frame k), for which the expected values follow."""
+    import pydicom
+    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.sequence import Sequence
+    from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+
+    source = os.path.join(out, "dicom_ct")
+    slices = [pydicom.dcmread(os.path.join(source, f)) for f in sorted(os.listdir(source))]
+    first = slices[0]
+    for name, per_frame_rescale in (("dicom_enhanced", False), ("dicom_enhanced_rescale", True)):
+        meta = FileMetaDataset()
+        meta.MediaStorageSOPClassUID = "1.2.840.10008.5.1.4.1.1.2.1"  # Enhanced CT Image Storage
+        meta.MediaStorageSOPInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
+        meta.TransferSyntaxUID = ExplicitVRLittleEndian
+        ds = Dataset()
+        ds.file_meta = meta
+        ds.SOPClassUID = meta.MediaStorageSOPClassUID
+        ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
+        ds.Modality = "CT"
+        ds.PatientName = "Phantom^Fixture"
+        ds.StudyInstanceUID = first.StudyInstanceUID
+        ds.SeriesInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
+        ds.InstanceNumber = 1
+        ds.ImageType = ["ORIGINAL", "PRIMARY", "AXIAL", "NONE"]
+        ds.NumberOfFrames = len(slices)
+        ds.Rows, ds.Columns = first.Rows, first.Columns
+        ds.SamplesPerPixel = 1
+        ds.PhotometricInterpretation = "MONOCHROME2"
+        ds.BitsAllocated, ds.BitsStored, ds.HighBit, ds.PixelRepresentation = 16, 16, 15, 1
+        shared = Dataset()
+        measures = Dataset()
+        measures.PixelSpacing = first.PixelSpacing
+        measures.SliceThickness = first.SliceThickness
+        shared.PixelMeasuresSequence = Sequence([measures])
+        orientation = Dataset()
+        orientation.ImageOrientationPatient = first.ImageOrientationPatient
+        shared.PlaneOrientationSequence = Sequence([orientation])
+        if not per_frame_rescale:
+            rescale = Dataset()
+            rescale.RescaleSlope, rescale.RescaleIntercept, rescale.RescaleType = 2, -1024, "HU"
+            shared.PixelValueTransformationSequence = Sequence([rescale])
+        ds.SharedFunctionalGroupsSequence = Sequence([shared])
+        frames = []
+        for k, sl in enumerate(slices):
+            group = Dataset()
+            position = Dataset()
+            position.ImagePositionPatient = sl.ImagePositionPatient
+            group.PlanePositionSequence = Sequence([position])
+            content = Dataset()
+            content.InStackPositionNumber = k + 1
+            group.FrameContentSequence = Sequence([content])
+            if per_frame_rescale:
+                rescale = Dataset()
+                rescale.RescaleSlope, rescale.RescaleIntercept, rescale.RescaleType = 2, -1024 + 10 * k, "HU"
+                group.PixelValueTransformationSequence = Sequence([rescale])
+            frames.append(group)
+        ds.PerFrameFunctionalGroupsSequence = Sequence(frames)
+        ds.PixelData = b"".join(sl.pixel_array.astype("<i2").tobytes() for sl in slices)
+        ds.is_little_endian, ds.is_implicit_VR = True, False
+        os.makedirs(os.path.join(out, name), exist_ok=True)
+        ds.save_as(os.path.join(out, name, "ENHANCED"), write_like_original=False)
+    expected["dicom_enhanced"] = expected["dicom_ct"]
+    # Per-frame intercepts: frame k (file order) is dicom_ct's slice file k; its values shift by 10 k.
+    normal = np.cross(np.array(first.ImageOrientationPatient[:3], float), np.array(first.ImageOrientationPatient[3:], float))
+    along = [float(np.dot(np.array(sl.ImagePositionPatient, float), normal)) for sl in slices]
+    order = np.argsort(along)  # the grid's slice index -> the frame
+    e = dict(expected["dicom_ct"])
+    cols, rows = first.Columns, first.Rows
+    values = np.array(e["values_x_fastest"]).reshape(len(slices), rows, cols)
+    for z, k in enumerate(order):
+        values[z] += 10 * k
+    e["values_x_fastest"] = [float(v) for v in values.ravel()]
+    expected["dicom_enhanced_rescale"] = e
+
+
 def openvdb():
     """A float grid on an oblique, sheared lattice (every voxel of SIZE stored, the background -1
     elsewhere) and OpenVDB's own level set of a sphere; pyopenvdb reads back the map and the
@@ -415,7 +496,7 @@ expected_vdb = {}
 if __name__ == "__main__":
     # Fixtures by name after the folder (all of them by default); those not named keep their
     # committed files and expected values.
-    makers = {f.__name__: f for f in (nifti, metaimage, vtk_xml, vtk_polydata, dicom, dicom_more_syntaxes, openvdb)}
+    makers = {f.__name__: f for f in (nifti, metaimage, vtk_xml, vtk_polydata, dicom, dicom_more_syntaxes, dicom_enhanced, openvdb)}
     chosen = sys.argv[2:] or list(makers)
     if sys.argv[2:]:
         for name, table in (("expected.json", expected), ("expected_vectors.json", expected_vectors),

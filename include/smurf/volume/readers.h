@@ -92,7 +92,11 @@ std::shared_ptr<SampledScalVolData> readVtiScalars(const std::filesystem::path& 
 /// RescaleSlope * stored + RescaleIntercept. The slice step comes from the positions
 /// (SliceThickness is not trusted) and must be even: a missing or repeated slice is a
 /// FileError naming the two files around the gap. A tilted gantry's shear is kept (the grid's
-/// third axis follows the positions). Multi-frame files are a FileError (not supported yet). World
+/// third axis follows the positions). A multi-frame image (Enhanced CT or MR, PS3.3 C.7.6.16)
+/// gives one slice per frame, placed by its functional groups (each frame's
+/// PlanePositionSequence, the orientation, pixel spacing and rescale per frame or shared); its
+/// frames are sorted and checked like files (a FileError names the file and frame), and a
+/// folder may hold several such files of one series. World
 /// coordinates are DICOM's patient frame (LPS, millimetres). Without GDCM at build time
 /// (dicomSupported() false) a FileError says how to get it.
 ///
