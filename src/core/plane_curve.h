@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <tuple>
 
 #include "smurf/core/vec.h"
 
@@ -81,7 +82,9 @@ std::optional<typename Curve::State> traceCurve(const Curve& curve, typename Cur
 
 /// The plane curve of a level set g(x) = 0 (g < 0 inside, grad g outward), for traceCurve.
 /// Field provides `double value(const Vec3&)`, `Vec3 gradient(const Vec3&)` and
-/// `bool inDomain(const Vec3&)`; `scale` is the surface's size (for the Newton tolerance).
+/// `bool inDomain(const Vec3&)`, and may provide `std::pair<double, Vec3>
+/// valueAndGradient(const Vec3&)` (the same two, at the cost of one evaluation); `scale` is the
+/// surface's size (for the Newton tolerance).
 template <class Field>
 struct LevelSetCurve {
   const Field& field;
@@ -102,8 +105,14 @@ struct LevelSetCurve {
     x -= glm::dot(x - origin, m) * m;  // back into the plane
     for (int i = 0; i < 50; ++i) {
       if (!field.inDomain(x)) return std::nullopt;
-      const double f = field.value(x);
-      const Vec3 g = field.gradient(x);
+      double f;
+      Vec3 g;
+      if constexpr (requires { field.valueAndGradient(x); }) {  // one evaluation for both
+        std::tie(f, g) = field.valueAndGradient(x);
+      } else {
+        f = field.value(x);
+        g = field.gradient(x);
+      }
       const Vec3 gp = g - glm::dot(g, m) * m;  // Newton within the plane
       const double gg = glm::dot(g, gp);
       if (!(gg > 0.0)) return std::nullopt;

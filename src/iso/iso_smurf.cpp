@@ -509,7 +509,7 @@ double IsoSmurf::value(const Vec3& x) const {
 
 Vec3 IsoSmurf::gradient(const Vec3& x) const {
   VoxelCache local;
-  return volume_->evaluate(x, options_.kernel, voxelCache(options_.voxelCache, local)).gradient;
+  return volume_->evaluateGradient(x, options_.kernel, voxelCache(options_.voxelCache, local)).gradient;
 }
 
 double IsoSmurf::outward() const { return options_.orientation == IsoOrientation::Density ? -1.0 : 1.0; }
@@ -523,6 +523,11 @@ struct OutwardField {
   bool inDomain(const Vec3& x) const { return s.bounds().contains(x); }
   double value(const Vec3& x) const { return sign * (s.value(x) - s.isoValue()); }
   Vec3 gradient(const Vec3& x) const { return sign * s.gradient(x); }
+  std::pair<double, Vec3> valueAndGradient(const Vec3& x) const {
+    VoxelCache local;
+    const FieldSample f = s.volume().evaluateGradient(x, s.options().kernel, voxelCache(s.options().voxelCache, local));
+    return {sign * (f.value - s.isoValue()), sign * f.gradient};
+  }
 };
 
 // Per-point record: f's gradient and Hessian rows from the kernel at the point.

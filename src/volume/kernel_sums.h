@@ -73,6 +73,19 @@ inline void derivativeWeights(Kernel k, double t, double d[4], double dd[4]) {
   }
 }
 
+// The trilinear value at fractions t of a cell whose corners c are [k][j][i] (x fastest), in
+// double: the differences of float samples taken in float would lose up to half an ulp of
+// the float difference (6e-9 of a unit step at values near 1), and the hot path would then
+// disagree with the neighbourhood kernels' sums at that level.
+inline double trilinearValue(const double (&c)[8], const double* t) {
+  const double c00 = c[0] + t[0] * (c[1] - c[0]);
+  const double c10 = c[2] + t[0] * (c[3] - c[2]);
+  const double c01 = c[4] + t[0] * (c[5] - c[4]);
+  const double c11 = c[6] + t[0] * (c[7] - c[6]);
+  const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
+  return c0 + t[2] * (c1 - c0);
+}
+
 // A new volume identity for VoxelCache keys (unique over the process, never 0).
 std::uint64_t nextVolumeId();
 
@@ -82,6 +95,9 @@ struct IndexSample {
   double v, gx, gy, gz, hxx, hxy, hyy, hxz, hyz, hzz;
 };
 IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]);
+// The value and gradient alone (the Hessian entries zero), summed in the same order as
+// kernelSample (identical results).
+IndexSample kernelGradient(const double* n, Kernel kernel, const double (&frac)[3]);
 // The value alone, summed in the same order as kernelSample (identical results).
 double kernelValue(const double* n, Kernel kernel, const double (&frac)[3]);
 

@@ -20,6 +20,7 @@
 namespace smurf {
 
 using detail::IndexSample;
+using detail::kernelGradient;
 using detail::kernelSample;
 using detail::kernelValue;
 using detail::nextVolumeId;
@@ -184,6 +185,12 @@ double ScalVolData::value(const Vec3& world, Kernel kernel) const {
 FieldSample ScalVolData::evaluate(const Vec3& world, Kernel kernel) const {
   VoxelCache local;
   return evaluate(world, kernel, local);
+}
+
+FieldSample ScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  FieldSample f = evaluate(world, kernel, cache);
+  for (Vec3& row : f.hessian) row = Vec3(0.0);
+  return f;
 }
 
 std::shared_ptr<SampledScalVolData> ScalVolData::sampledOn(const Grid& grid, std::string name) const {
@@ -398,6 +405,22 @@ FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, Voxel
   return f;
 }
 
+FieldSample SampledScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  const Vec3 idx = indexOf(world);
+  int base[3];
+  double frac[3];
+  locateCell(grid_, idx, base, frac);
+  const IndexSample s = kernelGradient(neighbourhood(base, kernel, cache), kernel, frac);
+  bool inside[3];
+  for (int a = 0; a < 3; ++a) inside[a] = idx[a] >= 0.0 && idx[a] <= grid_.size[a] - 1;
+  if (!aligned_) return worldSample(s, inside, toIndex_);
+  const Vec3& h = grid_.spacing;
+  FieldSample f;
+  f.value = s.v;
+  f.gradient = Vec3(inside[0] ? s.gx / h.x : 0.0, inside[1] ? s.gy / h.y : 0.0, inside[2] ? s.gz / h.z : 0.0);
+  return f;
+}
+
 double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
   int base[3];
   double frac[3];
@@ -405,13 +428,8 @@ double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& c
   if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no cache
     const std::size_t sy = grid_.size[0], sz = std::size_t(grid_.size[0]) * grid_.size[1];
     const float* s = samples_.data() + grid_.index(base[0], base[1], base[2]);
-    const double* t = frac;
-    const double c00 = s[0] + t[0] * (s[1] - s[0]);
-    const double c10 = s[sy] + t[0] * (s[sy + 1] - s[sy]);
-    const double c01 = s[sz] + t[0] * (s[sz + 1] - s[sz]);
-    const double c11 = s[sz + sy] + t[0] * (s[sz + sy + 1] - s[sz + sy]);
-    const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
-    return c0 + t[2] * (c1 - c0);
+    const double c[8] = {s[0], s[1], s[sy], s[sy + 1], s[sz], s[sz + 1], s[sz + sy], s[sz + sy + 1]};
+    return detail::trilinearValue(c, frac);
   }
   return kernelValue(neighbourhood(base, kernel, cache), kernel, frac);
 }
@@ -586,6 +604,36 @@ IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]
     s.hxz += d[2][kk] * ydx;
     s.hyz += d[2][kk] * ydy;
     s.hzz += dd[2][kk] * yv;
+  }
+  return s;
+}
+
+IndexSample kernelGradient(const double* n, Kernel kernel, const double (&frac)[3]) {
+  double w[3][4], d[3][4], dd[3][4];
+  for (int a = 0; a < 3; ++a) {
+    valueWeights(kernel, frac[a], w[a]);
+    derivativeWeights(kernel, frac[a], d[a], dd[a]);
+  }
+  const int r = kernelRadius(kernel);
+  const int lo = 2 - r, hi = 2 + r;
+  IndexSample s{};  // kernelSample's sums for value and gradient, in its order
+  for (int kk = lo; kk < hi; ++kk) {
+    double yv = 0, ydx = 0, ydy = 0;
+    for (int jj = lo; jj < hi; ++jj) {
+      double xv = 0, xd = 0;
+      for (int ii = lo; ii < hi; ++ii) {
+        const double c = n[16 * kk + 4 * jj + ii];
+        xv += w[0][ii] * c;
+        xd += d[0][ii] * c;
+      }
+      yv += w[1][jj] * xv;
+      ydx += w[1][jj] * xd;
+      ydy += d[1][jj] * xv;
+    }
+    s.v += w[2][kk] * yv;
+    s.gx += w[2][kk] * ydx;
+    s.gy += w[2][kk] * ydy;
+    s.gz += d[2][kk] * yv;
   }
   return s;
 }

@@ -59,6 +59,7 @@ SparseScalVolData::~SparseScalVolData() = default;
 Bounds SparseScalVolData::bounds() const { return bounds_; }
 double SparseScalVolData::value(const Vec3&, Kernel, VoxelCache&) const { return 0.0; }
 FieldSample SparseScalVolData::evaluate(const Vec3&, Kernel, VoxelCache&) const { return {}; }
+FieldSample SparseScalVolData::evaluateGradient(const Vec3&, Kernel, VoxelCache&) const { return {}; }
 const std::string& SparseScalVolData::gridName() const { return name_; }
 bool SparseScalVolData::levelSet() const { return false; }
 float SparseScalVolData::background() const { return 0.0f; }
@@ -228,13 +229,8 @@ double SparseScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& ca
   if (kernel == Kernel::Trilinear) {  // as SampledScalVolData's, term for term
     float s[8];
     cellCorners(base, s);
-    const double* t = frac;
-    const double c00 = s[0] + t[0] * (s[1] - s[0]);
-    const double c10 = s[2] + t[0] * (s[3] - s[2]);
-    const double c01 = s[4] + t[0] * (s[5] - s[4]);
-    const double c11 = s[6] + t[0] * (s[7] - s[6]);
-    const double c0 = c00 + t[1] * (c10 - c00), c1 = c01 + t[1] * (c11 - c01);
-    return c0 + t[2] * (c1 - c0);
+    const double c[8] = {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7]};
+    return detail::trilinearValue(c, frac);
   }
   return detail::kernelValue(neighbourhood(base, kernel, cache), kernel, frac);
 }
@@ -249,6 +245,18 @@ FieldSample SparseScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelC
   }
   const bool inside[3] = {true, true, true};  // no border: nothing is clamped
   return detail::worldSample(detail::kernelSample(neighbourhood(base, kernel, cache), kernel, frac), inside, toIndex_);
+}
+
+FieldSample SparseScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  int base[3];
+  double frac[3];
+  if (!locate(toIndex_ * (world - origin_), base, frac)) {
+    FieldSample far;
+    far.value = impl_->background;
+    return far;
+  }
+  const bool inside[3] = {true, true, true};
+  return detail::worldSample(detail::kernelGradient(neighbourhood(base, kernel, cache), kernel, frac), inside, toIndex_);
 }
 
 const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges(Kernel kernel) const {

@@ -242,6 +242,31 @@ TEST(VoxelCache, ReusesANeighbourhoodOnlyWhereItIsValid) {
   EXPECT_EQ(cache.hits(), 2u);
 }
 
+// evaluateGradient (what level-set stepping calls) gives evaluate()'s value and gradient bit
+// for bit, and value() agrees with evaluate()'s value for every kernel: the trilinear hot
+// path took its samples' differences in float and was 6e-9 off the kernel sums on values
+// near 1, so a step's Newton projection (the kernel's sums) and the ray's value disagreed.
+TEST(ScalVolData, ValueGradientAndEvaluateAgree) {
+  for (bool oblique : {false, true}) {
+    Grid g = testGrid();
+    if (oblique) g.direction = glm::dmat3(Vec3(0.8, 0.6, 0.0), Vec3(-0.6, 0.8, 0.0), Vec3(0.1, 0.0, 1.0));
+    auto v = sampled(g, [](const Vec3& x) { return std::sin(3.1 * x.x) * std::cos(1.3 * x.y) + 7.3 * x.z; });
+    for (Kernel k : {Kernel::Trilinear, Kernel::CatmullRom, Kernel::BSpline, Kernel::BSplineInterpolating}) {
+      SCOPED_TRACE(std::string(kernelName(k)) + (oblique ? ", oblique grid" : ""));
+      VoxelCache cache;
+      double worst = 0.0;
+      for (const Vec3& x : interiorPoints(g, 0.0, 500, 11)) {
+        const FieldSample full = v->evaluate(x, k, cache), fast = v->evaluateGradient(x, k, cache);
+        ASSERT_EQ(fast.value, full.value);
+        ASSERT_EQ(fast.gradient, full.gradient);
+        for (const Vec3& row : fast.hessian) ASSERT_EQ(row, Vec3(0.0));
+        worst = std::max(worst, std::fabs(v->value(x, k, cache) - full.value) / (1.0 + std::fabs(full.value)));
+      }
+      EXPECT_LT(worst, 1e-15);
+    }
+  }
+}
+
 TEST(ScalVolData, ValidatesItsInput) {
   Grid g;
   g.size = {4, 4, 4};

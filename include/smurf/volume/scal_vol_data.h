@@ -93,6 +93,10 @@ class ScalVolData {
   /// cache). Results are bit-identical to the uncached calls.
   virtual double value(const Vec3& world, Kernel kernel, VoxelCache& cache) const = 0;
   virtual FieldSample evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const = 0;
+  /// Value and gradient alone (the Hessian left zero), bit-identical to evaluate()'s: what
+  /// following a level set needs, at about half the arithmetic for sampled data. By default
+  /// evaluate() without its Hessian.
+  virtual FieldSample evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const;
   /// The field sampled at the points of `grid` (trilinear reconstruction for sampled data),
   /// e.g. to compare reconstructions with the exact field.
   std::shared_ptr<SampledScalVolData> sampledOn(const Grid& grid, std::string name) const;
@@ -129,6 +133,7 @@ class SampledScalVolData final : public ScalVolData {
   using ScalVolData::value;
   double value(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
   FieldSample evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
+  FieldSample evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
   const SampledScalVolData* asSampled() const override { return this; }
 
   const Grid& grid() const { return grid_; }
@@ -209,6 +214,7 @@ class SparseScalVolData final : public ScalVolData {
   using ScalVolData::value;
   double value(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
   FieldSample evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
+  FieldSample evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const override;
   const SparseScalVolData* asSparse() const override { return this; }
 
   /// The grid's name in its file.
