@@ -438,11 +438,14 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) co
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {
     throw InvalidArgument("SampledScalVolData::blurred: sigma must be finite and positive, got " + std::to_string(sigma));
   }
-  // One copy, blurred in place: each pass reads a line into a buffer and writes it back, and
-  // the lines of a pass are disjoint.
+  // One copy, blurred in place, one axis after the other: each pass reads its part into a
+  // buffer of doubles and writes it back, and the parts of a pass are disjoint. Every output
+  // is w[0] c[i] + sum over r = 1..radius of w[r] (c[i - r] + c[i + r]) in that order, the
+  // border value standing in beyond the border.
   std::vector<float> a = samples_;
   const std::array<int, 3> n = grid_.size;
-  const std::size_t stride[3] = {1, std::size_t(n[0]), std::size_t(n[0]) * n[1]};
+  const std::size_t nx = std::size_t(n[0]), plane = nx * std::size_t(n[1]);
+  float* data = a.data();
   for (int axis = 0; axis < 3; ++axis) {
     // One index step along this axis is spacing times its direction's length in world space.
     const double step = grid_.spacing[axis] * glm::length(grid_.direction[axis]);
@@ -455,20 +458,45 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) co
       total += r == 0 ? w[r] : 2.0 * w[r];
     }
     for (double& x : w) x /= total;
-    // Lines along the axis: every combination of the other two indices.
-    const int len = n[axis], nu = n[(axis + 1) % 3];
-    const std::size_t along = stride[axis], su = stride[(axis + 1) % 3], sv = stride[(axis + 2) % 3];
-    const std::size_t lines = std::size_t(nu) * n[(axis + 2) % 3];
-    float* data = a.data();
-    detail::parallelChunks(lines, 256, 0, [data, len, nu, along, su, sv, radius, &w](std::size_t begin, std::size_t end) {
-      std::vector<double> line(static_cast<std::size_t>(len));
-      for (std::size_t l = begin; l < end; ++l) {
-        const std::size_t first = (l % nu) * su + (l / nu) * sv;
-        for (int i = 0; i < len; ++i) line[i] = data[first + std::size_t(i) * along];
+    const int len = n[axis];
+    if (axis == 0) {
+      // x lines, contiguous: each copied with `radius` border values on both sides.
+      const std::size_t lines = std::size_t(n[1]) * n[2];
+      detail::parallelChunks(lines, 256, 0, [data, len, nx, radius, &w](std::size_t begin, std::size_t end) {
+        std::vector<double> padded(std::size_t(len + 2 * radius));
+        const double* line = padded.data() + radius;
+        for (std::size_t l = begin; l < end; ++l) {
+          float* row = data + l * nx;
+          for (int i = -radius; i < len + radius; ++i) padded[std::size_t(i + radius)] = row[std::clamp(i, 0, len - 1)];
+          for (int i = 0; i < len; ++i) {
+            double sum = w[0] * line[i];
+            for (int r = 1; r <= radius; ++r) sum += w[r] * (line[i - r] + line[i + r]);
+            row[i] = float(sum);
+          }
+        }
+      });
+      continue;
+    }
+    // y or z: slabs of `len` x rows (a z plane for y, a y row of planes for z), the sums taken
+    // a whole x row at a time, so that memory is read row by row and the loop over x vectorises.
+    const std::size_t along = axis == 1 ? nx : plane;        // between a slab's rows
+    const std::size_t slabs = std::size_t(n[axis == 1 ? 2 : 1]), slabStride = axis == 1 ? plane : nx;
+    detail::parallelChunks(slabs, 1, 0, [data, len, nx, along, slabStride, radius, &w](std::size_t begin, std::size_t end) {
+      std::vector<double> rows(std::size_t(len) * nx), sum(nx);
+      for (std::size_t slab = begin; slab < end; ++slab) {
+        float* first = data + slab * slabStride;
+        for (int i = 0; i < len; ++i) std::copy_n(first + std::size_t(i) * along, nx, rows.data() + std::size_t(i) * nx);
         for (int i = 0; i < len; ++i) {
-          double sum = w[0] * line[i];
-          for (int r = 1; r <= radius; ++r) sum += w[r] * (line[std::max(i - r, 0)] + line[std::min(i + r, len - 1)]);
-          data[first + std::size_t(i) * along] = float(sum);
+          const double* c = rows.data() + std::size_t(i) * nx;
+          for (std::size_t x = 0; x < nx; ++x) sum[x] = w[0] * c[x];
+          for (int r = 1; r <= radius; ++r) {
+            const double* lo = rows.data() + std::size_t(std::max(i - r, 0)) * nx;
+            const double* hi = rows.data() + std::size_t(std::min(i + r, len - 1)) * nx;
+            const double wr = w[r];
+            for (std::size_t x = 0; x < nx; ++x) sum[x] += wr * (lo[x] + hi[x]);
+          }
+          float* out = first + std::size_t(i) * along;
+          for (std::size_t x = 0; x < nx; ++x) out[x] = float(sum[x]);
         }
       }
     });
