@@ -340,14 +340,25 @@ const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel ker
     for (int a = 0; a < 3; ++a) cache.base_[a] = base[a];
     return cache.c_;
   }
-  // The other kernels repeat the border sample.
-  for (int kk = lo; kk < hi; ++kk) {
-    const int k = std::clamp(base[2] + kk - 1, 0, grid_.size[2] - 1);
-    for (int jj = lo; jj < hi; ++jj) {
-      const int j = std::clamp(base[1] + jj - 1, 0, grid_.size[1] - 1);
-      const float* row = &c[grid_.index(0, j, k)];
-      double* out = cache.c_ + 16 * kk + 4 * jj;
-      for (int ii = lo; ii < hi; ++ii) out[ii] = row[std::clamp(base[0] + ii - 1, 0, grid_.size[0] - 1)];
+  if (interior) {  // every tap inside the grid: rows copied as they are
+    const std::size_t sy = std::size_t(grid_.size[0]), sz = sy * std::size_t(grid_.size[1]);
+    const float* corner = &c[grid_.index(base[0] + lo - 1, base[1] + lo - 1, base[2] + lo - 1)];
+    for (int kk = lo; kk < hi; ++kk) {
+      for (int jj = lo; jj < hi; ++jj) {
+        const float* row = corner + std::size_t(kk - lo) * sz + std::size_t(jj - lo) * sy;
+        double* out = cache.c_ + 16 * kk + 4 * jj;
+        for (int ii = lo; ii < hi; ++ii) out[ii] = row[ii - lo];
+      }
+    }
+  } else {  // the other kernels repeat the border sample
+    for (int kk = lo; kk < hi; ++kk) {
+      const int k = std::clamp(base[2] + kk - 1, 0, grid_.size[2] - 1);
+      for (int jj = lo; jj < hi; ++jj) {
+        const int j = std::clamp(base[1] + jj - 1, 0, grid_.size[1] - 1);
+        const float* row = &c[grid_.index(0, j, k)];
+        double* out = cache.c_ + 16 * kk + 4 * jj;
+        for (int ii = lo; ii < hi; ++ii) out[ii] = row[std::clamp(base[0] + ii - 1, 0, grid_.size[0] - 1)];
+      }
     }
   }
   cache.volume_ = id_;
