@@ -396,11 +396,20 @@ std::pair<double, double> VoxelCache::range(int radius) {
 }
 
 FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  return sample(world, kernel, cache, true);
+}
+
+FieldSample SampledScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  return sample(world, kernel, cache, false);
+}
+
+FieldSample SampledScalVolData::sample(const Vec3& world, Kernel kernel, VoxelCache& cache, bool hessian) const {
   const Vec3 idx = indexOf(world);
   int base[3];
   double frac[3];
   locateCell(grid_, idx, base, frac);
-  const IndexSample s = kernelSample(neighbourhood(base, kernel, cache), kernel, frac);
+  const double* n = neighbourhood(base, kernel, cache);
+  const IndexSample s = hessian ? kernelSample(n, kernel, frac) : kernelGradient(n, kernel, frac);
   // Outside the grid (clamped) the field is constant along the clamped axes.
   bool inside[3];
   for (int a = 0; a < 3; ++a) inside[a] = idx[a] >= 0.0 && idx[a] <= grid_.size[a] - 1;
@@ -408,27 +417,13 @@ FieldSample SampledScalVolData::evaluate(const Vec3& world, Kernel kernel, Voxel
   const Vec3& h = grid_.spacing;
   FieldSample f;
   f.value = s.v;
-  const double Hm[3][3] = {{s.hxx, s.hxy, s.hxz}, {s.hxy, s.hyy, s.hyz}, {s.hxz, s.hyz, s.hzz}};
   f.gradient = Vec3(inside[0] ? s.gx / h.x : 0.0, inside[1] ? s.gy / h.y : 0.0, inside[2] ? s.gz / h.z : 0.0);
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
+  if (hessian) {
+    const double Hm[3][3] = {{s.hxx, s.hxy, s.hxz}, {s.hxy, s.hyy, s.hyz}, {s.hxz, s.hyz, s.hzz}};
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) f.hessian[a][b] = inside[a] && inside[b] ? Hm[a][b] / (h[a] * h[b]) : 0.0;
+    }
   }
-  return f;
-}
-
-FieldSample SampledScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
-  const Vec3 idx = indexOf(world);
-  int base[3];
-  double frac[3];
-  locateCell(grid_, idx, base, frac);
-  const IndexSample s = kernelGradient(neighbourhood(base, kernel, cache), kernel, frac);
-  bool inside[3];
-  for (int a = 0; a < 3; ++a) inside[a] = idx[a] >= 0.0 && idx[a] <= grid_.size[a] - 1;
-  if (!aligned_) return worldSample(s, inside, toIndex_);
-  const Vec3& h = grid_.spacing;
-  FieldSample f;
-  f.value = s.v;
-  f.gradient = Vec3(inside[0] ? s.gx / h.x : 0.0, inside[1] ? s.gy / h.y : 0.0, inside[2] ? s.gz / h.z : 0.0);
   return f;
 }
 
@@ -606,7 +601,12 @@ std::uint64_t nextVolumeId() {
   return ++counter;
 }
 
-IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]) {
+namespace {
+
+// Separable accumulation: along x, then y, then z (10 sums for value, gradient and Hessian; the
+// first 4 of them, in the same order, without the Hessian).
+template <bool Hessian>
+IndexSample kernelSums(const double* n, Kernel kernel, const double (&frac)[3]) {
   double w[3][4], d[3][4], dd[3][4];
   for (int a = 0; a < 3; ++a) {
     valueWeights(kernel, frac[a], w[a]);
@@ -614,7 +614,6 @@ IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]
   }
   const int r = kernelRadius(kernel);
   const int lo = 2 - r, hi = 2 + r;
-  // Separable accumulation: along x, then y, then z (10 sums for value, gradient, Hessian).
   IndexSample s{};
   for (int kk = lo; kk < hi; ++kk) {
     double yv = 0, ydx = 0, ydy = 0, yddx = 0, ydxdy = 0, yddy = 0;
@@ -624,58 +623,37 @@ IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]
         const double c = n[16 * kk + 4 * jj + ii];
         xv += w[0][ii] * c;
         xd += d[0][ii] * c;
-        xdd += dd[0][ii] * c;
+        if constexpr (Hessian) xdd += dd[0][ii] * c;
       }
       yv += w[1][jj] * xv;
       ydx += w[1][jj] * xd;
       ydy += d[1][jj] * xv;
-      yddx += w[1][jj] * xdd;
-      ydxdy += d[1][jj] * xd;
-      yddy += dd[1][jj] * xv;
+      if constexpr (Hessian) {
+        yddx += w[1][jj] * xdd;
+        ydxdy += d[1][jj] * xd;
+        yddy += dd[1][jj] * xv;
+      }
     }
     s.v += w[2][kk] * yv;
     s.gx += w[2][kk] * ydx;
     s.gy += w[2][kk] * ydy;
     s.gz += d[2][kk] * yv;
-    s.hxx += w[2][kk] * yddx;
-    s.hxy += w[2][kk] * ydxdy;
-    s.hyy += w[2][kk] * yddy;
-    s.hxz += d[2][kk] * ydx;
-    s.hyz += d[2][kk] * ydy;
-    s.hzz += dd[2][kk] * yv;
+    if constexpr (Hessian) {
+      s.hxx += w[2][kk] * yddx;
+      s.hxy += w[2][kk] * ydxdy;
+      s.hyy += w[2][kk] * yddy;
+      s.hxz += d[2][kk] * ydx;
+      s.hyz += d[2][kk] * ydy;
+      s.hzz += dd[2][kk] * yv;
+    }
   }
   return s;
 }
 
-IndexSample kernelGradient(const double* n, Kernel kernel, const double (&frac)[3]) {
-  double w[3][4], d[3][4], dd[3][4];
-  for (int a = 0; a < 3; ++a) {
-    valueWeights(kernel, frac[a], w[a]);
-    derivativeWeights(kernel, frac[a], d[a], dd[a]);
-  }
-  const int r = kernelRadius(kernel);
-  const int lo = 2 - r, hi = 2 + r;
-  IndexSample s{};  // kernelSample's sums for value and gradient, in its order
-  for (int kk = lo; kk < hi; ++kk) {
-    double yv = 0, ydx = 0, ydy = 0;
-    for (int jj = lo; jj < hi; ++jj) {
-      double xv = 0, xd = 0;
-      for (int ii = lo; ii < hi; ++ii) {
-        const double c = n[16 * kk + 4 * jj + ii];
-        xv += w[0][ii] * c;
-        xd += d[0][ii] * c;
-      }
-      yv += w[1][jj] * xv;
-      ydx += w[1][jj] * xd;
-      ydy += d[1][jj] * xv;
-    }
-    s.v += w[2][kk] * yv;
-    s.gx += w[2][kk] * ydx;
-    s.gy += w[2][kk] * ydy;
-    s.gz += d[2][kk] * yv;
-  }
-  return s;
-}
+}  // namespace
+
+IndexSample kernelSample(const double* n, Kernel kernel, const double (&frac)[3]) { return kernelSums<true>(n, kernel, frac); }
+IndexSample kernelGradient(const double* n, Kernel kernel, const double (&frac)[3]) { return kernelSums<false>(n, kernel, frac); }
 
 double kernelValue(const double* n, Kernel kernel, const double (&frac)[3]) {
   double w[3][4];

@@ -60,6 +60,7 @@ Bounds SparseScalVolData::bounds() const { return bounds_; }
 double SparseScalVolData::value(const Vec3&, Kernel, VoxelCache&) const { return 0.0; }
 FieldSample SparseScalVolData::evaluate(const Vec3&, Kernel, VoxelCache&) const { return {}; }
 FieldSample SparseScalVolData::evaluateGradient(const Vec3&, Kernel, VoxelCache&) const { return {}; }
+FieldSample SparseScalVolData::sample(const Vec3&, Kernel, VoxelCache&, bool) const { return {}; }
 const std::string& SparseScalVolData::gridName() const { return name_; }
 bool SparseScalVolData::levelSet() const { return false; }
 float SparseScalVolData::background() const { return 0.0f; }
@@ -236,6 +237,14 @@ double SparseScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& ca
 }
 
 FieldSample SparseScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  return sample(world, kernel, cache, true);
+}
+
+FieldSample SparseScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
+  return sample(world, kernel, cache, false);
+}
+
+FieldSample SparseScalVolData::sample(const Vec3& world, Kernel kernel, VoxelCache& cache, bool hessian) const {
   int base[3];
   double frac[3];
   if (!locate(toIndex_ * (world - origin_), base, frac)) {
@@ -244,19 +253,9 @@ FieldSample SparseScalVolData::evaluate(const Vec3& world, Kernel kernel, VoxelC
     return far;
   }
   const bool inside[3] = {true, true, true};  // no border: nothing is clamped
-  return detail::worldSample(detail::kernelSample(neighbourhood(base, kernel, cache), kernel, frac), inside, toIndex_);
-}
-
-FieldSample SparseScalVolData::evaluateGradient(const Vec3& world, Kernel kernel, VoxelCache& cache) const {
-  int base[3];
-  double frac[3];
-  if (!locate(toIndex_ * (world - origin_), base, frac)) {
-    FieldSample far;
-    far.value = impl_->background;
-    return far;
-  }
-  const bool inside[3] = {true, true, true};
-  return detail::worldSample(detail::kernelGradient(neighbourhood(base, kernel, cache), kernel, frac), inside, toIndex_);
+  const double* n = neighbourhood(base, kernel, cache);
+  return detail::worldSample(hessian ? detail::kernelSample(n, kernel, frac) : detail::kernelGradient(n, kernel, frac), inside,
+                             toIndex_);
 }
 
 const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges(Kernel kernel) const {

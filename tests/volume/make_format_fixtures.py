@@ -263,6 +263,26 @@ def vtk_polydata():
         }
 
 
+def ct_dataset(sop_class, study):
+    """A pydicom data set of a CT image of class `sop_class` in `study`, explicit VR little
+    endian, with its own instance UID."""
+    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+
+    meta = FileMetaDataset()
+    meta.MediaStorageSOPClassUID = sop_class
+    meta.MediaStorageSOPInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
+    meta.TransferSyntaxUID = ExplicitVRLittleEndian
+    ds = Dataset()
+    ds.file_meta = meta
+    ds.SOPClassUID = meta.MediaStorageSOPClassUID
+    ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
+    ds.Modality = "CT"
+    ds.PatientName = "Phantom^Fixture"
+    ds.StudyInstanceUID = study
+    return ds
+
+
 def dicom():
     """A CT series of 5 oblique slices (6 columns x 4 rows, int16, rescale slope 2, intercept
     -1024), written slice by slice with pydicom; then the same series converted by GDCM's
@@ -271,9 +291,7 @@ def dicom():
     the ImageOrientationPatient's row and column directions and PixelSpacing = (row spacing,
     column spacing)."""
     import subprocess
-    import pydicom
-    from pydicom.dataset import Dataset, FileMetaDataset
-    from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+    from pydicom.uid import generate_uid
 
     cols, rows, slices = 6, 4, 5
     X = rotation((0, 0, 1), 20) @ np.array([1.0, 0, 0])
@@ -293,17 +311,7 @@ def dicom():
         folder = os.path.join(out, folder)
         os.makedirs(folder, exist_ok=True)
         for n, k in enumerate(order):
-            meta = FileMetaDataset()
-            meta.MediaStorageSOPClassUID = "1.2.840.10008.5.1.4.1.1.2"
-            meta.MediaStorageSOPInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
-            meta.TransferSyntaxUID = ExplicitVRLittleEndian
-            ds = Dataset()
-            ds.file_meta = meta
-            ds.SOPClassUID = meta.MediaStorageSOPClassUID
-            ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
-            ds.Modality = "CT"
-            ds.PatientName = "Phantom^Fixture"
-            ds.StudyInstanceUID = study
+            ds = ct_dataset("1.2.840.10008.5.1.4.1.1.2", study)  # CT Image Storage
             ds.SeriesInstanceUID = series
             ds.InstanceNumber = n + 1
             ds.ImagePositionPatient = [float(v) for v in origin + normal * slice_spacing * k + Y * shift * k]
@@ -382,25 +390,15 @@ def dicom_enhanced():
     Its expected values are dicom_ct's. Also a copy whose rescale is per frame (slope 2,
     intercept -1024 + 10 k for frame k), for which the expected values follow."""
     import pydicom
-    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.dataset import Dataset
     from pydicom.sequence import Sequence
-    from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+    from pydicom.uid import generate_uid
 
     source = os.path.join(out, "dicom_ct")
     slices = [pydicom.dcmread(os.path.join(source, f)) for f in sorted(os.listdir(source))]
     first = slices[0]
     for name, per_frame_rescale in (("dicom_enhanced", False), ("dicom_enhanced_rescale", True)):
-        meta = FileMetaDataset()
-        meta.MediaStorageSOPClassUID = "1.2.840.10008.5.1.4.1.1.2.1"  # Enhanced CT Image Storage
-        meta.MediaStorageSOPInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
-        meta.TransferSyntaxUID = ExplicitVRLittleEndian
-        ds = Dataset()
-        ds.file_meta = meta
-        ds.SOPClassUID = meta.MediaStorageSOPClassUID
-        ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
-        ds.Modality = "CT"
-        ds.PatientName = "Phantom^Fixture"
-        ds.StudyInstanceUID = first.StudyInstanceUID
+        ds = ct_dataset("1.2.840.10008.5.1.4.1.1.2.1", first.StudyInstanceUID)  # Enhanced CT Image Storage
         ds.SeriesInstanceUID = generate_uid(prefix="1.2.826.0.1.3680043.10.1234.")
         ds.InstanceNumber = 1
         ds.ImageType = ["ORIGINAL", "PRIMARY", "AXIAL", "NONE"]

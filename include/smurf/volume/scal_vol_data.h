@@ -169,6 +169,8 @@ class SampledScalVolData final : public ScalVolData {
  private:
   // The neighbourhood of cell `base` in `cache` (gathered unless it is already there).
   const double* neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const;
+  // evaluate() (with the Hessian) and evaluateGradient() (without).
+  FieldSample sample(const Vec3& world, Kernel kernel, VoxelCache& cache, bool hessian) const;
 
   // The continuous index of a world position (the grid's transform, its inverse kept).
   Vec3 indexOf(const Vec3& world) const {
@@ -254,6 +256,8 @@ class SparseScalVolData final : public ScalVolData {
 
  private:
   const double* neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const;
+  // evaluate() (with the Hessian) and evaluateGradient() (without).
+  FieldSample sample(const Vec3& world, Kernel kernel, VoxelCache& cache, bool hessian) const;
 
   std::unique_ptr<Impl> impl_;
   std::uint64_t id_;
