@@ -229,9 +229,14 @@ void runInChild(const std::function<void(ChildChannel&)>& work, const std::funct
     throw Error("runInChild: died() returned");  // a caller's bug, not the child's
   };
   char chunk[1 << 16];
+  // The time limit runs from the last bytes of frames (what the child says on its standard
+  // error does not count: a decoder repeating a warning is as stuck as a silent one).
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point deadline = Clock::now() + quiet;
   while (dataOpen) {
     pollfd fds[2] = {{dataIn.fd, POLLIN, 0}, {errOpen ? errIn.fd : -1, POLLIN, 0}};
-    const int ready = ::poll(fds, 2, int(quiet.count()));
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+    const int ready = left.count() > 0 ? ::poll(fds, 2, int(left.count())) : 0;
     if (ready < 0 && errno == EINTR) continue;
     if (ready < 0) throw Error(std::string("cannot wait for a child process: ") + std::strerror(errno));
     if (ready == 0) {
@@ -256,6 +261,7 @@ void runInChild(const std::function<void(ChildChannel&)>& work, const std::funct
         break;
       }
       buffer.append(chunk, std::size_t(n));
+      deadline = Clock::now() + quiet;
       std::size_t at = 0;
       for (; buffer.size() - at >= kHeader; at += kHeader) {
         std::uint64_t size;

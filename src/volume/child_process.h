@@ -39,7 +39,8 @@ class ChildChannel {
 /// the same kind (FileError, InvalidArgument, NumericalError, or Error for any other exception)
 /// with the same what().
 ///
-/// When the child ends before `work` returns (a signal, an exit), or sends nothing for `quiet`,
+/// When the child ends before `work` returns (a signal, an exit), or sends nothing for `quiet`
+/// (its standard error does not count),
 /// it is killed if need be and `died` is called with how it ended, for example "was stopped by
 /// signal 6 (Aborted): <the last line it wrote to its standard error>"; `died` must throw.
 /// An exception from `receive` kills the child and propagates.

@@ -118,6 +118,16 @@ TEST(RunInChild, AChildThatSendsNothingIsStopped) {
   }, 300ms);
   EXPECT_EQ(how, "sent nothing for 300 ms and was stopped");
   EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
+  // Chatter on its standard error does not keep a child that sends nothing alive.
+  const auto again = std::chrono::steady_clock::now();
+  const std::string chatty = endOf([](ChildChannel&) {
+    for (;;) {
+      std::fprintf(stderr, "Warning: still trying\n");
+      std::this_thread::sleep_for(20ms);
+    }
+  }, 300ms);
+  EXPECT_EQ(chatty, "sent nothing for 300 ms and was stopped: Warning: still trying");
+  EXPECT_LT(std::chrono::steady_clock::now() - again, 5s);
 }
 
 TEST(RunInChild, AnErrorInTheParentStopsTheChild) {
