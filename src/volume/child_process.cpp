@@ -163,7 +163,9 @@ class Payload {
   ::dup2(err, STDERR_FILENO);
   const int null = ::open("/dev/null", O_WRONLY);
   if (null >= 0) ::dup2(null, STDOUT_FILENO);
-  ::signal(SIGPIPE, SIG_DFL);
+  // The caller's handlers of fatal signals (a crash reporter's, a fuzzer's) are not the
+  // child's: the child dies of them plainly and the parent reports it.
+  for (int sig : {SIGPIPE, SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP}) ::signal(sig, SIG_DFL);
   ChildChannel channel(frames, payloads);
   auto end = [&](Kind kind, std::string_view what) {
     channel.finish(kind, what);

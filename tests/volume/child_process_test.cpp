@@ -100,13 +100,21 @@ TEST(RunInChild, AnAbortIsReportedWithTheChildsLastWords) {
   EXPECT_EQ(shown, "");
 }
 
+// The caller's own handler of a fatal signal (a sanitizer's, a crash reporter's, a fuzzer's,
+// which would write its report for the caller) does not run in the child.
+void callersHandler(int) {
+  static const char said[] = "the caller's handler ran\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, said, sizeof said - 1);
+  ::_exit(1);
+}
+
 TEST(RunInChild, CrashesAndEarlyExitsAreReported) {
-  // SIGSEGV's own default action (a sanitizer's handler would report it and exit with 1).
-  EXPECT_EQ(endOf([](ChildChannel&) {
-              ::signal(SIGSEGV, SIG_DFL);
-              ::raise(SIGSEGV);
-            }),
-            "was stopped by signal 11 (Segmentation fault)");
+  struct sigaction mine {}, before {};
+  mine.sa_handler = callersHandler;
+  ::sigaction(SIGSEGV, &mine, &before);
+  const std::string segv = endOf([](ChildChannel&) { ::raise(SIGSEGV); });
+  ::sigaction(SIGSEGV, &before, nullptr);
+  EXPECT_EQ(segv, "was stopped by signal 11 (Segmentation fault)");
   EXPECT_EQ(endOf([](ChildChannel&) { ::_exit(7); }), "exited with status 7 before it finished");
 }
 

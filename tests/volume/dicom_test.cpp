@@ -93,6 +93,15 @@ TEST_F(Dicom, MultiFrameImagesAreReadByTheirFramesPositions) {
   // NumberOfFrames 5 made 4: the per-frame groups no longer match.
   const std::string count = patch("frames", std::string("\x28\x00\x08\x00" "IS", 6), 0, 8, "4");
   EXPECT_NE(count.find("ENHANCED': PerFrameFunctionalGroupsSequence: 5 items for 4 frames"), std::string::npos) << count;
+  // The shared orientation's tag made (0020,0034): GDCM (Debian's, with its assertions) aborts
+  // in ComputeZSpacingFromIPP while it reads the file, in the child process that decodes the
+  // series, and the error names the file (found by fuzzing). A GDCM that read on would meet
+  // smurf's own check that every frame has an orientation.
+  const std::string broken = patch("orientation", std::string("\x20\x00\x37\x00" "DS", 6), 0, 2, "\x34");
+  EXPECT_NE(broken.find("ENHANCED': "), std::string::npos) << broken;
+  EXPECT_TRUE(broken.find("GDCM's reading and decoding was stopped by signal 6") != std::string::npos ||
+              broken.find("frame 1 has no ImageOrientationPatient") != std::string::npos)
+      << broken;
   // A position that is not three numbers.
   const std::string two = patch("two-numbers", position, 0, 8, "1\\2" + std::string(55, ' '));
   EXPECT_NE(two.find("ENHANCED': ImagePositionPatient of frame 1: 2 values where 3 belong"), std::string::npos) << two;
