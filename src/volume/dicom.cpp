@@ -67,6 +67,14 @@ struct Slice {
   std::vector<float> values;
 };
 
+// A DICOM text value without its padding: spaces (and the NUL some writers use) at its end,
+// spaces at its start.
+std::string unpadded(std::string text) {
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\0')) text.pop_back();
+  const std::size_t start = text.find_first_not_of(' ');
+  return start == std::string::npos ? std::string() : text.substr(start);
+}
+
 // The file's structure, checked before GDCM reads it: GDCM (as Debian builds it, with its
 // assertions) aborts the process on some broken files, such as an element in the file meta
 // information whose VR is not one of DICOM's, or an element whose value runs past the end of
@@ -294,9 +302,7 @@ class StructureCheck {
 
   // NumberOfFrames (IS): empty is one frame.
   unsigned numberOfFrames(const Element& e) const {
-    std::string text = b().substr(e.value, e.length);
-    while (!text.empty() && (text.back() == ' ' || text.back() == '\0')) text.pop_back();
-    while (!text.empty() && text.front() == ' ') text.erase(0, 1);
+    const std::string text = unpadded(b().substr(e.value, e.length));
     if (text.empty()) return 1;
     unsigned n = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
@@ -556,10 +562,7 @@ std::vector<double> groupNumbers(const fs::path& file, const char* field, const 
     std::vector<double> numbers;
     for (std::size_t at = 0; at <= text.size();) {
       const std::size_t end = std::min(text.find('\\', at), text.size());
-      std::string item = text.substr(at, end - at);
-      while (!item.empty() && (item.back() == ' ' || item.back() == '\0')) item.pop_back();
-      while (!item.empty() && item.front() == ' ') item.erase(0, 1);
-      numbers.push_back(parseNumber(file, field, item));
+      numbers.push_back(parseNumber(file, field, unpadded(text.substr(at, end - at))));
       at = end + 1;
     }
     if (numbers.size() != count) {
