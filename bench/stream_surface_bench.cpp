@@ -203,6 +203,55 @@ std::vector<double> helicoidCrossings(const Ray& ray) {
   return out;
 }
 
+// What StreamSmurf::create costs beside the advancing front it runs (buildStreamSurface
+// alone): the first create of the process (which also makes the process's Embree device and
+// starts oneTBB's workers), then the best of five more. The rest of create is the mesh's
+// PolySmurf: validation, topology, vertex normals and the Embree scene. Run before anything
+// else in this program has made a mesh.
+void createCost() {
+  const auto screw = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{-p.y, p.x, T(0.2)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 3)}, "screw");
+  struct Case {
+    const char* name;
+    std::shared_ptr<const VectVolData> field;
+    SeedCurve seed;
+    double time;
+  };
+  const Case cases[] = {{"helicoid (screw flow)", screw, SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0)), 2 * kPi},
+                        {"ABC flow", VectVolData::builtin("abc"), SeedCurve::line(Vec3(2, 3, 2), Vec3(4, 3, 2)), 4.0}};
+  auto ms = [](auto&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::printf("\nStreamSmurf::create against the advancing front alone (buildStreamSurface), 16 seeds, one thread\n");
+  std::printf("  %-22s %9s %10s %12s %7s %12s %7s\n", "", "triangles", "front ms", "first create", "ratio",
+              "create again", "ratio");
+  bool first = true;
+  for (const Case& c : cases) {
+    StreamSmurfOptions o;
+    o.surface.maxTime = c.time;
+    o.surface.seeds = 16;
+    std::size_t triangles = 0;
+    const double once = first ? ms([&] { triangles = StreamSmurf::create(c.field, c.seed, o)->mesh().mesh().triangles.size(); })
+                              : 0.0;
+    double front = 1e300, again = 1e300;
+    for (int pass = 0; pass < 5; ++pass) {
+      front = std::min(front, ms([&] { triangles = buildStreamSurface(*c.field, c.seed, o.surface).mesh.triangles.size(); }));
+      again = std::min(again, ms([&] { (void)StreamSmurf::create(c.field, c.seed, o); }));
+    }
+    if (first) {
+      std::printf("  %-22s %9zu %10.2f %12.2f %7.1f %12.2f %7.1f\n", c.name, triangles, front, once, once / front, again,
+                  again / front);
+    } else {
+      std::printf("  %-22s %9zu %10.2f %12s %7s %12.2f %7.1f\n", c.name, triangles, front, "-", "-", again, again / front);
+    }
+    first = false;
+  }
+}
+
 void rayQueries() {
   const auto screw = VectVolData::analytic([](const auto& p) {
     using T = std::decay_t<decltype(p.x)>;
@@ -269,6 +318,7 @@ void rayQueries() {
 
 int main(int argc, char** argv) {
   tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+  createCost();  // first: it measures the process's first create
   const double c = 0.5;
   run({"helicoid v = (-y, x, 0.5)", [c](const Vec3& p) { return Vec3(-p.y, p.x, c); },
        Bounds{Vec3(-2, -2, -0.5), Vec3(2, 2, 4)}, {81, 81, 91}, Vec3(0.5, 0, 0), Vec3(1.5, 0, 0), 16, 2 * kPi,

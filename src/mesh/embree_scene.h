@@ -34,6 +34,9 @@ struct detail::CandidateFaces {
 
 namespace detail {
 
+// The process's Embree device, made on first use; Error when Embree cannot make one.
+RTCDevice sharedEmbreeDevice();
+
 // Embree's ray from o along d, from 0 to tfar, in single precision.
 inline void setEmbreeRay(RTCRayHit& rh, const Vec3& o, const Vec3& d, float tfar) {
   rh.ray.org_x = float(o.x);
@@ -77,12 +80,10 @@ inline bool embreeRay(const Ray& ray, const RayBox& b, const Smurf& mesh, RTCRay
 }  // namespace detail
 
 struct PolySmurf::Embree {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  detail::RayBox box;  // what embreeRay needs of the mesh's bounds
+  RTCScene scene = nullptr;  // on detail::sharedEmbreeDevice()
+  detail::RayBox box;        // what embreeRay needs of the mesh's bounds
   ~Embree() {
     if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
   }
 };
 

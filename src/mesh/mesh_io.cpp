@@ -450,8 +450,13 @@ std::string MeshReport::summary() const {
   return s.str();
 }
 
-TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons,
-                          const std::string& name, MeshReport& report) {
+namespace {
+
+// validateMesh for any list of faces, each a range of vertex indices: polygons from a file,
+// or triangles made in code (which then need no vector of their own each).
+template <class Faces>
+TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, const std::string& name,
+                           MeshReport& report) {
   report.vertices = positions.size();
   report.faces = polygons.size();
   for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -560,6 +565,18 @@ TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons,
   return mesh;
 }
 
+}  // namespace
+
+TriangleMesh validateMesh(std::vector<Vec3> positions, const Polygons& polygons, const std::string& name,
+                          MeshReport& report) {
+  return validateFaces(std::move(positions), polygons, name, report);
+}
+
+TriangleMesh validateMesh(std::vector<Vec3> positions, const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                          const std::string& name, MeshReport& report) {
+  return validateFaces(std::move(positions), triangles, name, report);
+}
+
 namespace detail {
 
 TriangleMesh parseMesh(const std::string& text, std::string ext, const std::string& file, MeshReport& report) {
@@ -620,10 +637,7 @@ TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".vtp") {  // VTK XML PolyData: its polygons, through the same checks
     PolyData data = readVtp(path);
-    Polygons faces;
-    faces.reserve(data.triangles.size());
-    for (const auto& t : data.triangles) faces.push_back({t[0], t[1], t[2]});
-    return validateMesh(std::move(data.points), faces, path.string(), report);
+    return validateMesh(std::move(data.points), data.triangles, path.string(), report);
   }
   return detail::parseMesh(readAll(path), ext, path.string(), report);
 }

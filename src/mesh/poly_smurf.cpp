@@ -54,6 +54,22 @@ void filter(const RTCFilterFunctionNArguments* args) {
 
 }  // namespace
 
+// One Embree device for the process: a device costs milliseconds the first time (its thread
+// pool and tables) and holds nothing per mesh. Each scene keeps the device alive (Embree
+// counts its references), so meshes may outlive this holder at exit. Embree's builds run on
+// oneTBB and so follow setMaxThreads, like the library's own loops.
+RTCDevice detail::sharedEmbreeDevice() {
+  struct Holder {
+    RTCDevice device = rtcNewDevice(nullptr);
+    ~Holder() {
+      if (device) rtcReleaseDevice(device);
+    }
+  };
+  static const Holder holder;  // created once, by the first thread to get here
+  if (!holder.device) throw Error("PolySmurf: Embree device creation failed");
+  return holder.device;
+}
+
 std::shared_ptr<PolySmurf> PolySmurf::load(const std::filesystem::path& meshFile,
                                            const PolyOptions& options) {
   MeshReport report;
@@ -64,10 +80,7 @@ std::shared_ptr<PolySmurf> PolySmurf::load(const std::filesystem::path& meshFile
 std::shared_ptr<PolySmurf> PolySmurf::fromMesh(TriangleMesh mesh, const std::string& name,
                                                const PolyOptions& options) {
   MeshReport report;
-  std::vector<std::vector<std::uint32_t>> polys;
-  polys.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles) polys.push_back({t[0], t[1], t[2]});
-  TriangleMesh valid = validateMesh(std::move(mesh.positions), polys, name, report);
+  TriangleMesh valid = validateMesh(std::move(mesh.positions), mesh.triangles, name, report);
   return fromValidatedMesh(std::move(valid), report, name, options);
 }
 
@@ -90,13 +103,13 @@ PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name
   vertexNormals_ = smurf::vertexNormals(mesh_, options_.weighting);
 
   // The Embree scene, built once; queries are thread-safe from here on.
-  embree_->device = rtcNewDevice(nullptr);
-  if (!embree_->device) throw Error("PolySmurf '" + name_ + "': Embree device creation failed");
-  embree_->scene = rtcNewScene(embree_->device);
+  const RTCDevice device = detail::sharedEmbreeDevice();
+  embree_->scene = rtcNewScene(device);
+  if (!embree_->scene) throw Error("PolySmurf '" + name_ + "': Embree scene creation failed");
   embree_->box = detail::RayBox(bounds_);
   // Filters are passed per query (only the queries that need one pay for it).
   rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
-  RTCGeometry geom = rtcNewGeometry(embree_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,

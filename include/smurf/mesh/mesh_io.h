@@ -47,5 +47,8 @@ TriangleMesh readMesh(const std::filesystem::path& path, MeshReport& report);
 TriangleMesh validateMesh(std::vector<Vec3> positions,
                           const std::vector<std::vector<std::uint32_t>>& polygons,
                           const std::string& name, MeshReport& report);
+/// The same for triangles (no polygon to triangulate).
+TriangleMesh validateMesh(std::vector<Vec3> positions, const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                          const std::string& name, MeshReport& report);
 
 }  // namespace smurf
