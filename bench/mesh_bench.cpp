@@ -1,4 +1,5 @@
-// PolySmurf ray casting against raw Embree on the same rays, one thread: first hits with
+// PolySmurf ray casting against raw Embree on the same rays, one thread, in both traversal
+// modes (PolyOptions::robust, each against raw Embree in the same mode): first hits with
 // position and interpolated normal, and all hits, for a 512x512 camera and 2e5 random rays
 // on the bunny and lucy; and whole rendered pictures with 1 and 2 threads (the speed-up).
 //
@@ -34,17 +35,18 @@ double seconds(const std::function<void()>& f) {
   return best;
 }
 
-// The peer: what a user would write with Embree alone (float scene, default flags), in two
-// versions. Bare: the traversal only, first hits on a scene without any filter, all hits on
-// one whose geometry has a counting filter (a filter on the geometry is called for every
-// candidate, also by first-hit rays). Same output: what smurf's query returns, computed in
-// single precision the way an Embree user would: for a first hit the position org + t dir and
-// the Phong normal interpolated from float vertex normals through the user's own index array
-// (rtcInterpolate would be slower: it is generic over buffers); for all hits every candidate
-// (t, face) recorded by the filter and sorted by t (edge copies are not merged).
+// The peer: what a user would write with Embree alone (float scene), in the traversal mode
+// smurf runs in (default, or RTC_SCENE_FLAG_ROBUST), in two versions. Bare: the traversal
+// only, first hits on a scene without any filter, all hits on one whose geometry has a
+// counting filter (a filter on the geometry is called for every candidate, also by first-hit
+// rays). Same output: what smurf's query returns, computed in single precision the way an
+// Embree user would: for a first hit the position org + t dir and the Phong normal
+// interpolated from float vertex normals through the user's own index array (rtcInterpolate
+// would be slower: it is generic over buffers); for all hits every candidate (t, face)
+// recorded by the filter and sorted by t (edge copies are not merged).
 struct RawEmbree {
   RTCDevice device;
-  RTCScene scene, counting, recording, robust, robustContext, robustCounting;
+  RTCScene scene, counting, recording;
   std::vector<std::array<unsigned, 3>> triangles;
   std::vector<std::array<float, 3>> normals;
   // The filter's view of the context: Embree's, then the counter or the hit record.
@@ -54,7 +56,7 @@ struct RawEmbree {
     std::vector<std::pair<float, unsigned>>* hits;
   };
   enum class Filter { None, Counting, Recording };
-  RTCScene build(const smurf::TriangleMesh& m, Filter filter, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE) const {
+  RTCScene build(const smurf::TriangleMesh& m, Filter filter, RTCSceneFlags flags) const {
     RTCScene s = rtcNewScene(device);
     rtcSetSceneFlags(s, flags);
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -77,13 +79,12 @@ struct RawEmbree {
     rtcCommitScene(s);
     return s;
   }
-  RawEmbree(const smurf::TriangleMesh& m, const std::vector<Vec3>& vertexNormals) : device(rtcNewDevice(nullptr)) {
-    scene = build(m, Filter::None);
-    counting = build(m, Filter::Counting);
-    recording = build(m, Filter::Recording);
-    robust = build(m, Filter::None, RTC_SCENE_FLAG_ROBUST);  // for the breakdown of smurf's extra time
-    robustContext = build(m, Filter::None, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
-    robustCounting = build(m, Filter::Counting, RTC_SCENE_FLAG_ROBUST);
+  RawEmbree(const smurf::TriangleMesh& m, const std::vector<Vec3>& vertexNormals, bool robust)
+      : device(rtcNewDevice(nullptr)) {
+    const RTCSceneFlags flags = robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE;
+    scene = build(m, Filter::None, flags);
+    counting = build(m, Filter::Counting, flags);
+    recording = build(m, Filter::Recording, flags);
     for (const auto& t : m.triangles) triangles.push_back({t[0], t[1], t[2]});
     for (const Vec3& n : vertexNormals) normals.push_back({float(n.x), float(n.y), float(n.z)});
   }
@@ -91,9 +92,6 @@ struct RawEmbree {
     rtcReleaseScene(scene);
     rtcReleaseScene(counting);
     rtcReleaseScene(recording);
-    rtcReleaseScene(robust);
-    rtcReleaseScene(robustContext);
-    rtcReleaseScene(robustCounting);
     rtcReleaseDevice(device);
   }
   static RTCRayHit embreeRay(const smurf::Ray& r) {
@@ -109,15 +107,12 @@ struct RawEmbree {
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     return rh;
   }
-  // First hit: returns primID or -1. With `count`, counts every hit instead. `robustScene`:
-  // 0 the plain scene, 1 robust, 2 robust allowing context filters (with `count`: 0 plain,
-  // else robust).
-  long cast(const smurf::Ray& r, long* count, int robustScene = 0) const {
+  // First hit: returns primID or -1. With `count`, counts every hit instead.
+  long cast(const smurf::Ray& r, long* count) const {
     Context c{{}, count, nullptr};
     rtcInitIntersectContext(&c.ctx);
     RTCRayHit rh = embreeRay(r);
-    const RTCScene first = robustScene == 2 ? robustContext : robustScene ? robust : scene;
-    rtcIntersect1(count ? (robustScene ? robustCounting : counting) : first, &c.ctx, &rh);
+    rtcIntersect1(count ? counting : scene, &c.ctx, &rh);
     return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1 : long(rh.hit.primID);
   }
   // First hit with position and Phong normal (same output): position.x + normal.x, or 0.
@@ -146,28 +141,23 @@ struct RawEmbree {
   }
 };
 
-void run(const std::filesystem::path& file) {
-  auto s = smurf::PolySmurf::load(file);
-  RawEmbree raw(s->mesh(), s->vertexNormals());
-  const smurf::Bounds b = s->bounds();
-  const auto cam = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 512, 512);
-  std::vector<smurf::Ray> camRays, randRays;
-  for (int y = 0; y < 512; ++y)
-    for (int x = 0; x < 512; ++x) camRays.push_back(cam.ray(x + 0.5, y + 0.5));
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> U(0, 1);
-  for (int i = 0; i < 200000; ++i) {
-    const Vec3 o = b.center() + 0.75 * b.diagonal() * glm::normalize(Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
-    const Vec3 t = b.lo + Vec3(U(rng), U(rng), U(rng)) * b.extent();
-    randRays.push_back(smurf::Ray{o, glm::normalize(t - o)});
-  }
-  std::printf("\n%s: %zu triangles\n", file.filename().c_str(), s->mesh().triangles.size());
+// One traversal mode: smurf with PolyOptions::robust set so, against raw Embree in the same
+// mode. Returns raw Embree's bare random first-hit time (for the price of robust mode).
+double runMode(const std::filesystem::path& file, bool robust, const std::vector<smurf::Ray>& camRays,
+               const std::vector<smurf::Ray>& randRays) {
+  smurf::PolyOptions po;
+  po.robust = robust;
+  auto s = smurf::PolySmurf::load(file, po);
+  RawEmbree raw(s->mesh(), s->vertexNormals(), robust);
+  std::printf("%s traversal (PolyOptions::robust = %s; raw Embree %s)\n", robust ? "robust" : "default",
+              robust ? "true" : "false", robust ? "with RTC_SCENE_FLAG_ROBUST" : "with default flags");
   std::printf("%-34s %14s %14s %6s %14s %6s\n", "query", "smurf rays/s", "Embree bare", "ratio", "same output",
               "ratio");
   auto row = [](const char* name, std::size_t rays, double smurf, double bare, double same) {
     std::printf("%-34s %14.0f %14.0f %6.2f %14.0f %6.2f\n", name, rays / smurf, rays / bare, bare / smurf,
                 rays / same, same / smurf);
   };
+  double bareRandom = 0.0;
   for (const auto& [name, rays] : {std::pair{"first hit, 512^2 camera", &camRays}, std::pair{"first hit, 2e5 random rays", &randRays}}) {
     volatile double sink = 0;
     const double ts = seconds([&] {
@@ -181,6 +171,7 @@ void run(const std::filesystem::path& file) {
       for (const auto& r : *rays) sink = sink + raw.shade(r);
     });
     row(name, rays->size(), ts, te, tn);
+    if (rays == &randRays) bareRandom = te;
     // The same rays through the batch API, 256 at a time (a renderer's row of pixels).
     std::vector<std::optional<smurf::SmurfPoint>> batch(256);
     const double tb = seconds([&] {
@@ -193,25 +184,19 @@ void run(const std::filesystem::path& file) {
     });
     row("  the same, firstHits by 256", rays->size(), tb, te, tn);
   }
-  // Where smurf's extra time on random first hits goes: Embree in robust mode (what smurf
-  // builds), then the double-precision refinement of the face it found (smurf's own
-  // triangles and vertices: memory Embree's traversal did not touch), then smurf's whole
-  // first hit without and with the Phong normal. Each as a ratio to plain Embree above.
+  // Where smurf's extra time on random first hits goes: raw Embree in this mode, then the
+  // double-precision refinement of the face it found (smurf's own triangles and vertices:
+  // memory Embree's traversal did not touch), then smurf's whole first hit without and with
+  // the Phong normal. Each as a ratio to raw Embree's bare traversal.
   {
     volatile double sink = 0;
     const double n = double(randRays.size());
-    const double plain = seconds([&] {
+    const double bare = seconds([&] {
       for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr));
-    });
-    const double robustOnly = seconds([&] {
-      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, 1));
-    });
-    const double robustContext = seconds([&] {
-      for (const auto& r : randRays) sink = sink + double(raw.cast(r, nullptr, 2));
     });
     const double refined = seconds([&] {
       for (const auto& r : randRays) {
-        const long f = raw.cast(r, nullptr, 1);
+        const long f = raw.cast(r, nullptr);
         if (f >= 0)
           if (auto h = s->refineHit(r, std::uint32_t(f))) sink = sink + h->t;
       }
@@ -224,12 +209,10 @@ void run(const std::filesystem::path& file) {
       for (const auto& r : randRays)
         if (auto p = s->firstHit(r)) sink = sink + p->position().x + p->normal().x;
     });
-    std::printf("  breakdown, random first hits (ns/ray, ratio to plain Embree): plain %.0f; robust %.0f (%.2f);\n"
-                "  robust, scene allowing context filters %.0f (%.2f); + double refinement %.0f (%.2f);\n"
+    std::printf("  breakdown, random first hits (ns/ray, ratio to bare Embree): bare %.0f; + double refinement %.0f (%.2f);\n"
                 "  smurf position %.0f (%.2f); + Phong normal %.0f (%.2f)\n",
-                1e9 * plain / n, 1e9 * robustOnly / n, plain / robustOnly, 1e9 * robustContext / n,
-                plain / robustContext, 1e9 * refined / n, plain / refined, 1e9 * hitOnly / n, plain / hitOnly,
-                1e9 * withNormal / n, plain / withNormal);
+                1e9 * bare / n, 1e9 * refined / n, bare / refined, 1e9 * hitOnly / n, bare / hitOnly,
+                1e9 * withNormal / n, bare / withNormal);
   }
   long hitsS = 0, hitsE = 0, hitsR = 0;
   const double ts = seconds([&] {
@@ -257,20 +240,31 @@ void run(const std::filesystem::path& file) {
     }
   });
   row("  the same, hitLists by 256", randRays.size(), tb, te, tr);
-  // Where the all-hits gap comes from: the bare peer's traversal in robust mode (what smurf
-  // builds; an all-hits traversal visits every box along the ray, where robust mode's wider
-  // box test costs most).
-  long hitsRobust = 0;
-  const double tRobust = seconds([&] {
-    hitsRobust = 0;
-    for (const auto& r : randRays) raw.cast(r, &hitsRobust, 1);
-  });
-  std::printf("  breakdown, all hits (ns/ray, ratio to the bare peer): bare %.0f; robust %.0f (%.2f); smurf %.0f (%.2f)\n",
-              1e9 * te / randRays.size(), 1e9 * tRobust / randRays.size(), te / tRobust, 1e9 * ts / randRays.size(),
-              te / ts);
   if (hitsB != hitsS) std::printf("  (hitLists found %ld crossings, hitList %ld: they should agree)\n", hitsB, hitsS);
   if (hitsR != hitsE) std::printf("  (raw Embree recorded %ld hits and counted %ld: they should agree)\n", hitsR, hitsE);
-  std::printf("(all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
+  std::printf("  (all hits: smurf %ld crossings, raw Embree %ld candidate hits incl. edge duplicates)\n", hitsS, hitsE);
+  return bareRandom;
+}
+
+void run(const std::filesystem::path& file) {
+  auto s = smurf::PolySmurf::load(file);
+  const smurf::Bounds b = s->bounds();
+  const auto cam = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 512, 512);
+  std::vector<smurf::Ray> camRays, randRays;
+  for (int y = 0; y < 512; ++y)
+    for (int x = 0; x < 512; ++x) camRays.push_back(cam.ray(x + 0.5, y + 0.5));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 o = b.center() + 0.75 * b.diagonal() * glm::normalize(Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
+    const Vec3 t = b.lo + Vec3(U(rng), U(rng), U(rng)) * b.extent();
+    randRays.push_back(smurf::Ray{o, glm::normalize(t - o)});
+  }
+  std::printf("\n%s: %zu triangles\n", file.filename().c_str(), s->mesh().triangles.size());
+  const double robustBare = runMode(file, true, camRays, randRays);
+  const double defaultBare = runMode(file, false, camRays, randRays);
+  std::printf("raw Embree's robust traversal costs %.2fx the time of its default one (bare random first hits)\n",
+              robustBare / defaultBare);
   // Whole pictures through the renderer's tiles (TBB), 1 and 2 threads: the parallel
   // speed-up of a mesh scene (shaded: first hits + normals; transparent: full hit lists).
   const auto view = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 768, 768);

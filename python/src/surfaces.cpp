@@ -77,11 +77,12 @@ void bindMesh(py::module_& m) {
 A triangle mesh (Embree ray casting, hits refined in double precision, Phong normals,
 per-vertex curvature interpolated on the faces).
 
-PolySmurf(vertices, faces, name="mesh"): vertices (V, 3) float64, faces (F, 3) integer
-indices into them. Both are copied (the mesh keeps its own arrays, and Embree its own
+PolySmurf(vertices, faces, name="mesh", robust=True): vertices (V, 3) float64, faces (F, 3)
+integer indices into them. Both are copied (the mesh keeps its own arrays, and Embree its own
 single-precision copy of the vertices). Meshes are checked as files are: a bad index or a
-non-finite coordinate is a smurf.InvalidArgument.)doc")
-      .def(py::init([](py::handle vertices, py::handle faces, const std::string& name) {
+non-finite coordinate is a smurf.InvalidArgument. robust=False runs Embree's faster default
+traversal, which can lose crossings at edges and vertices of an open mesh (PolyOptions::robust).)doc")
+      .def(py::init([](py::handle vertices, py::handle faces, const std::string& name, bool robust) {
              const std::vector<Vec3> v = rows3(vertices, "vertices");
              py::array fa = py::array::ensure(faces);
              if (!fa || (fa.dtype().kind() != 'i' && fa.dtype().kind() != 'u')) {
@@ -103,11 +104,19 @@ non-finite coordinate is a smurf.InvalidArgument.)doc")
                  mesh.triangles[i][a] = std::uint32_t(k);
                }
              }
-             return PolySmurf::fromMesh(std::move(mesh), name);
+             PolyOptions po;
+             po.robust = robust;
+             return PolySmurf::fromMesh(std::move(mesh), name, po);
            }),
-           py::arg("vertices"), py::arg("faces"), py::arg("name") = "mesh")
-      .def_static("load", [](const std::filesystem::path& path) { return PolySmurf::load(path); }, py::arg("path"),
-                  "Reads a mesh file: PLY (ASCII and binary), OFF, OBJ, STL.")
+           py::arg("vertices"), py::arg("faces"), py::arg("name") = "mesh", py::kw_only(), py::arg("robust") = true)
+      .def_static("load", [](const std::filesystem::path& path, bool robust) {
+                    PolyOptions po;
+                    po.robust = robust;
+                    return PolySmurf::load(path, po);
+                  }, py::arg("path"), py::kw_only(), py::arg("robust") = true,
+                  "Reads a mesh file: PLY (ASCII and binary), OFF, OBJ, STL, VTP; robust as for the constructor.")
+      .def_property_readonly("robust", [](const PolySmurf& s) { return s.options().robust; },
+                             "Whether Embree's robust traversal runs (see the constructor).")
       .def_property_readonly("name", &PolySmurf::name, "The mesh's name (its file name when loaded).")
       .def_property_readonly("vertices", [](py::object self) {
         const auto& m = self.cast<const PolySmurf&>().mesh();

@@ -108,7 +108,8 @@ PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name
   if (!embree_->scene) throw Error("PolySmurf '" + name_ + "': Embree scene creation failed");
   embree_->box = detail::RayBox(bounds_);
   // Filters are passed per query (only the queries that need one pay for it).
-  rtcSetSceneFlags(embree_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  rtcSetSceneFlags(embree_->scene, options_.robust ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
+                                                  : RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));

@@ -230,7 +230,7 @@ Scene loadScene(const fs::path& file) {
       members.push_back({analytic(r, s, path), id});
       scene.options.materials.push_back(m);
     } else if (type == "mesh") {
-      r.onlyKeys(s, path, {"id", "type", "file", "material", "weighting", "scale", "translate"});
+      r.onlyKeys(s, path, {"id", "type", "file", "material", "weighting", "robust", "scale", "translate"});
       const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
       PolyOptions po;
       if (s.contains("weighting")) {
@@ -238,6 +238,10 @@ Scene loadScene(const fs::path& file) {
         if (w == "angle") po.weighting = NormalWeighting::Angle;
         else if (w == "area") po.weighting = NormalWeighting::Area;
         else r.fail(path + ".weighting", "'" + w + "' is not angle or area");
+      }
+      if (s.contains("robust")) {
+        if (!s["robust"].is_boolean()) r.fail(path + ".robust", "expected true or false");
+        po.robust = s["robust"].get<bool>();
       }
       // Placed in the scene by x -> scale * x + translate.
       const double scale = r.number(s, path, "scale", 1.0);

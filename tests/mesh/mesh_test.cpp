@@ -258,58 +258,132 @@ std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
   return unique;
 }
 
+// Both traversal modes (PolyOptions::robust): on a closed mesh the consistency checks find
+// what either mode's single-precision traversal loses, so neither may miss a crossing.
 TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
   const TriangleMesh m = icosphere(3);
-  auto s = PolySmurf::fromMesh(m, "icosphere");
-  std::mt19937 rng(1);
-  std::normal_distribution<double> N;
-  std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1), F(0, m.triangles.size() - 1);
-  long missed = 0, missedAtVertex = 0, extra = 0, off = 0, touching = 0;
-  for (int i = 0; i < 10000; ++i) {
-    // A third of the rays aim at vertices, a third at edge midpoints, the rest anywhere.
-    Vec3 target;
-    if (i % 3 == 0) {
-      target = m.positions[V(rng)];
-    } else if (i % 3 == 1) {
-      const auto& f = m.triangles[F(rng)];
-      target = 0.5 * (m.positions[f[0]] + m.positions[f[1]]);
-    } else {
-      target = 0.9 * gaussian3(N, rng) * 0.5;
-    }
-    const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
-    const Ray ray{o, glm::normalize(target - o)};
-    const auto ref = bruteForce(m, ray);
-    const HitList h = s->hitList(ray);
-    // The mesh is closed and the origin outside: crossings come in pairs. An odd reference
-    // count is a ray that only touches the mesh at a silhouette vertex or edge; whether
-    // Embree's single-precision traversal reports such a touch is not defined, so these
-    // rays are counted apart rather than compared.
-    if (ref.size() % 2 == 1) {
-      ++touching;
-      continue;
-    }
-    if (h.size() < ref.size()) ++(i % 3 == 0 ? missedAtVertex : missed);
-    if (h.size() > ref.size()) ++extra;
-    if (h.size() == ref.size()) {
-      for (std::size_t k = 0; k < ref.size(); ++k) off += std::fabs(h[k].t - ref[k]) > 1e-12;
-    }
-    if (!ref.empty()) {
-      const auto p = s->firstHit(ray);
+  for (bool robust : {true, false}) {
+    SCOPED_TRACE(robust ? "robust traversal" : "Embree's default traversal");
+    PolyOptions po;
+    po.robust = robust;
+    auto s = PolySmurf::fromMesh(m, "icosphere", po);
+    std::mt19937 rng(1);
+    std::normal_distribution<double> N;
+    std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1), F(0, m.triangles.size() - 1);
+    long missed = 0, missedAtVertex = 0, extra = 0, off = 0, touching = 0;
+    for (int i = 0; i < 10000; ++i) {
+      // A third of the rays aim at vertices, a third at edge midpoints, the rest anywhere.
+      Vec3 target;
+      if (i % 3 == 0) {
+        target = m.positions[V(rng)];
+      } else if (i % 3 == 1) {
+        const auto& f = m.triangles[F(rng)];
+        target = 0.5 * (m.positions[f[0]] + m.positions[f[1]]);
+      } else {
+        target = 0.9 * gaussian3(N, rng) * 0.5;
+      }
+      const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
+      const Ray ray{o, glm::normalize(target - o)};
+      const auto ref = bruteForce(m, ray);
+      const HitList h = s->hitList(ray);
+      // The mesh is closed and the origin outside: crossings come in pairs. An odd reference
+      // count is a ray that only touches the mesh at a silhouette vertex or edge; whether
+      // Embree's single-precision traversal reports such a touch is not defined, so these
+      // rays are counted apart rather than compared.
+      if (ref.size() % 2 == 1) {
+        ++touching;
+        continue;
+      }
+      if (h.size() < ref.size()) ++(i % 3 == 0 ? missedAtVertex : missed);
+      if (h.size() > ref.size()) ++extra;
       if (h.size() == ref.size()) {
-        ASSERT_TRUE(p) << "ray " << i;
-        EXPECT_NEAR(p->hit().t, ref[0], 1e-12);
+        for (std::size_t k = 0; k < ref.size(); ++k) off += std::fabs(h[k].t - ref[k]) > 1e-12;
+      }
+      if (!ref.empty()) {
+        const auto p = s->firstHit(ray);
+        if (h.size() == ref.size()) {
+          ASSERT_TRUE(p) << "ray " << i;
+          EXPECT_NEAR(p->hit().t, ref[0], 1e-12);
+        }
       }
     }
+    std::printf("%s, 1e4 rays: %ld missed, %ld missed at a vertex, %ld extra, %ld off, %ld touching\n",
+                robust ? "robust" : "default", missed, missedAtVertex, extra, off, touching);
+    EXPECT_EQ(missed, 0);  // rays through edges and anywhere else: nothing missed
+    EXPECT_EQ(missedAtVertex, 0);  // see RaysExactlyThroughVerticesLoseNoCrossing
+    EXPECT_EQ(extra, 0);
+    EXPECT_EQ(off, 0);
+    // Not a tolerance: how many rays were left out because they only touch the mesh (about
+    // one in ten of the rays aimed at a vertex of this coarse sphere).
+    EXPECT_LT(touching, 500) << "rays that only touch the mesh";
   }
-  std::printf("1e4 rays: %ld missed, %ld missed at a vertex, %ld extra, %ld off, %ld touching\n", missed,
-              missedAtVertex, extra, off, touching);
-  EXPECT_EQ(missed, 0);  // rays through edges and anywhere else: nothing missed
-  EXPECT_EQ(missedAtVertex, 0);  // see RaysExactlyThroughVerticesLoseNoCrossing
-  EXPECT_EQ(extra, 0);
-  EXPECT_EQ(off, 0);
-  // Not a tolerance: how many rays were left out because they only touch the mesh (about
-  // one in ten of the rays aimed at a vertex of this coarse sphere).
-  EXPECT_LT(touching, 500) << "rays that only touch the mesh";
+}
+
+// An open sheet, where no consistency check can tell a lost crossing: the height field
+// z = 0.15 sin(3x) cos(2y) on [-1, 1]^2 (jittered 40 x 40 grid), and 10^4 steep rays from
+// above exactly through its vertices and edge midpoints, each of which crosses the sheet
+// exactly once (the ray falls faster than the sheet can rise). What each mode loses is
+// printed; measured: robust traversal 1 ray (through a vertex: Embree's robust test is
+// watertight along edges but a float-rounded ray can still pass between the faces of a
+// vertex), Embree's default traversal 583 (at edges and vertices alike). Every hit that either
+// mode reports must be the exact crossing.
+TEST(PolySmurf, HitListsAgainstBruteForceOnAnOpenSheet) {
+  TriangleMesh m;
+  const int n = 40;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> J(-0.3, 0.3), U(0.0, 1.0);
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const bool rim = i == 0 || j == 0 || i == n || j == n;
+      const double x = -1.0 + 2.0 * (i + (rim ? 0.0 : J(rng))) / n, y = -1.0 + 2.0 * (j + (rim ? 0.0 : J(rng))) / n;
+      m.positions.emplace_back(x, y, 0.15 * std::sin(3 * x) * std::cos(2 * y));
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + n + 1, d = c + 1;
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, c});
+    }
+  }
+  std::uniform_int_distribution<std::size_t> F(0, m.triangles.size() - 1);
+  long lostBy[2] = {0, 0};  // robust, default
+  for (bool robust : {true, false}) {
+    SCOPED_TRACE(robust ? "robust traversal" : "Embree's default traversal");
+    PolyOptions po;
+    po.robust = robust;
+    po.orientOutward = false;
+    auto s = PolySmurf::fromMesh(m, "sheet", po);
+    long lost = 0, wrong = 0, firstLost = 0;
+    for (int k = 0; k < 10000; ++k) {
+      // Inner vertices and edge midpoints (corner, or the middle of a triangle's first edge).
+      const auto& f = m.triangles[F(rng)];
+      const Vec3 target = k % 2 == 0 ? m.positions[f[0]] : 0.5 * (m.positions[f[0]] + m.positions[f[1]]);
+      if (std::fabs(target.x) > 0.95 || std::fabs(target.y) > 0.95) continue;
+      // Tilted up to 0.2 from the vertical: the sheet's slope is at most 0.45.
+      const double a = 2 * 3.14159265358979 * U(rng), r = 0.2 * U(rng);
+      const Vec3 d = glm::normalize(Vec3(r * std::cos(a), r * std::sin(a), -1.0));
+      const Ray ray{target - 2.0 * d, d};
+      const auto ref = bruteForce(m, ray);
+      ASSERT_EQ(ref.size(), 1u) << "ray " << k << " should cross the sheet once";
+      const HitList h = s->hitList(ray);
+      lost += h.empty();
+      for (std::size_t i = 0; i < h.size(); ++i) wrong += std::fabs(h[i].t - ref[0]) > 1e-12;
+      const auto p = s->firstHit(ray);
+      firstLost += !p;
+      if (p) wrong += std::fabs(p->hit().t - ref[0]) > 1e-12;
+    }
+    std::printf("%s traversal, open sheet, 1e4 rays through vertices and edges: %ld hit lists and %ld first hits "
+                "lost, %ld wrong\n", robust ? "robust" : "default", lost, firstLost, wrong);
+    EXPECT_EQ(wrong, 0);
+    EXPECT_EQ(firstLost, lost);  // the first hit is the hit list's only one
+    lostBy[robust ? 0 : 1] = lost;
+  }
+  // Robust traversal loses at most the vertex rays measured above (2 allows one more such
+  // ray should Embree's float rounding of these rays change, not the hundreds of the default
+  // traversal); the default traversal really is the other mode.
+  EXPECT_LE(lostBy[0], 2);
+  EXPECT_GT(lostBy[1], 50 * std::max(lostBy[0], 1L));
 }
 
 // Embree's robust intersector is not watertight at vertices in single precision: a ray
@@ -320,27 +394,32 @@ TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
 // candidates in double precision.
 TEST(PolySmurf, RaysExactlyThroughVerticesLoseNoCrossing) {
   const TriangleMesh m = icosphere(3);
-  auto s = PolySmurf::fromMesh(m, "icosphere");
-  std::mt19937 rng(11);
-  std::normal_distribution<double> N;
-  std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
-  long compared = 0, lost = 0, extra = 0, firstWrong = 0;
-  for (int i = 0; i < 10000; ++i) {
-    const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
-    const Ray ray{o, glm::normalize(m.positions[V(rng)] - o)};
-    const auto ref = bruteForce(m, ray);
-    if (ref.size() % 2 == 1) continue;  // only touches the sphere (see above)
-    ++compared;
-    const HitList h = s->hitList(ray);
-    lost += h.size() < ref.size();
-    extra += h.size() > ref.size();
-    const auto p = s->firstHit(ray);
-    firstWrong += !ref.empty() && (!p || std::fabs(p->hit().t - ref[0]) > 1e-12);
+  for (bool robust : {true, false}) {  // either traversal: the rescue does not depend on it
+    SCOPED_TRACE(robust ? "robust traversal" : "Embree's default traversal");
+    PolyOptions po;
+    po.robust = robust;
+    auto s = PolySmurf::fromMesh(m, "icosphere", po);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> N;
+    std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
+    long compared = 0, lost = 0, extra = 0, firstWrong = 0;
+    for (int i = 0; i < 10000; ++i) {
+      const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
+      const Ray ray{o, glm::normalize(m.positions[V(rng)] - o)};
+      const auto ref = bruteForce(m, ray);
+      if (ref.size() % 2 == 1) continue;  // only touches the sphere (see above)
+      ++compared;
+      const HitList h = s->hitList(ray);
+      lost += h.size() < ref.size();
+      extra += h.size() > ref.size();
+      const auto p = s->firstHit(ray);
+      firstWrong += !ref.empty() && (!p || std::fabs(p->hit().t - ref[0]) > 1e-12);
+    }
+    EXPECT_GT(compared, 9000);
+    EXPECT_EQ(lost, 0);
+    EXPECT_EQ(extra, 0);
+    EXPECT_EQ(firstWrong, 0);
   }
-  EXPECT_GT(compared, 9000);
-  EXPECT_EQ(lost, 0);
-  EXPECT_EQ(extra, 0);
-  EXPECT_EQ(firstWrong, 0);
 }
 
 // The batch API answers exactly what firstHit and hitList answer, ray by ray, on a closed and an open

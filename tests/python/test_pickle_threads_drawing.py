@@ -52,6 +52,16 @@ def test_every_family_pickles_as_its_recipe(tmp_path, monkeypatch):
     vv *= 2.0
     same_hits(surfaces[3], pickle.loads(pickle.dumps(mesh)))
     assert "_recipe" in mesh.__dict__ and mesh._recipe[1] == ()  # the caller's arrays are not kept
+    # The traversal mode travels with the mesh, from arrays and from a file alike.
+    fast = smurf.PolySmurf(v, f, name="uv", robust=False)
+    assert fast.robust is False and mesh.robust is True
+    assert pickle.loads(pickle.dumps(fast)).robust is False
+    same_hits(fast, pickle.loads(pickle.dumps(fast)))
+    off = tmp_path / "uv.off"
+    off.write_text("OFF\n%d %d 0\n" % (len(v), len(f)) + "".join("%r %r %r\n" % tuple(p) for p in v)
+                   + "".join("3 %d %d %d\n" % tuple(t) for t in f))
+    loaded = smurf.PolySmurf.load(off, robust=False)
+    assert loaded.robust is False and pickle.loads(pickle.dumps(loaded)).robust is False
     with pytest.raises(TypeError, match="cannot pickle"):
         pickle.dumps(_unrecorded())
 

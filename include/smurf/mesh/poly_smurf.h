@@ -33,15 +33,23 @@ struct PolyOptions {
   bool orientOutward = true;
   /// The vertex curvature estimator (see CurvatureMethod).
   CurvatureMethod curvature = CurvatureMethod::Jet;
+  /// Embree's robust traversal (RTC_SCENE_FLAG_ROBUST), which does not let a ray slip
+  /// between the faces of an edge or a vertex in single precision. Off, Embree's default
+  /// traversal runs faster (docs/benchmarks.md, mesh_bench) and loses more crossings at edges
+  /// and vertices: on a closed mesh the checks below find them again (at the price of a
+  /// careful pass for those rays); on an open mesh a lost crossing stays lost (measured in
+  /// tests/mesh/mesh_test.cpp, PolySmurf.HitListsAgainstBruteForce*). Every hit that is
+  /// reported is re-evaluated in double precision either way.
+  bool robust = true;
 };
 
 /// A triangle mesh. Inside is the side its face winding makes inside: faces are counter-
 /// clockwise seen from outside, and the face normal (v1 - v0) x (v2 - v0) points out (a mesh
 /// wound the other way round is flipped at load unless PolyOptions::orientOutward is off).
 ///
-/// Ray casting runs on an Embree 3 scene built once at construction (robust mode; single
-/// precision inside Embree). Every hit is re-evaluated in double precision: t from the plane
-/// of the triangle that holds the point (Embree's face, or the neighbour across an edge where
+/// Ray casting runs on an Embree 3 scene built once at construction (robust mode unless
+/// PolyOptions::robust is off; single precision inside Embree). Every hit is re-evaluated in
+/// double precision: t from the plane of the triangle that holds the point (Embree's face, or the neighbour across an edge where
 /// the float traversal reported the face next to it), barycentrics from that point. hitList
 /// reports every crossing sorted by t (one traversal recording every candidate; a careful pass per hit where the crossings do
 /// not alternate between entering and leaving); a ray through an edge or a vertex, which
