@@ -103,6 +103,7 @@ struct RenderArgs {
   int threads = 0;
   bool noProgress = false;
   bool noLegend = false;
+  bool timing = false;
   std::string output;
   std::string scene;
 };
@@ -167,12 +168,37 @@ void checkOutputFile(const std::string& path, const std::string& option) {
   }
 }
 
-// -j / --threads: 0 (all cores) up to the library's cap.
-void checkThreads(int threads) {
+// -j / --threads: 0 (all cores), else the cap on every parallel loop of the command (the
+// library's and Embree's builds alike, through setMaxThreads), so that -j 1 is one thread.
+void useThreads(int threads) {
   if (threads < 0 || threads > 4096) {
     throw UsageError("--threads: expected 0 (all cores) to 4096, got " + std::to_string(threads));
   }
+  smurf::setMaxThreads(threads);
 }
+
+// --timing: the seconds of a command's phases, printed on stderr as one line
+// "seconds: surface 0.12, render 0.34, output 0.05" (bench/thread_scaling_bench reads it).
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(bool on) : on_(on) {}
+  // Ends the phase running since the last mark (or since the timer was made) as `name`.
+  void mark(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    line_ += (line_.empty() ? "seconds: " : ", ") + std::string(name) + " " +
+             std::to_string(std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+  // Prints the line (once the command has succeeded).
+  void print() const {
+    if (on_) std::cerr << line_ << '\n';
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  std::string line_;
+};
 
 std::shared_ptr<smurf::Smurf> makeSurface(const SurfaceArgs& a, const std::string& seedCurve) {
   const int inputs = !a.mesh.empty() + !a.volume.empty() + !a.stream.empty();
@@ -208,14 +234,20 @@ int runScene(const RenderArgs& a) {
   if (a.in.surfaceGiven || !a.in.volume.empty() || !a.in.mesh.empty() || !a.in.stream.empty()) {
     throw UsageError("give either a scene file or --surface / --volume, not both");
   }
-  checkThreads(a.threads);
+  useThreads(a.threads);
   checkOutputFile(a.output, "--output");
+  PhaseTimer timer(a.timing);
   smurf::Scene scene = smurf::loadScene(a.scene);
   scene.options.parallel.threads = a.threads;
   scene.options.parallel.progress = !a.noProgress;
   scene.options.parallel.label = "smurf render";
   scene.options.legend = !a.noLegend;
-  smurf::writeImage(smurf::render(*scene.surfaces, *scene.camera, scene.options), a.output);
+  timer.mark("surface");
+  const smurf::Image image = smurf::render(*scene.surfaces, *scene.camera, scene.options);
+  timer.mark("render");
+  smurf::writeImage(image, a.output);
+  timer.mark("output");
+  timer.print();
   return 0;
 }
 
@@ -229,8 +261,9 @@ int runRender(const RenderArgs& a) {
     throw UsageError("--eye and --target go together (or use --view to frame the surface)");
   }
   const Vec3 view = placed ? Vec3(0.0) : parseVec3(a.view, "--view");
-  checkThreads(a.threads);
+  useThreads(a.threads);
   checkOutputFile(a.output, "--output");
+  PhaseTimer timer(a.timing);
   auto surface = makeSurface(a.in, "--seed");
   std::optional<smurf::Camera> camera;
   if (placed) {
@@ -252,8 +285,12 @@ int runRender(const RenderArgs& a) {
       return 0.35 + 0.65 * smurf::sequentialColor((*s->parametersOf(p))[1] / T);
     };
   }
+  timer.mark("surface");
   const smurf::Image image = smurf::render(*surface, *camera, options);
+  timer.mark("render");
   smurf::writeImage(image, a.output);
+  timer.mark("output");
+  timer.print();
   return 0;
 }
 
@@ -273,22 +310,23 @@ struct CurvatureArgs {
 // `smurf curvature`: per-vertex curvature of a mesh file to CSV, VTK XML PolyData or PLY.
 int runCurvature(const CurvatureArgs& a) {
   const smurf::CurvatureMethod method = fromOption([&] { return smurf::parseCurvatureMethod(a.method); });
-  checkThreads(a.threads);
+  useThreads(a.threads);
   checkOutputFile(a.output, "--output");
-  smurf::setMaxThreads(a.threads);
+  PhaseTimer timer(a.timing);
   smurf::MeshReport report;
   smurf::TriangleMesh mesh = smurf::readMesh(a.mesh, report);
   if (mesh.triangles.empty()) throw smurf::FileError("'" + a.mesh + "': no usable triangles");
-  const auto t0 = std::chrono::steady_clock::now();
+  timer.mark("mesh");
   if (!a.keepWinding) report.orientationFlipped = smurf::orientOutward(mesh);
   const auto normals = smurf::vertexNormals(mesh, a.areaWeights ? smurf::NormalWeighting::Area
                                                                 : smurf::NormalWeighting::Angle);
   const smurf::MeshTopology topology(mesh);
   const smurf::MeshCurvature curvature = smurf::estimateCurvature(mesh, topology, normals, method);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  timer.mark("curvature");
   const std::string ext = lowercaseExtension(a.output);
   if (ext == ".vtp" || ext == ".ply") smurf::writePolyData(smurf::curvaturePolyData(mesh, curvature), a.output);
   else smurf::writeCurvatureCsv(curvature, a.output);
+  timer.mark("output");
   std::istringstream notes(report.summary());
   for (std::string line; std::getline(notes, line);) {
     if (!line.empty()) std::cerr << "smurf: note: " << a.mesh << ": " << line << '\n';
@@ -297,7 +335,7 @@ int runCurvature(const CurvatureArgs& a) {
   if (undefined > 0) {
     std::cerr << "smurf: warning: " << undefined << " isolated vertices have no curvature (written as nan)\n";
   }
-  if (a.timing) std::cerr << "seconds=" << seconds << '\n';
+  timer.print();
   return 0;
 }
 
@@ -329,8 +367,7 @@ int runExport(const ExportArgs& a) {
   }
   checkPolyDataOutput(a.output, "--output");
   checkOutputFile(a.output, "--output");
-  checkThreads(a.threads);
-  smurf::setMaxThreads(a.threads);
+  useThreads(a.threads);
   const smurf::PolyData data = smurf::surfacePolyData(*makeSurface(in, "--seed"));
   smurf::writePolyData(data, a.output);
   std::cerr << "smurf export: " << data.points.size() << " points, " << data.triangles.size() << " triangles, arrays";
@@ -359,7 +396,7 @@ struct LineArtArgs {
 
 // `smurf lineart`: pen-and-ink strokes along lines of curvature, to SVG or an image.
 int runLineArt(const LineArtArgs& a) {
-  const auto start = std::chrono::steady_clock::now();
+  PhaseTimer timer(a.timing);
   SurfaceArgs in = a.in;
   if (!a.meshFile.empty()) {
     if (!in.mesh.empty()) throw UsageError("give the mesh file once (as the argument or --mesh)");
@@ -385,7 +422,7 @@ int runLineArt(const LineArtArgs& a) {
   if (a.up == "auto" && std::fabs(glm::dot(glm::normalize(view), up)) > 0.99) {
     up = yUp ? Vec3(0.0, 0.0, -1.0) : Vec3(0.0, 1.0, 0.0);  // a view straight down the usual up axis
   }
-  checkThreads(a.threads);
+  useThreads(a.threads);
   if (!(a.width > 0.0)) throw UsageError("--width: must be positive (millimetres)");
   if (!(a.separation >= 0.0)) throw UsageError("--separation: must be >= 0 (a fraction of the mesh's size)");
   const std::optional<Vec3> light = a.light.empty() ? std::nullopt : std::optional(parseVec3(a.light, "--light"));
@@ -421,7 +458,7 @@ int runLineArt(const LineArtArgs& a) {
   const auto camera = smurf::Camera::framing(surface.bounds(), view, up, a.fov, w, h);
   o.seeds.separation = a.separation * surface.bounds().diagonal();
   std::vector<smurf::Stroke> strokes;
-  const auto t0 = std::chrono::steady_clock::now();
+  timer.mark("surface");
   if (a.seeding == "surface" && !surface.asMesh()) {
     // Seeds from the surface's own parameterisation: a jittered (s, t) grid of a stream
     // surface, or (u, v) grid of a parametric surface (a mesh seeds on its faces anyway).
@@ -433,7 +470,7 @@ int runLineArt(const LineArtArgs& a) {
   } else {
     strokes = smurf::lineArt(surface, camera, o);
   }
-  const auto t1 = std::chrono::steady_clock::now();
+  timer.mark("strokes");
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg") {
@@ -442,13 +479,9 @@ int runLineArt(const LineArtArgs& a) {
     smurf::writeImage(smurf::rasterize(strokes, w, h, a.width / 0.25), a.output);
   }
   if (!a.exportFile.empty()) smurf::writePolyData(smurf::strokePolyData(strokes), a.exportFile);
+  timer.mark("output");
   std::cerr << "smurf lineart: " << strokes.size() << " strokes\n";
-  if (a.timing) {
-    const auto t2 = std::chrono::steady_clock::now();
-    std::cerr << "seconds: surface " << std::chrono::duration<double>(t0 - start).count() << ", strokes "
-              << std::chrono::duration<double>(t1 - t0).count() << ", output "
-              << std::chrono::duration<double>(t2 - t1).count() << '\n';
-  }
+  timer.print();
   return 0;
 }
 
@@ -495,6 +528,7 @@ int main(int argc, char** argv) {
   render->add_option("-j,--threads", a.threads, "Worker threads (0: all cores)")->capture_default_str();
   render->add_flag("--no-progress", a.noProgress, "Do not show the progress bar");
   render->add_flag("--no-legend", a.noLegend, "Curvature mode: leave out the colour bar");
+  render->add_flag("--timing", a.timing, "Print the seconds spent making the surface, rendering and writing the image");
   render->add_option("-o,--output", a.output, "Output image file")->required();
 
   CurvatureArgs c;
@@ -512,7 +546,8 @@ int main(int argc, char** argv) {
                    "(Rossl-Kobbelt, one ring, fast) or rusinkiewicz (per-face, fastest)")
       ->capture_default_str();
   curv->add_flag("--timing", c.timing,
-                 "Print seconds=<t> on stderr: normals, adjacency and the estimator, without file I/O");
+                 "Print the seconds spent reading the mesh, estimating the curvature (normals, adjacency and the "
+                 "estimator) and writing the output");
   curv->add_option("-j,--threads", c.threads, "Worker threads (0: all cores)")->capture_default_str();
   curv->add_flag("--keep-winding", c.keepWinding, "Do not turn inward-wound meshes outward");
   curv->add_flag("--area-weights", c.areaWeights, "Area-weighted vertex normals (default: angle)");

@@ -85,7 +85,8 @@ TEST_F(CurvatureTool, SphereRowsInFileOrderWithEveryMethod) {
       EXPECT_EQ(rows[i].boundary, 0);
     }
     EXPECT_NE(err.find("faces reversed to point outward"), std::string::npos) << err;
-    EXPECT_NE(err.find("seconds="), std::string::npos) << err;
+    EXPECT_NE(err.find("seconds: mesh "), std::string::npos) << err;
+    EXPECT_NE(err.find(", curvature "), std::string::npos) << err;
   }
 }
 

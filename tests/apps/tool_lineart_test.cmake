@@ -11,6 +11,18 @@ file(READ "${OUT}/elephant.svg" svg LIMIT 200)
 if(NOT svg MATCHES "^<\\?xml version=\"1.0\" encoding=\"UTF-8\"\\?>\n<svg ")
   message(FATAL_ERROR "elephant.svg does not start like an SVG file: ${svg}")
 endif()
+# --timing's phases, and the same bytes from -j 1 and -j 2 (tone-driven hatching: the one
+# line-art path with a sequential loop, between parallel ones).
+foreach(j 1 2)
+  tool_run(EXIT 0 STDERR "seconds: surface [0-9.]+, strokes [0-9.]+, output [0-9.]+" FILE "${OUT}/j${j}.svg" MIN_BYTES 1000
+           COMMAND "${TOOL}" lineart "${DATA}/meshes/elephant.off" --view 1,0,0 --up 0,1,0 --size 200x200 --tone
+                   --no-progress --timing -j ${j} -o "${OUT}/j${j}.svg")
+endforeach()
+file(SHA256 "${OUT}/j1.svg" one)
+file(SHA256 "${OUT}/j2.svg" two)
+if(NOT one STREQUAL two)
+  message(FATAL_ERROR "lineart -j 1 and -j 2 wrote different SVGs")
+endif()
 tool_run(EXIT 2 STDERR "--width: must be positive" NO_FILE "${OUT}/bad.svg"
          COMMAND "${TOOL}" lineart "${DATA}/meshes/elephant.off" --width -1 -o "${OUT}/bad.svg")
 # Any surface: a volume's iso-surface (the lobster) and a built-in analytic surface, with
