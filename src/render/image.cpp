@@ -10,6 +10,7 @@
 #endif
 
 #include "../core/atomic_write.h"
+#include "../core/large_arrays.h"
 #include "oiio_codec.h"
 #include "smurf/core/error.h"
 
@@ -20,6 +21,9 @@ Image::Image(int width, int height, const Vec3& fill) : width_(width), height_(h
     throw InvalidArgument("Image: size must be between 1x1 and 32768x32768, got " +
                           std::to_string(width) + "x" + std::to_string(height));
   }
+  // On huge pages where possible: a 1024^2 picture is 12 MB, whose 4 KiB pages took 30 ms to
+  // fault in on this project's test machine, a quarter of a mesh's whole 1-thread render.
+  detail::reserveLarge(data_, std::size_t(width) * height * 3);
   data_.resize(std::size_t(width) * height * 3);
   for (std::size_t i = 0; i < data_.size(); i += 3) {
     data_[i] = float(fill.x);

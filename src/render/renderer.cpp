@@ -1,3 +1,4 @@
+#include "../core/large_arrays.h"
 #include "../core/thread_leases.h"
 #include "smurf/render/renderer.h"
 
@@ -116,7 +117,11 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
 
   // Curvature: values first, then the colour scale from their spread.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> value(std::size_t(w) * h, nan), shade(std::size_t(w) * h, 0.0);
+  std::vector<double> value, shade;
+  detail::reserveLarge(value, std::size_t(w) * h);
+  detail::reserveLarge(shade, std::size_t(w) * h);
+  value.assign(std::size_t(w) * h, nan);
+  shade.assign(std::size_t(w) * h, 0.0);
   parallelForPixels(
       w, h,
       [&](int x, int y) {
