@@ -75,8 +75,9 @@ smurf_component(stream
   PUBLIC smurf::core smurf::volume smurf::mesh)
 # render: cameras, images, parallel pixel loops, the renderer.
 smurf_component(render
-  SOURCES render/camera.cpp render/colormap.cpp render/image.cpp render/parallel.cpp render/renderer.cpp
-  PUBLIC smurf::core PRIVATE TBB::tbb)
+  SOURCES render/camera.cpp render/colormap.cpp render/image.cpp render/parallel.cpp render/png_writer.cpp
+          render/renderer.cpp
+  PUBLIC smurf::core PRIVATE TBB::tbb ZLIB::ZLIB)
 # npr: curvature lines and line art (through any Smurf; the mesh path needs the mesh).
 smurf_component(npr
   SOURCES npr/curvature_lines.cpp npr/line_art.cpp npr/visibility.cpp npr/hatching.cpp npr/tone.cpp

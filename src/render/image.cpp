@@ -1,6 +1,7 @@
 #include "smurf/render/image.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <atomic>
 #include <system_error>
@@ -12,6 +13,7 @@
 #include "../core/atomic_write.h"
 #include "../core/large_arrays.h"
 #include "oiio_codec.h"
+#include "png_writer.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -120,6 +122,14 @@ const Codec& codec(const std::string& where) {
 
 void writeImage(const Image& image, const std::filesystem::path& path) {
   const std::string where = "writing image '" + path.string() + "'";
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".png") {  // smurf's own writer: no image module to load (png_writer.h)
+    detail::writeAtomically(path, where, [&](const std::filesystem::path& tmp, std::string& error) {
+      return detail::writePng(tmp, image.width(), image.height(), image.data().data(), error);
+    });
+    return;
+  }
   const Codec& c = codec(where);
   detail::writeAtomically(path, where, [&](const std::filesystem::path& tmp, std::string& error) {
     char message[512];

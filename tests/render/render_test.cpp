@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
+#include <algorithm>
+#include <limits>
+#include <random>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -108,6 +112,66 @@ TEST(Image, PngAndExrRoundTrip) {
       EXPECT_LT(glm::length(exr.at(x, y) - img.at(x, y)), 1e-3);  // half floats
     }
   }
+}
+
+// smurf writes PNG itself (no image module); OpenImageIO, an independent decoder, reads back
+// exactly the nearest of the 256 levels of every value: levels and the points half-way between
+// them, values outside [0, 1] and NaN, and 1.5 MB of noise (every row filter chosen, the zlib
+// stream split over more than one IDAT chunk).
+TEST(Image, PngLevelsAreExactAndReadBackByAnotherDecoder) {
+  TempDir dir;
+  std::vector<float> values;
+  for (int k = 0; k <= 255; ++k) {
+    values.push_back(float(k) / 255.0f);
+    values.push_back((float(k) + 0.49f) / 255.0f);
+    values.push_back((float(k) + 0.51f) / 255.0f);
+  }
+  for (float v : {-1.0f, -0.0f, 1.5f, 1e30f, -std::numeric_limits<float>::infinity(),
+                  std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+    values.push_back(v);
+  }
+  auto expected = [](float v) {
+    if (std::isnan(v)) return 0.0f;
+    return float(std::lround(std::clamp(double(v), 0.0, 1.0) * 255.0)) / 255.0f;
+  };
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> U(-0.1f, 1.1f);
+  for (const auto& [w, h] : {std::pair{37, 21}, std::pair{1024, 512}}) {
+    Image img(w, h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = 3 * (std::size_t(y) * w + x);
+        Vec3 c;
+        for (int a = 0; a < 3; ++a) c[a] = w < 100 ? values[(i + a) % values.size()] : U(rng);
+        img.set(x, y, c);
+      }
+    }
+    const auto path = dir.path() / ("levels" + std::to_string(w) + ".png");
+    writeImage(img, path);
+    const Image back = readImage(path);
+    ASSERT_EQ(back.width(), w);
+    ASSERT_EQ(back.height(), h);
+    long wrong = 0;
+    for (std::size_t i = 0; i < back.data().size(); ++i) {
+      const float v = img.data()[i];
+      if (std::fabs(back.data()[i] - expected(v)) > 1e-6f) {
+        if (++wrong < 5) ADD_FAILURE() << "value " << v << " read back as " << back.data()[i] * 255 << "/255";
+      }
+    }
+    EXPECT_EQ(wrong, 0) << w << "x" << h;
+  }
+  // The noise does not compress: its stream spans two IDAT chunks of at most 1 MiB.
+  std::ifstream in(dir.path() / "levels1024.png", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t idats = 0;
+  for (std::size_t at = 8; at + 12 <= bytes.size();) {  // length, type, data, CRC
+    std::uint32_t length = 0;
+    for (int k = 0; k < 4; ++k) length = length << 8 | static_cast<unsigned char>(bytes[at + k]);
+    EXPECT_LE(length, 1u << 20);
+    idats += bytes.compare(at + 4, 4, "IDAT") == 0;
+    at += 12 + length;
+  }
+  EXPECT_GE(idats, 2u);
 }
 
 TEST(Image, WriteErrorsAreFileErrorsAndLeaveNothing) {

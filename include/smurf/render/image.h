@@ -36,11 +36,12 @@ class Image {
   std::vector<float> data_;
 };
 
-/// Writes `image` to `path` through OpenImageIO; the format follows the extension (.png,
-/// .exr, .tif, .jpg, ...). In the shared build OpenImageIO lives in the module
-/// libsmurf_oiio.so installed next to libsmurf_render and loaded on the first image read or
-/// written (so programs that write no image do not load its 260 libraries).
-/// 8-bit formats get values clamped to [0, 1] and quantised; .exr keeps the floats. The
+/// Writes `image` to `path`; the format follows the extension. PNG (.png: 8-bit RGB) is
+/// written by smurf itself; the others (.exr, .tif, .jpg, ...) through OpenImageIO, which in
+/// the shared build lives in the module libsmurf_oiio.so installed next to libsmurf_render and
+/// loaded on the first such image read or written (its 260 libraries took 0.24 s to load).
+/// 8-bit formats get values clamped to [0, 1] and rounded to the nearest of 256 levels (NaN
+/// as 0); .exr keeps the floats (as half). The
 /// file is written under a temporary name in the same folder and renamed when complete, so
 /// a failed write never leaves a half file. Throws FileError naming the path and the
 /// problem.
