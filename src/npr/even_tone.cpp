@@ -3,10 +3,12 @@
 #include "even_tone.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
 
+#include "../core/parallel_chunks.h"
 #include "../core/random.h"
 #include "merge.h"
 #include "polyline.h"
@@ -102,6 +104,10 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
   const double cx = 0.5 * W, cy = 0.5 * H;
   const double pixelAngle = glm::length(camera.ray(cx + 1.0, cy).direction - camera.ray(cx, cy).direction);
   const int layers = o.hatching.crossHatching ? 2 : 1;
+  // Many short parallel loops below (one a stroke): on all of the cap's threads they run on
+  // oneTBB's own workers, where o.threads would make (and wait for) an arena each time.
+  const int workers = detail::workerCount(o.threads);
+  const int loopThreads = workers == detail::workerCount(0) ? 0 : o.threads;
   std::vector<Stroke> out;
   for (int layer = 0; layer < layers; ++layer) {
     auto spacing = [&](const Point2& p, double reach) {
@@ -136,7 +142,14 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
         const double dq = spacing(*px, 2.0);  // hysteresis: a running stroke goes on into lighter tones
         return !std::isfinite(dq) || grid.near(*px, e.testFactor * dq);
       };
-      const std::vector<Vec3> line = joinHalves(seed->trace(-heading, lo), seed->trace(heading, lo));
+      // The two halves on two threads where there are: neither adds to the grid before both end.
+      std::array<std::vector<Vec3>, 2> halves;
+      auto half = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) halves[k] = seed->trace(k == 0 ? -heading : heading, lo);
+      };
+      if (workers > 1) detail::parallelChunks(2, 1, loopThreads, half);
+      else half(0, 2);
+      const std::vector<Vec3> line = joinHalves(halves[0], halves[1]);
       std::vector<Point2> pixels;
       for (const Vec3& q : line) {
         if (const auto px = camera.project(q)) pixels.push_back(*px);

@@ -19,6 +19,8 @@ namespace smurf::detail {
 struct ToneSeed {
   Vec3 position;
   Vec3 direction[2];
+  /// The line of curvature from the seed along `heading`; called for both halves of a stroke at
+  /// once, from two threads (so it keeps no state of its own between calls).
   std::function<std::vector<Vec3>(const Vec3& heading, const CurvatureLineOptions&)> trace;
 };
 

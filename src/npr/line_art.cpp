@@ -319,7 +319,8 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
       return ToneSeed{p->position(), {k.dir1, k.dir2}, [&surface, &field, at = *p, h](const Vec3& heading, CurvatureLineOptions lo) {
                         lo.throughUmbilics = true;
                         lo.curvature = field;
-                        return traceCurvatureLine(surface, at, heading, h, lo).points;
+                        const SmurfPoint start = at;  // the two halves run on two threads: a copy each
+                        return traceCurvatureLine(surface, start, heading, h, lo).points;
                       }};
     });
   } else {
