@@ -309,9 +309,13 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
   if (o.tone.placement == HatchPlacement::EvenTone) {
     const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
     const double pixelAngle = glm::length(camera.ray(cx + 1.0, cy).direction - camera.ray(cx, cy).direction);
+    // The seed points (and the points each half of a stroke makes from them) count their
+    // references on a lease, not on the surface's own block, which the two halves' queries
+    // already share (CT head, 2 threads: 1.30-1.40 s against 1.48-1.50 without).
+    const detail::ThreadLeases leases(surface);
     out = evenToneHatching(surface, camera, o, true, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
       const Ray ray = camera.ray(x, y);
-      const auto p = surface.firstHit(ray);
+      const auto p = leases.local().firstHit(ray);
       if (!p || !p->normalDefined()) return std::nullopt;  // no hatching from a singular point
       if (std::fabs(glm::dot(p->normal(), ray.direction)) <= o.seeds.backfaceThreshold) return std::nullopt;
       const Curvature k = curvatureAt(*p);
