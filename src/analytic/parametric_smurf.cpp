@@ -1,6 +1,7 @@
 // Case 5: parametric surfaces x(u, v) (see ana_smurf.h for the method and its guarantees).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -15,7 +16,7 @@ namespace smurf {
 namespace {
 
 using J2 = Jet<2>;
-using J2I = Jet<2, Interval>;
+using J2I = Jet<2, Interval, 1>;  // value and gradient enclosures (no Hessian)
 
 struct Param {
   double u, v;
@@ -57,6 +58,15 @@ class ParametricSmurf final : public AnaSmurf {
       }
     }
     scale_ = std::max(bounds_.diagonal(), std::numeric_limits<double>::min());
+    // The boxes rays are clipped against (padded once here), and their union over each
+    // kGroup x kGroup block of patches: a ray tests a block's patches only when it meets
+    // the block's box (64 clips instead of 1024 for a ray that meets a few blocks).
+    groups_.assign(std::size_t(kSplit / kGroup) * (kSplit / kGroup), Bounds{});
+    for (std::size_t k = 0; k < patches_.size(); ++k) {
+      Patch& patch = patches_[k];
+      patch.box = patch.box.padded(1e-12 * scale_);
+      groups_[groupOf(k)] = groups_[groupOf(k)].merged(patch.box);
+    }
   }
 
   Bounds bounds() const override { return bounds_; }
@@ -227,8 +237,20 @@ class ParametricSmurf final : public AnaSmurf {
     return l;
   }
 
+  // Enclosures of x and its first partials over a box of the domain: the same intervals
+  // whichever evaluator gives them (a jet's value and gradient do not depend on its Hessian).
   Vec3T<J2I> enclose(double u0, double u1, double v0, double v1) const {
-    return f_.rangeJet(J2I::variable(0, Interval(u0, u1)), J2I::variable(1, Interval(v0, v1)));
+    const Interval U(u0, u1), V(v0, v1);
+    if (f_.rangeGradient) return f_.rangeGradient(J2I::variable(0, U), J2I::variable(1, V));
+    using Full = Jet<2, Interval>;
+    const Vec3T<Full> r = f_.rangeJet(Full::variable(0, U), Full::variable(1, V));
+    auto first = [](const Full& c) {
+      J2I j;
+      j.v = c.v;
+      j.g = c.g;
+      return j;
+    };
+    return {first(r.x), first(r.y), first(r.z)};
   }
 
   struct Box {
@@ -250,8 +272,12 @@ class ParametricSmurf final : public AnaSmurf {
 
     auto cmp = [](const Box& a, const Box& b) { return a.tLo > b.tLo; };
     std::priority_queue<Box, std::vector<Box>, decltype(cmp)> queue(cmp);
-    for (const Patch& p : patches_) {
-      if (const auto r = p.box.padded(1e-12 * scale_).clip(ray)) queue.push({p.u0, p.u1, p.v0, p.v1, r->first});
+    std::array<bool, (kSplit / kGroup) * (kSplit / kGroup)> met{};
+    for (std::size_t g = 0; g < groups_.size(); ++g) met[g] = groups_[g].clip(ray).has_value();
+    for (std::size_t k = 0; k < patches_.size(); ++k) {  // in patch order, as without blocks
+      if (!met[groupOf(k)]) continue;
+      const Patch& p = patches_[k];
+      if (const auto r = p.box.clip(ray)) queue.push({p.u0, p.u1, p.v0, p.v1, r->first});
     }
     std::vector<Hit> found;
     double best = std::numeric_limits<double>::infinity();
@@ -380,15 +406,21 @@ class ParametricSmurf final : public AnaSmurf {
     return h;
   }
 
-  static constexpr int kSplit = 32;
+  static constexpr int kSplit = 32, kGroup = 4;
   struct Patch {
     double u0, u1, v0, v1;
-    Bounds box;  // interval enclosure of x over the patch
+    Bounds box;  // interval enclosure of x over the patch, padded by 1e-12 of the bounds
   };
+  // The block of patch k = i * kSplit + j (i along u, j along v).
+  static std::size_t groupOf(std::size_t k) {
+    const std::size_t i = k / kSplit, j = k % kSplit;
+    return (i / kGroup) * (kSplit / kGroup) + j / kGroup;
+  }
 
   ParametricFunction f_;
   ParamDomain dom_;
   std::vector<Patch> patches_;
+  std::vector<Bounds> groups_;  // union of the padded patch boxes of each block
   ParametricOptions options_;
   Bounds bounds_;
   double scale_ = 1.0;

@@ -68,6 +68,45 @@ TEST(ParametricTorus, HitListAgainstQuartic) {
   }
 }
 
+// Ray casting subdivides with enclosures of x and its first partials: from the first-order
+// evaluator that AnaSmurf::parametric fills, or from the full second-order one (a
+// ParametricFunction filled by hand without rangeGradient). Both give the same intervals, so
+// the same hits bit for bit.
+TEST(ParametricTorus, FirstOrderEnclosuresChangeNoHit) {
+  const double R = 1.0, r = 0.4;
+  auto torus = [R, r](const auto& u, const auto& v) {
+    using T = std::decay_t<decltype(u)>;
+    const T w = R + r * cos(v);
+    return Vec3T<T>{w * cos(u), w * sin(u), r * sin(v)};
+  };
+  const ParamDomain domain{0.0, 2.0 * kPi, 0.0, 2.0 * kPi, true, true};
+  const auto fast = AnaSmurf::parametric(torus, domain, {}, "torus");
+  ParametricFunction full;
+  full.value = [torus](double u, double v) { return Vec3T<double>(torus(u, v)); };
+  full.jet = [torus](const Jet<2>& u, const Jet<2>& v) { return Vec3T<Jet<2>>(torus(u, v)); };
+  full.rangeJet = [torus](const Jet<2, Interval>& u, const Jet<2, Interval>& v) {
+    return Vec3T<Jet<2, Interval>>(torus(u, v));
+  };
+  const auto slow = AnaSmurf::fromParametricFunction(full, domain, {}, "torus");
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> N;
+  std::uniform_real_distribution<double> U(-1.4, 1.4), Z(-0.4, 0.4);
+  std::size_t hits = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Vec3 o = 2.5 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{o, glm::normalize(Vec3(U(rng), U(rng), Z(rng)) - o)};
+    const HitList a = fast->hitList(ray), b = slow->hitList(ray);
+    ASSERT_EQ(a.size(), b.size()) << "ray " << i;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].t, b[k].t);
+      EXPECT_EQ(a[k].u, b[k].u);
+      EXPECT_EQ(a[k].v, b[k].v);
+    }
+    hits += a.size();
+  }
+  EXPECT_GT(hits, 500u);
+}
+
 TEST(ParametricTorus, CurvatureClosedForm) {
   const double R = 2.0, r = 0.5;
   auto s = AnaSmurf::parametricTorus(R, r);

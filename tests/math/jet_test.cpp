@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "smurf/math/jet.h"
 
@@ -53,6 +54,33 @@ TEST(Jet, IntervalJetEnclosesDerivatives) {
       EXPECT_TRUE(f.v.contains(std::cos(a) * b * b));
       EXPECT_TRUE(f.g[0].contains(-std::sin(a) * b * b));
       EXPECT_TRUE(f.g[1].contains(2 * std::cos(a) * b));
+    }
+  }
+}
+
+// A first-order jet computes the value and gradient of a second-order one with the same
+// operations: the same numbers bit for bit, for doubles and intervals.
+TEST(Jet, FirstOrderKeepsValueAndGradientBitForBit) {
+  auto f = [](const auto& x, const auto& y) { return exp(x) * sin(y) / sqrt(x * y + 2.0) + pow(x - y, 3) * cos(x); };
+  {
+    using J2 = Jet<2>;
+    using J1 = Jet<2, double, 1>;
+    const J2 a = f(J2::variable(0, 0.4), J2::variable(1, 1.3));
+    const J1 b = f(J1::variable(0, 0.4), J1::variable(1, 1.3));
+    EXPECT_EQ(a.v, b.v);
+    EXPECT_EQ(a.g[0], b.g[0]);
+    EXPECT_EQ(a.g[1], b.g[1]);
+    static_assert(sizeof(J1) < sizeof(J2));
+  }
+  {
+    using J2 = Jet<2, Interval>;
+    using J1 = Jet<2, Interval, 1>;
+    const Interval x(0.3, 0.5), y(1.2, 1.4);
+    const J2 a = f(J2::variable(0, x), J2::variable(1, y));
+    const J1 b = f(J1::variable(0, x), J1::variable(1, y));
+    for (const auto& [p, q] : {std::pair{a.v, b.v}, std::pair{a.g[0], b.g[0]}, std::pair{a.g[1], b.g[1]}}) {
+      EXPECT_EQ(p.lo, q.lo);
+      EXPECT_EQ(p.hi, q.hi);
     }
   }
 }

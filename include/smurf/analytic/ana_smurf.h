@@ -40,6 +40,10 @@ struct ParametricFunction {
   std::function<Vec3T<Jet<2>>(const Jet<2>&, const Jet<2>&)> jet;
   std::function<Vec3T<Jet<2, Interval>>(const Jet<2, Interval>&, const Jet<2, Interval>&)>
       rangeJet;
+  /// Optional: value and gradient enclosures without the Hessian (ray casting's subdivision
+  /// needs no more; rangeJet serves where this is empty).
+  std::function<Vec3T<Jet<2, Interval, 1>>(const Jet<2, Interval, 1>&, const Jet<2, Interval, 1>&)>
+      rangeGradient;
 };
 
 /// An analytic surface.
@@ -170,6 +174,9 @@ std::shared_ptr<AnaSmurf> AnaSmurf::parametric(F x, const ParamDomain& domain,
   fn.jet = [x](const Jet<2>& u, const Jet<2>& v) { return Vec3T<Jet<2>>(x(u, v)); };
   fn.rangeJet = [x](const Jet<2, Interval>& u, const Jet<2, Interval>& v) {
     return Vec3T<Jet<2, Interval>>(x(u, v));
+  };
+  fn.rangeGradient = [x](const Jet<2, Interval, 1>& u, const Jet<2, Interval, 1>& v) {
+    return Vec3T<Jet<2, Interval, 1>>(x(u, v));
   };
   return fromParametricFunction(std::move(fn), domain, options, std::move(name));
 }
