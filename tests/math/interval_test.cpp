@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "smurf/math/dual.h"
@@ -67,6 +68,26 @@ TEST(Interval, SinCosExtremes) {
   const Interval w = cos(Interval(0.0, 7.0));
   EXPECT_EQ(w.lo, -1.0);
   EXPECT_EQ(w.hi, 1.0);
+}
+
+// sin's extremum search (through cos, shifted by an enclosure of pi/2): an interval around a
+// maximum or a minimum, however narrow and however far out, reaches 1 or -1; one between them
+// does not.
+TEST(Interval, SinFindsEveryExtremum) {
+  const double pi = std::numbers::pi;
+  for (int k = -1000; k <= 1000; k += 7) {
+    for (double eps : {1e-3, 1e-9, 1e-13}) {
+      const double top = pi / 2 + 2 * pi * k, bottom = -pi / 2 + 2 * pi * k;
+      const double w = eps * std::max(1.0, std::fabs(top));
+      EXPECT_EQ(sin(Interval(top - w, top + w)).hi, 1.0) << k << " " << eps;
+      EXPECT_EQ(sin(Interval(bottom - w, bottom + w)).lo, -1.0) << k << " " << eps;
+      const Interval between = sin(Interval(2 * pi * k - 0.5, 2 * pi * k + 0.5));
+      EXPECT_LT(between.hi, 0.48);
+      EXPECT_GT(between.lo, -0.48);
+    }
+  }
+  // The double nearest pi/2 lies below it: an interval starting there holds the maximum.
+  EXPECT_EQ(sin(Interval(pi / 2, 1.7)).hi, 1.0);
 }
 
 TEST(Interval, DivisionByIntervalWithZeroIsWhole) {
