@@ -25,17 +25,22 @@ unsigned char pngLevel(float v) {
 
 namespace {
 
-void put32(std::vector<unsigned char>& out, std::uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<unsigned char>(v >> shift));
+// A 4-byte big-endian number.
+std::array<unsigned char, 4> big32(std::uint32_t v) {
+  return {static_cast<unsigned char>(v >> 24), static_cast<unsigned char>(v >> 16), static_cast<unsigned char>(v >> 8),
+          static_cast<unsigned char>(v)};
 }
 
-// Appends one chunk: length, type, data, CRC-32 of type and data.
-void chunk(std::vector<unsigned char>& out, const char (&type)[5], const unsigned char* data, std::size_t size) {
-  put32(out, std::uint32_t(size));
-  const std::size_t typeAt = out.size();
-  out.insert(out.end(), type, type + 4);
-  out.insert(out.end(), data, data + size);
-  put32(out, std::uint32_t(crc32(0L, out.data() + typeAt, uInt(out.size() - typeAt))));
+// Writes one chunk: length, type, data, CRC-32 of type and data.
+void chunk(std::ofstream& out, const char (&type)[5], const unsigned char* data, std::size_t size) {
+  const auto length = big32(std::uint32_t(size));
+  out.write(reinterpret_cast<const char*>(length.data()), 4);
+  out.write(type, 4);
+  if (size > 0) out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+  uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(type), 4);
+  if (size > 0) crc = crc32(crc, data, uInt(size));  // (zlib reads a null buffer as "start again")
+  const auto check = big32(std::uint32_t(crc));
+  out.write(reinterpret_cast<const char*>(check.data()), 4);
 }
 
 int paeth(int a, int b, int c) {
@@ -88,19 +93,21 @@ bool writePng(const std::filesystem::path& path, int width, int height, const fl
     error = "zlib could not compress the picture";
     return false;
   }
-  std::vector<unsigned char> file = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  std::vector<unsigned char> header;
-  put32(header, std::uint32_t(width));
-  put32(header, std::uint32_t(height));
-  header.insert(header.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, adaptive filters, no interlace
-  chunk(file, "IHDR", header.data(), header.size());
-  constexpr std::size_t kIdat = std::size_t(1) << 20;  // chunks stay far below PNG's 2^31 - 1 bytes
-  for (std::size_t at = 0; at < packedSize || at == 0; at += kIdat) {
-    chunk(file, "IDAT", packed.data() + at, std::min<std::size_t>(kIdat, packedSize - at));
-  }
-  chunk(file, "IEND", nullptr, 0);
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(file.data()), std::streamsize(file.size()));
+  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  out.write(reinterpret_cast<const char*>(signature), 8);
+  std::array<unsigned char, 13> header{};
+  const auto w = big32(std::uint32_t(width)), h = big32(std::uint32_t(height));
+  std::copy(w.begin(), w.end(), header.begin());
+  std::copy(h.begin(), h.end(), header.begin() + 4);
+  header[8] = 8;  // bits a channel; then colour type 2 (RGB), deflate, adaptive filters, no interlace
+  header[9] = 2;
+  chunk(out, "IHDR", header.data(), header.size());
+  constexpr std::size_t kIdat = std::size_t(1) << 20;  // chunks stay far below PNG's 2^31 - 1 bytes
+  for (std::size_t at = 0; at < packedSize; at += kIdat) {
+    chunk(out, "IDAT", packed.data() + at, std::min<std::size_t>(kIdat, packedSize - at));
+  }
+  chunk(out, "IEND", nullptr, 0);
   out.close();
   if (!out) {
     error = "could not write the file";

@@ -235,6 +235,17 @@ Vec3 gaussian3(std::normal_distribution<double>& N, std::mt19937& rng) {
   return Vec3(x, y, N(rng));
 }
 
+// The mesh in one of the two traversal modes (PolyOptions::robust), and the mode's name for
+// SCOPED_TRACE.
+std::shared_ptr<PolySmurf> meshInMode(const TriangleMesh& m, const std::string& name, bool robust,
+                                      bool orientOutward = true) {
+  PolyOptions po;
+  po.robust = robust;
+  po.orientOutward = orientOutward;
+  return PolySmurf::fromMesh(m, name, po);
+}
+const char* traversalName(bool robust) { return robust ? "robust traversal" : "Embree's default traversal"; }
+
 // Brute force in double: every triangle crossed by the ray in (tMin, tMax).
 std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
   std::vector<double> ts;
@@ -263,10 +274,8 @@ std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
 TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
   const TriangleMesh m = icosphere(3);
   for (bool robust : {true, false}) {
-    SCOPED_TRACE(robust ? "robust traversal" : "Embree's default traversal");
-    PolyOptions po;
-    po.robust = robust;
-    auto s = PolySmurf::fromMesh(m, "icosphere", po);
+    SCOPED_TRACE(traversalName(robust));
+    auto s = meshInMode(m, "icosphere", robust);
     std::mt19937 rng(1);
     std::normal_distribution<double> N;
     std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1), F(0, m.triangles.size() - 1);
@@ -349,11 +358,8 @@ TEST(PolySmurf, HitListsAgainstBruteForceOnAnOpenSheet) {
   std::uniform_int_distribution<std::size_t> F(0, m.triangles.size() - 1);
   long lostBy[2] = {0, 0};  // robust, default
   for (bool robust : {true, false}) {
-    SCOPED_TRACE(robust ? "robust traversal" : "Embree's default traversal");
-    PolyOptions po;
-    po.robust = robust;
-    po.orientOutward = false;
-    auto s = PolySmurf::fromMesh(m, "sheet", po);
+    SCOPED_TRACE(traversalName(robust));
+    auto s = meshInMode(m, "sheet", robust, false);
     long lost = 0, wrong = 0, firstLost = 0;
     for (int k = 0; k < 10000; ++k) {
       // Inner vertices and edge midpoints (corner, or the middle of a triangle's first edge).
@@ -395,10 +401,8 @@ TEST(PolySmurf, HitListsAgainstBruteForceOnAnOpenSheet) {
 TEST(PolySmurf, RaysExactlyThroughVerticesLoseNoCrossing) {
   const TriangleMesh m = icosphere(3);
   for (bool robust : {true, false}) {  // either traversal: the rescue does not depend on it
-    SCOPED_TRACE(robust ? "robust traversal" : "Embree's default traversal");
-    PolyOptions po;
-    po.robust = robust;
-    auto s = PolySmurf::fromMesh(m, "icosphere", po);
+    SCOPED_TRACE(traversalName(robust));
+    auto s = meshInMode(m, "icosphere", robust);
     std::mt19937 rng(11);
     std::normal_distribution<double> N;
     std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);

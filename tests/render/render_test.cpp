@@ -172,6 +172,10 @@ TEST(Image, PngLevelsAreExactAndReadBackByAnotherDecoder) {
     at += 12 + length;
   }
   EXPECT_GE(idats, 2u);
+  // The file ends with the one IEND chunk there is: length 0, its type, and its fixed CRC-32.
+  const std::string iend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  ASSERT_GE(bytes.size(), 12u);
+  EXPECT_EQ(bytes.substr(bytes.size() - 12), iend);
 }
 
 TEST(Image, WriteErrorsAreFileErrorsAndLeaveNothing) {
