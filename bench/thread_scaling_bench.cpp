@@ -22,7 +22,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -116,7 +115,8 @@ int main(int argc, char** argv) {
     a.insert(a.end(), b.begin(), b.end());
     return a;
   };
-  // The file each command reads comes first among its arguments after the command's name.
+  // The file each command reads: its first argument after the command's name, or that first
+  // option's value (--mesh, --volume); a case whose file is missing is left out.
   const std::vector<Case> cases = {
       {"render lucy, shaded 1024^2", {"render", "--mesh", meshes + "lucy.ply", "--size", "1024x1024", "--no-progress"},
        ".png"},
@@ -140,14 +140,14 @@ int main(int argc, char** argv) {
       continue;
     }
     std::array<Run, 2> best;
-    std::array<std::string, 2> first;
+    std::string first;  // the first run's output, which every other run must repeat
     bool same = true, ok = true;
     for (int round = 0; round < 3; ++round) {
       for (int t = 0; t < 2; ++t) {
         const Run r = runTool(tool, c.args, t + 1, tmp / ("out" + c.extension), tmp / "err.txt");
         ok = ok && r.ok;
-        if (round == 0 && t == 0) first[0] = r.output;
-        same = same && r.output == first[0];
+        if (round == 0 && t == 0) first = r.output;
+        same = same && r.output == first;
         if (round == 0 || r.wall < best[t].wall) best[t].wall = r.wall;
         if (round == 0) best[t].phases = r.phases;
         for (std::size_t k = 0; k < r.phases.size() && k < best[t].phases.size(); ++k) {

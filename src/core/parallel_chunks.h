@@ -76,11 +76,7 @@ inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
 // caller's `threads` (0: all) within setMaxThreads' cap.
 inline int workerCount(int threads) {
   const std::size_t cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-#ifdef SMURF_STD_THREADS
-  return int(threads > 0 ? std::min(std::size_t(threads), cap) : std::max<std::size_t>(2, cap));
-#else
   return int(threads > 0 ? std::min(std::size_t(threads), cap) : cap);
-#endif
 }
 
 }  // namespace smurf::detail
