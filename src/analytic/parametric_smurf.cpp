@@ -47,8 +47,9 @@ class ParametricSmurf final : public AnaSmurf {
     for (int i = 0; i < kSplit; ++i) {
       for (int j = 0; j < kSplit; ++j) {
         Patch patch{u(i / double(kSplit)), u((i + 1) / double(kSplit)), v(j / double(kSplit)),
-                    v((j + 1) / double(kSplit)), {}};
-        const auto r = enclose(patch.u0, patch.u1, patch.v0, patch.v1);
+                    v((j + 1) / double(kSplit)), {}, {}};
+        patch.X = enclose(patch.u0, patch.u1, patch.v0, patch.v1);
+        const auto& r = patch.X;
         patch.box = Bounds{Vec3(r.x.v.lo, r.y.v.lo, r.z.v.lo), Vec3(r.x.v.hi, r.y.v.hi, r.z.v.hi)};
         if (!isFinite(patch.box.lo) || !isFinite(patch.box.hi)) {
           throw InvalidArgument(who + ": x(u, v) is not finite on the whole domain");
@@ -256,6 +257,7 @@ class ParametricSmurf final : public AnaSmurf {
   struct Box {
     double u0, u1, v0, v1;
     double tLo;  // lower bound of t over the box, for nearest-first order
+    const Vec3T<J2I>* X = nullptr;  // its enclosure when kept (a patch's), else computed
   };
 
   // Interval subdivision of the domain for G(u, v) = (n1 . (x - o), n2 . (x - o)) = 0, the
@@ -277,7 +279,7 @@ class ParametricSmurf final : public AnaSmurf {
     for (std::size_t k = 0; k < patches_.size(); ++k) {  // in patch order, as without blocks
       if (!met[groupOf(k)]) continue;
       const Patch& p = patches_[k];
-      if (const auto r = p.box.clip(ray)) queue.push({p.u0, p.u1, p.v0, p.v1, r->first});
+      if (const auto r = p.box.clip(ray)) queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X});
     }
     std::vector<Hit> found;
     double best = std::numeric_limits<double>::infinity();
@@ -290,7 +292,7 @@ class ParametricSmurf final : public AnaSmurf {
         throw NumericalError("parametric surface '" + name() +
                              "': parameter subdivision did not finish on one ray");
       }
-      const auto X = enclose(b.u0, b.u1, b.v0, b.v1);
+      const Vec3T<J2I> X = b.X ? *b.X : enclose(b.u0, b.u1, b.v0, b.v1);
       auto plane = [&](const Vec3& n, int k) {  // n . (X - o): value (k < 0) or d/du, d/dv
         auto comp = [&](const J2I& c) { return k < 0 ? c.v : c.g[k]; };
         const Interval r = Interval(n.x) * (comp(X.x) - Interval(k < 0 ? o.x : 0.0)) +
@@ -409,7 +411,8 @@ class ParametricSmurf final : public AnaSmurf {
   static constexpr int kSplit = 32, kGroup = 4;
   struct Patch {
     double u0, u1, v0, v1;
-    Bounds box;  // interval enclosure of x over the patch, padded by 1e-12 of the bounds
+    Bounds box;      // interval enclosure of x over the patch, padded by 1e-12 of the bounds
+    Vec3T<J2I> X;    // the enclosure of x and its partials, which every ray through it needs
   };
   // The block of patch k = i * kSplit + j (i along u, j along v).
   static std::size_t groupOf(std::size_t k) {
