@@ -53,6 +53,11 @@ class Reader {
   double number(const json& obj, const std::string& path, const char* key, double fallback) const {
     return obj.contains(key) ? number(obj[key], join(path, key)) : fallback;
   }
+  bool flag(const json& obj, const std::string& path, const char* key, bool fallback) const {
+    if (!obj.contains(key)) return fallback;
+    if (!obj[key].is_boolean()) fail(join(path, key), "expected true or false");
+    return obj[key].get<bool>();
+  }
   std::string text(const json& j, const std::string& path) const {
     if (!j.is_string()) fail(path, "expected a string");
     return j.get<std::string>();
@@ -239,10 +244,7 @@ Scene loadScene(const fs::path& file) {
         else if (w == "area") po.weighting = NormalWeighting::Area;
         else r.fail(path + ".weighting", "'" + w + "' is not angle or area");
       }
-      if (s.contains("robust")) {
-        if (!s["robust"].is_boolean()) r.fail(path + ".robust", "expected true or false");
-        po.robust = s["robust"].get<bool>();
-      }
+      po.robust = r.flag(s, path, "robust", po.robust);
       // Placed in the scene by x -> scale * x + translate.
       const double scale = r.number(s, path, "scale", 1.0);
       if (!(scale > 0.0)) r.fail(path + ".scale", "must be positive");
@@ -276,10 +278,7 @@ Scene loadScene(const fs::path& file) {
       const double seeds = r.number(s, path, "seeds", so.surface.seeds);
       if (seeds < 2 || seeds > 100000 || seeds != std::floor(seeds)) r.fail(path + ".seeds", "must be an integer from 2 to 100000");
       so.surface.seeds = int(seeds);
-      if (s.contains("refine")) {
-        if (!s["refine"].is_boolean()) r.fail(path + ".refine", "expected true or false");
-        so.refineHits = s["refine"].get<bool>();
-      }
+      so.refineHits = r.flag(s, path, "refine", so.refineHits);
       members.push_back({r.at(path, [&] { return StreamSmurf::create(field, SeedCurve::polyline(points), so); }), id});
       scene.options.materials.push_back(m);
     } else {

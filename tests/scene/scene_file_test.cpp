@@ -83,6 +83,7 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
       {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1]], "time": 1}], )" + kCamera + "}", "surfaces[0].seed: expected an array of at least two points"},
       {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1],[2,1,1]], "time": -1}], )" + kCamera + "}", "surfaces[0]: StreamSurfaceOptions.maxTime"},
       {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1],[2,1,1]], "time": 1, "seeds": 1.5}], )" + kCamera + "}", "surfaces[0].seeds: must be an integer"},
+      {R"({"surfaces": [{"type": "stream", "flow": "abc", "seed": [[1,1,1],[2,1,1]], "time": 1, "refine": 1}], )" + kCamera + "}", "surfaces[0].refine: expected true or false"},
       {R"({"surfaces": [{"type": "mesh", "file": "x.ply"}], )" + kCamera + "}", "surfaces[0].file: no such file"},
       {R"({"surfaces": [{"type": "mesh", "file": "v.raw"}], )" + kCamera + "}", "surfaces[0].file: '"},
       {R"({"surfaces": [{"type": "volume", "file": "missing.nrrd", "iso": 1}], )" + kCamera + "}", "surfaces[0].file: no such file"},
