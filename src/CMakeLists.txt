@@ -29,7 +29,7 @@ endfunction()
 smurf_component(core
   SOURCES core/bounds.cpp core/curvature.cpp core/hit_list.cpp core/ray.cpp core/smurf.cpp
           core/smurf_set.cpp core/vec.cpp core/atomic_write.cpp core/large_arrays.cpp core/reader_util.cpp core/vtk_xml.cpp core/poly_data.cpp
-          math/scalar_function.cpp
+          math/scalar_function.cpp math/implicit_polynomial.cpp
           analytic/implicit_smurf.cpp analytic/parametric_smurf.cpp analytic/library.cpp
   PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
 # volume: scalar and vector fields, their readers, iso-surfaces.

@@ -4,6 +4,7 @@
 // for opaque ones — shared by AnaSmurf (case 6) and IsoSmurf on analytic fields (case 2).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -43,6 +44,7 @@ class ImplicitSolver {
                                   "samplesPerDiagonal >= 2, maxIntervalsPerRay >= 16)");
     }
     guaranteed_ = f_.guaranteed();
+    if (guaranteed_ && f_.alongLine) findPolynomialDegree();
     // A function that is NaN on the box corners or centre is caught here, at construction.
     for (int i = 0; i < 9; ++i) {
       const Vec3 p = i == 8 ? box_.center()
@@ -74,8 +76,7 @@ class ImplicitSolver {
 
  private:
   [[noreturn]] void throwNaN(const Vec3& x) const {
-    throw NumericalError("implicit surface '" + who_ + "': the function returned NaN at " +
-                         str(x));
+    throw NumericalError(who_ + ": the function returned NaN at " + str(x));
   }
 
  public:
@@ -138,7 +139,9 @@ class ImplicitSolver {
   void isolate(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const {
     const auto range = box_.clip(ray);
     if (!range) return;
-    if (guaranteed_) {
+    if (degree_ > 0) {
+      isolatePolynomial(ray, range->first, range->second, firstOnly, out);
+    } else if (guaranteed_) {
       isolateIntervals(ray, range->first, range->second, firstOnly, out);
     } else {
       isolateSampled(ray, range->first, range->second, firstOnly, out);
@@ -186,11 +189,7 @@ class ImplicitSolver {
         if (emit(n.a)) return;
         continue;
       }
-      if (++count > options_.maxIntervalsPerRay) {
-        throw NumericalError("implicit surface '" + who_ + "': more than " +
-                             std::to_string(options_.maxIntervalsPerRay) +
-                             " intervals on one ray; does the function vanish on a region?");
-      }
+      if (++count > options_.maxIntervalsPerRay) throwTooManyIntervals();
       const Interval T(n.a, n.b);
       const Dual<Interval> F = f_.rangeAlongRay(
           {Dual<Interval>(Interval(o.x) + T * Interval(d.x), Interval(d.x)),
@@ -223,22 +222,78 @@ class ImplicitSolver {
     }
   }
 
-  // Newton's method safeguarded by bisection on a bracket [a, b] with sign(F(a)) = sa.
+  // --- polynomials: one evaluation per ray, roots isolated in Bernstein form -----------
+
+  using Bernstein = std::array<Interval, IntervalPolynomial::kMaxDegree + 1>;
+
+  // A template callable that is a polynomial of degree 1..kMaxDegree is cast by
+  // isolatePolynomial; the structural degree does not depend on the line, as callables are
+  // branch-free.
+  void findPolynomialDegree() {
+    using P = IntervalPolynomial;
+    const Vec3 c = box_.center();
+    const P q = f_.alongLine({P::linear(c.x, 1.0), P::linear(c.y, 0.5), P::linear(c.z, 0.25)});
+    if (!q.polynomial || q.degree < 1) return;
+    degree_ = q.degree;
+    // Power to Bernstein basis on [0, 1]: b_i = sum_(j <= i) C(i, j) / C(n, j) a_j.
+    auto binomial = [](int n, int k) {
+      double r = 1.0;
+      for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;  // exact integers for n <= 8
+      return r;
+    };
+    for (int i = 0; i <= degree_; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        toBernstein_[i][j] = Interval(binomial(i, j)) / Interval(binomial(degree_, j));
+      }
+    }
+  }
+
+  static int signOf(const Interval& f) { return f.lo > 0.0 ? 1 : (f.hi < 0.0 ? -1 : 0); }
+
+  // Guaranteed isolation of the roots of a polynomial f along the ray (implicit_polynomial.cpp).
+  void isolatePolynomial(const Ray& ray, double t0, double t1, bool firstOnly,
+                         std::vector<Hit>& out) const;
+  template <int N>
+  void isolateDegree(const Ray& ray, double t0, double t1, bool firstOnly,
+                     std::vector<Hit>& out) const;
+
+  [[noreturn]] void throwTooManyIntervals() const {
+    throw NumericalError(who_ + ": more than " +
+                         std::to_string(options_.maxIntervalsPerRay) +
+                         " intervals on one ray; does the function vanish on a region?");
+  }
+
+  // Where refine starts: a guess inside the bracket, and an estimate of |F'' / (2 F')| near
+  // the root (Newton's error after a step of length e is about that times e^2).
+  struct NewtonStart {
+    double x = std::numeric_limits<double>::quiet_NaN();
+    double curvature = std::numeric_limits<double>::infinity();
+  };
+
+  // Newton's method safeguarded by bisection on a bracket [a, b] with sign(F(a)) = sa, from
+  // start.x (the bracket's midpoint when that is not inside it).
   double refine(const Ray& ray, double a, double b, int sa) const {
+    return refine(ray, a, b, sa, NewtonStart{});
+  }
+  double refine(const Ray& ray, double a, double b, int sa, const NewtonStart& start) const {
     const Vec3& o = ray.origin;
     const Vec3& d = ray.direction;
-    double x = 0.5 * (a + b);
+    double x = start.x > a && start.x < b ? start.x : 0.5 * (a + b);
     for (int i = 0; i < 200; ++i) {
       const Dual<double> t(x, 1.0);
       const Dual<double> F = f_.alongRay({o.x + t * d.x, o.y + t * d.y, o.z + t * d.z});
       if (std::isnan(F.v)) throwNaN(ray.at(x));
       if (F.v == 0.0) return x;
       if ((F.v < 0.0) == (sa < 0)) a = x; else b = x;
-      double next = x - F.v / F.d;
-      if (!(next > a && next < b)) next = 0.5 * (a + b);
-      if (next == x || b - a <= 2.0 * std::numeric_limits<double>::epsilon() * std::fabs(x)) {
-        return next;
-      }
+      const double newton = x - F.v / F.d;
+      const bool inside = newton > a && newton < b;
+      // The last step: a Newton step that leaves an error of a few ulps (f's rounding),
+      // by its own length or by the quadratic convergence the curvature estimate predicts.
+      const double step = std::fabs(newton - x);
+      const double ulps = 8.0 * std::numeric_limits<double>::epsilon() * std::fabs(x);
+      if (step <= ulps || (inside && start.curvature * step * step <= ulps)) return newton;
+      const double next = inside ? newton : 0.5 * (a + b);
+      if (b - a <= ulps) return next;
       x = next;
     }
     return x;
@@ -270,13 +325,13 @@ class ImplicitSolver {
     return illinoisRoot([&](double t) { return value(ray.at(t)); }, a, b, fa, value(ray.at(b)));
   }
 
-  static int signOf(const Interval& f) { return f.lo > 0.0 ? 1 : (f.hi < 0.0 ? -1 : 0); }
-
   ScalarFunction f_;
   Bounds box_;
   ImplicitOptions options_;
   std::string who_;
   bool guaranteed_ = false;
+  int degree_ = 0;  // > 0: f is a polynomial of this degree, cast by isolatePolynomial
+  std::array<Bernstein, IntervalPolynomial::kMaxDegree + 1> toBernstein_{};
   double scale_ = 1.0;
 };
 

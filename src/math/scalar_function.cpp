@@ -21,6 +21,9 @@ ScalarFunction ScalarFunction::affine(double a, double b) const {
       return a * f.rangeAlongRay(p) + b;
     };
   }
+  if (f.alongLine) {
+    g.alongLine = [f, a, b](const Vec3T<IntervalPolynomial>& p) { return a * f.alongLine(p) + b; };
+  }
   if (f.jet) g.jet = [f, a, b](const Vec3T<Jet<3>>& p) { return a * f.jet(p) + b; };
   return g;
 }

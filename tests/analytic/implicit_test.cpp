@@ -335,31 +335,146 @@ TEST(ImplicitTorusHits, GrazingRaysAgainstQuartic) {
   }
 }
 
+// The torus written so that it is not a polynomial: 0 * sqrt(..) is exactly 0 for every
+// number type, but it sends ray casting down the general interval path.
+std::shared_ptr<AnaSmurf> intervalPathTorus(double R, double r) {
+  const double k = R * R - r * r, fourR2 = 4.0 * R * R, e = 1.0625 * (R + r);
+  return AnaSmurf::implicit(
+      [k, fourR2](const auto& p) {
+        const auto rho2 = sqr(p.x) + sqr(p.y);
+        return (sqr(rho2 + sqr(p.z) + k) - fourR2 * rho2) / fourR2 + 0.0 * sqrt(1.0 + rho2);
+      },
+      Bounds{Vec3(-e, -e, -1.0625 * r), Vec3(e, e, 1.0625 * r)}, {}, "torus (interval path)");
+}
+
+// Both root isolations, each on a million random rays: the polynomial torus (Bernstein
+// form) and the same torus on the interval path.
 TEST(ImplicitTorusHits, MillionRandomRaysNoMissedOrDuplicatedRoot) {
   const double R = 1.0, r = 0.4;
-  auto s = AnaSmurf::torus(R, r);
-  Random rnd(22);
-  long missed = 0, extra = 0, off = 0, total = 0;
-  const int n = 1'000'000;
-  for (int i = 0; i < n; ++i) {
-    const Vec3 o = 2.5 * rnd.direction();
-    const Vec3 target(rnd.uniform(-1.4, 1.4), rnd.uniform(-1.4, 1.4), rnd.uniform(-0.4, 0.4));
-    const Ray ray{o, glm::normalize(target - o)};
-    const auto ref = torusRefRoots(ray, R, r);
-    const HitList h = s->hitList(ray);
-    total += static_cast<long>(ref.size());
-    if (h.size() < ref.size()) missed += static_cast<long>(ref.size() - h.size());
-    if (h.size() > ref.size()) extra += static_cast<long>(h.size() - ref.size());
-    if (h.size() == ref.size()) {
-      for (std::size_t k = 0; k < ref.size(); ++k) {
-        if (std::fabs(h[k].t - static_cast<double>(ref[k])) > 1e-9) ++off;
+  for (const auto& s : {AnaSmurf::torus(R, r), intervalPathTorus(R, r)}) {
+    Random rnd(22);
+    long missed = 0, extra = 0, off = 0, total = 0;
+    const int n = 1'000'000;
+    for (int i = 0; i < n; ++i) {
+      const Vec3 o = 2.5 * rnd.direction();
+      const Vec3 target(rnd.uniform(-1.4, 1.4), rnd.uniform(-1.4, 1.4), rnd.uniform(-0.4, 0.4));
+      const Ray ray{o, glm::normalize(target - o)};
+      const auto ref = torusRefRoots(ray, R, r);
+      const HitList h = s->hitList(ray);
+      total += static_cast<long>(ref.size());
+      if (h.size() < ref.size()) missed += static_cast<long>(ref.size() - h.size());
+      if (h.size() > ref.size()) extra += static_cast<long>(h.size() - ref.size());
+      if (h.size() == ref.size()) {
+        for (std::size_t k = 0; k < ref.size(); ++k) {
+          if (std::fabs(h[k].t - static_cast<double>(ref[k])) > 1e-9) ++off;
+        }
       }
     }
+    EXPECT_EQ(missed, 0) << s->name();
+    EXPECT_EQ(extra, 0) << s->name();
+    EXPECT_EQ(off, 0) << s->name();
+    EXPECT_GT(total, n) << s->name();  // most rays hit: the test is not vacuous
   }
-  EXPECT_EQ(missed, 0);
-  EXPECT_EQ(extra, 0);
-  EXPECT_EQ(off, 0);
-  EXPECT_GT(total, n);  // most rays hit: the test is not vacuous
+}
+
+// Which evaluators ray casting uses: a polynomial is evaluated once per ray as a polynomial
+// (plus an interval point value where a sign is in doubt), and never by interval
+// subdivision; a function that is not one never as a polynomial.
+TEST(ImplicitPolynomial, CastOncePerRayAsAPolynomial) {
+  struct Counts {
+    int polynomial = 0, subdivision = 0;
+  };
+  auto counting = [](Counts* c, bool polynomial) {
+    return AnaSmurf::implicit(
+        [c, polynomial](const auto& p) {
+          using T = std::decay_t<decltype(p.x)>;
+          if constexpr (std::is_same_v<T, IntervalPolynomial>) ++c->polynomial;
+          if constexpr (std::is_same_v<T, Dual<Interval>>) ++c->subdivision;
+          const auto f = sqr(p.x) + sqr(p.y) + sqr(p.z) - 1.0;
+          return polynomial ? f : f + 0.0 * exp(p.x);
+        },
+        Bounds{Vec3(-2.0), Vec3(2.0)});
+  };
+  Counts cp, ci;
+  auto poly = counting(&cp, true);
+  auto other = counting(&ci, false);
+  const int construction = cp.polynomial;  // the degree found at construction
+  EXPECT_GE(construction, 1);
+  Random rnd(30);
+  for (int i = 0; i < 100; ++i) {
+    const Ray ray{Vec3(-3.0, rnd.uniform(-0.5, 0.5), rnd.uniform(-0.5, 0.5)), Vec3(1, 0, 0)};
+    const HitList a = poly->hitList(ray), b = other->hitList(ray);
+    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(b.size(), 2u);
+    EXPECT_NEAR(a[0].t, b[0].t, 1e-14);
+    EXPECT_NEAR(a[1].t, b[1].t, 1e-14);
+  }
+  EXPECT_EQ(cp.polynomial - construction, 100);
+  EXPECT_EQ(cp.subdivision, 0);
+  EXPECT_GT(ci.subdivision, 100);
+}
+
+// The two root isolations agree on surfaces of several degrees, on rays that meet them
+// anywhere (and graze them); a polynomial above degree 8 takes the interval path.
+TEST(ImplicitPolynomial, BernsteinAndIntervalPathsAgree) {
+  struct Case {
+    std::shared_ptr<AnaSmurf> polynomial, interval;
+    double extent;
+  };
+  auto both = [](auto f, double h, const char* name) {
+    const Bounds box{Vec3(-h), Vec3(h)};
+    return Case{AnaSmurf::implicit(f, box, {}, name),
+                AnaSmurf::implicit([f](const auto& p) { return f(p) + 0.0 * sqrt(1.0 + sqr(p.x)); },
+                                   box, {}, name),
+                h};
+  };
+  const std::vector<Case> cases = {
+      both([](const auto& p) { return p.x + 0.5 * p.y - 0.25 * p.z - 0.1; }, 1.0, "plane (1)"),
+      both([](const auto& p) { return sqr(p.x) + 2.0 * sqr(p.y) + 0.5 * sqr(p.z) - 1.0; }, 1.6,
+           "ellipsoid (2)"),
+      both([](const auto& p) { return pow(p.x, 3) - 3.0 * p.x * sqr(p.y) - p.z; }, 1.2,
+           "monkey saddle (3)"),
+      both([](const auto& p) {
+             return pow(p.x, 4) - 5.0 * sqr(p.x) + pow(p.y, 4) - 5.0 * sqr(p.y) + pow(p.z, 4) -
+                    5.0 * sqr(p.z) + 11.8;
+           },
+           2.9, "tangle cube (4)"),
+      both([](const auto& p) {  // the heart surface
+             const auto a = sqr(p.x) + 2.25 * sqr(p.y) + sqr(p.z) - 1.0;
+             return pow(a, 3) - sqr(p.x) * pow(p.z, 3) - 0.1125 * sqr(p.y) * pow(p.z, 3);
+           },
+           1.6, "heart (6)"),
+      both([](const auto& p) { return pow(sqr(p.x) + sqr(p.y) + sqr(p.z), 4) - 1.0; }, 1.2,
+           "sphere of degree 8"),
+      both([](const auto& p) { return pow(sqr(p.x) + sqr(p.y) + sqr(p.z), 5) - 1.0; }, 1.2,
+           "sphere of degree 10"),
+  };
+  Random rnd(31);
+  for (const Case& c : cases) {
+    long hits = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Vec3 o = 2.0 * c.extent * rnd.direction();
+      const Vec3 target = c.extent * Vec3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1));
+      const Ray ray{o, glm::normalize(target - o)};
+      const HitList a = c.polynomial->hitList(ray), b = c.interval->hitList(ray);
+      ASSERT_EQ(a.size(), b.size()) << c.polynomial->name() << " ray " << i;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_NEAR(a[k].t, b[k].t, 1e-12) << c.polynomial->name() << " ray " << i;
+      }
+      hits += static_cast<long>(a.size());
+      const auto first = c.polynomial->firstHit(ray);
+      ASSERT_EQ(bool(first), !a.empty()) << c.polynomial->name() << " ray " << i;
+      if (first) EXPECT_EQ(first->hit().t, a[0].t) << c.polynomial->name() << " ray " << i;
+    }
+    EXPECT_GT(hits, 1000) << c.polynomial->name();  // not vacuous
+  }
+  // Spheres of radius 1 whatever the degree: hits at the closed form.
+  for (std::size_t i = 5; i < 7; ++i) {
+    const HitList h = cases[i].polynomial->hitList(Ray{Vec3(-3, 0.6, 0), Vec3(1, 0, 0)});
+    ASSERT_EQ(h.size(), 2u) << cases[i].polynomial->name();
+    EXPECT_NEAR(h[0].t, 2.2, 1e-14);
+    EXPECT_NEAR(h[1].t, 3.8, 1e-14);
+  }
 }
 
 TEST(ImplicitTangleCube, HitListAgainstQuartic) {

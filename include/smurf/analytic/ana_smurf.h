@@ -57,8 +57,13 @@ struct ParametricFunction {
 /// smurf::sqr, smurf::sqrt, ... so that it works for every number type), ray casting is
 /// guaranteed: interval arithmetic along the ray isolates every root in (tMin, tMax)
 /// (Knoll et al. 2009), a derivative bound proves each isolated root unique, and
-/// Newton-bisection refines it to full double precision. Gradients and Hessians come from
-/// forward-mode automatic differentiation, exact to rounding.
+/// Newton-bisection refines it to full double precision. A callable that is a polynomial
+/// of degree <= 8 (only +, -, *, sqr, pow and division by constants on the point; found
+/// once, at construction) is evaluated once per ray instead, as the polynomial
+/// F(s) = f(x(s)) with interval coefficients (IntervalPolynomial), and its roots are
+/// isolated in Bernstein form with the same guarantee: no root missed, each proved unique
+/// before refinement on f itself. Gradients and Hessians come from forward-mode automatic
+/// differentiation, exact to rounding.
 ///
 /// For an opaque `double(Vec3)` callable (implicitOpaque), ray casting samples the sign
 /// along the ray (ImplicitOptions::samplesPerDiagonal) and refines each sign change;

@@ -9,6 +9,7 @@
 #include "smurf/core/vec.h"
 #include "smurf/math/dual.h"
 #include "smurf/math/interval.h"
+#include "smurf/math/interval_polynomial.h"
 #include "smurf/math/jet.h"
 
 namespace smurf {
@@ -37,8 +38,12 @@ struct ScalarFunction {
   std::function<Interval(const Vec3T<Interval>&)> range;
   std::function<Dual<Interval>(const Vec3T<Dual<Interval>>&)> rangeAlongRay;
   std::function<Jet<3>(const Vec3T<Jet<3>>&)> jet;
+  /// f restricted to a line, x(s) = x0 + s d, as a polynomial in s with interval
+  /// coefficients; its `polynomial` flag says whether f is a polynomial at all (then ray
+  /// casting isolates the roots of that one polynomial).
+  std::function<IntervalPolynomial(const Vec3T<IntervalPolynomial>&)> alongLine;
 
-  /// All five evaluators from one template callable `f(const Vec3T<T>&) -> T`.
+  /// All six evaluators from one template callable `f(const Vec3T<T>&) -> T`.
   template <class F>
   static ScalarFunction fromTemplate(F f);
   /// Only `value`, from an opaque callable.
@@ -57,6 +62,7 @@ ScalarFunction ScalarFunction::fromTemplate(F f) {
   fn.range = [f](const Vec3T<Interval>& p) { return Interval(f(p)); };
   fn.rangeAlongRay = [f](const Vec3T<Dual<Interval>>& p) { return Dual<Interval>(f(p)); };
   fn.jet = [f](const Vec3T<Jet<3>>& p) { return Jet<3>(f(p)); };
+  fn.alongLine = [f](const Vec3T<IntervalPolynomial>& p) { return IntervalPolynomial(f(p)); };
   return fn;
 }
 
