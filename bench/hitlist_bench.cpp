@@ -1,6 +1,6 @@
-// Implicit-surface hit-list throughput against the closed-form quartic solve, on the same
-// rays, single thread. Prints rays/s, the ratio to the closed form, and the root error of
-// each method against a long-double reference.
+// Implicit-surface hit-list throughput against the closed-form quartic solve and a plain
+// Sturm-sequence root isolation, on the same rays, single thread. Prints rays/s, the ratio
+// to the closed form, and the root error of each method against a long-double reference.
 //
 //   hitlist_bench [rays]   (default 200000)
 
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../tests/support/quartic.h"
+#include "../tests/support/sturm.h"
 
 namespace {
 
@@ -67,6 +68,16 @@ int main(int argc, char** argv) {
   const double R = 1.0, r = 0.4;
   auto implicitTorus = smurf::AnaSmurf::torus(R, r);
   auto paramTorus = smurf::AnaSmurf::parametricTorus(R, r);
+  // The same torus written so that it is not a polynomial (0 * sqrt(..) is exactly 0): the
+  // general interval path, which every non-polynomial callable takes.
+  const double k = R * R - r * r, fourR2 = 4.0 * R * R;
+  auto generalTorus = smurf::AnaSmurf::implicit(
+      [k, fourR2](const auto& p) {
+        const auto rho2 = smurf::sqr(p.x) + smurf::sqr(p.y);
+        return (smurf::sqr(rho2 + smurf::sqr(p.z) + k) - fourR2 * rho2) / fourR2 +
+               0.0 * smurf::sqrt(1.0 + rho2);
+      },
+      implicitTorus->bounds(), {}, "torus (interval path)");
 
   // Random rays from a sphere of radius 2.5 aimed into the torus' box: most hit 2 or 4 times.
   std::mt19937_64 rng(2026);
@@ -88,8 +99,22 @@ int main(int argc, char** argv) {
       if (t > ray.tMin) out.push_back(t);
     }
   });
+  // A plain double-precision root isolation of the same quartic (Sturm sequences, then
+  // Newton), on the part of the ray inside the torus' box, as ours.
+  const smurf::Bounds box = implicitTorus->bounds();
+  const Result sturm = run(rays, ref, [&](const Ray& ray, std::vector<double>& out) {
+    const auto range = box.clip(ray);
+    if (!range) return;
+    const auto c = smurf::testing::torusQuartic<double>(ray.origin.x, ray.origin.y, ray.origin.z,
+                                                        ray.direction.x, ray.direction.y,
+                                                        ray.direction.z, R, r);
+    smurf::testing::SturmIsolator<4>(c.data(), 4).roots(range->first, range->second, out);
+  });
   const Result ours = run(rays, ref, [&](const Ray& ray, std::vector<double>& out) {
     for (const smurf::Hit& h : implicitTorus->hitList(ray)) out.push_back(h.t);
+  });
+  const Result general = run(rays, ref, [&](const Ray& ray, std::vector<double>& out) {
+    for (const smurf::Hit& h : generalTorus->hitList(ray)) out.push_back(h.t);
   });
   std::vector<std::vector<long double>> firstRef(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -114,9 +139,13 @@ int main(int argc, char** argv) {
                 x.raysPerSecond / closed.raysPerSecond, x.maxError, x.countMismatches);
   };
   row("closed-form quartic (Ferrari, double)", closed);
-  row("AnaSmurf implicit hitList (interval)", ours);
+  row("Sturm-sequence isolation (double)", sturm);
+  row("AnaSmurf implicit hitList (polynomial)", ours);
+  row("  the same on the interval path", general);
   row("AnaSmurf implicit firstHit", first);
   row("AnaSmurf parametric hitList", param);
   std::printf("miscounts: rays whose number of roots differs from the long-double reference\n");
+  std::printf("AnaSmurf implicit hitList / Sturm isolation: %.2f\n",
+              ours.raysPerSecond / sturm.raysPerSecond);
   return 0;
 }

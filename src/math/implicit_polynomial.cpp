@@ -93,8 +93,13 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
   const Vec3& d = ray.direction;
 
   // One stack of nodes and one list of expansions per thread, kept between rays.
-  thread_local std::vector<Node<N>> stack;
-  thread_local std::vector<Expansion<N>> expansions;
+  struct Work {
+    std::vector<Node<N>> stack;
+    std::vector<Expansion<N>> expansions;
+  };
+  thread_local Work work;
+  std::vector<Node<N>>& stack = work.stack;
+  std::vector<Expansion<N>>& expansions = work.expansions;
   stack.clear();
   expansions.clear();
   // Expands f on [ta, tb] of the ray: its Bernstein coefficients on s in [0, 1].
@@ -110,8 +115,12 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
     for (int i = 0; i <= N; ++i) {
       if (F.c[i].isNaN()) throwNaN(ray.at(ta));
       e.mid[i] = F.c[i].mid();
-      Interval sum = toBernstein_[i][0] * F.c[0];
-      for (int j = 1; j <= i; ++j) sum = sum + toBernstein_[i][j] * F.c[j];
+      Interval sum = F.c[0];  // C(i, 0) / C(n, 0) = 1
+      for (int j = 1; j <= i; ++j) {
+        const Interval& r = toBernstein_[i][j];
+        // A ratio that is a double (i / 4, 1 / 2, ...) multiplies as one: half the work.
+        sum = sum + (r.lo == r.hi ? F.c[j] * r.lo : F.c[j] * r);
+      }
       b[i] = sum;
     }
     expansions.push_back(e);
@@ -123,8 +132,10 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
     const int sg = signOf(enclosure);
     return sg != 0 ? sg : signOf(thinValue(ray, e.t(s)));
   };
-  // Newton's root of the rounded polynomial in (u, v), where F changes sign once, and the
-  // polynomial's |F'' / (2 F')| there (in t), for refine on f.
+  // The root of the rounded polynomial in (u, v), where F changes sign once, to 1e-4 of the
+  // expansion (Newton's method on it is cheap, but refine on f converges from there in a
+  // step or two and is the more accurate), and the polynomial's |F'' / (2 F')| there (in t),
+  // for refine's stopping rule.
   auto guess = [&](const Expansion<N>& e, double u, double v, int su, double fu, double fv) {
     double x = u + (v - u) * (fu / (fu - fv));  // where the chord crosses zero
     if (!(x > u && x < v)) x = 0.5 * (u + v);
@@ -140,7 +151,7 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
       if ((p < 0.0) == (su < 0)) u = x; else v = x;
       double next = x - p / dp;
       if (!(next > u && next < v)) next = 0.5 * (u + v);
-      const bool done = std::fabs(next - x) <= 1e-9 || v - u <= 1e-9;
+      const bool done = std::fabs(next - x) <= 1e-4 || v - u <= 1e-4;
       x = next;
       if (done) break;
     }

@@ -5,6 +5,7 @@
 // hit-list benchmark (with double). Not part of the library.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -92,15 +93,22 @@ std::vector<F> solveQuartic(F c4, F c3, F c2, F c1, F c0) {
 }
 
 // Ray parameters where origin + t dir meets the torus (|x|^2 + R^2 - r^2)^2 = 4 R^2 (x^2 + y^2).
+// The quartic f(o + t d) of the torus around z with radii R, r: coefficients of t^0 .. t^4.
 template <class F>
-std::vector<F> torusRoots(F ox, F oy, F oz, F dx, F dy, F dz, F R, F r) {
+std::array<F, 5> torusQuartic(F ox, F oy, F oz, F dx, F dy, F dz, F R, F r) {
   const F A = dx * dx + dy * dy + dz * dz;
   const F B = 2 * (ox * dx + oy * dy + oz * dz);
   const F C = ox * ox + oy * oy + oz * oz + R * R - r * r;
   const F D = dx * dx + dy * dy, E = 2 * (ox * dx + oy * dy), G = ox * ox + oy * oy;
   const F k = 4 * R * R;
-  return solveQuartic<F>(A * A, 2 * A * B, B * B + 2 * A * C - k * D, 2 * B * C - k * E,
-                         C * C - k * G);
+  return {C * C - k * G, 2 * B * C - k * E, B * B + 2 * A * C - k * D, 2 * A * B, A * A};
+}
+
+// Real roots along the ray o + t d of the torus, sorted.
+template <class F>
+std::vector<F> torusRoots(F ox, F oy, F oz, F dx, F dy, F dz, F R, F r) {
+  const std::array<F, 5> c = torusQuartic(ox, oy, oz, dx, dy, dz, R, r);
+  return solveQuartic<F>(c[4], c[3], c[2], c[1], c[0]);
 }
 
 }  // namespace smurf::testing

@@ -126,7 +126,8 @@ inline IntervalPolynomial sqr(const IntervalPolynomial& a) {
     Interval sum = k % 2 == 0 ? sqr(a.c[k / 2]) : Interval(0.0);
     bool first = k % 2 != 0;
     for (int i = lo; 2 * i < k; ++i) {
-      const Interval term = 2.0 * (a.c[i] * a.c[k - i]);
+      const Interval p = a.c[i] * a.c[k - i];
+      const Interval term(2.0 * p.lo, 2.0 * p.hi);  // doubling is exact
       sum = first ? term : sum + term;
       first = false;
     }
