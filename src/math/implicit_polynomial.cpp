@@ -102,7 +102,9 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
   std::vector<Expansion<N>>& expansions = work.expansions;
   stack.clear();
   expansions.clear();
-  // Expands f on [ta, tb] of the ray: its Bernstein coefficients on s in [0, 1].
+  // Expands f on [ta, tb] of the ray: its Bernstein coefficients on s in [0, 1]; -1 when a
+  // coefficient is not finite (an overflow, or f undefined there), which the interval path
+  // then handles on that segment.
   auto expand = [&](double ta, double tb, Bern& b) {
     const double h = tb - ta;
     // x(s) = (o + ta d) + s (h d) contains ray(ta + s h) for every s in [0, 1].
@@ -113,7 +115,7 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
     const P F = f_.alongLine({line(0), line(1), line(2)});
     Expansion<N> e{ta, tb, h, {}};
     for (int i = 0; i <= N; ++i) {
-      if (F.c[i].isNaN()) throwNaN(ray.at(ta));
+      if (!std::isfinite(F.c[i].lo) || !std::isfinite(F.c[i].hi)) return -1;
       e.mid[i] = F.c[i].mid();
       Interval sum = F.c[0];  // C(i, 0) / C(n, 0) = 1
       for (int j = 1; j <= i; ++j) {
@@ -168,6 +170,7 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
 
   Bern b0;
   const int e0 = expand(t0, t1, b0);
+  if (e0 < 0) return isolateIntervals(ray, t0, t1, firstOnly, out);
   const int s0 = signAt(expansions[e0], 0.0, b0[0]), s1 = signAt(expansions[e0], 1.0, b0[N]);
   if (s0 == 0 && emit(t0)) return;
   stack.push_back({0.0, 1.0, s0, s1, false, e0, b0});
@@ -188,6 +191,12 @@ void ImplicitSolver::isolateDegree(const Ray& ray, double t0, double t1, bool fi
       // Expand f again on this node alone: its coefficients' rounding then scales with
       // the node, as an interval evaluation on it would.
       nd.e = expand(ta, tb, nd.b);
+      if (nd.e < 0) {
+        const std::size_t before = out.size();
+        isolateIntervals(ray, ta, tb, firstOnly, out);
+        if (firstOnly && out.size() > before) return;
+        continue;
+      }
       ex = &expansions[nd.e];
       nd.u = 0.0;
       nd.v = 1.0;

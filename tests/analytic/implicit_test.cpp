@@ -753,6 +753,19 @@ TEST(BadInput, FunctionVanishingOnARegionDoesNotHang) {
   EXPECT_THROW(s->hitList(Ray{Vec3(-2, 0.1, 0.2), Vec3(1, 0, 0)}), NumericalError);
 }
 
+TEST(BadInput, PolynomialWhoseCoefficientsOverflow) {
+  // x^8 * 1e300 - 1: its coefficients along a ray overflow to infinity; the ray is then cast
+  // on the interval path (which keeps the enclosures finite where it can), not subdivided
+  // until the interval limit.
+  auto s = AnaSmurf::implicit([](const auto& p) { return pow(p.x, 8) * 1e300 - 1.0 + 0.0 * p.y; },
+                              Bounds{Vec3(-10.0), Vec3(10.0)}, {}, "overflowing");
+  HitList h;
+  ASSERT_NO_THROW(h = s->hitList(Ray{Vec3(-20, 0.1, 0.2), Vec3(1, 0, 0)}));
+  // The two roots x = +-1e-37.5 are closer than the tangent tolerance: one root, at x = 0.
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_NEAR(h[0].t, 20.0, 1e-9);
+}
+
 TEST(BadInput, BadBoxAndParameters) {
   EXPECT_THROW(AnaSmurf::implicit([](const auto& p) { return p.x; }, Bounds{}), InvalidArgument);
   EXPECT_THROW(AnaSmurf::sphere(Vec3(0.0), -1.0), InvalidArgument);
