@@ -176,8 +176,8 @@ class ImplicitSolver {
       return firstOnly;
     };
 
-    std::vector<Node> stack;
-    stack.reserve(64);
+    thread_local std::vector<Node> stack;  // kept between rays: no allocation per ray
+    stack.clear();
     const Interval f0 = thinValue(ray, t0), f1 = thinValue(ray, t1);
     if (signOf(f0) == 0 && emit(t0)) return;
     stack.push_back({t0, t1, f0, f1});

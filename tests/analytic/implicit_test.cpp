@@ -464,7 +464,9 @@ TEST(ImplicitPolynomial, BernsteinAndIntervalPathsAgree) {
       hits += static_cast<long>(a.size());
       const auto first = c.polynomial->firstHit(ray);
       ASSERT_EQ(bool(first), !a.empty()) << c.polynomial->name() << " ray " << i;
-      if (first) EXPECT_EQ(first->hit().t, a[0].t) << c.polynomial->name() << " ray " << i;
+      if (first) {
+        EXPECT_EQ(first->hit().t, a[0].t) << c.polynomial->name() << " ray " << i;
+      }
     }
     EXPECT_GT(hits, 1000) << c.polynomial->name();  // not vacuous
   }
