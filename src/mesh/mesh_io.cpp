@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "mesh_parse.h"
+#include "../core/parallel_chunks.h"
 #include "vertex_faces.h"
 #include "smurf/core/error.h"
 #include "smurf/core/poly_data.h"
@@ -518,44 +519,61 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
   detail::vertexFaceRows(mesh.triangles, nv, start, around);
   report.isolatedVertices = 0;
   for (std::size_t v = 0; v < nv; ++v) report.isolatedVertices += start[v + 1] == start[v];
-  // Union-find, for the boundary loops (over vertices) and for the fans around a vertex.
+  // Union-find, for the fans around a vertex and for the boundary loops (over vertices).
   auto find = [](std::vector<std::uint32_t>& parent, std::uint32_t i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  std::vector<std::uint32_t> loopParent, boundaryVertices, fanParent;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> others;  // (w, slot of the triangle)
-  for (std::uint32_t v = 0; v < nv; ++v) {
-    const std::uint32_t k = start[v + 1] - start[v];
-    others.clear();
-    fanParent.resize(k);
-    for (std::uint32_t i = 0; i < k; ++i) {
-      fanParent[i] = i;
-      for (std::uint32_t w : mesh.triangles[around[start[v] + i]]) {
-        if (w != v) others.emplace_back(w, i);
-      }
-    }
-    std::sort(others.begin(), others.end());
-    for (std::size_t i = 0; i < others.size();) {
-      std::size_t j = i + 1;
-      for (; j < others.size() && others[j].first == others[i].first; ++j) {
-        fanParent[find(fanParent, others[j].second)] = find(fanParent, others[i].second);
-      }
-      const std::uint32_t w = others[i].first;
-      if (v < w && j - i > 2) ++report.nonManifoldEdges;
-      if (v < w && j - i == 1) {
-        if (loopParent.empty()) {
-          loopParent.resize(nv);
-          for (std::uint32_t x = 0; x < nv; ++x) loopParent[x] = x;
+  // Vertex by vertex, in chunks on every core: each chunk counts its vertices' non-manifold
+  // edges and vertices and lists their boundary edges (v, w), v < w, in vertex order.
+  struct Chunk {
+    std::size_t nonManifoldEdges = 0, nonManifoldVertices = 0;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> boundaryEdges;
+  };
+  constexpr std::size_t kGrain = 8192;
+  std::vector<Chunk> chunks((nv + kGrain - 1) / kGrain);
+  detail::parallelChunks(nv, kGrain, 0, [&](std::size_t begin, std::size_t end) {
+    Chunk& c = chunks[begin / kGrain];
+    std::vector<std::uint32_t> fanParent;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> others;  // (w, slot of the triangle)
+    for (std::uint32_t v = std::uint32_t(begin); v < end; ++v) {
+      const std::uint32_t k = start[v + 1] - start[v];
+      others.clear();
+      fanParent.resize(k);
+      for (std::uint32_t i = 0; i < k; ++i) {
+        fanParent[i] = i;
+        for (std::uint32_t w : mesh.triangles[around[start[v] + i]]) {
+          if (w != v) others.emplace_back(w, i);
         }
-        loopParent[find(loopParent, v)] = find(loopParent, w);
-        boundaryVertices.push_back(v);
       }
-      i = j;
+      std::sort(others.begin(), others.end());
+      for (std::size_t i = 0; i < others.size();) {
+        std::size_t j = i + 1;
+        for (; j < others.size() && others[j].first == others[i].first; ++j) {
+          fanParent[find(fanParent, others[j].second)] = find(fanParent, others[i].second);
+        }
+        const std::uint32_t w = others[i].first;
+        if (v < w && j - i > 2) ++c.nonManifoldEdges;
+        if (v < w && j - i == 1) c.boundaryEdges.emplace_back(v, w);
+        i = j;
+      }
+      std::uint32_t fans = 0;
+      for (std::uint32_t i = 0; i < k; ++i) fans += find(fanParent, i) == i;
+      if (fans > 1) ++c.nonManifoldVertices;
     }
-    std::uint32_t fans = 0;
-    for (std::uint32_t i = 0; i < k; ++i) fans += find(fanParent, i) == i;
-    if (fans > 1) ++report.nonManifoldVertices;
+  });
+  std::vector<std::uint32_t> loopParent, boundaryVertices;
+  for (const Chunk& c : chunks) {
+    report.nonManifoldEdges += c.nonManifoldEdges;
+    report.nonManifoldVertices += c.nonManifoldVertices;
+    for (const auto& [v, w] : c.boundaryEdges) {
+      if (loopParent.empty()) {
+        loopParent.resize(nv);
+        for (std::uint32_t x = 0; x < nv; ++x) loopParent[x] = x;
+      }
+      loopParent[find(loopParent, v)] = find(loopParent, w);
+      boundaryVertices.push_back(v);
+    }
   }
   // Boundary loops: connected components of the boundary edges.
   for (std::uint32_t& v : boundaryVertices) v = find(loopParent, v);

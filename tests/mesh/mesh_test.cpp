@@ -194,6 +194,46 @@ TEST_F(MeshFiles, DefectsAreCountedOrRejected) {
   EXPECT_EQ(tube.nonManifoldEdges + tube.nonManifoldVertices + tube.isolatedVertices, 0u);
 }
 
+// A mesh large enough that its vertices are checked in several chunks on several threads:
+// loops and non-manifold features that cross the chunks are counted once.
+TEST(MeshReports, CountsOnALargeSheetWithHolesAndFins) {
+  const std::uint32_t n = 300;  // 90,000 vertices
+  std::vector<Vec3> positions;
+  for (std::uint32_t j = 0; j < n; ++j) {
+    for (std::uint32_t i = 0; i < n; ++i) positions.emplace_back(i, j, 0.0);
+  }
+  auto at = [n](std::uint32_t i, std::uint32_t j) { return j * n + i; };
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  int holes = 0;
+  for (std::uint32_t j = 0; j + 1 < n; ++j) {
+    for (std::uint32_t i = 0; i + 1 < n; ++i) {
+      // Square holes of 3 x 3 cells, every 37 cells in both directions: 64 holes.
+      if (i % 37 >= 10 && i % 37 < 13 && j % 37 >= 10 && j % 37 < 13 && i < 296 && j < 296) {
+        if (i % 37 == 10 && j % 37 == 10) ++holes;
+        continue;
+      }
+      triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  }
+  // Fins on 5 interior diagonals (a third triangle on the edge): 5 non-manifold edges.
+  for (std::uint32_t k = 0; k < 5; ++k) {
+    const std::uint32_t i = 20 + 50 * k, j = 150;
+    positions.emplace_back(i + 0.5, j + 0.5, 1.0);
+    triangles.push_back({at(i, j), at(i + 1, j + 1), std::uint32_t(positions.size() - 1)});
+  }
+  MeshReport r;
+  const TriangleMesh m = validateMesh(positions, triangles, "sheet", r);
+  EXPECT_EQ(holes, 64);
+  // The outer boundary, the holes, and each fin's two free edges (one loop through its
+  // apex and the edge's ends).
+  EXPECT_EQ(r.boundaryLoops, 1u + 64u + 5u);
+  EXPECT_EQ(r.nonManifoldEdges, 5u);
+  EXPECT_EQ(r.nonManifoldVertices, 0u);
+  EXPECT_EQ(r.isolatedVertices, 64u * 4u);  // the 2 x 2 vertices inside each hole
+  EXPECT_EQ(m.triangles.size(), triangles.size());
+}
+
 TEST_F(MeshFiles, NumbersAreReadAsCppSpellsThem) {
   // Full double precision, a leading '+', exponents, OBJ's i/t/n index forms, CRLF lines.
   MeshReport r;
