@@ -532,8 +532,8 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
   };
   constexpr std::size_t kGrain = 8192;
   std::vector<Chunk> chunks((nv + kGrain - 1) / kGrain);
-  detail::parallelChunks(nv, kGrain, 0, [&](std::size_t begin, std::size_t end) {
-    Chunk& c = chunks[begin / kGrain];
+  detail::parallelNumberedChunks(nv, kGrain, 0, [&](std::size_t index, std::size_t begin, std::size_t end) {
+    Chunk& c = chunks[index];
     std::vector<std::uint32_t> fanParent;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> others;  // (w, slot of the triangle)
     for (std::uint32_t v = std::uint32_t(begin); v < end; ++v) {

@@ -3,90 +3,133 @@
 #include "smurf/mesh/mesh_topology.h"
 
 #include <algorithm>
+#include <cstdint>
 
 #include "vertex_faces.h"
+#include "../core/parallel_chunks.h"
 
 namespace smurf {
 
+namespace {
+
+// The ring of v from its faces' turns (a, b), each face (v, a, b) turning counter-clockwise
+// around v from a to b: chaining a -> b from a start that is no face's b (or anywhere on a
+// closed fan) orders the ring. A chain that does not use every face means several fans: then
+// false, and the ring holds the neighbours sorted.
+bool orderRing(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& turns,
+               std::vector<std::uint32_t>& ring) {
+  ring.clear();
+  bool ok = !turns.empty();
+  if (ok) {
+    std::uint32_t start = turns[0].first;
+    for (const auto& [a, b] : turns) {
+      const bool isTarget = std::any_of(turns.begin(), turns.end(), [a = a](const auto& q) { return q.second == a; });
+      if (!isTarget) start = a;
+    }
+    std::uint32_t cur = start;
+    for (std::size_t k = 0; k < turns.size() && ok; ++k) {
+      ring.push_back(cur);
+      const auto it = std::find_if(turns.begin(), turns.end(), [cur](const auto& q) { return q.first == cur; });
+      const auto again = it == turns.end() ? it : std::find_if(it + 1, turns.end(), [cur](const auto& q) { return q.first == cur; });
+      if (it == turns.end() || again != turns.end()) {
+        ok = false;
+        break;
+      }
+      cur = it->second;
+    }
+    if (ok && cur != start) ring.push_back(cur);  // an open fan ends on its last b
+    // Every face used once: the ring has as many entries as faces (closed) or one more.
+    if (ok) ok = ring.size() == turns.size() || (ring.size() == turns.size() + 1 && cur != start);
+    if (ok) {
+      std::vector<std::uint32_t> sorted = ring;
+      std::sort(sorted.begin(), sorted.end());
+      ok = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+    }
+  }
+  if (!ok) {
+    ring.clear();
+    for (const auto& [a, b] : turns) {
+      ring.push_back(a);
+      ring.push_back(b);
+    }
+    std::sort(ring.begin(), ring.end());
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+  }
+  return ok;
+}
+
+}  // namespace
+
+// Both passes run in chunks on every core; what they find is written per face or per chunk
+// and gathered in order, so the result does not depend on the threads.
 MeshTopology::MeshTopology(const TriangleMesh& mesh) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   detail::vertexFaceRows(mesh.triangles, nv, faceStart_, faceList_);
   // The face across each edge: the one other face around the edge's first vertex that also
   // uses its second vertex; none when the edge has one face (boundary) or more than two.
   across_.assign(nt, {kNone, kNone, kNone});
+  std::vector<std::uint8_t> open(nt, 0);  // bit e: edge e of the face has no other face
+  detail::parallelChunks(nt, 16384, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) {
+      const auto& t = mesh.triangles[f];
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t a = t[e], b = t[(e + 1) % 3];
+        std::uint32_t other = kNone;
+        int count = 1;
+        for (std::uint32_t g : faces(a)) {
+          if (g == f) continue;
+          const auto& s = mesh.triangles[g];
+          if (s[0] == b || s[1] == b || s[2] == b) {
+            other = g;
+            ++count;
+          }
+        }
+        if (count == 2) across_[f][e] = other;
+        if (count == 1) open[f] |= std::uint8_t(1u << e);
+      }
+    }
+  });
   boundary_.assign(nv, false);
   for (std::size_t f = 0; f < nt; ++f) {
-    const auto& t = mesh.triangles[f];
     for (int e = 0; e < 3; ++e) {
-      const std::uint32_t a = t[e], b = t[(e + 1) % 3];
-      std::uint32_t other = kNone;
-      int count = 1;
-      for (std::uint32_t g : faces(a)) {
-        if (g == f) continue;
-        const auto& s = mesh.triangles[g];
-        if (s[0] == b || s[1] == b || s[2] == b) {
-          other = g;
-          ++count;
-        }
-      }
-      if (count == 2) across_[f][e] = other;
-      if (count == 1) boundary_[a] = boundary_[b] = true;
+      if (open[f] & (1u << e)) boundary_[mesh.triangles[f][e]] = boundary_[mesh.triangles[f][(e + 1) % 3]] = true;
     }
   }
-  // Ordered one-rings: each face (v, a, b) turns counter-clockwise around v from a to b;
-  // chaining a -> b from a start that is no face's b (or anywhere on a closed fan) orders
-  // the ring. A chain that does not use every face means several fans: unordered.
+  // Ordered one-rings, chunk by chunk, then joined in vertex order.
+  constexpr std::size_t kGrain = 8192;
+  struct Chunk {
+    std::vector<std::uint32_t> rings, sizes;
+    std::vector<std::uint8_t> ordered;
+  };
+  std::vector<Chunk> chunks((nv + kGrain - 1) / kGrain);
+  detail::parallelNumberedChunks(nv, kGrain, 0, [&](std::size_t index, std::size_t begin, std::size_t end) {
+    Chunk& c = chunks[index];
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> turns;
+    std::vector<std::uint32_t> ring;
+    for (std::size_t v = begin; v < end; ++v) {
+      turns.clear();
+      for (std::uint32_t f : faces(std::uint32_t(v))) {
+        const auto& t = mesh.triangles[f];
+        const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+        turns.emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
+      }
+      c.ordered.push_back(orderRing(turns, ring));
+      c.rings.insert(c.rings.end(), ring.begin(), ring.end());
+      c.sizes.push_back(std::uint32_t(ring.size()));
+    }
+  });
   ringStart_.assign(nv + 1, 0);
   ordered_.assign(nv, false);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> turns;
-  std::vector<std::uint32_t> ring;
-  for (std::size_t v = 0; v < nv; ++v) {
-    turns.clear();
-    for (std::uint32_t f : faces(std::uint32_t(v))) {
-      const auto& t = mesh.triangles[f];
-      const int c = t[0] == v ? 0 : t[1] == v ? 1 : 2;
-      turns.emplace_back(t[(c + 1) % 3], t[(c + 2) % 3]);
+  std::size_t total = 0;
+  for (const Chunk& c : chunks) total += c.rings.size();
+  ringList_.reserve(total);
+  std::size_t v = 0;
+  for (const Chunk& c : chunks) {
+    ringList_.insert(ringList_.end(), c.rings.begin(), c.rings.end());
+    for (std::size_t i = 0; i < c.sizes.size(); ++i, ++v) {
+      ordered_[v] = c.ordered[i] != 0;
+      ringStart_[v + 1] = ringStart_[v] + c.sizes[i];
     }
-    ring.clear();
-    bool ok = !turns.empty();
-    if (ok) {
-      std::uint32_t start = turns[0].first;
-      for (const auto& [a, b] : turns) {
-        const bool isTarget = std::any_of(turns.begin(), turns.end(), [a = a](const auto& q) { return q.second == a; });
-        if (!isTarget) start = a;
-      }
-      std::uint32_t cur = start;
-      for (std::size_t k = 0; k < turns.size() && ok; ++k) {
-        ring.push_back(cur);
-        const auto it = std::find_if(turns.begin(), turns.end(), [cur](const auto& q) { return q.first == cur; });
-        const auto again = it == turns.end() ? it : std::find_if(it + 1, turns.end(), [cur](const auto& q) { return q.first == cur; });
-        if (it == turns.end() || again != turns.end()) {
-          ok = false;
-          break;
-        }
-        cur = it->second;
-      }
-      if (ok && cur != start) ring.push_back(cur);  // an open fan ends on its last b
-      // Every face used once: the ring has as many entries as faces (closed) or one more.
-      if (ok) ok = ring.size() == turns.size() || (ring.size() == turns.size() + 1 && cur != start);
-      if (ok) {
-        std::vector<std::uint32_t> sorted = ring;
-        std::sort(sorted.begin(), sorted.end());
-        ok = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
-      }
-    }
-    if (!ok) {
-      ring.clear();
-      for (const auto& [a, b] : turns) {
-        ring.push_back(a);
-        ring.push_back(b);
-      }
-      std::sort(ring.begin(), ring.end());
-      ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-    }
-    ordered_[v] = ok;
-    ringList_.insert(ringList_.end(), ring.begin(), ring.end());
-    ringStart_[v + 1] = std::uint32_t(ringList_.size());
   }
 }
 
