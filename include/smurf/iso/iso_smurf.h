@@ -83,8 +83,9 @@ struct IsoOptions {
 
 /// The iso-surface {x : f(x) = isoValue} of a scalar field: a sampled volume reconstructed
 /// with a kernel (case 1), or an analytic field (case 2), whose hits are found with the
-/// same guaranteed interval root isolation as implicit AnaSmurfs (for template callables;
-/// sign sampling for opaque ones) on g = isoValue - f inside the field's domain.
+/// same guaranteed interval root isolation as implicit AnaSmurfs (for template callables,
+/// polynomial fields in Bernstein form; sign sampling for opaque ones) on g = isoValue - f
+/// inside the field's domain.
 ///
 /// Orientation (IsoOptions::orientation): density data by default, inside where f > isoValue
 /// and the outward normal -grad f / |grad f|, so a bright ball in a dark volume has positive
