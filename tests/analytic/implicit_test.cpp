@@ -313,28 +313,6 @@ TEST(ImplicitTorusHits, RaysStartingInsideAndInterval) {
   expectSameRoots(s->hitList(scaled), {0.4L, 0.6L, 0.9L, 1.1L}, 1e-14, "scaled");
 }
 
-TEST(ImplicitTorusHits, GrazingRaysAgainstQuartic) {
-  const double R = 1.0, r = 0.4;
-  auto s = AnaSmurf::torus(R, r);
-  Random rnd(21);
-  for (int i = 0; i < 2000; ++i) {
-    // A tangent plane point, then a ray along a tangent direction moved off by +-1e-6 along n.
-    const double th = rnd.uniform(0, 2 * kPi), ph = rnd.uniform(0, 2 * kPi);
-    const Vec3 n(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
-    const Vec3 x = (R + r * std::cos(ph)) * Vec3(std::cos(th), std::sin(th), 0.0) +
-                   r * std::sin(ph) * Vec3(0, 0, 1);
-    Vec3 t = glm::cross(n, rnd.direction());
-    t = glm::normalize(t);
-    const double off = (i % 2 ? 1.0 : -1.0) * 1e-6;
-    const Ray ray{x + off * n - 3.0 * t, t};
-    const auto ref = torusRefRoots(ray, R, r);
-    const HitList h = s->hitList(ray);
-    // A pair of roots closer than the tangent tolerance is one root by design; the
-    // reference roots here are at least ~1e-3 apart (sqrt of the 1e-6 offset).
-    expectSameRoots(h, ref, 1e-9, "grazing ray " + std::to_string(i));
-  }
-}
-
 // The torus written so that it is not a polynomial: 0 * sqrt(..) is exactly 0 for every
 // number type, but it sends ray casting down the general interval path.
 std::shared_ptr<AnaSmurf> intervalPathTorus(double R, double r) {
@@ -345,6 +323,30 @@ std::shared_ptr<AnaSmurf> intervalPathTorus(double R, double r) {
         return (sqr(rho2 + sqr(p.z) + k) - fourR2 * rho2) / fourR2 + 0.0 * sqrt(1.0 + rho2);
       },
       Bounds{Vec3(-e, -e, -1.0625 * r), Vec3(e, e, 1.0625 * r)}, {}, "torus (interval path)");
+}
+
+// On both root isolations: the polynomial torus (Bernstein form) and the interval path.
+TEST(ImplicitTorusHits, GrazingRaysAgainstQuartic) {
+  const double R = 1.0, r = 0.4;
+  for (const auto& s : {AnaSmurf::torus(R, r), intervalPathTorus(R, r)}) {
+    Random rnd(21);
+    for (int i = 0; i < 2000; ++i) {
+      // A tangent plane point, then a ray along a tangent direction moved off by +-1e-6 along n.
+      const double th = rnd.uniform(0, 2 * kPi), ph = rnd.uniform(0, 2 * kPi);
+      const Vec3 n(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+      const Vec3 x = (R + r * std::cos(ph)) * Vec3(std::cos(th), std::sin(th), 0.0) +
+                     r * std::sin(ph) * Vec3(0, 0, 1);
+      Vec3 t = glm::cross(n, rnd.direction());
+      t = glm::normalize(t);
+      const double off = (i % 2 ? 1.0 : -1.0) * 1e-6;
+      const Ray ray{x + off * n - 3.0 * t, t};
+      const auto ref = torusRefRoots(ray, R, r);
+      const HitList h = s->hitList(ray);
+      // A pair of roots closer than the tangent tolerance is one root by design; the
+      // reference roots here are at least ~1e-3 apart (sqrt of the 1e-6 offset).
+      expectSameRoots(h, ref, 1e-9, s->name() + ", grazing ray " + std::to_string(i));
+    }
+  }
 }
 
 // Both root isolations, each on a million random rays: the polynomial torus (Bernstein
