@@ -72,14 +72,16 @@ inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
 #endif
 }
 
+// The number of chunks of `size` items parallelNumberedChunks(n, size, ...) makes.
+inline std::size_t numberedChunkCount(std::size_t n, std::size_t size) { return (n + size - 1) / size; }
+
 // Calls body(index, begin, end) for the chunks [index * size, min(n, (index + 1) * size)) of
 // [0, n), in parallel as parallelChunks. What a chunk finds, kept by its index and gathered in
 // index order, is the same whatever the threads (parallelChunks' own pieces depend on them).
 inline void parallelNumberedChunks(
     std::size_t n, std::size_t size, int threads,
     const std::function<void(std::size_t index, std::size_t begin, std::size_t end)>& body) {
-  const std::size_t count = (n + size - 1) / size;
-  parallelChunks(count, 1, threads, [&](std::size_t first, std::size_t last) {
+  parallelChunks(numberedChunkCount(n, size), 1, threads, [&](std::size_t first, std::size_t last) {
     for (std::size_t c = first; c < last; ++c) body(c, c * size, std::min(n, (c + 1) * size));
   });
 }

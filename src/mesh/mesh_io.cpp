@@ -531,7 +531,7 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
     std::vector<std::pair<std::uint32_t, std::uint32_t>> boundaryEdges;
   };
   constexpr std::size_t kGrain = 8192;
-  std::vector<Chunk> chunks((nv + kGrain - 1) / kGrain);
+  std::vector<Chunk> chunks(detail::numberedChunkCount(nv, kGrain));
   detail::parallelNumberedChunks(nv, kGrain, 0, [&](std::size_t index, std::size_t begin, std::size_t end) {
     Chunk& c = chunks[index];
     std::vector<std::uint32_t> fanParent;

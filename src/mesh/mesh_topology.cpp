@@ -101,7 +101,7 @@ MeshTopology::MeshTopology(const TriangleMesh& mesh) {
     std::vector<std::uint32_t> rings, sizes;
     std::vector<std::uint8_t> ordered;
   };
-  std::vector<Chunk> chunks((nv + kGrain - 1) / kGrain);
+  std::vector<Chunk> chunks(detail::numberedChunkCount(nv, kGrain));
   detail::parallelNumberedChunks(nv, kGrain, 0, [&](std::size_t index, std::size_t begin, std::size_t end) {
     Chunk& c = chunks[index];
     std::vector<std::pair<std::uint32_t, std::uint32_t>> turns;
