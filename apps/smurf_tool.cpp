@@ -413,15 +413,8 @@ int runLineArt(const LineArtArgs& a) {
   checkOutputFile(a.output, "--output");
   // The command line first, then the work.
   const auto [w, h] = parseSize(a.size);
-  // The side of the model, a little from above: mesh files (scans, OBJ, PLY, OFF, VTP) are
-  // y-up; STL (CAD, 3D printing), volumes (z the slice axis), stream and built-in surfaces
-  // z-up.
-  const bool yUp = !in.mesh.empty() && lowercaseExtension(in.mesh) != ".stl";
-  const Vec3 view = a.view == "auto" ? (yUp ? Vec3(0.35, -0.45, -1.0) : Vec3(0.35, 1.0, -0.45)) : parseVec3(a.view, "--view");
-  Vec3 up = a.up == "auto" ? (yUp ? Vec3(0.0, 1.0, 0.0) : Vec3(0.0, 0.0, 1.0)) : parseVec3(a.up, "--up");
-  if (a.up == "auto" && std::fabs(glm::dot(glm::normalize(view), up)) > 0.99) {
-    up = yUp ? Vec3(0.0, 0.0, -1.0) : Vec3(0.0, 1.0, 0.0);  // a view straight down the usual up axis
-  }
+  const std::optional<Vec3> givenView = a.view == "auto" ? std::nullopt : std::optional(parseVec3(a.view, "--view"));
+  const std::optional<Vec3> givenUp = a.up == "auto" ? std::nullopt : std::optional(parseVec3(a.up, "--up"));
   useThreads(a.threads);
   if (!(a.width > 0.0)) throw UsageError("--width: must be positive (millimetres)");
   if (!(a.separation >= 0.0)) throw UsageError("--separation: must be >= 0 (a fraction of the mesh's size)");
@@ -455,6 +448,23 @@ int runLineArt(const LineArtArgs& a) {
   fromOption([&] { smurf::checkLineArtOptions(o); });  // before any file is read
   const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
   const smurf::Smurf& surface = *made;
+  // The side of the model, a little from above. A mesh stands along y or z where it stands on
+  // its lowest points (smurf::standingUp); otherwise mesh files (scans, OBJ, PLY, OFF, VTP)
+  // are taken as y-up, and STL (CAD, 3D printing), volumes (z the slice axis), stream and
+  // built-in surfaces as z-up.
+  const smurf::PolySmurf* mesh = surface.asMesh();
+  const std::optional<Vec3> standing = mesh ? smurf::standingUp(mesh->mesh()) : std::nullopt;
+  const bool yUp = standing ? standing->y > 0.0 : !in.mesh.empty() && lowercaseExtension(in.mesh) != ".stl";
+  // It looks across the longer of the two horizontal sides (an animal from its flank).
+  const Vec3 extent = surface.bounds().hi - surface.bounds().lo;
+  const bool acrossX = extent.x < (yUp ? extent.z : extent.y) / 1.2;
+  const Vec3 view = givenView ? *givenView
+                    : yUp     ? (acrossX ? Vec3(-1.0, -0.45, 0.35) : Vec3(0.35, -0.45, -1.0))
+                              : (acrossX ? Vec3(1.0, 0.35, -0.45) : Vec3(0.35, 1.0, -0.45));
+  Vec3 up = givenUp ? *givenUp : yUp ? Vec3(0.0, 1.0, 0.0) : Vec3(0.0, 0.0, 1.0);
+  if (!givenUp && std::fabs(glm::dot(glm::normalize(view), up)) > 0.99) {
+    up = yUp ? Vec3(0.0, 0.0, -1.0) : Vec3(0.0, 1.0, 0.0);  // a view straight down the usual up axis
+  }
   const auto camera = smurf::Camera::framing(surface.bounds(), view, up, a.fov, w, h);
   o.seeds.separation = a.separation * surface.bounds().diagonal();
   std::vector<smurf::Stroke> strokes;
@@ -584,8 +594,10 @@ int main(int argc, char** argv) {
   art->add_option("--light", la.light, "Direction towards the light x,y,z (default: a headlight)");
   art->add_option("--view", la.view,
                   "View direction x,y,z; auto: the model's side from a little above, for a y-up model\n"
-                  "(mesh files other than STL: 0.35,-0.45,-1) or a z-up one (STL, volumes, stream and\n"
-                  "built-in surfaces: 0.35,1,-0.45)")
+                  "0.35,-0.45,-1, for a z-up one 0.35,1,-0.45; where the model is 1.2 times longer across\n"
+                  "that view than along x: -1,-0.45,0.35 or 1,0.35,-0.45. A mesh is y- or z-up when it\n"
+                  "stands on its lowest points along that axis (its centroid over their hull); else mesh\n"
+                  "files other than STL are y-up, and STL, volumes, stream and built-in surfaces z-up")
       ->capture_default_str();
   art->add_option("--up", la.up,
                   "Upward direction of the picture x,y,z; auto: y or z as for --view (for a view along that\n"

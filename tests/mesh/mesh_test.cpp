@@ -731,6 +731,33 @@ TEST(PolySmurf, BackfaceCulling) {
   EXPECT_FALSE(s->firstHit(Ray{Vec3(0.0), Vec3(1, 0, 0)}));  // from inside every face faces away
 }
 
+// A sphere of radius 1 cut flat at height -0.6 along `axis`: a base of radius 0.8, whose
+// disc covers half of the 2 x 2 footprint and holds the centroid.
+TriangleMesh sphereOnABase(int axis, double cut = -0.6) {
+  TriangleMesh m = icosphere(4);
+  for (Vec3& p : m.positions) p[axis] = std::max(p[axis], cut);
+  return m;
+}
+
+TEST(MeshGeometry, StandingUpIsTheAxisAModelStandsOn) {
+  EXPECT_EQ(standingUp(sphereOnABase(2)), Vec3(0, 0, 1));
+  EXPECT_EQ(standingUp(sphereOnABase(1)), Vec3(0, 1, 0));
+  EXPECT_FALSE(standingUp(icosphere(4)));  // no base: it stands along neither
+  EXPECT_FALSE(standingUp(sphereOnABase(0)));  // it stands on x: neither y nor z
+  EXPECT_FALSE(standingUp(sphereOnABase(2, -0.999)));  // a base too small to stand on
+  // Cut flat on top (upside down) it still has no feet along +z.
+  TriangleMesh top = icosphere(4);
+  for (Vec3& p : top.positions) p.z = std::min(p.z, 0.6);
+  EXPECT_FALSE(standingUp(top));
+  // A base broad enough, but the mass leans out over its edge: it would topple.
+  TriangleMesh leaning = sphereOnABase(2);
+  for (Vec3& p : leaning.positions) {
+    if (p.z > -0.55) p.x += 3.0 * (p.z + 0.55);  // the centroid moves 1.6 along x, the base's radius is 0.8
+  }
+  EXPECT_FALSE(standingUp(leaning));
+  EXPECT_FALSE(standingUp(TriangleMesh{}));
+}
+
 TEST(RealMeshes, LoadWithTheRightCounts) {
   SMURF_REQUIRE_DATA("meshes");
   const auto dir = testing::dataDir() / "meshes";
@@ -760,7 +787,12 @@ TEST(RealMeshes, LoadWithTheRightCounts) {
       EXPECT_NEAR(glm::length(p->normal()), 1.0, 1e-12) << e.file;
     }
   }
+  // The statue and the horse stand on z, the bunny on y (so `smurf lineart` shows their side).
+  EXPECT_EQ(standingUp(PolySmurf::load(dir / "lucy.ply")->mesh()), Vec3(0, 0, 1));
+  EXPECT_EQ(standingUp(PolySmurf::load(dir / "horse.ply")->mesh()), Vec3(0, 0, 1));
+  EXPECT_FALSE(standingUp(PolySmurf::load(dir / "ellipsoid.off")->mesh()));
   auto bunny = PolySmurf::load(dir / "bunny.ply");
+  EXPECT_EQ(standingUp(bunny->mesh()), Vec3(0, 1, 0));
   EXPECT_GE(bunny->report().boundaryLoops, 1u);  // holes at the bottom
   // The file is wound clockwise; PolySmurf turns it outward, so the mean curvature of the
   // (mostly convex) bunny is positive on average and a ray from outside meets a front face.

@@ -2,6 +2,7 @@
 /// @file
 /// Per-vertex normals and the orientation of triangle meshes.
 
+#include <optional>
 #include <vector>
 
 #include "smurf/mesh/mesh_io.h"
@@ -25,5 +26,13 @@ bool isInwardWound(const TriangleMesh& mesh);
 
 /// Reverses every face when isInwardWound(mesh); returns whether it did.
 bool orientOutward(TriangleMesh& mesh);
+
+/// The axis, +y or +z, that a model stands upright along, judged by what it would stand on:
+/// along an axis, its feet are the vertices of the faces within 1% of its height above its
+/// lowest point. It stands along the axis when the convex hull of its feet, seen along the
+/// axis, covers at least a tenth of its bounding box's footprint and holds its centroid
+/// (the faces' area-weighted centre): a statue on its base, an animal on its feet. When it
+/// stands along both or neither (a sphere, a model lying on its side), std::nullopt.
+std::optional<Vec3> standingUp(const TriangleMesh& mesh);
 
 }  // namespace smurf
