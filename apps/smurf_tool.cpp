@@ -391,6 +391,7 @@ struct LineArtArgs {
   bool noCross = false, noProgress = false, tone = false, toneMatching = false, suggestive = false, edgeSilhouettes = false;
   std::string seeding = "view", visibility = "raycast";
   std::string spacing = "3,24", toneCurve = "0.15,0.5";  // --tone's spacing (pixels) and tone curve
+  std::string toneDirection = "min";                       // --tone's first layer: min or max
   int threads = 0;
 };
 
@@ -445,6 +446,7 @@ int runLineArt(const LineArtArgs& a) {
   if (light) o.tone.light = *light;
   std::tie(o.tone.even.minSpacing, o.tone.even.maxSpacing) = parsePair(a.spacing, "--spacing");
   std::tie(o.tone.even.white, o.tone.even.ceiling) = parsePair(a.toneCurve, "--tone-curve");
+  o.tone.even.family = a.toneDirection == "max" ? smurf::LineFamily::Max : smurf::LineFamily::Min;
   fromOption([&] { smurf::checkLineArtOptions(o); });  // before any file is read
   const std::shared_ptr<smurf::Smurf> made = makeSurface(in, "--seed-curve");
   const smurf::Smurf& surface = *made;
@@ -609,13 +611,21 @@ int main(int argc, char** argv) {
   art->add_option("--silhouette-weight", la.silhouetteWeight,
                   "Weight of the silhouette term against the lighting in the stroke length, in [0, 1]")
       ->capture_default_str();
-  art->add_flag("--no-cross-hatching", la.noCross, "Only strokes along the maximum curvature direction");
+  art->add_flag("--no-cross-hatching", la.noCross,
+                "Only the first layer of strokes: along the maximum curvature direction (with --tone:\n"
+                "along --tone-direction)");
   art->add_flag("--tone", la.tone,
                 "Tone-driven hatching: long strokes evenly spaced in the picture, closer where the shading\n"
                 "is darker (cross-hatched where one layer cannot reach it), none in the highlights\n"
                 "(instead of the paper's length rule)");
   art->add_option("--spacing", la.spacing,
                   "--tone: the closest and the widest spacing of strokes of one layer, MIN,MAX pixels")
+      ->capture_default_str();
+  art->add_option("--tone-direction", la.toneDirection,
+                  "--tone: the principal direction the strokes follow, the crossing layer the other: min\n"
+                  "(along the form: limbs, folds, drapery; the straighter lines) or max (across it, the\n"
+                  "paper's cross-contour lines)")
+      ->check(CLI::IsMember({"min", "max"}))
       ->capture_default_str();
   art->add_option("--tone-curve", la.toneCurve,
                   "--tone: WHITE,CEILING: paper white up to darkness WHITE, then the ink rising to CEILING\n"

@@ -5,9 +5,11 @@ the scalar volumes' iso-surfaces) and on built-in analytic surfaces.
 usage: bench/lineart_quality.py [SMURF_TOOL] [DATA_DIR] [STATS_TOOL] [--only NAME ...]
   defaults: build/bin/smurf, ../shared/data, DATA_DIR/../tools/lineart_stats.py
 
-Each input is drawn at 1000 x 1000 with otherwise default settings, three ways:
-  tone  --tone: tone-driven, evenly spaced hatching, the curvature field at the drawing's
-        scale (meshes: the vertex field smoothed; volumes: the volume blurred);
+Each input is drawn at 1000 x 1000 with otherwise default settings, four ways:
+  tone  --tone: tone-driven, evenly spaced hatching along the minimum-curvature direction,
+        the curvature field at the drawing's scale (meshes: the vertex field smoothed;
+        volumes: the volume blurred);
+  max   the same across the form (--tone-direction max: the maximum-curvature direction);
   raw   --tone --field-scale 0: the same strokes on the estimator's own curvature field;
   rule  the paper's length rule (the default placement).
 Printed per input and way, the numbers of lineart_stats.py (its header defines them): stroke
@@ -49,12 +51,13 @@ inputs += [(f"{s} (analytic)", ["--surface", s]) for s in ("ellipsoid", "torus",
 if only:
     inputs = [(n, a) for n, a in inputs if any(o in n for o in only)]
 
-print("smurf lineart INPUT --size 1000x1000 [--tone [--field-scale 0]]; numbers of lineart_stats.py")
+print("smurf lineart INPUT --size 1000x1000 [--tone [--tone-direction max | --field-scale 0]]; numbers of lineart_stats.py")
 print(f"{'input':<24} {'way':>5} {'turn med':>9} {'turn p90':>9} {'<10 px':>7} {'spacing CV':>11} "
       f"{'outl <20px':>11} {'strokes':>8} {'seconds':>8}")
 with tempfile.TemporaryDirectory() as tmp:
     for name, source in inputs:
-        for label, extra in (("tone", ["--tone"]), ("raw", ["--tone", "--field-scale", "0"]), ("rule", [])):
+        for label, extra in (("tone", ["--tone"]), ("max", ["--tone", "--tone-direction", "max"]),
+                             ("raw", ["--tone", "--field-scale", "0"]), ("rule", [])):
             svg = os.path.join(tmp, "out.svg")
             start = time.monotonic()
             subprocess.run([tool, "lineart"] + source + ["--size", "1000x1000", "--no-progress", "-o", svg] + extra,

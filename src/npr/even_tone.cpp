@@ -127,10 +127,11 @@ std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera,
       if (!std::isfinite(d) || grid.near(at, e.seedFactor * d)) continue;
       const std::optional<ToneSeed> seed = seedAt(at.first, at.second);
       if (!seed) continue;
-      const Vec3 heading = seed->direction[layer];
+      const LineFamily family = layer == 0 ? e.family : e.family == LineFamily::Max ? LineFamily::Min : LineFamily::Max;
+      const Vec3 heading = seed->direction[family == LineFamily::Max ? 0 : 1];
       if (heading == Vec3(0.0)) continue;
       CurvatureLineOptions lo;
-      lo.family = layer == 0 ? LineFamily::Max : LineFamily::Min;
+      lo.family = family;
       lo.maxLength = 0.5 * e.maxPixels * pixelAngle * glm::length(seed->position - camera.eye());
       lo.maxTurning = o.hatching.maxTurning;
       lo.minAnisotropy = o.hatching.minAnisotropy;

@@ -18,7 +18,7 @@ namespace smurf::detail {
 // from it (the line's options as given, heading picking the direction and its sign).
 struct ToneSeed {
   Vec3 position;
-  Vec3 direction[2];
+  Vec3 direction[2];  ///< dir1 and dir2 there (LineFamily::Max, LineFamily::Min)
   /// The line of curvature from the seed along `heading`; called for both halves of a stroke at
   /// once, from two threads (so it keeps no state of its own between calls).
   std::function<std::vector<Vec3>(const Vec3& heading, const CurvatureLineOptions&)> trace;

@@ -55,14 +55,20 @@ TEST(EvenTone, StrokesOfOneLayerKeepTheirSpacing) {
   o.tone.light = glm::normalize(Vec3(-1, 1, 1));
   const auto analytic = AnaSmurf::ellipsoid(1.2, 1.6, 1.0);
   const auto mesh = PolySmurf::fromMesh(reference::ellipsoid(5, Vec3(1.2, 1.6, 1.0)).mesh, "ellipsoid");
-  for (const Smurf* s : {static_cast<const Smurf*>(analytic.get()), static_cast<const Smurf*>(mesh.get())}) {
-    const std::vector<Stroke> strokes = hatching(lineArt(*s, camera, o));
-    ASSERT_GT(strokes.size(), 40u) << s->describe();
-    const double closest = closestApproach(strokes);
-    std::printf("%s: %zu strokes, closest approach %.2f px (bound %.2f)\n", s->describe().c_str(), strokes.size(),
-                closest, o.tone.even.testFactor * o.tone.even.minSpacing);
-    EXPECT_GE(closest, 0.9 * o.tone.even.testFactor * o.tone.even.minSpacing) << s->describe();
-    for (const Stroke& st : strokes) EXPECT_GE(detail::polylineLength(st.points), o.tone.even.minPixels);
+  for (LineFamily family : {LineFamily::Min, LineFamily::Max}) {
+    o.tone.even.family = family;
+    for (const Smurf* s : {static_cast<const Smurf*>(analytic.get()), static_cast<const Smurf*>(mesh.get())}) {
+      const std::vector<Stroke> strokes = hatching(lineArt(*s, camera, o));
+      const char* along = family == LineFamily::Min ? "min" : "max";
+      // Along the long axis (min) the strokes are longer and fewer; 25 still make hundreds of
+      // neighbouring pairs.
+      ASSERT_GT(strokes.size(), 25u) << s->describe() << ", " << along;
+      const double closest = closestApproach(strokes);
+      std::printf("%s, along %s: %zu strokes, closest approach %.2f px (bound %.2f)\n", s->describe().c_str(), along,
+                  strokes.size(), closest, o.tone.even.testFactor * o.tone.even.minSpacing);
+      EXPECT_GE(closest, 0.9 * o.tone.even.testFactor * o.tone.even.minSpacing) << s->describe() << ", " << along;
+      for (const Stroke& st : strokes) EXPECT_GE(detail::polylineLength(st.points), o.tone.even.minPixels);
+    }
   }
 }
 
@@ -103,6 +109,53 @@ TEST(EvenTone, InkFollowsTheToneCurve) {
               t.meanError, t.bias, t.highlightInk, t.highlightPixels);
   EXPECT_LT(t.meanError, 0.05);
   EXPECT_LT(t.highlightInk, 0.002);
+}
+
+// The first layer follows EvenToneOptions::family, the crossing layer the other. On a torus
+// around z the maximum-curvature lines are its meridians (around the tube), the minimum ones
+// its parallels (around the hole), on the analytic surface and on a mesh of it.
+TEST(EvenTone, EachLayerFollowsItsPrincipalDirection) {
+  const Camera camera(Vec3(0, -5, 6), Vec3(0.0), Vec3(0, 0, 1), 40.0, 300, 260);
+  const auto analytic = AnaSmurf::torus(2.0, 0.7);
+  const auto mesh = PolySmurf::fromMesh(reference::torus(160, 64, 2.0, 0.7).mesh, "torus");
+  LineArtOptions o = evenTone();
+  o.tone.light = glm::normalize(Vec3(-1, -0.5, 1));
+  o.tone.even.ceiling = 0.9;  // dark enough to cross-hatch
+  for (const Smurf* s : {static_cast<const Smurf*>(analytic.get()), static_cast<const Smurf*>(mesh.get())}) {
+    for (LineFamily family : {LineFamily::Min, LineFamily::Max}) {
+      o.tone.even.family = family;
+      for (bool cross : {false, true}) {
+        o.hatching.crossHatching = cross;
+        // |cos| between each stroke segment and the parallel through it, over the strokes'
+        // segments: 1 along a parallel, 0 along a meridian.
+        std::size_t along = 0, across = 0, all = 0;
+        for (const Stroke& st : hatching(lineArt(*s, camera, o))) {
+          for (std::size_t i = 0; i + 1 < st.world.size(); ++i) {
+            const Vec3 d = st.world[i + 1] - st.world[i];
+            const Vec3 m = 0.5 * (st.world[i + 1] + st.world[i]);
+            const double c = std::fabs(glm::dot(glm::normalize(d), glm::normalize(Vec3(-m.y, m.x, 0.0))));
+            ++all;
+            if (c > 0.95) ++along;
+            if (c < 0.3) ++across;
+          }
+        }
+        const char* name = family == LineFamily::Min ? "min" : "max";
+        std::printf("%s, first layer along %s%s: %zu segments, %.3f along parallels, %.3f along meridians\n",
+                    s->describe().c_str(), name, cross ? ", cross-hatched" : "", all, double(along) / all,
+                    double(across) / all);
+        ASSERT_GT(all, 300u);
+        const double first = double(family == LineFamily::Min ? along : across) / all;
+        const double other = double(family == LineFamily::Min ? across : along) / all;
+        if (!cross) {
+          EXPECT_GT(first, 0.95) << s->describe() << ", " << name;
+        } else {
+          EXPECT_GT(other, 0.05) << s->describe() << ", " << name << ": the crossing layer";
+          EXPECT_GT(first, other) << s->describe() << ", " << name << ": the first layer covers more";
+          EXPECT_GT(first + other, 0.95) << s->describe() << ", " << name;
+        }
+      }
+    }
+  }
 }
 
 TEST(EvenTone, SameStrokesOnAnyNumberOfThreads) {

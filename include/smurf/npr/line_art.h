@@ -150,9 +150,10 @@ enum class HatchPlacement {
 /// Tone-driven, evenly spaced hatching (HatchPlacement::EvenTone). The target ink per pixel
 /// is the tone curve of the darkness: 0 (paper white) up to `white`, rising linearly to
 /// `ceiling` at darkness 1. One layer of lines of the pen's width w at spacing d covers w / d,
-/// so the maximum-direction layer is spaced w / ink, but no closer than minSpacing; where
-/// that cannot reach the ink, the minimum-direction layer crosses it (cross-hatching), spaced
-/// for the rest. Tones a layer would space wider than maxSpacing leave it out.
+/// so the first layer (along `family`) is spaced w / ink, but no closer than minSpacing; where
+/// that cannot reach the ink, the other principal direction's layer crosses it
+/// (cross-hatching), spaced for the rest. Tones a layer would space wider than maxSpacing
+/// leave it out.
 ///
 /// Placement: a new stroke starts only where no stroke of its layer lies within
 /// `seedFactor` times the spacing there (seeds tried one spacing to either side of every
@@ -163,6 +164,12 @@ enum class HatchPlacement {
 /// maxSpacing (the decision's hysteresis). Strokes shorter than minPixels are not drawn; pieces
 /// whose ends meet are joined.
 struct EvenToneOptions {
+  /// The principal direction the first layer follows. Min (the default): along the form, the
+  /// direction the surface bends least in (along limbs, folds and drapery), whose long lines
+  /// bend least in the picture: on the scans of docs/benchmarks.md ("Line art: stroke quality
+  /// on every dataset") their turning per 10 px is 4-7 degrees against 8-10 across it. Max:
+  /// across the form, the cross-contour lines of the paper's length rule.
+  LineFamily family = LineFamily::Min;
   double white = 0.15;     ///< darkness up to which the paper stays white
   double ceiling = 0.5;    ///< the ink the curve asks for at darkness 1
   double minSpacing = 3.0;   ///< pixels: the closest strokes of one layer are drawn
