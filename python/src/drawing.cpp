@@ -138,7 +138,8 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
                        py::handle eye, py::handle target, std::size_t strokes, std::uint64_t seed, bool tone, bool toneMatching,
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
                        double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy,
-                       std::pair<double, double> spacing, std::pair<double, double> toneCurve) {
+                       std::pair<double, double> spacing, std::pair<double, double> toneCurve,
+                       const std::string& toneDirection) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -159,6 +160,10 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.outlines.smoothSilhouettes = smoothSilhouettes;
     std::tie(o.tone.even.minSpacing, o.tone.even.maxSpacing) = spacing;
     std::tie(o.tone.even.white, o.tone.even.ceiling) = toneCurve;
+    if (toneDirection != "min" && toneDirection != "max") {
+      throw InvalidArgument("line_art: tone_direction must be \"min\" or \"max\", got \"" + toneDirection + "\"");
+    }
+    o.tone.even.family = toneDirection == "max" ? LineFamily::Max : LineFamily::Min;
     {
       py::gil_scoped_release release;
       art.strokes = lineArt(surface, camera, o);
@@ -175,6 +180,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true, py::arg("min_anisotropy") = 0.0,
      py::arg("spacing") = std::pair(EvenToneOptions{}.minSpacing, EvenToneOptions{}.maxSpacing),
      py::arg("tone_curve") = std::pair(EvenToneOptions{}.white, EvenToneOptions{}.ceiling),
+     py::arg("tone_direction") = "min",
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
@@ -190,7 +196,9 @@ too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: mes
 silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges);
 min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|); spacing: with
 tone, the closest and the widest spacing of one layer's strokes in pixels; tone_curve: with
-tone, (white, ceiling): paper white up to darkness white, the ink rising to ceiling at 1.)doc") + kCameraDoc).c_str());
+tone, (white, ceiling): paper white up to darkness white, the ink rising to ceiling at 1;
+tone_direction: with tone, the principal direction the strokes follow, "min" (along the form)
+or "max" (across it); the crossing layer takes the other.)doc") + kCameraDoc).c_str());
 }
 
 }  // namespace smurf::python

@@ -131,6 +131,13 @@ def test_render_and_line_art(tmp_path):
     denser = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), tone=True, light=(-1, 1, 1),
                             spacing=(3, 24), tone_curve=(0.05, 0.8))
     assert len(denser) > len(toned)  # more ink asked for: more strokes
+    # The other principal direction reaches the library (EvenTone.EachLayerFollowsItsPrincipalDirection
+    # checks the directions themselves).
+    across = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), tone=True, light=(-1, 1, 1),
+                            tone_direction="max")
+    assert [across.points(i).tolist() for i in range(len(across))] != [toned.points(i).tolist() for i in range(len(toned))]
+    with pytest.raises(ValueError, match="tone_direction"):
+        smurf.line_art(torus, size=(64, 48), tone=True, tone_direction="diagonal")
     with pytest.raises(ValueError, match="tone_matching"):
         smurf.line_art(torus, size=(64, 48), tone=True, tone_matching=True)
     assert len(smurf.line_art(torus, size=(64, 48), strokes=50, tone_matching=True)) > 0
