@@ -62,10 +62,10 @@ class ImplicitSmurf final : public AnaSmurf {
     }
   }
 
-  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                      double distance) const override {
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance,
+                                      double tolerance) const override {
     const auto end = detail::stepOnLevelSet(solver_, from.position(), from.normal(), tangent,
-                                            distance, solver_.scale());
+                                            distance, solver_.scale(), tolerance);
     if (!end) return std::nullopt;
     return makePoint(from, *end, Hit{});
   }

@@ -147,8 +147,8 @@ class ParametricSmurf final : public AnaSmurf {
     }
   }
 
-  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                      double distance) const override {
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance,
+                                      double tolerance) const override {
     const Vec3 m = glm::normalize(glm::cross(from.normal(), tangent));
     struct Curve {
       const ParametricSmurf& s;
@@ -194,8 +194,7 @@ class ParametricSmurf final : public AnaSmurf {
       }
     };
     const Curve curve{*this, m, from.position()};
-    auto end = detail::traceCurve(curve, Param{from.hit().u, from.hit().v}, distance,
-                                  0.05 * scale_);
+    auto end = detail::traceCurve(curve, Param{from.hit().u, from.hit().v}, distance, 0.05 * scale_, tolerance);
     if (!end) return std::nullopt;
     Hit h;
     h.u = end->u;

@@ -12,10 +12,6 @@
 
 namespace smurf::detail {
 
-/// Local error accepted per RK4 step, relative to the step length. Step doubling estimates
-/// the error; summed over a curve it keeps the arc-length error near 1e-8 of the distance,
-/// well inside the 1e-6 that the tests assert.
-inline constexpr double kStepTolerance = 1e-9;
 /// Steps are not halved for accuracy below this fraction of the initial step.
 inline constexpr double kSmallestControlledStep = 1e-4;
 
@@ -26,9 +22,12 @@ inline constexpr double kSmallestControlledStep = 1e-4;
 ///   State add(const State&, const R&, double h) const;
 ///   std::optional<State> project(const State&) const;  // onto the curve; empty: left domain
 /// and `initialStep` is a step length in world units that suits the surface's scale.
+/// `tolerance`: the local error accepted per RK4 step, relative to the step length (step
+/// doubling estimates it); summed over the curve the end's error stays near tolerance times
+/// `length` (Smurf::step's tolerance; at its default 1e-9 the tests see 1e-8 of the distance).
 template <class Curve>
 std::optional<typename Curve::State> traceCurve(const Curve& curve, typename Curve::State s,
-                                                double length, double initialStep) {
+                                                double length, double initialStep, double tolerance) {
   using State = typename Curve::State;
   auto rk4 = [&curve](const State& x, double h) -> std::optional<State> {
     const auto k1 = curve.rate(x);
@@ -60,7 +59,7 @@ std::optional<typename Curve::State> traceCurve(const Curve& curve, typename Cur
       const Vec3 a = curve.position(*full), b = curve.position(*two);
       err = glm::length(a - b);
       // Relative to the step, with a floor at rounding level for the last, tiny step.
-      allowed = kStepTolerance * hh + 1e-14 * (1.0 + glm::length(b));
+      allowed = tolerance * hh + 1e-14 * (1.0 + glm::length(b));
     }
     if (!next || !full) {
       if (hh <= minStep) return std::nullopt;  // the curve ends here (domain edge, singularity)
@@ -125,12 +124,12 @@ struct LevelSetCurve {
 };
 
 /// Smurf::step for a level set: the curve in the plane through `start` spanned by `normal`
-/// and `tangent`, traced for `distance`.
+/// and `tangent`, traced for `distance` to `tolerance` (traceCurve).
 template <class Field>
 std::optional<Vec3> stepOnLevelSet(const Field& field, const Vec3& start, const Vec3& normal,
-                                   const Vec3& tangent, double distance, double scale) {
+                                   const Vec3& tangent, double distance, double scale, double tolerance) {
   const LevelSetCurve<Field> curve{field, glm::normalize(glm::cross(normal, tangent)), start, scale};
-  return traceCurve(curve, start, distance, 0.05 * scale);
+  return traceCurve(curve, start, distance, 0.05 * scale, tolerance);
 }
 
 }  // namespace smurf::detail

@@ -322,8 +322,8 @@ std::optional<SmurfPoint> Smurf::nearestPoint(const Vec3& x, double tolerance) c
   return best;
 }
 
-std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direction,
-                                      double distance) const {
+std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direction, double distance,
+                                      double tolerance) const {
   if (!owns(from.surface())) {
     throw InvalidArgument("Smurf::step: the point belongs to " + from.surface().describe() +
                           ", not to " + describe());
@@ -335,13 +335,16 @@ std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direct
     throw InvalidArgument("Smurf::step: distance must be finite and >= 0, got " +
                           std::to_string(distance));
   }
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+    throw InvalidArgument("Smurf::step: tolerance must be finite and > 0, got " + std::to_string(tolerance));
+  }
   if (distance == 0.0) return from;
   if (!from.normalDefined()) return std::nullopt;  // no tangent plane: no surface curve
   const Vec3 n = from.normal();
   const Vec3 tangent = direction - glm::dot(direction, n) * n;
   const double len = glm::length(tangent);
   if (!(len > 1e-12 * glm::length(direction))) return std::nullopt;  // along the normal
-  return stepAlong(from, tangent / len, distance);
+  return stepAlong(from, tangent / len, distance, tolerance);
 }
 
 void Smurf::setPosition(const SmurfPoint& p, const Vec3& x) {

@@ -101,10 +101,10 @@ void SmurfSet::evaluate(const SmurfPoint& p, Quantities wanted) const {
   evaluateOn(*members_.at(p.hit().member).surface, p, wanted);
 }
 
-std::optional<SmurfPoint> SmurfSet::stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                              double distance) const {
+std::optional<SmurfPoint> SmurfSet::stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance,
+                                              double tolerance) const {
   const std::size_t m = memberOf(from);
-  auto q = stepAlongOn(*members_[m].surface, from, tangent, distance);
+  auto q = stepAlongOn(*members_[m].surface, from, tangent, distance, tolerance);
   if (!q) return std::nullopt;
   if (&from.surface() != this) return q;  // a member's own point stays the member's
   Hit h = q->hit();

@@ -596,10 +596,10 @@ bool IsoSmurf::hasKernelDerivatives(const SmurfPoint& p) const {
   return pointData<IsoPointData>(p).hasDerivatives;
 }
 
-std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                              double distance) const {
+std::optional<SmurfPoint> IsoSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance,
+                                              double tolerance) const {
   const auto end = detail::stepOnLevelSet(OutwardField{*this, outward()}, from.position(), from.normal(),
-                                          tangent, distance, bounds().diagonal());
+                                          tangent, distance, bounds().diagonal(), tolerance);
   if (!end) return std::nullopt;
   return makePoint(from, *end, Hit{});
 }

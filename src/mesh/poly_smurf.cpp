@@ -459,8 +459,8 @@ void PolySmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
 // leaves through the other. A closed curve (the plane cuts a closed mesh in a loop) is
 // detected when the walk re-enters the start face, and the distance is taken modulo its
 // length, so no distance makes the walk run forever.
-std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                               double distance) const {
+std::optional<SmurfPoint> PolySmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance,
+                                               double /*tolerance: the walk is exact*/) const {
   const std::uint32_t start = from.hit().primitive;
   if (start >= mesh_.triangles.size()) {
     throw InvalidArgument("PolySmurf '" + name_ + "': step from a point without a face of this mesh");

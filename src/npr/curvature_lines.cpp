@@ -352,7 +352,7 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
     // Midpoint rule: the direction half a step on, brought back into this tangent plane,
     // steers the full step (second order; plain Euler steps drift off a line of curvature
     // that is not a normal section, e.g. a torus's parallels, by O(step)).
-    if (const auto mid = surface.step(*p, d, 0.5 * h)) {
+    if (const auto mid = surface.step(*p, d, 0.5 * h, o.stepTolerance)) {
       const Curvature km = o.curvature ? o.curvature(*mid) : mid->curvature();
       if (km.defined && !umbilic(km)) {
         Vec3 dm = o.family == LineFamily::Max ? km.dir1 : km.dir2;
@@ -366,7 +366,7 @@ SurfaceCurvatureLine traceCurvatureLine(const Smurf& surface, const SmurfPoint& 
       line.stop = LineStop::Turned;
       break;
     }
-    auto q = surface.step(*p, d, h);
+    auto q = surface.step(*p, d, h, o.stepTolerance);
     if (!q) {
       line.stop = LineStop::Boundary;
       break;

@@ -76,6 +76,11 @@ void checkLineArtOptions(const LineArtOptions& o) {
 
 namespace {
 
+// The tolerance of the generic path's Smurf::step calls: a stroke's step of a few pixels ends
+// within 1e-5 of its length, far below what a pen draws, at an eighth of the default's cost
+// on a CT iso-surface (4 against 30 us for a 2-pixel step on the CT head, B-spline).
+constexpr double kStrokeStepTolerance = 1e-5;
+
 // The seeds by area with the curvature-thresholded increase (view-independent).
 std::vector<SurfaceSample> surfaceSeeds(const PolySmurf& mesh, const LineArtOptions& o) {
   const auto& m = mesh.mesh();
@@ -323,6 +328,7 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
       return ToneSeed{p->position(), {k.dir1, k.dir2}, [&surface, &field, at = *p, h](const Vec3& heading, CurvatureLineOptions lo) {
                         lo.throughUmbilics = true;
                         lo.curvature = field;
+                        lo.stepTolerance = kStrokeStepTolerance;
                         const SmurfPoint start = at;  // the two halves run on two threads: a copy each
                         return traceCurvatureLine(surface, start, heading, h, lo).points;
                       }};
@@ -340,6 +346,7 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
                       CurvatureLineOptions on = lo;
                       on.throughUmbilics = true;
                       on.curvature = field;
+                      on.stepTolerance = kStrokeStepTolerance;
                       return traceCurvatureLine(surface, *p, heading, step, on).points;
                     }, strokes);
     });

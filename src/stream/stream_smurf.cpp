@@ -507,8 +507,9 @@ void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   }
 }
 
-std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance) const {
-  const auto q = stepAlongOn(*mesh_, from, tangent, distance);
+std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const Vec3& tangent, double distance,
+                                                 double tolerance) const {
+  const auto q = stepAlongOn(*mesh_, from, tangent, distance, tolerance);
   if (!q) return std::nullopt;
   Hit h = interpolated(q->hit());  // (s, t) on the mesh face the walk ended in
   h.t = 0.0;

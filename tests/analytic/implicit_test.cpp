@@ -706,6 +706,43 @@ TEST(Step, TorusStepsStayOnSurfaceWithCorrectLength) {
   EXPECT_GT(checked, 45) << notGraph << " curves were not graphs over their chords";
 }
 
+// Smurf::step's tolerance bounds the error of the end point along the curve: on a sphere's
+// great circles (arc = r * angle) it is within tolerance * distance for every tolerance, on
+// the implicit and on the parametric sphere, and the end is on the surface and in the plane
+// to rounding whatever the tolerance.
+TEST(Step, ToleranceBoundsTheErrorAlongTheCurve) {
+  const double r = 1.3;
+  const auto implicit = AnaSmurf::sphere(Vec3(0.0), r);
+  const auto parametric = AnaSmurf::parametricSphere(Vec3(0.0), r);
+  for (const Smurf* s : {static_cast<const Smurf*>(implicit.get()), static_cast<const Smurf*>(parametric.get())}) {
+    for (double tolerance : {1e-3, 1e-5, 1e-7, Smurf::kStepTolerance}) {
+      Random rnd(33);
+      double worst = 0.0;
+      for (int i = 0; i < 100; ++i) {
+        const Vec3 o = 4.0 * rnd.direction();
+        const auto p = s->firstHit(Ray{o, 0.3 * rnd.direction() - o});
+        if (!p) continue;
+        const Vec3 dir = rnd.direction();
+        const double dist = rnd.uniform(0.05, 3.0);
+        const auto q = s->step(*p, dir, dist, tolerance);
+        ASSERT_TRUE(q) << s->describe();
+        const Vec3 x = q->position();
+        EXPECT_NEAR(glm::length(x), r, 1e-10) << s->describe();
+        EXPECT_LT(std::fabs(glm::dot(x - p->position(), glm::normalize(glm::cross(p->normal(), dir)))), 1e-10);
+        const double arc = r * std::acos(std::clamp(glm::dot(x, p->position()) / (r * r), -1.0, 1.0));
+        worst = std::max(worst, std::fabs(arc - dist) / dist);
+      }
+      std::printf("%s, tolerance %g: worst arc error %.2e of the distance\n", s->describe().c_str(), tolerance, worst);
+      EXPECT_LE(worst, tolerance + 1e-12) << s->describe();
+    }
+  }
+  auto p = implicit->firstHit(Ray{Vec3(0, 0, -5), Vec3(0, 0, 1)});
+  ASSERT_TRUE(p);
+  for (double bad : {0.0, -1e-6, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW(implicit->step(*p, Vec3(1, 0, 0), 0.5, bad), InvalidArgument) << bad;
+  }
+}
+
 TEST(Step, ZeroDistanceAndBadArguments) {
   auto s = AnaSmurf::sphere(Vec3(0.0), 1.0);
   auto p = s->firstHit(Ray{Vec3(0, 0, -5), Vec3(0, 0, 1)});

@@ -102,7 +102,7 @@ class PlaneZ : public Smurf {
     if (wanted.contains(Quantity::Normal)) setNormal(p, Vec3(0, 0, 1));
     if (wanted.contains(Quantity::Curvature)) setCurvature(p, Curvature{0.0, 0.0, Vec3(1, 0, 0), Vec3(0, 1, 0), true, true});
   }
-  std::optional<SmurfPoint> stepAlong(const SmurfPoint&, const Vec3&, double) const override { return std::nullopt; }
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint&, const Vec3&, double, double) const override { return std::nullopt; }
 };
 
 TEST(Lifetime, SurfaceNotOwnedBySharedPtrIsRefused) {

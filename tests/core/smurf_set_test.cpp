@@ -86,7 +86,7 @@ class CountingSmurf : public Smurf {
     return intersectFirstOn(*inner_, ray);
   }
   void evaluate(const SmurfPoint& p, Quantities wanted) const override { evaluateOn(*inner_, p, wanted); }
-  std::optional<SmurfPoint> stepAlong(const SmurfPoint&, const Vec3&, double) const override { return std::nullopt; }
+  std::optional<SmurfPoint> stepAlong(const SmurfPoint&, const Vec3&, double, double) const override { return std::nullopt; }
 
  private:
   std::shared_ptr<const Smurf> inner_;

@@ -314,6 +314,30 @@ TEST(IsoStep, StaysOnTheIsoSurface) {
   }
 }
 
+// A loose tolerance (line art's 1e-5) ends on the iso-surface as the default does, within
+// about tolerance * distance of the default's end.
+TEST(IsoStep, ToleranceBoundsTheDistanceFromTheDefaultEnd) {
+  Grid g;
+  g.size = {33, 33, 33};
+  const Ball ball;
+  auto v = sampled(g, ball);
+  IsoOptions o;
+  o.kernel = Kernel::BSplineInterpolating;
+  auto s = IsoSmurf::create(v, 0.0, o);
+  auto p = s->firstHit(Ray{ball.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
+  ASSERT_TRUE(p);
+  for (double tolerance : {1e-3, 1e-5}) {
+    for (const Vec3 dir : {Vec3(0, 1, 0.2), Vec3(0, -0.3, 1), Vec3(0.2, 1, -1)}) {
+      const double dist = 3.0;
+      const auto exact = s->step(*p, dir, dist);
+      const auto loose = s->step(*p, dir, dist, tolerance);
+      ASSERT_TRUE(exact && loose);
+      EXPECT_LT(std::fabs(v->value(loose->position(), Kernel::BSplineInterpolating)), 1e-9);
+      EXPECT_LE(glm::length(loose->position() - exact->position()), tolerance * dist) << tolerance;
+    }
+  }
+}
+
 TEST(IsoStep, TrilinearDataWithItsJumpingGradientStillSteps) {
   // The trilinear gradient jumps at cell faces, so the step's error control cannot meet its
   // tolerance there; it must still finish quickly and land on the iso-surface.

@@ -97,10 +97,21 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// that curve at curve length `distance` from `from`, on the side most aligned with
   /// `direction`. Empty when the curve ends first (the surface's domain or box ends, a
   /// mesh boundary), `direction` is parallel to the normal, or the normal at `from` is
-  /// undefined. distance >= 0. Throws InvalidArgument for a point this surface does not own
-  /// (naming both surfaces), a non-finite or zero direction, or a bad distance.
-  std::optional<SmurfPoint> step(const SmurfPoint& from, const Vec3& direction,
-                                 double distance) const;
+  /// undefined. distance >= 0.
+  ///
+  /// `tolerance` is the error accepted per unit of curve length where the family integrates
+  /// the curve (implicit and parametric AnaSmurfs, IsoSmurfs: adaptive RK4 with step
+  /// doubling, the local error of each step at most tolerance times its length), so the end
+  /// lies within about tolerance * distance of the exact point, plus rounding; every point
+  /// of the integration is brought back onto the surface either way. Meshes and stream
+  /// surfaces walk their faces exactly and ignore it. Line art's strokes step at 1e-5,
+  /// eight times faster on a CT iso-surface than at the default.
+  ///
+  /// Throws InvalidArgument for a point this surface does not own (naming both surfaces), a
+  /// non-finite or zero direction, a bad distance, or a tolerance that is not finite and > 0.
+  static constexpr double kStepTolerance = 1e-9;
+  std::optional<SmurfPoint> step(const SmurfPoint& from, const Vec3& direction, double distance,
+                                 double tolerance = kStepTolerance) const;
 
   /// A box holding the whole surface (finite).
   virtual Bounds bounds() const = 0;
@@ -181,17 +192,17 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   /// curvatureAtScale for a scale > 0; the default has nothing coarser (empty).
   virtual CurvatureField scaledCurvature(double scale) const;
   /// step() with validated arguments: `tangent` is the unit projection of the direction
-  /// onto the tangent plane at `from`, distance > 0.
+  /// onto the tangent plane at `from`, distance > 0, tolerance finite and > 0.
   virtual std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                              double distance) const = 0;
+                                              double distance, double tolerance) const = 0;
 
   // Forwarding for composite surfaces (SmurfSet): the protected hooks of another surface.
   static void evaluateOn(const Smurf& s, const SmurfPoint& p, Quantities wanted) {
     s.evaluate(p, wanted);
   }
   static std::optional<SmurfPoint> stepAlongOn(const Smurf& s, const SmurfPoint& from,
-                                               const Vec3& tangent, double distance) {
-    return s.stepAlong(from, tangent, distance);
+                                               const Vec3& tangent, double distance, double tolerance) {
+    return s.stepAlong(from, tangent, distance, tolerance);
   }
   static void intersectAllOn(const Smurf& s, const Ray& ray, std::vector<Hit>& out) {
     s.intersectAll(ray, out);

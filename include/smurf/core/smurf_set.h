@@ -58,7 +58,7 @@ class SmurfSet : public Smurf {
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                      double distance) const override;
+                                      double distance, double tolerance) const override;
   /// Each member's field at the scale (its own curvature where a member has none); empty when
   /// no member has one.
   CurvatureField scaledCurvature(double scale) const override;

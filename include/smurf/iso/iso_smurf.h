@@ -130,7 +130,7 @@ class IsoSmurf : public Smurf {
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                      double distance) const override;
+                                      double distance, double tolerance) const override;
   /// Sampled data: the level set through the point of the volume blurred by `scale`
   /// (SampledScalVolData::blurred), oriented as this surface, its derivatives taken with the
   /// surface's kernel (Catmull-Rom for a trilinear surface, whose Hessian has no pure second

@@ -119,7 +119,7 @@ class PolySmurf : public Smurf {
   void intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const override;
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                      double distance) const override;
+                                      double distance, double tolerance) const override;
 
  private:
   struct Embree;

@@ -66,6 +66,9 @@ struct CurvatureLineOptions {
   /// the face; on other surfaces at each step, where throughUmbilics goes straight on there
   /// instead, as at an umbilic. 0: only at umbilics.
   double minAnisotropy = 0.0;
+  /// Surfaces other than meshes: the tolerance of each Smurf::step (its error per unit of
+  /// curve length). Line art takes 1e-5 (a 2-pixel step's end within 2e-5 px).
+  double stepTolerance = Smurf::kStepTolerance;
 };
 
 /// A polyline on the mesh: every point lies in the triangle faces[i] (in its plane).

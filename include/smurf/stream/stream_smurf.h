@@ -100,7 +100,7 @@ class StreamSmurf : public Smurf {
   std::optional<Hit> intersectFirst(const Ray& ray) const override;
   void evaluate(const SmurfPoint& p, Quantities wanted) const override;
   std::optional<SmurfPoint> stepAlong(const SmurfPoint& from, const Vec3& tangent,
-                                      double distance) const override;
+                                      double distance, double tolerance) const override;
 
  private:
   Hit interpolated(const Hit& meshHit) const;  // (s, t) blended on the face
