@@ -12,6 +12,7 @@
 #include <string>
 #include <unordered_set>
 
+#include "../core/parallel_chunks.h"
 #include "../core/plane_curve.h"
 #include "../math/implicit_solver.h"
 #include "../math/root_finding.h"
@@ -103,6 +104,9 @@ double cubicRoot(const double c[4], double a, double b, bool positiveAtA) {
 // on the half-range about the mid-range: Catmull-Rom weights can overshoot (|w| sums to at
 // most 1.25 per axis); B-spline and trilinear weights are convex.
 double overshoot(Kernel k) { return k == Kernel::CatmullRom ? 1.25 * 1.25 * 1.25 : 1.0; }
+
+// maskIndex_'s entry for a block without cell bits.
+constexpr std::uint32_t kNoMask = std::numeric_limits<std::uint32_t>::max();
 
 // May a weighted sum of values in [mn, mx] (with the kernel's overshoot) equal iso?
 bool rangeHolds(double mn, double mx, double iso, Kernel k) {
@@ -214,6 +218,107 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
       }
     }
   }
+  const bool sampledSearch = !(options_.method == IsoMethod::Exact && kernel == Kernel::Trilinear);
+  if (options_.emptySpaceSkipping && sampledSearch && kernelRadius(kernel) == 2) buildCellMasks(kernel);
+}
+
+// For every cell of every active block: rangeHolds over the 4^3 coefficients the cell reads,
+// as castCells's sign search would find them one cell at a time (SampledScalVolData::cellRange),
+// but for a block's inner cells by separable running minima and maxima over its (B + 3)^3
+// coefficients (cells at the grid's border, where taps are clamped or extended, one by one).
+void IsoSmurf::buildCellMasks(Kernel kernel) {
+  const Grid& g = sampled_->grid();
+  const int B = options_.blockSize;
+  maskWords_ = (std::size_t(B) * B * B + 63) / 64;
+  maskIndex_.assign(active_.size(), kNoMask);
+  std::vector<std::size_t> list;
+  for (std::size_t b = 0; b < active_.size(); ++b) {
+    if (!active_[b]) continue;
+    maskIndex_[b] = std::uint32_t(list.size());
+    list.push_back(b);
+  }
+  cellMasks_.assign(list.size() * maskWords_, 0);
+  const std::vector<float>& coefficient = sampled_->coefficients(kernel);
+  const std::size_t sy = std::size_t(g.size[0]), sz = sy * std::size_t(g.size[1]);
+  detail::parallelChunks(list.size(), 16, 0, [&](std::size_t begin, std::size_t end) {
+    VoxelCache cache;
+    std::vector<float> window, lo1, hi1, lo2, hi2;
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t b = list[i];
+      const int block[3] = {int(b % std::size_t(blocks_[0])), int(b / std::size_t(blocks_[0]) % std::size_t(blocks_[1])),
+                            int(b / (std::size_t(blocks_[0]) * std::size_t(blocks_[1])))};
+      int o[3], n[3];
+      bool inner = true;
+      for (int a = 0; a < 3; ++a) {
+        o[a] = block[a] * B;
+        n[a] = std::min(B, g.size[a] - 1 - o[a]);  // the block's cells (the last block may be short)
+        inner = inner && o[a] >= 1 && o[a] + n[a] + 1 < g.size[a];  // taps o - 1 .. o + n + 1
+      }
+      std::uint64_t* mask = &cellMasks_[i * maskWords_];
+      auto set = [&](int x, int y, int z) {
+        const std::size_t bit = (std::size_t(z) * B + y) * B + x;
+        mask[bit >> 6] |= std::uint64_t(1) << (bit & 63);
+      };
+      if (!inner) {
+        for (int z = 0; z < n[2]; ++z) {
+          for (int y = 0; y < n[1]; ++y) {
+            for (int x = 0; x < n[0]; ++x) {
+              const int c[3] = {o[0] + x, o[1] + y, o[2] + z};
+              const auto [mn, mx] = sampled_->cellRange(c, kernel, cache);
+              if (rangeHolds(mn, mx, iso_, kernel)) set(x, y, z);
+            }
+          }
+        }
+        continue;
+      }
+      // The window of coefficients o - 1 .. o + n + 1 per axis, then minima and maxima over 4
+      // along x, y and z in turn.
+      const int w0 = n[0] + 3, w1 = n[1] + 3, w2 = n[2] + 3;
+      window.resize(std::size_t(w0) * w1 * w2);
+      for (int z = 0; z < w2; ++z) {
+        for (int y = 0; y < w1; ++y) {
+          const float* row = &coefficient[std::size_t(o[2] - 1 + z) * sz + std::size_t(o[1] - 1 + y) * sy + std::size_t(o[0] - 1)];
+          std::copy(row, row + w0, &window[(std::size_t(z) * w1 + y) * w0]);
+        }
+      }
+      lo1.resize(std::size_t(n[0]) * w1 * w2);
+      hi1.resize(lo1.size());
+      for (std::size_t r = 0; r < std::size_t(w1) * w2; ++r) {
+        const float* in = &window[r * w0];
+        for (int x = 0; x < n[0]; ++x) {
+          lo1[r * n[0] + x] = std::min({in[x], in[x + 1], in[x + 2], in[x + 3]});
+          hi1[r * n[0] + x] = std::max({in[x], in[x + 1], in[x + 2], in[x + 3]});
+        }
+      }
+      lo2.resize(std::size_t(n[0]) * n[1] * w2);
+      hi2.resize(lo2.size());
+      for (int z = 0; z < w2; ++z) {
+        for (int y = 0; y < n[1]; ++y) {
+          for (int x = 0; x < n[0]; ++x) {
+            float mn = lo1[(std::size_t(z) * w1 + y) * n[0] + x], mx = hi1[(std::size_t(z) * w1 + y) * n[0] + x];
+            for (int k = 1; k < 4; ++k) {
+              mn = std::min(mn, lo1[(std::size_t(z) * w1 + y + k) * n[0] + x]);
+              mx = std::max(mx, hi1[(std::size_t(z) * w1 + y + k) * n[0] + x]);
+            }
+            lo2[(std::size_t(z) * n[1] + y) * n[0] + x] = mn;
+            hi2[(std::size_t(z) * n[1] + y) * n[0] + x] = mx;
+          }
+        }
+      }
+      for (int z = 0; z < n[2]; ++z) {
+        for (int y = 0; y < n[1]; ++y) {
+          for (int x = 0; x < n[0]; ++x) {
+            float mn = lo2[(std::size_t(z) * n[1] + y) * n[0] + x], mx = hi2[(std::size_t(z) * n[1] + y) * n[0] + x];
+            for (int k = 1; k < 4; ++k) {
+              mn = std::min(mn, lo2[(std::size_t(z + k) * n[1] + y) * n[0] + x]);
+              mx = std::max(mx, hi2[(std::size_t(z + k) * n[1] + y) * n[0] + x]);
+            }
+            if (rangeHolds(mn, mx, iso_, kernel)) set(x, y, z);
+          }
+        }
+      }
+    }
+  });
 }
 
 IsoSmurf::~IsoSmurf() = default;
@@ -255,6 +360,9 @@ struct DenseCells {
   std::array<int, 3> blocks, macros;
   const std::vector<std::uint8_t>& active;
   const std::vector<std::uint8_t>& macroActive;
+  const std::vector<std::uint32_t>& maskIndex;  // IsoSmurf::buildCellMasks's
+  const std::vector<std::uint64_t>& cellMasks;
+  std::size_t maskWords;
 
   std::optional<std::pair<double, double>> clip(const Ray& ray, Vec3& o, Vec3& d) const {
     o = aligned ? (ray.origin - g.origin) / g.spacing : toIndex * (ray.origin - g.origin);
@@ -266,6 +374,13 @@ struct DenseCells {
   int cellMax(int a) const { return g.size[a] - 2; }
   bool macroOn(const int (&m)[3]) const { return macroActive[(std::size_t(m[2]) * macros[1] + m[1]) * macros[0] + m[0]] != 0; }
   bool blockOn(const int (&b)[3]) const { return active[(std::size_t(b[2]) * blocks[1] + b[1]) * blocks[0] + b[0]] != 0; }
+  // The active block's cell bits (bit (z B + y) B + x for the cell at (x, y, z) in it), or
+  // null where there are none (the range is then found cell by cell).
+  const std::uint64_t* cellMask(const int (&b)[3]) const {
+    if (maskIndex.empty()) return nullptr;
+    const std::uint32_t m = maskIndex[(std::size_t(b[2]) * blocks[1] + b[1]) * blocks[0] + b[0]];
+    return m == kNoMask ? nullptr : &cellMasks[std::size_t(m) * maskWords];
+  }
   void corners(const int (&c)[3], float (&c8)[8]) const {
     const std::size_t sy = g.size[0], sz = std::size_t(g.size[0]) * g.size[1];
     const float* s = &v.samples()[g.index(c[0], c[1], c[2])];
@@ -295,6 +410,7 @@ struct SparseCells {
   int cellMax(int) const { return std::numeric_limits<int>::max(); }
   bool macroOn(const int (&m)[3]) const { return !skipping || b.groups.count({m[0], m[1], m[2]}) != 0; }
   bool blockOn(const int (&c)[3]) const { return !skipping || b.blocks.count({c[0], c[1], c[2]}) != 0; }
+  const std::uint64_t* cellMask(const int (&)[3]) const { return nullptr; }
   void corners(const int (&c)[3], float (&c8)[8]) const { v.cellCorners(c, c8); }
   std::pair<double, double> cellRange(const int (&c)[3], Kernel k, VoxelCache& cache) const { return v.cellRange(c, k, cache); }
   double value(const Vec3& p, Kernel k, VoxelCache& cache) const { return v.value(p, k, cache); }
@@ -356,11 +472,19 @@ void castCells(const Cells& cells, const Ray& ray, bool firstOnly, std::vector<H
   };
   // One cell of the sign search: skipped when the coefficients it reads (from the voxel
   // cache, which the samples inside the cell then reuse) cannot reconstruct the iso-value.
-  auto sampleCell = [&](const int (&c)[3], double tc0, double tc1) {
+  // `mask`: the cell bits of the block whose first cell is `first` (cells.cellMask), or null.
+  auto sampleCell = [&](const int (&c)[3], double tc0, double tc1, const std::uint64_t* mask, const int (&first)[3]) {
     if (tc1 <= tc0) return false;
     if (options_.emptySpaceSkipping) {
-      const auto [mn, mx] = cells.cellRange(c, kernel, voxelCache(options_.voxelCache, local));
-      if (!rangeHolds(mn, mx, iso_, kernel)) {
+      bool holds;
+      if (mask) {
+        const std::size_t bit = (std::size_t(c[2] - first[2]) * B + (c[1] - first[1])) * B + (c[0] - first[0]);
+        holds = (mask[bit >> 6] >> (bit & 63)) & 1;
+      } else {
+        const auto [mn, mx] = cells.cellRange(c, kernel, voxelCache(options_.voxelCache, local));
+        holds = rangeHolds(mn, mx, iso_, kernel);
+      }
+      if (!holds) {
         havePrev = false;  // no crossing in here; the next cell evaluates its entry afresh
         return false;
       }
@@ -467,11 +591,12 @@ void castCells(const Cells& cells, const Ray& ray, bool firstOnly, std::vector<H
             lo[a] = blocks.cell[a] * B;
             hi[a] = std::min(lo[a] + B - 1, cells.cellMax(a));
           }
+          const std::uint64_t* mask = cells.cellMask(blocks.cell);
           Dda cellWalk(o, d, ta, 1.0, lo, hi);
           double tc = ta;
           while (tc < tb) {
             const double te = std::min(cellWalk.exit(), tb);
-            if (exactTrilinear ? cellRoots(cellWalk.cell, tc, te) : sampleCell(cellWalk.cell, tc, te)) return;
+            if (exactTrilinear ? cellRoots(cellWalk.cell, tc, te) : sampleCell(cellWalk.cell, tc, te, mask, lo)) return;
             tc = te;
             if (!cellWalk.advance()) break;
           }
@@ -498,7 +623,7 @@ void IsoSmurf::cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const
     return;
   }
   castCells(DenseCells{*sampled_, sampled_->grid(), aligned_, indexFromWorld_, clipBox_, options_.blockSize, blocks_, macros_,
-                       active_, macroActive_},
+                       active_, macroActive_, maskIndex_, cellMasks_, maskWords_},
             ray, firstOnly, out, iso_, options_);
 }
 

@@ -204,6 +204,98 @@ TEST(IsoTrilinear, SkippingEmptyGroupsOfBlocksChangesNothing) {
   EXPECT_GT(hits, 1000);  // not vacuous
 }
 
+// The cubic kernels' sign search skips cells by per-cell bits built block by block (separable
+// minima and maxima inside, cell by cell at the grid's border). A missed bit would lose the
+// crossings of its cell: hit lists equal those of the traversal that skips nothing, on a
+// noisy field with many crossings, for every cubic kernel and block sizes that do and do not
+// divide the grid, rays from every side and along the border faces.
+TEST(IsoCubic, SkippingCellsByTheirBitsChangesNothing) {
+  Grid g;
+  g.size = {37, 30, 26};
+  std::mt19937 noise(9);
+  std::uniform_real_distribution<double> N(-6.0, 6.0);
+  std::vector<float> values(g.sampleCount());
+  for (int k = 0; k < g.size[2]; ++k) {
+    for (int j = 0; j < g.size[1]; ++j) {
+      for (int i = 0; i < g.size[0]; ++i) {
+        const Vec3 d = Vec3(i, j, k) - Vec3(18.0, 13.0, 12.0);
+        values[g.index(i, j, k)] = float(100.0 * std::exp(-glm::dot(d, d) / 70.0) + N(noise));
+      }
+    }
+  }
+  auto v = std::make_shared<SampledScalVolData>(g, values, "noisy blob");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-3.0, 40.0);
+  for (Kernel kernel : {Kernel::CatmullRom, Kernel::BSpline, Kernel::BSplineInterpolating}) {
+    for (int block : {8, 5, 3}) {
+      IsoOptions with, without;
+      with.kernel = without.kernel = kernel;
+      with.blockSize = without.blockSize = block;  // the sign search's samples restart per block
+      without.emptySpaceSkipping = false;
+      auto a = IsoSmurf::create(v, 50.0, with), b = IsoSmurf::create(v, 50.0, without);
+      std::printf("%s, blocks of %d: %.2f of the blocks active\n", kernelName(kernel), block, a->activeBlockFraction());
+      // The interpolating spline's prefilter amplifies the noise (up to 3x per axis): all of
+      // its blocks are active and only the cells' bits skip anything.
+      if (kernel != Kernel::BSplineInterpolating) EXPECT_LT(a->activeBlockFraction(), 0.5);
+      int hits = 0;
+      for (int i = 0; i < 1500; ++i) {
+        Vec3 from(U(rng), U(rng), U(rng)), to(U(rng), U(rng), U(rng));
+        from[i % 3] = -5.0;  // from outside, across the whole grid
+        to[i % 3] = 45.0;
+        if (i % 5 == 0) from[(i + 1) % 3] = to[(i + 1) % 3] = 0.3 * (i % 2 ? 1.0 : double(g.size[(i + 1) % 3] - 1) / 0.3 - 1.0);
+        const Ray ray{from, glm::normalize(to - from)};
+        const HitList ha = a->hitList(ray), hb = b->hitList(ray);
+        ASSERT_EQ(ha.size(), hb.size()) << kernelName(kernel) << ", blocks of " << block << ", ray " << i;
+        for (std::size_t k = 0; k < ha.size(); ++k) EXPECT_NEAR(ha[k].t, hb[k].t, 1e-9);
+        hits += int(ha.size());
+      }
+      EXPECT_GT(hits, 400) << kernelName(kernel);  // not vacuous
+    }
+  }
+}
+
+// Where one coefficient alone reaches the iso-value: single-voxel spikes in an empty volume.
+// A cubic B-spline's blob around a spike crosses iso 5 in cells whose window holds the spike
+// only at its edge (weight 1/6 at the cell's face), so a cell bit built from a window shifted
+// by one sample loses crossings here.
+TEST(IsoCubic, CellBitsHoldEveryCoefficientTheCellReads) {
+  Grid g;
+  g.size = {29, 27, 31};
+  std::vector<float> values(g.sampleCount(), 0.0f);
+  std::mt19937 rng(8);
+  std::uniform_int_distribution<int> X(2, 24);
+  std::vector<Vec3> spikes;
+  for (int n = 0; n < 40; ++n) {
+    const int i = X(rng), j = X(rng), k = X(rng);
+    values[g.index(i, j, k)] = 100.0f;
+    spikes.emplace_back(i, j, k);
+  }
+  auto v = std::make_shared<SampledScalVolData>(g, values, "spikes");
+  std::uniform_real_distribution<double> U(-1.4, 1.4);
+  for (int block : {8, 5}) {
+    IsoOptions with, without;
+    with.kernel = without.kernel = Kernel::BSpline;
+    with.blockSize = without.blockSize = block;
+    without.emptySpaceSkipping = false;
+    auto a = IsoSmurf::create(v, 5.0, with), b = IsoSmurf::create(v, 5.0, without);
+    int hits = 0;
+    for (const Vec3& p : spikes) {
+      for (int r = 0; r < 60; ++r) {
+        const Vec3 through = p + Vec3(U(rng), U(rng), U(rng));
+        Vec3 dir(0.0);
+        dir[r % 3] = 1.0;
+        dir[(r + 1) % 3] = 0.1 * U(rng);
+        const Ray ray{through - 40.0 * glm::normalize(dir), glm::normalize(dir)};
+        const HitList ha = a->hitList(ray), hb = b->hitList(ray);
+        ASSERT_EQ(ha.size(), hb.size()) << "blocks of " << block << ", near the spike at " << p.x << " " << p.y << " " << p.z;
+        for (std::size_t k = 0; k < ha.size(); ++k) EXPECT_NEAR(ha[k].t, hb[k].t, 1e-9);
+        hits += int(ha.size());
+      }
+    }
+    EXPECT_GT(hits, 1000);  // not vacuous
+  }
+}
+
 // A ball of radius R: f = R - |x - c| (inside positive, as density data), sampled.
 struct Ball {
   Vec3 c{16.2, 15.7, 16.4};

@@ -140,6 +140,7 @@ class IsoSmurf : public Smurf {
  private:
   void cast(const Ray& ray, bool firstOnly, std::vector<Hit>& out) const;
   bool blockActive(int bx, int by, int bz) const;
+  void buildCellMasks(Kernel kernel);
   double outward() const;  // the sign that turns grad f into the outward normal
 
   std::shared_ptr<const ScalVolData> volume_;
@@ -157,6 +158,14 @@ class IsoSmurf : public Smurf {
   // that a ray crosses empty space a group at a time.
   std::array<int, 3> macros_{};
   std::vector<std::uint8_t> macroActive_;
+  // Cubic kernels: per cell of each active block, one bit: may its 4^3 coefficients hold the
+  // iso-value? (The sign search then skips the others without gathering them.) cellMasks_
+  // holds maskWords_ words per active block, in the order of maskIndex_ (per block; the
+  // largest uint32 for the inactive ones); empty for trilinear data and without empty-space
+  // skipping.
+  std::size_t maskWords_ = 0;
+  std::vector<std::uint32_t> maskIndex_;
+  std::vector<std::uint64_t> cellMasks_;
   std::unique_ptr<detail::ImplicitSolver> analytic_;  // case 2: roots of iso - f
   std::unique_ptr<detail::SparseBlocks> sparseBlocks_;  // a sparse volume's active blocks and groups
 };
