@@ -22,6 +22,32 @@ struct Param {
   double u, v;
 };
 
+// Bounds::clip for many boxes and one ray, the ray's reciprocal direction computed once (the
+// same arithmetic, so the same answers).
+struct Slabs {
+  explicit Slabs(const Ray& r) : ray(r) {
+    for (int a = 0; a < 3; ++a) inv[a] = r.direction[a] == 0.0 ? 0.0 : 1.0 / r.direction[a];
+  }
+  std::optional<std::pair<double, double>> clip(const Bounds& b) const {
+    double t0 = ray.tMin, t1 = ray.tMax;
+    for (int a = 0; a < 3; ++a) {
+      const double o = ray.origin[a];
+      if (ray.direction[a] == 0.0) {
+        if (o < b.lo[a] || o > b.hi[a]) return std::nullopt;
+        continue;
+      }
+      double tn = (b.lo[a] - o) * inv[a], tf = (b.hi[a] - o) * inv[a];
+      if (tn > tf) std::swap(tn, tf);
+      t0 = std::max(t0, tn);
+      t1 = std::min(t1, tf);
+      if (t0 > t1) return std::nullopt;
+    }
+    return std::make_pair(t0, t1);
+  }
+  const Ray& ray;
+  double inv[3];
+};
+
 // Position and first/second partials at (u, v).
 struct Local {
   Vec3 x, xu, xv, xuu, xuv, xvv;
@@ -41,9 +67,10 @@ class ParametricSmurf final : public AnaSmurf {
         << dom.u0 << ", " << dom.u1 << "], v in [" << dom.v0 << ", " << dom.v1 << "]";
       throw InvalidArgument(s.str());
     }
-    // Interval enclosures of a 32 x 32 split of the domain: their union is the bounds, and
-    // each ray starts its subdivision from the patches whose box it meets (a slab test
-    // instead of the first ten levels of interval subdivision).
+    // Interval enclosures of a kSplit x kSplit split of the domain: their union is the
+    // bounds, and each ray starts its subdivision from the patches whose box it meets (slab
+    // tests down a quadtree of their boxes instead of the first levels of interval
+    // subdivision, which cost an enclosure each).
     for (int i = 0; i < kSplit; ++i) {
       for (int j = 0; j < kSplit; ++j) {
         Patch patch{u(i / double(kSplit)), u((i + 1) / double(kSplit)), v(j / double(kSplit)),
@@ -59,14 +86,22 @@ class ParametricSmurf final : public AnaSmurf {
       }
     }
     scale_ = std::max(bounds_.diagonal(), std::numeric_limits<double>::min());
-    // The boxes rays are clipped against (padded once here), and their union over each
-    // kGroup x kGroup block of patches: a ray tests a block's patches only when it meets
-    // the block's box (64 clips instead of 1024 for a ray that meets a few blocks).
-    groups_.assign(std::size_t(kSplit / kGroup) * (kSplit / kGroup), Bounds{});
-    for (std::size_t k = 0; k < patches_.size(); ++k) {
-      Patch& patch = patches_[k];
-      patch.box = patch.box.padded(1e-12 * scale_);
-      groups_[groupOf(k)] = groups_[groupOf(k)].merged(patch.box);
+    // The boxes rays are clipped against (padded once here), and the quadtree of their
+    // unions: level L holds 2^L x 2^L nodes, node (i, j) of level L the union of its four
+    // children (2i + a, 2j + b) of level L + 1; the last level is the patches themselves.
+    for (Patch& patch : patches_) patch.box = patch.box.padded(1e-12 * scale_);
+    tree_.resize(kLevels);
+    tree_[kLevels - 1].resize(patches_.size());
+    for (std::size_t k = 0; k < patches_.size(); ++k) tree_[kLevels - 1][k] = patches_[k].box;
+    for (int level = kLevels - 2; level >= 0; --level) {
+      const int n = 1 << level;
+      tree_[level].assign(std::size_t(n) * n, Bounds{});
+      for (int i = 0; i < 2 * n; ++i) {
+        for (int j = 0; j < 2 * n; ++j) {
+          Bounds& parent = tree_[level][std::size_t(i / 2) * n + j / 2];
+          parent = parent.merged(tree_[level + 1][std::size_t(i) * 2 * n + j]);
+        }
+      }
     }
   }
 
@@ -273,12 +308,28 @@ class ParametricSmurf final : public AnaSmurf {
 
     auto cmp = [](const Box& a, const Box& b) { return a.tLo > b.tLo; };
     std::priority_queue<Box, std::vector<Box>, decltype(cmp)> queue(cmp);
-    std::array<bool, (kSplit / kGroup) * (kSplit / kGroup)> met{};
-    for (std::size_t g = 0; g < groups_.size(); ++g) met[g] = groups_[g].clip(ray).has_value();
-    for (std::size_t k = 0; k < patches_.size(); ++k) {  // in patch order, as without blocks
-      if (!met[groupOf(k)]) continue;
-      const Patch& p = patches_[k];
-      if (const auto r = p.box.clip(ray)) queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X});
+    {  // down the quadtree to the patches whose boxes the ray meets
+      struct Node {
+        int level, i, j;
+      };
+      thread_local std::vector<Node> stack;
+      stack.assign(1, Node{0, 0, 0});
+      const Slabs slabs(ray);
+      while (!stack.empty()) {
+        const Node nd = stack.back();
+        stack.pop_back();
+        const std::size_t index = std::size_t(nd.i) * (std::size_t(1) << nd.level) + nd.j;
+        const auto r = slabs.clip(tree_[nd.level][index]);
+        if (!r) continue;
+        if (nd.level == kLevels - 1) {
+          const Patch& p = patches_[index];
+          queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X});
+          continue;
+        }
+        for (int a = 0; a < 2; ++a) {
+          for (int c = 0; c < 2; ++c) stack.push_back({nd.level + 1, 2 * nd.i + a, 2 * nd.j + c});
+        }
+      }
     }
     std::vector<Hit> found;
     double best = std::numeric_limits<double>::infinity();
@@ -316,6 +367,9 @@ class ParametricSmurf final : public AnaSmurf {
           best = std::min(best, hit->t);
           continue;
         }
+        // Newton left the box. The Krawczyk operator of G over it, from the enclosures of
+        // its Jacobian, proves most such boxes empty without splitting them.
+        if (unique && !tiny && krawczykExcludes(ray.origin, n1, n2, b, plane)) continue;
         if (tiny) {
           // Newton cannot move at a singular point; a box this small that the ray meets
           // (both plane intervals hold 0) is a hit at its centre.
@@ -364,6 +418,42 @@ class ParametricSmurf final : public AnaSmurf {
     }
   }
 
+  // True when the Krawczyk operator K = c - Y G(c) + (I - Y J(B)) (B - c) misses the box B
+  // in u or in v: then G has no zero in B (every zero in B lies in K). c is B's centre, Y
+  // the inverse of the midpoint of J(B) (any Y will do; this one makes K small), G(c) an
+  // enclosure at the point c, and `plane(n, k)` gives n . X_u (k = 0) and n . X_v (k = 1)
+  // over B from its enclosure X.
+  template <class Plane>
+  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Plane& plane) const {
+    const Interval J[2][2] = {{plane(n1, 0), plane(n1, 1)}, {plane(n2, 0), plane(n2, 1)}};
+    const double m00 = J[0][0].mid(), m01 = J[0][1].mid(), m10 = J[1][0].mid(), m11 = J[1][1].mid();
+    const double det = m00 * m11 - m01 * m10;
+    if (!(std::fabs(det) > 0.0) || !std::isfinite(det)) return false;
+    const double Y[2][2] = {{m11 / det, -m01 / det}, {-m10 / det, m00 / det}};
+    const double um = 0.5 * (b.u0 + b.u1), vm = 0.5 * (b.v0 + b.v1);
+    const Vec3T<J2I> C = enclose(um, um, vm, vm);  // x at the centre, rounding enclosed
+    auto g = [&](const Vec3& n) {
+      return Interval(n.x) * (C.x.v - Interval(o.x)) + Interval(n.y) * (C.y.v - Interval(o.y)) +
+             Interval(n.z) * (C.z.v - Interval(o.z));
+    };
+    const Interval G[2] = {g(n1), g(n2)};
+    const Interval D[2] = {Interval(b.u0) - Interval(um), Interval(b.u1) - Interval(um)};
+    const Interval du(D[0].lo, D[1].hi);
+    const Interval E[2] = {Interval(b.v0) - Interval(vm), Interval(b.v1) - Interval(vm)};
+    const Interval dv(E[0].lo, E[1].hi);
+    const Interval centre[2] = {Interval(um), Interval(vm)};
+    const double lo[2] = {b.u0, b.v0}, hi[2] = {b.u1, b.v1};
+    for (int r = 0; r < 2; ++r) {
+      // Row r of I - Y J, then K_r.
+      const Interval a0 = Interval(r == 0 ? 1.0 : 0.0) - (Interval(Y[r][0]) * J[0][0] + Interval(Y[r][1]) * J[1][0]);
+      const Interval a1 = Interval(r == 1 ? 1.0 : 0.0) - (Interval(Y[r][0]) * J[0][1] + Interval(Y[r][1]) * J[1][1]);
+      const Interval K = centre[r] - (Interval(Y[r][0]) * G[0] + Interval(Y[r][1]) * G[1]) + a0 * du + a1 * dv;
+      if (K.isNaN()) return false;
+      if (K.hi < lo[r] || K.lo > hi[r]) return true;
+    }
+    return false;
+  }
+
   // Newton's method on G from the centre of box b. With `loose`, the root may lie slightly
   // outside the box (a tiny box that straddles it); otherwise it must lie inside.
   std::optional<Hit> newton(const Ray& ray, const Vec3& n1, const Vec3& n2, const Box& b,
@@ -407,22 +497,18 @@ class ParametricSmurf final : public AnaSmurf {
     return h;
   }
 
-  static constexpr int kSplit = 32, kGroup = 4;
+  // 128 x 128 patches (16384 enclosures, 3.7 MB, built in a few ms), the quadtree's 8 levels.
+  static constexpr int kLevels = 8, kSplit = 1 << (kLevels - 1);
   struct Patch {
     double u0, u1, v0, v1;
     Bounds box;      // interval enclosure of x over the patch, padded by 1e-12 of the bounds
     Vec3T<J2I> X;    // the enclosure of x and its partials, which every ray through it needs
   };
-  // The block of patch k = i * kSplit + j (i along u, j along v).
-  static std::size_t groupOf(std::size_t k) {
-    const std::size_t i = k / kSplit, j = k % kSplit;
-    return (i / kGroup) * (kSplit / kGroup) + j / kGroup;
-  }
 
   ParametricFunction f_;
   ParamDomain dom_;
   std::vector<Patch> patches_;
-  std::vector<Bounds> groups_;  // union of the padded patch boxes of each block
+  std::vector<std::vector<Bounds>> tree_;  // the quadtree of the padded patch boxes, by level
   ParametricOptions options_;
   Bounds bounds_;
   double scale_ = 1.0;

@@ -68,6 +68,39 @@ TEST(ParametricTorus, HitListAgainstQuartic) {
   }
 }
 
+// Random rays and rays grazing the torus (a tangent ray moved off the surface by +-1e-5 along
+// the normal: two roots about 4e-3 apart, or none), against the quartic's roots in long
+// double. The subdivision starts from 128 x 128 precomputed patches and drops a box whose
+// Krawczyk operator misses it: a wrong exclusion loses roots here.
+TEST(ParametricTorus, RandomAndGrazingRaysAgainstQuartic) {
+  const double R = 1.0, r = 0.4;
+  auto s = AnaSmurf::parametricTorus(R, r);
+  std::mt19937_64 rng(45);
+  std::normal_distribution<double> N;
+  std::uniform_real_distribution<double> A(0, 2 * kPi), U(-1.4, 1.4), Z(-0.4, 0.4);
+  long roots = 0;
+  for (int i = 0; i < 10000; ++i) {
+    Ray ray;
+    if (i % 2) {
+      const Vec3 o = 2.5 * glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+      ray = Ray{o, glm::normalize(Vec3(U(rng), U(rng), Z(rng)) - o)};
+    } else {
+      const double th = A(rng), ph = A(rng);
+      const Vec3 n(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+      const Vec3 x = (R + r * std::cos(ph)) * Vec3(std::cos(th), std::sin(th), 0.0) + r * std::sin(ph) * Vec3(0, 0, 1);
+      const Vec3 t = glm::normalize(glm::cross(n, glm::normalize(Vec3(N(rng), N(rng), N(rng)))));
+      ray = Ray{x + ((i / 2) % 2 ? 1e-5 : -1e-5) * n - 3.0 * t, t};
+    }
+    const auto ref = testing::torusRoots<long double>(ray.origin.x, ray.origin.y, ray.origin.z, ray.direction.x,
+                                                      ray.direction.y, ray.direction.z, R, r);
+    const HitList h = s->hitList(ray);
+    ASSERT_EQ(h.size(), ref.size()) << (i % 2 ? "random" : "grazing") << " ray " << i;
+    for (std::size_t k = 0; k < ref.size(); ++k) EXPECT_NEAR(h[k].t, static_cast<double>(ref[k]), 1e-9) << i;
+    roots += long(ref.size());
+  }
+  EXPECT_GT(roots, 10000);
+}
+
 // Ray casting subdivides with enclosures of x and its first partials: from the first-order
 // evaluator that AnaSmurf::parametric fills, or from the full second-order one (a
 // ParametricFunction filled by hand without rangeGradient). Both give the same intervals, so

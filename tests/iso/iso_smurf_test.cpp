@@ -236,7 +236,9 @@ TEST(IsoCubic, SkippingCellsByTheirBitsChangesNothing) {
       std::printf("%s, blocks of %d: %.2f of the blocks active\n", kernelName(kernel), block, a->activeBlockFraction());
       // The interpolating spline's prefilter amplifies the noise (up to 3x per axis): all of
       // its blocks are active and only the cells' bits skip anything.
-      if (kernel != Kernel::BSplineInterpolating) EXPECT_LT(a->activeBlockFraction(), 0.5);
+      if (kernel != Kernel::BSplineInterpolating) {
+        EXPECT_LT(a->activeBlockFraction(), 0.5);
+      }
       int hits = 0;
       for (int i = 0; i < 1500; ++i) {
         Vec3 from(U(rng), U(rng), U(rng)), to(U(rng), U(rng), U(rng));
