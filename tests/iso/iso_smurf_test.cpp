@@ -388,7 +388,9 @@ TEST(IsoSampledBall, DoubleReconstructionIsTheLessAccurateBaseline) {
   EXPECT_LT(worst, 0.1);   // ... but within a fraction of the sample step
 }
 
-TEST(IsoStep, StaysOnTheIsoSurface) {
+// Steps stay on the iso-surface; a loose tolerance (line art's 1e-5) ends on it too, within
+// about tolerance * distance of the default's end.
+TEST(IsoStep, StaysOnTheIsoSurfaceAtAnyTolerance) {
   Grid g;
   g.size = {33, 33, 33};
   const Ball ball;
@@ -406,20 +408,6 @@ TEST(IsoStep, StaysOnTheIsoSurface) {
     EXPECT_NEAR(glm::length(q->position() - a.position()), 0.5, 0.01);  // chord of a short arc
     a = *q;
   }
-}
-
-// A loose tolerance (line art's 1e-5) ends on the iso-surface as the default does, within
-// about tolerance * distance of the default's end.
-TEST(IsoStep, ToleranceBoundsTheDistanceFromTheDefaultEnd) {
-  Grid g;
-  g.size = {33, 33, 33};
-  const Ball ball;
-  auto v = sampled(g, ball);
-  IsoOptions o;
-  o.kernel = Kernel::BSplineInterpolating;
-  auto s = IsoSmurf::create(v, 0.0, o);
-  auto p = s->firstHit(Ray{ball.c + Vec3(20, 0.3, 0.2), Vec3(-1, 0, 0)});
-  ASSERT_TRUE(p);
   for (double tolerance : {1e-3, 1e-5}) {
     for (const Vec3 dir : {Vec3(0, 1, 0.2), Vec3(0, -0.3, 1), Vec3(0.2, 1, -1)}) {
       const double dist = 3.0;
