@@ -22,15 +22,56 @@ namespace smurf {
 
 namespace detail {
 
-// IsoSmurf's blocks of a sparse volume: those whose cells may reconstruct the iso-value, and
-// groups of kMacro^3 of them (any active), each a set of block indices.
-struct SparseBlocks {
+// A set of integer triples inside a box [lo, hi]: one bit per triple of the box where that
+// takes at most 16 MiB (a ray's traversal asks it for every block it crosses), a hash set
+// otherwise.
+class BoxSet {
+ public:
+  BoxSet() = default;
+  BoxSet(const std::array<int, 3>& lo, const std::array<int, 3>& hi) : lo_(lo) {
+    for (int a = 0; a < 3; ++a) dims_[a] = hi[a] >= lo[a] ? std::uint64_t(std::int64_t(hi[a]) - lo[a] + 1) : 0;
+    dense_ = double(dims_[0]) * double(dims_[1]) * double(dims_[2]) <= double(std::uint64_t(1) << 27);
+    if (dense_) bits_.assign(std::size_t((dims_[0] * dims_[1] * dims_[2] + 63) / 64), 0);
+  }
+  void insert(const std::array<int, 3>& c) {
+    if (!dense_) {
+      count_ += set_.insert(c).second;
+      return;
+    }
+    const std::uint64_t i = index(c.data());
+    const std::uint64_t bit = std::uint64_t(1) << (i & 63);
+    if (!(bits_[i >> 6] & bit)) ++count_;
+    bits_[i >> 6] |= bit;
+  }
+  // c must lie in the box (the traversal clamps its cells to it).
+  bool contains(const int (&c)[3]) const {
+    if (!dense_) return set_.count({c[0], c[1], c[2]}) != 0;
+    const std::uint64_t i = index(c);
+    return (bits_[i >> 6] >> (i & 63)) & 1;
+  }
+  std::size_t size() const { return count_; }
+
+ private:
+  std::uint64_t index(const int* c) const {
+    return (std::uint64_t(c[2] - lo_[2]) * dims_[1] + std::uint64_t(c[1] - lo_[1])) * dims_[0] + std::uint64_t(c[0] - lo_[0]);
+  }
   struct Hash {
     std::size_t operator()(const std::array<int, 3>& b) const {
       return std::size_t(b[0]) * 73856093u ^ std::size_t(b[1]) * 19349663u ^ std::size_t(b[2]) * 83492791u;
     }
   };
-  std::unordered_set<std::array<int, 3>, Hash> blocks, groups;
+  std::array<int, 3> lo_{};
+  std::uint64_t dims_[3] = {0, 0, 0};
+  bool dense_ = true;
+  std::vector<std::uint64_t> bits_;
+  std::unordered_set<std::array<int, 3>, Hash> set_;
+  std::size_t count_ = 0;
+};
+
+// IsoSmurf's blocks of a sparse volume: those whose cells may reconstruct the iso-value, and
+// groups of kMacro^3 of them (any active).
+struct SparseBlocks {
+  BoxSet blocks, groups;
   std::size_t candidates = 0;     // blocks that read more than one value
   std::array<int, 3> lo{}, hi{};  // the candidates' box, in blocks
 };
@@ -186,6 +227,10 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
         b->lo[a] = std::min(b->lo[a], r.block[a]);
         b->hi[a] = std::max(b->hi[a], r.block[a]);
       }
+    }
+    b->blocks = detail::BoxSet(b->lo, b->hi);
+    b->groups = detail::BoxSet({b->lo[0] >> 3, b->lo[1] >> 3, b->lo[2] >> 3}, {b->hi[0] >> 3, b->hi[1] >> 3, b->hi[2] >> 3});
+    for (const auto& r : ranges) {
       if (!rangeHolds(r.min, r.max, iso_, kernel)) continue;
       b->blocks.insert(r.block);
       b->groups.insert({r.block[0] >> 3, r.block[1] >> 3, r.block[2] >> 3});
@@ -408,8 +453,8 @@ struct SparseCells {
   int blockMin(int a) const { return b.lo[a]; }
   int blockMax(int a) const { return b.hi[a]; }
   int cellMax(int) const { return std::numeric_limits<int>::max(); }
-  bool macroOn(const int (&m)[3]) const { return !skipping || b.groups.count({m[0], m[1], m[2]}) != 0; }
-  bool blockOn(const int (&c)[3]) const { return !skipping || b.blocks.count({c[0], c[1], c[2]}) != 0; }
+  bool macroOn(const int (&m)[3]) const { return !skipping || b.groups.contains(m); }
+  bool blockOn(const int (&c)[3]) const { return !skipping || b.blocks.contains(c); }
   const std::uint64_t* cellMask(const int (&)[3]) const { return nullptr; }
   void corners(const int (&c)[3], float (&c8)[8]) const { v.cellCorners(c, c8); }
   std::pair<double, double> cellRange(const int (&c)[3], Kernel k, VoxelCache& cache) const { return v.cellRange(c, k, cache); }
