@@ -596,10 +596,11 @@ int main(int argc, char** argv) {
   art->add_option("--light", la.light, "Direction towards the light x,y,z (default: a headlight)");
   art->add_option("--view", la.view,
                   "View direction x,y,z; auto: the model's side from a little above, for a y-up model\n"
-                  "0.35,-0.45,-1, for a z-up one 0.35,1,-0.45; where the model is 1.2 times longer across\n"
-                  "that view than along x: -1,-0.45,0.35 or 1,0.35,-0.45. A mesh is y- or z-up when it\n"
-                  "stands on its lowest points along that axis (its centroid over their hull); else mesh\n"
-                  "files other than STL are y-up, and STL, volumes, stream and built-in surfaces z-up")
+                  "0.35,-0.45,-1, for a z-up one 0.35,1,-0.45; a model over 1.2 times longer along z (y-up)\n"
+                  "or y (z-up) than along x is seen along x instead: -1,-0.45,0.35 or 1,0.35,-0.45 (an\n"
+                  "animal from its flank). A mesh is y- or z-up when it stands on its lowest points along\n"
+                  "that axis (its centroid over their hull); else mesh files other than STL are y-up, and\n"
+                  "STL, volumes, stream and built-in surfaces z-up")
       ->capture_default_str();
   art->add_option("--up", la.up,
                   "Upward direction of the picture x,y,z; auto: y or z as for --view (for a view along that\n"
