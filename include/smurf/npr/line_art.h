@@ -167,7 +167,7 @@ struct EvenToneOptions {
   /// The principal direction the first layer follows. Min (the default): along the form, the
   /// direction the surface bends least in (along limbs, folds and drapery), whose long lines
   /// bend least in the picture: on the scans of docs/benchmarks.md ("Line art: stroke quality
-  /// on every dataset") their turning per 10 px is 4-7 degrees against 8-10 across it. Max:
+  /// on every dataset") their turning per 10 px is 4.0-6.7 degrees against 8.3-10.4 across it. Max:
   /// across the form, the cross-contour lines of the paper's length rule.
   LineFamily family = LineFamily::Min;
   double white = 0.15;     ///< darkness up to which the paper stays white
