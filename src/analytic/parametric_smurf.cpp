@@ -254,6 +254,26 @@ class ParametricSmurf final : public AnaSmurf {
     return one(q.u, dom_.u0, dom_.u1, dom_.periodicU) && one(q.v, dom_.v0, dom_.v1, dom_.periodicV);
   }
 
+  // x and its first partials at q (the second ones left zero), by the first-order evaluator
+  // where there is one.
+  Local firstOrder(const Param& q) const {
+    if (!f_.gradient) return local(q);
+    using J1 = Jet<2, double, 1>;
+    const auto r = f_.gradient(J1::variable(0, q.u), J1::variable(1, q.v));
+    Local l{};
+    l.x = {r.x.v, r.y.v, r.z.v};
+    l.xu = {r.x.g[0], r.y.g[0], r.z.g[0]};
+    l.xv = {r.x.g[1], r.y.g[1], r.z.g[1]};
+    if (!isFinite(l.x) || !isFinite(l.xu) || !isFinite(l.xv)) notFinite(q);
+    return l;
+  }
+
+  [[noreturn]] void notFinite(const Param& q) const {
+    std::ostringstream s;
+    s << "parametric surface '" << name() << "': x(u, v) is not finite at (u, v) = (" << q.u << ", " << q.v << ")";
+    throw NumericalError(s.str());
+  }
+
   Local local(const Param& q) const {
     const auto r = f_.jet(J2::variable(0, q.u), J2::variable(1, q.v));
     Local l;
@@ -263,12 +283,7 @@ class ParametricSmurf final : public AnaSmurf {
     l.xuu = {r.x.hessian(0, 0), r.y.hessian(0, 0), r.z.hessian(0, 0)};
     l.xuv = {r.x.hessian(0, 1), r.y.hessian(0, 1), r.z.hessian(0, 1)};
     l.xvv = {r.x.hessian(1, 1), r.y.hessian(1, 1), r.z.hessian(1, 1)};
-    if (!isFinite(l.x) || !isFinite(l.xu) || !isFinite(l.xv)) {
-      std::ostringstream s;
-      s << "parametric surface '" << name() << "': x(u, v) is not finite at (u, v) = (" << q.u
-        << ", " << q.v << ")";
-      throw NumericalError(s.str());
-    }
+    if (!isFinite(l.x) || !isFinite(l.xu) || !isFinite(l.xv)) notFinite(q);
     return l;
   }
 
@@ -461,7 +476,7 @@ class ParametricSmurf final : public AnaSmurf {
     Param q{0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
     const double du = b.u1 - b.u0, dv = b.v1 - b.v0;
     for (int i = 0; i < 40; ++i) {
-      const Local l = local(q);
+      const Local l = firstOrder(q);
       const Vec3 r = l.x - ray.origin;
       const double g1 = glm::dot(n1, r), g2 = glm::dot(n2, r);
       const double a = glm::dot(n1, l.xu), bb = glm::dot(n1, l.xv);
@@ -483,7 +498,7 @@ class ParametricSmurf final : public AnaSmurf {
     }
     Param w = q;
     if (!wrap(w)) return std::nullopt;
-    const Local l = local(w);
+    const Local l = firstOrder(w);
     const Vec3 r = l.x - ray.origin;
     const double miss = glm::length(r - glm::dot(r, glm::normalize(ray.direction)) *
                                             glm::normalize(ray.direction));

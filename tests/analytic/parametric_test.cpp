@@ -101,10 +101,10 @@ TEST(ParametricTorus, RandomAndGrazingRaysAgainstQuartic) {
   EXPECT_GT(roots, 10000);
 }
 
-// Ray casting subdivides with enclosures of x and its first partials: from the first-order
-// evaluator that AnaSmurf::parametric fills, or from the full second-order one (a
-// ParametricFunction filled by hand without rangeGradient). Both give the same intervals, so
-// the same hits bit for bit.
+// Ray casting subdivides with enclosures of x and its first partials and refines with Newton
+// steps on x and its first partials: from the first-order evaluators that AnaSmurf::parametric
+// fills (rangeGradient, gradient), or from the full second-order ones (a ParametricFunction
+// filled by hand without them). Both give the same numbers, so the same hits bit for bit.
 TEST(ParametricTorus, FirstOrderEnclosuresChangeNoHit) {
   const double R = 1.0, r = 0.4;
   auto torus = [R, r](const auto& u, const auto& v) {

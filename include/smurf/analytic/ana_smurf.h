@@ -44,6 +44,9 @@ struct ParametricFunction {
   /// needs no more; rangeJet serves where this is empty).
   std::function<Vec3T<Jet<2, Interval, 1>>(const Jet<2, Interval, 1>&, const Jet<2, Interval, 1>&)>
       rangeGradient;
+  /// Optional: x and its first partials at a point (the Newton steps of ray casting need no
+  /// more; `jet` serves where this is empty).
+  std::function<Vec3T<Jet<2, double, 1>>(const Jet<2, double, 1>&, const Jet<2, double, 1>&)> gradient;
 };
 
 /// An analytic surface.
@@ -182,6 +185,9 @@ std::shared_ptr<AnaSmurf> AnaSmurf::parametric(F x, const ParamDomain& domain,
   };
   fn.rangeGradient = [x](const Jet<2, Interval, 1>& u, const Jet<2, Interval, 1>& v) {
     return Vec3T<Jet<2, Interval, 1>>(x(u, v));
+  };
+  fn.gradient = [x](const Jet<2, double, 1>& u, const Jet<2, double, 1>& v) {
+    return Vec3T<Jet<2, double, 1>>(x(u, v));
   };
   return fromParametricFunction(std::move(fn), domain, options, std::move(name));
 }
