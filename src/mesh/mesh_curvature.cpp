@@ -67,14 +67,26 @@ void rotateFrame(Vec3& u, Vec3& v, const Vec3& n) {
   v -= dperp * glm::dot(v, perp);
 }
 
-// A tensor (s00, s01, s11) in frame (u, v) re-expressed in the frame (up, vp).
-std::array<double, 3> projectTensor(Vec3 u, Vec3 v, const std::array<double, 3>& k,
-                                    const Vec3& up, const Vec3& vp) {
+// How frame (u, v), rotated onto the plane of (up, vp), lies in it: (u1, v1, u2, v2) =
+// (up . u, up . v, vp . u, vp . v).
+using FrameMap = std::array<double, 4>;
+FrameMap frameMap(Vec3 u, Vec3 v, const Vec3& up, const Vec3& vp) {
   rotateFrame(u, v, glm::cross(up, vp));
-  const double u1 = glm::dot(up, u), v1 = glm::dot(up, v), u2 = glm::dot(vp, u), v2 = glm::dot(vp, v);
+  return {glm::dot(up, u), glm::dot(up, v), glm::dot(vp, u), glm::dot(vp, v)};
+}
+
+// A tensor (s00, s01, s11) in a frame re-expressed through its frameMap.
+std::array<double, 3> mapTensor(const std::array<double, 3>& k, const FrameMap& m) {
+  const double u1 = m[0], v1 = m[1], u2 = m[2], v2 = m[3];
   return {k[0] * u1 * u1 + k[1] * (2.0 * u1 * v1) + k[2] * v1 * v1,
           k[0] * u1 * u2 + k[1] * (u1 * v2 + u2 * v1) + k[2] * v1 * v2,
           k[0] * u2 * u2 + k[1] * (2.0 * u2 * v2) + k[2] * v2 * v2};
+}
+
+// A tensor (s00, s01, s11) in frame (u, v) re-expressed in the frame (up, vp).
+std::array<double, 3> projectTensor(const Vec3& u, const Vec3& v, const std::array<double, 3>& k,
+                                    const Vec3& up, const Vec3& vp) {
+  return mapTensor(k, frameMap(u, v, up, vp));
 }
 
 // The smallest singular value ratio the fits accept (of the column-scaled matrix).
@@ -497,6 +509,48 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
   const int passes = smoothingPasses(mesh, scale);
   MeshCurvature out = field;
   if (passes == 0) return out;
+  // The neighbours a vertex averages over, and how their frames map into its own: the same in
+  // every pass (only the tensors change), so with several passes they are found once (where
+  // that takes at most 512 MiB: 36 bytes a neighbour), else in each pass.
+  auto accepted = [&](std::uint32_t v, std::uint32_t q) {
+    // Neighbours whose normal faces away (a fold, the two sides of a thin sheet) are no part
+    // of this side's field.
+    return out.defined[q] && glm::dot(out.normal[q], out.normal[v]) > 0.0;
+  };
+  auto mapOf = [&](std::uint32_t v, std::uint32_t q) {
+    return frameMap(out.frameU[q], glm::cross(out.normal[q], out.frameU[q]), out.frameU[v],
+                    glm::cross(out.normal[v], out.frameU[v]));
+  };
+  std::vector<std::size_t> first;
+  std::vector<std::uint32_t> who;
+  std::vector<FrameMap> maps;
+  std::size_t ringSum = 0;
+  for (std::size_t v = 0; v < nv; ++v) ringSum += topology.ring(std::uint32_t(v)).size();
+  if (passes >= 3 && ringSum * (sizeof(std::uint32_t) + sizeof(FrameMap)) <= (std::size_t(512) << 20)) {
+    first.assign(nv + 1, 0);
+    for (std::size_t i = 0; i < nv; ++i) {
+      const auto v = std::uint32_t(i);
+      std::size_t n = 0;
+      if (out.defined[v]) {
+        for (std::uint32_t q : topology.ring(v)) n += accepted(v, q);
+      }
+      first[i + 1] = first[i] + n;
+    }
+    who.resize(first[nv]);
+    maps.resize(first[nv]);
+    detail::parallelChunks(nv, 2048, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i) {
+        const auto v = std::uint32_t(i);
+        if (!out.defined[v]) continue;
+        std::size_t k = first[i];
+        for (std::uint32_t q : topology.ring(v)) {
+          if (!accepted(v, q)) continue;
+          who[k] = q;
+          maps[k++] = mapOf(v, q);
+        }
+      }
+    });
+  }
   std::vector<std::array<double, 3>> next(nv);
   for (int pass = 0; pass < passes; ++pass) {
     detail::parallelChunks(nv, 2048, 0, [&](std::size_t begin, std::size_t end) {
@@ -504,17 +558,18 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
         const auto v = std::uint32_t(i);
         next[v] = out.tensor[v];
         if (!out.defined[v]) continue;
-        const Vec3 u = out.frameU[v], w = glm::cross(out.normal[v], u);
         std::array<double, 3> sum = out.tensor[v];
         int count = 1;
-        for (std::uint32_t q : topology.ring(v)) {
-          if (!out.defined[q]) continue;
-          // Neighbours whose normal faces away (a fold, the two sides of a thin sheet) are
-          // no part of this side's field.
-          if (glm::dot(out.normal[q], out.normal[v]) <= 0.0) continue;
-          const auto t = projectTensor(out.frameU[q], glm::cross(out.normal[q], out.frameU[q]), out.tensor[q], u, w);
+        auto add = [&](const std::array<double, 3>& t) {
           for (int c = 0; c < 3; ++c) sum[c] += t[c];
           ++count;
+        };
+        if (!first.empty()) {
+          for (std::size_t k = first[i]; k != first[i + 1]; ++k) add(mapTensor(out.tensor[who[k]], maps[k]));
+        } else {
+          for (std::uint32_t q : topology.ring(v)) {
+            if (accepted(v, q)) add(mapTensor(out.tensor[q], mapOf(v, q)));
+          }
         }
         for (int c = 0; c < 3; ++c) next[v][c] = sum[c] / count;
       }

@@ -445,6 +445,21 @@ TEST(SmoothCurvature, ConvergesToTheFieldAsTheScaleShrinks) {
   EXPECT_THROW(smoothCurvature(mesh->mesh(), mesh->topology(), raw, std::nan("")), InvalidArgument);
 }
 
+// One pass is the same arithmetic whether each neighbour's frame map is found in the pass
+// (one or two passes) or once for all of them (three or more): two passes twice are four
+// passes at once, bit for bit. (A scale s gives round(s^2 / (0.43 e^2)) passes.)
+TEST(SmoothCurvature, FrameMapsKeptAcrossPassesChangeNothing) {
+  const ReferenceMesh t = reference::torus(64, 32, 2.0, 1.0, 0.3, 4);
+  const auto mesh = PolySmurf::fromMesh(t.mesh, "torus");
+  const double e = meanEdgeLength(mesh->mesh());
+  const double two = std::sqrt(2.0 * 0.43) * e, four = std::sqrt(4.0 * 0.43) * e;
+  const MeshCurvature once = smoothCurvature(mesh->mesh(), mesh->topology(), mesh->curvature(), two);
+  const MeshCurvature twice = smoothCurvature(mesh->mesh(), mesh->topology(), once, two);
+  const MeshCurvature atOnce = smoothCurvature(mesh->mesh(), mesh->topology(), mesh->curvature(), four);
+  EXPECT_NE(once.tensor, mesh->curvature().tensor);
+  EXPECT_EQ(twice.tensor, atOnce.tensor);
+}
+
 // On a smooth field the smoothing keeps the directions (the ellipsoid's closed form: 0.01 ->
 // 0.5 degrees at 3 mean edges) and biases the curvatures by the averaging (1.7e-4 -> 2.5e-2 of
 // max |k|: the smoothing is not exact there); on a noisy one it removes the noise: the same
