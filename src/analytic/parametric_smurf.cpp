@@ -22,32 +22,6 @@ struct Param {
   double u, v;
 };
 
-// Bounds::clip for many boxes and one ray, the ray's reciprocal direction computed once (the
-// same arithmetic, so the same answers).
-struct Slabs {
-  explicit Slabs(const Ray& r) : ray(r) {
-    for (int a = 0; a < 3; ++a) inv[a] = r.direction[a] == 0.0 ? 0.0 : 1.0 / r.direction[a];
-  }
-  std::optional<std::pair<double, double>> clip(const Bounds& b) const {
-    double t0 = ray.tMin, t1 = ray.tMax;
-    for (int a = 0; a < 3; ++a) {
-      const double o = ray.origin[a];
-      if (ray.direction[a] == 0.0) {
-        if (o < b.lo[a] || o > b.hi[a]) return std::nullopt;
-        continue;
-      }
-      double tn = (b.lo[a] - o) * inv[a], tf = (b.hi[a] - o) * inv[a];
-      if (tn > tf) std::swap(tn, tf);
-      t0 = std::max(t0, tn);
-      t1 = std::min(t1, tf);
-      if (t0 > t1) return std::nullopt;
-    }
-    return std::make_pair(t0, t1);
-  }
-  const Ray& ray;
-  double inv[3];
-};
-
 // Position and first/second partials at (u, v).
 struct Local {
   Vec3 x, xu, xv, xuu, xuv, xvv;
@@ -329,12 +303,11 @@ class ParametricSmurf final : public AnaSmurf {
       };
       thread_local std::vector<Node> stack;
       stack.assign(1, Node{0, 0, 0});
-      const Slabs slabs(ray);
       while (!stack.empty()) {
         const Node nd = stack.back();
         stack.pop_back();
         const std::size_t index = std::size_t(nd.i) * (std::size_t(1) << nd.level) + nd.j;
-        const auto r = slabs.clip(tree_[nd.level][index]);
+        const auto r = tree_[nd.level][index].clip(ray);
         if (!r) continue;
         if (nd.level == kLevels - 1) {
           const Patch& p = patches_[index];
@@ -452,10 +425,7 @@ class ParametricSmurf final : public AnaSmurf {
              Interval(n.z) * (C.z.v - Interval(o.z));
     };
     const Interval G[2] = {g(n1), g(n2)};
-    const Interval D[2] = {Interval(b.u0) - Interval(um), Interval(b.u1) - Interval(um)};
-    const Interval du(D[0].lo, D[1].hi);
-    const Interval E[2] = {Interval(b.v0) - Interval(vm), Interval(b.v1) - Interval(vm)};
-    const Interval dv(E[0].lo, E[1].hi);
+    const Interval du = Interval(b.u0, b.u1) - Interval(um), dv = Interval(b.v0, b.v1) - Interval(vm);  // B - c
     const Interval centre[2] = {Interval(um), Interval(vm)};
     const double lo[2] = {b.u0, b.v0}, hi[2] = {b.u1, b.v1};
     for (int r = 0; r < 2; ++r) {

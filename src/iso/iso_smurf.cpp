@@ -267,6 +267,36 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
   if (options_.emptySpaceSkipping && sampledSearch && kernelRadius(kernel) == 2) buildCellMasks(kernel);
 }
 
+namespace {
+
+// Minima and maxima over 4 consecutive entries along `axis` of a d[0] x d[1] x d[2] array (x
+// fastest) given as its minima `lo` and maxima `hi`: arrays with d[axis] - 3 entries there.
+void rangeOf4(const std::vector<float>& lo, const std::vector<float>& hi, const int (&d)[3], int axis,
+              std::vector<float>& outLo, std::vector<float>& outHi) {
+  int e[3] = {d[0], d[1], d[2]};
+  e[axis] -= 3;
+  const std::size_t stride = axis == 0 ? 1 : axis == 1 ? std::size_t(d[0]) : std::size_t(d[0]) * d[1];
+  outLo.resize(std::size_t(e[0]) * e[1] * e[2]);
+  outHi.resize(outLo.size());
+  for (int z = 0; z < e[2]; ++z) {
+    for (int y = 0; y < e[1]; ++y) {
+      for (int x = 0; x < e[0]; ++x) {
+        const std::size_t in = (std::size_t(z) * d[1] + y) * d[0] + x;
+        float mn = lo[in], mx = hi[in];
+        for (int k = 1; k < 4; ++k) {
+          mn = std::min(mn, lo[in + k * stride]);
+          mx = std::max(mx, hi[in + k * stride]);
+        }
+        const std::size_t out = (std::size_t(z) * e[1] + y) * e[0] + x;
+        outLo[out] = mn;
+        outHi[out] = mx;
+      }
+    }
+  }
+}
+
+}  // namespace
+
 // For every cell of every active block: rangeHolds over the 4^3 coefficients the cell reads,
 // as castCells's sign search would find them one cell at a time (SampledScalVolData::cellRange),
 // but for a block's inner cells by separable running minima and maxima over its (B + 3)^3
@@ -326,38 +356,15 @@ void IsoSmurf::buildCellMasks(Kernel kernel) {
           std::copy(row, row + w0, &window[(std::size_t(z) * w1 + y) * w0]);
         }
       }
-      lo1.resize(std::size_t(n[0]) * w1 * w2);
-      hi1.resize(lo1.size());
-      for (std::size_t r = 0; r < std::size_t(w1) * w2; ++r) {
-        const float* in = &window[r * w0];
-        for (int x = 0; x < n[0]; ++x) {
-          lo1[r * n[0] + x] = std::min({in[x], in[x + 1], in[x + 2], in[x + 3]});
-          hi1[r * n[0] + x] = std::max({in[x], in[x + 1], in[x + 2], in[x + 3]});
-        }
-      }
-      lo2.resize(std::size_t(n[0]) * n[1] * w2);
-      hi2.resize(lo2.size());
-      for (int z = 0; z < w2; ++z) {
-        for (int y = 0; y < n[1]; ++y) {
-          for (int x = 0; x < n[0]; ++x) {
-            float mn = lo1[(std::size_t(z) * w1 + y) * n[0] + x], mx = hi1[(std::size_t(z) * w1 + y) * n[0] + x];
-            for (int k = 1; k < 4; ++k) {
-              mn = std::min(mn, lo1[(std::size_t(z) * w1 + y + k) * n[0] + x]);
-              mx = std::max(mx, hi1[(std::size_t(z) * w1 + y + k) * n[0] + x]);
-            }
-            lo2[(std::size_t(z) * n[1] + y) * n[0] + x] = mn;
-            hi2[(std::size_t(z) * n[1] + y) * n[0] + x] = mx;
-          }
-        }
-      }
+      const int inX[3] = {w0, w1, w2}, inY[3] = {n[0], w1, w2}, inZ[3] = {n[0], n[1], w2};
+      rangeOf4(window, window, inX, 0, lo1, hi1);
+      rangeOf4(lo1, hi1, inY, 1, lo2, hi2);
+      rangeOf4(lo2, hi2, inZ, 2, lo1, hi1);
       for (int z = 0; z < n[2]; ++z) {
         for (int y = 0; y < n[1]; ++y) {
           for (int x = 0; x < n[0]; ++x) {
-            float mn = lo2[(std::size_t(z) * n[1] + y) * n[0] + x], mx = hi2[(std::size_t(z) * n[1] + y) * n[0] + x];
-            for (int k = 1; k < 4; ++k) {
-              mn = std::min(mn, lo2[(std::size_t(z + k) * n[1] + y) * n[0] + x]);
-              mx = std::max(mx, hi2[(std::size_t(z + k) * n[1] + y) * n[0] + x]);
-            }
+            const std::size_t c = (std::size_t(z) * n[1] + y) * n[0] + x;
+            const float mn = lo1[c], mx = hi1[c];
             if (rangeHolds(mn, mx, iso_, kernel)) set(x, y, z);
           }
         }

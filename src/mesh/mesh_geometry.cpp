@@ -35,9 +35,18 @@ std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, NormalWeighting weight
   return normals;
 }
 
-bool isInwardWound(const TriangleMesh& mesh) {
+namespace {
+
+Bounds positionBounds(const TriangleMesh& mesh) {
   Bounds bounds;
   for (const Vec3& p : mesh.positions) bounds = bounds.merged(Bounds{p, p});
+  return bounds;
+}
+
+}  // namespace
+
+bool isInwardWound(const TriangleMesh& mesh) {
+  const Bounds bounds = positionBounds(mesh);
   if (bounds.empty()) return false;
   const Vec3 c = bounds.center();
   double v0 = 0.0;
@@ -90,29 +99,24 @@ std::vector<Point2> convexHull(std::vector<Point2>& points) {
   return hull;
 }
 
-// Whether the model stands along axis `up` (1: y, 2: z), as standingUp says.
-bool standsAlong(const TriangleMesh& mesh, const Bounds& bounds, int up) {
+// Whether the model, with its faces' area-weighted centroid at `centroid`, stands along axis
+// `up` (1: y, 2: z), as standingUp says.
+bool standsAlong(const TriangleMesh& mesh, const Bounds& bounds, const Vec3& centroid, int up) {
   const int a = up == 1 ? 2 : 0, b = up == 1 ? 0 : 1;  // the ground plane's axes
   const double height = bounds.hi[up] - bounds.lo[up];
   const double footprint = (bounds.hi[a] - bounds.lo[a]) * (bounds.hi[b] - bounds.lo[b]);
   if (!(height > 0.0) || !(footprint > 0.0)) return false;
   const double feet = bounds.lo[up] + 0.01 * height;
   std::vector<Point2> low;
-  Vec3 weighted(0.0);
-  double area = 0.0;
   for (const auto& t : mesh.triangles) {
-    const Vec3 &p = mesh.positions[t[0]], &q = mesh.positions[t[1]], &r = mesh.positions[t[2]];
-    const double w = glm::length(glm::cross(q - p, r - p));
-    weighted += w * (p + q + r);
-    area += 3.0 * w;
-    for (const Vec3* v : {&p, &q, &r}) {
-      if ((*v)[up] <= feet) low.push_back({(*v)[a], (*v)[b]});
+    for (std::uint32_t v : t) {
+      const Vec3& p = mesh.positions[v];
+      if (p[up] <= feet) low.push_back({p[a], p[b]});
     }
   }
-  if (!(area > 0.0)) return false;
   const std::vector<Point2> hull = convexHull(low);
   if (hull.size() < 3) return false;
-  const Point2 centre{weighted[a] / area, weighted[b] / area};
+  const Point2 centre{centroid[a], centroid[b]};
   double hullArea = 0.0;
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const Point2& next = hull[(i + 1) % hull.size()];
@@ -125,10 +129,19 @@ bool standsAlong(const TriangleMesh& mesh, const Bounds& bounds, int up) {
 }  // namespace
 
 std::optional<Vec3> standingUp(const TriangleMesh& mesh) {
-  Bounds bounds;
-  for (const Vec3& p : mesh.positions) bounds = bounds.merged(Bounds{p, p});
+  const Bounds bounds = positionBounds(mesh);
   if (bounds.empty()) return std::nullopt;
-  const bool y = standsAlong(mesh, bounds, 1), z = standsAlong(mesh, bounds, 2);
+  Vec3 weighted(0.0);
+  double area = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 &p = mesh.positions[t[0]], &q = mesh.positions[t[1]], &r = mesh.positions[t[2]];
+    const double w = glm::length(glm::cross(q - p, r - p));
+    weighted += w * (p + q + r);
+    area += 3.0 * w;
+  }
+  if (!(area > 0.0)) return std::nullopt;
+  const Vec3 centroid = weighted / area;
+  const bool y = standsAlong(mesh, bounds, centroid, 1), z = standsAlong(mesh, bounds, centroid, 2);
   if (y == z) return std::nullopt;
   return y ? Vec3(0.0, 1.0, 0.0) : Vec3(0.0, 0.0, 1.0);
 }
