@@ -2,8 +2,11 @@
 // principal directions (after Beck et al.). Each cross has arms along dir1 (red: the
 // direction of maximum curvature) and dir2 (blue), drawn on the shaded surface.
 //
-//   fig7_curvature_crosses output.png VOLUME RAWSPEC ISO
-//   e.g. fig7_curvature_crosses fig7.png cthead_256x256x113_uint16be.raw 256x256x113:uint16:big:1,1,2 1150
+//   fig7_curvature_crosses output.png VOLUME ISO [RAWSPEC]
+//   e.g. fig7_curvature_crosses fig7.png data/volumes/skull_64.nii.gz 2.9
+//        fig7_curvature_crosses fig7.png cthead_256x256x113_uint16be.raw 1150 256x256x113:uint16:big:1,1,2
+// VOLUME is any file readVolume takes (NRRD, NIfTI, MetaImage, VTK, a DICOM folder); a raw
+// file needs RAWSPEC, the layout `smurf render --raw` takes.
 
 #include <smurf/smurf.h>
 
@@ -12,14 +15,14 @@
 
 int main(int argc, char** argv) try {
   using namespace smurf;
-  if (argc != 5) {
-    std::cerr << "usage: fig7_curvature_crosses output.png VOLUME RAWSPEC ISO\n";
+  if (argc != 4 && argc != 5) {
+    std::cerr << "usage: fig7_curvature_crosses output.png VOLUME ISO [RAWSPEC]\n";
     return 2;
   }
-  auto volume = readRaw(argv[2], parseRawFormat(argv[3]));
+  auto volume = argc == 5 ? readRaw(argv[2], parseRawFormat(argv[4])) : readVolume(argv[2]);
   IsoOptions options;
   options.kernel = Kernel::BSpline;  // smoothing: CT noise would dominate the curvature
-  auto surface = IsoSmurf::create(volume, std::atof(argv[4]), options);
+  auto surface = IsoSmurf::create(volume, std::atof(argv[3]), options);
 
   const int w = 640, h = 640;
   // Framed on the middle of the volume: CT data has air around the object.
@@ -29,7 +32,7 @@ int main(int argc, char** argv) try {
   RenderOptions shaded;
   shaded.mode = RenderMode::Shaded;
   Image image = render(*surface, camera, shaded);
-  const double arm = 2.5;  // world units (voxels here)
+  const double arm = glm::length(b.extent()) / 170;  // world units: 2.5 voxels on the CT head
   for (int y = 7; y < h; y += 14) {
     for (int x = 7; x < w; x += 14) {
       const auto p = surface->firstHit(camera.ray(x + 0.5, y + 0.5));

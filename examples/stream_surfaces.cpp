@@ -1,9 +1,11 @@
-// Stream surfaces of four flows, drawn with the SMURF paper's contour shading over a colour
-// for the integration time (dark blue at the seed curve, yellow at the end): the ABC flow,
-// the Lorenz system, a screw flow (helicoid) and, with the data folder, the blunt fin
-// (PLOT3D, curvilinear) and the carotid artery (VTK).
+// Stream surfaces of flows, drawn with the SMURF paper's contour shading over a colour for the
+// integration time (dark blue at the seed curve, yellow at the end): the ABC flow, the Lorenz
+// system, a screw flow (helicoid) and the measured or simulated flows found in each data
+// folder given: the rotating disk reactor of the repository's data/ (VTK XML image data), and
+// in ../shared/data the blunt fin (PLOT3D, curvilinear) and the carotid artery (VTK legacy).
 //
-//   stream_surfaces [output-folder [data-folder]]
+//   stream_surfaces [output-folder [data-folder ...]]
+//   e.g. stream_surfaces out data ../shared/data
 
 #include <smurf/smurf.h>
 
@@ -60,13 +62,28 @@ int main(int argc, char** argv) try {
                    0.9, Vec3(-0.3, 1, -0.4), Vec3(0, 0, 1)});
   cases.push_back({"helicoid", smurf::VectVolData::builtin("screw"), smurf::SeedCurve::line(Vec3(0.3, 0, 0), Vec3(1.5, 0, 0)),
                    2 * pi, Vec3(-1, -0.6, -0.7), Vec3(0, 0, 1)});
-  if (argc > 2) {
-    const auto carotid = smurf::readVtkVectors(std::filesystem::path(argv[2]) / "vectors" / "carotid.vtk");
-    const std::filesystem::path v = std::filesystem::path(argv[2]) / "vectors";
-    cases.push_back({"bluntfin", smurf::readPlot3d(v / "bluntfinxyz.bin", v / "bluntfinq.bin"),
-                     smurf::SeedCurve::line(Vec3(-4, 0.1, 0.3), Vec3(-4, 3.0, 0.3)), 8.0, Vec3(0.3, 0.5, -1), Vec3(1, 0, 0)});
-    cases.push_back({"carotid", carotid, smurf::SeedCurve::line(Vec3(116.6, 106.5, 3), Vec3(113.4, 101.5, 3)), 8.0,
-                     Vec3(-0.55, -0.84, -0.3), Vec3(0, 0, 1)});
+  for (int i = 2; i < argc; ++i) {
+    const std::filesystem::path v = std::filesystem::path(argv[i]) / "vectors";
+    if (!std::filesystem::is_directory(v)) throw smurf::Error(v.string() + ": no such folder of vector fields");
+    int found = 0;
+    if (std::filesystem::exists(v / "disk_out_ref.vti")) {
+      // Seeded along a radius just above the rotating disk: swirled round and drawn up the axis.
+      cases.push_back({"disk", smurf::readVectorField(v / "disk_out_ref.vti"),
+                       smurf::SeedCurve::line(Vec3(0.5, 0, 1), Vec3(4.5, 0, 1)), 2.0, Vec3(1, 0.6, -0.5), Vec3(0, 0, 1)});
+      ++found;
+    }
+    if (std::filesystem::exists(v / "bluntfinxyz.bin")) {
+      cases.push_back({"bluntfin", smurf::readPlot3d(v / "bluntfinxyz.bin", v / "bluntfinq.bin"),
+                       smurf::SeedCurve::line(Vec3(-4, 0.1, 0.3), Vec3(-4, 3.0, 0.3)), 8.0, Vec3(0.3, 0.5, -1), Vec3(1, 0, 0)});
+      ++found;
+    }
+    if (std::filesystem::exists(v / "carotid.vtk")) {
+      cases.push_back({"carotid", smurf::readVtkVectors(v / "carotid.vtk"),
+                       smurf::SeedCurve::line(Vec3(116.6, 106.5, 3), Vec3(113.4, 101.5, 3)), 8.0, Vec3(-0.55, -0.84, -0.3),
+                       Vec3(0, 0, 1)});
+      ++found;
+    }
+    if (found == 0) throw smurf::Error(v.string() + ": none of the flows this example knows");
   }
   for (const Case& c : cases) draw(c, out);
 } catch (const smurf::Error& e) {

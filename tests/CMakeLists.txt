@@ -105,26 +105,47 @@ if(SMURF_BUILD_EXAMPLES)
                    -DGUIDE=${PROJECT_SOURCE_DIR}/docs/api.md -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/doc_snippets_test.cmake)
   add_test(NAME example_fig10 COMMAND fig10_gaussian_curvature ${example_out}/fig10.png)
   add_test(NAME example_fig11 COMMAND fig11_curvature_lines ${example_out}/fig11.png)
-  # The examples on real data skip when ../shared/data is absent (never in CI).
+  # The examples on the sample data that ships in data/ run everywhere.
+  set(samples ${PROJECT_SOURCE_DIR}/data)
+  add_test(NAME example_fig7_skull COMMAND fig7_curvature_crosses ${example_out}/fig7_skull.png
+           ${samples}/volumes/skull_64.nii.gz 2.9)
+  add_test(NAME example_transparent_brain COMMAND transparent_layers ${example_out}/transparent_brain.png
+           ${samples}/volumes/colin27_brain.nii.gz 45 100)
+  add_test(NAME example_fig9_heart COMMAND fig9_contours ${example_out}/fig9_heart.png ${samples}/volumes/heart.vti 100)
+  add_test(NAME example_stream_surfaces COMMAND stream_surfaces ${example_out} ${samples})
+  set_tests_properties(example_stream_surfaces PROPERTIES PASS_REGULAR_EXPRESSION "disk .* triangles")
+  add_test(NAME tool_lineart
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DDATA=${samples}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_lineart_out -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_lineart_test.cmake)
+  # The scene files of docs/scenes/: those on data/ and the analytic ones everywhere, those on
+  # ../shared/data with it.
+  foreach(scene brain_layers analytic_mix stream_helicoid)
+    add_test(NAME doc_scene_${scene} COMMAND smurf_tool render ${PROJECT_SOURCE_DIR}/docs/scenes/${scene}.json
+             --no-progress -o ${example_out}/scene_${scene}.png)
+  endforeach()
+  # The examples on the paper's datasets skip when ../shared/data is absent (never in CI).
   set(with_data ${CMAKE_COMMAND} -DDATA=${SMURF_DATA_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/with_data.cmake --)
   add_test(NAME example_fig7 COMMAND ${with_data} $<TARGET_FILE:fig7_curvature_crosses> ${example_out}/fig7.png
-           ${SMURF_DATA_DIR}/volumes/cthead_256x256x113_uint16be.raw 256x256x113:uint16:big:1,1,2 1150)
+           ${SMURF_DATA_DIR}/volumes/cthead_256x256x113_uint16be.raw 1150 256x256x113:uint16:big:1,1,2)
   add_test(NAME example_transparent_layers COMMAND ${with_data} $<TARGET_FILE:transparent_layers>
-           ${example_out}/transparent.png ${SMURF_DATA_DIR}/volumes/tooth_103x94x161_uint8.raw)
+           ${example_out}/transparent.png ${SMURF_DATA_DIR}/volumes/tooth_103x94x161_uint8.raw 120 215 103x94x161:uint8)
   add_test(NAME example_fig8_lobster COMMAND ${with_data} $<TARGET_FILE:fig9_contours> ${example_out}/fig8_lobster.png
-           ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw)
-  add_test(NAME example_stream_surfaces COMMAND ${with_data} $<TARGET_FILE:stream_surfaces> ${example_out} ${SMURF_DATA_DIR})
-  add_test(NAME tool_lineart
-           COMMAND ${with_data} ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DDATA=${SMURF_DATA_DIR}
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tool_lineart_out -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/tool_lineart_test.cmake)
-  set_tests_properties(example_fig7 example_transparent_layers example_fig8_lobster example_stream_surfaces tool_lineart
-                       PROPERTIES SKIP_REGULAR_EXPRESSION "SMURF-SKIP")
-  set_tests_properties(example_stream_surfaces PROPERTIES PASS_REGULAR_EXPRESSION "carotid .* triangles")
+           ${SMURF_DATA_DIR}/volumes/lobster_301x324x56_uint8.raw 50 301x324x56:uint8:little:1,1,1.4)
+  add_test(NAME example_stream_surfaces_shared COMMAND ${with_data} $<TARGET_FILE:stream_surfaces> ${example_out}
+           ${SMURF_DATA_DIR})
+  foreach(scene lobster tooth_layers)
+    add_test(NAME doc_scene_${scene} COMMAND ${with_data} $<TARGET_FILE:smurf_tool> render
+             ${PROJECT_SOURCE_DIR}/docs/scenes/${scene}.json --no-progress -o ${example_out}/scene_${scene}.png)
+  endforeach()
+  set_tests_properties(example_fig7 example_transparent_layers example_fig8_lobster example_stream_surfaces_shared
+                       doc_scene_lobster doc_scene_tooth_layers PROPERTIES SKIP_REGULAR_EXPRESSION "SMURF-SKIP")
+  set_tests_properties(example_stream_surfaces_shared PROPERTIES PASS_REGULAR_EXPRESSION "carotid .* triangles")
   set_tests_properties(example_readme PROPERTIES PASS_REGULAR_EXPRESSION "t=2.01274145509857")
 endif()
 
 smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
-           volume/formats_test.cpp volume/vtk_xml_test.cpp volume/dicom_test.cpp volume/child_process_test.cpp)
+           volume/formats_test.cpp volume/vtk_xml_test.cpp volume/dicom_test.cpp volume/child_process_test.cpp
+           volume/sample_data_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_include_directories(volume_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -4,7 +4,7 @@
 
 Without a mesh file it uses a torus mesh made here from arrays, whose principal curvatures
 are known: k1 = 1/r around the tube and k2 = cos v / (R + r cos v) along it; the plot shows
-the estimate against them. With a file (for example ../shared/data/meshes/bunny.ply) it shows
+the estimate against them. With a file (for example data/meshes/armadillo.off) it shows
 the histograms of k1 and k2 and the vertices coloured by mean curvature.
 """
 

@@ -1,4 +1,5 @@
-# Runs `smurf lineart` on a real mesh to SVG and PNG and checks the outputs and a bad call.
+# Runs `smurf lineart` on the sample data of data/ (a real mesh and a CT volume) to SVG and PNG
+# and checks the outputs and a bad call.
 include("${CMAKE_CURRENT_LIST_DIR}/tool_checks.cmake")
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
@@ -25,18 +26,17 @@ if(NOT one STREQUAL two)
 endif()
 tool_run(EXIT 2 STDERR "--width: must be positive" NO_FILE "${OUT}/bad.svg"
          COMMAND "${TOOL}" lineart "${DATA}/meshes/elephant.off" --width -1 -o "${OUT}/bad.svg")
-# Any surface: a volume's iso-surface (the lobster) and a built-in analytic surface, with
-# outline strokes in the SVG.
+# Any surface: a volume's iso-surface (the CT skull, NIfTI) and a built-in analytic surface,
+# with outline strokes in the SVG.
 tool_run(EXIT 0 STDERR "smurf lineart: [0-9]+ strokes"
-         COMMAND "${TOOL}" lineart --volume "${DATA}/volumes/lobster_301x324x56_uint8.raw"
-                 --raw 301x324x56:uint8:little:1,1,1.4 --iso 50 --kernel bspline --view 0,0,1 --up 0,-1,0
-                 --size 200x200 --strokes 1000 --light -1,-1,-1 -o "${OUT}/lobster.svg")
-file(READ "${OUT}/lobster.svg" svg)
+         COMMAND "${TOOL}" lineart --volume "${DATA}/volumes/skull_64.nii.gz" --iso 2.9 --kernel bspline
+                 --size 200x200 --strokes 1000 -o "${OUT}/skull.svg")
+file(READ "${OUT}/skull.svg" svg)
 string(REGEX MATCH "<g id=\"silhouettes\"[^>]*>\n<polyline" outline "${svg}")
 if(NOT outline)
-  message(FATAL_ERROR "lobster.svg has no silhouette strokes")
+  message(FATAL_ERROR "skull.svg has no silhouette strokes")
 endif()
-foreach(call "--surface;torus;--mesh;${DATA}/meshes/elephant.off" "--volume;${DATA}/volumes/nucleon.nrrd")
+foreach(call "--surface;torus;--mesh;${DATA}/meshes/elephant.off" "--volume;${DATA}/volumes/heart.vti")
   tool_run(EXIT 2 STDERR "give one surface|--volume needs --iso" NO_FILE "${OUT}/bad2.svg"
            COMMAND "${TOOL}" lineart ${call} -o "${OUT}/bad2.svg")
 endforeach()
