@@ -139,4 +139,30 @@ void mergeFragments(std::vector<Stroke>& strokes, double gap, double maxTurnDegr
   strokes = std::move(out);
 }
 
+void smoothKinds(const std::vector<std::pair<double, double>>& points, std::vector<StrokeKind>& kinds, double minRun) {
+  struct Run {
+    std::size_t begin, end;
+    double length;
+  };
+  std::vector<Run> runs;
+  for (;;) {
+    runs.clear();
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      const double step = k == 0 ? 0.0 : std::hypot(points[k].first - points[k - 1].first, points[k].second - points[k - 1].second);
+      if (runs.empty() || kinds[k] != kinds[runs.back().begin]) runs.push_back({k, k, 0.0});
+      runs.back().end = k + 1;
+      runs.back().length += step;
+    }
+    if (runs.size() < 2) return;
+    std::size_t shortest = 0;
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+      if (runs[r].length < runs[shortest].length) shortest = r;
+    }
+    if (runs[shortest].length >= minRun) return;
+    const bool left = shortest > 0 && (shortest + 1 == runs.size() || runs[shortest - 1].length >= runs[shortest + 1].length);
+    const StrokeKind kind = kinds[runs[left ? shortest - 1 : shortest + 1].begin];
+    std::fill(kinds.begin() + std::ptrdiff_t(runs[shortest].begin), kinds.begin() + std::ptrdiff_t(runs[shortest].end), kind);
+  }
+}
+
 }  // namespace smurf::detail

@@ -18,4 +18,11 @@ constexpr double kJoinTurn = 60.0;
 
 void mergeFragments(std::vector<Stroke>& strokes, double gap, double maxTurnDegrees);
 
+// Along one chain of outline points the kind can flicker (where the nearer side faces the view
+// at about OutlineOptions::grazing): one outline would be cut into dashes, and the dashes
+// shorter than minLength dropped. A run of one kind shorter than `minRun` pixels (its length
+// counted from the previous run's last point) takes the kind of its longer neighbour, the
+// shortest run first, until every run is at least that long or the chain is one run.
+void smoothKinds(const std::vector<std::pair<double, double>>& points, std::vector<StrokeKind>& kinds, double minRun);
+
 }  // namespace smurf::detail

@@ -184,9 +184,10 @@ struct Candidate {
 
 // The crossings of the grid's edges where `crossed` says, placed by `refine` (in parallel),
 // linked square by square as in marching squares, chained into polylines and split where the
-// kind changes (the junction point belongs to both runs).
+// kind changes (the junction point belongs to both runs; runs shorter than `minRun` pixels
+// take their neighbour's kind first, detail::smoothKinds).
 template <class Crossed, class Refine>
-std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine) {
+std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine, double minRun) {
   std::vector<Candidate> candidates;
   for (int j = 0; j < g.ny; ++j) {
     for (int i = 0; i < g.nx; ++i) {
@@ -249,18 +250,27 @@ std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine
   }
 
   std::vector<Stroke> out;
+  std::vector<detail::Point2> points;
+  std::vector<StrokeKind> kinds;
   for (const auto& chain : detail::chainEdges(segments)) {
+    points.clear();
+    kinds.clear();
+    for (std::uint32_t id : chain) {
+      points.emplace_back(crossings[id].x, crossings[id].y);
+      kinds.push_back(crossings[id].kind);
+    }
+    detail::smoothKinds(points, kinds, minRun);
     Stroke run;
     for (std::size_t k = 0; k < chain.size(); ++k) {
       const Crossing& c = crossings[chain[k]];
-      if (!run.points.empty() && c.kind != run.kind) {  // the new run starts at the last point
+      if (!run.points.empty() && kinds[k] != run.kind) {  // the new run starts at the last point
         const auto lastPoint = run.points.back();
         const Vec3 lastWorld = run.world.back();
         if (run.points.size() >= 2) out.push_back(run);
         run.points = {lastPoint};
         run.world = {lastWorld};
       }
-      run.kind = c.kind;
+      run.kind = kinds[k];
       run.points.emplace_back(c.x, c.y);
       run.world.push_back(c.world);
     }
@@ -290,7 +300,8 @@ std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, c
       g, [&](int i, int j, int i2, int j2) { return finder.differ(g.at(i, j), g.at(i2, j2), std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j))); },
       [&](int i, int j, int i2, int j2) {
         return std::optional(finder.refine(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2)));
-      });
+      },
+      o.minLength);
   // Pieces that continue one another joined; short outlines (bumps of a rough surface
   // occluding themselves) left out.
   detail::mergeFragments(out, o.joinGap, detail::kJoinTurn);
@@ -335,7 +346,8 @@ std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera&
       [&](int i, int j, int i2, int j2) -> std::optional<Crossing> {
         if (!(0.5 * (derivative(i, j) + derivative(i2, j2)) > threshold)) return std::nullopt;  // shrinking towards the eye
         return finder.refineRadial(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2));
-      });
+      },
+      0.0);  // one kind
   detail::mergeFragments(out, o.joinGap, detail::kJoinTurn);
   std::erase_if(out, [&](const Stroke& st) { return detail::polylineLength(st.points) < o.minLength; });
   return out;

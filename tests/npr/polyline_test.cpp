@@ -136,5 +136,46 @@ TEST(MergeFragments, JoinsShortPiecesByTheirOtherEnd) {
   EXPECT_EQ(strokes[1].points, across.points);
 }
 
+// Outline kinds along one chain: a run shorter than the minimum takes its longer neighbour's
+// kind (flicker at the grazing threshold), runs at least that long stay (a silhouette running
+// into a cut's boundary), and the shortest run goes first.
+TEST(SmoothKinds, ShortRunsTakeTheirNeighboursKind) {
+  constexpr StrokeKind S = StrokeKind::Silhouette, B = StrokeKind::Boundary;
+  auto line = [](std::size_t n) {  // n points 1 px apart along x
+    std::vector<detail::Point2> p;
+    for (std::size_t k = 0; k < n; ++k) p.emplace_back(double(k), 0.0);
+    return p;
+  };
+  auto kindsOf = [](std::initializer_list<std::pair<StrokeKind, int>> runs) {
+    std::vector<StrokeKind> k;
+    for (const auto& [kind, n] : runs) k.insert(k.end(), std::size_t(n), kind);
+    return k;
+  };
+  // A 3 px flicker between two 30 px runs of the other kind.
+  std::vector<StrokeKind> k = kindsOf({{S, 30}, {B, 3}, {S, 30}});
+  detail::smoothKinds(line(k.size()), k, 12.0);
+  EXPECT_EQ(k, kindsOf({{S, 63}}));
+  // Two runs of 40 px: a real change of kind, kept.
+  k = kindsOf({{S, 40}, {B, 40}});
+  detail::smoothKinds(line(k.size()), k, 12.0);
+  EXPECT_EQ(k, kindsOf({{S, 40}, {B, 40}}));
+  // A short run at the chain's end joins its only neighbour.
+  k = kindsOf({{B, 5}, {S, 40}});
+  detail::smoothKinds(line(k.size()), k, 12.0);
+  EXPECT_EQ(k, kindsOf({{S, 45}}));
+  // Shortest first: the 2 px run joins the 20 px run beside it, and the 8 px run then lies
+  // between runs of one kind.
+  k = kindsOf({{S, 30}, {B, 8}, {S, 2}, {B, 20}, {S, 30}});
+  detail::smoothKinds(line(k.size()), k, 12.0);
+  EXPECT_EQ(k, kindsOf({{S, 30}, {B, 30}, {S, 30}}));
+  // A chain shorter than the minimum becomes one run; minRun 0 changes nothing.
+  k = kindsOf({{S, 3}, {B, 6}});
+  detail::smoothKinds(line(k.size()), k, 12.0);
+  EXPECT_EQ(k, kindsOf({{B, 9}}));
+  k = kindsOf({{S, 30}, {B, 1}, {S, 30}});
+  detail::smoothKinds(line(k.size()), k, 0.0);
+  EXPECT_EQ(k, kindsOf({{S, 30}, {B, 1}, {S, 30}}));
+}
+
 }  // namespace
 }  // namespace smurf

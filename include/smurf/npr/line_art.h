@@ -64,7 +64,11 @@ struct OutlineOptions {
   /// Outline pieces whose ends lie within this many pixels and continue one another (turning
   /// by less than 60 degrees there) are joined into one, before short ones are left out.
   double joinGap = 3.0;
-  double minLength = 12.0;  ///< outlines shorter than this many pixels (3 mm in the default SVG) are left out
+  /// Outlines shorter than this many pixels (3 mm in the default SVG) are left out. Image-space
+  /// outlines: along one outline, a run of crossings of one kind (silhouette, boundary) shorter
+  /// than this takes the kind of its longer neighbour first, so that a kind flickering at the
+  /// grazing threshold does not cut the outline into dashes.
+  double minLength = 12.0;
   int threads = 0;         ///< worker threads for the ray casts; 0: all cores
 };
 
