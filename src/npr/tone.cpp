@@ -14,7 +14,27 @@
 
 namespace smurf::detail {
 
-ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided) {
+namespace {
+
+// What one primary ray sees, kept for the pixels between lattice samples.
+struct Seen {
+  bool hit = false, defined = false;
+  std::uint32_t member = 0;
+  double t = 0.0, facing = 0.0;
+  Vec3 n{0.0};
+};
+
+// Every other pixel along each axis, and the last one.
+std::vector<int> latticeOf(int n) {
+  std::vector<int> c;
+  for (int i = 0; i < n; i += 2) c.push_back(i);
+  if (c.back() != n - 1) c.push_back(n - 1);
+  return c;
+}
+
+}  // namespace
+
+ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided, bool exact) {
   ToneTarget out;
   const int W = out.width = camera.width(), H = out.height = camera.height();
   out.darkness.assign(std::size_t(W) * H, 0.0);
@@ -23,17 +43,73 @@ ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtO
   ParallelOptions po;
   po.threads = o.threads;
   const detail::ThreadLeases leases(surface);
-  parallelForPixels(W, H, [&](int x, int y) {
-    const Ray ray = camera.ray(x + 0.5, y + 0.5);
-    const auto p = leases.local().firstHit(ray);
-    if (!p) return;
-    out.depth[std::size_t(y) * W + x] = p->hit().t;
-    if (!p->normalDefined()) return;  // a singular point has no tone
-    const Vec3 n = p->normal(), toEye = -ray.direction;
+  // The pixel's tone from the surface normal n seen along the pixel's ray.
+  auto shade = [&](int x, int y, const Vec3& dir, double t, const Vec3& n) {
+    const std::size_t i = std::size_t(y) * W + x;
+    out.depth[i] = t;
+    const Vec3 toEye = -dir;
     const double facing = twoSided ? std::fabs(glm::dot(n, toEye)) : glm::dot(n, toEye);
     if (facing <= o.seeds.backfaceThreshold) return;
-    out.facing[std::size_t(y) * W + x] = facing;
-    out.darkness[std::size_t(y) * W + x] = darkness(n, toEye, o, facing, twoSided);
+    out.facing[i] = facing;
+    out.darkness[i] = darkness(n, toEye, o, facing, twoSided);
+  };
+  auto cast = [&](int x, int y) {
+    const Ray ray = camera.ray(x + 0.5, y + 0.5);
+    Seen s;
+    const auto p = leases.local().firstHit(ray);
+    if (!p) return s;
+    s.hit = true;
+    s.t = p->hit().t;
+    s.member = p->hit().member;
+    out.depth[std::size_t(y) * W + x] = s.t;
+    if (!p->normalDefined()) return s;  // a singular point has no tone
+    s.defined = true;
+    s.n = p->normal();
+    s.facing = std::fabs(glm::dot(s.n, ray.direction));
+    shade(x, y, ray.direction, s.t, s.n);
+    return s;
+  };
+  if (exact) {
+    parallelForPixels(W, H, [&](int x, int y) { cast(x, y); }, po);
+    return out;
+  }
+  // A ray every other pixel along both axes first (and the last column and row). A pixel
+  // between four of them that see one smooth sheet squarely (one member, normals within 11
+  // degrees of each other, depths within 1%, each facing the eye within 78 degrees) takes their
+  // bilinear depth and normal, shaded along its own ray; a pixel between four misses sees the
+  // background (as the outlines' grid, features under two pixels may fall between); any other
+  // pixel casts its own ray.
+  const std::vector<int> X = latticeOf(W), Y = latticeOf(H);
+  const std::size_t nX = X.size();
+  std::vector<Seen> lattice(nX * Y.size());
+  parallelForPixels(int(nX), int(Y.size()), [&](int i, int j) { lattice[std::size_t(j) * nX + i] = cast(X[i], Y[j]); }, po);
+  constexpr double kCloseNormals = 0.98, kDepthSpread = 0.01, kSquare = 0.2;
+  parallelForPixels(W, H, [&](int x, int y) {
+    if ((x % 2 == 0 || x == W - 1) && (y % 2 == 0 || y == H - 1)) return;  // on the lattice
+    const int i = std::min(x / 2, int(nX) - 2), j = std::min(y / 2, int(Y.size()) - 2);
+    const Seen* c[4] = {&lattice[std::size_t(j) * nX + i], &lattice[std::size_t(j) * nX + i + 1],
+                        &lattice[std::size_t(j + 1) * nX + i], &lattice[std::size_t(j + 1) * nX + i + 1]};
+    if (!c[0]->hit && !c[1]->hit && !c[2]->hit && !c[3]->hit) return;  // background
+    bool smooth = true;
+    double tMin = c[0]->t, tMax = c[0]->t;
+    for (int a = 0; a < 4 && smooth; ++a) {
+      smooth = c[a]->defined && c[a]->member == c[0]->member && c[a]->facing > kSquare;
+      tMin = std::min(tMin, c[a]->t), tMax = std::max(tMax, c[a]->t);
+      for (int b = 0; b < a && smooth; ++b) smooth = glm::dot(c[a]->n, c[b]->n) >= kCloseNormals;
+    }
+    if (!smooth || tMax - tMin > kDepthSpread * tMin) {
+      cast(x, y);
+      return;
+    }
+    const double fx = double(x - X[i]) / (X[i + 1] - X[i]), fy = double(y - Y[j]) / (Y[j + 1] - Y[j]);
+    const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+    double t = 0.0;
+    Vec3 n(0.0);
+    for (int a = 0; a < 4; ++a) {
+      t += w[a] * c[a]->t;
+      n += w[a] * c[a]->n;
+    }
+    shade(x, y, camera.ray(x + 0.5, y + 0.5).direction, t, glm::normalize(n));
   }, po);
   return out;
 }

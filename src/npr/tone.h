@@ -17,8 +17,12 @@ struct ToneTarget {
   std::vector<double> depth;
   std::vector<double> facing;  // |n . view| (one-sided: n . view) where seen, else 0
 };
-// One primary ray per pixel on the worker threads.
-ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided);
+// On the worker threads: a primary ray every other pixel along both axes, and a ray of its own
+// for every pixel between them except where the four around it see one smooth sheet squarely
+// (its depth and normal then bilinear between theirs, shaded along its own ray). `exact`: one
+// ray per pixel.
+ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtOptions& o, bool twoSided,
+                      bool exact = false);
 
 // Tone matching: the picture's target ink per pixel is the darkness of the surface seen there
 // (0 where no surface is seen, or only a culled back face). Hatching candidates are taken in

@@ -468,17 +468,21 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) co
     if (axis == 0) {
       // x lines, contiguous: each copied with `radius` border values on both sides.
       const std::size_t lines = std::size_t(n[1]) * n[2];
+      // The sums run over r outside and i inside (each output's terms in the same order), so
+      // that the loop over i vectorises.
       detail::parallelChunks(lines, 256, 0, [data, len, nx, radius, &w](std::size_t begin, std::size_t end) {
-        std::vector<double> padded(std::size_t(len + 2 * radius));
+        std::vector<double> padded(std::size_t(len + 2 * radius)), sum(static_cast<std::size_t>(len));
         const double* line = padded.data() + radius;
         for (std::size_t l = begin; l < end; ++l) {
           float* row = data + l * nx;
           for (int i = -radius; i < len + radius; ++i) padded[std::size_t(i + radius)] = row[std::clamp(i, 0, len - 1)];
-          for (int i = 0; i < len; ++i) {
-            double sum = w[0] * line[i];
-            for (int r = 1; r <= radius; ++r) sum += w[r] * (line[i - r] + line[i + r]);
-            row[i] = float(sum);
+          for (int i = 0; i < len; ++i) sum[std::size_t(i)] = w[0] * line[i];
+          for (int r = 1; r <= radius; ++r) {
+            const double wr = w[r];
+            const double *lo = line - r, *hi = line + r;
+            for (int i = 0; i < len; ++i) sum[std::size_t(i)] += wr * (lo[i] + hi[i]);
           }
+          for (int i = 0; i < len; ++i) row[i] = float(sum[std::size_t(i)]);
         }
       });
       continue;

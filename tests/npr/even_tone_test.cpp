@@ -8,6 +8,7 @@
 
 #include "npr/even_tone.h"
 #include "npr/polyline.h"
+#include "npr/tone.h"
 #include "sphere_tone.h"
 #include "smurf/smurf.h"
 
@@ -206,6 +207,49 @@ TEST(EvenTone, BadOptionsAreRefusedByName) {
   const auto p = mesh->firstHit(camera.ray(32, 32));
   ASSERT_TRUE(p);
   EXPECT_THROW(lineArt(*mesh, camera, std::vector<SmurfPoint>{*p}, o), InvalidArgument);
+}
+
+// The tone target casts a ray every other pixel and, between four that see one smooth sheet
+// squarely, interpolates depth and normal instead of casting. Against one ray per pixel
+// (`exact`) on an implicit torus and the tangle cube (sheets in front of sheets, silhouettes):
+// the same pixels see a surface, the tone differs by little, and the interpolation is used
+// (a target that cast every pixel would equal the exact one everywhere).
+TEST(ToneTarget, InterpolatesOnlyBetweenSamplesOfOneSmoothSheet) {
+  LineArtOptions o = evenTone();
+  o.tone.light = glm::normalize(Vec3(-1, -0.5, 1));
+  o.tone.silhouetteWeight = 0.2;
+  struct Case {
+    std::shared_ptr<AnaSmurf> surface;
+    Camera camera;
+  };
+  for (const Case& c : {Case{AnaSmurf::torus(2.0, 0.7), Camera(Vec3(0, -5, 6), Vec3(0.0), Vec3(0, 0, 1), 40.0, 301, 260)},
+                        Case{AnaSmurf::tangleCube(), Camera(Vec3(-6, -7.8, -4.8), Vec3(0.0), Vec3(0, 0, 1), 40.0, 240, 241)}}) {
+    SCOPED_TRACE(c.surface->name());
+    const detail::ToneTarget exact = detail::toneTarget(*c.surface, c.camera, o, false, true);
+    const detail::ToneTarget fast = detail::toneTarget(*c.surface, c.camera, o, false);
+    std::size_t seen = 0, sameHit = 0, interpolated = 0;
+    double worst = 0.0, sum = 0.0, worstDepth = 0.0;
+    for (std::size_t i = 0; i < exact.depth.size(); ++i) {
+      const bool a = std::isfinite(exact.depth[i]), b = std::isfinite(fast.depth[i]);
+      if (!a && !b) continue;
+      ++seen;
+      if (a != b) continue;
+      ++sameHit;
+      const double d = std::fabs(exact.darkness[i] - fast.darkness[i]);
+      worst = std::max(worst, d);
+      sum += d;
+      worstDepth = std::max(worstDepth, std::fabs(exact.depth[i] - fast.depth[i]) / exact.depth[i]);
+      interpolated += exact.darkness[i] != fast.darkness[i] || exact.depth[i] != fast.depth[i];
+    }
+    ASSERT_GT(seen, 5000u);
+    // A pixel whose four lattice neighbours all miss is taken as background: at most a sliver
+    // where a silhouette bulges between two of them.
+    EXPECT_GE(double(sameHit), 0.995 * double(seen));
+    EXPECT_LT(worst, 0.02);
+    EXPECT_LT(sum / double(sameHit), 2e-3);
+    EXPECT_LT(worstDepth, 1e-3);
+    EXPECT_GT(double(interpolated), 0.2 * double(sameHit));  // 30% on the tangle cube, 57% on the torus
+  }
 }
 
 }  // namespace

@@ -146,8 +146,9 @@ enum class HatchPlacement {
   /// Tone-driven, evenly spaced hatching in image space (EvenToneOptions): Jobard & Lefer's
   /// streamline placement with a separation in pixels that the target tone sets, long strokes
   /// that run until they near a neighbour, a second, crossing layer only where one layer
-  /// cannot reach the tone. Costs one primary ray per pixel; strokes are traced one after
-  /// another.
+  /// cannot reach the tone. Costs a primary ray every other pixel along both axes (and one for
+  /// each pixel in between where the picture is not one smooth sheet); strokes are traced one
+  /// after another.
   EvenTone,
 };
 
