@@ -89,11 +89,10 @@ class PixelGrid {
 
 }  // namespace
 
-std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera, const LineArtOptions& o,
-                                     bool twoSided, const Hatcher& hatcher,
+std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions& o, const ToneTarget& target,
+                                     const Hatcher& hatcher,
                                      const std::function<std::optional<ToneSeed>(double, double)>& seedAt) {
   const EvenToneOptions& e = o.tone.even;
-  const ToneTarget target = toneTarget(surface, camera, o, twoSided);
   const int W = target.width, H = target.height;
   std::vector<double> ink(target.darkness.size());
   for (std::size_t i = 0; i < ink.size(); ++i) ink[i] = toneCurve(target.darkness[i], e);

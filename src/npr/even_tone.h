@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hatching.h"
+#include "tone.h"
 #include "smurf/npr/line_art.h"
 
 namespace smurf::detail {
@@ -24,11 +25,12 @@ struct ToneSeed {
   std::function<std::vector<Vec3>(const Vec3& heading, const CurvatureLineOptions&)> trace;
 };
 
-// The hatching strokes of EvenTone placement. seedAt(x, y): the seed seen through image
-// position (x, y), or none (nothing there, a back face, no directions). Strokes are cut into
-// their visible runs by `hatcher` (and tapered as it is asked to).
-std::vector<Stroke> evenToneHatching(const Smurf& surface, const Camera& camera, const LineArtOptions& o,
-                                     bool twoSided, const Hatcher& hatcher,
+// The hatching strokes of EvenTone placement for the picture's `target` (toneTarget of the
+// surface). seedAt(x, y): the seed seen through image position (x, y), or none (nothing there,
+// a back face, no directions). Strokes are cut into their visible runs by `hatcher` (and
+// tapered as it is asked to).
+std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions& o, const ToneTarget& target,
+                                     const Hatcher& hatcher,
                                      const std::function<std::optional<ToneSeed>(double, double)>& seedAt);
 
 // The spacing in pixels of hatching layer `layer` (0: maximum direction, 1: the crossing

@@ -19,6 +19,7 @@
 #include "ink_raster.h"
 #include "merge.h"
 #include "mesh_contours.h"
+#include "outlines.h"
 #include "polyline.h"
 #include "smurf/core/error.h"
 #include "tone.h"
@@ -246,7 +247,7 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
   };
   std::vector<Stroke> out;
   if (o.tone.placement == HatchPlacement::EvenTone) {
-    out = evenToneHatching(mesh, camera, o, false, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+    out = evenToneHatching(camera, o, toneTarget(mesh, camera, o, false), hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
       const Ray ray = camera.ray(x, y);
       const auto h = mesh.firstHit(ray);
       if (!h) return std::nullopt;
@@ -311,14 +312,17 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
                                                             : surface.curvatureAtScale(drawingScale(surface, camera, o));
   auto curvatureAt = [&](const SmurfPoint& p) { return field ? field(p) : p.curvature(); };
   std::vector<Stroke> out;
+  // Tone-driven hatching's target; its lattice of rays is the outlines' search grid too.
+  std::optional<ToneTarget> target;
   if (o.tone.placement == HatchPlacement::EvenTone) {
+    target = toneTarget(surface, camera, o, true);
     const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
     const double pixelAngle = glm::length(camera.ray(cx + 1.0, cy).direction - camera.ray(cx, cy).direction);
     // The seed points (and the points each half of a stroke makes from them) count their
     // references on a lease, not on the surface's own block, which the two halves' queries
     // already share (CT head, 2 threads: 1.30-1.40 s against 1.48-1.50 without).
     const detail::ThreadLeases leases(surface);
-    out = evenToneHatching(surface, camera, o, true, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+    out = evenToneHatching(camera, o, *target, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
       const Ray ray = camera.ray(x, y);
       const auto p = leases.local().firstHit(ray);
       if (!p || !p->normalDefined()) return std::nullopt;  // no hatching from a singular point
@@ -352,7 +356,9 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
     });
   }
   if (o.outlines.silhouettes || o.outlines.boundaries) {
-    for (Stroke& s : outlineStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
+    for (Stroke& s : detail::outlineStrokes(surface, camera, o.outlines, target ? &*target : nullptr)) {
+      out.push_back(std::move(s));
+    }
   }
   if (o.outlines.suggestive) {
     for (Stroke& s : suggestiveContourStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "merge.h"
+#include "outlines.h"
 #include "polyline.h"
 #include "../core/parallel_chunks.h"
 #include "../core/thread_leases.h"
@@ -155,24 +156,46 @@ class OutlineFinder {
   double diagonal_ = surface_.bounds().diagonal();
 };
 
-// The search grid: nx x ny samples over the picture, every about `spacing` pixels.
+// The search grid: nx x ny samples over the picture at image positions xs x ys.
 struct Grid {
   int nx = 0, ny = 0;
-  double W = 0.0, H = 0.0;
+  std::vector<double> xs, ys;
   std::vector<Sample> samples;
-  double x(int i) const { return double(i) * W / (nx - 1); }
-  double y(int j) const { return double(j) * H / (ny - 1); }
+  double x(int i) const { return xs[std::size_t(i)]; }
+  double y(int j) const { return ys[std::size_t(j)]; }
   const Sample& at(int i, int j) const { return samples[std::size_t(j) * nx + i]; }
 };
 
+// Samples every about `spacing` pixels from edge to edge of the picture, cast here.
 Grid castGrid(const OutlineFinder& finder, const Camera& camera, const OutlineOptions& o, bool radial) {
   Grid g;
-  g.W = camera.width(), g.H = camera.height();
-  g.nx = int(std::ceil(g.W / o.spacing)) + 1, g.ny = int(std::ceil(g.H / o.spacing)) + 1;
+  const double W = camera.width(), H = camera.height();
+  g.nx = int(std::ceil(W / o.spacing)) + 1, g.ny = int(std::ceil(H / o.spacing)) + 1;
+  for (int i = 0; i < g.nx; ++i) g.xs.push_back(double(i) * W / (g.nx - 1));
+  for (int j = 0; j < g.ny; ++j) g.ys.push_back(double(j) * H / (g.ny - 1));
   g.samples.resize(std::size_t(g.nx) * g.ny);
   ParallelOptions po;
   po.threads = o.threads;
   parallelForPixels(g.nx, g.ny, [&](int i, int j) { g.samples[std::size_t(j) * g.nx + i] = finder.cast(g.x(i), g.y(j), radial); }, po);
+  return g;
+}
+
+// The tone target's lattice (a ray through the centre of every other pixel) as the grid.
+Grid latticeGrid(const detail::ToneTarget& target) {
+  Grid g;
+  g.nx = int(target.columns.size()), g.ny = int(target.rows.size());
+  for (int c : target.columns) g.xs.push_back(c + 0.5);
+  for (int r : target.rows) g.ys.push_back(r + 0.5);
+  g.samples.resize(target.lattice.size());
+  for (std::size_t k = 0; k < target.lattice.size(); ++k) {
+    const auto& seen = target.lattice[k];
+    Sample& s = g.samples[k];
+    s.hit = seen.hit;
+    s.t = seen.t;
+    s.p = seen.p;
+    s.facing = seen.defined ? seen.facing : 0.0;  // singular: as grazing
+    s.member = seen.member;
+  }
   return g;
 }
 
@@ -292,10 +315,17 @@ void checkOutlineOptions(const OutlineOptions& o) {
 }  // namespace
 
 std::vector<Stroke> outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& o) {
+  return detail::outlineStrokes(surface, camera, o, nullptr);
+}
+
+std::vector<Stroke> detail::outlineStrokes(const Smurf& surface, const Camera& camera, const OutlineOptions& o,
+                                           const ToneTarget* lattice) {
   checkOutlineOptions(o);
   if (!o.silhouettes && !o.boundaries) return {};
   const OutlineFinder finder(surface, camera, o);
-  const Grid g = castGrid(finder, camera, o, false);
+  const bool reuse = lattice && !lattice->lattice.empty() && o.spacing == 2.0 && lattice->width == camera.width() &&
+                     lattice->height == camera.height();
+  const Grid g = reuse ? latticeGrid(*lattice) : castGrid(finder, camera, o, false);
   std::vector<Stroke> out = contourStrokes(
       g, [&](int i, int j, int i2, int j2) { return finder.differ(g.at(i, j), g.at(i2, j2), std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j))); },
       [&](int i, int j, int i2, int j2) {

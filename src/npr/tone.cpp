@@ -16,14 +16,6 @@ namespace smurf::detail {
 
 namespace {
 
-// What one primary ray sees, kept for the pixels between lattice samples.
-struct Seen {
-  bool hit = false, defined = false;
-  std::uint32_t member = 0;
-  double t = 0.0, facing = 0.0;
-  Vec3 n{0.0};
-};
-
 // Every other pixel along each axis, and the last one.
 std::vector<int> latticeOf(int n) {
   std::vector<int> c;
@@ -55,11 +47,12 @@ ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtO
   };
   auto cast = [&](int x, int y) {
     const Ray ray = camera.ray(x + 0.5, y + 0.5);
-    Seen s;
+    ToneTarget::Seen s;
     const auto p = leases.local().firstHit(ray);
     if (!p) return s;
     s.hit = true;
     s.t = p->hit().t;
+    s.p = p->position();
     s.member = p->hit().member;
     out.depth[std::size_t(y) * W + x] = s.t;
     if (!p->normalDefined()) return s;  // a singular point has no tone
@@ -79,15 +72,19 @@ ToneTarget toneTarget(const Smurf& surface, const Camera& camera, const LineArtO
   // bilinear depth and normal, shaded along its own ray; a pixel between four misses sees the
   // background (as the outlines' grid, features under two pixels may fall between); any other
   // pixel casts its own ray.
-  const std::vector<int> X = latticeOf(W), Y = latticeOf(H);
+  out.columns = latticeOf(W);
+  out.rows = latticeOf(H);
+  const std::vector<int>& X = out.columns;
+  const std::vector<int>& Y = out.rows;
   const std::size_t nX = X.size();
-  std::vector<Seen> lattice(nX * Y.size());
+  std::vector<ToneTarget::Seen>& lattice = out.lattice;
+  lattice.resize(nX * Y.size());
   parallelForPixels(int(nX), int(Y.size()), [&](int i, int j) { lattice[std::size_t(j) * nX + i] = cast(X[i], Y[j]); }, po);
   constexpr double kCloseNormals = 0.98, kDepthSpread = 0.01, kSquare = 0.2;
   parallelForPixels(W, H, [&](int x, int y) {
     if ((x % 2 == 0 || x == W - 1) && (y % 2 == 0 || y == H - 1)) return;  // on the lattice
     const int i = std::min(x / 2, int(nX) - 2), j = std::min(y / 2, int(Y.size()) - 2);
-    const Seen* c[4] = {&lattice[std::size_t(j) * nX + i], &lattice[std::size_t(j) * nX + i + 1],
+    const ToneTarget::Seen* c[4] = {&lattice[std::size_t(j) * nX + i], &lattice[std::size_t(j) * nX + i + 1],
                         &lattice[std::size_t(j + 1) * nX + i], &lattice[std::size_t(j + 1) * nX + i + 1]};
     if (!c[0]->hit && !c[1]->hit && !c[2]->hit && !c[3]->hit) return;  // background
     bool smooth = true;

@@ -16,6 +16,16 @@ struct ToneTarget {
   std::vector<double> darkness;
   std::vector<double> depth;
   std::vector<double> facing;  // |n . view| (one-sided: n . view) where seen, else 0
+  // What the rays of the lattice saw (empty for an exact target): the pixels columns x rows,
+  // row by row; the outlines' search grid reuses them (outlineStrokes with a lattice).
+  struct Seen {
+    bool hit = false, defined = false;
+    std::uint32_t member = 0;
+    double t = 0.0, facing = 0.0;  // facing: |n . ray direction| (0 where no normal)
+    Vec3 p{0.0}, n{0.0};
+  };
+  std::vector<int> columns, rows;
+  std::vector<Seen> lattice;
 };
 // On the worker threads: a primary ray every other pixel along both axes, and a ray of its own
 // for every pixel between them except where the four around it see one smooth sheet squarely

@@ -12,6 +12,8 @@
 #include <set>
 #include <sstream>
 
+#include "npr/outlines.h"
+#include "npr/tone.h"
 #include "smurf/smurf.h"
 #include "sphere_tone.h"
 #include "support/data_dir.h"
@@ -406,6 +408,40 @@ TEST(Outlines, TorusFromItsAxisShowsTwoCircles) {
   EXPECT_GT(onInner, 100);  // the hole's rim is found as well as the outer rim
   EXPECT_GT(onOuter, onInner);
   EXPECT_LT(worst, 0.05);
+}
+
+// Tone-driven line art hands its tone target's lattice (a ray through the centre of every
+// other pixel) to the outlines as their search grid: the same closed forms hold, on a grid
+// half a pixel off the outlines' own (so the points differ from those of their own grid).
+TEST(Outlines, ToneLatticeAsTheGridFindsTheSameCurves) {
+  AxisView v;
+  v.size = 401;  // odd: the lattice's last column and row are a pixel from the one before
+  const auto sphere = AnaSmurf::sphere(Vec3(0.0), 1.0);
+  const LineArtOptions o;
+  const detail::ToneTarget target = detail::toneTarget(*sphere, v.camera(), o, true);
+  ASSERT_FALSE(target.lattice.empty());
+  const auto strokes = detail::outlineStrokes(*sphere, v.camera(), o.outlines, &target);
+  ASSERT_EQ(strokes.size(), 1u);
+  EXPECT_EQ(strokes[0].points.front(), strokes[0].points.back());
+  const double expected = v.radiusOf(std::asin(1.0 / v.d));
+  double worst = 0.0;
+  for (const auto& p : strokes[0].points) worst = std::max(worst, std::fabs(v.distance(p) - expected));
+  EXPECT_LT(worst, 0.05);
+  EXPECT_NE(strokes[0].points, outlineStrokes(*sphere, v.camera())[0].points);
+  // Two spheres of a set, off the axis: the boundary where they meet lies on both (a lattice
+  // read with rows and columns swapped would put it elsewhere).
+  const auto set = SmurfSet::create({{AnaSmurf::sphere(Vec3(-0.5, 0, 0), 1.0), "left"},
+                                     {AnaSmurf::sphere(Vec3(0.5, 0, 0.3), 0.9), "right"}});
+  const detail::ToneTarget setTarget = detail::toneTarget(*set, v.camera(), o, true);
+  int boundary = 0;
+  for (const Stroke& s : detail::outlineStrokes(*set, v.camera(), o.outlines, &setTarget)) {
+    if (s.kind != StrokeKind::Boundary) continue;
+    for (const Vec3& w : s.world) {
+      ++boundary;
+      EXPECT_LT(std::fabs(glm::length(w - Vec3(-0.5, 0, 0)) - 1.0) + std::fabs(glm::length(w - Vec3(0.5, 0, 0.3)) - 0.9), 0.02);
+    }
+  }
+  EXPECT_GT(boundary, 50);
 }
 
 TEST(Outlines, WhereMembersOfASetMeetIsABoundaryOnBothSurfaces) {
