@@ -3,7 +3,7 @@
 // curvature-modulated opacity on the outer layer.
 //
 //   transparent_layers output.png VOLUME OUTER_ISO INNER_ISO [RAWSPEC]
-//   e.g. transparent_layers brain.png data/volumes/colin27_brain.nii.gz 40 95      (cortex, white matter)
+//   e.g. transparent_layers brain.png data/volumes/colin27_brain.nii.gz 45 100     (cortex, white matter)
 //        transparent_layers tooth.png tooth_103x94x161_uint8.raw 120 215 103x94x161:uint8   (dentin, enamel)
 // VOLUME is any file readVolume takes; a raw file needs RAWSPEC, the layout `smurf render --raw` takes.
 
