@@ -193,7 +193,7 @@ Grid latticeGrid(const detail::ToneTarget& target) {
     s.hit = seen.hit;
     s.t = seen.t;
     s.p = seen.p;
-    s.facing = seen.defined ? seen.facing : 0.0;  // singular: as grazing
+    s.facing = seen.facing;  // 0 at a singular point: as grazing
     s.member = seen.member;
   }
   return g;

@@ -53,7 +53,9 @@ struct OutlineOptions {
   /// Suggestive contours only where the radial curvature's derivative along the view, times
   /// the square of the bounds' diagonal, exceeds this (0: every zero where it grows).
   double suggestiveThreshold = 2.0;
-  double spacing = 2.0;     ///< pixels between the primary rays of the search grid
+  /// Pixels between the primary rays of the search grid. Tone-driven line art at 2 reuses the
+  /// rays of its tone target (through the centres of every other pixel) as the grid.
+  double spacing = 2.0;
   int refinements = 6;      ///< bisections of each crossing (6: 1/32 of the spacing)
   /// A crossing whose nearer side has |n . view| below this is a silhouette; otherwise it is
   /// a boundary (the edge of an open surface, or where two members of a set meet).
