@@ -25,6 +25,9 @@
 namespace smurf {
 namespace {
 
+// The weak outline test's share of OutlineOptions::minJump (see OutlineFinder::differ).
+constexpr double kWeakJump = 0.4;
+
 struct Sample {
   bool hit = false;
   double t = 0.0;
@@ -41,6 +44,7 @@ struct Crossing {
   double x = 0.0, y = 0.0;  // image position
   Vec3 world{0.0};          // the nearer side's surface point next to it
   StrokeKind kind = StrokeKind::Silhouette;
+  bool strong = true;       // found by the full test, not only by the weak one (hysteresis)
 };
 
 class OutlineFinder {
@@ -110,25 +114,31 @@ class OutlineFinder {
 
   // Do samples `pixels` apart lie on different sheets? On one smooth sheet the depth of
   // neighbouring rays differs by about footprint * tan(angle to the view); a jump three times
-  // that plus OutlineOptions::minJump of the depth is a discontinuity. Two grazing samples count as one sheet:
-  // both lie at the same silhouette, which the crossing towards the background draws.
-  bool differ(const Sample& a, const Sample& b, double pixels) const {
+  // that plus OutlineOptions::minJump of the depth is a discontinuity (`weak`: plus
+  // kWeakJump * minJump, the test an outline passes where it continues one found by the full
+  // test). The slope is the facing side's: at an occlusion the far side may be grazing. Where
+  // both sides are grazing, it is the steeper side's (two samples at one silhouette, whose
+  // crossing towards the background draws it, differ by that much); a singular normal
+  // (facing 0) explains any jump.
+  bool differ(const Sample& a, const Sample& b, double pixels, bool weak = false) const {
     if (a.hit != b.hit) return true;
     if (!a.hit) return false;
     if (a.member != b.member) return true;
-    const double c = std::max(a.facing, b.facing);
-    if (c < o_.grazing) return false;
+    const double hi = std::max(a.facing, b.facing);
+    const double c = hi < o_.grazing ? std::min(a.facing, b.facing) : hi;
+    if (!(c > 0.0)) return false;
     const double depth = std::min(a.t, b.t);
     const double footprint = pixels * pixelAngle_ * depth;
-    return std::fabs(a.t - b.t) > 3.0 * footprint * std::sqrt(1.0 - c * c) / c + o_.minJump * depth;
+    const double jump = (weak ? kWeakJump : 1.0) * o_.minJump;
+    return std::fabs(a.t - b.t) > 3.0 * footprint * std::sqrt(1.0 - c * c) / c + jump * depth;
   }
 
-  // The crossing between samples a (at xa, ya) and b, bisected.
-  Crossing refine(Sample a, double xa, double ya, Sample b, double xb, double yb) const {
+  // The crossing between samples a (at xa, ya) and b, bisected by the test that found it.
+  Crossing refine(Sample a, double xa, double ya, Sample b, double xb, double yb, bool weak) const {
     for (int i = 0; i < o_.refinements; ++i) {
       const double xm = 0.5 * (xa + xb), ym = 0.5 * (ya + yb);
       const Sample m = cast(xm, ym);
-      if (!differ(a, m, std::hypot(xm - xa, ym - ya))) {
+      if (!differ(a, m, std::hypot(xm - xa, ym - ya), weak)) {
         a = m;
         xa = xm;
         ya = ym;
@@ -144,6 +154,7 @@ class OutlineFinder {
     c.y = 0.5 * (ya + yb);
     c.world = near.p;
     c.kind = near.facing < o_.grazing ? StrokeKind::Silhouette : StrokeKind::Boundary;
+    c.strong = !weak;
     return c;
   }
 
@@ -199,30 +210,41 @@ Grid latticeGrid(const detail::ToneTarget& target) {
   return g;
 }
 
+// How the samples at the two ends of a grid edge differ: not at all, by the weak test only
+// (an outline there continues one found elsewhere, hysteresis), or by the full test.
+enum class Crossed : std::uint8_t { No, Weak, Strong };
+
 // A crossing on the grid edge from sample (i, j) to its right (vertical false) or lower neighbour.
 struct Candidate {
   int i, j;
   bool vertical;
+  bool weak;
 };
 
 // The crossings of the grid's edges where `crossed` says, placed by `refine` (in parallel),
-// linked square by square as in marching squares, chained into polylines and split where the
-// kind changes (the junction point belongs to both runs; runs shorter than `minRun` pixels
-// take their neighbour's kind first, detail::smoothKinds).
-template <class Crossed, class Refine>
-std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine, double minRun) {
+// linked square by square as in marching squares and chained into polylines. Weak crossings
+// stay only between strong ones of their chain (hysteresis, as in Canny's edge detector: an
+// outline whose depth jump dips below the full test stays whole instead of falling into
+// dashes, and no outline grows from weak crossings alone). Chains are split where the kind changes (the junction point belongs to both runs;
+// runs shorter than `minRun` pixels take their neighbour's kind first, detail::smoothKinds).
+template <class CrossedTest, class Refine>
+std::vector<Stroke> contourStrokes(const Grid& g, CrossedTest crossed, Refine refine, double minRun) {
   std::vector<Candidate> candidates;
   for (int j = 0; j < g.ny; ++j) {
     for (int i = 0; i < g.nx; ++i) {
-      if (i + 1 < g.nx && crossed(i, j, i + 1, j)) candidates.push_back({i, j, false});
-      if (j + 1 < g.ny && crossed(i, j, i, j + 1)) candidates.push_back({i, j, true});
+      for (const bool vertical : {false, true}) {
+        const int i2 = vertical ? i : i + 1, j2 = vertical ? j + 1 : j;
+        if (i2 >= g.nx || j2 >= g.ny) continue;
+        const Crossed c = crossed(i, j, i2, j2);
+        if (c != Crossed::No) candidates.push_back({i, j, vertical, c == Crossed::Weak});
+      }
     }
   }
   std::vector<std::optional<Crossing>> placed(candidates.size());
   detail::parallelChunks(candidates.size(), 1, 0, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
       const Candidate c = candidates[k];
-      placed[k] = refine(c.i, c.j, c.vertical ? c.i : c.i + 1, c.vertical ? c.j + 1 : c.j);
+      placed[k] = refine(c.i, c.j, c.vertical ? c.i : c.i + 1, c.vertical ? c.j + 1 : c.j, c.weak);
     }
   });
   std::vector<Crossing> crossings;
@@ -275,7 +297,13 @@ std::vector<Stroke> contourStrokes(const Grid& g, Crossed crossed, Refine refine
   std::vector<Stroke> out;
   std::vector<detail::Point2> points;
   std::vector<StrokeKind> kinds;
-  for (const auto& chain : detail::chainEdges(segments)) {
+  for (auto chain : detail::chainEdges(segments)) {
+    auto strong = [&](std::uint32_t id) { return crossings[id].strong; };
+    if (std::none_of(chain.begin(), chain.end(), strong)) continue;
+    if (chain.front() != chain.back()) {  // open: weak crossings kept only where they bridge
+      chain.erase(std::find_if(chain.rbegin(), chain.rend(), strong).base(), chain.end());
+      chain.erase(chain.begin(), std::find_if(chain.begin(), chain.end(), strong));
+    }
     points.clear();
     kinds.clear();
     for (std::uint32_t id : chain) {
@@ -327,9 +355,14 @@ std::vector<Stroke> detail::outlineStrokes(const Smurf& surface, const Camera& c
                      lattice->height == camera.height();
   const Grid g = reuse ? latticeGrid(*lattice) : castGrid(finder, camera, o, false);
   std::vector<Stroke> out = contourStrokes(
-      g, [&](int i, int j, int i2, int j2) { return finder.differ(g.at(i, j), g.at(i2, j2), std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j))); },
+      g,
       [&](int i, int j, int i2, int j2) {
-        return std::optional(finder.refine(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2)));
+        const Sample &a = g.at(i, j), &b = g.at(i2, j2);
+        const double pixels = std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j));
+        return finder.differ(a, b, pixels) ? Crossed::Strong : finder.differ(a, b, pixels, true) ? Crossed::Weak : Crossed::No;
+      },
+      [&](int i, int j, int i2, int j2, bool weak) {
+        return std::optional(finder.refine(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2), weak));
       },
       o.minLength);
   // Pieces that continue one another joined; short outlines (bumps of a rough surface
@@ -371,9 +404,11 @@ std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera&
       [&](int i, int j, int i2, int j2) {
         const Sample &a = g.at(i, j), &b = g.at(i2, j2);
         return a.hit && b.hit && !std::isnan(a.radial) && !std::isnan(b.radial) && (a.radial < 0.0) != (b.radial < 0.0) &&
-               !finder.differ(a, b, std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j)));
+                       !finder.differ(a, b, std::hypot(g.x(i2) - g.x(i), g.y(j2) - g.y(j)))
+                   ? Crossed::Strong
+                   : Crossed::No;
       },
-      [&](int i, int j, int i2, int j2) -> std::optional<Crossing> {
+      [&](int i, int j, int i2, int j2, bool) -> std::optional<Crossing> {
         if (!(0.5 * (derivative(i, j) + derivative(i2, j2)) > threshold)) return std::nullopt;  // shrinking towards the eye
         return finder.refineRadial(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2));
       },

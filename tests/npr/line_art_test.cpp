@@ -467,6 +467,79 @@ TEST(Outlines, WhereMembersOfASetMeetIsABoundaryOnBothSurfaces) {
   EXPECT_THROW(outlineStrokes(set, v.camera(), tooFine), InvalidArgument);
 }
 
+// How much of the circle of radius `radius` px about the picture's centre the outline points
+// within `tolerance` px of it cover: the fraction of 90 equal angular bins that hold one.
+double circleCover(const std::vector<Stroke>& strokes, const AxisView& v, double radius, double tolerance) {
+  std::array<bool, 90> bins{};
+  for (const Stroke& s : strokes) {
+    for (const auto& p : s.points) {
+      if (std::fabs(v.distance(p) - radius) > tolerance) continue;
+      const double a = std::atan2(p.second - 0.5 * v.size, p.first - 0.5 * v.size);
+      bins[std::min(89, int((a + 3.14159265358979323846) / (2 * 3.14159265358979323846) * 90))] = true;
+    }
+  }
+  return double(std::count(bins.begin(), bins.end(), true)) / 90.0;
+}
+
+// One surface, two sheets, both grazing where one occludes the other: a sphere in front of a
+// larger one whose rim lies just outside it in the picture, so that every sample beyond the
+// front sphere's rim lands on the back sphere at a facing of about 0.24. The depth jumps by
+// 3.4 units there, far more than either sheet's slope explains: the front rim is an outline
+// all around (counting two grazing samples as one sheet lost all of it).
+TEST(Outlines, TwoGrazingSheetsOfOneSurfaceStillDiffer) {
+  const AxisView v;
+  const double back = 4.0, rFront = 1.0;
+  const double alpha = std::asin(rFront / v.d);                // the front rim's angular radius
+  const double rBack = (v.d + back) * std::sin(alpha / 0.97);  // the back rim 3% outside it
+  const auto spheres = AnaSmurf::implicit(
+      [=](const auto& p) {
+        return (sqr(p.x) + sqr(p.y) + sqr(p.z) - rFront * rFront) * (sqr(p.x) + sqr(p.y) + sqr(p.z + back) - rBack * rBack);
+      },
+      Bounds{Vec3(-rBack - 0.1, -rBack - 0.1, -back - rBack - 0.1), Vec3(rBack + 0.1, rBack + 0.1, rFront + 0.1)}, {},
+      "two spheres");
+  const auto strokes = outlineStrokes(*spheres, v.camera());
+  const double front = v.radiusOf(alpha), outer = v.radiusOf(std::asin(rBack / (v.d + back)));
+  const double frontCover = circleCover(strokes, v, front, 0.05), backCover = circleCover(strokes, v, outer, 0.05);
+  std::printf("front rim (%.1f px) covered %.2f, back rim (%.1f px) %.2f\n", front, frontCover, outer, backCover);
+  EXPECT_EQ(frontCover, 1.0);
+  EXPECT_EQ(backCover, 1.0);
+}
+
+// Hysteresis: a flat disc (an oblate ellipsoid facing the eye, half-thickness 0.02) in front
+// of a plane, one implicit surface. The full test asks for a jump of about 0.07 from the rim
+// to the plane (minJump of the depth, 0.06, plus the plane's slope), the weak one for about
+// 0.035. With the plane tilted, 0.05 behind the rim at x = -1 and 0.11 at x = 1, the rim is
+// still one outline all around; with the plane 0.05 behind it all around, no rim outline
+// (weak crossings never start one).
+TEST(Outlines, HysteresisBridgesAFadingJumpButStartsNoOutline) {
+  const AxisView v;
+  const double c = 0.02;
+  auto discOverPlane = [c](double gap, double tilt) {
+    return AnaSmurf::implicit(
+        [=](const auto& p) { return (sqr(p.x) + sqr(p.y) + sqr(p.z / c) - 1.0) * (p.z + gap + tilt * p.x); },
+        Bounds{Vec3(-2, -2, -1), Vec3(2, 2, 0.5)}, {}, "disc over a plane");
+  };
+  // The ellipsoid's silhouette seen from (0, 0, d) lies at z = c^2 / d.
+  const double z = c * c / v.d, rho = std::sqrt(1.0 - sqr(c / v.d)), rim = v.radiusOf(std::atan(rho / (v.d - z)));
+  const double cover = circleCover(outlineStrokes(*discOverPlane(0.08, 0.03), v.camera()), v, rim, 0.05);
+  const double none = circleCover(outlineStrokes(*discOverPlane(0.05, 0.0), v.camera()), v, rim, 0.5);
+  // Weak crossings only bridge: with the plane 0.05 + 0.045 x behind the rim (0.005 at
+  // x = -1), the jump passes the full test for x > 0.35 and the weak one for x > -0.33. The
+  // outline stops where the full test stops passing; it does not run on along the weak part.
+  double least = 1e9;  // the outline's least x on the rim, in disc radii
+  for (const Stroke& s : outlineStrokes(*discOverPlane(0.05, 0.045), v.camera())) {
+    for (const auto& p : s.points) {
+      if (std::fabs(v.distance(p) - rim) < 0.5) least = std::min(least, (p.first - 0.5 * v.size) / rim);
+    }
+  }
+  std::printf("disc rim over a tilted plane covered %.2f; over a close plane %.2f; fading out down to x = %.3f\n",
+              cover, none, least);
+  EXPECT_EQ(cover, 1.0);
+  EXPECT_EQ(none, 0.0);
+  EXPECT_GT(least, 0.2);
+  EXPECT_LT(least, 0.5);
+}
+
 // The generic line-art path draws the outlines it is asked for, and only those.
 TEST(Outlines, LineArtOfAnySurfaceIncludesThem) {
   const AxisView v;

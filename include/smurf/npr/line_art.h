@@ -62,6 +62,8 @@ struct OutlineOptions {
   double grazing = 0.35;
   /// Depth jumps smaller than this fraction of the depth are no outline (on top of what the
   /// surface's slope explains), so that a rough surface's small self-occlusions stay quiet.
+  /// Image-space outlines keep a hysteresis: between two stretches of one outline that pass
+  /// this test, jumps down to 0.4 of it continue the outline instead of cutting it.
   double minJump = 0.01;
   /// Outline pieces whose ends lie within this many pixels and continue one another (turning
   /// by less than 60 degrees there) are joined into one, before short ones are left out.
