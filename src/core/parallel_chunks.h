@@ -20,6 +20,7 @@
 #else
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 #endif
 
@@ -68,6 +69,44 @@ inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
     arena.execute(loop);
   } else {
     loop();
+  }
+#endif
+}
+
+// Runs f and g, at the same time when `threads` (0: all of the library's) allows more than one,
+// and returns when both are done; the first exception either throws is rethrown here. Their
+// own parallel loops share the threads (oneTBB: work stealing), so that one's serial stretches
+// leave no core idle while the other has work.
+inline void parallelInvoke(int threads, const std::function<void()>& f, const std::function<void()>& g) {
+  const std::size_t cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  if ((threads > 0 ? std::min(std::size_t(threads), cap) : cap) < 2) {
+    f();
+    g();
+    return;
+  }
+#ifdef SMURF_STD_THREADS
+  std::exception_ptr error;
+  std::thread other([&] {
+    try {
+      g();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    f();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
+  if (error) std::rethrow_exception(error);
+#else
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] { tbb::parallel_invoke(f, g); });
+  } else {
+    tbb::parallel_invoke(f, g);
   }
 #endif
 }

@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 
+#include "../core/parallel_chunks.h"
 #include "../core/random.h"
 #include "../core/thread_leases.h"
 #include "even_tone.h"
@@ -143,12 +144,12 @@ std::vector<SurfaceSample> lineArtSeeds(const PolySmurf& mesh, const Camera& cam
 
 namespace {
 
-// The mesh path's end: silhouettes (smooth, or the edges where a front- and a back-facing
+// The mesh path's outlines: silhouettes (smooth, or the edges where a front- and a back-facing
 // face meet), suggestive contours and boundary edges as their own strokes, their visible runs
 // joined where they continue one another and those shorter than outlines.minLength pixels
-// left out; then tone matching when asked.
-void finishMesh(const PolySmurf& mesh, const MeshCurvature& field, const Camera& camera, const LineArtOptions& o,
-                const Hatcher& hatcher, std::vector<Stroke>& out) {
+// left out.
+std::vector<Stroke> meshOutlines(const PolySmurf& mesh, const MeshCurvature& field, const Camera& camera,
+                                 const LineArtOptions& o, const Hatcher& hatcher) {
   const auto& m = mesh.mesh();
   const MeshTopology& topo = mesh.topology();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> silhouette, boundary;
@@ -190,9 +191,14 @@ void finishMesh(const PolySmurf& mesh, const MeshCurvature& field, const Camera&
     visibleRuns(camera, hatcher.visibility(), line.points, kind, runs, nullptr, line.probes.empty() ? nullptr : &line.probes);
   }
   detail::mergeFragments(runs, o.outlines.joinGap, detail::kJoinTurn);
-  for (Stroke& r : runs) {
-    if (detail::polylineLength(r.points) >= o.outlines.minLength) out.push_back(std::move(r));
-  }
+  std::erase_if(runs, [&](const Stroke& r) { return detail::polylineLength(r.points) < o.outlines.minLength; });
+  return runs;
+}
+
+// The mesh path's end: the outlines after the hatching, then tone matching when asked.
+void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o, const Hatcher& hatcher,
+                std::vector<Stroke>& out, std::vector<Stroke> outlines) {
+  out.insert(out.end(), std::make_move_iterator(outlines.begin()), std::make_move_iterator(outlines.end()));
   if (o.tone.placement == HatchPlacement::ToneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }
 
@@ -226,7 +232,15 @@ std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& c
 std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkLineArtOptions(o);
   const auto& m = mesh.mesh();
-  const std::optional<MeshCurvature> smoothed = drawingField(mesh, camera, o);
+  // As on the generic path (genericLineArt), the field with the tone target, then the
+  // hatching with the outlines.
+  std::optional<MeshCurvature> smoothed;
+  std::optional<ToneTarget> target;
+  detail::parallelInvoke(
+      o.threads, [&] { smoothed = drawingField(mesh, camera, o); },
+      [&] {
+        if (o.tone.placement == HatchPlacement::EvenTone) target = toneTarget(mesh, camera, o, false);
+      });
   const MeshCurvature& k = smoothed ? *smoothed : mesh.curvature();
   Hatcher hatcher(mesh, camera, o);
   const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
@@ -245,124 +259,140 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
                     return line.points;
                   }, strokes);
   };
-  std::vector<Stroke> out;
-  if (o.tone.placement == HatchPlacement::EvenTone) {
-    out = evenToneHatching(camera, o, toneTarget(mesh, camera, o, false), hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
-      const Ray ray = camera.ray(x, y);
-      const auto h = mesh.firstHit(ray);
-      if (!h) return std::nullopt;
-      const std::uint32_t face = h->hit().primitive;
-      if (glm::dot(mesh.faceNormal(face), -ray.direction) <= o.seeds.backfaceThreshold) return std::nullopt;
-      const Curvature& kv = k.curvature[m.triangles[face][0]];
-      const Vec3 at = h->position();
-      return ToneSeed{at, {kv.dir1, kv.dir2}, [&mesh, &k, face, at](const Vec3& heading, CurvatureLineOptions lo) {
-                        lo.field = &k;
-                        return traceCurvatureLine(mesh, face, at, heading, lo).points;
-                      }};
-    });
-  } else if (o.seeds.separation > 0.0) {
-    // Evenly spaced (Jobard & Lefer): new lines start one separation to either side of the
-    // lines already drawn, every separation along them (the offset point brought onto the
-    // surface by a short ray against the normal); the random seeds only start regions no
-    // line has reached yet.
-    const double d = o.seeds.separation;
-    std::deque<SurfaceSample> offsets;
-    std::size_t next = 0;
-    detail::ProgressBar progress(o.progress, "smurf lineart", long(seeds.size()));
-    bool fresh = false;
-    while (const std::optional<SurfaceSample> s = nextSeed(offsets, seeds, next, &fresh)) {
-      if (fresh) progress.add(1);
-      std::vector<CurvatureLine> traced;
-      hatchAt(*s, out, &traced);
-      for (const CurvatureLine& line : traced) {
-        double since = d;  // arc length since the last offset seed
-        for (std::size_t i = 0; i + 1 < line.points.size(); ++i) {
-          const Vec3 t = line.points[i + 1] - line.points[i];
-          since += glm::length(t);
-          if (since < d || !(glm::length(t) > 0.0)) continue;
-          since = 0.0;
-          const Vec3 nf = mesh.faceNormal(line.faces[i]);
-          const Vec3 side = glm::cross(nf, t);
-          if (!(glm::length(side) > 0.0)) continue;
-          for (double sign : {1.0, -1.0}) {
-            const Vec3 q = line.points[i] + sign * d * glm::normalize(side);
-            if (const auto h = mesh.firstHit(Ray{q + d * nf, -nf, 0.0, 2.0 * d})) {
-              offsets.push_back({h->hit().primitive, h->position()});
+  std::vector<Stroke> out, outlines;
+  auto drawHatching = [&] {
+    if (o.tone.placement == HatchPlacement::EvenTone) {
+      out = evenToneHatching(camera, o, *target, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+        const Ray ray = camera.ray(x, y);
+        const auto h = mesh.firstHit(ray);
+        if (!h) return std::nullopt;
+        const std::uint32_t face = h->hit().primitive;
+        if (glm::dot(mesh.faceNormal(face), -ray.direction) <= o.seeds.backfaceThreshold) return std::nullopt;
+        const Curvature& kv = k.curvature[m.triangles[face][0]];
+        const Vec3 at = h->position();
+        return ToneSeed{at, {kv.dir1, kv.dir2}, [&mesh, &k, face, at](const Vec3& heading, CurvatureLineOptions lo) {
+                          lo.field = &k;
+                          return traceCurvatureLine(mesh, face, at, heading, lo).points;
+                        }};
+      });
+    } else if (o.seeds.separation > 0.0) {
+      // Evenly spaced (Jobard & Lefer): new lines start one separation to either side of the
+      // lines already drawn, every separation along them (the offset point brought onto the
+      // surface by a short ray against the normal); the random seeds only start regions no
+      // line has reached yet.
+      const double d = o.seeds.separation;
+      std::deque<SurfaceSample> offsets;
+      std::size_t next = 0;
+      detail::ProgressBar progress(o.progress, "smurf lineart", long(seeds.size()));
+      bool fresh = false;
+      while (const std::optional<SurfaceSample> s = nextSeed(offsets, seeds, next, &fresh)) {
+        if (fresh) progress.add(1);
+        std::vector<CurvatureLine> traced;
+        hatchAt(*s, out, &traced);
+        for (const CurvatureLine& line : traced) {
+          double since = d;  // arc length since the last offset seed
+          for (std::size_t i = 0; i + 1 < line.points.size(); ++i) {
+            const Vec3 t = line.points[i + 1] - line.points[i];
+            since += glm::length(t);
+            if (since < d || !(glm::length(t) > 0.0)) continue;
+            since = 0.0;
+            const Vec3 nf = mesh.faceNormal(line.faces[i]);
+            const Vec3 side = glm::cross(nf, t);
+            if (!(glm::length(side) > 0.0)) continue;
+            for (double sign : {1.0, -1.0}) {
+              const Vec3 q = line.points[i] + sign * d * glm::normalize(side);
+              if (const auto h = mesh.firstHit(Ray{q + d * nf, -nf, 0.0, 2.0 * d})) {
+                offsets.push_back({h->hit().primitive, h->position()});
+              }
             }
           }
         }
       }
+    } else {
+      out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) { hatchAt(seeds[i], strokes, nullptr); });
     }
-  } else {
-    out = forEachSeed(seeds.size(), o, [&](std::size_t i, std::vector<Stroke>& strokes) { hatchAt(seeds[i], strokes, nullptr); });
-  }
-  finishMesh(mesh, k, camera, o, hatcher, out);
+  };
+  detail::parallelInvoke(o.threads, drawHatching, [&] { outlines = meshOutlines(mesh, k, camera, o, hatcher); });
+  finishMesh(mesh, camera, o, hatcher, out, std::move(outlines));
   return out;
 }
 
 // The generic path: hatching from `count` seeds (seedAt(i): the i-th seed point, or none),
-// then outlines and tone matching.
+// then outlines and tone matching. Work that does not wait on each other runs side by side:
+// the curvature field at the drawing's scale with the tone target, then the outlines with the
+// hatching (whose strokes follow one another); the strokes are those of one after the other.
 std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, const LineArtOptions& o,
                                    std::size_t count, const std::function<std::optional<SmurfPoint>(std::size_t)>& seedAt) {
   checkLineArtOptions(o);
   Hatcher hatcher(surface, camera, o);
   const double step = hatcher.strokeLength() / 16.0;
+  const bool even = o.tone.placement == HatchPlacement::EvenTone;
   // The curvature strokes follow: the surface's at the drawing's scale where it has one.
-  const CurvatureField field = o.hatching.fieldScale == 0.0 ? CurvatureField{}
-                                                            : surface.curvatureAtScale(drawingScale(surface, camera, o));
-  auto curvatureAt = [&](const SmurfPoint& p) { return field ? field(p) : p.curvature(); };
-  std::vector<Stroke> out;
+  CurvatureField field;
   // Tone-driven hatching's target; its lattice of rays is the outlines' search grid too.
   std::optional<ToneTarget> target;
-  if (o.tone.placement == HatchPlacement::EvenTone) {
-    target = toneTarget(surface, camera, o, true);
-    const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
-    const double pixelAngle = glm::length(camera.ray(cx + 1.0, cy).direction - camera.ray(cx, cy).direction);
-    // The seed points (and the points each half of a stroke makes from them) count their
-    // references on a lease, not on the surface's own block, which the two halves' queries
-    // already share (CT head, 2 threads: 1.30-1.40 s against 1.48-1.50 without).
-    const detail::ThreadLeases leases(surface);
-    out = evenToneHatching(camera, o, *target, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
-      const Ray ray = camera.ray(x, y);
-      const auto p = leases.local().firstHit(ray);
-      if (!p || !p->normalDefined()) return std::nullopt;  // no hatching from a singular point
-      if (std::fabs(glm::dot(p->normal(), ray.direction)) <= o.seeds.backfaceThreshold) return std::nullopt;
-      const Curvature k = curvatureAt(*p);
-      const double h = o.tone.even.stepPixels * pixelAngle * p->hit().t;
-      return ToneSeed{p->position(), {k.dir1, k.dir2}, [&surface, &field, at = *p, h](const Vec3& heading, CurvatureLineOptions lo) {
-                        lo.throughUmbilics = true;
-                        lo.curvature = field;
-                        lo.stepTolerance = kStrokeStepTolerance;
-                        const SmurfPoint start = at;  // the two halves run on two threads: a copy each
-                        return traceCurvatureLine(surface, start, heading, h, lo).points;
-                      }};
-    });
-  } else {
-    out = forEachSeed(count, o, [&](std::size_t i, std::vector<Stroke>& strokes) {
-      const auto p = seedAt(i);
-      if (!p || !p->normalDefined()) return;  // no hatching from a singular point
-      const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
-      const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
-      if (facing <= o.seeds.backfaceThreshold) return;
-      const Curvature k = curvatureAt(*p);
-      hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
-                    [&](const Vec3& heading, const CurvatureLineOptions& lo) {
-                      CurvatureLineOptions on = lo;
-                      on.throughUmbilics = true;
-                      on.curvature = field;
-                      on.stepTolerance = kStrokeStepTolerance;
-                      return traceCurvatureLine(surface, *p, heading, step, on).points;
-                    }, strokes);
-    });
-  }
-  if (o.outlines.silhouettes || o.outlines.boundaries) {
-    for (Stroke& s : detail::outlineStrokes(surface, camera, o.outlines, target ? &*target : nullptr)) {
-      out.push_back(std::move(s));
+  detail::parallelInvoke(
+      o.threads,
+      [&] {
+        if (o.hatching.fieldScale != 0.0) field = surface.curvatureAtScale(drawingScale(surface, camera, o));
+      },
+      [&] {
+        if (even) target = toneTarget(surface, camera, o, true);
+      });
+  auto curvatureAt = [&](const SmurfPoint& p) { return field ? field(p) : p.curvature(); };
+  std::vector<Stroke> out, outlines;
+  auto drawHatching = [&] {
+    if (even) {
+      const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
+      const double pixelAngle = glm::length(camera.ray(cx + 1.0, cy).direction - camera.ray(cx, cy).direction);
+      // The seed points (and the points each half of a stroke makes from them) count their
+      // references on a lease, not on the surface's own block, which the two halves' queries
+      // already share (CT head, 2 threads: 1.30-1.40 s against 1.48-1.50 without).
+      const detail::ThreadLeases leases(surface);
+      out = evenToneHatching(camera, o, *target, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+        const Ray ray = camera.ray(x, y);
+        const auto p = leases.local().firstHit(ray);
+        if (!p || !p->normalDefined()) return std::nullopt;  // no hatching from a singular point
+        if (std::fabs(glm::dot(p->normal(), ray.direction)) <= o.seeds.backfaceThreshold) return std::nullopt;
+        const Curvature k = curvatureAt(*p);
+        const double h = o.tone.even.stepPixels * pixelAngle * p->hit().t;
+        return ToneSeed{p->position(), {k.dir1, k.dir2}, [&surface, &field, at = *p, h](const Vec3& heading, CurvatureLineOptions lo) {
+                          lo.throughUmbilics = true;
+                          lo.curvature = field;
+                          lo.stepTolerance = kStrokeStepTolerance;
+                          const SmurfPoint start = at;  // the two halves run on two threads: a copy each
+                          return traceCurvatureLine(surface, start, heading, h, lo).points;
+                        }};
+      });
+    } else {
+      out = forEachSeed(count, o, [&](std::size_t i, std::vector<Stroke>& strokes) {
+        const auto p = seedAt(i);
+        if (!p || !p->normalDefined()) return;  // no hatching from a singular point
+        const Vec3 n = p->normal(), toEye = glm::normalize(camera.eye() - p->position());
+        const double facing = std::fabs(glm::dot(n, toEye));  // both sides are seen
+        if (facing <= o.seeds.backfaceThreshold) return;
+        const Curvature k = curvatureAt(*p);
+        hatcher.hatch(p->position(), darkness(n, toEye, o, facing, true), k.dir1, k.dir2,
+                      [&](const Vec3& heading, const CurvatureLineOptions& lo) {
+                        CurvatureLineOptions on = lo;
+                        on.throughUmbilics = true;
+                        on.curvature = field;
+                        on.stepTolerance = kStrokeStepTolerance;
+                        return traceCurvatureLine(surface, *p, heading, step, on).points;
+                      }, strokes);
+      });
     }
-  }
-  if (o.outlines.suggestive) {
-    for (Stroke& s : suggestiveContourStrokes(surface, camera, o.outlines)) out.push_back(std::move(s));
-  }
+  };
+  auto drawOutlines = [&] {
+    if (o.outlines.silhouettes || o.outlines.boundaries) {
+      outlines = detail::outlineStrokes(surface, camera, o.outlines, target ? &*target : nullptr);
+    }
+    if (o.outlines.suggestive) {
+      for (Stroke& s : suggestiveContourStrokes(surface, camera, o.outlines)) outlines.push_back(std::move(s));
+    }
+  };
+  detail::parallelInvoke(o.threads, drawHatching, drawOutlines);
+  out.insert(out.end(), std::make_move_iterator(outlines.begin()), std::make_move_iterator(outlines.end()));
   if (o.tone.placement == HatchPlacement::ToneMatching) matchTone(surface, camera, o, true, hatcher.strokeLength(), out);
   return out;
 }
@@ -466,7 +496,7 @@ std::vector<Stroke> lineArt(const PolySmurf& mesh, const StrokeCandidates& candi
   });
   // Suggestive contours from the field at the drawing's scale, as the mesh path draws them.
   const std::optional<MeshCurvature> smoothed = o.outlines.suggestive ? drawingField(mesh, camera, o) : std::nullopt;
-  finishMesh(mesh, smoothed ? *smoothed : mesh.curvature(), camera, o, hatcher, out);
+  finishMesh(mesh, camera, o, hatcher, out, meshOutlines(mesh, smoothed ? *smoothed : mesh.curvature(), camera, o, hatcher));
   return out;
 }
 

@@ -580,6 +580,22 @@ TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   };
   EXPECT_TRUE(same(lineArt(*mesh, camera, one), lineArt(*mesh, camera, two)));
   EXPECT_TRUE(same(lineArt(*torus, camera, one), lineArt(*torus, camera, two)));
+  // Tone-driven line art of an iso-surface: on two threads its curvature field (the volume
+  // blurred) is made beside the tone target, and its outlines beside the hatching.
+  Grid g;
+  g.size = {40, 40, 40};
+  g.spacing = Vec3(0.1);
+  g.origin = Vec3(-1.95);
+  std::vector<float> density(g.sampleCount());
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i) density[g.index(i, j, k)] = float(2.0 - glm::length(g.toWorld(Vec3(i, j, k)) / Vec3(1.0, 1.3, 1.6)));
+  const auto iso = IsoSmurf::create(std::make_shared<SampledScalVolData>(g, density, "ellipsoid"), 1.0, {.kernel = Kernel::BSpline});
+  one.tone.placement = two.tone.placement = HatchPlacement::EvenTone;
+  const auto toneOne = lineArt(*iso, camera, one);
+  EXPECT_GT(toneOne.size(), 20u);
+  EXPECT_TRUE(same(toneOne, lineArt(*iso, camera, two)));
+  EXPECT_TRUE(same(lineArt(*torus, camera, one), lineArt(*torus, camera, two)));
 }
 
 // One entry for every family: a mesh held as a Smurf draws exactly what it draws held as a
