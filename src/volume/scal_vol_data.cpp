@@ -440,23 +440,104 @@ double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& c
   return kernelValue(neighbourhood(base, kernel, cache), kernel, frac);
 }
 
-std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) const {
+namespace {
+
+// One pass of SampledScalVolData::blurred along `axis` of the dims[0] x dims[1] x dims[2] samples
+// at `src`: at every step-th index along the axis (0, step, ...; `out` of them, the last may lie
+// beyond the border), w[0] c[i] + sum over r = 1..radius of w[r] (c[i - r] + c[i + r]) in that
+// order, the border value standing in beyond the border, written to `dst` (the same dims but
+// `out` along the axis). `dst` may be `src` when step is 1: each part is read into a buffer of
+// doubles before it is written, and the parts of a pass are disjoint.
+void blurAxis(const float* src, const std::array<int, 3>& dims, int axis, int step, int out,
+              const std::vector<double>& w, float* dst) {
+  const int radius = int(w.size()) - 1, len = dims[axis];
+  const std::size_t nx = std::size_t(dims[0]);
+  if (axis == 0) {
+    // x lines, contiguous: each copied with `radius` border values before it and enough after
+    // it for the last output. The sums run over r outside and the outputs inside (each output's
+    // terms in the same order), so that the loop vectorises.
+    const std::size_t lines = std::size_t(dims[1]) * dims[2], outNx = std::size_t(out);
+    const int last = (out - 1) * step;  // the last output's index
+    detail::parallelChunks(lines, 256, 0, [&](std::size_t begin, std::size_t end) {
+      std::vector<double> padded(std::size_t(last + 1 + 2 * radius)), sum(outNx);
+      const double* line = padded.data() + radius;
+      for (std::size_t l = begin; l < end; ++l) {
+        const float* row = src + l * nx;
+        for (int i = -radius; i <= last + radius; ++i) padded[std::size_t(i + radius)] = row[std::clamp(i, 0, len - 1)];
+        for (int k = 0; k < out; ++k) sum[std::size_t(k)] = w[0] * line[k * step];
+        for (int r = 1; r <= radius; ++r) {
+          const double wr = w[r];
+          const double *lo = line - r, *hi = line + r;
+          for (int k = 0; k < out; ++k) sum[std::size_t(k)] += wr * (lo[k * step] + hi[k * step]);
+        }
+        float* to = dst + l * outNx;
+        for (int k = 0; k < out; ++k) to[k] = float(sum[std::size_t(k)]);
+      }
+    });
+    return;
+  }
+  // y or z: slabs of `len` x rows (a z plane for y, a y row of planes for z), the sums taken a
+  // whole x row at a time, so that memory is read row by row and the loop over x vectorises.
+  const std::size_t along = axis == 1 ? nx : nx * dims[1];  // between a slab's rows
+  const std::size_t outAlong = axis == 1 ? nx : along;
+  const std::size_t slabs = std::size_t(dims[axis == 1 ? 2 : 1]);
+  const std::size_t slabStride = axis == 1 ? nx * dims[1] : nx, outSlabStride = axis == 1 ? nx * out : nx;
+  detail::parallelChunks(slabs, 1, 0, [&](std::size_t begin, std::size_t end) {
+    std::vector<double> rows(std::size_t(len) * nx), sum(nx);
+    auto row = [&](int i) { return rows.data() + std::size_t(std::clamp(i, 0, len - 1)) * nx; };
+    for (std::size_t slab = begin; slab < end; ++slab) {
+      const float* first = src + slab * slabStride;
+      for (int i = 0; i < len; ++i) std::copy_n(first + std::size_t(i) * along, nx, rows.data() + std::size_t(i) * nx);
+      for (int k = 0; k < out; ++k) {
+        const int i = k * step;
+        const double* c = row(i);
+        for (std::size_t x = 0; x < nx; ++x) sum[x] = w[0] * c[x];
+        for (int r = 1; r <= radius; ++r) {
+          const double *lo = row(i - r), *hi = row(i + r);
+          const double wr = w[r];
+          for (std::size_t x = 0; x < nx; ++x) sum[x] += wr * (lo[x] + hi[x]);
+        }
+        float* to = dst + slab * outSlabStride + std::size_t(k) * outAlong;
+        for (std::size_t x = 0; x < nx; ++x) to[x] = float(sum[x]);
+      }
+    }
+  });
+}
+
+}  // namespace
+
+std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma, std::array<int, 3> step) const {
   if (!(sigma > 0.0) || !std::isfinite(sigma)) {
     throw InvalidArgument("SampledScalVolData::blurred: sigma must be finite and positive, got " + std::to_string(sigma));
   }
-  // One copy, blurred in place, one axis after the other: each pass reads its part into a
-  // buffer of doubles and writes it back, and the parts of a pass are disjoint. Every output
-  // is w[0] c[i] + sum over r = 1..radius of w[r] (c[i - r] + c[i + r]) in that order, the
-  // border value standing in beyond the border.
-  std::vector<float> a = samples_;
-  const std::array<int, 3> n = grid_.size;
-  const std::size_t nx = std::size_t(n[0]), plane = nx * std::size_t(n[1]);
-  float* data = a.data();
+  return blurred(Vec3(sigma), step);
+}
+
+std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(const Vec3& sigmas, std::array<int, 3> step) const {
+  for (int a = 0; a < 3; ++a) {
+    if (!(sigmas[a] > 0.0) || !std::isfinite(sigmas[a])) {
+      throw InvalidArgument("SampledScalVolData::blurred: sigma along axis " + std::to_string(a) +
+                            " must be finite and positive, got " + std::to_string(sigmas[a]));
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (step[a] < 1 || step[a] > std::max(grid_.size[a] - 1, 1)) {
+      throw InvalidArgument("SampledScalVolData::blurred: step " + std::to_string(step[a]) + " along axis " +
+                            std::to_string(a) + " must lie in [1, " + std::to_string(std::max(grid_.size[a] - 1, 1)) +
+                            "] (the grid has " + std::to_string(grid_.size[a]) + " samples along it)");
+    }
+  }
+  // One axis after the other. A pass that keeps every sample along its axis works in place on
+  // the last pass's result; one that keeps every step-th writes a smaller one.
+  Grid coarse = grid_;
+  std::vector<float> a;
+  const float* src = samples_.data();
+  std::array<int, 3> dims = grid_.size;
   for (int axis = 0; axis < 3; ++axis) {
     // One index step along this axis is spacing times its direction's length in world space.
-    const double step = grid_.spacing[axis] * glm::length(grid_.direction[axis]);
-    const double s = sigma / step;
-    const int radius = int(std::min(std::ceil(3.0 * s), double(n[axis] - 1)));
+    const double h = grid_.spacing[axis] * glm::length(grid_.direction[axis]);
+    const double s = sigmas[axis] / h;
+    const int radius = int(std::min(std::ceil(3.0 * s), double(dims[axis] - 1)));
     std::vector<double> w(std::size_t(radius) + 1);
     double total = 0.0;
     for (int r = 0; r <= radius; ++r) {
@@ -464,56 +545,31 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(double sigma) co
       total += r == 0 ? w[r] : 2.0 * w[r];
     }
     for (double& x : w) x /= total;
-    const int len = n[axis];
-    if (axis == 0) {
-      // x lines, contiguous: each copied with `radius` border values on both sides.
-      const std::size_t lines = std::size_t(n[1]) * n[2];
-      // The sums run over r outside and i inside (each output's terms in the same order), so
-      // that the loop over i vectorises.
-      detail::parallelChunks(lines, 256, 0, [data, len, nx, radius, &w](std::size_t begin, std::size_t end) {
-        std::vector<double> padded(std::size_t(len + 2 * radius)), sum(static_cast<std::size_t>(len));
-        const double* line = padded.data() + radius;
-        for (std::size_t l = begin; l < end; ++l) {
-          float* row = data + l * nx;
-          for (int i = -radius; i < len + radius; ++i) padded[std::size_t(i + radius)] = row[std::clamp(i, 0, len - 1)];
-          for (int i = 0; i < len; ++i) sum[std::size_t(i)] = w[0] * line[i];
-          for (int r = 1; r <= radius; ++r) {
-            const double wr = w[r];
-            const double *lo = line - r, *hi = line + r;
-            for (int i = 0; i < len; ++i) sum[std::size_t(i)] += wr * (lo[i] + hi[i]);
-          }
-          for (int i = 0; i < len; ++i) row[i] = float(sum[std::size_t(i)]);
-        }
-      });
-      continue;
+    // Samples at 0, step, ... up to the first at or beyond the last one.
+    const int out = (dims[axis] - 1 + step[axis] - 1) / step[axis] + 1;
+    if (step[axis] == 1 && !a.empty()) {
+      blurAxis(a.data(), dims, axis, 1, out, w, a.data());
+    } else {
+      std::array<int, 3> to = dims;
+      to[axis] = out;
+      const std::size_t count = std::size_t(to[0]) * std::size_t(to[1]) * std::size_t(to[2]);
+      std::vector<float> b(count);
+      blurAxis(src, dims, axis, step[axis], out, w, b.data());
+      a = std::move(b);
+      dims = to;
     }
-    // y or z: slabs of `len` x rows (a z plane for y, a y row of planes for z), the sums taken
-    // a whole x row at a time, so that memory is read row by row and the loop over x vectorises.
-    const std::size_t along = axis == 1 ? nx : plane;        // between a slab's rows
-    const std::size_t slabs = std::size_t(n[axis == 1 ? 2 : 1]), slabStride = axis == 1 ? plane : nx;
-    detail::parallelChunks(slabs, 1, 0, [data, len, nx, along, slabStride, radius, &w](std::size_t begin, std::size_t end) {
-      std::vector<double> rows(std::size_t(len) * nx), sum(nx);
-      for (std::size_t slab = begin; slab < end; ++slab) {
-        float* first = data + slab * slabStride;
-        for (int i = 0; i < len; ++i) std::copy_n(first + std::size_t(i) * along, nx, rows.data() + std::size_t(i) * nx);
-        for (int i = 0; i < len; ++i) {
-          const double* c = rows.data() + std::size_t(i) * nx;
-          for (std::size_t x = 0; x < nx; ++x) sum[x] = w[0] * c[x];
-          for (int r = 1; r <= radius; ++r) {
-            const double* lo = rows.data() + std::size_t(std::max(i - r, 0)) * nx;
-            const double* hi = rows.data() + std::size_t(std::min(i + r, len - 1)) * nx;
-            const double wr = w[r];
-            for (std::size_t x = 0; x < nx; ++x) sum[x] += wr * (lo[x] + hi[x]);
-          }
-          float* out = first + std::size_t(i) * along;
-          for (std::size_t x = 0; x < nx; ++x) out[x] = float(sum[x]);
-        }
-      }
-    });
+    src = a.data();
+    coarse.size[axis] = out;
+    coarse.spacing[axis] *= step[axis];
   }
-  char scale[32];
-  std::snprintf(scale, sizeof scale, "%.6g", sigma);
-  return std::make_shared<SampledScalVolData>(grid_, std::move(a), name_ + " blurred by " + scale);
+  char scale[160];
+  int used = sigmas.x == sigmas.y && sigmas.y == sigmas.z
+                 ? std::snprintf(scale, sizeof scale, "%.6g", sigmas.x)
+                 : std::snprintf(scale, sizeof scale, "%.6g x %.6g x %.6g", sigmas.x, sigmas.y, sigmas.z);
+  if (step != std::array<int, 3>{1, 1, 1}) {
+    std::snprintf(scale + used, sizeof scale - std::size_t(used), ", every %d x %d x %d samples", step[0], step[1], step[2]);
+  }
+  return std::make_shared<SampledScalVolData>(coarse, std::move(a), name_ + " blurred by " + scale);
 }
 
 Vec3 SampledScalVolData::centralDifferenceGradient(const Vec3& world) const {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <array>
 #include <random>
 
 #include "smurf/smurf.h"
@@ -98,6 +99,87 @@ TEST(Blurred, KeepsConstantsAndRampsAndSpreadsAnImpulseBySigma) {
   EXPECT_LE(flat->maxValue(), ramp->maxValue());
   EXPECT_THROW(ramp->blurred(0.0), InvalidArgument);
   EXPECT_THROW(ramp->blurred(std::nan("")), InvalidArgument);
+}
+
+// Kept every few samples, the blur is the full grid's blur at the kept samples, bit for bit;
+// the last sample along an axis may lie beyond the border, where the border is clamped.
+TEST(Blurred, KeptEveryFewSamplesIsTheFullBlurThere) {
+  Grid g;
+  g.size = {41, 37, 33};
+  g.spacing = Vec3(0.5, 0.25, 1.0);
+  g.origin = Vec3(-3.0, 1.0, 2.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(-1.0f, 1.0f);
+  std::vector<float> noise(g.sampleCount());
+  for (float& v : noise) v = U(rng);
+  const auto volume = std::make_shared<SampledScalVolData>(g, noise, "noise");
+  const auto full = volume->blurred(1.0);
+  const std::array<int, 3> step{2, 3, 5};
+  const auto coarse = volume->blurred(1.0, step);
+  const Grid& c = coarse->grid();
+  // 41 samples every 2: 0..40 (21); 37 every 3: 0..36 (13); 33 every 5: 0..35 (8, the last beyond).
+  EXPECT_EQ(c.size, (std::array<int, 3>{21, 13, 8}));
+  EXPECT_EQ(c.spacing, Vec3(1.0, 0.75, 5.0));
+  EXPECT_EQ(c.origin, g.origin);
+  int compared = 0;
+  for (int k = 0; k < c.size[2]; ++k) {
+    for (int j = 0; j < c.size[1]; ++j) {
+      for (int i = 0; i < c.size[0]; ++i) {
+        if (k * step[2] > 32) continue;  // beyond the full grid
+        ASSERT_EQ(coarse->sample(i, j, k), full->sample(i * step[0], j * step[1], k * step[2])) << i << " " << j << " " << k;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 21 * 13 * 7);
+  // Beyond the border: the blur of the data extended by its border samples (the last z plane
+  // repeated up to z index 35, then blurred on the full grid).
+  Grid longer = g;
+  longer.size[2] = 36;
+  std::vector<float> extended(longer.sampleCount());
+  for (int k = 0; k < 36; ++k)
+    for (int j = 0; j < 37; ++j)
+      for (int i = 0; i < 41; ++i) extended[longer.index(i, j, k)] = noise[g.index(i, j, std::min(k, 32))];
+  // (its own border is then farther out: compare only where the Gaussian, 3 samples of z, does
+  // not reach it, which z index 35 does; so compare the blur along x and y alone there)
+  const auto flatZ = std::make_shared<SampledScalVolData>(longer, extended, "extended")->blurred(Vec3(1.0, 1.0, 1e-9), {2, 3, 1});
+  const auto flatCoarse = volume->blurred(Vec3(1.0, 1.0, 1e-9), step);
+  for (int j = 0; j < 13; ++j)
+    for (int i = 0; i < 21; ++i) EXPECT_EQ(flatCoarse->sample(i, j, 7), flatZ->sample(i, j, 35));
+  // Per axis standard deviations and bad steps.
+  EXPECT_EQ(volume->blurred(Vec3(1.0), {1, 1, 1})->samples(), full->samples());
+  EXPECT_THROW(volume->blurred(1.0, {0, 1, 1}), InvalidArgument);
+  EXPECT_THROW(volume->blurred(1.0, {1, 37, 1}), InvalidArgument);
+  EXPECT_THROW(volume->blurred(Vec3(1.0, 0.0, 1.0), {1, 1, 1}), InvalidArgument);
+}
+
+// At scales of three samples and more, the B-spline's field is taken from the blur kept every
+// few samples (CT-like grids: finer in x and y than in z). On a clean ball, whose level sets
+// stay spheres under any blur, it is the sphere's curvature as closely as the full grid's
+// field at a finer scale is; on a noisy ball it removes the noise.
+TEST(CurvatureAtScale, CoarseScalesOnFewerSamplesStayOnTheClosedForm) {
+  Grid g;
+  g.spacing = Vec3(0.05, 0.05, 0.1);
+  g.size = {97, 97, 49};
+  g.origin = Vec3(-2.4);
+  auto radial = [](const Vec3& x) { return 2.0 - glm::length(x); };
+  const auto clean = sampled(g, radial);
+  std::vector<float> s = clean->samples();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> U(-0.05f, 0.05f);
+  for (float& x : s) x += U(rng);
+  const auto cleanIso = IsoSmurf::create(clean, 1.0, IsoOptions{.kernel = Kernel::BSpline});
+  const auto noisyIso = IsoSmurf::create(std::make_shared<SampledScalVolData>(g, std::move(s), "noisy"), 1.0,
+                                         IsoOptions{.kernel = Kernel::BSpline});
+  const std::vector<SmurfPoint> onClean = pointsOn(*cleanIso, 300), onNoisy = pointsOn(*noisyIso, 300);
+  const double fine = curvatureError(onClean, cleanIso->curvatureAtScale(0.1));  // 2 samples: every sample
+  for (double scale : {0.3, 0.45}) {  // 6 and 9 samples along x and y: every 2nd and 3rd
+    const double c = curvatureError(onClean, cleanIso->curvatureAtScale(scale));
+    const double n = curvatureError(onNoisy, noisyIso->curvatureAtScale(scale));
+    std::printf("scale %.2f: RMS curvature error clean %.3g (every sample at 0.1: %.3g), noisy %.3g\n", scale, c, fine, n);
+    EXPECT_LT(c, 1.5 * fine);  // measured 0.96x and 0.82x; too coarse a grid or the wrong axis: 2.3-6x
+    EXPECT_LT(n, 0.05);
+  }
 }
 
 // Item 1 of issue #18: the field converges to the surface's own curvature as the scale goes

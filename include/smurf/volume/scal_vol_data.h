@@ -154,7 +154,15 @@ class SampledScalVolData final : public ScalVolData {
   /// border clamped as the reconstruction clamps it): a field for derivatives at a coarser
   /// scale (IsoSmurf's curvatureAtScale). A new volume of the same size. Throws
   /// InvalidArgument for a sigma that is not finite and positive.
-  std::shared_ptr<SampledScalVolData> blurred(double sigma) const;
+  /// With `step`, the blurred samples are kept every step[a] samples along index axis a only:
+  /// a grid of step[a] times the spacing with the same origin and directions, whose last sample
+  /// along each axis is the first at or beyond the original's last (the border clamped as
+  /// above). A field blurred by several samples needs no more than that: a Gaussian of sigma
+  /// three coarse steps keeps exp(-4.5 pi^2), 5e-20, of its amplitude at the coarse grid's
+  /// Nyquist frequency. Throws InvalidArgument for a step outside [1, max(size - 1, 1)].
+  std::shared_ptr<SampledScalVolData> blurred(double sigma, std::array<int, 3> step = {1, 1, 1}) const;
+  /// blurred with a standard deviation of its own along each index axis (world length).
+  std::shared_ptr<SampledScalVolData> blurred(const Vec3& sigma, std::array<int, 3> step) const;
   /// The coefficients the kernel weights: the samples, or the prefiltered B-spline
   /// coefficients for Kernel::BSplineInterpolating.
   const std::vector<float>& coefficients(Kernel kernel) const;
