@@ -26,6 +26,15 @@
 
 namespace smurf::detail {
 
+#ifndef SMURF_STD_THREADS
+// Whether work asked to run on `threads` (0: all) needs an arena of its own: only when the one
+// it runs in allows more. Inside parallelInvoke's arena, a loop asking for as many runs in it,
+// so that a thread done with one job helps with the other's loop (a nested arena of its own
+// would wait for a worker still held by the outer one: on 2 threads the mesh path's strokes
+// took twice as long).
+inline bool narrowerArena(int threads) { return threads > 0 && tbb::this_task_arena::max_concurrency() > threads; }
+#endif
+
 // Calls body(begin, end) for consecutive chunks covering [0, n), chunks of at least `grain`
 // items, on `threads` worker threads (0: all of the library's, as setMaxThreads caps them), and
 // returns when all are done. The first exception thrown by a chunk is rethrown here (with
@@ -64,7 +73,7 @@ inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, chunk),
                       [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
   };
-  if (threads > 0) {
+  if (narrowerArena(threads)) {
     tbb::task_arena arena(threads);
     arena.execute(loop);
   } else {
@@ -102,7 +111,7 @@ inline void parallelInvoke(int threads, const std::function<void()>& f, const st
   other.join();
   if (error) std::rethrow_exception(error);
 #else
-  if (threads > 0) {
+  if (narrowerArena(threads)) {
     tbb::task_arena arena(threads);
     arena.execute([&] { tbb::parallel_invoke(f, g); });
   } else {
