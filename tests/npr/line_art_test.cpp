@@ -17,6 +17,7 @@
 #include "smurf/smurf.h"
 #include "sphere_tone.h"
 #include "support/data_dir.h"
+#include "support/sampling.h"
 #include "support/temp_dir.h"
 
 namespace smurf {
@@ -586,11 +587,8 @@ TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   g.size = {40, 40, 40};
   g.spacing = Vec3(0.1);
   g.origin = Vec3(-1.95);
-  std::vector<float> density(g.sampleCount());
-  for (int k = 0; k < 40; ++k)
-    for (int j = 0; j < 40; ++j)
-      for (int i = 0; i < 40; ++i) density[g.index(i, j, k)] = float(2.0 - glm::length(g.toWorld(Vec3(i, j, k)) / Vec3(1.0, 1.3, 1.6)));
-  const auto iso = IsoSmurf::create(std::make_shared<SampledScalVolData>(g, density, "ellipsoid"), 1.0, {.kernel = Kernel::BSpline});
+  const auto density = testing::sampled(g, [](const Vec3& x) { return 2.0 - glm::length(x / Vec3(1.0, 1.3, 1.6)); });
+  const auto iso = IsoSmurf::create(density, 1.0, {.kernel = Kernel::BSpline});
   one.tone.placement = two.tone.placement = HatchPlacement::EvenTone;
   const auto toneOne = lineArt(*iso, camera, one);
   EXPECT_GT(toneOne.size(), 20u);
