@@ -4,6 +4,7 @@ the scalar volumes' iso-surfaces) and on built-in analytic surfaces.
 
 usage: bench/lineart_quality.py [SMURF_TOOL] [DATA_DIR] [STATS_TOOL] [--only NAME ...]
   defaults: build/bin/smurf, ../shared/data, DATA_DIR/../tools/lineart_stats.py
+  (the project's own data/: build/bin/smurf data ../shared/tools/lineart_stats.py)
 
 Each input is drawn at 1000 x 1000 with otherwise default settings, four ways:
   tone  --tone: tone-driven, evenly spaced hatching along the minimum-curvature direction,
@@ -45,6 +46,11 @@ volumes = [
     ("neghip iso 40", "neghip_64x64x64_uint8.raw", ["--raw", "64x64x64:uint8", "--iso", "40"]),
     ("hydrogen iso 20", "hydrogen_atom_128x128x128_uint8.raw", ["--raw", "128x128x128:uint8", "--iso", "20"]),
     ("nucleon iso 100", "nucleon.nrrd", ["--iso", "100"]),
+    # The data that ships with the project (data/): run as bench/lineart_quality.py build/bin/smurf data
+    # ../shared/tools/lineart_stats.py.
+    ("skull iso 2.9", "skull_64.nii.gz", ["--iso", "2.9", "--kernel", "bspline"]),
+    ("brain iso 45", "colin27_brain.nii.gz", ["--iso", "45"]),
+    ("heart iso 100", "heart.vti", ["--iso", "100"]),
 ]
 inputs += [(name, ["--volume", os.path.join(vol, f)] + extra) for name, f, extra in volumes if os.path.exists(os.path.join(vol, f))]
 inputs += [(f"{s} (analytic)", ["--surface", s]) for s in ("ellipsoid", "torus", "tanglecube")]

@@ -202,6 +202,7 @@ smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp
 smurf_test(npr_test npr/curvature_lines_test.cpp npr/line_art_test.cpp npr/polyline_test.cpp npr/contours_test.cpp
           npr/even_tone_test.cpp)
 target_include_directories(npr_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(npr_test PRIVATE TBB::tbb)  # core/parallel_chunks.h's loops (Parallel.*)
 
 # The Python module: its pytest suite, one ctest test per file, with Debian's interpreter.
 if(SMURF_BUILD_PYTHON)

@@ -4,14 +4,17 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <regex>
 #include <set>
 #include <sstream>
 
+#include "core/parallel_chunks.h"
 #include "npr/outlines.h"
 #include "npr/tone.h"
 #include "smurf/smurf.h"
@@ -561,6 +564,42 @@ TEST(Outlines, LineArtOfAnySurfaceIncludesThem) {
   o.outlines.boundaries = false;
   o.outlines.silhouettes = true;
   EXPECT_GE(outlineStrokes(*torus, v.camera(), o.outlines).size(), 2u);
+}
+
+// Line art's two jobs at once (detail::parallelInvoke): both run to the end, their own loops
+// included, one after the other in order on one thread, and an exception of either reaches
+// the caller.
+TEST(Parallel, InvokeRunsBothJobsAndRethrows) {
+  for (int threads : {1, 2, 0}) {
+    std::vector<int> order;
+    std::mutex orderMutex;
+    std::atomic<long> sumF{0}, sumG{0};
+    auto loop = [&](std::atomic<long>& sum) {
+      detail::parallelChunks(10000, 16, threads, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) sum += long(i);
+      });
+    };
+    detail::parallelInvoke(
+        threads,
+        [&] {
+          loop(sumF);
+          const std::lock_guard<std::mutex> lock(orderMutex);
+          order.push_back(1);
+        },
+        [&] {
+          loop(sumG);
+          const std::lock_guard<std::mutex> lock(orderMutex);
+          order.push_back(2);
+        });
+    EXPECT_EQ(sumF.load(), 10000L * 9999 / 2) << threads;
+    EXPECT_EQ(sumG.load(), 10000L * 9999 / 2) << threads;
+    ASSERT_EQ(order.size(), 2u);
+    if (threads == 1) {
+      EXPECT_EQ(order, (std::vector<int>{1, 2}));
+    }
+    EXPECT_THROW(detail::parallelInvoke(threads, [] { throw InvalidArgument("f"); }, [] {}), InvalidArgument);
+    EXPECT_THROW(detail::parallelInvoke(threads, [] {}, [] { throw InvalidArgument("g"); }), InvalidArgument);
+  }
 }
 
 // Tracing on the worker threads gives the strokes of the one-thread run, in the same order.
