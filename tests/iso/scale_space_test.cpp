@@ -132,20 +132,18 @@ TEST(Blurred, KeptEveryFewSamplesIsTheFullBlurThere) {
     }
   }
   EXPECT_EQ(compared, 21 * 13 * 7);
-  // Beyond the border: the blur of the data extended by its border samples (the last z plane
-  // repeated up to z index 35, then blurred on the full grid).
+  // Beyond the border (z index 35 of 0..32): the full blur of the data extended by repeating
+  // its last z plane far enough that the Gaussian (3 samples of z) never reaches the extended
+  // volume's own border there (z up to 38).
   Grid longer = g;
-  longer.size[2] = 36;
+  longer.size[2] = 39;
   std::vector<float> extended(longer.sampleCount());
-  for (int k = 0; k < 36; ++k)
+  for (int k = 0; k < 39; ++k)
     for (int j = 0; j < 37; ++j)
       for (int i = 0; i < 41; ++i) extended[longer.index(i, j, k)] = noise[g.index(i, j, std::min(k, 32))];
-  // (its own border is then farther out: compare only where the Gaussian, 3 samples of z, does
-  // not reach it, which z index 35 does; so compare the blur along x and y alone there)
-  const auto flatZ = std::make_shared<SampledScalVolData>(longer, extended, "extended")->blurred(Vec3(1.0, 1.0, 1e-9), {2, 3, 1});
-  const auto flatCoarse = volume->blurred(Vec3(1.0, 1.0, 1e-9), step);
+  const auto extendedBlur = std::make_shared<SampledScalVolData>(longer, extended, "extended")->blurred(1.0, {2, 3, 1});
   for (int j = 0; j < 13; ++j)
-    for (int i = 0; i < 21; ++i) EXPECT_EQ(flatCoarse->sample(i, j, 7), flatZ->sample(i, j, 35));
+    for (int i = 0; i < 21; ++i) EXPECT_EQ(coarse->sample(i, j, 7), extendedBlur->sample(i, j, 35)) << i << " " << j;
   // Per axis standard deviations and bad steps.
   EXPECT_EQ(volume->blurred(Vec3(1.0), {1, 1, 1})->samples(), full->samples());
   EXPECT_THROW(volume->blurred(1.0, {0, 1, 1}), InvalidArgument);

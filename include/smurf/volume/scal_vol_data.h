@@ -150,11 +150,10 @@ class SampledScalVolData final : public ScalVolData {
   /// trilinearly (world units).
   Vec3 centralDifferenceGradient(const Vec3& world) const;
   /// The samples blurred by a Gaussian of standard deviation `sigma` (world length) along each
-  /// index axis, on the same grid (separable, truncated at 3 sigma and renormalised, the
-  /// border clamped as the reconstruction clamps it): a field for derivatives at a coarser
-  /// scale (IsoSmurf's curvatureAtScale). A new volume of the same size. Throws
-  /// InvalidArgument for a sigma that is not finite and positive.
-  /// With `step`, the blurred samples are kept every step[a] samples along index axis a only:
+  /// index axis (separable, truncated at 3 sigma and renormalised, the border clamped as the
+  /// reconstruction clamps it): a field for derivatives at a coarser scale (IsoSmurf's
+  /// curvatureAtScale), as a new volume, on the same grid by default. Throws InvalidArgument
+  /// for a sigma that is not finite and positive. With `step`, the blurred samples are kept every step[a] samples along index axis a only:
   /// a grid of step[a] times the spacing with the same origin and directions, whose last sample
   /// along each axis is the first at or beyond the original's last (the border clamped as
   /// above). A field blurred by several samples needs no more than that: a Gaussian of sigma
