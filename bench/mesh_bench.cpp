@@ -265,6 +265,31 @@ void run(const std::filesystem::path& file) {
   const double defaultBare = runMode(file, false, camRays, randRays);
   std::printf("raw Embree's robust traversal costs %.2fx the time of its default one (bare random first hits)\n",
               robustBare / defaultBare);
+  // PolyOptions::bvhQuality: the same validated mesh built with Embree's SAH builder (Medium)
+  // and its Morton builder (Low), robust traversal; construction (validation excluded: the
+  // topology, normals and the Embree scene) and first hits with position and normal.
+  {
+    double build[2], camRate[2], randRate[2];
+    for (int q = 0; q < 2; ++q) {
+      smurf::PolyOptions po;
+      po.bvhQuality = q == 0 ? smurf::BvhQuality::Medium : smurf::BvhQuality::Low;
+      std::shared_ptr<smurf::PolySmurf> m;
+      build[q] = seconds([&] { m = smurf::PolySmurf::fromValidatedMesh(s->mesh(), s->report(), s->name(), po); });
+      volatile double sink = 0;
+      auto rate = [&](const std::vector<smurf::Ray>& rays) {
+        return double(rays.size()) / seconds([&] {
+          for (const auto& r : rays)
+            if (auto p = m->firstHit(r)) sink = sink + p->position().x + p->normal().x;
+        });
+      };
+      camRate[q] = rate(camRays);
+      randRate[q] = rate(randRays);
+    }
+    std::printf("BVH quality (robust): construction %.1f ms with Medium, %.1f ms with Low (%.2fx); first hits rays/s, 512^2 camera\n"
+                "  %.0f against %.0f (Low %.2fx), 2e5 random rays %.0f against %.0f (Low %.2fx)\n",
+                1e3 * build[0], 1e3 * build[1], build[0] / build[1], camRate[0], camRate[1], camRate[1] / camRate[0],
+                randRate[0], randRate[1], randRate[1] / randRate[0]);
+  }
   // Whole pictures through the renderer's tiles (TBB), 1 and 2 threads: the parallel
   // speed-up of a mesh scene (shaded: first hits + normals; transparent: full hit lists).
   const auto view = smurf::Camera::framing(b, Vec3(0, 0, -1), Vec3(0, 1, 0), 30, 768, 768);

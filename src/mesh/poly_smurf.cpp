@@ -110,7 +110,10 @@ PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name
   // Filters are passed per query (only the queries that need one pay for it).
   rtcSetSceneFlags(embree_->scene, options_.robust ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION
                                                   : RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  const RTCBuildQuality quality = options_.bvhQuality == BvhQuality::Low ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM;
+  rtcSetSceneBuildQuality(embree_->scene, quality);
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(geom, quality);
   auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
   auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,

@@ -28,6 +28,8 @@ StreamSmurf::StreamSmurf(Key, std::shared_ptr<const VectVolData> field, SeedCurv
   PolyOptions po;
   po.orientOutward = false;  // an open surface: the winding (v x dx/ds) decides
   po.curvature = options_.curvature;
+  // A refined hit costs more than a hundred traversals: the BVH that builds fastest.
+  if (options_.refineHits) po.bvhQuality = BvhQuality::Low;
   mesh_ = PolySmurf::fromMesh(surface_.mesh, "stream surface of '" + field_->name() + "'", po);
   // Validation may drop degenerate triangles but never reorders vertices: (s, t) stay valid.
   if (mesh_->mesh().positions.size() != surface_.s.size()) {
@@ -373,6 +375,7 @@ const PolySmurf& StreamSmurf::shell() const {
     }
     PolyOptions po;
     po.orientOutward = false;
+    po.bvhQuality = BvhQuality::Low;  // only refined queries use the shell
     shell_ = PolySmurf::fromMesh(std::move(s), "shell of the stream surface of '" + field_->name() + "'", po);
     // Validation may drop faces (one squashed flat by the offsets) but keeps their order: walk
     // both lists together to tie each shell face to its mesh face.

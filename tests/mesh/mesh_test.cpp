@@ -278,10 +278,11 @@ Vec3 gaussian3(std::normal_distribution<double>& N, std::mt19937& rng) {
 // The mesh in one of the two traversal modes (PolyOptions::robust), and the mode's name for
 // SCOPED_TRACE.
 std::shared_ptr<PolySmurf> meshInMode(const TriangleMesh& m, const std::string& name, bool robust,
-                                      bool orientOutward = true) {
+                                      bool orientOutward = true, BvhQuality quality = BvhQuality::Medium) {
   PolyOptions po;
   po.robust = robust;
   po.orientOutward = orientOutward;
+  po.bvhQuality = quality;
   return PolySmurf::fromMesh(m, name, po);
 }
 const char* traversalName(bool robust) { return robust ? "robust traversal" : "Embree's default traversal"; }
@@ -309,13 +310,15 @@ std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
   return unique;
 }
 
-// Both traversal modes (PolyOptions::robust): on a closed mesh the consistency checks find
-// what either mode's single-precision traversal loses, so neither may miss a crossing.
+// Both traversal modes (PolyOptions::robust), and the robust one on Embree's fast-built BVH
+// (BvhQuality::Low): on a closed mesh the consistency checks find what the single-precision
+// traversal loses, so none may miss a crossing.
 TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
   const TriangleMesh m = icosphere(3);
-  for (bool robust : {true, false}) {
-    SCOPED_TRACE(traversalName(robust));
-    auto s = meshInMode(m, "icosphere", robust);
+  for (const auto& [robust, quality] : {std::pair{true, BvhQuality::Medium}, std::pair{false, BvhQuality::Medium},
+                                        std::pair{true, BvhQuality::Low}}) {
+    SCOPED_TRACE(std::string(traversalName(robust)) + (quality == BvhQuality::Low ? ", BvhQuality::Low" : ""));
+    auto s = meshInMode(m, "icosphere", robust, true, quality);
     std::mt19937 rng(1);
     std::normal_distribution<double> N;
     std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1), F(0, m.triangles.size() - 1);
@@ -356,8 +359,8 @@ TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
         }
       }
     }
-    std::printf("%s, 1e4 rays: %ld missed, %ld missed at a vertex, %ld extra, %ld off, %ld touching\n",
-                robust ? "robust" : "default", missed, missedAtVertex, extra, off, touching);
+    std::printf("%s%s, 1e4 rays: %ld missed, %ld missed at a vertex, %ld extra, %ld off, %ld touching\n",
+                robust ? "robust" : "default", quality == BvhQuality::Low ? " (low-quality BVH)" : "", missed, missedAtVertex, extra, off, touching);
     EXPECT_EQ(missed, 0);  // rays through edges and anywhere else: nothing missed
     EXPECT_EQ(missedAtVertex, 0);  // see RaysExactlyThroughVerticesLoseNoCrossing
     EXPECT_EQ(extra, 0);

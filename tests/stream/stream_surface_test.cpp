@@ -298,6 +298,11 @@ TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
   EXPECT_LT(worstNormal, 1e-6);  // v x dx/ds with dx/ds by central differences
   EXPECT_LT(worstParam, 1e-8);
   EXPECT_GT(worstCoarse, 10 * worstRefined);  // the refinement does something
+  // Refined queries spend their time in the flow, not in Embree: their mesh is built fast
+  // (docs/benchmarks.md, "What StreamSmurf::create costs"); the mesh's own hits keep the
+  // standard BVH.
+  EXPECT_EQ(refined->mesh().options().bvhQuality, BvhQuality::Low);
+  EXPECT_EQ(coarse->mesh().options().bvhQuality, BvhQuality::Medium);
   EXPECT_LT(worstCoarse, 0.01);
   // Curvature from the mesh estimator: the helicoid is minimal (k1 = -k2).
   const auto q = refined->firstHit(Ray{helicoid(0.5, 3.0) + 0.1 * helicoidNormal(0.5, 3.0), -helicoidNormal(0.5, 3.0), 0.0, 0.2});

@@ -21,6 +21,15 @@ namespace detail {
 struct CandidateFaces;  // one ray's candidate faces (src/mesh/embree_scene.h)
 }
 
+/// How Embree builds a mesh's bounding volume hierarchy (its RTCBuildQuality). Medium is
+/// Embree's standard SAH builder; Low its Morton-code builder, several times faster to build
+/// for rays that cost somewhat more (docs/benchmarks.md, "Mesh ray casting": build time and
+/// rays/s of each on the same meshes): the choice where a mesh is made often and queried
+/// little, or where each query costs far more than its traversal (StreamSmurf's refined hits
+/// build theirs with it). Embree's High (spatial splits) is not offered: it may report a face
+/// more than once to the filter through which PolySmurf collects a ray's candidate faces.
+enum class BvhQuality { Low, Medium };
+
 struct PolyOptions {
   NormalWeighting weighting = NormalWeighting::Angle;
   /// Report only hits on faces whose front (counter-clockwise side) faces the ray.
@@ -41,6 +50,8 @@ struct PolyOptions {
   /// tests/mesh/mesh_test.cpp, PolySmurf.HitListsAgainstBruteForce*). Every hit that is
   /// reported is re-evaluated in double precision either way.
   bool robust = true;
+  /// The BVH's build quality (see BvhQuality).
+  BvhQuality bvhQuality = BvhQuality::Medium;
 };
 
 /// A triangle mesh. Inside is the side its face winding makes inside: faces are counter-
