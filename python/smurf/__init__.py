@@ -162,7 +162,7 @@ def _reduce(self):
     # Made from arrays: the arrays the object holds now (the caller's may have changed since,
     # and keeping them for a pickle that may never come would double the memory).
     if name == "PolySmurf":
-        args, kwargs = (_np.array(self.vertices), self.faces), {"name": self.name, "robust": self.robust}
+        args, kwargs = (_np.array(self.vertices), self.faces), {"name": self.name, "robust": self.robust, "bvh": self.bvh}
     elif name == "Volume":
         args = (_np.array(self.samples),)
         kwargs = {"spacing": self.spacing, "origin": self.origin, "direction": self.direction, "name": self.name}

@@ -33,6 +33,15 @@ const Grid& gridOf(const ScalVolData& v) {
   return s->grid();
 }
 
+// PolySmurf's options from the Python keywords (bvh: "low" or "medium").
+PolyOptions polyOptions(bool robust, const std::string& bvh) {
+  PolyOptions po;
+  po.robust = robust;
+  if (bvh == "low") po.bvhQuality = BvhQuality::Low;
+  else if (bvh != "medium") throw py::value_error("bvh: '" + bvh + "' is not low or medium");
+  return po;
+}
+
 void bindSmurf(py::module_& m) {
   SmurfClass(m, "Smurf", py::dynamic_attr(), R"doc(
 A surface: every hit of a ray (sorted), the normal and the principal curvatures there.
@@ -77,12 +86,14 @@ void bindMesh(py::module_& m) {
 A triangle mesh (Embree ray casting, hits refined in double precision, Phong normals,
 per-vertex curvature interpolated on the faces).
 
-PolySmurf(vertices, faces, name="mesh", robust=True): vertices (V, 3) float64, faces (F, 3)
+PolySmurf(vertices, faces, name="mesh", robust=True, bvh="medium"): vertices (V, 3) float64, faces (F, 3)
 integer indices into them. Both are copied (the mesh keeps its own arrays, and Embree its own
 single-precision copy of the vertices). Meshes are checked as files are: a bad index or a
 non-finite coordinate is a smurf.InvalidArgument. robust=False runs Embree's faster default
-traversal, which can lose crossings at edges and vertices of an open mesh (PolyOptions::robust).)doc")
-      .def(py::init([](py::handle vertices, py::handle faces, const std::string& name, bool robust) {
+traversal, which can lose crossings at edges and vertices of an open mesh (PolyOptions::robust).
+bvh="low" builds Embree's BVH with its Morton builder: faster to build, somewhat slower rays
+(PolyOptions::bvhQuality; "medium", the default, is its SAH builder).)doc")
+      .def(py::init([](py::handle vertices, py::handle faces, const std::string& name, bool robust, const std::string& bvh) {
              const std::vector<Vec3> v = rows3(vertices, "vertices");
              py::array fa = py::array::ensure(faces);
              if (!fa || (fa.dtype().kind() != 'i' && fa.dtype().kind() != 'u')) {
@@ -104,19 +115,19 @@ traversal, which can lose crossings at edges and vertices of an open mesh (PolyO
                  mesh.triangles[i][a] = std::uint32_t(k);
                }
              }
-             PolyOptions po;
-             po.robust = robust;
-             return PolySmurf::fromMesh(std::move(mesh), name, po);
+             return PolySmurf::fromMesh(std::move(mesh), name, polyOptions(robust, bvh));
            }),
-           py::arg("vertices"), py::arg("faces"), py::arg("name") = "mesh", py::kw_only(), py::arg("robust") = true)
-      .def_static("load", [](const std::filesystem::path& path, bool robust) {
-                    PolyOptions po;
-                    po.robust = robust;
-                    return PolySmurf::load(path, po);
-                  }, py::arg("path"), py::kw_only(), py::arg("robust") = true,
-                  "Reads a mesh file: PLY (ASCII and binary), OFF, OBJ, STL, VTP; robust as for the constructor.")
+           py::arg("vertices"), py::arg("faces"), py::arg("name") = "mesh", py::kw_only(), py::arg("robust") = true,
+           py::arg("bvh") = "medium")
+      .def_static("load", [](const std::filesystem::path& path, bool robust, const std::string& bvh) {
+                    return PolySmurf::load(path, polyOptions(robust, bvh));
+                  }, py::arg("path"), py::kw_only(), py::arg("robust") = true, py::arg("bvh") = "medium",
+                  "Reads a mesh file: PLY (ASCII and binary), OFF, OBJ, STL, VTP; robust and bvh as for the constructor.")
       .def_property_readonly("robust", [](const PolySmurf& s) { return s.options().robust; },
                              "Whether Embree's robust traversal runs (see the constructor).")
+      .def_property_readonly("bvh", [](const PolySmurf& s) {
+        return std::string(s.options().bvhQuality == BvhQuality::Low ? "low" : "medium");
+      }, "Embree's BVH builder, \"low\" or \"medium\" (see the constructor).")
       .def_property_readonly("name", &PolySmurf::name, "The mesh's name (its file name when loaded).")
       .def_property_readonly("vertices", [](py::object self) {
         const auto& m = self.cast<const PolySmurf&>().mesh();

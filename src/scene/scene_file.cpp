@@ -235,7 +235,7 @@ Scene loadScene(const fs::path& file) {
       members.push_back({analytic(r, s, path), id});
       scene.options.materials.push_back(m);
     } else if (type == "mesh") {
-      r.onlyKeys(s, path, {"id", "type", "file", "material", "weighting", "robust", "scale", "translate"});
+      r.onlyKeys(s, path, {"id", "type", "file", "material", "weighting", "robust", "bvh", "scale", "translate"});
       const fs::path f = r.file(r.need(s, path, "file"), path + ".file");
       PolyOptions po;
       if (s.contains("weighting")) {
@@ -245,6 +245,12 @@ Scene loadScene(const fs::path& file) {
         else r.fail(path + ".weighting", "'" + w + "' is not angle or area");
       }
       po.robust = r.flag(s, path, "robust", po.robust);
+      if (s.contains("bvh")) {
+        const std::string q = r.text(s["bvh"], path + ".bvh");
+        if (q == "low") po.bvhQuality = BvhQuality::Low;
+        else if (q == "medium") po.bvhQuality = BvhQuality::Medium;
+        else r.fail(path + ".bvh", "'" + q + "' is not low or medium");
+      }
       // Placed in the scene by x -> scale * x + translate.
       const double scale = r.number(s, path, "scale", 1.0);
       if (!(scale > 0.0)) r.fail(path + ".scale", "must be positive");

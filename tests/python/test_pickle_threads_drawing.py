@@ -62,6 +62,13 @@ def test_every_family_pickles_as_its_recipe(tmp_path, monkeypatch):
                    + "".join("3 %d %d %d\n" % tuple(t) for t in f))
     loaded = smurf.PolySmurf.load(off, robust=False)
     assert loaded.robust is False and pickle.loads(pickle.dumps(loaded)).robust is False
+    # So does the BVH builder; the hits are the same, and a builder not offered is refused.
+    quick = smurf.PolySmurf(v, f, name="uv", bvh="low")
+    assert quick.bvh == "low" and mesh.bvh == "medium" and pickle.loads(pickle.dumps(quick)).bvh == "low"
+    same_hits(mesh, quick)
+    assert smurf.PolySmurf.load(off, bvh="low").bvh == "low"
+    with pytest.raises(ValueError, match="bvh: 'high' is not low or medium"):
+        smurf.PolySmurf(v, f, bvh="high")
     with pytest.raises(TypeError, match="cannot pickle"):
         pickle.dumps(_unrecorded())
 

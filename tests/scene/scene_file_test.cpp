@@ -127,6 +127,21 @@ TEST_F(SceneFile, MeshTraversalMode) {
   EXPECT_NE(error(R"({"surfaces": [{"type": "mesh", "file": "cube.off", "robust": "yes"}], )" + kCamera + "}")
                 .find("surfaces[0].robust: expected true or false"),
             std::string::npos);
+  // "bvh" picks Embree's builder (PolyOptions::bvhQuality); the hits are the same.
+  for (const char* bvh : {"low", "medium"}) {
+    const std::string text =
+        std::string(R"({"surfaces": [{"type": "mesh", "file": "cube.off", "bvh": ")") + bvh + "\"}], " + kCamera + "}";
+    const Scene scene = loadScene(write("b.json", text));
+    const PolySmurf* mesh = scene.surfaces->member(0).asMesh();
+    ASSERT_NE(mesh, nullptr);
+    EXPECT_EQ(mesh->options().bvhQuality, std::string(bvh) == "low" ? BvhQuality::Low : BvhQuality::Medium) << text;
+    const HitList hits = scene.surfaces->hitList(Ray{Vec3(0.3, 0.4, 5), Vec3(0, 0, -1)});
+    ASSERT_EQ(hits.size(), 2u) << text;
+    EXPECT_DOUBLE_EQ(hits[1].t, 5.0);
+  }
+  EXPECT_NE(error(R"({"surfaces": [{"type": "mesh", "file": "cube.off", "bvh": "high"}], )" + kCamera + "}")
+                .find("surfaces[0].bvh: 'high' is not low or medium"),
+            std::string::npos);
 }
 
 TEST_F(SceneFile, StreamSurfaces) {

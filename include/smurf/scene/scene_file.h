@@ -28,7 +28,8 @@
 /// ellipsoid axes, torus R/r, cylinder radius/halfLength, plane and saddle halfSize,
 /// tanglecube, parametric-sphere center/radius, parametric-torus R/r, enneper extent), "mesh"
 /// (file .ply/.obj/.off/.stl, "weighting" angle or area for the vertex normals, "robust"
-/// false for Embree's faster default traversal (PolyOptions::robust), placed by "scale" and
+/// false for Embree's faster default traversal (PolyOptions::robust), "bvh" low or medium for
+/// Embree's BVH builder (PolyOptions::bvhQuality, default medium), placed by "scale" and
 /// "translate"), "stream" (a built-in "flow" or a VTK vectors "field" file
 /// .vtk/.vti/.vts, a "seed" polyline, the integration "time", optional "seeds", "timeStep" and
 /// "refine"; docs/scenes.md). The camera either gives "eye" and "target" or a "view" direction
