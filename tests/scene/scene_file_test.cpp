@@ -109,36 +109,29 @@ TEST_F(SceneFile, ErrorsNameTheJsonPath) {
   }
 }
 
-// "robust" picks the mesh's traversal mode (PolyOptions::robust, default true); both modes
-// find the same crossing, and anything but a boolean is refused.
+// "robust" picks the mesh's traversal mode (PolyOptions::robust, default true) and "bvh"
+// Embree's builder (PolyOptions::bvhQuality, default medium); every choice finds the same
+// crossings, and a value that is none of them is refused by name.
 TEST_F(SceneFile, MeshTraversalMode) {
   write("cube.off", "OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
                     "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n");
-  for (const char* robust : {"", R"(, "robust": true)", R"(, "robust": false)"}) {
-    const std::string text = std::string(R"({"surfaces": [{"type": "mesh", "file": "cube.off")") + robust + "}], " + kCamera + "}";
+  for (const char* keys : {"", R"(, "robust": true)", R"(, "robust": false)", R"(, "bvh": "low")", R"(, "bvh": "medium")",
+                           R"(, "robust": false, "bvh": "low")"}) {
+    const std::string k = keys;
+    const std::string text = std::string(R"({"surfaces": [{"type": "mesh", "file": "cube.off")") + k + "}], " + kCamera + "}";
     const Scene scene = loadScene(write("m.json", text));
     const PolySmurf* mesh = scene.surfaces->member(0).asMesh();
     ASSERT_NE(mesh, nullptr);
-    EXPECT_EQ(mesh->options().robust, std::string(robust).find("false") == std::string::npos) << text;
+    EXPECT_EQ(mesh->options().robust, k.find("false") == std::string::npos) << text;
+    EXPECT_EQ(mesh->options().bvhQuality, k.find("low") == std::string::npos ? BvhQuality::Medium : BvhQuality::Low) << text;
     const HitList hits = scene.surfaces->hitList(Ray{Vec3(0.3, 0.4, 5), Vec3(0, 0, -1)});
     ASSERT_EQ(hits.size(), 2u) << text;
     EXPECT_DOUBLE_EQ(hits[0].t, 4.0);
+    EXPECT_DOUBLE_EQ(hits[1].t, 5.0);
   }
   EXPECT_NE(error(R"({"surfaces": [{"type": "mesh", "file": "cube.off", "robust": "yes"}], )" + kCamera + "}")
                 .find("surfaces[0].robust: expected true or false"),
             std::string::npos);
-  // "bvh" picks Embree's builder (PolyOptions::bvhQuality); the hits are the same.
-  for (const char* bvh : {"low", "medium"}) {
-    const std::string text =
-        std::string(R"({"surfaces": [{"type": "mesh", "file": "cube.off", "bvh": ")") + bvh + "\"}], " + kCamera + "}";
-    const Scene scene = loadScene(write("b.json", text));
-    const PolySmurf* mesh = scene.surfaces->member(0).asMesh();
-    ASSERT_NE(mesh, nullptr);
-    EXPECT_EQ(mesh->options().bvhQuality, std::string(bvh) == "low" ? BvhQuality::Low : BvhQuality::Medium) << text;
-    const HitList hits = scene.surfaces->hitList(Ray{Vec3(0.3, 0.4, 5), Vec3(0, 0, -1)});
-    ASSERT_EQ(hits.size(), 2u) << text;
-    EXPECT_DOUBLE_EQ(hits[1].t, 5.0);
-  }
   EXPECT_NE(error(R"({"surfaces": [{"type": "mesh", "file": "cube.off", "bvh": "high"}], )" + kCamera + "}")
                 .find("surfaces[0].bvh: 'high' is not low or medium"),
             std::string::npos);
