@@ -50,15 +50,29 @@ else()
 endif()
 # OpenVDB grids (Debian libopenvdb-dev, which ships no CMake config; its headers need boost's
 # and it links Imath), when installed: optional at build time (readVdb says how to get it
-# otherwise); the setup script installs it. Only volume/vdb.cpp includes its headers.
+# otherwise); the setup script installs it. Only volume/vdb_openvdb.cpp includes its headers.
+# Loading OpenVDB (68,866 symbol relocations) took half of the smurf tool's 0.09 s start: the
+# shared build keeps that file in a module next to libsmurf_volume, loaded on the first .vdb
+# file read or written; a static build links it in.
 find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
 find_path(BOOST_CONVERSION_DIR boost/numeric/conversion/conversion_traits.hpp)
 find_library(OPENVDB_LIBRARY openvdb)
 find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath)
 if(OPENVDB_INCLUDE_DIR AND BOOST_CONVERSION_DIR AND OPENVDB_LIBRARY AND IMATH_LIBRARY)
-  set_source_files_properties(volume/vdb.cpp PROPERTIES COMPILE_DEFINITIONS SMURF_HAVE_OPENVDB)
-  target_include_directories(smurf_volume SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
-  target_link_libraries(smurf_volume PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY})
+  target_compile_definitions(smurf_volume PRIVATE SMURF_HAVE_OPENVDB)
+  if(BUILD_SHARED_LIBS)
+    add_library(smurf_vdb MODULE volume/vdb_openvdb.cpp)
+    target_include_directories(smurf_vdb SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+    target_link_libraries(smurf_vdb PRIVATE smurf_volume smurf_core ${OPENVDB_LIBRARY} ${IMATH_LIBRARY})
+    target_compile_options(smurf_vdb PRIVATE ${SMURF_WARNINGS})
+    target_compile_definitions(smurf_volume PRIVATE SMURF_VDB_MODULE="$<TARGET_FILE_NAME:smurf_vdb>")
+    target_link_libraries(smurf_volume PRIVATE ${CMAKE_DL_LIBS})
+    install(TARGETS smurf_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  else()
+    target_sources(smurf_volume PRIVATE volume/vdb_openvdb.cpp)
+    target_include_directories(smurf_volume SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+    target_link_libraries(smurf_volume PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY})
+  endif()
   set(SMURF_HAVE_OPENVDB ON PARENT_SCOPE)
   message(STATUS "smurf: OpenVDB grids through ${OPENVDB_LIBRARY}")
 else()

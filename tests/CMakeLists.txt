@@ -161,6 +161,12 @@ add_test(NAME tool_grid_of_a_nifti
          COMMAND smurf_tool render --volume ${PROJECT_SOURCE_DIR}/data/formats/nifti1_int16_sform.nii.gz --iso 0 --grid d -o x.png)
 set_tests_properties(tool_grid_of_a_nifti PROPERTIES PASS_REGULAR_EXPRESSION "grid: names a grid of an OpenVDB \\(.vdb\\) file")
 # OpenVDB grids: the test writes its files with OpenVDB itself, when smurf was built with it.
+if(SMURF_HAVE_OPENVDB AND BUILD_SHARED_LIBS)
+  add_test(NAME tool_vdb_module_missing
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DLIB=$<TARGET_SONAME_FILE:smurf_volume>
+                   -DDATA=${PROJECT_SOURCE_DIR}/data -DOUT=${CMAKE_CURRENT_BINARY_DIR}/vdb_module_missing
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/vdb_module_missing_test.cmake)
+endif()
 if(SMURF_HAVE_OPENVDB)
   add_test(NAME tool_render_vdb_level_set
            COMMAND smurf_tool render --volume ${PROJECT_SOURCE_DIR}/data/formats/vdb_sphere_levelset.vdb --iso 0

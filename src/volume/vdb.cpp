@@ -1,33 +1,26 @@
-// OpenVDB grids: SparseScalVolData (scal_vol_data.h), readVdb and writeVdb (readers.h). Built
-// with OpenVDB when it is found (SMURF_HAVE_OPENVDB); otherwise readVdb says how to get it.
-// This is the one file that sees OpenVDB's headers.
+// SparseScalVolData (scal_vol_data.h) over its grid's Impl (vdb_tree.h), and readVdb and
+// writeVdb (readers.h), which hand the file to the OpenVDB side: in the shared build the module
+// libsmurf_vdb.so next to this library, loaded on the first .vdb file read or written; in a
+// static build linked in. Without OpenVDB at build time, readVdb says how to get it.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <limits>
 #include <mutex>
-#include <optional>
 #include <string>
-#include <unordered_map>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
 #include <glm/matrix.hpp>
 
-#include "../core/atomic_write.h"
 #include "../core/reader_util.h"
 #include "kernel_sums.h"
 #include "smurf/core/error.h"
 #include "smurf/volume/readers.h"
+#include "vdb_tree.h"
 
-#ifdef SMURF_HAVE_OPENVDB
-#include <openvdb/io/File.h>
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/Prune.h>
-#include <openvdb/tree/ValueAccessor.h>
+#ifdef SMURF_VDB_MODULE
+#include <dlfcn.h>
 #endif
 
 namespace smurf {
@@ -41,96 +34,59 @@ bool vdbSupported() {
 #endif
 }
 
-#ifndef SMURF_HAVE_OPENVDB
-
 namespace {
+
+#ifdef SMURF_HAVE_OPENVDB
+// The OpenVDB side's entry points, loaded once: from the module next to this library in the
+// shared build (a FileError naming the module and `path` when it cannot be loaded), linked in
+// otherwise.
+struct VdbSide {
+  decltype(&smurf_vdb_read) read = nullptr;
+  decltype(&smurf_vdb_write) write = nullptr;
+};
+
+const VdbSide& vdbSide(const fs::path& path) {
+#ifdef SMURF_VDB_MODULE
+  static std::string loadError;
+  static const VdbSide loaded = [] {
+    VdbSide side;
+    Dl_info self{};
+    if (!dladdr(reinterpret_cast<const void*>(&vdbSupported), &self) || !self.dli_fname) {
+      loadError = "cannot find where libsmurf_volume was loaded from";
+      return side;
+    }
+    const fs::path module = fs::path(self.dli_fname).parent_path() / SMURF_VDB_MODULE;
+    void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* e = dlerror();
+      loadError = "the OpenVDB module could not be loaded (" + std::string(e ? e : module.string()) + ")";
+      return side;
+    }
+    side.read = reinterpret_cast<decltype(&smurf_vdb_read)>(dlsym(handle, "smurf_vdb_read"));
+    side.write = reinterpret_cast<decltype(&smurf_vdb_write)>(dlsym(handle, "smurf_vdb_write"));
+    if (!side.read || !side.write) loadError = "the OpenVDB module " + module.string() + " lacks its entry points";
+    return side;
+  }();
+  if (!loaded.read || !loaded.write) detail::fail(path, "", loadError);
+  return loaded;
+#else
+  (void)path;
+  static const VdbSide linked{&smurf_vdb_read, &smurf_vdb_write};
+  return linked;
+#endif
+}
+#else
 [[noreturn]] void noOpenVdb(const fs::path& path) {
   detail::fail(path, "", "smurf was built without OpenVDB, so it cannot read or write .vdb grids (Debian: apt-get "
                          "install libopenvdb-dev, then configure and build smurf again)");
 }
-}  // namespace
-
-struct SparseScalVolData::Impl {};
-SparseScalVolData::SparseScalVolData(std::unique_ptr<Impl> impl, std::string name)
-    : ScalVolData(std::move(name)), impl_(std::move(impl)), id_(0) {
-  throw InvalidArgument("SparseScalVolData: smurf was built without OpenVDB");
-}
-SparseScalVolData::~SparseScalVolData() = default;
-Bounds SparseScalVolData::bounds() const { return bounds_; }
-double SparseScalVolData::value(const Vec3&, Kernel, VoxelCache&) const { return 0.0; }
-FieldSample SparseScalVolData::evaluate(const Vec3&, Kernel, VoxelCache&) const { return {}; }
-FieldSample SparseScalVolData::evaluateGradient(const Vec3&, Kernel, VoxelCache&) const { return {}; }
-FieldSample SparseScalVolData::sample(const Vec3&, Kernel, VoxelCache&, bool) const { return {}; }
-const std::string& SparseScalVolData::gridName() const { return name_; }
-bool SparseScalVolData::levelSet() const { return false; }
-float SparseScalVolData::background() const { return 0.0f; }
-std::size_t SparseScalVolData::leafCount() const { return 0; }
-std::size_t SparseScalVolData::activeVoxelCount() const { return 0; }
-std::size_t SparseScalVolData::memoryBytes() const { return 0; }
-float SparseScalVolData::voxel(int, int, int) const { return 0.0f; }
-void SparseScalVolData::cellCorners(const int (&)[3], float (&corners)[8]) const { std::fill(corners, corners + 8, 0.0f); }
-std::pair<double, double> SparseScalVolData::cellRange(const int (&)[3], Kernel, VoxelCache&) const { return {0.0, 0.0}; }
-const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges(Kernel) const {
-  static const std::vector<BlockRange> none;
-  return none;
-}
-
-std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::string&) { noOpenVdb(path); }
-void writeVdb(const SampledScalVolData&, const fs::path& path, const VdbWriteOptions&) { noOpenVdb(path); }
-
-#else
-
-using FloatTree = openvdb::FloatTree;
-using Accessor = openvdb::tree::ValueAccessor<const FloatTree, false>;  // not registered: the tree never changes
-using LeafNode = FloatTree::LeafNodeType;
-constexpr int kB = SparseScalVolData::kBlock;
-static_assert(LeafNode::DIM == kB, "a block is a leaf node");
-
-struct SparseScalVolData::Impl {
-  openvdb::FloatGrid::ConstPtr grid;
-  std::string gridName;
-  bool levelSet = false;
-  float background = 0.0f;
-  // The smallest and largest of each leaf node's values, by block key.
-  std::unordered_map<std::uint64_t, std::pair<float, float>> leafRanges;
-  openvdb::CoordBBox nodes;  // the voxels of the leaves and of the tiles not at the background value
-};
-
-namespace {
-
-// Block coordinates packed into a key: 21 bits per axis about an offset, so blocks within
-// +-2^20 (voxels within +-2^23, which readVdb checks with a margin).
-constexpr int kKeyOffset = 1 << 20;
-constexpr int kMaxVoxel = (1 << 23) - 64;
-std::uint64_t blockKey(int x, int y, int z) {
-  return std::uint64_t(x + kKeyOffset) << 42 | std::uint64_t(y + kKeyOffset) << 21 | std::uint64_t(z + kKeyOffset);
-}
-
-bool beyond(const openvdb::CoordBBox& box) {
-  const openvdb::Coord &lo = box.min(), &hi = box.max();
-  return std::min({lo.x(), lo.y(), lo.z()}) < -kMaxVoxel || std::max({hi.x(), hi.y(), hi.z()}) > kMaxVoxel;
-}
-
-// This thread's accessor of the volume with identity `id` (made anew when the thread turns to
-// another volume; identities are never reused, so a stale one is never used).
-Accessor& accessorOf(const SparseScalVolData::Impl& impl, std::uint64_t id) {
-  struct Slot {
-    std::uint64_t id = 0;
-    std::optional<Accessor> accessor;
-  };
-  thread_local Slot slot;
-  if (slot.id != id) {
-    slot.accessor.emplace(impl.grid->tree());
-    slot.id = id;
-  }
-  return *slot.accessor;
-}
+#endif
 
 // The cell holding continuous index `idx` and the position inside it; false when the index
 // lies beyond any voxel the tree can hold (the field is the background there) or is NaN.
 bool locate(const Vec3& idx, int (&base)[3], double (&frac)[3]) {
   for (int a = 0; a < 3; ++a) {
-    if (!(std::fabs(idx[a]) < double(kMaxVoxel))) return false;
+    if (!(std::fabs(idx[a]) < double(detail::kMaxVoxel))) return false;
     base[a] = int(std::floor(idx[a]));
     frac[a] = idx[a] - base[a];
   }
@@ -139,20 +95,36 @@ bool locate(const Vec3& idx, int (&base)[3], double (&frac)[3]) {
 
 }  // namespace
 
+std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::string& grid) {
+#ifdef SMURF_HAVE_OPENVDB
+  std::unique_ptr<SparseScalVolData::Impl> impl(vdbSide(path).read(path, grid));
+  return std::make_shared<SparseScalVolData>(std::move(impl), path.string());
+#else
+  (void)grid;
+  noOpenVdb(path);
+#endif
+}
+
+void writeVdb(const SampledScalVolData& volume, const fs::path& path, const VdbWriteOptions& options) {
+#ifdef SMURF_HAVE_OPENVDB
+  vdbSide(path).write(volume, path, options);
+#else
+  (void)volume, (void)options;
+  noOpenVdb(path);
+#endif
+}
+
 SparseScalVolData::SparseScalVolData(std::unique_ptr<Impl> impl, std::string name)
     : ScalVolData(std::move(name)), impl_(std::move(impl)), id_(detail::nextVolumeId()) {
-  if (!impl_ || !impl_->grid) throw InvalidArgument("SparseScalVolData: no grid");
-  const openvdb::math::Mat4d m = impl_->grid->transform().baseMap()->getAffineMap()->getMat4();
-  // OpenVDB maps row vectors: world = (i, j, k, 1) * m, so row a is the world step of index axis a.
-  for (int a = 0; a < 3; ++a) axes_[a] = Vec3(m(a, 0), m(a, 1), m(a, 2));
-  origin_ = Vec3(m(3, 0), m(3, 1), m(3, 2));
+  if (!impl_) throw InvalidArgument("SparseScalVolData: no grid");
+  axes_ = impl_->axes;
+  origin_ = impl_->origin;
   toIndex_ = glm::inverse(axes_);
-  const openvdb::CoordBBox& n = impl_->nodes;
-  if (n.empty()) return;  // the background everywhere: an empty box
+  if (impl_->empty) return;  // the background everywhere: an empty box
   // Cells up to kernelRadius (2) voxels beyond the nodes read them.
+  const auto &lo = impl_->nodesLo, &hi = impl_->nodesHi;
   for (int corner = 0; corner < 8; ++corner) {
-    const Vec3 index((corner & 1 ? n.max().x() + 2 : n.min().x() - 2), (corner & 2 ? n.max().y() + 2 : n.min().y() - 2),
-                     (corner & 4 ? n.max().z() + 2 : n.min().z() - 2));
+    const Vec3 index((corner & 1 ? hi[0] + 2 : lo[0] - 2), (corner & 2 ? hi[1] + 2 : lo[1] - 2), (corner & 4 ? hi[2] + 2 : lo[2] - 2));
     const Vec3 p = origin_ + axes_ * index;
     bounds_.lo = glm::min(bounds_.lo, p);
     bounds_.hi = glm::max(bounds_.hi, p);
@@ -165,29 +137,11 @@ Bounds SparseScalVolData::bounds() const { return bounds_; }
 const std::string& SparseScalVolData::gridName() const { return impl_->gridName; }
 bool SparseScalVolData::levelSet() const { return impl_->levelSet; }
 float SparseScalVolData::background() const { return impl_->background; }
-std::size_t SparseScalVolData::leafCount() const { return std::size_t(impl_->grid->tree().leafCount()); }
-std::size_t SparseScalVolData::activeVoxelCount() const { return std::size_t(impl_->grid->tree().activeVoxelCount()); }
-std::size_t SparseScalVolData::memoryBytes() const { return std::size_t(impl_->grid->tree().memUsage()); }
-
-float SparseScalVolData::voxel(int i, int j, int k) const {
-  return accessorOf(*impl_, id_).getValue(openvdb::Coord(i, j, k));
-}
-
-void SparseScalVolData::cellCorners(const int (&c)[3], float (&out)[8]) const {
-  Accessor& acc = accessorOf(*impl_, id_);
-  const int lx = c[0] & (kB - 1), ly = c[1] & (kB - 1), lz = c[2] & (kB - 1);
-  if (lx < kB - 1 && ly < kB - 1 && lz < kB - 1) {  // all eight in one leaf: read its buffer
-    if (const LeafNode* leaf = acc.probeConstLeaf(openvdb::Coord(c[0], c[1], c[2]))) {
-      const float* v = leaf->buffer().data();
-      const int o = lx * kB * kB + ly * kB + lz;  // OpenVDB's leaf order: z fastest
-      const int dx = kB * kB, dy = kB;
-      out[0] = v[o], out[1] = v[o + dx], out[2] = v[o + dy], out[3] = v[o + dx + dy];
-      out[4] = v[o + 1], out[5] = v[o + dx + 1], out[6] = v[o + dy + 1], out[7] = v[o + dx + dy + 1];
-      return;
-    }
-  }
-  for (int q = 0; q < 8; ++q) out[q] = acc.getValue(openvdb::Coord(c[0] + (q & 1), c[1] + (q >> 1 & 1), c[2] + (q >> 2)));
-}
+std::size_t SparseScalVolData::leafCount() const { return impl_->leafCount(); }
+std::size_t SparseScalVolData::activeVoxelCount() const { return impl_->activeVoxelCount(); }
+std::size_t SparseScalVolData::memoryBytes() const { return impl_->memoryBytes(); }
+float SparseScalVolData::voxel(int i, int j, int k) const { return impl_->voxel(i, j, k, id_); }
+void SparseScalVolData::cellCorners(const int (&c)[3], float (&out)[8]) const { impl_->cellCorners(c, out, id_); }
 
 const double* SparseScalVolData::neighbourhood(const int (&base)[3], Kernel kernel, VoxelCache& cache) const {
   if (kernel == Kernel::BSplineInterpolating) {
@@ -202,15 +156,7 @@ const double* SparseScalVolData::neighbourhood(const int (&base)[3], Kernel kern
     return cache.c_;
   }
   ++cache.misses_;
-  Accessor& acc = accessorOf(*impl_, id_);
-  const int lo = 2 - r, hi = 2 + r;
-  for (int kk = lo; kk < hi; ++kk) {
-    for (int jj = lo; jj < hi; ++jj) {
-      for (int ii = lo; ii < hi; ++ii) {
-        cache.c_[16 * kk + 4 * jj + ii] = acc.getValue(openvdb::Coord(base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1));
-      }
-    }
-  }
+  impl_->gather(base, r, cache.c_, id_);
   cache.volume_ = id_;
   cache.array_ = array;
   cache.haveRange_ = false;
@@ -263,309 +209,8 @@ const std::vector<SparseScalVolData::BlockRange>& SparseScalVolData::blockRanges
   const int below = kernelRadius(kernel) - 1;
   std::lock_guard<std::mutex> lock(rangesMutex_);
   auto& slot = ranges_[below];
-  if (slot) return *slot;
-  const Impl& impl = *impl_;
-  Accessor acc(impl.grid->tree());
-  // A block's own values: a leaf's range, else the one value of the tile or background there.
-  auto own = [&](int x, int y, int z) -> std::pair<float, float> {
-    const auto leaf = impl.leafRanges.find(blockKey(x, y, z));
-    if (leaf != impl.leafRanges.end()) return leaf->second;
-    const float v = acc.getValue(openvdb::Coord(x * kB, y * kB, z * kB));
-    return {v, v};
-  };
-  std::unordered_set<std::uint64_t> seen;
-  auto table = std::make_unique<std::vector<BlockRange>>();
-  auto consider = [&](int x, int y, int z) {
-    if (!seen.insert(blockKey(x, y, z)).second) return;
-    float mn = std::numeric_limits<float>::infinity(), mx = -mn;
-    for (int k = z - below; k <= z + 1; ++k) {
-      for (int j = y - below; j <= y + 1; ++j) {
-        for (int i = x - below; i <= x + 1; ++i) {
-          const auto [lo, hi] = own(i, j, k);
-          mn = std::min(mn, lo);
-          mx = std::max(mx, hi);
-        }
-      }
-    }
-    table->push_back({{x, y, z}, mn, mx});
-  };
-  // Blocks whose cells read a leaf: those from the leaf's block - 1 to + below.
-  for (const auto& [key, range] : impl.leafRanges) {
-    const int b[3] = {int(key >> 42) - kKeyOffset, int(key >> 21 & 0x1fffff) - kKeyOffset, int(key & 0x1fffff) - kKeyOffset};
-    for (int z = b[2] - 1; z <= b[2] + below; ++z) {
-      for (int y = b[1] - 1; y <= b[1] + below; ++y) {
-        for (int x = b[0] - 1; x <= b[0] + below; ++x) consider(x, y, z);
-      }
-    }
-  }
-  // Blocks whose cells read a tile and something else: the shell of blocks about each tile's
-  // boundary (a tile at the background value is the same as the background around it).
-  FloatTree::ValueAllCIter tile = impl.grid->tree().cbeginValueAll();
-  tile.setMaxDepth(FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
-  for (; tile; ++tile) {
-    if (*tile == impl.background) continue;
-    const openvdb::CoordBBox box = tile.getBoundingBox();
-    const int t0[3] = {box.min().x() >> 3, box.min().y() >> 3, box.min().z() >> 3};
-    const int t1[3] = {box.max().x() >> 3, box.max().y() >> 3, box.max().z() >> 3};
-    // Block b reads blocks [b - below, b + 1]: it is in the shell when that range meets the
-    // tile's blocks [t0, t1] without lying inside them.
-    auto interior = [&](int a, int b) { return b - below >= t0[a] && b + 1 <= t1[a]; };
-    for (int z = t0[2] - 1; z <= t1[2] + below; ++z) {
-      for (int y = t0[1] - 1; y <= t1[1] + below; ++y) {
-        const bool inner = interior(2, z) && interior(1, y);
-        for (int x = t0[0] - 1; x <= t1[0] + below; ++x) {
-          if (inner && interior(0, x)) x = t1[0] - 1;  // jump to the last interior block (the loop's ++ leaves it)
-          else consider(x, y, z);
-        }
-      }
-    }
-  }
-  slot = std::move(table);
+  if (!slot) slot = std::make_unique<std::vector<BlockRange>>(impl_->blockRanges(below));
   return *slot;
 }
-
-namespace {
-
-// The file's layout checked before OpenVDB reads it, as far as lengths and offsets go: OpenVDB
-// reads a file cut short inside a grid's uncompressed values without a word (the missing
-// values are then whatever the stream left), and allocates whatever a metadata string's length
-// says (4 GiB for a lying one: found by fuzzing). The layout (OpenVDB's io::Archive): magic,
-// format version, library version, a flag for grid offsets, the UUID as 36 characters, the
-// file's metadata (a count, then name, type name, size and value of each), the grid count, then
-// each grid's descriptor (name, type name, instance parent's name, then the positions of its
-// start, its data blocks and its end), and at its start the grid's compression flags and its
-// own metadata. Every length must fit in what holds it (the file, the grid).
-void checkLayout(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  in.seekg(0, std::ios::end);
-  const std::int64_t size = std::int64_t(in.tellg());
-  in.seekg(0);
-  std::int64_t at = 0, limit = size;
-  std::string where = "header";
-  auto fits = [&](std::int64_t n) {
-    if (n >= 0 && at + n <= limit) return;
-    detail::fail(path, where, std::to_string(n) + " bytes at byte " + std::to_string(at) + " run past the end of the " +
-                                  (limit == size ? "file (truncated, or a length that lies)" : "grid's data"));
-  };
-  auto read = [&](void* to, std::int64_t n) {
-    fits(n);
-    in.read(static_cast<char*>(to), std::streamsize(n));
-    at += n;
-  };
-  auto skip = [&](std::int64_t n) {
-    fits(n);
-    at += n;
-    in.seekg(at);
-  };
-  auto u32 = [&] {
-    std::uint32_t v = 0;
-    read(&v, 4);
-    return v;
-  };
-  auto metadata = [&] {  // a MetaMap: a count, then each entry's name, type name and value
-    const std::uint32_t entries = u32();
-    for (std::uint32_t e = 0; e < entries; ++e) {
-      for (int part = 0; part < 3; ++part) skip(u32());
-    }
-  };
-  std::int64_t magic = 0;
-  if (size < 8) return;  // OpenVDB says what it is not
-  read(&magic, 8);
-  if (magic != 0x56444220) return;  // "VDB ": OpenVDB says what it is not
-  const std::uint32_t version = u32();
-  if (version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) {
-    detail::fail(path, "header", "format version " + std::to_string(version) + "; smurf reads OpenVDB files of version " +
-                                     std::to_string(openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION) + " and later");
-  }
-  skip(8);  // library version
-  char offsets = 0;
-  read(&offsets, 1);
-  if (!offsets) detail::fail(path, "header", "written without grid offsets (to a stream); smurf reads .vdb files with them");
-  skip(36);  // the UUID
-  where = "metadata";
-  metadata();
-  where = "grid descriptors";
-  const std::uint32_t grids = u32();
-  for (std::uint32_t g = 0; g < grids; ++g) {
-    where = "grid descriptors";
-    limit = size;
-    const std::uint32_t length = u32();
-    std::string name(std::size_t(std::min<std::int64_t>(length, std::max<std::int64_t>(0, size - at))), '\0');
-    read(name.data(), length);
-    for (char& c : name) c = c == '\x1e' ? '#' : c;  // OpenVDB's suffix separator of repeated names
-    skip(u32());  // type name
-    skip(u32());  // instance parent's name
-    std::int64_t pos[3];
-    read(pos, sizeof pos);
-    where = "grid '" + name + "'";
-    if (!(pos[0] == at && pos[0] <= pos[1] && pos[1] <= pos[2])) {
-      detail::fail(path, where, "its descriptor's offsets (" + std::to_string(pos[0]) + ", " + std::to_string(pos[1]) + ", " +
-                                    std::to_string(pos[2]) + ") are not in order after it");
-    }
-    if (pos[2] > size) {
-      detail::fail(path, where, "its data ends at byte " + std::to_string(pos[2]) + ", beyond the file's " + std::to_string(size) +
-                                    " (truncated)");
-    }
-    limit = pos[2];
-    skip(4);  // compression flags
-    metadata();
-    at = pos[2];
-    in.seekg(at);
-  }
-}
-
-struct OpenVdbOnce {
-  OpenVdbOnce() { openvdb::initialize(); }
-};
-void initializeOpenVdb() { static OpenVdbOnce once; }
-
-// The grid named `wanted` (empty: the file's only scalar grid) of an open file, as a float grid.
-openvdb::FloatGrid::Ptr scalarGrid(openvdb::io::File& file, const fs::path& path, const std::string& wanted) {
-  const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();  // in OpenVDB's order: by name
-  auto scalar = [](const openvdb::GridBase& g) { return g.isType<openvdb::FloatGrid>() || g.isType<openvdb::DoubleGrid>(); };
-  std::string list;
-  int scalars = 0;
-  for (const auto& g : *grids) {
-    list += (list.empty() ? "" : ", ") + ("'" + g->getName() + "' (" + g->valueType() + ")");
-    scalars += scalar(*g);
-  }
-  if (grids->empty()) detail::fail(path, "", "the file holds no grids");
-  if (wanted.empty() && scalars > 1) {
-    detail::fail(path, "grid", "the file holds " + std::to_string(scalars) + " scalar grids among " + list + "; name the one to read");
-  }
-  for (const auto& g : *grids) {
-    if (!wanted.empty() && g->getName() != wanted) continue;
-    if (!scalar(*g)) {
-      if (wanted.empty()) continue;
-      detail::fail(path, "grid '" + wanted + "'", "holds " + g->valueType() + " values; smurf reads float and double grids");
-    }
-    const openvdb::GridBase::Ptr base = file.readGrid(g->getName());
-    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) return f;
-    const auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(base);
-    // Values to float, as every sampled volume stores them (the tree's shape kept).
-    auto f = openvdb::FloatGrid::create(float(d->background()));
-    f->setTree(std::make_shared<FloatTree>(d->tree()));
-    f->setTransform(d->transform().copy());
-    f->setName(d->getName());
-    f->setGridClass(d->getGridClass());
-    return f;
-  }
-  if (!wanted.empty()) detail::fail(path, "grid '" + wanted + "'", "not in the file, which holds " + list);
-  detail::fail(path, "", "no float or double grid among " + list);
-}
-
-}  // namespace
-
-std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::string& gridName) {
-  initializeOpenVdb();
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) detail::fail(path, "", fs::exists(path, ec) ? "not a regular file" : "cannot open for reading");
-  checkLayout(path);
-  auto impl = std::make_unique<SparseScalVolData::Impl>();
-  openvdb::FloatGrid::Ptr grid;
-  try {
-    openvdb::io::File file(path.string());
-    file.open(false);  // no delayed loading: the tree is read whole, now
-    grid = scalarGrid(file, path, gridName);
-    file.close();
-  } catch (const FileError&) {
-    throw;
-  } catch (const std::exception& e) {  // openvdb::Exception, bad_alloc, ...
-    detail::fail(path, "", std::string("OpenVDB cannot read it: ") + e.what());
-  }
-  const std::string field = "grid '" + grid->getName() + "'";
-  if (!grid->transform().isLinear()) {
-    detail::fail(path, field + " transform", "'" + grid->transform().mapType() + "' is not a linear map (a frustum?); smurf reads linear transforms");
-  }
-  const openvdb::math::Mat4d m = grid->transform().baseMap()->getAffineMap()->getMat4();
-  glm::dmat3 axes(1.0);
-  for (int a = 0; a < 3; ++a) axes[a] = Vec3(m(a, 0), m(a, 1), m(a, 2));
-  const double det = glm::determinant(axes);
-  if (!std::isfinite(det) || det == 0.0 || !std::isfinite(m(3, 0)) || !std::isfinite(m(3, 1)) || !std::isfinite(m(3, 2))) {
-    detail::fail(path, field + " transform", "not finite and invertible");
-  }
-  const FloatTree& tree = grid->tree();
-  impl->background = tree.background();
-  if (!std::isfinite(impl->background)) detail::fail(path, field + " background", "is not finite");
-  // Every value finite; the leaves' ranges and the nodes' box on the way.
-  for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
-    const float* v = leaf->buffer().data();
-    float mn = v[0], mx = v[0];
-    for (openvdb::Index i = 0; i < LeafNode::SIZE; ++i) {
-      if (!std::isfinite(v[i])) {
-        const openvdb::Coord c = leaf->offsetToGlobalCoord(i);
-        detail::fail(path, field, "the value at voxel (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
-                                      std::to_string(c.z()) + ") is not finite");
-      }
-      mn = std::min(mn, v[i]);
-      mx = std::max(mx, v[i]);
-    }
-    const openvdb::Coord o = leaf->origin();
-    impl->nodes.expand(leaf->getNodeBoundingBox());
-    impl->leafRanges.emplace(blockKey(o.x() >> 3, o.y() >> 3, o.z() >> 3), std::make_pair(mn, mx));
-    if (beyond(impl->nodes)) {
-      detail::fail(path, field, "a leaf node at (" + std::to_string(o.x()) + ", " + std::to_string(o.y()) + ", " +
-                                    std::to_string(o.z()) + ") lies beyond the +-" + std::to_string(kMaxVoxel) +
-                                    " voxels smurf indexes");
-    }
-  }
-  FloatTree::ValueAllCIter tile = tree.cbeginValueAll();
-  tile.setMaxDepth(FloatTree::ValueAllCIter::LEAF_DEPTH - 1);
-  for (; tile; ++tile) {
-    if (!std::isfinite(*tile)) detail::fail(path, field, "a tile's value is not finite");
-    if (*tile == impl->background) continue;
-    const openvdb::CoordBBox box = tile.getBoundingBox();
-    impl->nodes.expand(box);
-    if (beyond(box)) {
-      detail::fail(path, field, "a tile reaches beyond the +-" + std::to_string(kMaxVoxel) + " voxels smurf indexes");
-    }
-  }
-  impl->gridName = grid->getName();
-  impl->levelSet = grid->getGridClass() == openvdb::GRID_LEVEL_SET;
-  impl->grid = grid;
-  return std::make_shared<SparseScalVolData>(std::move(impl), path.string());
-}
-
-void writeVdb(const SampledScalVolData& volume, const fs::path& path, const VdbWriteOptions& options) {
-  initializeOpenVdb();
-  const Grid& g = volume.grid();
-  const float background = options.background.value_or(volume.sample(0, 0, 0));
-  if (!std::isfinite(background)) throw InvalidArgument("writeVdb: the background must be finite");
-  auto grid = openvdb::FloatGrid::create(background);
-  {
-    openvdb::tree::ValueAccessor<FloatTree> acc(grid->tree());
-    for (int k = 0; k < g.size[2]; ++k) {
-      for (int j = 0; j < g.size[1]; ++j) {
-        for (int i = 0; i < g.size[0]; ++i) {
-          const float v = volume.samples()[g.index(i, j, k)];
-          if (v != background) acc.setValue(openvdb::Coord(i, j, k), v);
-        }
-      }
-    }
-  }
-  openvdb::tools::prune(grid->tree());  // leaves of one value become tiles (exactly: no tolerance)
-  openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
-  const glm::dmat3 axes = g.direction * glm::dmat3(g.spacing.x, 0, 0, 0, g.spacing.y, 0, 0, 0, g.spacing.z);
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) m(a, b) = axes[a][b];
-    m(3, a) = g.origin[a];
-  }
-  grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
-  grid->setName(options.gridName);
-  grid->setGridClass(options.levelSet ? openvdb::GRID_LEVEL_SET : openvdb::GRID_UNKNOWN);
-  detail::writeAtomically(path, "writing OpenVDB grid '" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
-    try {
-      openvdb::io::File file(tmp.string());
-      file.write({grid});
-      file.close();
-      return true;
-    } catch (const std::exception& e) {
-      error = e.what();
-      return false;
-    }
-  });
-}
-
-#endif
 
 }  // namespace smurf
