@@ -28,10 +28,10 @@ endfunction()
 # core: rays, hit lists, points, curvature, sets; math; analytic surfaces.
 smurf_component(core
   SOURCES core/bounds.cpp core/curvature.cpp core/hit_list.cpp core/ray.cpp core/smurf.cpp
-          core/smurf_set.cpp core/vec.cpp core/atomic_write.cpp core/large_arrays.cpp core/reader_util.cpp core/vtk_xml.cpp core/poly_data.cpp
+          core/smurf_set.cpp core/vec.cpp core/atomic_write.cpp core/large_arrays.cpp core/module_loader.cpp core/reader_util.cpp core/vtk_xml.cpp core/poly_data.cpp
           math/scalar_function.cpp math/implicit_polynomial.cpp
           analytic/implicit_smurf.cpp analytic/parametric_smurf.cpp analytic/library.cpp
-  PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT)
+  PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT ${CMAKE_DL_LIBS})
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
   SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/child_process.cpp volume/vdb.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
@@ -66,7 +66,6 @@ if(OPENVDB_INCLUDE_DIR AND BOOST_CONVERSION_DIR AND OPENVDB_LIBRARY AND IMATH_LI
     target_link_libraries(smurf_vdb PRIVATE smurf_volume smurf_core ${OPENVDB_LIBRARY} ${IMATH_LIBRARY})
     target_compile_options(smurf_vdb PRIVATE ${SMURF_WARNINGS})
     target_compile_definitions(smurf_volume PRIVATE SMURF_VDB_MODULE="$<TARGET_FILE_NAME:smurf_vdb>")
-    target_link_libraries(smurf_volume PRIVATE ${CMAKE_DL_LIBS})
     install(TARGETS smurf_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   else()
     target_sources(smurf_volume PRIVATE volume/vdb_openvdb.cpp)
@@ -114,7 +113,6 @@ if(BUILD_SHARED_LIBS)
   target_compile_features(smurf_oiio PRIVATE cxx_std_20)
   target_compile_options(smurf_oiio PRIVATE ${SMURF_WARNINGS})
   target_compile_definitions(smurf_render PRIVATE SMURF_IMAGE_MODULE="$<TARGET_FILE_NAME:smurf_oiio>")
-  target_link_libraries(smurf_render PRIVATE ${CMAKE_DL_LIBS})
   add_dependencies(smurf_render smurf_oiio)
   install(TARGETS smurf_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 else()

@@ -6,12 +6,10 @@
 #include <atomic>
 #include <system_error>
 #include <unistd.h>
-#ifdef SMURF_IMAGE_MODULE
-#include <dlfcn.h>
-#endif
 
 #include "../core/atomic_write.h"
 #include "../core/large_arrays.h"
+#include "../core/module_loader.h"
 #include "oiio_codec.h"
 #include "png_writer.h"
 #include "smurf/core/error.h"
@@ -91,23 +89,12 @@ const Codec& codec(const std::string& where) {
 #ifdef SMURF_IMAGE_MODULE
   static std::string loadError;
   static const Codec loaded = [] {
-    Codec c;
-    Dl_info self{};
-    if (!dladdr(reinterpret_cast<const void*>(&writeImage), &self) || !self.dli_fname) {
-      loadError = "cannot find where libsmurf_render was loaded from";
-      return c;
+    void* entry[2] = {nullptr, nullptr};
+    if (!detail::loadModuleBeside(reinterpret_cast<const void*>(&writeImage), SMURF_IMAGE_MODULE, "the image module",
+                                  {"smurf_oiio_write", "smurf_oiio_read"}, entry, loadError)) {
+      return Codec{};
     }
-    const std::filesystem::path module = std::filesystem::path(self.dli_fname).parent_path() / SMURF_IMAGE_MODULE;
-    void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      const char* e = dlerror();
-      loadError = "the image module could not be loaded (" + std::string(e ? e : module.string()) + ")";
-      return c;
-    }
-    c.write = reinterpret_cast<decltype(&smurf_oiio_write)>(dlsym(handle, "smurf_oiio_write"));
-    c.read = reinterpret_cast<decltype(&smurf_oiio_read)>(dlsym(handle, "smurf_oiio_read"));
-    if (!c.write || !c.read) loadError = "the image module " + module.string() + " lacks its entry points";
-    return c;
+    return Codec{reinterpret_cast<decltype(&smurf_oiio_write)>(entry[0]), reinterpret_cast<decltype(&smurf_oiio_read)>(entry[1])};
   }();
   if (!loaded.write || !loaded.read) throw FileError(where + ": " + loadError);
   return loaded;

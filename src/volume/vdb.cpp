@@ -13,15 +13,13 @@
 
 #include <glm/matrix.hpp>
 
+#include "../core/module_loader.h"
 #include "../core/reader_util.h"
 #include "kernel_sums.h"
 #include "smurf/core/error.h"
 #include "smurf/volume/readers.h"
 #include "vdb_tree.h"
 
-#ifdef SMURF_VDB_MODULE
-#include <dlfcn.h>
-#endif
 
 namespace smurf {
 namespace fs = std::filesystem;
@@ -49,23 +47,12 @@ const VdbSide& vdbSide(const fs::path& path) {
 #ifdef SMURF_VDB_MODULE
   static std::string loadError;
   static const VdbSide loaded = [] {
-    VdbSide side;
-    Dl_info self{};
-    if (!dladdr(reinterpret_cast<const void*>(&vdbSupported), &self) || !self.dli_fname) {
-      loadError = "cannot find where libsmurf_volume was loaded from";
-      return side;
+    void* entry[2] = {nullptr, nullptr};
+    if (!detail::loadModuleBeside(reinterpret_cast<const void*>(&vdbSupported), SMURF_VDB_MODULE, "the OpenVDB module",
+                                  {"smurf_vdb_read", "smurf_vdb_write"}, entry, loadError)) {
+      return VdbSide{};
     }
-    const fs::path module = fs::path(self.dli_fname).parent_path() / SMURF_VDB_MODULE;
-    void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      const char* e = dlerror();
-      loadError = "the OpenVDB module could not be loaded (" + std::string(e ? e : module.string()) + ")";
-      return side;
-    }
-    side.read = reinterpret_cast<decltype(&smurf_vdb_read)>(dlsym(handle, "smurf_vdb_read"));
-    side.write = reinterpret_cast<decltype(&smurf_vdb_write)>(dlsym(handle, "smurf_vdb_write"));
-    if (!side.read || !side.write) loadError = "the OpenVDB module " + module.string() + " lacks its entry points";
-    return side;
+    return VdbSide{reinterpret_cast<decltype(&smurf_vdb_read)>(entry[0]), reinterpret_cast<decltype(&smurf_vdb_write)>(entry[1])};
   }();
   if (!loaded.read || !loaded.write) detail::fail(path, "", loadError);
   return loaded;

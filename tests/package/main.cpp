@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <vector>
 
 int main() {
   std::shared_ptr<smurf::Smurf> s = smurf::AnaSmurf::torus(1.0, 0.4);
@@ -22,6 +24,20 @@ int main() {
   const smurf::Image back = smurf::readImage(file);
   std::filesystem::remove(file);
   if (back.width() != 4 || back.height() != 3 || std::fabs(back.at(2, 1).y - 0.5) > 0.01) return 4;
+  // OpenVDB grids, where smurf has them: the installed OpenVDB module (shared build) is found
+  // next to the installed library, and the grid comes back sparse with its values.
+  if (smurf::vdbSupported()) {
+    smurf::Grid grid;
+    grid.size = {9, 9, 9};
+    std::vector<float> samples(grid.sampleCount(), 0.0f);
+    samples[grid.index(4, 5, 6)] = 2.0f;
+    const smurf::SampledScalVolData dense(grid, samples, "spike");
+    const std::filesystem::path vdb = std::filesystem::temp_directory_path() / "smurf_package_check.vdb";
+    smurf::writeVdb(dense, vdb);
+    const std::shared_ptr<smurf::SparseScalVolData> sparse = smurf::readVdb(vdb);
+    std::filesystem::remove(vdb);
+    if (sparse->voxel(4, 5, 6) != 2.0f || sparse->voxel(4, 5, 5) != 0.0f || sparse->leafCount() != 1) return 5;
+  }
   std::printf("package ok: %zu hits, k1 = %.12f, K = %.6f\n", hits.size(), k.k1, k.gaussian());
   return 0;
 }
