@@ -15,6 +15,8 @@
 #include <fstream>
 #include <vector>
 
+#include "../core/parallel_chunks.h"
+
 namespace smurf::detail {
 
 unsigned char pngLevel(float v) {
@@ -74,25 +76,81 @@ void filterRow(const unsigned char* row, const unsigned char* above, std::size_t
   out.insert(out.end(), trial[best].begin(), trial[best].end());
 }
 
-}  // namespace
+// The zlib stream (RFC 1950) of the filtered rows, made in bands of kBandRows rows on every
+// core: each band filtered and deflated on its own (raw deflate, RFC 1951), every band but the
+// last ended by a full flush (byte-aligned, no reference back into it), so that the bands'
+// deflate data joins into one stream; the Adler-32 of the whole is combined from the bands'.
+// The bands do not depend on the thread count, so neither do the bytes.
+constexpr int kBandRows = 64;
 
-bool writePng(const std::filesystem::path& path, int width, int height, const float* rgb, std::string& error) {
+bool zlibStream(int width, int height, const float* rgb, std::vector<unsigned char>& stream, std::string& error) {
   const std::size_t rowBytes = std::size_t(width) * 3;
-  std::vector<unsigned char> filtered, row(rowBytes), above(rowBytes, 0);
-  filtered.reserve((rowBytes + 1) * std::size_t(height));
-  std::array<std::vector<unsigned char>, 5> trial;
-  for (int y = 0; y < height; ++y) {
-    const float* src = rgb + std::size_t(y) * rowBytes;
-    for (std::size_t i = 0; i < rowBytes; ++i) row[i] = pngLevel(src[i]);
-    filterRow(row.data(), above.data(), rowBytes, filtered, trial);
-    row.swap(above);
-  }
-  uLongf packedSize = compressBound(uLong(filtered.size()));
-  std::vector<unsigned char> packed(packedSize);
-  if (compress2(packed.data(), &packedSize, filtered.data(), uLong(filtered.size()), 6) != Z_OK) {
+  const std::size_t bands = std::size_t((height + kBandRows - 1) / kBandRows);
+  std::vector<std::vector<unsigned char>> packed(bands);
+  std::vector<uLong> adler(bands), sizes(bands);
+  std::vector<char> failed(bands, 0);
+  parallelChunks(bands, 1, 0, [&](std::size_t begin, std::size_t end) {
+    std::vector<unsigned char> filtered, row(rowBytes), above(rowBytes);
+    std::array<std::vector<unsigned char>, 5> trial;
+    for (std::size_t b = begin; b < end; ++b) {
+      const int y0 = int(b) * kBandRows, y1 = std::min(height, y0 + kBandRows);
+      filtered.clear();
+      auto levels = [&](int y, std::vector<unsigned char>& out) {
+        const float* src = rgb + std::size_t(y) * rowBytes;
+        for (std::size_t i = 0; i < rowBytes; ++i) out[i] = pngLevel(src[i]);
+      };
+      if (y0 > 0) levels(y0 - 1, above);
+      else std::fill(above.begin(), above.end(), 0);
+      for (int y = y0; y < y1; ++y) {
+        levels(y, row);
+        filterRow(row.data(), above.data(), rowBytes, filtered, trial);
+        row.swap(above);
+      }
+      adler[b] = adler32(adler32(0L, Z_NULL, 0), filtered.data(), uInt(filtered.size()));
+      sizes[b] = uLong(filtered.size());
+      z_stream z{};
+      if (deflateInit2(&z, 6, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+        failed[b] = 1;
+        continue;
+      }
+      packed[b].resize(deflateBound(&z, uLong(filtered.size())) + 16);
+      z.next_in = filtered.data();
+      z.avail_in = uInt(filtered.size());
+      z.next_out = packed[b].data();
+      z.avail_out = uInt(packed[b].size());
+      const int flush = b + 1 == bands ? Z_FINISH : Z_FULL_FLUSH;
+      const int rc = deflate(&z, flush);
+      if ((flush == Z_FINISH ? rc != Z_STREAM_END : rc != Z_OK) || z.avail_in != 0 || z.avail_out == 0) failed[b] = 1;
+      packed[b].resize(packed[b].size() - z.avail_out);
+      deflateEnd(&z);
+    }
+  });
+  if (std::find(failed.begin(), failed.end(), 1) != failed.end()) {
     error = "zlib could not compress the picture";
     return false;
   }
+  uLong check = adler32(0L, Z_NULL, 0);
+  std::size_t total = 6;
+  for (std::size_t b = 0; b < bands; ++b) {
+    check = adler32_combine(check, adler[b], z_off_t(sizes[b]));
+    total += packed[b].size();
+  }
+  stream.clear();
+  stream.reserve(total);
+  stream.push_back(0x78);  // deflate, 32 KiB window
+  stream.push_back(0x9c);  // default level; 0x789c is a multiple of 31
+  for (const auto& p : packed) stream.insert(stream.end(), p.begin(), p.end());
+  const auto a = big32(std::uint32_t(check));
+  stream.insert(stream.end(), a.begin(), a.end());
+  return true;
+}
+
+}  // namespace
+
+bool writePng(const std::filesystem::path& path, int width, int height, const float* rgb, std::string& error) {
+  std::vector<unsigned char> packed;
+  if (!zlibStream(width, height, rgb, packed, error)) return false;
+  const std::size_t packedSize = packed.size();
   std::ofstream out(path, std::ios::binary);
   const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   out.write(reinterpret_cast<const char*>(signature), 8);

@@ -94,7 +94,7 @@ std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::stri
 
 void writeVdb(const SampledScalVolData& volume, const fs::path& path, const VdbWriteOptions& options) {
 #ifdef SMURF_HAVE_OPENVDB
-  vdbSide(path).write(volume, path, options);
+  vdbSide(path).write(volume.grid(), volume.samples().data(), path, options);
 #else
   (void)volume, (void)options;
   noOpenVdb(path);

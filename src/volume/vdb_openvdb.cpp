@@ -383,10 +383,9 @@ SparseScalVolData::Impl* smurf_vdb_read(const fs::path& path, const std::string&
   return impl.release();
 }
 
-void smurf_vdb_write(const SampledScalVolData& volume, const fs::path& path, const VdbWriteOptions& options) {
+void smurf_vdb_write(const Grid& g, const float* samples, const fs::path& path, const VdbWriteOptions& options) {
   initializeOpenVdb();
-  const Grid& g = volume.grid();
-  const float background = options.background.value_or(volume.sample(0, 0, 0));
+  const float background = options.background.value_or(samples[0]);
   if (!std::isfinite(background)) throw InvalidArgument("writeVdb: the background must be finite");
   auto grid = openvdb::FloatGrid::create(background);
   {
@@ -394,7 +393,7 @@ void smurf_vdb_write(const SampledScalVolData& volume, const fs::path& path, con
     for (int k = 0; k < g.size[2]; ++k) {
       for (int j = 0; j < g.size[1]; ++j) {
         for (int i = 0; i < g.size[0]; ++i) {
-          const float v = volume.samples()[g.index(i, j, k)];
+          const float v = samples[g.index(i, j, k)];
           if (v != background) acc.setValue(openvdb::Coord(i, j, k), v);
         }
       }

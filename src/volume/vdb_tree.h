@@ -53,10 +53,13 @@ struct SparseScalVolData::Impl {
 };
 
 // The OpenVDB side's entry points (vdb_openvdb.cpp): readVdb's and writeVdb's work. The read
-// returns a new Impl (the caller owns it); both throw smurf's errors.
+// returns a new Impl (the caller owns it); the write takes a grid's samples (x fastest; the
+// background defaults to the first). Both throw smurf's errors. They use nothing of
+// libsmurf_volume's own code (only smurf_core's), so that the module links smurf_core alone
+// and libsmurf_volume can depend on it being built.
 extern "C" {
 SparseScalVolData::Impl* smurf_vdb_read(const std::filesystem::path& path, const std::string& grid);
-void smurf_vdb_write(const SampledScalVolData& volume, const std::filesystem::path& path, const VdbWriteOptions& options);
+void smurf_vdb_write(const Grid& grid, const float* samples, const std::filesystem::path& path, const VdbWriteOptions& options);
 }
 
 }  // namespace smurf

@@ -136,7 +136,9 @@ TEST(Image, PngLevelsAreExactAndReadBackByAnotherDecoder) {
   };
   std::mt19937 rng(4);
   std::uniform_real_distribution<float> U(-0.1f, 1.1f);
-  for (const auto& [w, h] : {std::pair{37, 21}, std::pair{1024, 512}}) {
+  // One band of rows, eight (noise), and three whose last holds one row (the writer deflates
+  // bands of 64 rows apart and joins them into one zlib stream).
+  for (const auto& [w, h] : {std::pair{37, 21}, std::pair{1024, 512}, std::pair{53, 129}}) {
     Image img(w, h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
@@ -266,6 +268,27 @@ TEST(Transparent, CompositingOfKnownLayers) {
   EXPECT_LT(glm::length(render(*set, cam, o).at(1, 1) - only), 1e-5);
   o.materials[0].opacity = 2.0;
   EXPECT_THROW(render(*set, cam, o), InvalidArgument);
+}
+
+// The PNG writer filters and deflates bands of rows on every core: the file's bytes are the
+// same on one thread and on two.
+TEST(Image, PngBytesDoNotDependOnTheThreads) {
+  TempDir dir;
+  Image img(300, 200);
+  for (int y = 0; y < 200; ++y) {
+    for (int x = 0; x < 300; ++x) img.set(x, y, Vec3(0.5 + 0.5 * std::sin(0.05 * x * y), y / 199.0, (x % 7) / 6.0));
+  }
+  std::string bytes[2];
+  for (int threads : {1, 2}) {
+    setMaxThreads(threads);
+    const auto path = dir.path() / ("t" + std::to_string(threads) + ".png");
+    writeImage(img, path);
+    std::ifstream in(path, std::ios::binary);
+    bytes[threads - 1].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  setMaxThreads(0);
+  EXPECT_GT(bytes[0].size(), 1000u);
+  EXPECT_TRUE(bytes[0] == bytes[1]) << "the PNG written on 1 thread differs from the one on 2";
 }
 
 // setMaxThreads caps every parallel loop of the process; 0 lifts the cap.
