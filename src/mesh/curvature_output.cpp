@@ -1,12 +1,15 @@
 // Per-vertex curvature out: the CSV writer and the named arrays of PolyData (see
 // writeCurvatureCsv and curvaturePolyData in mesh_curvature.h).
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "../core/atomic_write.h"
+#include "../core/parallel_chunks.h"
 #include "smurf/core/error.h"
 #include "smurf/mesh/mesh_curvature.h"
 
@@ -21,23 +24,38 @@ void writeCurvatureCsv(const MeshCurvature& c, const std::filesystem::path& path
       return false;
     }
     out << "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary\n";
-    std::string line;
-    char buf[32];
-    auto number = [&](double x) {
-      const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
-      line.append(buf, r.ptr);
-      line += ',';
-    };
-    for (std::size_t v = 0; v < c.curvature.size(); ++v) {
-      line.clear();
-      const Curvature& k = c.curvature[v];
-      if (k.defined) {
-        for (double x : {k.k1, k.k2, k.dir1.x, k.dir1.y, k.dir1.z, k.dir2.x, k.dir2.y, k.dir2.z}) number(x);
-      } else {
-        line += "nan,nan,nan,nan,nan,nan,nan,nan,";
+    // The rows formatted on every core in runs of kRun vertices, kWindow runs at a time, and
+    // written in order: about 2 MB of text, whose buffers every window reuses (larger windows,
+    // or buffers grown afresh, cost more in fresh pages than the formatting saved). 17
+    // significant digits: every double reads back exactly.
+    constexpr std::size_t kRun = 1024, kWindow = 8, kRowBytes = 9 * 25;
+    const std::size_t n = c.curvature.size();
+    std::vector<std::string> text(kWindow);
+    for (std::size_t from = 0; from < n; from += kRun * kWindow) {
+      const std::size_t count = std::min(n - from, kRun * kWindow);
+      detail::parallelNumberedChunks(count, kRun, 0, [&](std::size_t index, std::size_t begin, std::size_t end) {
+        std::string& rows = text[index];
+        rows.clear();
+        rows.reserve(kRun * kRowBytes);
+        char buf[32];
+        auto number = [&](double x) {
+          const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::general, 17);
+          rows.append(buf, r.ptr);
+          rows += ',';
+        };
+        for (std::size_t v = from + begin; v < from + end; ++v) {
+          const Curvature& k = c.curvature[v];
+          if (k.defined) {
+            for (double x : {k.k1, k.k2, k.dir1.x, k.dir1.y, k.dir1.z, k.dir2.x, k.dir2.y, k.dir2.z}) number(x);
+          } else {
+            rows += "nan,nan,nan,nan,nan,nan,nan,nan,";
+          }
+          rows += v < c.boundary.size() && c.boundary[v] ? "1\n" : "0\n";
+        }
+      });
+      for (std::size_t i = 0; i < detail::numberedChunkCount(count, kRun); ++i) {
+        out.write(text[i].data(), std::streamsize(text[i].size()));
       }
-      line += v < c.boundary.size() && c.boundary[v] ? "1\n" : "0\n";
-      out << line;
     }
     out.close();
     return bool(out);

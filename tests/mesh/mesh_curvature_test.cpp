@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+#include <string>
+#include <sstream>
+#include <fstream>
+#include <filesystem>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -349,6 +354,48 @@ TEST(MeshCurvature, BoundaryIsolatedAndBadInput) {
 // point: random neighbourhoods of quartic height fields with noise, every degree. Rounding
 // differs (the sums run in another order), so the coefficients agree to 1e-9 of their scale
 // (the systems' condition numbers reach about 1e5); the lanes equal heightFit(4) bit for bit.
+// writeCurvatureCsv formats its rows on every core, runs of 1024 vertices, 8 runs at a time:
+// 140,000 vertices (18 windows, the last of one short run) come back row by row in vertex
+// order, every number exactly (17 digits), undefined vertices as NaN and the boundary flag
+// last.
+TEST(MeshCurvature, CsvRowsComeBackInOrderAndExactly) {
+  MeshCurvature c;
+  const std::size_t n = 140000;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (std::size_t v = 0; v < n; ++v) {
+    Curvature k;
+    k.k1 = U(rng) * 1e3, k.k2 = U(rng) * 1e-3;
+    k.dir1 = Vec3(U(rng), U(rng), U(rng)), k.dir2 = Vec3(U(rng), U(rng), double(v));
+    k.defined = v % 997 != 5;
+    c.curvature.push_back(k);
+    c.boundary.push_back(v % 3 == 0);
+  }
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "smurf_curvature_rows.csv";
+  writeCurvatureCsv(c, path);
+  std::ifstream in(path);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary");
+  std::size_t rows = 0, wrong = 0;
+  while (std::getline(in, line)) {
+    const std::size_t v = rows++;
+    if (v >= n) break;
+    const Curvature& k = c.curvature[v];
+    std::istringstream fields(line);
+    std::string f;
+    std::vector<double> got;
+    while (std::getline(fields, f, ',')) got.push_back(std::strtod(f.c_str(), nullptr));
+    const double want[9] = {k.k1, k.k2, k.dir1.x, k.dir1.y, k.dir1.z, k.dir2.x, k.dir2.y, k.dir2.z, c.boundary[v] ? 1.0 : 0.0};
+    bool ok = got.size() == 9 && got[8] == want[8];
+    for (int i = 0; ok && i < 8; ++i) ok = k.defined ? got[i] == want[i] : std::isnan(got[i]);
+    if (!ok && ++wrong < 4) ADD_FAILURE() << "row of vertex " << v << ": " << line;
+  }
+  std::filesystem::remove(path);
+  EXPECT_EQ(rows, n);
+  EXPECT_EQ(wrong, 0u);
+}
+
 TEST(HeightFit, FastPathsMatchThePlainReference) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
