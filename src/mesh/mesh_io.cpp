@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <span>
 #include <sstream>
 #include <string_view>
 
@@ -132,6 +133,28 @@ class Tokens {
 
 using Polygons = std::vector<std::vector<std::uint32_t>>;
 
+// The polygons a file holds, as one array of vertex indices and where each face starts in it:
+// no allocation per face (lucy's 100k faces as vectors of their own took a tenth of its
+// reading, most of it in malloc and fresh pages).
+class FaceList {
+ public:
+  void reserve(std::size_t faces, std::size_t indices) {
+    start_.reserve(faces + 1);
+    index_.reserve(indices);
+  }
+  void add(std::uint32_t v) { index_.push_back(v); }  ///< to the face being written
+  std::size_t open() const { return index_.size() - start_.back(); }  ///< its indices so far
+  void close() { start_.push_back(index_.size()); }  ///< ends the face being written
+  std::size_t size() const { return start_.size() - 1; }
+  std::span<const std::uint32_t> operator[](std::size_t f) const {
+    return {index_.data() + start_[f], index_.data() + start_[f + 1]};
+  }
+
+ private:
+  std::vector<std::uint32_t> index_;
+  std::vector<std::size_t> start_{0};
+};
+
 std::uint32_t index(long long i, std::size_t nv, const std::string& file, std::size_t face) {
   if (i < 0 || std::size_t(i) >= nv) {
     fail(file, "face " + std::to_string(face) + ": vertex index " + std::to_string(i) +
@@ -140,7 +163,7 @@ std::uint32_t index(long long i, std::size_t nv, const std::string& file, std::s
   return std::uint32_t(i);
 }
 
-void readOff(const std::string& text, const std::string& file, std::vector<Vec3>& pos, Polygons& faces) {
+void readOff(const std::string& text, const std::string& file, std::vector<Vec3>& pos, FaceList& faces) {
   Tokens t(text, 0, file);
   const std::string magic(t.need("header"));
   if (magic != "OFF" && magic != "COFF" && magic != "NOFF") fail(file, "header: expected OFF, got '" + magic + "'");
@@ -157,19 +180,22 @@ void readOff(const std::string& text, const std::string& file, std::vector<Vec3>
     if (magic == "COFF") for (int c = 0; c < 4; ++c) t.number([&] { return w() + " colour"; });
     if (magic == "NOFF") for (int c = 0; c < 3; ++c) t.number([&] { return w() + " normal"; });
   }
-  faces.resize(std::size_t(nf));
+  faces.reserve(std::size_t(nf), 3 * std::size_t(nf));
   // OFF faces may carry colours after their indices: read each face's line by count.
   for (long long f = 0; f < nf; ++f) {
     const auto w = [f] { return "face " + std::to_string(f); };
     const long long n = t.integer([&] { return w() + " size"; });
     if (n < 3 || n > 1000000) fail(file, w() + ": " + std::to_string(n) + " vertices (need at least 3)");
-    faces[f].reserve(std::size_t(n));
-    for (long long k = 0; k < n; ++k) faces[f].push_back(index(t.integer(w), pos.size(), file, std::size_t(f)));
+    for (long long k = 0; k < n; ++k) faces.add(index(t.integer(w), pos.size(), file, std::size_t(f)));
+    faces.close();
   }
 }
 
-void readObj(const std::string& text, const std::string& file, std::vector<Vec3>& pos, Polygons& faces) {
-  std::vector<std::vector<std::pair<long long, int>>> rawFaces;  // indices as written, and the line
+void readObj(const std::string& text, const std::string& file, std::vector<Vec3>& pos, FaceList& faces) {
+  // The faces' indices as written (rawStart: where each face's begin), and each face's line.
+  std::vector<long long> raw;
+  std::vector<std::size_t> rawStart{0};
+  std::vector<int> rawLine;
   std::vector<std::string_view> tok;
   int lineNo = 0;
   for (std::size_t p = 0; p < text.size();) {
@@ -194,32 +220,32 @@ void readObj(const std::string& text, const std::string& file, std::vector<Vec3>
       }
       pos.push_back(v);
     } else if (tok[0] == "f") {
-      auto& f = rawFaces.emplace_back();
       for (std::size_t k = 1; k < tok.size(); ++k) {
         long long i = 0;
         std::string_view rest;  // "i", "i/t", "i//n", "i/t/n"
         if (!parseInteger(tok[k], i, rest) || (!rest.empty() && rest[0] != '/')) {
           fail(file, where() + ": '" + std::string(tok[k]) + "' is not a vertex index");
         }
-        f.emplace_back(i, lineNo);
+        raw.push_back(i);
       }
-      if (f.size() < 3) fail(file, where() + ": a face needs at least 3 vertices");
+      if (raw.size() - rawStart.back() < 3) fail(file, where() + ": a face needs at least 3 vertices");
+      rawStart.push_back(raw.size());
+      rawLine.push_back(lineNo);
     }
   }
   // Indices are 1-based; negative ones count back from the vertices read so far (here: all).
-  faces.reserve(rawFaces.size());
-  for (std::size_t fi = 0; fi < rawFaces.size(); ++fi) {
-    std::vector<std::uint32_t> f;
-    f.reserve(rawFaces[fi].size());
-    for (const auto& [i, ln] : rawFaces[fi]) {
+  faces.reserve(rawLine.size(), raw.size());
+  for (std::size_t fi = 0; fi < rawLine.size(); ++fi) {
+    for (std::size_t r = rawStart[fi]; r < rawStart[fi + 1]; ++r) {
+      const long long i = raw[r];
       const long long k = i > 0 ? i - 1 : (i < 0 ? (long long)pos.size() + i : -1);
       if (k < 0 || std::size_t(k) >= pos.size()) {
-        fail(file, "line " + std::to_string(ln) + " (face " + std::to_string(fi) + "): vertex index " +
+        fail(file, "line " + std::to_string(rawLine[fi]) + " (face " + std::to_string(fi) + "): vertex index " +
                        std::to_string(i) + " is out of range (" + std::to_string(pos.size()) + " vertices)");
       }
-      f.push_back(std::uint32_t(k));
+      faces.add(std::uint32_t(k));
     }
-    faces.push_back(std::move(f));
+    faces.close();
   }
 }
 
@@ -284,7 +310,7 @@ struct PlyElement {
   std::vector<PlyProperty> props;
 };
 
-void readPly(const std::string& text, const std::string& file, std::vector<Vec3>& pos, Polygons& faces) {
+void readPly(const std::string& text, const std::string& file, std::vector<Vec3>& pos, FaceList& faces) {
   const std::size_t end = text.find("end_header");
   if (text.rfind("ply", 0) != 0 || end == std::string::npos) fail(file, "header: not a PLY file (no 'ply' ... 'end_header')");
   std::istringstream h(text.substr(0, end));
@@ -364,7 +390,7 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
                      " entries, more than the rest of the file holds");
     }
     if (isVertex) pos.resize(e.count);
-    if (isFace) faces.resize(e.count);
+    if (isFace) faces.reserve(e.count, 3 * e.count);
     elementName = e.name;
     for (std::size_t i = 0; i < e.count; ++i) {
       row = i;
@@ -373,17 +399,16 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
         if (pr.countType != PlyType::None) {
           const double n = readScalar(pr.countType, " list size");
           if (!(n >= 0 && n <= 1e6)) fail(file, what() + ": bad list size");
-          if (isFace && k == iface) faces[i].reserve(std::size_t(n));
           for (int c = 0; c < int(n); ++c) {
             const double v = readScalar(pr.type);
             if (isFace && k == iface) {
               if (!haveVertices) fail(file, "faces come before vertices");
               if (v != std::floor(v)) fail(file, what() + ": index " + std::to_string(v) + " is not an integer");
-              faces[i].push_back(index((long long)v, pos.size(), file, i));
+              faces.add(index((long long)v, pos.size(), file, i));
             }
           }
-          if (isFace && k == iface && faces[i].size() < 3) {
-            fail(file, what() + ": " + std::to_string(faces[i].size()) + " vertices (need at least 3)");
+          if (isFace && k == iface && faces.open() < 3) {
+            fail(file, what() + ": " + std::to_string(faces.open()) + " vertices (need at least 3)");
           }
         } else {
           const double v = readScalar(pr.type);
@@ -394,6 +419,7 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
           }
         }
       }
+      if (isFace) faces.close();
     }
     if (isVertex) haveVertices = true;
   }
@@ -600,7 +626,7 @@ namespace detail {
 TriangleMesh parseMesh(const std::string& text, std::string ext, const std::string& file, MeshReport& report) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   std::vector<Vec3> pos;
-  Polygons faces;
+  FaceList faces;
   if (ext == ".off") {
     readOff(text, file, pos, faces);
   } else if (ext == ".obj") {
@@ -636,14 +662,17 @@ TriangleMesh parseMesh(const std::string& text, std::string ext, const std::stri
         id[i] = id[firstOf[i]];  // an earlier corner: numbered already
       }
     }
-    faces.reserve(corners.size() / 3);
-    for (std::size_t i = 0; i < corners.size(); i += 3) faces.push_back({id[i], id[i + 1], id[i + 2]});
+    faces.reserve(corners.size() / 3, corners.size());
+    for (std::size_t i = 0; i < corners.size(); i += 3) {
+      for (std::size_t c = 0; c < 3; ++c) faces.add(id[i + c]);
+      faces.close();
+    }
     report.weldedVertices = corners.size() - pos.size();
   } else {
     fail(file, "unknown mesh format '" + ext + "' (use .obj, .ply, .off, .stl or .vtp)");
   }
   const std::size_t welded = report.weldedVertices;
-  TriangleMesh mesh = validateMesh(std::move(pos), faces, file, report);
+  TriangleMesh mesh = validateFaces(std::move(pos), faces, file, report);
   report.weldedVertices = welded;
   return mesh;
 }
