@@ -25,6 +25,31 @@ function(smurf_component name)
   set_property(GLOBAL APPEND PROPERTY SMURF_COMPONENTS smurf_${name})
 endfunction()
 
+# smurf_module(name OF component SOURCE file DEFINE macro LIBS libs... [INCLUDES dirs...]):
+# code that brings a heavy library (OpenImageIO, OpenVDB) is kept out of the component. In the
+# shared build it is the module libsmurf_<name>.so next to the component's library, which
+# opens it on first use (the macro names its file; detail::loadModuleBeside) and depends on it
+# being built; in a static build the file is linked into the component.
+function(smurf_module name)
+  cmake_parse_arguments(M "" "OF;SOURCE;DEFINE" "LIBS;INCLUDES" ${ARGN})
+  if(BUILD_SHARED_LIBS)
+    add_library(smurf_${name} MODULE ${M_SOURCE})
+    target_include_directories(smurf_${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(smurf_${name} SYSTEM PRIVATE ${M_INCLUDES})
+    target_link_libraries(smurf_${name} PRIVATE ${M_LIBS})
+    target_compile_features(smurf_${name} PRIVATE cxx_std_20)
+    target_compile_options(smurf_${name} PRIVATE ${SMURF_WARNINGS})
+    target_link_options(smurf_${name} PRIVATE "LINKER:--no-undefined")
+    target_compile_definitions(smurf_${M_OF} PRIVATE ${M_DEFINE}="$<TARGET_FILE_NAME:smurf_${name}>")
+    add_dependencies(smurf_${M_OF} smurf_${name})
+    install(TARGETS smurf_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  else()
+    target_sources(smurf_${M_OF} PRIVATE ${M_SOURCE})
+    target_include_directories(smurf_${M_OF} SYSTEM PRIVATE ${M_INCLUDES})
+    target_link_libraries(smurf_${M_OF} PRIVATE ${M_LIBS})
+  endif()
+endfunction()
+
 # core: rays, hit lists, points, curvature, sets; math; analytic surfaces.
 smurf_component(core
   SOURCES core/bounds.cpp core/curvature.cpp core/hit_list.cpp core/ray.cpp core/smurf.cpp
@@ -60,22 +85,9 @@ find_library(OPENVDB_LIBRARY openvdb)
 find_library(IMATH_LIBRARY NAMES Imath-3_1 Imath)
 if(OPENVDB_INCLUDE_DIR AND BOOST_CONVERSION_DIR AND OPENVDB_LIBRARY AND IMATH_LIBRARY)
   target_compile_definitions(smurf_volume PRIVATE SMURF_HAVE_OPENVDB)
-  if(BUILD_SHARED_LIBS)
-    add_library(smurf_vdb MODULE volume/vdb_openvdb.cpp)
-    target_include_directories(smurf_vdb SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
-    # smurf_core alone (vdb_tree.h): whatever builds libsmurf_volume builds the module too.
-    target_include_directories(smurf_vdb PRIVATE ${PROJECT_SOURCE_DIR}/include)
-    target_link_libraries(smurf_vdb PRIVATE smurf_core ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb)
-    target_link_options(smurf_vdb PRIVATE "LINKER:--no-undefined")
-    target_compile_options(smurf_vdb PRIVATE ${SMURF_WARNINGS})
-    target_compile_definitions(smurf_volume PRIVATE SMURF_VDB_MODULE="$<TARGET_FILE_NAME:smurf_vdb>")
-    add_dependencies(smurf_volume smurf_vdb)
-    install(TARGETS smurf_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  else()
-    target_sources(smurf_volume PRIVATE volume/vdb_openvdb.cpp)
-    target_include_directories(smurf_volume SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
-    target_link_libraries(smurf_volume PRIVATE ${OPENVDB_LIBRARY} ${IMATH_LIBRARY})
-  endif()
+  # The module links smurf_core alone (vdb_tree.h), so that libsmurf_volume can depend on it.
+  smurf_module(vdb OF volume SOURCE volume/vdb_openvdb.cpp DEFINE SMURF_VDB_MODULE
+               LIBS smurf_core ${OPENVDB_LIBRARY} ${IMATH_LIBRARY} TBB::tbb INCLUDES ${OPENVDB_INCLUDE_DIR})
   set(SMURF_HAVE_OPENVDB ON PARENT_SCOPE)
   message(STATUS "smurf: OpenVDB grids through ${OPENVDB_LIBRARY}")
 else()
@@ -110,19 +122,7 @@ smurf_component(scene
 # took 0.5 s at the start of every program linked with smurf. The shared build keeps the codec
 # in a module next to libsmurf_render, loaded on the first image read or written; a static
 # build links it in.
-if(BUILD_SHARED_LIBS)
-  add_library(smurf_oiio MODULE render/oiio_codec.cpp)
-  target_include_directories(smurf_oiio PRIVATE ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(smurf_oiio PRIVATE PkgConfig::OIIO glm::glm)
-  target_compile_features(smurf_oiio PRIVATE cxx_std_20)
-  target_compile_options(smurf_oiio PRIVATE ${SMURF_WARNINGS})
-  target_compile_definitions(smurf_render PRIVATE SMURF_IMAGE_MODULE="$<TARGET_FILE_NAME:smurf_oiio>")
-  add_dependencies(smurf_render smurf_oiio)
-  install(TARGETS smurf_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-else()
-  target_sources(smurf_render PRIVATE render/oiio_codec.cpp)
-  target_link_libraries(smurf_render PRIVATE PkgConfig::OIIO)
-endif()
+smurf_module(oiio OF render SOURCE render/oiio_codec.cpp DEFINE SMURF_IMAGE_MODULE LIBS PkgConfig::OIIO glm::glm)
 
 # smurf::smurf: everything.
 add_library(smurf INTERFACE)

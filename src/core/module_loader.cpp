@@ -8,28 +8,32 @@
 
 namespace smurf::detail {
 
-bool loadModuleBeside(const void* anchor, const char* module, const char* what, std::initializer_list<const char*> symbols,
-                      void** out, std::string& error) {
+ModuleEntries loadModuleBeside(const void* anchor, const char* module, const char* what,
+                               std::initializer_list<const char*> symbols) {
+  ModuleEntries out;
   Dl_info self{};
   if (!dladdr(anchor, &self) || !self.dli_fname) {
-    error = std::string("cannot find where the library that loads ") + what + " was loaded from";
-    return false;
+    out.error = std::string("cannot find where the library that loads ") + what + " was loaded from";
+    return out;
   }
   const std::filesystem::path path = std::filesystem::path(self.dli_fname).parent_path() / module;
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* e = dlerror();
-    error = std::string(what) + " could not be loaded (" + (e ? std::string(e) : path.string()) + ")";
-    return false;
+    out.error = std::string(what) + " could not be loaded (" + (e ? std::string(e) : path.string()) + ")";
+    return out;
   }
+  std::vector<void*> entry;
   for (const char* symbol : symbols) {
-    *out = dlsym(handle, symbol);
-    if (!*out++) {
-      error = std::string(what) + " " + path.string() + " lacks its entry point " + symbol;
-      return false;
+    void* f = dlsym(handle, symbol);
+    if (!f) {
+      out.error = std::string(what) + " " + path.string() + " lacks its entry point " + symbol;
+      return out;
     }
+    entry.push_back(f);
   }
-  return true;
+  out.entry = std::move(entry);
+  return out;
 }
 
 }  // namespace smurf::detail

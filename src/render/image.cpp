@@ -87,16 +87,11 @@ struct Codec {
 
 const Codec& codec(const std::string& where) {
 #ifdef SMURF_IMAGE_MODULE
-  static std::string loadError;
-  static const Codec loaded = [] {
-    void* entry[2] = {nullptr, nullptr};
-    if (!detail::loadModuleBeside(reinterpret_cast<const void*>(&writeImage), SMURF_IMAGE_MODULE, "the image module",
-                                  {"smurf_oiio_write", "smurf_oiio_read"}, entry, loadError)) {
-      return Codec{};
-    }
-    return Codec{reinterpret_cast<decltype(&smurf_oiio_write)>(entry[0]), reinterpret_cast<decltype(&smurf_oiio_read)>(entry[1])};
-  }();
-  if (!loaded.write || !loaded.read) throw FileError(where + ": " + loadError);
+  static const detail::ModuleEntries module = detail::loadModuleBeside(
+      reinterpret_cast<const void*>(&writeImage), SMURF_IMAGE_MODULE, "the image module", {"smurf_oiio_write", "smurf_oiio_read"});
+  if (!module.loaded()) throw FileError(where + ": " + module.error);
+  static const Codec loaded{reinterpret_cast<decltype(&smurf_oiio_write)>(module.entry[0]),
+                            reinterpret_cast<decltype(&smurf_oiio_read)>(module.entry[1])};
   return loaded;
 #else
   (void)where;

@@ -45,16 +45,11 @@ struct VdbSide {
 
 const VdbSide& vdbSide(const fs::path& path) {
 #ifdef SMURF_VDB_MODULE
-  static std::string loadError;
-  static const VdbSide loaded = [] {
-    void* entry[2] = {nullptr, nullptr};
-    if (!detail::loadModuleBeside(reinterpret_cast<const void*>(&vdbSupported), SMURF_VDB_MODULE, "the OpenVDB module",
-                                  {"smurf_vdb_read", "smurf_vdb_write"}, entry, loadError)) {
-      return VdbSide{};
-    }
-    return VdbSide{reinterpret_cast<decltype(&smurf_vdb_read)>(entry[0]), reinterpret_cast<decltype(&smurf_vdb_write)>(entry[1])};
-  }();
-  if (!loaded.read || !loaded.write) detail::fail(path, "", loadError);
+  static const detail::ModuleEntries module = detail::loadModuleBeside(
+      reinterpret_cast<const void*>(&vdbSupported), SMURF_VDB_MODULE, "the OpenVDB module", {"smurf_vdb_read", "smurf_vdb_write"});
+  if (!module.loaded()) detail::fail(path, "", module.error);
+  static const VdbSide loaded{reinterpret_cast<decltype(&smurf_vdb_read)>(module.entry[0]),
+                              reinterpret_cast<decltype(&smurf_vdb_write)>(module.entry[1])};
   return loaded;
 #else
   (void)path;
