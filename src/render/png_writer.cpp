@@ -85,7 +85,8 @@ constexpr int kBandRows = 64;
 
 bool zlibStream(int width, int height, const float* rgb, std::vector<unsigned char>& stream, std::string& error) {
   const std::size_t rowBytes = std::size_t(width) * 3;
-  const std::size_t bands = std::size_t((height + kBandRows - 1) / kBandRows);
+  // At least one band: its Z_FINISH ends the stream even for a picture without rows.
+  const std::size_t bands = std::max<std::size_t>(1, std::size_t((height + kBandRows - 1) / kBandRows));
   std::vector<std::vector<unsigned char>> packed(bands);
   std::vector<uLong> adler(bands), sizes(bands);
   std::vector<char> failed(bands, 0);
