@@ -498,8 +498,7 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
   mesh.positions = std::move(positions);
   const std::size_t nv = mesh.positions.size();
   // The fan triangles of every polygon, degenerate ones counted and dropped.
-  std::vector<std::array<std::uint32_t, 3>> fan;
-  fan.reserve(polygons.size());
+  mesh.triangles.reserve(polygons.size());
   for (std::size_t f = 0; f < polygons.size(); ++f) {
     const auto& poly = polygons[f];
     if (poly.size() < 3) fail(name, "face " + std::to_string(f) + " has fewer than 3 vertices");
@@ -516,26 +515,7 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
         ++report.degenerateFaces;
         continue;
       }
-      fan.push_back(t);
-    }
-  }
-  // Duplicates (the same vertex set as an earlier triangle): sorted by their vertex sets, the
-  // first of each run is kept. Sorting, not a tree or a hash table: no allocation per face.
-  {
-    std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> keys(fan.size());
-    for (std::size_t i = 0; i < fan.size(); ++i) {
-      keys[i] = {fan[i], std::uint32_t(i)};
-      std::sort(keys[i].first.begin(), keys[i].first.end());
-    }
-    std::sort(keys.begin(), keys.end());
-    std::vector<bool> duplicate(fan.size(), false);
-    for (std::size_t i = 1; i < keys.size(); ++i) {
-      if (keys[i].first == keys[i - 1].first) duplicate[keys[i].second] = true;
-    }
-    mesh.triangles.reserve(fan.size());
-    for (std::size_t i = 0; i < fan.size(); ++i) {
-      if (duplicate[i]) ++report.duplicateFaces;
-      else mesh.triangles.push_back(fan[i]);
+      mesh.triangles.push_back(t);
     }
   }
   // Every vertex's triangles (compressed rows), then, vertex by vertex, the other corners of
@@ -543,6 +523,40 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
   // number of triangles on it (one: a boundary edge; three or more: non-manifold).
   std::vector<std::uint32_t> start, around;
   detail::vertexFaceRows(mesh.triangles, nv, start, around);
+  // Duplicates (the same vertex set as an earlier triangle), which all lie in the row of their
+  // smallest vertex: vertex by vertex, on every core, the few triangles whose smallest vertex it
+  // is are sorted by their vertex sets and all but the first of a set marked (each triangle is
+  // looked at in one row only). Only where some are found are they dropped and the rows made
+  // again.
+  {
+    std::vector<char> duplicate(mesh.triangles.size(), 0);
+    detail::parallelChunks(nv, 8192, 0, [&](std::size_t begin, std::size_t end) {
+      std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> own;
+      for (std::size_t v = begin; v < end; ++v) {
+        own.clear();
+        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+          std::array<std::uint32_t, 3> set = mesh.triangles[around[i]];
+          std::sort(set.begin(), set.end());
+          if (set[0] == v) own.emplace_back(set, around[i]);
+        }
+        if (own.size() < 2) continue;
+        std::sort(own.begin(), own.end());
+        for (std::size_t i = 1; i < own.size(); ++i) {
+          if (own[i].first == own[i - 1].first) duplicate[own[i].second] = 1;
+        }
+      }
+    });
+    const auto duplicates = std::size_t(std::count(duplicate.begin(), duplicate.end(), char(1)));
+    report.duplicateFaces += duplicates;
+    if (duplicates > 0) {
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+        if (!duplicate[i]) mesh.triangles[kept++] = mesh.triangles[i];
+      }
+      mesh.triangles.resize(kept);
+      detail::vertexFaceRows(mesh.triangles, nv, start, around);
+    }
+  }
   report.isolatedVertices = 0;
   for (std::size_t v = 0; v < nv; ++v) report.isolatedVertices += start[v + 1] == start[v];
   // Union-find, for the fans around a vertex and for the boundary loops (over vertices).
