@@ -192,7 +192,7 @@ void readOff(const std::string& text, const std::string& file, std::vector<Vec3>
 }
 
 void readObj(const std::string& text, const std::string& file, std::vector<Vec3>& pos, FaceList& faces) {
-  // The faces' indices as written (rawStart: where each face's begin), and each face's line.
+  // The faces' indices as written (rawStart: where each face begins), and each face's line.
   std::vector<long long> raw;
   std::vector<std::size_t> rawStart{0};
   std::vector<int> rawLine;
