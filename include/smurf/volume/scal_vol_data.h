@@ -213,7 +213,7 @@ class SampledScalVolData final : public ScalVolData {
 /// accessor); the block ranges are built once per kernel reach, on first use, under a lock.
 class SparseScalVolData final : public ScalVolData {
  public:
-  struct Impl;  // the OpenVDB grid (only src/volume/vdb.cpp sees OpenVDB)
+  struct Impl;  // the OpenVDB grid, behind src/volume/vdb_tree.h (only vdb_openvdb.cpp sees OpenVDB)
   SparseScalVolData(std::unique_ptr<Impl> impl, std::string name);
   ~SparseScalVolData() override;
 
