@@ -535,9 +535,11 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
       for (std::size_t v = begin; v < end; ++v) {
         own.clear();
         for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
-          std::array<std::uint32_t, 3> set = mesh.triangles[around[i]];
+          const std::array<std::uint32_t, 3>& t = mesh.triangles[around[i]];
+          if (std::min({t[0], t[1], t[2]}) != v) continue;
+          std::array<std::uint32_t, 3> set = t;
           std::sort(set.begin(), set.end());
-          if (set[0] == v) own.emplace_back(set, around[i]);
+          own.emplace_back(set, around[i]);
         }
         if (own.size() < 2) continue;
         std::sort(own.begin(), own.end());
