@@ -20,7 +20,6 @@
 #include "smurf/volume/readers.h"
 #include "vdb_tree.h"
 
-
 namespace smurf {
 namespace fs = std::filesystem;
 
