@@ -22,9 +22,9 @@ struct CandidateFaces;  // one ray's candidate faces (src/mesh/embree_scene.h)
 }
 
 /// How Embree builds a mesh's bounding volume hierarchy (its RTCBuildQuality). Medium is
-/// Embree's standard SAH builder; Low its Morton-code builder, several times faster to build
-/// for rays that cost somewhat more (docs/benchmarks.md, "Mesh ray casting": build time and
-/// rays/s of each on the same meshes): the choice where a mesh is made often and queried
+/// Embree's standard SAH builder; Low its Morton-code builder, which builds the hierarchy about
+/// 3x faster (the whole PolySmurf 1.4-1.5x on the bunny and lucy) for rays that cost up to 12%
+/// more (docs/benchmarks.md, "Mesh ray casting"): the choice where a mesh is made often and queried
 /// little, or where each query costs far more than its traversal (StreamSmurf's refined hits
 /// build theirs with it). Embree's High (spatial splits) is not offered: it may report a face
 /// more than once to the filter through which PolySmurf collects a ray's candidate faces.
