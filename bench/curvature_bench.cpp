@@ -112,7 +112,7 @@ class Gage {
   // (gage's tent / central-difference set has no second-derivative kernel of its own, so its
   // curvature is not comparable and is left out.)
   Gage(const smurf::SampledScalVolData& v, int kernel) : grid_(v.grid()) {
-    samples_ = v.samples();
+    samples_ = v.samples().toFloats();
     nin_ = nrrdNew();
     nrrdWrap_va(nin_, samples_.data(), nrrdTypeFloat, 3, size_t(grid_.size[0]), size_t(grid_.size[1]),
                 size_t(grid_.size[2]));

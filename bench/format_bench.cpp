@@ -129,8 +129,8 @@ int main(int argc, char** argv) try {
       {"VTK XML ASCII", "va.vti", [&](const fs::path& p) { writeVti(*volume, p, VtkXmlFormat::Ascii, false); }},
   };
   const Grid& g = volume->grid();
-  std::printf("%s: %d x %d x %d float32 samples (%.1f MB), reads best of 5\n\n", volume->name().c_str(), g.size[0],
-              g.size[1], g.size[2], double(volume->samples().size()) * 4e-6);
+  std::printf("%s: %d x %d x %d %s samples (%.1f MB), reads best of 5\n\n", volume->name().c_str(), g.size[0],
+              g.size[1], g.size[2], voxelTypeName(volume->samples().type()), double(volume->samples().bytes()) * 1e-6);
   std::printf("| format | file MB | read ms | NRRD time / this | same samples |\n|---|---|---|---|---|\n");
   double nrrd = 0.0;
   for (const Format& f : formats) {

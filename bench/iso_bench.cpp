@@ -213,7 +213,7 @@ void sparseTable(const char* name, const std::shared_ptr<const smurf::SampledSca
   }
   std::printf("\n%s, the same samples dense and as an OpenVDB tree (%zu leaves, %.1f MB against %.1f MB dense), one "
               "thread, trilinear exact first hits:\n",
-              name, sparse->leafCount(), double(sparse->memoryBytes()) * 1e-6, double(dense->samples().size()) * 4e-6);
+              name, sparse->leafCount(), double(sparse->memoryBytes()) * 1e-6, double(dense->samples().bytes()) * 1e-6);
   std::printf("%-34s %12.0f/s  (%ld hits)\n", "dense (SampledScalVolData)", da, ha);
   std::printf("%-34s %12.0f/s  (%ld hits)\n", "sparse (SparseScalVolData)", db, hb);
   std::printf("%-34s %14.2f\n", "sparse / dense", db / da);
@@ -249,7 +249,7 @@ int main(int argc, char** argv) try {
         [&](const Vec3& x) { return glm::length(x - c) - R; });
   {  // A narrow band: the distance clamped to 3 voxels, as a level set stores it (sparse: tiles
      // inside and outside, leaves along the band).
-    std::vector<float> band(sphere->samples());
+    std::vector<float> band(sphere->samples().toFloats());
     for (float& v : band) v = std::clamp(v, -3.0f, 3.0f);
     sparseTable("sampled sphere, a band of 3 voxels", std::make_shared<smurf::SampledScalVolData>(g, std::move(band), "band"),
                 0.0, cam);

@@ -114,7 +114,7 @@ void volumeRow(const char* name, const std::filesystem::path& file, const std::s
   const double rawMiB = double(std::filesystem::file_size(file)) / (1 << 20);
   std::shared_ptr<smurf::SampledScalVolData> v;
   const Step read = measured([&] { v = smurf::readRaw(file, smurf::parseRawFormat(layout)); });
-  const double samplesMiB = double(v->samples().size()) * sizeof(float) / (1 << 20);
+  const double samplesMiB = double(v->samples().bytes()) / (1 << 20);
   std::shared_ptr<smurf::IsoSmurf> s;
   const Step build = measured([&] { s = smurf::IsoSmurf::create(v, iso); });
   const auto cam = smurf::Camera::framing(v->grid().bounds(), view, up, 30, 1024, 1024);
@@ -129,11 +129,11 @@ void volumeRow(const char* name, const std::filesystem::path& file, const std::s
 }
 
 int runVolume(const std::filesystem::path& data, int n) {
-  std::printf("IsoSmurf at scale: readRaw (uint8 to float samples), IsoSmurf::create (trilinear), the\n"
+  std::printf("IsoSmurf at scale: readRaw (uint8 samples, stored as they are), IsoSmurf::create (trilinear), the\n"
               "first 1024^2 camera pass (2 threads, builds the block ranges the rays need), then first hits\n"
               "with normals, best of 2 (1 thread) and 3 (2 threads). MiB; peak = the process's peak\n"
               "resident size during the step (it holds what earlier steps left).\n\n");
-  std::printf("%-22s %9s %11s %8s %8s %8s %8s %9s %9s %11s %11s %8s %7s\n", "volume", "raw MiB", "float MiB",
+  std::printf("%-22s %9s %11s %8s %8s %8s %8s %9s %9s %11s %11s %8s %7s\n", "volume", "raw MiB", "stored MiB",
               "read s", "peak", "build s", "peak", "first s", "peak", "rays/s 1t", "rays/s 2t", "us/ray", "hits");
   const auto lobster = data / "volumes/lobster_301x324x56_uint8.raw";
   if (std::filesystem::exists(lobster)) {

@@ -59,7 +59,7 @@ smurf_component(core
   PUBLIC glm::glm PRIVATE ZLIB::ZLIB EXPAT::EXPAT ${CMAKE_DL_LIBS})
 # volume: scalar and vector fields, their readers, iso-surfaces.
 smurf_component(volume
-  SOURCES volume/scal_vol_data.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/child_process.cpp volume/vdb.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
+  SOURCES volume/scal_vol_data.cpp volume/samples.cpp volume/readers.cpp volume/grid_util.cpp volume/nifti.cpp volume/metaimage.cpp volume/vtk_xml.cpp volume/dicom.cpp volume/child_process.cpp volume/vdb.cpp volume/vect_vol_data.cpp volume/vector_readers.cpp
           iso/iso_smurf.cpp
   PUBLIC smurf::core PRIVATE ZLIB::ZLIB TBB::tbb)
 # DICOM series through GDCM (Debian libgdcm-dev), when it is installed: optional at build

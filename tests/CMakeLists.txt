@@ -145,7 +145,7 @@ endif()
 
 smurf_test(volume_test volume/scal_vol_data_test.cpp volume/readers_test.cpp volume/oriented_grid_test.cpp
            volume/formats_test.cpp volume/vtk_xml_test.cpp volume/dicom_test.cpp volume/child_process_test.cpp
-           volume/sample_data_test.cpp)
+           volume/sample_data_test.cpp volume/stored_samples_test.cpp)
 find_package(ZLIB REQUIRED)
 target_link_libraries(volume_test PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_include_directories(volume_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -5,6 +5,8 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <limits>
+#include <optional>
+#include <type_traits>
 
 #include "bindings.h"
 
@@ -144,6 +146,50 @@ bvh="low" builds Embree's BVH with its Morton builder: faster to build, somewhat
       .def("_vertex_curvature", &vertexCurvature, py::arg("method") = "jet");
 }
 
+namespace {
+
+// The samples of a Volume(samples, ...) as the volume stores them: a 3-D array of float32,
+// (u)int8 or (u)int16 in its own type, any other converted to float32; `size` its (x, y, z)
+// extent.
+SampleVector volumeSamples(py::handle samples, std::array<int, 3>& size) {
+  auto shaped = [&](const py::array& a) {
+    if (a.ndim() != 3) throw py::value_error("samples: expected a 3-D array indexed [z, y, x]");
+    size = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
+  };
+  std::optional<SampleVector> kept;
+  auto keep = [&](auto type) {
+    using T = typename decltype(type)::type;
+    if (kept || !py::isinstance<py::array_t<T>>(samples)) return;
+    const auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(samples);
+    shaped(a);
+    kept = SampleVector(std::vector<T>(a.data(), a.data() + a.size()));
+  };
+  keep(std::type_identity<float>{});
+  keep(std::type_identity<std::uint8_t>{});
+  keep(std::type_identity<std::int8_t>{});
+  keep(std::type_identity<std::uint16_t>{});
+  keep(std::type_identity<std::int16_t>{});
+  if (kept) return std::move(*kept);
+  const auto a = float64Array(samples, "samples");
+  shaped(a);
+  std::vector<float> v(std::size_t(a.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(a.data()[i]);
+  return v;
+}
+
+// The numpy type of stored samples.
+py::dtype dtypeOf(VoxelType t) {
+  switch (t) {
+    case VoxelType::UInt8: return py::dtype::of<std::uint8_t>();
+    case VoxelType::Int8: return py::dtype::of<std::int8_t>();
+    case VoxelType::UInt16: return py::dtype::of<std::uint16_t>();
+    case VoxelType::Int16: return py::dtype::of<std::int16_t>();
+    default: return py::dtype::of<float>();
+  }
+}
+
+}  // namespace
+
 void bindVolumes(py::module_& m) {
   py::class_<ScalVolData, std::shared_ptr<ScalVolData>>(m, "Volume", py::dynamic_attr(), R"doc(
 A scalar field on a volume: samples on a regular grid (read from a file or given as an
@@ -151,16 +197,15 @@ array), reconstructed by the kernel the iso-surface asks for.
 
 Volume(samples, spacing=(1, 1, 1), origin=(0, 0, 0), direction=None, name="array"): samples
 is a 3-D array indexed samples[z, y, x] (C order, so x varies fastest in memory, as the
-library's grids); it is copied into single precision (the grids store float32). spacing and
+library's grids); it is copied, as it is for float32, uint8, int8, uint16 and int16 arrays
+(a CT scan of uint8 keeps a quarter of float's memory) and into float32 otherwise. spacing and
 origin are (x, y, z). direction, for an oriented grid, is a (3, 3) array whose column a is the
 world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); sample
 [k, j, i] then sits at origin + direction @ ((i, j, k) * spacing). None: axis-aligned.)doc")
       .def(py::init([](py::handle samples, py::handle spacing, py::handle origin, py::handle direction,
                        const std::string& name) {
-             const auto a = float64Array(samples, "samples");
-             if (a.ndim() != 3) throw py::value_error("samples: expected a 3-D array indexed [z, y, x]");
              Grid g;
-             g.size = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
+             SampleVector values = volumeSamples(samples, g.size);
              g.spacing = vec3(spacing, "spacing");
              g.origin = vec3(origin, "origin");
              if (!direction.is_none()) {
@@ -172,9 +217,7 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
                  for (int c = 0; c < 3; ++c) g.direction[c][r] = m.data()[3 * r + c];  // column c: axis c
                }
              }
-             std::vector<float> v(std::size_t(a.size()));
-             for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(a.data()[i]);
-             return std::shared_ptr<ScalVolData>(std::make_shared<SampledScalVolData>(g, std::move(v), name));
+             return std::shared_ptr<ScalVolData>(std::make_shared<SampledScalVolData>(g, std::move(values), name));
            }),
            py::arg("samples"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
            py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = py::none(),
@@ -211,10 +254,10 @@ world direction of index axis a (0: x, the last index of samples; 1: y; 2: z); s
         const SampledScalVolData* s = self.cast<const ScalVolData&>().asSampled();
         if (!s) throw py::value_error("an analytic volume has no samples");
         const Grid& g = s->grid();
-        py::array a(py::dtype::of<float>(), {g.size[2], g.size[1], g.size[0]}, s->samples().data(), self);
+        py::array a(dtypeOf(s->samples().type()), {g.size[2], g.size[1], g.size[0]}, s->samples().data(), self);
         py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
         return a;
-      }, "float32 [z, y, x], a read-only view (no copy).")
+      }, "[z, y, x] in the type the volume stores (float32, uint8, int8, uint16 or int16), a read-only view (no copy).")
       .def("values", [](const ScalVolData& v, py::handle points, const std::string& kernel) {
         const std::vector<Vec3> x = rows3(points, "points");
         const Kernel k = parseKernel(kernel);

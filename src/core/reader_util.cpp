@@ -48,6 +48,22 @@ VoxelType parseVoxelType(const std::string& name) {
                         "'; use uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32 or float64");
 }
 
+const char* voxelTypeName(VoxelType t) {
+  switch (t) {
+    case VoxelType::UInt8: return "uint8";
+    case VoxelType::Int8: return "int8";
+    case VoxelType::Int16: return "int16";
+    case VoxelType::UInt16: return "uint16";
+    case VoxelType::Int32: return "int32";
+    case VoxelType::UInt32: return "uint32";
+    case VoxelType::Int64: return "int64";
+    case VoxelType::UInt64: return "uint64";
+    case VoxelType::Float32: return "float32";
+    case VoxelType::Float64: return "float64";
+  }
+  return "?";
+}
+
 namespace detail {
 namespace fs = std::filesystem;
 
@@ -238,12 +254,10 @@ std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t,
   return out;
 }
 
-std::vector<float> readSamples(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e) {
+template <class T>
+void readInto(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e, T* out) {
   const std::size_t n = voxelBytes(t);
   std::ifstream in = openHolding(path, offset, count * n);
-  std::vector<float> out;
-  reserveLarge(out, count);
-  out.resize(count);
   constexpr std::size_t kChunk = std::size_t(1) << 22;  // bytes read at a time
   const std::size_t perChunk = kChunk / n;
   std::vector<unsigned char> buffer(perChunk * n);
@@ -251,12 +265,25 @@ std::vector<float> readSamples(const fs::path& path, std::uintmax_t offset, std:
     const std::size_t m = std::min(perChunk, count - done);
     in.read(reinterpret_cast<char*>(buffer.data()), std::streamsize(m * n));
     if (!in) fail(path, "data", "read error");
-    convertInto(buffer.data(), m, t, e, out.data() + done);
+    convertInto(buffer.data(), m, t, e, out + done);
   }
-  return out;
 }
+
+#define SMURF_SAMPLE_TYPE(T)                                                                       \
+  template void convertInto<T>(const unsigned char*, std::size_t, VoxelType, Endian, T*);          \
+  template void readInto<T>(const fs::path&, std::uintmax_t, std::size_t, VoxelType, Endian, T*);
+SMURF_SAMPLE_TYPE(float)
+SMURF_SAMPLE_TYPE(std::uint8_t)
+SMURF_SAMPLE_TYPE(std::int8_t)
+SMURF_SAMPLE_TYPE(std::uint16_t)
+SMURF_SAMPLE_TYPE(std::int16_t)
+#undef SMURF_SAMPLE_TYPE
 template std::vector<float> convertTo<float>(const unsigned char*, std::size_t, VoxelType, Endian);
 template std::vector<double> convertTo<double>(const unsigned char*, std::size_t, VoxelType, Endian);
+template std::vector<std::uint8_t> convertTo<std::uint8_t>(const unsigned char*, std::size_t, VoxelType, Endian);
+template std::vector<std::int8_t> convertTo<std::int8_t>(const unsigned char*, std::size_t, VoxelType, Endian);
+template std::vector<std::uint16_t> convertTo<std::uint16_t>(const unsigned char*, std::size_t, VoxelType, Endian);
+template std::vector<std::int16_t> convertTo<std::int16_t>(const unsigned char*, std::size_t, VoxelType, Endian);
 
 std::vector<double> numbers(const fs::path& path, const std::string& field, const std::string& text,
                             std::size_t want) {

@@ -49,16 +49,20 @@ std::string readText(const std::filesystem::path& path, std::size_t limit);
 std::size_t firstNonFinite(const float* samples, std::size_t n);
 // `count` voxels of type t and byte order e from p, as T (float: integers up to 16 bits and
 // float32 exactly, wider types rounded; double: all but 64-bit integers beyond 2^53 exactly).
-// Instantiated for float and double.
+// Instantiated for float, double and (for voxels of their own type) the 8- and 16-bit integers.
 template <class T>
 std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e);
 inline std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   return convertTo<float>(p, count, t, e);
 }
-// `count` voxels of a file from `offset` on, as float: read and converted a few MiB at a time
-// (no copy of the file's bytes is held), after checking the file holds them.
-std::vector<float> readSamples(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count,
-                               VoxelType t, Endian e);
+// `count` voxels of type t and byte order e from p into out, as T (exact where T holds every
+// value of t). Instantiated for float and for the 8- and 16-bit integers.
+template <class T>
+void convertInto(const unsigned char* p, std::size_t count, VoxelType t, Endian e, T* out);
+// The same for `count` voxels of a file from `offset` on: read and converted a few MiB at a
+// time (no copy of the file's bytes is held), after checking the file holds them.
+template <class T>
+void readInto(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e, T* out);
 // zlib or gzip data (detected from its first bytes; concatenated gzip members are read on),
 // inflated a piece at a time. The output grows as data actually arrives: a header that claims
 // more than the stream holds allocates no more than the stream gives.

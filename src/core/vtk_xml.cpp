@@ -278,11 +278,15 @@ VtkXmlFile openVtkXml(const fs::path& path) {
 }
 
 // `count` values of a <DataArray> as T.
-template <class T>
-std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_t count, const std::string& what) {
+VoxelType arrayType(const VtkXmlFile& f, const XmlNode& array, const std::string& what) {
   const std::string* typeName = array.attribute("type");
   if (!typeName) fail(f.path, what, "no type");
-  const VoxelType type = vtkType(f.path, what, *typeName);
+  return vtkType(f.path, what, *typeName);
+}
+
+template <class T>
+std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_t count, const std::string& what) {
+  const VoxelType type = arrayType(f, array, what);
   const std::string format = array.attribute("format") ? *array.attribute("format") : "";
   if (format == "ascii") {
     std::vector<T> out;
@@ -302,7 +306,9 @@ std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_
       // NaN and infinities are values in arrays (an undefined curvature); a volume refuses
       // them as samples later, naming the sample.
       const std::string l = lower(t[0] == '-' || t[0] == '+' ? t.substr(1) : t);
-      if (l == "nan" || l == "inf" || l == "infinity") {
+      if constexpr (std::is_integral_v<T>) {  // an integer array read as it is: whole numbers in its range
+        out.push_back(T(integer(f.path, what, parseNumber(f.path, what, t), std::numeric_limits<T>::min(), std::numeric_limits<T>::max())));
+      } else if (l == "nan" || l == "inf" || l == "infinity") {
         out.push_back(l == "nan" ? std::numeric_limits<T>::quiet_NaN() : (t[0] == '-' ? -1 : 1) * std::numeric_limits<T>::infinity());
       } else {
         out.push_back(T(parseNumber(f.path, what, t)));
@@ -337,6 +343,10 @@ std::vector<T> arrayValues(const VtkXmlFile& f, const XmlNode& array, std::size_
 
 template std::vector<float> arrayValues<float>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);
 template std::vector<double> arrayValues<double>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);
+template std::vector<std::uint8_t> arrayValues<std::uint8_t>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);
+template std::vector<std::int8_t> arrayValues<std::int8_t>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);
+template std::vector<std::uint16_t> arrayValues<std::uint16_t>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);
+template std::vector<std::int16_t> arrayValues<std::int16_t>(const VtkXmlFile&, const XmlNode&, std::size_t, const std::string&);
 
 const XmlNode& pickArray(const fs::path& path, const XmlNode& piece, const std::string& field, const char* active,
                          int components) {

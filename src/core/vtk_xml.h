@@ -57,7 +57,10 @@ struct VtkXmlFile {
 VtkXmlFile openVtkXml(const std::filesystem::path& path);
 // The dataset element of a file of `type` ("ImageData", "PolyData", ...).
 const XmlNode& dataset(const VtkXmlFile& f, const std::string& type);
-// `count` values of a <DataArray>, converted to T (float or double); FileError naming `what`
+// The numeric type of a <DataArray>; FileError naming `what` when it has none or another.
+VoxelType arrayType(const VtkXmlFile& f, const XmlNode& array, const std::string& what);
+// `count` values of a <DataArray>, converted to T (float or double; an 8- or 16-bit integer
+// type for arrays of that type, ASCII numbers checked to be whole and in range); FileError naming `what`
 // when the array holds another count, its data is truncated or corrupt, or its type is not
 // numeric. Nothing is allocated for a count the data does not bear out.
 template <class T>

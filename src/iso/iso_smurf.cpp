@@ -16,6 +16,7 @@
 #include "../core/plane_curve.h"
 #include "../math/implicit_solver.h"
 #include "../math/root_finding.h"
+#include "../volume/typed_samples.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -313,7 +314,7 @@ void IsoSmurf::buildCellMasks(Kernel kernel) {
     list.push_back(b);
   }
   cellMasks_.assign(list.size() * maskWords_, 0);
-  const std::vector<float>& coefficient = sampled_->coefficients(kernel);
+  const SampleView coefficient = sampled_->coefficients(kernel);
   const std::size_t sy = std::size_t(g.size[0]), sz = sy * std::size_t(g.size[1]);
   detail::parallelChunks(list.size(), 16, 0, [&](std::size_t begin, std::size_t end) {
     VoxelCache cache;
@@ -352,8 +353,8 @@ void IsoSmurf::buildCellMasks(Kernel kernel) {
       window.resize(std::size_t(w0) * w1 * w2);
       for (int z = 0; z < w2; ++z) {
         for (int y = 0; y < w1; ++y) {
-          const float* row = &coefficient[std::size_t(o[2] - 1 + z) * sz + std::size_t(o[1] - 1 + y) * sy + std::size_t(o[0] - 1)];
-          std::copy(row, row + w0, &window[(std::size_t(z) * w1 + y) * w0]);
+          const std::size_t row = std::size_t(o[2] - 1 + z) * sz + std::size_t(o[1] - 1 + y) * sy + std::size_t(o[0] - 1);
+          coefficient.copyTo(row, std::size_t(w0), &window[(std::size_t(z) * w1 + y) * w0]);
         }
       }
       const int inX[3] = {w0, w1, w2}, inY[3] = {n[0], w1, w2}, inZ[3] = {n[0], n[1], w2};
@@ -415,6 +416,7 @@ struct DenseCells {
   const std::vector<std::uint32_t>& maskIndex;  // IsoSmurf::buildCellMasks's
   const std::vector<std::uint64_t>& cellMasks;
   std::size_t maskWords;
+  SampleView samples = v.samples();
 
   std::optional<std::pair<double, double>> clip(const Ray& ray, Vec3& o, Vec3& d) const {
     o = aligned ? (ray.origin - g.origin) / g.spacing : toIndex * (ray.origin - g.origin);
@@ -433,12 +435,7 @@ struct DenseCells {
     const std::uint32_t m = maskIndex[(std::size_t(b[2]) * blocks[1] + b[1]) * blocks[0] + b[0]];
     return m == kNoMask ? nullptr : &cellMasks[std::size_t(m) * maskWords];
   }
-  void corners(const int (&c)[3], float (&c8)[8]) const {
-    const std::size_t sy = g.size[0], sz = std::size_t(g.size[0]) * g.size[1];
-    const float* s = &v.samples()[g.index(c[0], c[1], c[2])];
-    const float all[8] = {s[0], s[1], s[sy], s[sy + 1], s[sz], s[sz + 1], s[sz + sy], s[sz + sy + 1]};
-    std::copy(all, all + 8, c8);
-  }
+  void corners(const int (&c)[3], float (&c8)[8]) const { detail::cellCorners(samples, g, c, c8); }
   std::pair<double, double> cellRange(const int (&c)[3], Kernel k, VoxelCache& cache) const { return v.cellRange(c, k, cache); }
   double value(const Vec3& p, Kernel k, VoxelCache& cache) const { return v.value(p, k, cache); }
 };

@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "../core/large_arrays.h"
+#include "typed_samples.h"
+
 namespace smurf::detail {
 namespace fs = std::filesystem;
 
@@ -13,11 +16,37 @@ std::size_t dataBytes(const fs::path& path, const Grid& g, VoxelType t) {
   return g.sampleCount() * voxelBytes(t);
 }
 
-std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid,
-                                        std::vector<float> samples) {
-  const std::size_t bad = firstNonFinite(samples.data(), samples.size());
-  if (bad < samples.size()) fail(path, "data", "sample " + std::to_string(bad) + " is not finite");
+std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid& grid, SampleVector samples) {
+  if (const auto* f = std::get_if<std::vector<float>>(&samples)) {
+    const std::size_t bad = firstNonFinite(f->data(), f->size());
+    if (bad < f->size()) fail(path, "data", "sample " + std::to_string(bad) + " is not finite");
+  }
   return std::make_shared<SampledScalVolData>(grid, std::move(samples), path.filename().string());
+}
+
+namespace {
+
+// A vector of `count` samples of the type a volume stores voxel type t in, filled by
+// fill(T* out).
+template <class Fill>
+SampleVector storedVector(std::size_t count, VoxelType t, Fill fill) {
+  return withStoredType(t, [&](auto type) {
+    std::vector<typename decltype(type)::type> v;
+    reserveLarge(v, count);
+    v.resize(count);
+    fill(v.data());
+    return SampleVector(std::move(v));
+  });
+}
+
+}  // namespace
+
+SampleVector storedSamples(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
+  return storedVector(count, t, [&](auto* out) { convertInto(p, count, t, e, out); });
+}
+
+SampleVector readStoredSamples(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e) {
+  return storedVector(count, t, [&](auto* out) { readInto(path, offset, count, t, e, out); });
 }
 
 void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const fs::path& path, const std::string& field) {

@@ -15,7 +15,13 @@ namespace smurf::detail {
 std::size_t dataBytes(const std::filesystem::path& path, const Grid& g, VoxelType t);
 // The volume of these samples, named by the file; a non-finite sample is a FileError.
 std::shared_ptr<SampledScalVolData> makeVolume(const std::filesystem::path& path, const Grid& grid,
-                                               std::vector<float> samples);
+                                               SampleVector samples);
+// `count` voxels of type t and byte order e, as a volume stores them: in their own type for
+// the 8- and 16-bit integers and float32, as float for the wider types. From memory at p, or
+// from a file at `offset` (read a few MiB at a time, after checking the file holds them).
+SampleVector storedSamples(const unsigned char* p, std::size_t count, VoxelType t, Endian e);
+SampleVector readStoredSamples(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count,
+                               VoxelType t, Endian e);
 // Sets the grid's spacing and direction from the world steps of the index axes (the columns
 // of an index-to-world matrix): a zero or non-finite step is a FileError naming `field`.
 // Steps along the positive world axes give exactly the axis-aligned grid (no rounding).

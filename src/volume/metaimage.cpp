@@ -302,14 +302,22 @@ std::shared_ptr<SampledScalVolData> readMetaImage(const fs::path& path) {
     }
   }
   if (ascii) return makeVolume(path, grid, std::move(asciiData));
-  return makeVolume(path, grid, convert(data.data(), grid.sampleCount(), type, endian));
+  return makeVolume(path, grid, storedSamples(data.data(), grid.sampleCount(), type, endian));
 }
 
 void writeMetaImage(const SampledScalVolData& volume, const fs::path& path, bool compress) {
   static_assert(std::endian::native == std::endian::little, "writeMetaImage assumes a little-endian host");
-  const auto& samples = volume.samples();
-  const auto* raw = reinterpret_cast<const unsigned char*>(samples.data());
-  const std::size_t rawBytes = samples.size() * sizeof(float);
+  const SampleView samples = volume.samples();
+  const auto* raw = static_cast<const unsigned char*>(samples.data());
+  const std::size_t rawBytes = samples.bytes();
+  const char* elementType = "MET_FLOAT";
+  switch (samples.type()) {
+    case VoxelType::UInt8: elementType = "MET_UCHAR"; break;
+    case VoxelType::Int8: elementType = "MET_CHAR"; break;
+    case VoxelType::UInt16: elementType = "MET_USHORT"; break;
+    case VoxelType::Int16: elementType = "MET_SHORT"; break;
+    default: break;
+  }
   std::vector<unsigned char> packed;
   if (compress) {
     uLongf size = compressBound(uLong(rawBytes));
@@ -331,7 +339,7 @@ void writeMetaImage(const SampledScalVolData& volume, const fs::path& path, bool
   }
   h << "\nOffset = " << g.origin.x << ' ' << g.origin.y << ' ' << g.origin.z << "\nElementSpacing = " << g.spacing.x
     << ' ' << g.spacing.y << ' ' << g.spacing.z << "\nDimSize = " << g.size[0] << ' ' << g.size[1] << ' ' << g.size[2]
-    << "\nElementType = MET_FLOAT\nElementDataFile = LOCAL\n";
+    << "\nElementType = " << elementType << "\nElementDataFile = LOCAL\n";
   const std::string header = h.str();
   detail::writeAtomically(path, "'" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
     std::ofstream out(tmp, std::ios::binary);

@@ -297,14 +297,16 @@ std::shared_ptr<SampledScalVolData> readNifti(const fs::path& path, int volume) 
     }
     data = readBytes(dataPath, std::uintmax_t(offset) + wanted * bytes, bytes);
   }
-  std::vector<float> samples = convert(data.data(), grid.sampleCount(), type, h.endian);
   if (std::isinf(h.sclSlope) || (h.sclSlope != 0.0 && !std::isnan(h.sclSlope) && !std::isfinite(h.sclInter))) {
     fail(headerPath, "scl_slope/scl_inter", printNumber(h.sclSlope) + " / " + printNumber(h.sclInter) + " (not finite)");
   }
   if (h.sclSlope != 0.0 && !std::isnan(h.sclSlope) && !(h.sclSlope == 1.0 && h.sclInter == 0.0)) {
+    // Scaled values are kept as float.
+    std::vector<float> samples = convert(data.data(), grid.sampleCount(), type, h.endian);
     for (float& v : samples) v = float(h.sclSlope * double(v) + h.sclInter);
+    return makeVolume(dataPath, grid, std::move(samples));
   }
-  return makeVolume(dataPath, grid, std::move(samples));
+  return makeVolume(dataPath, grid, storedSamples(data.data(), grid.sampleCount(), type, h.endian));
 }
 
 namespace {
@@ -341,17 +343,25 @@ void put(std::vector<unsigned char>& h, std::size_t offset, T value) {
 
 void writeNifti(const SampledScalVolData& volume, const fs::path& path) {
   const Grid g = withUnitDirections(volume.grid());
-  const auto& samples = volume.samples();
+  const SampleView samples = volume.samples();
   // The header, an empty extension flag, the voxels.
-  std::vector<unsigned char> h(kNifti1Bytes + 4 + samples.size() * sizeof(float), 0);
+  std::vector<unsigned char> h(kNifti1Bytes + 4 + samples.bytes(), 0);
   if (g.size[0] > 32767 || g.size[1] > 32767 || g.size[2] > 32767) {
     throw InvalidArgument("writeNifti: '" + path.string() + "': NIfTI-1 sizes are at most 32767");
   }
   put<std::int32_t>(h, 0, 348);
   const std::int16_t dim[8] = {3, std::int16_t(g.size[0]), std::int16_t(g.size[1]), std::int16_t(g.size[2]), 1, 1, 1, 1};
   for (int i = 0; i < 8; ++i) put(h, 40 + 2 * i, dim[i]);
-  put<std::int16_t>(h, 70, 16);  // float32
-  put<std::int16_t>(h, 72, 32);
+  std::int16_t datatype = 16;  // float32
+  switch (samples.type()) {
+    case VoxelType::UInt8: datatype = 2; break;
+    case VoxelType::Int8: datatype = 256; break;
+    case VoxelType::UInt16: datatype = 512; break;
+    case VoxelType::Int16: datatype = 4; break;
+    default: break;
+  }
+  put<std::int16_t>(h, 70, datatype);
+  put<std::int16_t>(h, 72, std::int16_t(8 * voxelBytes(samples.type())));  // bitpix
   // Direction: a rotation (qfac 1) or a mirrored one (qfac -1, the k axis flipped) gets a
   // qform beside the sform.
   glm::dmat3 r = g.direction;
@@ -379,7 +389,7 @@ void writeNifti(const SampledScalVolData& volume, const fs::path& path) {
     put<float>(h, 280 + 16 * row + 12, float(g.origin[row]));
   }
   std::memcpy(h.data() + 344, "n+1\0", 4);
-  std::memcpy(h.data() + kNifti1Bytes + 4, samples.data(), samples.size() * sizeof(float));
+  std::memcpy(h.data() + kNifti1Bytes + 4, samples.data(), samples.bytes());
 
   detail::writeAtomically(path, "'" + path.string() + "'", [&](const fs::path& tmp, std::string& error) {
     if (gzipped(path)) {

@@ -70,7 +70,7 @@ std::shared_ptr<SampledScalVolData> readRaw(const fs::path& path, const RawForma
                            std::to_string(format.headerBytes) + " + " + std::to_string(bytes));
   }
   return makeVolume(path, format.grid,
-                    readSamples(path, format.headerBytes, format.grid.sampleCount(), format.type, format.endian));
+                    readStoredSamples(path, format.headerBytes, format.grid.sampleCount(), format.type, format.endian));
 }
 
 std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
@@ -197,13 +197,13 @@ std::shared_ptr<SampledScalVolData> readNrrd(const fs::path& path) {
       fail(path, "data", "the file has " + std::to_string(fileSize(dataPath)) + " bytes, the header needs " +
                              std::to_string(offset) + " + " + std::to_string(bytes));
     }
-    return makeVolume(dataPath, grid, readSamples(dataPath, offset, grid.sampleCount(), type, endian));
+    return makeVolume(dataPath, grid, readStoredSamples(dataPath, offset, grid.sampleCount(), type, endian));
   }
   const auto size = fileSize(dataPath);
   if (offset > size) fail(dataPath, "data", "missing");
   const auto compressed = readBytes(dataPath, offset, std::size_t(size - offset));
   const auto data = gunzip(dataPath, compressed, bytes + std::size_t(byteSkip));
-  return makeVolume(dataPath, grid, convert(data.data() + byteSkip, grid.sampleCount(), type, endian));
+  return makeVolume(dataPath, grid, storedSamples(data.data() + byteSkip, grid.sampleCount(), type, endian));
 }
 
 namespace detail {
@@ -415,7 +415,10 @@ void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {
     }
     const Grid& g = volume.grid();
     out.precision(17);
-    out << "NRRD0004\n# written by smurf\ntype: float\ndimension: 3\nsizes: " << g.size[0] << ' '
+    const SampleView samples = volume.samples();
+    const VoxelType type = samples.type();
+    out << "NRRD0004\n# written by smurf\ntype: " << (type == VoxelType::Float32 ? "float" : voxelTypeName(type))
+        << "\ndimension: 3\nsizes: " << g.size[0] << ' '
         << g.size[1] << ' ' << g.size[2] << "\nspace dimension: 3\nspace directions:";
     for (int a = 0; a < 3; ++a) {  // each index axis's world step
       const Vec3 step = g.axisAligned() ? Vec3(a == 0, a == 1, a == 2) * g.spacing[a] : g.direction[a] * g.spacing[a];
@@ -424,8 +427,7 @@ void writeNrrd(const SampledScalVolData& volume, const fs::path& path) {
     out << "\nspace origin: (" << g.origin.x << ',' << g.origin.y << ',' << g.origin.z
         << ")\nendian: little\nencoding: raw\n\n";
     static_assert(std::endian::native == std::endian::little, "writeNrrd assumes a little-endian host");
-    out.write(reinterpret_cast<const char*>(volume.samples().data()),
-              std::streamsize(volume.samples().size() * sizeof(float)));
+    out.write(static_cast<const char*>(samples.data()), std::streamsize(samples.bytes()));
     out.close();
     return bool(out);
   });

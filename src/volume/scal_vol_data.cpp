@@ -15,6 +15,7 @@
 #include "../core/reader_util.h"
 #include "../math/implicit_solver.h"
 #include "kernel_sums.h"
+#include "typed_samples.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -24,6 +25,7 @@ using detail::kernelGradient;
 using detail::kernelSample;
 using detail::kernelValue;
 using detail::nextVolumeId;
+using detail::withSamples;
 using detail::worldSample;
 
 void Grid::validate(const std::string& what) const {
@@ -236,36 +238,44 @@ FieldSample AnalyticScalVolData::evaluate(const Vec3& world, Kernel, VoxelCache&
 
 // --- SampledScalVolData -------------------------------------------------------------------
 
-SampledScalVolData::SampledScalVolData(const Grid& grid, std::vector<float> samples, std::string name)
+SampledScalVolData::SampledScalVolData(const Grid& grid, SampleVector samples, std::string name)
     : ScalVolData(std::move(name)), id_(nextVolumeId()), grid_(grid), samples_(std::move(samples)) {
   grid_.validate("volume '" + name_ + "'");
   aligned_ = grid_.axisAligned();
   toIndex_ = grid_.indexFromWorld();
-  if (samples_.size() != grid_.sampleCount()) {
-    throw InvalidArgument("volume '" + name_ + "': " + std::to_string(samples_.size()) +
-                          " samples for a grid of " + std::to_string(grid_.sampleCount()));
+  std::visit([this](const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    view_ = SampleView(voxelTypeOf<T>(), v.data(), v.size());
+  }, samples_);
+  const std::size_t n = view_.size();
+  if (n != grid_.sampleCount()) {
+    throw InvalidArgument("volume '" + name_ + "': " + std::to_string(n) + " samples for a grid of " +
+                          std::to_string(grid_.sampleCount()));
   }
-  const std::size_t bad = detail::firstNonFinite(samples_.data(), samples_.size());
-  if (bad < samples_.size()) {
-    throw InvalidArgument("volume '" + name_ + "': sample " + std::to_string(bad) + " is not finite");
+  if (const auto* f = std::get_if<std::vector<float>>(&samples_)) {
+    const std::size_t bad = detail::firstNonFinite(f->data(), n);
+    if (bad < n) throw InvalidArgument("volume '" + name_ + "': sample " + std::to_string(bad) + " is not finite");
   }
   // Eight running minima and maxima: independent chains the processor overlaps.
-  std::array<float, 8> lo, hi;
-  lo.fill(samples_[0]);
-  hi.fill(samples_[0]);
-  const std::size_t n = samples_.size(), whole = n - n % 8;
-  for (std::size_t i = 0; i < whole; i += 8) {
-    for (int k = 0; k < 8; ++k) {
-      lo[k] = std::min(lo[k], samples_[i + k]);
-      hi[k] = std::max(hi[k], samples_[i + k]);
+  withSamples(view_, [&](const auto* s) {
+    using T = std::remove_const_t<std::remove_pointer_t<decltype(s)>>;
+    std::array<T, 8> lo, hi;
+    lo.fill(s[0]);
+    hi.fill(s[0]);
+    const std::size_t whole = n - n % 8;
+    for (std::size_t i = 0; i < whole; i += 8) {
+      for (int k = 0; k < 8; ++k) {
+        lo[k] = std::min(lo[k], s[i + k]);
+        hi[k] = std::max(hi[k], s[i + k]);
+      }
     }
-  }
-  for (std::size_t i = whole; i < n; ++i) {
-    lo[0] = std::min(lo[0], samples_[i]);
-    hi[0] = std::max(hi[0], samples_[i]);
-  }
-  min_ = *std::min_element(lo.begin(), lo.end());
-  max_ = *std::max_element(hi.begin(), hi.end());
+    for (std::size_t i = whole; i < n; ++i) {
+      lo[0] = std::min(lo[0], s[i]);
+      hi[0] = std::max(hi[0], s[i]);
+    }
+    min_ = float(*std::min_element(lo.begin(), lo.end()));
+    max_ = float(*std::max_element(hi.begin(), hi.end()));
+  });
 }
 
 SampledScalVolData::~SampledScalVolData() = default;
@@ -274,14 +284,18 @@ float SampledScalVolData::sample(int i, int j, int k) const {
   i = std::clamp(i, 0, grid_.size[0] - 1);
   j = std::clamp(j, 0, grid_.size[1] - 1);
   k = std::clamp(k, 0, grid_.size[2] - 1);
-  return samples_[grid_.index(i, j, k)];
+  return view_[grid_.index(i, j, k)];
 }
 
-const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const {
-  if (kernel != Kernel::BSplineInterpolating) return samples_;
+void SampledScalVolData::cellCorners(const int (&cell)[3], float (&corners)[8]) const {
+  detail::cellCorners(view_, grid_, cell, corners);
+}
+
+SampleView SampledScalVolData::coefficients(Kernel kernel) const {
+  if (kernel != Kernel::BSplineInterpolating) return view_;
   std::call_once(prefilterOnce_, [this] {
     const auto& n = grid_.size;
-    std::vector<double> c(samples_.begin(), samples_.end());
+    std::vector<double> c = withSamples(view_, [&](const auto* s) { return std::vector<double>(s, s + view_.size()); });
     std::vector<double> line, samples, scratch;
     for (int axis = 0; axis < 3; ++axis) {
       const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
@@ -305,7 +319,7 @@ const std::vector<float>& SampledScalVolData::coefficients(Kernel kernel) const 
     }
     prefiltered_.assign(c.begin(), c.end());
   });
-  return prefiltered_;
+  return SampleView(VoxelType::Float32, prefiltered_.data(), prefiltered_.size());
 }
 
 const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel kernel,
@@ -319,7 +333,7 @@ const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel ker
     return cache.c_;
   }
   ++cache.misses_;
-  const std::vector<float>& c = coefficients(kernel);
+  const SampleView c = coefficients(kernel);
   const int lo = 2 - r, hi = 2 + r;  // tap range inside [0, 4)
   bool interior = true;
   for (int a = 0; a < 3; ++a) interior = interior && base[a] + lo - 1 >= 0 && base[a] + hi - 2 < grid_.size[a];
@@ -330,7 +344,7 @@ const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel ker
       for (int jj = lo; jj < hi; ++jj) {
         for (int ii = lo; ii < hi; ++ii) {
           cache.c_[16 * kk + 4 * jj + ii] =
-              extendedCoefficient(c, grid_, base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1);
+              extendedCoefficient(prefiltered_, grid_, base[0] + ii - 1, base[1] + jj - 1, base[2] + kk - 1);
         }
       }
     }
@@ -340,27 +354,29 @@ const double* SampledScalVolData::neighbourhood(const int (&base)[3], Kernel ker
     for (int a = 0; a < 3; ++a) cache.base_[a] = base[a];
     return cache.c_;
   }
-  if (interior) {  // every tap inside the grid: rows copied as they are
-    const std::size_t sy = std::size_t(grid_.size[0]), sz = sy * std::size_t(grid_.size[1]);
-    const float* corner = &c[grid_.index(base[0] + lo - 1, base[1] + lo - 1, base[2] + lo - 1)];
-    for (int kk = lo; kk < hi; ++kk) {
-      for (int jj = lo; jj < hi; ++jj) {
-        const float* row = corner + std::size_t(kk - lo) * sz + std::size_t(jj - lo) * sy;
-        double* out = cache.c_ + 16 * kk + 4 * jj;
-        for (int ii = lo; ii < hi; ++ii) out[ii] = row[ii - lo];
+  withSamples(c, [&](const auto* samples) {
+    if (interior) {  // every tap inside the grid: rows copied as they are
+      const std::size_t sy = std::size_t(grid_.size[0]), sz = sy * std::size_t(grid_.size[1]);
+      const auto* corner = samples + grid_.index(base[0] + lo - 1, base[1] + lo - 1, base[2] + lo - 1);
+      for (int kk = lo; kk < hi; ++kk) {
+        for (int jj = lo; jj < hi; ++jj) {
+          const auto* row = corner + std::size_t(kk - lo) * sz + std::size_t(jj - lo) * sy;
+          double* out = cache.c_ + 16 * kk + 4 * jj;
+          for (int ii = lo; ii < hi; ++ii) out[ii] = row[ii - lo];
+        }
+      }
+    } else {  // the other kernels repeat the border sample
+      for (int kk = lo; kk < hi; ++kk) {
+        const int k = std::clamp(base[2] + kk - 1, 0, grid_.size[2] - 1);
+        for (int jj = lo; jj < hi; ++jj) {
+          const int j = std::clamp(base[1] + jj - 1, 0, grid_.size[1] - 1);
+          const auto* row = samples + grid_.index(0, j, k);
+          double* out = cache.c_ + 16 * kk + 4 * jj;
+          for (int ii = lo; ii < hi; ++ii) out[ii] = row[std::clamp(base[0] + ii - 1, 0, grid_.size[0] - 1)];
+        }
       }
     }
-  } else {  // the other kernels repeat the border sample
-    for (int kk = lo; kk < hi; ++kk) {
-      const int k = std::clamp(base[2] + kk - 1, 0, grid_.size[2] - 1);
-      for (int jj = lo; jj < hi; ++jj) {
-        const int j = std::clamp(base[1] + jj - 1, 0, grid_.size[1] - 1);
-        const float* row = &c[grid_.index(0, j, k)];
-        double* out = cache.c_ + 16 * kk + 4 * jj;
-        for (int ii = lo; ii < hi; ++ii) out[ii] = row[std::clamp(base[0] + ii - 1, 0, grid_.size[0] - 1)];
-      }
-    }
-  }
+  });
   cache.volume_ = id_;
   cache.array_ = array;
   cache.haveRange_ = false;
@@ -432,9 +448,8 @@ double SampledScalVolData::value(const Vec3& world, Kernel kernel, VoxelCache& c
   double frac[3];
   locateCell(grid_, indexOf(world), base, frac);
   if (kernel == Kernel::Trilinear) {  // the hot path of ray casting: 8 samples, no cache
-    const std::size_t sy = grid_.size[0], sz = std::size_t(grid_.size[0]) * grid_.size[1];
-    const float* s = samples_.data() + grid_.index(base[0], base[1], base[2]);
-    const double c[8] = {s[0], s[1], s[sy], s[sy + 1], s[sz], s[sz + 1], s[sz + sy], s[sz + sy + 1]};
+    double c[8];
+    detail::cellCorners(view_, grid_, base, c);
     return detail::trilinearValue(c, frac);
   }
   return kernelValue(neighbourhood(base, kernel, cache), kernel, frac);
@@ -448,7 +463,8 @@ namespace {
 // order, the border value standing in beyond the border, written to `dst` (the same dims but
 // `out` along the axis). `dst` may be `src` when step is 1: each part is read into a buffer of
 // doubles before it is written, and the parts of a pass are disjoint.
-void blurAxis(const float* src, const std::array<int, 3>& dims, int axis, int step, int out,
+template <class Src>
+void blurAxis(const Src* src, const std::array<int, 3>& dims, int axis, int step, int out,
               const std::vector<double>& w, float* dst) {
   const int radius = int(w.size()) - 1, len = dims[axis];
   const std::size_t nx = std::size_t(dims[0]);
@@ -462,7 +478,7 @@ void blurAxis(const float* src, const std::array<int, 3>& dims, int axis, int st
       std::vector<double> padded(std::size_t(last + 1 + 2 * radius)), sum(outNx);
       const double* line = padded.data() + radius;
       for (std::size_t l = begin; l < end; ++l) {
-        const float* row = src + l * nx;
+        const Src* row = src + l * nx;
         for (int i = -radius; i <= last + radius; ++i) padded[std::size_t(i + radius)] = row[std::clamp(i, 0, len - 1)];
         for (int k = 0; k < out; ++k) sum[std::size_t(k)] = w[0] * line[k * step];
         for (int r = 1; r <= radius; ++r) {
@@ -486,7 +502,7 @@ void blurAxis(const float* src, const std::array<int, 3>& dims, int axis, int st
     std::vector<double> rows(std::size_t(len) * nx), sum(nx);
     auto row = [&](int i) { return rows.data() + std::size_t(std::clamp(i, 0, len - 1)) * nx; };
     for (std::size_t slab = begin; slab < end; ++slab) {
-      const float* first = src + slab * slabStride;
+      const Src* first = src + slab * slabStride;
       for (int i = 0; i < len; ++i) std::copy_n(first + std::size_t(i) * along, nx, rows.data() + std::size_t(i) * nx);
       for (int k = 0; k < out; ++k) {
         const int i = k * step;
@@ -530,8 +546,7 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(const Vec3& sigm
   // One axis after the other. A pass that keeps every sample along its axis works in place on
   // the last pass's result; one that keeps every step-th writes a smaller one.
   Grid coarse = grid_;
-  std::vector<float> a;
-  const float* src = samples_.data();
+  std::vector<float> a;  // the last pass's result
   std::array<int, 3> dims = grid_.size;
   for (int axis = 0; axis < 3; ++axis) {
     // One index step along this axis is spacing times its direction's length in world space.
@@ -554,11 +569,14 @@ std::shared_ptr<SampledScalVolData> SampledScalVolData::blurred(const Vec3& sigm
       to[axis] = out;
       const std::size_t count = std::size_t(to[0]) * std::size_t(to[1]) * std::size_t(to[2]);
       std::vector<float> b(count);
-      blurAxis(src, dims, axis, step[axis], out, w, b.data());
+      if (a.empty()) {  // the first pass reads the samples as stored
+        withSamples(view_, [&](const auto* src) { blurAxis(src, dims, axis, step[axis], out, w, b.data()); });
+      } else {
+        blurAxis(a.data(), dims, axis, step[axis], out, w, b.data());
+      }
       a = std::move(b);
       dims = to;
     }
-    src = a.data();
     coarse.size[axis] = out;
     coarse.spacing[axis] *= step[axis];
   }
@@ -596,11 +614,12 @@ Vec3 SampledScalVolData::worldGradient(const Vec3& g) const { return glm::transp
 
 const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kernel kernel, int blockSize) const {
   if (blockSize < 1) throw InvalidArgument("ScalVolData::blockRanges: blockSize must be at least 1");
-  const std::vector<float>& c = coefficients(kernel);
+  const SampleView c = coefficients(kernel);
+  const bool prefiltered = kernel == Kernel::BSplineInterpolating;
   const int reach = kernelRadius(kernel) - 1;
   // One table per (coefficient array, reach, block size): trilinear and Catmull-Rom read the
   // samples (reach 0 and 1), the interpolating B-spline its prefiltered coefficients.
-  const int which = (&c == &samples_ ? 0 : 2) + reach;
+  const int which = (prefiltered ? 2 : 0) + reach;
   std::lock_guard<std::mutex> lock(rangesMutex_);
   auto& slot = ranges_[{which, blockSize}];
   if (slot) return *slot;
@@ -610,13 +629,14 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
   for (int a = 0; a < 3; ++a) n[a] = (g.size[a] - 2) / B + 1;
   auto table = std::make_unique<std::vector<std::pair<float, float>>>(std::size_t(n[0]) * n[1] * n[2]);
   // Slabs of blocks in parallel: each writes its own entries.
+  withSamples(c, [&](const auto* coefficient) {
   detail::parallelChunks(std::size_t(n[2]), 1, 0, [&](std::size_t zBegin, std::size_t zEnd) {
     for (int bz = int(zBegin); bz < int(zEnd); ++bz) {
       for (int by = 0; by < n[1]; ++by) {
         for (int bx = 0; bx < n[0]; ++bx) {
           const int b[3] = {bx, by, bz};
           // The interpolating spline reads one extended coefficient beyond each border.
-          const int beyond = &c == &samples_ ? 0 : 1;
+          const int beyond = prefiltered ? 1 : 0;
           int lo[3], hi[3];
           bool border = false;
           for (int a = 0; a < 3; ++a) {
@@ -629,17 +649,17 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
             for (int j = lo[1]; j <= hi[1]; ++j) {
               if (border) {
                 for (int i = lo[0]; i <= hi[0]; ++i) {
-                  const double e = extendedCoefficient(c, g, i, j, k);
+                  const double e = extendedCoefficient(prefiltered_, g, i, j, k);
                   // Rounded outwards to float, so that the range still encloses the spline.
                   mn = std::min(mn, std::nextafter(float(e), -std::numeric_limits<float>::infinity()));
                   mx = std::max(mx, std::nextafter(float(e), std::numeric_limits<float>::infinity()));
                 }
                 continue;
               }
-              const float* row = &c[g.index(0, j, k)];
+              const auto* row = coefficient + g.index(0, j, k);
               for (int i = lo[0]; i <= hi[0]; ++i) {
-                mn = std::min(mn, row[i]);
-                mx = std::max(mx, row[i]);
+                mn = std::min(mn, float(row[i]));
+                mx = std::max(mx, float(row[i]));
               }
             }
           }
@@ -647,6 +667,7 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
         }
       }
     }
+  });
   });
   slot = std::move(table);
   return *slot;

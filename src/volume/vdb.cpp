@@ -88,7 +88,11 @@ std::shared_ptr<SparseScalVolData> readVdb(const fs::path& path, const std::stri
 
 void writeVdb(const SampledScalVolData& volume, const fs::path& path, const VdbWriteOptions& options) {
 #ifdef SMURF_HAVE_OPENVDB
-  vdbSide(path).write(volume.grid(), volume.samples().data(), path, options);
+  // OpenVDB grids of this kind hold float: other stored types are widened (exactly) first.
+  const SampleView samples = volume.samples();
+  std::vector<float> widened;
+  if (samples.type() != VoxelType::Float32) widened = samples.toFloats();
+  vdbSide(path).write(volume.grid(), widened.empty() ? samples.as<float>().data() : widened.data(), path, options);
 #else
   (void)volume, (void)options;
   noOpenVdb(path);

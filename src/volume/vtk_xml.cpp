@@ -5,10 +5,12 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <sstream>
 
 #include "../core/vtk_xml.h"
 #include "grid_util.h"
+#include "typed_samples.h"
 #include "smurf/core/error.h"
 #include "smurf/volume/readers.h"
 
@@ -128,10 +130,20 @@ std::shared_ptr<SampledScalVolData> readVtiScalars(const fs::path& path, const s
   const XmlNode& image = dataset(f, "ImageData");
   std::array<int, 6> whole{};
   const Grid grid = imageGrid(path, image, whole);
-  auto samples = assemble<float>(
-      f, image, whole, 1, [&](const XmlNode& piece) -> const XmlNode& { return pickArray(path, piece, field, "Scalars", 1); },
-      "DataArray");
-  return makeVolume(path, grid, std::move(samples));
+  auto arrayOf = [&](const XmlNode& piece) -> const XmlNode& { return pickArray(path, piece, field, "Scalars", 1); };
+  // The samples kept in the arrays' type when every piece has the same one and a volume
+  // stores it as it is (float otherwise).
+  std::optional<VoxelType> type;
+  bool same = true;
+  for (const XmlNode* piece : image.all("Piece")) {
+    const VoxelType t = arrayType(f, arrayOf(*piece), "DataArray");
+    same = same && (!type || *type == t);
+    type = t;
+  }
+  const VoxelType stored = same && type && storedAsIs(*type) ? *type : VoxelType::Float32;
+  return withStoredType(stored, [&](auto t) {
+    return makeVolume(path, grid, assemble<typename decltype(t)::type>(f, image, whole, 1, arrayOf, "DataArray"));
+  });
 }
 
 std::shared_ptr<SampledVectVolData> readVtkXmlVectors(const fs::path& path, const std::string& field) {
@@ -200,7 +212,10 @@ OutArray floats(const std::string& name, int components, const std::vector<float
 void writeVti(const SampledScalVolData& volume, const fs::path& path, VtkXmlFormat format, bool compress) {
   const std::string extent = extentText(volume.grid().size);
   writeVtkXml(path, "ImageData", " WholeExtent=\"" + extent + "\"" + imageAttributes(volume.grid()), " Extent=\"" + extent + "\"",
-              {{"PointData", " Scalars=\"values\"", {floats("values", 1, volume.samples())}}}, format, compress);
+              {{"PointData", " Scalars=\"values\"",
+                {OutArray{"values", 1, volume.samples().type(), static_cast<const unsigned char*>(volume.samples().data()),
+                          volume.samples().bytes()}}}},
+              format, compress);
 }
 
 void writeVtkXmlVectors(const SampledVectVolData& field, const fs::path& path, VtkXmlFormat format, bool compress) {

@@ -27,7 +27,7 @@ std::shared_ptr<SampledScalVolData> ball(double h, double noise, unsigned seed =
   if (noise == 0.0) return clean;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> U(float(-noise), float(noise));
-  std::vector<float> s = clean->samples();
+  std::vector<float> s = clean->samples().toFloats();
   for (float& x : s) x += U(rng);
   return std::make_shared<SampledScalVolData>(g, std::move(s), "noisy ball");
 }
@@ -162,7 +162,7 @@ TEST(CurvatureAtScale, CoarseScalesOnFewerSamplesStayOnTheClosedForm) {
   g.origin = Vec3(-2.4);
   auto radial = [](const Vec3& x) { return 2.0 - glm::length(x); };
   const auto clean = sampled(g, radial);
-  std::vector<float> s = clean->samples();
+  std::vector<float> s = clean->samples().toFloats();
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> U(-0.05f, 0.05f);
   for (float& x : s) x += U(rng);

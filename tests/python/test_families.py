@@ -1,5 +1,7 @@
 """Closed forms through the Python API, family by family."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -100,6 +102,33 @@ def test_isolated_vertex_curvature_is_undefined_not_zero():
     k = m.vertex_curvature()
     assert not k.defined[-1] and k.defined[:-1].all()
     assert np.isnan(k.k1[-1]) and np.isnan(k.dir1[-1]).all()
+
+
+def test_integer_volumes_keep_their_type_and_answer_like_float(tmp_path):
+    """A uint8 / int16 array stays in its type (a view of it comes back), gives the same hits,
+    normals and curvature as the float32 volume of the same numbers, and keeps its type through
+    a file and a pickle; other dtypes become float32."""
+    ax = np.linspace(-1.0, 1.0, 24)
+    z, y, x = np.meshgrid(ax, ax, ax, indexing="ij")
+    blob = np.clip(250.0 * (1.2 - (x * x + 1.3 * y * y + z * z)), 0, 250)
+    o, d = random_rays(400, 11, spread=0.4, distance=2.0)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    for dtype in (np.uint8, np.int16):
+        values = np.round(blob).astype(dtype)
+        stored = smurf.Volume(values, spacing=(0.1, 0.1, 0.1), origin=(-1.15, -1.15, -1.15))
+        wide = smurf.Volume(values.astype(np.float32), spacing=(0.1, 0.1, 0.1), origin=(-1.15, -1.15, -1.15))
+        assert stored.samples.dtype == dtype and wide.samples.dtype == np.float32
+        np.testing.assert_array_equal(stored.samples, values)
+        a = smurf.IsoSmurf(stored, 100.0, kernel="catmull-rom").first_hits(o, d, quantities="curvature")
+        b = smurf.IsoSmurf(wide, 100.0, kernel="catmull-rom").first_hits(o, d, quantities="curvature")
+        assert a.hit.sum() > 300
+        for field in ("t", "normal", "k1", "k2"):
+            np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+        path = tmp_path / f"blob_{np.dtype(dtype).name}.nii.gz"
+        smurf.write_volume(stored, path)
+        assert smurf.read_volume(path).samples.dtype == dtype
+        assert pickle.loads(pickle.dumps(stored)).samples.dtype == dtype
+    assert smurf.Volume(np.zeros((3, 3, 3), dtype=np.int32)).samples.dtype == np.float32
 
 
 def test_sampled_analytic_volume_within_its_measured_error():

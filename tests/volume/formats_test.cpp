@@ -437,7 +437,7 @@ TEST_F(Formats, MetaImageLayoutsAndOrientation) {
   Grid g = v->grid();
   const double c = std::cos(1.1), s = std::sin(1.1);
   g.direction = glm::dmat3(c, 0, s, 0, 1, 0, -s, 0, c);
-  const SampledScalVolData oblique(g, v->samples(), "oblique");
+  const SampledScalVolData oblique(g, v->samples().toFloats(), "oblique");
   for (bool compress : {false, true}) {
     const fs::path path = dir_ / (compress ? "w1.mha" : "w0.mha");
     writeMetaImage(oblique, path, compress);

@@ -15,5 +15,8 @@ std::size_t voxelBytes(VoxelType t);
 /// "uint8", "int16", "uint16", "float32", ... (also NRRD's and VTK's spellings: "uchar",
 /// "unsigned short", "float", "double", ...); throws InvalidArgument.
 VoxelType parseVoxelType(const std::string& name);
+/// "uint8", "int8", "int16", "uint16", "int32", "uint32", "int64", "uint64", "float32" or
+/// "float64".
+const char* voxelTypeName(VoxelType t);
 
 }  // namespace smurf

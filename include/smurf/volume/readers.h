@@ -8,6 +8,11 @@
 /// Every reader checks the header against the file before it allocates: a size product
 /// that overflows, a file shorter or longer than the header says, an unknown type or
 /// encoding are FileErrors naming the file, the field and the problem.
+///
+/// Scalar volumes keep the file's voxel type when it is an 8- or 16-bit integer or float32
+/// (SampledScalVolData::samples().type()): raw, NRRD, NIfTI (unless scl_slope scales the
+/// values), MetaImage and VTK XML files. Wider types, scaled NIfTI values, DICOM series and VTK
+/// legacy files give float. The writers write the stored type.
 
 #include <filesystem>
 #include <memory>
@@ -58,7 +63,7 @@ std::shared_ptr<SampledScalVolData> readVtkScalars(const std::filesystem::path& 
 /// images are not read), every size at least 2. A compressed series is inflated to its end
 /// (the volumes before and after the one read are dropped as they come).
 std::shared_ptr<SampledScalVolData> readNifti(const std::filesystem::path& path, int volume = -1);
-/// Writes a NIfTI-1 file (.nii, or .nii.gz compressed), float32, atomically: the grid's
+/// Writes a NIfTI-1 file (.nii, or .nii.gz compressed) in the samples' stored type, atomically: the grid's
 /// index-to-world map as the sform (sform_code 1, "scanner"), and as the qform too when the
 /// direction is a rotation or a mirrored one (within 1e-6); the header's numbers are float32,
 /// as NIfTI-1 stores them.
@@ -74,7 +79,7 @@ void writeNifti(const SampledScalVolData& volume, const std::filesystem::path& p
 /// BinaryData (False: the values as ASCII decimal numbers, each of the element type),
 /// ElementNumberOfChannels 1. World coordinates are the file's (ITK's LPS for medical images).
 std::shared_ptr<SampledScalVolData> readMetaImage(const std::filesystem::path& path);
-/// Writes a .mha (data after the header), float32, little endian, zlib-compressed when
+/// Writes a .mha (data after the header) in the samples' stored type, little endian, zlib-compressed when
 /// `compress`, atomically.
 void writeMetaImage(const SampledScalVolData& volume, const std::filesystem::path& path, bool compress = false);
 
@@ -150,7 +155,7 @@ struct VolumeSelection {
 /// either is a FileError).
 std::shared_ptr<ScalVolData> readScalarField(const std::filesystem::path& path, const VolumeSelection& which = {});
 
-/// Writes a NRRD file (attached header, raw encoding, float32, little endian), atomically
+/// Writes a NRRD file (attached header, raw encoding, the samples' stored type, little endian), atomically
 /// (temporary name, then rename). For tests, tools and round trips.
 void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& path);
 
@@ -158,7 +163,7 @@ void writeNrrd(const SampledScalVolData& volume, const std::filesystem::path& pa
 /// format allows: .nii.gz, .vti), .vdb (writeVdb's defaults); InvalidArgument for another one.
 void writeVolume(const SampledScalVolData& volume, const std::filesystem::path& path);
 /// Writes a VTK XML ImageData file (.vti) ParaView opens: the grid (origin, spacing, Direction)
-/// and the samples as a float32 point array "values", zlib-compressed when `compress` (not for
+/// and the samples as a point array "values" of their stored type, zlib-compressed when `compress` (not for
 /// ASCII), atomically.
 void writeVti(const SampledScalVolData& volume, const std::filesystem::path& path,
               VtkXmlFormat format = VtkXmlFormat::Appended, bool compress = true);

@@ -16,6 +16,7 @@
 #include "smurf/math/scalar_function.h"
 #include "smurf/volume/grid.h"
 #include "smurf/volume/kernel.h"
+#include "smurf/volume/samples.h"
 
 namespace smurf {
 
@@ -114,18 +115,22 @@ class ScalVolData {
 };
 
 /// A scalar field sampled on a regular grid and reconstructed with a kernel (SMURF case 1).
-/// Samples are stored as float; readers convert every voxel type to it (8- and 16-bit
-/// integers and float32 exactly; 32- and 64-bit integers beyond 2^24 and float64 rounded).
-/// Outside the grid the nearest border sample is used (clamp to edge), so reconstruction is
+/// Samples are stored in the type they come in when that is an 8- or 16-bit integer or
+/// float32 (a 1 GiB uint8 CT volume takes 1 GiB, not 4); readers convert the wider types to
+/// float (32- and 64-bit integers beyond 2^24 and float64 rounded), and so do readers whose
+/// file scales its values (NIfTI's scl_slope, DICOM's rescale). Every stored type is exact in
+/// float and the kernels sum in double, so a field reconstructs to the same values bit for
+/// bit whichever type holds its samples. Outside the grid the nearest border sample is used (clamp to edge), so reconstruction is
 /// defined everywhere.
 ///
 /// Immutable after construction and safe for concurrent readers; the prefiltered B-spline
 /// coefficients and the block ranges are built once, on first use, under a lock.
 class SampledScalVolData final : public ScalVolData {
  public:
-  /// Takes `samples` (grid.sampleCount() of them, x fastest). Throws InvalidArgument for a
-  /// bad grid, a sample count that does not match, or non-finite samples.
-  SampledScalVolData(const Grid& grid, std::vector<float> samples, std::string name);
+  /// Takes `samples` (grid.sampleCount() of them, x fastest): a std::vector of float,
+  /// std::uint8_t, std::int8_t, std::uint16_t or std::int16_t, kept as it is. Throws
+  /// InvalidArgument for a bad grid, a sample count that does not match, or non-finite samples.
+  SampledScalVolData(const Grid& grid, SampleVector samples, std::string name);
   ~SampledScalVolData() override;
 
   Bounds bounds() const override { return grid_.bounds(); }
@@ -137,8 +142,12 @@ class SampledScalVolData final : public ScalVolData {
   const SampledScalVolData* asSampled() const override { return this; }
 
   const Grid& grid() const { return grid_; }
-  const std::vector<float>& samples() const { return samples_; }
+  /// The samples as stored (their type, and each one as a float); x fastest.
+  SampleView samples() const { return view_; }
   float sample(int i, int j, int k) const;  ///< clamped to the grid
+  /// The 8 samples at the corners of cell `cell` (index of its lower corner, inside the grid),
+  /// [k][j][i] with x fastest.
+  void cellCorners(const int (&cell)[3], float (&corners)[8]) const;
   float minValue() const { return min_; }
   float maxValue() const { return max_; }
 
@@ -163,8 +172,8 @@ class SampledScalVolData final : public ScalVolData {
   /// blurred with a standard deviation of its own along each index axis (world length).
   std::shared_ptr<SampledScalVolData> blurred(const Vec3& sigma, std::array<int, 3> step) const;
   /// The coefficients the kernel weights: the samples, or the prefiltered B-spline
-  /// coefficients for Kernel::BSplineInterpolating.
-  const std::vector<float>& coefficients(Kernel kernel) const;
+  /// coefficients (float) for Kernel::BSplineInterpolating.
+  SampleView coefficients(Kernel kernel) const;
   /// Value ranges of blocks of blockSize^3 cells, block (bx, by, bz) at
   /// (bz * ny + by) * nx + bx with n = (size - 2) / blockSize + 1 per axis: the min and max of
   /// the coefficients `kernel` reads for any point of the block (its support reaches
@@ -191,7 +200,8 @@ class SampledScalVolData final : public ScalVolData {
   Grid grid_;
   bool aligned_ = true;        // grid_.axisAligned()
   glm::dmat3 toIndex_{1.0};    // grid_.indexFromWorld()
-  std::vector<float> samples_;
+  SampleVector samples_;
+  SampleView view_;  // of samples_
   float min_ = 0.0f, max_ = 0.0f;
   mutable std::once_flag prefilterOnce_;
   mutable std::vector<float> prefiltered_;
