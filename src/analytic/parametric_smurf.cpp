@@ -48,8 +48,11 @@ class ParametricSmurf final : public AnaSmurf {
     for (int i = 0; i < kSplit; ++i) {
       for (int j = 0; j < kSplit; ++j) {
         Patch patch{u(i / double(kSplit)), u((i + 1) / double(kSplit)), v(j / double(kSplit)),
-                    v((j + 1) / double(kSplit)), {}, {}};
+                    v((j + 1) / double(kSplit)), {}, {}, {}};
         patch.X = enclose(patch.u0, patch.u1, patch.v0, patch.v1);
+        const Vec3T<J2I> c = enclose(0.5 * (patch.u0 + patch.u1), 0.5 * (patch.u0 + patch.u1),
+                                     0.5 * (patch.v0 + patch.v1), 0.5 * (patch.v0 + patch.v1));
+        patch.centre = {c.x.v, c.y.v, c.z.v};
         const auto& r = patch.X;
         patch.box = Bounds{Vec3(r.x.v.lo, r.y.v.lo, r.z.v.lo), Vec3(r.x.v.hi, r.y.v.hi, r.z.v.hi)};
         if (!isFinite(patch.box.lo) || !isFinite(patch.box.hi)) {
@@ -281,6 +284,37 @@ class ParametricSmurf final : public AnaSmurf {
     double u0, u1, v0, v1;
     double tLo;  // lower bound of t over the box, for nearest-first order
     const Vec3T<J2I>* X = nullptr;  // its enclosure when kept (a patch's), else computed
+    const Vec3T<Interval>* centre = nullptr;  // x at its centre when kept (a patch's)
+  };
+
+  // A ray's slab tests against many boxes, its reciprocal directions taken once: the same
+  // arithmetic, and so the same answers, as Bounds::clip.
+  struct Slabs {
+    Vec3 o, inv;
+    bool flat[3];  // direction component 0: inside the slab or not at all
+    double tMin, tMax;
+    explicit Slabs(const Ray& ray) : o(ray.origin), tMin(ray.tMin), tMax(ray.tMax) {
+      for (int a = 0; a < 3; ++a) {
+        flat[a] = ray.direction[a] == 0.0;
+        inv[a] = flat[a] ? 0.0 : 1.0 / ray.direction[a];
+      }
+    }
+    std::optional<std::pair<double, double>> clip(const Bounds& b) const {
+      if (b.empty()) return std::nullopt;
+      double t0 = tMin, t1 = tMax;
+      for (int a = 0; a < 3; ++a) {
+        if (flat[a]) {
+          if (o[a] < b.lo[a] || o[a] > b.hi[a]) return std::nullopt;
+          continue;
+        }
+        double tn = (b.lo[a] - o[a]) * inv[a], tf = (b.hi[a] - o[a]) * inv[a];
+        if (tn > tf) std::swap(tn, tf);
+        t0 = std::max(t0, tn);
+        t1 = std::min(t1, tf);
+        if (t0 > t1) return std::nullopt;
+      }
+      return std::make_pair(t0, t1);
+    }
   };
 
   // Interval subdivision of the domain for G(u, v) = (n1 . (x - o), n2 . (x - o)) = 0, the
@@ -303,15 +337,16 @@ class ParametricSmurf final : public AnaSmurf {
       };
       thread_local std::vector<Node> stack;
       stack.assign(1, Node{0, 0, 0});
+      const Slabs slabs(ray);
       while (!stack.empty()) {
         const Node nd = stack.back();
         stack.pop_back();
         const std::size_t index = std::size_t(nd.i) * (std::size_t(1) << nd.level) + nd.j;
-        const auto r = tree_[nd.level][index].clip(ray);
+        const auto r = slabs.clip(tree_[nd.level][index]);
         if (!r) continue;
         if (nd.level == kLevels - 1) {
           const Patch& p = patches_[index];
-          queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X});
+          queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X, &p.centre});
           continue;
         }
         for (int a = 0; a < 2; ++a) {
@@ -331,18 +366,18 @@ class ParametricSmurf final : public AnaSmurf {
                              "': parameter subdivision did not finish on one ray");
       }
       const Vec3T<J2I> X = b.X ? *b.X : enclose(b.u0, b.u1, b.v0, b.v1);
-      auto plane = [&](const Vec3& n, int k) {  // n . (X - o): value (k < 0) or d/du, d/dv
-        auto comp = [&](const J2I& c) { return k < 0 ? c.v : c.g[k]; };
-        const Interval r = Interval(n.x) * (comp(X.x) - Interval(k < 0 ? o.x : 0.0)) +
-                           Interval(n.y) * (comp(X.y) - Interval(k < 0 ? o.y : 0.0)) +
-                           Interval(n.z) * (comp(X.z) - Interval(k < 0 ? o.z : 0.0));
-        return r;
+      // n . (X - o) over the box, and its partials n . X_u, n . X_v (the ray's point
+      // numbers as exact constants of the interval sums).
+      auto plane = [&](const Vec3& n) {
+        return n.x * (X.x.v - o.x) + n.y * (X.y.v - o.y) + n.z * (X.z.v - o.z);
       };
-      const Interval g1 = plane(n1, -1), g2 = plane(n2, -1);
+      auto slope = [&](const Vec3& n, int k) { return n.x * X.x.g[k] + n.y * X.y.g[k] + n.z * X.z.g[k]; };
+      const Interval g1 = plane(n1), g2 = plane(n2);
       if (!g1.containsZero() || !g2.containsZero()) continue;
-      const Interval t = plane(ray.direction, -1) / Interval(dd);
+      const Interval t = plane(ray.direction) / dd;
       if (t.hi <= ray.tMin || t.lo >= ray.tMax) continue;
-      const Interval det = plane(n1, 0) * plane(n2, 1) - plane(n1, 1) * plane(n2, 0);
+      const Interval J[2][2] = {{slope(n1, 0), slope(n1, 1)}, {slope(n2, 0), slope(n2, 1)}};  // of G = (g1, g2)
+      const Interval det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
       const bool unique = !det.containsZero();
       // Tiny in the domain, or tiny in space (a box at a pole, where a whole edge of the
       // domain maps to one point and the Jacobian is singular).
@@ -350,6 +385,9 @@ class ParametricSmurf final : public AnaSmurf {
       const bool tiny = ((b.u1 - b.u0) <= minU && (b.v1 - b.v0) <= minV) ||
                         extent <= options_.duplicateTolerance * scale_;
       if (unique || tiny) {
+        // A patch's Krawczyk test costs no evaluation of x (its centre is kept): it goes
+        // first, and most patches the ray's line passes near are proven empty without Newton.
+        if (unique && !tiny && b.centre && krawczykExcludes(ray.origin, n1, n2, b, J)) continue;
         if (auto hit = newton(ray, n1, n2, b, tiny)) {
           found.push_back(*hit);
           best = std::min(best, hit->t);
@@ -357,7 +395,7 @@ class ParametricSmurf final : public AnaSmurf {
         }
         // Newton left the box. The Krawczyk operator of G over it, from the enclosures of
         // its Jacobian, proves most such boxes empty without splitting them.
-        if (unique && !tiny && krawczykExcludes(ray.origin, n1, n2, b, plane)) continue;
+        if (unique && !tiny && !b.centre && krawczykExcludes(ray.origin, n1, n2, b, J)) continue;
         if (tiny) {
           // Newton cannot move at a singular point; a box this small that the ray meets
           // (both plane intervals hold 0) is a hit at its centre.
@@ -409,30 +447,29 @@ class ParametricSmurf final : public AnaSmurf {
   // True when the Krawczyk operator K = c - Y G(c) + (I - Y J(B)) (B - c) misses the box B
   // in u or in v: then G has no zero in B (every zero in B lies in K). c is B's centre, Y
   // the inverse of the midpoint of J(B) (any Y will do; this one makes K small), G(c) an
-  // enclosure at the point c, and `plane(n, k)` gives n . X_u (k = 0) and n . X_v (k = 1)
-  // over B from its enclosure X.
-  template <class Plane>
-  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Plane& plane) const {
-    const Interval J[2][2] = {{plane(n1, 0), plane(n1, 1)}, {plane(n2, 0), plane(n2, 1)}};
+  // enclosure at the point c, and J the enclosure of G's Jacobian over B (rows n1 and n2
+  // dotted with X_u and X_v).
+  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Interval (&J)[2][2]) const {
     const double m00 = J[0][0].mid(), m01 = J[0][1].mid(), m10 = J[1][0].mid(), m11 = J[1][1].mid();
     const double det = m00 * m11 - m01 * m10;
     if (!(std::fabs(det) > 0.0) || !std::isfinite(det)) return false;
     const double Y[2][2] = {{m11 / det, -m01 / det}, {-m10 / det, m00 / det}};
     const double um = 0.5 * (b.u0 + b.u1), vm = 0.5 * (b.v0 + b.v1);
-    const Vec3T<J2I> C = enclose(um, um, vm, vm);  // x at the centre, rounding enclosed
-    auto g = [&](const Vec3& n) {
-      return Interval(n.x) * (C.x.v - Interval(o.x)) + Interval(n.y) * (C.y.v - Interval(o.y)) +
-             Interval(n.z) * (C.z.v - Interval(o.z));
-    };
+    // x at the centre, rounding enclosed.
+    const Vec3T<Interval> C = b.centre ? *b.centre : [&] {
+      const Vec3T<J2I> c = enclose(um, um, vm, vm);
+      return Vec3T<Interval>{c.x.v, c.y.v, c.z.v};
+    }();
+    auto g = [&](const Vec3& n) { return n.x * (C.x - o.x) + n.y * (C.y - o.y) + n.z * (C.z - o.z); };
     const Interval G[2] = {g(n1), g(n2)};
     const Interval du = Interval(b.u0, b.u1) - Interval(um), dv = Interval(b.v0, b.v1) - Interval(vm);  // B - c
     const Interval centre[2] = {Interval(um), Interval(vm)};
     const double lo[2] = {b.u0, b.v0}, hi[2] = {b.u1, b.v1};
     for (int r = 0; r < 2; ++r) {
       // Row r of I - Y J, then K_r.
-      const Interval a0 = Interval(r == 0 ? 1.0 : 0.0) - (Interval(Y[r][0]) * J[0][0] + Interval(Y[r][1]) * J[1][0]);
-      const Interval a1 = Interval(r == 1 ? 1.0 : 0.0) - (Interval(Y[r][0]) * J[0][1] + Interval(Y[r][1]) * J[1][1]);
-      const Interval K = centre[r] - (Interval(Y[r][0]) * G[0] + Interval(Y[r][1]) * G[1]) + a0 * du + a1 * dv;
+      const Interval a0 = (r == 0 ? 1.0 : 0.0) - (Y[r][0] * J[0][0] + Y[r][1] * J[1][0]);
+      const Interval a1 = (r == 1 ? 1.0 : 0.0) - (Y[r][0] * J[0][1] + Y[r][1] * J[1][1]);
+      const Interval K = centre[r] - (Y[r][0] * G[0] + Y[r][1] * G[1]) + a0 * du + a1 * dv;
       if (K.isNaN()) return false;
       if (K.hi < lo[r] || K.lo > hi[r]) return true;
     }
@@ -488,6 +525,7 @@ class ParametricSmurf final : public AnaSmurf {
     double u0, u1, v0, v1;
     Bounds box;      // interval enclosure of x over the patch, padded by 1e-12 of the bounds
     Vec3T<J2I> X;    // the enclosure of x and its partials, which every ray through it needs
+    Vec3T<Interval> centre;  // x at the patch's centre (rounding enclosed), for the Krawczyk test
   };
 
   ParametricFunction f_;
