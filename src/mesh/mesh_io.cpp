@@ -8,12 +8,14 @@
 #include <concepts>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <span>
 #include <sstream>
 #include <string_view>
 
 #include "mesh_parse.h"
+#include "../core/large_arrays.h"
 #include "../core/parallel_chunks.h"
 #include "vertex_faces.h"
 #include "smurf/core/error.h"
@@ -28,12 +30,27 @@ namespace {
   throw FileError("'" + file + "': " + what);
 }
 
+// The whole file, read into a string of its size at once (advised for huge pages): a stream
+// copied through a growing buffer and then out of it touched three times the file's size in
+// fresh pages. Whatever the file holds beyond the size it had when opened is read on.
 std::string readAll(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path.string(), "cannot open for reading");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  std::string s;
+  if (!ec && size > 0 && size < std::uintmax_t(s.max_size())) {
+    s.reserve(std::size_t(size));
+    detail::adviseHugePages(s.data(), std::size_t(size));
+    s.resize(std::size_t(size));
+    in.read(s.data(), std::streamsize(size));
+    s.resize(std::size_t(in.gcount()));
+    if (in.bad()) fail(path.string(), "read error");
+    if (!in) return s;  // the file ended (at or before the size it had)
+  }
+  s.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) fail(path.string(), "read error");
+  return s;
 }
 
 std::string describe(const char* what) { return what; }
