@@ -25,15 +25,18 @@ function(smurf_component name)
   set_property(GLOBAL APPEND PROPERTY SMURF_COMPONENTS smurf_${name})
 endfunction()
 
-# smurf_module(name OF component SOURCE file DEFINE macro LIBS libs... [INCLUDES dirs...]):
-# code that brings a heavy library (OpenImageIO, OpenVDB) is kept out of the component. In the
-# shared build it is the module libsmurf_<name>.so next to the component's library, which
-# opens it on first use (the macro names its file; detail::loadModuleBeside) and depends on it
-# being built; in a static build the file is linked into the component.
+# smurf_module(name OF component SOURCE files... DEFINE macro LIBS libs... [INCLUDES dirs...]
+#              [SHARED_SOURCES files...]):
+# code that brings a heavy library (OpenImageIO, OpenVDB, GDCM) is kept out of the component.
+# In the shared build it is the module libsmurf_<name>.so next to the component's library,
+# which opens it on first use (the macro names its file; detail::loadModuleBeside) and depends
+# on it being built; in a static build the files are linked into the component. A module
+# links smurf_core, not its component; SHARED_SOURCES are the component's own files that it
+# needs a copy of.
 function(smurf_module name)
-  cmake_parse_arguments(M "" "OF;SOURCE;DEFINE" "LIBS;INCLUDES" ${ARGN})
+  cmake_parse_arguments(M "" "OF;DEFINE" "SOURCE;LIBS;INCLUDES;SHARED_SOURCES" ${ARGN})
   if(BUILD_SHARED_LIBS)
-    add_library(smurf_${name} MODULE ${M_SOURCE})
+    add_library(smurf_${name} MODULE ${M_SOURCE} ${M_SHARED_SOURCES})
     target_include_directories(smurf_${name} PRIVATE ${PROJECT_SOURCE_DIR}/include)
     target_include_directories(smurf_${name} SYSTEM PRIVATE ${M_INCLUDES})
     target_link_libraries(smurf_${name} PRIVATE ${M_LIBS})
@@ -63,11 +66,14 @@ smurf_component(volume
           iso/iso_smurf.cpp
   PUBLIC smurf::core PRIVATE ZLIB::ZLIB TBB::tbb)
 # DICOM series through GDCM (Debian libgdcm-dev), when it is installed: optional at build
-# time (readDicomSeries says how to get it otherwise); the setup script installs it.
+# time (readDicomSeries says how to get it otherwise); the setup script installs it. GDCM
+# builds its dictionaries when its libraries load (0.029 of the tool's 0.038 s start): the shared
+# build keeps volume/dicom_gdcm.cpp in a module, loaded on the first DICOM series read.
 find_package(GDCM CONFIG QUIET)
 if(GDCM_FOUND AND TARGET gdcmMSFF)
   target_compile_definitions(smurf_volume PRIVATE SMURF_HAVE_GDCM)
-  target_link_libraries(smurf_volume PRIVATE gdcmMSFF)
+  smurf_module(dicom OF volume SOURCE volume/dicom_gdcm.cpp SHARED_SOURCES volume/child_process.cpp DEFINE SMURF_DICOM_MODULE
+               LIBS smurf_core gdcmMSFF)
   set(SMURF_HAVE_GDCM ON PARENT_SCOPE)
   message(STATUS "smurf: DICOM series through GDCM ${GDCM_VERSION}")
 else()

@@ -165,7 +165,18 @@ if(SMURF_HAVE_OPENVDB AND BUILD_SHARED_LIBS)
   add_test(NAME tool_vdb_module_missing
            COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DLIB=$<TARGET_SONAME_FILE:smurf_volume>
                    -DDATA=${PROJECT_SOURCE_DIR}/data -DOUT=${CMAKE_CURRENT_BINARY_DIR}/vdb_module_missing
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/vdb_module_missing_test.cmake)
+                   -DHEAVY=libopenvdb -DMODULE=libsmurf_vdb.so "-DWHAT=the OpenVDB module"
+                   -DINPUT=${PROJECT_SOURCE_DIR}/data/formats/vdb_sphere_levelset.vdb -DNAME=vdb_sphere_levelset.vdb -DISO=0
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/module_missing_test.cmake)
+endif()
+# DICOM series: GDCM loads with the first series read.
+if(SMURF_HAVE_GDCM AND BUILD_SHARED_LIBS)
+  add_test(NAME tool_dicom_module_missing
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:smurf_tool> -DLIB=$<TARGET_SONAME_FILE:smurf_volume>
+                   -DDATA=${PROJECT_SOURCE_DIR}/data -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dicom_module_missing
+                   -DHEAVY=libgdcm -DMODULE=libsmurf_dicom.so "-DWHAT=the DICOM module"
+                   -DINPUT=${PROJECT_SOURCE_DIR}/data/formats/dicom_ct -DNAME=dicom_ct -DISO=-600
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/module_missing_test.cmake)
 endif()
 if(SMURF_HAVE_OPENVDB)
   add_test(NAME tool_render_vdb_level_set

@@ -1,5 +1,8 @@
-// DICOM series through GDCM (see readDicomSeries in readers.h). Built when GDCM is found
-// (SMURF_HAVE_GDCM); otherwise readDicomSeries explains how to get it.
+// The GDCM side of readDicomSeries (readers.h; dicom.cpp is the other side): the folder's
+// files checked, decoded by GDCM in a child process, and assembled into one stack of slices
+// (dicom_series.h). Built only when GDCM is found; in the shared build it is the module
+// libsmurf_dicom.so next to libsmurf_volume, loaded on the first DICOM series read (GDCM
+// builds its dictionaries when its libraries load: 0.029 s of the tool's 0.038 s start).
 
 #include <algorithm>
 #include <bit>
@@ -15,12 +18,11 @@
 #include <utility>
 #include <vector>
 
+#include "../core/reader_util.h"
 #include "child_process.h"
-#include "grid_util.h"
+#include "dicom_series.h"
 #include "smurf/core/error.h"
-#include "smurf/volume/readers.h"
 
-#ifdef SMURF_HAVE_GDCM
 #include <gdcmAttribute.h>
 #include <gdcmDict.h>
 #include <gdcmDicts.h>
@@ -30,28 +32,10 @@
 #include <gdcmSequenceOfItems.h>
 #include <gdcmPixelFormat.h>
 #include <gdcmTrace.h>
-#endif
 
 namespace smurf {
 namespace fs = std::filesystem;
 using namespace detail;
-
-bool dicomSupported() {
-#ifdef SMURF_HAVE_GDCM
-  return true;
-#else
-  return false;
-#endif
-}
-
-#ifndef SMURF_HAVE_GDCM
-
-std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
-  fail(directory, "", "smurf was built without GDCM, so it cannot read DICOM series (Debian: apt-get install "
-                      "libgdcm-dev, then configure and build smurf again)");
-}
-
-#else
 
 namespace {
 
@@ -65,6 +49,7 @@ struct Slice {
   double spacing[2] = {0, 0};                 // between columns (x), between rows (y)
   unsigned size[2] = {0, 0};                  // columns, rows
   std::vector<float> values;
+  bool integers = false;  // integer pixel data (rescaled or not)
 };
 
 // A DICOM text value without its padding: spaces (and the NUL some writers use) at its end,
@@ -726,6 +711,7 @@ std::vector<Slice> slicesOf(const fs::path& file, std::string_view message) {
     if (!std::isfinite(g.slope) || !std::isfinite(g.intercept) || g.slope == 0.0) {
       fail(file, "RescaleSlope/RescaleIntercept" + frame, printNumber(g.slope) + " / " + printNumber(g.intercept));
     }
+    s.integers = type != VoxelType::Float32 && type != VoxelType::Float64;
     s.values = convert(pixels + k * count * voxelBytes(type), count, type,
                        std::endian::native == std::endian::little ? Endian::Little : Endian::Big);
     if (g.slope != 1.0 || g.intercept != 0.0) {
@@ -768,7 +754,11 @@ std::string name(const Slice& s) {
 
 }  // namespace
 
-std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
+}  // namespace smurf
+
+void smurf_dicom_read(const std::filesystem::path& directory, smurf::detail::DicomStack& out) {
+  using namespace smurf;
+  using namespace smurf::detail;
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) fail(directory, "", "not a directory (a DICOM series is read from its folder)");
   std::vector<fs::path> files;
@@ -839,23 +829,14 @@ std::shared_ptr<SampledScalVolData> readDicomSeries(const fs::path& directory) {
       fail(directory, "ImagePositionPatient", name(slices[k]) + " is off the line of the others' positions");
     }
   }
-  Grid grid;
-  grid.size = {int(first.size[0]), int(first.size[1]), int(slices.size())};
-  std::vector<float> samples;
-  samples.reserve(std::size_t(grid.size[0]) * grid.size[1] * slices.size());
-  for (const auto& s : slices) samples.insert(samples.end(), s.values.begin(), s.values.end());
+  out.size = {int(first.size[0]), int(first.size[1]), int(slices.size())};
+  out.samples.clear();
+  out.samples.reserve(std::size_t(out.size[0]) * out.size[1] * slices.size());
+  for (const auto& s : slices) out.samples.insert(out.samples.end(), s.values.begin(), s.values.end());
   const Slice& origin = slices.front();
-  const Vec3 steps[3] = {origin.row * origin.spacing[0], origin.column * origin.spacing[1], step};
-  setAxisSteps(grid, steps, directory, "ImageOrientationPatient/PixelSpacing/ImagePositionPatient");
-  grid.origin = origin.position;
-  try {
-    grid.validate("DICOM series");
-  } catch (const InvalidArgument& e) {
-    fail(directory, "", e.what());
-  }
-  return makeVolume(directory, grid, std::move(samples));
+  out.steps[0] = origin.row * origin.spacing[0];
+  out.steps[1] = origin.column * origin.spacing[1];
+  out.steps[2] = step;
+  out.origin = origin.position;
+  out.integers = std::all_of(slices.begin(), slices.end(), [](const Slice& s) { return s.integers; });
 }
-
-#endif
-
-}  // namespace smurf

@@ -2,6 +2,7 @@
 
 #include "grid_util.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../core/large_arrays.h"
@@ -40,6 +41,30 @@ SampleVector storedVector(std::size_t count, VoxelType t, Fill fill) {
 }
 
 }  // namespace
+
+SampleVector narrowedIntegers(std::vector<float> samples) {
+  float lo = 0.0f, hi = 0.0f;
+  bool whole = !samples.empty();
+  for (float x : samples) {  // NaN fails both comparisons and the floor test
+    whole = whole && x >= -32768.0f && x <= 65535.0f && std::floor(x) == x;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (!whole) return samples;
+  VoxelType t = VoxelType::Float32;
+  if (lo >= 0.0f && hi <= 255.0f) t = VoxelType::UInt8;
+  else if (lo >= -128.0f && hi <= 127.0f) t = VoxelType::Int8;
+  else if (lo >= 0.0f) t = VoxelType::UInt16;
+  else if (hi <= 32767.0f) t = VoxelType::Int16;
+  if (t == VoxelType::Float32) return samples;
+  return withStoredType(t, [&](auto type) {
+    using T = typename decltype(type)::type;
+    std::vector<T> out;
+    reserveLarge(out, samples.size());
+    out.assign(samples.begin(), samples.end());
+    return SampleVector(std::move(out));
+  });
+}
 
 SampleVector storedSamples(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   return storedVector(count, t, [&](auto* out) { convertInto(p, count, t, e, out); });

@@ -20,6 +20,10 @@ std::shared_ptr<SampledScalVolData> makeVolume(const std::filesystem::path& path
 // the 8- and 16-bit integers and float32, as float for the wider types. From memory at p, or
 // from a file at `offset` (read a few MiB at a time, after checking the file holds them).
 SampleVector storedSamples(const unsigned char* p, std::size_t count, VoxelType t, Endian e);
+// Integer samples that came as float (integer voxels rescaled by whole numbers, as DICOM
+// stores CT) in the narrowest of uint8, int8, uint16 and int16 that holds every one of them;
+// as they are when one is not a whole number in [-32768, 65535] or no such type holds them all.
+SampleVector narrowedIntegers(std::vector<float> samples);
 SampleVector readStoredSamples(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count,
                                VoxelType t, Endian e);
 // Sets the grid's spacing and direction from the world steps of the index axes (the columns

@@ -629,7 +629,6 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
   for (int a = 0; a < 3; ++a) n[a] = (g.size[a] - 2) / B + 1;
   auto table = std::make_unique<std::vector<std::pair<float, float>>>(std::size_t(n[0]) * n[1] * n[2]);
   // Slabs of blocks in parallel: each writes its own entries.
-  withSamples(c, [&](const auto* coefficient) {
   detail::parallelChunks(std::size_t(n[2]), 1, 0, [&](std::size_t zBegin, std::size_t zEnd) {
     for (int bz = int(zBegin); bz < int(zEnd); ++bz) {
       for (int by = 0; by < n[1]; ++by) {
@@ -656,18 +655,19 @@ const std::vector<std::pair<float, float>>& SampledScalVolData::blockRanges(Kern
                 }
                 continue;
               }
-              const auto* row = coefficient + g.index(0, j, k);
-              for (int i = lo[0]; i <= hi[0]; ++i) {
-                mn = std::min(mn, float(row[i]));
-                mx = std::max(mx, float(row[i]));
-              }
+              withSamples(c, [&](const auto* coefficient) {
+                const auto* row = coefficient + g.index(0, j, k);
+                for (int i = lo[0]; i <= hi[0]; ++i) {
+                  mn = std::min(mn, float(row[i]));
+                  mx = std::max(mx, float(row[i]));
+                }
+              });
             }
           }
           (*table)[(std::size_t(bz) * n[1] + by) * n[0] + bx] = {mn, mx};
         }
       }
     }
-  });
   });
   slot = std::move(table);
   return *slot;

@@ -1,13 +1,14 @@
 // Compiled against the installed package: the public contract's names must all be there.
 #include <smurf/smurf.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <vector>
 
-int main() {
+int main(int argc, char** argv) {
   std::shared_ptr<smurf::Smurf> s = smurf::AnaSmurf::torus(1.0, 0.4);
   const smurf::Ray ray{smurf::Vec3(-3, 0, 0), smurf::Vec3(1, 0, 0)};
   const smurf::HitList hits = s->hitList(ray);
@@ -37,6 +38,15 @@ int main() {
     const std::shared_ptr<smurf::SparseScalVolData> sparse = smurf::readVdb(vdb);
     std::filesystem::remove(vdb);
     if (sparse->voxel(4, 5, 6) != 2.0f || sparse->voxel(4, 5, 5) != 0.0f || sparse->leafCount() != 1) return 5;
+  }
+  // DICOM series, where smurf has GDCM: the installed DICOM module (shared build) is found next
+  // to the installed library; the CT fixture's rescaled pixels come back as int16.
+  if (argc > 1 && smurf::dicomSupported()) {
+    const std::shared_ptr<smurf::SampledScalVolData> ct = smurf::readDicomSeries(argv[1]);
+    if (ct->grid().size != std::array<int, 3>{6, 4, 5} || ct->samples().type() != smurf::VoxelType::Int16 ||
+        ct->samples()[0] != -1104.0f) {
+      return 6;
+    }
   }
   std::printf("package ok: %zu hits, k1 = %.12f, K = %.6f\n", hits.size(), k.k1, k.gaussian());
   return 0;

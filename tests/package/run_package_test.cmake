@@ -33,7 +33,7 @@ function(check_install kind prefix)
     run("${kind}: configuring ${project}" "${CMAKE_COMMAND}" -S "${src}" -B "${bin}"
         "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release)
     run("${kind}: building ${project}" "${CMAKE_COMMAND}" --build "${bin}")
-    run("${kind}: running ${exe}" "${bin}/${exe}")
+    run("${kind}: running ${exe}" "${bin}/${exe}" "${SMURF_SOURCE}/data/formats/dicom_ct")
     message(STATUS "${kind}: ${run_output}")
   endforeach()
   run("${kind}: readelf" readelf -d "${WORK_DIR}/${kind}-core_only/core_only")

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "smurf/smurf.h"
@@ -54,6 +55,20 @@ TEST(FormatFixtures, ReadAsNibabelAndVtkReadThem) {
     // Both compute in double from the header's float32 (or double) numbers; what is left is
     // the rounding of the qform's quaternion algebra and of the spacing/direction split.
     EXPECT_LT(worst, 1e-12) << "index-to-world differs from the other project's by " << worst;
+    // The stored type: the file's own for 8- and 16-bit integers and float32 (as each file's
+    // header declares it), float for wider types and scaled values; DICOM's rescaled integers
+    // in the narrowest integer type that holds them.
+    static const std::map<std::string, VoxelType> stored = {
+        {"nifti1_int16_sform.nii.gz", VoxelType::Int16}, {"nifti1_uint16be_qform.nii", VoxelType::Float32},  // scl_slope
+        {"nifti2_float64.nii", VoxelType::Float32},      {"pair_uint8.hdr", VoxelType::UInt8},
+        {"meta_short.mhd", VoxelType::Int16},            {"meta_float_zlib.mha", VoxelType::Float32},
+        {"vti_ascii.vti", VoxelType::Int16},             {"vti_appended_raw.vti", VoxelType::UInt16},
+        {"vti_binary_be_pieces.vti", VoxelType::UInt8},  {"vti_appended_zlib_be.vti", VoxelType::Float32},  // Int32
+        {"vti_binary.vti", VoxelType::Float32}};
+    const auto want = stored.find(name);
+    EXPECT_EQ(volume->samples().type(), want != stored.end() ? want->second
+                                         : name.rfind("dicom", 0) == 0 ? VoxelType::Int16  // -1104 .. -214
+                                                                         : VoxelType::Float32);
     const auto values = e["values_x_fastest"].get<std::vector<double>>();
     ASSERT_EQ(values.size(), volume->samples().size());
     for (std::size_t i = 0; i < values.size(); ++i) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "smurf/smurf.h"
 #include "support/temp_dir.h"
+#include "volume/grid_util.h"
 
 namespace smurf {
 namespace {
@@ -207,6 +209,27 @@ TEST_F(StoredSampleFiles, ReadersKeepNarrowTypesAndWidenTheRest) {
   EXPECT_EQ(scaled->samples().type(), VoxelType::Float32);
   EXPECT_EQ(scaled->samples()[11], 0.5f * 255 + 10);
   EXPECT_EQ(readNifti(dir_ / "s.nii")->samples().type(), VoxelType::UInt8);
+}
+
+// DICOM's rescaled pixels arrive as float and are kept in the narrowest integer type that
+// holds every one of them exactly.
+TEST(StoredSampleView, WholeNumbersAreNarrowedOnlyWhenATypeHoldsThemAll) {
+  auto typeOf = [](std::vector<float> v) {
+    const std::vector<float> copy = v;
+    const SampleVector s = detail::narrowedIntegers(std::move(v));
+    const VoxelType t = std::visit([](const auto& x) { return voxelTypeOf<typename std::decay_t<decltype(x)>::value_type>(); }, s);
+    // The values survive whatever the type.
+    std::visit([&](const auto& x) { EXPECT_TRUE(std::equal(x.begin(), x.end(), copy.begin(), [](auto a, float b) { return float(a) == b || (std::isnan(float(a)) && std::isnan(b)); })); }, s);
+    return t;
+  };
+  EXPECT_EQ(typeOf({0, 17, 255}), VoxelType::UInt8);
+  EXPECT_EQ(typeOf({-1, 100, 127}), VoxelType::Int8);
+  EXPECT_EQ(typeOf({0, 300, 65535}), VoxelType::UInt16);
+  EXPECT_EQ(typeOf({-1024, 3071, 32767}), VoxelType::Int16);
+  EXPECT_EQ(typeOf({-1, 40000}), VoxelType::Float32);   // no 16-bit type holds both
+  EXPECT_EQ(typeOf({-40000, 0}), VoxelType::Float32);
+  EXPECT_EQ(typeOf({1, 2.5f}), VoxelType::Float32);     // not whole
+  EXPECT_EQ(typeOf({1, std::nanf("")}), VoxelType::Float32);
 }
 
 TEST(StoredSampleView, AsTheWrongTypeNamesBoth) {
