@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../core/large_arrays.h"
 #include "typed_samples.h"
@@ -56,13 +57,21 @@ SampleVector narrowedIntegers(std::vector<float> samples) {
   else if (lo >= -128.0f && hi <= 127.0f) t = VoxelType::Int8;
   else if (lo >= 0.0f) t = VoxelType::UInt16;
   else if (hi <= 32767.0f) t = VoxelType::Int16;
-  if (t == VoxelType::Float32) return samples;
-  return withStoredType(t, [&](auto type) {
+  return narrowedTo(std::move(samples), t);
+}
+
+SampleVector narrowedTo(std::vector<float> samples, VoxelType t) {
+  if (t == VoxelType::Float32 || !storedAsIs(t)) return samples;
+  return withStoredType(t, [&](auto type) -> SampleVector {
     using T = typename decltype(type)::type;
+    const bool exact = std::all_of(samples.begin(), samples.end(), [](float x) {
+      return x >= float(std::numeric_limits<T>::min()) && x <= float(std::numeric_limits<T>::max()) && std::floor(x) == x;
+    });
+    if (!exact) return std::move(samples);
     std::vector<T> out;
     reserveLarge(out, samples.size());
     out.assign(samples.begin(), samples.end());
-    return SampleVector(std::move(out));
+    return out;
   });
 }
 

@@ -24,6 +24,9 @@ SampleVector storedSamples(const unsigned char* p, std::size_t count, VoxelType 
 // stores CT) in the narrowest of uint8, int8, uint16 and int16 that holds every one of them;
 // as they are when one is not a whole number in [-32768, 65535] or no such type holds them all.
 SampleVector narrowedIntegers(std::vector<float> samples);
+// Samples that came as float from voxels of type t, in t when a volume stores t as it is and
+// every sample is a whole number in its range (as they are otherwise).
+SampleVector narrowedTo(std::vector<float> samples, VoxelType t);
 SampleVector readStoredSamples(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count,
                                VoxelType t, Endian e);
 // Sets the grid's spacing and direction from the world steps of the index axes (the columns

@@ -346,7 +346,7 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
         fail(path, word + " " + name, "has " + std::to_string(comps) + " components; need " + std::to_string(need));
       }
       if (curvilinear && nodes.empty()) fail(path, word + " " + name, "before POINTS");
-      return VtkArray{grid, readValues(points * comps, type, word + " " + name), name, std::move(nodes)};
+      return VtkArray{grid, readValues(points * comps, type, word + " " + name), name, std::move(nodes), type};
     } else if (word == "LOOKUP_TABLE" || word == "FIELD" || word == "CELL_DATA" || word == "COLOR_SCALARS") {
       fail(path, word, "not supported before the wanted " + lower(kind));
     }
@@ -359,7 +359,7 @@ VtkArray readVtkArray(const fs::path& path, const std::string& kind, const std::
 
 std::shared_ptr<SampledScalVolData> readVtkScalars(const fs::path& path, const std::string& field) {
   detail::VtkArray a = detail::readVtkArray(path, "SCALARS", field);
-  return makeVolume(path, a.grid, std::move(a.values));
+  return makeVolume(path, a.grid, narrowedTo(std::move(a.values), a.type));
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "smurf/core/scalar_types.h"
 #include "smurf/volume/grid.h"
 
 namespace smurf::detail {
@@ -14,6 +15,7 @@ struct VtkArray {
   std::vector<float> values;  // point data, x fastest, 1 or 3 components per point
   std::string name;           // the array's name in the file
   std::vector<float> nodes;   // STRUCTURED_GRID (VECTORS only): 3 coordinates per point
+  VoxelType type = VoxelType::Float32;  // the array's type in the file
 };
 
 // A POINT_DATA array of a VTK legacy STRUCTURED_POINTS file (or, for VECTORS, a

@@ -209,6 +209,19 @@ TEST_F(StoredSampleFiles, ReadersKeepNarrowTypesAndWidenTheRest) {
   EXPECT_EQ(scaled->samples().type(), VoxelType::Float32);
   EXPECT_EQ(scaled->samples()[11], 0.5f * 255 + 10);
   EXPECT_EQ(readNifti(dir_ / "s.nii")->samples().type(), VoxelType::UInt8);
+  // VTK legacy SCALARS of a 16-bit type, binary (big-endian) and ASCII, keep it; an ASCII array
+  // whose numbers do not fit its declared type is kept as float.
+  const std::string head = "# vtk DataFile Version 3.0\nv\n";
+  const std::string grid = "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 3 2\nSPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 12\n";
+  const auto vb = readVtkScalars(file("b.vtk", head + "BINARY\n" + grid + "SCALARS d unsigned_short\nLOOKUP_TABLE default\n" + big));
+  EXPECT_EQ(vb->samples().type(), VoxelType::UInt16);
+  EXPECT_EQ(vb->samples(), a->samples());
+  const auto va = readVtkScalars(file("a.vtk", head + "ASCII\n" + grid + "SCALARS d short\nLOOKUP_TABLE default\n-5 0 1 2 3 4 5 6 7 8 9 30000\n"));
+  EXPECT_EQ(va->samples().type(), VoxelType::Int16);
+  EXPECT_EQ(va->samples()[0], -5.0f);
+  const auto vf = readVtkScalars(file("f.vtk", head + "ASCII\n" + grid + "SCALARS d unsigned_char\nLOOKUP_TABLE default\n0 1 2 3 4 5 6 7 8 9 10 300\n"));
+  EXPECT_EQ(vf->samples().type(), VoxelType::Float32);
+  EXPECT_EQ(vf->samples()[11], 300.0f);
 }
 
 // DICOM's rescaled pixels arrive as float and are kept in the narrowest integer type that

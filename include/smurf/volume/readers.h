@@ -11,8 +11,10 @@
 ///
 /// Scalar volumes keep the file's voxel type when it is an 8- or 16-bit integer or float32
 /// (SampledScalVolData::samples().type()): raw, NRRD, NIfTI (unless scl_slope scales the
-/// values), MetaImage and VTK XML files. Wider types, scaled NIfTI values, DICOM series and VTK
-/// legacy files give float. The writers write the stored type.
+/// values), MetaImage, VTK legacy and VTK XML files (an ASCII array whose numbers do not fit
+/// its declared type: float). Wider types and scaled NIfTI values give float; a DICOM series'
+/// rescaled integer pixels come in the narrowest 8- or 16-bit type that holds them. The
+/// writers write the stored type.
 
 #include <filesystem>
 #include <memory>
