@@ -386,6 +386,7 @@ struct LineArtArgs {
   double fieldScale = smurf::HatchingOptions{}.fieldScale, maxTurning = smurf::HatchingOptions{}.maxTurning;
   double minLength = 0.5;  // millimetres
   double minAnisotropy = 0.0;
+  int drawSmoothing = -1;
   std::string exportFile;  // strokes as polylines (.vtp / .ply)
   bool timing = false;
   bool noCross = false, noProgress = false, tone = false, toneMatching = false, suggestive = false, edgeSilhouettes = false;
@@ -439,6 +440,7 @@ int runLineArt(const LineArtArgs& a) {
   o.hatching.fieldScale = a.fieldScale;
   o.hatching.maxTurning = a.maxTurning;
   o.hatching.minAnisotropy = a.minAnisotropy;
+  o.hatching.drawSmoothing = a.drawSmoothing;
   o.outlines.suggestive = a.suggestive;
   o.outlines.smoothSilhouettes = !a.edgeSilhouettes;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
@@ -681,6 +683,12 @@ int main(int argc, char** argv) {
   art->add_option("--export", la.exportFile,
                   "Also write the strokes as 3D polylines on the surface (.vtp or .ply) with the point arrays\n"
                   "kind, width, image (pixel x, y) and stroke");
+  art->add_option("--draw-smoothing", la.drawSmoothing,
+                  "Meshes, --tone: passes of Taubin's smoothing of the copy of the mesh the strokes are drawn\n"
+                  "on (traced on the mesh, hidden parts found on it; 0: drawn where traced; -1: from the view,\n"
+                  "as many as smooth about 8 pixels of the picture, none for coarse meshes)")
+      ->check(CLI::Range(-1, 100))
+      ->capture_default_str();
   art->add_option("--min-anisotropy", la.minAnisotropy,
                   "Strokes end where the curvature is nearly the same in every direction, |k1 - k2| below\n"
                   "this fraction of |k1| + |k2| (round parts, flat noise; 0: only at umbilics)")

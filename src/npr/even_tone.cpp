@@ -143,13 +143,20 @@ std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions&
         return !std::isfinite(dq) || grid.near(*px, e.testFactor * dq);
       };
       // The two halves on two threads where there are: neither adds to the grid before both end.
-      std::array<std::vector<Vec3>, 2> halves;
+      std::array<TracedHalf, 2> halves;
       auto half = [&](std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) halves[k] = seed->trace(k == 0 ? -heading : heading, lo);
       };
       if (workers > 1) detail::parallelChunks(2, 1, loopThreads, half);
       else half(0, 2);
-      const std::vector<Vec3> line = joinHalves(halves[0], halves[1]);
+      const std::vector<Vec3> onSurface = joinHalves(halves[0].points, halves[1].points);
+      const bool moved = !halves[0].drawn.empty();
+      const std::vector<Vec3> line = moved ? joinHalves(halves[0].drawn, halves[1].drawn) : onSurface;
+      // A point drawn away from the surface is tested for visibility where it lies on it.
+      std::vector<Vec3> probes;
+      if (moved) {
+        for (std::size_t i = 0; i < line.size(); ++i) probes.push_back(onSurface[i] - line[i]);
+      }
       std::vector<Point2> pixels;
       for (const Vec3& q : line) {
         if (const auto px = camera.project(q)) pixels.push_back(*px);
@@ -157,7 +164,7 @@ std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions&
       if (pixels.size() < 2 || polylineLength(pixels) < e.minPixels) continue;
       grid.addLine(pixels);
       std::vector<Stroke> runs;
-      hatcher.emit(line, runs);
+      hatcher.emit(line, runs, moved ? &probes : nullptr);
       for (Stroke& r : runs) {
         if (polylineLength(r.points) >= e.minPixels) out.push_back(std::move(r));
       }

@@ -17,12 +17,17 @@ namespace smurf::detail {
 // A point to start hatching from, seen through a pixel: where it is, its principal
 // directions (maximum, minimum; zero where undefined), and how to trace a line of curvature
 // from it (the line's options as given, heading picking the direction and its sign).
+// Half a stroke: the points of the line of curvature on the surface, and where they are drawn
+// when that is elsewhere (a mesh's strokes drawn on its smoothed copy; empty: the points).
+struct TracedHalf {
+  std::vector<Vec3> points, drawn;
+};
 struct ToneSeed {
   Vec3 position;
   Vec3 direction[2];  ///< dir1 and dir2 there (LineFamily::Max, LineFamily::Min)
   /// The line of curvature from the seed along `heading`; called for both halves of a stroke at
   /// once, from two threads (so it keeps no state of its own between calls).
-  std::function<std::vector<Vec3>(const Vec3& heading, const CurvatureLineOptions&)> trace;
+  std::function<TracedHalf(const Vec3& heading, const CurvatureLineOptions&)> trace;
 };
 
 // The hatching strokes of EvenTone placement for the picture's `target` (toneTarget of the

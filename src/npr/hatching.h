@@ -135,12 +135,13 @@ class Hatcher {
   }
 
   // A hatching line's visible runs (tapered when asked).
-  void emit(const std::vector<Vec3>& line, std::vector<Stroke>& out) const {
+  // `probes`: per point, where visibility is tested (as visibleRuns takes them), or null.
+  void emit(const std::vector<Vec3>& line, std::vector<Stroke>& out, const std::vector<Vec3>* probes = nullptr) const {
     if (o_.pen.taper < 1.0) {
       const std::vector<double> widths = taperWidths(line, o_.pen.taper);
-      visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, &widths);
+      visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, &widths, probes);
     } else {
-      visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out);
+      visibleRuns(camera_, seen_, line, StrokeKind::Hatching, out, nullptr, probes);
     }
   }
 

@@ -205,10 +205,15 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
 // The scale of the drawing in world length: hatching.fieldScale pixels (or its default: twice
 // the spacing of seeds.count strokes over the picture, EvenTone's widest spacing)
 // back-projected at the distance of the bounds' centre.
-double drawingScale(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+// The world length of a pixel at the surface's centre.
+double worldPerPixel(const Smurf& surface, const Camera& camera) {
   const double d = glm::length(surface.bounds().center() - camera.eye());
   const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
-  const double perPixel = glm::length(camera.ray(cx + 1.0, cy).at(d) - camera.ray(cx, cy).at(d));
+  return glm::length(camera.ray(cx + 1.0, cy).at(d) - camera.ray(cx, cy).at(d));
+}
+
+double drawingScale(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
+  const double perPixel = worldPerPixel(surface, camera);
   const double spacing = std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds.count, 1)));
   double pixels = 2.0 * spacing;
   if (o.hatching.fieldScale >= 0.0) {
@@ -229,6 +234,71 @@ std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& c
 // The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
 // triangles on the mesh's curvature field at the scale of the drawing (Rossl & Kobbelt,
 // Sect. 3).
+// The mesh's vertex positions after `passes` of Taubin's smoothing (a step of lambda towards
+// the mean of each vertex's neighbours, then one of mu away from it, per pass; lambda 0.5,
+// mu -0.53: a low-pass filter that does not shrink the shape); empty for 0 passes. Boundary
+// vertices move along with the rest.
+std::vector<Vec3> smoothedPositions(const PolySmurf& mesh, int passes) {
+  if (passes <= 0) return {};
+  const MeshTopology& t = mesh.topology();
+  std::vector<Vec3> p = mesh.mesh().positions, next(p.size());
+  for (int pass = 0; pass < 2 * passes; ++pass) {
+    const double step = pass % 2 == 0 ? 0.5 : -0.53;
+    detail::parallelChunks(p.size(), 4096, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        const auto ring = t.ring(std::uint32_t(v));
+        if (ring.empty()) {
+          next[v] = p[v];
+          continue;
+        }
+        Vec3 mean(0.0);
+        for (std::uint32_t w : ring) mean += p[w];
+        mean /= double(ring.size());
+        next[v] = p[v] + step * (mean - p[v]);
+      }
+    });
+    std::swap(p, next);
+  }
+  return p;
+}
+
+// HatchingOptions::drawSmoothing's passes for this view: as given, or (< 0) as many as carry
+// Taubin's filter about kDrawSmoothingPixels across the picture, (that length over the mean
+// edge length)^2 (a pass diffuses about one edge), at most 20; none for a mesh whose edges
+// are that long in the picture.
+constexpr double kDrawSmoothingPixels = 20.0;
+int drawPasses(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
+  if (o.hatching.drawSmoothing >= 0) return o.hatching.drawSmoothing;
+  const auto& m = mesh.mesh();
+  double total = 0.0;
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) total += glm::length(m.positions[t[(k + 1) % 3]] - m.positions[t[k]]);
+  }
+  const double edge = m.triangles.empty() ? 0.0 : total / (3.0 * double(m.triangles.size()));
+  if (!(edge > 0.0)) return 0;
+  const double r = kDrawSmoothingPixels * worldPerPixel(mesh, camera) / edge;
+  return int(std::min(20.0, r * r));
+}
+
+// The points of a line traced on `mesh`, each at its face's barycentric coordinates on the
+// copy of the mesh whose vertices are `copy`.
+std::vector<Vec3> onCopy(const PolySmurf& mesh, const std::vector<Vec3>& copy, const std::vector<Vec3>& points,
+                         const std::vector<std::uint32_t>& faces) {
+  const auto& m = mesh.mesh();
+  std::vector<Vec3> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& tri = m.triangles[faces[i]];
+    const Vec3 &a = m.positions[tri[0]], &b = m.positions[tri[1]], &c = m.positions[tri[2]];
+    // Barycentric coordinates of the point in its face's plane (least squares).
+    const Vec3 e1 = b - a, e2 = c - a, r = points[i] - a;
+    const double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2);
+    const double r1 = glm::dot(r, e1), r2 = glm::dot(r, e2), det = d11 * d22 - d12 * d12;
+    const double u = det > 0.0 ? (d22 * r1 - d12 * r2) / det : 0.0, v = det > 0.0 ? (d11 * r2 - d12 * r1) / det : 0.0;
+    out[i] = copy[tri[0]] + u * (copy[tri[1]] - copy[tri[0]]) + v * (copy[tri[2]] - copy[tri[0]]);
+  }
+  return out;
+}
+
 std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkLineArtOptions(o);
   const auto& m = mesh.mesh();
@@ -243,6 +313,20 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
       });
   const MeshCurvature& k = smoothed ? *smoothed : mesh.curvature();
   Hatcher hatcher(mesh, camera, o);
+  // The smoothed copy strokes are traced and drawn on (tone-driven hatching), with its own
+  // field at the drawing's scale.
+  std::shared_ptr<PolySmurf> copy;
+  std::optional<MeshCurvature> copyField;
+  const int passes = o.tone.placement == HatchPlacement::EvenTone ? drawPasses(mesh, camera, o) : 0;
+  if (passes > 0) {
+    TriangleMesh tm;
+    tm.positions = smoothedPositions(mesh, passes);
+    tm.triangles = m.triangles;
+    PolyOptions po;
+    po.bvhQuality = BvhQuality::Low;
+    copy = PolySmurf::fromValidatedMesh(std::move(tm), mesh.report(), mesh.name() + " smoothed", po);
+    copyField = drawingField(*copy, camera, o);
+  }
   const std::vector<SurfaceSample> seeds = lineArtSeeds(mesh, camera, o);
   // One seed's hatching; `traced`, when given, collects the max-direction lines it drew.
   auto hatchAt = [&](const SurfaceSample& s, std::vector<Stroke>& strokes, std::vector<CurvatureLine>* traced) {
@@ -268,11 +352,22 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
         if (!h) return std::nullopt;
         const std::uint32_t face = h->hit().primitive;
         if (glm::dot(mesh.faceNormal(face), -ray.direction) <= o.seeds.backfaceThreshold) return std::nullopt;
+        if (copy) {  // traced on the copy from the same face and barycentric coordinates
+          const MeshCurvature& kc = copyField ? *copyField : copy->curvature();
+          const Curvature& kv = kc.curvature[m.triangles[face][0]];
+          const Vec3 from = onCopy(mesh, copy->mesh().positions, {h->position()}, {face})[0];
+          return ToneSeed{h->position(), {kv.dir1, kv.dir2}, [&mesh, &copy, &kc, face, from](const Vec3& heading, CurvatureLineOptions lo) {
+                            lo.field = &kc;
+                            CurvatureLine line = traceCurvatureLine(*copy, face, from, heading, lo);
+                            std::vector<Vec3> onMesh = onCopy(*copy, mesh.mesh().positions, line.points, line.faces);
+                            return TracedHalf{std::move(onMesh), std::move(line.points)};
+                          }};
+        }
         const Curvature& kv = k.curvature[m.triangles[face][0]];
         const Vec3 at = h->position();
         return ToneSeed{at, {kv.dir1, kv.dir2}, [&mesh, &k, face, at](const Vec3& heading, CurvatureLineOptions lo) {
                           lo.field = &k;
-                          return traceCurvatureLine(mesh, face, at, heading, lo).points;
+                          return TracedHalf{traceCurvatureLine(mesh, face, at, heading, lo).points, {}};
                         }};
       });
     } else if (o.seeds.separation > 0.0) {
@@ -361,7 +456,7 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
                           lo.curvature = field;
                           lo.stepTolerance = kStrokeStepTolerance;
                           const SmurfPoint start = at;  // the two halves run on two threads: a copy each
-                          return traceCurvatureLine(surface, start, heading, h, lo).points;
+                          return TracedHalf{traceCurvatureLine(surface, start, heading, h, lo).points, {}};
                         }};
       });
     } else {

@@ -104,6 +104,71 @@ TEST(LineArt, StrokesOnANoisyMeshFollowTheSmoothedField) {
   EXPECT_THROW(lineArt(*s, camera, o), InvalidArgument);
 }
 
+// Issue #18, scans: a bump of the skin along the line of sight bends a stroke in the picture
+// even where the field is smooth. Tone-driven strokes on a noisy mesh are traced and drawn on
+// a smoothed copy (HatchingOptions::drawSmoothing): they turn less than on the mesh itself,
+// and where the mesh is coarse in the picture the default draws them where they are traced.
+TEST(LineArt, ToneStrokesOnANoisyMeshAreDrawnOnItsSmoothedCopy) {
+  ReferenceMesh r = reference::ellipsoid(5, Vec3(1, 1.5, 2.2), 0.3, 4);
+  const double e = meanEdgeLength(r.mesh);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-0.25, 0.25);
+  for (std::size_t v = 0; v < r.mesh.positions.size(); ++v) r.mesh.positions[v] += U(rng) * e * r.normal[v];
+  const auto s = PolySmurf::fromMesh(r.mesh, "noisy ellipsoid");
+  const Camera camera = Camera::framing(s->bounds(), Vec3(-0.3, -1, -0.5), Vec3(0, 0, 1), 30.0, 600, 600);
+  LineArtOptions o;
+  o.tone.placement = HatchPlacement::EvenTone;
+  o.outlines.silhouettes = o.outlines.boundaries = false;
+  o.hatching.drawSmoothing = 0;
+  const auto traced = lineArt(*s, camera, o);
+  o.hatching.drawSmoothing = 10;
+  const auto drawn = lineArt(*s, camera, o);
+  o.hatching.drawSmoothing = -1;
+  const auto automatic = lineArt(*s, camera, o);
+  const double a = medianTurningPer10px(traced), b = medianTurningPer10px(drawn), c = medianTurningPer10px(automatic);
+  std::printf("noisy ellipsoid, --tone: stroke turning per 10 px, median %.1f deg drawn where traced, %.1f on the copy "
+              "smoothed 10 times, %.1f by default\n", a, b, c);
+  EXPECT_LT(b, 0.8 * a);
+  EXPECT_LT(c, 0.9 * a);
+  EXPECT_GT(drawn.size(), 100u);
+  // Drawn points lie on the copy, near the mesh: within a few noise amplitudes of it.
+  for (const Stroke& st : drawn) {
+    for (const Vec3& w : st.world) {
+      const Vec3 q = w / Vec3(1, 1.5, 2.2);
+      ASSERT_NEAR(glm::length(q), 1.0, 0.05) << "a stroke point off the ellipsoid";
+    }
+  }
+  // A coarse mesh (edges of 30 px and more in the picture): no smoothing by default.
+  const auto coarse = PolySmurf::fromMesh(reference::ellipsoid(2, Vec3(1, 1.5, 2.2), 0.3, 4).mesh, "coarse ellipsoid");
+  o.hatching.drawSmoothing = -1;
+  const auto byDefault = lineArt(*coarse, camera, o);
+  o.hatching.drawSmoothing = 0;
+  const auto asTraced = lineArt(*coarse, camera, o);
+  EXPECT_GT(asTraced.size(), 20u);
+  ASSERT_EQ(byDefault.size(), asTraced.size());
+  for (std::size_t i = 0; i < byDefault.size(); ++i) EXPECT_EQ(byDefault[i].points, asTraced[i].points);
+}
+
+// Strokes drawn on the smoothed copy keep their hidden parts removed on the mesh itself.
+TEST(LineArt, StrokesDrawnOnTheSmoothedCopyStayHiddenBehindTheFrontSphere) {
+  const auto s = PolySmurf::fromMesh(twoSpheres(), "two spheres");
+  const Camera camera(Vec3(0, 0, 8), Vec3(0.0), Vec3(0, 1, 0), 30.0, 400, 400);
+  LineArtOptions o;
+  o.tone.placement = HatchPlacement::EvenTone;
+  o.outlines.silhouettes = o.outlines.boundaries = false;
+  o.hatching.drawSmoothing = 10;
+  int onBack = 0, hidden = 0;
+  for (const Stroke& st : lineArt(*s, camera, o)) {
+    for (const Vec3& w : st.world) {
+      if (std::fabs(glm::length(w - kBack) - 1.5) > 0.05) continue;  // on the front sphere
+      ++onBack;
+      hidden += hiddenByFront(camera.eye(), w, 0.97);
+    }
+  }
+  EXPECT_GT(onBack, 100);
+  EXPECT_EQ(hidden, 0);
+}
+
 // The same for an iso-surface: a CT-like density of an ellipsoid with noise per sample.
 // Strokes that follow the kernel's own curvature turn with the noise; at the default field
 // scale (curvature from the volume blurred at twice the stroke spacing) they follow the shape,

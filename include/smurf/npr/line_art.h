@@ -134,6 +134,16 @@ struct HatchingOptions {
   /// (CurvatureLineOptions::minAnisotropy; on surfaces other than meshes they go straight on
   /// there instead). 0: only at umbilics.
   double minAnisotropy = 0.0;
+  /// Meshes, tone-driven hatching (HatchPlacement::EvenTone): passes of Taubin's smoothing
+  /// (lambda 0.5, mu -0.53) of the copy of the mesh the strokes are drawn on. The strokes are
+  /// traced on the mesh itself (with the field at the drawing's scale) and drawn at the same
+  /// faces and barycentric coordinates of the smoothed copy, so that the bumps of a scan along
+  /// the line of sight do not bend them; their visibility is tested on the mesh. 0: drawn
+  /// where they are traced. < 0 (the default): from the view, as many passes as carry the
+  /// filter about 8 pixels across the picture ((8 px / mean edge length)^2, at most 20): none
+  /// for a mesh whose edges are 8 px or longer in the picture, 6-10 for a scan of 50k
+  /// triangles at 1000 x 1000.
+  int drawSmoothing = -1;
 };
 
 /// How hatching strokes are placed and how much of each is drawn.
