@@ -139,7 +139,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
                        double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy,
                        std::pair<double, double> spacing, std::pair<double, double> toneCurve,
-                       const std::string& toneDirection) {
+                       const std::string& toneDirection, int drawSmoothing) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -154,6 +154,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.hatching.fieldScale = fieldScale;
     o.hatching.maxTurning = maxTurning;
     o.hatching.minAnisotropy = minAnisotropy;
+    o.hatching.drawSmoothing = drawSmoothing;
     o.outlines.silhouettes = silhouettes;
     o.outlines.boundaries = boundaries;
     o.outlines.suggestive = suggestive;
@@ -180,7 +181,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("suggestive") = false, py::arg("smooth_silhouettes") = true, py::arg("min_anisotropy") = 0.0,
      py::arg("spacing") = std::pair(EvenToneOptions{}.minSpacing, EvenToneOptions{}.maxSpacing),
      py::arg("tone_curve") = std::pair(EvenToneOptions{}.white, EvenToneOptions{}.ceiling),
-     py::arg("tone_direction") = "min",
+     py::arg("tone_direction") = "min", py::arg("draw_smoothing") = HatchingOptions{}.drawSmoothing,
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
@@ -194,7 +195,9 @@ twice the stroke spacing, with tone 24; 0: the estimator's own field);
 max_turning: degrees a stroke half may turn before it ends; suggestive: suggestive contours
 too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
 silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges);
-min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|); spacing: with
+min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|); draw_smoothing:
+meshes with tone, passes of Taubin's smoothing of the copy the strokes are traced and drawn on
+(hidden parts found on the mesh; 0: none; -1: from the view, none for coarse meshes); spacing: with
 tone, the closest and the widest spacing of one layer's strokes in pixels; tone_curve: with
 tone, (white, ceiling): paper white up to darkness white, the ink rising to ceiling at 1;
 tone_direction: with tone, the principal direction the strokes follow, "min" (along the form)

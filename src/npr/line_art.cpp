@@ -54,6 +54,8 @@ void checkLineArtOptions(const LineArtOptions& o) {
   require(o.pen.taper >= 0.0 && o.pen.taper <= 1.0, "pen.taper", "in [0, 1]", o.pen.taper);
   require(o.hatching.minAnisotropy >= 0.0 && o.hatching.minAnisotropy < 1.0, "hatching.minAnisotropy", "in [0, 1)",
           o.hatching.minAnisotropy);
+  require(o.hatching.drawSmoothing >= -1 && o.hatching.drawSmoothing <= 1000, "hatching.drawSmoothing",
+          "-1 (from the view) or 0 to 1000 passes", o.hatching.drawSmoothing);
   require(o.hatching.maxTurning > 0.0, "hatching.maxTurning", "positive (degrees; infinite: no limit)",
           o.hatching.maxTurning);
   // EvenTone's options when it is asked for (a wide pen without --tone needs no spacing).
