@@ -74,17 +74,23 @@ double medianTurningPer10px(const std::vector<Stroke>& strokes) {
   return turns[turns.size() / 2];
 }
 
+// The ellipsoid (1, 1.5, 2.2) of reference::ellipsoid(5, ..) with its vertices moved along
+// their normals by up to `amplitude` mean edges, uniformly at random.
+std::shared_ptr<PolySmurf> noisyEllipsoid(double amplitude, unsigned seed) {
+  ReferenceMesh r = reference::ellipsoid(5, Vec3(1, 1.5, 2.2), 0.3, 4);
+  const double e = meanEdgeLength(r.mesh);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-amplitude, amplitude);
+  for (std::size_t v = 0; v < r.mesh.positions.size(); ++v) r.mesh.positions[v] += U(rng) * e * r.normal[v];
+  return PolySmurf::fromMesh(r.mesh, "noisy ellipsoid");
+}
+
 // Issue #18 item 1: on a mesh with noise (an ellipsoid's vertices moved along their normals
 // by up to a tenth of the mean edge, as a scan's are), strokes that follow the estimator's own
 // field turn with the noise; the default field scale (the field smoothed at twice the stroke
 // spacing) makes them follow the shape again, nearly as on the same mesh without noise.
 TEST(LineArt, StrokesOnANoisyMeshFollowTheSmoothedField) {
-  ReferenceMesh r = reference::ellipsoid(5, Vec3(1, 1.5, 2.2), 0.3, 4);
-  const double e = meanEdgeLength(r.mesh);
-  std::mt19937 rng(6);
-  std::uniform_real_distribution<double> U(-0.1, 0.1);
-  for (std::size_t v = 0; v < r.mesh.positions.size(); ++v) r.mesh.positions[v] += U(rng) * e * r.normal[v];
-  const auto s = PolySmurf::fromMesh(r.mesh, "noisy ellipsoid");
+  const auto s = noisyEllipsoid(0.1, 6);
   const Camera camera = Camera::framing(s->bounds(), Vec3(-0.3, -1, -0.5), Vec3(0, 0, 1), 30.0, 500, 500);
   LineArtOptions o;
   o.seeds.count = 3000;
@@ -109,12 +115,7 @@ TEST(LineArt, StrokesOnANoisyMeshFollowTheSmoothedField) {
 // a smoothed copy (HatchingOptions::drawSmoothing): they turn less than on the mesh itself,
 // and where the mesh is coarse in the picture the default draws them where they are traced.
 TEST(LineArt, ToneStrokesOnANoisyMeshAreDrawnOnItsSmoothedCopy) {
-  ReferenceMesh r = reference::ellipsoid(5, Vec3(1, 1.5, 2.2), 0.3, 4);
-  const double e = meanEdgeLength(r.mesh);
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> U(-0.25, 0.25);
-  for (std::size_t v = 0; v < r.mesh.positions.size(); ++v) r.mesh.positions[v] += U(rng) * e * r.normal[v];
-  const auto s = PolySmurf::fromMesh(r.mesh, "noisy ellipsoid");
+  const auto s = noisyEllipsoid(0.25, 9);
   const Camera camera = Camera::framing(s->bounds(), Vec3(-0.3, -1, -0.5), Vec3(0, 0, 1), 30.0, 600, 600);
   LineArtOptions o;
   o.tone.placement = HatchPlacement::EvenTone;
