@@ -204,16 +204,16 @@ void finishMesh(const PolySmurf& mesh, const Camera& camera, const LineArtOption
   if (o.tone.placement == HatchPlacement::ToneMatching) matchTone(mesh, camera, o, false, hatcher.strokeLength(), out);
 }
 
-// The scale of the drawing in world length: hatching.fieldScale pixels (or its default: twice
-// the spacing of seeds.count strokes over the picture, EvenTone's widest spacing)
-// back-projected at the distance of the bounds' centre.
-// The world length of a pixel at the surface's centre.
+// The world length of a pixel at the distance of the bounds' centre.
 double worldPerPixel(const Smurf& surface, const Camera& camera) {
   const double d = glm::length(surface.bounds().center() - camera.eye());
   const double cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
   return glm::length(camera.ray(cx + 1.0, cy).at(d) - camera.ray(cx, cy).at(d));
 }
 
+// The scale of the drawing in world length: hatching.fieldScale pixels (or its default: twice
+// the spacing of seeds.count strokes over the picture, EvenTone's widest spacing)
+// back-projected at the distance of the bounds' centre.
 double drawingScale(const Smurf& surface, const Camera& camera, const LineArtOptions& o) {
   const double perPixel = worldPerPixel(surface, camera);
   const double spacing = std::sqrt(double(camera.width()) * camera.height() / double(std::max<std::size_t>(o.seeds.count, 1)));
@@ -233,9 +233,6 @@ std::optional<MeshCurvature> drawingField(const PolySmurf& mesh, const Camera& c
   return smoothCurvature(mesh.mesh(), mesh.topology(), mesh.curvature(), drawingScale(mesh, camera, o));
 }
 
-// The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
-// triangles on the mesh's curvature field at the scale of the drawing (Rossl & Kobbelt,
-// Sect. 3).
 // The mesh's vertex positions after `passes` of Taubin's smoothing (a step of lambda towards
 // the mean of each vertex's neighbours, then one of mu away from it, per pass; lambda 0.5,
 // mu -0.53: a low-pass filter that does not shrink the shape); empty for 0 passes. Boundary
@@ -301,6 +298,10 @@ std::vector<Vec3> onCopy(const PolySmurf& mesh, const std::vector<Vec3>& copy, c
   return out;
 }
 
+// The mesh path of lineArt: seeds by area on the faces, lines of curvature traced across
+// triangles on the mesh's curvature field at the scale of the drawing (Rossl & Kobbelt,
+// Sect. 3); tone-driven hatching is traced and drawn on a smoothed copy of the mesh
+// (HatchingOptions::drawSmoothing).
 std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, const LineArtOptions& o) {
   checkLineArtOptions(o);
   const auto& m = mesh.mesh();
