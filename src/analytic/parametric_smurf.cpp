@@ -43,7 +43,7 @@ class ParametricSmurf final : public AnaSmurf {
     }
     // Interval enclosures of a kSplit x kSplit split of the domain: their union is the
     // bounds, and each ray starts its subdivision from the patches whose box it meets (slab
-    // tests down a quadtree of their boxes instead of the first levels of interval
+    // tests down a hierarchy of their boxes instead of the first levels of interval
     // subdivision, which cost an enclosure each).
     for (int i = 0; i < kSplit; ++i) {
       for (int j = 0; j < kSplit; ++j) {
@@ -63,26 +63,45 @@ class ParametricSmurf final : public AnaSmurf {
       }
     }
     scale_ = std::max(bounds_.diagonal(), std::numeric_limits<double>::min());
-    // The boxes rays are clipped against (padded once here), and the quadtree of their
-    // unions: level L holds 2^L x 2^L nodes, node (i, j) of level L the union of its four
-    // children (2i + a, 2j + b) of level L + 1; the last level is the patches themselves.
+    // The boxes rays are clipped against (padded once here), and a bounding volume hierarchy
+    // of them in space: each node the union of its two children's boxes, the patches split
+    // at the median of their centres along the longest side of the node's box, down to one
+    // patch a leaf.
     for (Patch& patch : patches_) patch.box = patch.box.padded(1e-12 * scale_);
-    tree_.resize(kLevels);
-    tree_[kLevels - 1].resize(patches_.size());
-    for (std::size_t k = 0; k < patches_.size(); ++k) tree_[kLevels - 1][k] = patches_[k].box;
-    for (int level = kLevels - 2; level >= 0; --level) {
-      const int n = 1 << level;
-      tree_[level].assign(std::size_t(n) * n, Bounds{});
-      for (int i = 0; i < 2 * n; ++i) {
-        for (int j = 0; j < 2 * n; ++j) {
-          Bounds& parent = tree_[level][std::size_t(i / 2) * n + j / 2];
-          parent = parent.merged(tree_[level + 1][std::size_t(i) * 2 * n + j]);
-        }
-      }
-    }
+    std::vector<std::uint32_t> order(patches_.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = std::uint32_t(k);
+    nodes_.reserve(2 * patches_.size());
+    build(order, 0, order.size());
   }
 
   Bounds bounds() const override { return bounds_; }
+
+ private:
+  // The node over patches order[begin, end): its index in nodes_.
+  std::uint32_t build(std::vector<std::uint32_t>& order, std::size_t begin, std::size_t end) {
+    const std::uint32_t at = std::uint32_t(nodes_.size());
+    nodes_.push_back({});
+    Bounds box;
+    for (std::size_t k = begin; k < end; ++k) box = box.merged(patches_[order[k]].box);
+    nodes_[at].box = box;
+    if (end - begin == 1) {
+      nodes_[at].patch = order[begin];
+      return at;
+    }
+    const Vec3 size = box.hi - box.lo;
+    const int axis = size.x >= size.y && size.x >= size.z ? 0 : size.y >= size.z ? 1 : 2;
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order.begin() + std::ptrdiff_t(begin), order.begin() + std::ptrdiff_t(mid), order.begin() + std::ptrdiff_t(end),
+                     [&](std::uint32_t a, std::uint32_t b) {
+                       const Bounds &x = patches_[a].box, &y = patches_[b].box;
+                       return x.lo[axis] + x.hi[axis] < y.lo[axis] + y.hi[axis] || (x.lo[axis] + x.hi[axis] == y.lo[axis] + y.hi[axis] && a < b);
+                     });
+    build(order, begin, mid);  // the first child follows its parent
+    nodes_[at].second = build(order, mid, end);
+    return at;
+  }
+
+ public:
 
   std::vector<SmurfPoint> parameterGrid(std::size_t count, std::uint64_t seed) const override {
     std::vector<SmurfPoint> out;
@@ -331,27 +350,23 @@ class ParametricSmurf final : public AnaSmurf {
 
     auto cmp = [](const Box& a, const Box& b) { return a.tLo > b.tLo; };
     std::priority_queue<Box, std::vector<Box>, decltype(cmp)> queue(cmp);
-    {  // down the quadtree to the patches whose boxes the ray meets
-      struct Node {
-        int level, i, j;
-      };
-      thread_local std::vector<Node> stack;
-      stack.assign(1, Node{0, 0, 0});
+    {  // down the hierarchy to the patches whose boxes the ray meets
+      thread_local std::vector<std::uint32_t> stack;
+      stack.assign(1, 0);
       const Slabs slabs(ray);
       while (!stack.empty()) {
-        const Node nd = stack.back();
+        const Node& nd = nodes_[stack.back()];
+        const std::uint32_t index = stack.back();
         stack.pop_back();
-        const std::size_t index = std::size_t(nd.i) * (std::size_t(1) << nd.level) + nd.j;
-        const auto r = slabs.clip(tree_[nd.level][index]);
+        const auto r = slabs.clip(nd.box);
         if (!r) continue;
-        if (nd.level == kLevels - 1) {
-          const Patch& p = patches_[index];
+        if (nd.patch != kNoPatch) {
+          const Patch& p = patches_[nd.patch];
           queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X, &p.centre});
           continue;
         }
-        for (int a = 0; a < 2; ++a) {
-          for (int c = 0; c < 2; ++c) stack.push_back({nd.level + 1, 2 * nd.i + a, 2 * nd.j + c});
-        }
+        stack.push_back(nd.second);
+        stack.push_back(index + 1);
       }
     }
     std::vector<Hit> found;
@@ -519,8 +534,14 @@ class ParametricSmurf final : public AnaSmurf {
     return h;
   }
 
-  // 128 x 128 patches (16384 enclosures, 3.7 MB, built in a few ms), the quadtree's 8 levels.
-  static constexpr int kLevels = 8, kSplit = 1 << (kLevels - 1);
+  // 128 x 128 patches (16384 enclosures, 3.7 MB, built in a few ms).
+  static constexpr int kSplit = 128;
+  static constexpr std::uint32_t kNoPatch = ~std::uint32_t(0);
+  struct Node {
+    Bounds box;
+    std::uint32_t patch = kNoPatch;  // a leaf's patch; an inner node's first child is next to it
+    std::uint32_t second = 0;        // an inner node's second child
+  };
   struct Patch {
     double u0, u1, v0, v1;
     Bounds box;      // interval enclosure of x over the patch, padded by 1e-12 of the bounds
@@ -531,7 +552,7 @@ class ParametricSmurf final : public AnaSmurf {
   ParametricFunction f_;
   ParamDomain dom_;
   std::vector<Patch> patches_;
-  std::vector<std::vector<Bounds>> tree_;  // the quadtree of the padded patch boxes, by level
+  std::vector<Node> nodes_;  // the hierarchy of the padded patch boxes, its root first
   ParametricOptions options_;
   Bounds bounds_;
   double scale_ = 1.0;
