@@ -132,6 +132,22 @@ TEST(LineArt, ToneStrokesOnANoisyMeshAreDrawnOnItsSmoothedCopy) {
   EXPECT_LT(b, 0.8 * a);
   EXPECT_LT(c, 0.9 * a);
   EXPECT_GT(drawn.size(), 100u);
+  // Visibility is tested where each drawn point lies on the mesh. The copy lies partly inside
+  // the noisy mesh: tested where they are drawn, those parts of the strokes would count as
+  // hidden. Strokes on the copy stop less often (no bumps for the turning limit), so they
+  // draw more ink than where they are traced: 1.40x today, and 1.07x when visibility was
+  // tested at the drawn points (checked by mutation).
+  auto inkLength = [](const std::vector<Stroke>& strokes) {
+    double total = 0.0;
+    for (const Stroke& st : strokes) {
+      for (std::size_t i = 1; i < st.points.size(); ++i) {
+        total += std::hypot(st.points[i].first - st.points[i - 1].first, st.points[i].second - st.points[i - 1].second);
+      }
+    }
+    return total;
+  };
+  std::printf("hatching drawn: %.0f px where traced, %.0f px on the copy\n", inkLength(traced), inkLength(drawn));
+  EXPECT_GT(inkLength(drawn), 1.2 * inkLength(traced));
   // Drawn points lie on the copy, near the mesh: within a few noise amplitudes of it.
   for (const Stroke& st : drawn) {
     for (const Vec3& w : st.world) {
