@@ -44,19 +44,18 @@ SampleVector storedVector(std::size_t count, VoxelType t, Fill fill) {
 }  // namespace
 
 SampleVector narrowedIntegers(std::vector<float> samples) {
+  // The range picks the type (0 included, which can only widen it); narrowedTo checks that
+  // every sample is a whole number in it (NaN is not, and min and max pass over it).
   float lo = 0.0f, hi = 0.0f;
-  bool whole = !samples.empty();
-  for (float x : samples) {  // NaN fails both comparisons and the floor test
-    whole = whole && x >= -32768.0f && x <= 65535.0f && std::floor(x) == x;
+  for (float x : samples) {
     lo = std::min(lo, x);
     hi = std::max(hi, x);
   }
-  if (!whole) return samples;
   VoxelType t = VoxelType::Float32;
   if (lo >= 0.0f && hi <= 255.0f) t = VoxelType::UInt8;
   else if (lo >= -128.0f && hi <= 127.0f) t = VoxelType::Int8;
-  else if (lo >= 0.0f) t = VoxelType::UInt16;
-  else if (hi <= 32767.0f) t = VoxelType::Int16;
+  else if (lo >= 0.0f && hi <= 65535.0f) t = VoxelType::UInt16;
+  else if (lo >= -32768.0f && hi <= 32767.0f) t = VoxelType::Int16;
   return narrowedTo(std::move(samples), t);
 }
 
