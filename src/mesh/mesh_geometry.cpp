@@ -5,34 +5,98 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
+#include <string>
 
+#include "../core/parallel_chunks.h"
 #include "smurf/core/bounds.h"
+#include "smurf/core/error.h"
+#include "vertex_faces.h"
 
 namespace smurf {
 
-std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, NormalWeighting weighting) {
-  std::vector<Vec3> normals(mesh.positions.size(), Vec3(0.0));
-  for (const auto& t : mesh.triangles) {
-    const Vec3 c = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]],
-                              mesh.positions[t[2]] - mesh.positions[t[0]]);
-    const double len = glm::length(c);
-    if (!(len > 0.0)) continue;
-    const Vec3 n = c / len;
-    for (int k = 0; k < 3; ++k) {
-      if (weighting == NormalWeighting::Area) {
-        normals[t[k]] += 0.5 * c;
-      } else {
-        const Vec3 e1 = glm::normalize(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]);
-        const Vec3 e2 = glm::normalize(mesh.positions[t[(k + 2) % 3]] - mesh.positions[t[k]]);
-        normals[t[k]] += std::acos(std::clamp(glm::dot(e1, e2), -1.0, 1.0)) * n;
+namespace {
+
+// What face t, with c = (v1 - v0) x (v2 - v0) of length len > 0, adds to the normal of its
+// corner k.
+inline Vec3 cornerPart(const TriangleMesh& mesh, const std::array<std::uint32_t, 3>& t, int k, const Vec3& c,
+                       double len, NormalWeighting weighting) {
+  if (weighting == NormalWeighting::Area) return 0.5 * c;
+  const auto& p = mesh.positions;
+  const Vec3 e1 = glm::normalize(p[t[(k + 1) % 3]] - p[t[k]]);
+  const Vec3 e2 = glm::normalize(p[t[(k + 2) % 3]] - p[t[k]]);
+  return std::acos(std::clamp(glm::dot(e1, e2), -1.0, 1.0)) * (c / len);
+}
+
+// The face's c, and whether it has an area (a face that uses a vertex twice has none).
+inline bool faceCross(const TriangleMesh& mesh, const std::array<std::uint32_t, 3>& t, Vec3& c, double& len) {
+  const auto& p = mesh.positions;
+  c = glm::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
+  len = glm::length(c);
+  return len > 0.0;
+}
+
+Vec3 unit(const Vec3& sum) {
+  const double l = glm::length(sum);
+  return l > 0.0 ? sum / l : sum;
+}
+
+// The normals on more than one thread: vertex by vertex, each vertex's faces given in face
+// order by facesOf(v), so that each sum adds the same parts in the same order as one loop
+// over the faces does (normalsByFace), bit for bit.
+template <class FacesOf>
+std::vector<Vec3> normalsByVertex(const TriangleMesh& mesh, NormalWeighting weighting, const FacesOf& facesOf) {
+  std::vector<Vec3> normals(mesh.positions.size());
+  detail::parallelChunks(normals.size(), 4096, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      Vec3 sum(0.0), c;
+      double len = 0.0;
+      for (std::uint32_t f : facesOf(std::uint32_t(v))) {
+        const auto& t = mesh.triangles[f];
+        if (!faceCross(mesh, t, c, len)) continue;
+        sum += cornerPart(mesh, t, t[0] == v ? 0 : t[1] == v ? 1 : 2, c, len, weighting);
       }
+      normals[v] = unit(sum);
     }
-  }
-  for (Vec3& n : normals) {
-    const double l = glm::length(n);
-    if (l > 0.0) n /= l;
-  }
+  });
   return normals;
+}
+
+// On one thread, one loop over the faces (each face's cross product once, where the vertex
+// loop takes it once per corner).
+std::vector<Vec3> normalsByFace(const TriangleMesh& mesh, NormalWeighting weighting) {
+  std::vector<Vec3> normals(mesh.positions.size(), Vec3(0.0));
+  Vec3 c;
+  double len = 0.0;
+  for (const auto& t : mesh.triangles) {
+    if (!faceCross(mesh, t, c, len)) continue;
+    for (int k = 0; k < 3; ++k) normals[t[k]] += cornerPart(mesh, t, k, c, len, weighting);
+  }
+  for (Vec3& n : normals) n = unit(n);
+  return normals;
+}
+
+bool oneThread() { return detail::workerCount(0) <= 1; }
+
+}  // namespace
+
+std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, NormalWeighting weighting) {
+  if (oneThread()) return normalsByFace(mesh, weighting);
+  std::vector<std::uint32_t> start, list;
+  detail::vertexFaceRows(mesh.triangles, mesh.positions.size(), start, list);
+  return normalsByVertex(mesh, weighting, [&](std::uint32_t v) {
+    return std::span<const std::uint32_t>(list.data() + start[v], start[v + 1] - start[v]);
+  });
+}
+
+std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, const MeshTopology& topology, NormalWeighting weighting) {
+  if (topology.vertexCount() != mesh.positions.size() || topology.faceCount() != mesh.triangles.size()) {
+    throw InvalidArgument("vertexNormals: a topology of " + std::to_string(topology.vertexCount()) + " vertices and " +
+                          std::to_string(topology.faceCount()) + " faces for a mesh of " +
+                          std::to_string(mesh.positions.size()) + " and " + std::to_string(mesh.triangles.size()));
+  }
+  if (oneThread()) return normalsByFace(mesh, weighting);
+  return normalsByVertex(mesh, weighting, [&](std::uint32_t v) { return topology.faces(v); });
 }
 
 namespace {

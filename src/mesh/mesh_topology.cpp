@@ -3,6 +3,7 @@
 #include "smurf/mesh/mesh_topology.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 
 #include "vertex_faces.h"
@@ -60,42 +61,15 @@ bool orderRing(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& turns
 
 }  // namespace
 
-// Both passes run in chunks on every core; what they find is written per face or per chunk
-// and gathered in order, so the result does not depend on the threads.
+// One pass, vertex by vertex in chunks on every core: each vertex's faces are read once, for
+// the faces across the edges that start at it and for its ordered ring. What it finds is
+// written per face edge or per chunk and gathered in order, so the result does not depend on
+// the threads.
 MeshTopology::MeshTopology(const TriangleMesh& mesh) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   detail::vertexFaceRows(mesh.triangles, nv, faceStart_, faceList_);
-  // The face across each edge: the one other face around the edge's first vertex that also
-  // uses its second vertex; none when the edge has one face (boundary) or more than two.
   across_.assign(nt, {kNone, kNone, kNone});
-  std::vector<std::uint8_t> open(nt, 0);  // bit e: edge e of the face has no other face
-  detail::parallelChunks(nt, 16384, 0, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t f = begin; f < end; ++f) {
-      const auto& t = mesh.triangles[f];
-      for (int e = 0; e < 3; ++e) {
-        const std::uint32_t a = t[e], b = t[(e + 1) % 3];
-        std::uint32_t other = kNone;
-        int count = 1;
-        for (std::uint32_t g : faces(a)) {
-          if (g == f) continue;
-          const auto& s = mesh.triangles[g];
-          if (s[0] == b || s[1] == b || s[2] == b) {
-            other = g;
-            ++count;
-          }
-        }
-        if (count == 2) across_[f][e] = other;
-        if (count == 1) open[f] |= std::uint8_t(1u << e);
-      }
-    }
-  });
-  boundary_.assign(nv, false);
-  for (std::size_t f = 0; f < nt; ++f) {
-    for (int e = 0; e < 3; ++e) {
-      if (open[f] & (1u << e)) boundary_[mesh.triangles[f][e]] = boundary_[mesh.triangles[f][(e + 1) % 3]] = true;
-    }
-  }
-  // Ordered one-rings, chunk by chunk, then joined in vertex order.
+  std::vector<std::uint8_t> open(3 * nt, 0);  // edge e of face f has no other face: open[3 f + e]
   constexpr std::size_t kGrain = 8192;
   struct Chunk {
     std::vector<std::uint32_t> rings, sizes;
@@ -104,33 +78,71 @@ MeshTopology::MeshTopology(const TriangleMesh& mesh) {
   std::vector<Chunk> chunks(detail::numberedChunkCount(nv, kGrain));
   detail::parallelNumberedChunks(nv, kGrain, 0, [&](std::size_t index, std::size_t begin, std::size_t end) {
     Chunk& c = chunks[index];
+    std::vector<std::array<std::uint32_t, 3>> around;  // the triangles of v's faces, in its row's order
     std::vector<std::pair<std::uint32_t, std::uint32_t>> turns;
     std::vector<std::uint32_t> ring;
-    for (std::size_t v = begin; v < end; ++v) {
+    for (std::size_t vi = begin; vi < end; ++vi) {
+      const auto v = std::uint32_t(vi);
+      const auto row = faces(v);
+      around.clear();
       turns.clear();
-      for (std::uint32_t f : faces(std::uint32_t(v))) {
-        const auto& t = mesh.triangles[f];
+      for (std::uint32_t f : row) {
+        const auto& t = around.emplace_back(mesh.triangles[f]);
         const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
         turns.emplace_back(t[(k + 1) % 3], t[(k + 2) % 3]);
+      }
+      // The face across each edge (v, b) of v's faces: the one other face around v that also
+      // uses b; none when the edge has one face (boundary) or more than two. A face that uses
+      // v at two corners (a degenerate one) is in the row twice, once for each edge from v.
+      int e = -1;
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        const std::uint32_t f = row[i];
+        const auto& t = around[i];
+        e = i > 0 && row[i - 1] == f ? e + 1 : 0;
+        while (t[e] != v) ++e;
+        const std::uint32_t b = t[(e + 1) % 3];
+        std::uint32_t other = kNone;
+        int count = 1;
+        for (std::size_t j = 0; j < row.size(); ++j) {
+          if (row[j] == f) continue;
+          const auto& s = around[j];
+          if (s[0] == b || s[1] == b || s[2] == b) {
+            other = row[j];
+            ++count;
+          }
+        }
+        if (count == 2) across_[f][e] = other;
+        if (count == 1) open[3 * f + std::size_t(e)] = 1;
       }
       c.ordered.push_back(orderRing(turns, ring));
       c.rings.insert(c.rings.end(), ring.begin(), ring.end());
       c.sizes.push_back(std::uint32_t(ring.size()));
     }
   });
+  boundary_.assign(nv, false);
+  for (std::size_t f = 0; f < nt; ++f) {
+    for (int e = 0; e < 3; ++e) {
+      if (open[3 * f + std::size_t(e)]) boundary_[mesh.triangles[f][e]] = boundary_[mesh.triangles[f][(e + 1) % 3]] = true;
+    }
+  }
+  // The rings joined in vertex order: the offsets first, then every chunk's rings copied to
+  // their place on every core.
   ringStart_.assign(nv + 1, 0);
   ordered_.assign(nv, false);
-  std::size_t total = 0;
-  for (const Chunk& c : chunks) total += c.rings.size();
-  ringList_.reserve(total);
+  std::vector<std::size_t> chunkStart(chunks.size() + 1, 0);
   std::size_t v = 0;
-  for (const Chunk& c : chunks) {
-    ringList_.insert(ringList_.end(), c.rings.begin(), c.rings.end());
+  for (std::size_t k = 0; k < chunks.size(); ++k) {
+    const Chunk& c = chunks[k];
+    chunkStart[k + 1] = chunkStart[k] + c.rings.size();
     for (std::size_t i = 0; i < c.sizes.size(); ++i, ++v) {
       ordered_[v] = c.ordered[i] != 0;
       ringStart_[v + 1] = ringStart_[v] + c.sizes[i];
     }
   }
+  ringList_.resize(chunkStart.back());
+  detail::parallelChunks(chunks.size(), 1, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) std::copy(chunks[k].rings.begin(), chunks[k].rings.end(), ringList_.begin() + std::ptrdiff_t(chunkStart[k]));
+  });
 }
 
 void MeshTopology::kRing(std::uint32_t v, int rings, std::vector<std::uint32_t>& out,

@@ -100,7 +100,7 @@ PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name
   if (options_.orientOutward) report_.orientationFlipped = smurf::orientOutward(mesh_);
   topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
   closed_ = report_.boundaryLoops == 0 && report_.nonManifoldEdges == 0;
-  vertexNormals_ = smurf::vertexNormals(mesh_, options_.weighting);
+  vertexNormals_ = smurf::vertexNormals(mesh_, topology_, options_.weighting);
 
   // The Embree scene, built once; queries are thread-safe from here on.
   const RTCDevice device = detail::sharedEmbreeDevice();

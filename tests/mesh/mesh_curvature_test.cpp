@@ -181,6 +181,58 @@ TEST(MeshTopology, RingsAcrossAndBoundaries) {
   EXPECT_EQ(bt.ring(0).size(), 4u);
 }
 
+// The face across each edge and the boundary flags as their definitions say, checked face by
+// face against a search over all faces, on a sheet of several chunks of vertices with a fin (an
+// edge of three faces), a hole, and a face that uses a vertex twice; and the same topology on
+// one thread or two.
+TEST(MeshTopology, AcrossAndBoundariesByDefinitionOnAnyThreadCount) {
+  TriangleMesh m = reference::saddle(92).mesh;  // 8464 vertices: two chunks of 8192
+  const auto nv = std::uint32_t(m.positions.size());
+  m.positions.push_back({0.0, 0.0, 5.0});
+  m.triangles.push_back({m.triangles[500][0], m.triangles[500][1], nv});  // a fin on face 500's edge 0
+  m.triangles.push_back({0, 0, 1});  // a face using vertex 0 twice, on the sheet's boundary edge (0, 1)
+  m.triangles.erase(m.triangles.begin() + 3000);  // a hole
+  auto count = [](const std::array<std::uint32_t, 3>& t, std::uint32_t v) {
+    return int(t[0] == v) + int(t[1] == v) + int(t[2] == v);
+  };
+  setMaxThreads(1);
+  const MeshTopology one(m);
+  setMaxThreads(2);
+  const MeshTopology two(m);
+  setMaxThreads(0);
+  std::vector<bool> boundary(m.positions.size(), false);
+  int fins = 0, open = 0;
+  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = m.triangles[f][e], b = m.triangles[f][(e + 1) % 3];
+      // The faces around a (each as often as it uses a) that also use b, f itself left out.
+      int others = 0;
+      std::uint32_t other = MeshTopology::kNone;
+      for (std::uint32_t g = 0; g < m.triangles.size(); ++g) {
+        if (g == f || count(m.triangles[g], b) == 0) continue;
+        others += count(m.triangles[g], a);
+        if (count(m.triangles[g], a) > 0) other = g;
+      }
+      const std::uint32_t want = others == 1 ? other : MeshTopology::kNone;
+      ASSERT_EQ(one.across(f, e), want) << "face " << f << ", edge " << e;
+      ASSERT_EQ(two.across(f, e), want) << "face " << f << ", edge " << e << ", two threads";
+      if (others == 0) boundary[a] = boundary[b] = true;
+      open += others == 0;
+      fins += others >= 2;
+    }
+  }
+  EXPECT_GE(fins, 3);  // the fin's edge from each of its three faces (and the doubled vertex's)
+  EXPECT_NE(one.across(std::uint32_t(m.triangles.size() - 1), 1), MeshTopology::kNone);  // (0, 1): one other face
+  EXPECT_GE(open, 4 * 91 + 3);  // the sheet's edge and the hole's
+  EXPECT_EQ(one.boundaryVertices(), boundary);
+  EXPECT_EQ(two.boundaryVertices(), boundary);
+  for (std::uint32_t v = 0; v < m.positions.size(); ++v) {
+    ASSERT_EQ(one.ringOrdered(v), two.ringOrdered(v));
+    const auto r1 = one.ring(v), r2 = two.ring(v);
+    ASSERT_TRUE(std::equal(r1.begin(), r1.end(), r2.begin(), r2.end())) << "vertex " << v;
+  }
+}
+
 TEST(ReferenceMeshes, OnTheSurfaceWithKnownCurvature) {
   const ReferenceMesh t = reference::torus(64, 32, 2.0, 1.0, 0.3, 7);
   for (const Vec3& p : t.mesh.positions) {

@@ -761,6 +761,60 @@ TEST(MeshGeometry, StandingUpIsTheAxisAModelStandsOn) {
   EXPECT_FALSE(standingUp(TriangleMesh{}));
 }
 
+// Vertex normals are computed vertex by vertex on every core; each must be the sum over its
+// faces in face order, bit for bit what one loop over the faces adds up (the textbook
+// definition below), on one thread or two, with or without a topology made beforehand.
+TEST(MeshGeometry, VertexNormalsAreTheFaceOrderSumOnAnyThreadCount) {
+  TriangleMesh m = reference::icosphere(5, 1.0, 0.3).mesh;  // 10242 vertices: several chunks
+  m.positions.push_back(Vec3(5, 5, 5));                     // an isolated vertex: zero
+  m.triangles.push_back({0, 0, 1});                         // a face using a vertex twice
+  m.triangles.push_back({2, 3, 3});
+  auto byFaces = [&](NormalWeighting w) {
+    std::vector<Vec3> n(m.positions.size(), Vec3(0.0));
+    for (const auto& t : m.triangles) {
+      const Vec3 c = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+      const double len = glm::length(c);
+      if (!(len > 0.0)) continue;
+      for (int k = 0; k < 3; ++k) {
+        if (w == NormalWeighting::Area) {
+          n[t[k]] += 0.5 * c;
+          continue;
+        }
+        const Vec3 e1 = glm::normalize(m.positions[t[(k + 1) % 3]] - m.positions[t[k]]);
+        const Vec3 e2 = glm::normalize(m.positions[t[(k + 2) % 3]] - m.positions[t[k]]);
+        n[t[k]] += std::acos(std::clamp(glm::dot(e1, e2), -1.0, 1.0)) * (c / len);
+      }
+    }
+    for (Vec3& x : n) {
+      if (glm::length(x) > 0.0) x /= glm::length(x);
+    }
+    return n;
+  };
+  auto sameBits = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+  };
+  const MeshTopology topology(m);
+  for (NormalWeighting w : {NormalWeighting::Angle, NormalWeighting::Area}) {
+    const std::vector<Vec3> want = byFaces(w);
+    for (int threads : {1, 2}) {
+      setMaxThreads(threads);
+      EXPECT_TRUE(sameBits(vertexNormals(m, w), want)) << threads << " threads";
+      EXPECT_TRUE(sameBits(vertexNormals(m, topology, w), want)) << threads << " threads, with the topology";
+    }
+    setMaxThreads(0);
+    EXPECT_EQ(want.back(), Vec3(0.0));
+    // And the sums are normals: near the sphere's radial direction, to first order in the edge
+    // length (about 0.04) on this irregular mesh (measured: 0.010 weighted by angle, 0.022 by area).
+    double worst = 0.0;
+    for (std::size_t v = 0; v + 1 < m.positions.size(); ++v) {
+      worst = std::max(worst, glm::length(want[v] - glm::normalize(m.positions[v])));
+    }
+    EXPECT_LT(worst, 0.03);
+  }
+  const MeshTopology other(icosphere(2));
+  EXPECT_THROW(vertexNormals(m, other), InvalidArgument);
+}
+
 TEST(RealMeshes, LoadWithTheRightCounts) {
   SMURF_REQUIRE_DATA("meshes");
   const auto dir = testing::dataDir() / "meshes";

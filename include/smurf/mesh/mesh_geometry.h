@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "smurf/mesh/mesh_io.h"
+#include "smurf/mesh/mesh_topology.h"
 
 namespace smurf {
 
@@ -14,8 +15,13 @@ enum class NormalWeighting { Angle, Area };
 
 /// Unit vertex normals: the face normals (v1 - v0) x (v2 - v0) around each vertex, weighted
 /// by the face's angle at the vertex (Thurmer & Wuthrich) or by its area. Isolated vertices
-/// get the zero vector.
+/// get the zero vector. Computed vertex by vertex on every core (setMaxThreads caps them), each
+/// sum in face order: the same bits on any number of threads.
 std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, NormalWeighting weighting = NormalWeighting::Angle);
+/// The same normals, from a topology of this mesh already made (its faces around each vertex);
+/// InvalidArgument when its vertex or face count is not the mesh's.
+std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, const MeshTopology& topology,
+                                NormalWeighting weighting = NormalWeighting::Angle);
 
 /// True when the faces clearly enclose a negative volume, i.e. they are wound clockwise seen
 /// from outside. The signed volume about a point c is V(c) = V0 - c . N (N = 0 for a closed
