@@ -304,6 +304,7 @@ class ParametricSmurf final : public AnaSmurf {
     double tLo;  // lower bound of t over the box, for nearest-first order
     const Vec3T<J2I>* X = nullptr;  // its enclosure when kept (a patch's), else computed
     const Vec3T<Interval>* centre = nullptr;  // x at its centre when kept (a patch's)
+    std::int32_t patch = -1;                  // its index when it is a whole patch
   };
 
   // A ray's slab tests against many boxes, its reciprocal directions taken once: the same
@@ -362,7 +363,7 @@ class ParametricSmurf final : public AnaSmurf {
         if (!r) continue;
         if (nd.patch != kNoPatch) {
           const Patch& p = patches_[nd.patch];
-          queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X, &p.centre});
+          queue.push({p.u0, p.u1, p.v0, p.v1, r->first, &p.X, &p.centre, std::int32_t(nd.patch)});
           continue;
         }
         stack.push_back(nd.second);
@@ -411,6 +412,7 @@ class ParametricSmurf final : public AnaSmurf {
         // Newton left the box. The Krawczyk operator of G over it, from the enclosures of
         // its Jacobian, proves most such boxes empty without splitting them.
         if (unique && !tiny && !b.centre && krawczykExcludes(ray.origin, n1, n2, b, J)) continue;
+        if (unique && !tiny && b.patch >= 0 && rootNextDoorExcludes(ray.origin, n1, n2, b)) continue;
         if (tiny) {
           // Newton cannot move at a singular point; a box this small that the ray meets
           // (both plane intervals hold 0) is a hit at its centre.
@@ -459,36 +461,111 @@ class ParametricSmurf final : public AnaSmurf {
     }
   }
 
-  // True when the Krawczyk operator K = c - Y G(c) + (I - Y J(B)) (B - c) misses the box B
-  // in u or in v: then G has no zero in B (every zero in B lies in K). c is B's centre, Y
-  // the inverse of the midpoint of J(B) (any Y will do; this one makes K small), G(c) an
-  // enclosure at the point c, and J the enclosure of G's Jacobian over B (rows n1 and n2
-  // dotted with X_u and X_v).
-  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Interval (&J)[2][2]) const {
+  // The Krawczyk operator K = c - Y G(c) + (I - Y J(B)) (B - c) of G = (n1 . (x - o),
+  // n2 . (x - o)) over a box B = c + d of the domain holding the point c, its rows in K: J
+  // encloses G's Jacobian over B (rows n1 and n2 dotted with X_u and X_v), C encloses x(c),
+  // and Y is the inverse of J's midpoint (any Y will do; this one makes K small). Every zero
+  // of G in B lies in K; when K lies inside B, B holds exactly one. False where J's midpoint
+  // is singular or K is not finite.
+  static bool krawczyk(const Vec3& o, const Vec3& n1, const Vec3& n2, const double (&c)[2], const Vec3T<Interval>& C,
+                       const Interval (&J)[2][2], const Interval (&d)[2], Interval (&K)[2]) {
     const double m00 = J[0][0].mid(), m01 = J[0][1].mid(), m10 = J[1][0].mid(), m11 = J[1][1].mid();
     const double det = m00 * m11 - m01 * m10;
     if (!(std::fabs(det) > 0.0) || !std::isfinite(det)) return false;
     const double Y[2][2] = {{m11 / det, -m01 / det}, {-m10 / det, m00 / det}};
-    const double um = 0.5 * (b.u0 + b.u1), vm = 0.5 * (b.v0 + b.v1);
-    // x at the centre, rounding enclosed.
-    const Vec3T<Interval> C = b.centre ? *b.centre : [&] {
-      const Vec3T<J2I> c = enclose(um, um, vm, vm);
-      return Vec3T<Interval>{c.x.v, c.y.v, c.z.v};
-    }();
     auto g = [&](const Vec3& n) { return n.x * (C.x - o.x) + n.y * (C.y - o.y) + n.z * (C.z - o.z); };
     const Interval G[2] = {g(n1), g(n2)};
-    const Interval du = Interval(b.u0, b.u1) - Interval(um), dv = Interval(b.v0, b.v1) - Interval(vm);  // B - c
-    const Interval centre[2] = {Interval(um), Interval(vm)};
-    const double lo[2] = {b.u0, b.v0}, hi[2] = {b.u1, b.v1};
     for (int r = 0; r < 2; ++r) {
       // Row r of I - Y J, then K_r.
       const Interval a0 = (r == 0 ? 1.0 : 0.0) - (Y[r][0] * J[0][0] + Y[r][1] * J[1][0]);
       const Interval a1 = (r == 1 ? 1.0 : 0.0) - (Y[r][0] * J[0][1] + Y[r][1] * J[1][1]);
-      const Interval K = centre[r] - (Y[r][0] * G[0] + Y[r][1] * G[1]) + a0 * du + a1 * dv;
-      if (K.isNaN()) return false;
-      if (K.hi < lo[r] || K.lo > hi[r]) return true;
+      K[r] = Interval(c[r]) - (Y[r][0] * G[0] + Y[r][1] * G[1]) + a0 * d[0] + a1 * d[1];
+      if (K[r].isNaN()) return false;
     }
-    return false;
+    return true;
+  }
+
+  // x at the point (u, v) of the domain, rounding enclosed.
+  Vec3T<Interval> pointEnclosure(double u, double v) const {
+    const Vec3T<J2I> c = enclose(u, u, v, v);
+    return {c.x.v, c.y.v, c.z.v};
+  }
+
+  // True when the Krawczyk operator of G over box b, at b's centre, misses b in u or in v: b
+  // holds no zero of G.
+  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Interval (&J)[2][2]) const {
+    const double c[2] = {0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
+    const Vec3T<Interval> C = b.centre ? *b.centre : pointEnclosure(c[0], c[1]);
+    const Interval d[2] = {Interval(b.u0, b.u1) - Interval(c[0]), Interval(b.v0, b.v1) - Interval(c[1])};  // b - c
+    Interval K[2];
+    if (!krawczyk(o, n1, n2, c, C, J, d, K)) return false;
+    return K[0].hi < b.u0 || K[0].lo > b.u1 || K[1].hi < b.v0 || K[1].lo > b.v1;
+  }
+
+  // A patch b whose zero of G Newton's method left for, and that the Krawczyk test could not
+  // clear: most often the ray meets the surface just across an edge or corner of it. Newton's
+  // method, free to leave b, converges to r; R is the block of at most 2 x 2 patches holding b
+  // and r (a rectangle of the domain, periodic seams not crossed). When G's Jacobian, enclosed
+  // over R as the hull of its patches' enclosures, is regular throughout, G is one-to-one on
+  // R (G(p) - G(q) is a mean of Jacobians in that hull times p - q). A tiny box Z around r,
+  // inside R and clear of b, whose Krawczyk operator over Z (with R's Jacobian) lies inside Z
+  // holds a zero of G. Then that is R's only zero, and b holds none: true, and b is done
+  // without splitting it (the patch holding r finds the hit).
+  bool rootNextDoorExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b) const {
+    Param q{0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
+    bool converged = false;
+    for (int i = 0; i < 20 && !converged; ++i) {
+      const Local l = firstOrder(q);
+      const Vec3 r = l.x - o;
+      const double g1 = glm::dot(n1, r), g2 = glm::dot(n2, r);
+      const double a = glm::dot(n1, l.xu), bb = glm::dot(n1, l.xv);
+      const double c = glm::dot(n2, l.xu), d = glm::dot(n2, l.xv);
+      const double det = a * d - bb * c;
+      if (!(std::fabs(det) > 0.0)) return false;
+      const double su = (d * g1 - bb * g2) / det, sv = (a * g2 - c * g1) / det;
+      q.u -= su;
+      q.v -= sv;
+      if (!(q.u >= dom_.u0 && q.u <= dom_.u1 && q.v >= dom_.v0 && q.v <= dom_.v1)) return false;
+      converged = std::fabs(su) <= 1e-15 * std::max(1.0, std::fabs(q.u)) && std::fabs(sv) <= 1e-15 * std::max(1.0, std::fabs(q.v));
+    }
+    if (!converged) return false;
+    // The patches of R: b's and r's rows and columns.
+    const int ib = b.patch / kSplit, jb = b.patch % kSplit;
+    const int ir = std::clamp(int((q.u - dom_.u0) / (dom_.u1 - dom_.u0) * kSplit), 0, kSplit - 1);
+    const int jr = std::clamp(int((q.v - dom_.v0) / (dom_.v1 - dom_.v0) * kSplit), 0, kSplit - 1);
+    if (std::abs(ir - ib) > 1 || std::abs(jr - jb) > 1 || (ir == ib && jr == jb)) return false;
+    Interval J[2][2];
+    double R[4] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    bool first = true;
+    for (int i = std::min(ib, ir); i <= std::max(ib, ir); ++i) {
+      for (int j = std::min(jb, jr); j <= std::max(jb, jr); ++j) {
+        const Patch& p = patches_[std::size_t(i) * kSplit + std::size_t(j)];
+        R[0] = std::min(R[0], p.u0);
+        R[1] = std::max(R[1], p.u1);
+        R[2] = std::min(R[2], p.v0);
+        R[3] = std::max(R[3], p.v1);
+        for (int row = 0; row < 2; ++row) {
+          const Vec3& n = row == 0 ? n1 : n2;
+          for (int k = 0; k < 2; ++k) {
+            const Interval s = n.x * p.X.x.g[k] + n.y * p.X.y.g[k] + n.z * p.X.z.g[k];
+            J[row][k] = first ? s : Interval(std::min(J[row][k].lo, s.lo), std::max(J[row][k].hi, s.hi));
+          }
+        }
+        first = false;
+      }
+    }
+    if ((J[0][0] * J[1][1] - J[0][1] * J[1][0]).containsZero()) return false;
+    // Z: r widened by a billionth of a patch, inside R and clear of b.
+    const double ru = 1e-9 * (b.u1 - b.u0), rv = 1e-9 * (b.v1 - b.v0);
+    const double Z[4] = {q.u - ru, q.u + ru, q.v - rv, q.v + rv};
+    if (!(Z[0] > R[0] && Z[1] < R[1] && Z[2] > R[2] && Z[3] < R[3])) return false;
+    if (!(Z[1] < b.u0 || Z[0] > b.u1 || Z[3] < b.v0 || Z[2] > b.v1)) return false;
+    const double c[2] = {q.u, q.v};
+    const Interval d[2] = {Interval(Z[0], Z[1]) - Interval(q.u), Interval(Z[2], Z[3]) - Interval(q.v)};
+    Interval K[2];
+    if (!krawczyk(o, n1, n2, c, pointEnclosure(q.u, q.v), J, d, K)) return false;
+    return K[0].lo > Z[0] && K[0].hi < Z[1] && K[1].lo > Z[2] && K[1].hi < Z[3];
   }
 
   // Newton's method on G from the centre of box b. With `loose`, the root may lie slightly

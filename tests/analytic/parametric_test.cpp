@@ -101,6 +101,38 @@ TEST(ParametricTorus, RandomAndGrazingRaysAgainstQuartic) {
   EXPECT_GT(roots, 10000);
 }
 
+// Rays through points just beside, on and across the edges and corners of the 128 x 128 patches
+// the subdivision starts from. A patch whose root lies just across its edge is dropped when
+// the root is proven to be the only zero of the block of patches around both (a one-to-one
+// map there) and to lie outside the patch: a wrong proof loses the root, or, with the root on
+// the edge itself, both patches could drop it.
+TEST(ParametricTorus, RaysThroughPatchEdgesAndCornersLoseNoRoot) {
+  const double R = 1.0, r = 0.4, h = 2 * kPi / 128;
+  auto s = AnaSmurf::parametricTorus(R, r);
+  std::mt19937_64 rng(46);
+  std::normal_distribution<double> N;
+  std::uniform_int_distribution<int> I(0, 127);
+  const double offsets[] = {0.0, 1e-13, -1e-13, 1e-10, -1e-10, 1e-7, -1e-7, 1e-3, -1e-3, 0.02, -0.02};
+  long roots = 0;
+  for (int i = 0; i < 6000; ++i) {
+    // Along an edge of constant u, of constant v, or at a corner; the point moved by an offset
+    // in units of the patch width across the edge.
+    const int kind = i % 3;
+    const double du = (kind != 1 ? offsets[(i / 3) % 11] : 0.37) * h, dv = (kind != 0 ? offsets[(i / 7) % 11] : 0.61) * h;
+    const double u = I(rng) * h + du, v = I(rng) * h + dv;
+    const Vec3 x((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    const Vec3 d = glm::normalize(Vec3(N(rng), N(rng), N(rng)));
+    const Ray ray{x - 3.0 * d, d};
+    const auto ref = testing::torusRoots<long double>(ray.origin.x, ray.origin.y, ray.origin.z, ray.direction.x,
+                                                      ray.direction.y, ray.direction.z, R, r);
+    const HitList hits = s->hitList(ray);
+    ASSERT_EQ(hits.size(), ref.size()) << "ray " << i << " through (u, v) = (" << u << ", " << v << ")";
+    for (std::size_t k = 0; k < ref.size(); ++k) EXPECT_NEAR(hits[k].t, static_cast<double>(ref[k]), 1e-9) << i;
+    roots += long(ref.size());
+  }
+  EXPECT_GT(roots, 6000);
+}
+
 // Ray casting subdivides with enclosures of x and its first partials and refines with Newton
 // steps on x and its first partials: from the first-order evaluators that AnaSmurf::parametric
 // fills (rangeGradient, gradient), or from the full second-order ones (a ParametricFunction
