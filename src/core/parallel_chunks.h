@@ -43,6 +43,7 @@ inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
                            const std::function<void(std::size_t begin, std::size_t end)>& body) {
   if (n == 0) return;
   const std::size_t chunk = std::max<std::size_t>(grain, 1);
+  if (n <= chunk) return body(0, n);  // one chunk: on this thread, without the scheduler's set-up
 #ifdef SMURF_STD_THREADS
   // Workers take chunks from a shared counter: every hand-off is a thread's start or join or an
   // atomic, all of which ThreadSanitizer sees. setMaxThreads' cap is oneTBB's global_control.

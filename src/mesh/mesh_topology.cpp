@@ -16,9 +16,9 @@ namespace {
 // The ring of v from its faces' turns (a, b), each face (v, a, b) turning counter-clockwise
 // around v from a to b: chaining a -> b from a start that is no face's b (or anywhere on a
 // closed fan) orders the ring. A chain that does not use every face means several fans: then
-// false, and the ring holds the neighbours sorted.
+// false, and the ring holds the neighbours sorted. `sorted` is scratch.
 bool orderRing(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& turns,
-               std::vector<std::uint32_t>& ring) {
+               std::vector<std::uint32_t>& ring, std::vector<std::uint32_t>& sorted) {
   ring.clear();
   bool ok = !turns.empty();
   if (ok) {
@@ -42,7 +42,7 @@ bool orderRing(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& turns
     // Every face used once: the ring has as many entries as faces (closed) or one more.
     if (ok) ok = ring.size() == turns.size() || (ring.size() == turns.size() + 1 && cur != start);
     if (ok) {
-      std::vector<std::uint32_t> sorted = ring;
+      sorted.assign(ring.begin(), ring.end());
       std::sort(sorted.begin(), sorted.end());
       ok = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
     }
@@ -80,7 +80,7 @@ MeshTopology::MeshTopology(const TriangleMesh& mesh) {
     Chunk& c = chunks[index];
     std::vector<std::array<std::uint32_t, 3>> around;  // the triangles of v's faces, in its row's order
     std::vector<std::pair<std::uint32_t, std::uint32_t>> turns;
-    std::vector<std::uint32_t> ring;
+    std::vector<std::uint32_t> ring, scratch;
     for (std::size_t vi = begin; vi < end; ++vi) {
       const auto v = std::uint32_t(vi);
       const auto row = faces(v);
@@ -114,7 +114,7 @@ MeshTopology::MeshTopology(const TriangleMesh& mesh) {
         if (count == 2) across_[f][e] = other;
         if (count == 1) open[3 * f + std::size_t(e)] = 1;
       }
-      c.ordered.push_back(orderRing(turns, ring));
+      c.ordered.push_back(orderRing(turns, ring, scratch));
       c.rings.insert(c.rings.end(), ring.begin(), ring.end());
       c.sizes.push_back(std::uint32_t(ring.size()));
     }
