@@ -228,6 +228,7 @@ std::size_t firstNonFinite(const float* samples, std::size_t n) {
 }
 
 // `count` voxels at p into out[0, count).
+// `count` voxels of type t and byte order e from p into out, as T.
 template <class T>
 void convertInto(const unsigned char* p, std::size_t count, VoxelType t, Endian e, T* out) {
   const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
@@ -246,32 +247,46 @@ void convertInto(const unsigned char* p, std::size_t count, VoxelType t, Endian 
 }
 
 template <class T>
+void appendConverted(const unsigned char* p, std::size_t count, VoxelType t, Endian e, std::vector<T>& out) {
+  constexpr std::size_t kStage = 2048;  // samples converted at a time (16 KiB of doubles at most)
+  T stage[kStage];
+  const std::size_t n = voxelBytes(t);
+  for (std::size_t done = 0; done < count; done += kStage) {
+    const std::size_t m = std::min(kStage, count - done);
+    convertInto(p + done * n, m, t, e, stage);
+    out.insert(out.end(), stage, stage + m);
+  }
+}
+
+template <class T>
 std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   std::vector<T> out;
   reserveLarge(out, count);
-  out.resize(count);
-  convertInto(p, count, t, e, out.data());
+  appendConverted(p, count, t, e, out);
   return out;
 }
 
 template <class T>
-void readInto(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e, T* out) {
+void readInto(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e,
+              std::vector<T>& out) {
   const std::size_t n = voxelBytes(t);
   std::ifstream in = openHolding(path, offset, count * n);
-  constexpr std::size_t kChunk = std::size_t(1) << 22;  // bytes read at a time
+  // Small enough to come from the heap and stay in cache (a buffer of megabytes would be fresh
+  // pages each time, cleared by the kernel and again by the vector).
+  constexpr std::size_t kChunk = std::size_t(1) << 16;  // bytes read at a time
   const std::size_t perChunk = kChunk / n;
   std::vector<unsigned char> buffer(perChunk * n);
   for (std::size_t done = 0; done < count; done += perChunk) {
     const std::size_t m = std::min(perChunk, count - done);
     in.read(reinterpret_cast<char*>(buffer.data()), std::streamsize(m * n));
     if (!in) fail(path, "data", "read error");
-    convertInto(buffer.data(), m, t, e, out + done);
+    appendConverted(buffer.data(), m, t, e, out);
   }
 }
 
-#define SMURF_SAMPLE_TYPE(T)                                                                       \
-  template void convertInto<T>(const unsigned char*, std::size_t, VoxelType, Endian, T*);          \
-  template void readInto<T>(const fs::path&, std::uintmax_t, std::size_t, VoxelType, Endian, T*);
+#define SMURF_SAMPLE_TYPE(T)                                                                                 \
+  template void appendConverted<T>(const unsigned char*, std::size_t, VoxelType, Endian, std::vector<T>&); \
+  template void readInto<T>(const fs::path&, std::uintmax_t, std::size_t, VoxelType, Endian, std::vector<T>&);
 SMURF_SAMPLE_TYPE(float)
 SMURF_SAMPLE_TYPE(std::uint8_t)
 SMURF_SAMPLE_TYPE(std::int8_t)

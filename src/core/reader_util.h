@@ -55,14 +55,17 @@ std::vector<T> convertTo(const unsigned char* p, std::size_t count, VoxelType t,
 inline std::vector<float> convert(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
   return convertTo<float>(p, count, t, e);
 }
-// `count` voxels of type t and byte order e from p into out, as T (exact where T holds every
-// value of t). Instantiated for float and for the 8- and 16-bit integers.
+// `count` voxels of type t and byte order e from p appended to out, as T (exact where T holds
+// every value of t). Written once each, a few thousand at a time through a small buffer: a
+// vector resized first would be filled with zeros first, a second pass over memory as large as
+// the volume. Instantiated for float, double and the 8- and 16-bit integers.
 template <class T>
-void convertInto(const unsigned char* p, std::size_t count, VoxelType t, Endian e, T* out);
-// The same for `count` voxels of a file from `offset` on: read and converted a few MiB at a
-// time (no copy of the file's bytes is held), after checking the file holds them.
+void appendConverted(const unsigned char* p, std::size_t count, VoxelType t, Endian e, std::vector<T>& out);
+// The same for `count` voxels of a file from `offset` on: read and converted 64 KiB at a time
+// (no copy of the file's bytes is held), after checking the file holds them.
 template <class T>
-void readInto(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e, T* out);
+void readInto(const std::filesystem::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e,
+              std::vector<T>& out);
 // zlib or gzip data (detected from its first bytes; concatenated gzip members are read on),
 // inflated a piece at a time. The output grows as data actually arrives: a header that claims
 // more than the stream holds allocates no more than the stream gives.

@@ -29,14 +29,13 @@ std::shared_ptr<SampledScalVolData> makeVolume(const fs::path& path, const Grid&
 namespace {
 
 // A vector of `count` samples of the type a volume stores voxel type t in, filled by
-// fill(T* out).
+// fill(std::vector<T>& v), which appends them.
 template <class Fill>
 SampleVector storedVector(std::size_t count, VoxelType t, Fill fill) {
   return withStoredType(t, [&](auto type) {
     std::vector<typename decltype(type)::type> v;
     reserveLarge(v, count);
-    v.resize(count);
-    fill(v.data());
+    fill(v);
     return SampleVector(std::move(v));
   });
 }
@@ -75,11 +74,11 @@ SampleVector narrowedTo(std::vector<float> samples, VoxelType t) {
 }
 
 SampleVector storedSamples(const unsigned char* p, std::size_t count, VoxelType t, Endian e) {
-  return storedVector(count, t, [&](auto* out) { convertInto(p, count, t, e, out); });
+  return storedVector(count, t, [&](auto& out) { appendConverted(p, count, t, e, out); });
 }
 
 SampleVector readStoredSamples(const fs::path& path, std::uintmax_t offset, std::size_t count, VoxelType t, Endian e) {
-  return storedVector(count, t, [&](auto* out) { readInto(path, offset, count, t, e, out); });
+  return storedVector(count, t, [&](auto& out) { readInto(path, offset, count, t, e, out); });
 }
 
 void setAxisSteps(Grid& grid, const Vec3 (&steps)[3], const fs::path& path, const std::string& field) {
