@@ -403,8 +403,9 @@ class ParametricSmurf final : public AnaSmurf {
       if (unique || tiny) {
         // A patch's Krawczyk test costs no evaluation of x (its centre is kept): it goes
         // first, and most patches the ray's line passes near are proven empty without Newton.
-        if (unique && !tiny && b.centre && krawczykExcludes(ray.origin, n1, n2, b, J)) continue;
-        if (auto hit = newton(ray, n1, n2, b, tiny)) {
+        Param start{0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
+        if (unique && !tiny && b.centre && krawczykExcludes(ray.origin, n1, n2, b, J, &start)) continue;
+        if (auto hit = newton(ray, n1, n2, b, tiny, start)) {
           found.push_back(*hit);
           best = std::min(best, hit->t);
           continue;
@@ -492,14 +493,40 @@ class ParametricSmurf final : public AnaSmurf {
   }
 
   // True when the Krawczyk operator of G over box b, at b's centre, misses b in u or in v: b
-  // holds no zero of G.
-  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Interval (&J)[2][2]) const {
+  // holds no zero of G. Otherwise, with `newtonStart`, the operator's midpoint goes there: a
+  // step from the centre like Newton's (with J's midpoint over b for the Jacobian at the
+  // centre), which costs no evaluation of x.
+  bool krawczykExcludes(const Vec3& o, const Vec3& n1, const Vec3& n2, const Box& b, const Interval (&J)[2][2],
+                        Param* newtonStart = nullptr) const {
     const double c[2] = {0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
     const Vec3T<Interval> C = b.centre ? *b.centre : pointEnclosure(c[0], c[1]);
     const Interval d[2] = {Interval(b.u0, b.u1) - Interval(c[0]), Interval(b.v0, b.v1) - Interval(c[1])};  // b - c
     Interval K[2];
     if (!krawczyk(o, n1, n2, c, C, J, d, K)) return false;
-    return K[0].hi < b.u0 || K[0].lo > b.u1 || K[1].hi < b.v0 || K[1].lo > b.v1;
+    if (K[0].hi < b.u0 || K[0].lo > b.u1 || K[1].hi < b.v0 || K[1].lo > b.v1) return true;
+    if (newtonStart) *newtonStart = {K[0].mid(), K[1].mid()};
+    return false;
+  }
+
+  // One step of Newton's method on G from q (moved by the step (su, sv)); false where G's
+  // Jacobian is singular at q.
+  bool newtonStep(const Vec3& o, const Vec3& n1, const Vec3& n2, Param& q, double& su, double& sv) const {
+    const Local l = firstOrder(q);
+    const Vec3 r = l.x - o;
+    const double g1 = glm::dot(n1, r), g2 = glm::dot(n2, r);
+    const double a = glm::dot(n1, l.xu), b = glm::dot(n1, l.xv);
+    const double c = glm::dot(n2, l.xu), d = glm::dot(n2, l.xv);
+    const double det = a * d - b * c;
+    if (!(std::fabs(det) > 0.0)) return false;
+    su = (d * g1 - b * g2) / det;
+    sv = (a * g2 - c * g1) / det;
+    q.u -= su;
+    q.v -= sv;
+    return true;
+  }
+  // Whether the step just taken was the last one needed.
+  static bool stepDone(const Param& q, double su, double sv) {
+    return std::fabs(su) <= 1e-15 * std::max(1.0, std::fabs(q.u)) && std::fabs(sv) <= 1e-15 * std::max(1.0, std::fabs(q.v));
   }
 
   // A patch b whose zero of G Newton's method left for, and that the Krawczyk test could not
@@ -515,18 +542,10 @@ class ParametricSmurf final : public AnaSmurf {
     Param q{0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
     bool converged = false;
     for (int i = 0; i < 20 && !converged; ++i) {
-      const Local l = firstOrder(q);
-      const Vec3 r = l.x - o;
-      const double g1 = glm::dot(n1, r), g2 = glm::dot(n2, r);
-      const double a = glm::dot(n1, l.xu), bb = glm::dot(n1, l.xv);
-      const double c = glm::dot(n2, l.xu), d = glm::dot(n2, l.xv);
-      const double det = a * d - bb * c;
-      if (!(std::fabs(det) > 0.0)) return false;
-      const double su = (d * g1 - bb * g2) / det, sv = (a * g2 - c * g1) / det;
-      q.u -= su;
-      q.v -= sv;
+      double su = 0.0, sv = 0.0;
+      if (!newtonStep(o, n1, n2, q, su, sv)) return false;
       if (!(q.u >= dom_.u0 && q.u <= dom_.u1 && q.v >= dom_.v0 && q.v <= dom_.v1)) return false;
-      converged = std::fabs(su) <= 1e-15 * std::max(1.0, std::fabs(q.u)) && std::fabs(sv) <= 1e-15 * std::max(1.0, std::fabs(q.v));
+      converged = stepDone(q, su, sv);
     }
     if (!converged) return false;
     // The patches of R: b's and r's rows and columns.
@@ -568,32 +587,23 @@ class ParametricSmurf final : public AnaSmurf {
     return K[0].lo > Z[0] && K[0].hi < Z[1] && K[1].lo > Z[2] && K[1].hi < Z[3];
   }
 
-  // Newton's method on G from the centre of box b. With `loose`, the root may lie slightly
-  // outside the box (a tiny box that straddles it); otherwise it must lie inside.
-  std::optional<Hit> newton(const Ray& ray, const Vec3& n1, const Vec3& n2, const Box& b,
-                            bool loose) const {
-    Param q{0.5 * (b.u0 + b.u1), 0.5 * (b.v0 + b.v1)};
+  // Newton's method on G from q (box b's centre, or a first step from it). With `loose`, the
+  // root may lie slightly outside the box (a tiny box that straddles it); otherwise it must
+  // lie inside.
+  std::optional<Hit> newton(const Ray& ray, const Vec3& n1, const Vec3& n2, const Box& b, bool loose,
+                            Param q) const {
     const double du = b.u1 - b.u0, dv = b.v1 - b.v0;
+    const double slack = loose ? 2.0 : 1e-9;
+    auto inside = [&] {
+      return !(q.u < b.u0 - slack * du || q.u > b.u1 + slack * du || q.v < b.v0 - slack * dv ||
+               q.v > b.v1 + slack * dv);
+    };
+    if (!inside()) return std::nullopt;
     for (int i = 0; i < 40; ++i) {
-      const Local l = firstOrder(q);
-      const Vec3 r = l.x - ray.origin;
-      const double g1 = glm::dot(n1, r), g2 = glm::dot(n2, r);
-      const double a = glm::dot(n1, l.xu), bb = glm::dot(n1, l.xv);
-      const double c = glm::dot(n2, l.xu), d = glm::dot(n2, l.xv);
-      const double det = a * d - bb * c;
-      if (!(std::fabs(det) > 0.0)) return std::nullopt;
-      const double su = (d * g1 - bb * g2) / det, sv = (a * g2 - c * g1) / det;
-      q.u -= su;
-      q.v -= sv;
-      const double slack = loose ? 2.0 : 1e-9;
-      if (q.u < b.u0 - slack * du || q.u > b.u1 + slack * du || q.v < b.v0 - slack * dv ||
-          q.v > b.v1 + slack * dv) {
-        return std::nullopt;
-      }
-      if (std::fabs(su) <= 1e-15 * std::max(1.0, std::fabs(q.u)) &&
-          std::fabs(sv) <= 1e-15 * std::max(1.0, std::fabs(q.v))) {
-        break;
-      }
+      double su = 0.0, sv = 0.0;
+      if (!newtonStep(ray.origin, n1, n2, q, su, sv)) return std::nullopt;
+      if (!inside()) return std::nullopt;
+      if (stepDone(q, su, sv)) break;
     }
     Param w = q;
     if (!wrap(w)) return std::nullopt;
