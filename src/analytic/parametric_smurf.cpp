@@ -387,12 +387,11 @@ class ParametricSmurf final : public AnaSmurf {
       auto plane = [&](const Vec3& n) {
         return n.x * (X.x.v - o.x) + n.y * (X.y.v - o.y) + n.z * (X.z.v - o.z);
       };
-      auto slope = [&](const Vec3& n, int k) { return n.x * X.x.g[k] + n.y * X.y.g[k] + n.z * X.z.g[k]; };
       const Interval g1 = plane(n1), g2 = plane(n2);
       if (!g1.containsZero() || !g2.containsZero()) continue;
       const Interval t = plane(ray.direction) / dd;
       if (t.hi <= ray.tMin || t.lo >= ray.tMax) continue;
-      const Interval J[2][2] = {{slope(n1, 0), slope(n1, 1)}, {slope(n2, 0), slope(n2, 1)}};  // of G = (g1, g2)
+      const Interval J[2][2] = {{slope(n1, X, 0), slope(n1, X, 1)}, {slope(n2, X, 0), slope(n2, X, 1)}};  // of G = (g1, g2)
       const Interval det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
       const bool unique = !det.containsZero();
       // Tiny in the domain, or tiny in space (a box at a pole, where a whole edge of the
@@ -460,6 +459,11 @@ class ParametricSmurf final : public AnaSmurf {
       out.push_back(h);
       if (firstOnly) return;
     }
+  }
+
+  // n . X_k over a box whose x and partials X encloses: an entry of G's Jacobian (row n, column k).
+  static Interval slope(const Vec3& n, const Vec3T<J2I>& X, int k) {
+    return n.x * X.x.g[k] + n.y * X.y.g[k] + n.z * X.z.g[k];
   }
 
   // The Krawczyk operator K = c - Y G(c) + (I - Y J(B)) (B - c) of G = (n1 . (x - o),
@@ -565,9 +569,8 @@ class ParametricSmurf final : public AnaSmurf {
         R[2] = std::min(R[2], p.v0);
         R[3] = std::max(R[3], p.v1);
         for (int row = 0; row < 2; ++row) {
-          const Vec3& n = row == 0 ? n1 : n2;
           for (int k = 0; k < 2; ++k) {
-            const Interval s = n.x * p.X.x.g[k] + n.y * p.X.y.g[k] + n.z * p.X.z.g[k];
+            const Interval s = slope(row == 0 ? n1 : n2, p.X, k);
             J[row][k] = first ? s : Interval(std::min(J[row][k].lo, s.lo), std::max(J[row][k].hi, s.hi));
           }
         }

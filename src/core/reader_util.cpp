@@ -227,8 +227,7 @@ std::size_t firstNonFinite(const float* samples, std::size_t n) {
   return n;
 }
 
-// `count` voxels at p into out[0, count).
-// `count` voxels of type t and byte order e from p into out, as T.
+// `count` voxels of type t and byte order e from p into out[0, count), as T.
 template <class T>
 void convertInto(const unsigned char* p, std::size_t count, VoxelType t, Endian e, T* out) {
   const bool swap = (e == Endian::Big) != (std::endian::native == std::endian::big);
@@ -293,6 +292,7 @@ SMURF_SAMPLE_TYPE(std::int8_t)
 SMURF_SAMPLE_TYPE(std::uint16_t)
 SMURF_SAMPLE_TYPE(std::int16_t)
 #undef SMURF_SAMPLE_TYPE
+template void appendConverted<double>(const unsigned char*, std::size_t, VoxelType, Endian, std::vector<double>&);
 template std::vector<float> convertTo<float>(const unsigned char*, std::size_t, VoxelType, Endian);
 template std::vector<double> convertTo<double>(const unsigned char*, std::size_t, VoxelType, Endian);
 template std::vector<std::uint8_t> convertTo<std::uint8_t>(const unsigned char*, std::size_t, VoxelType, Endian);

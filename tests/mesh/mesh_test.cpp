@@ -809,7 +809,7 @@ TEST(MeshGeometry, VertexNormalsAreTheFaceOrderSumOnAnyThreadCount) {
     for (std::size_t v = 0; v + 1 < m.positions.size(); ++v) {
       worst = std::max(worst, glm::length(want[v] - glm::normalize(m.positions[v])));
     }
-    EXPECT_LT(worst, 0.03);
+    EXPECT_LT(worst, w == NormalWeighting::Angle ? 0.014 : 0.03);
   }
   const MeshTopology other(icosphere(2));
   EXPECT_THROW(vertexNormals(m, other), InvalidArgument);

@@ -15,8 +15,9 @@ enum class NormalWeighting { Angle, Area };
 
 /// Unit vertex normals: the face normals (v1 - v0) x (v2 - v0) around each vertex, weighted
 /// by the face's angle at the vertex (Thurmer & Wuthrich) or by its area. Isolated vertices
-/// get the zero vector. Computed vertex by vertex on every core (setMaxThreads caps them), each
-/// sum in face order: the same bits on any number of threads.
+/// get the zero vector. On more than one thread (setMaxThreads caps them) computed vertex by
+/// vertex, each sum in face order: the same bits as the one loop over the faces that runs on
+/// one thread.
 std::vector<Vec3> vertexNormals(const TriangleMesh& mesh, NormalWeighting weighting = NormalWeighting::Angle);
 /// The same normals, from a topology of this mesh already made (its faces around each vertex);
 /// InvalidArgument when its vertex or face count is not the mesh's.
