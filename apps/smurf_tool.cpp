@@ -376,6 +376,9 @@ int runExport(const ExportArgs& a) {
   return 0;
 }
 
+// Line art's pixels on paper: the SVG's millimetres per pixel.
+constexpr double kMillimetresPerPixel = 0.25;
+
 struct LineArtArgs {
   SurfaceArgs in;
   std::string meshFile, output, size = "800x800", view = "auto", up = "auto", light;
@@ -385,6 +388,7 @@ struct LineArtArgs {
   double curvatureDensity = 0.0, distanceFalloff = 0.0, taper = 1.0;
   double fieldScale = smurf::HatchingOptions{}.fieldScale, maxTurning = smurf::HatchingOptions{}.maxTurning;
   double minLength = 0.5;  // millimetres
+  double minLoop = smurf::OutlineOptions{}.minLoopLength * kMillimetresPerPixel;  // millimetres
   double minAnisotropy = 0.0;
   int drawSmoothing = -1;
   std::string exportFile;  // strokes as polylines (.vtp / .ply)
@@ -443,8 +447,9 @@ int runLineArt(const LineArtArgs& a) {
   o.hatching.drawSmoothing = a.drawSmoothing;
   o.outlines.suggestive = a.suggestive;
   o.outlines.smoothSilhouettes = !a.edgeSilhouettes;
+  o.outlines.minLoopLength = a.minLoop / kMillimetresPerPixel;
   o.visibility = a.visibility == "zbuffer" ? smurf::StrokeVisibility::DepthBuffer : smurf::StrokeVisibility::RayCast;
-  o.pen.widthPixels = a.width / 0.25;
+  o.pen.widthPixels = a.width / kMillimetresPerPixel;
   if (light) o.tone.light = *light;
   std::tie(o.tone.even.minSpacing, o.tone.even.maxSpacing) = parsePair(a.spacing, "--spacing");
   std::tie(o.tone.even.white, o.tone.even.ceiling) = parsePair(a.toneCurve, "--tone-curve");
@@ -488,9 +493,9 @@ int runLineArt(const LineArtArgs& a) {
   std::string ext = std::filesystem::path(a.output).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg") {
-    smurf::writeSvg(strokes, w, h, a.output, 0.25, a.width, 0.05, a.minLength);
+    smurf::writeSvg(strokes, w, h, a.output, kMillimetresPerPixel, a.width, 0.05, a.minLength);
   } else {
-    smurf::writeImage(smurf::rasterize(strokes, w, h, a.width / 0.25), a.output);
+    smurf::writeImage(smurf::rasterize(strokes, w, h, a.width / kMillimetresPerPixel), a.output);
   }
   if (!a.exportFile.empty()) smurf::writePolyData(smurf::strokePolyData(strokes), a.exportFile);
   timer.mark("output");
@@ -672,6 +677,11 @@ int main(int argc, char** argv) {
   art->add_option("--min-length", la.minLength,
                   "SVG: polylines shorter than this many millimetres are left out (a plotter draws them as blots)")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  art->add_option("--min-loop", la.minLoop,
+                  "Outlines that close on themselves and are shorter than this many millimetres are left out\n"
+                  "(the rims of specks and pores of a scan's or a CT's noise; 0: none)")
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   art->add_flag("--timing", la.timing, "Print the seconds spent making the surface, the strokes and the output");
   art->add_flag("--suggestive", la.suggestive,

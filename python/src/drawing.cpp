@@ -139,7 +139,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
                        py::handle light, bool crossHatching, bool silhouettes, bool boundaries, double fieldScale,
                        double maxTurning, bool suggestive, bool smoothSilhouettes, double minAnisotropy,
                        std::pair<double, double> spacing, std::pair<double, double> toneCurve,
-                       const std::string& toneDirection, int drawSmoothing) {
+                       const std::string& toneDirection, int drawSmoothing, double minLoop) {
     LineArt art;
     const Camera camera = makeCamera(surface, size, view, up, fov, eye, target);
     LineArtOptions o;
@@ -159,6 +159,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     o.outlines.boundaries = boundaries;
     o.outlines.suggestive = suggestive;
     o.outlines.smoothSilhouettes = smoothSilhouettes;
+    o.outlines.minLoopLength = minLoop;
     std::tie(o.tone.even.minSpacing, o.tone.even.maxSpacing) = spacing;
     std::tie(o.tone.even.white, o.tone.even.ceiling) = toneCurve;
     if (toneDirection != "min" && toneDirection != "max") {
@@ -182,6 +183,7 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
      py::arg("spacing") = std::pair(EvenToneOptions{}.minSpacing, EvenToneOptions{}.maxSpacing),
      py::arg("tone_curve") = std::pair(EvenToneOptions{}.white, EvenToneOptions{}.ceiling),
      py::arg("tone_direction") = "min", py::arg("draw_smoothing") = HatchingOptions{}.drawSmoothing,
+     py::arg("min_loop") = OutlineOptions{}.minLoopLength,
      (std::string(R"doc(Line art of any surface: hatching along lines of curvature, silhouettes and boundaries,
 hidden parts removed (Rossl & Kobbelt 2000). Returns a LineArt.
 
@@ -195,7 +197,9 @@ twice the stroke spacing, with tone 24; 0: the estimator's own field);
 max_turning: degrees a stroke half may turn before it ends; suggestive: suggestive contours
 too (DeCarlo et al. 2003), strokes of kind "suggestive"; smooth_silhouettes: meshes,
 silhouettes as the smooth zero set of the interpolated n . v (False: along mesh edges);
-min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|); draw_smoothing:
+min_anisotropy: strokes end where |k1 - k2| < min_anisotropy (|k1| + |k2|); min_loop: outlines
+that close on themselves and are shorter than this many pixels are left out (specks of noise; 0:
+none); draw_smoothing:
 meshes with tone, passes of Taubin's smoothing of the copy the strokes are traced and drawn on
 (hidden parts found on the mesh; 0: none; -1: from the view, none for coarse meshes); spacing: with
 tone, the closest and the widest spacing of one layer's strokes in pixels; tone_curve: with

@@ -42,6 +42,7 @@ void checkLineArtOptions(const LineArtOptions& o) {
   require(o.outlines.joinGap >= 0.0 && o.outlines.joinGap <= 100.0, "outlines.joinGap", "in [0, 100] (pixels)",
           o.outlines.joinGap);
   require(o.outlines.minLength >= 0.0, "outlines.minLength", ">= 0 (pixels)", o.outlines.minLength);
+  require(o.outlines.minLoopLength >= 0.0, "outlines.minLoopLength", ">= 0 (pixels)", o.outlines.minLoopLength);
   require(o.tone.silhouetteWeight >= 0.0 && o.tone.silhouetteWeight <= 1.0, "tone.silhouetteWeight", "in [0, 1]", o.tone.silhouetteWeight);
   require(o.hatching.minFraction >= 0.0 && o.hatching.minFraction < 1.0, "hatching.minFraction", "in [0, 1)", o.hatching.minFraction);
   require(isFinite(o.tone.light), "tone.light", "finite", o.tone.light.x + o.tone.light.y + o.tone.light.z);
@@ -148,8 +149,7 @@ namespace {
 
 // The mesh path's outlines: silhouettes (smooth, or the edges where a front- and a back-facing
 // face meet), suggestive contours and boundary edges as their own strokes, their visible runs
-// joined where they continue one another and those shorter than outlines.minLength pixels
-// left out.
+// joined where they continue one another and short ones left out (detail::finishOutlines).
 std::vector<Stroke> meshOutlines(const PolySmurf& mesh, const MeshCurvature& field, const Camera& camera,
                                  const LineArtOptions& o, const Hatcher& hatcher) {
   const auto& m = mesh.mesh();
@@ -192,8 +192,7 @@ std::vector<Stroke> meshOutlines(const PolySmurf& mesh, const MeshCurvature& fie
   for (const auto& [line, kind] : lines) {
     visibleRuns(camera, hatcher.visibility(), line.points, kind, runs, nullptr, line.probes.empty() ? nullptr : &line.probes);
   }
-  detail::mergeFragments(runs, o.outlines.joinGap, detail::kJoinTurn);
-  std::erase_if(runs, [&](const Stroke& r) { return detail::polylineLength(r.points) < o.outlines.minLength; });
+  detail::finishOutlines(runs, o.outlines);
   return runs;
 }
 

@@ -165,4 +165,16 @@ void smoothKinds(const std::vector<std::pair<double, double>>& points, std::vect
   }
 }
 
+void finishOutlines(std::vector<Stroke>& strokes, const OutlineOptions& o) {
+  mergeFragments(strokes, o.joinGap, kJoinTurn);
+  std::erase_if(strokes, [&](const Stroke& s) {
+    const bool wanted = s.kind == StrokeKind::Silhouette ? o.silhouettes : s.kind == StrokeKind::Boundary ? o.boundaries : true;
+    if (!wanted) return true;
+    const double length = polylineLength(s.points);
+    const bool loop = s.points.size() > 2 && std::hypot(s.points.back().first - s.points.front().first,
+                                                        s.points.back().second - s.points.front().second) <= o.joinGap;
+    return length < o.minLength || (loop && length < o.minLoopLength);
+  });
+}
+
 }  // namespace smurf::detail

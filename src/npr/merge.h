@@ -18,6 +18,12 @@ constexpr double kJoinTurn = 60.0;
 
 void mergeFragments(std::vector<Stroke>& strokes, double gap, double maxTurnDegrees);
 
+// Every path's outlines end here: pieces joined (mergeFragments with o.joinGap and kJoinTurn),
+// then left out are the kinds `o` does not ask for (silhouettes, boundaries), outlines shorter
+// than o.minLength and loops (ends within o.joinGap of each other) shorter than
+// o.minLoopLength.
+void finishOutlines(std::vector<Stroke>& strokes, const OutlineOptions& o);
+
 // Along one chain of outline points the kind can flicker (where the nearer side faces the view
 // at about OutlineOptions::grazing): one outline would be cut into dashes, and the dashes
 // shorter than minLength dropped. A run of one kind shorter than `minRun` pixels (its length

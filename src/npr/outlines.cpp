@@ -332,10 +332,10 @@ std::vector<Stroke> contourStrokes(const Grid& g, CrossedTest crossed, Refine re
 
 void checkOutlineOptions(const OutlineOptions& o) {
   if (!(o.spacing >= 0.25 && o.spacing <= 64.0) || o.refinements < 0 || o.refinements > 40 ||
-      !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0) ||
+      !(o.grazing > 0.0 && o.grazing < 1.0) || !(o.minJump >= 0.0) || !(o.minLength >= 0.0) || !(o.minLoopLength >= 0.0) ||
       !(o.joinGap >= 0.0 && o.joinGap <= 100.0) || !(o.suggestiveThreshold >= 0.0 && std::isfinite(o.suggestiveThreshold))) {
     throw InvalidArgument("OutlineOptions: spacing must lie in [0.25, 64] pixels, refinements in [0, 40], "
-                          "grazing in (0, 1), minJump and minLength >= 0, joinGap in [0, 100] pixels, "
+                          "grazing in (0, 1), minJump, minLength and minLoopLength >= 0, joinGap in [0, 100] pixels, "
                           "suggestiveThreshold finite and >= 0");
   }
 }
@@ -366,12 +366,8 @@ std::vector<Stroke> detail::outlineStrokes(const Smurf& surface, const Camera& c
       },
       o.minLength);
   // Pieces that continue one another joined; short outlines (bumps of a rough surface
-  // occluding themselves) left out.
-  detail::mergeFragments(out, o.joinGap, detail::kJoinTurn);
-  std::erase_if(out, [&](const Stroke& st) {
-    const bool wanted = st.kind == StrokeKind::Silhouette ? o.silhouettes : o.boundaries;
-    return !wanted || detail::polylineLength(st.points) < o.minLength;
-  });
+  // occluding themselves) and small loops left out.
+  detail::finishOutlines(out, o);
   return out;
 }
 
@@ -413,8 +409,7 @@ std::vector<Stroke> suggestiveContourStrokes(const Smurf& surface, const Camera&
         return finder.refineRadial(g.at(i, j), g.x(i), g.y(j), g.at(i2, j2), g.x(i2), g.y(j2));
       },
       0.0);  // one kind
-  detail::mergeFragments(out, o.joinGap, detail::kJoinTurn);
-  std::erase_if(out, [&](const Stroke& st) { return detail::polylineLength(st.points) < o.minLength; });
+  detail::finishOutlines(out, o);
   return out;
 }
 

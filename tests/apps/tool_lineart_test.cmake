@@ -40,3 +40,19 @@ foreach(call "--surface;torus;--mesh;${DATA}/meshes/elephant.off" "--volume;${DA
   tool_run(EXIT 2 STDERR "give one surface|--volume needs --iso" NO_FILE "${OUT}/bad2.svg"
            COMMAND "${TOOL}" lineart ${call} -o "${OUT}/bad2.svg")
 endforeach()
+# --min-loop reaches the outlines: the torus seen from the default view has a closed outer
+# silhouette and an open inner one; loops under a metre leave the open one alone.
+foreach(loop 5 1000)
+  tool_run(EXIT 0 STDERR "smurf lineart: [0-9]+ strokes" FILE "${OUT}/torus_loop${loop}.svg" MIN_BYTES 500
+           COMMAND "${TOOL}" lineart --surface torus --size 200x200 --strokes 200 --no-progress --min-loop ${loop}
+                   -o "${OUT}/torus_loop${loop}.svg")
+  file(READ "${OUT}/torus_loop${loop}.svg" svg)
+  string(REGEX MATCH "<g id=\"silhouettes\"[^>]*>[^g]*</g>" group "${svg}")
+  string(REGEX MATCHALL "<polyline" lines "${group}")
+  list(LENGTH lines silhouettes${loop})
+endforeach()
+if(NOT silhouettes5 EQUAL 2 OR NOT silhouettes1000 EQUAL 1)
+  message(FATAL_ERROR "torus silhouettes: ${silhouettes5} with --min-loop 5, ${silhouettes1000} with 1000 (expected 2 and 1)")
+endif()
+tool_run(EXIT 2 STDERR "--min-loop" NO_FILE "${OUT}/bad3.svg"
+         COMMAND "${TOOL}" lineart --surface torus --min-loop -1 -o "${OUT}/bad3.svg")

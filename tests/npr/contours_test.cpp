@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "npr/mesh_contours.h"
+#include "npr/polyline.h"
 #include "smurf/smurf.h"
 #include "support/quartic.h"
 
@@ -25,7 +27,8 @@ std::vector<Stroke> outlines(const PolySmurf& mesh, const Camera& camera, bool s
   o.outlines.smoothSilhouettes = smooth;
   o.outlines.suggestive = suggestive;
   o.outlines.suggestiveThreshold = threshold;
-  o.outlines.minLength = 0.0;
+  o.outlines.minLength = 0.0;  // every piece, however short
+  o.outlines.minLoopLength = 0.0;
   o.hatching.fieldScale = 0.0;  // the estimator's own field (suggestive contours come from it)
   return lineArt(mesh, camera, o);
 }
@@ -342,6 +345,99 @@ TEST(MeshContours, ZeroSetOfALinearFieldIsItsPlaneSection) {
   const auto half = detail::meshZeroSet(m, g, [&](std::uint32_t f) { return m.positions[m.triangles[f][0]].x > 0.0; });
   ASSERT_EQ(half.size(), 1u);
   EXPECT_GT(glm::length(half[0].front().position - half[0].back().position), 0.5);
+}
+
+// Small loops: spheres whose silhouettes are loops of about 15, 17.5, 25 and 40 px in the
+// picture. The two under OutlineOptions::minLoopLength (20 px) are left out, on the mesh path
+// (icospheres, smooth silhouettes) and in image space (analytic spheres); with minLoopLength
+// 0 all four are drawn (each is longer than minLength, 12 px). In image space a fifth sphere
+// on the picture's top edge shows an open arc of about 15 px, which stays.
+TEST(Contours, LoopsShorterThanTheMinimumAreLeftOutOnEveryPath) {
+  const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 40.0, 400, 400);
+  // The picture of the silhouette circle of the sphere (c, r): its length in pixels.
+  auto perimeter = [&](const Vec3& c, double r) {
+    const Vec3 toEye = camera.eye() - c;
+    const double D = glm::length(toEye);
+    const Vec3 u = toEye / D, e1 = glm::normalize(glm::cross(u, Vec3(0, 1, 0))), e2 = glm::cross(u, e1);
+    const Vec3 centre = c + (r * r / D) * u;
+    const double rho = r * std::sqrt(1.0 - r * r / (D * D));
+    double length = 0.0;
+    std::pair<double, double> last{};
+    for (int k = 0; k <= 720; ++k) {
+      const double t = 2 * kPi * k / 720;
+      const auto p = *camera.project(centre + rho * (std::cos(t) * e1 + std::sin(t) * e2));
+      if (k > 0) length += std::hypot(p.first - last.first, p.second - last.second);
+      last = p;
+    }
+    return length;
+  };
+  struct Ball {
+    Vec3 centre;
+    double radius;
+  };
+  std::vector<Ball> balls;
+  const double targets[] = {15.0, 17.5, 25.0, 40.0}, xs[] = {-1.2, -0.4, 0.4, 1.2};
+  for (int k = 0; k < 4; ++k) {
+    const Vec3 c(xs[k], 0.0, 0.0);
+    balls.push_back({c, 0.05 * targets[k] / perimeter(c, 0.05)});
+    EXPECT_NEAR(perimeter(c, balls.back().radius), targets[k], 0.1);
+  }
+  auto lengths = [](const std::vector<Stroke>& strokes) {
+    std::vector<double> l;
+    for (const Stroke& st : strokes) l.push_back(detail::polylineLength(st.points));
+    std::sort(l.begin(), l.end());
+    return l;
+  };
+  auto print = [](const char* what, const std::vector<double>& l) {
+    std::printf("%s:", what);
+    for (double x : l) std::printf(" %.1f", x);
+    std::printf(" px\n");
+  };
+  // The mesh path: the four icospheres as one mesh, no hatching.
+  TriangleMesh m;
+  for (const Ball& b : balls) {
+    const TriangleMesh ball = reference::icosphere(3, b.radius).mesh;
+    const auto base = std::uint32_t(m.positions.size());
+    for (const Vec3& p : ball.positions) m.positions.push_back(b.centre + p);
+    for (auto t : ball.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  const auto mesh = PolySmurf::fromMesh(std::move(m), "four small balls");
+  LineArtOptions o;
+  o.seeds.count = 0;
+  const auto meshKept = lengths(lineArt(*mesh, camera, o));
+  o.outlines.minLoopLength = 0.0;
+  const auto meshAll = lengths(lineArt(*mesh, camera, o));
+  print("mesh, kept", meshKept);
+  print("mesh, minLoopLength 0", meshAll);
+  ASSERT_EQ(meshKept.size(), 2u);
+  ASSERT_EQ(meshAll.size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(meshAll[k], targets[k], 0.05 * targets[k]);
+  EXPECT_EQ(meshKept[0], meshAll[2]);
+  EXPECT_EQ(meshKept[1], meshAll[3]);
+  // Image space: the same balls as analytic spheres, and one on the top edge of the picture
+  // (its silhouette about 30 px around, half of it inside).
+  std::vector<SmurfSet::Member> members;
+  for (const Ball& b : balls) members.push_back({AnaSmurf::sphere(b.centre, b.radius), "ball " + std::to_string(members.size())});
+  const Ray top = camera.ray(200.0, 0.0);
+  const Vec3 edge = top.origin + (6.0 / -top.direction.z) * top.direction;
+  members.push_back({AnaSmurf::sphere(edge, 0.05 * 30.0 / perimeter(edge, 0.05)), "edge"});
+  const auto set = SmurfSet::create(std::move(members));
+  OutlineOptions oo;
+  const auto keptStrokes = outlineStrokes(*set, camera, oo);
+  const auto kept = lengths(keptStrokes);
+  const auto open = std::count_if(keptStrokes.begin(), keptStrokes.end(), [](const Stroke& st) {
+    return std::hypot(st.points.back().first - st.points.front().first, st.points.back().second - st.points.front().second) > 3.0;
+  });
+  oo.minLoopLength = 0.0;
+  const auto all = lengths(outlineStrokes(*set, camera, oo));
+  print("image space, kept", kept);
+  print("image space, minLoopLength 0", all);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(open, 1);
+  ASSERT_EQ(all.size(), 5u);
+  EXPECT_NEAR(kept[0], 15.0, 1.5);  // the open arc
+  EXPECT_NEAR(kept[1], 25.0, 1.25);
+  EXPECT_NEAR(kept[2], 40.0, 2.0);
 }
 
 }  // namespace

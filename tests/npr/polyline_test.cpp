@@ -178,4 +178,49 @@ TEST(SmoothKinds, ShortRunsTakeTheirNeighboursKind) {
 }
 
 }  // namespace
+// The end of every path's outlines: short outlines left out (minLength), and loops, whose
+// ends meet within joinGap, below minLoopLength as well; open outlines of any length from
+// minLength on are kept, and so are the kinds asked for only.
+TEST(FinishOutlines, LeavesOutShortOutlinesAndSmallLoops) {
+  auto ring = [](double perimeter, double gapPixels, StrokeKind kind = StrokeKind::Boundary) {
+    Stroke s{kind, {}, {}, {}};
+    const double r = perimeter / (2 * 3.14159265358979323846);
+    const int n = 64;
+    const double end = 2 * 3.14159265358979323846 * (1.0 - gapPixels / perimeter);  // a gap of about gapPixels
+    for (int k = 0; k <= n; ++k) {
+      const double a = end * k / n;
+      s.points.emplace_back(500.0 + perimeter * 10.0 + r * std::cos(a), 500.0 + r * std::sin(a));
+    }
+    if (gapPixels == 0.0) s.points.back() = s.points.front();
+    return s;
+  };
+  auto open = [](double length) {
+    return Stroke{StrokeKind::Silhouette, {{0.0, length}, {length, length}}, {}, {}};
+  };
+  auto lengths = [](const std::vector<Stroke>& strokes) {
+    std::vector<long> l;
+    for (const Stroke& s : strokes) l.push_back(std::lround(detail::polylineLength(s.points)));
+    return l;
+  };
+  OutlineOptions o;  // minLength 12, minLoopLength 20, joinGap 3
+  std::vector<Stroke> strokes{ring(15.0, 0.0), ring(18.0, 2.0), ring(19.0, 5.0), ring(25.0, 0.0),
+                              open(10.0), open(15.0), open(40.0), ring(30.0, 0.0, StrokeKind::Suggestive)};
+  std::vector<Stroke> kept = strokes;
+  detail::finishOutlines(kept, o);
+  // Gone: the closed 15 px ring, the 18 px ring with a 2 px gap (closed on paper), the 10 px
+  // dash. Kept: the 19 px arc whose ends lie 5 px apart (open), the 25 px ring, the open 15
+  // and 40 px outlines, the suggestive ring.
+  EXPECT_EQ(lengths(kept), (std::vector<long>{14, 25, 15, 40, 30}));
+  // minLoopLength 0: loops keep minLength only.
+  o.minLoopLength = 0.0;
+  kept = strokes;
+  detail::finishOutlines(kept, o);
+  EXPECT_EQ(lengths(kept), (std::vector<long>{15, 16, 14, 25, 15, 40, 30}));
+  // Kinds not asked for are left out.
+  o.silhouettes = false;
+  kept = strokes;
+  detail::finishOutlines(kept, o);
+  EXPECT_EQ(lengths(kept), (std::vector<long>{15, 16, 14, 25, 30}));
+}
+
 }  // namespace smurf

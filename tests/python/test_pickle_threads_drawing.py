@@ -129,6 +129,11 @@ def test_render_and_line_art(tmp_path):
         smurf.line_art(torus, size=(64, 48), strokes=10, min_anisotropy=1.5)
     with pytest.raises(ValueError, match="drawSmoothing"):
         smurf.line_art(torus, size=(64, 48), strokes=10, draw_smoothing=-2)
+    # The torus's silhouettes seen from here are loops: all of them are shorter than 10^4 px.
+    assert "silhouette" not in smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), strokes=300,
+                                              min_loop=1e4).kinds
+    with pytest.raises(ValueError, match="minLoopLength"):
+        smurf.line_art(torus, size=(64, 48), strokes=10, min_loop=-1.0)
     # Tone-driven hatching: every hatching stroke at least 12 px long (its minimum), none
     # with tone matching asked for as well.
     toned = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), tone=True, light=(-1, 1, 1))

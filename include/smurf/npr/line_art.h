@@ -36,8 +36,8 @@ enum class StrokeVisibility {
 
 /// Outlines: which kinds are drawn, and how outlineStrokes and suggestiveContourStrokes (the
 /// generic path, any surface) find them. Meshes take theirs from the mesh itself
-/// (smoothSilhouettes, suggestive, the open edges) and use only the flags, the threshold and
-/// minLength.
+/// (smoothSilhouettes, suggestive, the open edges) and use only the flags, the threshold,
+/// joinGap, minLength and minLoopLength.
 struct OutlineOptions {
   bool silhouettes = true;  ///< silhouettes as their own strokes
   bool boundaries = true;   ///< boundaries (open edges; where members of a set meet)
@@ -73,6 +73,11 @@ struct OutlineOptions {
   /// than this takes the kind of its longer neighbour first, so that a kind flickering at the
   /// grazing threshold does not cut the outline into dashes.
   double minLength = 12.0;
+  /// Outlines that close on themselves (their ends within joinGap of each other) and are
+  /// shorter than this many pixels (5 mm in the default SVG: a ring 1.6 mm across, drawn
+  /// with a 0.45 mm pen) are left out: the rims of specks and pores of a scan's or a CT's
+  /// noise, a blot on paper. Longer loops and open outlines keep minLength. 0: only minLength.
+  double minLoopLength = 20.0;
   int threads = 0;         ///< worker threads for the ray casts; 0: all cores
 };
 
