@@ -25,14 +25,15 @@ int main(int argc, char** argv) try {
   auto surface = IsoSmurf::create(volume, std::atof(argv[3]), options);
 
   const int w = 640, h = 640;
-  // Framed on the middle of the volume: CT data has air around the object.
+  // Framed on the middle 80% of the surface's box (its bounds: the blocks of the volume that may
+  // hold it, not the air around the object), so that the head fills the picture.
   const Bounds b = surface->bounds();
-  const Camera camera = Camera::framing(Bounds{b.center() - 0.3 * b.extent(), b.center() + 0.3 * b.extent()},
+  const Camera camera = Camera::framing(Bounds{b.center() - 0.4 * b.extent(), b.center() + 0.4 * b.extent()},
                                         Vec3(0.2, 1.0, -0.35), Vec3(0, 0, -1), 20, w, h);
   RenderOptions shaded;
   shaded.mode = RenderMode::Shaded;
   Image image = render(*surface, camera, shaded);
-  const double arm = glm::length(b.extent()) / 170;  // world units: 2.5 voxels on the CT head
+  const double arm = volume->bounds().diagonal() / 170;  // world units: 2.5 voxels on the CT head
   for (int y = 7; y < h; y += 14) {
     for (int x = 7; x < w; x += 14) {
       const auto p = surface->firstHit(camera.ray(x + 0.5, y + 0.5));

@@ -81,6 +81,22 @@ struct SparseBlocks {
 
 namespace {
 
+// The world box of the index box [lo, hi] (lo > hi along an axis: empty) under `toWorld`, the
+// box of its 8 corners, within `volume`; `volume` itself for an empty one.
+template <class ToWorld>
+Bounds worldBox(const Vec3& lo, const Vec3& hi, ToWorld toWorld, const Bounds& volume) {
+  if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return volume;
+  Bounds box;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 w = toWorld(Vec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z));
+    box.lo = glm::min(box.lo, w);
+    box.hi = glm::max(box.hi, w);
+  }
+  box.lo = glm::max(box.lo, volume.lo);
+  box.hi = glm::min(box.hi, volume.hi);
+  return box.empty() ? volume : box;
+}
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Blocks per side of a group, the traversal's coarsest level: a ray crosses empty space a
 // group at a time.
@@ -207,6 +223,7 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
     analytic_ = std::make_unique<detail::ImplicitSolver>(f->function().affine(-1.0, iso_),
                                                          volume_->bounds(), ImplicitOptions{},
                                                          who);
+    bounds_ = volume_->bounds();
     return;
   }
   const Kernel kernel = options_.method == IsoMethod::DoubleReconstruction ? Kernel::Trilinear
@@ -231,11 +248,25 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
     }
     b->blocks = detail::BoxSet(b->lo, b->hi);
     b->groups = detail::BoxSet({b->lo[0] >> 3, b->lo[1] >> 3, b->lo[2] >> 3}, {b->hi[0] >> 3, b->hi[1] >> 3, b->hi[2] >> 3});
+    // The box of the blocks rays visit: those holding the iso-value (every candidate without
+    // skipping).
+    std::array<int, 3> lo = b->lo, hi = b->hi;
+    if (options_.emptySpaceSkipping) {
+      lo.fill(std::numeric_limits<int>::max());
+      hi.fill(std::numeric_limits<int>::min());
+    }
     for (const auto& r : ranges) {
       if (!rangeHolds(r.min, r.max, iso_, kernel)) continue;
       b->blocks.insert(r.block);
       b->groups.insert({r.block[0] >> 3, r.block[1] >> 3, r.block[2] >> 3});
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], r.block[a]);
+        hi[a] = std::max(hi[a], r.block[a]);
+      }
     }
+    const int B = SparseScalVolData::kBlock;
+    bounds_ = worldBox(Vec3(lo[0], lo[1], lo[2]) * double(B), Vec3(hi[0] + 1, hi[1] + 1, hi[2] + 1) * double(B),
+                       [&](const Vec3& i) { return sparse->origin() + sparse->axes() * i; }, volume_->bounds());
     sparseBlocks_ = std::move(b);
     return;
   }
@@ -256,14 +287,25 @@ IsoSmurf::IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoVal
   }
   for (int a = 0; a < 3; ++a) macros_[a] = (blocks_[a] + kMacro - 1) / kMacro;
   macroActive_.assign(std::size_t(macros_[0]) * macros_[1] * macros_[2], 0);
+  int lo[3] = {blocks_[0], blocks_[1], blocks_[2]}, hi[3] = {-1, -1, -1};  // the active blocks' box
   for (int bz = 0; bz < blocks_[2]; ++bz) {
     for (int by = 0; by < blocks_[1]; ++by) {
       for (int bx = 0; bx < blocks_[0]; ++bx) {
         if (!blockActive(bx, by, bz)) continue;
         macroActive_[(std::size_t(bz / kMacro) * macros_[1] + by / kMacro) * macros_[0] + bx / kMacro] = 1;
+        const int c[3] = {bx, by, bz};
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], c[a]);
+          hi[a] = std::max(hi[a], c[a]);
+        }
       }
     }
   }
+  // Block b holds the cells b B to (b + 1) B - 1, the last block fewer.
+  auto corner = [&](int a, int block) { return double(std::min(block * B, g.size[a] - 1)); };
+  bounds_ = worldBox(Vec3(corner(0, lo[0]), corner(1, lo[1]), corner(2, lo[2])),
+                     Vec3(corner(0, hi[0] + 1), corner(1, hi[1] + 1), corner(2, hi[2] + 1)),
+                     [&](const Vec3& i) { return g.toWorld(i); }, volume_->bounds());
   const bool sampledSearch = !(options_.method == IsoMethod::Exact && kernel == Kernel::Trilinear);
   if (options_.emptySpaceSkipping && sampledSearch && kernelRadius(kernel) == 2) buildCellMasks(kernel);
 }

@@ -528,6 +528,67 @@ TEST(IsoSmurf, OrientationOfDensityAndLevelSetData) {
   EXPECT_THROW(parseIsoOrientation("inside-out"), InvalidArgument);
 }
 
+// bounds() is the box of the blocks that may hold the surface: a ball of radius 6.45 (where a
+// Gaussian falls to half) inside a volume about 3 times as wide, on an axis-aligned grid and
+// on a rotated, sheared one, with the trilinear and the B-spline kernel. Every hit of 4000
+// rays lies in it; it holds the ball's box and lies within a block and the kernel's reach
+// (6 cells) of it, inside the volume's box. Without empty-space skipping, or with no block
+// holding the iso-value, it is the volume's box.
+TEST(IsoSmurf, BoundsAreTheBoxOfTheBlocksThatMayHoldTheSurface) {
+  const double radius = std::sqrt(60.0 * std::log(2.0));
+  for (bool rotated : {false, true}) {
+    Grid g;
+    g.size = {48, 40, 44};
+    g.spacing = Vec3(1.0, 0.8, 1.3);
+    g.origin = Vec3(-3.0, 2.0, 0.5);
+    if (rotated) g.direction = glm::dmat3(0.8, 0.6, 0.0, -0.6, 0.8, 0.0, 0.1, 0.0, 1.0);  // columns; the third sheared
+    const Vec3 centre = g.toWorld(Vec3(22.0, 18.0, 21.0));
+    auto v = sampled(g, [&](const Vec3& x) { return 100.0 * std::exp(-glm::dot(x - centre, x - centre) / 60.0); });
+    const Bounds ball{centre - Vec3(radius), centre + Vec3(radius)};
+    for (Kernel kernel : {Kernel::Trilinear, Kernel::BSpline}) {
+      IsoOptions o;
+      o.kernel = kernel;
+      o.blockSize = 4;
+      const auto s = IsoSmurf::create(v, 50.0, o);
+      const Bounds b = s->bounds(), volume = v->bounds();
+      const std::string what = std::string(rotated ? "rotated grid, " : "aligned grid, ") + kernelName(kernel);
+      const double reach = 6.0 * std::max({g.spacing.x, g.spacing.y, g.spacing.z}) * (rotated ? 1.5 : 1.0);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(b.lo[a], volume.lo[a]) << what;
+        EXPECT_LE(b.hi[a], volume.hi[a]) << what;
+        EXPECT_LT(b.lo[a], ball.lo[a]) << what;
+        EXPECT_GT(b.hi[a], ball.hi[a]) << what;
+        EXPECT_GT(b.lo[a], ball.lo[a] - reach) << what;
+        EXPECT_LT(b.hi[a], ball.hi[a] + reach) << what;
+      }
+      EXPECT_LT(b.diagonal(), 0.6 * volume.diagonal()) << what;
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<double> U(-1.0, 1.0);
+      int hits = 0;
+      for (int i = 0; i < 4000; ++i) {
+        const Vec3 from = centre + 80.0 * glm::normalize(Vec3(U(rng), U(rng), U(rng)));
+        const Vec3 to = centre + radius * 1.2 * Vec3(U(rng), U(rng), U(rng));
+        const HitList list = s->hitList(Ray{from, glm::normalize(to - from)});
+        for (std::size_t q = 0; q < list.size(); ++q) {
+          const Vec3 p = s->point(list, q).position();
+          EXPECT_TRUE(b.padded(1e-9).contains(p)) << what;
+          ++hits;
+        }
+      }
+      EXPECT_GT(hits, 3000) << what;
+      o.emptySpaceSkipping = false;
+      EXPECT_EQ(IsoSmurf::create(v, 50.0, o)->bounds().lo, volume.lo) << what;
+      EXPECT_EQ(IsoSmurf::create(v, 50.0, o)->bounds().hi, volume.hi) << what;
+      o.emptySpaceSkipping = true;
+      EXPECT_EQ(IsoSmurf::create(v, 1000.0, o)->bounds().lo, volume.lo) << what;  // no surface
+    }
+  }
+  // Analytic data: the field's domain.
+  const auto field = AnalyticScalVolData::create([](const auto& p) { return 1.0 - (sqr(p.x) + sqr(p.y) + sqr(p.z)); },
+                                                 Bounds{Vec3(-3.0), Vec3(3.0)}, "ball density");
+  EXPECT_EQ(IsoSmurf::create(field, 0.0)->bounds().hi, Vec3(3.0));
+}
+
 TEST(IsoSmurf, BadInput) {
   EXPECT_THROW(IsoSmurf::create(nullptr, 1.0), InvalidArgument);
   auto v = noise(4, 1);

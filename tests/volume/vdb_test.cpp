@@ -188,11 +188,18 @@ TEST_F(Vdb, IsoSurfaceOfALevelSetMeetsTheSphere) {
       ASSERT_EQ(hits.size(), exact.size()) << kernelName(kernel);
       for (std::size_t q = 0; q < hits.size(); ++q) {
         const SmurfPoint p = s->point(hits, q);
+        EXPECT_TRUE(s->bounds().padded(1e-9).contains(p.position()));  // the active blocks' box holds every hit
         worst = std::max(worst, std::fabs(glm::length(p.position() - kCentre) - kRadius));  // off the sphere
         worstNormal = std::max(worstNormal, std::acos(std::min(1.0, glm::dot(p.normal(), glm::normalize(p.position() - kCentre)))));
         if (kernel == Kernel::CatmullRom) worstMean = std::max(worstMean, std::fabs(p.curvature().mean() - 1.0 / kRadius));
         ++n;
       }
+    }
+    for (int a = 0; a < 3; ++a) {  // within the volume's box, and around the whole sphere
+      EXPECT_GE(s->bounds().lo[a], v->bounds().lo[a]);
+      EXPECT_LE(s->bounds().hi[a], v->bounds().hi[a]);
+      EXPECT_LT(s->bounds().lo[a], kCentre[a] - kRadius);
+      EXPECT_GT(s->bounds().hi[a], kCentre[a] + kRadius);
     }
     std::printf("%s on the oblique level set: %d hits, within %.2e of the sphere (%.4f of a step), normals within %.2e "
                 "rad, mean curvature within %.3f of %.3f\n",
@@ -267,7 +274,10 @@ TEST_F(Vdb, TileBoundariesAreSurfacesToo) {
     const HitList hits = s->hitList(Ray{Vec3(-50.0, 3.3, 4.6), Vec3(1, 0, 0)});
     ASSERT_EQ(hits.size(), 4u) << kernelName(kernel);
     const double expected[4] = {49.5, 177.5, 249.5, 257.5};  // x = -0.5, 127.5, 199.5, 207.5
-    for (std::size_t q = 0; q < 4; ++q) EXPECT_NEAR(hits[q].t, expected[q], 1e-9) << kernelName(kernel) << " " << q;
+    for (std::size_t q = 0; q < 4; ++q) {
+      EXPECT_NEAR(hits[q].t, expected[q], 1e-9) << kernelName(kernel) << " " << q;
+      EXPECT_TRUE(s->bounds().padded(1e-9).contains(s->point(hits, q).position())) << kernelName(kernel) << " " << q;
+    }
     // Density orientation: inside the tiles (above 0.5), the normal points out of them.
     EXPECT_LT(glm::length(s->point(hits, 1).normal() - Vec3(1, 0, 0)), 1e-9);
   }

@@ -109,7 +109,10 @@ class IsoSmurf : public Smurf {
   IsoSmurf(Key, std::shared_ptr<const ScalVolData> volume, double isoValue, const IsoOptions& options);
   ~IsoSmurf() override;
 
-  Bounds bounds() const override { return volume_->bounds(); }
+  /// The box of the min/max blocks that may hold the surface (sampled data; all of them
+  /// without empty-space skipping), within the volume's: a brain inside a head's MRI box is
+  /// framed by the brain. The volume's box for analytic data and where no block holds it.
+  Bounds bounds() const override { return bounds_; }
   const ScalVolData& volume() const { return *volume_; }
   double isoValue() const { return iso_; }
   const IsoOptions& options() const { return options_; }
@@ -168,6 +171,7 @@ class IsoSmurf : public Smurf {
   std::vector<std::uint64_t> cellMasks_;
   std::unique_ptr<detail::ImplicitSolver> analytic_;  // case 2: roots of iso - f
   std::unique_ptr<detail::SparseBlocks> sparseBlocks_;  // a sparse volume's active blocks and groups
+  Bounds bounds_;  // see bounds()
 };
 
 }  // namespace smurf
