@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <new>
@@ -392,7 +393,7 @@ struct LineArtArgs {
   double minAnisotropy = 0.0;
   int drawSmoothing = -1;
   std::string exportFile;  // strokes as polylines (.vtp / .ply)
-  bool timing = false;
+  bool timing = false, toneError = false;
   bool noCross = false, noProgress = false, tone = false, toneMatching = false, suggestive = false, edgeSilhouettes = false;
   std::string seeding = "view", visibility = "raycast";
   std::string spacing = "3,24", toneCurve = "0.15,0.5";  // --tone's spacing (pixels) and tone curve
@@ -500,6 +501,13 @@ int runLineArt(const LineArtArgs& a) {
   if (!a.exportFile.empty()) smurf::writePolyData(smurf::strokePolyData(strokes), a.exportFile);
   timer.mark("output");
   std::cerr << "smurf lineart: " << strokes.size() << " strokes\n";
+  if (a.toneError) {
+    const smurf::ToneError e = smurf::toneError(surface, camera, strokes, o);
+    timer.mark("tone error");
+    std::cerr << "smurf lineart: tone error " << std::fixed << std::setprecision(3) << e.meanAbsolute << ", bias "
+              << std::showpos << e.bias << std::noshowpos << " (" << e.tiles
+              << " tiles of 16 x 16 px on the surface)\n" << std::defaultfloat;
+  }
   timer.print();
   return 0;
 }
@@ -684,6 +692,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   art->add_flag("--timing", la.timing, "Print the seconds spent making the surface, the strokes and the output");
+  art->add_flag("--tone-error", la.toneError,
+                "Also print how closely the ink follows the tone: the mean absolute error and the bias of\n"
+                "the ink of every 16 x 16 pixel tile on the surface against the tone it was drawn for\n"
+                "(the strokes rasterised with the pen's width; one more ray per pixel)");
   art->add_flag("--suggestive", la.suggestive,
                 "Also draw suggestive contours (DeCarlo et al. 2003: where the curvature towards the viewer\n"
                 "is zero and grows towards the viewer); on meshes from the field the strokes follow");

@@ -3,9 +3,9 @@
 //   lineart_bench [data-dir]   (default ../shared/data)
 //
 // Tone: diffuse light only (silhouette weight 0), target ink = 1 - max(0, n . l) per pixel
-// from this program's own primary rays; the strokes are rasterised 1 pixel wide and the ink
-// coverage of every 16 x 16 tile lying wholly on the surface is compared with the tile's mean
-// target. Printed per surface and method (the paper's length rule, tone matching, even tone
+// (smurf::toneError, a primary ray per pixel); the strokes are rasterised 1 pixel wide and the
+// ink coverage of every 16 x 16 tile lying wholly on the surface is compared with the tile's
+// mean target. Printed per surface and method (the paper's length rule, tone matching, even tone
 // hatching against its tone curve): the mean
 // absolute tone error over tiles and the measured-vs-target curve in ten bins.
 // Speed: curvature, tracing 25k candidate strokes, shading one view from them, tracing a
@@ -34,62 +34,6 @@ double seconds(const std::function<void()>& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-struct Tone {
-  double mae = 0.0, bias = 0.0;
-  int tiles = 0;
-  std::array<double, 10> sum{}, target{};
-  std::array<int, 10> count{};
-};
-
-// Tile statistics of `image` against the diffuse target of `surface` seen by `camera`.
-Tone measureTone(const smurf::Smurf& surface, const smurf::Camera& camera, const Vec3& light,
-                 const smurf::Image& image, const std::function<double(double)>& curve) {
-  const int W = camera.width(), H = camera.height(), T = 16;
-  std::vector<double> target(std::size_t(W) * H, -1.0);  // -1: no surface
-  const Vec3 l = glm::normalize(light);
-  smurf::parallelForPixels(W, H, [&](int x, int y) {
-    const smurf::Ray ray = camera.ray(x + 0.5, y + 0.5);
-    if (const auto p = surface.firstHit(ray)) {
-      Vec3 n = p->normal();
-      if (glm::dot(n, ray.direction) > 0.0) n = -n;  // the side seen
-      target[std::size_t(y) * W + x] = curve(1.0 - std::max(0.0, glm::dot(n, l)));
-    }
-  });
-  Tone t;
-  for (int ty = 0; ty + T <= H; ty += T) {
-    for (int tx = 0; tx + T <= W; tx += T) {
-      double want = 0.0, ink = 0.0;
-      bool whole = true;
-      for (int y = ty; y < ty + T && whole; ++y) {
-        for (int x = tx; x < tx + T; ++x) {
-          const double v = target[std::size_t(y) * W + x];
-          if (v < 0.0) {
-            whole = false;
-            break;
-          }
-          want += v;
-          ink += 1.0 - image.at(x, y).x;
-        }
-      }
-      if (!whole) continue;
-      want /= T * T;
-      ink /= T * T;
-      t.mae += std::fabs(ink - want);
-      t.bias += ink - want;
-      ++t.tiles;
-      const int bin = std::min(9, int(want * 10.0));
-      t.sum[bin] += ink;
-      t.target[bin] += want;
-      ++t.count[bin];
-    }
-  }
-  if (t.tiles > 0) {
-    t.mae /= t.tiles;
-    t.bias /= t.tiles;
-  }
-  return t;
-}
-
 void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camera& camera,
                const std::function<std::vector<smurf::Stroke>(const smurf::LineArtOptions&)>& draw) {
   const Vec3 light = glm::normalize(camera.eye() - surface.bounds().center()) + Vec3(-0.6, 0.8, 0.0);
@@ -107,17 +51,15 @@ void toneTable(const char* name, const smurf::Smurf& surface, const smurf::Camer
     o.pen.widthPixels = 1.0;
     std::vector<smurf::Stroke> strokes;
     const double s = seconds([&] { strokes = draw(o); });
-    const smurf::Image image = smurf::rasterize(strokes, camera.width(), camera.height(), 1.0);
     // Even tone hatching is held against its tone curve (paper white, the ink ceiling), the
-    // others against the darkness itself.
-    const bool even = placement == HatchPlacement::EvenTone;
-    const Tone t = measureTone(surface, camera, light, image, [&](double d) { return even ? smurf::toneCurve(d, o.tone.even) : d; });
+    // others against the darkness itself (smurf::toneError).
+    const smurf::ToneError t = smurf::toneError(surface, camera, strokes, o);
     const char* name = placement == HatchPlacement::LengthRule     ? "paper's length rule"
                        : placement == HatchPlacement::ToneMatching ? "tone matching"
                                                                    : "even tone (its curve)";
-    std::printf("%-22s %7d %9.3f %+8.3f  ", name, t.tiles, t.mae, t.bias);
+    std::printf("%-22s %7d %9.3f %+8.3f  ", name, t.tiles, t.meanAbsolute, t.bias);
     for (int b = 0; b < 10; ++b) {
-      if (t.count[b] > 0) std::printf(" %.2f", t.sum[b] / t.count[b]);
+      if (t.binTiles[b] > 0) std::printf(" %.2f", t.binInk[b]);
       else std::printf("   - ");
     }
     std::printf("   (%.2f s)\n", s);

@@ -15,10 +15,13 @@ Each input is drawn at 1000 x 1000 with otherwise default settings, four ways:
   rule  the paper's length rule (the default placement).
 Printed per input and way, the numbers of lineart_stats.py (its header defines them): stroke
 turning per 10 px (median, p90), strokes under 10 px, spacing CV, outline polylines under
-20 px, the hatching strokes, and the tool's wall time.
+20 px, the hatching strokes, the tone error (`--tone-error`: the mean absolute error of the ink
+of 16 x 16 pixel tiles on the surface against the tone drawn for, with the tool's default
+shading), and the tool's wall time without that measurement.
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -59,20 +62,23 @@ if only:
 
 print("smurf lineart INPUT --size 1000x1000 [--tone [--tone-direction max | --field-scale 0]]; numbers of lineart_stats.py")
 print(f"{'input':<24} {'way':>5} {'turn med':>9} {'turn p90':>9} {'<10 px':>7} {'spacing CV':>11} "
-      f"{'outl <20px':>11} {'strokes':>8} {'seconds':>8}")
+      f"{'outl <20px':>11} {'strokes':>8} {'tone err':>9} {'seconds':>8}")
 with tempfile.TemporaryDirectory() as tmp:
     for name, source in inputs:
         for label, extra in (("tone", ["--tone"]), ("max", ["--tone", "--tone-direction", "max"]),
                              ("raw", ["--tone", "--field-scale", "0"]), ("rule", [])):
             svg = os.path.join(tmp, "out.svg")
             start = time.monotonic()
-            subprocess.run([tool, "lineart"] + source + ["--size", "1000x1000", "--no-progress", "-o", svg] + extra,
-                           check=True, capture_output=True)
-            seconds = time.monotonic() - start
+            run = subprocess.run([tool, "lineart"] + source + ["--size", "1000x1000", "--no-progress", "--tone-error",
+                                                               "--timing", "-o", svg] + extra,
+                                 check=True, capture_output=True, text=True)
+            # The tool's wall time without the tone error's own phase (one more ray per pixel).
+            seconds = time.monotonic() - start - float(re.search(r"tone error ([0-9.]+)\n", run.stderr).group(1))
+            tone_error = float(re.search(r"tone error ([0-9.]+), bias", run.stderr).group(1))
             s = json.loads(subprocess.run([sys.executable, stats, svg], check=True, capture_output=True,
                                           text=True).stdout)
             def get(key, fmt):
                 return format(s[key], fmt) if key in s else "-"
             print(f"{name:<24} {label:>5} {get('turn_per10px_median', '.1f'):>9} {get('turn_per10px_p90', '.1f'):>9} "
                   f"{get('frac_lt10px', '.2f'):>7} {get('nn_dist_cv', '.2f'):>11} {get('outline_frac_lt20px', '.2f'):>11} "
-                  f"{s['hatch_strokes']:>8} {seconds:>8.2f}", flush=True)
+                  f"{s['hatch_strokes']:>8} {tone_error:>9.3f} {seconds:>8.2f}", flush=True)

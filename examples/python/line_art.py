@@ -26,6 +26,8 @@ def main():
     kinds = np.array(art.kinds)
     print(f"{len(art)} strokes: {np.count_nonzero(kinds == 'hatching')} hatching, "
           f"{np.count_nonzero(kinds == 'silhouette')} silhouette, {np.count_nonzero(kinds == 'boundary')} boundary")
+    err = art.tone_error()
+    print(f"tone error {err['mean_absolute']:.3f}, bias {err['bias']:+.3f} over {err['tiles']} tiles of 16 x 16 px")
     art.write_svg(args.output + ".svg")
     smurf.write_image(art.rasterize(), args.output + ".png")
     print(f"wrote {args.output}.svg and {args.output}.png")

@@ -5,6 +5,8 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <tuple>
 
 #include "bindings.h"
@@ -52,6 +54,10 @@ Image fromPixels(py::handle value) {
 struct LineArt {
   std::vector<Stroke> strokes;
   int width = 0, height = 0;
+  // What the strokes were drawn from, for tone_error (empty for strokes made otherwise).
+  std::shared_ptr<const Smurf> surface;
+  std::optional<Camera> camera;
+  LineArtOptions options;
 };
 
 const char* kindName(StrokeKind k) {
@@ -125,6 +131,21 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
         writeSvg(a.strokes, a.width, a.height, path, mmPerPixel, width);
       }, py::arg("path"), py::arg("mm_per_pixel") = 0.25, py::arg("stroke_width") = 0.25,
       "Writes the strokes as a plotter-ready SVG (stroke width in millimetres).")
+      .def("tone_error", [](const LineArt& a) {
+        if (!a.surface || !a.camera) throw InvalidArgument("LineArt.tone_error: these strokes were not drawn by line_art");
+        ToneError e;
+        {
+          py::gil_scoped_release release;
+          e = toneError(*a.surface, *a.camera, a.strokes, a.options);
+        }
+        py::dict d;
+        d["mean_absolute"] = e.meanAbsolute;
+        d["bias"] = e.bias;
+        d["tiles"] = e.tiles;
+        return d;
+      }, "How closely the ink follows the tone it was drawn for (smurf::toneError): a dict of the mean\n"
+         "absolute error and the bias of the ink of every 16 x 16 pixel tile on the surface against its\n"
+         "target, and the number of tiles.")
       .def("write_polylines", [](const LineArt& a, const std::filesystem::path& path) {
         writePolyData(strokePolyData(a.strokes), path);
       }, py::arg("path"),
@@ -172,6 +193,9 @@ Pen-and-ink strokes of a surface, in pixels of the picture they were drawn for (
     }
     art.width = camera.width();
     art.height = camera.height();
+    art.surface = surface.shared_from_this();
+    art.camera = camera;
+    art.options = o;
     return art;
   }, py::arg("surface"), py::arg("size") = std::pair<int, int>(800, 800),
      py::arg("view") = py::make_tuple(0.0, 0.0, -1.0), py::arg("up") = py::make_tuple(0.0, 1.0, 0.0),

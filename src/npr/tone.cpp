@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "../core/random.h"
 #include "../core/thread_leases.h"
 #include "hatching.h"
 #include "ink_raster.h"
 #include "polyline.h"
+#include "smurf/core/error.h"
 
 namespace smurf::detail {
 
@@ -194,3 +196,57 @@ void matchTone(const Smurf& surface, const Camera& camera, const LineArtOptions&
 }
 
 }  // namespace smurf::detail
+
+namespace smurf {
+
+ToneError toneError(const Smurf& surface, const Camera& camera, const std::vector<Stroke>& strokes,
+                    const LineArtOptions& o, int tile) {
+  if (tile < 1) throw InvalidArgument("toneError: the tile size must be at least 1 pixel, got " + std::to_string(tile));
+  checkLineArtOptions(o);
+  // The target as line art shades it: meshes one-sided, every other surface two-sided.
+  const detail::ToneTarget target = detail::toneTarget(surface, camera, o, surface.asMesh() == nullptr, true);
+  const Image ink = rasterize(strokes, camera.width(), camera.height(), o.pen.widthPixels);
+  const bool curve = o.tone.placement == HatchPlacement::EvenTone;
+  const int W = camera.width(), H = camera.height();
+  ToneError e;
+  for (int ty = 0; ty + tile <= H; ty += tile) {
+    for (int tx = 0; tx + tile <= W; tx += tile) {
+      double want = 0.0, have = 0.0;
+      bool whole = true;
+      for (int y = ty; y < ty + tile && whole; ++y) {
+        for (int x = tx; x < tx + tile; ++x) {
+          const std::size_t i = std::size_t(y) * W + x;
+          if (!std::isfinite(target.depth[i])) {
+            whole = false;
+            break;
+          }
+          want += curve ? toneCurve(target.darkness[i], o.tone.even) : target.darkness[i];
+          have += 1.0 - ink.at(x, y).x;
+        }
+      }
+      if (!whole) continue;
+      want /= double(tile) * tile;
+      have /= double(tile) * tile;
+      e.meanAbsolute += std::fabs(have - want);
+      e.bias += have - want;
+      ++e.tiles;
+      const int bin = std::clamp(int(want * 10.0), 0, 9);
+      ++e.binTiles[bin];
+      e.binInk[bin] += have;
+      e.binTarget[bin] += want;
+    }
+  }
+  if (e.tiles > 0) {
+    e.meanAbsolute /= e.tiles;
+    e.bias /= e.tiles;
+  }
+  for (int b = 0; b < 10; ++b) {
+    if (e.binTiles[b] > 0) {
+      e.binInk[b] /= e.binTiles[b];
+      e.binTarget[b] /= e.binTiles[b];
+    }
+  }
+  return e;
+}
+
+}  // namespace smurf

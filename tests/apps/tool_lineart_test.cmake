@@ -56,3 +56,10 @@ if(NOT silhouettes5 EQUAL 2 OR NOT silhouettes1000 EQUAL 1)
 endif()
 tool_run(EXIT 2 STDERR "--min-loop" NO_FILE "${OUT}/bad3.svg"
          COMMAND "${TOOL}" lineart --surface torus --min-loop -1 -o "${OUT}/bad3.svg")
+# --tone-error: the tone error's line, and its phase in --timing.
+tool_run(EXIT 0 STDERR "tone error [0-9]+\\.[0-9]+, bias [-+][0-9]+\\.[0-9]+ \\([1-9][0-9]* tiles of 16 x 16 px on the surface\\)"
+         FILE "${OUT}/torus_tone.svg" MIN_BYTES 500
+         COMMAND "${TOOL}" lineart --surface torus --size 200x200 --tone --no-progress --tone-error -o "${OUT}/torus_tone.svg")
+tool_run(EXIT 0 STDERR "output [0-9.]+, tone error [0-9.]+"
+         COMMAND "${TOOL}" lineart --surface torus --size 120x120 --tone --no-progress --tone-error --timing
+                 -o "${OUT}/torus_tone2.svg")

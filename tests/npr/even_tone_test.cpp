@@ -112,6 +112,81 @@ TEST(EvenTone, InkFollowsTheToneCurve) {
   EXPECT_LT(t.highlightInk, 0.002);
 }
 
+// toneError against the closed form of an analytic sphere (two-sided shading, light from the
+// upper left, silhouette weight 0.3): with no strokes the ink is 0, so the bias is minus the
+// tiles' mean target and the error the mean target; with every pixel row inked by a 1 px line
+// the ink is 1. The target is the darkness (the paper's rule) or its tone curve (EvenTone);
+// pixels facing the eye by less than the back-face threshold are no tone. The lineArt
+// picture's own error lies between.
+TEST(ToneError, IsTheTilesInkAgainstTheClosedFormTarget) {
+  const double R = 1.3;
+  const auto sphere = AnaSmurf::sphere(Vec3(0.0), R);
+  const Camera camera(Vec3(0, 0, 6), Vec3(0.0), Vec3(0, 1, 0), 30.0, 160, 128);
+  LineArtOptions o;
+  o.tone.light = Vec3(-0.6, 0.8, 1.0);
+  const Vec3 l = glm::normalize(o.tone.light);
+  std::vector<Stroke> rows;
+  for (int y = 0; y < camera.height(); ++y) {
+    rows.push_back(Stroke{StrokeKind::Hatching, {{-5.0, y + 0.5}, {camera.width() + 5.0, y + 0.5}}, {}, {}});
+  }
+  for (HatchPlacement placement : {HatchPlacement::LengthRule, HatchPlacement::EvenTone}) {
+    o.tone.placement = placement;
+    // The closed form: tiles of 16 x 16 px all of whose pixel rays meet the sphere.
+    double sum = 0.0;
+    int tiles = 0;
+    for (int ty = 0; ty + 16 <= camera.height(); ty += 16) {
+      for (int tx = 0; tx + 16 <= camera.width(); tx += 16) {
+        double want = 0.0;
+        bool inside = true;
+        for (int y = ty; y < ty + 16 && inside; ++y) {
+          for (int x = tx; x < tx + 16; ++x) {
+            const Ray r = camera.ray(x + 0.5, y + 0.5);
+            const double b = glm::dot(r.origin, r.direction), c = glm::dot(r.origin, r.origin) - R * R;
+            if (b * b - c <= 0.0) {
+              inside = false;
+              break;
+            }
+            const Vec3 n = glm::normalize(r.at(-b - std::sqrt(b * b - c)));
+            const double facing = std::fabs(glm::dot(n, -r.direction));
+            const double dark = facing <= o.seeds.backfaceThreshold
+                                    ? 0.0
+                                    : 0.7 * (1.0 - std::fabs(glm::dot(n, l))) + 0.3 * (1.0 - facing);
+            want += placement == HatchPlacement::EvenTone ? toneCurve(dark, o.tone.even) : dark;
+          }
+        }
+        if (!inside) continue;
+        sum += want / 256.0;
+        ++tiles;
+      }
+    }
+    const double mean = sum / tiles;
+    const ToneError none = toneError(*sphere, camera, {}, o);
+    EXPECT_EQ(none.tiles, tiles);
+    EXPECT_NEAR(none.bias, -mean, 1e-9);
+    EXPECT_NEAR(none.meanAbsolute, mean, 1e-9);
+    int binned = 0;
+    for (int b = 0; b < 10; ++b) {
+      binned += none.binTiles[b];
+      EXPECT_EQ(none.binInk[b], 0.0);
+      if (none.binTiles[b] > 0) {
+        EXPECT_GE(none.binTarget[b], 0.1 * b);
+        EXPECT_LT(none.binTarget[b], 0.1 * (b + 1));
+      }
+    }
+    EXPECT_EQ(binned, tiles);
+    const ToneError full = toneError(*sphere, camera, rows, o);
+    EXPECT_NEAR(full.bias, 1.0 - mean, 1e-6);
+    EXPECT_NEAR(full.meanAbsolute, 1.0 - mean, 1e-6);
+    const ToneError drawn = toneError(*sphere, camera, lineArt(*sphere, camera, o), o);
+    std::printf("%s: %d tiles, mean target %.3f; the drawing's error %.3f, bias %+.3f\n",
+                placement == HatchPlacement::EvenTone ? "even tone" : "length rule", tiles, mean, drawn.meanAbsolute,
+                drawn.bias);
+    EXPECT_GT(tiles, 20);
+    EXPECT_LT(drawn.meanAbsolute, none.meanAbsolute);
+  }
+  EXPECT_THROW(toneError(*sphere, camera, {}, o, 0), InvalidArgument);
+}
+
 // The first layer follows EvenToneOptions::family, the crossing layer the other. On a torus
 // around z the maximum-curvature lines are its meridians (around the tube), the minimum ones
 // its parallels (around the hole), on the analytic surface and on a mesh of it.

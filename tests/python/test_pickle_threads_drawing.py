@@ -140,6 +140,10 @@ def test_render_and_line_art(tmp_path):
     lengths = [np.linalg.norm(np.diff(toned.points(i), axis=0), axis=1).sum()
                for i in range(len(toned)) if toned.kinds[i] == "hatching"]
     assert len(lengths) > 10 and min(lengths) >= 12.0
+    # The tone error of the drawing against its own target (ToneError.* checks the numbers
+    # against a closed form); the torus covers 3 whole tiles of this small picture.
+    err = toned.tone_error()
+    assert err["tiles"] >= 1 and 0.0 <= err["mean_absolute"] < 0.15 and abs(err["bias"]) <= err["mean_absolute"]
     with pytest.raises(ValueError, match="minSpacing"):
         smurf.line_art(torus, size=(64, 48), tone=True, spacing=(0.5, 24))
     denser = smurf.line_art(torus, size=(200, 150), view=(0, -1, -1), up=(0, 0, 1), tone=True, light=(-1, 1, 1),

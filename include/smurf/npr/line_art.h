@@ -5,6 +5,7 @@
 /// strokes, hidden parts removed by ray casting, written as SVG (plotter-ready polylines in
 /// millimetres, one group per stroke kind) or rasterised to an image.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -348,6 +349,26 @@ PolyData strokePolyData(const std::vector<Stroke>& strokes);
 void writeSvg(const std::vector<Stroke>& strokes, int width, int height, const std::filesystem::path& path,
               double millimetresPerPixel = 0.25, double strokeWidth = 0.25, double simplifyPixels = 0.05,
               double minLengthMillimetres = 0.0);
+
+/// How closely a drawing's ink follows the tone it was drawn for (toneError).
+struct ToneError {
+  double meanAbsolute = 0.0;  ///< mean |ink - target| over the tiles
+  double bias = 0.0;          ///< mean ink - target (negative: too light)
+  int tiles = 0;              ///< tiles wholly on the surface
+  /// Per tenth of the target (bin b: tiles whose target lies in [b/10, (b+1)/10)): the tiles
+  /// and their mean ink and mean target (0 where a bin has none).
+  std::array<int, 10> binTiles{};
+  std::array<double, 10> binInk{}, binTarget{};
+};
+
+/// The tone error of `strokes` drawn by lineArt(surface, camera, options): rasterised with
+/// the pen's width (rasterize), the ink of every `tile` x `tile` pixel tile that lies wholly
+/// on the surface against the tile's mean target ink. The target is the darkness that
+/// `options.tone` gives the surface seen through each pixel's centre (one primary ray per
+/// pixel), through EvenTone's tone curve (toneCurve) for HatchPlacement::EvenTone. Throws
+/// InvalidArgument for a tile size below 1.
+ToneError toneError(const Smurf& surface, const Camera& camera, const std::vector<Stroke>& strokes,
+                    const LineArtOptions& options, int tile = 16);
 
 /// Rasterises strokes onto white: anti-aliased polylines `strokeWidthPixels` wide (outlines
 /// 1.8 times as wide, Stroke::widths scaling them point by point). Each pixel's ink is the
