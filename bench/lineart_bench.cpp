@@ -15,7 +15,6 @@
 #include <smurf/smurf.h>
 #include <tbb/global_control.h>
 
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
