@@ -13,11 +13,12 @@ namespace smurf::detail {
 void adviseHugePages(void* data, std::size_t bytes);
 
 // v.reserve(n), the new storage advised for huge pages before anything touches it (so that
-// its first use faults in huge pages). Call on an empty vector, before assign or resize.
-template <class T>
-void reserveLarge(std::vector<T>& v, std::size_t n) {
+// its first use faults in huge pages). Call on an empty vector (or string), before assign or
+// resize.
+template <class Contiguous>
+void reserveLarge(Contiguous& v, std::size_t n) {
   v.reserve(n);
-  adviseHugePages(v.data(), n * sizeof(T));
+  adviseHugePages(v.data(), n * sizeof(typename Contiguous::value_type));
 }
 
 }  // namespace smurf::detail

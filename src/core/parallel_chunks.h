@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 
 #include <tbb/global_control.h>
+
+#include "large_arrays.h"
 
 #ifdef SMURF_STD_THREADS
 #include <atomic>
@@ -20,8 +23,8 @@
 #else
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 #endif
 
 namespace smurf::detail {
@@ -83,10 +86,40 @@ inline void parallelChunks(std::size_t n, std::size_t grain, int threads,
 #endif
 }
 
+// v.reserve(n) on memory already faulted in, by every thread, one write a page (then fill it):
+// the serial assign, copy or loop that follows runs at memory speed. A fresh page's first touch
+// is the dear part of filling an array on a virtual machine (8 us a 4 KiB page here: 2 ms a
+// megabyte), and faults on two threads overlap. Arrays of 4 MiB and more are advised for huge
+// pages first (reserveLarge). Only the storage past v's elements is written (a vector or a
+// string: for a string, its terminating zero is written as zero).
+template <class Contiguous>
+void reserveFaulted(Contiguous& v, std::size_t n) {
+  reserveLarge(v, n);
+  using T = typename Contiguous::value_type;
+  if (v.size() >= n) return;
+  constexpr std::uintptr_t kPage = 4096;
+  constexpr std::size_t kPagesPerChunk = 64;
+  auto* const from = reinterpret_cast<unsigned char*>(v.data()) + v.size() * sizeof(T);
+  auto* const to = reinterpret_cast<unsigned char*>(v.data()) + n * sizeof(T);
+  const std::uintptr_t firstPage = reinterpret_cast<std::uintptr_t>(from) / kPage;
+  const std::size_t pages = std::size_t((reinterpret_cast<std::uintptr_t>(to) - 1) / kPage - firstPage + 1);
+  if (pages <= kPagesPerChunk) return;  // a few pages: not worth a hand-off between threads
+  parallelChunks(pages, kPagesPerChunk, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      // The page's first byte, or (in the first page) the first byte past the elements.
+      const std::uintptr_t page = (firstPage + p) * kPage, base = reinterpret_cast<std::uintptr_t>(from);
+      *reinterpret_cast<volatile unsigned char*>(from + (page > base ? page - base : 0)) = 0;
+    }
+  });
+}
+
 // Runs f and g, at the same time when `threads` (0: all of the library's) allows more than one,
 // and returns when both are done; the first exception either throws is rethrown here. Their
 // own parallel loops share the threads (oneTBB: work stealing), so that one's serial stretches
-// leave no core idle while the other has work.
+// leave no core idle while the other has work. f runs on the calling thread: give it the
+// longer serial work, which there allocates from the caller's warm heap (a worker's own
+// malloc arena starts on fresh pages: the bunny's tone hatching took 0.022 s on a worker
+// against 0.015 s on the calling thread).
 inline void parallelInvoke(int threads, const std::function<void()>& f, const std::function<void()>& g) {
   const std::size_t cap = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   if ((threads > 0 ? std::min(std::size_t(threads), cap) : cap) < 2) {
@@ -112,11 +145,26 @@ inline void parallelInvoke(int threads, const std::function<void()>& f, const st
   other.join();
   if (error) std::rethrow_exception(error);
 #else
+  // f on this thread, g handed to a worker (or run here after f if none takes it).
+  auto both = [&] {
+    tbb::task_group other;
+    other.run(g);
+    try {
+      f();
+    } catch (...) {
+      try {
+        other.wait();
+      } catch (...) {  // f's exception came first
+      }
+      throw;
+    }
+    other.wait();
+  };
   if (narrowerArena(threads)) {
     tbb::task_arena arena(threads);
-    arena.execute([&] { tbb::parallel_invoke(f, g); });
+    arena.execute(both);
   } else {
-    tbb::parallel_invoke(f, g);
+    both();
   }
 #endif
 }

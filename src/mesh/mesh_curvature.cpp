@@ -496,6 +496,25 @@ int smoothingPasses(const TriangleMesh& mesh, double scale) {
   return int(std::min({200.0, std::floor(budget), std::round(passes)}));
 }
 
+// A copy of `field` (every member of MeshCurvature) whose arrays are faulted in on every thread
+// (detail::reserveFaulted).
+MeshCurvature copyOf(const MeshCurvature& field) {
+  auto copy = [](const auto& from, auto& to) {
+    detail::reserveFaulted(to, from.size());
+    to.assign(from.begin(), from.end());
+  };
+  MeshCurvature out;
+  out.method = field.method;
+  copy(field.normal, out.normal);
+  copy(field.frameU, out.frameU);
+  copy(field.tensor, out.tensor);
+  copy(field.curvature, out.curvature);
+  out.boundary = field.boundary;
+  out.defined = field.defined;
+  out.fallbacks = field.fallbacks;
+  return out;
+}
+
 }  // namespace
 
 MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topology, const MeshCurvature& field,
@@ -507,7 +526,7 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
                           std::to_string(topology.vertexCount()));
   }
   const int passes = smoothingPasses(mesh, scale);
-  MeshCurvature out = field;
+  MeshCurvature out = copyOf(field);
   if (passes == 0) return out;
   // The neighbours a vertex averages over, and how their frames map into its own: the same in
   // every pass (only the tensors change), so with several passes they are found once (where
@@ -527,15 +546,20 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
   std::size_t ringSum = 0;
   for (std::size_t v = 0; v < nv; ++v) ringSum += topology.ring(std::uint32_t(v)).size();
   if (passes >= 3 && ringSum * (sizeof(std::uint32_t) + sizeof(FrameMap)) <= (std::size_t(512) << 20)) {
+    // Each vertex's count of accepted neighbours on every thread, then their running sums.
     first.assign(nv + 1, 0);
-    for (std::size_t i = 0; i < nv; ++i) {
-      const auto v = std::uint32_t(i);
-      std::size_t n = 0;
-      if (out.defined[v]) {
+    detail::parallelChunks(nv, 4096, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i != end; ++i) {
+        const auto v = std::uint32_t(i);
+        if (!out.defined[v]) continue;
+        std::size_t n = 0;
         for (std::uint32_t q : topology.ring(v)) n += accepted(v, q);
+        first[i + 1] = n;
       }
-      first[i + 1] = first[i] + n;
-    }
+    });
+    for (std::size_t i = 0; i < nv; ++i) first[i + 1] += first[i];
+    detail::reserveFaulted(who, first[nv]);
+    detail::reserveFaulted(maps, first[nv]);
     who.resize(first[nv]);
     maps.resize(first[nv]);
     detail::parallelChunks(nv, 2048, 0, [&](std::size_t begin, std::size_t end) {
@@ -551,7 +575,9 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
       }
     });
   }
-  std::vector<std::array<double, 3>> next(nv);
+  std::vector<std::array<double, 3>> next;
+  detail::reserveFaulted(next, nv);
+  next.resize(nv);
   for (int pass = 0; pass < passes; ++pass) {
     detail::parallelChunks(nv, 2048, 0, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i != end; ++i) {
@@ -592,12 +618,13 @@ MeshCurvature estimateCurvature(const TriangleMesh& mesh, const MeshTopology& to
   }
   MeshCurvature out;
   out.method = method;
-  // 136 bytes a vertex, on huge pages where possible (faulting in 4 KiB pages cost 0.1-0.2 s
-  // of a 1M-triangle estimate on a virtual machine, docs/benchmarks.md).
-  detail::reserveLarge(out.normal, nv);
-  detail::reserveLarge(out.frameU, nv);
-  detail::reserveLarge(out.tensor, nv);
-  detail::reserveLarge(out.curvature, nv);
+  // 136 bytes a vertex, faulted in on every thread (and on huge pages where possible: faulting
+  // in 4 KiB pages cost 0.1-0.2 s of a 1M-triangle estimate on a virtual machine,
+  // docs/benchmarks.md).
+  detail::reserveFaulted(out.normal, nv);
+  detail::reserveFaulted(out.frameU, nv);
+  detail::reserveFaulted(out.tensor, nv);
+  detail::reserveFaulted(out.curvature, nv);
   out.normal.assign(nv, Vec3(0.0));
   out.frameU.assign(nv, Vec3(1, 0, 0));
   out.tensor.assign(nv, {0.0, 0.0, 0.0});

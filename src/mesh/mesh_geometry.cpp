@@ -46,7 +46,9 @@ Vec3 unit(const Vec3& sum) {
 // over the faces does (normalsByFace), bit for bit.
 template <class FacesOf>
 std::vector<Vec3> normalsByVertex(const TriangleMesh& mesh, NormalWeighting weighting, const FacesOf& facesOf) {
-  std::vector<Vec3> normals(mesh.positions.size());
+  std::vector<Vec3> normals;
+  detail::reserveFaulted(normals, mesh.positions.size());
+  normals.resize(mesh.positions.size());
   detail::parallelChunks(normals.size(), 4096, 0, [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
       Vec3 sum(0.0), c;

@@ -30,9 +30,10 @@ namespace {
   throw FileError("'" + file + "': " + what);
 }
 
-// The whole file, read into a string of its size at once (advised for huge pages): a stream
-// copied through a growing buffer and then out of it touched three times the file's size in
-// fresh pages. Whatever the file holds beyond the size it had when opened is read on.
+// The whole file, read into a string of its size at once, its pages faulted in on every thread
+// (detail::reserveFaulted): a stream copied through a growing buffer and then out of it touched
+// three times the file's size in fresh pages. Whatever the file holds beyond the size it had
+// when opened is read on.
 std::string readAll(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path.string(), "cannot open for reading");
@@ -40,8 +41,7 @@ std::string readAll(const fs::path& path) {
   const std::uintmax_t size = fs::file_size(path, ec);
   std::string s;
   if (!ec && size > 0 && size < std::uintmax_t(s.max_size())) {
-    s.reserve(std::size_t(size));
-    detail::adviseHugePages(s.data(), std::size_t(size));
+    detail::reserveFaulted(s, std::size_t(size));
     s.resize(std::size_t(size));
     in.read(s.data(), std::streamsize(size));
     s.resize(std::size_t(in.gcount()));
@@ -156,8 +156,8 @@ using Polygons = std::vector<std::vector<std::uint32_t>>;
 class FaceList {
  public:
   void reserve(std::size_t faces, std::size_t indices) {
-    start_.reserve(faces + 1);
-    index_.reserve(indices);
+    detail::reserveFaulted(start_, faces + 1);
+    detail::reserveFaulted(index_, indices);
   }
   void add(std::uint32_t v) { index_.push_back(v); }  ///< to the face being written
   std::size_t open() const { return index_.size() - start_.back(); }  ///< its indices so far
@@ -406,7 +406,10 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
       fail(file, "header: element '" + e.name + "' claims " + std::to_string(e.count) +
                      " entries, more than the rest of the file holds");
     }
-    if (isVertex) pos.resize(e.count);
+    if (isVertex) {
+      detail::reserveFaulted(pos, e.count);
+      pos.resize(e.count);
+    }
     if (isFace) faces.reserve(e.count, 3 * e.count);
     elementName = e.name;
     for (std::size_t i = 0; i < e.count; ++i) {
@@ -515,7 +518,7 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
   mesh.positions = std::move(positions);
   const std::size_t nv = mesh.positions.size();
   // The fan triangles of every polygon, degenerate ones counted and dropped.
-  mesh.triangles.reserve(polygons.size());
+  detail::reserveFaulted(mesh.triangles, polygons.size());
   for (std::size_t f = 0; f < polygons.size(); ++f) {
     const auto& poly = polygons[f];
     if (poly.size() < 3) fail(name, "face " + std::to_string(f) + " has fewer than 3 vertices");

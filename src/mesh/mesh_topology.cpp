@@ -68,6 +68,7 @@ bool orderRing(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& turns
 MeshTopology::MeshTopology(const TriangleMesh& mesh) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   detail::vertexFaceRows(mesh.triangles, nv, faceStart_, faceList_);
+  detail::reserveFaulted(across_, nt);
   across_.assign(nt, {kNone, kNone, kNone});
   std::vector<std::uint8_t> open(3 * nt, 0);  // edge e of face f has no other face: open[3 f + e]
   constexpr std::size_t kGrain = 8192;
@@ -139,6 +140,7 @@ MeshTopology::MeshTopology(const TriangleMesh& mesh) {
       ringStart_[v + 1] = ringStart_[v] + c.sizes[i];
     }
   }
+  detail::reserveFaulted(ringList_, chunkStart.back());
   ringList_.resize(chunkStart.back());
   detail::parallelChunks(chunks.size(), 1, 0, [&](std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) std::copy(chunks[k].rings.begin(), chunks[k].rings.end(), ringList_.begin() + std::ptrdiff_t(chunkStart[k]));

@@ -90,14 +90,14 @@ class PixelGrid {
 }  // namespace
 
 std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions& o, const ToneTarget& target,
-                                     const Hatcher& hatcher,
+                                     const Hatcher& hatcher, HalfTracing halves,
                                      const std::function<std::optional<ToneSeed>(double, double)>& seedAt) {
   const EvenToneOptions& e = o.tone.even;
   const int W = target.width, H = target.height;
-  std::vector<double> ink(target.darkness.size());
-  for (std::size_t i = 0; i < ink.size(); ++i) ink[i] = toneCurve(target.darkness[i], e);
   auto inside = [&](const Point2& p) { return p.first >= 0.0 && p.first < W && p.second >= 0.0 && p.second < H; };
-  auto inkAt = [&](const Point2& p) { return ink[std::size_t(p.second) * W + std::size_t(p.first)]; };
+  // The ink the tone curve asks for at a pixel, computed where it is looked up: an array of it
+  // would be 8 MB of fresh pages for a 1000 x 1000 picture (16 ms of page faults here).
+  auto inkAt = [&](const Point2& p) { return toneCurve(target.darkness[std::size_t(p.second) * W + std::size_t(p.first)], e); };
   const double width = o.pen.widthPixels, tolerance = hatcher.visibility().tolerance();
   // World length of a pixel per unit of distance from the eye, at the picture's centre.
   const double cx = 0.5 * W, cy = 0.5 * H;
@@ -105,7 +105,7 @@ std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions&
   const int layers = o.hatching.crossHatching ? 2 : 1;
   // Many short parallel loops below (one a stroke): on all of the cap's threads they run on
   // oneTBB's own workers, where o.threads would make (and wait for) an arena each time.
-  const int workers = detail::workerCount(o.threads);
+  const int workers = halves == HalfTracing::TwoThreads ? detail::workerCount(o.threads) : 1;
   const int loopThreads = workers == detail::workerCount(0) ? 0 : o.threads;
   std::vector<Stroke> out;
   for (int layer = 0; layer < layers; ++layer) {

@@ -30,12 +30,18 @@ struct ToneSeed {
   std::function<TracedHalf(const Vec3& heading, const CurvatureLineOptions&)> trace;
 };
 
+// Where the two halves of a stroke are traced: on two threads (where there are two) pays where
+// a half costs far more than handing work to another thread, as a generic surface's steps do
+// (microseconds each); a mesh's halves cost about what the hand-off does (the bunny's tone
+// hatching, 2 threads: 0.016 s with the halves on two, 0.0145 s on one).
+enum class HalfTracing { OneThread, TwoThreads };
+
 // The hatching strokes of EvenTone placement for the picture's `target` (toneTarget of the
 // surface). seedAt(x, y): the seed seen through image position (x, y), or none (nothing there,
 // a back face, no directions). Strokes are cut into their visible runs by `hatcher` (and
 // tapered as it is asked to).
 std::vector<Stroke> evenToneHatching(const Camera& camera, const LineArtOptions& o, const ToneTarget& target,
-                                     const Hatcher& hatcher,
+                                     const Hatcher& hatcher, HalfTracing halves,
                                      const std::function<std::optional<ToneSeed>(double, double)>& seedAt);
 
 // The spacing in pixels of hatching layer `layer` (0: maximum direction, 1: the crossing

@@ -348,7 +348,8 @@ std::vector<Stroke> meshLineArt(const PolySmurf& mesh, const Camera& camera, con
   std::vector<Stroke> out, outlines;
   auto drawHatching = [&] {
     if (o.tone.placement == HatchPlacement::EvenTone) {
-      out = evenToneHatching(camera, o, *target, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+      out = evenToneHatching(camera, o, *target, hatcher, HalfTracing::OneThread,
+                             [&](double x, double y) -> std::optional<ToneSeed> {
         const Ray ray = camera.ray(x, y);
         const auto h = mesh.firstHit(ray);
         if (!h) return std::nullopt;
@@ -446,7 +447,8 @@ std::vector<Stroke> genericLineArt(const Smurf& surface, const Camera& camera, c
       // references on a lease, not on the surface's own block, which the two halves' queries
       // already share (CT head, 2 threads: 1.30-1.40 s against 1.48-1.50 without).
       const detail::ThreadLeases leases(surface);
-      out = evenToneHatching(camera, o, *target, hatcher, [&](double x, double y) -> std::optional<ToneSeed> {
+      out = evenToneHatching(camera, o, *target, hatcher, HalfTracing::TwoThreads,
+                             [&](double x, double y) -> std::optional<ToneSeed> {
         const Ray ray = camera.ray(x, y);
         const auto p = leases.local().firstHit(ray);
         if (!p || !p->normalDefined()) return std::nullopt;  // no hatching from a singular point

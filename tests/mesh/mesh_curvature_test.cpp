@@ -13,6 +13,7 @@
 
 #include "math/least_squares.h"
 #include "mesh/height_fit.h"
+#include "mesh/vertex_faces.h"
 #include "smurf/smurf.h"
 
 namespace smurf {
@@ -231,6 +232,35 @@ TEST(MeshTopology, AcrossAndBoundariesByDefinitionOnAnyThreadCount) {
     const auto r1 = one.ring(v), r2 = two.ring(v);
     ASSERT_TRUE(std::equal(r1.begin(), r1.end(), r2.begin(), r2.end())) << "vertex " << v;
   }
+}
+
+// Every vertex's faces in face order, each as often as the face uses the vertex, on one thread
+// and on two (where the faces are counted and filed in blocks on each thread), by definition.
+TEST(VertexFaceRows, EveryVertexsFacesInOrderOnAnyThreadCount) {
+  const std::uint32_t nv = 9000;
+  std::vector<std::array<std::uint32_t, 3>> faces;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<std::uint32_t> vertex(0, nv - 10);  // the last 9 vertices: no face
+  for (int f = 0; f < 70000; ++f) faces.push_back({vertex(rng), vertex(rng), vertex(rng)});
+  faces[123] = {7, 7, 8};  // a face using vertex 7 twice
+  faces[40000] = {7, 9, 7};
+  std::vector<std::vector<std::uint32_t>> want(nv);
+  for (std::uint32_t f = 0; f < faces.size(); ++f) {
+    for (std::uint32_t v : faces[f]) want[v].push_back(f);
+  }
+  for (int threads : {1, 2}) {
+    setMaxThreads(threads);
+    std::vector<std::uint32_t> start{99}, list{1, 2, 3};  // replaced, whatever they held
+    detail::vertexFaceRows(faces, nv, start, list);
+    ASSERT_EQ(start.size(), nv + 1u) << threads;
+    EXPECT_EQ(start[0], 0u);
+    ASSERT_EQ(list.size(), 3 * faces.size()) << threads;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      const std::vector<std::uint32_t> row(list.begin() + start[v], list.begin() + start[v + 1]);
+      ASSERT_EQ(row, want[v]) << "vertex " << v << ", " << threads << " threads";
+    }
+  }
+  setMaxThreads(0);
 }
 
 TEST(ReferenceMeshes, OnTheSurfaceWithKnownCurvature) {

@@ -13,6 +13,8 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <string>
+#include <thread>
 
 #include "core/parallel_chunks.h"
 #include "npr/outlines.h"
@@ -684,6 +686,52 @@ TEST(Parallel, InvokeRunsBothJobsAndRethrows) {
   }
 }
 
+// parallelInvoke runs its first job on the calling thread (where the heap the caller warmed
+// serves its allocations), on any thread count; where both jobs throw, the first job's
+// exception is the one rethrown.
+TEST(Parallel, InvokeRunsTheFirstJobOnTheCallingThread) {
+  struct FromF {};
+  struct FromG {};
+  for (int threads : {1, 2, 0}) {
+    const std::thread::id caller = std::this_thread::get_id();
+    std::thread::id ranF;
+    std::atomic<bool> ranG{false};
+    detail::parallelInvoke(threads, [&] { ranF = std::this_thread::get_id(); }, [&] { ranG = true; });
+    EXPECT_EQ(ranF, caller) << threads;
+    EXPECT_TRUE(ranG) << threads;
+    EXPECT_THROW(detail::parallelInvoke(threads, [] { throw FromF{}; }, [] { throw FromG{}; }), FromF) << threads;
+  }
+}
+
+// reserveFaulted reserves (the storage then used in place) and faults in only the storage past
+// the elements: a vector's elements and a string's characters are kept, whatever the size.
+TEST(Parallel, ReserveFaultedReservesAndKeepsWhatIsThere) {
+  setMaxThreads(2);
+  for (std::size_t n : {std::size_t(10), std::size_t(1) << 16, std::size_t(3) << 20}) {
+    std::vector<std::uint64_t> v(1000);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0x9e3779b97f4a7c15ull * (i + 1);
+    detail::reserveFaulted(v, n + 1000);
+    ASSERT_GE(v.capacity(), n + 1000);
+    ASSERT_EQ(v.size(), 1000u);
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) wrong += v[i] != 0x9e3779b97f4a7c15ull * (i + 1);
+    EXPECT_EQ(wrong, 0u) << n;
+    const std::uint64_t* storage = v.data();
+    v.resize(n + 1000, 7u);
+    EXPECT_EQ(v.data(), storage);
+    EXPECT_EQ(v.back(), 7u);
+    std::string s(333, 'x');
+    detail::reserveFaulted(s, n + 333);
+    ASSERT_GE(s.capacity(), n + 333);
+    EXPECT_EQ(s, std::string(333, 'x'));
+    EXPECT_EQ(s.c_str()[333], '\0');
+  }
+  std::vector<double> empty;
+  detail::reserveFaulted(empty, 0);
+  EXPECT_TRUE(empty.empty());
+  setMaxThreads(0);
+}
+
 // Tracing on the worker threads gives the strokes of the one-thread run, in the same order.
 TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   const auto mesh = PolySmurf::fromMesh(twoSpheres(), "two spheres");
@@ -715,6 +763,10 @@ TEST(LineArt, ThreadsDoNotChangeTheStrokes) {
   EXPECT_GT(toneOne.size(), 20u);
   EXPECT_TRUE(same(toneOne, lineArt(*iso, camera, two)));
   EXPECT_TRUE(same(lineArt(*torus, camera, one), lineArt(*torus, camera, two)));
+  // The mesh's: its field beside the target, a smoothed copy, the hatching beside the outlines.
+  const auto toneMesh = lineArt(*mesh, camera, one);
+  EXPECT_GT(toneMesh.size(), 20u);
+  EXPECT_TRUE(same(toneMesh, lineArt(*mesh, camera, two)));
 }
 
 // One entry for every family: a mesh held as a Smurf draws exactly what it draws held as a
