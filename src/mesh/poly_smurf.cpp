@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../core/parallel_chunks.h"
 #include "embree_scene.h"
 #include "smurf/core/error.h"
 
@@ -93,16 +94,24 @@ std::shared_ptr<PolySmurf> PolySmurf::fromValidatedMesh(TriangleMesh mesh, MeshR
 PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options)
     : mesh_(std::move(mesh)), report_(report), name_(std::move(name)), options_(options),
       embree_(std::make_unique<Embree>()) {
-  const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
-  if (nt == 0) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
+  if (mesh_.triangles.empty()) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
   for (const Vec3& p : mesh_.positions) bounds_ = bounds_.merged(Bounds{p, p});
   diagonal_ = bounds_.diagonal();
   if (options_.orientOutward) report_.orientationFlipped = smurf::orientOutward(mesh_);
-  topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
   closed_ = report_.boundaryLoops == 0 && report_.nonManifoldEdges == 0;
-  vertexNormals_ = smurf::vertexNormals(mesh_, topology_, options_.weighting);
+  // The topology and the vertex normals beside the Embree scene (neither needs the other):
+  // each one's serial stretches leave the other thread work (lucy's surface phase on 2
+  // threads: 0.093-0.101 s one after the other, 0.083-0.086 s side by side).
+  auto topologyAndNormals = [&] {
+    topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
+    vertexNormals_ = smurf::vertexNormals(mesh_, topology_, options_.weighting);
+  };
+  detail::parallelInvoke(0, topologyAndNormals, [this] { buildScene(); });
+}
 
-  // The Embree scene, built once; queries are thread-safe from here on.
+// The Embree scene, built once; queries are thread-safe from here on.
+void PolySmurf::buildScene() {
+  const std::size_t nv = mesh_.positions.size(), nt = mesh_.triangles.size();
   const RTCDevice device = detail::sharedEmbreeDevice();
   embree_->scene = rtcNewScene(device);
   if (!embree_->scene) throw Error("PolySmurf '" + name_ + "': Embree scene creation failed");

@@ -144,6 +144,7 @@ class PolySmurf : public Smurf {
   void traverseRecording(const Ray& ray, detail::CandidateFaces& faces) const;
   void crossingsFrom(const Ray& ray, const detail::CandidateFaces& faces, std::vector<Hit>& out) const;
   void prefetchCorners(std::uint32_t face, bool normals) const;
+  void buildScene();  // the Embree scene of mesh_ (in the constructor)
   bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   std::optional<bool> startsInside(const Ray& ray) const;
   std::optional<Hit> finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const;
