@@ -12,6 +12,11 @@
 
 namespace smurf {
 
+namespace {
+// The step in s of the differences that give dx/ds.
+constexpr double kTangentStep = 1e-5;
+}  // namespace
+
 std::shared_ptr<StreamSmurf> StreamSmurf::create(std::shared_ptr<const VectVolData> field, SeedCurve seed,
                                                  const StreamSmurfOptions& options) {
   return std::make_shared<StreamSmurf>(Key{}, std::move(field), std::move(seed), options);
@@ -48,7 +53,7 @@ std::optional<Vec3> StreamSmurf::pointAt(double s, double t) const {
 }
 
 std::optional<Vec3> StreamSmurf::tangentS(double s, double t) const {
-  const double h = 1e-5;
+  const double h = kTangentStep;
   const double a = std::max(0.0, s - h), b = std::min(1.0, s + h);
   const auto xa = pointAt(a, t), xb = pointAt(b, t);
   if (!xa || !xb || !(b > a)) return std::nullopt;
@@ -71,22 +76,34 @@ Hit StreamSmurf::interpolated(const Hit& mh) const {
 
 // Newton's method on x(s, t) - ray(lambda) = 0 with the Jacobian (dx/ds, v, -d), from the
 // guess (s, t, lambda); the solution, or empty when it leaves the surface's parameter range
-// or the ray's interval, or does not converge.
+// or the ray's interval, or does not converge. Every x(s, t) is a streamline integrated from
+// the seed, the whole cost: dx/ds is a one-sided difference from x (one more integration), kept
+// while the residual falls at least tenfold a step (the first step from a mesh hit moves s by
+// about a thousandth, so the kept dx/ds costs a factor of about 1e-3 a step). The answer is the
+// residual's, whatever dx/ds was.
 std::optional<std::array<double, 3>> StreamSmurf::solveOnSurface(const Ray& ray, double s, double t,
                                                                  double lambda) const {
   const double scale = field_->bounds().diagonal();
+  std::optional<Vec3> xs;
+  double lastResidual = std::numeric_limits<double>::infinity();
   for (int iter = 0; iter < 12; ++iter) {
     const auto x = pointAt(s, t);
     if (!x) return std::nullopt;
     const Vec3 f = *x - ray.at(lambda);
-    if (glm::length(f) < 1e-11 * scale) {
+    const double residual = glm::length(f);
+    if (residual < 1e-11 * scale) {
       if (!(lambda > ray.tMin && lambda < ray.tMax)) return std::nullopt;
       return std::array<double, 3>{s, t, lambda};
     }
-    // dx/ds (two more integrations) only when another step is needed.
-    const auto xs = tangentS(s, t);
+    if (!xs || !(residual < 0.1 * lastResidual)) {
+      const double h = s + kTangentStep <= 1.0 ? kTangentStep : -kTangentStep;
+      const auto xh = pointAt(s + h, t);
+      if (!xh) return std::nullopt;
+      xs = (*xh - *x) / h;
+    }
+    lastResidual = residual;
     const auto v = field_->value(*x);
-    if (!xs || !v) return std::nullopt;
+    if (!v) return std::nullopt;
     // Solve [xs v -d] (ds, dt, dl) = -f by Cramer's rule.
     const Vec3 c0 = *xs, c1 = *v, c2 = -ray.direction;
     const double det = glm::dot(c0, glm::cross(c1, c2));
