@@ -12,9 +12,9 @@ namespace smurf::detail {
 // virtual machine, touching 110 MB of fresh 4 KiB pages took 0.43 s, of huge pages 0.01 s.
 void adviseHugePages(void* data, std::size_t bytes);
 
-// v.reserve(n), the new storage advised for huge pages before anything touches it (so that
-// its first use faults in huge pages). Call on an empty vector (or string), before assign or
-// resize.
+// v.reserve(n), the new storage advised for huge pages (a vector or a string), before assign
+// or resize: only what nothing has touched yet faults in as huge pages, so it helps most on an
+// empty one (reserveFaulted calls it on vectors that already hold a few elements).
 template <class Contiguous>
 void reserveLarge(Contiguous& v, std::size_t n) {
   v.reserve(n);
