@@ -16,6 +16,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include <functional>
 #include <map>
 #include <random>
+#include <tuple>
 
 #ifdef SMURF_HAVE_VTK
 #include "vtk_stream_peer.h"
@@ -252,6 +254,38 @@ void createCost() {
   }
 }
 
+// What a streamline costs, with and without the flow map's derivative (advectWithDerivative:
+// the variational equation beside the position), on a cheap field (the screw flow) and one
+// dominated by its sines (ABC): microseconds per integration, best of three rounds of 20,000.
+// StreamSmurf takes dx/ds by a central difference (two streamlines) where it wants the tangent
+// alone, and from the derivative where it wants the point and the tangent.
+void derivativeCost() {
+  const auto screw = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{-p.y, p.x, T(kScrew)};
+  }, Bounds{Vec3(-3, -3, -1), Vec3(3, 3, 3)}, "screw");
+  std::printf("\none streamline, one thread: us per integration (best of 3 rounds of 20,000)\n");
+  std::printf("  %-12s %8s %16s %16s\n", "field", "advect", "with derivative", "ratio");
+  const std::tuple<const char*, std::shared_ptr<const VectVolData>, Vec3, double> cases[] = {
+      {"screw, t = pi", screw, Vec3(1, 0, 0), kPi}, {"ABC, t = 3", VectVolData::builtin("abc"), Vec3(1, 1, 1), 3.0}};
+  for (const auto& [name, field, x0, time] : cases) {
+    double best[2] = {1e300, 1e300}, sink = 0.0;
+    for (int round = 0; round < 3; ++round) {
+      for (int with = 0; with < 2; ++with) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < 20000; ++i) {
+          const Vec3 seed = x0 + Vec3(1e-6 * i, 0, 0);
+          sink += with ? advectWithDerivative(*field, seed, Vec3(1, 0, 0), time).derivative.x
+                       : advect(*field, seed, time).position.x;
+        }
+        best[with] = std::min(best[with], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+    }
+    std::printf("  %-12s %8.2f %16.2f %16.2f%s\n", name, best[0] / 20000 * 1e6, best[1] / 20000 * 1e6, best[1] / best[0],
+                std::isfinite(sink) ? "" : " (not finite)");
+  }
+}
+
 void rayQueries() {
   const auto screw = VectVolData::analytic([](const auto& p) {
     using T = std::decay_t<decltype(p.x)>;
@@ -274,7 +308,8 @@ void rayQueries() {
     grazing.push_back(Ray{p - 0.3 * d, d, 0.0, 0.6});
   }
   std::printf("\nray queries on the helicoid of the analytic screw flow (16 seeds, t to 2 pi), one thread\n");
-  std::printf("  %-22s %-8s %12s %12s %12s %9s %8s\n", "", "rays", "lists/s", "firsts/s", "worst err", "crossings", "missed");
+  std::printf("  %-22s %-8s %12s %12s %12s %11s %9s %8s\n", "", "rays", "lists/s", "firsts/s", "worst err", "normal err",
+              "crossings", "missed");
   for (bool refine : {true, false}) {
     StreamSmurfOptions o;
     o.surface.maxTime = 2 * kPi;
@@ -289,7 +324,7 @@ void rayQueries() {
       const auto t1 = std::chrono::steady_clock::now();
       for (const Ray& r : rays) hits += bool(sm->firstHit(r));
       const auto t2 = std::chrono::steady_clock::now();
-      double worst = 0.0;
+      double worst = 0.0, worstNormal = 0.0;  // position: distance; normal: sine of the angle
       int crossings = 0, missed = 0;
       for (const Ray& r : rays) {
         const HitList list = sm->hitList(r);
@@ -297,6 +332,7 @@ void rayQueries() {
           const SmurfPoint q = sm->point(list, k);
           const auto [hs, ht] = sm->parameters(q);
           worst = std::max(worst, glm::length(q.position() - helicoidAt(hs, ht)));
+          worstNormal = std::max(worstNormal, glm::length(glm::cross(q.normal(), helicoidNormal(hs, ht))));
         }
         for (double l : helicoidCrossings(r)) {
           ++crossings;
@@ -308,7 +344,8 @@ void rayQueries() {
       const double lists = double(rays.size()) / std::chrono::duration<double>(t1 - t0).count();
       const double firsts = double(rays.size()) / std::chrono::duration<double>(t2 - t1).count();
       const std::string who = refine ? "refined" : "mesh hits";
-      std::printf("  %-22s %-8s %12.0f %12.0f %12.2e %9d %8d\n", who.c_str(), name, lists, firsts, worst, crossings, missed);
+      std::printf("  %-22s %-8s %12.0f %12.0f %12.2e %11.2e %9d %8d\n", who.c_str(), name, lists, firsts, worst, worstNormal,
+                  crossings, missed);
       if (hits == 0) std::printf("  (no hits at all)\n");
     }
   }
@@ -349,6 +386,7 @@ int main(int argc, char** argv) {
   } else {
     std::printf("\n(%s not found: the blunt fin is left out)\n", xyz.c_str());
   }
+  derivativeCost();
   rayQueries();
   return 0;
 }

@@ -52,12 +52,30 @@ std::optional<Vec3> StreamSmurf::pointAt(double s, double t) const {
   return e.position;
 }
 
+// dx/ds by a central difference of two streamlines (one-sided at the seed curve's ends). For a
+// tangent alone, two integrations cost less than one that carries the flow map's derivative:
+// that one costs 2.1-2.6 streamlines (stream_surface_bench; the field's Jacobian lies on the
+// integration's critical path).
 std::optional<Vec3> StreamSmurf::tangentS(double s, double t) const {
   const double h = kTangentStep;
   const double a = std::max(0.0, s - h), b = std::min(1.0, s + h);
   const auto xa = pointAt(a, t), xb = pointAt(b, t);
   if (!xa || !xb || !(b > a)) return std::nullopt;
   return (*xb - *xa) / (b - a);
+}
+
+// x(s, t) and dx/ds from one integration: the seed curve's tangent (a central difference of
+// the curve, one-sided at its ends) carried along by the flow map's derivative. Where both are
+// wanted, this costs less than pointAt and tangentS (three streamlines).
+std::optional<StreamSmurf::PointTangent> StreamSmurf::pointAndTangent(double s, double t) const {
+  s = std::clamp(s, 0.0, 1.0);
+  const Vec3 x0 = seed_.at(s);
+  if (!field_->contains(x0)) return std::nullopt;
+  const double a = std::max(0.0, s - kTangentStep), b = std::min(1.0, s + kTangentStep);
+  const Vec3 w0 = (seed_.at(b) - seed_.at(a)) / (b - a);
+  const FlowEndDerivative e = advectWithDerivative(*field_, x0, w0, t, options_.surface.integration);
+  if (e.end.stop != StopReason::Time) return std::nullopt;
+  return PointTangent{e.end.position, e.derivative};
 }
 
 // The mesh hit with (s, t) interpolated on its face, then (optionally) Newton's method on
@@ -125,9 +143,9 @@ std::optional<std::array<double, 3>> StreamSmurf::project(const Vec3& y, double 
   const double scale = field_->bounds().diagonal();
   const double tMax = options_.surface.maxTime;
   for (int iter = 0; iter < 16; ++iter) {
-    const auto x = pointAt(s, t);
-    const auto xs = tangentS(s, t);
-    if (!x || !xs) return std::nullopt;
+    const auto p = pointAndTangent(s, t);
+    if (!p) return std::nullopt;
+    const Vec3 *x = &p->x, *xs = &p->dxds;
     const auto v = field_->value(*x);
     if (!v) return std::nullopt;
     const Vec3 r = y - *x;

@@ -34,6 +34,28 @@ constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -218
 constexpr double e1 = b1 - 5179.0 / 57600, e3 = b3 - 7571.0 / 16695, e4 = b4 - 393.0 / 640,
                  e5 = b5 - -92097.0 / 339200, e6 = b6 - 187.0 / 2100, e7 = -1.0 / 40;
 
+// What the integrator advances: a position (Vec3), or a position with a vector carried along
+// by the variational equation dw/dt = J(x) w (WithTangent: the derivative of the flow map in
+// one direction). A stage's arithmetic is the same on both, part by part, so the position of a
+// WithTangent run is that of a Vec3 run to the bit.
+struct WithTangent {
+  Vec3 x, w;
+};
+WithTangent operator+(const WithTangent& a, const WithTangent& b) { return {a.x + b.x, a.w + b.w}; }
+WithTangent operator*(double h, const WithTangent& a) { return {h * a.x, h * a.w}; }
+const Vec3& positionOf(const Vec3& state) { return state; }
+const Vec3& positionOf(const WithTangent& state) { return state.x; }
+
+// The right-hand sides: v(x), and (v(x), J(x) w) from the field's sample (whose value is
+// value()'s).
+std::optional<Vec3> rate(const VectVolData& field, const Vec3& x) { return field.value(x); }
+std::optional<WithTangent> rate(const VectVolData& field, const WithTangent& y) {
+  const auto s = field.sample(y.x);
+  if (!s) return std::nullopt;
+  const auto& J = s->jacobian;
+  return WithTangent{s->value, Vec3(glm::dot(J[0], y.w), glm::dot(J[1], y.w), glm::dot(J[2], y.w))};
+}
+
 struct Integration {
   const VectVolData& field;
   IntegrationOptions o;
@@ -41,13 +63,17 @@ struct Integration {
 
   // One step of size h (signed) from x with k1 = v(x): the new point and v there (FSAL),
   // and the error estimate (Dormand-Prince) — empty when a stage leaves the domain.
+  // The error estimate and the arc length are the position's.
+  template <class State>
   struct Step {
-    Vec3 x, v;
+    State x, v;
     double error;
     double arc;  // arc length of the step: the stages' quadrature of |v| dt
   };
-  std::optional<Step> step(const Vec3& x, const Vec3& k1, double h) const {
-    auto f = [&](const Vec3& p) { return field.value(p); };
+  template <class State>
+  std::optional<Step<State>> step(const State& x, const State& k1, double h) const {
+    auto f = [&](const State& p) { return rate(field, p); };
+    auto speed = [](const State& v) { return glm::length(positionOf(v)); };
     if (o.method == Integrator::RK4) {
       const auto k2 = f(x + 0.5 * h * k1);
       if (!k2) return std::nullopt;
@@ -55,12 +81,11 @@ struct Integration {
       if (!k3) return std::nullopt;
       const auto k4 = f(x + h * *k3);
       if (!k4) return std::nullopt;
-      const Vec3 y = x + (h / 6.0) * (k1 + 2.0 * *k2 + 2.0 * *k3 + *k4);
+      const State y = x + (h / 6.0) * (k1 + 2.0 * *k2 + 2.0 * *k3 + *k4);
       const auto vy = f(y);
       if (!vy) return std::nullopt;
-      const double arc = std::fabs(h) / 6.0 *
-                         (glm::length(k1) + 2.0 * glm::length(*k2) + 2.0 * glm::length(*k3) + glm::length(*k4));
-      return Step{y, *vy, 0.0, arc};
+      const double arc = std::fabs(h) / 6.0 * (speed(k1) + 2.0 * speed(*k2) + 2.0 * speed(*k3) + speed(*k4));
+      return Step<State>{y, *vy, 0.0, arc};
     }
     const auto k2 = f(x + h * (a21 * k1));
     if (!k2) return std::nullopt;
@@ -72,20 +97,23 @@ struct Integration {
     if (!k5) return std::nullopt;
     const auto k6 = f(x + h * (a61 * k1 + a62 * *k2 + a63 * *k3 + a64 * *k4 + a65 * *k5));
     if (!k6) return std::nullopt;
-    const Vec3 y = x + h * (b1 * k1 + b3 * *k3 + b4 * *k4 + b5 * *k5 + b6 * *k6);
+    const State y = x + h * (b1 * k1 + b3 * *k3 + b4 * *k4 + b5 * *k5 + b6 * *k6);
     const auto k7 = f(y);
     if (!k7) return std::nullopt;
-    const Vec3 err = h * (e1 * k1 + e3 * *k3 + e4 * *k4 + e5 * *k5 + e6 * *k6 + e7 * *k7);
-    const double arc = std::fabs(h) * (b1 * glm::length(k1) + b3 * glm::length(*k3) + b4 * glm::length(*k4) +
-                                       b5 * glm::length(*k5) + b6 * glm::length(*k6));
-    return Step{y, *k7, glm::length(err), arc};
+    const Vec3 err = h * (e1 * positionOf(k1) + e3 * positionOf(*k3) + e4 * positionOf(*k4) + e5 * positionOf(*k5) +
+                          e6 * positionOf(*k6) + e7 * positionOf(*k7));
+    const double arc = std::fabs(h) * (b1 * speed(k1) + b3 * speed(*k3) + b4 * speed(*k4) + b5 * speed(*k5) +
+                                       b6 * speed(*k6));
+    return Step<State>{y, *k7, glm::length(err), arc};
   }
 
-  // Integrates for `duration`; `visit(x, t)` sees every accepted point.
-  template <class Visit>
-  FlowEnd run(const Vec3& seed, double duration, Visit&& visit) const {
-    FlowEnd end{seed, 0.0, 0.0, StopReason::Time};
-    auto v = field.value(seed);
+  // Integrates for `duration`; `visit(x, t)` sees every accepted point, and `last` (if given)
+  // gets the state at the end.
+  template <class State, class Visit>
+  FlowEnd run(const State& seed, double duration, Visit&& visit, State* last = nullptr) const {
+    FlowEnd end{positionOf(seed), 0.0, 0.0, StopReason::Time};
+    if (last) *last = seed;
+    auto v = rate(field, seed);
     if (!v) {
       end.stop = StopReason::LeftDomain;
       return end;
@@ -98,9 +126,9 @@ struct Integration {
     h = std::min(h, total);
     const double hMin = 1e-14 * total;
     double t = 0.0;
-    Vec3 x = seed;
+    State x = seed;
     for (std::size_t n = 0;; ++n) {
-      if (glm::length(*v) < minSpeed) {
+      if (glm::length(positionOf(*v)) < minSpeed) {
         end.stop = StopReason::CriticalPoint;
         break;
       }
@@ -108,8 +136,8 @@ struct Integration {
         end.stop = StopReason::Steps;
         break;
       }
-      const bool last = t + h >= total;
-      const double hs = last ? total - t : h;
+      const bool final = t + h >= total;
+      const double hs = final ? total - t : h;
       const auto s = step(x, *v, dir * hs);
       if (!s) {
         // A stage left the domain: try a shorter step, and stop when it gets tiny.
@@ -132,7 +160,7 @@ struct Integration {
         // Stop at the length limit on the streamline itself: bisect the step's size until
         // its arc reaches the limit.
         double lo = 0.0, hi = 1.0;
-        Step last = *s;
+        Step<State> part0 = *s;
         for (int i = 0; i < 60 && hi - lo > 1e-14; ++i) {
           const double mid = 0.5 * (lo + hi);
           const auto part = step(x, *v, dir * mid * hs);
@@ -144,14 +172,14 @@ struct Integration {
             hi = mid;
           } else {
             lo = mid;
-            last = *part;
+            part0 = *part;
           }
         }
         if (lo > 0.0) {
-          x = last.x;
+          x = part0.x;
           t += lo * hs;
-          end.length += last.arc;
-          visit(x, dir * t);
+          end.length += part0.arc;
+          visit(positionOf(x), dir * t);
         }
         end.stop = StopReason::Length;
         break;
@@ -159,16 +187,17 @@ struct Integration {
       end.length += s->arc;
       x = s->x;
       v = s->v;
-      t = last ? total : t + hs;
-      visit(x, dir * t);
-      if (last) break;
+      t = final ? total : t + hs;
+      visit(positionOf(x), dir * t);
+      if (final) break;
       if (o.method == Integrator::DormandPrince) {
         const double grow = s->error > 0.0 ? 0.9 * std::pow(tolAbs / s->error, 0.2) : 5.0;
         h = hs * std::clamp(grow, 0.2, 5.0);
       }
     }
-    end.position = x;
+    end.position = positionOf(x);
     end.time = dir * t;
+    if (last) *last = x;
     return end;
   }
 };
@@ -201,6 +230,17 @@ Streamline traceStreamline(const VectVolData& field, const Vec3& seed, double du
 
 FlowEnd advect(const VectVolData& field, const Vec3& seed, double duration, const IntegrationOptions& options) {
   return setup(field, seed, duration, options).run(seed, duration, [](const Vec3&, double) {});
+}
+
+FlowEndDerivative advectWithDerivative(const VectVolData& field, const Vec3& seed, const Vec3& direction,
+                                       double duration, const IntegrationOptions& options) {
+  if (!isFinite(direction)) throw InvalidArgument("advectWithDerivative: the direction must be finite");
+  const WithTangent start{seed, direction};
+  WithTangent last = start;
+  FlowEndDerivative out;
+  out.end = setup(field, seed, duration, options).run(start, duration, [](const Vec3&, double) {}, &last);
+  out.derivative = last.w;
+  return out;
 }
 
 }  // namespace smurf

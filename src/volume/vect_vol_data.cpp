@@ -338,7 +338,7 @@ std::optional<VectorSample> AnalyticVectVolData::sample(const Vec3& x) const {
     s.value = f_.value(x);
     if (!isFinite(s.value)) return std::nullopt;
     if (f_.jet) {
-      using J = Jet<3>;
+      using J = Jet<3, double, 1>;
       const Vec3T<J> r = f_.jet({J::variable(0, x.x), J::variable(1, x.y), J::variable(2, x.z)});
       const J* c[3] = {&r.x, &r.y, &r.z};
       for (int i = 0; i < 3; ++i) s.jacobian[i] = Vec3(c[i]->g[0], c[i]->g[1], c[i]->g[2]);

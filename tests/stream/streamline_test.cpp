@@ -193,6 +193,73 @@ TEST(Streamline, LinearSaddleFlowMap) {
   EXPECT_LT(glm::length(e.position - Vec3(0.1 * std::exp(2.0), 2.0 * std::exp(-2.0), -0.4)), 1e-7);
 }
 
+// The flow map's derivative from the variational equation, against closed forms: the saddle's
+// exp(tA) w (stretched e^t along x, squeezed e^-t along y) and the screw motion's rotation of w.
+// The position is advect's to the bit (the same steps), also on a sampled field and where the
+// integration stops early, and the derivative agrees with a central difference of advect.
+TEST(Streamline, FlowMapDerivativeAlongADirection) {
+  const auto saddle = VectVolData::analytic([](const auto& p) {
+    using T = std::decay_t<decltype(p.x)>;
+    return Vec3T<T>{p.x, -p.y, T(0.3)};
+  }, Bounds{Vec3(-10, -10, -10), Vec3(10, 10, 10)}, "saddle");
+  const Vec3 x0(0.1, 2.0, -1.0), w0(0.6, -0.8, 0.5);
+  const FlowEndDerivative d = advectWithDerivative(*saddle, x0, w0, 2.0);
+  ASSERT_EQ(d.end.stop, StopReason::Time);
+  const Vec3 exact(0.6 * std::exp(2.0), -0.8 * std::exp(-2.0), 0.5);
+  // The derivative's error is not controlled; it stays as small, relative, as the position's
+  // (1.3e-9 against 1.2e-9 here, at the default tolerance).
+  const Vec3 x2(0.1 * std::exp(2.0), 2.0 * std::exp(-2.0), -0.4);
+  const double positionError = glm::length(d.end.position - x2) / glm::length(x2);
+  const double derivativeError = glm::length(d.derivative - exact) / glm::length(exact);
+  EXPECT_LT(derivativeError, 1e-8);
+  EXPECT_LT(derivativeError, 2.0 * positionError) << derivativeError << " against " << positionError;
+  const FlowEnd e = advect(*saddle, x0, 2.0);
+  EXPECT_EQ(d.end.position, e.position);
+  EXPECT_EQ(d.end.time, e.time);
+  EXPECT_EQ(d.end.length, e.length);
+
+  const auto screwField = VectVolData::analytic(screw(0.25), kBox, "screw");
+  const double T = 5.0;
+  const FlowEndDerivative r = advectWithDerivative(*screwField, Vec3(1.5, 0.5, 0.0), Vec3(0.0, 1.0, 0.0), T);
+  ASSERT_EQ(r.end.stop, StopReason::Time);
+  const Vec3 xT = screwFlow(Vec3(1.5, 0.5, 0.0), T, 0.25);
+  EXPECT_LT(glm::length(r.derivative - Vec3(-std::sin(T), std::cos(T), 0.0)),
+            2.0 * glm::length(r.end.position - xT) / glm::length(xT));
+  // Backwards in time: the inverse rotation.
+  const FlowEndDerivative b = advectWithDerivative(*screwField, Vec3(1.5, 0.5, 0.0), Vec3(1.0, 0.0, 0.0), -T);
+  EXPECT_LT(glm::length(b.derivative - Vec3(std::cos(T), -std::sin(T), 0.0)), 1e-8);
+
+  // A sampled field (trilinear, so its Jacobian jumps between cells): the position is still
+  // advect's, and the derivative matches a central difference of advect's end points.
+  Grid grid;
+  grid.size = {33, 33, 33};
+  grid.spacing = Vec3(4.0 / 32);
+  grid.origin = Vec3(-2.0);
+  std::vector<float> samples;
+  for (int k = 0; k < 33; ++k)
+    for (int j = 0; j < 33; ++j)
+      for (int i = 0; i < 33; ++i) {
+        const Vec3 p = grid.toWorld(Vec3(i, j, k));
+        const Vec3 v(-p.y + 0.1 * p.x * p.z, p.x, 0.2 + 0.05 * p.y * p.y);
+        samples.insert(samples.end(), {float(v.x), float(v.y), float(v.z)});
+      }
+  const SampledVectVolData sampled(grid, samples, "curl");
+  const Vec3 y0(1.0, 0.2, -0.5), u0(0.3, 0.2, -0.1);
+  const FlowEndDerivative g = advectWithDerivative(sampled, y0, u0, 2.0);
+  ASSERT_EQ(g.end.stop, StopReason::Time);
+  EXPECT_EQ(g.end.position, advect(sampled, y0, 2.0).position);
+  const double h = 1e-4;
+  const Vec3 central = (advect(sampled, y0 + h * u0, 2.0).position - advect(sampled, y0 - h * u0, 2.0).position) / (2 * h);
+  EXPECT_LT(glm::length(g.derivative - central), 1e-3 * glm::length(central)) << glm::length(g.derivative - central);
+
+  // Stopping early (the domain's edge): the same stop and point as advect.
+  const FlowEndDerivative out = advectWithDerivative(*saddle, Vec3(1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), 10.0);
+  EXPECT_EQ(out.end.stop, StopReason::LeftDomain);
+  EXPECT_EQ(out.end.position, advect(*saddle, Vec3(1.0, 0.0, 0.0), 10.0).position);
+  EXPECT_NEAR(out.derivative.x, out.end.position.x, 1e-6);  // w = e^t along x, as x itself
+  EXPECT_THROW(advectWithDerivative(*saddle, x0, Vec3(std::nan(""), 0, 0), 1.0), InvalidArgument);
+}
+
 TEST(Streamline, StopsAtTheDomainCriticalPointsAndLength) {
   const Bounds unit{Vec3(0.0), Vec3(1.0)};
   const auto east = VectVolData::analytic([](const auto& p) {

@@ -20,7 +20,9 @@ struct StreamSmurfOptions {
   StreamSurfaceOptions surface;
   /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
   /// x(s, t) = ray(lambda), with x(s, t) integrated from the seed curve (Dormand-Prince) and
-  /// dx/ds by central differences in s. Where Newton does not converge near the mesh hit, and
+  /// dx/ds by differences in s (the normal v x dx/ds by central differences), or, in the
+  /// search for the ray's distance to the surface, from the flow map's derivative
+  /// (advectWithDerivative). Where Newton does not converge near the mesh hit, and
   /// around every hit of a grazing ray (within about 6 degrees of the tangent plane), the
   /// ray's signed distance to the surface is searched for sign changes and for dips that cross
   /// (two crossings closer than the samples) over a few face diameters: a mesh hit may become
@@ -127,6 +129,10 @@ class StreamSmurf : public Smurf {
   void fromMesh(const Ray& ray, const Hit& meshHit, Windows& searched, std::vector<Hit>& out) const;
   void dropDuplicates(const Ray& ray, std::vector<Hit>& hits, std::size_t from) const;
   std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
+  struct PointTangent {
+    Vec3 x, dxds;
+  };
+  std::optional<PointTangent> pointAndTangent(double s, double t) const;  // x(s, t), dx/ds
 
   std::shared_ptr<const VectVolData> field_;
   SeedCurve seed_;

@@ -70,4 +70,19 @@ struct FlowEnd {
 FlowEnd advect(const VectVolData& field, const Vec3& seed, double duration,
                const IntegrationOptions& options = {});
 
+/// advect, and how the end point moves as the seed moves along `direction`: the derivative
+/// of the flow map applied to it, from the variational equation dw/dt = J(x) w (J the field's
+/// Jacobian, VectVolData::sample) integrated beside the position. The steps are the
+/// position's, chosen by its error alone, so `end` is advect's to the bit; the derivative's
+/// error is not controlled, and is about the position's, relative (the closed forms of the
+/// saddle and screw flows in tests/stream/streamline_test.cpp). Where the integration stops
+/// early, the derivative is that of the last point reached. Throws InvalidArgument as advect
+/// does, or for a non-finite direction.
+struct FlowEndDerivative {
+  FlowEnd end;
+  Vec3 derivative{0.0};
+};
+FlowEndDerivative advectWithDerivative(const VectVolData& field, const Vec3& seed, const Vec3& direction,
+                                       double duration, const IntegrationOptions& options = {});
+
 }  // namespace smurf

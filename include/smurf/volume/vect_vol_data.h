@@ -24,7 +24,9 @@ namespace smurf {
 /// differences, step 1e-6 of the domain's size).
 struct VectorFunction {
   std::function<Vec3(const Vec3&)> value;
-  std::function<Vec3T<Jet<3>>(const Vec3T<Jet<3>>&)> jet;
+  /// The value and first partials (a first-order jet: VectorSample's Jacobian, without the
+  /// second derivatives' work).
+  std::function<Vec3T<Jet<3, double, 1>>(const Vec3T<Jet<3, double, 1>>&)> jet;
 
   template <class F>
   static VectorFunction fromTemplate(F f) {
@@ -33,7 +35,7 @@ struct VectorFunction {
       const Vec3T<double> r = f(Vec3T<double>{p.x, p.y, p.z});
       return Vec3(r.x, r.y, r.z);
     };
-    fn.jet = [f](const Vec3T<Jet<3>>& p) { return Vec3T<Jet<3>>(f(p)); };
+    fn.jet = [f](const Vec3T<Jet<3, double, 1>>& p) { return Vec3T<Jet<3, double, 1>>(f(p)); };
     return fn;
   }
 };
