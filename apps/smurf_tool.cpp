@@ -319,9 +319,11 @@ int runCurvature(const CurvatureArgs& a) {
   if (mesh.triangles.empty()) throw smurf::FileError("'" + a.mesh + "': no usable triangles");
   timer.mark("mesh");
   if (!a.keepWinding) report.orientationFlipped = smurf::orientOutward(mesh);
-  const auto normals = smurf::vertexNormals(mesh, a.areaWeights ? smurf::NormalWeighting::Area
-                                                                : smurf::NormalWeighting::Angle);
+  // The topology first: the normals take each vertex's faces from it (on several threads they
+  // would otherwise list them again).
   const smurf::MeshTopology topology(mesh);
+  const auto normals = smurf::vertexNormals(mesh, topology, a.areaWeights ? smurf::NormalWeighting::Area
+                                                                          : smurf::NormalWeighting::Angle);
   const smurf::MeshCurvature curvature = smurf::estimateCurvature(mesh, topology, normals, method);
   timer.mark("curvature");
   const std::string ext = lowercaseExtension(a.output);

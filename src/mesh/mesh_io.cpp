@@ -1,6 +1,8 @@
 #include "smurf/mesh/mesh_io.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <bit>
 #include <cctype>
 #include <charconv>
@@ -166,10 +168,28 @@ class FaceList {
   std::span<const std::uint32_t> operator[](std::size_t f) const {
     return {index_.data() + start_[f], index_.data() + start_[f + 1]};
   }
+  /// `n` faces of 3 indices each after the faces so far, for the caller to write on any thread:
+  /// triangle(i) is the i-th one's 3 indices (no face may be open). dropFrom(f) forgets the
+  /// faces from number f on.
+  void appendTriangles(std::size_t n) {
+    blockFace_ = size();
+    blockIndex_ = index_.size();
+    index_.resize(blockIndex_ + 3 * n);
+    start_.resize(start_.size() + n);
+  }
+  std::uint32_t* triangle(std::size_t i) {
+    start_[blockFace_ + i + 1] = blockIndex_ + 3 * (i + 1);
+    return index_.data() + blockIndex_ + 3 * i;
+  }
+  void dropFrom(std::size_t f) {
+    index_.resize(start_[f]);
+    start_.resize(f + 1);
+  }
 
  private:
   std::vector<std::uint32_t> index_;
   std::vector<std::size_t> start_{0};
+  std::size_t blockFace_ = 0, blockIndex_ = 0;  // where appendTriangles' faces begin
 };
 
 std::uint32_t index(long long i, std::size_t nv, const std::string& file, std::size_t face) {
@@ -327,6 +347,65 @@ struct PlyElement {
   std::vector<PlyProperty> props;
 };
 
+// A binary element whose records all have one size, read on every thread: one of scalars only
+// (the vertices' x, y, z kept), or a face element whose one list holds 3 indices in every
+// record (its counts read at that stride: record i starts at i times the size exactly when
+// every count before it is 3). Returns the bytes read, or 0 with nothing kept where the
+// element is not so or a record is not as it should be (an index out of range or not an
+// integer): readPly's loop then reads it value by value and names the problem.
+std::size_t readFixedRecords(const std::string& text, std::size_t p, const PlyElement& e, bool swap,
+                             int iface, std::array<int, 3> ixyz, std::vector<Vec3>& pos, FaceList& faces) {
+  const bool isVertex = e.name == "vertex", isFace = e.name == "face";
+  std::vector<std::size_t> offset(e.props.size());
+  std::size_t size = 0;
+  for (std::size_t k = 0; k < e.props.size(); ++k) {
+    const PlyProperty& pr = e.props[k];
+    offset[k] = size;
+    if (pr.countType == PlyType::None) {
+      size += std::size_t(plyTypeSize(pr.type));
+    } else {
+      if (!(isFace && int(k) == iface)) return 0;  // another list: records of many sizes
+      size += std::size_t(plyTypeSize(pr.countType)) + 3 * std::size_t(plyTypeSize(pr.type));
+    }
+  }
+  if (e.count == 0 || size == 0 || (text.size() - p) / size < e.count) return 0;
+  if (isFace && (iface < 0 || pos.empty())) return 0;
+  const auto* data = reinterpret_cast<const unsigned char*>(text.data()) + p;
+  constexpr std::size_t kGrain = 16384;
+  if (isVertex) {
+    detail::parallelChunks(e.count, kGrain, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const unsigned char* r = data + i * size;
+        for (int a = 0; a < 3; ++a) pos[i][a] = plyValue(r + offset[ixyz[a]], e.props[ixyz[a]].type, swap);
+      }
+    });
+  } else if (isFace) {
+    const PlyProperty& list = e.props[iface];
+    const std::size_t at = offset[iface], step = std::size_t(plyTypeSize(list.type));
+    const std::size_t first = faces.size(), nv = pos.size();
+    faces.appendTriangles(e.count);
+    std::atomic<bool> unlike{false};
+    detail::parallelChunks(e.count, kGrain, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end && !unlike.load(std::memory_order_relaxed); ++i) {
+        const unsigned char* r = data + i * size + at;
+        bool ok = plyValue(r, list.countType, swap) == 3.0;
+        std::uint32_t* t = faces.triangle(i);
+        for (int c = 0; c < 3; ++c) {
+          const double v = plyValue(r + plyTypeSize(list.countType) + c * step, list.type, swap);
+          ok = ok && v >= 0.0 && v < double(nv) && v == std::floor(v);
+          t[c] = ok ? std::uint32_t(v) : 0;
+        }
+        if (!ok) unlike.store(true, std::memory_order_relaxed);
+      }
+    });
+    if (unlike.load()) {
+      faces.dropFrom(first);
+      return 0;
+    }
+  }
+  return e.count * size;
+}
+
 void readPly(const std::string& text, const std::string& file, std::vector<Vec3>& pos, FaceList& faces) {
   const std::size_t end = text.find("end_header");
   if (text.rfind("ply", 0) != 0 || end == std::string::npos) fail(file, "header: not a PLY file (no 'ply' ... 'end_header')");
@@ -412,6 +491,13 @@ void readPly(const std::string& text, const std::string& file, std::vector<Vec3>
     }
     if (isFace) faces.reserve(e.count, 3 * e.count);
     elementName = e.name;
+    if (!ascii && (!isFace || haveVertices)) {
+      if (const std::size_t read = readFixedRecords(text, p, e, swap, iface, {ix, iy, iz}, pos, faces)) {
+        p += read;
+        if (isVertex) haveVertices = true;
+        continue;
+      }
+    }
     for (std::size_t i = 0; i < e.count; ++i) {
       row = i;
       for (int k = 0; k < int(e.props.size()); ++k) {

@@ -141,6 +141,99 @@ TEST_F(MeshFiles, EveryFormatReadsTheCube) {
   }
 }
 
+// Binary PLY elements whose records all have one size are read on every thread (vertices, and
+// faces whose lists all hold 3 indices); any other element, or one with a record the fast
+// path cannot take, is read value by value. Both must give what the ASCII file gives, and the
+// same errors, on one thread and on two. The sheet has 2 x 199 x 149 = 59,204 triangles (four
+// chunks of 16,384), a scalar before the face list and one after the vertices' coordinates.
+TEST_F(MeshFiles, BinaryPlyRecordsReadOnEveryThreadAsTheAsciiFile) {
+  const int nx = 200, ny = 150;
+  std::vector<Vec3> points;
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) points.push_back(Vec3(i + 0.125 * std::sin(j), j, 0.01 * i * j + 1.0 / 3.0));
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const std::uint32_t a = std::uint32_t(j * nx + i), b = a + 1, c = a + std::uint32_t(nx), d = c + 1;
+      tris.push_back({a, b, d});
+      tris.push_back({a, d, c});
+    }
+  // The file: `last` replaces the last face's list (its count first), `indexType` names the
+  // list's entries ("int", "uint" or "float").
+  auto ply = [&](const std::string& format, const std::vector<double>& last = {}, const std::string& indexType = "int") {
+    const bool big = format == "binary_big_endian", ascii = format == "ascii";
+    std::string f = "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(points.size()) +
+                    "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nelement face " +
+                    std::to_string(tris.size()) + "\nproperty uchar flags\nproperty list uchar " + indexType +
+                    " vertex_indices\nend_header\n";
+    auto put = [&](const auto& value) {
+      const char* c = reinterpret_cast<const char*>(&value);
+      const int n = int(sizeof value);
+      for (int i = 0; i < n; ++i) f += big ? c[n - 1 - i] : c[i];
+    };
+    char buf[64];
+    for (const Vec3& q : points) {
+      if (ascii) {
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g 9\n", q.x, q.y, q.z);
+        f += buf;
+      } else {
+        for (int a = 0; a < 3; ++a) put(q[a]);
+        put(std::uint8_t(9));
+      }
+    }
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      std::vector<double> list = {3.0, double(tris[t][0]), double(tris[t][1]), double(tris[t][2])};
+      if (t + 1 == tris.size() && !last.empty()) list = last;
+      if (ascii) {
+        f += "1";
+        for (double v : list) f += " " + std::to_string(v);
+        f += "\n";
+        continue;
+      }
+      put(std::uint8_t(1));
+      put(std::uint8_t(list[0]));
+      for (std::size_t k = 1; k < list.size(); ++k) {
+        if (indexType == "float") put(float(list[k]));
+        else if (indexType == "uint") put(std::uint32_t(list[k]));
+        else put(std::int32_t(list[k]));
+      }
+    }
+    return f;
+  };
+  MeshReport report;
+  const TriangleMesh want = readMesh(file("sheet.ply", ply("ascii")), report);
+  ASSERT_EQ(want.triangles.size(), tris.size());
+  const std::uint32_t n0 = tris.back()[0], n1 = tris.back()[1], n2 = tris.back()[2];
+  for (int threads : {1, 2}) {
+    setMaxThreads(threads);
+    for (const std::string format : {"binary_little_endian", "binary_big_endian"}) {
+      SCOPED_TRACE(format + " on " + std::to_string(threads) + " threads");
+      for (const std::string type : {"int", "uint", "float"}) {
+        const TriangleMesh m = readMesh(file("sheet_" + type + ".ply", ply(format, {}, type)), report);
+        EXPECT_EQ(m.positions, want.positions) << type;
+        EXPECT_EQ(m.triangles, want.triangles) << type;
+      }
+      // A quad at the end: the faces are read value by value, the quad cut in two.
+      MeshReport quad;
+      const TriangleMesh q = readMesh(file("sheet_quad.ply", ply(format, {4.0, double(n0), double(n1), double(n2), 0.0})), quad);
+      EXPECT_EQ(q.triangles.size(), tris.size() + 1);
+      EXPECT_EQ(quad.polygonsTriangulated, 1u);
+      EXPECT_TRUE(std::equal(want.triangles.begin(), want.triangles.end() - 1, q.triangles.begin()));
+      // Errors in the last face name it, as the value-by-value reader does.
+      const std::string last = std::to_string(tris.size() - 1);
+      EXPECT_NE(error("sheet_range.ply", ply(format, {3.0, double(n0), double(n1), double(points.size())}))
+                    .find("face " + last + ": vertex index " + std::to_string(points.size()) + " is out of range"),
+                std::string::npos);
+      EXPECT_NE(error("sheet_frac.ply", ply(format, {3.0, double(n0), double(n1), 2.5}, "float")).find("is not an integer"),
+                std::string::npos);
+      EXPECT_NE(error("sheet_two.ply", ply(format, {2.0, double(n0), double(n1)})).find("need at least 3"), std::string::npos);
+      const std::string whole = ply(format);
+      EXPECT_NE(error("sheet_cut.ply", whole.substr(0, whole.size() - 5)).find("truncated"), std::string::npos);
+    }
+  }
+  setMaxThreads(0);
+}
+
 TEST_F(MeshFiles, DefectsAreCountedOrRejected) {
   // Unusable: named errors.
   EXPECT_NE(error("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n").find("vertex 1 has a non-finite"), std::string::npos);
