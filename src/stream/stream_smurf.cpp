@@ -157,7 +157,12 @@ std::optional<std::array<double, 3>> StreamSmurf::project(const Vec3& y, double 
     const double moved = glm::length((s1 - s) * *xs + (t1 - t) * *v);
     s = s1;
     t = t1;
-    if (moved < 1e-12 * scale) {
+    // Converged when the step is under 1e-10 of the diagonal. The distance along the normal
+    // is off by the square of the foot point's error (times the curvature), so a tighter stop
+    // buys nothing for the signs and distances the searches use (1e-12 took 10% more time on
+    // grazing rays, for the same crossings); it stays ten times below the edge test's 1e-9, which
+    // a converged step's tangential residual (about the step) must pass.
+    if (moved < 1e-10 * scale) {
       const Vec3 n = glm::cross(*v, *xs);
       if (!(glm::length(n) > 0.0)) return std::nullopt;
       const Vec3 nn = glm::normalize(n);
