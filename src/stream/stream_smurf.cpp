@@ -145,16 +145,17 @@ std::optional<std::array<double, 3>> StreamSmurf::project(const Vec3& y, double 
   for (int iter = 0; iter < 16; ++iter) {
     const auto p = pointAndTangent(s, t);
     if (!p) return std::nullopt;
-    const Vec3 *x = &p->x, *xs = &p->dxds;
-    const auto v = field_->value(*x);
-    if (!v) return std::nullopt;
-    const Vec3 r = y - *x;
-    const double a = glm::dot(*xs, *xs), b = glm::dot(*xs, *v), c = glm::dot(*v, *v);
-    const double e = glm::dot(*xs, r), f = glm::dot(*v, r), det = a * c - b * b;
+    const Vec3 &x = p->x, &xs = p->dxds;
+    const auto flow = field_->value(x);
+    if (!flow) return std::nullopt;
+    const Vec3& v = *flow;
+    const Vec3 r = y - x;
+    const double a = glm::dot(xs, xs), b = glm::dot(xs, v), c = glm::dot(v, v);
+    const double e = glm::dot(xs, r), f = glm::dot(v, r), det = a * c - b * b;
     if (!(det > 0.0)) return std::nullopt;
     const double ds = (c * e - b * f) / det, dt = (a * f - b * e) / det;
     const double s1 = std::clamp(s + ds, 0.0, 1.0), t1 = std::clamp(t + dt, 0.0, tMax);
-    const double moved = glm::length((s1 - s) * *xs + (t1 - t) * *v);
+    const double moved = glm::length((s1 - s) * xs + (t1 - t) * v);
     s = s1;
     t = t1;
     // Converged when the step is under 1e-10 of the diagonal. The distance along the normal
@@ -163,7 +164,7 @@ std::optional<std::array<double, 3>> StreamSmurf::project(const Vec3& y, double 
     // grazing rays, for the same crossings); it stays ten times below the edge test's 1e-9, which
     // a converged step's tangential residual (about the step) must pass.
     if (moved < 1e-10 * scale) {
-      const Vec3 n = glm::cross(*v, *xs);
+      const Vec3 n = glm::cross(v, xs);
       if (!(glm::length(n) > 0.0)) return std::nullopt;
       const Vec3 nn = glm::normalize(n);
       const double d = glm::dot(r, nn);

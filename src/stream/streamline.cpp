@@ -136,8 +136,8 @@ struct Integration {
         end.stop = StopReason::Steps;
         break;
       }
-      const bool final = t + h >= total;
-      const double hs = final ? total - t : h;
+      const bool lastStep = t + h >= total;
+      const double hs = lastStep ? total - t : h;
       const auto s = step(x, *v, dir * hs);
       if (!s) {
         // A stage left the domain: try a shorter step, and stop when it gets tiny.
@@ -160,7 +160,7 @@ struct Integration {
         // Stop at the length limit on the streamline itself: bisect the step's size until
         // its arc reaches the limit.
         double lo = 0.0, hi = 1.0;
-        Step<State> part0 = *s;
+        Step<State> partial = *s;
         for (int i = 0; i < 60 && hi - lo > 1e-14; ++i) {
           const double mid = 0.5 * (lo + hi);
           const auto part = step(x, *v, dir * mid * hs);
@@ -172,13 +172,13 @@ struct Integration {
             hi = mid;
           } else {
             lo = mid;
-            part0 = *part;
+            partial = *part;
           }
         }
         if (lo > 0.0) {
-          x = part0.x;
+          x = partial.x;
           t += lo * hs;
-          end.length += part0.arc;
+          end.length += partial.arc;
           visit(positionOf(x), dir * t);
         }
         end.stop = StopReason::Length;
@@ -187,9 +187,9 @@ struct Integration {
       end.length += s->arc;
       x = s->x;
       v = s->v;
-      t = final ? total : t + hs;
+      t = lastStep ? total : t + hs;
       visit(positionOf(x), dir * t);
-      if (final) break;
+      if (lastStep) break;
       if (o.method == Integrator::DormandPrince) {
         const double grow = s->error > 0.0 ? 0.9 * std::pow(tolAbs / s->error, 0.2) : 5.0;
         h = hs * std::clamp(grow, 0.2, 5.0);
