@@ -589,7 +589,7 @@ namespace {
 // or triangles made in code (which then need no vector of their own each).
 template <class Faces>
 TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, const std::string& name,
-                           MeshReport& report) {
+                           MeshReport& report, detail::VertexFaceRows* rows = nullptr) {
   report.vertices = positions.size();
   report.faces = polygons.size();
   for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -728,6 +728,10 @@ TriangleMesh validateFaces(std::vector<Vec3> positions, const Faces& polygons, c
   std::sort(boundaryVertices.begin(), boundaryVertices.end());
   report.boundaryLoops = std::size_t(std::unique(boundaryVertices.begin(), boundaryVertices.end()) - boundaryVertices.begin());
   if (mesh.triangles.empty()) fail(name, "no usable triangles (" + report.summary() + ")");
+  if (rows) {  // the final triangles' rows (made again above where duplicates were dropped)
+    rows->start = std::move(start);
+    rows->list = std::move(around);
+  }
   return mesh;
 }
 
@@ -743,9 +747,15 @@ TriangleMesh validateMesh(std::vector<Vec3> positions, const std::vector<std::ar
   return validateFaces(std::move(positions), triangles, name, report);
 }
 
+TriangleMesh detail::validateMesh(std::vector<Vec3> positions, const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                                  const std::string& name, MeshReport& report, VertexFaceRows& rows) {
+  return validateFaces(std::move(positions), triangles, name, report, &rows);
+}
+
 namespace detail {
 
-TriangleMesh parseMesh(const std::string& text, std::string ext, const std::string& file, MeshReport& report) {
+TriangleMesh parseMesh(const std::string& text, std::string ext, const std::string& file, MeshReport& report,
+                       VertexFaceRows* rows) {
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   std::vector<Vec3> pos;
   FaceList faces;
@@ -794,21 +804,31 @@ TriangleMesh parseMesh(const std::string& text, std::string ext, const std::stri
     fail(file, "unknown mesh format '" + ext + "' (use .obj, .ply, .off, .stl or .vtp)");
   }
   const std::size_t welded = report.weldedVertices;
-  TriangleMesh mesh = validateFaces(std::move(pos), faces, file, report);
+  TriangleMesh mesh = validateFaces(std::move(pos), faces, file, report, rows);
   report.weldedVertices = welded;
   return mesh;
 }
 
 }  // namespace detail
 
-TriangleMesh readMesh(const fs::path& path, MeshReport& report) {
+namespace {
+
+TriangleMesh readMeshFile(const fs::path& path, MeshReport& report, detail::VertexFaceRows* rows) {
   std::string ext = path.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".vtp") {  // VTK XML PolyData: its polygons, through the same checks
     PolyData data = readVtp(path);
-    return validateMesh(std::move(data.points), data.triangles, path.string(), report);
+    return validateFaces(std::move(data.points), data.triangles, path.string(), report, rows);
   }
-  return detail::parseMesh(readAll(path), ext, path.string(), report);
+  return detail::parseMesh(readAll(path), ext, path.string(), report, rows);
+}
+
+}  // namespace
+
+TriangleMesh readMesh(const fs::path& path, MeshReport& report) { return readMeshFile(path, report, nullptr); }
+
+TriangleMesh detail::readMesh(const fs::path& path, MeshReport& report, VertexFaceRows& rows) {
+  return readMeshFile(path, report, &rows);
 }
 
 }  // namespace smurf

@@ -65,9 +65,16 @@ bool orderRing(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& turns
 // the faces across the edges that start at it and for its ordered ring. What it finds is
 // written per face edge or per chunk and gathered in order, so the result does not depend on
 // the threads.
-MeshTopology::MeshTopology(const TriangleMesh& mesh) {
+MeshTopology::MeshTopology(const TriangleMesh& mesh) : MeshTopology(mesh, detail::VertexFaceRows{}) {}
+
+MeshTopology::MeshTopology(const TriangleMesh& mesh, detail::VertexFaceRows&& rows) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
-  detail::vertexFaceRows(mesh.triangles, nv, faceStart_, faceList_);
+  if (rows.start.size() == nv + 1 && rows.list.size() == 3 * nt) {  // validation's, for this mesh
+    faceStart_ = std::move(rows.start);
+    faceList_ = std::move(rows.list);
+  } else {
+    detail::vertexFaceRows(mesh.triangles, nv, faceStart_, faceList_);
+  }
   detail::reserveFaulted(across_, nt);
   across_.assign(nt, {kNone, kNone, kNone});
   std::vector<std::uint8_t> open(3 * nt, 0);  // edge e of face f has no other face: open[3 f + e]

@@ -9,6 +9,7 @@
 
 #include "../core/parallel_chunks.h"
 #include "embree_scene.h"
+#include "mesh_parse.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -71,18 +72,23 @@ RTCDevice detail::sharedEmbreeDevice() {
   return holder.device;
 }
 
+// load and fromMesh hand validation's vertex-face rows on to the topology (the same rows it
+// would make again: 3.5 ms of fresh memory and filing for lucy's 100k faces on one thread).
 std::shared_ptr<PolySmurf> PolySmurf::load(const std::filesystem::path& meshFile,
                                            const PolyOptions& options) {
   MeshReport report;
-  TriangleMesh mesh = readMesh(meshFile, report);
-  return fromValidatedMesh(std::move(mesh), std::move(report), meshFile.filename().string(), options);
+  detail::VertexFaceRows rows;
+  TriangleMesh mesh = detail::readMesh(meshFile, report, rows);
+  return std::make_shared<PolySmurf>(Key{}, std::move(mesh), report, meshFile.filename().string(), options,
+                                     std::move(rows));
 }
 
 std::shared_ptr<PolySmurf> PolySmurf::fromMesh(TriangleMesh mesh, const std::string& name,
                                                const PolyOptions& options) {
   MeshReport report;
-  TriangleMesh valid = validateMesh(std::move(mesh.positions), mesh.triangles, name, report);
-  return fromValidatedMesh(std::move(valid), report, name, options);
+  detail::VertexFaceRows rows;
+  TriangleMesh valid = detail::validateMesh(std::move(mesh.positions), mesh.triangles, name, report, rows);
+  return std::make_shared<PolySmurf>(Key{}, std::move(valid), report, name, options, std::move(rows));
 }
 
 std::shared_ptr<PolySmurf> PolySmurf::fromValidatedMesh(TriangleMesh mesh, MeshReport report,
@@ -91,7 +97,11 @@ std::shared_ptr<PolySmurf> PolySmurf::fromValidatedMesh(TriangleMesh mesh, MeshR
   return std::make_shared<PolySmurf>(Key{}, std::move(mesh), std::move(report), name, options);
 }
 
-PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options)
+PolySmurf::PolySmurf(Key key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options)
+    : PolySmurf(key, std::move(mesh), report, std::move(name), options, detail::VertexFaceRows{}) {}
+
+PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options,
+                     detail::VertexFaceRows&& rows)
     : mesh_(std::move(mesh)), report_(report), name_(std::move(name)), options_(options),
       embree_(std::make_unique<Embree>()) {
   if (mesh_.triangles.empty()) throw InvalidArgument("PolySmurf '" + name_ + "': no triangles");
@@ -103,7 +113,8 @@ PolySmurf::PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name
   // each one's serial stretches leave the other thread work (lucy's surface phase on 2
   // threads: 0.093-0.101 s one after the other, 0.083-0.086 s side by side).
   auto topologyAndNormals = [&] {
-    topology_ = MeshTopology(mesh_);  // after any flip: rings turn around the outward normal
+    // After any flip: rings turn around the outward normal (a flip keeps each vertex's faces).
+    topology_ = MeshTopology(mesh_, std::move(rows));
     vertexNormals_ = smurf::vertexNormals(mesh_, topology_, options_.weighting);
   };
   detail::parallelInvoke(0, topologyAndNormals, [this] { buildScene(); });

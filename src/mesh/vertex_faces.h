@@ -14,4 +14,10 @@ namespace smurf::detail {
 void vertexFaceRows(const std::vector<std::array<std::uint32_t, 3>>& triangles, std::size_t vertexCount,
                     std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& list);
 
+// The rows of one mesh, handed from validation (which makes them for its checks) to the mesh's
+// MeshTopology, which would otherwise make them again. Empty: not made.
+struct VertexFaceRows {
+  std::vector<std::uint32_t> start, list;
+};
+
 }  // namespace smurf::detail

@@ -171,7 +171,7 @@ TEST_F(MeshFiles, BinaryPlyRecordsReadOnEveryThreadAsTheAsciiFile) {
       const int n = int(sizeof value);
       for (int i = 0; i < n; ++i) f += big ? c[n - 1 - i] : c[i];
     };
-    char buf[64];
+    char buf[96];  // three numbers of up to 24 characters and a flag
     for (const Vec3& q : points) {
       if (ascii) {
         std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g 9\n", q.x, q.y, q.z);

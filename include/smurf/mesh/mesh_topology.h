@@ -12,6 +12,10 @@
 
 namespace smurf {
 
+namespace detail {
+struct VertexFaceRows;  // (internal: validation's rows, src/mesh/vertex_faces.h)
+}
+
 /// Built once from a TriangleMesh (compressed rows, no per-vertex allocation). Non-manifold
 /// input is accepted: an edge used by more than two faces has no neighbour across it (it is
 /// treated like a boundary edge by the walks that use it), and a vertex whose faces form
@@ -22,6 +26,8 @@ class MeshTopology {
 
   MeshTopology() = default;  ///< no vertices
   explicit MeshTopology(const TriangleMesh& mesh);
+  /// (Internal) The same, taking over the vertex-face rows that validating `mesh` made.
+  MeshTopology(const TriangleMesh& mesh, detail::VertexFaceRows&& rows);
 
   std::size_t vertexCount() const { return boundary_.size(); }
   std::size_t faceCount() const { return across_.size(); }

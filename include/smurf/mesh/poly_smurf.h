@@ -98,6 +98,9 @@ class PolySmurf : public Smurf {
                                                       const PolyOptions& options = {});
   /// Use load() or fromMesh(); the Key keeps every PolySmurf in a shared_ptr.
   PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options);
+  /// (Internal: load and fromMesh) The same, with the vertex-face rows validation made.
+  PolySmurf(Key, TriangleMesh mesh, MeshReport report, std::string name, const PolyOptions& options,
+            detail::VertexFaceRows&& rows);
   ~PolySmurf() override;
 
   Bounds bounds() const override { return bounds_; }
