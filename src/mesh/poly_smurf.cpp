@@ -73,7 +73,8 @@ RTCDevice detail::sharedEmbreeDevice() {
 }
 
 // load and fromMesh hand validation's vertex-face rows on to the topology (the same rows it
-// would make again: 3.5 ms of fresh memory and filing for lucy's 100k faces on one thread).
+// would make again: for lucy's 100k faces 3.8 ms on one thread and 3.3 ms on two, most of it
+// faulting in 1.4 MB of fresh memory).
 std::shared_ptr<PolySmurf> PolySmurf::load(const std::filesystem::path& meshFile,
                                            const PolyOptions& options) {
   MeshReport report;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -406,6 +407,38 @@ std::vector<double> bruteForce(const TriangleMesh& m, const Ray& ray) {
 // Both traversal modes (PolyOptions::robust), and the robust one on Embree's fast-built BVH
 // (BvhQuality::Low): on a closed mesh the consistency checks find what the single-precision
 // traversal loses, so none may miss a crossing.
+// PolySmurf's topology is made from the vertex-face rows that validation made: they must be
+// the final mesh's, after duplicate and degenerate faces are dropped and an inward mesh is
+// flipped, on one thread and on several (validation files rows in blocks of faces there).
+TEST(PolySmurf, TopologyFromValidationsRowsIsTheMeshsOwn) {
+  TriangleMesh m = icosphere(5);  // 20,480 faces: two blocks of rows on two threads
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);  // inward: flipped by the constructor
+  const std::size_t nv = m.positions.size();
+  m.positions.push_back(Vec3(5, 5, 5));  // an isolated vertex
+  m.triangles.insert(m.triangles.begin() + 7, m.triangles[100]);  // a duplicate, early on
+  m.triangles.push_back({0, 1, 1});                                // a degenerate face
+  for (int threads : {1, 2}) {
+    setMaxThreads(threads);
+    const auto s = PolySmurf::fromMesh(m, "icosphere");
+    EXPECT_TRUE(s->report().orientationFlipped);
+    EXPECT_EQ(s->report().duplicateFaces, 1u);
+    EXPECT_EQ(s->report().degenerateFaces, 1u);
+    const MeshTopology fresh(s->mesh());
+    const MeshTopology& kept = s->topology();
+    ASSERT_EQ(kept.vertexCount(), nv + 1);
+    ASSERT_EQ(kept.faceCount(), s->mesh().triangles.size());
+    for (std::uint32_t v = 0; v <= nv; ++v) {
+      ASSERT_TRUE(std::ranges::equal(kept.faces(v), fresh.faces(v))) << "vertex " << v;
+      ASSERT_TRUE(std::ranges::equal(kept.ring(v), fresh.ring(v))) << "vertex " << v;
+      ASSERT_EQ(kept.boundary(v), fresh.boundary(v)) << "vertex " << v;
+    }
+    for (std::uint32_t f = 0; f < kept.faceCount(); ++f) {
+      for (int e = 0; e < 3; ++e) ASSERT_EQ(kept.across(f, e), fresh.across(f, e)) << "face " << f;
+    }
+  }
+  setMaxThreads(0);
+}
+
 TEST(PolySmurf, HitListsAgainstBruteForceIncludingEdgesAndVertices) {
   const TriangleMesh m = icosphere(3);
   for (const auto& [robust, quality] : {std::pair{true, BvhQuality::Medium}, std::pair{false, BvhQuality::Medium},
