@@ -230,7 +230,12 @@ TEST(Streamline, FlowMapDerivativeAlongADirection) {
   EXPECT_LT(glm::length(b.derivative - Vec3(std::cos(T), -std::sin(T), 0.0)), 1e-8);
 
   // A sampled field (trilinear, so its Jacobian jumps between cells): the position is still
-  // advect's, and the derivative matches a central difference of advect's end points.
+  // advect's. The reference is a central difference of advect's end points at a tolerance of
+  // 1e-13, where it no longer depends on its step (1e-2 to 3e-4 agree; at the default
+  // tolerance a difference of 1e-5 is 2% off, the adaptive steps straddling the cells' kinks
+  // differently). The derivative converges to it (5e-6 at 1e-13), and at the default
+  // tolerance, whose steps the position's error alone chooses, it is 1.6e-4 off: on sampled
+  // fields far more than the position's error.
   Grid grid;
   grid.size = {33, 33, 33};
   grid.spacing = Vec3(4.0 / 32);
@@ -248,15 +253,20 @@ TEST(Streamline, FlowMapDerivativeAlongADirection) {
   const FlowEndDerivative g = advectWithDerivative(sampled, y0, u0, 2.0);
   ASSERT_EQ(g.end.stop, StopReason::Time);
   EXPECT_EQ(g.end.position, advect(sampled, y0, 2.0).position);
-  const double h = 1e-4;
-  const Vec3 central = (advect(sampled, y0 + h * u0, 2.0).position - advect(sampled, y0 - h * u0, 2.0).position) / (2 * h);
-  EXPECT_LT(glm::length(g.derivative - central), 1e-3 * glm::length(central)) << glm::length(g.derivative - central);
+  IntegrationOptions fine;
+  fine.tolerance = 1e-13;
+  const double h = 1e-3;
+  const Vec3 central =
+      (advect(sampled, y0 + h * u0, 2.0, fine).position - advect(sampled, y0 - h * u0, 2.0, fine).position) / (2 * h);
+  const Vec3 gFine = advectWithDerivative(sampled, y0, u0, 2.0, fine).derivative;
+  EXPECT_LT(glm::length(gFine - central), 2e-5 * glm::length(central)) << glm::length(gFine - central);
+  EXPECT_LT(glm::length(g.derivative - central), 5e-4 * glm::length(central)) << glm::length(g.derivative - central);
 
   // Stopping early (the domain's edge): the same stop and point as advect.
   const FlowEndDerivative out = advectWithDerivative(*saddle, Vec3(1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), 10.0);
   EXPECT_EQ(out.end.stop, StopReason::LeftDomain);
   EXPECT_EQ(out.end.position, advect(*saddle, Vec3(1.0, 0.0, 0.0), 10.0).position);
-  EXPECT_NEAR(out.derivative.x, out.end.position.x, 1e-6);  // w = e^t along x, as x itself
+  EXPECT_DOUBLE_EQ(out.derivative.x, out.end.position.x);  // w = e^t along x, as x itself (the same steps)
   EXPECT_THROW(advectWithDerivative(*saddle, x0, Vec3(std::nan(""), 0, 0), 1.0), InvalidArgument);
 }
 

@@ -74,10 +74,12 @@ FlowEnd advect(const VectVolData& field, const Vec3& seed, double duration,
 /// of the flow map applied to it, from the variational equation dw/dt = J(x) w (J the field's
 /// Jacobian, VectVolData::sample) integrated beside the position. The steps are the
 /// position's, chosen by its error alone, so `end` is advect's to the bit; the derivative's
-/// error is not controlled, and is about the position's, relative (the closed forms of the
-/// saddle and screw flows in tests/stream/streamline_test.cpp). Where the integration stops
-/// early, the derivative is that of the last point reached. Throws InvalidArgument as advect
-/// does, or for a non-finite direction.
+/// error is not controlled. On smooth fields it is about the position's, relative (the closed
+/// forms of the saddle and screw flows in tests/stream/streamline_test.cpp); on a sampled
+/// (trilinear) field, whose Jacobian jumps between cells, it is far larger: 1.6e-4 relative at
+/// the default tolerance on that test's field, 5e-6 at a tolerance of 1e-13. Where the
+/// integration stops early, the derivative is that of the last point reached. Throws
+/// InvalidArgument as advect does, or for a non-finite direction.
 struct FlowEndDerivative {
   FlowEnd end;
   Vec3 derivative{0.0};
