@@ -8,7 +8,9 @@
 // the same integration time (VTK limits propagation by arc length).
 // Then ray queries on a StreamSmurf of the analytic screw flow (rayQueries below): rays per
 // second with hits refined onto the true surface and with the mesh's own hits, the hits'
-// distance from the closed form, and the true crossings that the hit lists miss.
+// distance from the closed form, and the true crossings that the hit lists miss. Last, refined
+// hits' normals on the ABC flow, analytic and sampled, against the flow map's derivative
+// integrated at 1e-13 (sampledNormals).
 //
 //   stream_surface_bench [data-dir]   (default ../shared/data, for the blunt fin)
 
@@ -351,6 +353,64 @@ void rayQueries() {
   }
 }
 
+// A refined hit's normal against the exact surface's: v x dx/ds with dx/ds from the flow map's
+// derivative at a tolerance of 1e-13 (on a sampled field 5e-6 relative, Streamline's test), on
+// the ABC flow analytic and sampled (64^3 trilinear, so its Jacobian jumps between cells). The
+// seed is a line, so the seed curve's tangent is b - a. Normals per second: SmurfPoint::normal
+// of every hit of the lists, after the lists (not timed).
+void sampledNormals() {
+  const auto abc = VectVolData::builtin("abc");
+  Grid g;
+  g.size = {64, 64, 64};
+  g.origin = abc->bounds().lo;
+  g.spacing = abc->bounds().extent() / Vec3(63.0);
+  std::vector<float> samples;
+  for (int k = 0; k < 64; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        const Vec3 w = *abc->value(g.toWorld(Vec3(i, j, k)));
+        samples.insert(samples.end(), {float(w.x), float(w.y), float(w.z)});
+      }
+  const auto grid = std::make_shared<SampledVectVolData>(g, std::move(samples), "abc sampled");
+  const Vec3 a(2, 3, 2), b(4, 3, 2);
+  std::printf("\nrefined hits' normals on the ABC flow (16 seeds, t to 4) against v x dx/ds from the flow map's derivative "
+              "at 1e-13, one thread\n");
+  std::printf("  %-22s %6s %12s %12s %12s\n", "", "hits", "median sin", "max sin", "normals/s");
+  for (const auto& [name, field] : {std::pair<const char*, std::shared_ptr<const VectVolData>>{"analytic", abc},
+                                    {"sampled 64^3", grid}}) {
+    StreamSmurfOptions o;
+    o.surface.maxTime = 4.0;
+    o.surface.seeds = 16;
+    const auto sm = StreamSmurf::create(field, SeedCurve::line(a, b), o);
+    const Bounds box = sm->bounds();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    std::vector<SmurfPoint> points;
+    for (int i = 0; i < 300; ++i) {
+      const Vec3 target = box.lo + Vec3(U(rng), U(rng), U(rng)) * box.extent();
+      const Vec3 dir = glm::normalize(Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
+      const HitList list = sm->hitList(Ray{target - 10.0 * dir, dir, 0.0, 20.0});
+      for (std::size_t k = 0; k < list.size(); ++k) points.push_back(sm->point(list, k));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const SmurfPoint& q : points) (void)q.normal();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    IntegrationOptions fine;
+    fine.tolerance = 1e-13;
+    std::vector<double> sines;
+    for (const SmurfPoint& q : points) {
+      const auto [s, t] = sm->parameters(q);
+      const FlowEndDerivative e = advectWithDerivative(*field, a + s * (b - a), b - a, t, fine);
+      const auto v = field->value(q.position());
+      if (e.end.stop != StopReason::Time || !v) continue;
+      sines.push_back(glm::length(glm::cross(q.normal(), glm::normalize(glm::cross(*v, e.derivative)))));
+    }
+    std::sort(sines.begin(), sines.end());
+    std::printf("  %-22s %6zu %12.2e %12.2e %12.0f\n", name, sines.size(), sines.empty() ? 0.0 : sines[sines.size() / 2],
+                sines.empty() ? 0.0 : sines.back(), double(points.size()) / seconds);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -388,5 +448,6 @@ int main(int argc, char** argv) {
   }
   derivativeCost();
   rayQueries();
+  sampledNormals();
   return 0;
 }

@@ -52,27 +52,21 @@ std::optional<Vec3> StreamSmurf::pointAt(double s, double t) const {
   return e.position;
 }
 
-// dx/ds by a central difference of two streamlines (one-sided at the seed curve's ends). For a
-// tangent alone, two integrations cost less than one that carries the flow map's derivative:
-// that one costs 2.1-2.6 streamlines (stream_surface_bench; the field's Jacobian lies on the
-// integration's critical path).
-std::optional<Vec3> StreamSmurf::tangentS(double s, double t) const {
-  const double h = kTangentStep;
-  const double a = std::max(0.0, s - h), b = std::min(1.0, s + h);
-  const auto xa = pointAt(a, t), xb = pointAt(b, t);
-  if (!xa || !xb || !(b > a)) return std::nullopt;
-  return (*xb - *xa) / (b - a);
-}
-
-// x(s, t) and dx/ds from one integration: the seed curve's tangent (a central difference of
-// the curve, one-sided at its ends) carried along by the flow map's derivative. Where both are
-// wanted, this costs less than pointAt and tangentS (three streamlines).
+// x(s, t) and dx/ds from one integration: the seed curve's tangent (a central difference of the
+// curve; at its ends a one-sided one of second order) carried along by the flow map's
+// derivative. x is pointAt's to the bit. On analytic fields dx/ds is about as accurate,
+// relative, as the position, and costs 2.1-2.6 streamlines (stream_surface_bench). A central
+// difference of two streamlines costs 2 but is of first order at the seed curve's ends, and on
+// sampled fields its end points' errors do not cancel (the adaptive steps straddle the cells'
+// kinks differently): the bench's normal table had it 5x worse there, and slower.
 std::optional<StreamSmurf::PointTangent> StreamSmurf::pointAndTangent(double s, double t) const {
   s = std::clamp(s, 0.0, 1.0);
   const Vec3 x0 = seed_.at(s);
   if (!field_->contains(x0)) return std::nullopt;
-  const double a = std::max(0.0, s - kTangentStep), b = std::min(1.0, s + kTangentStep);
-  const Vec3 w0 = (seed_.at(b) - seed_.at(a)) / (b - a);
+  const double h = kTangentStep;
+  const Vec3 w0 = s < h         ? (4.0 * seed_.at(s + h) - 3.0 * seed_.at(s) - seed_.at(s + 2 * h)) / (2 * h)
+                  : s > 1.0 - h ? (3.0 * seed_.at(s) - 4.0 * seed_.at(s - h) + seed_.at(s - 2 * h)) / (2 * h)
+                                : (seed_.at(s + h) - seed_.at(s - h)) / (2 * h);
   const FlowEndDerivative e = advectWithDerivative(*field_, x0, w0, t, options_.surface.integration);
   if (e.end.stop != StopReason::Time) return std::nullopt;
   return PointTangent{e.end.position, e.derivative};
@@ -529,12 +523,8 @@ void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   if (wanted.contains(Quantity::Normal)) {
     std::optional<Vec3> n;
     if (options_.refineHits) {
-      const auto v = field_->value(p.position());
-      const auto xs = tangentS(h.u, h.v);
-      if (v && xs) {
-        const Vec3 c = glm::cross(*v, *xs);
-        if (glm::length(c) > 0.0) n = glm::normalize(c);
-      }
+      const auto at = pointAndTangent(h.u, h.v);
+      if (at) n = trueNormal(p.position(), at->dxds);
     }
     if (!n) {
       const auto [u, w] = bary();
@@ -562,9 +552,9 @@ std::optional<SmurfPoint> StreamSmurf::stepAlong(const SmurfPoint& from, const V
 
 std::optional<SmurfPoint> StreamSmurf::pointAtParameters(double s, double t) const {
   if (!(s >= 0.0 && s <= 1.0 && t >= 0.0 && t <= options_.surface.maxTime)) return std::nullopt;
-  const auto x = pointAt(s, t);
-  if (!x) return std::nullopt;
-  return pointOnSurface(*x, s, t);
+  const auto at = pointAndTangent(s, t);
+  if (!at) return std::nullopt;
+  return pointOnSurface(at->x, at->dxds, s, t);
 }
 
 std::vector<SmurfPoint> StreamSmurf::parameterGrid(std::size_t count, std::uint64_t seed) const {
@@ -575,20 +565,46 @@ std::vector<SmurfPoint> StreamSmurf::parameterGrid(std::size_t count, std::uint6
   return out;
 }
 
-// A point of the true surface at x with parameters (s, t): its mesh face is the one a short
-// ray along the normal (v x dx/ds) through x meets (for the mesh's normal and curvature).
-std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, double s, double t, const SmurfPoint* source) const {
+// The true surface's unit normal v x dx/ds at x, or empty (outside the field, or v parallel to
+// dx/ds).
+std::optional<Vec3> StreamSmurf::trueNormal(const Vec3& x, const Vec3& dxds) const {
   const auto v = field_->value(x);
-  const auto xs = tangentS(s, t);
-  if (!v || !xs) return std::nullopt;
-  const Vec3 c = glm::cross(*v, *xs);
+  if (!v) return std::nullopt;
+  const Vec3 c = glm::cross(*v, dxds);
   if (!(glm::length(c) > 0.0)) return std::nullopt;
-  const Vec3 n = glm::normalize(c);
-  const double reach = 0.02 * mesh_->bounds().diagonal();
-  const auto hit = intersectFirstOn(*mesh_, Ray{x + reach * n, -n, 0.0, 2.0 * reach});
+  return glm::normalize(c);
+}
+
+// A point of the true surface at x with parameters (s, t) and dx/ds there: its mesh face is the
+// one a short ray along the normal through x meets (for the mesh's curvature). Within 1e-3 of
+// the parameters' rim (s = 0 or 1, t = 0 or maxTime), where the rim bends towards the surface
+// the chords between its vertices pass inside it, by a face's length squared times the bend
+// over 8 (2e-5 of the diagonal on the test's curved seed): the ray may then miss, and looks
+// again from x moved into the surface by 1e-4 and 1e-3 of the diagonal. With refineHits the
+// normal is set here (evaluate would integrate again for it); off, it is the mesh's.
+std::optional<SmurfPoint> StreamSmurf::pointOnSurface(const Vec3& x, const Vec3& dxds, double s, double t,
+                                                      const SmurfPoint* source) const {
+  const auto n = trueNormal(x, dxds);
+  if (!n) return std::nullopt;
+  const double diagonal = mesh_->bounds().diagonal(), reach = 0.02 * diagonal;
+  auto faceUnder = [&](const Vec3& y) { return intersectFirstOn(*mesh_, Ray{y + reach * *n, -*n, 0.0, 2.0 * reach}); };
+  auto hit = faceUnder(x);
+  if (!hit) {
+    constexpr double kRim = 1e-3;
+    const double T = options_.surface.maxTime;
+    const double inS = s < kRim ? 1.0 : s > 1.0 - kRim ? -1.0 : 0.0;
+    const double inT = t < kRim * T ? 1.0 : t > (1.0 - kRim) * T ? -1.0 : 0.0;
+    const Vec3 inward = inS * glm::normalize(dxds) + inT * glm::normalize(glm::cross(dxds, *n));
+    for (double step : {1e-4, 1e-3}) {
+      if (hit || !(glm::length(inward) > 0.0)) break;
+      hit = faceUnder(x + step * diagonal * glm::normalize(inward));
+    }
+  }
   if (!hit) return std::nullopt;  // the mesh does not cover this part (a tear)
   const Hit h{0.0, s, t, hit->primitive, 0};
-  return source ? makePoint(*source, x, h) : makePoint(x, h);
+  SmurfPoint p = source ? makePoint(*source, x, h) : makePoint(x, h);
+  if (options_.refineHits) setNormal(p, *n);
+  return p;
 }
 
 std::optional<SmurfPoint> StreamSmurf::stepAlongFlow(const SmurfPoint& from, double length) const {
@@ -600,7 +616,9 @@ std::optional<SmurfPoint> StreamSmurf::stepAlongFlow(const SmurfPoint& from, dou
   const double room = length > 0.0 ? options_.surface.maxTime - t : -t;  // time left on the surface
   const FlowEnd e = advect(*field_, from.position(), room, o);
   if (e.stop != StopReason::Length) return std::nullopt;
-  return pointOnSurface(e.position, s, t + e.time, &from);
+  const auto at = pointAndTangent(s, t + e.time);
+  if (!at) return std::nullopt;
+  return pointOnSurface(e.position, at->dxds, s, t + e.time, &from);
 }
 
 std::optional<SmurfPoint> StreamSmurf::stepAlongTimeLine(const SmurfPoint& from, double length) const {
@@ -629,9 +647,9 @@ std::optional<SmurfPoint> StreamSmurf::stepAlongTimeLine(const SmurfPoint& from,
     (glm::length(*x - x0) < target ? lo : hi) = mid;
   }
   const double s1 = s + dir * 0.5 * (lo + hi);
-  const auto x = pointAt(s1, t);
-  if (!x) return std::nullopt;
-  return pointOnSurface(*x, s1, t, &from);
+  const auto at = pointAndTangent(s1, t);
+  if (!at) return std::nullopt;
+  return pointOnSurface(at->x, at->dxds, s1, t, &from);
 }
 
 // The SMURF paper's lazy alternative for a single ray (its Fig. 3): the ray's points are
@@ -687,12 +705,15 @@ std::optional<SmurfPoint> StreamSmurf::lazyFirstHit(const Ray& ray, int samples)
     if (r && (!first || (*r)[2] < (*first)[2])) first = r;
   }
   if (!first) return std::nullopt;
-  const Vec3 x = ray.at((*first)[2]);
-  auto p = pointOnSurface(x, (*first)[0], (*first)[1]);
+  const auto at = pointAndTangent((*first)[0], (*first)[1]);
+  if (!at) return std::nullopt;
+  auto p = pointOnSurface(ray.at((*first)[2]), at->dxds, (*first)[0], (*first)[1]);
   if (!p) return std::nullopt;  // on the true surface where the mesh has a tear
   Hit h = p->hit();
   h.t = (*first)[2];
-  return makePoint(ray, h);
+  SmurfPoint q = makePoint(ray, h);
+  if (options_.refineHits) setNormal(q, p->normal());
+  return q;
 }
 
 PolyData surfacePolyData(const Smurf& surface) {

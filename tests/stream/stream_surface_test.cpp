@@ -295,7 +295,7 @@ TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
   std::printf("StreamSmurf: %d hits, refined position error %.2e (mesh %.2e), normal %.2e, (s,t) %.2e\n", hits,
               worstRefined, worstCoarse, worstNormal, worstParam);
   EXPECT_LT(worstRefined, 1e-8);
-  EXPECT_LT(worstNormal, 1e-6);  // v x dx/ds with dx/ds by central differences
+  EXPECT_LT(worstNormal, 1e-8);  // v x dx/ds, dx/ds from the flow map's derivative
   EXPECT_LT(worstParam, 1e-8);
   EXPECT_GT(worstCoarse, 10 * worstRefined);  // the refinement does something
   // Refined queries spend their time in the flow, not in Embree: their mesh is built fast
@@ -334,6 +334,67 @@ TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
   ASSERT_TRUE(st);
   const auto [ss, tt] = refined->parameters(*st);
   EXPECT_LT(glm::length(st->position() - helicoid(ss, tt)), 2e-3);  // the mesh's chord error
+}
+
+// The normal v x dx/ds takes dx/ds from the flow map's derivative. On a curved seed in the screw
+// flow, x(s, t) = Rz(t) seed(s) + (0, 0, kLead t), exact normals everywhere, the seed curve's
+// ends included (a one-sided difference of streamlines there was 5.7e-6 off, a one-sided
+// difference of the seed curve as much). On a sampled field, against the derivative integrated
+// at 1e-13 (5e-6 relative, Streamline's test): 2.3e-4 at worst (central differences of
+// streamlines were 2.7e-2 off; the bound leaves 4x room for other compilers' rounding).
+TEST(StreamSmurf, NormalsFromTheFlowMapsDerivative) {
+  SeedCurve arc;
+  arc.at = [](double s) { return Vec3(1.0 + 0.5 * s, 0.2 * std::sin(2.0 * s), 0.3 * s * s); };
+  StreamSmurfOptions o;
+  o.surface.maxTime = 5.0;
+  o.surface.seeds = 16;
+  const auto curved = StreamSmurf::create(screwField(), arc, o);
+  double worst = 0.0;
+  for (double s : {0.0, 1e-6, 0.3, 1.0 - 1e-6, 1.0}) {
+    for (double t : {0.0, 0.5, 2.0, 5.0}) {
+      const auto p = curved->pointAtParameters(s, t);
+      ASSERT_TRUE(p) << "no point at s " << s << " t " << t;
+      const Vec3 x = p->position(), v(-x.y, x.x, kLead);
+      const Vec3 seed1(0.5, 0.4 * std::cos(2.0 * s), 0.6 * s);  // seed'(s), turned by Rz(t)
+      const Vec3 xs(std::cos(t) * seed1.x - std::sin(t) * seed1.y, std::sin(t) * seed1.x + std::cos(t) * seed1.y, seed1.z);
+      worst = std::max(worst, glm::length(glm::cross(p->normal(), glm::normalize(glm::cross(v, xs)))));
+    }
+  }
+  EXPECT_LT(worst, 1e-8) << "curved seed: the normals' worst sine " << worst;
+
+  // (-y + 0.1 x z, x, 0.2 + 0.05 y^2) on 33^3 samples: trilinear, its Jacobian jumps between
+  // cells.
+  Grid grid;
+  grid.size = {33, 33, 33};
+  grid.spacing = Vec3(4.0 / 32);
+  grid.origin = Vec3(-2.0);
+  std::vector<float> samples;
+  for (int k = 0; k < 33; ++k)
+    for (int j = 0; j < 33; ++j)
+      for (int i = 0; i < 33; ++i) {
+        const Vec3 p = grid.toWorld(Vec3(i, j, k));
+        const Vec3 v(-p.y + 0.1 * p.x * p.z, p.x, 0.2 + 0.05 * p.y * p.y);
+        samples.insert(samples.end(), {float(v.x), float(v.y), float(v.z)});
+      }
+  const auto field = std::make_shared<SampledVectVolData>(grid, samples, "curl");
+  const Vec3 a(0.4, 0.0, -1.5), b(1.4, 0.0, -1.5);
+  o.surface.maxTime = 4.0;
+  const auto sampled = StreamSmurf::create(field, SeedCurve::line(a, b), o);
+  IntegrationOptions fine;
+  fine.tolerance = 1e-13;
+  std::vector<double> sines;
+  for (const SmurfPoint& p : sampled->parameterGrid(100)) {
+    const auto [s, t] = sampled->parameters(p);
+    const FlowEndDerivative e = advectWithDerivative(*field, a + s * (b - a), b - a, t, fine);
+    ASSERT_EQ(e.end.stop, StopReason::Time);
+    const Vec3 n = glm::normalize(glm::cross(*field->value(p.position()), e.derivative));
+    sines.push_back(glm::length(glm::cross(p.normal(), n)));
+  }
+  ASSERT_GT(sines.size(), 80u);
+  std::sort(sines.begin(), sines.end());
+  std::printf("sampled field: %zu normals, sine of the error: median %.2e, max %.2e\n", sines.size(),
+              sines[sines.size() / 2], sines.back());
+  EXPECT_LT(sines.back(), 1e-3);
 }
 
 // The crossings of a ray with the exact helicoid patch (s in [0, 1], t in [0, 2 pi]) over its

@@ -20,8 +20,8 @@ struct StreamSmurfOptions {
   StreamSurfaceOptions surface;
   /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
   /// x(s, t) = ray(lambda), with x(s, t) integrated from the seed curve (Dormand-Prince) and
-  /// dx/ds by differences in s (the normal v x dx/ds by central differences), or, in the
-  /// search for the ray's distance to the surface, from the flow map's derivative
+  /// dx/ds by one-sided differences in s; the normal v x dx/ds, and the search for the ray's
+  /// distance to the surface, take dx/ds from the flow map's derivative
   /// (advectWithDerivative). Where Newton does not converge near the mesh hit, and
   /// around every hit of a grazing ray (within about 6 degrees of the tangent plane), the
   /// ray's signed distance to the surface is searched for sign changes and for dips that cross
@@ -41,7 +41,11 @@ struct StreamSmurfOptions {
 /// cast with Embree (PolySmurf), each hit optionally refined onto the surface the flow
 /// really sweeps. Inside/outside has no meaning for an open surface: the normal is
 /// v x dx/ds (the flow direction crossed with the time-line tangent), and the mesh is wound
-/// to match.
+/// to match. With refineHits, dx/ds comes from the flow map's derivative, whose error the
+/// integration does not control: on analytic fields it is about the position's (the normals'
+/// angle to the exact ones stays under 1e-8 on the ABC flow at the default tolerance), on
+/// sampled (trilinear) fields it is larger, as the Jacobian jumps between cells (up to 3e-3
+/// on the ABC flow sampled at 64^3; a tolerance of 1e-12 makes that 3e-4).
 ///
 /// Hit.primitive is the mesh face the ray met, (Hit.u, Hit.v) = (s, t) are the seed
 /// parameter and the time of the point (refined, or interpolated on the face).
@@ -107,7 +111,9 @@ class StreamSmurf : public Smurf {
  private:
   Hit interpolated(const Hit& meshHit) const;  // (s, t) blended on the face
   // `source`: the point this one is a step from (its ownership is shared), or null.
-  std::optional<SmurfPoint> pointOnSurface(const Vec3& x, double s, double t, const SmurfPoint* source = nullptr) const;
+  std::optional<SmurfPoint> pointOnSurface(const Vec3& x, const Vec3& dxds, double s, double t,
+                                           const SmurfPoint* source = nullptr) const;
+  std::optional<Vec3> trueNormal(const Vec3& x, const Vec3& dxds) const;
   std::optional<std::array<double, 3>> solveOnSurface(const Ray& ray, double s, double t, double lambda) const;
   std::optional<std::array<double, 3>> project(const Vec3& y, double s, double t) const;
   std::optional<Hit> crossingBetween(const Ray& ray, const Hit& meshHit, double a, std::array<double, 3> pa, double b,
@@ -128,7 +134,6 @@ class StreamSmurf : public Smurf {
   double faceDiameter(std::uint32_t face) const;
   void fromMesh(const Ray& ray, const Hit& meshHit, Windows& searched, std::vector<Hit>& out) const;
   void dropDuplicates(const Ray& ray, std::vector<Hit>& hits, std::size_t from) const;
-  std::optional<Vec3> tangentS(double s, double t) const;  // dx/ds by central differences
   struct PointTangent {
     Vec3 x, dxds;
   };
