@@ -438,7 +438,7 @@ TEST(MeshCurvature, BoundaryIsolatedAndBadInput) {
 // (the systems' condition numbers reach about 1e5); the lanes equal heightFit(4) bit for bit.
 // writeCurvatureCsv formats its rows on every core, runs of 1024 vertices, 8 runs at a time:
 // 140,000 vertices (18 windows, the last of one short run) come back row by row in vertex
-// order, every number exactly (17 digits), undefined vertices as NaN and the boundary flag
+// order, every number exactly (the shortest round-trip text), undefined vertices as NaN and the boundary flag
 // last.
 TEST(MeshCurvature, CsvRowsComeBackInOrderAndExactly) {
   MeshCurvature c;

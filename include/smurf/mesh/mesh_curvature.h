@@ -90,8 +90,9 @@ MeshCurvature smoothCurvature(const TriangleMesh& mesh, const MeshTopology& topo
 double meanEdgeLength(const TriangleMesh& mesh);
 
 /// Writes `curvature` as CSV, one row per vertex in order, under the header
-/// `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary` (boundary is 0 or 1; numbers round-trip, 17
-/// significant digits). Undefined (isolated) vertices get `nan` in every curvature column.
+/// `k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,boundary` (boundary is 0 or 1; each number is the shortest
+/// text that reads back as the same double). Undefined (isolated) vertices get `nan` in every
+/// curvature column.
 /// The file appears whole or not at all; FileError names it otherwise.
 void writeCurvatureCsv(const MeshCurvature& curvature, const std::filesystem::path& path);
 /// The mesh with its curvature as named point arrays, for writeVtp / writePly (ParaView,
