@@ -10,7 +10,8 @@
 // second with hits refined onto the true surface and with the mesh's own hits, the hits'
 // distance from the closed form, and the true crossings that the hit lists miss. Last, refined
 // hits' normals on the ABC flow, analytic and sampled, against the flow map's derivative
-// integrated at 1e-13 (sampledNormals).
+// integrated at 1e-13 (sampledNormals). Between them, streamlines of the ABC flow sampled at
+// three resolutions: their cost and their errors (sampledStreamlines).
 //
 //   stream_surface_bench [data-dir]   (default ../shared/data, for the blunt fin)
 
@@ -256,6 +257,55 @@ void createCost() {
   }
 }
 
+// Streamlines of the ABC flow sampled at 32^3, 64^3 and 128^3 (trilinear), one thread: us per
+// streamline (best of 3 rounds of 200 seeds, t = 2), its accepted steps, and the end point's
+// and the flow map's derivative's (relative) largest error over the 200 seeds against the same
+// integration at a tolerance of 1e-14. The default tolerance is 1e-10 of the diagonal
+// (1.09e-9 here).
+void sampledStreamlines() {
+  const auto abc = VectVolData::builtin("abc");
+  std::printf("\nstreamlines of the ABC flow sampled (trilinear), t = 2, one thread\n");
+  std::printf("  %-8s %10s %8s %12s %14s %9s\n", "samples", "us/line", "steps", "end err", "derivative err", "compared");
+  for (int n : {32, 64, 128}) {
+    Grid g;
+    g.size = {n, n, n};
+    g.origin = abc->bounds().lo;
+    g.spacing = abc->bounds().extent() / Vec3(n - 1.0);
+    std::vector<float> samples;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const Vec3 w = *abc->value(g.toWorld(Vec3(i, j, k)));
+          samples.insert(samples.end(), {float(w.x), float(w.y), float(w.z)});
+        }
+    const SampledVectVolData field(g, std::move(samples), "abc sampled");
+    auto seed = [](int i) { return Vec3(2.5 + 0.007 * i, 3.5 - 0.005 * i, 2.0 + 0.01 * i); };
+    double best = 1e300, sink = 0.0;
+    for (int round = 0; round < 3; ++round) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < 200; ++i) sink += advect(field, seed(i), 2.0).position.x;
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 200);
+    }
+    IntegrationOptions fine;
+    fine.tolerance = 1e-14;
+    double endErr = 0.0, derivErr = 0.0;
+    std::size_t steps = 0;
+    int compared = 0;
+    for (int i = 0; i < 200; ++i) {
+      const Vec3 w(0.3, 0.2, -0.1);
+      const FlowEndDerivative d = advectWithDerivative(field, seed(i), w, 2.0);
+      const FlowEndDerivative r = advectWithDerivative(field, seed(i), w, 2.0, fine);
+      steps += traceStreamline(field, seed(i), 2.0).points.size() - 1;
+      if (d.end.stop != StopReason::Time || r.end.stop != StopReason::Time) continue;
+      ++compared;
+      endErr = std::max(endErr, glm::length(d.end.position - r.end.position));
+      derivErr = std::max(derivErr, glm::length(d.derivative - r.derivative) / glm::length(r.derivative));
+    }
+    std::printf("  %5d^3 %10.1f %8.1f %12.2e %14.2e %9d%s\n", n, best * 1e6, steps / 200.0, endErr, derivErr, compared,
+                std::isfinite(sink) ? "" : " (not finite)");
+  }
+}
+
 // What a streamline costs, with and without the flow map's derivative (advectWithDerivative:
 // the variational equation beside the position), on a cheap field (the screw flow) and one
 // dominated by its sines (ABC): microseconds per integration, best of three rounds of 20,000.
@@ -447,6 +497,7 @@ int main(int argc, char** argv) {
     std::printf("\n(%s not found: the blunt fin is left out)\n", xyz.c_str());
   }
   derivativeCost();
+  sampledStreamlines();
   rayQueries();
   sampledNormals();
   return 0;

@@ -3,6 +3,7 @@
 #include "smurf/stream/streamline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "smurf/core/error.h"
@@ -47,19 +48,34 @@ const Vec3& positionOf(const Vec3& state) { return state; }
 const Vec3& positionOf(const WithTangent& state) { return state.x; }
 
 // The right-hand sides: v(x), and (v(x), J(x) w) from the field's sample (whose value is
-// value()'s).
+// value()'s); in a sampled field's cell, from the cell's trilinear reconstruction.
+using Cell = std::array<int, 3>;
+WithTangent withJw(const VectorSample& s, const Vec3& w) {
+  const auto& J = s.jacobian;
+  return WithTangent{s.value, Vec3(glm::dot(J[0], w), glm::dot(J[1], w), glm::dot(J[2], w))};
+}
 std::optional<Vec3> rate(const VectVolData& field, const Vec3& x) { return field.value(x); }
 std::optional<WithTangent> rate(const VectVolData& field, const WithTangent& y) {
   const auto s = field.sample(y.x);
   if (!s) return std::nullopt;
-  const auto& J = s->jacobian;
-  return WithTangent{s->value, Vec3(glm::dot(J[0], y.w), glm::dot(J[1], y.w), glm::dot(J[2], y.w))};
+  return withJw(*s, y.w);
+}
+std::optional<Vec3> rateIn(const SampledVectVolData& field, const Cell& c, const Vec3& x) {
+  const auto s = field.sampleInCell(x, c);
+  if (!s) return std::nullopt;
+  return s->value;
+}
+std::optional<WithTangent> rateIn(const SampledVectVolData& field, const Cell& c, const WithTangent& y) {
+  const auto s = field.sampleInCell(y.x, c);
+  if (!s) return std::nullopt;
+  return withJw(*s, y.w);
 }
 
 struct Integration {
   const VectVolData& field;
   IntegrationOptions o;
   double minSpeed;
+  const SampledVectVolData* cells;  // a sampled field under Dormand-Prince: steps end at faces
 
   // One step of size h (signed) from x with k1 = v(x): the new point and v there (FSAL),
   // and the error estimate (Dormand-Prince) — empty when a stage leaves the domain.
@@ -70,9 +86,14 @@ struct Integration {
     double error;
     double arc;  // arc length of the step: the stages' quadrature of |v| dt
   };
-  template <class State>
-  std::optional<Step<State>> step(const State& x, const State& k1, double h) const {
-    auto f = [&](const State& p) { return rate(field, p); };
+  template <bool Faces, class State>
+  std::optional<Step<State>> step(const State& x, const State& k1, double h, const std::optional<Cell>& in) const {
+    auto f = [&](const State& p) {
+      if constexpr (Faces) {
+        if (in) return rateIn(*cells, *in, p);
+      }
+      return rate(field, p);
+    };
     auto speed = [](const State& v) { return glm::length(positionOf(v)); };
     if (o.method == Integrator::RK4) {
       const auto k2 = f(x + 0.5 * h * k1);
@@ -107,10 +128,110 @@ struct Integration {
     return Step<State>{y, *k7, glm::length(err), arc};
   }
 
+  // A sampled field is smooth inside each cell and only continuous across the faces, where its
+  // Jacobian jumps. A step whose stages straddle a face has a wrong error estimate (on the
+  // test's field the ends were 3.1e-7 off at a tolerance of 6.9e-10) and mixes two cells'
+  // Jacobians into the flow map's derivative (2.6e-4 off). So every stage of a step evaluates
+  // one cell's trilinear reconstruction (extended a little beyond it), and a step that would
+  // cross a face that matters ends just past it. `path(f)` predicts the step's path at the
+  // fraction f of its time; the answer is the cell the path is in kEnd of the way along (none
+  // where that is outside the domain: an unpinned step finds the edge) and the fraction at
+  // which the path crosses the first face that matters (to a quarter of kEnd), or 1 where it
+  // crosses none up to kEnd before its end (a straddle that short costs nothing measurable,
+  // and a path that runs along a face does not cut its steps to nothing).
+  struct Crossing {
+    std::optional<Cell> from;
+    double fraction = 1.0;
+  };
+  template <class Path>
+  Crossing faceCrossing(const Path& path, double duration, double allowed) const {
+    constexpr double kEnd = 1e-7;
+    constexpr int kHalvings = 25;  // 2^-25 < kEnd / 4
+    Crossing c;
+    c.from = cells->cellOf(path(kEnd));
+    if (!c.from) return c;
+    Cell in = *c.from;   // the cell the path is in from `lo` on
+    double lo = kEnd;
+    // Whether a face at y, reached at fraction f, into cell `beyond`, matters (empty where a
+    // reconstruction cannot be had there). The step's stages evaluate the first cell's
+    // reconstruction; past the face the path is in another cell's, whose Jacobian differs by
+    // some jump. The error of running on for the time left is then about half the jump of J v
+    // times that time squared, and the flow map's derivative's (relative) the jump of J times
+    // that time: both under `allowed` (this one times the step's length), or the step ends at
+    // the face. (Both tests on every run, so that the steps do not depend on whether the
+    // derivative is carried: advect's end to the bit.)
+    auto mattersAt = [&](const Vec3& y, const Cell& beyond, double f) -> std::optional<bool> {
+      const auto s0 = cells->sampleInCell(y, *c.from), s1 = cells->sampleInCell(y, beyond);
+      if (!s0 || !s1) return std::nullopt;
+      Vec3 jump;
+      double jumpJ = 0.0;
+      for (int r = 0; r < 3; ++r) {
+        jump[r] = glm::dot(s1->jacobian[r] - s0->jacobian[r], s0->value);
+        jumpJ = std::max(jumpJ, glm::length(s1->jacobian[r] - s0->jacobian[r]));
+      }
+      const double rest = (1.0 - f) * duration, travel = glm::length(s0->value) * duration;
+      return !(0.5 * glm::length(jump) * rest * rest <= allowed && jumpJ * rest * travel <= allowed);
+    };
+    for (int face = 0; face < 6; ++face) {  // the faces the path crosses, in order
+      const auto to = cells->cellOf(path(1.0 - kEnd));
+      if (!to || *to == in) return c;
+      double hi = 1.0 - kEnd;  // the cell at lo is `in`, at hi it is not
+      auto bisect = [&](int times) {
+        for (int i = 0; i < times && hi - lo > 0.25 * kEnd; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          (cells->cellOf(path(mid)) == in ? lo : hi) = mid;
+        }
+      };
+      bisect(8);
+      // Then on the grid index across the face the path leaves by (Illinois' false position:
+      // a few locates instead of two dozen halvings), halving where that does not bracket.
+      const auto next = cells->cellOf(path(hi));
+      const auto gLo = cells->locate(path(lo)), gHi = cells->locate(path(hi));
+      int axis = 0;
+      while (axis < 3 && next && (*next)[axis] == in[axis]) ++axis;
+      if (next && gLo && gHi && axis < 3) {
+        const double at = double(std::max(in[axis], (*next)[axis]));
+        double fLo = (*gLo)[axis] - at, fHi = (*gHi)[axis] - at;
+        for (int i = 0, side = 0; i < 40 && hi - lo > 0.25 * kEnd && fLo * fHi < 0.0; ++i) {
+          const double mid = std::clamp(lo + (hi - lo) * fLo / (fLo - fHi), lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
+          const auto g = cells->locate(path(mid));
+          if (!g) break;
+          const double fm = (*g)[axis] - at;
+          if ((fm < 0.0) == (fLo < 0.0)) {
+            lo = mid, fLo = fm;
+            if (side == -1) fHi *= 0.5;
+            side = -1;
+          } else {
+            hi = mid, fHi = fm;
+            if (side == 1) fLo *= 0.5;
+            side = 1;
+          }
+        }
+      }
+      bisect(kHalvings);
+      const auto beyond = cells->cellOf(path(hi));
+      if (!beyond) break;  // the domain's edge: the step itself finds it
+      const auto matters = mattersAt(path(hi), *beyond, hi);
+      if (!matters) break;
+      if (*matters) {
+        c.fraction = hi;
+        return c;
+      }
+      in = *beyond;  // a face that does not matter: on to the next one
+      lo = hi;
+    }
+    return c;
+  }
+
   // Integrates for `duration`; `visit(x, t)` sees every accepted point, and `last` (if given)
   // gets the state at the end.
   template <class State, class Visit>
   FlowEnd run(const State& seed, double duration, Visit&& visit, State* last = nullptr) const {
+    return cells ? runOn<true>(seed, duration, visit, last) : runOn<false>(seed, duration, visit, last);
+  }
+  // Faces: a sampled field's, whose steps end at its cells' faces.
+  template <bool Faces, class State, class Visit>
+  FlowEnd runOn(const State& seed, double duration, Visit& visit, State* last) const {
     FlowEnd end{positionOf(seed), 0.0, 0.0, StopReason::Time};
     if (last) *last = seed;
     auto v = rate(field, seed);
@@ -122,11 +243,14 @@ struct Integration {
     const double dir = duration > 0.0 ? 1.0 : -1.0, total = std::fabs(duration);
     const double diag = field.bounds().diagonal();
     const double tolAbs = o.tolerance * diag;
+    const double kinkAllowed = 0.1 * tolAbs;  // a face a step runs past (faceCrossing)
     double h = o.step > 0.0 ? o.step : 1e-3 * diag / std::max(field.maxSpeed(), 1e-300);
     h = std::min(h, total);
     const double hMin = 1e-14 * total;
     double t = 0.0;
     State x = seed;
+    std::optional<Cell> vIn;  // the cell v was evaluated in (none: by the field's own value)
+    Vec3 acc(0.0);            // the change of v over the last step, for the next one's path
     for (std::size_t n = 0;; ++n) {
       if (glm::length(positionOf(*v)) < minSpeed) {
         end.stop = StopReason::CriticalPoint;
@@ -136,9 +260,45 @@ struct Integration {
         end.stop = StopReason::Steps;
         break;
       }
-      const bool lastStep = t + h >= total;
-      const double hs = lastStep ? total - t : h;
-      const auto s = step(x, *v, dir * hs);
+      bool lastStep = t + h >= total;
+      double hs = lastStep ? total - t : h;
+      bool cut = false;          // the step was ended at a cell's face
+      std::optional<Cell> in;    // the cell whose reconstruction the step's stages evaluate
+      const Vec3 a = positionOf(x);
+      // Into `in` (v there again where it changed: the value is the same, the Jacobian not),
+      // ending at fraction f; false where v cannot be had in that cell.
+      auto enter = [&](const Crossing& c) {
+        if (c.from && c.from != vIn) {
+          const auto w = rateIn(*cells, *c.from, x);
+          if (!w) return false;
+          v = w;
+          vIn = c.from;
+        }
+        in = c.from;
+        if (c.fraction < 1.0) {
+          hs *= c.fraction;
+          lastStep = false;
+          cut = true;
+        }
+        return true;
+      };
+      if constexpr (Faces) {  // the path predicted from v and its change over the last step
+        const double H = dir * hs;
+        const Vec3 va = positionOf(*v);
+        enter(faceCrossing([&](double f) { return a + f * H * va + (0.5 * f * f * H * H) * acc; }, hs, kinkAllowed));
+      }
+      auto s = step<Faces>(x, *v, dir * hs, in);
+      for (int k = 0; Faces && s && k < 3; ++k) {  // the step's own path: the cubic through its ends
+        const double H = dir * hs;
+        const Vec3 va = positionOf(*v), b = positionOf(s->x), vb = positionOf(s->v);
+        const Crossing c = faceCrossing([&](double f) {
+          const double f2 = f * f, f3 = f2 * f;
+          return (2 * f3 - 3 * f2 + 1) * a + (f3 - 2 * f2 + f) * H * va + (3 * f2 - 2 * f3) * b + (f3 - f2) * H * vb;
+        }, hs, kinkAllowed);
+        if (!(c.fraction < 1.0) && c.from == in) break;
+        if (!enter(c)) break;
+        s = step<Faces>(x, *v, dir * hs, in);
+      }
       if (!s) {
         // A stage left the domain: try a shorter step, and stop when it gets tiny.
         if (hs * 0.5 < hMin) {
@@ -163,7 +323,7 @@ struct Integration {
         Step<State> partial = *s;
         for (int i = 0; i < 60 && hi - lo > 1e-14; ++i) {
           const double mid = 0.5 * (lo + hi);
-          const auto part = step(x, *v, dir * mid * hs);
+          const auto part = step<Faces>(x, *v, dir * mid * hs, in);
           if (!part) {
             hi = mid;
             continue;
@@ -185,12 +345,14 @@ struct Integration {
         break;
       }
       end.length += s->arc;
+      if constexpr (Faces) acc = (positionOf(s->v) - positionOf(*v)) / (dir * hs);
       x = s->x;
       v = s->v;
+      vIn = in;
       t = lastStep ? total : t + hs;
       visit(positionOf(x), dir * t);
       if (lastStep) break;
-      if (o.method == Integrator::DormandPrince) {
+      if (o.method == Integrator::DormandPrince && !cut) {  // (after a cut, the size asked for)
         const double grow = s->error > 0.0 ? 0.9 * std::pow(tolAbs / s->error, 0.2) : 5.0;
         h = hs * std::clamp(grow, 0.2, 5.0);
       }
@@ -208,7 +370,8 @@ Integration setup(const VectVolData& field, const Vec3& seed, double duration, c
   if (!(o.step >= 0.0) || !(o.tolerance > 0.0) || !(o.maxLength > 0.0) || !(o.minSpeed >= 0.0)) {
     throw InvalidArgument("IntegrationOptions: step and minSpeed must be >= 0, tolerance and maxLength > 0");
   }
-  return Integration{field, o, o.minSpeed > 0.0 ? o.minSpeed : 1e-9 * field.maxSpeed()};
+  return Integration{field, o, o.minSpeed > 0.0 ? o.minSpeed : 1e-9 * field.maxSpeed(),
+                     o.method == Integrator::DormandPrince ? field.asSampled() : nullptr};
 }
 
 }  // namespace

@@ -359,25 +359,48 @@ std::optional<VectorSample> AnalyticVectVolData::sample(const Vec3& x) const {
 
 std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
   if (!contains(x)) return std::nullopt;  // (a curvilinear grid's box; locate() decides)
-  VectorSample s;
   // Trilinear in the cell holding x (the last cell for points on the far faces).
-  std::optional<Vec3> located;
-  if (isCurvilinear()) {
-    located = locate(x);
-    if (!located) return std::nullopt;
-  }
-  if (!isCurvilinear()) {
-    located = regularIndex(x);
-    if (!located) return std::nullopt;  // (an oriented grid covers less than its box)
-  }
+  const auto located = locate(x);
+  if (!located || !isFinite(*located)) return std::nullopt;  // a degenerate curvilinear cell gives no index
   const Vec3 g = *located;
-  if (!isFinite(g)) return std::nullopt;  // a degenerate curvilinear cell gives no index
-  int c[3];
-  double f[3];
+  std::array<int, 3> c;
+  for (int a = 0; a < 3; ++a) c[a] = clampedCell(g[a], grid_.size[a]);
+  return trilinearSample(c, {g.x - c[0], g.y - c[1], g.z - c[2]});
+}
+
+std::optional<std::array<int, 3>> VectVolData::cellOf(const Vec3&) const { return std::nullopt; }
+
+std::optional<std::array<int, 3>> SampledVectVolData::cellOf(const Vec3& x) const {
+  if (isCurvilinear()) return std::nullopt;  // (not yet: its cells' faces are curved)
+  const auto g = regularIndex(x);
+  if (!g || !isFinite(*g)) return std::nullopt;
+  return std::array<int, 3>{clampedCell(g->x, grid_.size[0]), clampedCell(g->y, grid_.size[1]),
+                            clampedCell(g->z, grid_.size[2])};
+}
+
+std::optional<VectorSample> SampledVectVolData::sampleInCell(const Vec3& x, const std::array<int, 3>& cell) const {
   for (int a = 0; a < 3; ++a) {
-    c[a] = clampedCell(g[a], grid_.size[a]);
-    f[a] = g[a] - c[a];
+    if (!(cell[a] >= 0 && cell[a] <= grid_.size[a] - 2)) return std::nullopt;
   }
+  if (!contains(x)) return std::nullopt;
+  Vec3 f;
+  if (isCurvilinear()) {
+    f = Vec3(0.5);
+    if (!solveInCell((std::size_t(cell[2]) * (grid_.size[1] - 1) + cell[1]) * (grid_.size[0] - 1) + cell[0], x, f)) {
+      return std::nullopt;
+    }
+  } else {
+    const auto g = regularIndex(x);
+    if (!g) return std::nullopt;
+    f = *g - Vec3(cell[0], cell[1], cell[2]);
+  }
+  return trilinearSample(cell, {f.x, f.y, f.z});
+}
+
+// The trilinear reconstruction of cell c at the local coordinates f (inside the cell for f in
+// [0, 1]^3, extended beyond it otherwise), with its Jacobian in world space.
+std::optional<VectorSample> SampledVectVolData::trilinearSample(const std::array<int, 3>& c, const std::array<double, 3>& f) const {
+  VectorSample s;
   auto at = [&](int i, int j, int k) {
     const std::size_t n = 3 * grid_.index(c[0] + i, c[1] + j, c[2] + k);
     return Vec3(samples_[n], samples_[n + 1], samples_[n + 2]);

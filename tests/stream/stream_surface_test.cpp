@@ -9,6 +9,7 @@
 #include <random>
 
 #include "smurf/smurf.h"
+#include "support/sampled_flows.h"
 
 namespace smurf {
 namespace {
@@ -340,8 +341,8 @@ TEST(StreamSmurf, RefinedHitsLieOnTheTrueSurface) {
 // flow, x(s, t) = Rz(t) seed(s) + (0, 0, kLead t), exact normals everywhere, the seed curve's
 // ends included (a one-sided difference of streamlines there was 5.7e-6 off, a one-sided
 // difference of the seed curve as much). On a sampled field, against the derivative integrated
-// at 1e-13 (5e-6 relative, Streamline's test): 2.3e-4 at worst (central differences of
-// streamlines were 2.7e-2 off; the bound leaves 4x room for other compilers' rounding).
+// at 1e-13: 6.7e-10 at worst, now that steps end at the cells' faces (2.3e-4 with steps across
+// them; central differences of streamlines were 2.7e-2 off). The bound leaves 15x room.
 TEST(StreamSmurf, NormalsFromTheFlowMapsDerivative) {
   SeedCurve arc;
   arc.at = [](double s) { return Vec3(1.0 + 0.5 * s, 0.2 * std::sin(2.0 * s), 0.3 * s * s); };
@@ -364,19 +365,7 @@ TEST(StreamSmurf, NormalsFromTheFlowMapsDerivative) {
 
   // (-y + 0.1 x z, x, 0.2 + 0.05 y^2) on 33^3 samples: trilinear, its Jacobian jumps between
   // cells.
-  Grid grid;
-  grid.size = {33, 33, 33};
-  grid.spacing = Vec3(4.0 / 32);
-  grid.origin = Vec3(-2.0);
-  std::vector<float> samples;
-  for (int k = 0; k < 33; ++k)
-    for (int j = 0; j < 33; ++j)
-      for (int i = 0; i < 33; ++i) {
-        const Vec3 p = grid.toWorld(Vec3(i, j, k));
-        const Vec3 v(-p.y + 0.1 * p.x * p.z, p.x, 0.2 + 0.05 * p.y * p.y);
-        samples.insert(samples.end(), {float(v.x), float(v.y), float(v.z)});
-      }
-  const auto field = std::make_shared<SampledVectVolData>(grid, samples, "curl");
+  const auto field = testing::curlField();
   const Vec3 a(0.4, 0.0, -1.5), b(1.4, 0.0, -1.5);
   o.surface.maxTime = 4.0;
   const auto sampled = StreamSmurf::create(field, SeedCurve::line(a, b), o);
@@ -394,7 +383,7 @@ TEST(StreamSmurf, NormalsFromTheFlowMapsDerivative) {
   std::sort(sines.begin(), sines.end());
   std::printf("sampled field: %zu normals, sine of the error: median %.2e, max %.2e\n", sines.size(),
               sines[sines.size() / 2], sines.back());
-  EXPECT_LT(sines.back(), 1e-3);
+  EXPECT_LT(sines.back(), 1e-8);
 }
 
 // The crossings of a ray with the exact helicoid patch (s in [0, 1], t in [0, 2 pi]) over its

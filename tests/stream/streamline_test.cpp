@@ -6,6 +6,7 @@
 #include <random>
 
 #include "smurf/smurf.h"
+#include "support/sampled_flows.h"
 #include "support/data_dir.h"
 #include "support/temp_dir.h"
 
@@ -231,24 +232,11 @@ TEST(Streamline, FlowMapDerivativeAlongADirection) {
 
   // A sampled field (trilinear, so its Jacobian jumps between cells): the position is still
   // advect's. The reference is a central difference of advect's end points at a tolerance of
-  // 1e-13, where it no longer depends on its step (1e-2 to 3e-4 agree; at the default
-  // tolerance a difference of 1e-5 is 2% off, the adaptive steps straddling the cells' kinks
-  // differently). The derivative converges to it (5e-6 at 1e-13), and at the default
-  // tolerance, whose steps the position's error alone chooses, it is 1.6e-4 off: on sampled
-  // fields far more than the position's error.
-  Grid grid;
-  grid.size = {33, 33, 33};
-  grid.spacing = Vec3(4.0 / 32);
-  grid.origin = Vec3(-2.0);
-  std::vector<float> samples;
-  for (int k = 0; k < 33; ++k)
-    for (int j = 0; j < 33; ++j)
-      for (int i = 0; i < 33; ++i) {
-        const Vec3 p = grid.toWorld(Vec3(i, j, k));
-        const Vec3 v(-p.y + 0.1 * p.x * p.z, p.x, 0.2 + 0.05 * p.y * p.y);
-        samples.insert(samples.end(), {float(v.x), float(v.y), float(v.z)});
-      }
-  const SampledVectVolData sampled(grid, samples, "curl");
+  // 1e-13 (h = 1e-3: its own error, h^2 / 6 times the third derivative, is what the agreement
+  // below is made of). The steps end at the cells' faces, so the derivative agrees with it to
+  // 7e-9 at the default tolerance and at 1e-13 (with steps across the faces, 1.6e-4 and 5e-6).
+  const auto sampledField = testing::curlField();
+  const SampledVectVolData& sampled = *sampledField;
   const Vec3 y0(1.0, 0.2, -0.5), u0(0.3, 0.2, -0.1);
   const FlowEndDerivative g = advectWithDerivative(sampled, y0, u0, 2.0);
   ASSERT_EQ(g.end.stop, StopReason::Time);
@@ -259,8 +247,8 @@ TEST(Streamline, FlowMapDerivativeAlongADirection) {
   const Vec3 central =
       (advect(sampled, y0 + h * u0, 2.0, fine).position - advect(sampled, y0 - h * u0, 2.0, fine).position) / (2 * h);
   const Vec3 gFine = advectWithDerivative(sampled, y0, u0, 2.0, fine).derivative;
-  EXPECT_LT(glm::length(gFine - central), 2e-5 * glm::length(central)) << glm::length(gFine - central);
-  EXPECT_LT(glm::length(g.derivative - central), 5e-4 * glm::length(central)) << glm::length(g.derivative - central);
+  EXPECT_LT(glm::length(gFine - central), 5e-8 * glm::length(central)) << glm::length(gFine - central);
+  EXPECT_LT(glm::length(g.derivative - central), 5e-8 * glm::length(central)) << glm::length(g.derivative - central);
 
   // Stopping early (the domain's edge): the same stop and point as advect.
   const FlowEndDerivative out = advectWithDerivative(*saddle, Vec3(1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), 10.0);
@@ -268,6 +256,49 @@ TEST(Streamline, FlowMapDerivativeAlongADirection) {
   EXPECT_EQ(out.end.position, advect(*saddle, Vec3(1.0, 0.0, 0.0), 10.0).position);
   EXPECT_DOUBLE_EQ(out.derivative.x, out.end.position.x);  // w = e^t along x, as x itself (the same steps)
   EXPECT_THROW(advectWithDerivative(*saddle, x0, Vec3(std::nan(""), 0, 0), 1.0), InvalidArgument);
+}
+
+// A sampled field's trilinear reconstruction is smooth inside each cell only: Dormand-Prince
+// steps end at the faces where the Jacobian's jump would spoil them, and every stage of a step
+// evaluates one cell's reconstruction (SampledVectVolData::sampleInCell). On the curl field of
+// 33^3 samples, 20 streamlines with their derivatives at the default tolerance against the
+// same at 1e-14: the ends within the tolerance (1e-10 of the diagonal, 6.9e-10) and the
+// derivatives to 1e-8. With steps across the faces they were 3.1e-7 and 2.6e-4 off.
+TEST(Streamline, SampledFieldsStepsEndAtTheCellsFaces) {
+  const auto fieldPtr = testing::curlField();
+  const SampledVectVolData& field = *fieldPtr;
+  // The cells: sample()'s, the far faces in the last cell; analytic fields have none.
+  EXPECT_EQ(field.cellOf(Vec3(0.3, -0.2, 1.9)), (std::array<int, 3>{18, 14, 31}));
+  EXPECT_EQ(field.cellOf(Vec3(2.0, 2.0, 2.0)), (std::array<int, 3>{31, 31, 31}));
+  EXPECT_FALSE(field.cellOf(Vec3(2.5, 0.0, 0.0)));
+  EXPECT_FALSE(VectVolData::builtin("abc")->cellOf(Vec3(1.0)));
+  // One cell's reconstruction: sample() inside it, continuous across a face, its own beyond.
+  const std::array<int, 3> cell{18, 14, 31};
+  const Vec3 inside(0.3, -0.2, 1.9), across(0.3, -0.2 - 0.125 * 0.5, 1.9), face(0.3, -0.25, 1.9);
+  EXPECT_EQ(field.sampleInCell(inside, cell)->value, field.sample(inside)->value);
+  EXPECT_LT(glm::length(field.sampleInCell(face, cell)->value - field.sampleInCell(face, {18, 13, 31})->value), 1e-12);
+  EXPECT_GT(glm::length(field.sampleInCell(across, cell)->jacobian[2] - field.sample(across)->jacobian[2]), 1e-4);
+  EXPECT_FALSE(field.sampleInCell(Vec3(2.5, 0.0, 0.0), cell));
+  EXPECT_FALSE(field.sampleInCell(inside, {32, 0, 0}));
+
+  IntegrationOptions fine;
+  fine.tolerance = 1e-14;
+  const double tolerance = IntegrationOptions{}.tolerance * field.bounds().diagonal();
+  double position = 0.0, derivative = 0.0;
+  int compared = 0;
+  for (int i = 0; i < 20; ++i) {
+    const Vec3 y0(0.3 + 0.05 * i, 0.2 - 0.02 * i, -1.0 + 0.03 * i), u0(0.3, 0.2, -0.1);
+    const FlowEndDerivative d = advectWithDerivative(field, y0, u0, 3.0);
+    const FlowEndDerivative r = advectWithDerivative(field, y0, u0, 3.0, fine);
+    if (d.end.stop != StopReason::Time) continue;
+    ++compared;
+    EXPECT_EQ(d.end.position, advect(field, y0, 3.0).position);
+    position = std::max(position, glm::length(d.end.position - r.end.position));
+    derivative = std::max(derivative, glm::length(d.derivative - r.derivative) / glm::length(r.derivative));
+  }
+  EXPECT_GE(compared, 15);
+  EXPECT_LT(position, tolerance) << position;
+  EXPECT_LT(derivative, 1e-8) << derivative;
 }
 
 TEST(Streamline, StopsAtTheDomainCriticalPointsAndLength) {

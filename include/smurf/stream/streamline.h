@@ -33,7 +33,9 @@ struct IntegrationOptions {
   /// diagonal divided by the field's maxSpeed().
   double step = 0.0;
   /// Dormand-Prince: the local error allowed per step, as a fraction of the domain's
-  /// diagonal (absolute, in world length).
+  /// diagonal (absolute, in world length). On a sampled field (smooth inside each cell only)
+  /// a step also ends at a cell's face where running past it would cost more than a tenth of
+  /// that (VectVolData::cellOf), and each step's stages evaluate one cell's reconstruction.
   double tolerance = 1e-10;
   /// Arc length limit: the integration stops on the streamline where its arc length (the
   /// steps' quadrature of |v| dt) reaches it.
@@ -73,11 +75,10 @@ FlowEnd advect(const VectVolData& field, const Vec3& seed, double duration,
 /// advect, and how the end point moves as the seed moves along `direction`: the derivative
 /// of the flow map applied to it, from the variational equation dw/dt = J(x) w (J the field's
 /// Jacobian, VectVolData::sample) integrated beside the position. The steps are the
-/// position's, chosen by its error alone, so `end` is advect's to the bit; the derivative's
-/// error is not controlled. On smooth fields it is about the position's, relative (the closed
-/// forms of the saddle and screw flows in tests/stream/streamline_test.cpp); on a sampled
-/// (trilinear) field, whose Jacobian jumps between cells, it is far larger: 1.6e-4 relative at
-/// the default tolerance on that test's field, 5e-6 at a tolerance of 1e-13. Where the
+/// position's, so `end` is advect's to the bit; the derivative's error is not controlled. It
+/// is about the position's, relative: on smooth fields (the closed forms of the saddle and
+/// screw flows in tests/stream/streamline_test.cpp) and on sampled ones, whose steps end at the
+/// cells' faces (1e-8 against the same at 1e-14 on that test's trilinear field). Where the
 /// integration stops early, the derivative is that of the last point reached. Throws
 /// InvalidArgument as advect does, or for a non-finite direction.
 struct FlowEndDerivative {

@@ -92,6 +92,12 @@ class VectVolData {
   virtual std::optional<Vec3> value(const Vec3& x) const = 0;
   /// v(x) and its Jacobian; empty outside the domain.
   virtual std::optional<VectorSample> sample(const Vec3& x) const = 0;
+  /// The cell holding x (its first grid point's index (i, j, k), as sample() chooses it) of a
+  /// field sampled on a regular grid, whose trilinear reconstruction is smooth inside a cell
+  /// and only continuous across its faces; Dormand-Prince integration ends its steps at the
+  /// faces (streamline.h). Empty for an analytic field (smooth everywhere), outside the domain,
+  /// and (not yet done) for a curvilinear grid, whose steps still run across its cells' faces.
+  virtual std::optional<std::array<int, 3>> cellOf(const Vec3& x) const;
 
   /// The sampled data behind this field, or null for analytic data.
   virtual const SampledVectVolData* asSampled() const { return nullptr; }
@@ -122,6 +128,12 @@ class SampledVectVolData final : public VectVolData {
 
   std::optional<Vec3> value(const Vec3& x) const override;
   std::optional<VectorSample> sample(const Vec3& x) const override;
+  std::optional<std::array<int, 3>> cellOf(const Vec3& x) const override;
+  /// The trilinear reconstruction of `cell` (an index cellOf gives) at x, extended beyond the
+  /// cell's faces: what the stages of an integration step inside that cell evaluate. Empty
+  /// outside the domain (and, for a curvilinear grid, where x cannot be found in the cell's
+  /// trilinear map).
+  std::optional<VectorSample> sampleInCell(const Vec3& x, const std::array<int, 3>& cell) const;
   const SampledVectVolData* asSampled() const override { return this; }
 
   bool isCurvilinear() const { return !nodes_.empty(); }
@@ -140,6 +152,7 @@ class SampledVectVolData final : public VectVolData {
 
  private:
   std::optional<Vec3> regularIndex(const Vec3& x) const;
+  std::optional<VectorSample> trilinearSample(const std::array<int, 3>& c, const std::array<double, 3>& f) const;
   bool aligned_ = true;  // grid_.axisAligned(), kept for the regular grid's queries
   glm::dmat3 indexFromWorld_{1.0};
   struct Locator;
