@@ -370,8 +370,9 @@ Integration setup(const VectVolData& field, const Vec3& seed, double duration, c
   if (!(o.step >= 0.0) || !(o.tolerance > 0.0) || !(o.maxLength > 0.0) || !(o.minSpeed >= 0.0)) {
     throw InvalidArgument("IntegrationOptions: step and minSpeed must be >= 0, tolerance and maxLength > 0");
   }
-  return Integration{field, o, o.minSpeed > 0.0 ? o.minSpeed : 1e-9 * field.maxSpeed(),
-                     o.method == Integrator::DormandPrince ? field.asSampled() : nullptr};
+  const SampledVectVolData* sampled = field.asSampled();
+  const bool faces = o.method == Integrator::DormandPrince && sampled && !sampled->isCurvilinear();  // (cellOf's grids)
+  return Integration{field, o, o.minSpeed > 0.0 ? o.minSpeed : 1e-9 * field.maxSpeed(), faces ? sampled : nullptr};
 }
 
 }  // namespace
