@@ -404,7 +404,7 @@ void rayQueries() {
 }
 
 // A refined hit's normal against the exact surface's: v x dx/ds with dx/ds from the flow map's
-// derivative at a tolerance of 1e-13 (on a sampled field 5e-6 relative, Streamline's test), on
+// derivative at a tolerance of 1e-13 (on a sampled field 1e-8 relative, Streamline's tests), on
 // the ABC flow analytic and sampled (64^3 trilinear, so its Jacobian jumps between cells). The
 // seed is a line, so the seed curve's tangent is b - a. Normals per second: SmurfPoint::normal
 // of every hit of the lists, after the lists (not timed).
