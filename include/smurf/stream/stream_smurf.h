@@ -42,9 +42,9 @@ struct StreamSmurfOptions {
 /// really sweeps. Inside/outside has no meaning for an open surface: the normal is
 /// v x dx/ds (the flow direction crossed with the time-line tangent), and the mesh is wound
 /// to match. With refineHits, dx/ds comes from the flow map's derivative, whose error the
-/// integration does not control but which stays about the position's: the normals' angle to
-/// the exact ones is under 1e-8 on the ABC flow, analytic and sampled at 64^3, at the default
-/// tolerance (stream_surface_bench).
+/// integration does not control but which stays about the position's: at the default
+/// tolerance the sine of the normals' angle to the exact ones stays under 1e-8 on the analytic
+/// ABC flow and under 4e-8 on the same flow sampled at 64^3 (stream_surface_bench).
 ///
 /// Hit.primitive is the mesh face the ray met, (Hit.u, Hit.v) = (s, t) are the seed
 /// parameter and the time of the point (refined, or interpolated on the face).
