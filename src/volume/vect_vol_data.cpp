@@ -363,9 +363,13 @@ std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
   const auto located = locate(x);
   if (!located || !isFinite(*located)) return std::nullopt;  // a degenerate curvilinear cell gives no index
   const Vec3 g = *located;
-  std::array<int, 3> c;
-  for (int a = 0; a < 3; ++a) c[a] = clampedCell(g[a], grid_.size[a]);
+  const std::array<int, 3> c = cellAt(g);
   return trilinearSample(c, {g.x - c[0], g.y - c[1], g.z - c[2]});
+}
+
+// The cell of the continuous grid index g (the last one for points on the far faces).
+std::array<int, 3> SampledVectVolData::cellAt(const Vec3& g) const {
+  return {clampedCell(g.x, grid_.size[0]), clampedCell(g.y, grid_.size[1]), clampedCell(g.z, grid_.size[2])};
 }
 
 std::optional<std::array<int, 3>> VectVolData::cellOf(const Vec3&) const { return std::nullopt; }
@@ -374,27 +378,17 @@ std::optional<std::array<int, 3>> SampledVectVolData::cellOf(const Vec3& x) cons
   if (isCurvilinear()) return std::nullopt;  // (not yet: its cells' faces are curved)
   const auto g = regularIndex(x);
   if (!g || !isFinite(*g)) return std::nullopt;
-  return std::array<int, 3>{clampedCell(g->x, grid_.size[0]), clampedCell(g->y, grid_.size[1]),
-                            clampedCell(g->z, grid_.size[2])};
+  return cellAt(*g);
 }
 
 std::optional<VectorSample> SampledVectVolData::sampleInCell(const Vec3& x, const std::array<int, 3>& cell) const {
   for (int a = 0; a < 3; ++a) {
     if (!(cell[a] >= 0 && cell[a] <= grid_.size[a] - 2)) return std::nullopt;
   }
-  if (!contains(x)) return std::nullopt;
-  Vec3 f;
-  if (isCurvilinear()) {
-    f = Vec3(0.5);
-    if (!solveInCell((std::size_t(cell[2]) * (grid_.size[1] - 1) + cell[1]) * (grid_.size[0] - 1) + cell[0], x, f)) {
-      return std::nullopt;
-    }
-  } else {
-    const auto g = regularIndex(x);
-    if (!g) return std::nullopt;
-    f = *g - Vec3(cell[0], cell[1], cell[2]);
-  }
-  return trilinearSample(cell, {f.x, f.y, f.z});
+  if (isCurvilinear()) return std::nullopt;  // (not yet, as cellOf)
+  const auto g = regularIndex(x);
+  if (!g) return std::nullopt;
+  return trilinearSample(cell, {g->x - cell[0], g->y - cell[1], g->z - cell[2]});
 }
 
 // The trilinear reconstruction of cell c at the local coordinates f (inside the cell for f in

@@ -280,6 +280,15 @@ TEST(Streamline, SampledFieldsStepsEndAtTheCellsFaces) {
   EXPECT_GT(glm::length(field.sampleInCell(across, cell)->jacobian[2] - field.sample(across)->jacobian[2]), 1e-4);
   EXPECT_FALSE(field.sampleInCell(Vec3(2.5, 0.0, 0.0), cell));
   EXPECT_FALSE(field.sampleInCell(inside, {32, 0, 0}));
+  // Not yet on a curvilinear grid (its steps still run across the faces).
+  std::vector<Vec3> nodes;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) nodes.push_back(Vec3(i, j + 0.1 * i, k));
+  const SampledVectVolData curved({2, 2, 2}, nodes, std::vector<float>(24, 1.0f), "curved");
+  ASSERT_TRUE(curved.sample(Vec3(0.5, 0.5, 0.5)));
+  EXPECT_FALSE(curved.cellOf(Vec3(0.5, 0.5, 0.5)));
+  EXPECT_FALSE(curved.sampleInCell(Vec3(0.5, 0.5, 0.5), {0, 0, 0}));
 
   IntegrationOptions fine;
   fine.tolerance = 1e-14;

@@ -131,8 +131,8 @@ class SampledVectVolData final : public VectVolData {
   std::optional<std::array<int, 3>> cellOf(const Vec3& x) const override;
   /// The trilinear reconstruction of `cell` (an index cellOf gives) at x, extended beyond the
   /// cell's faces: what the stages of an integration step inside that cell evaluate. Empty
-  /// outside the domain (and, for a curvilinear grid, where x cannot be found in the cell's
-  /// trilinear map).
+  /// outside the domain, for a cell that is not the grid's, and (not yet done, as cellOf) for
+  /// a curvilinear grid.
   std::optional<VectorSample> sampleInCell(const Vec3& x, const std::array<int, 3>& cell) const;
   const SampledVectVolData* asSampled() const override { return this; }
 
@@ -153,6 +153,7 @@ class SampledVectVolData final : public VectVolData {
  private:
   std::optional<Vec3> regularIndex(const Vec3& x) const;
   std::optional<VectorSample> trilinearSample(const std::array<int, 3>& c, const std::array<double, 3>& f) const;
+  std::array<int, 3> cellAt(const Vec3& g) const;
   bool aligned_ = true;  // grid_.axisAligned(), kept for the regular grid's queries
   glm::dmat3 indexFromWorld_{1.0};
   struct Locator;
