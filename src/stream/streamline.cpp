@@ -147,6 +147,7 @@ struct Integration {
   Crossing faceCrossing(const Path& path, double duration, double allowed) const {
     constexpr double kEnd = 1e-7;
     constexpr int kHalvings = 25;  // 2^-25 < kEnd / 4
+    const double diagonal = field.bounds().diagonal();
     Crossing c;
     c.from = cells->cellOf(path(kEnd));
     if (!c.from) return c;
@@ -157,9 +158,12 @@ struct Integration {
     // reconstruction; past the face the path is in another cell's, whose Jacobian differs by
     // some jump. The error of running on for the time left is then about half the jump of J v
     // times that time squared, and the flow map's derivative's (relative) the jump of J times
-    // that time: both under `allowed` (this one times the step's length), or the step ends at
-    // the face. (Both tests on every run, so that the steps do not depend on whether the
-    // derivative is carried: advect's end to the bit.)
+    // that time: the first under `allowed`, the second under allowed / diagonal (a tenth of
+    // the relative tolerance), or the step ends at the face. (With the step's length in place
+    // of the diagonal, short steps ran past faces that left the derivatives 1e-7 off on the
+    // ABC flow sampled at 32^3-128^3, and 8e-8 on a curvilinear grid; 2e-9 to 6e-9 now.)
+    // (Both tests on every run, so that the steps do not depend on whether the derivative is
+    // carried: advect's end to the bit.)
     auto mattersAt = [&](const Vec3& y, const Cell& beyond, double f) -> std::optional<bool> {
       const auto s0 = cells->sampleInCell(y, *c.from), s1 = cells->sampleInCell(y, beyond);
       if (!s0 || !s1) return std::nullopt;
@@ -169,13 +173,17 @@ struct Integration {
         jump[r] = glm::dot(s1->jacobian[r] - s0->jacobian[r], s0->value);
         jumpJ = std::max(jumpJ, glm::length(s1->jacobian[r] - s0->jacobian[r]));
       }
-      const double rest = (1.0 - f) * duration, travel = glm::length(s0->value) * duration;
-      return !(0.5 * glm::length(jump) * rest * rest <= allowed && jumpJ * rest * travel <= allowed);
+      const double rest = (1.0 - f) * duration;
+      return !(0.5 * glm::length(jump) * rest * rest <= allowed && jumpJ * rest * diagonal <= allowed);
     };
     for (int face = 0; face < 6; ++face) {  // the faces the path crosses, in order
       const auto to = cells->cellOf(path(1.0 - kEnd));
-      if (!to || *to == in) return c;
+      if (!to) return c;
       double hi = 1.0 - kEnd;  // the cell at lo is `in`, at hi it is not
+      if (*to == in) {  // unless the path leaves it on the way and comes back
+        hi = excursion(path, in, lo, hi);
+        if (hi == 0.0) return c;
+      }
       auto bisect = [&](int times) {
         for (int i = 0; i < times && hi - lo > 0.25 * kEnd; ++i) {
           const double mid = 0.5 * (lo + hi);
@@ -221,6 +229,51 @@ struct Integration {
       lo = hi;
     }
     return c;
+  }
+
+  // Where a path that ends in cell `in` leaves it on the way (grazing a face, it comes back
+  // within the step): a fraction in (lo, hi) at which the path is in another cell, or 0 where
+  // it stays in `in`. Along each axis the path's grid index is taken as the cubic through its
+  // values at four points (exact on a regular grid, whose index is affine in space, for the
+  // cubic paths of a step; close on a curvilinear grid's smooth cells), and its extrema
+  // inside the interval are tested.
+  template <class Path>
+  double excursion(const Path& path, const Cell& in, double lo, double hi) const {
+    std::optional<Vec3> g[4];
+    for (int k = 0; k < 4; ++k) {
+      g[k] = cells->locate(path(lo + (hi - lo) * (k / 3.0)));
+      if (!g[k]) return 0.0;
+    }
+    for (int a = 0; a < 3; ++a) {
+      // q(u) = q0 + c1 u + c2 u^2 + c3 u^3 through u = 0, 1/3, 2/3, 1: Newton's form
+      // q0 + d1 u + d2 u (u - 1/3) + d3 u (u - 1/3) (u - 2/3), expanded.
+      const double q0 = (*g[0])[a], q1 = (*g[1])[a], q2 = (*g[2])[a], q3 = (*g[3])[a];
+      const double d1 = 3.0 * (q1 - q0), d2 = 4.5 * (q2 - 2.0 * q1 + q0), d3 = 4.5 * (q3 - 3.0 * q2 + 3.0 * q1 - q0);
+      const double c3 = d3, c2 = d2 - d3, c1 = d1 - d2 / 3.0 + d3 * (2.0 / 9.0);
+      // The extrema: roots of c1 + 2 c2 u + 3 c3 u^2 in (0, 1).
+      double roots[2];
+      int n = 0;
+      if (std::fabs(c3) < 1e-300) {
+        if (std::fabs(c2) > 1e-300) roots[n++] = -c1 / (2.0 * c2);
+      } else {
+        const double disc = c2 * c2 - 3.0 * c3 * c1;
+        if (disc >= 0.0) {
+          const double r = std::sqrt(disc);
+          roots[n++] = (-c2 - r) / (3.0 * c3);
+          roots[n++] = (-c2 + r) / (3.0 * c3);
+        }
+      }
+      for (int r = 0; r < n; ++r) {
+        const double u = roots[r];
+        if (!(u > 0.0 && u < 1.0)) continue;
+        const double q = q0 + u * (c1 + u * (c2 + u * c3));
+        if (q >= in[a] && q <= in[a] + 1.0) continue;
+        const double f = lo + (hi - lo) * u;
+        const auto there = cells->cellOf(path(f));
+        if (there && *there != in) return f;
+      }
+    }
+    return 0.0;
   }
 
   // Integrates for `duration`; `visit(x, t)` sees every accepted point, and `last` (if given)
@@ -371,7 +424,7 @@ Integration setup(const VectVolData& field, const Vec3& seed, double duration, c
     throw InvalidArgument("IntegrationOptions: step and minSpeed must be >= 0, tolerance and maxLength > 0");
   }
   const SampledVectVolData* sampled = field.asSampled();
-  const bool faces = o.method == Integrator::DormandPrince && sampled && !sampled->isCurvilinear();  // (cellOf's grids)
+  const bool faces = o.method == Integrator::DormandPrince && sampled;
   return Integration{field, o, o.minSpeed > 0.0 ? o.minSpeed : 1e-9 * field.maxSpeed(), faces ? sampled : nullptr};
 }
 

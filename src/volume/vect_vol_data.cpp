@@ -173,8 +173,6 @@ void SampledVectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const 
   for (int c = 0; c < 8; ++c) corner[c] = nodes_[grid_.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1))];
 }
 
-// Newton's method on the trilinear map of `cell` from the guess xi; true when it converged
-// (xi may lie outside [0, 1]^3: the point is then in another cell, in that direction).
 // The continuous index of x on a regular grid, or nothing outside the grid (an oriented
 // grid's box holds more than its samples).
 std::optional<Vec3> SampledVectVolData::regularIndex(const Vec3& x) const {
@@ -188,6 +186,8 @@ std::optional<Vec3> SampledVectVolData::regularIndex(const Vec3& x) const {
   return g;
 }
 
+// Newton's method on the trilinear map of `cell` from the guess xi; true when it converged
+// (xi may lie outside [0, 1]^3: the point is then in another cell, in that direction).
 bool SampledVectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
   Vec3 c[8];
   cellCorners(cell, c);
@@ -209,8 +209,11 @@ std::optional<Vec3> SampledVectVolData::locate(const Vec3& x) const {
   if (!contains(x)) return std::nullopt;
   const int ci = grid_.size[0] - 1, cj = grid_.size[1] - 1, ck = grid_.size[2] - 1;
   const std::size_t cells = std::size_t(ci) * cj * ck;
-  constexpr double eps = 1e-9;
-  auto inside = [&](const Vec3& f) {
+  // A cell holds the points whose local coordinates are in [0, 1]^3 up to Newton's precision
+  // (the walk's test: so that a point near a face belongs to the cell on its side, whichever
+  // cell the walk starts from, as on a regular grid), or up to 1e-9 where no cell is found so
+  // (the index's test: points on the grid's boundary, or in a degenerate cell).
+  auto insideBy = [](const Vec3& f, double eps) {
     return f.x >= -eps && f.x <= 1 + eps && f.y >= -eps && f.y <= 1 + eps && f.z >= -eps && f.z <= 1 + eps;
   };
   auto result = [&](std::size_t cell, const Vec3& f) {
@@ -225,7 +228,7 @@ std::optional<Vec3> SampledVectVolData::locate(const Vec3& x) const {
     for (int walk = 0; walk < 12; ++walk) {
       Vec3 f(0.5);
       if (!solveInCell(cell, x, f)) break;
-      if (inside(f)) return result(cell, f);
+      if (insideBy(f, 1e-12)) return result(cell, f);
       int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
       i += f.x < 0 ? -1 : f.x > 1 ? 1 : 0;
       j += f.y < 0 ? -1 : f.y > 1 ? 1 : 0;
@@ -236,7 +239,7 @@ std::optional<Vec3> SampledVectVolData::locate(const Vec3& x) const {
   }
   for (std::uint32_t cell : locator_->at(x)) {
     Vec3 f(0.5);
-    if (solveInCell(cell, x, f) && inside(f)) return result(cell, f);
+    if (solveInCell(cell, x, f) && insideBy(f, 1e-9)) return result(cell, f);
   }
   return std::nullopt;
 }
@@ -375,8 +378,7 @@ std::array<int, 3> SampledVectVolData::cellAt(const Vec3& g) const {
 std::optional<std::array<int, 3>> VectVolData::cellOf(const Vec3&) const { return std::nullopt; }
 
 std::optional<std::array<int, 3>> SampledVectVolData::cellOf(const Vec3& x) const {
-  if (isCurvilinear()) return std::nullopt;  // (not yet: its cells' faces are curved)
-  const auto g = regularIndex(x);
+  const auto g = locate(x);
   if (!g || !isFinite(*g)) return std::nullopt;
   return cellAt(*g);
 }
@@ -385,7 +387,21 @@ std::optional<VectorSample> SampledVectVolData::sampleInCell(const Vec3& x, cons
   for (int a = 0; a < 3; ++a) {
     if (!(cell[a] >= 0 && cell[a] <= grid_.size[a] - 2)) return std::nullopt;
   }
-  if (isCurvilinear()) return std::nullopt;  // (not yet, as cellOf)
+  if (isCurvilinear()) {
+    // The cell's own trilinear map, inverted at x by Newton's method (which may leave the
+    // cell: the map extended beyond its faces). A point beyond a face of the grid's boundary
+    // is outside the domain.
+    if (!contains(x)) return std::nullopt;
+    Vec3 f(0.5);
+    if (!solveInCell((std::size_t(cell[2]) * (grid_.size[1] - 1) + cell[1]) * (grid_.size[0] - 1) + cell[0], x, f)) {
+      return std::nullopt;
+    }
+    constexpr double eps = 1e-9;
+    for (int a = 0; a < 3; ++a) {
+      if ((f[a] < -eps && cell[a] == 0) || (f[a] > 1.0 + eps && cell[a] == grid_.size[a] - 2)) return std::nullopt;
+    }
+    return trilinearSample(cell, {f.x, f.y, f.z});
+  }
   const auto g = regularIndex(x);
   if (!g) return std::nullopt;
   return trilinearSample(cell, {g->x - cell[0], g->y - cell[1], g->z - cell[2]});

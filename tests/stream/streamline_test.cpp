@@ -261,9 +261,41 @@ TEST(Streamline, FlowMapDerivativeAlongADirection) {
 // A sampled field's trilinear reconstruction is smooth inside each cell only: Dormand-Prince
 // steps end at the faces where the Jacobian's jump would spoil them, and every stage of a step
 // evaluates one cell's reconstruction (SampledVectVolData::sampleInCell). On the curl field of
-// 33^3 samples, 20 streamlines with their derivatives at the default tolerance against the
-// same at 1e-14: the ends within the tolerance (1e-10 of the diagonal, 6.9e-10) and the
-// derivatives to 1e-8. With steps across the faces they were 3.1e-7 and 2.6e-4 off.
+// 33^3 samples, on a regular grid and on a curvilinear one, 20 streamlines with their
+// derivatives at the default tolerance against the same at 1e-14: the ends within the
+// tolerance (1e-10 of the diagonal, 6.9e-10 and 7.1e-10) and the derivatives to 1e-8. With
+// steps across the faces they were 3.1e-7 and 2.6e-4 off on the regular grid, 3.6e-7 and
+// 4.1e-4 on the curvilinear one; the 18th streamline there grazes a face (it leaves its cell by
+// 7e-4 of a cell for 0.025 of its time and comes back within one step), which left it 1.9e-8
+// and 2.4e-4 off while only the steps' ends were looked at. Then 400 more streamlines from a
+// longer segment: while a face could be run past where its jump of J times the time left, times
+// the step's length, was under a tenth of the tolerance, three of them on the curvilinear grid
+// had derivatives 1.2e-8 to 8.2e-8 off (2.1e-9 now).
+void expectStepsEndAtTheFaces(const SampledVectVolData& field) {
+  SCOPED_TRACE(field.name());
+  IntegrationOptions fine;
+  fine.tolerance = 1e-14;
+  const double tolerance = IntegrationOptions{}.tolerance * field.bounds().diagonal();
+  double position = 0.0, derivative = 0.0;
+  int compared = 0;
+  for (int i = 0; i < 420; ++i) {
+    const Vec3 y0 = i < 20 ? Vec3(0.3 + 0.05 * i, 0.2 - 0.02 * i, -1.0 + 0.03 * i)
+                           : Vec3(-1.0 + 0.005 * (i - 20), 0.2 - 0.002 * (i - 20), -1.0 + 0.003 * (i - 20));
+    const Vec3 u0(0.3, 0.2, -0.1);
+    const FlowEndDerivative d = advectWithDerivative(field, y0, u0, 3.0);
+    const FlowEndDerivative r = advectWithDerivative(field, y0, u0, 3.0, fine);
+    if (d.end.stop != StopReason::Time) continue;
+    ++compared;
+    EXPECT_EQ(r.end.stop, StopReason::Time) << i;
+    EXPECT_EQ(d.end.position, advect(field, y0, 3.0).position);
+    position = std::max(position, glm::length(d.end.position - r.end.position));
+    derivative = std::max(derivative, glm::length(d.derivative - r.derivative) / glm::length(r.derivative));
+  }
+  EXPECT_GE(compared, 400);
+  EXPECT_LT(position, tolerance) << position;
+  EXPECT_LT(derivative, 1e-8) << derivative;
+}
+
 TEST(Streamline, SampledFieldsStepsEndAtTheCellsFaces) {
   const auto fieldPtr = testing::curlField();
   const SampledVectVolData& field = *fieldPtr;
@@ -280,34 +312,32 @@ TEST(Streamline, SampledFieldsStepsEndAtTheCellsFaces) {
   EXPECT_GT(glm::length(field.sampleInCell(across, cell)->jacobian[2] - field.sample(across)->jacobian[2]), 1e-4);
   EXPECT_FALSE(field.sampleInCell(Vec3(2.5, 0.0, 0.0), cell));
   EXPECT_FALSE(field.sampleInCell(inside, {32, 0, 0}));
-  // Not yet on a curvilinear grid (its steps still run across the faces).
-  std::vector<Vec3> nodes;
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) nodes.push_back(Vec3(i, j + 0.1 * i, k));
-  const SampledVectVolData curved({2, 2, 2}, nodes, std::vector<float>(24, 1.0f), "curved");
-  ASSERT_TRUE(curved.sample(Vec3(0.5, 0.5, 0.5)));
-  EXPECT_FALSE(curved.cellOf(Vec3(0.5, 0.5, 0.5)));
-  EXPECT_FALSE(curved.sampleInCell(Vec3(0.5, 0.5, 0.5), {0, 0, 0}));
+  expectStepsEndAtTheFaces(field);
+}
 
-  IntegrationOptions fine;
-  fine.tolerance = 1e-14;
-  const double tolerance = IntegrationOptions{}.tolerance * field.bounds().diagonal();
-  double position = 0.0, derivative = 0.0;
-  int compared = 0;
-  for (int i = 0; i < 20; ++i) {
-    const Vec3 y0(0.3 + 0.05 * i, 0.2 - 0.02 * i, -1.0 + 0.03 * i), u0(0.3, 0.2, -0.1);
-    const FlowEndDerivative d = advectWithDerivative(field, y0, u0, 3.0);
-    const FlowEndDerivative r = advectWithDerivative(field, y0, u0, 3.0, fine);
-    if (d.end.stop != StopReason::Time) continue;
-    ++compared;
-    EXPECT_EQ(d.end.position, advect(field, y0, 3.0).position);
-    position = std::max(position, glm::length(d.end.position - r.end.position));
-    derivative = std::max(derivative, glm::length(d.derivative - r.derivative) / glm::length(r.derivative));
+// The same on a curvilinear grid, whose cells' faces are curved: a cell's reconstruction is
+// its trilinear map inverted at the point (extended beyond the cell), and a point near a face
+// belongs to the cell on its side whichever cell was looked at last (with a tolerance of 1e-9
+// of a cell there, a streamline at 1e-14 stopped at a face after a million steps of no length).
+TEST(Streamline, CurvilinearFieldsStepsEndAtTheCellsFaces) {
+  const auto fieldPtr = testing::curvedCurlField();
+  const SampledVectVolData& field = *fieldPtr;
+  const std::array<int, 3> cell{18, 14, 20};
+  const Vec3 inside = field.toWorld(Vec3(18.3, 14.6, 20.2)), face = field.toWorld(Vec3(18.4, 14.0, 20.7));
+  EXPECT_EQ(field.cellOf(inside), cell);
+  EXPECT_EQ(field.cellOf(field.bounds().hi + Vec3(1.0)), std::nullopt);
+  EXPECT_LT(glm::length(field.sampleInCell(inside, cell)->value - field.sample(inside)->value), 1e-12);
+  EXPECT_LT(glm::length(field.sampleInCell(face, cell)->value - field.sampleInCell(face, {18, 13, 20})->value), 1e-12);
+  const Vec3 across = field.toWorld(Vec3(18.4, 13.5, 20.7));  // (the y^2 term's derivative jumps there)
+  EXPECT_GT(glm::length(field.sampleInCell(across, cell)->jacobian[2] - field.sample(across)->jacobian[2]), 1e-4);
+  EXPECT_FALSE(field.sampleInCell(field.toWorld(Vec3(0.5, 3.5, 4.5)) - Vec3(0.2, 0.0, 0.0), {0, 3, 4}));  // beyond x = 0
+  EXPECT_FALSE(field.sampleInCell(inside, {32, 0, 0}));
+  for (const double side : {-1.0, 1.0}) {  // 1e-10 of a cell across the face from the last cell looked at
+    const std::array<int, 3> last{side < 0 ? 18 : 17, 14, 20}, there{side < 0 ? 17 : 18, 14, 20};
+    ASSERT_EQ(field.cellOf(field.toWorld(Vec3(last[0] + 0.5, 14.5, 20.5))), last);
+    EXPECT_EQ(field.cellOf(field.toWorld(Vec3(18.0 + side * 1e-10, 14.5, 20.5))), there) << side;
   }
-  EXPECT_GE(compared, 15);
-  EXPECT_LT(position, tolerance) << position;
-  EXPECT_LT(derivative, 1e-8) << derivative;
+  expectStepsEndAtTheFaces(field);
 }
 
 TEST(Streamline, StopsAtTheDomainCriticalPointsAndLength) {

@@ -33,9 +33,11 @@ struct IntegrationOptions {
   /// diagonal divided by the field's maxSpeed().
   double step = 0.0;
   /// Dormand-Prince: the local error allowed per step, as a fraction of the domain's
-  /// diagonal (absolute, in world length). On a sampled field (smooth inside each cell only)
-  /// a step also ends at a cell's face where running past it would cost more than a tenth of
-  /// that (VectVolData::cellOf), and each step's stages evaluate one cell's reconstruction.
+  /// diagonal (absolute, in world length). On a sampled field (smooth inside each cell only,
+  /// on a regular or a curvilinear grid) a step also ends at a cell's face where running past
+  /// it would cost the position more than a tenth of that, or the flow map's derivative more
+  /// than a tenth of the tolerance relative (VectVolData::cellOf), and each step's stages
+  /// evaluate one cell's reconstruction.
   double tolerance = 1e-10;
   /// Arc length limit: the integration stops on the streamline where its arc length (the
   /// steps' quadrature of |v| dt) reaches it.

@@ -93,10 +93,9 @@ class VectVolData {
   /// v(x) and its Jacobian; empty outside the domain.
   virtual std::optional<VectorSample> sample(const Vec3& x) const = 0;
   /// The cell holding x (its first grid point's index (i, j, k), as sample() chooses it) of a
-  /// field sampled on a regular grid, whose trilinear reconstruction is smooth inside a cell
-  /// and only continuous across its faces; Dormand-Prince integration ends its steps at the
-  /// faces (streamline.h). Empty for an analytic field (smooth everywhere), outside the domain,
-  /// and (not yet done) for a curvilinear grid, whose steps still run across its cells' faces.
+  /// sampled field, whose trilinear reconstruction is smooth inside a cell and only continuous
+  /// across its faces; Dormand-Prince integration ends its steps at the faces (streamline.h).
+  /// Empty for an analytic field (smooth everywhere) and outside the domain.
   virtual std::optional<std::array<int, 3>> cellOf(const Vec3& x) const;
 
   /// The sampled data behind this field, or null for analytic data.
@@ -130,9 +129,11 @@ class SampledVectVolData final : public VectVolData {
   std::optional<VectorSample> sample(const Vec3& x) const override;
   std::optional<std::array<int, 3>> cellOf(const Vec3& x) const override;
   /// The trilinear reconstruction of `cell` (an index cellOf gives) at x, extended beyond the
-  /// cell's faces: what the stages of an integration step inside that cell evaluate. Empty
-  /// outside the domain, for a cell that is not the grid's, and (not yet done, as cellOf) for
-  /// a curvilinear grid.
+  /// cell's faces: what the stages of an integration step inside that cell evaluate. On a
+  /// curvilinear grid x is mapped into the cell by inverting the cell's own trilinear map
+  /// (extended likewise). Empty outside the domain (for a curvilinear grid: beyond a face of
+  /// the grid's boundary, or where the cell's map cannot be inverted at x) and for a cell that
+  /// is not the grid's.
   std::optional<VectorSample> sampleInCell(const Vec3& x, const std::array<int, 3>& cell) const;
   const SampledVectVolData* asSampled() const override { return this; }
 
@@ -144,7 +145,9 @@ class SampledVectVolData final : public VectVolData {
   /// The continuous grid index (i + xi, j + eta, k + zeta) of a world position: for a
   /// curvilinear grid by Newton's method on the trilinear map of a cell, walking from the
   /// cell this thread found last and, failing that, from the cells a coarse spatial index
-  /// lists for the position; for a regular grid directly. Empty outside the grid.
+  /// lists for the position; for a regular grid directly. A point within Newton's precision
+  /// (1e-12 of a cell) of a face belongs to the cell on its side whichever cell the walk
+  /// starts from. Empty outside the grid.
   std::optional<Vec3> locate(const Vec3& x) const;
   /// The world position of a continuous grid index (the forward map; clamped to the grid).
   Vec3 toWorld(const Vec3& index) const;
