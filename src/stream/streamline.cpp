@@ -71,6 +71,83 @@ std::optional<WithTangent> rateIn(const SampledVectVolData& field, const Cell& c
   return withJw(*s, y.w);
 }
 
+// The grid index along a step's path over [lo, hi], as the cubic q(u) (u in [0, 1]) through
+// its values at u = 0, 1/3, 2/3 and 1: exact on a regular grid (whose index is affine in
+// space) for a step's cubic or quadratic path, close on a curvilinear grid's smooth cells.
+struct IndexCubic {
+  std::array<std::array<double, 4>, 3> c;  // per axis: q0, c1, c2, c3 of q0 + c1 u + c2 u^2 + c3 u^3
+  IndexCubic(const Vec3& g0, const Vec3& g1, const Vec3& g2, const Vec3& g3) {
+    for (int a = 0; a < 3; ++a) {
+      // Newton's form q0 + d1 u + d2 u (u - 1/3) + d3 u (u - 1/3) (u - 2/3), expanded.
+      const double q0 = g0[a], q1 = g1[a], q2 = g2[a], q3 = g3[a];
+      const double d1 = 3.0 * (q1 - q0), d2 = 4.5 * (q2 - 2.0 * q1 + q0), d3 = 4.5 * (q3 - 3.0 * q2 + 3.0 * q1 - q0);
+      c[a] = {q0, d1 - d2 / 3.0 + d3 * (2.0 / 9.0), d2 - d3, d3};
+    }
+  }
+  double at(int a, double u) const { return c[a][0] + u * (c[a][1] + u * (c[a][2] + u * c[a][3])); }
+  double slope(int a, double u) const { return c[a][1] + u * (2.0 * c[a][2] + u * 3.0 * c[a][3]); }
+  // The first u in [0, 1] at which the cubic leaves the cell `in` along some axis (below in[a]
+  // or above in[a] + 1), to about `tolerance`, the end of its monotone piece there (the extremum of
+  // a graze, outside the cell), and the face's axis and level; u = 2 where it stays in the
+  // cell. Between the cubic's extrema it is monotone, so each piece leaves the cell at most
+  // once.
+  struct Exit {
+    double u = 2.0, end = 2.0;
+    int axis = 0;
+    double level = 0.0;  // the face's grid index along that axis
+  };
+  Exit firstExit(const Cell& in, double tolerance) const {
+    Exit first;
+    for (int a = 0; a < 3; ++a) {
+      const double lower = in[a], upper = in[a] + 1.0;
+      auto outside = [&](double u) {
+        const double q = at(a, u);
+        return q < lower || q > upper;
+      };
+      double cuts[4] = {0.0, 1.0, 1.0, 1.0};
+      int n = 1;
+      // The extrema: roots of c1 + 2 c2 u + 3 c3 u^2 in (0, 1), in order.
+      const double c1 = c[a][1], c2 = c[a][2], c3 = c[a][3];
+      double roots[2];
+      int m = 0;
+      if (std::fabs(c3) < 1e-300) {
+        if (std::fabs(c2) > 1e-300) roots[m++] = -c1 / (2.0 * c2);
+      } else if (const double disc = c2 * c2 - 3.0 * c3 * c1; disc >= 0.0) {
+        roots[m++] = (-c2 - std::sqrt(disc)) / (3.0 * c3);
+        roots[m++] = (-c2 + std::sqrt(disc)) / (3.0 * c3);
+        if (roots[0] > roots[1]) std::swap(roots[0], roots[1]);
+      }
+      for (int r = 0; r < m; ++r) {
+        if (roots[r] > 0.0 && roots[r] < 1.0) cuts[n++] = roots[r];
+      }
+      cuts[n++] = 1.0;
+      for (int k = 0; k + 1 < n && cuts[k] < first.u; ++k) {
+        if (!outside(cuts[k + 1])) continue;
+        double lo = cuts[k], hi = cuts[k + 1];  // inside at lo (or the piece starts outside)
+        const double level = at(a, hi) < lower ? lower : upper;
+        double u = lo;
+        if (!outside(lo)) {
+          // Newton's method on q - level from the chord's root, kept inside the bracket
+          // (halving where a step leaves it).
+          u = lo + (hi - lo) * (level - at(a, lo)) / (at(a, hi) - at(a, lo));
+          if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
+          for (int i = 0; i < 40; ++i) {
+            (outside(u) ? hi : lo) = u;
+            double next = u - (at(a, u) - level) / slope(a, u);
+            if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+            const bool done = std::fabs(next - u) < tolerance || hi - lo < tolerance;
+            u = next;
+            if (done) break;
+          }
+        }
+        if (u < first.u) first = Exit{u, cuts[k + 1], a, level};
+        break;
+      }
+    }
+    return first;
+  }
+};
+
 struct Integration {
   const VectVolData& field;
   IntegrationOptions o;
@@ -144,13 +221,15 @@ struct Integration {
     double fraction = 1.0;
   };
   template <class Path>
-  Crossing faceCrossing(const Path& path, double duration, double allowed) const {
+  Crossing faceCrossing(const Path& path, double duration, double allowed, bool grazing) const {
     constexpr double kEnd = 1e-7;
     constexpr int kHalvings = 25;  // 2^-25 < kEnd / 4
     const double diagonal = field.bounds().diagonal();
     Crossing c;
-    c.from = cells->cellOf(path(kEnd));
-    if (!c.from) return c;
+    const auto gFrom = cells->locate(path(kEnd));
+    if (!gFrom) return c;
+    c.from = cells->cellAt(*gFrom);
+    std::optional<Vec3> gLo = gFrom;  // the grid index at lo, where known
     Cell in = *c.from;   // the cell the path is in from `lo` on
     double lo = kEnd;
     // Whether a face at y, reached at fraction f, into cell `beyond`, matters (empty where a
@@ -177,12 +256,50 @@ struct Integration {
       return !(0.5 * glm::length(jump) * rest * rest <= allowed && jumpJ * rest * diagonal <= allowed);
     };
     for (int face = 0; face < 6; ++face) {  // the faces the path crosses, in order
-      const auto to = cells->cellOf(path(1.0 - kEnd));
-      if (!to) return c;
+      const auto gTo = cells->locate(path(1.0 - kEnd));
+      if (!gTo) return c;
       double hi = 1.0 - kEnd;  // the cell at lo is `in`, at hi it is not
-      if (*to == in) {  // unless the path leaves it on the way and comes back
-        hi = excursion(path, in, lo, hi);
-        if (hi == 0.0) return c;
+      const bool leaves = cells->cellAt(*gTo) != in;
+      if (!leaves && !grazing) return c;
+      // Where the path leaves `in` first, by the cubic through the grid index at four points
+      // (which also sees a path that grazes a face and comes back within the step): the end of
+      // that piece of the cubic, where the path is in another cell, bounds the search, and a
+      // bracket of a fifth of kEnd around the cubic's exit (refined on a curvilinear grid)
+      // ends it where it holds.
+      if (!gLo) gLo = cells->locate(path(lo));
+      const auto g1 = cells->locate(path(lo + (hi - lo) / 3.0)), g2 = cells->locate(path(lo + (hi - lo) * (2.0 / 3.0)));
+      const std::optional<IndexCubic> fit = gLo && g1 && g2 ? std::optional(IndexCubic(*gLo, *g1, *g2, *gTo)) : std::nullopt;
+      const auto exit = fit ? fit->firstExit(in, 0.01 * kEnd / (hi - lo)) : IndexCubic::Exit{};
+      double guess = -1.0;
+      if (exit.u <= 1.0) {
+        const double span = hi - lo, end = lo + span * exit.end;
+        const auto there = cells->cellOf(path(end));
+        if (there && *there != in) {
+          guess = lo + span * exit.u;
+          hi = end;
+          // On a curvilinear grid the cubic is close, not exact: secant steps on the face's
+          // grid index along the path (the first with the cubic's slope), to a hundredth of kEnd.
+          double last = 0.0, lastValue = 0.0;
+          for (int i = 0; i < 5 && cells->isCurvilinear(); ++i) {
+            const auto g = cells->locate(path(guess));
+            if (!g) break;
+            const double value = (*g)[exit.axis] - exit.level;
+            const double d = i == 0 ? fit->slope(exit.axis, exit.u) / span : (value - lastValue) / (guess - last);
+            if (!(std::fabs(d) > 0.0)) break;
+            const double next = std::clamp(guess - value / d, lo, hi);
+            last = guess, lastValue = value;
+            guess = next;
+            if (std::fabs(next - last) < 0.01 * kEnd) break;
+          }
+          // (On a regular grid, where the cubic is exact, the bracket always holds.)
+          const double a = std::max(lo, guess - 0.1 * kEnd), b = std::min(hi, guess + 0.1 * kEnd);
+          if (cells->cellOf(path(b)) != in) hi = b;
+          if (a > lo && cells->cellOf(path(a)) == in) lo = a;
+        } else if (!leaves) {
+          return c;  // (a graze the cubic sees and the path does not)
+        }
+      } else if (!leaves) {
+        return c;
       }
       auto bisect = [&](int times) {
         for (int i = 0; i < times && hi - lo > 0.25 * kEnd; ++i) {
@@ -190,16 +307,18 @@ struct Integration {
           (cells->cellOf(path(mid)) == in ? lo : hi) = mid;
         }
       };
-      bisect(8);
-      // Then on the grid index across the face the path leaves by (Illinois' false position:
-      // a few locates instead of two dozen halvings), halving where that does not bracket.
-      const auto next = cells->cellOf(path(hi));
-      const auto gLo = cells->locate(path(lo)), gHi = cells->locate(path(hi));
+      // Where that did not end it: halvings, then false position on the grid index across the
+      // face the path leaves by (Illinois': a few locates instead of two dozen halvings), then
+      // halvings where that does not bracket.
+      if (guess < 0.0) bisect(8);
+      const auto next = hi - lo > 0.25 * kEnd ? cells->cellOf(path(hi)) : std::nullopt;
       int axis = 0;
       while (axis < 3 && next && (*next)[axis] == in[axis]) ++axis;
-      if (next && gLo && gHi && axis < 3) {
+      const auto gA = next && axis < 3 ? cells->locate(path(lo)) : std::nullopt;
+      const auto gB = gA ? cells->locate(path(hi)) : std::nullopt;
+      if (gA && gB) {
         const double at = double(std::max(in[axis], (*next)[axis]));
-        double fLo = (*gLo)[axis] - at, fHi = (*gHi)[axis] - at;
+        double fLo = (*gA)[axis] - at, fHi = (*gB)[axis] - at;
         for (int i = 0, side = 0; i < 40 && hi - lo > 0.25 * kEnd && fLo * fHi < 0.0; ++i) {
           const double mid = std::clamp(lo + (hi - lo) * fLo / (fLo - fHi), lo + 0.01 * (hi - lo), hi - 0.01 * (hi - lo));
           const auto g = cells->locate(path(mid));
@@ -227,53 +346,9 @@ struct Integration {
       }
       in = *beyond;  // a face that does not matter: on to the next one
       lo = hi;
+      gLo.reset();
     }
     return c;
-  }
-
-  // Where a path that ends in cell `in` leaves it on the way (grazing a face, it comes back
-  // within the step): a fraction in (lo, hi) at which the path is in another cell, or 0 where
-  // it stays in `in`. Along each axis the path's grid index is taken as the cubic through its
-  // values at four points (exact on a regular grid, whose index is affine in space, for the
-  // cubic paths of a step; close on a curvilinear grid's smooth cells), and its extrema
-  // inside the interval are tested.
-  template <class Path>
-  double excursion(const Path& path, const Cell& in, double lo, double hi) const {
-    std::optional<Vec3> g[4];
-    for (int k = 0; k < 4; ++k) {
-      g[k] = cells->locate(path(lo + (hi - lo) * (k / 3.0)));
-      if (!g[k]) return 0.0;
-    }
-    for (int a = 0; a < 3; ++a) {
-      // q(u) = q0 + c1 u + c2 u^2 + c3 u^3 through u = 0, 1/3, 2/3, 1: Newton's form
-      // q0 + d1 u + d2 u (u - 1/3) + d3 u (u - 1/3) (u - 2/3), expanded.
-      const double q0 = (*g[0])[a], q1 = (*g[1])[a], q2 = (*g[2])[a], q3 = (*g[3])[a];
-      const double d1 = 3.0 * (q1 - q0), d2 = 4.5 * (q2 - 2.0 * q1 + q0), d3 = 4.5 * (q3 - 3.0 * q2 + 3.0 * q1 - q0);
-      const double c3 = d3, c2 = d2 - d3, c1 = d1 - d2 / 3.0 + d3 * (2.0 / 9.0);
-      // The extrema: roots of c1 + 2 c2 u + 3 c3 u^2 in (0, 1).
-      double roots[2];
-      int n = 0;
-      if (std::fabs(c3) < 1e-300) {
-        if (std::fabs(c2) > 1e-300) roots[n++] = -c1 / (2.0 * c2);
-      } else {
-        const double disc = c2 * c2 - 3.0 * c3 * c1;
-        if (disc >= 0.0) {
-          const double r = std::sqrt(disc);
-          roots[n++] = (-c2 - r) / (3.0 * c3);
-          roots[n++] = (-c2 + r) / (3.0 * c3);
-        }
-      }
-      for (int r = 0; r < n; ++r) {
-        const double u = roots[r];
-        if (!(u > 0.0 && u < 1.0)) continue;
-        const double q = q0 + u * (c1 + u * (c2 + u * c3));
-        if (q >= in[a] && q <= in[a] + 1.0) continue;
-        const double f = lo + (hi - lo) * u;
-        const auto there = cells->cellOf(path(f));
-        if (there && *there != in) return f;
-      }
-    }
-    return 0.0;
   }
 
   // Integrates for `duration`; `visit(x, t)` sees every accepted point, and `last` (if given)
@@ -338,7 +413,7 @@ struct Integration {
       if constexpr (Faces) {  // the path predicted from v and its change over the last step
         const double H = dir * hs;
         const Vec3 va = positionOf(*v);
-        enter(faceCrossing([&](double f) { return a + f * H * va + (0.5 * f * f * H * H) * acc; }, hs, kinkAllowed));
+        enter(faceCrossing([&](double f) { return a + f * H * va + (0.5 * f * f * H * H) * acc; }, hs, kinkAllowed, false));
       }
       auto s = step<Faces>(x, *v, dir * hs, in);
       for (int k = 0; Faces && s && k < 3; ++k) {  // the step's own path: the cubic through its ends
@@ -347,7 +422,7 @@ struct Integration {
         const Crossing c = faceCrossing([&](double f) {
           const double f2 = f * f, f3 = f2 * f;
           return (2 * f3 - 3 * f2 + 1) * a + (f3 - 2 * f2 + f) * H * va + (3 * f2 - 2 * f3) * b + (f3 - f2) * H * vb;
-        }, hs, kinkAllowed);
+        }, hs, kinkAllowed, true);
         if (!(c.fraction < 1.0) && c.from == in) break;
         if (!enter(c)) break;
         s = step<Faces>(x, *v, dir * hs, in);

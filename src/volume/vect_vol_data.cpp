@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <span>
 
 #include "../core/atomic_write.h"
@@ -76,24 +77,23 @@ struct SampledVectVolData::Locator {
 
 namespace {
 
-// Corner offsets of a hexahedral cell in (i, j, k) order: bit 0 = i, bit 1 = j, bit 2 = k.
-Vec3 trilinear(const Vec3 (&c)[8], const Vec3& f) {
-  const Vec3 x00 = c[0] + f.x * (c[1] - c[0]), x10 = c[2] + f.x * (c[3] - c[2]);
-  const Vec3 x01 = c[4] + f.x * (c[5] - c[4]), x11 = c[6] + f.x * (c[7] - c[6]);
-  const Vec3 y0 = x00 + f.y * (x10 - x00), y1 = x01 + f.y * (x11 - x01);
-  return y0 + f.z * (y1 - y0);
-}
-// d/dxi, d/deta, d/dzeta of the trilinear map (the columns of its Jacobian).
-void trilinearDerivatives(const Vec3 (&c)[8], const Vec3& f, Vec3 (&d)[3]) {
-  const Vec3 dx0 = (c[1] - c[0]) + f.y * ((c[3] - c[2]) - (c[1] - c[0]));
-  const Vec3 dx1 = (c[5] - c[4]) + f.y * ((c[7] - c[6]) - (c[5] - c[4]));
-  d[0] = dx0 + f.z * (dx1 - dx0);
-  const Vec3 x00 = c[0] + f.x * (c[1] - c[0]), x10 = c[2] + f.x * (c[3] - c[2]);
-  const Vec3 x01 = c[4] + f.x * (c[5] - c[4]), x11 = c[6] + f.x * (c[7] - c[6]);
-  d[1] = (x10 - x00) + f.z * ((x11 - x01) - (x10 - x00));
-  const Vec3 y0 = x00 + f.y * (x10 - x00), y1 = x01 + f.y * (x11 - x01);
-  d[2] = y1 - y0;
-}
+// The trilinear map of a hexahedral cell from its corners (in (i, j, k) order: bit 0 = i,
+// bit 1 = j, bit 2 = k) as a polynomial in the local coordinates f:
+// x(f) = a + b fx + c fy + d fz + e fx fy + g fy fz + h fz fx + k fx fy fz.
+struct CellMap {
+  Vec3 a, b, c, d, e, g, h, k;
+  explicit CellMap(const Vec3 (&p)[8])
+      : a(p[0]), b(p[1] - p[0]), c(p[2] - p[0]), d(p[4] - p[0]), e((p[3] - p[2]) - (p[1] - p[0])),
+        g((p[6] - p[4]) - (p[2] - p[0])), h((p[5] - p[4]) - (p[1] - p[0])),
+        k(((p[7] - p[6]) - (p[5] - p[4])) - ((p[3] - p[2]) - (p[1] - p[0]))) {}
+  // x(f), and its partial derivatives d/dfx, d/dfy, d/dfz (the columns of its Jacobian).
+  Vec3 at(const Vec3& f, Vec3 (&D)[3]) const {
+    D[0] = b + f.y * (e + f.z * k) + f.z * h;
+    D[1] = c + f.x * (e + f.z * k) + f.z * g;
+    D[2] = d + f.y * (g + f.x * k) + f.x * h;
+    return a + f.x * D[0] + f.y * (c + f.z * g) + f.z * d;
+  }
+};
 // Solves [c0 c1 c2] u = r (Cramer); false when singular.
 bool solve3(const Vec3 (&c)[3], const Vec3& r, Vec3& u) {
   const double det = glm::dot(c[0], glm::cross(c[1], c[2]));
@@ -189,17 +189,22 @@ std::optional<Vec3> SampledVectVolData::regularIndex(const Vec3& x) const {
 // Newton's method on the trilinear map of `cell` from the guess xi; true when it converged
 // (xi may lie outside [0, 1]^3: the point is then in another cell, in that direction).
 bool SampledVectVolData::solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const {
-  Vec3 c[8];
-  cellCorners(cell, c);
+  Vec3 corner[8];
+  cellCorners(cell, corner);
+  const CellMap map(corner);
+  double last = std::numeric_limits<double>::infinity();
   for (int iter = 0; iter < 30; ++iter) {
     Vec3 d[3], step;
-    trilinearDerivatives(c, xi, d);
-    if (!solve3(d, x - trilinear(c, xi), step)) return false;
+    const Vec3 at = map.at(xi, d);
+    if (!solve3(d, x - at, step)) return false;
     // Keep the iteration near the cell: a far guess of a curved cell can diverge.
     const double len = std::max({std::fabs(step.x), std::fabs(step.y), std::fabs(step.z)});
     if (len > 2.0) step *= 2.0 / len;
     xi += step;
-    if (len < 1e-13) return true;
+    // Done when the step is under 1e-13, or where the steps shrink quadratically (the next
+    // about len^3 / last^2) and the next would be under 1e-14.
+    if (len < 1e-13 || (len < 1e-6 && len * len * len < 1e-14 * last * last)) return true;
+    last = len;
   }
   return false;
 }
@@ -252,9 +257,9 @@ Vec3 SampledVectVolData::toWorld(const Vec3& index) const {
     c[a] = clampedCell(index[a], grid_.size[a]);
     f[a] = std::clamp(index[a] - c[a], 0.0, 1.0);
   }
-  Vec3 corner[8];
+  Vec3 corner[8], d[3];
   cellCorners((std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0], corner);
-  return trilinear(corner, f);
+  return CellMap(corner).at(f, d);
 }
 
 AnalyticVectVolData::AnalyticVectVolData(VectorFunction f, const Bounds& domain, std::string name)
@@ -370,9 +375,9 @@ std::optional<VectorSample> SampledVectVolData::sample(const Vec3& x) const {
   return trilinearSample(c, {g.x - c[0], g.y - c[1], g.z - c[2]});
 }
 
-// The cell of the continuous grid index g (the last one for points on the far faces).
-std::array<int, 3> SampledVectVolData::cellAt(const Vec3& g) const {
-  return {clampedCell(g.x, grid_.size[0]), clampedCell(g.y, grid_.size[1]), clampedCell(g.z, grid_.size[2])};
+// The last cell for points on the far faces.
+std::array<int, 3> SampledVectVolData::cellAt(const Vec3& index) const {
+  return {clampedCell(index.x, grid_.size[0]), clampedCell(index.y, grid_.size[1]), clampedCell(index.z, grid_.size[2])};
 }
 
 std::optional<std::array<int, 3>> VectVolData::cellOf(const Vec3&) const { return std::nullopt; }
@@ -431,7 +436,7 @@ std::optional<VectorSample> SampledVectVolData::trilinearSample(const std::array
     // Chain rule: dv/dx = dv/dxi (dx/dxi)^-1, the cell's Jacobian at the point.
     Vec3 corner[8], d[3];
     cellCorners((std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0], corner);
-    trilinearDerivatives(corner, Vec3(f[0], f[1], f[2]), d);
+    CellMap(corner).at(Vec3(f[0], f[1], f[2]), d);
     // Rows of the inverse Jacobian: the dual basis of the columns d.
     const double det = glm::dot(d[0], glm::cross(d[1], d[2]));
     if (!(std::fabs(det) > 0.0)) return std::nullopt;

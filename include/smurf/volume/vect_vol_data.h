@@ -149,6 +149,8 @@ class SampledVectVolData final : public VectVolData {
   /// (1e-12 of a cell) of a face belongs to the cell on its side whichever cell the walk
   /// starts from. Empty outside the grid.
   std::optional<Vec3> locate(const Vec3& x) const;
+  /// The cell of a continuous grid index that locate() gives: cellOf(x) is cellAt(*locate(x)).
+  std::array<int, 3> cellAt(const Vec3& index) const;
   /// The world position of a continuous grid index (the forward map; clamped to the grid).
   Vec3 toWorld(const Vec3& index) const;
   const std::vector<float>& samples() const { return samples_; }
@@ -156,7 +158,6 @@ class SampledVectVolData final : public VectVolData {
  private:
   std::optional<Vec3> regularIndex(const Vec3& x) const;
   std::optional<VectorSample> trilinearSample(const std::array<int, 3>& c, const std::array<double, 3>& f) const;
-  std::array<int, 3> cellAt(const Vec3& g) const;
   bool aligned_ = true;  // grid_.axisAligned(), kept for the regular grid's queries
   glm::dmat3 indexFromWorld_{1.0};
   struct Locator;
