@@ -78,7 +78,7 @@ std::pair<double, int> meshError(const Flow& f, const TriangleMesh& m) {
   return {worst, missed};
 }
 
-std::shared_ptr<VectVolData> sampled(const Flow& f) {
+std::shared_ptr<SampledVectVolData> sampled(const Flow& f) {
   Grid g;
   g.size = f.dims;
   g.origin = f.box.lo;

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <chrono>
 
-VtkSurface runVtkStreamSurface(const smurf::VectVolData& field, const smurf::Vec3& a, const smurf::Vec3& b, int seeds,
+VtkSurface runVtkStreamSurface(const smurf::SampledVectVolData& field, const smurf::Vec3& a, const smurf::Vec3& b, int seeds,
                             double time, bool iterative) {
   const smurf::Grid& g = field.grid();
   vtkNew<vtkImageData> image;

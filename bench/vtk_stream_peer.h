@@ -11,5 +11,5 @@ struct VtkSurface {
 // on the segment a-b, propagated (by arc length, VTK's limit) far enough for every seed to
 // reach `time`, with VTK's default integrator and step settings otherwise; simple or
 // iterative seeding. Vertices past `time` (VTK's IntegrationTime) are cut off.
-VtkSurface runVtkStreamSurface(const smurf::VectVolData& field, const smurf::Vec3& a, const smurf::Vec3& b, int seeds,
+VtkSurface runVtkStreamSurface(const smurf::SampledVectVolData& field, const smurf::Vec3& a, const smurf::Vec3& b, int seeds,
                             double time, bool iterative);
