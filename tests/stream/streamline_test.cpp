@@ -340,6 +340,51 @@ TEST(Streamline, CurvilinearFieldsStepsEndAtTheCellsFaces) {
   expectStepsEndAtTheFaces(field);
 }
 
+// An O-grid (an annulus around the z axis whose first and last rows of nodes coincide, as in
+// CFD grids around a body): a streamline circling the axis crosses that seam, where the grid's
+// cells meet across a face of the grid's boundary. The field (-y, x, 0.1 + 0.1 x^2): its x and
+// y parts are affine, which a trilinear reconstruction reproduces on any grid (up to the float
+// samples' rounding), so two turns end on the exact circle; the rest against the same
+// integration at 1e-14: within 3x the tolerance (the tolerance is each step's; two turns take
+// about 390 steps) and the derivatives to 1e-8. With steps across the faces (session 27) the
+// ends were 1.0e-6 to 1.6e-6 off and the derivatives 3e-4 to 2.5e-3.
+// The last seed lies on the seam and on the grid's cylinder r = 1, so its streamline runs along
+// the faces between two rows of cells, touching their edges at every node (the chords between
+// the nodes lie inside the circle): there the cell a step starts in is a matter of rounding,
+// and its end is 2.2e-8 off and its derivative 9e-6 (1.5e-6 and 5e-4 across the faces). The
+// looser bounds for it say so.
+TEST(Streamline, CurvilinearGridsSeamsAreCrossed) {
+  constexpr double kPi = 3.14159265358979323846;
+  const int ni = 65, nj = 5, nk = 9;  // i around (node 64 = node 0), j radial, k along z
+  std::vector<Vec3> nodes;
+  std::vector<float> samples;
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) {
+        const double a = 2.0 * kPi * (i % (ni - 1)) / (ni - 1), r = 0.5 + 0.25 * j;
+        const Vec3 p(r * std::cos(a), r * std::sin(a), 0.5 * k);
+        nodes.push_back(p);
+        samples.insert(samples.end(), {float(-p.y), float(p.x), float(0.1 + 0.1 * p.x * p.x)});
+      }
+  const SampledVectVolData field({ni, nj, nk}, nodes, samples, "annulus");
+  IntegrationOptions fine;
+  fine.tolerance = 1e-14;
+  const double tolerance = IntegrationOptions{}.tolerance * field.bounds().diagonal();
+  const Vec3 seeds[] = {Vec3(1.1, 0.0, 0.2), Vec3(0.0, -0.9, 0.3), Vec3(1.2 * std::cos(0.01), -1.2 * std::sin(0.01), 0.7),
+                        Vec3(1.0, 0.0, 0.2)};
+  for (const Vec3& seed : seeds) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed.x << " " << seed.y << " " << seed.z);
+    const bool alongFaces = &seed == &seeds[3];
+    const double r = std::hypot(seed.x, seed.y), a0 = std::atan2(seed.y, seed.x), t = 4.0 * kPi;
+    const FlowEndDerivative d = advectWithDerivative(field, seed, Vec3(0.3, 0.1, 0.2), t);
+    ASSERT_EQ(d.end.stop, StopReason::Time) << "at t = " << d.end.time;
+    EXPECT_LT(std::hypot(d.end.position.x - r * std::cos(a0 + t), d.end.position.y - r * std::sin(a0 + t)), 1e-6);
+    const FlowEndDerivative e = advectWithDerivative(field, seed, Vec3(0.3, 0.1, 0.2), t, fine);
+    EXPECT_LT(glm::length(d.end.position - e.end.position), alongFaces ? 1e-7 : 3.0 * tolerance);
+    EXPECT_LT(glm::length(d.derivative - e.derivative) / glm::length(e.derivative), alongFaces ? 1e-4 : 1e-8);
+  }
+}
+
 TEST(Streamline, StopsAtTheDomainCriticalPointsAndLength) {
   const Bounds unit{Vec3(0.0), Vec3(1.0)};
   const auto east = VectVolData::analytic([](const auto& p) {
