@@ -351,8 +351,10 @@ TEST(Streamline, CurvilinearFieldsStepsEndAtTheCellsFaces) {
 // The last seed lies on the seam and on the grid's cylinder r = 1, so its streamline runs along
 // the faces between two rows of cells, touching their edges at every node (the chords between
 // the nodes lie inside the circle): there the cell a step starts in is a matter of rounding,
-// and its end is 2.2e-8 off and its derivative 9e-6 (1.5e-6 and 5e-4 across the faces). The
-// looser bounds for it say so.
+// and its end is 2.2e-8 off (1.5e-6 with steps across the faces). Its derivative in a
+// direction across those faces has no one value (the flow map has two one-sided derivatives
+// there, and each integration takes the side its rounding gives): 9e-6 apart. The looser
+// bounds for it say so.
 TEST(Streamline, CurvilinearGridsSeamsAreCrossed) {
   constexpr double kPi = 3.14159265358979323846;
   const int ni = 65, nj = 5, nk = 9;  // i around (node 64 = node 0), j radial, k along z
