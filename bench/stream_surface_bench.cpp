@@ -5,7 +5,9 @@
 // watertight strip has only its outer rim, T-junctions and unshared strips add more).
 // With VTK installed (Debian libvtk9-dev, found by CMake) vtkStreamSurface runs on the same
 // sampled field and seed points in the same run, simple and iterative, its output cut at
-// the same integration time (VTK limits propagation by arc length).
+// the same integration time (VTK limits propagation by arc length). Then the fronts of the
+// ABC flow and the blunt fin against a fine re-integration, and streamlines of the real
+// curvilinear fields (curvilinearStreamlines).
 // Then ray queries on a StreamSmurf of the analytic screw flow (rayQueries below): rays per
 // second with hits refined onto the true surface and with the mesh's own hits, the hits'
 // distance from the closed form, and the true crossings that the hit lists miss. Last, refined
@@ -13,7 +15,7 @@
 // integrated at 1e-13 (sampledNormals). Between them, streamlines of the ABC flow sampled at
 // three resolutions: their cost and their errors (sampledStreamlines).
 //
-//   stream_surface_bench [data-dir]   (default ../shared/data, for the blunt fin)
+//   stream_surface_bench [data-dir]   (default ../shared/data, for the curvilinear fields)
 
 #include <smurf/smurf.h>
 
@@ -173,6 +175,50 @@ void reintegrate(const std::string& name, const std::shared_ptr<VectVolData>& fi
               name.c_str(), s.mesh.triangles.size(), seconds, s.inserted, s.tears, worst);
 }
 
+
+// Streamlines of the real curvilinear fields (data/vectors): one from every 4th cell in each
+// direction, for the time a particle at the largest speed takes to cross 0.3 of the diagonal:
+// us per streamline (advect, one pass), and against the same at a tolerance of 1e-13 the
+// largest and the median distance of the ends (of those that reach the time) and the largest
+// relative error of the flow map's derivative.
+void curvilinearStreamlines(const std::filesystem::path& data) {
+  const auto dir = data / "vectors";
+  if (!std::filesystem::exists(dir / "combxyz.bin")) return;
+  std::printf("\nstreamlines of the real curvilinear fields, a seed in every 4th cell, one thread\n");
+  std::printf("  %-20s %6s %9s %10s %11s %11s %11s\n", "field", "seeds", "us/line", "tolerance", "max end err", "median err",
+              "derivative");
+  const std::pair<const char*, std::shared_ptr<SampledVectVolData>> fields[] = {
+      {"blunt fin", readPlot3d(dir / "bluntfinxyz.bin", dir / "bluntfinq.bin")},
+      {"combustor", readPlot3d(dir / "combxyz.bin", dir / "combq.bin")},
+      {"office", readVtkVectors(dir / "office.binary.vtk")}};
+  for (const auto& [name, f] : fields) {
+    IntegrationOptions fine;
+    fine.tolerance = 1e-13;
+    const double time = 0.3 * f->bounds().diagonal() / f->maxSpeed();
+    const Grid& g = f->grid();
+    std::vector<Vec3> seeds;
+    for (int k = 1; k + 1 < g.size[2]; k += 4)
+      for (int j = 1; j + 1 < g.size[1]; j += 4)
+        for (int i = 1; i + 1 < g.size[0]; i += 4) seeds.push_back(f->toWorld(Vec3(i + 0.37, j + 0.41, k + 0.29)));
+    const auto t0 = std::chrono::steady_clock::now();
+    double sink = 0.0;
+    for (const Vec3& seed : seeds) sink += advect(*f, seed, time).position.x;
+    const double us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / double(seeds.size());
+    std::vector<double> errs;
+    double derivative = 0.0;
+    for (const Vec3& seed : seeds) {
+      const FlowEndDerivative d = advectWithDerivative(*f, seed, Vec3(0.3, 0.2, 0.1), time);
+      const FlowEndDerivative e = advectWithDerivative(*f, seed, Vec3(0.3, 0.2, 0.1), time, fine);
+      if (d.end.stop != StopReason::Time || e.end.stop != StopReason::Time) continue;
+      errs.push_back(glm::length(d.end.position - e.end.position));
+      derivative = std::max(derivative, glm::length(d.derivative - e.derivative) / glm::length(e.derivative));
+    }
+    std::sort(errs.begin(), errs.end());
+    std::printf("  %-20s %6zu %9.1f %10.2e %11.2e %11.2e %11.2e%s\n", name, seeds.size(), us,
+                IntegrationOptions{}.tolerance * f->bounds().diagonal(), errs.empty() ? 0.0 : errs.back(),
+                errs.empty() ? 0.0 : errs[errs.size() / 2], derivative, std::isfinite(sink) ? "" : " (not finite)");
+  }
+}
 
 // The helicoid x(s, t) = ((0.5 + s) cos t, (0.5 + s) sin t, c t) swept by the screw flow
 // v = (-y, x, c) from the seed line (0.5, 0, 0)-(1.5, 0, 0) over t in [0, 2 pi].
@@ -496,6 +542,7 @@ int main(int argc, char** argv) {
   } else {
     std::printf("\n(%s not found: the blunt fin is left out)\n", xyz.c_str());
   }
+  curvilinearStreamlines(data);
   derivativeCost();
   sampledStreamlines();
   rayQueries();

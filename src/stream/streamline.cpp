@@ -428,8 +428,11 @@ struct Integration {
         s = step<Faces>(x, *v, dir * hs, in);
       }
       if (!s) {
-        // A stage left the domain: try a shorter step, and stop when it gets tiny.
-        if (hs * 0.5 < hMin) {
+        // A stage left the domain: try a shorter step, and stop when it gets tiny, in time or
+        // in space (a step that moves the point less than 1e-12 of the diagonal: at an edge
+        // of the domain that v leaves by, steps that short were accepted without moving the
+        // point, a million of them).
+        if (hs * 0.5 < hMin || 0.5 * hs * glm::length(positionOf(*v)) < 1e-12 * diag) {
           end.stop = StopReason::LeftDomain;
           break;
         }

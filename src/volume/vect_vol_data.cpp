@@ -227,22 +227,30 @@ std::optional<Vec3> SampledVectVolData::locate(const Vec3& x) const {
     const int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
     return Vec3(i + std::clamp(f.x, 0.0, 1.0), j + std::clamp(f.y, 0.0, 1.0), k + std::clamp(f.z, 0.0, 1.0));
   };
-  // Walk from this thread's last cell: step into the neighbour the solution points to.
+  // Walk from this thread's last cell towards the cell the solution points to (as many cells
+  // as its local coordinates say, up to 4 a step, within the grid).
   if (hintOwner == this && hintCell < cells) {
     std::size_t cell = hintCell;
     for (int walk = 0; walk < 12; ++walk) {
       Vec3 f(0.5);
       if (!solveInCell(cell, x, f)) break;
       if (insideBy(f, 1e-12)) return result(cell, f);
-      int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
-      i += f.x < 0 ? -1 : f.x > 1 ? 1 : 0;
-      j += f.y < 0 ? -1 : f.y > 1 ? 1 : 0;
-      k += f.z < 0 ? -1 : f.z > 1 ? 1 : 0;
-      if (i < 0 || j < 0 || k < 0 || i >= ci || j >= cj || k >= ck) break;  // maybe outside: ask the index
-      cell = (std::size_t(k) * cj + j) * ci + i;
+      auto stride = [](double fa) { return fa < 0.0 || fa > 1.0 ? int(std::clamp(std::floor(fa), -4.0, 4.0)) : 0; };
+      const int i = int(cell % ci) + stride(f.x), j = int((cell / ci) % cj) + stride(f.y),
+                k = int(cell / (std::size_t(ci) * cj)) + stride(f.z);
+      const int ii = std::clamp(i, 0, ci - 1), jj = std::clamp(j, 0, cj - 1), kk = std::clamp(k, 0, ck - 1);
+      const std::size_t next = (std::size_t(kk) * cj + jj) * ci + ii;
+      if (next == cell) break;  // beyond the grid's boundary there: maybe outside, ask the index
+      cell = next;
     }
   }
+  // The index's cells whose box (padded by a millionth) holds x, each tried by Newton's method.
   for (std::uint32_t cell : locator_->at(x)) {
+    Vec3 corner[8];
+    cellCorners(cell, corner);
+    Bounds box;
+    for (const Vec3& p : corner) box = box.merged(Bounds{p, p});
+    if (!box.padded(1e-6 * box.diagonal()).contains(x)) continue;
     Vec3 f(0.5);
     if (solveInCell(cell, x, f) && insideBy(f, 1e-9)) return result(cell, f);
   }

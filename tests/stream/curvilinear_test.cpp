@@ -190,6 +190,14 @@ TEST(Curvilinear, RealFlowFiles) {
     EXPECT_EQ(found, cells) << c.f->name();
     std::printf("%s: %d of %d cell centres located, max speed %.4g\n", c.f->name().c_str(), found, cells, c.f->maxSpeed());
   }
+  // A streamline of the combustor that reaches the grid's face k = 0, which the flow leaves
+  // by: it stops there. (Steps too short to move the point were accepted on and on: 300,000
+  // points in 8 s, until the step limit.)
+  const auto& comb = cases[1].f;
+  const Streamline line = traceStreamline(*comb, comb->toWorld(Vec3(25.37, 29.41, 1.29)), 0.0047);
+  EXPECT_EQ(line.stop, StopReason::LeftDomain);
+  EXPECT_LT(line.points.size(), 1000u);
+  EXPECT_LT(comb->locate(line.points.back())->z, 1e-6);
 }
 
 }  // namespace
