@@ -6,8 +6,9 @@
 // With VTK installed (Debian libvtk9-dev, found by CMake) vtkStreamSurface runs on the same
 // sampled field and seed points in the same run, simple and iterative, its output cut at
 // the same integration time (VTK limits propagation by arc length). Then the fronts of the
-// ABC flow and the blunt fin against a fine re-integration, and streamlines of the real
-// curvilinear fields (curvilinearStreamlines).
+// ABC flow and the blunt fin against a fine re-integration, refined hits on the blunt fin's
+// StreamSmurf (curvilinearRays), and streamlines of the real curvilinear fields
+// (curvilinearStreamlines).
 // Then ray queries on a StreamSmurf of the analytic screw flow (rayQueries below): rays per
 // second with hits refined onto the true surface and with the mesh's own hits, the hits'
 // distance from the closed form, and the true crossings that the hit lists miss. Last, refined
@@ -175,6 +176,45 @@ void reintegrate(const std::string& name, const std::shared_ptr<VectVolData>& fi
               name.c_str(), s.mesh.triangles.size(), seconds, s.inserted, s.tears, worst);
 }
 
+
+// Refined hits on a StreamSmurf of the blunt fin (the front of reintegrate's row): 100 random
+// rays through the mesh's box, their hit lists and normals, lists a second, and the largest
+// distance of a hit from a fine re-integration (1e-13) of its own (s, t).
+void curvilinearRays(const std::shared_ptr<VectVolData>& field, const SeedCurve& seed, double time) {
+  StreamSmurfOptions o;
+  o.surface.maxTime = time;
+  o.surface.seeds = 24;
+  const auto sm = StreamSmurf::create(field, seed, o);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const Bounds box = sm->mesh().bounds();
+  std::vector<Ray> rays;
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 target = box.lo + Vec3(U(rng), U(rng), U(rng)) * box.extent();
+    const Vec3 dir = glm::normalize(Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
+    rays.push_back(Ray{target - 10.0 * dir, dir, 0.0, 20.0});
+  }
+  std::vector<SmurfPoint> points;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const Ray& ray : rays) {
+    const HitList list = sm->hitList(ray);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      points.push_back(sm->point(list, k));
+      (void)points.back().normal();
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  IntegrationOptions fine;
+  fine.tolerance = 1e-13;
+  double worst = 0.0;
+  for (const SmurfPoint& q : points) {
+    const auto [s, t] = sm->parameters(q);
+    const FlowEnd e = advect(*field, seed.at(s), t, fine);
+    if (e.stop == StopReason::Time) worst = std::max(worst, glm::length(e.position - q.position()));
+  }
+  std::printf("  refined hits: 100 random rays, %zu hits, %.0f lists/s with normals; hits vs a fine re-integration: max %.2e\n",
+              points.size(), double(rays.size()) / seconds, worst);
+}
 
 // Streamlines of the real curvilinear fields (data/vectors): one from every 4th cell in each
 // direction, for the time a particle at the largest speed takes to cross 0.3 of the diagonal:
@@ -538,7 +578,10 @@ int main(int argc, char** argv) {
   const std::filesystem::path data = argc > 1 ? argv[1] : "../shared/data";
   const auto xyz = data / "vectors" / "bluntfinxyz.bin", q = data / "vectors" / "bluntfinq.bin";
   if (std::filesystem::exists(xyz)) {
-    reintegrate("blunt fin (curvilinear)", readPlot3d(xyz, q), SeedCurve::line(Vec3(-4, 0.1, 0.3), Vec3(-4, 3.0, 0.3)), 8.0);
+    const auto fin = readPlot3d(xyz, q);
+    const SeedCurve finSeed = SeedCurve::line(Vec3(-4, 0.1, 0.3), Vec3(-4, 3.0, 0.3));
+    reintegrate("blunt fin (curvilinear)", fin, finSeed, 8.0);
+    curvilinearRays(fin, finSeed, 8.0);
   } else {
     std::printf("\n(%s not found: the blunt fin is left out)\n", xyz.c_str());
   }
