@@ -86,11 +86,11 @@ struct IndexCubic {
   }
   double at(int a, double u) const { return c[a][0] + u * (c[a][1] + u * (c[a][2] + u * c[a][3])); }
   double slope(int a, double u) const { return c[a][1] + u * (2.0 * c[a][2] + u * 3.0 * c[a][3]); }
-  // The first u in [0, 1] at which the cubic leaves the cell `in` along some axis (below in[a]
-  // or above in[a] + 1), to about `tolerance`, the end of its monotone piece there (the extremum of
-  // a graze, outside the cell), and the face's axis and level; u = 2 where it stays in the
-  // cell. Between the cubic's extrema it is monotone, so each piece leaves the cell at most
-  // once.
+  // The first u in [0, 1] at which the cubic leaves the cell `in` along some axis (below
+  // in[a] or above in[a] + 1), to about `tolerance`; the end of its monotone piece there (the
+  // extremum of a graze, outside the cell); and the face's axis and level. u = 2 where it
+  // stays in the cell. Between the cubic's extrema it is monotone, so each piece leaves the
+  // cell at most once.
   struct Exit {
     double u = 2.0, end = 2.0;
     int axis = 0;
@@ -429,9 +429,9 @@ struct Integration {
       }
       if (!s) {
         // A stage left the domain: try a shorter step, and stop when it gets tiny, in time or
-        // in space (a step that moves the point less than 1e-12 of the diagonal: at an edge
-        // of the domain that v leaves by, steps that short were accepted without moving the
-        // point, a million of them).
+        // in space (a step that moves the point less than 1e-12 of the diagonal: at a face of
+        // the domain that v leaves by, steps that short were accepted without moving the
+        // point, on and on until the step limit).
         if (hs * 0.5 < hMin || 0.5 * hs * glm::length(positionOf(*v)) < 1e-12 * diag) {
           end.stop = StopReason::LeftDomain;
           break;

@@ -145,9 +145,9 @@ class SampledVectVolData final : public VectVolData {
   /// The continuous grid index (i + xi, j + eta, k + zeta) of a world position: for a
   /// curvilinear grid by Newton's method on the trilinear map of a cell, walking from the
   /// cell this thread found last and, failing that, from the cells a coarse spatial index
-  /// lists for the position; for a regular grid directly. A point within Newton's precision
-  /// (1e-12 of a cell) of a face belongs to the cell on its side whichever cell the walk
-  /// starts from. Empty outside the grid.
+  /// lists for the position; for a regular grid directly. A point more than 1e-12 of a cell
+  /// (about Newton's precision) from a face belongs to the cell on its side, whichever cell
+  /// the walk starts from; one nearer may be given to either. Empty outside the grid.
   std::optional<Vec3> locate(const Vec3& x) const;
   /// The cell of a continuous grid index that locate() gives: cellOf(x) is cellAt(*locate(x)).
   std::array<int, 3> cellAt(const Vec3& index) const;
