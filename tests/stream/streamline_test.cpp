@@ -347,7 +347,7 @@ TEST(Streamline, CurvilinearFieldsStepsEndAtTheCellsFaces) {
 // samples' rounding), so two turns end on the exact circle; the rest against the same
 // integration at 1e-14: within 3x the tolerance (the tolerance is each step's; two turns take
 // about 390 steps) and the derivatives to 1e-8. With steps across the faces (session 27) the
-// ends were 1.0e-6 to 1.6e-6 off and the derivatives 3e-4 to 2.5e-3.
+// ends were 1.0e-6 to 2.5e-6 off and the derivatives 3e-4 to 2.5e-3.
 // The last seed lies on the seam and on the grid's cylinder r = 1, so its streamline runs along
 // the faces between two rows of cells, touching their edges at every node (the chords between
 // the nodes lie inside the circle): there the cell a step starts in is a matter of rounding,
