@@ -259,7 +259,8 @@ struct Integration {
       const auto gTo = cells->locate(path(1.0 - kEnd));
       if (!gTo) return c;
       double hi = 1.0 - kEnd;  // the cell at lo is `in`, at hi it is not
-      const bool leaves = cells->cellAt(*gTo) != in;
+      std::optional<Cell> atHi = cells->cellAt(*gTo);  // the cell at hi (none: outside the domain)
+      const bool leaves = atHi != in;
       if (!leaves && !grazing) return c;
       // Where the path leaves `in` first, by the cubic through the grid index at four points
       // (which also sees a path that grazes a face and comes back within the step): the end of
@@ -277,6 +278,7 @@ struct Integration {
         if (there && *there != in) {
           guess = lo + span * exit.u;
           hi = end;
+          atHi = there;
           // On a curvilinear grid the cubic is close, not exact: secant steps on the face's
           // grid index along the path (the first with the cubic's slope), to a hundredth of kEnd.
           double last = 0.0, lastValue = 0.0;
@@ -293,7 +295,7 @@ struct Integration {
           }
           // (On a regular grid, where the cubic is exact, the bracket always holds.)
           const double a = std::max(lo, guess - 0.1 * kEnd), b = std::min(hi, guess + 0.1 * kEnd);
-          if (cells->cellOf(path(b)) != in) hi = b;
+          if (const auto atB = cells->cellOf(path(b)); atB != in) hi = b, atHi = atB;
           if (a > lo && cells->cellOf(path(a)) == in) lo = a;
         } else if (!leaves) {
           return c;  // (a graze the cubic sees and the path does not)
@@ -304,14 +306,18 @@ struct Integration {
       auto bisect = [&](int times) {
         for (int i = 0; i < times && hi - lo > 0.25 * kEnd; ++i) {
           const double mid = 0.5 * (lo + hi);
-          (cells->cellOf(path(mid)) == in ? lo : hi) = mid;
+          if (const auto atMid = cells->cellOf(path(mid)); atMid == in) {
+            lo = mid;
+          } else {
+            hi = mid, atHi = atMid;
+          }
         }
       };
       // Where that did not end it: halvings, then false position on the grid index across the
       // face the path leaves by (Illinois': a few locates instead of two dozen halvings), then
       // halvings where that does not bracket.
       if (guess < 0.0) bisect(8);
-      const auto next = hi - lo > 0.25 * kEnd ? cells->cellOf(path(hi)) : std::nullopt;
+      const auto next = hi - lo > 0.25 * kEnd ? atHi : std::nullopt;
       int axis = 0;
       while (axis < 3 && next && (*next)[axis] == in[axis]) ++axis;
       const auto gA = next && axis < 3 ? cells->locate(path(lo)) : std::nullopt;
@@ -329,14 +335,14 @@ struct Integration {
             if (side == -1) fHi *= 0.5;
             side = -1;
           } else {
-            hi = mid, fHi = fm;
+            hi = mid, fHi = fm, atHi = cells->cellAt(*g);
             if (side == 1) fLo *= 0.5;
             side = 1;
           }
         }
       }
       bisect(kHalvings);
-      const auto beyond = cells->cellOf(path(hi));
+      const auto beyond = atHi;
       if (!beyond) break;  // the domain's edge: the step itself finds it
       const auto matters = mattersAt(path(hi), *beyond, hi);
       if (!matters) break;

@@ -167,6 +167,10 @@ SampledVectVolData::SampledVectVolData(const std::array<int, 3>& dims, std::vect
   locator_ = std::move(loc);
 }
 
+std::size_t SampledVectVolData::cellIndex(const std::array<int, 3>& c) const {
+  return (std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0];
+}
+
 void SampledVectVolData::cellCorners(std::size_t cell, Vec3 (&corner)[8]) const {
   const int ci = grid_.size[0] - 1, cj = grid_.size[1] - 1;
   const int i = int(cell % ci), j = int((cell / ci) % cj), k = int(cell / (std::size_t(ci) * cj));
@@ -266,7 +270,7 @@ Vec3 SampledVectVolData::toWorld(const Vec3& index) const {
     f[a] = std::clamp(index[a] - c[a], 0.0, 1.0);
   }
   Vec3 corner[8], d[3];
-  cellCorners((std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0], corner);
+  cellCorners(cellIndex({c[0], c[1], c[2]}), corner);
   return CellMap(corner).at(f, d);
 }
 
@@ -406,7 +410,7 @@ std::optional<VectorSample> SampledVectVolData::sampleInCell(const Vec3& x, cons
     // is outside the domain.
     if (!contains(x)) return std::nullopt;
     Vec3 f(0.5);
-    if (!solveInCell((std::size_t(cell[2]) * (grid_.size[1] - 1) + cell[1]) * (grid_.size[0] - 1) + cell[0], x, f)) {
+    if (!solveInCell(cellIndex(cell), x, f)) {
       return std::nullopt;
     }
     constexpr double eps = 1e-9;
@@ -443,7 +447,7 @@ std::optional<VectorSample> SampledVectVolData::trilinearSample(const std::array
   if (isCurvilinear()) {
     // Chain rule: dv/dx = dv/dxi (dx/dxi)^-1, the cell's Jacobian at the point.
     Vec3 corner[8], d[3];
-    cellCorners((std::size_t(c[2]) * (grid_.size[1] - 1) + c[1]) * (grid_.size[0] - 1) + c[0], corner);
+    cellCorners(cellIndex(c), corner);
     CellMap(corner).at(Vec3(f[0], f[1], f[2]), d);
     // Rows of the inverse Jacobian: the dual basis of the columns d.
     const double det = glm::dot(d[0], glm::cross(d[1], d[2]));

@@ -163,6 +163,7 @@ class SampledVectVolData final : public VectVolData {
   struct Locator;
   bool solveInCell(std::size_t cell, const Vec3& x, Vec3& xi) const;
   void cellCorners(std::size_t cell, Vec3 (&corner)[8]) const;
+  std::size_t cellIndex(const std::array<int, 3>& c) const;  // (i, j, k) -> the cells' running index
   Grid grid_;
   std::vector<float> samples_;
   std::vector<Vec3> nodes_;
