@@ -22,6 +22,7 @@ std::string str(const Vec3& v) {
 }  // namespace
 
 void validateRay(const Ray& ray) {
+  if (detail::castable(ray)) return;
   if (!isFinite(ray.origin)) {
     throw InvalidArgument("Ray.origin: must be finite, got " + str(ray.origin));
   }

@@ -31,6 +31,21 @@ struct RayBox {
   bool finite() const { return nearSq >= 0.0; }
 };
 
+// validateRay's test of a ray that passes, in one branch and inline for the queries: x - x is
+// 0 for a finite x and NaN otherwise, and a comparison with a NaN bound is false. (The library
+// is not built with -ffast-math, which would fold x - x.)
+inline bool castable(const Ray& ray) {
+  const Vec3& o = ray.origin;
+  const Vec3& d = ray.direction;
+  const double finite = (o.x - o.x) + (o.y - o.y) + (o.z - o.z) + (d.x - d.x) + (d.y - d.y) + (d.z - d.z);
+  return finite == 0.0 && (d.x != 0.0 || d.y != 0.0 || d.z != 0.0) && ray.tMin <= ray.tMax;
+}
+
+// validateRay, with the test of a ray that passes inline.
+inline void checkRay(const Ray& ray) {
+  if (!castable(ray)) validateRay(ray);
+}
+
 // True for a ray whose numbers every family takes as they are: a finite tMin, a direction whose
 // squared length is in (1e-20, 1e20) and a start ray.at(tMin) within 16 box radii of the box's
 // centre (from farther away, a position o + t d computed from the start carries its rounding,

@@ -12,12 +12,6 @@ namespace smurf {
 
 // --- SmurfPoint ------------------------------------------------------------------------
 
-SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit)
-    : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit), rayT_(hit.t) {}
-
-SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, double rayT, const Hit& hit)
-    : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit), rayT_(rayT) {}
-
 SmurfPoint::SmurfPoint(std::shared_ptr<const Smurf> surface, const Vec3& position, const Hit& hit)
     : surface_(std::move(surface)), origin_(position), direction_(0.0), hit_(hit),
       ready_(Quantity::Position), position_(position) {}
@@ -28,16 +22,6 @@ void SmurfPoint::ensure(Quantities wanted) const {
   if (wanted.contains(Quantity::Normal)) wanted |= Quantity::Position;
   const Quantities missing = wanted.without(ready_);
   if (!missing.empty()) surface_->evaluate(*this, missing);
-}
-
-Vec3 SmurfPoint::position() const {
-  ensure(Quantity::Position);
-  return position_;
-}
-
-Vec3 SmurfPoint::normal() const {
-  ensure(Quantity::Normal);
-  return normal_;
 }
 
 bool SmurfPoint::normalDefined() const {
@@ -77,7 +61,7 @@ void checkSpans(std::size_t rays, std::size_t out, const char* what) {
 bool validateRays(std::span<const Ray> rays, const detail::RayBox& box) {
   bool ordinary = true;
   for (const Ray& ray : rays) {
-    validateRay(ray);
+    detail::checkRay(ray);
     ordinary = ordinary && detail::ordinaryRay(ray, box);
   }
   return ordinary;
@@ -89,8 +73,7 @@ HitList Smurf::hitList(const Ray& ray) const { return hitListOwnedBy(ray, nullpt
 
 void Smurf::RayBoxDeleter::operator()(const detail::RayBox* box) const { delete box; }
 
-const detail::RayBox& Smurf::rayBox() const {
-  if (const detail::RayBox* box = rayBoxReady_.load(std::memory_order_acquire)) return *box;
+const detail::RayBox& Smurf::makeRayBox() const {
   std::call_once(rayBoxOnce_, [this] {
     rayBox_.reset(new detail::RayBox(bounds()));
     rayBoxReady_.store(rayBox_.get(), std::memory_order_release);
@@ -120,7 +103,7 @@ HitList Smurf::framedHitList(const Ray& ray, const std::shared_ptr<const Smurf>*
   }
   hits.resize(kept);
   if (hits.empty()) return HitList(nullptr, ray, {});
-  HitList list(owner ? *owner : self(), ray, std::move(hits));
+  HitList list(ownerOrSelf(owner), ray, std::move(hits));
   list.frame_ = frame->local;
   list.frameT_ = std::move(local);
   return list;
@@ -133,7 +116,7 @@ std::optional<SmurfPoint> Smurf::framedFirstHit(const Ray& ray, const std::share
   if (!hit) return std::nullopt;
   Hit h = *hit;
   h.t = frame->userT(hit->t);
-  if (h.t > ray.tMin && h.t < ray.tMax) return SmurfPoint(owner ? *owner : self(), frame->local, hit->t, h);
+  if (h.t > ray.tMin && h.t < ray.tMax) return SmurfPoint(ownerOrSelf(owner), frame->local, hit->t, h);
   // Rounded onto an end of the range (or beyond double's range): the whole list decides.
   const HitList all = framedHitList(ray, owner);
   if (all.empty()) return std::nullopt;
@@ -141,13 +124,13 @@ std::optional<SmurfPoint> Smurf::framedFirstHit(const Ray& ray, const std::share
 }
 
 HitList Smurf::hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
-  validateRay(ray);
+  detail::checkRay(ray);
   if (!detail::ordinaryRay(ray, rayBox())) return framedHitList(ray, owner);
   std::vector<Hit> hits;
   intersectAll(ray, hits);
   sortHits(hits);
   if (hits.empty()) return HitList(nullptr, ray, {});  // nothing to keep alive: no reference taken
-  return HitList(owner ? *owner : self(), ray, std::move(hits));
+  return HitList(ownerOrSelf(owner), ray, std::move(hits));
 }
 
 void Smurf::hitLists(std::span<const Ray> rays, std::span<HitList> out) const { hitListsOwnedBy(rays, out, nullptr); }
@@ -168,7 +151,7 @@ void Smurf::hitListsOwnedBy(std::span<const Ray> rays, std::span<HitList> out,
       out[i] = HitList(nullptr, rays[i], {});
       continue;
     }
-    if (!me) me = owner ? *owner : self();
+    if (!me) me = ownerOrSelf(owner);
     out[i] = HitList(me, rays[i], std::move(hits[i]));
   }
 }
@@ -180,10 +163,11 @@ void Smurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hi
 std::optional<SmurfPoint> Smurf::firstHit(const Ray& ray) const { return firstHitOwnedBy(ray, nullptr); }
 
 std::optional<SmurfPoint> Smurf::firstHitOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const {
-  validateRay(ray);
+  detail::checkRay(ray);
   if (!detail::ordinaryRay(ray, rayBox())) return framedFirstHit(ray, owner);
-  if (auto hit = intersectFirst(ray)) return SmurfPoint(owner ? *owner : self(), ray, *hit);
-  return std::nullopt;
+  const auto hit = intersectFirst(ray);
+  if (!hit) return std::nullopt;
+  return std::optional<SmurfPoint>(std::in_place, SmurfPoint::Key{}, ownerOrSelf(owner), ray, *hit);
 }
 
 SurfaceLease::SurfaceLease(const Smurf& surface) {
@@ -204,9 +188,9 @@ void Smurf::firstHitsOwnedBy(std::span<const Ray> rays, std::span<std::optional<
   }
   std::vector<std::optional<Hit>> hits(rays.size());
   intersectFirstMany(rays, hits);
-  const std::shared_ptr<const Smurf> me = owner ? *owner : self();
+  const std::shared_ptr<const Smurf> me = ownerOrSelf(owner);
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    if (hits[i]) out[i] = SmurfPoint(me, rays[i], *hits[i]);
+    if (hits[i]) out[i].emplace(SmurfPoint::Key{}, me, rays[i], *hits[i]);
     else out[i].reset();
   }
 }
@@ -347,10 +331,6 @@ std::optional<SmurfPoint> Smurf::step(const SmurfPoint& from, const Vec3& direct
   return stepAlong(from, tangent / len, distance, tolerance);
 }
 
-void Smurf::setPosition(const SmurfPoint& p, const Vec3& x) {
-  p.position_ = x;
-  p.ready_ |= Quantity::Position;
-}
 void Smurf::setNormal(const SmurfPoint& p, const Vec3& n) {
   p.normal_ = n;
   p.normalDefined_ = isFinite(n);

@@ -168,21 +168,31 @@ bool PolySmurf::facesRay(std::uint32_t f, const Vec3& direction) const {
 
 // The hit with triangle `face` in double precision: t from its plane, barycentrics there.
 std::optional<Hit> PolySmurf::refineHit(const Ray& ray, std::uint32_t face) const {
+  Hit h;
+  double facing = 0.0;
+  if (!refineInto(ray, face, h, facing)) return std::nullopt;
+  return h;
+}
+
+// refineHit into h; false where it has no hit. `facing` is the dot product of the face's
+// (unnormalised) normal with the ray's direction: negative where facesRay is true, the same
+// bits as it computes.
+bool PolySmurf::refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const {
   const auto& t = mesh_.triangles[face];
   const Vec3& a = mesh_.positions[t[0]];
   const Vec3 e1 = mesh_.positions[t[1]] - a, e2 = mesh_.positions[t[2]] - a;
   const Vec3 n = glm::cross(e1, e2);
-  const double denom = glm::dot(n, ray.direction);
-  if (denom == 0.0) return std::nullopt;  // the ray lies in the triangle's plane
-  Hit h;
-  h.t = glm::dot(n, a - ray.origin) / denom;
-  if (!(h.t > ray.tMin && h.t < ray.tMax)) return std::nullopt;
+  facing = glm::dot(n, ray.direction);
+  if (facing == 0.0) return false;  // the ray lies in the triangle's plane
+  h.t = glm::dot(n, a - ray.origin) / facing;
+  if (!(h.t > ray.tMin && h.t < ray.tMax)) return false;
   const Vec3 p = ray.at(h.t) - a;
   const double nn = glm::dot(n, n);
   h.u = glm::dot(glm::cross(p, e2), n) / nn;  // weight of vertex 1
   h.v = glm::dot(glm::cross(e1, p), n) / nn;  // weight of vertex 2
   h.primitive = face;
-  return h;
+  h.member = 0;
+  return true;
 }
 
 // Embree's single-precision traversal can report a face next to the one the ray crosses
@@ -442,6 +452,14 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
 // What the plain traversal's face (if any) becomes in double precision.
 std::optional<Hit> PolySmurf::finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const {
   if (!embreeHit) return std::nullopt;
+  // Most rays: the face holds the point, and on a closed mesh the ray enters it. (What
+  // containingHit and the test below decide then, without computing the face again.)
+  Hit first;
+  double facing = 0.0;
+  if (refineInto(ray, face, first, facing) && std::min({1.0 - first.u - first.v, first.u, first.v}) >= -1e-12 &&
+      (!closed_ || facing < 0.0)) {
+    return first;
+  }
   if (auto h = containingHit(ray, face)) {
     // A closed mesh left first from outside: an entry was lost; the hit list finds it.
     if (closed_ && leavesFromOutside(ray, h->primitive)) {

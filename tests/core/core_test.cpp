@@ -35,6 +35,49 @@ TEST(Ray, BadRaysThrowWithTheFieldNamed) {
   EXPECT_NE(message(Ray{Vec3(0.0), Vec3(1.0), kNaN, 1.0}).find("NaN"), std::string::npos);
 }
 
+// validateRay and the queries test a ray that passes in one branch (x - x is 0 only for a
+// finite x); every mix of special values must get the verdict of the checks field by field,
+// and a query must throw exactly when validateRay does.
+TEST(Ray, OneBranchTestAgreesWithTheFieldChecks) {
+  const double values[] = {0.0, -0.0, 1.0, -2.5, 4.9e-324, 1e308, -1e308, kInf, -kInf, kNaN};
+  auto torus = AnaSmurf::torus(1.0, 0.4);
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> pick(0, std::size(values) - 1);
+  int valid = 0, invalid = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Ray r;
+    // Mostly ordinary components, so that a single special value is tried in every field.
+    auto value = [&] { return rng() % 3 == 0 ? values[pick(rng)] : 0.25 * double(rng() % 9) - 1.0; };
+    r.origin = Vec3(value(), value(), value());
+    r.direction = Vec3(value(), value(), value());
+    r.tMin = rng() % 2 ? values[pick(rng)] : 0.0;
+    r.tMax = rng() % 2 ? values[pick(rng)] : kInf;
+    auto finite = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    const bool expected = finite(r.origin) && finite(r.direction) && r.direction != Vec3(0.0) &&
+                          !std::isnan(r.tMin) && !std::isnan(r.tMax) && r.tMin <= r.tMax;
+    (expected ? valid : invalid)++;
+    // What a call says about the ray's fields: "" when it does not throw. (A valid ray from
+    // beyond 1e12 surface sizes gets a different InvalidArgument, which names no field.)
+    auto rejection = [](const auto& call) {
+      try {
+        call();
+      } catch (const InvalidArgument& e) {
+        const std::string what = e.what();
+        return what.find("Ray.") != std::string::npos ? what : std::string();
+      }
+      return std::string();
+    };
+    const std::string direct = rejection([&] { validateRay(r); });
+    const std::string first = rejection([&] { (void)torus->firstHit(r); });
+    const std::string list = rejection([&] { (void)torus->hitList(r); });
+    EXPECT_EQ(direct.empty(), expected) << i << ": " << direct;
+    EXPECT_EQ(first, direct) << i;
+    EXPECT_EQ(list, direct) << i;
+  }
+  EXPECT_GT(valid, 2000);
+  EXPECT_GT(invalid, 2000);
+}
+
 TEST(Bounds, ClipMatchesSlabs) {
   const Bounds b{Vec3(-1.0), Vec3(1.0)};
   auto r = b.clip(Ray{Vec3(-3.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0)});

@@ -225,7 +225,10 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   }
   /// The ray that found the point at its parameter t (the position of a ray-cast point).
   static Vec3 rayPoint(const SmurfPoint& p) { return p.origin_ + p.rayT_ * p.direction_; }
-  static void setPosition(const SmurfPoint& p, const Vec3& x);
+  static void setPosition(const SmurfPoint& p, const Vec3& x) {
+    p.position_ = x;
+    p.ready_ |= Quantity::Position;
+  }
   /// A unit normal, or NaNs for an undefined one (normalDefined() false).
   static void setNormal(const SmurfPoint& p, const Vec3& n);
   static void setUndefinedNormal(const SmurfPoint& p);
@@ -236,6 +239,11 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   friend class SurfaceLease;
   // The queries, with the ownership their results share: `owner`, or the surface's own when
   // null (taken only when there is something to own).
+  // The reference a new point or hit list holds: the lease's `owner`, or self() without one.
+  std::shared_ptr<const Smurf> ownerOrSelf(const std::shared_ptr<const Smurf>* owner) const {
+    if (owner) return *owner;
+    return self();
+  }
   HitList hitListOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
   std::optional<SmurfPoint> firstHitOwnedBy(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
   void firstHitsOwnedBy(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out,
@@ -249,7 +257,11 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
   std::optional<SmurfPoint> framedFirstHit(const Ray& ray, const std::shared_ptr<const Smurf>* owner) const;
   // bounds() as the queries frame rays against it, taken on first use (every query asks: after
   // the first, one atomic load, not std::call_once's slower path).
-  const detail::RayBox& rayBox() const;
+  const detail::RayBox& rayBox() const {
+    if (const detail::RayBox* box = rayBoxReady_.load(std::memory_order_acquire)) return *box;
+    return makeRayBox();
+  }
+  const detail::RayBox& makeRayBox() const;  // the first call: bounds() once
   mutable std::atomic<const detail::RayBox*> rayBoxReady_{nullptr};
   mutable std::once_flag rayBoxOnce_;
   struct RayBoxDeleter {  // out of line: RayBox is internal

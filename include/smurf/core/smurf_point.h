@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <type_traits>
+#include <utility>
 
 #include "smurf/core/curvature.h"
 #include "smurf/core/hit.h"
@@ -71,10 +72,16 @@ constexpr Quantities operator|(Quantity a, Quantity b) { return Quantities(a) | 
 class SmurfPoint {
  public:
   /// World-space position.
-  Vec3 position() const;
+  Vec3 position() const {
+    if (!ready_.contains(Quantity::Position)) ensure(Quantity::Position);
+    return position_;
+  }
   /// Unit outward normal (see the surface type for which side is inside); NaNs where the
   /// normal is undefined (normalDefined()).
-  Vec3 normal() const;
+  Vec3 normal() const {
+    if (!ready_.contains(Quantity::Normal)) ensure(Quantity::Normal);
+    return normal_;
+  }
   /// False where the surface has no normal at this point (computes it if needed).
   bool normalDefined() const;
   /// Principal curvatures and directions (DESIGN.md's sign convention); Curvature::defined
@@ -92,16 +99,27 @@ class SmurfPoint {
   /// Shared ownership of that surface.
   const std::shared_ptr<const Smurf>& surfacePtr() const { return surface_; }
 
+  /// Only surfaces hold this key; it lets them make a point in place (inside a
+  /// std::optional, without a copy of its caches), which a private constructor cannot.
+  class Key {
+    Key() = default;
+    friend class Smurf;
+  };
+  SmurfPoint(Key, std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit)
+      : SmurfPoint(std::move(surface), ray, hit.t, hit) {}
+
  private:
   friend class Smurf;  // surfaces make points and fill their caches
 
   /// The largest per-family record a point holds (Smurf::pointData checks at compile time).
   static constexpr std::size_t kDataBytes = 128;
 
-  SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit);
+  SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, const Hit& hit)
+      : SmurfPoint(std::move(surface), ray, hit.t, hit) {}
   // A point found along `ray` at its parameter rayT, reported to the caller as `hit` (whose t
   // is on the caller's own ray: Smurf re-expresses rays with extreme numbers near the surface).
-  SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, double rayT, const Hit& hit);
+  SmurfPoint(std::shared_ptr<const Smurf> surface, const Ray& ray, double rayT, const Hit& hit)
+      : surface_(std::move(surface)), origin_(ray.origin), direction_(ray.direction), hit_(hit), rayT_(rayT) {}
   SmurfPoint(std::shared_ptr<const Smurf> surface, const Vec3& position, const Hit& hit);
   void ensure(Quantities wanted) const;
 

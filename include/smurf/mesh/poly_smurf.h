@@ -137,6 +137,7 @@ class PolySmurf : public Smurf {
 
  private:
   struct Embree;
+  bool refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineHit's work
   std::optional<Hit> containingHit(const Ray& ray, std::uint32_t face) const;  // refineHit on the face holding the point
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
