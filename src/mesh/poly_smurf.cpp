@@ -200,26 +200,29 @@ bool PolySmurf::refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& f
 // angle's second-order amount (1e-7 relative measured on an icosphere's vertices), and the
 // point lies just outside it. Walk across the edge opposite the most negative barycentric
 // weight while that brings the point closer to inside, and take the face that holds it.
-std::optional<Hit> PolySmurf::containingHit(const Ray& ray, std::uint32_t face) const {
-  auto h = refineHit(ray, face);
+// h is the hit; `facing` as refineInto's, of h's face. False where the face has no hit.
+bool PolySmurf::containingHit(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const {
+  if (!refineInto(ray, face, h, facing)) return false;
   auto worst = [](const Hit& x, int& corner) {
     const double w[3] = {1.0 - x.u - x.v, x.u, x.v};
     corner = int(std::min_element(w, w + 3) - w);
     return w[corner];
   };
   int corner = 0;
-  for (int step = 0; h && step < 8; ++step) {
-    const double inside = worst(*h, corner);
+  for (int step = 0; step < 8; ++step) {
+    const double inside = worst(h, corner);
     if (inside >= -1e-12) break;  // in the face, to rounding
     // Edge e joins corners e and e + 1: the one opposite corner c is (c + 1) % 3.
-    const std::uint32_t g = topology_.across(h->primitive, (corner + 1) % 3);
+    const std::uint32_t g = topology_.across(h.primitive, (corner + 1) % 3);
     if (g == MeshTopology::kNone) break;
-    const auto next = refineHit(ray, g);
+    Hit next;
+    double nextFacing = 0.0;
     int unused = 0;
-    if (!next || !(worst(*next, unused) > inside)) break;
+    if (!refineInto(ray, g, next, nextFacing) || !(worst(next, unused) > inside)) break;
     h = next;
+    facing = nextFacing;
   }
-  return h;
+  return true;
 }
 
 namespace {
@@ -281,14 +284,23 @@ void PolySmurf::hitsByPasses(const Ray& ray, std::vector<Hit>& out) const {
 // two; `tol` is crossingTolerance. addCrossing appends h to the crossings out[first, end)
 // unless it merges into the last of them.
 bool PolySmurf::mergeCrossing(Hit& last, const Hit& h, double tol) const {
+  if (!sameCrossing(last, h, tol)) return false;
+  if (holdsBetter(h, last)) last = h;
+  return true;
+}
+
+bool PolySmurf::sameCrossing(const Hit& last, const Hit& h, double tol) const {
   const auto& a = mesh_.triangles[last.primitive];
   const auto& b = mesh_.triangles[h.primitive];
   bool adjacent = false;
   for (std::uint32_t x : a) adjacent |= x == b[0] || x == b[1] || x == b[2];
-  if (!adjacent || h.t - last.t > tol) return false;
+  return adjacent && !(h.t - last.t > tol);
+}
+
+// True when h lies further inside its face than g does in its own (larger smallest barycentric).
+bool PolySmurf::holdsBetter(const Hit& h, const Hit& g) {
   auto inside = [](const Hit& q) { return std::min({1.0 - q.u - q.v, q.u, q.v}); };
-  if (inside(h) > inside(last)) last = h;
-  return true;
+  return inside(h) > inside(g);
 }
 
 void PolySmurf::addCrossing(const Hit& h, double tol, std::vector<Hit>& out, std::size_t first) const {
@@ -396,40 +408,66 @@ void PolySmurf::intersectAll(const Ray& ray, std::vector<Hit>& out) const {
 // The crossings of `ray` from the candidate faces of its recording traversal: refined in
 // double precision, sorted, with the copies of a crossing through an edge or a vertex merged.
 void PolySmurf::crossingsFrom(const Ray& ray, const CandidateFaces& faces, std::vector<Hit>& out) const {
-  // Refined into `out` itself (one allocation at most), sorted there, then merged in place.
-  const std::size_t first = out.size();
-  if (faces.count > 0) out.reserve(first + faces.count);
+  // Refined on the stack (most rays have a few candidates) with each face's side, sorted and
+  // merged there, then appended to `out`.
+  struct Crossing {  // no initialisers: the array below is not cleared for every ray
+    Hit hit;
+    bool entering;
+  };
+  constexpr std::size_t kLocal = 32;
+  union Local {
+    Local() {}
+    Crossing at[kLocal];
+  } local;
+  std::vector<Crossing> spill;
+  if (faces.count > kLocal) spill.resize(faces.count);
+  Crossing* c = faces.count > kLocal ? spill.data() : local.at;
+  std::size_t n = 0;
   for (std::size_t i = 0; i < faces.count; ++i) {
-    if (auto h = containingHit(ray, faces[i])) out.push_back(*h);
+    double facing = 0.0;
+    if (containingHit(ray, faces[i], c[n].hit, facing)) c[n++].entering = facing < 0.0;
   }
-  std::sort(out.begin() + std::ptrdiff_t(first), out.end(), alongRay);
-  const double tol = crossingTolerance(ray);
-  std::size_t end = first;  // out[first, end) holds the crossings so far
-  for (std::size_t i = first; i < out.size(); ++i) {
-    if (end == first || !mergeCrossing(out[end - 1], out[i], tol)) out[end++] = out[i];
+  std::sort(c, c + n, [](const Crossing& a, const Crossing& b) { return alongRay(a.hit, b.hit); });
+  std::size_t end = 0;  // c[0, end) holds the crossings so far
+  if (n > 1) {
+    const double tol = crossingTolerance(ray);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (end > 0 && sameCrossing(c[end - 1].hit, c[i].hit, tol)) {
+        if (holdsBetter(c[i].hit, c[end - 1].hit)) c[end - 1] = c[i];
+      } else {
+        c[end++] = c[i];
+      }
+    }
+  } else {
+    end = n;
   }
-  out.resize(end);
-  // Where Embree's single-precision traversal lost a crossing (measured at vertices, far
-  // from the ray origin) the crossings stop alternating, and the careful multi-pass path
-  // redoes the ray. An open mesh can break the pattern legitimately (a ray through a hole):
-  // it then just takes the careful path.
-  bool alternate = crossingsAlternate(ray, out, first);
-  if (!alternate) {
-    out.resize(first);
+  // Along a ray, crossings alternate between entering (against the face normal) and leaving,
+  // and a ray with no end leaves last (crossingsAlternate, from the sides refined above).
+  bool alternate = end == 0 || !(std::isinf(ray.tMax) && c[end - 1].entering);
+  for (std::size_t i = 1; i < end && alternate; ++i) alternate = c[i].entering != c[i - 1].entering;
+  const std::size_t first = out.size();
+  if (alternate) {
+    out.reserve(first + end);
+    for (std::size_t i = 0; i < end; ++i) out.push_back(c[i].hit);
+  } else {
+    // Where Embree's single-precision traversal lost a crossing (measured at vertices, far
+    // from the ray origin) the crossings stop alternating, and the careful multi-pass path
+    // redoes the ray. An open mesh can break the pattern legitimately (a ray through a hole):
+    // it then just takes the careful path.
     hitsByPasses(ray, out);
     alternate = closed_ && crossingsAlternate(ray, out, first);
   }
   // On a closed mesh, crossings that still do not alternate have lost one, and so has a ray
   // whose first crossing leaves although it starts outside.
-  if (closed_ && (!alternate || (out.size() > first && leavesFromOutside(ray, out[first].primitive)))) {
+  if (closed_ && (!alternate || (out.size() > first && leavesFromOutside(ray, facesRay(out[first].primitive, ray.direction))))) {
     rescueCrossings(ray, out, first);
   }
 }
 
-// A closed mesh's first crossing (on `face`) leaves only when the ray starts inside; a lost
-// entry looks the same, and the ray's start tells them apart.
-bool PolySmurf::leavesFromOutside(const Ray& ray, std::uint32_t face) const {
-  return !facesRay(face, ray.direction) && startsInside(ray) == false;
+// A closed mesh's first crossing (entering or not) leaves only when the ray starts inside; a
+// lost entry looks the same, and the ray's start tells them apart.
+bool PolySmurf::leavesFromOutside(const Ray& ray, bool entering) const {
+  return !entering && startsInside(ray) == false;
 }
 
 // The plain traversal (no filter), then the nearest face in double precision. Should the
@@ -452,24 +490,16 @@ std::optional<Hit> PolySmurf::intersectFirst(const Ray& ray) const {
 // What the plain traversal's face (if any) becomes in double precision.
 std::optional<Hit> PolySmurf::finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const {
   if (!embreeHit) return std::nullopt;
-  // Most rays: the face holds the point, and on a closed mesh the ray enters it. (What
-  // containingHit and the test below decide then, without computing the face again.)
-  Hit first;
+  Hit h;
   double facing = 0.0;
-  if (refineInto(ray, face, first, facing) && std::min({1.0 - first.u - first.v, first.u, first.v}) >= -1e-12 &&
-      (!closed_ || facing < 0.0)) {
-    return first;
+  if (!containingHit(ray, face, h, facing)) return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
+  // A closed mesh left first from outside: an entry was lost; the hit list finds it.
+  if (closed_ && leavesFromOutside(ray, facing < 0.0)) {
+    std::vector<Hit> hits;
+    intersectAll(ray, hits);
+    if (!hits.empty()) return hits.front();
   }
-  if (auto h = containingHit(ray, face)) {
-    // A closed mesh left first from outside: an entry was lost; the hit list finds it.
-    if (closed_ && leavesFromOutside(ray, h->primitive)) {
-      std::vector<Hit> hits;
-      intersectAll(ray, hits);
-      if (!hits.empty()) return hits.front();
-    }
-    return h;
-  }
-  return nearest(ray, nullptr, -std::numeric_limits<double>::infinity());
+  return h;
 }
 
 const MeshCurvature& PolySmurf::curvature() const {

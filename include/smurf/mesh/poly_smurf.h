@@ -138,10 +138,12 @@ class PolySmurf : public Smurf {
  private:
   struct Embree;
   bool refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineHit's work
-  std::optional<Hit> containingHit(const Ray& ray, std::uint32_t face) const;  // refineHit on the face holding the point
+  bool containingHit(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineInto on the face holding the point
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   bool mergeCrossing(Hit& last, const Hit& h, double tol) const;
+  bool sameCrossing(const Hit& last, const Hit& h, double tol) const;
+  static bool holdsBetter(const Hit& h, const Hit& g);
   void addCrossing(const Hit& h, double tol, std::vector<Hit>& out, std::size_t first) const;
   double crossingTolerance(const Ray& ray) const;
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
@@ -152,7 +154,7 @@ class PolySmurf : public Smurf {
   bool crossingsAlternate(const Ray& ray, const std::vector<Hit>& out, std::size_t first) const;
   std::optional<bool> startsInside(const Ray& ray) const;
   std::optional<Hit> finishFirst(const Ray& ray, bool embreeHit, std::uint32_t face) const;
-  bool leavesFromOutside(const Ray& ray, std::uint32_t face) const;
+  bool leavesFromOutside(const Ray& ray, bool entering) const;
   void rescueCrossings(const Ray& ray, std::vector<Hit>& out, std::size_t first) const;
 
   TriangleMesh mesh_;
