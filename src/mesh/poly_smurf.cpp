@@ -203,6 +203,12 @@ bool PolySmurf::refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& f
 // h is the hit; `facing` as refineInto's, of h's face. False where the face has no hit.
 bool PolySmurf::containingHit(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const {
   if (!refineInto(ray, face, h, facing)) return false;
+  if (std::min({1.0 - h.u - h.v, h.u, h.v}) >= -1e-12) return true;  // most hits: in the face
+  walkToContaining(ray, h, facing);
+  return true;
+}
+
+void PolySmurf::walkToContaining(const Ray& ray, Hit& h, double& facing) const {
   auto worst = [](const Hit& x, int& corner) {
     const double w[3] = {1.0 - x.u - x.v, x.u, x.v};
     corner = int(std::min_element(w, w + 3) - w);
@@ -222,7 +228,6 @@ bool PolySmurf::containingHit(const Ray& ray, std::uint32_t face, Hit& h, double
     h = next;
     facing = nextFacing;
   }
-  return true;
 }
 
 namespace {

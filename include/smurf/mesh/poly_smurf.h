@@ -139,6 +139,7 @@ class PolySmurf : public Smurf {
   struct Embree;
   bool refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineHit's work
   bool containingHit(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineInto on the face holding the point
+  void walkToContaining(const Ray& ray, Hit& h, double& facing) const;  // containingHit's walk
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   bool mergeCrossing(Hit& last, const Hit& h, double tol) const;
