@@ -129,6 +129,46 @@ struct RawEmbree {
     const float inverse = 1.0f / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     return rh.ray.org_x + rh.ray.tfar * rh.ray.dir_x + n[0] * inverse;
   }
+  // First hits with the same output as shade(), 16 consecutive rays in one packet
+  // (rtcIntersect16, coherent): what an Embree user casts a camera's pixels with. The sum of
+  // position.x + normal.x over the rays that hit.
+  float shade16(const smurf::Ray* rays) const {
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (int k = 0; k < 16; ++k) {
+      const RTCRayHit one = embreeRay(rays[k]);
+      valid[k] = -1;
+      rh.ray.org_x[k] = one.ray.org_x;
+      rh.ray.org_y[k] = one.ray.org_y;
+      rh.ray.org_z[k] = one.ray.org_z;
+      rh.ray.dir_x[k] = one.ray.dir_x;
+      rh.ray.dir_y[k] = one.ray.dir_y;
+      rh.ray.dir_z[k] = one.ray.dir_z;
+      rh.ray.tnear[k] = 0.0f;
+      rh.ray.tfar[k] = one.ray.tfar;
+      rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = one.ray.mask;
+      rh.ray.id[k] = 0;
+      rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect16(valid, scene, &ctx, &rh);
+    float sum = 0.0f;
+    for (int k = 0; k < 16; ++k) {
+      if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+      const auto& t = triangles[rh.hit.primID[k]];
+      const float u = rh.hit.u[k], v = rh.hit.v[k], w = 1.0f - u - v;
+      float n[3];
+      for (int a = 0; a < 3; ++a) n[a] = w * normals[t[0]][a] + u * normals[t[1]][a] + v * normals[t[2]][a];
+      const float inverse = 1.0f / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      sum += rh.ray.org_x[k] + rh.ray.tfar[k] * rh.ray.dir_x[k] + n[0] * inverse;
+    }
+    return sum;
+  }
   // All hits sorted by t (same output): the number of hits; `hits` is the caller's buffer.
   long sortedHits(const smurf::Ray& r, std::vector<std::pair<float, unsigned>>& hits) const {
     hits.clear();
@@ -183,6 +223,16 @@ double runMode(const std::filesystem::path& file, bool robust, const std::vector
       }
     });
     row("  the same, firstHits by 256", rays->size(), tb, te, tn);
+    // Camera rays as an Embree user casts them, in coherent packets of 16 (rtcIntersect16):
+    // smurf's batch against that, both with the same output (firstHits takes packets of the
+    // native width for coherent runs in robust mode, rays one by one otherwise).
+    if (rays == &camRays && rtcGetDeviceProperty(raw.device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) {
+      const double tp = seconds([&] {
+        for (std::size_t i = 0; i + 16 <= rays->size(); i += 16) sink = sink + raw.shade16(&(*rays)[i]);
+      });
+      std::printf("%-34s %14.0f %14s %6s %14.0f %6.2f\n", "  Embree in packets of 16", rays->size() / tp, "-", "-",
+                  rays->size() / tp, tp / tb);
+    }
   }
   // Where smurf's extra time on random first hits goes: raw Embree in this mode, then the
   // double-precision refinement of the face it found (smurf's own triangles and vertices:

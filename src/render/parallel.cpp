@@ -9,6 +9,7 @@
 
 #include "../core/parallel_chunks.h"
 #include "../core/progress.h"
+#include "parallel_tiles.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -36,8 +37,8 @@ int maxThreads() {
   return capThreads;
 }
 
-void parallelForPixels(int width, int height, const std::function<void(int x, int y)>& pixel,
-                       const ParallelOptions& options) {
+void detail::parallelForTiles(int width, int height, const std::function<void(int x0, int y0, int x1, int y1)>& tile,
+                              const ParallelOptions& options) {
   if (width <= 0 || height <= 0) return;
   detail::ProgressBar progress(options.progress, options.label, long(width) * height);
   constexpr int kTile = 16;  // square tiles, row by row
@@ -46,12 +47,22 @@ void parallelForPixels(int width, int height, const std::function<void(int x, in
     for (std::size_t t = begin; t < end; ++t) {
       const int x0 = int(t % tilesX) * kTile, y0 = int(t / tilesX) * kTile;
       const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
-      for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) pixel(x, y);
-      }
+      tile(x0, y0, x1, y1);
       progress.add(long(x1 - x0) * (y1 - y0));
     }
   });
+}
+
+void parallelForPixels(int width, int height, const std::function<void(int x, int y)>& pixel,
+                       const ParallelOptions& options) {
+  detail::parallelForTiles(
+      width, height,
+      [&](int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y) {
+          for (int x = x0; x < x1; ++x) pixel(x, y);
+        }
+      },
+      options);
 }
 
 void parallelFor(std::size_t n, const std::function<void(std::size_t i)>& item, const ParallelOptions& options) {

@@ -3,11 +3,16 @@
 #include "smurf/render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "smurf/core/error.h"
 #include "smurf/render/colormap.h"
+#include "parallel_tiles.h"
 
 namespace smurf {
 
@@ -71,6 +76,38 @@ Vec3 composite(const SurfaceLease& lease, const Ray& ray, const RenderOptions& o
   return color + (1.0 - alpha) * o.background;
 }
 
+// shade(x, y, ray, first hit) for every pixel of the camera's picture. Each tile's rays go to
+// the surface as one batch (Smurf::firstHits), ordered in blocks of 4 x 4 pixels, so that a
+// mesh traverses a block as one coherent packet; the hits are firstHit's, so the picture is.
+void forFirstHits(const detail::ThreadLeases& leases, const Camera& camera,
+                  const std::function<void(int, int, const Ray&, const std::optional<SmurfPoint>&)>& shade,
+                  const ParallelOptions& parallel) {
+  detail::parallelForTiles(
+      camera.width(), camera.height(),
+      [&](int x0, int y0, int x1, int y1) {
+        thread_local std::vector<Ray> rays;
+        thread_local std::vector<std::array<int, 2>> pixels;
+        thread_local std::vector<std::optional<SmurfPoint>> points;
+        rays.clear();
+        pixels.clear();
+        for (int by = y0; by < y1; by += 4) {
+          for (int bx = x0; bx < x1; bx += 4) {
+            for (int y = by; y < std::min(by + 4, y1); ++y) {
+              for (int x = bx; x < std::min(bx + 4, x1); ++x) {
+                rays.push_back(camera.ray(x + 0.5, y + 0.5));
+                pixels.push_back({x, y});
+              }
+            }
+          }
+        }
+        points.resize(rays.size());
+        leases.local().firstHits(rays, points);
+        for (std::size_t i = 0; i < rays.size(); ++i) shade(pixels[i][0], pixels[i][1], rays[i], points[i]);
+        for (auto& p : points) p.reset();  // no reference to the surface outlives the picture
+      },
+      parallel);
+}
+
 }  // namespace
 
 Image render(const Smurf& surface, const Camera& camera, const RenderOptions& options) {
@@ -95,11 +132,8 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
     return image;
   }
   if (options.mode != RenderMode::Curvature) {
-    parallelForPixels(
-        w, h,
-        [&](int x, int y) {
-          const Ray ray = camera.ray(x + 0.5, y + 0.5);
-          const auto p = leases.local().firstHit(ray);
+    forFirstHits(
+        leases, camera, [&](int x, int y, const Ray& ray, const std::optional<SmurfPoint>& p) {
           if (!p) return;
           const double c = std::fabs(glm::dot(ray.direction, p->normal()));
           if (options.mode == RenderMode::Contour) {
@@ -122,11 +156,8 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
   detail::reserveLarge(shade, std::size_t(w) * h);
   value.assign(std::size_t(w) * h, nan);
   shade.assign(std::size_t(w) * h, 0.0);
-  parallelForPixels(
-      w, h,
-      [&](int x, int y) {
-        const Ray ray = camera.ray(x + 0.5, y + 0.5);
-        const auto p = leases.local().firstHit(ray);
+  forFirstHits(
+      leases, camera, [&](int x, int y, const Ray& ray, const std::optional<SmurfPoint>& p) {
         if (!p) return;
         const Curvature k = p->curvature();
         const std::size_t i = std::size_t(y) * w + x;

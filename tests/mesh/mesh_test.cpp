@@ -611,6 +611,20 @@ TEST(PolySmurf, BatchesAreFirstHitAndHitListBitForBit) {
       const Vec3 target = i % 3 == 0 ? m.positions[V(rng)] : 1.2 * gaussian3(N, rng);
       rays.push_back(Ray{o, glm::normalize(target - o)});
     }
+    // Coherent runs (one origin far away, so that 16 rays span a narrow cone), which go through
+    // Embree's packet traversal: each run aims its rays at vertices, edge midpoints or anywhere
+    // near one point of the sphere, where the packet and the ray alone may end on different
+    // faces around an edge or a vertex.
+    std::uniform_int_distribution<std::size_t> F(0, m.triangles.size() - 1);
+    for (int run = 0; run < 200; ++run) {
+      const Vec3 o = 40.0 * glm::normalize(gaussian3(N, rng));
+      const auto& t = m.triangles[F(rng)];
+      for (int k = 0; k < 16; ++k) {
+        const Vec3 a = m.positions[t[k % 3]], b = m.positions[t[(k + 1) % 3]];
+        const Vec3 target = k % 4 == 0 ? a : k % 4 == 1 ? 0.5 * (a + b) : a + 0.05 * gaussian3(N, rng);
+        rays.push_back(Ray{o, glm::normalize(target - o)});
+      }
+    }
     std::vector<std::optional<SmurfPoint>> batch(rays.size());
     s->firstHits(rays, batch);
     long hits = 0;
@@ -623,8 +637,8 @@ TEST(PolySmurf, BatchesAreFirstHitAndHitListBitForBit) {
       ASSERT_EQ(one->hit().primitive, batch[i]->hit().primitive) << "ray " << i;
       ASSERT_EQ(one->normal(), batch[i]->normal()) << "ray " << i;
     }
-    EXPECT_GT(hits, 1000);
-    EXPECT_LT(hits, 2900);  // some rays miss
+    EXPECT_GT(hits, 3000);
+    EXPECT_LT(hits, 5900);  // some rays miss
     std::vector<HitList> lists(rays.size());
     s->hitLists(rays, lists);
     for (std::size_t i = 0; i < rays.size(); ++i) {

@@ -322,7 +322,7 @@ TEST(Parallel, MaxThreadsCapsTheLoops) {
 
 // Wide images on one and two threads: a mesh's picture covers exactly the pixels whose ray
 // hits it, as firstHit says pixel by pixel.
-TEST(Render, MeshPixelsAreWhereFirstHitSaysAtEveryImageWidth) {
+TEST(Render, MeshPixelsAreWhatFirstHitSaysAtEveryImageWidth) {
   const auto s = smurf::PolySmurf::fromMesh(smurf::reference::icosphere(3).mesh, "icosphere");
   for (int threads : {1, 2}) {
     const auto cam = smurf::Camera::framing(s->bounds(), smurf::Vec3(0, 0, -1), smurf::Vec3(0, 1, 0), 40, 777, 41);
@@ -331,15 +331,24 @@ TEST(Render, MeshPixelsAreWhereFirstHitSaysAtEveryImageWidth) {
     o.background = smurf::Vec3(1.0, 0.0, 1.0);  // a colour no shaded pixel has
     o.parallel.threads = threads;
     const smurf::Image image = smurf::render(*s, cam, o);
-    long wrong = 0, hits = 0;
+    // The renderer casts each tile's rays as one batch (4 x 4 blocks, which a mesh traverses as
+    // packets); every pixel must still be what firstHit says, to the bit of its shade (no
+    // lights: the diffuse factor is |d . n|; the image keeps floats).
+    long wrong = 0, hits = 0, shadeWrong = 0;
+    smurf::Image expected(cam.width(), cam.height(), o.background);
     for (int y = 0; y < cam.height(); ++y) {
       for (int x = 0; x < cam.width(); ++x) {
-        const bool hit = bool(s->firstHit(cam.ray(x + 0.5, y + 0.5)));
-        hits += hit;
-        wrong += hit == (image.at(x, y) == o.background);
+        const smurf::Ray ray = cam.ray(x + 0.5, y + 0.5);
+        const auto p = s->firstHit(ray);
+        hits += bool(p);
+        wrong += bool(p) == (image.at(x, y) == o.background);
+        if (!p) continue;
+        expected.set(x, y, o.surfaceColor * (0.15 + 0.85 * std::fabs(glm::dot(ray.direction, p->normal()))));
+        shadeWrong += expected.at(x, y) != image.at(x, y);
       }
     }
     EXPECT_EQ(wrong, 0) << threads << " threads";
+    EXPECT_EQ(shadeWrong, 0) << threads << " threads";
     EXPECT_GT(hits, 300) << threads << " threads";  // the sphere is in the picture
   }
 }

@@ -69,7 +69,9 @@ class Smurf : public std::enable_shared_from_this<Smurf> {
 
   /// firstHit for many rays at once: out[i] becomes firstHit(rays[i]), the same answer bit
   /// for bit. A surface may overlap the work of several rays: PolySmurf hides the memory
-  /// latency of its double-precision refinement this way (docs/benchmarks.md). Throws
+  /// latency of its double-precision refinement this way, and with robust traversal casts
+  /// runs of 16 (or 8) neighbouring rays, such as a camera's 4 x 4 pixels, as one Embree
+  /// packet (docs/benchmarks.md); the renderer hands each tile's rays over so. Throws
   /// InvalidArgument when the spans differ in size or a ray cannot be cast (then `out` is
   /// left unspecified).
   void firstHits(std::span<const Ray> rays, std::span<std::optional<SmurfPoint>> out) const;
