@@ -77,6 +77,51 @@ inline bool embreeRay(const Ray& ray, const RayBox& b, const Smurf& mesh, RTCRay
   return true;
 }
 
+// The widest ray packet Embree traverses natively on this processor (16, 8), or 1 for none.
+int packetWidth();
+
+// Rays a packet traversal serves well: origins within 1/20 of the mesh size of the first's and
+// directions within about 5.7 degrees of it (a camera's neighbouring pixels). Any rays give the
+// same answers either way; this decides only the speed.
+inline bool coherentRun(const Ray* rays, std::size_t n, double diagonal) {
+  const Vec3 d0 = glm::normalize(rays[0].direction);
+  const double near = 0.0025 * diagonal * diagonal;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 o = rays[k].origin - rays[0].origin;
+    if (glm::dot(o, o) > near || glm::dot(glm::normalize(rays[k].direction), d0) < 0.995) return false;
+  }
+  return true;
+}
+
+// One Embree packet traversal (RTCRayHit8 or RTCRayHit16, N lanes) of rays[0, N), each
+// converted as the one-ray path converts it (embreeRay; lanes whose ray misses the box are
+// invalid) and numbered by its lane (ray.id), with `ctx` (coherent).
+template <class Packet, int N>
+void intersectPacket(RTCScene scene, const RayBox& box, const Smurf& mesh, const Ray* rays, RTCIntersectContext& ctx,
+                     Packet& p, int* valid) {
+  for (int k = 0; k < N; ++k) {
+    RTCRayHit one;
+    valid[k] = embreeRay(rays[k], box, mesh, one) ? -1 : 0;
+    p.ray.org_x[k] = one.ray.org_x;
+    p.ray.org_y[k] = one.ray.org_y;
+    p.ray.org_z[k] = one.ray.org_z;
+    p.ray.dir_x[k] = one.ray.dir_x;
+    p.ray.dir_y[k] = one.ray.dir_y;
+    p.ray.dir_z[k] = one.ray.dir_z;
+    p.ray.tnear[k] = one.ray.tnear;
+    p.ray.tfar[k] = one.ray.tfar;
+    p.ray.time[k] = one.ray.time;
+    p.ray.mask[k] = one.ray.mask;
+    p.ray.id[k] = unsigned(k);
+    p.ray.flags[k] = one.ray.flags;
+    p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  if constexpr (N == 16) rtcIntersect16(valid, scene, &ctx, &p);
+  else rtcIntersect8(valid, scene, &ctx, &p);
+}
+
 }  // namespace detail
 
 struct PolySmurf::Embree {

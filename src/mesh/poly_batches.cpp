@@ -30,18 +30,29 @@ void PolySmurf::prefetchCorners(std::uint32_t face, bool normals) const {
 }
 
 // Hit lists in groups of 32 rays, as intersectFirstMany: all traversals first (recording the
-// candidates, whose vertex indices the filter prefetches), then the candidates' corners
-// prefetched, then each ray's crossings. Results are those of intersectAll, bit for bit.
+// candidates, whose vertex indices the filter prefetches; coherent runs as one packet, as
+// there), then the candidates' corners prefetched, then each ray's crossings. A packet records
+// the candidates the rays' own traversals record (in another order, which the sort by t and
+// face undoes); the results are those of intersectAll, bit for bit.
 void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const {
   if (options_.backfaceCulling) return Smurf::intersectAllMany(rays, out);
   constexpr std::size_t kGroup = 32;
   std::array<CandidateFaces, kGroup> faces;
+  const std::size_t width = options_.robust ? std::size_t(detail::packetWidth()) : 1;
   for (std::size_t begin = 0; begin < rays.size(); begin += kGroup) {
     const std::size_t n = std::min(kGroup, rays.size() - begin);
     for (std::size_t i = 0; i < n; ++i) {
       faces[i].count = 0;
       faces[i].more.clear();
-      traverseRecording(rays[begin + i], faces[i]);
+    }
+    for (std::size_t i = 0; i < n;) {
+      const Ray* r = rays.data() + begin + i;
+      if (width > 1 && i + width <= n && detail::coherentRun(r, width, diagonal_)) {
+        traverseRecordingPacket(r, width, &faces[i]);
+        i += width;
+      } else {
+        traverseRecording(*r, faces[i++]);
+      }
     }
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t k = 0; k < faces[i].count; ++k) prefetchCorners(faces[i][k], false);
@@ -54,60 +65,14 @@ namespace {
 
 constexpr std::uint32_t kMiss = std::numeric_limits<std::uint32_t>::max();
 
-// The widest ray packet Embree traverses natively on this processor (16, 8), or 1 for none.
-int packetWidth() {
-  static const int width = [] {
-    const RTCDevice device = detail::sharedEmbreeDevice();
-    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return 16;
-    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return 8;
-    return 1;
-  }();
-  return width;
-}
-
-// Rays a packet traversal serves well: origins within 1/20 of the mesh size of the first's and
-// directions within about 5.7 degrees of it (a camera's neighbouring pixels). Any rays give the
-// same answers either way; this decides only the speed.
-bool coherent(std::span<const Ray> rays, double diagonal) {
-  const Vec3 d0 = glm::normalize(rays[0].direction);
-  const double near = 0.0025 * diagonal * diagonal;
-  for (const Ray& r : rays) {
-    const Vec3 o = r.origin - rays[0].origin;
-    if (glm::dot(o, o) > near || glm::dot(glm::normalize(r.direction), d0) < 0.995) return false;
-  }
-  return true;
-}
-
-// One Embree packet traversal of N rays (RTCRayHit8 or RTCRayHit16), each converted as the
-// one-ray path converts it (embreeRay): face[k] is the face ray k's traversal ended on, or
-// kMiss.
+// The faces a packet's rays end on (kMiss for none).
 template <class Packet, int N>
 void packetFaces(RTCScene scene, const detail::RayBox& box, const Smurf& mesh, const Ray* rays, std::uint32_t* face) {
   alignas(64) Packet p;
   alignas(64) int valid[N];
-  for (int k = 0; k < N; ++k) {
-    RTCRayHit one;
-    valid[k] = embreeRay(rays[k], box, mesh, one) ? -1 : 0;
-    p.ray.org_x[k] = one.ray.org_x;
-    p.ray.org_y[k] = one.ray.org_y;
-    p.ray.org_z[k] = one.ray.org_z;
-    p.ray.dir_x[k] = one.ray.dir_x;
-    p.ray.dir_y[k] = one.ray.dir_y;
-    p.ray.dir_z[k] = one.ray.dir_z;
-    p.ray.tnear[k] = one.ray.tnear;
-    p.ray.tfar[k] = one.ray.tfar;
-    p.ray.time[k] = one.ray.time;
-    p.ray.mask[k] = one.ray.mask;
-    p.ray.id[k] = one.ray.id;
-    p.ray.flags[k] = one.ray.flags;
-    p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-  }
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  if constexpr (N == 16) rtcIntersect16(valid, scene, &ctx, &p);
-  else rtcIntersect8(valid, scene, &ctx, &p);
+  detail::intersectPacket<Packet, N>(scene, box, mesh, rays, ctx, p, valid);
   for (int k = 0; k < N; ++k) {
     face[k] = valid[k] && p.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID ? p.hit.primID[k] : kMiss;
   }
@@ -130,12 +95,12 @@ void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::opt
   if (options_.backfaceCulling) return Smurf::intersectFirstMany(rays, hits);
   constexpr std::size_t kGroup = 32;  // 16, 32 and 64 measured alike
   std::array<std::uint32_t, kGroup> face;
-  const std::size_t width = options_.robust ? std::size_t(packetWidth()) : 1;
+  const std::size_t width = options_.robust ? std::size_t(detail::packetWidth()) : 1;
   for (std::size_t begin = 0; begin < rays.size(); begin += kGroup) {
     const std::size_t n = std::min(kGroup, rays.size() - begin);
     for (std::size_t i = 0; i < n;) {
       const Ray* r = rays.data() + begin + i;
-      if (width > 1 && i + width <= n && coherent(std::span(r, width), diagonal_)) {
+      if (width > 1 && i + width <= n && detail::coherentRun(r, width, diagonal_)) {
         if (width == 16) packetFaces<RTCRayHit16, 16>(embree_->scene, embree_->box, *this, r, &face[i]);
         else packetFaces<RTCRayHit8, 8>(embree_->scene, embree_->box, *this, r, &face[i]);
         for (std::size_t k = i; k < i + width; ++k) {

@@ -28,7 +28,7 @@ struct QueryContext {
   bool backfaceCulling;
   const std::vector<std::uint32_t>* skip;  // faces already reported by earlier passes
   double minT;                             // and the t they were reported at
-  CandidateFaces* collect;                 // all-hits pass: record every candidate, reject all
+  CandidateFaces* collect;                 // all-hits pass: record every candidate (by ray id), reject all
 };
 
 }  // namespace
@@ -42,7 +42,7 @@ void filter(const RTCFilterFunctionNArguments* args) {
     if (!args->valid[i]) continue;
     const std::uint32_t face = RTCHitN_primID(args->hit, args->N, i);
     if (q->collect) {  // refined after the traversal (see traverseRecording)
-      q->collect->push(face);
+      q->collect[RTCRayN_id(args->ray, args->N, i)].push(face);  // the lane's own list
       __builtin_prefetch(&q->self->mesh().triangles[face]);  // its indices, while Embree goes on
       args->valid[i] = 0;
       continue;
@@ -70,6 +70,16 @@ RTCDevice detail::sharedEmbreeDevice() {
   static const Holder holder;  // created once, by the first thread to get here
   if (!holder.device) throw Error("PolySmurf: Embree device creation failed");
   return holder.device;
+}
+
+int detail::packetWidth() {
+  static const int width = [] {
+    const RTCDevice device = sharedEmbreeDevice();
+    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) return 16;
+    if (rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) return 8;
+    return 1;
+  }();
+  return width;
 }
 
 // load and fromMesh hand validation's vertex-face rows on to the topology (the same rows it
@@ -201,11 +211,44 @@ bool PolySmurf::refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& f
 // point lies just outside it. Walk across the edge opposite the most negative barycentric
 // weight while that brings the point closer to inside, and take the face that holds it.
 // h is the hit; `facing` as refineInto's, of h's face. False where the face has no hit.
+//
+// A point within 1e-12 of an edge or a vertex (in barycentric weight) is held by every face
+// there, and which of them Embree reports depends on its traversal (one ray or a packet, whose
+// leaves come in another order): such a hit goes to the face around the corners that holds it
+// best, whichever face the walk ended on (canonicalFace).
 bool PolySmurf::containingHit(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const {
   if (!refineInto(ray, face, h, facing)) return false;
-  if (std::min({1.0 - h.u - h.v, h.u, h.v}) >= -1e-12) return true;  // most hits: in the face
-  walkToContaining(ray, h, facing);
+  double inside = std::min({1.0 - h.u - h.v, h.u, h.v});
+  if (inside >= 1e-12) return true;  // most hits: inside the face, away from its edges
+  if (inside < -1e-12) {
+    walkToContaining(ray, h, facing);
+    inside = std::min({1.0 - h.u - h.v, h.u, h.v});
+  }
+  if (inside >= -1e-12 && inside < 1e-12) canonicalFace(ray, h, facing, inside);
   return true;
+}
+
+// Among the faces around h's corners, the one that holds h's point best (the largest smallest
+// barycentric weight; the lower index on a tie). Every face at the point's edge or vertex is
+// among them, and a face that does not touch that edge or vertex holds the point by less than
+// -1e-12 (on a mesh whose edges are longer than 1e-12 of its faces' size), so the choice does
+// not depend on which of the faces there h was found on.
+void PolySmurf::canonicalFace(const Ray& ray, Hit& h, double& facing, double inside) const {
+  const auto corners = mesh_.triangles[h.primitive];
+  for (std::uint32_t v : corners) {
+    for (std::uint32_t g : topology_.faces(v)) {
+      if (g == h.primitive) continue;
+      Hit other;
+      double otherFacing = 0.0;
+      if (!refineInto(ray, g, other, otherFacing)) continue;
+      const double w = std::min({1.0 - other.u - other.v, other.u, other.v});
+      if (w > inside || (w == inside && g < h.primitive)) {
+        h = other;
+        facing = otherFacing;
+        inside = w;
+      }
+    }
+  }
 }
 
 void PolySmurf::walkToContaining(const Ray& ray, Hit& h, double& facing) const {
@@ -327,6 +370,22 @@ void PolySmurf::traverseRecording(const Ray& ray, CandidateFaces& faces) const {
   q.embree.filter = filter;
   RTCRayHit rh;
   if (embreeRay(ray, embree_->box, *this, rh)) rtcIntersect1(embree_->scene, &q.embree, &rh);
+}
+
+// traverseRecording for `width` (detail::packetWidth()) coherent rays as one Embree packet:
+// faces[k] receives ray k's candidates.
+void PolySmurf::traverseRecordingPacket(const Ray* rays, std::size_t width, CandidateFaces* faces) const {
+  QueryContext q{{}, this, nullptr, false, nullptr, -std::numeric_limits<double>::infinity(), faces};
+  rtcInitIntersectContext(&q.embree);
+  q.embree.filter = filter;
+  alignas(64) int valid[16];
+  if (width == 16) {
+    alignas(64) RTCRayHit16 p;
+    detail::intersectPacket<RTCRayHit16, 16>(embree_->scene, embree_->box, *this, rays, q.embree, p, valid);
+  } else {
+    alignas(64) RTCRayHit8 p;
+    detail::intersectPacket<RTCRayHit8, 8>(embree_->scene, embree_->box, *this, rays, q.embree, p, valid);
+  }
 }
 
 void PolySmurf::allCandidates(const Ray& ray, std::vector<Hit>& all) const {

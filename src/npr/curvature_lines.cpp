@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "../core/random.h"
@@ -57,6 +58,23 @@ bool singularVertex(const MeshCurvature& k, const MeshTopology& topo, std::uint3
 
 }  // namespace
 
+namespace {
+
+// How far inside face g (its smallest barycentric coordinate) a probe lands that goes from x
+// (on g's boundary) that far along `dir` projected into g's plane; -infinity where the
+// projection vanishes. Positive where the direction leads into g.
+double probeInside(const PolySmurf& mesh, std::uint32_t g, const Vec3& x, const Vec3& dir, double probe) {
+  const auto& m = mesh.mesh();
+  const auto& t = m.triangles[g];
+  const Vec3 n = mesh.faceNormal(g);
+  const Vec3 d = dir - glm::dot(dir, n) * n;
+  if (!(glm::length(d) > 0.0)) return -std::numeric_limits<double>::infinity();
+  const auto b = barycentric(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], x + probe * glm::normalize(d));
+  return std::min({b[0], b[1], b[2]});
+}
+
+}  // namespace
+
 CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, const Vec3& start, const Vec3& heading,
                                  const CurvatureLineOptions& o) {
   const auto& m = mesh.mesh();
@@ -84,6 +102,7 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
   }
   Vec3 x = line.points.back(), current = heading;
   std::size_t stalls = 0;
+  int handovers = 0;  // moves to the next face without a step, since the last step
   Turning turning;
   for (std::size_t step = 0;; ++step) {
     // Done within rounding of the length: the remainder of a sum of steps can be an ulp
@@ -177,6 +196,7 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
       line.length += h;
       x = y;
       stalls = 0;
+      handovers = 0;
       continue;
     }
     // Leaving the triangle: the crossing nearest the start among the edges whose opposite
@@ -195,9 +215,20 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
     const Vec3 q = x + tau * (y - x);
     const double advanced = tau * h;
     if (advanced <= 1e-9 * circumference) {
-      // The field leads out through the edge the point is on (a line running along an edge,
-      // the two faces handing it back and forth): slide along that edge instead, which lies
-      // in both faces, up to its end vertex.
+      // The field leads out through the edge the point is on. Where it leads into the face
+      // across that edge (a line that starts on an edge, as a ray's hit on an edge does), the
+      // line goes on in that face, from the same point; twice in a row without a step is the
+      // two faces handing it back and forth.
+      const std::uint32_t across = topo.across(f, (exitVertex + 1) % 3);
+      if (across != MeshTopology::kNone && handovers < 2 &&
+          probeInside(mesh, across, q, dir, 1e-6 * circumference) > 0.0) {
+        f = across;
+        x = q;
+        ++handovers;
+        continue;
+      }
+      // A line running along an edge, the two faces handing it back and forth: slide along
+      // that edge instead, which lies in both faces, up to its end vertex.
       const Vec3 A = p[(exitVertex + 1) % 3], B = p[(exitVertex + 2) % 3];
       Vec3 e = glm::normalize(B - A);
       if (glm::dot(e, dir) < 0.0) e = -e;
@@ -210,6 +241,7 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
         line.faces.push_back(f);
         line.length += slide;
         stalls = 0;
+        handovers = 0;
         continue;
       }
       // At the vertex: go on in the face around it that the direction points into.
@@ -218,14 +250,7 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
       double best = -1.0;
       for (std::uint32_t g : topo.faces(vertex)) {
         if (g == f) continue;
-        const auto& tg = m.triangles[g];
-        const Vec3 ng = mesh.faceNormal(g);
-        Vec3 dg = dir - glm::dot(dir, ng) * ng;
-        if (!(glm::length(dg) > 0.0)) continue;
-        dg = glm::normalize(dg);
-        const double probe = 1e-6 * circumference;
-        const auto bg = barycentric(m.positions[tg[0]], m.positions[tg[1]], m.positions[tg[2]], end + probe * dg);
-        const double inside = std::min({bg[0], bg[1], bg[2]});
+        const double inside = probeInside(mesh, g, end, dir, 1e-6 * circumference);
         if (inside > best) {
           best = inside;
           next = g;
@@ -288,6 +313,7 @@ CurvatureLine traceCurvatureLine(const PolySmurf& mesh, std::uint32_t face, cons
       continue;
     }
     stalls = 0;
+    handovers = 0;
     // The edge opposite exitVertex runs from corner exitVertex + 1 to exitVertex + 2.
     const std::uint32_t g = topo.across(f, (exitVertex + 1) % 3);
     line.points.push_back(q);

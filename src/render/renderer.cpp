@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -56,11 +55,9 @@ double layerOpacity(const Material& m, const SmurfPoint& p) {
   return std::clamp(a, 0.0, 1.0);
 }
 
-// Front-to-back compositing of every hit along the ray.
-Vec3 composite(const SurfaceLease& lease, const Ray& ray, const RenderOptions& o) {
+// Front-to-back compositing of every hit along the ray (the surface's hit list of the ray).
+Vec3 composite(const Smurf& surface, const Ray& ray, const HitList& hits, const RenderOptions& o) {
   static const Material fallback{};
-  const Smurf& surface = lease.surface();
-  const HitList hits = lease.hitList(ray);
   Vec3 color(0.0);
   double alpha = 0.0;
   for (std::size_t i = 0; i < hits.size() && alpha < 0.999; ++i) {
@@ -76,18 +73,19 @@ Vec3 composite(const SurfaceLease& lease, const Ray& ray, const RenderOptions& o
   return color + (1.0 - alpha) * o.background;
 }
 
-// shade(x, y, ray, first hit) for every pixel of the camera's picture. Each tile's rays go to
-// the surface as one batch (Smurf::firstHits), ordered in blocks of 4 x 4 pixels, so that a
-// mesh traverses a block as one coherent packet; the hits are firstHit's, so the picture is.
-void forFirstHits(const detail::ThreadLeases& leases, const Camera& camera,
-                  const std::function<void(int, int, const Ray&, const std::optional<SmurfPoint>&)>& shade,
-                  const ParallelOptions& parallel) {
+// shade(x, y, ray, answer) for every pixel of the camera's picture, where the answers are
+// cast(lease, rays, answers): a tile's rays as one batch (Smurf::firstHits or hitLists),
+// ordered in blocks of 4 x 4 pixels, so that a mesh traverses a block as one coherent packet.
+// The answers are the one-ray queries', so the picture is.
+template <class Answer, class Cast, class Shade>
+void forTiles(const detail::ThreadLeases& leases, const Camera& camera, const Cast& cast, const Shade& shade,
+              const ParallelOptions& parallel) {
   detail::parallelForTiles(
       camera.width(), camera.height(),
       [&](int x0, int y0, int x1, int y1) {
         thread_local std::vector<Ray> rays;
         thread_local std::vector<std::array<int, 2>> pixels;
-        thread_local std::vector<std::optional<SmurfPoint>> points;
+        thread_local std::vector<Answer> answers;
         rays.clear();
         pixels.clear();
         for (int by = y0; by < y1; by += 4) {
@@ -100,12 +98,24 @@ void forFirstHits(const detail::ThreadLeases& leases, const Camera& camera,
             }
           }
         }
-        points.resize(rays.size());
-        leases.local().firstHits(rays, points);
-        for (std::size_t i = 0; i < rays.size(); ++i) shade(pixels[i][0], pixels[i][1], rays[i], points[i]);
-        for (auto& p : points) p.reset();  // no reference to the surface outlives the picture
+        answers.resize(rays.size());
+        cast(leases.local(), rays, answers);
+        for (std::size_t i = 0; i < rays.size(); ++i) shade(pixels[i][0], pixels[i][1], rays[i], answers[i]);
+        answers.assign(answers.size(), Answer{});  // no reference to the surface outlives the picture
       },
       parallel);
+}
+
+// forTiles with first hits.
+template <class Shade>
+void forFirstHits(const detail::ThreadLeases& leases, const Camera& camera, const Shade& shade,
+                  const ParallelOptions& parallel) {
+  forTiles<std::optional<SmurfPoint>>(
+      leases, camera,
+      [](const SurfaceLease& lease, const std::vector<Ray>& rays, std::vector<std::optional<SmurfPoint>>& out) {
+        lease.firstHits(rays, out);
+      },
+      shade, parallel);
 }
 
 }  // namespace
@@ -126,8 +136,12 @@ Image render(const Smurf& surface, const Camera& camera, const RenderOptions& op
   }
   const detail::ThreadLeases leases(surface);
   if (options.mode == RenderMode::Transparent) {
-    parallelForPixels(
-        w, h, [&](int x, int y) { image.set(x, y, composite(leases.local(), camera.ray(x + 0.5, y + 0.5), options)); },
+    forTiles<HitList>(
+        leases, camera,
+        [](const SurfaceLease& lease, const std::vector<Ray>& rays, std::vector<HitList>& out) { lease.hitLists(rays, out); },
+        [&](int x, int y, const Ray& ray, const HitList& hits) {
+          image.set(x, y, composite(leases.local().surface(), ray, hits, options));
+        },
         options.parallel);
     return image;
   }

@@ -606,18 +606,20 @@ TEST(PolySmurf, BatchesAreFirstHitAndHitListBitForBit) {
     std::normal_distribution<double> N;
     std::uniform_int_distribution<std::size_t> V(0, m.positions.size() - 1);
     std::vector<Ray> rays;
-    for (int i = 0; i < 3000; ++i) {
+    for (int i = 0; i < 3008; ++i) {  // 94 x 32: the runs below start on a batch group's boundary
       const Vec3 o = 3.0 * glm::normalize(gaussian3(N, rng));
       const Vec3 target = i % 3 == 0 ? m.positions[V(rng)] : 1.2 * gaussian3(N, rng);
       rays.push_back(Ray{o, glm::normalize(target - o)});
     }
-    // Coherent runs (one origin far away, so that 16 rays span a narrow cone), which go through
-    // Embree's packet traversal: each run aims its rays at vertices, edge midpoints or anywhere
-    // near one point of the sphere, where the packet and the ray alone may end on different
-    // faces around an edge or a vertex.
+    // Coherent runs (one origin 20 radii away, so that 16 rays span a narrow cone, and not so far
+    // that the batch goes ray by ray, framed, as rays from beyond 16 box radii do), which go through
+    // Embree's packet traversal (PolySmurf takes packets of 16 or 8 lanes within its groups of
+    // 32 rays, so the runs must start at a multiple of 32): each run aims its rays at vertices,
+    // edge midpoints or anywhere near one point of the sphere, where the packet and the ray alone
+    // could end on different faces around an edge or a vertex.
     std::uniform_int_distribution<std::size_t> F(0, m.triangles.size() - 1);
     for (int run = 0; run < 200; ++run) {
-      const Vec3 o = 40.0 * glm::normalize(gaussian3(N, rng));
+      const Vec3 o = 20.0 * glm::normalize(gaussian3(N, rng));  // near enough for the batch path
       const auto& t = m.triangles[F(rng)];
       for (int k = 0; k < 16; ++k) {
         const Vec3 a = m.positions[t[k % 3]], b = m.positions[t[(k + 1) % 3]];

@@ -201,16 +201,27 @@ TEST(CurvatureLines, CylinderCirclesAndRulingsEndAtTheBoundary) {
   double dz = 0.0;
   for (const Vec3& x : circle.points) dz = std::max(dz, std::fabs(x.z - p.z));
   EXPECT_LT(dz, 1e-3);
-  // The rulings (k2 = 0) run straight up to the rim and stop there.
+  // The rulings (k2 = 0) run straight up to the rim and stop there. The ray meets the cylinder
+  // on a row of edges (z = 1), which the faces below and above both hold: a line started in
+  // either face (the one below leads out through the edge at once) runs the same way.
   o.family = LineFamily::Min;
   o.maxLength = 5.0;
-  const CurvatureLine up = traceCurvatureLine(*s, hit->hit().primitive, p, Vec3(0, 0, 1), o);
-  EXPECT_EQ(up.stop, LineStop::Boundary);
-  EXPECT_NEAR(up.points.back().z, 2.0, 1e-9);
-  EXPECT_NEAR(up.length, 2.0 - p.z, 1e-3);
-  double angle = 0.0;
-  for (const Vec3& x : up.points) angle = std::max(angle, std::fabs(std::atan2(x.y, x.x) - std::atan2(p.y, p.x)));
-  EXPECT_LT(angle, 1e-3);
+  std::vector<std::uint32_t> holding{hit->hit().primitive};
+  for (int e = 0; e < 3; ++e) {
+    const std::uint32_t g = s->topology().across(hit->hit().primitive, e);
+    const auto h = g == MeshTopology::kNone ? std::nullopt : s->refineHit(Ray{Vec3(3, 0.1, 1.0), Vec3(-1, 0, 0)}, g);
+    if (h && std::min({1.0 - h->u - h->v, h->u, h->v}) >= -1e-12) holding.push_back(g);
+  }
+  ASSERT_EQ(holding.size(), 2u);
+  for (std::uint32_t face : holding) {
+    const CurvatureLine up = traceCurvatureLine(*s, face, p, Vec3(0, 0, 1), o);
+    EXPECT_EQ(up.stop, LineStop::Boundary) << face;
+    EXPECT_NEAR(up.points.back().z, 2.0, 1e-9) << face;
+    EXPECT_NEAR(up.length, 2.0 - p.z, 1e-3) << face;
+    double angle = 0.0;
+    for (const Vec3& x : up.points) angle = std::max(angle, std::fabs(std::atan2(x.y, x.x) - std::atan2(p.y, p.x)));
+    EXPECT_LT(angle, 1e-3) << face;
+  }
   EXPECT_THROW(traceCurvatureLine(*s, 1u << 30, p, Vec3(0, 0, 1), o), InvalidArgument);
 }
 

@@ -349,6 +349,18 @@ TEST(Render, MeshPixelsAreWhatFirstHitSaysAtEveryImageWidth) {
     }
     EXPECT_EQ(wrong, 0) << threads << " threads";
     EXPECT_EQ(shadeWrong, 0) << threads << " threads";
+    // The same mesh in a set, whose queries go one ray at a time (no packets), gives the same
+    // pictures to the bit in every mode, hit lists (transparent) included.
+    const auto set = smurf::SmurfSet::create({{s, "mesh"}});
+    for (auto mode : {smurf::RenderMode::Shaded, smurf::RenderMode::Transparent, smurf::RenderMode::Curvature}) {
+      o.mode = mode;
+      const smurf::Image mine = smurf::render(*s, cam, o), alone = smurf::render(*set, cam, o);
+      long differ = 0;
+      for (int y = 0; y < cam.height(); ++y) {
+        for (int x = 0; x < cam.width(); ++x) differ += mine.at(x, y) != alone.at(x, y);
+      }
+      EXPECT_EQ(differ, 0) << threads << " threads, mode " << int(mode);
+    }
     EXPECT_GT(hits, 300) << threads << " threads";  // the sphere is in the picture
   }
 }

@@ -140,6 +140,7 @@ class PolySmurf : public Smurf {
   bool refineInto(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineHit's work
   bool containingHit(const Ray& ray, std::uint32_t face, Hit& h, double& facing) const;  // refineInto on the face holding the point
   void walkToContaining(const Ray& ray, Hit& h, double& facing) const;  // containingHit's walk
+  void canonicalFace(const Ray& ray, Hit& h, double& facing, double inside) const;  // and at edges
   std::optional<Hit> nearest(const Ray& ray, const std::vector<std::uint32_t>* skip, double minT) const;
   void hitsByPasses(const Ray& ray, std::vector<Hit>& out) const;
   bool mergeCrossing(Hit& last, const Hit& h, double tol) const;
@@ -149,6 +150,7 @@ class PolySmurf : public Smurf {
   double crossingTolerance(const Ray& ray) const;
   void allCandidates(const Ray& ray, std::vector<Hit>& all) const;
   void traverseRecording(const Ray& ray, detail::CandidateFaces& faces) const;
+  void traverseRecordingPacket(const Ray* rays, std::size_t width, detail::CandidateFaces* faces) const;
   void crossingsFrom(const Ray& ray, const detail::CandidateFaces& faces, std::vector<Hit>& out) const;
   void prefetchCorners(std::uint32_t face, bool normals) const;
   void buildScene();  // the Embree scene of mesh_ (in the constructor)
