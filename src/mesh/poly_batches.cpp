@@ -32,8 +32,9 @@ void PolySmurf::prefetchCorners(std::uint32_t face, bool normals) const {
 // Hit lists in groups of 32 rays, as intersectFirstMany: all traversals first (recording the
 // candidates, whose vertex indices the filter prefetches; coherent runs as one packet, as
 // there), then the candidates' corners prefetched, then each ray's crossings. A packet records
-// the candidates the rays' own traversals record (in another order, which the sort by t and
-// face undoes); the results are those of intersectAll, bit for bit.
+// a ray's candidates in another order, which the sort by t and face undoes, and containingHit
+// settles the face of a crossing through an edge or a vertex; the results are those of
+// intersectAll, bit for bit (tested as for first hits).
 void PolySmurf::intersectAllMany(std::span<const Ray> rays, std::span<std::vector<Hit>> out) const {
   if (options_.backfaceCulling) return Smurf::intersectAllMany(rays, out);
   constexpr std::size_t kGroup = 32;
@@ -87,10 +88,11 @@ void packetFaces(RTCScene scene, const detail::RayBox& box, const Smurf& mesh, c
 // a few rays apart, was measured slower.) With robust traversal, rays that come in coherent
 // runs of Embree's native packet width (16 or 8: a camera's pixels) are traversed as one packet,
 // which Embree traverses about 3x faster than its rays one by one on camera rays. The packet's
-// watertight traversal ends on the faces the rays' own traversals end on (the test aims
-// coherent runs at vertices and edge midpoints too), and the results are those of
-// intersectFirst, bit for bit. Embree's default traversal, whose cracks its one-ray and packet
-// kernels need not share, always goes ray by ray.
+// watertight traversal ends on the face the ray's own traversal ends on, or, through an edge
+// or a vertex, on another face there (its leaves come in another order), which containingHit
+// resolves to the same face; the results are those of intersectFirst, bit for bit (the test
+// aims coherent runs at vertices and edge midpoints too). Embree's default traversal, whose
+// cracks its one-ray and packet kernels need not share, always goes ray by ray.
 void PolySmurf::intersectFirstMany(std::span<const Ray> rays, std::span<std::optional<Hit>> hits) const {
   if (options_.backfaceCulling) return Smurf::intersectFirstMany(rays, hits);
   constexpr std::size_t kGroup = 32;  // 16, 32 and 64 measured alike

@@ -99,9 +99,12 @@ void forTiles(const detail::ThreadLeases& leases, const Camera& camera, const Ca
           }
         }
         answers.resize(rays.size());
+        struct Release {  // no reference to the surface outlives the tile, thrown out of or not
+          std::vector<Answer>& answers;
+          ~Release() { answers.assign(answers.size(), Answer{}); }
+        } release{answers};
         cast(leases.local(), rays, answers);
         for (std::size_t i = 0; i < rays.size(); ++i) shade(pixels[i][0], pixels[i][1], rays[i], answers[i]);
-        answers.assign(answers.size(), Answer{});  // no reference to the surface outlives the picture
       },
       parallel);
 }

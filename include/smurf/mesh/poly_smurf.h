@@ -64,7 +64,9 @@ struct PolyOptions {
 /// the float traversal reported the face next to it), barycentrics from that point. hitList
 /// reports every crossing sorted by t (one traversal recording every candidate; a careful pass per hit where the crossings do
 /// not alternate between entering and leaving); a ray through an edge or a vertex, which
-/// meets each triangle there, counts once. On a closed mesh (no boundary, no non-manifold
+/// meets each triangle there, counts once, on the face there that holds the point best (the
+/// largest smallest barycentric; the lower index on a tie), whichever face Embree's traversal
+/// reported. On a closed mesh (no boundary, no non-manifold
 /// edge) a crossing Embree's single-precision traversal loses at a vertex is found again:
 /// crossings that do not alternate, or a first crossing that leaves although the ray starts
 /// outside, send the ray to a double-precision test of the faces around the candidates (so a
