@@ -489,6 +489,64 @@ void rayQueries() {
   }
 }
 
+// The same queries on the analytic ABC flow (seed (2, 3, 2)-(4, 3, 2), 16 seeds, t up to 4), whose
+// time lines stretch and whose streamlines leave the domain: 1000 rays through the surface's box
+// in random directions. No closed form: a hit's error is its distance from the seed's point at
+// its s integrated for its t at a tolerance of 1e-13. "first pass" is the first hitList pass
+// after create, which builds the shell and the patches it needs (a fresh surface each run).
+void abcRayQueries() {
+  const auto abc = VectVolData::builtin("abc");
+  const SeedCurve seed = SeedCurve::line(Vec3(2, 3, 2), Vec3(4, 3, 2));
+  std::printf("\nray queries on the stream surface of the analytic ABC flow (16 seeds, t to 4), one thread\n");
+  std::printf("  %-10s %12s %12s %12s %12s %9s\n", "", "first pass", "lists/s", "firsts/s", "worst err", "hits");
+  std::vector<Ray> rays;
+  for (bool refine : {true, false}) {
+    StreamSmurfOptions o;
+    o.surface.maxTime = 4.0;
+    o.surface.seeds = 16;
+    o.refineHits = refine;
+    const auto sm = StreamSmurf::create(abc, seed, o);
+    if (rays.empty()) {
+      std::mt19937 rng(12);
+      std::uniform_real_distribution<double> U(0.0, 1.0);
+      const Bounds box = sm->mesh().bounds();
+      for (int i = 0; i < 1000; ++i) {
+        const Vec3 target = box.lo + Vec3(U(rng), U(rng), U(rng)) * box.extent();
+        const Vec3 dir = glm::normalize(Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5));
+        rays.push_back(Ray{target - box.diagonal() * dir, dir, 0.0, 2.0 * box.diagonal()});
+      }
+    }
+    auto seconds = [](auto&& f) {
+      const auto t0 = std::chrono::steady_clock::now();
+      f();
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    std::size_t hits = 0;
+    const double cold = seconds([&] { for (const Ray& r : rays) hits += sm->hitList(r).size(); });
+    double lists = 1e300, firsts = 1e300;
+    for (int pass = 0; pass < 3; ++pass) {
+      lists = std::min(lists, seconds([&] { for (const Ray& r : rays) hits += sm->hitList(r).size(); }));
+      firsts = std::min(firsts, seconds([&] { for (const Ray& r : rays) hits += bool(sm->firstHit(r)); }));
+    }
+    IntegrationOptions fine;
+    fine.tolerance = 1e-13;
+    double worst = 0.0;
+    std::size_t count = 0;
+    for (const Ray& r : rays) {
+      const HitList list = sm->hitList(r);
+      for (std::size_t k = 0; k < list.size(); ++k, ++count) {
+        const SmurfPoint q = sm->point(list, k);
+        const auto [hs, ht] = sm->parameters(q);
+        const FlowEnd e = advect(*abc, seed.at(hs), ht, fine);
+        if (e.stop == StopReason::Time) worst = std::max(worst, glm::length(e.position - q.position()));
+      }
+    }
+    const double n = double(rays.size());
+    std::printf("  %-10s %12.0f %12.0f %12.0f %12.2e %9zu\n", refine ? "refined" : "mesh hits", n / cold, n / lists,
+                n / firsts, worst, count);
+  }
+}
+
 // A refined hit's normal against the exact surface's: v x dx/ds with dx/ds from the flow map's
 // derivative at a tolerance of 1e-13 (on a sampled field 1e-8 relative, Streamline's tests), on
 // the ABC flow analytic and sampled (64^3 trilinear, so its Jacobian jumps between cells). The
@@ -589,6 +647,7 @@ int main(int argc, char** argv) {
   derivativeCost();
   sampledStreamlines();
   rayQueries();
+  abcRayQueries();
   sampledNormals();
   return 0;
 }

@@ -106,7 +106,7 @@ smurf_component(mesh
   PUBLIC smurf::core PRIVATE embree TBB::tbb)
 # stream: streamlines and stream surfaces (a pre-integrated stream surface is a mesh).
 smurf_component(stream
-  SOURCES stream/streamline.cpp stream/stream_surface.cpp stream/stream_smurf.cpp
+  SOURCES stream/streamline.cpp stream/stream_surface.cpp stream/stream_smurf.cpp stream/flow_patches.cpp
   PUBLIC smurf::core smurf::volume smurf::mesh)
 # render: cameras, images, parallel pixel loops, the renderer.
 smurf_component(render

@@ -215,7 +215,8 @@ target_include_directories(mesh_curvature_test PRIVATE ${PROJECT_SOURCE_DIR}/src
 smurf_test(curvature_tool_test apps/curvature_tool_test.cpp)
 target_compile_definitions(curvature_tool_test PRIVATE SMURF_TOOL="$<TARGET_FILE:smurf_tool>")
 add_dependencies(curvature_tool_test smurf_tool)
-smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp stream/curvilinear_test.cpp)
+smurf_test(stream_test stream/streamline_test.cpp stream/stream_surface_test.cpp stream/curvilinear_test.cpp
+           stream/flow_patches_test.cpp)
 smurf_test(npr_test npr/curvature_lines_test.cpp npr/line_art_test.cpp npr/polyline_test.cpp npr/contours_test.cpp
           npr/even_tone_test.cpp)
 target_include_directories(npr_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

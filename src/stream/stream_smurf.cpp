@@ -8,6 +8,7 @@
 
 #include "../core/random.h"
 #include "../mesh/chord_gap.h"
+#include "flow_patches.h"
 #include "smurf/core/error.h"
 
 namespace smurf {
@@ -40,7 +41,15 @@ StreamSmurf::StreamSmurf(Key, std::shared_ptr<const VectVolData> field, SeedCurv
   if (mesh_->mesh().positions.size() != surface_.s.size()) {
     throw Error("StreamSmurf: the mesh's vertices changed in validation");
   }
+  // Sampled fields are smooth only inside their cells: x(s, t) has kinks in s that no
+  // polynomial strip follows to the tolerance.
+  if (options_.refineHits && !field_->asSampled()) {
+    patches_ = std::make_unique<detail::FlowPatches>(*field_, seed_.at, options_.surface.maxTime,
+                                                     options_.surface.integration);
+  }
 }
+
+StreamSmurf::~StreamSmurf() = default;
 
 Bounds StreamSmurf::bounds() const { return mesh_->bounds(); }
 
@@ -72,6 +81,15 @@ std::optional<StreamSmurf::PointTangent> StreamSmurf::pointAndTangent(double s, 
   return PointTangent{e.end.position, e.derivative};
 }
 
+// x(s, t) and dx/ds for refining hits: from the patches where they answer (to the integration's
+// tolerance, FlowPatches::kValueTolerance, without integrating), else pointAndTangent's.
+std::optional<StreamSmurf::PointTangent> StreamSmurf::patchPoint(double s, double t) const {
+  if (patches_) {
+    if (const auto p = patches_->at(std::clamp(s, 0.0, 1.0), t)) return PointTangent{p->x, p->dxds};
+  }
+  return pointAndTangent(s, t);
+}
+
 // The mesh hit with (s, t) interpolated on its face, then (optionally) Newton's method on
 // x(s, t) - ray(lambda) = 0 with the Jacobian (dx/ds, v, -d).
 Hit StreamSmurf::interpolated(const Hit& mh) const {
@@ -88,18 +106,20 @@ Hit StreamSmurf::interpolated(const Hit& mh) const {
 
 // Newton's method on x(s, t) - ray(lambda) = 0 with the Jacobian (dx/ds, v, -d), from the
 // guess (s, t, lambda); the solution, or empty when it leaves the surface's parameter range
-// or the ray's interval, or does not converge. Every x(s, t) is a streamline integrated from
-// the seed, the whole cost: dx/ds is a one-sided difference from x (one more integration), kept
-// while the residual falls at least tenfold a step (the first step from a mesh hit moves s by
-// about a thousandth, so the kept dx/ds costs a factor of about 1e-3 a step). The answer is the
-// residual's, whatever dx/ds was.
+// or the ray's interval, or does not converge. x(s, t) and dx/ds come from the patches where
+// they answer. Elsewhere x(s, t) is a streamline integrated from the seed, the whole cost: dx/ds
+// is then a one-sided difference from x (one more integration), kept while the residual falls
+// at least tenfold a step (the first step from a mesh hit moves s by about a thousandth, so the
+// kept dx/ds costs a factor of about 1e-3 a step). The answer is the residual's, whatever dx/ds
+// was.
 std::optional<std::array<double, 3>> StreamSmurf::solveOnSurface(const Ray& ray, double s, double t,
                                                                  double lambda) const {
   const double scale = field_->bounds().diagonal();
   std::optional<Vec3> xs;
   double lastResidual = std::numeric_limits<double>::infinity();
   for (int iter = 0; iter < 12; ++iter) {
-    const auto x = pointAt(s, t);
+    const auto patch = patches_ ? patches_->at(s, t) : std::nullopt;
+    const auto x = patch ? std::optional<Vec3>(patch->x) : pointAt(s, t);
     if (!x) return std::nullopt;
     const Vec3 f = *x - ray.at(lambda);
     const double residual = glm::length(f);
@@ -107,7 +127,9 @@ std::optional<std::array<double, 3>> StreamSmurf::solveOnSurface(const Ray& ray,
       if (!(lambda > ray.tMin && lambda < ray.tMax)) return std::nullopt;
       return std::array<double, 3>{s, t, lambda};
     }
-    if (!xs || !(residual < 0.1 * lastResidual)) {
+    if (patch) {
+      xs = patch->dxds;
+    } else if (!xs || !(residual < 0.1 * lastResidual)) {
       const double h = s + kTangentStep <= 1.0 ? kTangentStep : -kTangentStep;
       const auto xh = pointAt(s + h, t);
       if (!xh) return std::nullopt;
@@ -137,7 +159,7 @@ std::optional<std::array<double, 3>> StreamSmurf::project(const Vec3& y, double 
   const double scale = field_->bounds().diagonal();
   const double tMax = options_.surface.maxTime;
   for (int iter = 0; iter < 16; ++iter) {
-    const auto p = pointAndTangent(s, t);
+    const auto p = patchPoint(s, t);
     if (!p) return std::nullopt;
     const Vec3 &x = p->x, &xs = p->dxds;
     const auto flow = field_->value(x);
@@ -410,7 +432,7 @@ const PolySmurf& StreamSmurf::shell() const {
     }
     PolyOptions po;
     po.orientOutward = false;
-    po.bvhQuality = BvhQuality::Low;  // only refined queries use the shell
+    po.bvhQuality = BvhQuality::Medium;  // only refined queries use the shell
     shell_ = PolySmurf::fromMesh(std::move(s), "shell of the stream surface of '" + field_->name() + "'", po);
     // Validation may drop faces (one squashed flat by the offsets) but keeps their order: walk
     // both lists together to tie each shell face to its mesh face.
@@ -523,7 +545,7 @@ void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   if (wanted.contains(Quantity::Normal)) {
     std::optional<Vec3> n;
     if (options_.refineHits) {
-      const auto at = pointAndTangent(h.u, h.v);
+      const auto at = patchPoint(h.u, h.v);
       if (at) n = trueNormal(p.position(), at->dxds);
     }
     if (!n) {

@@ -2,6 +2,8 @@
 
 #include "smurf/stream/streamline.h"
 
+#include "flow_states.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -357,8 +359,8 @@ struct Integration {
     return c;
   }
 
-  // Integrates for `duration`; `visit(x, t)` sees every accepted point, and `last` (if given)
-  // gets the state at the end.
+  // Integrates for `duration`; `visit(x, v, t)` sees every accepted state with its rate, and
+  // `last` (if given) gets the state at the end.
   template <class State, class Visit>
   FlowEnd run(const State& seed, double duration, Visit&& visit, State* last = nullptr) const {
     return cells ? runOn<true>(seed, duration, visit, last) : runOn<false>(seed, duration, visit, last);
@@ -476,7 +478,7 @@ struct Integration {
           x = partial.x;
           t += lo * hs;
           end.length += partial.arc;
-          visit(positionOf(x), dir * t);
+          visit(x, partial.v, dir * t);
         }
         end.stop = StopReason::Length;
         break;
@@ -487,7 +489,7 @@ struct Integration {
       v = s->v;
       vIn = in;
       t = lastStep ? total : t + hs;
-      visit(positionOf(x), dir * t);
+      visit(x, *v, dir * t);
       if (lastStep) break;
       if (o.method == Integrator::DormandPrince && !cut) {  // (after a cut, the size asked for)
         const double grow = s->error > 0.0 ? 0.9 * std::pow(tolAbs / s->error, 0.2) : 5.0;
@@ -520,7 +522,7 @@ Streamline traceStreamline(const VectVolData& field, const Vec3& seed, double du
   Streamline line;
   line.points.push_back(seed);
   line.times.push_back(0.0);
-  const FlowEnd end = in.run(seed, duration, [&](const Vec3& x, double t) {
+  const FlowEnd end = in.run(seed, duration, [&](const Vec3& x, const Vec3&, double t) {
     line.points.push_back(x);
     line.times.push_back(t);
   });
@@ -530,7 +532,7 @@ Streamline traceStreamline(const VectVolData& field, const Vec3& seed, double du
 }
 
 FlowEnd advect(const VectVolData& field, const Vec3& seed, double duration, const IntegrationOptions& options) {
-  return setup(field, seed, duration, options).run(seed, duration, [](const Vec3&, double) {});
+  return setup(field, seed, duration, options).run(seed, duration, [](const Vec3&, const Vec3&, double) {});
 }
 
 FlowEndDerivative advectWithDerivative(const VectVolData& field, const Vec3& seed, const Vec3& direction,
@@ -539,9 +541,27 @@ FlowEndDerivative advectWithDerivative(const VectVolData& field, const Vec3& see
   const WithTangent start{seed, direction};
   WithTangent last = start;
   FlowEndDerivative out;
-  out.end = setup(field, seed, duration, options).run(start, duration, [](const Vec3&, double) {}, &last);
+  out.end = setup(field, seed, duration, options).run(start, duration, [](const auto&, const auto&, double) {}, &last);
   out.derivative = last.w;
   return out;
+}
+
+StopReason detail::traceFlowStates(const VectVolData& field, const Vec3& seed, const Vec3* direction, double duration,
+                                   const IntegrationOptions& options, std::vector<FlowState>& out) {
+  const Integration in = setup(field, seed, duration, options);
+  out.clear();
+  if (direction) {
+    if (!isFinite(*direction)) throw InvalidArgument("traceFlowStates: the direction must be finite");
+    const auto v0 = rate(field, WithTangent{seed, *direction});
+    if (!v0) return StopReason::LeftDomain;
+    out.push_back({0.0, seed, v0->x, *direction});
+    return in.run(WithTangent{seed, *direction}, duration,
+                  [&](const WithTangent& x, const WithTangent& v, double t) { out.push_back({t, x.x, v.x, x.w}); }).stop;
+  }
+  const auto v0 = rate(field, seed);
+  if (!v0) return StopReason::LeftDomain;
+  out.push_back({0.0, seed, *v0, Vec3(0.0)});
+  return in.run(seed, duration, [&](const Vec3& x, const Vec3& v, double t) { out.push_back({t, x, v, Vec3(0.0)}); }).stop;
 }
 
 }  // namespace smurf

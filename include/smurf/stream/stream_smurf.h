@@ -16,13 +16,23 @@
 
 namespace smurf {
 
+namespace detail {
+class FlowPatches;
+}
+
 struct StreamSmurfOptions {
   StreamSurfaceOptions surface;
   /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
-  /// x(s, t) = ray(lambda), with x(s, t) integrated from the seed curve (Dormand-Prince) and
-  /// dx/ds by one-sided differences in s; the normal v x dx/ds, and the search for the ray's
-  /// distance to the surface, take dx/ds from the flow map's derivative
-  /// (advectWithDerivative). Where Newton does not converge near the mesh hit, and
+  /// x(s, t) = ray(lambda). On an analytic field x(s, t) and dx/ds come from strips of
+  /// streamlines integrated once (Dormand-Prince, kept step by step): the polynomial in s
+  /// through nine streamlines at Chebyshev points, each interpolated in t between its steps
+  /// (quintic Hermite), checked against two more streamlines and halved where they disagree by
+  /// more than the integration's tolerance (dx/ds: 1e-8 relative); built lazily, the same on
+  /// any number of threads. Where no strip answers, and on sampled fields (smooth only inside
+  /// their cells), x(s, t) is integrated from the seed curve for each point, with dx/ds by
+  /// one-sided differences in s, and the normal v x dx/ds and the search for the ray's distance
+  /// to the surface take dx/ds from the flow map's derivative (advectWithDerivative). Where
+  /// Newton does not converge near the mesh hit, and
   /// around every hit of a grazing ray (within about 6 degrees of the tangent plane), the
   /// ray's signed distance to the surface is searched for sign changes and for dips that cross
   /// (two crossings closer than the samples) over a few face diameters: a mesh hit may become
@@ -41,10 +51,11 @@ struct StreamSmurfOptions {
 /// cast with Embree (PolySmurf), each hit optionally refined onto the surface the flow
 /// really sweeps. Inside/outside has no meaning for an open surface: the normal is
 /// v x dx/ds (the flow direction crossed with the time-line tangent), and the mesh is wound
-/// to match. With refineHits, dx/ds comes from the flow map's derivative, whose error the
-/// integration does not control but which stays about the position's: at the default
-/// tolerance the sine of the normals' angle to the exact ones stays under 1e-8 on the analytic
-/// ABC flow and under 4e-8 on the same flow sampled at 64^3 (stream_surface_bench).
+/// to match. With refineHits, dx/ds comes from the strips (analytic fields) or the flow map's
+/// derivative, whose error the integration does not control but which stays about the
+/// position's: at the default tolerance the sine of the normals' angle to the exact ones stays
+/// about 1e-8 on the analytic ABC flow (1.1e-8 at worst) and under 5e-8 on the same flow
+/// sampled at 64^3 (stream_surface_bench).
 ///
 /// Hit.primitive is the mesh face the ray met, (Hit.u, Hit.v) = (s, t) are the seed
 /// parameter and the time of the point (refined, or interpolated on the face).
@@ -56,6 +67,7 @@ class StreamSmurf : public Smurf {
                                              const StreamSmurfOptions& options = {});
   /// Use create(); the Key keeps every StreamSmurf in a shared_ptr.
   StreamSmurf(Key, std::shared_ptr<const VectVolData> field, SeedCurve seed, const StreamSmurfOptions& options);
+  ~StreamSmurf() override;
   std::string describe() const override { return "StreamSmurf"; }
 
   Bounds bounds() const override;
@@ -137,6 +149,7 @@ class StreamSmurf : public Smurf {
     Vec3 x, dxds;
   };
   std::optional<PointTangent> pointAndTangent(double s, double t) const;  // x(s, t), dx/ds
+  std::optional<PointTangent> patchPoint(double s, double t) const;       // the same, for refining
 
   std::shared_ptr<const VectVolData> field_;
   SeedCurve seed_;
@@ -148,6 +161,8 @@ class StreamSmurf : public Smurf {
   mutable std::vector<std::uint32_t> shellFace_;  // the mesh face each shell face lies over
   mutable std::vector<double> shellGap_;          // the shell's offset at each mesh vertex
   mutable double maxFaceDiameter_ = 0.0;
+  // x(s, t) and dx/ds from strips of pre-integrated streamlines (analytic fields, refineHits).
+  std::unique_ptr<detail::FlowPatches> patches_;
 };
 
 /// A surface with a mesh as PolyData with its per-vertex curvature (curvaturePolyData: Normals,

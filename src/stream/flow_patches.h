@@ -1,0 +1,107 @@
+#pragma once
+// Internal: a stream surface's points x(s, t) and dx/ds without integrating from the seed curve
+// for each one (StreamSmurf's refined hits).
+//
+// The surface is cut into strips in s, halved where needed (a binary tree, built lazily, one
+// strip at a time under a lock). A strip [a, b] integrates the streamlines of kDegree + 1
+// Chebyshev-Lobatto points in s once, keeping their accepted states (t, x, v and dv/dt = J v);
+// x(s, t) is the polynomial through those streamlines' points at t (barycentric), each point
+// the quintic Hermite interpolant of its streamline's states around t (of the integration's
+// own order), and dx/ds the derivative of that polynomial. Two more streamlines between the
+// nodes, where the interpolation error peaks, carry the flow map's derivative along and check
+// the strip: it answers for the times up to the first of their states where x is off by more
+// than kValueTolerance of the integration's tolerance or dx/ds by more than
+// kTangentTolerance relative, and not past the end of any of its streamlines. Later times go
+// to the halves, down to kMaxDepth (kDepthPastEnds for times none of a strip's streamlines
+// reaches); beyond, or where no strip answers, at() is empty and the caller integrates from the
+// seed.
+//
+// Which strip answers for (s, t) depends on (s, t) alone, never on which strips other
+// threads built first: the answers are the same on any number of threads.
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "smurf/stream/streamline.h"
+
+namespace smurf::detail {
+
+class FlowPatches {
+ public:
+  static constexpr int kDegree = 8;
+  static constexpr int kMaxDepth = 12;
+  // Below this depth a strip is halved only for times that one of its streamlines reaches: the
+  // streamline of an s between them almost surely stops before too, which the caller's
+  // integration then finds out.
+  static constexpr int kDepthPastEnds = 6;
+  // Of the integration's tolerance (IntegrationOptions::tolerance of the field's diagonal):
+  // a strip's checks must agree with its interpolant to this.
+  static constexpr double kValueTolerance = 1.0;
+  static constexpr double kTangentTolerance = 1e-8;
+
+  struct Point {
+    Vec3 x, dxds;
+  };
+
+  FlowPatches(const VectVolData& field, std::function<Vec3(double)> seed, double maxTime,
+              const IntegrationOptions& options);
+  ~FlowPatches();
+  FlowPatches(const FlowPatches&) = delete;
+  FlowPatches& operator=(const FlowPatches&) = delete;
+
+  /// x(s, t) and dx/ds from the strip that answers for (s, t), or empty (integrate instead).
+  std::optional<Point> at(double s, double t) const;
+
+  /// Streamlines integrated and strips built so far.
+  std::size_t linesIntegrated() const;
+  std::size_t stripsBuilt() const;
+
+ private:
+  struct State {
+    double t;
+    Vec3 x, v, a;  // a = dv/dt = J v
+  };
+  struct Line {
+    std::vector<State> states;  // empty where the seed point lies outside the domain
+    double end = -1.0;          // the last time reached
+    Vec3 at(double t) const;  // x(t), between the states
+  };
+  struct Strip {
+    double a, b;
+    int depth;
+    std::array<const Line*, kDegree + 1> nodes{};
+    double good = -1.0;   // answers for t <= good
+    double reach = -1.0;  // the last time any of its streamlines reaches
+    mutable std::atomic<const Strip*> half[2] = {nullptr, nullptr};
+  };
+
+  const Strip* child(const Strip* parent, int side) const;  // built on first use
+  const Strip* build(double a, double b, int depth) const;  // under mutex_
+  const Line* line(double s) const;                         // under mutex_
+  Point evaluate(const Strip& strip, double s, double t) const;
+
+  const VectVolData& field_;
+  std::function<Vec3(double)> seed_;
+  double maxTime_;
+  IntegrationOptions options_;
+  double valueTolerance_;  // world length
+  std::array<double, kDegree + 1> nodes_;      // Chebyshev-Lobatto points on [-1, 1], increasing
+  std::array<double, kDegree + 1> weights_;    // their barycentric weights
+  std::array<std::array<double, kDegree + 1>, kDegree + 1> diff_;  // differentiation matrix on [-1, 1]
+
+  mutable std::mutex mutex_;
+  mutable std::map<double, std::unique_ptr<Line>> lines_;
+  mutable std::deque<std::unique_ptr<Strip>> strips_;
+  mutable std::atomic<const Strip*> root_{nullptr};
+  mutable std::size_t integrated_ = 0;
+};
+
+}  // namespace smurf::detail
