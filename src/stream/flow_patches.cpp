@@ -11,12 +11,13 @@
 namespace smurf::detail {
 
 namespace {
-// The two checking streamlines, on [-1, 1]: between the middle nodes and between the first
-// and second, where the error of interpolating at Chebyshev-Lobatto points, (1 - x^2) U'(x)
-// times a derivative, is largest and about half of that.
-double checkPoint(int k) {
-  const int n = FlowPatches::kDegree;
-  return -std::cos(std::numbers::pi * (k == 0 ? 0.5 * n + 0.5 : 1.5) / n);
+// The two checking streamlines of degree n, on [-1, 1]: between the middle nodes and between
+// the first and second (for n = 2: the other side of the middle), where the error of
+// interpolating at Chebyshev-Lobatto points, (1 - x^2) U'(x) times a derivative, is largest and
+// about half of that.
+double checkPoint(int k, int n) {
+  const double middle = -std::cos(std::numbers::pi * (0.5 * n + 0.5) / n);
+  return k == 0 ? middle : n == 2 ? -middle : -std::cos(std::numbers::pi * 1.5 / n);
 }
 constexpr double kSeedStep = 1e-5;  // the seed curve's tangent: a central difference
 }  // namespace
@@ -25,19 +26,24 @@ FlowPatches::FlowPatches(const VectVolData& field, std::function<Vec3(double)> s
                          const IntegrationOptions& options)
     : field_(field), seed_(std::move(seed)), maxTime_(maxTime), options_(options),
       valueTolerance_(kValueTolerance * options.tolerance * field.bounds().diagonal()) {
-  constexpr int n = kDegree;
-  for (int k = 0; k <= n; ++k) {
-    nodes_[k] = k == 0 ? -1.0 : k == n ? 1.0 : -std::cos(std::numbers::pi * k / n);
-    weights_[k] = (k % 2 ? -1.0 : 1.0) * (k == 0 || k == n ? 0.5 : 1.0);
-  }
-  for (int i = 0; i <= n; ++i) {
-    double diagonal = 0.0;
-    for (int j = 0; j <= n; ++j) {
-      if (i == j) continue;
-      diff_[i][j] = weights_[j] / weights_[i] / (nodes_[i] - nodes_[j]);
-      diagonal -= diff_[i][j];
+  for (int level = 0; level < 3; ++level) {
+    Grid& g = grids_[level];
+    const int n = kDegrees[level];
+    for (int k = 0; k <= n; ++k) {
+      // The same doubles as the highest degree's points (k * 8 / n of them): nested lines.
+      const int of8 = k * kDegree / n;
+      g.nodes[k] = of8 == 0 ? -1.0 : of8 == kDegree ? 1.0 : -std::cos(std::numbers::pi * of8 / kDegree);
+      g.weights[k] = (k % 2 ? -1.0 : 1.0) * (k == 0 || k == n ? 0.5 : 1.0);
     }
-    diff_[i][i] = diagonal;  // the derivative of a constant is zero
+    for (int i = 0; i <= n; ++i) {
+      double diagonal = 0.0;
+      for (int j = 0; j <= n; ++j) {
+        if (i == j) continue;
+        g.diff[i][j] = g.weights[j] / g.weights[i] / (g.nodes[i] - g.nodes[j]);
+        diagonal -= g.diff[i][j];
+      }
+      g.diff[i][i] = diagonal;  // the derivative of a constant is zero
+    }
   }
 }
 
@@ -51,6 +57,13 @@ std::size_t FlowPatches::linesIntegrated() const {
 std::size_t FlowPatches::stripsBuilt() const {
   std::lock_guard lock(mutex_);
   return strips_.size();
+}
+
+std::size_t FlowPatches::bytesKept() const {
+  std::lock_guard lock(mutex_);
+  std::size_t bytes = 0;
+  for (const auto& [s, l] : lines_) bytes += l->states.size() * sizeof(State);
+  return bytes;
 }
 
 const FlowPatches::Line* FlowPatches::line(double s) const {
@@ -90,70 +103,122 @@ Vec3 FlowPatches::Line::at(double t) const {
 }
 
 FlowPatches::Point FlowPatches::evaluate(const Strip& strip, double s, double t) const {
-  constexpr int n = kDegree;
-  std::array<Vec3, n + 1> x, d;
-  for (int k = 0; k <= n; ++k) x[k] = strip.nodes[k]->at(t);
-  for (int i = 0; i <= n; ++i) {
-    Vec3 sum(0.0);
-    for (int j = 0; j <= n; ++j) sum += diff_[i][j] * x[j];
-    d[i] = sum;
-  }
+  const Grid& g = grids_[strip.level];
+  const int n = kDegrees[strip.level];
+  // The points relative to the first: the sums below then cancel the strip's variation, not
+  // the points' distance from the origin (a strip 1e-4 wide varies by 1e-4 across).
+  std::array<Vec3, kDegree + 1> x;
+  const Vec3 origin = strip.nodes[0]->at(t);
+  x[0] = Vec3(0.0);
+  for (int k = 1; k <= n; ++k) x[k] = strip.nodes[k]->at(t) - origin;
   const double half = 0.5 * (strip.b - strip.a), xi = (s - 0.5 * (strip.a + strip.b)) / half;
-  // The barycentric formula (second form): stable up to the nodes, exact on them.
-  double den = 0.0;
-  Vec3 num(0.0), dnum(0.0);
-  for (int k = 0; k <= n; ++k) {
-    if (xi == nodes_[k]) return {x[k], d[k] / half};
-    const double c = weights_[k] / (xi - nodes_[k]);
-    den += c;
-    num += c * x[k];
-    dnum += c * d[k];
+  // Within 1e-4 of a node (of [-1, 1]), the derivative at the nodes by the differentiation
+  // matrix, interpolated (the formula below divides differences that vanish there).
+  int near = -1;
+  for (int k = 0; k <= n; ++k) near = std::fabs(xi - g.nodes[k]) < 1e-4 ? k : near;
+  std::array<Vec3, kDegree + 1> d;
+  if (near >= 0) {
+    for (int i = 0; i <= n; ++i) {
+      Vec3 sum(0.0);
+      for (int j = 0; j <= n; ++j) sum += g.diff[i][j] * x[j];
+      d[i] = sum;
+    }
+    if (xi == g.nodes[near]) return {origin + x[near], d[near] / half};
   }
-  return {num / den, dnum / (den * half)};
+  // The barycentric formula (second form): stable up to the nodes.
+  std::array<double, kDegree + 1> c;
+  double den = 0.0;
+  Vec3 num(0.0);
+  for (int k = 0; k <= n; ++k) {
+    c[k] = g.weights[k] / (xi - g.nodes[k]);
+    den += c[k];
+    num += c[k] * x[k];
+  }
+  const Vec3 p = num / den;
+  Vec3 dnum(0.0);
+  if (near >= 0) {
+    for (int k = 0; k <= n; ++k) dnum += c[k] * d[k];
+  } else {  // p' = sum c_k (p - x_k) / (xi - x_k) / sum c_k
+    for (int k = 0; k <= n; ++k) dnum += (c[k] / (xi - g.nodes[k])) * (p - x[k]);
+  }
+  return {origin + p, dnum / (den * half)};
 }
 
-const FlowPatches::Strip* FlowPatches::build(double a, double b, int depth) const {
-  constexpr int n = kDegree;
+const FlowPatches::Strip* FlowPatches::build(double a, double b, int depth, int firstLevel) const {
   auto strip = std::make_unique<Strip>();
   strip->a = a;
   strip->b = b;
   strip->depth = depth;
   const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  double good = maxTime_;
-  for (int k = 0; k <= n; ++k) {
-    const Line* l = line(k == 0 ? a : k == n ? b : mid + half * nodes_[k]);
-    strip->nodes[k] = l;
-    good = std::min(good, l->end);
-    strip->reach = std::max(strip->reach, l->end);
-  }
   std::vector<FlowState> states;
-  for (int c = 0; c < 2 && good >= 0.0; ++c) {
-    const double s = mid + half * checkPoint(c);
-    const Vec3 x0 = seed_(s);
-    if (!field_.contains(x0)) {
-      good = -1.0;
-      break;
+  // The strip at a degree: its nodes' lines (shared between the degrees), and the times it
+  // answers up to, x and dx/ds (-1: not at all); `cap`: the time all its nodes' lines reach.
+  struct Reach {
+    double good, tangent;
+  };
+  auto tryLevel = [&](int level, double& cap) {
+    const int n = kDegrees[level];
+    strip->level = level;
+    cap = maxTime_;
+    for (int k = 0; k <= n; ++k) {
+      const Line* l = line(k == 0 ? a : k == n ? b : mid + half * grids_[level].nodes[k]);
+      strip->nodes[k] = l;
+      cap = std::min(cap, l->end);
+      strip->reach = std::max(strip->reach, l->end);
     }
-    const Vec3 w0 = (seed_(s + kSeedStep) - seed_(s - kSeedStep)) / (2.0 * kSeedStep);
-    traceFlowStates(field_, x0, &w0, maxTime_, options_, states);
-    ++integrated_;
-    if (!states.empty()) strip->reach = std::max(strip->reach, states.back().t);
-    double passed = -1.0;  // the last time the check agrees up to
-    bool failed = false;
-    for (const FlowState& f : states) {
-      if (f.t > good) break;
-      const Point p = evaluate(*strip, s, f.t);
-      if (glm::length(p.x - f.x) > valueTolerance_ || glm::length(p.dxds - f.w) > kTangentTolerance * glm::length(f.w)) {
-        failed = true;
-        break;
+    Reach r{cap, cap};
+    for (int c = 0; c < 2 && r.good >= 0.0; ++c) {
+      const double s = mid + half * checkPoint(c, n);
+      const Vec3 x0 = seed_(s);
+      if (!field_.contains(x0)) return Reach{-1.0, -1.0};
+      const Vec3 w0 = (seed_(s + kSeedStep) - seed_(s - kSeedStep)) / (2.0 * kSeedStep);
+      traceFlowStates(field_, x0, &w0, maxTime_, options_, states);
+      ++integrated_;
+      if (!states.empty()) strip->reach = std::max(strip->reach, states.back().t);
+      // The last times the check agrees up to, in x and in dx/ds.
+      double passed = -1.0, tangentPassed = -1.0;
+      bool failed = false, tangentFailed = false;
+      for (const FlowState& f : states) {
+        if (f.t > r.good) break;
+        const Point p = evaluate(*strip, s, f.t);
+        if (glm::length(p.x - f.x) > valueTolerance_) {
+          failed = true;
+          break;
+        }
+        passed = f.t;
+        tangentFailed = tangentFailed || glm::length(p.dxds - f.w) > kTangentTolerance * glm::length(f.w);
+        if (!tangentFailed) tangentPassed = f.t;
       }
-      passed = f.t;
+      // Agreeing to the end of the nodes' common time: the strip answers up to it.
+      const bool whole = !failed && !states.empty() && states.back().t >= r.good;
+      if (whole) passed = r.good;
+      if (whole && !tangentFailed) tangentPassed = r.good;
+      r.good = std::min(r.good, passed);
+      r.tangent = std::min({r.tangent, tangentPassed, r.good});
     }
-    // Agreeing to the end of the nodes' common time: the strip answers up to it.
-    if (!failed && !states.empty() && states.back().t >= good) passed = good;
-    good = std::min(good, passed);
+    return r;
+  };
+  // The lowest degree that answers (x) as long as any tried; a degree that answers as long as
+  // its nodes' lines reach ends the search.
+  int best = firstLevel;
+  Reach bestReach{-2.0, -2.0};
+  for (int level = firstLevel; level < 3; ++level) {
+    double cap = 0.0;
+    const Reach r = tryLevel(level, cap);
+    if (r.good > bestReach.good) {
+      best = level;
+      bestReach = r;
+    }
+    if (r.good >= cap) break;
   }
-  strip->good = good;
+  if (best != strip->level) {  // back to its nodes (their lines are kept)
+    strip->level = best;
+    for (int k = 0; k <= kDegrees[best]; ++k) {
+      strip->nodes[k] = line(k == 0 ? a : k == kDegrees[best] ? b : mid + half * grids_[best].nodes[k]);
+    }
+  }
+  strip->good = bestReach.good;
+  strip->tangent = bestReach.tangent;
   strips_.push_back(std::move(strip));
   return strips_.back().get();
 }
@@ -165,10 +230,11 @@ const FlowPatches::Strip* FlowPatches::child(const Strip* parent, int side) cons
   const Strip* s = slot.load(std::memory_order_relaxed);
   if (!s) {
     if (!parent) {
-      s = build(0.0, 1.0, 0);
+      s = build(0.0, 1.0, 0, 0);
     } else {
       const double mid = 0.5 * (parent->a + parent->b);
-      s = side == 0 ? build(parent->a, mid, parent->depth + 1) : build(mid, parent->b, parent->depth + 1);
+      const int first = std::max(parent->level - 1, 0);
+      s = side == 0 ? build(parent->a, mid, parent->depth + 1, first) : build(mid, parent->b, parent->depth + 1, first);
     }
     slot.store(s, std::memory_order_release);
   }
@@ -179,7 +245,11 @@ std::optional<FlowPatches::Point> FlowPatches::at(double s, double t) const {
   if (!(s >= 0.0 && s <= 1.0 && t >= 0.0 && t <= maxTime_)) return std::nullopt;
   const Strip* strip = child(nullptr, 0);
   for (;;) {
-    if (t <= strip->good) return evaluate(*strip, s, t);
+    if (t <= strip->good) {
+      Point p = evaluate(*strip, s, t);
+      p.tangentChecked = t <= strip->tangent;
+      return p;
+    }
     if (strip->depth == kMaxDepth || (strip->depth >= kDepthPastEnds && t > strip->reach)) return std::nullopt;
     strip = child(strip, s < 0.5 * (strip->a + strip->b) ? 0 : 1);
   }

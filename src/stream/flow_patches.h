@@ -3,18 +3,23 @@
 // for each one (StreamSmurf's refined hits).
 //
 // The surface is cut into strips in s, halved where needed (a binary tree, built lazily, one
-// strip at a time under a lock). A strip [a, b] integrates the streamlines of kDegree + 1
+// strip at a time under a lock). A strip [a, b] integrates the streamlines of degree + 1
 // Chebyshev-Lobatto points in s once, keeping their accepted states (t, x, v and dv/dt = J v);
 // x(s, t) is the polynomial through those streamlines' points at t (barycentric), each point
 // the quintic Hermite interpolant of its streamline's states around t (of the integration's
 // own order), and dx/ds the derivative of that polynomial. Two more streamlines between the
 // nodes, where the interpolation error peaks, carry the flow map's derivative along and check
 // the strip: it answers for the times up to the first of their states where x is off by more
-// than kValueTolerance of the integration's tolerance or dx/ds by more than
-// kTangentTolerance relative, and not past the end of any of its streamlines. Later times go
-// to the halves, down to kMaxDepth (kDepthPastEnds for times none of a strip's streamlines
-// reaches); beyond, or where no strip answers, at() is empty and the caller integrates from the
-// seed.
+// than kValueTolerance of the integration's tolerance, and not past the end of any of its
+// streamlines; its dx/ds counts as checked (Point::tangentChecked, for normals) up to the first
+// state where dx/ds is off by more than kTangentTolerance relative (a derivative of the
+// interpolant amplifies the integration's noise by the degree squared over the strip's width:
+// narrow strips answer for x, not for normals). The degree is the lowest of kDegrees that
+// answers as long as the highest (their points are nested: degree 4 adds two streamlines to
+// degree 2's three, degree 8 four more), so that a surface smooth in s costs three streamlines a
+// point; a strip's halves start one degree below its own. Later times go to the halves, down to kMaxDepth (kDepthPastEnds for times none of a
+// strip's streamlines reaches); beyond, or where no strip answers, at() is empty and the caller
+// integrates from the seed.
 //
 // Which strip answers for (s, t) depends on (s, t) alone, never on which strips other
 // threads built first: the answers are the same on any number of threads.
@@ -36,7 +41,8 @@ namespace smurf::detail {
 
 class FlowPatches {
  public:
-  static constexpr int kDegree = 8;
+  static constexpr int kDegrees[] = {2, 4, 8};
+  static constexpr int kDegree = 8;  // the highest
   static constexpr int kMaxDepth = 12;
   // Below this depth a strip is halved only for times that one of its streamlines reaches: the
   // streamline of an s between them almost surely stops before too, which the caller's
@@ -45,10 +51,11 @@ class FlowPatches {
   // Of the integration's tolerance (IntegrationOptions::tolerance of the field's diagonal):
   // a strip's checks must agree with its interpolant to this.
   static constexpr double kValueTolerance = 1.0;
-  static constexpr double kTangentTolerance = 1e-8;
+  static constexpr double kTangentTolerance = 2e-9;
 
   struct Point {
     Vec3 x, dxds;
+    bool tangentChecked = false;  // dx/ds held to kTangentTolerance at the checks (for normals)
   };
 
   FlowPatches(const VectVolData& field, std::function<Vec3(double)> seed, double maxTime,
@@ -60,9 +67,10 @@ class FlowPatches {
   /// x(s, t) and dx/ds from the strip that answers for (s, t), or empty (integrate instead).
   std::optional<Point> at(double s, double t) const;
 
-  /// Streamlines integrated and strips built so far.
+  /// Streamlines integrated, strips built and the bytes of the streamlines' states kept so far.
   std::size_t linesIntegrated() const;
   std::size_t stripsBuilt() const;
+  std::size_t bytesKept() const;
 
  private:
   struct State {
@@ -77,14 +85,17 @@ class FlowPatches {
   struct Strip {
     double a, b;
     int depth;
-    std::array<const Line*, kDegree + 1> nodes{};
-    double good = -1.0;   // answers for t <= good
+    int level = 0;                                  // the degree: kDegrees[level]
+    std::array<const Line*, kDegree + 1> nodes{};  // the first kDegrees[level] + 1
+    double good = -1.0;     // answers for t <= good
+    double tangent = -1.0;  // and its dx/ds for t <= tangent (<= good)
     double reach = -1.0;  // the last time any of its streamlines reaches
     mutable std::atomic<const Strip*> half[2] = {nullptr, nullptr};
   };
 
   const Strip* child(const Strip* parent, int side) const;  // built on first use
-  const Strip* build(double a, double b, int depth) const;  // under mutex_
+  // Under mutex_; the degrees tried start at kDegrees[firstLevel].
+  const Strip* build(double a, double b, int depth, int firstLevel) const;
   const Line* line(double s) const;                         // under mutex_
   Point evaluate(const Strip& strip, double s, double t) const;
 
@@ -93,9 +104,13 @@ class FlowPatches {
   double maxTime_;
   IntegrationOptions options_;
   double valueTolerance_;  // world length
-  std::array<double, kDegree + 1> nodes_;      // Chebyshev-Lobatto points on [-1, 1], increasing
-  std::array<double, kDegree + 1> weights_;    // their barycentric weights
-  std::array<std::array<double, kDegree + 1>, kDegree + 1> diff_;  // differentiation matrix on [-1, 1]
+  // For each degree: the Chebyshev-Lobatto points on [-1, 1] (increasing), their barycentric
+  // weights and the differentiation matrix.
+  struct Grid {
+    std::array<double, kDegree + 1> nodes, weights;
+    std::array<std::array<double, kDegree + 1>, kDegree + 1> diff;
+  };
+  std::array<Grid, 3> grids_;
 
   mutable std::mutex mutex_;
   mutable std::map<double, std::unique_ptr<Line>> lines_;

@@ -463,25 +463,40 @@ double StreamSmurf::searchReach(const Hit& near) const {
 }
 
 // Crossings of the ray where it passes through the shell away from the parts of the ray already
-// searched. The shell is cast on the ray lengthened by four face diameters either way, so that
-// a ray that starts or ends inside it is searched too (within its own interval).
+// searched. The shell is cast on the parts of the ray between those (most of its passes lie
+// near the mesh hits, inside them: a cast over the whole ray refined and sorted them all), and
+// on the ray lengthened by four face diameters either way where its ends are not searched, so
+// that a ray that starts or ends inside the shell is searched too (within its own interval).
 void StreamSmurf::nearMisses(const Ray& ray, Windows& searched, std::vector<Hit>& out) const {
   const PolySmurf& sh = shell();
   const double margin = 4.0 * maxFaceDiameter_ / glm::length(ray.direction);
-  Ray longer = ray;
-  longer.tMin -= margin;
-  longer.tMax += margin;
+  Windows windows = searched;
+  std::sort(windows.begin(), windows.end());
+  Windows gaps;  // the parts of [tMin, tMax] outside every window
+  double from = ray.tMin;
+  for (const auto& [a, b] : windows) {
+    if (a > from) gaps.emplace_back(from, std::min(a, ray.tMax));
+    from = std::max(from, b);
+    if (from >= ray.tMax) break;
+  }
+  if (from < ray.tMax) gaps.emplace_back(from, ray.tMax);
   std::vector<Hit> passes;
-  intersectAllOn(sh, longer, passes);
-  for (Hit h : passes) {
-    const double t = std::clamp(h.t, ray.tMin, ray.tMax);
-    if (std::any_of(searched.begin(), searched.end(), [&](const auto& w) { return t >= w.first && t <= w.second; })) {
-      continue;
+  for (const auto& [a, b] : gaps) {
+    Ray part = ray;
+    part.tMin = a == ray.tMin ? a - margin : a;
+    part.tMax = b == ray.tMax ? b + margin : b;
+    passes.clear();
+    intersectAllOn(sh, part, passes);
+    for (Hit h : passes) {
+      const double t = std::clamp(h.t, ray.tMin, ray.tMax);
+      if (std::any_of(searched.begin(), searched.end(), [&](const auto& w) { return t >= w.first && t <= w.second; })) {
+        continue;
+      }
+      h.primitive = shellFace_[h.primitive];  // same vertex order: the barycentrics carry over
+      Hit near = interpolated(h);
+      near.t = t;
+      crossingsNear(ray, near, searchReach(near), searched, out);
     }
-    h.primitive = shellFace_[h.primitive];  // same vertex order: the barycentrics carry over
-    Hit near = interpolated(h);
-    near.t = t;
-    crossingsNear(ray, near, searchReach(near), searched, out);
   }
 }
 
@@ -545,7 +560,9 @@ void StreamSmurf::evaluate(const SmurfPoint& p, Quantities wanted) const {
   if (wanted.contains(Quantity::Normal)) {
     std::optional<Vec3> n;
     if (options_.refineHits) {
-      const auto at = patchPoint(h.u, h.v);
+      // dx/ds from the patches where their checks held it to kTangentTolerance, else integrated.
+      const auto patch = patches_ ? patches_->at(std::clamp(h.u, 0.0, 1.0), h.v) : std::nullopt;
+      const auto at = patch && patch->tangentChecked ? PointTangent{patch->x, patch->dxds} : pointAndTangent(h.u, h.v);
       if (at) n = trueNormal(p.position(), at->dxds);
     }
     if (!n) {

@@ -32,8 +32,8 @@ std::vector<std::pair<double, double>> randomParameters(int count, double maxTim
 }
 
 // The helicoid x(s, t) = (r cos t, r sin t, 0.2 t), r = 0.5 + s, is linear in s: one strip of
-// nine streamlines and two checks answers everywhere, as close to the closed form as the
-// integration itself (1.2e-9 in docs/benchmarks.md's table at this tolerance).
+// degree 2 (three streamlines and two checks) answers everywhere, as close to the closed form
+// as the integration itself (1.2e-9 in docs/benchmarks.md's table at this tolerance).
 TEST(FlowPatches, HelicoidAgreesWithItsClosedForm) {
   const auto field = screw();
   const SeedCurve seed = SeedCurve::line(Vec3(0.5, 0, 0), Vec3(1.5, 0, 0));
@@ -49,7 +49,7 @@ TEST(FlowPatches, HelicoidAgreesWithItsClosedForm) {
   std::printf("helicoid patches: %zu strips, %zu streamlines; x off by %.2e, dx/ds by %.2e\n", patches.stripsBuilt(),
               patches.linesIntegrated(), worst, worstTangent);
   EXPECT_EQ(patches.stripsBuilt(), 1u);
-  EXPECT_EQ(patches.linesIntegrated(), 11u);
+  EXPECT_EQ(patches.linesIntegrated(), 5u);  // degree 2 (linear in s): three nodes and two checks
   EXPECT_LT(worst, 3e-9);
   EXPECT_LT(worstTangent, 1e-8);
   // Nothing outside the parameter range.
@@ -64,17 +64,20 @@ TEST(FlowPatches, HelicoidAgreesWithItsClosedForm) {
 // The ABC flow stretches its time lines: strips are halved where the checks fail, and many of
 // the seed's streamlines leave the domain before t = 4. Against the integration from the seed
 // (pointAt's, with the flow map's derivative): x within twice the integration's tolerance (the
-// checks hold it to one at their states; the worst measured between them is 0.94), dx/ds within
-// 5e-8 relative (the checks allow 1e-8 against an integrated derivative of about that accuracy;
-// 2.3e-8 measured), and where the integration reaches t the patches answer but for a few.
+// checks hold it to one at their states; the worst measured between them is 0.90), and where
+// the integration reaches t the patches answer but for a few. dx/ds (the derivative of the
+// interpolant, which amplifies the integration's noise in narrow strips) within 1e-7 relative
+// everywhere (3.1e-8 measured), and within ten times kTangentTolerance where the checks held it
+// to that (6.3 times measured: the error between the checks grows past theirs, and the reference,
+// the integrated derivative, is itself about 1e-9 off).
 TEST(FlowPatches, AbcFlowAgreesWithIntegrationFromTheSeed) {
   const auto field = VectVolData::builtin("abc");
   const SeedCurve seed = SeedCurve::line(Vec3(2, 3, 2), Vec3(4, 3, 2));
   const IntegrationOptions o;
   const detail::FlowPatches patches(*field, seed.at, 4.0, o);
   const double tolerance = o.tolerance * field->bounds().diagonal();
-  double worst = 0.0, worstTangent = 0.0;
-  int reached = 0, unanswered = 0, beyond = 0;
+  double worst = 0.0, worstTangent = 0.0, worstChecked = 0.0;
+  int reached = 0, unanswered = 0, beyond = 0, checked = 0;
   for (const auto& [s, t] : randomParameters(2000, 4.0, 2)) {
     const auto p = patches.at(s, t);
     const double h = 1e-5;
@@ -90,17 +93,25 @@ TEST(FlowPatches, AbcFlowAgreesWithIntegrationFromTheSeed) {
       continue;
     }
     worst = std::max(worst, glm::length(p->x - e.end.position));
-    worstTangent = std::max(worstTangent, glm::length(p->dxds - e.derivative) / glm::length(e.derivative));
+    const double tangentError = glm::length(p->dxds - e.derivative) / glm::length(e.derivative);
+    worstTangent = std::max(worstTangent, tangentError);
+    if (p->tangentChecked) {
+      ++checked;
+      worstChecked = std::max(worstChecked, tangentError);
+    }
   }
-  std::printf("ABC patches: %zu strips, %zu streamlines; %d of %d reached points answered elsewhere, %d answered past a "
-              "streamline's end; x off by %.2f tolerances, dx/ds by %.2e relative\n",
-              patches.stripsBuilt(), patches.linesIntegrated(), unanswered, reached, beyond, worst / tolerance,
-              worstTangent);
+  std::printf("ABC patches: %zu strips, %zu streamlines (%.1f MB of states); %d of %d reached points answered "
+              "elsewhere, %d answered past a streamline's end; x off by %.2f tolerances, dx/ds by %.2e relative, by "
+              "%.2e where checked (%d points)\n",
+              patches.stripsBuilt(), patches.linesIntegrated(), 1e-6 * double(patches.bytesKept()), unanswered, reached,
+              beyond, worst / tolerance, worstTangent, worstChecked, checked);
   EXPECT_GT(reached, 400);
   EXPECT_LT(unanswered, reached / 50);
   EXPECT_EQ(beyond, 0);
   EXPECT_LT(worst, 2.0 * tolerance);
-  EXPECT_LT(worstTangent, 5e-8);
+  EXPECT_LT(worstTangent, 1e-7);
+  EXPECT_GT(checked, reached / 2);
+  EXPECT_LT(worstChecked, 10.0 * detail::FlowPatches::kTangentTolerance);
 }
 
 // Which strip answers depends on (s, t) alone: patches built in another order, or by two threads

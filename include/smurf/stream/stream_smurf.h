@@ -25,13 +25,14 @@ struct StreamSmurfOptions {
   /// Refine every hit from the pre-integrated mesh onto the true surface: Newton's method on
   /// x(s, t) = ray(lambda). On an analytic field x(s, t) and dx/ds come from strips of
   /// streamlines integrated once (Dormand-Prince, kept step by step): the polynomial in s
-  /// through nine streamlines at Chebyshev points, each interpolated in t between its steps
-  /// (quintic Hermite), checked against two more streamlines and halved where they disagree by
-  /// more than the integration's tolerance (dx/ds: 1e-8 relative); built lazily, the same on
-  /// any number of threads. Where no strip answers, and on sampled fields (smooth only inside
-  /// their cells), x(s, t) is integrated from the seed curve for each point, with dx/ds by
-  /// one-sided differences in s, and the normal v x dx/ds and the search for the ray's distance
-  /// to the surface take dx/ds from the flow map's derivative (advectWithDerivative). Where
+  /// through 3, 5 or 9 streamlines at Chebyshev points, each interpolated in t between its
+  /// steps (quintic Hermite), checked against two more streamlines and halved where they
+  /// disagree by more than the integration's tolerance; built lazily, the same on any number of
+  /// threads. A normal takes dx/ds from a strip only where the checks held it to 2e-9 relative.
+  /// Where no strip answers, and on sampled fields (smooth only inside their cells), x(s, t) is
+  /// integrated from the seed curve for each point, with dx/ds by one-sided differences in s,
+  /// and the normal v x dx/ds and the search for the ray's distance to the surface take dx/ds
+  /// from the flow map's derivative (advectWithDerivative). Where
   /// Newton does not converge near the mesh hit, and
   /// around every hit of a grazing ray (within about 6 degrees of the tangent plane), the
   /// ray's signed distance to the surface is searched for sign changes and for dips that cross
@@ -51,11 +52,11 @@ struct StreamSmurfOptions {
 /// cast with Embree (PolySmurf), each hit optionally refined onto the surface the flow
 /// really sweeps. Inside/outside has no meaning for an open surface: the normal is
 /// v x dx/ds (the flow direction crossed with the time-line tangent), and the mesh is wound
-/// to match. With refineHits, dx/ds comes from the strips (analytic fields) or the flow map's
-/// derivative, whose error the integration does not control but which stays about the
-/// position's: at the default tolerance the sine of the normals' angle to the exact ones stays
-/// about 1e-8 on the analytic ABC flow (1.1e-8 at worst) and under 5e-8 on the same flow
-/// sampled at 64^3 (stream_surface_bench).
+/// to match. With refineHits, dx/ds comes from the strips (analytic fields, where checked) or the
+/// flow map's derivative, whose error the integration does not control but which stays about
+/// the position's: at the default tolerance the sine of the normals' angle to the exact ones
+/// stays under 1e-8 on the analytic ABC flow and under 5e-8 on the same flow sampled at 64^3
+/// (stream_surface_bench).
 ///
 /// Hit.primitive is the mesh face the ray met, (Hit.u, Hit.v) = (s, t) are the seed
 /// parameter and the time of the point (refined, or interpolated on the face).
