@@ -86,6 +86,9 @@ std::optional<StreamSmurf::PointTangent> StreamSmurf::pointAndTangent(double s, 
 std::optional<StreamSmurf::PointTangent> StreamSmurf::patchPoint(double s, double t) const {
   if (patches_) {
     if (const auto p = patches_->at(std::clamp(s, 0.0, 1.0), t)) return PointTangent{p->x, p->dxds};
+    // No strip answers mostly where the streamline stops before t: a plain integration (half
+    // the cost) finds that out first.
+    if (!pointAt(s, t)) return std::nullopt;
   }
   return pointAndTangent(s, t);
 }
