@@ -19,7 +19,7 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Tsan -DSMURF_BUILD_EXAMPLES=OFF 
       "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread" "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread" \
       "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=thread" >/dev/null
 tests=(core_test render_test mesh_curvature_test npr_test)
-cmake --build "$build" -j "$(nproc)" --target "${tests[@]}"
+cmake --build "$build" -j "$(nproc)" --target "${tests[@]}" stream_test
 cd "$build"
 export SMURF_DATA_DIR="${SMURF_DATA_DIR:-$root/../shared/data}"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$root/scripts/tsan.supp"
@@ -29,3 +29,7 @@ for t in "${tests[@]}"; do
   echo "== $t under ThreadSanitizer"
   "./bin/$t" --gtest_brief=1
 done
+# Of the stream tests, the stream surface's strips (built lazily by whichever thread needs one).
+echo "== stream_test (FlowPatches.*) under ThreadSanitizer"
+./bin/stream_test --gtest_brief=1 --gtest_filter='FlowPatches.*'
+

@@ -49,41 +49,41 @@ FlowPatches::FlowPatches(const VectVolData& field, std::function<Vec3(double)> s
 
 FlowPatches::~FlowPatches() = default;
 
-std::size_t FlowPatches::linesIntegrated() const {
-  std::lock_guard lock(mutex_);
-  return integrated_;
-}
+std::size_t FlowPatches::linesIntegrated() const { return integrated_.load(); }
 
-std::size_t FlowPatches::stripsBuilt() const {
-  std::lock_guard lock(mutex_);
-  return strips_.size();
-}
+std::size_t FlowPatches::stripsBuilt() const { return strips_.load(); }
 
 std::size_t FlowPatches::bytesKept() const {
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(linesMutex_);
   std::size_t bytes = 0;
   for (const auto& [s, l] : lines_) bytes += l->states.size() * sizeof(State);
   return bytes;
 }
 
+// Integrated outside the lock: two strips built at once may both integrate a line they share,
+// and the first kept is the same as the other (the integration depends on s alone).
 const FlowPatches::Line* FlowPatches::line(double s) const {
-  auto& slot = lines_[s];
-  if (slot) return slot.get();
-  slot = std::make_unique<Line>();
-  const Vec3 x0 = seed_(s);
-  if (!field_.contains(x0)) return slot.get();
-  std::vector<FlowState> states;
-  traceFlowStates(field_, x0, nullptr, maxTime_, options_, states);
-  ++integrated_;
-  slot->states.reserve(states.size());
-  for (const FlowState& f : states) {
-    const auto j = field_.sample(f.x);
-    if (!j) break;
-    const auto& J = j->jacobian;
-    slot->states.push_back({f.t, f.x, f.v, Vec3(glm::dot(J[0], f.v), glm::dot(J[1], f.v), glm::dot(J[2], f.v))});
+  {
+    std::lock_guard lock(linesMutex_);
+    if (const auto it = lines_.find(s); it != lines_.end()) return it->second.get();
   }
-  if (!slot->states.empty()) slot->end = slot->states.back().t;
-  return slot.get();
+  auto made = std::make_unique<Line>();
+  const Vec3 x0 = seed_(s);
+  if (field_.contains(x0)) {
+    std::vector<FlowState> states;
+    traceFlowStates(field_, x0, nullptr, maxTime_, options_, states);
+    ++integrated_;
+    made->states.reserve(states.size());
+    for (const FlowState& f : states) {
+      const auto j = field_.sample(f.x);
+      if (!j) break;
+      const auto& J = j->jacobian;
+      made->states.push_back({f.t, f.x, f.v, Vec3(glm::dot(J[0], f.v), glm::dot(J[1], f.v), glm::dot(J[2], f.v))});
+    }
+    if (!made->states.empty()) made->end = made->states.back().t;
+  }
+  std::lock_guard lock(linesMutex_);
+  return lines_.try_emplace(s, std::move(made)).first->second.get();
 }
 
 // The quintic Hermite interpolant of the streamline's states (x, v, dv/dt at both ends of the
@@ -144,7 +144,7 @@ FlowPatches::Point FlowPatches::evaluate(const Strip& strip, double s, double t)
   return {origin + p, dnum / (den * half)};
 }
 
-const FlowPatches::Strip* FlowPatches::build(double a, double b, int depth, int firstLevel) const {
+std::unique_ptr<const FlowPatches::Strip> FlowPatches::build(double a, double b, int depth, int firstLevel) const {
   auto strip = std::make_unique<Strip>();
   strip->a = a;
   strip->b = b;
@@ -219,26 +219,25 @@ const FlowPatches::Strip* FlowPatches::build(double a, double b, int depth, int 
   }
   strip->good = bestReach.good;
   strip->tangent = bestReach.tangent;
-  strips_.push_back(std::move(strip));
-  return strips_.back().get();
+  ++strips_;
+  return strip;
 }
 
 const FlowPatches::Strip* FlowPatches::child(const Strip* parent, int side) const {
-  std::atomic<const Strip*>& slot = parent ? parent->half[side] : root_;
+  std::atomic<const Strip*>& slot = parent ? parent->half[side] : rootReady_;
   if (const Strip* s = slot.load(std::memory_order_acquire)) return s;
-  std::lock_guard lock(mutex_);
-  const Strip* s = slot.load(std::memory_order_relaxed);
-  if (!s) {
-    if (!parent) {
-      s = build(0.0, 1.0, 0, 0);
-    } else {
-      const double mid = 0.5 * (parent->a + parent->b);
-      const int first = std::max(parent->level - 1, 0);
-      s = side == 0 ? build(parent->a, mid, parent->depth + 1, first) : build(mid, parent->b, parent->depth + 1, first);
-    }
-    slot.store(s, std::memory_order_release);
+  std::lock_guard lock(parent ? parent->building[side] : rootMutex_);
+  if (const Strip* s = slot.load(std::memory_order_relaxed)) return s;
+  std::unique_ptr<const Strip>& owner = parent ? parent->owned[side] : root_;
+  if (!parent) {
+    owner = build(0.0, 1.0, 0, 0);
+  } else {
+    const double mid = 0.5 * (parent->a + parent->b);
+    const int first = std::max(parent->level - 1, 0);
+    owner = side == 0 ? build(parent->a, mid, parent->depth + 1, first) : build(mid, parent->b, parent->depth + 1, first);
   }
-  return s;
+  slot.store(owner.get(), std::memory_order_release);
+  return owner.get();
 }
 
 std::optional<FlowPatches::Point> FlowPatches::at(double s, double t) const {

@@ -2,8 +2,8 @@
 // Internal: a stream surface's points x(s, t) and dx/ds without integrating from the seed curve
 // for each one (StreamSmurf's refined hits).
 //
-// The surface is cut into strips in s, halved where needed (a binary tree, built lazily, one
-// strip at a time under a lock). A strip [a, b] integrates the streamlines of degree + 1
+// The surface is cut into strips in s, halved where needed (a binary tree, built lazily: each
+// strip by the first thread that needs it, while others build other strips). A strip [a, b] integrates the streamlines of degree + 1
 // Chebyshev-Lobatto points in s once, keeping their accepted states (t, x, v and dv/dt = J v);
 // x(s, t) is the polynomial through those streamlines' points at t (barycentric), each point
 // the quintic Hermite interpolant of its streamline's states around t (of the integration's
@@ -27,7 +27,6 @@
 #include <array>
 #include <atomic>
 #include <cstddef>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -90,13 +89,17 @@ class FlowPatches {
     double good = -1.0;     // answers for t <= good
     double tangent = -1.0;  // and its dx/ds for t <= tangent (<= good)
     double reach = -1.0;  // the last time any of its streamlines reaches
+    // The halves, built on first use: one thread builds each (under its mutex), others wait
+    // for that one only.
     mutable std::atomic<const Strip*> half[2] = {nullptr, nullptr};
+    mutable std::unique_ptr<const Strip> owned[2];
+    mutable std::mutex building[2];
   };
 
   const Strip* child(const Strip* parent, int side) const;  // built on first use
-  // Under mutex_; the degrees tried start at kDegrees[firstLevel].
-  const Strip* build(double a, double b, int depth, int firstLevel) const;
-  const Line* line(double s) const;                         // under mutex_
+  // The degrees tried start at kDegrees[firstLevel].
+  std::unique_ptr<const Strip> build(double a, double b, int depth, int firstLevel) const;
+  const Line* line(double s) const;  // integrated on first use (by one thread, or two at once)
   Point evaluate(const Strip& strip, double s, double t) const;
 
   const VectVolData& field_;
@@ -112,11 +115,12 @@ class FlowPatches {
   };
   std::array<Grid, 3> grids_;
 
-  mutable std::mutex mutex_;
-  mutable std::map<double, std::unique_ptr<Line>> lines_;
-  mutable std::deque<std::unique_ptr<Strip>> strips_;
-  mutable std::atomic<const Strip*> root_{nullptr};
-  mutable std::size_t integrated_ = 0;
+  mutable std::mutex linesMutex_;  // held only to look lines_ up or add to it
+  mutable std::map<double, std::unique_ptr<const Line>> lines_;
+  mutable std::mutex rootMutex_;
+  mutable std::unique_ptr<const Strip> root_;
+  mutable std::atomic<const Strip*> rootReady_{nullptr};
+  mutable std::atomic<std::size_t> integrated_{0}, strips_{0};
 };
 
 }  // namespace smurf::detail
