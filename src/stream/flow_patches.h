@@ -3,23 +3,24 @@
 // for each one (StreamSmurf's refined hits).
 //
 // The surface is cut into strips in s, halved where needed (a binary tree, built lazily: each
-// strip by the first thread that needs it, while others build other strips). A strip [a, b] integrates the streamlines of degree + 1
-// Chebyshev-Lobatto points in s once, keeping their accepted states (t, x, v and dv/dt = J v);
-// x(s, t) is the polynomial through those streamlines' points at t (barycentric), each point
-// the quintic Hermite interpolant of its streamline's states around t (of the integration's
-// own order), and dx/ds the derivative of that polynomial. Two more streamlines between the
-// nodes, where the interpolation error peaks, carry the flow map's derivative along and check
-// the strip: it answers for the times up to the first of their states where x is off by more
-// than kValueTolerance of the integration's tolerance, and not past the end of any of its
-// streamlines; its dx/ds counts as checked (Point::tangentChecked, for normals) up to the first
-// state where dx/ds is off by more than kTangentTolerance relative (a derivative of the
-// interpolant amplifies the integration's noise by the degree squared over the strip's width:
-// narrow strips answer for x, not for normals). The degree is the lowest of kDegrees that
-// answers as long as the highest (their points are nested: degree 4 adds two streamlines to
-// degree 2's three, degree 8 four more), so that a surface smooth in s costs three streamlines a
-// point; a strip's halves start one degree below its own. Later times go to the halves, down to kMaxDepth (kDepthPastEnds for times none of a
-// strip's streamlines reaches); beyond, or where no strip answers, at() is empty and the caller
-// integrates from the seed.
+// strip by the first thread that needs it, while others build other strips). A strip [a, b]
+// integrates the streamlines of degree + 1 Chebyshev-Lobatto points in s once, keeping their
+// accepted states (t, x, v and dv/dt = J v); x(s, t) is the polynomial through those
+// streamlines' points at t (barycentric), each point the quintic Hermite interpolant of its
+// streamline's states around t (of the integration's own order), and dx/ds the derivative of
+// that polynomial. Two more streamlines between the nodes, where the interpolation error peaks,
+// carry the flow map's derivative along and check the strip: it answers for the times up to the
+// first of their states where x is off by more than kValueTolerance of the integration's
+// tolerance, and not past the end of any of its streamlines. Its dx/ds counts as checked
+// (Point::tangentChecked, for normals) up to the first state where dx/ds is off by more than
+// kTangentTolerance relative: the derivative of the interpolant amplifies the integration's
+// noise by the degree squared over the strip's width, so narrow strips answer for x, not for
+// normals. The degree is the lowest of kDegrees that answers as long as the highest (their
+// points are nested: degree 4 adds two streamlines to degree 2's three, degree 8 four more), so
+// that a surface smooth in s costs three streamlines a point; a strip's halves start one degree
+// below its own. Later times go to the halves, down to kMaxDepth (kDepthPastEnds for times none
+// of a strip's streamlines reaches); beyond, or where no strip answers, at() is empty and the
+// caller integrates from the seed.
 //
 // Which strip answers for (s, t) depends on (s, t) alone, never on which strips other
 // threads built first: the answers are the same on any number of threads.
@@ -43,8 +44,8 @@ class FlowPatches {
   static constexpr int kDegrees[] = {2, 4, 8};
   static constexpr int kDegree = 8;  // the highest
   static constexpr int kMaxDepth = 12;
-  // Below this depth a strip is halved only for times that one of its streamlines reaches: the
-  // streamline of an s between them almost surely stops before too, which the caller's
+  // From this depth on a strip is halved only for times that one of its streamlines reaches:
+  // the streamline of an s between them almost surely stops before too, which the caller's
   // integration then finds out.
   static constexpr int kDepthPastEnds = 6;
   // Of the integration's tolerance (IntegrationOptions::tolerance of the field's diagonal):
@@ -79,16 +80,16 @@ class FlowPatches {
   struct Line {
     std::vector<State> states;  // empty where the seed point lies outside the domain
     double end = -1.0;          // the last time reached
-    Vec3 at(double t) const;  // x(t), between the states
+    Vec3 at(double t) const;    // x(t), between the states
   };
   struct Strip {
     double a, b;
     int depth;
-    int level = 0;                                  // the degree: kDegrees[level]
+    int level = 0;                                 // the degree: kDegrees[level]
     std::array<const Line*, kDegree + 1> nodes{};  // the first kDegrees[level] + 1
-    double good = -1.0;     // answers for t <= good
-    double tangent = -1.0;  // and its dx/ds for t <= tangent (<= good)
-    double reach = -1.0;  // the last time any of its streamlines reaches
+    double good = -1.0;                            // answers for t <= good
+    double tangent = -1.0;                         // and its dx/ds for t <= tangent (<= good)
+    double reach = -1.0;                           // the last time any of its streamlines reaches
     // The halves, built on first use: one thread builds each (under its mutex), others wait
     // for that one only.
     mutable std::atomic<const Strip*> half[2] = {nullptr, nullptr};
