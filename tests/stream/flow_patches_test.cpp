@@ -51,7 +51,7 @@ TEST(FlowPatches, HelicoidAgreesWithItsClosedForm) {
   EXPECT_EQ(patches.stripsBuilt(), 1u);
   EXPECT_EQ(patches.linesIntegrated(), 5u);  // degree 2 (linear in s): three nodes and two checks
   EXPECT_LT(worst, 3e-9);
-  EXPECT_LT(worstTangent, 1e-8);
+  EXPECT_LT(worstTangent, 1e-9);  // 4.6e-11 measured: degree 2 is exact in s, the rest is the integration
   // Nothing outside the parameter range.
   EXPECT_FALSE(patches.at(-1e-9, 1.0));
   EXPECT_FALSE(patches.at(1.0 + 1e-9, 1.0));
