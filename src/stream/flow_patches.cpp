@@ -151,21 +151,27 @@ std::unique_ptr<const FlowPatches::Strip> FlowPatches::build(double a, double b,
   strip->depth = depth;
   const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
   std::vector<FlowState> states;
-  // The strip at a degree: its nodes' lines (shared between the degrees), and the times it
-  // answers up to, x and dx/ds (-1: not at all); `cap`: the time all its nodes' lines reach.
   struct Reach {
-    double good, tangent;
+    double good, tangent;  // the times the strip answers up to, for x and for dx/ds (-1: none)
   };
-  auto tryLevel = [&](int level, double& cap) {
+  // The strip's nodes at a degree (their lines shared between the degrees): the time all of
+  // them reach.
+  auto setNodes = [&](int level) {
     const int n = kDegrees[level];
     strip->level = level;
-    cap = maxTime_;
+    double cap = maxTime_;
     for (int k = 0; k <= n; ++k) {
       const Line* l = line(k == 0 ? a : k == n ? b : mid + half * grids_[level].nodes[k]);
       strip->nodes[k] = l;
       cap = std::min(cap, l->end);
       strip->reach = std::max(strip->reach, l->end);
     }
+    return cap;
+  };
+  // The strip at a degree, checked; `cap`: the time all its nodes' lines reach.
+  auto tryLevel = [&](int level, double& cap) {
+    const int n = kDegrees[level];
+    cap = setNodes(level);
     Reach r{cap, cap};
     for (int c = 0; c < 2 && r.good >= 0.0; ++c) {
       const double s = mid + half * checkPoint(c, n);
@@ -211,12 +217,7 @@ std::unique_ptr<const FlowPatches::Strip> FlowPatches::build(double a, double b,
     }
     if (r.good >= cap) break;
   }
-  if (best != strip->level) {  // back to its nodes (their lines are kept)
-    strip->level = best;
-    for (int k = 0; k <= kDegrees[best]; ++k) {
-      strip->nodes[k] = line(k == 0 ? a : k == kDegrees[best] ? b : mid + half * grids_[best].nodes[k]);
-    }
-  }
+  if (best != strip->level) (void)setNodes(best);  // back to its nodes (their lines are kept)
   strip->good = bestReach.good;
   strip->tangent = bestReach.tangent;
   ++strips_;

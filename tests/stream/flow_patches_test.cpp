@@ -106,7 +106,7 @@ TEST(FlowPatches, AbcFlowAgreesWithIntegrationFromTheSeed) {
               patches.stripsBuilt(), patches.linesIntegrated(), 1e-6 * double(patches.bytesKept()), unanswered, reached,
               beyond, worst / tolerance, worstTangent, worstChecked, checked);
   EXPECT_GT(reached, 400);
-  EXPECT_LT(unanswered, reached / 50);
+  EXPECT_LT(unanswered, reached / 100);  // 1 of 891 measured
   EXPECT_EQ(beyond, 0);
   EXPECT_LT(worst, 2.0 * tolerance);
   EXPECT_LT(worstTangent, 1e-7);
